@@ -1,0 +1,147 @@
+"""The base class of godhs-bt behaviours: declared parameters, keys and services.
+
+A behaviour type is a py_trees behaviour that declares, as class attributes,
+
+* ``type_id``: the ID that tree specs use (``GoToPlace``);
+* ``params``: the :class:`~godhs_bt.params.Param` values it takes;
+* ``keys``: the :class:`~godhs_bt.params.Key` blackboard entries it reads or writes.
+
+The spec loader checks every node against these declarations before anything
+runs. Parameters given as ``{key}`` references are resolved from the blackboard
+each time the node ticks, just before py_trees calls ``initialise``/``update``,
+and are then available as ``self.p.<name>`` like the literal ones; a missing or
+ill-typed value fails the node with a message instead of raising mid-episode.
+
+What a behaviour needs from outside the tree (the world, the reasoner) arrives
+through ``setup(**kwargs)``, the py_trees idiom: the runner and the test harness
+call ``setup(world=..., events=..., ...)`` on every node.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from types import SimpleNamespace
+from typing import Any, ClassVar
+
+import py_trees
+
+from godhs_bt.errors import GodhsError, ParameterError, WorldError
+from godhs_bt.events import Events
+from godhs_bt.params import Key, Param, Ref, bind, walk_path
+
+Status = py_trees.common.Status
+
+_MISSING: Any = object()
+
+
+class Behaviour(py_trees.behaviour.Behaviour):
+    """Base class of registered behaviour types (see the module docstring)."""
+
+    type_id: ClassVar[str] = ""
+    params: ClassVar[tuple[Param, ...]] = ()
+    keys: ClassVar[tuple[Key, ...]] = ()
+
+    def __init__(self, name: str = "", **values: Any) -> None:
+        type_id = self.type_id or type(self).__name__
+        super().__init__(name or type_id)
+        bound = bind(type_id, self.params, self.keys, values)
+        self.p = SimpleNamespace(**bound.literals)
+        self._refs: dict[str, Ref] = bound.refs
+        self._key_names: dict[str, str] = bound.keys
+        self._declared = {p.name: p for p in self.params}
+        self._logged_keys = {k.name for k in self.keys if k.log}
+        self.world: Any = None
+        self.events = Events()
+        self.services: dict[str, Any] = {}
+        if self._refs or self._key_names:
+            self.bb = self.attach_blackboard_client(name=self.name)
+            for ref in self._refs.values():
+                self.bb.register_key(ref.key, access=py_trees.common.Access.READ)
+            for key in self.keys:
+                absolute = self._key_names[key.name]
+                if key.reads:
+                    self.bb.register_key(absolute, access=py_trees.common.Access.READ)
+                if key.writes:
+                    self.bb.register_key(absolute, access=py_trees.common.Access.WRITE)
+
+    # -- py_trees life cycle -------------------------------------------------------------------
+
+    def setup(self, **kwargs: Any) -> None:
+        """Take the world, the event stream and other services handed down the tree."""
+        self.world = kwargs.get("world", self.world)
+        events = kwargs.get("events")
+        if events is not None:
+            self.events = events
+        self.services = kwargs
+
+    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        """Resolve ``{key}`` parameters, then tick as py_trees does.
+
+        A :class:`~godhs_bt.errors.GodhsError` raised by ``initialise`` or ``update``
+        (a missing world, a refused request) fails this node with the message;
+        any other exception is a bug and propagates to the runner.
+        """
+        try:
+            if self._refs:
+                self._resolve_refs()
+            yield from super().tick()
+        except GodhsError as exc:
+            self.fail(str(exc))
+            yield self
+
+    # -- for subclasses ------------------------------------------------------------------------
+
+    def read(self, key: str, default: Any = _MISSING) -> Any:
+        """The value of the declared key ``key`` (its spec name), or ``default`` when unset."""
+        absolute = self._key_names[key]
+        try:
+            return self.bb.get(absolute)
+        except KeyError:
+            if default is _MISSING:
+                raise ParameterError(f"{self.name}: the blackboard has no '{absolute}' yet") from None
+            return default
+
+    def write(self, key: str, value: Any) -> None:
+        """Set the declared key ``key`` (its spec name); logged if the key is declared ``log=True``."""
+        absolute = self._key_names[key]
+        self.bb.set(absolute, value, overwrite=True)
+        if key in self._logged_keys:
+            self.events.emit("write", node=self.name, key=absolute, value=value)
+
+    def key_name(self, key: str) -> str:
+        """The absolute blackboard key that the declared key ``key`` is mapped to."""
+        return self._key_names[key]
+
+    def require_world(self, *methods: str) -> Any:
+        """The world, checked to offer ``methods``; raises WorldError naming what is missing."""
+        if self.world is None:
+            raise WorldError(
+                f"{self.name} ({self.type_id}) needs a world, and this tree was set up without one"
+            )
+        missing = [m for m in methods if not callable(getattr(self.world, m, None))]
+        if missing:
+            raise WorldError(
+                f"{self.name} ({self.type_id}) needs a world with {', '.join(missing)}; "
+                f"{type(self.world).__name__} has none"
+            )
+        return self.world
+
+    def fail(self, message: str) -> None:
+        """End this node with FAILURE now, log ``message`` as an error event and show it as feedback."""
+        self.feedback_message = message
+        self.events.emit("error", node=self.name, message=message)
+        self.stop(Status.FAILURE)
+
+    def _resolve_refs(self) -> None:
+        for name, ref in self._refs.items():
+            try:
+                value = self.bb.get(ref.key)
+            except KeyError:
+                raise ParameterError(
+                    f"{self.name}: parameter '{name}' refers to {ref}, which is not on the blackboard"
+                ) from None
+            value = walk_path(value, ref.path, f"{self.name}: parameter '{name}' ({ref})")
+            problem = self._declared[name].problem(value)
+            if problem:
+                raise ParameterError(f"{self.name}: parameter '{name}' ({ref}) {problem}")
+            setattr(self.p, name, value)

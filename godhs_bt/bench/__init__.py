@@ -1,0 +1,12 @@
+"""Benchmarks behind ``godhs-bt bench NAME``.
+
+Each benchmark compares alternatives side by side in one run, reports ratios,
+writes ``results/NAME.json`` and prints a Markdown table; ``--quick`` finishes
+in under a minute. Timings live here, never in tests.
+"""
+
+from __future__ import annotations
+
+BENCHMARKS = {
+    "ticks": "godhs_bt.bench.ticks",
+}

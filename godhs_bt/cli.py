@@ -1,0 +1,278 @@
+"""The ``godhs-bt`` command line: run, render, nodes, bench.
+
+Exit codes: 0 the search found the target (or a non-search tree succeeded),
+1 it ended without success, 2 a usage, spec or config error (a message, no
+traceback), 3 an internal error (the traceback with ``--debug``).
+
+Heavy modules are imported inside the commands that need them, so that
+``godhs-bt --help`` starts fast.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+import time
+import traceback
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+EXIT_FOUND, EXIT_NOT_FOUND, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
+
+
+def _version() -> str:
+    from importlib import metadata
+
+    try:
+        return metadata.version("godhs-bt")
+    except metadata.PackageNotFoundError:
+        from godhs_bt import __version__
+
+        return __version__
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="godhs-bt",
+        description="Behaviour trees for language-guided object search (GODHS): run, render and "
+        "inspect tree specs.",
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
+    parser.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+    commands.required = True
+
+    run = commands.add_parser(
+        "run",
+        help="run a tree spec",
+        description="Run a tree spec in its world until it succeeds, fails or a budget runs out. "
+        "SPEC is a file or the name of a bundled tree (e.g. demo).",
+    )
+    run.add_argument("spec", metavar="SPEC")
+    run.add_argument("--tree", help="the tree to run (default: the spec's main tree)")
+    run.add_argument("--status", action="store_true", help="print the live status tree and reorder events")
+    run.add_argument("--every", type=int, default=10, metavar="N", help="with --status: every N ticks (10)")
+    run.add_argument("--ascii", action="store_true", help="ASCII instead of unicode")
+    run.add_argument("--max-ticks", type=int, default=100_000, metavar="N", help="tick budget (100000)")
+    run.add_argument("--max-wall-s", type=float, default=600.0, metavar="S", help="wall-clock budget (600)")
+    run.add_argument("--seed", type=int, default=0, help="random seed of the world (0)")
+    run.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="set a blackboard entry before the run (VALUE is read as YAML); repeatable",
+    )
+    run.add_argument("--log", type=Path, metavar="FILE", help="episode log (default: runs/SPEC-TIME.jsonl)")
+    run.add_argument("--no-log", action="store_true", help="write no episode log")
+
+    render = commands.add_parser(
+        "render", help="print a spec's tree", description="Print the static tree of a spec."
+    )
+    render.add_argument("spec", metavar="SPEC")
+    render.add_argument("--tree", help="the tree to render (default: the spec's main tree)")
+    render.add_argument("--ascii", action="store_true", help="ASCII instead of unicode")
+    render.add_argument(
+        "--dot",
+        type=Path,
+        metavar="FILE",
+        help="also write DOT to FILE, and PNG and SVG beside it with graphviz",
+    )
+
+    nodes = commands.add_parser(
+        "nodes",
+        help="list the behaviour types",
+        description="List every registered behaviour type with its parameters and blackboard keys.",
+    )
+    nodes.add_argument("type_id", nargs="?", metavar="TYPE", help="show one type in full")
+
+    bench = commands.add_parser(
+        "bench", help="run a benchmark", description="Run a benchmark; writes results/NAME.json."
+    )
+    bench.add_argument("name", metavar="NAME")
+    bench.add_argument("--quick", action="store_true", help="a short run (under a minute)")
+    bench.add_argument("--out", type=Path, default=Path("results"), metavar="DIR", help="results folder")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``godhs-bt``; returns the exit code."""
+    args = _parser().parse_args(argv)
+    from godhs_bt.errors import GodhsError
+
+    try:
+        handler = {"run": _run, "render": _render, "nodes": _nodes, "bench": _bench}[args.command]
+        return handler(args)
+    except GodhsError as exc:
+        print(f"godhs-bt: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("godhs-bt: interrupted", file=sys.stderr)
+        return EXIT_NOT_FOUND
+    except Exception as exc:
+        print(f"godhs-bt: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        if args.debug:
+            traceback.print_exc()
+        else:
+            print("godhs-bt: run again with --debug for the traceback", file=sys.stderr)
+        return EXIT_INTERNAL
+
+
+def _load(spec_arg: str) -> Any:
+    from godhs_bt.spec import load_spec, resolve_spec_path
+
+    return load_spec(resolve_spec_path(spec_arg))
+
+
+def _parse_sets(items: list[str]) -> dict[str, Any]:
+    from godhs_bt import yaml_lines
+    from godhs_bt.errors import GodhsError
+    from godhs_bt.params import absolute_key
+
+    entries = {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        if not sep or not key:
+            raise GodhsError(f"--set takes KEY=VALUE, got {item!r}")
+        try:
+            entries[absolute_key(key.strip())] = yaml_lines.load(text) if text else ""
+        except yaml_lines.YamlError as exc:
+            raise GodhsError(f"--set {key}: the value is not valid YAML: {exc.problem}") from None
+    return entries
+
+
+def _run(args: argparse.Namespace) -> int:
+    from godhs_bt.episode_log import EpisodeLog
+    from godhs_bt.errors import GodhsError
+    from godhs_bt.render import tree_text
+    from godhs_bt.runner import Episode
+    from godhs_bt.world import create_world
+
+    if args.every < 1 or args.max_ticks < 1:
+        raise GodhsError("--every and --max-ticks must be at least 1")
+    spec = _load(args.spec)
+    root = spec.build(args.tree)
+    blackboard = {**spec.blackboard, **_parse_sets(args.set)}
+    world = create_world(spec.world, seed=args.seed) if spec.world is not None else None
+    episode = Episode(root, world, blackboard)
+    log = None
+    if not args.no_log:
+        log_path = (
+            args.log
+            or Path("runs") / f"{Path(spec.source.label).stem}-{time.strftime('%Y%m%d-%H%M%S')}.jsonl"
+        )
+        log = EpisodeLog(log_path)
+        episode.events.listen(log)
+        log({"event": "spec", "spec": spec.source.label, "tree": args.tree or spec.main, "seed": args.seed})
+
+    if args.status:
+
+        def show_reorder(event: dict[str, Any]) -> None:
+            if event["event"] == "reorder":
+                print(f"tick {event['tick']}: {event['node']} reordered: {event['reason']}")
+                print(f"    {' > '.join(event['old'])}  ->  {' > '.join(event['new'])}")
+            elif event["event"] == "error":
+                print(f"tick {event['tick']}: error in {event.get('node')}: {event['message']}")
+
+        episode.events.listen(show_reorder)
+
+    def show_status(ep: Episode) -> None:
+        if ep.ticks % args.every == 0:
+            print(f"--- tick {ep.ticks}, sim time {ep.events.sim_time_s:.1f} s")
+            print(tree_text(ep.root, status=True, ascii_only=args.ascii))
+
+    try:
+        result = episode.run(
+            max_ticks=args.max_ticks, max_wall_s=args.max_wall_s, on_tick=show_status if args.status else None
+        )
+    finally:
+        if world is not None:
+            world.close()
+        if log is not None:
+            log.close()
+    if args.status:
+        print(f"--- final, tick {result.ticks}")
+        print(tree_text(root, status=True, ascii_only=args.ascii))
+    print(
+        f"outcome: {result.outcome.value} ({result.reason}) after {result.ticks} ticks, "
+        f"{result.sim_time_s:.1f} s simulated, {result.wall_time_s:.2f} s wall, "
+        f"{len(result.reorders)} reorder(s)"
+    )
+    if log is not None:
+        print(f"episode log: {log.path}")
+    if result.error is not None:
+        print(f"godhs-bt: internal error: {result.error}", file=sys.stderr)
+        if args.debug and result.traceback:
+            print(result.traceback, file=sys.stderr)
+        elif not args.debug:
+            print(
+                "godhs-bt: run again with --debug for the traceback (it is also in the log)", file=sys.stderr
+            )
+    return result.outcome.exit_code
+
+
+def _render(args: argparse.Namespace) -> int:
+    from godhs_bt.render import graphviz_available, tree_text, write_dot
+
+    spec = _load(args.spec)
+    root = spec.build(args.tree)
+    print(tree_text(root, ascii_only=args.ascii))
+    if args.dot is not None:
+        written = write_dot(root, args.dot)
+        print("wrote " + ", ".join(str(p) for p in written))
+        if not graphviz_available():
+            print("graphviz is not installed, so no PNG or SVG: install it with `apt-get install graphviz`")
+    return EXIT_FOUND
+
+
+def _nodes(args: argparse.Namespace) -> int:
+    from godhs_bt.registry import default_registry
+    from godhs_bt.spec import NODE_KINDS
+
+    registry = default_registry()
+    if args.type_id:
+        print(describe_type(registry.get(args.type_id), full=True))
+        return EXIT_FOUND
+    for btype in registry:
+        print(describe_type(btype))
+        print()
+    print("node kinds: " + ", ".join(NODE_KINDS) + " (see the README's tree spec reference)")
+    return EXIT_FOUND
+
+
+def describe_type(btype: Any, full: bool = False) -> str:
+    """A behaviour type's parameters and keys, as ``godhs-bt nodes`` prints them."""
+    import inspect
+
+    lines = [f"{btype.type_id}  ({btype.origin})", f"  {btype.doc}"]
+    if full:
+        factory_doc = inspect.getdoc(btype.factory) if inspect.isclass(btype.factory) else None
+        if factory_doc and "\n" in factory_doc:
+            lines += ["  " + line for line in factory_doc.splitlines()[1:] if line.strip()]
+    for param in btype.params:
+        default = "required" if param.required else f"default {param.default!r}"
+        refs = "" if param.ref_ok else ", literal only"
+        lines.append(f"  param {param.name}: {param.type_name} ({default}{refs}) - {param.doc}")
+    for key in btype.keys:
+        default = f"default {key.default}" if key.default else "required"
+        logged = ", logged" if key.log else ""
+        lines.append(f"  key   {key.name}: {key.access} ({default}{logged}) - {key.doc}")
+    if not btype.params and not btype.keys:
+        lines.append("  (no parameters)")
+    return "\n".join(lines)
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from godhs_bt.bench import BENCHMARKS
+    from godhs_bt.errors import GodhsError
+
+    if args.name not in BENCHMARKS:
+        raise GodhsError(f"unknown benchmark '{args.name}'", choices=BENCHMARKS)
+    module = importlib.import_module(BENCHMARKS[args.name])
+    return int(module.main(quick=args.quick, out_dir=args.out))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,66 @@
+"""The JSON-lines episode log: one event a line, appended and flushed as it happens.
+
+A killed run keeps every line it wrote. Values that JSON cannot hold (numpy
+arrays, sets, enums, dataclasses) are written in a readable form rather than
+dropped.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import json
+import time
+from pathlib import Path
+from typing import IO, Any
+
+
+def to_jsonable(value: Any) -> Any:
+    """A JSON-serialisable form of ``value`` (used as ``json.dumps(default=...)``)."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return dataclasses.asdict(value)
+    if isinstance(value, enum.Enum):
+        return value.name.lower() if isinstance(value.value, str) else value.value
+    if isinstance(value, (set, frozenset)):
+        return sorted(value, key=str)
+    tolist = getattr(value, "tolist", None)
+    if callable(tolist):
+        return tolist()
+    return str(value)
+
+
+class EpisodeLog:
+    """Writes episode events to a JSON-lines file (a listener for :class:`~godhs_bt.events.Events`).
+
+    Args:
+        path: the file; its folder is created, and an existing file is appended to.
+    """
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._file: IO[str] | None = self.path.open("a", encoding="utf-8")
+        self._start = time.monotonic()
+
+    def __call__(self, event: dict[str, Any]) -> None:
+        if self._file is None:
+            return
+        line = {"wall_time_s": round(time.monotonic() - self._start, 6), **event}
+        self._file.write(json.dumps(line, default=to_jsonable, ensure_ascii=False) + "\n")
+        self._file.flush()
+
+    def close(self) -> None:
+        if self._file is not None:
+            self._file.close()
+            self._file = None
+
+
+def read_log(path: str | Path) -> list[dict[str, Any]]:
+    """The events of an episode log, in order (a truncated last line is skipped)."""
+    events = []
+    for line in Path(path).read_text(encoding="utf-8").splitlines():
+        try:
+            events.append(json.loads(line))
+        except json.JSONDecodeError:
+            continue
+    return events

@@ -1,0 +1,217 @@
+"""Running a tree: tick, advance the world, log, until an outcome.
+
+An :class:`Episode` owns one run of a tree in a world. Each :meth:`Episode.step`
+ticks the tree once and then advances the world by one tick period, so motion
+started in a tick happens between ticks. :meth:`Episode.run` steps until the
+root succeeds (outcome ``found``), fails (``exhausted``), a budget runs out
+(``budget``: ticks or wall-clock seconds, so every run ends) or a behaviour
+raises (``error``). Status changes, reorders, logged writes and errors go to
+the episode's :class:`~godhs_bt.events.Events`, to which the JSON-lines log and
+the live status view listen.
+
+Behaviours must not block a tick: the wall-clock budget is checked between
+ticks and cannot interrupt one.
+"""
+
+from __future__ import annotations
+
+import enum
+import time
+import traceback
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import py_trees
+
+from godhs_bt.events import Events
+from godhs_bt.world import World
+
+Status = py_trees.common.Status
+
+
+class Outcome(str, enum.Enum):
+    """How an episode ended."""
+
+    FOUND = "found"
+    EXHAUSTED = "exhausted"
+    BUDGET = "budget"
+    ERROR = "error"
+
+    @property
+    def exit_code(self) -> int:
+        """The CLI's exit code: 0 found, 1 ended without success, 3 internal error."""
+        return {Outcome.FOUND: 0, Outcome.EXHAUSTED: 1, Outcome.BUDGET: 1, Outcome.ERROR: 3}[self]
+
+
+@dataclass
+class EpisodeResult:
+    """The outcome of a run and its counts."""
+
+    outcome: Outcome
+    ticks: int
+    sim_time_s: float
+    wall_time_s: float
+    reason: str
+    error: str | None = None
+    traceback: str | None = None
+    reorders: list[dict[str, Any]] = field(default_factory=list)
+
+
+def node_paths(root: py_trees.behaviour.Behaviour) -> dict[Any, tuple[str, py_trees.behaviour.Behaviour]]:
+    """Every node of a tree by id, with its path of names from the root (``A/B/C``)."""
+    paths: dict[Any, tuple[str, py_trees.behaviour.Behaviour]] = {}
+    stack: list[tuple[str, py_trees.behaviour.Behaviour]] = [(root.name, root)]
+    while stack:
+        path, node = stack.pop()
+        paths[node.id] = (path, node)
+        stack.extend((f"{path}/{child.name}", child) for child in reversed(node.children))
+    return paths
+
+
+def reset_blackboard(entries: Mapping[str, Any] | None = None) -> None:
+    """Empty py_trees' (process-wide) blackboard and write ``entries`` (absolute key -> value).
+
+    Only the values go: the clients of trees already built keep their registrations.
+    """
+    py_trees.blackboard.Blackboard.storage.clear()
+    for key, value in (entries or {}).items():
+        py_trees.blackboard.Blackboard.set(key, value)
+
+
+class Episode:
+    """One run of a tree in a world.
+
+    Args:
+        root: the tree's root node (built from a spec or by hand).
+        world: the world advanced between ticks, or None for a tree that needs none.
+        blackboard: initial blackboard entries (absolute key -> value); the blackboard is
+            cleared first, since py_trees keeps one per process.
+        services: further objects handed to every node's ``setup`` (e.g. ``llm``).
+        events: the event stream; a new one by default. Add listeners before :meth:`setup`.
+    """
+
+    def __init__(
+        self,
+        root: py_trees.behaviour.Behaviour,
+        world: World | None = None,
+        blackboard: Mapping[str, Any] | None = None,
+        services: Mapping[str, Any] | None = None,
+        events: Events | None = None,
+    ) -> None:
+        self.root = root
+        self.world = world
+        self.events = events or Events()
+        self.tree = py_trees.trees.BehaviourTree(root)
+        self.ticks = 0
+        self._initial = dict(blackboard or {})
+        self._services = dict(services or {})
+        self._statuses: dict[Any, Status] = {}
+        self._is_setup = False
+
+    def setup(self) -> None:
+        """Reset the blackboard and hand the world, events and services to every node."""
+        reset_blackboard(self._initial)
+        self.tree.setup(world=self.world, events=self.events, **self._services)
+        self._is_setup = True
+
+    def step(self) -> Status:
+        """Tick the tree once, record what changed, then advance the world by one tick period."""
+        if not self._is_setup:
+            self.setup()
+        self.ticks += 1
+        self.events.tick = self.ticks
+        self.events.sim_time_s = self.world.sim_time_s if self.world is not None else 0.0
+        self.tree.tick()
+        self._record_status_changes()
+        if self.root.status == Status.RUNNING and self.world is not None:
+            self.world.advance()
+        return self.root.status
+
+    def _record_status_changes(self) -> None:
+        seen: dict[Any, Status] = {}
+        for node_id, (path, node) in node_paths(self.root).items():
+            seen[node_id] = node.status
+            previous = self._statuses.get(node_id, Status.INVALID)
+            if node.status != previous:
+                self.events.emit(
+                    "status",
+                    node=path,
+                    old=previous.name.lower(),
+                    new=node.status.name.lower(),
+                    feedback=node.feedback_message,
+                )
+        self._statuses = seen
+
+    def run(
+        self,
+        max_ticks: int = 100_000,
+        max_wall_s: float | None = None,
+        on_tick: Callable[[Episode], None] | None = None,
+    ) -> EpisodeResult:
+        """Step until success, failure, a budget or an error; never raises for a behaviour's error.
+
+        Args:
+            max_ticks: the tick budget.
+            max_wall_s: the wall-clock budget [s], checked between ticks; None for none.
+            on_tick: called after every step (the live status view uses it).
+        """
+        start = time.monotonic()
+        self.events.emit(
+            "episode_start",
+            root=self.root.name,
+            world=type(self.world).__name__ if self.world is not None else None,
+            max_ticks=max_ticks,
+            max_wall_s=max_wall_s,
+        )
+        outcome, reason, error, trace = (
+            Outcome.BUDGET,
+            f"tick budget of {max_ticks} ticks used up",
+            None,
+            None,
+        )
+        try:
+            if not self._is_setup:
+                self.setup()
+            while self.ticks < max_ticks:
+                status = self.step()
+                if on_tick is not None:
+                    on_tick(self)
+                if status == Status.SUCCESS:
+                    outcome, reason = Outcome.FOUND, f"{self.root.name} succeeded"
+                    break
+                if status == Status.FAILURE:
+                    outcome = Outcome.EXHAUSTED
+                    reason = f"{self.root.name} failed" + (
+                        f": {self.root.feedback_message}" if self.root.feedback_message else ""
+                    )
+                    break
+                if max_wall_s is not None and time.monotonic() - start > max_wall_s:
+                    outcome, reason = Outcome.BUDGET, f"wall-clock budget of {max_wall_s} s used up"
+                    break
+        except Exception as exc:
+            outcome, reason = Outcome.ERROR, f"{type(exc).__name__} during tick {self.ticks}"
+            error, trace = f"{type(exc).__name__}: {exc}", traceback.format_exc()
+            self.events.emit("error", node=None, message=error, traceback=trace)
+        finally:
+            if self.root.status == Status.RUNNING:
+                self.tree.interrupt()
+        result = EpisodeResult(
+            outcome=outcome,
+            ticks=self.ticks,
+            sim_time_s=self.world.sim_time_s if self.world is not None else 0.0,
+            wall_time_s=time.monotonic() - start,
+            reason=reason,
+            error=error,
+            traceback=trace,
+            reorders=[r.as_dict() for node in self.root.iterate() for r in getattr(node, "reorders", [])],
+        )
+        self.events.emit(
+            "episode_end",
+            outcome=outcome.value,
+            reason=reason,
+            ticks=result.ticks,
+            sim_time_s=result.sim_time_s,
+            wall_time_s=round(result.wall_time_s, 6),
+        )
+        return result

@@ -1,0 +1,195 @@
+"""A harness for unit-testing one behaviour or one subtree.
+
+Tick a node with a given blackboard, a fake world and a scripted language
+model, then assert on the status of every tick and on every blackboard write::
+
+    from godhs_bt.testing import Harness, FakeWorld, Place
+
+    def test_go_to_place_arrives():
+        world = FakeWorld({"hall": Place("hall", (0, 0)), "kitchen": Place("kitchen", (1, 0))})
+        harness = Harness.behaviour("GoToPlace", {"place": "kitchen"}, world=world)
+        result = harness.run(max_ticks=50)
+        assert result.statuses[-1] == "success"
+        assert ("/robot_place", "kitchen") in result.writes
+
+The node is built through the same spec loader as a tree file, so its
+parameters are checked exactly as they would be in a spec, and it is ticked by
+the same :class:`~godhs_bt.runner.Episode` as a real run: the world advances
+one tick period between ticks.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import py_trees
+import yaml
+
+from godhs_bt.events import Recorder
+from godhs_bt.fake_world import FakeWorld, Place
+from godhs_bt.params import absolute_key
+from godhs_bt.registry import Registry
+from godhs_bt.runner import Episode
+from godhs_bt.spec import loads_spec
+
+__all__ = ["FakeWorld", "Harness", "HarnessResult", "Place", "ScriptedLLM"]
+
+
+class ScriptedLLM:
+    """A language model that answers from a list of replies, in order, and records each request.
+
+    Handed to behaviours as the ``llm`` service. When the replies run out it raises,
+    so a test notices a behaviour asking more often than expected.
+
+    Args:
+        replies: the raw reply texts, in the order they are given.
+    """
+
+    def __init__(self, replies: Iterable[str]) -> None:
+        self.replies = list(replies)
+        self.requests: list[dict[str, Any]] = []
+
+    def complete(self, prompt: str, schema: Mapping[str, Any] | None = None, **options: Any) -> str:
+        """The next scripted reply to ``prompt`` (with an optional output ``schema``)."""
+        self.requests.append({"prompt": prompt, "schema": schema, "options": options})
+        if len(self.requests) > len(self.replies):
+            raise AssertionError(
+                f"ScriptedLLM ran out of replies: request {len(self.requests)} but only "
+                f"{len(self.replies)} scripted"
+            )
+        return self.replies[len(self.requests) - 1]
+
+
+@dataclass
+class HarnessResult:
+    """What happened over the ticks run.
+
+    Attributes:
+        statuses: the node's status after each tick ("running", "success", ...).
+        feedback: its feedback message after each tick.
+        writes: every blackboard write, as (absolute key, value), in order.
+        writes_per_tick: the writes of each tick.
+        events: the episode events (status changes, reorders, logged writes, errors).
+    """
+
+    statuses: list[str] = field(default_factory=list)
+    feedback: list[str] = field(default_factory=list)
+    writes: list[tuple[str, Any]] = field(default_factory=list)
+    writes_per_tick: list[list[tuple[str, Any]]] = field(default_factory=list)
+    events: list[dict[str, Any]] = field(default_factory=list)
+
+    @property
+    def final(self) -> str:
+        """The status after the last tick."""
+        return self.statuses[-1] if self.statuses else "invalid"
+
+    def of_kind(self, kind: str) -> list[dict[str, Any]]:
+        """The events of one kind ("reorder", "error", "write", ...)."""
+        return [e for e in self.events if e["event"] == kind]
+
+
+class Harness:
+    """Ticks one node (a behaviour or a subtree) in isolation.
+
+    Args:
+        root: the node to tick.
+        blackboard: initial entries; keys may be relative (``target``) or absolute.
+        world: the world advanced between ticks (a :class:`FakeWorld` by default).
+        llm: the language model handed to behaviours as the ``llm`` service.
+        services: further services handed to ``setup``.
+    """
+
+    def __init__(
+        self,
+        root: py_trees.behaviour.Behaviour,
+        blackboard: Mapping[str, Any] | None = None,
+        world: Any = None,
+        llm: Any = None,
+        services: Mapping[str, Any] | None = None,
+    ) -> None:
+        self.root = root
+        self.world = world if world is not None else FakeWorld()
+        self.llm = llm
+        self.recorder = Recorder()
+        entries = {absolute_key(k): v for k, v in (blackboard or {}).items()}
+        all_services = dict(services or {})
+        if llm is not None:
+            all_services["llm"] = llm
+        self.episode = Episode(root, self.world, entries, all_services)
+        self.episode.events.listen(self.recorder)
+        self.result = HarnessResult(events=self.recorder.events)
+
+    @classmethod
+    def behaviour(
+        cls,
+        type_id: str,
+        params: Mapping[str, Any] | None = None,
+        registry: Registry | None = None,
+        **kwargs: Any,
+    ) -> Harness:
+        """A harness around one registered behaviour type, built as a spec would build it.
+
+        Args:
+            type_id: the behaviour type.
+            params: its parameters and keys, as in a spec (``{"place": "{room}"}``).
+            registry: where to find the type (the default registry otherwise).
+            **kwargs: blackboard, world, llm, services (see :class:`Harness`).
+        """
+        document = {"trees": {"main": {"root": {type_id: dict(params or {})}}}}
+        return cls.from_yaml(yaml.safe_dump(document), registry=registry, **kwargs)
+
+    @classmethod
+    def from_yaml(
+        cls, text: str, tree: str | None = None, registry: Registry | None = None, **kwargs: Any
+    ) -> Harness:
+        """A harness around a tree of a spec given as YAML text (its main tree by default).
+
+        The spec's ``blackboard`` section is used unless ``blackboard`` is given.
+        """
+        spec = loads_spec(text, label="<harness>", registry=registry)
+        kwargs.setdefault("blackboard", spec.blackboard)
+        return cls(spec.build(tree), **kwargs)
+
+    def tick(self, count: int = 1) -> HarnessResult:
+        """Tick ``count`` times (the world advances after each tick), whatever the status."""
+        for _ in range(count):
+            self._tick_once()
+        return self.result
+
+    def run(self, max_ticks: int = 1000) -> HarnessResult:
+        """Tick until the node is no longer RUNNING, at most ``max_ticks`` times."""
+        for _ in range(max_ticks):
+            if self._tick_once() != py_trees.common.Status.RUNNING:
+                break
+        return self.result
+
+    def get(self, key: str, default: Any = None) -> Any:
+        """A blackboard entry (relative keys are taken from the root namespace)."""
+        storage = py_trees.blackboard.Blackboard.storage
+        return storage.get(absolute_key(key), default)
+
+    def _tick_once(self) -> py_trees.common.Status:
+        if not self.episode.ticks:
+            self.episode.setup()
+        # py_trees' activity stream sees every write, also those of py_trees' own behaviours.
+        blackboard = py_trees.blackboard.Blackboard
+        blackboard.enable_activity_stream()
+        try:
+            status = self.episode.step()
+            stream = blackboard.activity_stream
+            items = stream.data if stream is not None else []
+            writes = [
+                (item.key, item.current_value)
+                for item in items
+                if item.activity_type
+                in (py_trees.blackboard.ActivityType.WRITE.value, py_trees.blackboard.ActivityType.INITIALISED.value)
+            ]
+        finally:
+            blackboard.disable_activity_stream()
+        self.result.statuses.append(status.name.lower())
+        self.result.feedback.append(self.root.feedback_message)
+        self.result.writes.extend(writes)
+        self.result.writes_per_tick.append(writes)
+        return status

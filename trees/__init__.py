@@ -1,0 +1,1 @@
+"""Bundled tree specs (``godhs_bt.trees``), read through importlib.resources."""
