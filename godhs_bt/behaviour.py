@@ -140,7 +140,9 @@ class Behaviour(py_trees.behaviour.Behaviour):
                 raise ParameterError(
                     f"{self.name}: parameter '{name}' refers to {ref}, which is not on the blackboard"
                 ) from None
-            value = walk_path(value, ref.path, f"{self.name}: parameter '{name}' ({ref})")
+            if ref.path:
+                # Without a path there is nothing to walk, and no need to format its error message.
+                value = walk_path(value, ref.path, f"{self.name}: parameter '{name}' ({ref})")
             problem = self._declared[name].problem(value)
             if problem:
                 raise ParameterError(f"{self.name}: parameter '{name}' ({ref}) {problem}")

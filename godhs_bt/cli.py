@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 import time
 import traceback
@@ -111,6 +112,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("godhs-bt: interrupted", file=sys.stderr)
         return EXIT_NOT_FOUND
+    except BrokenPipeError:
+        # The reader went away (e.g. `| head`): stop quietly, as Unix tools do.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_NOT_FOUND
     except Exception as exc:
         print(f"godhs-bt: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
         if args.debug:
@@ -183,18 +189,23 @@ def _run(args: argparse.Namespace) -> int:
             print(f"--- tick {ep.ticks}, sim time {ep.events.sim_time_s:.1f} s")
             print(tree_text(ep.root, status=True, ascii_only=args.ascii))
 
+    def show_final(ep: Episode) -> None:
+        # Before the runner stops what is still running, so the last statuses are shown.
+        print(f"--- final, tick {ep.ticks}")
+        print(tree_text(ep.root, status=True, ascii_only=args.ascii))
+
     try:
         result = episode.run(
-            max_ticks=args.max_ticks, max_wall_s=args.max_wall_s, on_tick=show_status if args.status else None
+            max_ticks=args.max_ticks,
+            max_wall_s=args.max_wall_s,
+            on_tick=show_status if args.status else None,
+            on_end=show_final if args.status else None,
         )
     finally:
         if world is not None:
             world.close()
         if log is not None:
             log.close()
-    if args.status:
-        print(f"--- final, tick {result.ticks}")
-        print(tree_text(root, status=True, ascii_only=args.ascii))
     print(
         f"outcome: {result.outcome.value} ({result.reason}) after {result.ticks} ticks, "
         f"{result.sim_time_s:.1f} s simulated, {result.wall_time_s:.2f} s wall, "
@@ -202,14 +213,16 @@ def _run(args: argparse.Namespace) -> int:
     )
     if log is not None:
         print(f"episode log: {log.path}")
+    if result.error is not None and result.user_error:
+        print(f"godhs-bt: error: {result.error.partition(': ')[2]}", file=sys.stderr)
+        return EXIT_USAGE
     if result.error is not None:
         print(f"godhs-bt: internal error: {result.error}", file=sys.stderr)
         if args.debug and result.traceback:
             print(result.traceback, file=sys.stderr)
         elif not args.debug:
-            print(
-                "godhs-bt: run again with --debug for the traceback (it is also in the log)", file=sys.stderr
-            )
+            hint = "run again with --debug for the traceback (it is also in the log)"
+            print(f"godhs-bt: {hint}", file=sys.stderr)
     return result.outcome.exit_code
 
 

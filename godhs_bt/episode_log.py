@@ -1,8 +1,8 @@
 """The JSON-lines episode log: one event a line, appended and flushed as it happens.
 
 A killed run keeps every line it wrote. Values that JSON cannot hold (numpy
-arrays, sets, enums, dataclasses) are written in a readable form rather than
-dropped.
+arrays, sets, enums, dataclasses, mapping keys other than text and numbers)
+are written in a readable form rather than dropped.
 """
 
 from __future__ import annotations
@@ -29,6 +29,34 @@ def to_jsonable(value: Any) -> Any:
     return str(value)
 
 
+_JSON_SCALARS = (str, int, float, bool, type(None))
+_MAX_DEPTH = 100
+
+
+def _plain(value: Any, depth: int = 0) -> Any:
+    """``value`` as nested lists, text-keyed dicts and scalars (for what ``json.dumps`` refuses).
+
+    ``json.dumps`` hands only values to ``default``, never mapping keys: a dict keyed by
+    tuples or enums would fail the whole line, so keys are turned into text here.
+    """
+    if depth > _MAX_DEPTH:  # a reference cycle
+        return str(value)
+    if isinstance(value, _JSON_SCALARS):
+        return value
+    if isinstance(value, dict):
+        return {_key(k): _plain(v, depth + 1) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v, depth + 1) for v in value]
+    return _plain(to_jsonable(value), depth + 1)
+
+
+def _key(key: Any) -> Any:
+    if isinstance(key, _JSON_SCALARS):
+        return key
+    plain = _plain(key)
+    return plain if isinstance(plain, str) else json.dumps(plain, ensure_ascii=False)
+
+
 class EpisodeLog:
     """Writes episode events to a JSON-lines file (a listener for :class:`~godhs_bt.events.Events`).
 
@@ -46,7 +74,11 @@ class EpisodeLog:
         if self._file is None:
             return
         line = {"wall_time_s": round(time.monotonic() - self._start, 6), **event}
-        self._file.write(json.dumps(line, default=to_jsonable, ensure_ascii=False) + "\n")
+        try:
+            text = json.dumps(line, default=to_jsonable, ensure_ascii=False)
+        except (TypeError, ValueError):  # keys JSON cannot hold, or a reference cycle
+            text = json.dumps(_plain(line), ensure_ascii=False)
+        self._file.write(text + "\n")
         self._file.flush()
 
     def close(self) -> None:

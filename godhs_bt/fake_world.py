@@ -61,8 +61,11 @@ class FakeWorld:
         speed_mps: float = 1.0,
         tick_period_s: float = 0.1,
     ) -> None:
-        if tick_period_s <= 0 or speed_mps <= 0:
-            raise WorldError("tick_period_s and speed_mps must be more than 0")
+        if not (_positive(tick_period_s) and _positive(speed_mps)):
+            raise WorldError(
+                f"tick_period_s and speed_mps must be finite numbers more than 0, "
+                f"got {tick_period_s!r} and {speed_mps!r}"
+            )
         self.places = dict(places or {})
         self.speed_mps = speed_mps
         self._tick_period_s = tick_period_s
@@ -92,8 +95,8 @@ class FakeWorld:
         numbers = {}
         for key, default in (("tick_period_s", 0.1), ("speed_mps", 1.0)):
             value = config.get(key, default)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or value <= 0:
-                raise WorldError(f"fake world: '{key}' must be a number more than 0, got {value!r}")
+            if not _positive(value):
+                raise WorldError(f"fake world: '{key}' must be a finite number more than 0, got {value!r}")
             numbers[key] = float(value)
         start = config.get("start")
         if start is not None and not isinstance(start, str):
@@ -166,6 +169,20 @@ class FakeWorld:
         return list(self.place(name).items)
 
 
+def _finite(value: Any) -> bool:
+    """A real number, not true/false, NaN or infinite (NaN passes every comparison)."""
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        return False
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:  # an integer too large for a float
+        return False
+
+
+def _positive(value: Any) -> bool:
+    return _finite(value) and value > 0
+
+
 def _place(name: str, raw: Any) -> Place:
     if not isinstance(raw, Mapping):
         raise WorldError(f"fake world: place '{name}' must be a mapping with xy, items, objects")
@@ -173,11 +190,7 @@ def _place(name: str, raw: Any) -> Place:
         if key not in _PLACE_SETTINGS:
             raise WorldError(f"fake world: place '{name}' has no setting {key!r}", choices=_PLACE_SETTINGS)
     xy = raw.get("xy")
-    if (
-        not isinstance(xy, (list, tuple))
-        or len(xy) != 2
-        or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in xy)
-    ):
+    if not isinstance(xy, (list, tuple)) or len(xy) != 2 or not all(_finite(v) for v in xy):
         raise WorldError(f"fake world: place '{name}' needs xy: [x, y] in metres, got {xy!r}")
     lists = {}
     for key in ("items", "objects"):

@@ -66,7 +66,7 @@ SuccessEveryN = _native(
 Periodic = _native(
     "Periodic",
     py_trees.behaviours.Periodic,
-    "Cycles RUNNING, SUCCESS, FAILURE, each for n ticks.",
+    "Cycles RUNNING, SUCCESS, FAILURE: n ticks of RUNNING at first, then n + 1 ticks of each.",
     (Param("n", int, "ticks per status", default=2, minimum=1, ref_ok=False),),
 )
 

@@ -16,6 +16,7 @@ robot is half-way through a room.
 from __future__ import annotations
 
 import re
+import sys
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -86,16 +87,21 @@ def walk_path(value: Any, path: Iterable[str], what: str) -> Any:
                 raise ParameterError(f"{what}: no entry '{part}'", choices=[str(k) for k in value])
             value = value[part]
         elif isinstance(value, (list, tuple)) and part.isdigit():
-            index = int(part)
-            if index >= len(value):
-                raise ParameterError(f"{what}: index {index} is past the end (length {len(value)})")
-            value = value[index]
-        elif hasattr(value, part):
+            # Compared as text first: int() refuses more than 4300 digits with a ValueError.
+            digits = part.lstrip("0") or "0"
+            if len(digits) > len(str(len(value))) or int(digits) >= len(value):
+                shown = digits if len(digits) <= 20 else digits[:20] + "..."
+                raise ParameterError(f"{what}: index {shown} is past the end (length {len(value)})")
+            value = value[int(digits)]
+        elif not part.startswith("_") and hasattr(value, part):
+            # Private and dunder attributes stay out of reach of a spec.
             value = getattr(value, part)
         else:
             raise ParameterError(f"{what}: a {type(value).__name__} has no '{part}'")
     return value
 
+
+_FLOAT_MAX = f"{sys.float_info.max:g}"
 
 _TYPE_NAMES: dict[type, str] = {
     str: "a string",
@@ -156,6 +162,11 @@ class Param:
             ok = isinstance(value, (int, float))
         if self.type in (int, float) and isinstance(value, bool):
             ok = False
+        if self.type is float and ok:
+            if value != value:  # NaN passes every comparison below
+                return f"must be {self.type_name}, got nan"
+            if isinstance(value, int) and abs(value) > sys.float_info.max:  # float() would overflow
+                return f"must be {self.type_name} of at most {_FLOAT_MAX} in size (or .inf), got {value!r}"
         if not ok:
             return f"must be {self.type_name}, got {value!r} ({type(value).__name__})"
         if self.minimum is not None and value < self.minimum:

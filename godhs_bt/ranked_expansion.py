@@ -11,12 +11,15 @@ Semantics (a selector with memory over a changing set of children):
   template, with the loop variable bound to the element, and ticks them in rank
   order. It succeeds as soon as one child succeeds and fails when all have
   failed (or the ranking is empty).
-* Before every tick it compares the ranking on the blackboard with the one it
-  last saw. Children not yet started are put in the new order; elements new to
-  the ranking get children; elements dropped from it lose their child if it has
-  not started. The running child goes on, unless ``preempt`` is set and a
-  pending child now ranks above it: then it is stopped and goes back among the
-  pending ones. Children that already ran keep their place at the front.
+* Before every tick, and after a child fails within a tick (it may have changed
+  the ranking before failing), it compares the ranking on the blackboard with
+  the one it last saw. Children not yet started are put in the new order;
+  elements new to the ranking get children; elements dropped from it lose their
+  child if it has not started. An element whose child cannot be built is
+  reported once (an ``error`` event) and skipped while it stays in the ranking.
+  The running child goes on, unless ``preempt`` is set and a pending child now
+  ranks above it: then it is stopped and goes back among the pending ones.
+  Children that already ran keep their place at the front.
 * Every change is recorded as a :class:`Reorder` (tick, old order, new order,
   what changed and why), kept in ``reorders``, emitted as a ``reorder`` event
   and shown in the feedback message.
@@ -35,7 +38,7 @@ import py_trees
 
 from godhs_bt.errors import GodhsError
 from godhs_bt.events import Events
-from godhs_bt.params import Ref
+from godhs_bt.params import Ref, walk_path
 
 Status = py_trees.common.Status
 
@@ -70,7 +73,11 @@ class Reorder:
 
 def element_id(element: Any) -> str:
     """The identity of a ranking element: its ``id`` entry, or its text."""
-    if isinstance(element, Mapping) and "id" in element:
+    # Called for every element on every tick: plain text, the usual element, is its own ID
+    # without the Mapping ABC check, which is slow.
+    if type(element) is str:
+        return element
+    if isinstance(element, (dict, Mapping)) and "id" in element:
         return str(element["id"])
     if isinstance(element, (str, int, float, bool)):
         return str(element)
@@ -79,6 +86,14 @@ def element_id(element: Any) -> str:
 
 class _RankingError(Exception):
     pass
+
+
+def _type_name(value: Any) -> str:
+    """The plain type of a value (``dict`` for the line-numbered mappings of a spec file)."""
+    for base in (bool, str, int, float, dict, list, tuple, set):
+        if isinstance(value, base):
+            return base.__name__
+    return type(value).__name__
 
 
 class RankedExpansion(py_trees.composites.Selector):
@@ -124,6 +139,9 @@ class RankedExpansion(py_trees.composites.Selector):
         self._done: list[str] = []
         self._running: str | None = None
         self._ranking_broken = False
+        # Elements whose child could not be built: not retried (and not reported again)
+        # while they stay in the ranking.
+        self._unbuildable: set[str] = set()
 
     # -- py_trees life cycle -------------------------------------------------------------------
 
@@ -145,15 +163,7 @@ class RankedExpansion(py_trees.composites.Selector):
                 yield self
                 return
         else:
-            try:
-                elements = self._read_ranking()
-                self._ranking_broken = False
-            except _RankingError as exc:
-                if not self._ranking_broken:
-                    self.events.emit("error", node=self.name, message=f"{exc}; keeping the last order")
-                self._ranking_broken = True
-            else:
-                self._sync(elements)
+            self._refresh()
 
         while True:
             child = self._next_child()
@@ -180,6 +190,9 @@ class RankedExpansion(py_trees.composites.Selector):
                 yield self
                 return
             self._done.append(child_id)
+            # The child may have changed the ranking before it failed (a carrier searched in
+            # vain): the next child is picked from the ranking as it is now.
+            self._refresh()
 
     def stop(self, new_status: Status = Status.INVALID) -> None:
         if new_status == Status.INVALID:
@@ -196,9 +209,16 @@ class RankedExpansion(py_trees.composites.Selector):
     @property
     def pending(self) -> list[str]:
         """Element IDs not started yet, in rank order."""
-        return [i for i in self._order if i in self._by_id and i not in self._done and i != self._running]
+        # Read on every tick (for the feedback message): a set keeps it linear in the ranking.
+        done = set(self._done)
+        by_id, running = self._by_id, self._running
+        return [i for i in self._order if i in by_id and i not in done and i != running]
 
     def _id_of(self, child: py_trees.behaviour.Behaviour) -> str:
+        # Most ticks tick the running child; a node has one parent, so it is under one ID only.
+        running = self._running
+        if running is not None and self._by_id.get(running) is child:
+            return running
         for element, node in self._by_id.items():
             if node is child:
                 return element
@@ -215,13 +235,28 @@ class RankedExpansion(py_trees.composites.Selector):
             value = self.bb.get(self.ranking.key)
         except KeyError:
             raise _RankingError(f"{self.name}: the ranking {self.ranking} is not on the blackboard") from None
-        for part in self.ranking.path:
-            value = value.get(part) if isinstance(value, Mapping) else getattr(value, part, None)
+        if self.ranking.path:
+            try:
+                value = walk_path(value, self.ranking.path, f"{self.name}: the ranking {self.ranking}")
+            except GodhsError as exc:
+                raise _RankingError(str(exc)) from None
         if not isinstance(value, (list, tuple)):
             raise _RankingError(
-                f"{self.name}: the ranking {self.ranking} must be a list, got {type(value).__name__}"
+                f"{self.name}: the ranking {self.ranking} must be a list, got {_type_name(value)}"
             )
         return list(value)
+
+    def _refresh(self) -> None:
+        """Follow the ranking on the blackboard; a broken ranking keeps the last order."""
+        try:
+            elements = self._read_ranking()
+        except _RankingError as exc:
+            if not self._ranking_broken:
+                self.events.emit("error", node=self.name, message=f"{exc}; keeping the last order")
+            self._ranking_broken = True
+        else:
+            self._ranking_broken = False
+            self._sync(elements)
 
     def _start(self, elements: list[Any]) -> None:
         self.remove_all_children()
@@ -232,9 +267,12 @@ class RankedExpansion(py_trees.composites.Selector):
         self.feedback_message = self._describe()
 
     def _unique(self, elements: list[Any]) -> list[tuple[str, Any]]:
+        ids = [element_id(element) for element in elements]
+        if len(set(ids)) == len(ids):  # the usual case, checked on every tick
+            return list(zip(ids, elements, strict=True))
         seen: dict[str, Any] = {}
-        for element in elements:
-            seen.setdefault(element_id(element), element)
+        for key, element in zip(ids, elements, strict=True):
+            seen.setdefault(key, element)
         return list(seen.items())
 
     def _add(self, element_key: str, element: Any) -> bool:
@@ -244,6 +282,7 @@ class RankedExpansion(py_trees.composites.Selector):
             self.events.emit(
                 "error", node=self.name, message=f"cannot build the child for {element_key}: {exc}"
             )
+            self._unbuildable.add(element_key)
             return False
         child.name = f"{child.name}[{element_key}]"
         for node in child.iterate():
@@ -255,11 +294,14 @@ class RankedExpansion(py_trees.composites.Selector):
     def _sync(self, elements: list[Any]) -> None:
         unique = self._unique(elements)
         new_ids = [i for i, _ in unique]
-        if new_ids == self._order:
+        self._unbuildable &= set(new_ids)
+        if [i for i in new_ids if i not in self._unbuildable] == self._order:
             return
         old_display = self.order
         old_pending = self.pending
-        added = [i for i, e in unique if i not in self._by_id and self._add(i, e)]
+        added = [
+            i for i, e in unique if i not in self._by_id and i not in self._unbuildable and self._add(i, e)
+        ]
         removed = [i for i in old_pending if i not in new_ids]
         for element_key in removed:
             self.remove_child(self._by_id.pop(element_key))
@@ -307,11 +349,14 @@ class RankedExpansion(py_trees.composites.Selector):
         preempted: str | None,
     ) -> str:
         parts = []
-        for element in new_pending:
-            if element in old_pending:
+        # An element moved up when it overtook others still pending (not when it only moved
+        # because an element before it was dropped); the positions shown are the real ones.
+        kept_old = [i for i in old_pending if i in new_pending]
+        kept_new = [i for i in new_pending if i in old_pending]
+        for element in kept_new:
+            if kept_new.index(element) < kept_old.index(element):
                 before, after = old_pending.index(element), new_pending.index(element)
-                if after < before:
-                    parts.append(f"{element} moved up from {before + 1} to {after + 1} of the pending")
+                parts.append(f"{element} moved up from {before + 1} to {after + 1} of the pending")
         if added:
             parts.append("added " + ", ".join(added))
         if removed:
@@ -321,8 +366,8 @@ class RankedExpansion(py_trees.composites.Selector):
         text = f"{self.ranking} changed: " + ("; ".join(parts) if parts else "new order")
         if self.reason is not None:
             try:
-                why = self.bb.get(self.reason.key)
-            except KeyError:
+                why = walk_path(self.bb.get(self.reason.key), self.reason.path, str(self.reason))
+            except (KeyError, GodhsError):
                 why = None
             if why:
                 text += f" ({why})"

@@ -5,9 +5,11 @@ ticks the tree once and then advances the world by one tick period, so motion
 started in a tick happens between ticks. :meth:`Episode.run` steps until the
 root succeeds (outcome ``found``), fails (``exhausted``), a budget runs out
 (``budget``: ticks or wall-clock seconds, so every run ends) or a behaviour
-raises (``error``). Status changes, reorders, logged writes and errors go to
-the episode's :class:`~godhs_bt.events.Events`, to which the JSON-lines log and
-the live status view listen.
+raises (``error``); it advances the world only between ticks, never after the
+last one, and stops a tree still running at the end, so that its behaviours
+clean up in ``terminate``. Status changes, reorders, logged writes and errors
+go to the episode's :class:`~godhs_bt.events.Events`, to which the JSON-lines
+log and the live status view listen.
 
 Behaviours must not block a tick: the wall-clock budget is checked between
 ticks and cannot interrupt one.
@@ -24,10 +26,14 @@ from typing import Any
 
 import py_trees
 
+from godhs_bt.errors import GodhsError
 from godhs_bt.events import Events
 from godhs_bt.world import World
 
 Status = py_trees.common.Status
+
+# Status names as the episode log writes them; looked up per status change, every tick.
+_STATUS_TEXT = {status: status.name.lower() for status in Status}
 
 
 class Outcome(str, enum.Enum):
@@ -56,6 +62,8 @@ class EpisodeResult:
     error: str | None = None
     traceback: str | None = None
     reorders: list[dict[str, Any]] = field(default_factory=list)
+    # The error was a GodhsError (a bad setting, a missing world), not a bug in a behaviour.
+    user_error: bool = False
 
 
 def node_paths(root: py_trees.behaviour.Behaviour) -> dict[Any, tuple[str, py_trees.behaviour.Behaviour]]:
@@ -106,8 +114,14 @@ class Episode:
         self.ticks = 0
         self._initial = dict(blackboard or {})
         self._services = dict(services or {})
-        self._statuses: dict[Any, Status] = {}
+        # Each node's status after the last tick, with the parent path and name its path was built from.
+        self._statuses: dict[py_trees.behaviour.Behaviour, tuple[Status, str | None, str, str]] = {}
         self._is_setup = False
+        self._advance_due = False
+        # From the events, not from the nodes: the children of a ranked expansion (and the
+        # expansions nested in them) are dropped and rebuilt while the tree runs.
+        self._reorders: list[dict[str, Any]] = []
+        self.events.listen(self._keep_reorder)
 
     def setup(self) -> None:
         """Reset the blackboard and hand the world, events and services to every node."""
@@ -115,32 +129,82 @@ class Episode:
         self.tree.setup(world=self.world, events=self.events, **self._services)
         self._is_setup = True
 
-    def step(self) -> Status:
-        """Tick the tree once, record what changed, then advance the world by one tick period."""
+    def step(self, advance: bool = True) -> Status:
+        """Tick the tree once, record what changed, then advance the world by one tick period.
+
+        The world advances only while the tree is RUNNING. With ``advance=False`` the
+        advance is left due and made at the start of the next step, so that a run's
+        last tick is not followed by one.
+        """
         if not self._is_setup:
             self.setup()
+        self._advance_world()
         self.ticks += 1
         self.events.tick = self.ticks
         self.events.sim_time_s = self.world.sim_time_s if self.world is not None else 0.0
         self.tree.tick()
         self._record_status_changes()
-        if self.root.status == Status.RUNNING and self.world is not None:
-            self.world.advance()
+        self._advance_due = self.root.status == Status.RUNNING and self.world is not None
+        if advance:
+            self._advance_world()
         return self.root.status
 
+    def _keep_reorder(self, event: dict[str, Any]) -> None:
+        if event["event"] == "reorder":
+            self._reorders.append({k: v for k, v in event.items() if k not in ("event", "sim_time_s")})
+
+    def _stop_running(self) -> tuple[Exception, str] | None:
+        """Stop a tree left RUNNING (a budget or an error), so that its behaviours clean up.
+
+        py_trees' ``BehaviourTree.interrupt()`` only ends a ``tick_tock`` loop; stopping the
+        root with INVALID is what calls ``terminate`` down the running branch. Returns the
+        exception and traceback if stopping raised (also sent as an ``error`` event).
+        """
+        if self.root.status != Status.RUNNING:
+            return None
+        try:
+            self.root.stop(Status.INVALID)
+        except Exception as exc:
+            trace = traceback.format_exc()
+            message = f"while stopping the tree: {type(exc).__name__}: {exc}"
+            self.events.emit("error", node=None, message=message, traceback=trace)
+            return exc, trace
+        return None
+
+    def _advance_world(self) -> None:
+        if self._advance_due and self.world is not None:
+            self._advance_due = False
+            self.world.advance()
+
     def _record_status_changes(self) -> None:
-        seen: dict[Any, Status] = {}
-        for node_id, (path, node) in node_paths(self.root).items():
-            seen[node_id] = node.status
-            previous = self._statuses.get(node_id, Status.INVALID)
-            if node.status != previous:
-                self.events.emit(
+        # This walks every node after every tick, in the order of node_paths: a node's path is
+        # kept from the last tick and formatted again only when the node is new, renamed or moved.
+        # Nodes are the keys (a node has one parent, so one path) since UUIDs hash in Python.
+        previous = self._statuses
+        seen: dict[py_trees.behaviour.Behaviour, tuple[Status, str | None, str, str]] = {}
+        emit = self.events.emit
+        stack: list[tuple[str | None, py_trees.behaviour.Behaviour]] = [(None, self.root)]
+        while stack:
+            parent, node = stack.pop()
+            name, status = node.name, node.status
+            last = previous.get(node)
+            if last is None:
+                old, path = Status.INVALID, name if parent is None else f"{parent}/{name}"
+            elif last[1] == parent and last[2] == name:
+                old, path = last[0], last[3]
+            else:
+                old, path = last[0], name if parent is None else f"{parent}/{name}"
+            seen[node] = (status, parent, name, path)
+            if status != old:
+                emit(
                     "status",
                     node=path,
-                    old=previous.name.lower(),
-                    new=node.status.name.lower(),
+                    old=_STATUS_TEXT[old],
+                    new=_STATUS_TEXT[status],
                     feedback=node.feedback_message,
                 )
+            if node.children:
+                stack.extend([(path, child) for child in reversed(node.children)])
         self._statuses = seen
 
     def run(
@@ -148,6 +212,7 @@ class Episode:
         max_ticks: int = 100_000,
         max_wall_s: float | None = None,
         on_tick: Callable[[Episode], None] | None = None,
+        on_end: Callable[[Episode], None] | None = None,
     ) -> EpisodeResult:
         """Step until success, failure, a budget or an error; never raises for a behaviour's error.
 
@@ -155,8 +220,11 @@ class Episode:
             max_ticks: the tick budget.
             max_wall_s: the wall-clock budget [s], checked between ticks; None for none.
             on_tick: called after every step (the live status view uses it).
+            on_end: called once the run is over, before nodes still running are stopped, so
+                that the final statuses can be shown.
         """
         start = time.monotonic()
+        first_reorder = len(self._reorders)
         self.events.emit(
             "episode_start",
             root=self.root.name,
@@ -170,11 +238,12 @@ class Episode:
             None,
             None,
         )
+        user_error = False
         try:
             if not self._is_setup:
                 self.setup()
             while self.ticks < max_ticks:
-                status = self.step()
+                status = self.step(advance=False)
                 if on_tick is not None:
                     on_tick(self)
                 if status == Status.SUCCESS:
@@ -190,12 +259,19 @@ class Episode:
                     outcome, reason = Outcome.BUDGET, f"wall-clock budget of {max_wall_s} s used up"
                     break
         except Exception as exc:
-            outcome, reason = Outcome.ERROR, f"{type(exc).__name__} during tick {self.ticks}"
+            during = f"tick {self.ticks}" if self._is_setup else "setup"
+            outcome, reason = Outcome.ERROR, f"{type(exc).__name__} during {during}"
             error, trace = f"{type(exc).__name__}: {exc}", traceback.format_exc()
+            user_error = isinstance(exc, GodhsError)
             self.events.emit("error", node=None, message=error, traceback=trace)
         finally:
-            if self.root.status == Status.RUNNING:
-                self.tree.interrupt()
+            if on_end is not None:
+                on_end(self)
+            stop_error = self._stop_running()
+        if stop_error is not None and error is None:
+            exc_stop, trace = stop_error
+            outcome, reason = Outcome.ERROR, f"{type(exc_stop).__name__} while stopping the tree"
+            error = f"{type(exc_stop).__name__}: {exc_stop}"
         result = EpisodeResult(
             outcome=outcome,
             ticks=self.ticks,
@@ -204,7 +280,8 @@ class Episode:
             reason=reason,
             error=error,
             traceback=trace,
-            reorders=[r.as_dict() for node in self.root.iterate() for r in getattr(node, "reorders", [])],
+            reorders=self._reorders[first_reorder:],
+            user_error=user_error,
         )
         self.events.emit(
             "episode_end",

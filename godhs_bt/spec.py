@@ -39,6 +39,7 @@ with the file, line, node path and valid choices at the first problem. Only
 
 from __future__ import annotations
 
+import hashlib
 import re
 import sys
 from collections.abc import Callable, Mapping
@@ -54,6 +55,7 @@ from godhs_bt.errors import ParameterError, SpecError, SpecLocation
 from godhs_bt.params import Deferred, Ref, absolute_key, parse_ref, walk_path
 from godhs_bt.ranked_expansion import RankedExpansion, element_id
 from godhs_bt.registry import Registry, default_registry
+from godhs_bt.sim_timeout import SimTimeout
 
 if sys.version_info >= (3, 11):
     from importlib.resources.abc import Traversable
@@ -90,6 +92,8 @@ DECORATORS = (
     *STATUS_CONVERSIONS,
 )
 NODE_KINDS = (*COMPOSITES, *DECORATORS, "subtree", "ranked")
+# A timeout counts wall-clock seconds (py_trees' own, right on a robot) or the world's simulated ones.
+CLOCKS = ("wall", "sim")
 PARALLEL_POLICIES = ("success_on_all", "success_on_one", "success_on_selected")
 ONE_SHOT_POLICIES = {
     "on_completion": py_trees.common.OneShotPolicy.ON_COMPLETION,
@@ -237,6 +241,8 @@ class _Loader:
             raise SpecError(f"no such spec file: {label}") from None
         except (OSError, UnicodeDecodeError) as exc:
             raise SpecError(f"cannot read spec file {label}: {exc}") from None
+        except ValueError as exc:  # a path the OS cannot take, such as one with a NUL character
+            raise SpecError(f"cannot read spec file {label!r}: {exc}") from None
         folder = path.parent if isinstance(path, Path) else _parent_of(path)
         return self.load_text(text, SpecSource(label, folder))
 
@@ -290,9 +296,9 @@ class _Loader:
         main = document.get("main")
         if main is None:
             main = "main" if "main" in trees else next(iter(trees)) if len(trees) == 1 else None
-        if main not in trees:
+        if not isinstance(main, str) or main not in trees:
             raise SpecError(
-                "'main' must name one of the trees"
+                f"'main' must name one of the trees, got {_kind_of(main)}"
                 if main is not None
                 else "the spec has several trees "
                 "and none is called 'main': say which one runs with 'main: NAME'",
@@ -312,7 +318,7 @@ class _Loader:
                     f"blackboard key {key!r} must be a name like 'target' or 'robot/pose'",
                     where(_line_of(blackboard_raw, key)),
                 )
-            blackboard[absolute_key(key)] = value
+            blackboard[absolute_key(key)] = yaml_lines.plain(value)
 
         world = document.get("world")
         if world is not None:
@@ -327,7 +333,7 @@ class _Loader:
                 raise SpecError(
                     f"unknown world type {world['type']!r}", where(_line_of(world, "type")), choices=types
                 )
-            world = dict(world)
+            world = yaml_lines.plain(world)
         return Spec(source, description, main, blackboard, world, trees, self.registry, self)
 
     def _parse_tree(
@@ -369,7 +375,7 @@ class _Loader:
                 raise SpecError(f"parameter name {pname!r} must be an identifier", where(item_line, path))
             if pname in params:
                 raise SpecError(f"parameter '{pname}' is declared twice", where(item_line, path))
-            params[pname] = default
+            params[pname] = default if default is _REQUIRED else yaml_lines.plain(default)
         description = raw.get("description", "")
         return TreeDef(
             name, params, raw["root"], raw.line, description if isinstance(description, str) else ""
@@ -453,7 +459,15 @@ class _At:
 
 
 def _segment(text: str) -> str:
-    return re.sub(r"[^A-Za-z0-9_]", "_", text) or "_"
+    """A blackboard namespace segment for ``text``, distinct for distinct texts.
+
+    Characters a key cannot hold become ``_``; a short digest of the original keeps
+    texts apart that only differ in those characters ("a-b" and "a_b").
+    """
+    if re.fullmatch(r"[A-Za-z0-9_]+", text):
+        return text
+    digest = hashlib.blake2s(text.encode("utf-8", "surrogatepass"), digest_size=3).hexdigest()
+    return (re.sub(r"[^A-Za-z0-9_]", "_", text) or "_") + "_" + digest
 
 
 class _Builder:
@@ -559,10 +573,17 @@ class _Builder:
     ) -> Any:
         value = self._require(body, key, what, f"a number >= {minimum}", at)
         ok_type = int if integer else (int, float)
-        if isinstance(value, bool) or not isinstance(value, ok_type) or value < minimum:
+        # `value != value` is NaN, which compares false with everything and so passes `< minimum`.
+        if isinstance(value, bool) or not isinstance(value, ok_type) or value != value or value < minimum:
             kind = "a whole number" if integer else "a number"
             raise at.error(
                 f"{what}: '{key}' must be {kind} >= {minimum}, got {_kind_of(value)}", _line_of(body, key)
+            )
+        if not integer and isinstance(value, int) and value > sys.float_info.max:
+            # Used as a float, which an integer this large cannot become (OverflowError).
+            raise at.error(
+                f"{what}: '{key}' must be at most {sys.float_info.max:g} (or .inf), got {_kind_of(value)}",
+                _line_of(body, key),
             )
         return value
 
@@ -642,7 +663,7 @@ class _Builder:
         what = f"{kind} '{name}'"
         extra: dict[str, tuple[str, ...]] = {
             "retry": ("attempts",),
-            "timeout": ("seconds",),
+            "timeout": ("seconds", "clock"),
             "repeat": ("times",),
             "one_shot": ("policy",),
             "eternal_guard": ("condition",),
@@ -660,7 +681,9 @@ class _Builder:
             seconds = self._number(body, "seconds", what, at, integer=False, minimum=0)
             if seconds <= 0:
                 raise at.error(f"{what}: 'seconds' must be more than 0", _line_of(body, "seconds"))
-            return py_trees.decorators.Timeout(
+            clock = self._choice(body, "clock", what, CLOCKS, at) if "clock" in body else "wall"
+            timeout_class = SimTimeout if clock == "sim" else py_trees.decorators.Timeout
+            return timeout_class(
                 name=name, child=self._child(body, "child", what, at, scope, depth), duration=float(seconds)
             )
         if kind == "repeat":
@@ -714,6 +737,12 @@ class _Builder:
             if not isinstance(key, str):
                 raise at.error(
                     f"{type_id}: parameter names are text, got {_kind_of(key)}", choices=btype.names
+                )
+            if key not in btype.names:
+                # Checked here, not only by the factory: a name such as 'self' would clash with
+                # the factory's own arguments and come back as a confusing TypeError.
+                raise at.error(
+                    f"{type_id} has no parameter {key!r}", _line_of(body, key), choices=btype.names
                 )
             values[key] = self.value(raw, scope, _At(at.spec, _line_of(body, key), at.path))
         try:
@@ -858,7 +887,7 @@ class _Builder:
         """Resolve one spec value in ``scope``: a literal, a Ref or a Deferred."""
         parsed = parse_ref(raw)
         if parsed is None:
-            return raw
+            return yaml_lines.plain(raw)
         key, path = parsed
         if key.startswith("/"):
             return Ref(key, path)

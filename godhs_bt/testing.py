@@ -36,6 +36,9 @@ from godhs_bt.spec import loads_spec
 
 __all__ = ["FakeWorld", "Harness", "HarnessResult", "Place", "ScriptedLLM"]
 
+# Activity types of py_trees' stream that set a value (the first write of a key is INITIALISED).
+_WRITES = (py_trees.blackboard.ActivityType.WRITE.value, py_trees.blackboard.ActivityType.INITIALISED.value)
+
 
 class ScriptedLLM:
     """A language model that answers from a list of replies, in order, and records each request.
@@ -180,12 +183,7 @@ class Harness:
             status = self.episode.step()
             stream = blackboard.activity_stream
             items = stream.data if stream is not None else []
-            writes = [
-                (item.key, item.current_value)
-                for item in items
-                if item.activity_type
-                in (py_trees.blackboard.ActivityType.WRITE.value, py_trees.blackboard.ActivityType.INITIALISED.value)
-            ]
+            writes = [(item.key, item.current_value) for item in items if item.activity_type in _WRITES]
         finally:
             blackboard.disable_activity_stream()
         self.result.statuses.append(status.name.lower())

@@ -15,6 +15,7 @@ a class with ``from_config(config: dict, seed: int) -> World``.
 
 from __future__ import annotations
 
+import functools
 import importlib
 import logging
 from importlib import metadata
@@ -56,6 +57,12 @@ class World(Protocol):
 
 def world_types() -> dict[str, str]:
     """World type names -> 'module:Class', built-in first, then entry points."""
+    return dict(_world_types())
+
+
+@functools.cache
+def _world_types() -> dict[str, str]:
+    # Scanning installed packages costs milliseconds; every spec with a world asks once per process.
     types = dict(BUILTIN_WORLDS)
     for entry_point in metadata.entry_points(group=ENTRY_POINT_GROUP):
         types.setdefault(entry_point.name, entry_point.value)

@@ -4,12 +4,14 @@ Spec and scene errors must name the line they come from, which plain
 ``yaml.safe_load`` forgets. :func:`load` uses PyYAML's safe loader (nothing is
 ever constructed from a tag, so nothing in a file is evaluated as code) and
 returns ``dict``/``list`` subclasses that carry their line numbers. Duplicate
-keys, which YAML silently collapses, are rejected.
+keys, which YAML silently collapses, are rejected, and so are values their tag
+cannot take (``!!int abc``, the date ``2020-13-45``) and integers of more than
+:data:`MAX_INT_DIGITS` digits.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import Any
 
 import yaml
@@ -37,6 +39,19 @@ class LineList(list[Any]):
         return lines[index] if 0 <= index < len(lines) else self.line
 
 
+def plain(value: Any) -> Any:
+    """``value`` with every LineDict and LineList turned into a plain dict and list.
+
+    What a spec hands to behaviours and the blackboard carries no loader types, so
+    users see ``dict`` and ``list`` in values, messages and logs.
+    """
+    if isinstance(value, dict):
+        return {k: plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [plain(v) for v in value]
+    return value
+
+
 class YamlError(Exception):
     """A file is not valid YAML, or has a duplicate key; ``line`` is 1-based (0 if unknown)."""
 
@@ -50,7 +65,27 @@ class _Loader(yaml.SafeLoader):
     pass
 
 
+_NODE_KINDS = {
+    yaml.ScalarNode: "a plain value",
+    yaml.SequenceNode: "a sequence",
+    yaml.MappingNode: "a mapping",
+}
+
+
+def _expect(node: yaml.Node, kind: type[yaml.Node]) -> None:
+    # An explicit tag (`!!map`, `!!seq`, `!!int`) can sit on a node of another kind.
+    if not isinstance(node, kind):
+        raise yaml.constructor.ConstructorError(
+            None,
+            None,
+            f"the tag {node.tag.replace('tag:yaml.org,2002:', '!!')} needs {_NODE_KINDS[kind]}, "
+            f"found {_NODE_KINDS.get(type(node), 'a node')}",
+            node.start_mark,
+        )
+
+
 def _construct_map(loader: _Loader, node: yaml.MappingNode) -> Iterator[LineDict]:
+    _expect(node, yaml.MappingNode)
     data = LineDict()
     data.line = node.start_mark.line + 1
     yield data
@@ -74,6 +109,7 @@ def _construct_map(loader: _Loader, node: yaml.MappingNode) -> Iterator[LineDict
 
 
 def _construct_seq(loader: _Loader, node: yaml.SequenceNode) -> Iterator[LineList]:
+    _expect(node, yaml.SequenceNode)
     data = LineList()
     data.line = node.start_mark.line + 1
     yield data
@@ -81,8 +117,60 @@ def _construct_seq(loader: _Loader, node: yaml.SequenceNode) -> Iterator[LineLis
     data.item_lines = [child.start_mark.line + 1 for child in node.value]
 
 
+# Integers are capped so that every value of a document can be shown in a message (Python
+# refuses to turn integers of more than 4300 digits into text).
+MAX_INT_DIGITS = 1000
+_INT_LIMIT = 10**MAX_INT_DIGITS
+
+# PyYAML's scalar constructors assume the text matches the tag's pattern, which an explicit tag
+# (`!!int abc`) or an out-of-range value matching the implicit pattern (`2020-13-45`) breaks;
+# they then fail with these exceptions instead of a YAML error.
+_SCALAR_FAILURES = (ValueError, KeyError, IndexError, AttributeError)
+
+
+def _scalar_constructor(tag: str, what: str) -> Callable[[_Loader, yaml.Node], Any]:
+    base = yaml.SafeLoader.yaml_constructors[tag]
+
+    def construct(loader: _Loader, node: yaml.Node) -> Any:
+        _expect(node, yaml.ScalarNode)
+        text = str(node.value)
+        if what == "an integer" and len(text) > MAX_INT_DIGITS:
+            raise _too_large(node)
+        try:
+            value = base(loader, node)
+        except _SCALAR_FAILURES:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"{_shorten(text)!r} is not {what}", node.start_mark
+            ) from None
+        if what == "an integer" and abs(value) >= _INT_LIMIT:
+            raise _too_large(node)
+        return value
+
+    return construct
+
+
+def _too_large(node: yaml.Node) -> yaml.constructor.ConstructorError:
+    return yaml.constructor.ConstructorError(
+        None,
+        None,
+        f"the integer {_shorten(str(node.value))} is too large (more than {MAX_INT_DIGITS} digits)",
+        node.start_mark,
+    )
+
+
+def _shorten(text: str, limit: int = 40) -> str:
+    return text if len(text) <= limit else text[:limit] + "..."
+
+
 _Loader.add_constructor("tag:yaml.org,2002:map", _construct_map)
 _Loader.add_constructor("tag:yaml.org,2002:seq", _construct_seq)
+for _tag, _what in (
+    ("tag:yaml.org,2002:int", "an integer"),
+    ("tag:yaml.org,2002:float", "a number"),
+    ("tag:yaml.org,2002:bool", "true or false"),
+    ("tag:yaml.org,2002:timestamp", "a valid date or time"),
+):
+    _Loader.add_constructor(_tag, _scalar_constructor(_tag, _what))
 
 # Anchors and aliases can make a small file expand enormously; count what the loader builds.
 MAX_NODES = 200_000

@@ -9,4 +9,5 @@ from __future__ import annotations
 
 BENCHMARKS = {
     "ticks": "godhs_bt.bench.ticks",
+    "cli": "godhs_bt.bench.cli",
 }

@@ -1,0 +1,101 @@
+"""The Behaviour base class: parameters resolved per tick, keys, services and failures."""
+
+from __future__ import annotations
+
+import py_trees
+import pytest
+
+from godhs_bt.behaviour import Behaviour, Status
+from godhs_bt.errors import ParameterError, WorldError
+from godhs_bt.events import Events, Recorder
+from godhs_bt.params import Key, Param
+
+
+class Echo(Behaviour):
+    """Copies `value` to `out`."""
+
+    type_id = "Echo"
+    params = (Param("value", int, "a number"),)
+    keys = (Key("out", "write", "the copy", default="{out}", log=True),)
+
+    def update(self) -> Status:
+        self.write("out", self.p.value)
+        return Status.SUCCESS
+
+
+class NeedsWorld(Behaviour):
+    """Asks the world for `teleport`."""
+
+    type_id = "NeedsWorld"
+
+    def update(self) -> Status:
+        self.require_world("teleport")
+        return Status.SUCCESS
+
+
+def test_literal_and_reference_parameters() -> None:
+    assert Echo(value=3).p.value == 3
+    node = Echo(value="{n}")
+    py_trees.blackboard.Blackboard.set("/n", 7)
+    node.tick_once()
+    assert node.status == Status.SUCCESS
+    assert py_trees.blackboard.Blackboard.get("/out") == 7
+    py_trees.blackboard.Blackboard.set("/n", 8)
+    node.tick_once()
+    assert py_trees.blackboard.Blackboard.get("/out") == 8
+
+
+def test_constructor_checks_like_a_spec() -> None:
+    with pytest.raises(ParameterError, match="'value'"):
+        Echo(value="seven")
+    with pytest.raises(ParameterError, match="no parameter 'valu'"):
+        Echo(valu=1)
+
+
+def test_missing_or_mistyped_reference_fails_the_node_with_an_error_event() -> None:
+    node = Echo(name="echo", value="{n}")
+    events = Events()
+    recorder = Recorder()
+    events.listen(recorder)
+    node.setup(events=events)
+    node.tick_once()
+    assert node.status == Status.FAILURE
+    assert "{/n}" in node.feedback_message and "not on the blackboard" in node.feedback_message
+    py_trees.blackboard.Blackboard.set("/n", "x")
+    node.tick_once()
+    assert node.status == Status.FAILURE and "integer" in node.feedback_message
+    assert [e["node"] for e in recorder.of_kind("error")] == ["echo", "echo"]
+
+
+def test_logged_writes_are_events() -> None:
+    node = Echo(value=1)
+    events = Events()
+    recorder = Recorder()
+    events.listen(recorder)
+    node.setup(events=events)
+    node.tick_once()
+    assert recorder.of_kind("write") == [
+        {"event": "write", "tick": 0, "sim_time_s": 0.0, "node": "Echo", "key": "/out", "value": 1}
+    ]
+
+
+def test_world_errors_fail_the_node_with_the_missing_capability() -> None:
+    node = NeedsWorld()
+    node.tick_once()
+    assert node.status == Status.FAILURE and "needs a world" in node.feedback_message
+
+    class Flat:
+        pass
+
+    node.setup(world=Flat())
+    node.tick_once()
+    assert (
+        node.status == Status.FAILURE
+        and "teleport" in node.feedback_message
+        and "Flat" in node.feedback_message
+    )
+
+
+def test_require_world_raises_world_error() -> None:
+    with pytest.raises(WorldError):
+        NeedsWorld().require_world("x")

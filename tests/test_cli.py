@@ -1,0 +1,183 @@
+"""The godhs-bt command line: commands, output and exit codes."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from godhs_bt import cli
+from godhs_bt.behaviour import Behaviour, Status
+from godhs_bt.registry import default_registry
+
+BAD_SPEC = "trees:\n  main:\n    root:\n      sequence:\n        memory: true\n        children: [Sucess]\n"
+
+
+def run_cli(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
+    code = cli.main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_version(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as info:
+        cli.main(["--version"])
+    assert info.value.code == 0
+    assert capsys.readouterr().out.startswith("godhs-bt ")
+
+
+def test_run_demo_finds_the_target(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run_cli(capsys, "run", "demo", "--no-log")
+    assert code == 0
+    assert "outcome: found" in out and "1 reorder(s)" in out
+
+
+def test_run_status_shows_trees_and_reorders(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run_cli(capsys, "run", "demo", "--no-log", "--status", "--every", "40", "--ascii")
+    assert code == 0
+    assert "--- tick 40" in out and "--- final" in out
+    assert "Rooms reordered" in out and "living_room > kitchen > bedroom > bathroom" in out
+    assert "{o} Rooms [*]" in out or "{o} Rooms [o]" in out
+    assert "found orange at kitchen" in out
+
+
+def test_run_writes_the_episode_log(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    log = tmp_path / "episode.jsonl"
+    code, out, _ = run_cli(capsys, "run", "demo", "--log", str(log))
+    assert code == 0 and str(log) in out
+    events = [json.loads(line) for line in log.read_text().splitlines()]
+    kinds = [e["event"] for e in events]
+    assert kinds[0] == "spec" and kinds[1] == "episode_start" and kinds[-1] == "episode_end"
+    assert "reorder" in kinds and "status" in kinds and "write" in kinds
+    assert events[-1]["outcome"] == "found"
+
+
+def test_run_set_overrides_the_blackboard(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run_cli(capsys, "run", "demo", "--no-log", "--set", "rooms=[kitchen, bedroom]")
+    assert code == 0 and "0 reorder(s)" in out
+    code, _, _ = run_cli(capsys, "run", "demo", "--no-log", "--set", "target=banana")
+    assert code == 1
+    code, _, err = run_cli(capsys, "run", "demo", "--no-log", "--set", "nokey")
+    assert code == 2 and "KEY=VALUE" in err
+
+
+def test_run_budget_is_exit_1(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run_cli(capsys, "run", "demo", "--no-log", "--max-ticks", "5")
+    assert code == 1 and "outcome: budget" in out
+
+
+def test_spec_errors_are_exit_2_without_traceback(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    spec = tmp_path / "bad.yaml"
+    spec.write_text(BAD_SPEC)
+    for command in ("run", "render"):
+        code, _, err = run_cli(capsys, command, str(spec))
+        assert code == 2
+        assert f"{spec}:6" in err and "Sucess" in err and "Success" in err
+        assert "Traceback" not in err
+    code, _, err = run_cli(capsys, "run", str(tmp_path / "missing.yaml"))
+    assert code == 2 and "demo" in err
+
+
+class Boom(Behaviour):
+    """Raises, as a buggy behaviour would."""
+
+    type_id = "Boom"
+
+    def update(self) -> Status:
+        raise RuntimeError("kaboom")
+
+
+@pytest.fixture
+def boom_spec(tmp_path: Path) -> Iterator[Path]:
+    registry = default_registry()
+    registry.add(Boom)
+    spec = tmp_path / "boom.yaml"
+    spec.write_text("trees:\n  main:\n    root: Boom\n")
+    yield spec
+    registry._types.pop("Boom")
+
+
+def test_internal_errors_are_exit_3_with_traceback_on_debug(
+    capsys: pytest.CaptureFixture[str], boom_spec: Path, tmp_path: Path
+) -> None:
+    log = tmp_path / "boom.jsonl"
+    code, out, err = run_cli(capsys, "run", str(boom_spec), "--log", str(log))
+    assert code == 3 and "outcome: error" in out
+    assert "kaboom" in err and "--debug" in err and "Traceback" not in err
+    assert any(
+        "Traceback" in (json.loads(line).get("traceback") or "") for line in log.read_text().splitlines()
+    )
+    code, _, err = run_cli(capsys, "--debug", "run", str(boom_spec), "--no-log")
+    assert code == 3 and "Traceback" in err
+
+
+def test_render_text_ascii_and_dot(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    code, out, _ = run_cli(capsys, "render", "demo")
+    assert code == 0 and "ObjectSearch" in out and "Room[<room>]" in out
+    code, out, _ = run_cli(capsys, "render", "demo", "--ascii")
+    assert code == 0 and "{o} Rooms" in out and out.isascii()
+    code, out, _ = run_cli(capsys, "render", "demo", "--dot", str(tmp_path / "demo.dot"))
+    assert code == 0
+    assert (tmp_path / "demo.dot").read_text().lstrip().startswith(("digraph", "strict digraph"))
+    assert (tmp_path / "demo.png").exists() and (tmp_path / "demo.svg").exists()
+
+
+def test_render_without_graphviz_says_so(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr("shutil.which", lambda name: None)
+    code, out, _ = run_cli(capsys, "render", "demo", "--dot", str(tmp_path / "t.dot"))
+    assert code == 0 and "graphviz is not installed" in out and "apt-get install graphviz" in out
+    assert (tmp_path / "t.dot").exists() and not (tmp_path / "t.png").exists()
+
+
+def test_nodes_lists_types_with_params_and_keys(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run_cli(capsys, "nodes")
+    assert code == 0
+    assert "GoToPlace" in out and "param place: a string (required)" in out
+    assert "key   arrived: write (default {robot_place}, logged)" in out
+    assert "node kinds: sequence, selector, parallel" in out
+    code, out, _ = run_cli(capsys, "nodes", "PromoteHinted")
+    assert code == 0 and "stand-in for re-ranking" in out and "key   ranking: readwrite" in out
+    code, _, err = run_cli(capsys, "nodes", "Nope")
+    assert code == 2 and "GoToPlace" in err
+
+
+def test_unknown_benchmark_is_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run_cli(capsys, "bench", "nope")
+    assert code == 2 and "ticks" in err
+
+
+def test_usage_errors_are_exit_2() -> None:
+    result = subprocess.run(
+        [sys.executable, "-m", "godhs_bt.cli", "frobnicate"], capture_output=True, text=True, check=False
+    )
+    assert result.returncode == 2 and "invalid choice" in result.stderr
+
+
+def test_installed_entry_point_answers_help() -> None:
+    result = subprocess.run(["godhs-bt", "run", "--help"], capture_output=True, text=True, check=False)
+    assert result.returncode == 0 and "--status" in result.stdout and "--max-ticks" in result.stdout
+
+
+def test_status_shows_the_last_statuses_when_a_budget_ends_the_run(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    code, out, _ = run_cli(
+        capsys, "run", "demo", "--no-log", "--status", "--every", "1000", "--max-ticks", "30", "--ascii"
+    )
+    assert code == 1
+    final = out.split("--- final, tick 30")[1]
+    assert "GoToPlace [*]" in final and "to living_room" in final
+
+
+def test_a_world_error_at_setup_is_a_usage_error(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    spec = tmp_path / "no_world.yaml"
+    spec.write_text("trees:\n  main:\n    root: {timeout: {seconds: 1, clock: sim, child: Running}}\n")
+    code, out, err = run_cli(capsys, "run", str(spec), "--no-log")
+    assert code == 2 and "outcome: error (WorldError during setup)" in out
+    assert "clock: sim needs a world" in err and "Traceback" not in err

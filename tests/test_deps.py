@@ -1,0 +1,47 @@
+"""Heavy libraries are imported lazily, and a missing one says how to install it."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+from godhs_bt import deps
+from godhs_bt.errors import MissingDependencyError
+
+
+def test_importing_the_framework_pulls_in_no_heavy_library() -> None:
+    code = (
+        "import sys, godhs_bt, godhs_bt.cli, godhs_bt.spec, godhs_bt.registry, godhs_bt.runner;"
+        "godhs_bt.spec.load_spec(godhs_bt.spec.bundled_trees()['demo.yaml']);"
+        "print(sorted(m for m in ('open3d', 'pybullet', 'pinocchio') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
+
+
+def test_require_imports_what_is_there() -> None:
+    assert deps.require("json").dumps([1]) == "[1]"
+
+
+def test_a_missing_module_names_the_pip_package() -> None:
+    with pytest.raises(MissingDependencyError) as info:
+        deps.require("no_such_module_godhs")
+    assert "pip install no_such_module_godhs" in str(info.value)
+
+
+def test_a_missing_system_library_names_the_debian_package(monkeypatch: pytest.MonkeyPatch) -> None:
+    def fail(name: str) -> None:
+        raise ImportError("libusb-1.0.so.0: cannot open shared object file: No such file or directory")
+
+    monkeypatch.setattr(deps.importlib, "import_module", fail)
+    with pytest.raises(MissingDependencyError) as info:
+        deps.require("open3d")
+    assert "pip install open3d" in str(info.value) and "apt-get install libusb-1.0-0" in str(info.value)
+
+
+def test_the_heavy_libraries_import_on_this_machine() -> None:
+    # The set-up installs them; this fails loudly when a system library is missing.
+    for module in ("open3d", "pybullet", "pinocchio"):
+        assert deps.require(module) is not None

@@ -1,0 +1,82 @@
+"""The README stays true: its spec examples load, its behaviour example and test pass, and CI runs
+its test command."""
+
+from __future__ import annotations
+
+import importlib
+import re
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from godhs_bt.spec import loads_spec
+
+from .conftest import REPO
+
+README = (REPO / "README.md").read_text(encoding="utf-8")
+
+
+def blocks(language: str) -> list[str]:
+    return re.findall(rf"```{language}\n(.*?)```", README, flags=re.S)
+
+
+def test_the_spec_skeleton_loads() -> None:
+    skeleton = next(b for b in blocks("yaml") if b.startswith("version: 1"))
+    spec = loads_spec(skeleton.replace("<node>", "Success"), label="README")
+    assert spec.main == "main" and spec.trees["search_room"].required_params == ["room"]
+
+
+def test_every_node_example_builds() -> None:
+    examples = next(b for b in blocks("yaml") if "# Composites" in b)
+    nodes = yaml.safe_load(examples)
+    kinds = {next(iter(node)) for node in nodes}
+    assert {
+        "sequence",
+        "selector",
+        "parallel",
+        "retry",
+        "timeout",
+        "repeat",
+        "inverter",
+        "one_shot",
+        "eternal_guard",
+        "condition",
+        "status_to_blackboard",
+        "failure_is_success",
+        "subtree",
+        "ranked",
+    } <= kinds
+    for node in nodes:
+        document = {
+            "trees": {
+                "main": {"root": node},
+                "search_room": {"params": ["room", {"duration_s": 2.0}], "root": "Success"},
+            }
+        }
+        loads_spec(yaml.safe_dump(document), label=f"README {next(iter(node))}").build()
+
+
+def test_the_behaviour_example_and_its_test_pass(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    python = blocks("python")
+    module = next(b for b in python if b.startswith("# my_robot/behaviours.py"))
+    test = next(b for b in python if b.startswith("# tests/test_count_down.py"))
+    package = tmp_path / "my_robot"
+    package.mkdir()
+    (package / "__init__.py").write_text("")
+    (package / "behaviours.py").write_text(module)
+    (tmp_path / "test_count_down.py").write_text(test)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    try:
+        test_module = importlib.import_module("test_count_down")
+        test_module.test_count_down_runs_then_succeeds()
+    finally:
+        for name in ("my_robot", "my_robot.behaviours", "test_count_down"):
+            sys.modules.pop(name, None)
+
+
+def test_the_two_commands_are_there_and_ci_runs_the_test_command() -> None:
+    assert "\ngodhs-bt run demo --status\n" in README
+    assert "\npython -m pytest -q\n" in README
+    assert "python -m pytest -q" in (REPO / ".ci" / "run").read_text()
