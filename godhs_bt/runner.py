@@ -66,17 +66,6 @@ class EpisodeResult:
     user_error: bool = False
 
 
-def node_paths(root: py_trees.behaviour.Behaviour) -> dict[Any, tuple[str, py_trees.behaviour.Behaviour]]:
-    """Every node of a tree by id, with its path of names from the root (``A/B/C``)."""
-    paths: dict[Any, tuple[str, py_trees.behaviour.Behaviour]] = {}
-    stack: list[tuple[str, py_trees.behaviour.Behaviour]] = [(root.name, root)]
-    while stack:
-        path, node = stack.pop()
-        paths[node.id] = (path, node)
-        stack.extend((f"{path}/{child.name}", child) for child in reversed(node.children))
-    return paths
-
-
 def reset_blackboard(entries: Mapping[str, Any] | None = None) -> None:
     """Empty py_trees' (process-wide) blackboard and write ``entries`` (absolute key -> value).
 
@@ -177,7 +166,7 @@ class Episode:
             self.world.advance()
 
     def _record_status_changes(self) -> None:
-        # This walks every node after every tick, in the order of node_paths: a node's path is
+        # This walks every node after every tick, depth first in child order: a node's path is
         # kept from the last tick and formatted again only when the node is new, renamed or moved.
         # Nodes are the keys (a node has one parent, so one path) since UUIDs hash in Python.
         previous = self._statuses

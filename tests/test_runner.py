@@ -13,7 +13,7 @@ from godhs_bt.errors import WorldError
 from godhs_bt.events import Recorder
 from godhs_bt.fake_world import FakeWorld, Place
 from godhs_bt.registry import Registry, default_registry
-from godhs_bt.runner import Episode, EpisodeResult, Outcome, node_paths, reset_blackboard
+from godhs_bt.runner import Episode, EpisodeResult, Outcome, reset_blackboard
 from godhs_bt.spec import loads_spec
 
 
@@ -434,9 +434,11 @@ def test_services_reach_every_behaviour() -> None:
     assert ep.run(max_ticks=5).outcome is Outcome.FOUND
 
 
-def test_node_paths_name_every_node_by_its_path() -> None:
+def test_status_events_name_every_node_by_its_path() -> None:
     root = build(
         "{sequence: {name: Seq, memory: true, children: [Success, {inverter: {name: Not, child: Failure}}]}}"
     )
-    paths = sorted(path for path, _ in node_paths(root).values())
+    ep, recorder = episode(root)
+    ep.run(max_ticks=5)
+    paths = sorted({e["node"] for e in recorder.of_kind("status")})
     assert paths == ["Seq", "Seq/Not", "Seq/Not/Failure", "Seq/Success"]
