@@ -3,3 +3,7 @@
 Every behaviour type defined or re-exported here is registered in the default
 registry under its ``type_id``.
 """
+
+from .base import MoveBase
+
+__all__ = ["MoveBase"]

@@ -97,14 +97,15 @@ class Registry:
         return btype
 
     def add_module(self, module: ModuleType) -> list[BehaviourType]:
-        """Register every behaviour type defined in ``module`` (classes with a ``type_id``)."""
+        """Register every behaviour type defined in ``module`` or re-exported in its ``__all__``."""
         added = []
-        for value in vars(module).values():
+        exported = set(getattr(module, "__all__", ()))
+        for attribute, value in vars(module).items():
             if isinstance(value, BehaviourType) or (
                 inspect.isclass(value)
                 and issubclass(value, Behaviour)
                 and value.type_id
-                and value.__module__ == module.__name__
+                and (value.__module__ == module.__name__ or attribute in exported)
             ):
                 added.append(self.add(value))
         return added

@@ -29,6 +29,7 @@ ENTRY_POINT_GROUP = "godhs_bt.worlds"
 
 BUILTIN_WORLDS = {
     "fake": "godhs_bt.fake_world:FakeWorld",
+    "darko": "godhs_bt.sim.world:DarkoWorld",
 }
 
 

@@ -213,6 +213,7 @@ VALID_BODIES: dict[str, dict[str, Any]] = {
     "Failure": {},
     "GoToPlace": {"place": "kitchen", "arrived": "{robot_place}"},
     "Log": {"message": "hello"},
+    "MoveBase": {"target": [1.0, 0.0, 0.0], "path": [[0.5, 0.0]], "pose": "{base_pose}"},
     "ObservePlace": {"seen": "{seen}"},
     "Periodic": {"n": 2},
     "PromoteHinted": {"ranking": "{rooms}", "hints": {"fruit_bowl": "kitchen"}},
