@@ -17,7 +17,7 @@ obstacle is refused before the base moves.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -116,6 +116,10 @@ class DarkoWorld:
         self._hold_arm(self.config.arm.home)
         self.base_motion: BaseMotion | None = None
         self._drive_base(np.zeros(3))
+        # Motion controllers run once per tick before the physics steps; step checks after each
+        # physics step. The robot's parts (arm, sensors, carriers) add theirs.
+        self._controllers: list[Callable[[], None]] = [self._control_base]
+        self._step_checks: list[Callable[[], None]] = [self._check_base_contacts]
 
     @classmethod
     def from_config(cls, settings: Mapping[str, Any], seed: int = 0) -> DarkoWorld:
@@ -155,13 +159,14 @@ class DarkoWorld:
     def advance(self) -> None:
         """Run the controllers, then step the physics for one tick period."""
         self._check_open()
-        self._control_base()
+        for control in self._controllers:
+            control()
         for _ in range(self.config.sim.steps_per_tick):
             self.p.stepSimulation(physicsClientId=self.client)
             self._steps += 1
-            # Every physics step: a base pushing against a wall touches it only now and then.
-            if self.base_motion is not None and not self.base_motion.done:
-                self._check_base_contacts()
+            # After every physics step: a base pushing against a wall touches it only now and then.
+            for check in self._step_checks:
+                check()
 
     def close(self) -> None:
         """Disconnect the physics client (safe to call twice)."""
