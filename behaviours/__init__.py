@@ -4,6 +4,9 @@ Every behaviour type defined or re-exported here is registered in the default
 registry under its ``type_id``.
 """
 
+from .arm import MoveArm
 from .base import MoveBase
+from .carriers import CloseCarrier, OpenCarrier
+from .sensors import Capture, Scan
 
-__all__ = ["MoveBase"]
+__all__ = ["Capture", "CloseCarrier", "MoveArm", "MoveBase", "OpenCarrier", "Scan"]

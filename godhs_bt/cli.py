@@ -59,6 +59,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--max-ticks", type=int, default=100_000, metavar="N", help="tick budget (100000)")
     run.add_argument("--max-wall-s", type=float, default=600.0, metavar="S", help="wall-clock budget (600)")
     run.add_argument("--seed", type=int, default=0, help="random seed of the world (0)")
+    run.add_argument("--gui", action="store_true", help="open the simulator's window (world type darko)")
     run.add_argument(
         "--set",
         action="append",
@@ -161,7 +162,12 @@ def _run(args: argparse.Namespace) -> int:
     spec = _load(args.spec)
     root = spec.build(args.tree)
     blackboard = {**spec.blackboard, **_parse_sets(args.set)}
-    world = create_world(spec.world, seed=args.seed) if spec.world is not None else None
+    world_settings = spec.world
+    if args.gui:
+        if world_settings is None:
+            raise GodhsError("--gui needs a world: this spec has no 'world' section")
+        world_settings = {**world_settings, "gui": True}
+    world = create_world(world_settings, seed=args.seed) if world_settings is not None else None
     episode = Episode(root, world, blackboard)
     log = None
     if not args.no_log:

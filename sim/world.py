@@ -12,11 +12,17 @@ The base is moved by velocity motors on its x, y and yaw joints, so contacts act
 on it like on a real chassis: it cannot pass through a wall, it stops against
 it, and the motion ends with the reason. A target whose footprint lies in an
 obstacle is refused before the base moves.
+
+The arm (:mod:`godhs_bt.sim.arm`) follows synchronised, speed-limited joint-space
+trajectories tick by tick, stops at the first contact with itself or the scene,
+and refuses targets beyond its joints' limits.
 """
 
 from __future__ import annotations
 
 import math
+import os
+import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -26,6 +32,10 @@ import numpy as np
 from godhs_bt.deps import require
 from godhs_bt.errors import WorldError
 from godhs_bt.robot import RobotConfig, load_robot_config, pybullet_urdf
+
+from . import carriers as articulated
+from . import sensors
+from .arm import MOTOR_FORCE_NM, Arm, ArmMotion
 
 # The flat of the GODHS paper spans x -6..12 m and y -6..6 m (18 m x 12 m).
 DEFAULT_FLOOR_M = ((-6.0, 12.0), (-6.0, 6.0))
@@ -87,6 +97,9 @@ class DarkoWorld:
         self.p = require("pybullet")
         self.config = config or load_robot_config()
         self.rng = np.random.default_rng(seed)
+        if gui and sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
+            # pybullet's window would end the whole process when there is no X server.
+            raise WorldError("gui: true needs a display, and DISPLAY is not set: run headless or under Xvfb")
         self.client: int | None = self.p.connect(self.p.GUI if gui else self.p.DIRECT)
         self.gui = gui
         self._steps = 0
@@ -120,6 +133,11 @@ class DarkoWorld:
         # physics step. The robot's parts (arm, sensors, carriers) add theirs.
         self._controllers: list[Callable[[], None]] = [self._control_base]
         self._step_checks: list[Callable[[], None]] = [self._check_base_contacts]
+        self.arm = Arm(self)
+        self._controllers.append(self.arm.control)
+        self._step_checks.append(self.arm.check_contacts)
+        self.carriers: dict[str, articulated.Carrier] = {}
+        self._controllers.append(self._drive_carriers)
 
     @classmethod
     def from_config(cls, settings: Mapping[str, Any], seed: int = 0) -> DarkoWorld:
@@ -259,6 +277,52 @@ class DarkoWorld:
                 return f"lies in {self.obstacles[body]}"
         return None
 
+    # -- the arm --------------------------------------------------------------------------------
+
+    def move_arm(self, target: Mapping[str, Any] | Sequence[Any] | str) -> ArmMotion:
+        """Start moving the arm to ``target`` (see :mod:`godhs_bt.sim.arm`).
+
+        Args:
+            target: joint name -> rad (joints left out keep their position), a list of the 7
+                positions in ``arm.joints`` order, or "home".
+
+        Returns:
+            The motion, advancing with every :meth:`advance`; "refused" at once, with the
+            reason, for an unknown joint or a position beyond a joint's limits.
+        """
+        self._check_open()
+        return self.arm.move(target)
+
+    def stop_arm(self) -> None:
+        """Stop the arm where it is."""
+        self._check_open()
+        self.arm.stop()
+
+    # -- sensors -----------------------------------------------------------------------------------
+
+    def lidar_scan(self) -> sensors.LidarScan:
+        """A LiDAR scan now (see :func:`godhs_bt.sim.sensors.lidar_scan`)."""
+        self._check_open()
+        return sensors.lidar_scan(self)
+
+    def capture(self) -> sensors.CameraImages:
+        """The camera's RGB, depth and segmentation images now (see :func:`godhs_bt.sim.sensors.capture`)."""
+        self._check_open()
+        return sensors.capture(self)
+
+    def label_of(self, body_id: int) -> str:
+        """What a body ID of a scan or a segmentation mask is: "darko", "floor", an obstacle's name.
+
+        -1 (nothing hit) is "nothing"; a body the world has no name for is "body <id>".
+        """
+        if body_id == self.robot:
+            return "darko"
+        if body_id == self.floor:
+            return "floor"
+        if body_id < 0:
+            return "nothing"
+        return self.obstacles.get(body_id, f"body {body_id}")
+
     # -- building the world --------------------------------------------------------------------
 
     def add_box(self, name: str, center: Sequence[float], half_extents: Sequence[float]) -> int:
@@ -286,6 +350,39 @@ class DarkoWorld:
         ):
             self.add_box(name, center, half)
 
+    # -- articulated carriers --------------------------------------------------------------------
+
+    def add_hinged_box(
+        self, name: str, center: Sequence[float], size_m: Sequence[float], **options: Any
+    ) -> articulated.Carrier:
+        """Add a cabinet with a hinged door (options: see :func:`godhs_bt.sim.carriers.add_hinged_box`)."""
+        return articulated.add_hinged_box(self, name, center, size_m, **options)
+
+    def add_drawer_box(
+        self, name: str, center: Sequence[float], size_m: Sequence[float], **options: Any
+    ) -> articulated.Carrier:
+        """Add a cabinet with a drawer (options: see :func:`godhs_bt.sim.carriers.add_drawer_box`)."""
+        return articulated.add_drawer_box(self, name, center, size_m, **options)
+
+    def open_carrier(self, name: str) -> articulated.CarrierMotion:
+        """Start opening the carrier ``name``; the motion advances with every :meth:`advance`."""
+        return articulated.start(self, name, "open")
+
+    def close_carrier(self, name: str) -> articulated.CarrierMotion:
+        """Start closing the carrier ``name``; the motion advances with every :meth:`advance`."""
+        return articulated.start(self, name, "closed")
+
+    def stop_carrier(self, name: str) -> None:
+        """Stop the carrier ``name``'s door or drawer where it is."""
+        articulated.stop(self, name)
+
+    def carrier_state(self, name: str) -> float:
+        """The joint position of the carrier ``name``: 0 is closed [rad for a door, m for a drawer]."""
+        return articulated.position(self, name)
+
+    def _drive_carriers(self) -> None:
+        articulated.drive(self)
+
     # -- control ---------------------------------------------------------------------------------
 
     def _check_open(self) -> None:
@@ -299,7 +396,7 @@ class DarkoWorld:
         ):
             p.setJointMotorControl2(
                 self.robot, self.joint_index(name), p.POSITION_CONTROL, targetPosition=target,
-                maxVelocity=speed, force=200, physicsClientId=self.client,
+                maxVelocity=speed, force=MOTOR_FORCE_NM, physicsClientId=self.client,
             )  # fmt: skip
 
     def _drive_base(self, velocity: np.ndarray) -> None:

@@ -112,3 +112,25 @@ def test_cli_writes_every_figure_and_imports_no_heavy_module(tmp_path: Path) -> 
         assert results[key] > 0, key
     assert results["heavy_modules_on_import"] == []
     assert isinstance(results["heavy_modules_on_render"], list)
+
+
+def test_sim_benchmark_writes_its_figures(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from godhs_bt.bench import sim as sim_bench
+
+    tiny = sim_bench.Sizes(legs=1, renders=1, scans=2, fk_configurations=5)
+    assert sim_bench.main(quick=True, out_dir=tmp_path, sizes=tiny) == 0
+    results = _figures(
+        tmp_path / "sim.json",
+        (
+            "realtime_factor",
+            "camera_ms_320x240",
+            "camera_ms_640x480",
+            "lidar_ms",
+            "fk_error_mm_max",
+            "fk_error_deg_max",
+        ),
+    )
+    # Agreement is asserted, as in the kinematics test; speed is not.
+    assert results["fk_error_mm_max"] < 1.0 and results["fk_error_deg_max"] < 0.1
+    assert results["drive_sim_s"] > 0
+    assert "| realtime_factor |" in capsys.readouterr().out

@@ -143,3 +143,9 @@ def test_joints_and_links_are_looked_up_by_name(world: DarkoWorld) -> None:
         world.joint_index("elbow")
     assert "panda_joint4" in (info.value.choices or [])
     assert world.link_index("camera_optical_frame") >= 0
+
+
+def test_gui_without_a_display_is_refused_with_a_message(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("DISPLAY", raising=False)
+    with pytest.raises(WorldError, match="needs a display"):
+        DarkoWorld(gui=True)

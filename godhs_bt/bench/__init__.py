@@ -10,4 +10,5 @@ from __future__ import annotations
 BENCHMARKS = {
     "ticks": "godhs_bt.bench.ticks",
     "cli": "godhs_bt.bench.cli",
+    "sim": "godhs_bt.bench.sim",
 }
