@@ -176,17 +176,6 @@ def lidar_scan(world: DarkoWorld) -> LidarScan:
     starts = np.broadcast_to(origin, (directions.size // 3, 3))
     ends = origin + directions.reshape(-1, 3) @ rotation.T * config.max_range_m
     bodies, fractions = _cast(world, starts, ends)
-    # pybullet gives a ray's hits one at a time in no particular order: go through all hits of the
-    # rays that met the robot first, keeping the nearest that is not the robot.
-    pending = np.flatnonzero(bodies == world.robot)
-    bodies[pending], fractions[pending] = -1, 1.0
-    hit_number = 0
-    while pending.size:
-        hit_bodies, hit_fractions = _cast(world, starts[pending], ends[pending], hit_number)
-        nearer = (hit_bodies >= 0) & (hit_bodies != world.robot) & (hit_fractions < fractions[pending])
-        bodies[pending[nearer]], fractions[pending[nearer]] = hit_bodies[nearer], hit_fractions[nearer]
-        pending = pending[hit_bodies >= 0]
-        hit_number += 1
     noise = world.rng.normal(0.0, config.noise_std_m, size=bodies.shape)
     measured = np.clip(fractions * config.max_range_m + noise, config.min_range_m, config.max_range_m)
     shape = directions.shape[:2]
@@ -202,10 +191,8 @@ def lidar_scan(world: DarkoWorld) -> LidarScan:
     )
 
 
-def _cast(
-    world: DarkoWorld, starts: np.ndarray, ends: np.ndarray, hit_number: int = -1
-) -> tuple[np.ndarray, np.ndarray]:
-    """The body ID (-1 for none) and hit fraction of each ray's nearest hit, or of its ``hit_number``-th."""
+def _cast(world: DarkoWorld, starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The body ID (-1 for none) and hit fraction of each ray's nearest hit other than the robot."""
     bodies = np.empty(len(starts), dtype=np.int64)
     fractions = np.empty(len(starts))
     for first in range(0, len(starts), RAY_BATCH_SIZE):
@@ -214,7 +201,7 @@ def _cast(
             starts[first:last].tolist(),
             ends[first:last].tolist(),
             numThreads=0,  # let Bullet pick the threads; each ray's answer does not depend on them
-            reportHitNumber=hit_number,
+            collisionFilterMask=~world.ROBOT_COLLISION_GROUP,  # the rays pass through the robot
             physicsClientId=world.client,
         )
         bodies[first:last] = [r[0] for r in results]

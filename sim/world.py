@@ -85,6 +85,9 @@ class DarkoWorld:
         start: the base's initial (x, y, yaw) [m, m, rad].
     """
 
+    # A collision-filter group bit of DARKO's alone (Bullet's own groups use the low bits).
+    ROBOT_COLLISION_GROUP = 0x40
+
     def __init__(
         self,
         config: RobotConfig | None = None,
@@ -116,6 +119,10 @@ class DarkoWorld:
         if walls:
             self._add_walls(floor_m)
         self.robot = p.loadURDF(str(pybullet_urdf(self.config)), useFixedBase=True, physicsClientId=c)
+        # The robot's own collision group, which it shares with nothing: contacts are unchanged, and
+        # the LiDAR's rays leave it out with one mask instead of re-casting the rays that hit it.
+        for link in range(-1, p.getNumJoints(self.robot, physicsClientId=c)):
+            p.setCollisionFilterGroupMask(self.robot, link, self.ROBOT_COLLISION_GROUP, -1, physicsClientId=c)
         self.joints: dict[str, int] = {}
         self.links: dict[str, int] = {}
         for index in range(p.getNumJoints(self.robot, physicsClientId=c)):
