@@ -1,0 +1,391 @@
+"""Scene files: a home's rooms, doors, carriers and items, checked when they are loaded.
+
+A scene is a YAML file::
+
+    version: 1
+    name: studio
+    description: A three-room studio.
+    start: [1.0, 1.0, 0.0]                  # the robot's (x, y, yaw); optional
+    rooms:
+      - {id: main, type: living_room, x: [0, 6], y: [0, 4]}
+      - {id: bath, type: bathroom, x: [6, 8], y: [0, 4]}
+    doors:
+      - {rooms: [main, bath], at: [6, 2], width_m: 0.9, open: false}
+    carriers:
+      - {id: table_1, model: table, room: main, pose: [2, 2, 0], size_m: [1.2, 0.8, 0.75]}
+    items:
+      - {type: orange, carrier: table_1, feature: top}
+
+Rooms are axis-aligned rectangles (metres) with a type; a door is an opening
+of ``width_m`` centred at ``at`` on the wall two rooms share (``open: true`` for
+a doorway without a door leaf). A carrier has a model from the catalogue, a
+room, a pose (x, y, yaw) and optionally a size (the model's default
+otherwise). An item has a type from the catalogue, the carrier it is on or in,
+and one of that carrier's features.
+
+Loading checks the structure against the JSON schema shipped beside this
+module (``scene.schema.json``), then the rules a home must follow; a bad scene
+raises :class:`SceneError` with the file, the line and the rule broken.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from godhs_bt import yaml_lines
+from godhs_bt.errors import GodhsError
+
+from .catalogue import ITEMS, MODELS, ROOM_TYPES, CarrierModel
+
+# Two lengths closer than this are the same (walls that meet, a door on a wall).
+EPS_M = 1e-6
+
+
+class SceneError(GodhsError):
+    """A scene file breaks the format or a rule of homes; the message names file, line and rule."""
+
+
+@dataclass(frozen=True)
+class Room:
+    """An axis-aligned room [m] with its type (ground truth)."""
+
+    id: str
+    type: str
+    x: tuple[float, float]
+    y: tuple[float, float]
+
+    def contains(self, x: float, y: float, margin_m: float = 0.0) -> bool:
+        """Whether (x, y) lies inside the room, ``margin_m`` away from its walls."""
+        return (
+            self.x[0] + margin_m - EPS_M <= x <= self.x[1] - margin_m + EPS_M
+            and self.y[0] + margin_m - EPS_M <= y <= self.y[1] - margin_m + EPS_M
+        )
+
+
+@dataclass(frozen=True)
+class Door:
+    """An opening of ``width_m`` centred at ``at`` in the wall shared by two rooms."""
+
+    rooms: tuple[str, str]
+    at: tuple[float, float]
+    width_m: float
+    open: bool
+
+
+@dataclass(frozen=True)
+class Carrier:
+    """A piece of furniture placed in a room."""
+
+    id: str
+    model: CarrierModel
+    room: str
+    pose: tuple[float, float, float]
+    size_m: tuple[float, float, float]
+
+    def footprint(self) -> list[tuple[float, float]]:
+        """The corners of its footprint in the world [m], counter-clockwise."""
+        x, y, yaw = self.pose
+        length, width = self.size_m[0] / 2, self.size_m[1] / 2
+        cos, sin = math.cos(yaw), math.sin(yaw)
+        return [
+            (x + dx * cos - dy * sin, y + dx * sin + dy * cos)
+            for dx, dy in ((-length, -width), (length, -width), (length, width), (-length, width))
+        ]
+
+
+@dataclass(frozen=True)
+class Item:
+    """An item of a type, on or in a feature of a carrier."""
+
+    type: str
+    carrier: str
+    feature: str
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A checked scene."""
+
+    name: str
+    description: str
+    rooms: tuple[Room, ...]
+    doors: tuple[Door, ...]
+    carriers: tuple[Carrier, ...]
+    items: tuple[Item, ...]
+    start: tuple[float, float, float] | None
+    source: str
+
+    def room(self, room_id: str) -> Room:
+        """The room called ``room_id``."""
+        for room in self.rooms:
+            if room.id == room_id:
+                return room
+        raise SceneError(f"{self.source}: no room '{room_id}'", choices=[r.id for r in self.rooms])
+
+    def carrier(self, carrier_id: str) -> Carrier:
+        """The carrier called ``carrier_id``."""
+        for carrier in self.carriers:
+            if carrier.id == carrier_id:
+                return carrier
+        raise SceneError(f"{self.source}: no carrier '{carrier_id}'", choices=[c.id for c in self.carriers])
+
+    @property
+    def bounds_m(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """((x_min, x_max), (y_min, y_max)) of all rooms."""
+        return (
+            (min(r.x[0] for r in self.rooms), max(r.x[1] for r in self.rooms)),
+            (min(r.y[0] for r in self.rooms), max(r.y[1] for r in self.rooms)),
+        )
+
+
+# ---------------------------------------------------------------------------------------------
+# Loading
+# ---------------------------------------------------------------------------------------------
+
+
+def schema() -> dict[str, Any]:
+    """The JSON schema of scene files (shipped as ``godhs_bt/sim/scene.schema.json``)."""
+    text = resources.files("godhs_bt.sim").joinpath("scene.schema.json").read_text(encoding="utf-8")
+    loaded: dict[str, Any] = json.loads(text)
+    return loaded
+
+
+def bundled_scenes() -> dict[str, Path]:
+    """The scenes shipped in the package (``godhs_bt/sim/scenes``), by name."""
+    folder = resources.files("godhs_bt.sim").joinpath("scenes")
+    if not folder.is_dir():
+        return {}
+    names = (item for item in folder.iterdir() if item.name.endswith(".yaml"))
+    return {item.name.removesuffix(".yaml"): Path(str(item)) for item in names}
+
+
+def resolve_scene_path(scene: str) -> Path:
+    """A scene given on the command line: a file, or the name of a bundled scene."""
+    path = Path(scene)
+    if path.is_file():
+        return path
+    bundled = bundled_scenes()
+    name = scene.removesuffix(".yaml")
+    if name in bundled:
+        return bundled[name]
+    raise SceneError(f"no scene file '{scene}' (not a file, not a bundled scene)", choices=bundled)
+
+
+def load_scene(path: str | Path) -> Scene:
+    """Load and check a scene file.
+
+    Raises:
+        SceneError: with the file, the line and the rule broken.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SceneError(f"cannot read scene file {path}: {exc}") from None
+    return loads_scene(text, str(path))
+
+
+def loads_scene(text: str, source: str = "<scene>") -> Scene:
+    """Check a scene given as YAML text (see :func:`load_scene`)."""
+    try:
+        document = yaml_lines.load(text)
+    except yaml_lines.YamlError as exc:
+        raise SceneError(f"{source}:{exc.line}: {exc.problem}") from None
+    _check_schema(document, source)
+    return _build(document, source)
+
+
+def _line(document: Any, path: Sequence[Any]) -> int:
+    """The line of the value at ``path`` (keys and indices) in a line-aware document."""
+    line, node = getattr(document, "line", 0), document
+    for part in path:
+        line_of = getattr(node, "line_of", None)
+        if line_of is not None:
+            line = line_of(part) or line
+        try:
+            node = node[part]
+        except (KeyError, IndexError, TypeError):
+            break
+        line = getattr(node, "line", 0) or line
+    return int(line)
+
+
+def _check_schema(document: Any, source: str) -> None:
+    import jsonschema
+
+    validator = jsonschema.Draft202012Validator(schema())
+    errors = sorted(validator.iter_errors(document), key=lambda e: list(e.absolute_path))
+    if errors:
+        error = errors[0]
+        where = "/".join(str(p) for p in error.absolute_path) or "the document"
+        raise SceneError(f"{source}:{_line(document, list(error.absolute_path))}: {where}: {error.message}")
+
+
+def _build(document: Mapping[str, Any], source: str) -> Scene:
+    def fail(path: Sequence[Any], rule: str, choices: Any = None) -> SceneError:
+        return SceneError(f"{source}:{_line(document, path)}: {rule}", choices=choices)
+
+    rooms: list[Room] = []
+    for index, raw in enumerate(document["rooms"]):
+        if raw["type"] not in ROOM_TYPES:
+            rule = f"room '{raw['id']}' has an unknown type {raw['type']!r}"
+            raise fail(["rooms", index, "type"], rule, ROOM_TYPES)
+        x, y = (float(raw["x"][0]), float(raw["x"][1])), (float(raw["y"][0]), float(raw["y"][1]))
+        if x[1] - x[0] <= EPS_M or y[1] - y[0] <= EPS_M:
+            raise fail(["rooms", index], f"room '{raw['id']}' must have x and y as [min, max] with min < max")
+        if any(r.id == raw["id"] for r in rooms):
+            raise fail(["rooms", index, "id"], f"room id '{raw['id']}' is used twice")
+        room = Room(raw["id"], raw["type"], x, y)
+        for other in rooms:
+            if _overlap(room.x, other.x) > EPS_M and _overlap(room.y, other.y) > EPS_M:
+                raise fail(["rooms", index], f"rooms overlap: '{room.id}' and '{other.id}'")
+        rooms.append(room)
+    by_id = {room.id: room for room in rooms}
+
+    doors: list[Door] = []
+    for index, raw in enumerate(document.get("doors", [])):
+        first, second = raw["rooms"]
+        for which, room_id in enumerate((first, second)):
+            if room_id not in by_id:
+                raise fail(["doors", index, "rooms", which], f"door between unknown room '{room_id}'", by_id)
+        door = Door((first, second), (float(raw["at"][0]), float(raw["at"][1])), float(raw["width_m"]),
+                    bool(raw.get("open", False)))  # fmt: skip
+        problem = _door_problem(door, by_id[first], by_id[second])
+        if problem:
+            raise fail(["doors", index], problem)
+        doors.append(door)
+
+    start = document.get("start")
+    start_pose = (float(start[0]), float(start[1]), float(start[2])) if start is not None else None
+    first_room = rooms[0]
+    if start_pose is not None:
+        holding = [r for r in rooms if r.contains(start_pose[0], start_pose[1])]
+        if not holding:
+            raise fail(["start"], f"the start ({start_pose[0]:g}, {start_pose[1]:g}) is in no room")
+        first_room = holding[0]
+    unreachable = _unreachable(first_room.id, rooms, doors)
+    if unreachable:
+        raise fail(
+            ["rooms", next(i for i, r in enumerate(rooms) if r.id == unreachable[0])],
+            f"unreachable room: no door leads to '{unreachable[0]}' from '{first_room.id}'",
+        )
+
+    carriers: list[Carrier] = []
+    for index, raw in enumerate(document.get("carriers", [])):
+        model = MODELS.get(raw["model"])
+        if model is None:
+            raise fail(["carriers", index, "model"], f"unknown carrier model {raw['model']!r}", MODELS)
+        if raw["room"] not in by_id:
+            raise fail(["carriers", index, "room"], f"carrier '{raw['id']}' is in an unknown room", by_id)
+        if any(c.id == raw["id"] for c in carriers):
+            raise fail(["carriers", index, "id"], f"carrier id '{raw['id']}' is used twice")
+        size, pose = raw.get("size_m", model.size_m), raw["pose"]
+        carrier = Carrier(
+            raw["id"],
+            model,
+            raw["room"],
+            (float(pose[0]), float(pose[1]), float(pose[2])),
+            (float(size[0]), float(size[1]), float(size[2])),
+        )
+        home = by_id[carrier.room]
+        if not all(home.contains(x, y) for x, y in carrier.footprint()):
+            raise fail(
+                ["carriers", index],
+                f"carrier '{carrier.id}' is outside its room '{home.id}' or through a wall",
+            )
+        for placed in carriers:
+            if _rectangles_overlap(carrier.footprint(), placed.footprint()):
+                raise fail(["carriers", index], f"carriers overlap: '{carrier.id}' and '{placed.id}'")
+        carriers.append(carrier)
+    carriers_by_id = {carrier.id: carrier for carrier in carriers}
+
+    items: list[Item] = []
+    for index, raw in enumerate(document.get("items", [])):
+        if raw["type"] not in ITEMS:
+            raise fail(["items", index, "type"], f"unknown item type {raw['type']!r}", ITEMS)
+        carrier_found = carriers_by_id.get(raw["carrier"])
+        if carrier_found is None:
+            rule = f"item on a carrier that does not exist: '{raw['carrier']}'"
+            raise fail(["items", index, "carrier"], rule, carriers_by_id)
+        if raw["feature"] not in carrier_found.model.features:
+            rule = (
+                f"item on a feature its carrier lacks: a {carrier_found.model.name} has no '{raw['feature']}'"
+            )
+            raise fail(["items", index, "feature"], rule, carrier_found.model.features)
+        items.append(Item(raw["type"], raw["carrier"], raw["feature"]))
+
+    return Scene(
+        name=document["name"],
+        description=document.get("description", ""),
+        rooms=tuple(rooms),
+        doors=tuple(doors),
+        carriers=tuple(carriers),
+        items=tuple(items),
+        start=start_pose,
+        source=source,
+    )
+
+
+def _overlap(a: tuple[float, float], b: tuple[float, float]) -> float:
+    return min(a[1], b[1]) - max(a[0], b[0])
+
+
+def _door_problem(door: Door, first: Room, second: Room) -> str | None:
+    """Why the door is not on a wall the two rooms share, or None."""
+    x, y = door.at
+    half = door.width_m / 2
+    names = f"'{first.id}' and '{second.id}'"
+    off_wall = f"door not on the wall shared by {names}"
+    for a, b in ((first, second), (second, first)):
+        if abs(a.x[1] - b.x[0]) <= EPS_M:  # a wall at x = a.x[1], shared along y
+            shared = (max(a.y[0], b.y[0]), min(a.y[1], b.y[1]))
+            if shared[1] - shared[0] <= EPS_M:
+                break
+            if abs(x - a.x[1]) > EPS_M:
+                return f"{off_wall}: that wall is at x = {a.x[1]:g}"
+            if y - half < shared[0] - EPS_M or y + half > shared[1] + EPS_M:
+                return f"{off_wall}: it must fit in y {shared[0]:g} .. {shared[1]:g}"
+            return None
+        if abs(a.y[1] - b.y[0]) <= EPS_M:  # a wall at y = a.y[1], shared along x
+            shared = (max(a.x[0], b.x[0]), min(a.x[1], b.x[1]))
+            if shared[1] - shared[0] <= EPS_M:
+                break
+            if abs(y - a.y[1]) > EPS_M:
+                return f"{off_wall}: that wall is at y = {a.y[1]:g}"
+            if x - half < shared[0] - EPS_M or x + half > shared[1] + EPS_M:
+                return f"{off_wall}: it must fit in x {shared[0]:g} .. {shared[1]:g}"
+            return None
+    return f"door not on a wall shared by its two rooms: {names} share no wall"
+
+
+def _unreachable(start: str, rooms: Sequence[Room], doors: Sequence[Door]) -> list[str]:
+    """The rooms no chain of doors leads to from ``start``, in file order."""
+    reached, frontier = {start}, [start]
+    while frontier:
+        room = frontier.pop()
+        for door in doors:
+            if room in door.rooms:
+                other = door.rooms[1] if door.rooms[0] == room else door.rooms[0]
+                if other not in reached:
+                    reached.add(other)
+                    frontier.append(other)
+    return [r.id for r in rooms if r.id not in reached]
+
+
+def _rectangles_overlap(a: Sequence[tuple[float, float]], b: Sequence[tuple[float, float]]) -> bool:
+    """Whether two convex polygons' interiors overlap (separating axis test)."""
+    for polygon in (a, b):
+        for i in range(len(polygon)):
+            (x1, y1), (x2, y2) = polygon[i], polygon[(i + 1) % len(polygon)]
+            normal = (y1 - y2, x2 - x1)
+            a_proj = [normal[0] * x + normal[1] * y for x, y in a]
+            b_proj = [normal[0] * x + normal[1] * y for x, y in b]
+            if max(a_proj) <= min(b_proj) + EPS_M or max(b_proj) <= min(a_proj) + EPS_M:
+                return False
+    return True
