@@ -34,8 +34,10 @@ from godhs_bt.errors import WorldError
 from godhs_bt.robot import RobotConfig, load_robot_config, pybullet_urdf
 
 from . import carriers as articulated
-from . import sensors
+from . import models, sensors
 from .arm import MOTOR_FORCE_NM, Arm, ArmMotion
+from .scene import Scene, resolve_scene_path
+from .scene import load_scene as load_scene_file
 
 # The flat of the GODHS paper spans x -6..12 m and y -6..6 m (18 m x 12 m).
 DEFAULT_FLOOR_M = ((-6.0, 12.0), (-6.0, 6.0))
@@ -43,7 +45,7 @@ WALL_HEIGHT_M = 2.5
 WALL_THICKNESS_M = 0.1
 # Intermediate waypoints are passed within this distance; only the last needs the tolerance.
 WAYPOINT_PASS_M = 0.15
-_SETTINGS = ("robot", "gui", "floor_m", "walls", "start")
+_SETTINGS = ("robot", "gui", "floor_m", "walls", "start", "scene")
 
 
 @dataclass
@@ -107,6 +109,10 @@ class DarkoWorld:
         self.gui = gui
         self._steps = 0
         self.obstacles: dict[int, str] = {}
+        # Names of bodies that are not obstacles (a scene's items), for label_of.
+        self.labels: dict[int, str] = {}
+        self.outer_walls: list[int] = []
+        self.scene_model: models.SceneModel | None = None
         p, c = self.p, self.client
         p.resetSimulation(physicsClientId=c)
         p.setGravity(0, 0, -9.81, physicsClientId=c)
@@ -169,7 +175,26 @@ class DarkoWorld:
         if not (isinstance(start, list) and len(start) == 3 and all(_is_number(v) for v in start)):
             raise WorldError(f"darko world: 'start' must be [x, y, yaw] (m, m, rad), got {start!r}")
         ranges = ((float(floor[0][0]), float(floor[0][1])), (float(floor[1][0]), float(floor[1][1])))
-        return cls(config, gui=gui, seed=seed, floor_m=ranges, walls=walls, start=[float(v) for v in start])
+        scene_setting = settings.get("scene")
+        if scene_setting is None:
+            return cls(
+                config, gui=gui, seed=seed, floor_m=ranges, walls=walls, start=[float(v) for v in start]
+            )
+        if not isinstance(scene_setting, str):
+            raise WorldError(
+                f"darko world: 'scene' must be a bundled scene's name or a file, got {scene_setting!r}"
+            )
+        # A SceneError (a GodhsError) names the file, the line and the rule broken.
+        scene = load_scene_file(resolve_scene_path(scene_setting))
+        # The scene brings its floor and walls; the robot starts at its start, if it has one.
+        first = scene.start if scene.start is not None else [float(v) for v in start]
+        world = cls(config, gui=gui, seed=seed, floor_m=scene.bounds_m, walls=False, start=first)
+        try:
+            world.load_scene(scene)
+        except BaseException:
+            world.close()
+            raise
+        return world
 
     # -- World protocol ------------------------------------------------------------------------
 
@@ -328,7 +353,7 @@ class DarkoWorld:
             return "floor"
         if body_id < 0:
             return "nothing"
-        return self.obstacles.get(body_id, f"body {body_id}")
+        return self.obstacles.get(body_id) or self.labels.get(body_id, f"body {body_id}")
 
     # -- building the world --------------------------------------------------------------------
 
@@ -355,7 +380,17 @@ class DarkoWorld:
             ("the west wall", (x0 - t, cy, h), (t, hy, h)),
             ("the east wall", (x1 + t, cy, h), (t, hy, h)),
         ):
-            self.add_box(name, center, half)
+            self.outer_walls.append(self.add_box(name, center, half))
+
+    def load_scene(self, scene: Scene) -> models.SceneModel:
+        """Build a scene's rooms, carriers and items here (see :mod:`godhs_bt.sim.models`).
+
+        The floor becomes the scene's bounds, the robot goes to the scene's start (if it has
+        one) and the items settle; the ground truth is returned and kept as ``scene_model``.
+        """
+        self._check_open()
+        self.scene_model = models.build_scene(self, scene)
+        return self.scene_model
 
     # -- articulated carriers --------------------------------------------------------------------
 

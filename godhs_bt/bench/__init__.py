@@ -11,4 +11,5 @@ BENCHMARKS = {
     "ticks": "godhs_bt.bench.ticks",
     "cli": "godhs_bt.bench.cli",
     "sim": "godhs_bt.bench.sim",
+    "scenes": "godhs_bt.bench.scenes",
 }

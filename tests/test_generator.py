@@ -1,0 +1,114 @@
+"""The scene generator: valid scenes, determinism, room counts, and placement tables."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from godhs_bt.sim.generator import (
+    default_placements,
+    generate,
+    load_placements,
+    loads_placements,
+)
+from godhs_bt.sim.scene import SceneError, loads_scene
+
+CASES = [(seed, 2 + seed % 9) for seed in range(50)]  # 50 scenes, 2..10 rooms
+
+
+@pytest.mark.parametrize(("seed", "rooms"), CASES)
+def test_generated_scenes_load_and_follow_the_placement_table(seed: int, rooms: int) -> None:
+    scene = loads_scene(generate(seed, rooms))
+    assert len(scene.rooms) == rooms
+    assert scene.carriers and scene.items
+    table = default_placements()
+    room_types = {room.id: room.type for room in scene.rooms}
+    for item in scene.items:
+        carrier = scene.carrier(item.carrier)
+        assert table.allows(item.type, room_types[carrier.room], carrier.model.name, item.feature), item
+
+
+def test_the_same_seed_gives_the_same_text_and_others_differ() -> None:
+    assert generate(12, 6) == generate(12, 6)
+    texts = {generate(seed, 6) for seed in range(10)}
+    assert len(texts) == 10
+
+
+def test_room_count_out_of_range_is_an_error() -> None:
+    with pytest.raises(SceneError, match="2 to 30 rooms"):
+        generate(0, 1)
+
+
+def test_a_users_table_restricts_the_items() -> None:
+    table = loads_placements(
+        "orange:\n  - {room_type: kitchen, model: fridge, feature: inside, weight: 1}\n"
+        "book:\n  - {room_type: living_room, model: coffee_table, feature: top, weight: 2}\n"
+    )
+    for seed in range(5):
+        scene = loads_scene(generate(seed, 4, table))
+        assert scene.items
+        assert {(i.type, scene.carrier(i.carrier).model.name, i.feature) for i in scene.items} <= {
+            ("orange", "fridge", "inside"),
+            ("book", "coffee_table", "top"),
+        }
+
+
+def test_the_default_table_is_valid() -> None:
+    table = default_placements()
+    assert table.allows("orange", "kitchen", "fridge", "inside")
+    assert not table.allows("orange", "bathroom", "bathtub", "top")
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (
+            "orang:\n  - {room_type: kitchen, model: table, feature: top, weight: 1}\n",
+            "1: unknown item type 'orang'",
+        ),
+        (
+            "orange:\n  - {room_type: kitchen, model: table, feature: top, weight: 1}\n"
+            "  - {room_type: kitchn, model: table, feature: top, weight: 1}\n",
+            "3: 'orange' entry 2 (kitchn/table/top): unknown room type 'kitchn'",
+        ),
+        (
+            "orange:\n  - {room_type: kitchen, model: fridg, feature: top, weight: 1}\n",
+            "2: 'orange' entry 1 (kitchen/fridg/top): unknown carrier model 'fridg'",
+        ),
+        (
+            "orange:\n  - {room_type: kitchen, model: table, feature: inside, weight: 1}\n",
+            "2: 'orange' entry 1 (kitchen/table/inside): a table has no feature 'inside'",
+        ),
+        (
+            "orange:\n  - {room_type: kitchen, model: table, feature: top, weight: 0}\n",
+            "2: 'orange' entry 1 (kitchen/table/top): the weight must be a positive",
+        ),
+        (
+            "orange:\n  - {room_type: kitchen, model: table, feature: top}\n",
+            "2: 'orange' entry 1: missing weight",
+        ),
+        ("orange: []\n", "1: 'orange' must have a non-empty list"),
+        ("- orange\n", " a placement table maps item types"),
+    ],
+)
+def test_bad_placement_tables_name_the_entry(text: str, message: str) -> None:
+    with pytest.raises(SceneError, match=re.escape("table.yaml:" + message)):
+        loads_placements(text, "table.yaml")
+
+
+def test_load_placements_reads_a_file(tmp_path: Path) -> None:
+    path = tmp_path / "p.yaml"
+    path.write_text("milk:\n  - {room_type: kitchen, model: fridge, feature: inside, weight: 1}\n")
+    assert load_placements(path).entries["milk"][0].model == "fridge"
+    with pytest.raises(SceneError, match="cannot read"):
+        load_placements(tmp_path / "missing.yaml")
+
+
+def test_the_readme_table_example_loads() -> None:
+    from .conftest import REPO
+
+    readme = (REPO / "README.md").read_text(encoding="utf-8")
+    example = next(b for b in re.findall(r"```yaml\n(.*?)```", readme, flags=re.S) if b.startswith("orange:"))
+    assert loads_placements(example, "README").entries["orange"][0].model == "fridge"

@@ -1,0 +1,239 @@
+"""The bundled scenes load, the flat is the paper's, the other homes have what they promise, and the
+robot can reach every carrier."""
+
+from __future__ import annotations
+
+import math
+import re
+from collections import Counter
+
+import numpy as np
+import pytest
+
+from godhs_bt.sim.scene import Carrier, Scene, bundled_scenes, load_scene, loads_scene
+
+from .conftest import REPO
+
+# The flat of the GODHS paper (DESIGN.md, "Scenes"): room type -> (x, y) extents [m].
+FLAT_ROOMS = {
+    "corridor": ((0, 6), (-3, 0)),
+    "living_room": ((-6, 3), (0, 6)),
+    "kitchen": ((-6, 0), (-6, 0)),
+    "bedroom": ((3, 12), (0, 6)),
+    "study": ((6, 12), (-6, 0)),
+    "bathroom": ((3, 6), (-6, -3)),
+    "restroom": ((0, 3), (-6, -3)),
+}
+# What each room of the flat must have: (room type, carrier model).
+FLAT_FURNITURE = {
+    ("kitchen", "fridge"),
+    ("kitchen", "counter"),
+    ("kitchen", "kitchen_cabinet"),
+    ("kitchen", "table"),
+    ("kitchen", "chair"),
+    ("living_room", "sofa"),
+    ("living_room", "coffee_table"),
+    ("living_room", "tv_stand"),
+    ("living_room", "shelf"),
+    ("bedroom", "bed"),
+    ("bedroom", "dresser"),
+    ("bedroom", "nightstand"),
+    ("bedroom", "wardrobe"),
+    ("study", "desk"),
+    ("study", "shelf"),
+    ("study", "chair"),
+    ("bathroom", "sink"),
+    ("bathroom", "bathtub"),
+    ("bathroom", "toilet"),
+    ("bathroom", "kitchen_cabinet"),
+    ("restroom", "sink"),
+    ("restroom", "toilet"),
+    ("restroom", "kitchen_cabinet"),
+}
+CLEAR_M = 0.9  # free depth in front of a carrier, and the narrowest path the robot needs
+GRID_M = 0.05
+
+
+def scenes() -> dict[str, Scene]:
+    return {name: load_scene(path) for name, path in sorted(bundled_scenes().items())}
+
+
+def front_strip(
+    carrier: Carrier, depth_m: float, start_m: float = 0.0, widen_m: float = 0.0
+) -> list[tuple[float, float]]:
+    """The corners of the rectangle from ``start_m`` to ``depth_m`` in front of a carrier (its +x face)."""
+    x, y, yaw = carrier.pose
+    length, width = carrier.size_m[0] / 2, carrier.size_m[1] / 2 + widen_m
+    cos, sin = math.cos(yaw), math.sin(yaw)
+    return [
+        (x + dx * cos - dy * sin, y + dx * sin + dy * cos)
+        for dx, dy in (
+            (length + start_m, -width),
+            (length + depth_m, -width),
+            (length + depth_m, width),
+            (length + start_m, width),
+        )
+    ]
+
+
+def overlap(a: list[tuple[float, float]], b: list[tuple[float, float]]) -> bool:
+    """Whether two convex polygons' interiors overlap (separating axis test)."""
+    for polygon in (a, b):
+        for i in range(len(polygon)):
+            (x1, y1), (x2, y2) = polygon[i], polygon[(i + 1) % len(polygon)]
+            normal = (y1 - y2, x2 - x1)
+            a_proj = [normal[0] * x + normal[1] * y for x, y in a]
+            b_proj = [normal[0] * x + normal[1] * y for x, y in b]
+            if max(a_proj) <= min(b_proj) + 1e-6 or max(b_proj) <= min(a_proj) + 1e-6:
+                return False
+    return True
+
+
+def blocked_fronts(scene: Scene) -> list[str]:
+    """Carriers (chairs aside: they stand at a table or desk) without CLEAR_M of free floor in front
+    in their room; chairs do not block (they are pushed aside)."""
+    problems = []
+    solid = [c for c in scene.carriers if c.model.name != "chair"]
+    for carrier in solid:
+        strip = front_strip(carrier, CLEAR_M)
+        room = scene.room(carrier.room)
+        if not all(room.contains(x, y) for x, y in strip):
+            problems.append(f"{carrier.id}: its front faces a wall")
+        for other in solid:
+            if other is not carrier and overlap(strip, other.footprint()):
+                problems.append(f"{carrier.id}: {other.id} is in front")
+    return problems
+
+
+def free_grid(scene: Scene) -> tuple[np.ndarray, tuple[float, float]]:
+    """Cells where the robot's centre may be with CLEAR_M / 2 to every wall and carrier."""
+    (x0, x1), (y0, y1) = scene.bounds_m
+    xs = np.arange(x0 + GRID_M / 2, x1, GRID_M)
+    ys = np.arange(y0 + GRID_M / 2, y1, GRID_M)
+    gx, gy = np.meshgrid(xs, ys, indexing="ij")
+    inside = np.zeros(gx.shape, bool)
+    for room in scene.rooms:
+        inside |= (gx > room.x[0]) & (gx < room.x[1]) & (gy > room.y[0]) & (gy < room.y[1])
+    # Obstacles: outside every room, on a wall (the rooms' borders) but not in a door, or under a carrier.
+    blocked = ~inside
+    for room in scene.rooms:
+        for axis, low, high in ((gx, room.x[0], room.x[1]), (gy, room.y[0], room.y[1])):
+            other = gy if axis is gx else gx
+            o_low, o_high = room.y if axis is gx else room.x
+            span = (other >= o_low) & (other <= o_high)
+            blocked |= span & (
+                (np.abs(axis - low) < GRID_M / 2 + 1e-9) | (np.abs(axis - high) < GRID_M / 2 + 1e-9)
+            )
+    for door in scene.doors:
+        half = door.width_m / 2
+        near = (np.abs(gx - door.at[0]) <= half) & (np.abs(gy - door.at[1]) <= half)
+        blocked &= ~near
+    for carrier in scene.carriers:
+        x, y, yaw = carrier.pose
+        cos, sin = math.cos(yaw), math.sin(yaw)
+        along = (gx - x) * cos + (gy - y) * sin
+        across = -(gx - x) * sin + (gy - y) * cos
+        blocked |= (np.abs(along) <= carrier.size_m[0] / 2) & (np.abs(across) <= carrier.size_m[1] / 2)
+    # Keep CLEAR_M / 2 from every obstacle.
+    radius = round(CLEAR_M / 2 / GRID_M)
+    near = np.zeros_like(blocked)
+    padded = np.pad(blocked, radius, constant_values=True)
+    for di in range(-radius, radius + 1):
+        for dj in range(-radius, radius + 1):
+            if di * di + dj * dj <= radius * radius:
+                near |= padded[
+                    radius + di : radius + di + blocked.shape[0], radius + dj : radius + dj + blocked.shape[1]
+                ]
+    return ~near, (x0, y0)
+
+
+def reachable(free: np.ndarray, origin: tuple[float, float], start: tuple[float, float]) -> np.ndarray:
+    seen = np.zeros_like(free)
+    i, j = int((start[0] - origin[0]) / GRID_M), int((start[1] - origin[1]) / GRID_M)
+    assert free[i, j], "the start is too close to a wall or a carrier"
+    seen[i, j] = True
+    frontier = [(i, j)]
+    while frontier:
+        i, j = frontier.pop()
+        for a, b in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)):
+            if 0 <= a < free.shape[0] and 0 <= b < free.shape[1] and free[a, b] and not seen[a, b]:
+                seen[a, b] = True
+                frontier.append((a, b))
+    return seen
+
+
+def unreachable_carriers(scene: Scene) -> list[str]:
+    """Carriers the robot (keeping CLEAR_M / 2 from everything) cannot drive in front of from the start."""
+    free, origin = free_grid(scene)
+    assert scene.start is not None
+    seen = reachable(free, origin, scene.start[:2])
+    xs = origin[0] + (np.arange(free.shape[0]) + 0.5) * GRID_M
+    ys = origin[1] + (np.arange(free.shape[1]) + 0.5) * GRID_M
+    gx, gy = np.meshgrid(xs, ys, indexing="ij")
+    missing = []
+    for carrier in scene.carriers:
+        if carrier.model.name == "chair":
+            continue
+        x, y, yaw = carrier.pose
+        cos, sin = math.cos(yaw), math.sin(yaw)
+        along = (gx - x) * cos + (gy - y) * sin - carrier.size_m[0] / 2
+        across = np.abs(-(gx - x) * sin + (gy - y) * cos)
+        approach = (along >= 0.3) & (along <= 1.0) & (across <= carrier.size_m[1] / 2 + 0.3)
+        if not (seen & approach).any():
+            missing.append(carrier.id)
+    return missing
+
+
+def test_every_bundled_scene_loads() -> None:
+    assert {"flat", "studio", "family_house", "corridor_apartment", "many_carriers"} <= set(bundled_scenes())
+    for scene in scenes().values():
+        assert scene.description and scene.start is not None and len(scene.items) >= 15
+
+
+def test_the_flat_is_the_papers() -> None:
+    flat = load_scene(bundled_scenes()["flat"])
+    assert {r.type: (r.x, r.y) for r in flat.rooms} == FLAT_ROOMS and len(flat.rooms) == 7
+    assert len(flat.carriers) >= 30
+    fridges = {c.id for c in flat.carriers if c.model.name == "fridge"}
+    assert any(i.type == "orange" and i.feature == "inside" and i.carrier in fridges for i in flat.items)
+    assert flat.start is not None
+    assert any(r.type == "corridor" and r.contains(*flat.start[:2]) for r in flat.rooms)
+    furnished = {(flat.room(c.room).type, c.model.name) for c in flat.carriers}
+    assert furnished >= FLAT_FURNITURE, FLAT_FURNITURE - furnished
+
+
+def test_the_other_homes_have_what_they_promise() -> None:
+    homes = scenes()
+    assert len(homes["studio"].rooms) == 3
+    assert len(homes["family_house"].rooms) >= 10
+    apartment = homes["corridor_apartment"]
+    corridor = next(r for r in apartment.rooms if r.type == "corridor")
+    assert max(corridor.x[1] - corridor.x[0], corridor.y[1] - corridor.y[0]) >= 10
+    assert sum(corridor.id in door.rooms for door in apartment.doors) == len(apartment.rooms) - 1
+    many = homes["many_carriers"]
+    counts = Counter((many.room(c.room).type, c.model.name) for c in many.carriers)
+    assert counts["kitchen", "kitchen_cabinet"] >= 4 and counts["study", "shelf"] >= 4
+    assert counts["bedroom", "nightstand"] >= 2
+    assert sum(1 for count in counts.values() if count >= 2) >= 5
+
+
+@pytest.mark.parametrize("name", sorted(bundled_scenes()))
+def test_every_carrier_has_clear_floor_in_front(name: str) -> None:
+    assert blocked_fronts(load_scene(bundled_scenes()[name])) == []
+
+
+@pytest.mark.parametrize("name", sorted(bundled_scenes()))
+def test_the_robot_reaches_every_carrier(name: str) -> None:
+    assert unreachable_carriers(load_scene(bundled_scenes()[name])) == []
+
+
+def test_the_readme_example_loads_and_its_table_counts_are_true() -> None:
+    readme = (REPO / "README.md").read_text(encoding="utf-8")
+    example = next(
+        b for b in re.findall(r"```yaml\n(.*?)```", readme, flags=re.S) if b.startswith("# my_home.yaml")
+    )
+    scene = loads_scene(example, "README")
+    assert (len(scene.rooms), len(scene.carriers), len(scene.items)) == (2, 2, 2)
+    for name, scene in scenes().items():
+        counts = (len(scene.rooms), len(scene.doors), len(scene.carriers), len(scene.items))
+        assert f"| `{name}` | {' | '.join(str(n) for n in counts)} |" in readme, name
