@@ -29,7 +29,7 @@ import numpy as np
 
 from . import carriers as articulated
 from .catalogue import ITEMS
-from .scene import EPS_M, Carrier, Scene, SceneError, _rectangles_overlap
+from .scene import EPS_M, Carrier, Scene, SceneError, footprints_overlap
 
 if TYPE_CHECKING:
     from .world import DarkoWorld
@@ -319,7 +319,7 @@ def _side_is_free(region: Region, carrier: Carrier, scene: Scene, carriers: bool
     if not all(room.contains(cx, cy) for cx, cy in corners):
         return False
     return not carriers or not any(
-        other.id != carrier.id and _rectangles_overlap(corners, other.footprint()) for other in scene.carriers
+        other.id != carrier.id and footprints_overlap(corners, other.footprint()) for other in scene.carriers
     )
 
 

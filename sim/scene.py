@@ -300,7 +300,7 @@ def _build(document: Mapping[str, Any], source: str) -> Scene:
                 f"carrier '{carrier.id}' is outside its room '{home.id}' or through a wall",
             )
         for placed in carriers:
-            if _rectangles_overlap(carrier.footprint(), placed.footprint()):
+            if footprints_overlap(carrier.footprint(), placed.footprint()):
                 raise fail(["carriers", index], f"carriers overlap: '{carrier.id}' and '{placed.id}'")
         carriers.append(carrier)
     carriers_by_id = {carrier.id: carrier for carrier in carriers}
@@ -378,7 +378,7 @@ def _unreachable(start: str, rooms: Sequence[Room], doors: Sequence[Door]) -> li
     return [r.id for r in rooms if r.id not in reached]
 
 
-def _rectangles_overlap(a: Sequence[tuple[float, float]], b: Sequence[tuple[float, float]]) -> bool:
+def footprints_overlap(a: Sequence[tuple[float, float]], b: Sequence[tuple[float, float]]) -> bool:
     """Whether two convex polygons' interiors overlap (separating axis test)."""
     for polygon in (a, b):
         for i in range(len(polygon)):

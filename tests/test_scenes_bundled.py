@@ -10,7 +10,7 @@ from collections import Counter
 import numpy as np
 import pytest
 
-from godhs_bt.sim.scene import Carrier, Scene, bundled_scenes, load_scene, loads_scene
+from godhs_bt.sim.scene import Carrier, Scene, bundled_scenes, footprints_overlap, load_scene, loads_scene
 
 from .conftest import REPO
 
@@ -76,19 +76,6 @@ def front_strip(
     ]
 
 
-def overlap(a: list[tuple[float, float]], b: list[tuple[float, float]]) -> bool:
-    """Whether two convex polygons' interiors overlap (separating axis test)."""
-    for polygon in (a, b):
-        for i in range(len(polygon)):
-            (x1, y1), (x2, y2) = polygon[i], polygon[(i + 1) % len(polygon)]
-            normal = (y1 - y2, x2 - x1)
-            a_proj = [normal[0] * x + normal[1] * y for x, y in a]
-            b_proj = [normal[0] * x + normal[1] * y for x, y in b]
-            if max(a_proj) <= min(b_proj) + 1e-6 or max(b_proj) <= min(a_proj) + 1e-6:
-                return False
-    return True
-
-
 def blocked_fronts(scene: Scene) -> list[str]:
     """Carriers (chairs aside: they stand at a table or desk) without CLEAR_M of free floor in front
     in their room; chairs do not block (they are pushed aside)."""
@@ -100,7 +87,7 @@ def blocked_fronts(scene: Scene) -> list[str]:
         if not all(room.contains(x, y) for x, y in strip):
             problems.append(f"{carrier.id}: its front faces a wall")
         for other in solid:
-            if other is not carrier and overlap(strip, other.footprint()):
+            if other is not carrier and footprints_overlap(strip, other.footprint()):
                 problems.append(f"{carrier.id}: {other.id} is in front")
     return problems
 
