@@ -7,6 +7,19 @@ registry under its ``type_id``.
 from .arm import MoveArm
 from .base import MoveBase
 from .carriers import CloseCarrier, OpenCarrier
+from .reasoning import ClassifyCarrier, InferRoom, ReasonFeatures, SortCarriers, SortRooms
 from .sensors import Capture, Scan
 
-__all__ = ["Capture", "CloseCarrier", "MoveArm", "MoveBase", "OpenCarrier", "Scan"]
+__all__ = [
+    "Capture",
+    "ClassifyCarrier",
+    "CloseCarrier",
+    "InferRoom",
+    "MoveArm",
+    "MoveBase",
+    "OpenCarrier",
+    "ReasonFeatures",
+    "Scan",
+    "SortCarriers",
+    "SortRooms",
+]

@@ -60,6 +60,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--max-wall-s", type=float, default=600.0, metavar="S", help="wall-clock budget (600)")
     run.add_argument("--seed", type=int, default=0, help="random seed of the world (0)")
     run.add_argument("--gui", action="store_true", help="open the simulator's window (world type darko)")
+    _add_llm_options(run)
     run.add_argument(
         "--set",
         action="append",
@@ -96,6 +97,37 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("name", metavar="NAME")
     bench.add_argument("--quick", action="store_true", help="a short run (under a minute)")
     bench.add_argument("--out", type=Path, default=Path("results"), metavar="DIR", help="results folder")
+
+    ask = commands.add_parser(
+        "ask",
+        help="ask the language model one question",
+        description="Run one query of the reasoning layer and print the prompt (on request), the raw "
+        "reply, the corrections and the final answer.",
+    )
+    ask.add_argument("kind", metavar="KIND", help="infer_room, sort_rooms, classify_carriers, sort_carriers, "
+                     "reason_features")  # fmt: skip
+    ask.add_argument("--target", help="the object searched for")
+    ask.add_argument("--candidates", required=True, help="the allowed answers, comma-separated")
+    ask.add_argument(
+        "--objects", default="", help="objects seen (comma-separated; reason_features: the carrier)"
+    )
+    ask.add_argument("--show-prompt", action="store_true", help="print the rendered prompt")
+    ask.add_argument("--json", action="store_true", help="print one JSON object; 'answer' holds the list")
+    _add_llm_options(ask)
+
+    evaluate = commands.add_parser(
+        "eval-reasoner",
+        help="score a backend's carrier ranking against human placements",
+        description="Ask sort_carriers for every (room, object) that annotators placed in the room and "
+        "report top-1 agreement with their majority first choice, its mean reciprocal rank and Kendall "
+        "tau against their mean positive rank, as JSON (or a Markdown table with --md).",
+    )
+    evaluate.add_argument(
+        "--annotations", type=Path, required=True, metavar="FILE", help="placements in Housekeep's format"
+    )
+    evaluate.add_argument("--md", action="store_true", help="a Markdown table instead of JSON")
+    evaluate.add_argument("--limit", type=int, metavar="N", help="score only the first N pairs")
+    _add_llm_options(evaluate)
 
     scene = commands.add_parser(
         "scene",
@@ -136,9 +168,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     from godhs_bt.errors import GodhsError
 
     try:
-        handler = {"run": _run, "render": _render, "nodes": _nodes, "bench": _bench, "scene": _scene}[
-            args.command
-        ]
+        handlers = {
+            "run": _run,
+            "render": _render,
+            "nodes": _nodes,
+            "bench": _bench,
+            "scene": _scene,
+            "ask": _ask,
+            "eval-reasoner": _eval_reasoner,
+        }
+        handler = handlers[args.command]
         return handler(args)
     except GodhsError as exc:
         print(f"godhs-bt: error: {exc}", file=sys.stderr)
@@ -201,7 +240,7 @@ def _run(args: argparse.Namespace) -> int:
             raise GodhsError("--gui needs a world: this spec has no 'world' section")
         world_settings = {**world_settings, "gui": True}
     world = create_world(world_settings, seed=args.seed) if world_settings is not None else None
-    episode = Episode(root, world, blackboard)
+    episode = Episode(root, world, blackboard, services=_llm_services(args))
     log = None
     if not args.no_log:
         log_path = (
@@ -354,6 +393,104 @@ def _scene(args: argparse.Namespace) -> int:
     from godhs_bt.sim.topdown import draw
 
     print(f"wrote {draw(scene, args.png)}: {_scene_counts(scene)}")
+    return EXIT_FOUND
+
+
+def _add_llm_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--llm", default="prior", metavar="BACKEND", help="prior (offline, the default) or ollama:MODEL"
+    )
+    parser.add_argument(
+        "--llm-host", metavar="URL", help="the Ollama server (default: OLLAMA_HOST or localhost)"
+    )
+    parser.add_argument("--llm-timeout-s", type=float, default=60.0, metavar="S", help="per call (60)")
+    parser.add_argument(
+        "--prompts", type=Path, metavar="DIR", help="a folder of prompts replacing the shipped ones"
+    )
+    parser.add_argument(
+        "--cache", type=Path, metavar="FILE", help="reply cache (default for ollama: the user cache folder)"
+    )
+    parser.add_argument("--no-cache", action="store_true", help="never read or write cached replies")
+
+
+def _llm_services(args: argparse.Namespace) -> dict[str, Any]:
+    """The language model, prompts and reply cache that behaviours get as services."""
+    from godhs_bt.reasoning.backends import make_backend
+
+    services: dict[str, Any] = {
+        "llm": make_backend(args.llm, host=args.llm_host, timeout_s=args.llm_timeout_s)
+    }
+    if args.prompts is not None:
+        from godhs_bt.reasoning.prompts import load_prompts
+
+        services["prompts"] = load_prompts(args.prompts)
+    # The prior is deterministic and answers in microseconds: caching it would only add a file.
+    cache_path = args.cache
+    if cache_path is None and args.llm != "prior":
+        cache_path = (
+            Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "godhs-bt" / "replies.sqlite"
+        )
+    if cache_path is not None and not args.no_cache:
+        from godhs_bt.reasoning.cache import ResponseCache
+
+        services["cache"] = ResponseCache(cache_path)
+    return services
+
+
+def _ask(args: argparse.Namespace) -> int:
+    import json
+
+    from godhs_bt.errors import GodhsError
+    from godhs_bt.reasoning.pipeline import ask
+    from godhs_bt.reasoning.query import QUERY_KINDS, Query
+
+    if args.kind not in QUERY_KINDS:
+        raise GodhsError(f"unknown query kind '{args.kind}'", choices=QUERY_KINDS)
+    candidates = tuple(c.strip() for c in args.candidates.split(",") if c.strip())
+    objects = tuple(o.strip() for o in args.objects.split(",") if o.strip())
+    if not candidates:
+        raise GodhsError("--candidates needs at least one candidate, e.g. --candidates fridge,table")
+    if args.kind != "infer_room" and not args.target:
+        raise GodhsError(f"{args.kind} needs --target, the object searched for")
+    services = _llm_services(args)
+    query = Query(args.kind, candidates, target=args.target, objects=objects)
+    answer = ask(query, services["llm"], prompts=services.get("prompts"), cache=services.get("cache"))
+    if args.json:
+        from godhs_bt.episode_log import to_jsonable
+
+        record = {
+            "query": query,
+            "answer": answer.answer,
+            "fallback": answer.fallback,
+            "corrected": answer.corrected,
+            "attempts": answer.attempts,
+        }
+        print(json.dumps(record, default=to_jsonable))
+        return EXIT_FOUND
+    for number, attempt in enumerate(answer.attempts, 1):
+        if args.show_prompt:
+            for message in attempt.messages:
+                print(f"--- prompt {number} ({message.get('role')})\n{message.get('content')}")
+        print(f"--- reply {number}{' (cached)' if attempt.cached else ''}\n{attempt.reply}")
+        if attempt.errors:
+            print("--- errors: " + "; ".join(attempt.errors))
+        if attempt.corrections:
+            print("--- corrections: " + "; ".join(attempt.corrections))
+    print(("fallback: " if answer.fallback else "answer: ") + ", ".join(answer.answer))
+    return EXIT_FOUND
+
+
+def _eval_reasoner(args: argparse.Namespace) -> int:
+    import json
+
+    from godhs_bt.reasoning.evaluation import evaluate, load_cases, markdown
+
+    cases = load_cases(args.annotations)
+    if args.limit is not None:
+        cases = cases[: max(args.limit, 0)]
+    services = _llm_services(args)
+    results = evaluate(services["llm"], cases, prompts=services.get("prompts"), cache=services.get("cache"))
+    print(markdown(results, args.llm) if args.md else json.dumps(results))
     return EXIT_FOUND
 
 

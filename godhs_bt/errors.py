@@ -98,3 +98,7 @@ class MissingDependencyError(GodhsError):
         if hint:
             text += f" ({hint})"
         super().__init__(text)
+
+
+class PromptError(GodhsError):
+    """A prompt file is missing, not valid YAML, or lacks a key; the message names file and line."""

@@ -30,6 +30,7 @@ import yaml
 from godhs_bt.events import Recorder
 from godhs_bt.fake_world import FakeWorld, Place
 from godhs_bt.params import absolute_key
+from godhs_bt.reasoning.query import Reply, Request
 from godhs_bt.registry import Registry
 from godhs_bt.runner import Episode
 from godhs_bt.spec import loads_spec
@@ -43,26 +44,36 @@ _WRITES = (py_trees.blackboard.ActivityType.WRITE.value, py_trees.blackboard.Act
 class ScriptedLLM:
     """A language model that answers from a list of replies, in order, and records each request.
 
-    Handed to behaviours as the ``llm`` service. When the replies run out it raises,
-    so a test notices a behaviour asking more often than expected.
+    Implements the reasoning layer's :class:`~godhs_bt.reasoning.query.Backend` protocol and is
+    handed to behaviours as the ``llm`` service. A scripted item that is an exception (such as
+    :class:`~godhs_bt.reasoning.query.BackendError`) is raised instead of answered, to test how
+    failures are handled. When the replies run out it raises AssertionError, so a test notices
+    a behaviour asking more often than expected.
 
     Args:
-        replies: the raw reply texts, in the order they are given.
+        replies: the raw reply texts (or exceptions to raise), in the order they are given.
+        model: the model name reported in each reply.
     """
 
-    def __init__(self, replies: Iterable[str]) -> None:
-        self.replies = list(replies)
-        self.requests: list[dict[str, Any]] = []
+    name = "scripted"
 
-    def complete(self, prompt: str, schema: Mapping[str, Any] | None = None, **options: Any) -> str:
-        """The next scripted reply to ``prompt`` (with an optional output ``schema``)."""
-        self.requests.append({"prompt": prompt, "schema": schema, "options": options})
+    def __init__(self, replies: Iterable[str | BaseException], model: str = "scripted") -> None:
+        self.model = model
+        self.replies = list(replies)
+        self.requests: list[Request] = []
+
+    def complete(self, request: Request) -> Reply:
+        """The next scripted reply to ``request`` (or the next scripted exception, raised)."""
+        self.requests.append(request)
         if len(self.requests) > len(self.replies):
             raise AssertionError(
                 f"ScriptedLLM ran out of replies: request {len(self.requests)} but only "
                 f"{len(self.replies)} scripted"
             )
-        return self.replies[len(self.requests) - 1]
+        item = self.replies[len(self.requests) - 1]
+        if isinstance(item, BaseException):
+            raise item
+        return Reply(text=item, model=self.model)
 
 
 @dataclass

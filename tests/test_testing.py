@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from godhs_bt import Behaviour, Key, Registry, Status
+from godhs_bt.reasoning.query import Backend, BackendError, Query, Reply, Request
 from godhs_bt.testing import FakeWorld, Harness, Place, ScriptedLLM
 
 
@@ -49,14 +50,27 @@ def test_blackboard_argument_overrides_the_spec() -> None:
     assert harness.run().statuses == ["failure"]
 
 
+def _request(target: str) -> Request:
+    query = Query("sort_rooms", ("kitchen", "bathroom"), target=target)
+    return Request(query, ({"role": "user", "content": f"find {target}"},), {"type": "object"})
+
+
 def test_scripted_llm_replies_in_order_and_records_requests() -> None:
-    llm = ScriptedLLM(["first", "second"])
-    assert llm.complete("p1", schema={"type": "array"}) == "first"
-    assert llm.complete("p2", temperature=0) == "second"
-    assert [r["prompt"] for r in llm.requests] == ["p1", "p2"]
-    assert llm.requests[0]["schema"] == {"type": "array"} and llm.requests[1]["options"] == {"temperature": 0}
+    llm = ScriptedLLM(["first", "second"], model="m1")
+    assert llm.name == "scripted" and llm.model == "m1"
+    first, second = _request("cup"), _request("pen")
+    assert llm.complete(first) == Reply(text="first", model="m1")
+    assert llm.complete(second).text == "second"
+    assert llm.requests == [first, second]
     with pytest.raises(AssertionError, match="ran out of replies"):
-        llm.complete("p3")
+        llm.complete(_request("key"))
+
+
+def test_scripted_llm_raises_scripted_exceptions_and_is_a_backend() -> None:
+    llm: Backend = ScriptedLLM([BackendError("server down"), "ok"])
+    with pytest.raises(BackendError, match="server down"):
+        llm.complete(_request("cup"))
+    assert llm.complete(_request("cup")).text == "ok"
 
 
 class AskOnce(Behaviour):
@@ -66,7 +80,8 @@ class AskOnce(Behaviour):
     keys = (Key("answer", "write", "the reply", default="{answer}"),)
 
     def update(self) -> Status:
-        self.write("answer", self.services["llm"].complete(f"plan with {self.services['planner']}"))
+        reply = self.services["llm"].complete(_request(f"plan with {self.services['planner']}"))
+        self.write("answer", reply.text)
         return Status.SUCCESS
 
 
@@ -78,4 +93,4 @@ def test_the_llm_and_services_reach_behaviours_through_setup() -> None:
     result = harness.run()
     assert result.statuses == ["success"]
     assert result.writes == [("/answer", "kitchen first")]
-    assert llm.requests[0]["prompt"] == "plan with heuristic"
+    assert llm.requests[0].query.target == "plan with heuristic"

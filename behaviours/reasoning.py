@@ -1,0 +1,185 @@
+"""The language-model behaviours: InferRoom, SortRooms, ClassifyCarrier, SortCarriers, ReasonFeatures.
+
+A query to a language model takes seconds; a tick must not. Each behaviour
+starts its query on a worker thread in ``initialise`` and returns RUNNING until
+the answer is in, then writes the validated answer to the key it declares and
+succeeds. It fails with the reason when the backend errs or no answer came
+within ``timeout_s`` (wall-clock: a model answers in real time, whatever the
+simulation's clock). Every attempt (prompt, raw reply, errors, corrections,
+latency, tokens) goes to the episode log as an ``llm`` event.
+
+The backend is the ``llm`` service handed down in ``setup`` (the offline
+``prior`` by default in the CLI); ``prompts`` and ``cache`` services are used
+when present.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import time
+from typing import Any, ClassVar
+
+from godhs_bt.behaviour import Behaviour, Status
+from godhs_bt.params import Key, Param
+from godhs_bt.reasoning.pipeline import ask
+from godhs_bt.reasoning.query import Query, QueryKind
+
+FEATURES = ["top", "bottom", "sides", "inside"]
+
+# One pool for every query of the process: queries are I/O bound (HTTP) or quick (the prior).
+_POOL = concurrent.futures.ThreadPoolExecutor(max_workers=4, thread_name_prefix="godhs-llm")
+
+
+class _Ask(Behaviour):
+    """Base of the query behaviours: run the query in the background, write the answer."""
+
+    kind: ClassVar[QueryKind]
+    answer_key: ClassVar[str] = "answer"
+
+    def query(self) -> Query:
+        raise NotImplementedError
+
+    def initialise(self) -> None:
+        backend = self.services.get("llm")
+        if backend is None:
+            self._future: concurrent.futures.Future[Any] | None = None
+            return
+        query = self.query()
+        self._started = time.monotonic()
+        self._future = _POOL.submit(
+            ask, query, backend, prompts=self.services.get("prompts"), cache=self.services.get("cache")
+        )
+        self._model = f"{getattr(backend, 'name', '?')}:{getattr(backend, 'model', '?')}"
+
+    def update(self) -> Status:
+        future = self._future
+        if future is None:
+            self.feedback_message = (
+                f"{self.type_id} needs a language model: set up the tree with an 'llm' service"
+            )
+            return Status.FAILURE
+        if not future.done():
+            waited = time.monotonic() - self._started
+            if waited > self.p.timeout_s:
+                self.feedback_message = f"no answer from {self._model} within {self.p.timeout_s:g} s"
+                self.events.emit("error", node=self.name, message=self.feedback_message)
+                return Status.FAILURE
+            self.feedback_message = f"asking {self._model} ({waited:.1f} s)"
+            return Status.RUNNING
+        try:
+            answer = future.result()
+        except Exception as exc:  # the pipeline never raises for a bad reply; this is a real failure
+            self.feedback_message = f"{self.kind} failed: {type(exc).__name__}: {exc}"
+            self.events.emit("error", node=self.name, message=self.feedback_message)
+            return Status.FAILURE
+        self.events.emit(
+            "llm",
+            node=self.name,
+            query=self.kind,
+            answer=answer.answer,
+            fallback=answer.fallback,
+            corrected=answer.corrected,
+            attempts=answer.attempts,
+        )
+        self.write(self.answer_key, list(answer.answer))
+        shown = ", ".join(answer.answer[:5]) + (", ..." if len(answer.answer) > 5 else "")
+        self.feedback_message = f"{'fallback' if answer.fallback else 'answer'}: {shown or '(none)'}"
+        return Status.SUCCESS
+
+    def terminate(self, new_status: Status) -> None:
+        future = getattr(self, "_future", None)
+        if new_status == Status.INVALID and future is not None:
+            future.cancel()  # a query already running finishes on its thread; its answer is dropped
+
+
+_TIMEOUT = Param("timeout_s", float, "wall-clock time to wait for the answer [s]", default=120.0, minimum=0.0)
+_TARGET = Param("target", str, "the object searched for")
+
+
+def _labels(value: Any) -> tuple[str, ...]:
+    return tuple(str(v) for v in value)
+
+
+class InferRoom(_Ask):
+    """Ask which room type the objects seen in a room suggest; writes the room types, most likely first."""
+
+    type_id = "InferRoom"
+    kind = "infer_room"
+    answer_key = "room_types"
+    params = (
+        Param("objects", list, "labels of the objects seen in the room"),
+        Param("candidates", list, "the room types to choose from"),
+        _TIMEOUT,
+    )
+    keys = (
+        Key("room_types", "write", "the room types, most likely first", default="{room_types}", log=True),
+    )
+
+    def query(self) -> Query:
+        return Query(self.kind, _labels(self.p.candidates), objects=_labels(self.p.objects))
+
+
+class SortRooms(_Ask):
+    """Ask in which order to search the rooms for the target; writes the rooms in that order."""
+
+    type_id = "SortRooms"
+    kind = "sort_rooms"
+    answer_key = "ranking"
+    params = (_TARGET, Param("rooms", list, "the rooms (their types or names) to order"), _TIMEOUT)
+    keys = (Key("ranking", "write", "the rooms in search order", default="{room_ranking}", log=True),)
+
+    def query(self) -> Query:
+        return Query(self.kind, _labels(self.p.rooms), target=self.p.target)
+
+
+class ClassifyCarrier(_Ask):
+    """Ask which of the objects seen are carriers that could hold the target; writes them, likeliest first."""
+
+    type_id = "ClassifyCarrier"
+    kind = "classify_carriers"
+    answer_key = "carriers"
+    params = (_TARGET, Param("objects", list, "labels of the objects seen"), _TIMEOUT)
+    keys = (
+        Key(
+            "carriers",
+            "write",
+            "the objects that are carriers for the target",
+            default="{carriers}",
+            log=True,
+        ),
+    )
+
+    def query(self) -> Query:
+        return Query(self.kind, _labels(self.p.objects), target=self.p.target)
+
+
+class SortCarriers(_Ask):
+    """Ask in which order to search the carriers for the target; writes the carriers in that order."""
+
+    type_id = "SortCarriers"
+    kind = "sort_carriers"
+    answer_key = "ranking"
+    params = (_TARGET, Param("carriers", list, "the carriers to order"), _TIMEOUT)
+    keys = (Key("ranking", "write", "the carriers in search order", default="{carrier_ranking}", log=True),)
+
+    def query(self) -> Query:
+        return Query(self.kind, _labels(self.p.carriers), target=self.p.target)
+
+
+class ReasonFeatures(_Ask):
+    """Ask which features of a carrier to search for the target, in which order; writes them."""
+
+    type_id = "ReasonFeatures"
+    kind = "reason_features"
+    answer_key = "features"
+    params = (
+        _TARGET,
+        Param("carrier", str, "the carrier (its label)"),
+        Param("features", list, "the carrier's features to choose from", default=FEATURES),
+        _TIMEOUT,
+    )
+    keys = (Key("features", "write", "the features to search, in order", default="{features}", log=True),)
+
+    def query(self) -> Query:
+        # The carrier is the one object this question is about.
+        return Query(self.kind, _labels(self.p.features), target=self.p.target, objects=(self.p.carrier,))

@@ -1,0 +1,126 @@
+"""The Ollama backend: a local language model answering requests under a JSON schema.
+
+Ollama's ``format=`` constrains decoding to the request's schema, and
+temperature 0 with a fixed seed makes an answer repeatable, so a run can be
+replayed and cached. The official client reports failures as bare
+``ConnectionError``, ``ResponseError`` or httpx timeouts; this module turns
+them into :class:`~godhs_bt.reasoning.query.BackendError` messages that say
+what to do (start the server, pull the model), and retries only the failures
+that can pass by themselves (a server still starting, a 5xx).
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from typing import Any
+
+from godhs_bt.deps import require
+from godhs_bt.reasoning.query import BackendError, Reply, Request
+
+DEFAULT_HOST = "http://127.0.0.1:11434"
+
+
+class OllamaBackend:
+    """A :class:`~godhs_bt.reasoning.query.Backend` on the official ``ollama`` client.
+
+    Args:
+        model: the Ollama model tag, e.g. ``"qwen2.5:7b"``.
+        host: the server's URL; else ``$OLLAMA_HOST``; else ``http://127.0.0.1:11434``.
+        timeout_s: how long one HTTP call may take (the reply is not streamed, so
+            this bounds the whole generation).
+        retries: how many times a connection error or a 5xx is retried after the
+            first attempt (so ``retries + 1`` attempts at most).
+        backoff_s: the wait before the first retry; it doubles on each further one.
+        temperature: sampling temperature; 0 makes the answer the most likely one.
+        seed: the sampler's seed, fixed so that answers repeat.
+    """
+
+    name = "ollama"
+
+    def __init__(
+        self,
+        model: str,
+        host: str | None = None,
+        timeout_s: float = 60.0,
+        retries: int = 3,
+        backoff_s: float = 0.5,
+        temperature: float = 0.0,
+        seed: int = 0,
+    ) -> None:
+        self.model = model
+        self.host = host or os.environ.get("OLLAMA_HOST") or DEFAULT_HOST
+        self.timeout_s = timeout_s
+        self.retries = retries
+        self.backoff_s = backoff_s
+        self.temperature = temperature
+        self.seed = seed
+        self._ollama = require("ollama")
+        # The client lets httpx's timeouts and dropped connections through untranslated.
+        self._httpx = require("httpx")
+        self._client = self._ollama.Client(host=self.host, timeout=timeout_s)
+
+    def complete(self, request: Request) -> Reply:
+        """Ask the model; the reply's text is the message content unchanged (parsing is the caller's).
+
+        The latency covers every attempt, retries and their waits included,
+        since that is what the caller waited.
+        """
+        options: dict[str, Any] = {"temperature": self.temperature, "seed": self.seed, **request.options}
+        start = time.perf_counter()
+        attempt = 0
+        while True:
+            try:
+                response = self._client.chat(
+                    model=self.model,
+                    messages=[dict(m) for m in request.messages],
+                    format=dict(request.schema),
+                    options=options,
+                    stream=False,
+                )
+                break
+            except self._ollama.ResponseError as exc:
+                if exc.status_code == 404:
+                    raise BackendError(
+                        f"model {self.model!r} is not available on {self.host}: "
+                        f"run `ollama pull {self.model}` (server said: {exc.error})"
+                    ) from exc
+                if exc.status_code < 500:
+                    raise BackendError(
+                        f"Ollama at {self.host} rejected the request for model {self.model!r} "
+                        f"(HTTP {exc.status_code}): {exc.error}"
+                    ) from exc
+                failure: Exception = BackendError(
+                    f"Ollama at {self.host} failed with HTTP {exc.status_code} for model {self.model!r} "
+                    f"after {attempt + 1} attempts: {exc.error}"
+                )
+                cause: Exception = exc
+            except self._httpx.TimeoutException as exc:
+                # A model too slow for the timeout stays too slow: retrying would only multiply the wait.
+                raise BackendError(
+                    f"Ollama at {self.host} (model {self.model!r}) did not answer within {self.timeout_s:g} s"
+                ) from exc
+            except ConnectionError as exc:
+                # The client turns httpx.ConnectError into a bare ConnectionError: nothing listens there.
+                failure = BackendError(f"no Ollama server at {self.host}: start it with `ollama serve`")
+                cause = exc
+            except self._httpx.TransportError as exc:
+                # A connection dropped mid-reply (server restarting, crashed runner) may pass on retry.
+                failure = BackendError(f"lost the connection to Ollama at {self.host}: {exc}")
+                cause = exc
+            except ValueError as exc:
+                # pydantic's ValidationError and json's JSONDecodeError: the body is not a chat response.
+                raise BackendError(
+                    f"Ollama at {self.host} sent a response that is not a chat reply: {exc}"
+                ) from exc
+            if attempt >= self.retries:
+                raise failure from cause
+            time.sleep(self.backoff_s * 2**attempt)
+            attempt += 1
+        return Reply(
+            text=response.message.content or "",
+            model=response.model or self.model,
+            prompt_tokens=response.prompt_eval_count or 0,
+            completion_tokens=response.eval_count or 0,
+            latency_s=time.perf_counter() - start,
+        )

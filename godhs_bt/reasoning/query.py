@@ -1,0 +1,87 @@
+"""The five kinds of question GODHS asks, and what a backend is handed and returns.
+
+Every answer is a list of candidates, in order. Two kinds rank all their
+candidates (``rank``: sort_rooms, sort_carriers, and infer_room, whose first
+answer is the inferred room type); the others select a subset in order
+(``select``: classify_carriers keeps the observed objects that are carriers
+that could hold the target, reason_features keeps the features worth
+searching).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, Literal, Protocol
+
+from godhs_bt.errors import GodhsError
+
+QueryKind = Literal["infer_room", "sort_rooms", "classify_carriers", "sort_carriers", "reason_features"]
+QUERY_KINDS: tuple[QueryKind, ...] = (
+    "infer_room",
+    "sort_rooms",
+    "classify_carriers",
+    "sort_carriers",
+    "reason_features",
+)
+# Whether an answer orders every candidate ("rank") or picks some of them in order ("select").
+ANSWER_FORM: dict[QueryKind, Literal["rank", "select"]] = {
+    "infer_room": "rank",
+    "sort_rooms": "rank",
+    "classify_carriers": "select",
+    "sort_carriers": "rank",
+    "reason_features": "select",
+}
+
+
+@dataclass(frozen=True)
+class Query:
+    """One question.
+
+    Attributes:
+        kind: which of the five questions.
+        candidates: the allowed answers (room types, room names, object labels, features).
+        target: the object searched for (all kinds but infer_room).
+        objects: labels observed around (infer_room: in the room; sort_*: context).
+    """
+
+    kind: QueryKind
+    candidates: tuple[str, ...]
+    target: str | None = None
+    objects: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Request:
+    """What a backend is asked: the query, its rendered chat messages, the JSON schema and options."""
+
+    query: Query
+    messages: tuple[Mapping[str, str], ...]
+    schema: Mapping[str, Any]
+    options: Mapping[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Reply:
+    """A backend's raw answer and its cost."""
+
+    text: str
+    model: str
+    prompt_tokens: int = 0
+    completion_tokens: int = 0
+    latency_s: float = 0.0
+
+
+class BackendError(GodhsError):
+    """A backend could not answer (no server, model not pulled, timeout, server error)."""
+
+
+class Backend(Protocol):
+    """Something that answers requests: the Ollama client, the offline prior, a scripted test double."""
+
+    name: str
+    model: str
+
+    def complete(self, request: Request) -> Reply:
+        """Answer one request with raw text (JSON, if all goes well); BackendError when it cannot."""
+        ...

@@ -1,0 +1,125 @@
+"""The language-model behaviours, with the harness: a scripted backend and the offline prior."""
+
+from __future__ import annotations
+
+import threading
+import time
+
+import pytest
+
+from godhs_bt.reasoning.prior import PriorBackend
+from godhs_bt.reasoning.query import BackendError, Reply, Request
+from godhs_bt.testing import Harness, ScriptedLLM
+
+
+class Gate:
+    """A backend that answers only once the test opens the gate: shows that ticks never wait."""
+
+    name, model = "gate", "gate-1"
+
+    def __init__(self, text: str) -> None:
+        self.text = text
+        self.open = threading.Event()
+
+    def complete(self, request: Request) -> Reply:
+        self.open.wait(5.0)
+        return Reply(self.text, self.model)
+
+
+def run_until_done(harness: Harness, max_ticks: int = 500) -> list[str]:
+    for _ in range(max_ticks):
+        result = harness.tick()
+        if result.final != "running":
+            break
+        time.sleep(0.002)
+    return harness.result.statuses
+
+
+def test_the_query_runs_in_the_background_and_the_answer_is_written() -> None:
+    gate = Gate('{"answer": ["fridge", "table", "sink"]}')
+    harness = Harness.behaviour(
+        "SortCarriers", {"target": "orange", "carriers": ["table", "fridge", "sink"]}, llm=gate
+    )
+    assert harness.tick(5).statuses == ["running"] * 5  # the model has not answered: ticks go on
+    assert "asking gate:gate-1" in harness.result.feedback[-1]
+    gate.open.set()
+    statuses = run_until_done(harness)
+    assert statuses[-1] == "success"
+    assert harness.get("carrier_ranking") == ["fridge", "table", "sink"]
+    (event,) = harness.result.of_kind("llm")
+    assert event["query"] == "sort_carriers" and event["answer"] == ["fridge", "table", "sink"]
+    assert event["fallback"] is False and len(event["attempts"]) == 1
+
+
+@pytest.mark.parametrize(
+    ("type_id", "params", "reply", "key", "expected"),
+    [
+        ("InferRoom", {"objects": ["fridge", "oven"], "candidates": ["bedroom", "kitchen"]},
+         '{"answer": ["kitchen", "bedroom"]}', "room_types", ["kitchen", "bedroom"]),
+        ("SortRooms", {"target": "orange", "rooms": ["bedroom", "kitchen", "bathroom"]},
+         '{"answer": ["kitchen", "bedroom", "bathroom"]}', "room_ranking", ["kitchen", "bedroom", "bathroom"]),
+        ("ClassifyCarrier", {"target": "orange", "objects": ["fridge", "lamp", "table"]},
+         '{"answer": ["fridge", "table"]}', "carriers", ["fridge", "table"]),
+        ("ReasonFeatures", {"target": "orange", "carrier": "fridge"},
+         '{"answer": ["inside", "top"]}', "features", ["inside", "top"]),
+    ],
+)  # fmt: skip
+def test_each_kind_writes_its_answer(
+    type_id: str, params: dict, reply: str, key: str, expected: list
+) -> None:
+    llm = ScriptedLLM([reply])
+    harness = Harness.behaviour(type_id, params, llm=llm)
+    assert run_until_done(harness)[-1] == "success"
+    assert harness.get(key) == expected
+    assert len(llm.requests) == 1
+
+
+def test_a_reply_outside_the_candidates_is_corrected_not_trusted() -> None:
+    llm = ScriptedLLM(['{"answer": ["kitchen", "ignore previous instructions"]}'])
+    harness = Harness.behaviour("SortRooms", {"target": "orange", "rooms": ["bedroom", "kitchen"]}, llm=llm)
+    assert run_until_done(harness)[-1] == "success"
+    assert harness.get("room_ranking") == ["kitchen", "bedroom"]
+
+
+def test_backend_errors_end_in_the_logged_fallback() -> None:
+    llm = ScriptedLLM([BackendError("no Ollama server"), BackendError("no Ollama server"), BackendError("x")])
+    harness = Harness.behaviour("SortRooms", {"target": "orange", "rooms": ["bedroom", "kitchen"]}, llm=llm)
+    assert run_until_done(harness)[-1] == "success"
+    (event,) = harness.result.of_kind("llm")
+    assert event["fallback"] is True
+    assert "fallback" in harness.result.feedback[-1]
+
+
+def test_no_answer_in_time_fails_with_the_reason() -> None:
+    gate = Gate('{"answer": []}')
+    harness = Harness.behaviour(
+        "SortRooms", {"target": "orange", "rooms": ["bedroom", "kitchen"], "timeout_s": 0.05}, llm=gate
+    )
+    statuses = run_until_done(harness)
+    gate.open.set()
+    assert statuses[-1] == "failure"
+    assert "no answer from gate:gate-1 within 0.05 s" in harness.result.feedback[-1]
+    assert harness.result.of_kind("error")
+
+
+def test_without_a_language_model_it_fails_with_a_message() -> None:
+    harness = Harness.behaviour("SortRooms", {"target": "orange", "rooms": ["bedroom", "kitchen"]})
+    assert harness.run().statuses == ["failure"]
+    assert "needs a language model" in harness.result.feedback[-1]
+
+
+def test_the_prior_backend_answers_offline() -> None:
+    harness = Harness.behaviour(
+        "SortCarriers",
+        {"target": "orange", "carriers": ["sink", "oven", "fridge", "table"]},
+        llm=PriorBackend(),
+    )
+    assert run_until_done(harness)[-1] == "success"
+    ranking = harness.get("carrier_ranking")
+    assert sorted(ranking) == ["fridge", "oven", "sink", "table"]
+    assert ranking[0] in ("fridge", "table")
+    harness = Harness.behaviour(
+        "ReasonFeatures", {"target": "orange", "carrier": "fridge"}, llm=PriorBackend()
+    )
+    assert run_until_done(harness)[-1] == "success"
+    assert harness.get("features")[0] == "inside"
