@@ -134,3 +134,15 @@ def test_sim_benchmark_writes_its_figures(tmp_path: Path, capsys: pytest.Capture
     assert results["fk_error_mm_max"] < 1.0 and results["fk_error_deg_max"] < 0.1
     assert results["drive_sim_s"] > 0
     assert "| realtime_factor |" in capsys.readouterr().out
+
+
+def test_reasoning_benchmark_writes_its_figures(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from godhs_bt.bench import reasoning as reasoning_bench
+
+    assert reasoning_bench.main(quick=True, out_dir=tmp_path, rounds=2, cases=200) == 0
+    results = _figures(
+        tmp_path / "reasoning.json", ("pipeline_overhead_ms", "prior_ms", "fuzz_cases", "fuzz_failures")
+    )
+    assert results["fuzz_cases"] == 200 and results["fuzz_failures"] == 0
+    out, err = capsys.readouterr()
+    assert "| fuzz_failures |" in out and "falling back" not in err

@@ -12,4 +12,5 @@ BENCHMARKS = {
     "cli": "godhs_bt.bench.cli",
     "sim": "godhs_bt.bench.sim",
     "scenes": "godhs_bt.bench.scenes",
+    "reasoning": "godhs_bt.bench.reasoning",
 }
