@@ -21,7 +21,6 @@ from typing import Any, ClassVar
 
 from godhs_bt.behaviour import Behaviour, Status
 from godhs_bt.params import Key, Param
-from godhs_bt.reasoning.pipeline import ask
 from godhs_bt.reasoning.query import Query, QueryKind
 
 FEATURES = ["top", "bottom", "sides", "inside"]
@@ -44,6 +43,9 @@ class _Ask(Behaviour):
         if backend is None:
             self._future: concurrent.futures.Future[Any] | None = None
             return
+        # Imported here: the pipeline pulls in jsonschema, which the registry (and the CLI) need not load.
+        from godhs_bt.reasoning.pipeline import ask
+
         query = self.query()
         self._started = time.monotonic()
         self._future = _POOL.submit(

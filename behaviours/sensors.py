@@ -12,8 +12,6 @@ the episode log.
 
 from __future__ import annotations
 
-import numpy as np
-
 from godhs_bt.behaviour import Behaviour, Status
 from godhs_bt.params import Key, Param
 
@@ -30,6 +28,8 @@ class Scan(Behaviour):
     def update(self) -> Status:
         scan = self.require_world("lidar_scan").lidar_scan()
         self.write("scan", scan)
+        import numpy as np  # here, not at import: the registry (and the CLI) load this module
+
         hits = np.isfinite(scan.ranges_m)
         nearest = f", nearest {scan.ranges_m[hits].min():.2f} m" if hits.any() else ""
         self.feedback_message = f"{scan.ranges_m.size} rays, {int(hits.sum())} hits{nearest}"
