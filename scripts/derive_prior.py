@@ -1,9 +1,10 @@
-"""Regenerate the offline prior's data files in godhs_bt/reasoning/data/ from ../shared/data.
+"""Regenerate the offline prior's data files in godhs_bt/reasoning/data/ from the source annotations.
 
-A user's clone has no ../shared, so the package ships the derived files; this script is how they were
-made, and a test checks that running it reproduces them byte for byte. Usage:
+The package ships the derived files; this script is how they were made, and a test checks that running
+it reproduces them byte for byte. DATA is a folder holding housekeep/placements.json (Housekeep's
+placement annotations in JSON, MIT) and alfred/. Usage:
 
-    python scripts/derive_prior.py [--data ../shared/data] [--out godhs_bt/reasoning/data]
+    python scripts/derive_prior.py --data DATA [--out godhs_bt/reasoning/data]
 
 Carriers: Housekeep annotators said, per room, on which receptacles an object is correctly placed
 (rank > 0). An object's likelihood for a receptacle is the share of positive judgements over every room
@@ -160,7 +161,7 @@ FEATURE_THRESHOLD = 0.25
 
 HOUSEKEEP_SOURCE = (
     "Housekeep (Kant et al., 'Housekeep: Tidying Virtual Households using Commonsense Reasoning', "
-    "ECCV 2022), human placement annotations (annotators 1-5 of 10), via ../shared/data/housekeep; "
+    "ECCV 2022), human placement annotations (annotators 1-5 of 10), file cos_eor/scripts/orm/amt_data/data.npy of its repository; "
     "derived by scripts/derive_prior.py"
 )
 HOUSEKEEP_LICENSE = "MIT (Copyright (c) 2022, Yash Kant and Others); see HOUSEKEEP_LICENSE beside this file"
@@ -278,7 +279,7 @@ def derive(data: Path) -> dict[str, dict[str, object]]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--data", type=Path, default=REPO.parent / "shared" / "data")
+    parser.add_argument("--data", type=Path, required=True, help="the folder holding housekeep/placements.json")
     parser.add_argument("--out", type=Path, default=REPO / "godhs_bt" / "reasoning" / "data")
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
