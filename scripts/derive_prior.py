@@ -161,7 +161,8 @@ FEATURE_THRESHOLD = 0.25
 
 HOUSEKEEP_SOURCE = (
     "Housekeep (Kant et al., 'Housekeep: Tidying Virtual Households using Commonsense Reasoning', "
-    "ECCV 2022), human placement annotations (annotators 1-5 of 10), file cos_eor/scripts/orm/amt_data/data.npy of its repository; "
+    "ECCV 2022), human placement annotations (annotators 1-5 of 10), "
+    "file cos_eor/scripts/orm/amt_data/data.npy of its repository; "
     "derived by scripts/derive_prior.py"
 )
 HOUSEKEEP_LICENSE = "MIT (Copyright (c) 2022, Yash Kant and Others); see HOUSEKEEP_LICENSE beside this file"
@@ -279,7 +280,7 @@ def derive(data: Path) -> dict[str, dict[str, object]]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--data", type=Path, required=True, help="the folder holding housekeep/placements.json")
+    parser.add_argument("--data", type=Path, required=True, help="folder holding housekeep/placements.json")
     parser.add_argument("--out", type=Path, default=REPO / "godhs_bt" / "reasoning" / "data")
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
