@@ -13,9 +13,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from godhs_bt.behaviour import Behaviour, Status
 from godhs_bt.errors import ParameterError
 from godhs_bt.params import Key, Param
+
+from .motion import FollowMotion
 
 
 def _target(value: Any) -> Mapping[str, Any] | list[Any] | str:
@@ -29,7 +30,7 @@ def _target(value: Any) -> Mapping[str, Any] | list[Any] | str:
     )
 
 
-class MoveArm(Behaviour):
+class MoveArm(FollowMotion):
     """Move the arm to a joint configuration: RUNNING while it moves, SUCCESS on arrival.
 
     FAILURE with the reason when the arm touches itself or the scene (it stops there), or
@@ -56,33 +57,23 @@ class MoveArm(Behaviour):
         ),
     )
 
-    def initialise(self) -> None:
+    def start_motion(self) -> Any:
         target = _target(self.p.target)
         world = self.require_world("move_arm", "arm_joints", "stop_arm")
-        self.motion = world.move_arm(target)
+        return world.move_arm(target)
 
-    def update(self) -> Status:
-        motion = self.motion
-        if motion.state == "running":
-            joints = self.world.arm_joints()
-            name, error_rad = max(
-                ((name, abs(value - joints[name])) for name, value in motion.target.items()),
-                key=lambda item: item[1],
-            )
-            self.feedback_message = f"{error_rad:.3f} rad to go ({name})"
-            return Status.RUNNING
-        if motion.state == "arrived":
-            joints = self.world.arm_joints()
-            self.write("joints", joints)
-            self.feedback_message = "at " + ", ".join(f"{value:.2f}" for value in joints.values())
-            return Status.SUCCESS
-        self.feedback_message = motion.reason
-        return Status.FAILURE
+    def progress(self, motion: Any) -> str:
+        joints = self.world.arm_joints()
+        name, error_rad = max(
+            ((name, abs(value - joints[name])) for name, value in motion.target.items()),
+            key=lambda item: item[1],
+        )
+        return f"{error_rad:.3f} rad to go ({name})"
 
-    def terminate(self, new_status: Status) -> None:
-        if (
-            new_status == Status.INVALID
-            and getattr(self, "motion", None) is not None
-            and not self.motion.done
-        ):
-            self.world.stop_arm()
+    def finish(self, motion: Any) -> str:
+        joints = self.world.arm_joints()
+        self.write("joints", joints)
+        return "at " + ", ".join(f"{value:.2f}" for value in joints.values())
+
+    def stop_motion(self, motion: Any) -> None:
+        self.world.stop_arm()

@@ -10,9 +10,10 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from godhs_bt.behaviour import Behaviour, Status
 from godhs_bt.errors import ParameterError
 from godhs_bt.params import Key, Param
+
+from .motion import FollowMotion
 
 
 def _pose(value: Any, what: str) -> tuple[float, float, float]:
@@ -40,7 +41,7 @@ def _points(value: Any, what: str) -> list[tuple[float, float]]:
     return points
 
 
-class MoveBase(Behaviour):
+class MoveBase(FollowMotion):
     """Drive the base to [x, y, yaw] through optional waypoints: RUNNING while moving, SUCCESS on arrival.
 
     FAILURE with the reason when the base is blocked by an obstacle or the target lies in
@@ -54,31 +55,21 @@ class MoveBase(Behaviour):
     )
     keys = (Key("pose", "write", "the base pose [x, y, yaw] on arrival", default="{base_pose}", log=True),)
 
-    def initialise(self) -> None:
+    def start_motion(self) -> Any:
         target = _pose(self.p.target, "MoveBase target")
         path = _points(self.p.path, "MoveBase path")
         world = self.require_world("move_base", "base_pose", "stop_base")
-        self.motion = world.move_base(target, path)
+        return world.move_base(target, path)
 
-    def update(self) -> Status:
-        motion = self.motion
-        if motion.state == "running":
-            x, y, _ = self.world.base_pose()
-            gx, gy = motion.waypoints[-1]
-            self.feedback_message = f"{math.hypot(gx - x, gy - y):.2f} m to ({gx:.2f}, {gy:.2f})"
-            return Status.RUNNING
-        if motion.state == "arrived":
-            pose = list(self.world.base_pose())
-            self.write("pose", pose)
-            self.feedback_message = f"at ({pose[0]:.2f}, {pose[1]:.2f}, {pose[2]:.2f})"
-            return Status.SUCCESS
-        self.feedback_message = motion.reason
-        return Status.FAILURE
+    def progress(self, motion: Any) -> str:
+        x, y, _ = self.world.base_pose()
+        gx, gy = motion.waypoints[-1]
+        return f"{math.hypot(gx - x, gy - y):.2f} m to ({gx:.2f}, {gy:.2f})"
 
-    def terminate(self, new_status: Status) -> None:
-        if (
-            new_status == Status.INVALID
-            and getattr(self, "motion", None) is not None
-            and not self.motion.done
-        ):
-            self.world.stop_base()
+    def finish(self, motion: Any) -> str:
+        pose = list(self.world.base_pose())
+        self.write("pose", pose)
+        return f"at ({pose[0]:.2f}, {pose[1]:.2f}, {pose[2]:.2f})"
+
+    def stop_motion(self, motion: Any) -> None:
+        self.world.stop_base()

@@ -9,15 +9,16 @@ offer the same calls.
 
 from __future__ import annotations
 
-from typing import ClassVar, Literal
+from typing import Any, ClassVar, Literal
 
-from godhs_bt.behaviour import Behaviour, Status
 from godhs_bt.params import Key, Param
+
+from .motion import FollowMotion
 
 _STATE = Key("state", "write", "{carrier, open} once it is done", default="{carrier_state}", log=True)
 
 
-class _MoveCarrier(Behaviour):
+class _MoveCarrier(FollowMotion):
     """Drive a carrier's door or drawer to ``goal``; the shared body of OpenCarrier and CloseCarrier.
 
     Without a ``type_id`` it is not registered itself.
@@ -27,31 +28,25 @@ class _MoveCarrier(Behaviour):
     start: ClassVar[str]
     keys = (_STATE,)
 
-    def initialise(self) -> None:
+    success_state = "done"
+
+    def start_motion(self) -> Any:
         world = self.require_world(self.start, "carrier_state", "stop_carrier")
-        self.motion = getattr(world, self.start)(self.p.carrier)
+        return getattr(world, self.start)(self.p.carrier)
 
-    def update(self) -> Status:
-        motion = self.motion
+    def progress(self, motion: Any) -> str:
         carrier = motion.carrier
-        if motion.state == "running":
-            now = self.world.carrier_state(carrier.name)
-            self.feedback_message = (
-                f"{carrier.name} {carrier.part} at {now:.2f} of {motion.target:.2f} {carrier.unit}"
-            )
-            return Status.RUNNING
-        if motion.state == "done":
-            self.write("state", {"carrier": carrier.name, "open": self.goal == "open"})
-            self.feedback_message = f"{carrier.name} {carrier.part} is {self.goal}"
-            return Status.SUCCESS
-        self.feedback_message = motion.reason
-        return Status.FAILURE
+        now = self.world.carrier_state(carrier.name)
+        return f"{carrier.name} {carrier.part} at {now:.2f} of {motion.target:.2f} {carrier.unit}"
 
-    def terminate(self, new_status: Status) -> None:
-        motion = getattr(self, "motion", None)
+    def finish(self, motion: Any) -> str:
+        carrier = motion.carrier
+        self.write("state", {"carrier": carrier.name, "open": self.goal == "open"})
+        return f"{carrier.name} {carrier.part} is {self.goal}"
+
+    def stop_motion(self, motion: Any) -> None:
         # Interrupted mid-motion, the door stays where it is rather than swinging on unattended.
-        if new_status == Status.INVALID and motion is not None and not motion.done:
-            self.world.stop_carrier(motion.carrier.name)
+        self.world.stop_carrier(motion.carrier.name)
 
 
 class OpenCarrier(_MoveCarrier):

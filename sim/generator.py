@@ -23,10 +23,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from godhs_bt import yaml_lines
-
 from .catalogue import ITEMS, MODELS, ROOM_TYPES
-from .scene import SceneError, loads_scene
+from .scene import SceneError, loads_scene, parse_yaml, read_text
 
 MIN_ROOMS, MAX_ROOMS = 2, 30
 
@@ -122,20 +120,12 @@ def load_placements(path: str | Path) -> PlacementTable:
     Raises:
         SceneError: naming the file, the line and the entry at fault.
     """
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SceneError(f"cannot read placement table {path}: {exc}") from None
-    return loads_placements(text, str(path))
+    return loads_placements(read_text(path, "placement table"), str(path))
 
 
 def loads_placements(text: str, source: str = "<placements>") -> PlacementTable:
     """Check a placement table given as YAML text (see :func:`load_placements`)."""
-    try:
-        document = yaml_lines.load(text)
-    except yaml_lines.YamlError as exc:
-        raise SceneError(f"{source}:{exc.line}: {exc.problem}") from None
+    document = parse_yaml(text, source)
     if not isinstance(document, dict) or not document:
         raise SceneError(f"{source}: a placement table maps item types to lists of entries")
     entries: dict[str, tuple[Placement, ...]] = {}

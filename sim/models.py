@@ -114,11 +114,6 @@ def _region(
 # -- the geometry of each model family ---------------------------------------------------------
 
 
-def _table_layout(length: float, width: float, height: float) -> tuple[float, float]:
-    """(seat or top height, free height under it) of tables, desks and chairs [m]."""
-    return height, height - PLATE_M
-
-
 def _legs(length: float, width: float, top_z: float) -> list[Part]:
     """Four legs at the corners reaching up to ``top_z``."""
     half = (LEG_M / 2, LEG_M / 2, top_z / 2)

@@ -177,26 +177,34 @@ def resolve_scene_path(scene: str) -> Path:
     raise SceneError(f"no scene file '{scene}' (not a file, not a bundled scene)", choices=bundled)
 
 
+def read_text(path: str | Path, what: str) -> str:
+    """The text of a scene-related file; SceneError naming ``what`` and the path when it cannot be read."""
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SceneError(f"cannot read {what} {path}: {exc}") from None
+
+
+def parse_yaml(text: str, source: str) -> Any:
+    """Line-aware YAML of a scene-related file; SceneError with the line when it is not YAML."""
+    try:
+        return yaml_lines.load(text)
+    except yaml_lines.YamlError as exc:
+        raise SceneError(f"{source}:{exc.line}: {exc.problem}") from None
+
+
 def load_scene(path: str | Path) -> Scene:
     """Load and check a scene file.
 
     Raises:
         SceneError: with the file, the line and the rule broken.
     """
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SceneError(f"cannot read scene file {path}: {exc}") from None
-    return loads_scene(text, str(path))
+    return loads_scene(read_text(path, "scene file"), str(path))
 
 
 def loads_scene(text: str, source: str = "<scene>") -> Scene:
     """Check a scene given as YAML text (see :func:`load_scene`)."""
-    try:
-        document = yaml_lines.load(text)
-    except yaml_lines.YamlError as exc:
-        raise SceneError(f"{source}:{exc.line}: {exc.problem}") from None
+    document = parse_yaml(text, source)
     _check_schema(document, source)
     return _build(document, source)
 
@@ -338,28 +346,26 @@ def _overlap(a: tuple[float, float], b: tuple[float, float]) -> float:
 
 def _door_problem(door: Door, first: Room, second: Room) -> str | None:
     """Why the door is not on a wall the two rooms share, or None."""
-    x, y = door.at
-    half = door.width_m / 2
     names = f"'{first.id}' and '{second.id}'"
     off_wall = f"door not on the wall shared by {names}"
-    for a, b in ((first, second), (second, first)):
-        if abs(a.x[1] - b.x[0]) <= EPS_M:  # a wall at x = a.x[1], shared along y
-            shared = (max(a.y[0], b.y[0]), min(a.y[1], b.y[1]))
+    half = door.width_m / 2
+    # A shared wall is where one room's max edge meets the other's min edge along one axis ("x" or
+    # "y"); the door must lie on that line and fit in the stretch the rooms share along the other.
+    for axis, along in (("x", "y"), ("y", "x")):
+        for a, b in ((first, second), (second, first)):
+            wall = getattr(a, axis)[1]
+            if abs(wall - getattr(b, axis)[0]) > EPS_M:
+                continue
+            a_along, b_along = getattr(a, along), getattr(b, along)
+            shared = (max(a_along[0], b_along[0]), min(a_along[1], b_along[1]))
             if shared[1] - shared[0] <= EPS_M:
-                break
-            if abs(x - a.x[1]) > EPS_M:
-                return f"{off_wall}: that wall is at x = {a.x[1]:g}"
-            if y - half < shared[0] - EPS_M or y + half > shared[1] + EPS_M:
-                return f"{off_wall}: it must fit in y {shared[0]:g} .. {shared[1]:g}"
-            return None
-        if abs(a.y[1] - b.y[0]) <= EPS_M:  # a wall at y = a.y[1], shared along x
-            shared = (max(a.x[0], b.x[0]), min(a.x[1], b.x[1]))
-            if shared[1] - shared[0] <= EPS_M:
-                break
-            if abs(y - a.y[1]) > EPS_M:
-                return f"{off_wall}: that wall is at y = {a.y[1]:g}"
-            if x - half < shared[0] - EPS_M or x + half > shared[1] + EPS_M:
-                return f"{off_wall}: it must fit in x {shared[0]:g} .. {shared[1]:g}"
+                continue
+            on_wall = door.at[0] if axis == "x" else door.at[1]
+            position = door.at[1] if axis == "x" else door.at[0]
+            if abs(on_wall - wall) > EPS_M:
+                return f"{off_wall}: that wall is at {axis} = {wall:g}"
+            if position - half < shared[0] - EPS_M or position + half > shared[1] + EPS_M:
+                return f"{off_wall}: it must fit in {along} {shared[0]:g} .. {shared[1]:g}"
             return None
     return f"door not on a wall shared by its two rooms: {names} share no wall"
 
