@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from types import SimpleNamespace
-from typing import Any, ClassVar
+from typing import Any, ClassVar, TypeVar
 
 import py_trees
 
@@ -32,6 +32,7 @@ from godhs_bt.params import Key, Param, Ref, bind, walk_path
 Status = py_trees.common.Status
 
 _MISSING: Any = object()
+C = TypeVar("C")
 
 
 class Behaviour(py_trees.behaviour.Behaviour):
@@ -40,6 +41,8 @@ class Behaviour(py_trees.behaviour.Behaviour):
     type_id: ClassVar[str] = ""
     params: ClassVar[tuple[Param, ...]] = ()
     keys: ClassVar[tuple[Key, ...]] = ()
+    # The capabilities (godhs_bt.capabilities) it uses; a spec's world must provide them all.
+    requires: ClassVar[tuple[type, ...]] = ()
 
     def __init__(self, name: str = "", **values: Any) -> None:
         type_id = self.type_id or type(self).__name__
@@ -122,6 +125,24 @@ class Behaviour(py_trees.behaviour.Behaviour):
         if missing:
             raise WorldError(
                 f"{self.name} ({self.type_id}) needs a world with {', '.join(missing)}; "
+                f"{type(self.world).__name__} has none"
+            )
+        return self.world
+
+    def capability(self, capability: type[C]) -> C:
+        """The world as ``capability`` (one of :data:`requires`); WorldError says when it lacks it.
+
+        Loading a spec checks the capabilities against its world; this check is for trees
+        set up by hand (a test, a notebook) with a world that lacks one.
+        """
+        if self.world is None:
+            raise WorldError(
+                f"{self.name} ({self.type_id}) needs a world with {capability.__name__}, "
+                "and this tree was set up without one"
+            )
+        if not isinstance(self.world, capability):
+            raise WorldError(
+                f"{self.name} ({self.type_id}) needs a world with {capability.__name__}; "
                 f"{type(self.world).__name__} has none"
             )
         return self.world

@@ -85,6 +85,18 @@ class WorldError(GodhsError):
     """A world could not be created or refused a request."""
 
 
+class SettingError(WorldError):
+    """A world setting is unknown, missing or invalid.
+
+    Attributes:
+        setting: the offending setting's name, or None when the problem is a missing one.
+    """
+
+    def __init__(self, problem: str, setting: str | None = None, choices: Iterable[str] | None = None) -> None:
+        self.setting = setting
+        super().__init__(problem, choices)
+
+
 class MissingDependencyError(GodhsError):
     """An optional heavy library is not importable; the message says how to install it."""
 

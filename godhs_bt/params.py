@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import re
 import sys
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -126,6 +126,8 @@ class Param:
         minimum: the smallest valid number, inclusive.
         maximum: the largest valid number, inclusive.
         ref_ok: whether a ``{key}`` reference is allowed (False for types that cannot resolve one).
+        check: a further check of a value of the right type, returning what is wrong with it
+            ("must be [x, y, yaw] in metres, got ...") or None; for shapes a type cannot say.
     """
 
     name: str
@@ -136,6 +138,7 @@ class Param:
     minimum: float | None = None
     maximum: float | None = None
     ref_ok: bool = True
+    check: Callable[[Any], str | None] | None = None
 
     @property
     def required(self) -> bool:
@@ -173,6 +176,8 @@ class Param:
             return f"must be >= {self.minimum}, got {value!r}"
         if self.maximum is not None and value > self.maximum:
             return f"must be <= {self.maximum}, got {value!r}"
+        if self.check is not None:
+            return self.check(value)
         return None
 
 

@@ -1,0 +1,209 @@
+"""What a world may offer the behaviours: one typed protocol per capability.
+
+A behaviour talks to the robot only through these protocols, so the same tree
+drives the pybullet DARKO, the fake world of the tests and, later, a ROS 2
+robot. Each behaviour type declares the capabilities it needs
+(``requires = (Base,)``) and each world type those it provides
+(``provides = (Clock, Base, Arm, ...)``); loading a spec checks one against the
+other, so a tree that needs a camera fails at load in a world without one, with
+the file and line of the node, instead of half-way through a room.
+
+Motions (base, arm, a carrier's door or drawer) are started by one call and
+carried out by the world between ticks; the returned :class:`Motion` reports one
+:class:`MotionState` and, when it did not succeed, a reason a person can read.
+
+The capabilities (pose conventions: metres, radians, the world frame; yaw
+counter-clockwise from +x):
+
+* :class:`Clock`: the tick period and the simulated (or, on a robot, elapsed) time.
+* :class:`Base`: the base's pose, a move along a path toward (x, y, yaw), stop.
+* :class:`Arm`: the arm's joint state, a move to a joint target, stop.
+* :class:`Lidar`: a scan (:class:`godhs_bt.sensing.LidarScan`).
+* :class:`Camera`: RGB, depth and segmentation at the camera's pose
+  (:class:`godhs_bt.sensing.CameraImages`), and what a segmentation ID is.
+* :class:`Articulation`: open, close and stop a carrier's door or drawer, and its state.
+"""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
+
+if TYPE_CHECKING:
+    from godhs_bt.sensing import CameraImages, LidarScan
+
+
+class MotionState(str, enum.Enum):
+    """The one state every motion reports."""
+
+    RUNNING = "running"
+    SUCCEEDED = "succeeded"
+    # Something in the way stopped it (a wall, a door that will not swing, a joint that will not settle).
+    BLOCKED = "blocked"
+    # Never started: the target is unreachable, beyond a limit, inside an obstacle, out of reach.
+    REFUSED = "refused"
+    # It touched the scene or the robot itself and stopped there.
+    COLLIDED = "collided"
+    # Stopped on request, or replaced by a newer motion of the same part.
+    STOPPED = "stopped"
+
+    @property
+    def done(self) -> bool:
+        """Whether the motion has ended (in any way)."""
+        return self is not MotionState.RUNNING
+
+
+@runtime_checkable
+class Motion(Protocol):
+    """A motion the world carries out between ticks."""
+
+    @property
+    def state(self) -> MotionState:
+        """Where the motion stands now."""
+        ...
+
+    @property
+    def reason(self) -> str:
+        """Why it ended, when it did not succeed ("" otherwise)."""
+        ...
+
+    @property
+    def feedback(self) -> str:
+        """A short progress text while it runs ("1.20 m to (3.00, 2.00)")."""
+        ...
+
+
+@runtime_checkable
+class Clock(Protocol):
+    """The world's time, advanced by the runner one tick period at a time."""
+
+    @property
+    def tick_period_s(self) -> float:
+        """Time between two ticks of the tree [s]."""
+        ...
+
+    @property
+    def sim_time_s(self) -> float:
+        """Time since the world was created [s]."""
+        ...
+
+
+@runtime_checkable
+class Base(Protocol):
+    """A mobile base that moves in the plane."""
+
+    def base_pose(self) -> tuple[float, float, float]:
+        """The base's (x [m], y [m], yaw [rad]) in the world frame."""
+        ...
+
+    def move_base(self, target: Sequence[float], path: Sequence[Sequence[float]] = ()) -> Motion:
+        """Start driving to ``target`` = (x, y, yaw) through the (x, y) waypoints of ``path``."""
+        ...
+
+    def stop_base(self) -> None:
+        """Stop the base where it is (a running base motion ends as stopped)."""
+        ...
+
+
+@runtime_checkable
+class Arm(Protocol):
+    """A manipulator driven in joint space."""
+
+    def arm_joints(self) -> dict[str, float]:
+        """The arm's joint positions by joint name [rad]."""
+        ...
+
+    def move_arm(self, target: Mapping[str, float] | Sequence[float] | str) -> Motion:
+        """Start moving to ``target``: {joint: rad} (the others stay), all positions in order, or a name."""
+        ...
+
+    def stop_arm(self) -> None:
+        """Stop the arm where it is (a running arm motion ends as stopped)."""
+        ...
+
+
+@runtime_checkable
+class Lidar(Protocol):
+    """A scanning range sensor on the robot."""
+
+    def lidar_scan(self) -> LidarScan:
+        """One scan, taken now."""
+        ...
+
+
+@runtime_checkable
+class Camera(Protocol):
+    """An RGB-D camera with a segmentation output (the simulator's stand-in for a detector)."""
+
+    def capture(self) -> CameraImages:
+        """RGB, depth and segmentation images at the camera's pose now."""
+        ...
+
+    def label_of(self, segment_id: int) -> str:
+        """What a segmentation (or scan) ID shows: a carrier's or an item's label, "floor", "nothing"."""
+        ...
+
+
+@dataclass(frozen=True)
+class CarrierJoint:
+    """The state of a carrier's door or drawer.
+
+    Attributes:
+        carrier: the carrier's name.
+        part: "door" (revolute) or "drawer" (prismatic).
+        position: the joint's position now; 0 is closed [rad for a door, m for a drawer].
+        open_position: the position at which it counts as open.
+        unit: "rad" or "m".
+    """
+
+    carrier: str
+    part: str
+    position: float
+    open_position: float
+    unit: str
+
+
+@runtime_checkable
+class Articulation(Protocol):
+    """Carriers with a door or a drawer the robot can open and close."""
+
+    def open_carrier(self, name: str) -> Motion:
+        """Start opening the carrier ``name``'s door or drawer."""
+        ...
+
+    def close_carrier(self, name: str) -> Motion:
+        """Start closing the carrier ``name``'s door or drawer."""
+        ...
+
+    def stop_carrier(self, name: str) -> None:
+        """Stop the carrier ``name``'s door or drawer where it is."""
+        ...
+
+    def carrier_state(self, name: str) -> CarrierJoint:
+        """The state of the carrier ``name``'s door or drawer."""
+        ...
+
+
+CAPABILITIES: tuple[type, ...] = (Clock, Base, Arm, Lidar, Camera, Articulation)
+
+
+def capability_names(capabilities: Sequence[type]) -> list[str]:
+    """The names of ``capabilities``, as messages and ``godhs-bt nodes`` print them."""
+    return [c.__name__ for c in capabilities]
+
+
+__all__ = [
+    "CAPABILITIES",
+    "Arm",
+    "Articulation",
+    "Base",
+    "Camera",
+    "CarrierJoint",
+    "Clock",
+    "Lidar",
+    "Motion",
+    "MotionState",
+    "capability_names",
+]
