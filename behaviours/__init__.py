@@ -1,25 +1,38 @@
 """The GODHS behaviours (leaves of the search tree), imported as ``godhs_bt.behaviours``.
 
-Every behaviour type defined or re-exported here is registered in the default
-registry under its ``type_id``.
+``TYPES`` lists every behaviour type here by its ID; the default registry
+imports a module the first time a spec uses one of its types. The classes are
+also attributes of this package (``godhs_bt.behaviours.MoveBase``), imported on
+first access.
 """
 
-from .arm import MoveArm
-from .base import MoveBase
-from .carriers import CloseCarrier, OpenCarrier
-from .reasoning import ClassifyCarrier, InferRoom, ReasonFeatures, SortCarriers, SortRooms
-from .sensors import Capture, Scan
+from __future__ import annotations
 
-__all__ = [
-    "Capture",
-    "ClassifyCarrier",
-    "CloseCarrier",
-    "InferRoom",
-    "MoveArm",
-    "MoveBase",
-    "OpenCarrier",
-    "ReasonFeatures",
-    "Scan",
-    "SortCarriers",
-    "SortRooms",
-]
+import importlib
+from typing import Any
+
+TYPES = {
+    "MoveBase": "godhs_bt.behaviours.base:MoveBase",
+    "MoveArm": "godhs_bt.behaviours.arm:MoveArm",
+    "OpenCarrier": "godhs_bt.behaviours.carriers:OpenCarrier",
+    "CloseCarrier": "godhs_bt.behaviours.carriers:CloseCarrier",
+    "Scan": "godhs_bt.behaviours.sensors:Scan",
+    "Capture": "godhs_bt.behaviours.sensors:Capture",
+    "InferRoom": "godhs_bt.behaviours.reasoning:InferRoom",
+    "SortRooms": "godhs_bt.behaviours.reasoning:SortRooms",
+    "ClassifyCarrier": "godhs_bt.behaviours.reasoning:ClassifyCarrier",
+    "SortCarriers": "godhs_bt.behaviours.reasoning:SortCarriers",
+    "ReasonFeatures": "godhs_bt.behaviours.reasoning:ReasonFeatures",
+}
+
+__all__ = sorted(TYPES)
+
+
+def __getattr__(name: str) -> Any:
+    target = TYPES.get(name)
+    if target is None:
+        raise AttributeError(f"module 'godhs_bt.behaviours' has no attribute {name!r}")
+    module_name, _, attribute = target.partition(":")
+    value = getattr(importlib.import_module(module_name), attribute)
+    globals()[name] = value
+    return value

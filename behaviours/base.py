@@ -10,8 +10,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from godhs_bt.bt.params import Key, Param
 from godhs_bt.errors import ParameterError
-from godhs_bt.params import Key, Param
 
 from .motion import FollowMotion
 

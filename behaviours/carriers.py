@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import Any, ClassVar, Literal
 
-from godhs_bt.params import Key, Param
+from godhs_bt.bt.params import Key, Param
 
 from .motion import FollowMotion
 

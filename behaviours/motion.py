@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Any, ClassVar
 
-from godhs_bt.behaviour import Behaviour, Status
+from godhs_bt.bt.behaviour import Behaviour, Status
 
 
 class FollowMotion(Behaviour):

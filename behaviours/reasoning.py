@@ -8,8 +8,8 @@ within ``timeout_s`` (wall-clock: a model answers in real time, whatever the
 simulation's clock). Every attempt (prompt, raw reply, errors, corrections,
 latency, tokens) goes to the episode log as an ``llm`` event.
 
-The backend is the ``llm`` service handed down in ``setup`` (the offline
-``prior`` by default in the CLI); ``prompts`` and ``cache`` services are used
+The backend is ``services.llm`` handed down in ``setup`` (the offline ``prior``
+by default in the CLI); ``services.prompts`` and ``services.cache`` are used
 when present.
 """
 
@@ -19,8 +19,9 @@ import concurrent.futures
 import time
 from typing import Any, ClassVar
 
-from godhs_bt.behaviour import Behaviour, Status
-from godhs_bt.params import Key, Param
+from godhs_bt.bt.behaviour import Behaviour, Status
+from godhs_bt.bt.params import Key, Param
+from godhs_bt.reasoning.pipeline import ask
 from godhs_bt.reasoning.query import Query, QueryKind
 
 FEATURES = ["top", "bottom", "sides", "inside"]
@@ -39,17 +40,14 @@ class _Ask(Behaviour):
         raise NotImplementedError
 
     def initialise(self) -> None:
-        backend = self.services.get("llm")
+        backend = self.services.llm
         if backend is None:
             self._future: concurrent.futures.Future[Any] | None = None
             return
-        # Imported here: the pipeline pulls in jsonschema, which the registry (and the CLI) need not load.
-        from godhs_bt.reasoning.pipeline import ask
-
         query = self.query()
         self._started = time.monotonic()
         self._future = _POOL.submit(
-            ask, query, backend, prompts=self.services.get("prompts"), cache=self.services.get("cache")
+            ask, query, backend, prompts=self.services.prompts, cache=self.services.cache
         )
         self._model = f"{getattr(backend, 'name', '?')}:{getattr(backend, 'model', '?')}"
 
@@ -57,7 +55,7 @@ class _Ask(Behaviour):
         future = self._future
         if future is None:
             self.feedback_message = (
-                f"{self.type_id} needs a language model: set up the tree with an 'llm' service"
+                f"{self.type_id} needs a language model: run the tree with one (services.llm)"
             )
             return Status.FAILURE
         if not future.done():

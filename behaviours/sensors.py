@@ -12,8 +12,8 @@ the episode log.
 
 from __future__ import annotations
 
-from godhs_bt.behaviour import Behaviour, Status
-from godhs_bt.params import Key, Param
+from godhs_bt.bt.behaviour import Behaviour, Status
+from godhs_bt.bt.params import Key, Param
 
 
 class Scan(Behaviour):

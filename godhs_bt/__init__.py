@@ -13,27 +13,27 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"
 
 _EXPORTS = {
-    "Behaviour": "godhs_bt.behaviour",
-    "Status": "godhs_bt.behaviour",
-    "Param": "godhs_bt.params",
-    "Key": "godhs_bt.params",
-    "Ref": "godhs_bt.params",
-    "BehaviourType": "godhs_bt.registry",
-    "Registry": "godhs_bt.registry",
-    "default_registry": "godhs_bt.registry",
-    "RankedExpansion": "godhs_bt.ranked_expansion",
-    "Reorder": "godhs_bt.ranked_expansion",
-    "Spec": "godhs_bt.spec",
-    "load_spec": "godhs_bt.spec",
-    "loads_spec": "godhs_bt.spec",
-    "Episode": "godhs_bt.runner",
-    "EpisodeResult": "godhs_bt.runner",
-    "Outcome": "godhs_bt.runner",
-    "EpisodeLog": "godhs_bt.episode_log",
-    "Events": "godhs_bt.events",
+    "Behaviour": "godhs_bt.bt.behaviour",
+    "Status": "godhs_bt.bt.behaviour",
+    "Param": "godhs_bt.bt.params",
+    "Key": "godhs_bt.bt.params",
+    "Ref": "godhs_bt.bt.params",
+    "BehaviourType": "godhs_bt.bt.registry",
+    "Registry": "godhs_bt.bt.registry",
+    "default_registry": "godhs_bt.bt.registry",
+    "RankedExpansion": "godhs_bt.bt.ranked_expansion",
+    "Reorder": "godhs_bt.bt.ranked_expansion",
+    "Spec": "godhs_bt.bt.spec",
+    "load_spec": "godhs_bt.bt.spec",
+    "loads_spec": "godhs_bt.bt.spec",
+    "Episode": "godhs_bt.bt.runner",
+    "EpisodeResult": "godhs_bt.bt.runner",
+    "Outcome": "godhs_bt.bt.runner",
+    "EpisodeLog": "godhs_bt.bt.episode_log",
+    "Events": "godhs_bt.bt.events",
     "World": "godhs_bt.world",
     "create_world": "godhs_bt.world",
-    "FakeWorld": "godhs_bt.fake_world",
+    "FakeWorld": "godhs_bt.testing.fake_world",
     "GodhsError": "godhs_bt.errors",
     "SpecError": "godhs_bt.errors",
     "ParameterError": "godhs_bt.errors",
@@ -55,8 +55,14 @@ def __getattr__(name: str) -> Any:
 
 
 if TYPE_CHECKING:
-    from godhs_bt.behaviour import Behaviour, Status
-    from godhs_bt.episode_log import EpisodeLog
+    from godhs_bt.bt.behaviour import Behaviour, Status
+    from godhs_bt.bt.episode_log import EpisodeLog
+    from godhs_bt.bt.events import Events
+    from godhs_bt.bt.params import Key, Param, Ref
+    from godhs_bt.bt.ranked_expansion import RankedExpansion, Reorder
+    from godhs_bt.bt.registry import BehaviourType, Registry, default_registry
+    from godhs_bt.bt.runner import Episode, EpisodeResult, Outcome
+    from godhs_bt.bt.spec import Spec, load_spec, loads_spec
     from godhs_bt.errors import (
         GodhsError,
         MissingDependencyError,
@@ -65,11 +71,5 @@ if TYPE_CHECKING:
         SpecError,
         WorldError,
     )
-    from godhs_bt.events import Events
-    from godhs_bt.fake_world import FakeWorld
-    from godhs_bt.params import Key, Param, Ref
-    from godhs_bt.ranked_expansion import RankedExpansion, Reorder
-    from godhs_bt.registry import BehaviourType, Registry, default_registry
-    from godhs_bt.runner import Episode, EpisodeResult, Outcome
-    from godhs_bt.spec import Spec, load_spec, loads_spec
+    from godhs_bt.testing.fake_world import FakeWorld
     from godhs_bt.world import World, create_world

@@ -200,15 +200,15 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _load(spec_arg: str) -> Any:
-    from godhs_bt.spec import load_spec, resolve_spec_path
+    from godhs_bt.bt.spec import load_spec, resolve_spec_path
 
     return load_spec(resolve_spec_path(spec_arg))
 
 
 def _parse_sets(items: list[str]) -> dict[str, Any]:
-    from godhs_bt import yaml_lines
+    from godhs_bt.bt import yaml_lines
+    from godhs_bt.bt.params import absolute_key
     from godhs_bt.errors import GodhsError
-    from godhs_bt.params import absolute_key
 
     entries = {}
     for item in items:
@@ -223,10 +223,10 @@ def _parse_sets(items: list[str]) -> dict[str, Any]:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from godhs_bt.episode_log import EpisodeLog
+    from godhs_bt.bt.episode_log import EpisodeLog
+    from godhs_bt.bt.render import tree_text
+    from godhs_bt.bt.runner import Episode
     from godhs_bt.errors import GodhsError
-    from godhs_bt.render import tree_text
-    from godhs_bt.runner import Episode
     from godhs_bt.world import create_world
 
     if args.every < 1 or args.max_ticks < 1:
@@ -305,7 +305,7 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _render(args: argparse.Namespace) -> int:
-    from godhs_bt.render import graphviz_available, tree_text, write_dot
+    from godhs_bt.bt.render import graphviz_available, tree_text, write_dot
 
     spec = _load(args.spec)
     root = spec.build(args.tree)
@@ -319,8 +319,8 @@ def _render(args: argparse.Namespace) -> int:
 
 
 def _nodes(args: argparse.Namespace) -> int:
-    from godhs_bt.registry import default_registry
-    from godhs_bt.spec import NODE_KINDS
+    from godhs_bt.bt.registry import default_registry
+    from godhs_bt.bt.spec import NODE_KINDS
 
     registry = default_registry()
     if args.type_id:
@@ -456,7 +456,7 @@ def _ask(args: argparse.Namespace) -> int:
     query = Query(args.kind, candidates, target=args.target, objects=objects)
     answer = ask(query, services["llm"], prompts=services.get("prompts"), cache=services.get("cache"))
     if args.json:
-        from godhs_bt.episode_log import to_jsonable
+        from godhs_bt.bt.episode_log import to_jsonable
 
         record = {
             "query": query,

@@ -7,7 +7,7 @@ moves. What else a world offers is a set of capabilities
 
 A world type is declared by a :class:`WorldType`: its name in specs
 (``world: {type: darko}``), the class that builds it, the capabilities it
-provides and its settings (:class:`~godhs_bt.params.Param` declarations, like a
+provides and its settings (:class:`~godhs_bt.bt.params.Param` declarations, like a
 behaviour's parameters). The declaration is light to import, so a spec's world
 section is checked at load (unknown setting, wrong type, a scene that does not
 exist, a behaviour needing a capability the world lacks) without loading the
@@ -23,14 +23,17 @@ from __future__ import annotations
 import functools
 import importlib
 import inspect
+import logging
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from importlib import metadata
 from typing import Any, Protocol, runtime_checkable
 
+from godhs_bt.bt.params import Param
 from godhs_bt.capabilities import CAPABILITIES, Clock
 from godhs_bt.errors import SettingError, WorldError
-from godhs_bt.params import Param
+
+log = logging.getLogger(__name__)
 
 ENTRY_POINT_GROUP = "godhs_bt.worlds"
 
@@ -136,24 +139,41 @@ def _setting_error(problem: str, key: str | None, choices: Sequence[Any] | None)
     return SettingError(problem, key, [str(c) for c in choices] if choices is not None else None)
 
 
-def world_types() -> dict[str, WorldType]:
-    """World type names -> their declarations, built-in first, then entry points."""
-    return dict(_world_types())
+def world_type_names() -> list[str]:
+    """The names of every world type, built-in first, then entry points (nothing imported)."""
+    return list(_world_targets())
 
 
 @functools.cache
-def _world_types() -> dict[str, WorldType]:
+def _world_targets() -> dict[str, str]:
     # Scanning installed packages costs milliseconds; every spec with a world asks once per process.
-    types: dict[str, WorldType] = {}
-    for name, target in BUILTIN_WORLDS.items():
-        types[name] = _load_declaration(name, target)
+    targets = dict(BUILTIN_WORLDS)
     for entry_point in metadata.entry_points(group=ENTRY_POINT_GROUP):
-        if entry_point.name not in types:
-            types[entry_point.name] = _load_declaration(entry_point.name, entry_point.value)
+        targets.setdefault(entry_point.name, entry_point.value)
+    return targets
+
+
+def world_type(name: Any) -> WorldType:
+    """The world type called ``name``; WorldError lists the known ones otherwise."""
+    targets = _world_targets()
+    if not isinstance(name, str) or name not in targets:
+        raise WorldError(f"unknown world type {name!r}", choices=targets)
+    return _declaration(name, targets[name])
+
+
+def world_types() -> dict[str, WorldType]:
+    """Every world type that can be loaded, by name; one that cannot is logged and left out."""
+    types = {}
+    for name, target in _world_targets().items():
+        try:
+            types[name] = _declaration(name, target)
+        except WorldError as exc:
+            log.warning("skipping world type %s: %s", name, exc)
     return types
 
 
-def _load_declaration(name: str, target: str) -> WorldType:
+@functools.cache
+def _declaration(name: str, target: str) -> WorldType:
     module_name, _, attribute = target.partition(":")
     try:
         declared = getattr(importlib.import_module(module_name), attribute)
@@ -164,12 +184,14 @@ def _load_declaration(name: str, target: str) -> WorldType:
     return declared
 
 
-def world_type(name: Any) -> WorldType:
-    """The world type called ``name``; WorldError lists the known ones otherwise."""
-    types = world_types()
-    if not isinstance(name, str) or name not in types:
-        raise WorldError(f"unknown world type {name!r}", choices=types)
-    return types[name]
+def world_type_of(world: Any) -> WorldType | None:
+    """The declared type of a world object (by its class), None for a world of no declared type."""
+    cls = type(world)
+    factory = f"{cls.__module__}:{cls.__qualname__}"
+    for kind in world_types().values():
+        if kind.factory == factory:
+            return kind
+    return None
 
 
 def create_world(config: Mapping[str, Any], seed: int = 0) -> World:

@@ -17,9 +17,9 @@ import pytest
 
 from godhs_bt.bench import BENCHMARKS, ticks
 from godhs_bt.bench import cli as cli_bench
+from godhs_bt.bt.runner import reset_blackboard
+from godhs_bt.bt.spec import loads_spec
 from godhs_bt.cli import main as cli_main
-from godhs_bt.runner import reset_blackboard
-from godhs_bt.spec import loads_spec
 
 TINY = ticks.Sizes(loads=1, rounds=2, ticks=3, warmup=2, compare=6)
 

@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 
 from godhs_bt import cli
-from godhs_bt.behaviour import Behaviour, Status
-from godhs_bt.registry import default_registry
+from godhs_bt.bt.behaviour import Behaviour, Status
+from godhs_bt.bt.registry import default_registry
 
 BAD_SPEC = "trees:\n  main:\n    root:\n      sequence:\n        memory: true\n        children: [Sucess]\n"
 

@@ -13,8 +13,8 @@ from godhs_bt.errors import MissingDependencyError
 
 def test_importing_the_framework_pulls_in_no_heavy_library() -> None:
     code = (
-        "import sys, godhs_bt, godhs_bt.cli, godhs_bt.spec, godhs_bt.registry, godhs_bt.runner;"
-        "godhs_bt.spec.load_spec(godhs_bt.spec.bundled_trees()['demo.yaml']);"
+        "import sys, godhs_bt, godhs_bt.cli, godhs_bt.bt.spec, godhs_bt.bt.registry, godhs_bt.bt.runner;"
+        "godhs_bt.bt.spec.load_spec(godhs_bt.bt.spec.bundled_trees()['demo.yaml']);"
         "print(sorted(m for m in ('open3d', 'pybullet', 'pinocchio') if m in sys.modules))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from godhs_bt.spec import loads_spec
+from godhs_bt.bt.spec import loads_spec
 
 from .conftest import REPO
 

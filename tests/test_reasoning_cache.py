@@ -7,7 +7,7 @@ import sqlite3
 from pathlib import Path
 from typing import Any
 
-from godhs_bt.reasoning.cache import DisabledCache, ResponseCache, cache_key
+from godhs_bt.reasoning.cache import ResponseCache, cache_key
 
 MESSAGES = (
     {"role": "system", "content": "Answer in JSON."},
@@ -19,7 +19,7 @@ WRITES = 150
 
 def test_round_trip(tmp_path: Path) -> None:
     with ResponseCache(tmp_path / "cache.sqlite") as cache:
-        key = cache.key("ollama", "qwen2.5:7b", MESSAGES, SCHEMA)
+        key = cache_key("ollama", "qwen2.5:7b", MESSAGES, SCHEMA)
         assert cache.get(key) is None
         cache.put(key, '{"answer": ["kitchen"]}')
         assert cache.get(key) == '{"answer": ["kitchen"]}'
@@ -48,14 +48,6 @@ def test_persists_across_instances(tmp_path: Path) -> None:
         assert cache.get(key) == "stored"
     with sqlite3.connect(path) as conn:
         assert conn.execute("PRAGMA journal_mode").fetchone()[0] == "wal"
-
-
-def test_disabled_cache_never_hits() -> None:
-    cache = DisabledCache()
-    key = cache.key("ollama", "m", MESSAGES, SCHEMA)
-    cache.put(key, "x")
-    assert cache.get(key) is None
-    assert key == cache_key("ollama", "m", MESSAGES, SCHEMA)
 
 
 def _writer(path: str, worker: int, start: Any, errors: Any) -> None:

@@ -8,11 +8,11 @@ from typing import Any
 
 import pytest
 
+from godhs_bt.reasoning.cache import cache_key
 from godhs_bt.reasoning.pipeline import (
     CorrectionError,
     ReplyError,
     ask,
-    cache_key,
     clean_label,
     clean_labels,
     clean_query,

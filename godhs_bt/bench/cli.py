@@ -27,7 +27,7 @@ from typing import Any
 from godhs_bt.bench.report import markdown_table, write_results
 
 HEAVY_MODULES = ("open3d", "pybullet", "pinocchio")
-LIGHT_IMPORTS = ("godhs_bt", "godhs_bt.cli", "godhs_bt.spec", "godhs_bt.registry")
+LIGHT_IMPORTS = ("godhs_bt", "godhs_bt.cli", "godhs_bt.bt.spec", "godhs_bt.bt.registry")
 FULL_RUNS, QUICK_RUNS = 20, 8
 
 

@@ -6,7 +6,7 @@ their ranking with the one they last saw. This benchmark puts a number on that
 overhead so that it stays small (target: ratio <= 1.2).
 
 One description of a 200-node tree is turned into both a YAML spec (loaded with
-:func:`godhs_bt.spec.loads_spec`) and a py_trees tree built by hand with the
+:func:`godhs_bt.bt.spec.loads_spec`) and a py_trees tree built by hand with the
 closest py_trees classes: ``CheckBlackboardVariableValue`` for CheckBlackboard,
 ``SetBlackboardVariable`` for SetBlackboard (a ``{key}`` value becomes a
 callable reading the blackboard, the py_trees idiom for a value known at tick
@@ -21,7 +21,7 @@ median of the rounds' own ratios is reported too, as the figure least moved by
 a busy machine.
 
 Two more figures put the runner in context: the spec's tree ticked by
-:meth:`godhs_bt.runner.Episode.step` (which also records every status change
+:meth:`godhs_bt.bt.runner.Episode.step` (which also records every status change
 as an event), and the py_trees tree ticked by py_trees' own
 ``BehaviourTree.tick``, the tree manager the runner uses.
 """
@@ -42,9 +42,9 @@ import py_trees
 import yaml
 
 from godhs_bt.bench.report import markdown_table, write_results
-from godhs_bt.ranked_expansion import RankedExpansion
-from godhs_bt.runner import Episode, reset_blackboard
-from godhs_bt.spec import dispose, loads_spec
+from godhs_bt.bt.ranked_expansion import RankedExpansion
+from godhs_bt.bt.runner import Episode, reset_blackboard
+from godhs_bt.bt.spec import dispose, loads_spec
 
 Status = py_trees.common.Status
 

@@ -49,8 +49,6 @@ class ResponseCache:
         path: the sqlite file; it and its parent directories are created if missing.
     """
 
-    key = staticmethod(cache_key)
-
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -118,19 +116,3 @@ class ResponseCache:
         tb: TracebackType | None,
     ) -> None:
         self.close()
-
-
-class DisabledCache:
-    """The cache for ``--no-cache``: it stores nothing, so every request reaches the backend."""
-
-    key = staticmethod(cache_key)
-
-    def get(self, key: str) -> None:
-        """Always a miss."""
-        return None
-
-    def put(self, key: str, text: str) -> None:
-        """Forget the reply."""
-
-    def close(self) -> None:
-        """Nothing to close."""

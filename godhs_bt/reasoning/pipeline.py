@@ -16,7 +16,6 @@ the text) -> :func:`validate` (jsonschema against :func:`~godhs_bt.reasoning.sch
 from __future__ import annotations
 
 import difflib
-import hashlib
 import json
 import logging
 import re
@@ -27,6 +26,7 @@ from typing import Any, Protocol
 
 import jsonschema
 
+from godhs_bt.reasoning.cache import cache_key
 from godhs_bt.reasoning.prompts import PromptTemplate, load_prompts
 from godhs_bt.reasoning.query import ANSWER_FORM, Backend, BackendError, Query, QueryKind, Reply, Request
 from godhs_bt.reasoning.schema import answer_schema
@@ -376,15 +376,6 @@ class Cache(Protocol):
     def get(self, key: str) -> str | None: ...
 
     def put(self, key: str, text: str) -> None: ...
-
-
-def cache_key(
-    backend_name: str, model: str, messages: Sequence[Mapping[str, str]], schema: Mapping[str, Any]
-) -> str:
-    """A stable key of one request: SHA-256 over backend, model, messages and schema as canonical JSON."""
-    document = {"backend": backend_name, "model": model, "messages": list(messages), "schema": schema}
-    canonical = json.dumps(document, sort_keys=True, separators=(",", ":"), ensure_ascii=False, default=dict)
-    return hashlib.sha256(canonical.encode("utf-8")).hexdigest()
 
 
 @dataclass

@@ -12,9 +12,10 @@ from typing import Any
 
 import py_trees
 
-from godhs_bt.behaviour import Behaviour, Status
-from godhs_bt.params import Key, Param, bind
-from godhs_bt.registry import BehaviourType
+from godhs_bt.bt.behaviour import Behaviour, Status
+from godhs_bt.bt.params import Key, Param, bind
+from godhs_bt.bt.registry import BehaviourType
+from godhs_bt.capabilities import Clock
 
 _STATUS_NAMES = ("success", "failure", "running")
 
@@ -124,12 +125,13 @@ class Wait(Behaviour):
 
     type_id = "Wait"
     params = (Param("seconds", float, "simulated time to wait [s]", minimum=0.0),)
+    requires = (Clock,)
 
     def initialise(self) -> None:
-        self._start_s = self.require_world("advance").sim_time_s
+        self._start_s = self.capability(Clock).sim_time_s
 
     def update(self) -> Status:
-        elapsed = self.world.sim_time_s - self._start_s
+        elapsed = self.capability(Clock).sim_time_s - self._start_s
         if elapsed >= self.p.seconds:
             return Status.SUCCESS
         self.feedback_message = f"{self.p.seconds - elapsed:.1f} s to go"
@@ -146,3 +148,20 @@ class Log(Behaviour):
         self.events.emit("message", node=self.name, message=self.p.message)
         self.feedback_message = self.p.message
         return Status.SUCCESS
+
+
+TYPES = {
+    name: f"{__name__}:{name}"
+    for name in (
+        "Success",
+        "Failure",
+        "Running",
+        "TickCounter",
+        "SuccessEveryN",
+        "Periodic",
+        "SetBlackboard",
+        "CheckBlackboard",
+        "Wait",
+        "Log",
+    )
+}

@@ -9,10 +9,11 @@ from pathlib import Path
 import py_trees
 import pytest
 
+from godhs_bt.bt.decorators import Guard
+from godhs_bt.bt.params import Ref
+from godhs_bt.bt.ranked_expansion import RankedExpansion
+from godhs_bt.bt.spec import bundled_trees, load_spec, loads_spec, resolve_spec_path
 from godhs_bt.errors import SpecError
-from godhs_bt.params import Ref
-from godhs_bt.ranked_expansion import RankedExpansion
-from godhs_bt.spec import Guard, bundled_trees, load_spec, loads_spec, resolve_spec_path
 
 
 def load(text: str, label: str = "t.yaml"):

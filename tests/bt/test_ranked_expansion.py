@@ -13,9 +13,9 @@ from typing import Any
 import py_trees
 import pytest
 
-from godhs_bt.fake_world import FakeWorld, Place
-from godhs_bt.ranked_expansion import RankedExpansion, Reorder, element_id
+from godhs_bt.bt.ranked_expansion import RankedExpansion, Reorder, element_id
 from godhs_bt.testing import Harness, HarnessResult
+from godhs_bt.testing.fake_world import FakeWorld, Place
 
 Status = py_trees.common.Status
 Blackboard = py_trees.blackboard.Blackboard

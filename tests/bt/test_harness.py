@@ -80,7 +80,7 @@ class AskOnce(Behaviour):
     keys = (Key("answer", "write", "the reply", default="{answer}"),)
 
     def update(self) -> Status:
-        reply = self.services["llm"].complete(_request(f"plan with {self.services['planner']}"))
+        reply = self.services.llm.complete(_request(f"plan with {self.services.extra['planner']}"))
         self.write("answer", reply.text)
         return Status.SUCCESS
 

@@ -1,11 +1,14 @@
-"""A timeout on the world's simulated clock.
+"""Decorators godhs-bt adds to py_trees' own: a timeout on the world's clock, a node-guard.
 
-py_trees' Timeout counts wall-clock seconds, which is right on a real robot and
+SimTimeout: py_trees' Timeout counts wall-clock seconds, which is right on a real robot and
 wrong in a simulation that runs many times faster (or slower) than real time:
 "give up on this door after 20 s" must mean 20 simulated seconds. This
 decorator keeps py_trees' semantics (the child is stopped and the decorator
 fails once the time is up while the child still runs) but reads
 ``World.sim_time_s``, handed to it in ``setup(world=...)``.
+
+Guard: py_trees' eternal guard takes a function as its condition; a spec writes a
+node, which the guard ticks before every tick of its child.
 """
 
 from __future__ import annotations
@@ -57,3 +60,25 @@ class SimTimeout(py_trees.decorators.Timeout):
         else:
             self.feedback_message = "child finished before the timeout"
         return self.decorated.status
+
+
+class Guard(py_trees.decorators.EternalGuard):
+    """py_trees' eternal guard whose condition is a node ticked before every tick of the child.
+
+    The child runs while the condition's status is not FAILURE; when it fails, the
+    child is stopped and the guard fails.
+    """
+
+    def __init__(
+        self, name: str, child: py_trees.behaviour.Behaviour, condition: py_trees.behaviour.Behaviour
+    ):
+        self.condition_node = condition
+        super().__init__(name=name, child=child, condition=self._check)
+
+    def _check(self) -> py_trees.common.Status:
+        self.condition_node.tick_once()
+        return self.condition_node.status
+
+    def setup(self, **kwargs: Any) -> None:
+        for node in self.condition_node.iterate():
+            node.setup(**kwargs)

@@ -3,8 +3,8 @@
 A behaviour type is a py_trees behaviour that declares, as class attributes,
 
 * ``type_id``: the ID that tree specs use (``GoToPlace``);
-* ``params``: the :class:`~godhs_bt.params.Param` values it takes;
-* ``keys``: the :class:`~godhs_bt.params.Key` blackboard entries it reads or writes.
+* ``params``: the :class:`~godhs_bt.bt.params.Param` values it takes;
+* ``keys``: the :class:`~godhs_bt.bt.params.Key` blackboard entries it reads or writes.
 
 The spec loader checks every node against these declarations before anything
 runs. Parameters given as ``{key}`` references are resolved from the blackboard
@@ -12,9 +12,11 @@ each time the node ticks, just before py_trees calls ``initialise``/``update``,
 and are then available as ``self.p.<name>`` like the literal ones; a missing or
 ill-typed value fails the node with a message instead of raising mid-episode.
 
-What a behaviour needs from outside the tree (the world, the reasoner) arrives
-through ``setup(**kwargs)``, the py_trees idiom: the runner and the test harness
-call ``setup(world=..., events=..., ...)`` on every node.
+What a behaviour needs from outside the tree arrives through ``setup(**kwargs)``,
+the py_trees idiom: the runner calls ``setup(world=..., events=..., services=...)``
+on every node. A behaviour declares the capabilities of the world it uses
+(``requires = (Base,)``, see :mod:`godhs_bt.capabilities`), which loading a spec
+checks against the world, and reaches them with :meth:`Behaviour.capability`.
 """
 
 from __future__ import annotations
@@ -25,9 +27,10 @@ from typing import Any, ClassVar, TypeVar
 
 import py_trees
 
+from godhs_bt.bt.events import Events
+from godhs_bt.bt.params import Key, Param, Ref, bind, walk_path
 from godhs_bt.errors import GodhsError, ParameterError, WorldError
-from godhs_bt.events import Events
-from godhs_bt.params import Key, Param, Ref, bind, walk_path
+from godhs_bt.services import Services
 
 Status = py_trees.common.Status
 
@@ -55,7 +58,7 @@ class Behaviour(py_trees.behaviour.Behaviour):
         self._logged_keys = {k.name for k in self.keys if k.log}
         self.world: Any = None
         self.events = Events()
-        self.services: dict[str, Any] = {}
+        self.services = Services()
         if self._refs or self._key_names:
             self.bb = self.attach_blackboard_client(name=self.name)
             for ref in self._refs.values():
@@ -70,12 +73,14 @@ class Behaviour(py_trees.behaviour.Behaviour):
     # -- py_trees life cycle -------------------------------------------------------------------
 
     def setup(self, **kwargs: Any) -> None:
-        """Take the world, the event stream and other services handed down the tree."""
+        """Take the world, the event stream and the services handed down the tree."""
         self.world = kwargs.get("world", self.world)
         events = kwargs.get("events")
         if events is not None:
             self.events = events
-        self.services = kwargs
+        services = kwargs.get("services")
+        if services is not None:
+            self.services = services
 
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
         """Resolve ``{key}`` parameters, then tick as py_trees does.
@@ -114,20 +119,6 @@ class Behaviour(py_trees.behaviour.Behaviour):
     def key_name(self, key: str) -> str:
         """The absolute blackboard key that the declared key ``key`` is mapped to."""
         return self._key_names[key]
-
-    def require_world(self, *methods: str) -> Any:
-        """The world, checked to offer ``methods``; raises WorldError naming what is missing."""
-        if self.world is None:
-            raise WorldError(
-                f"{self.name} ({self.type_id}) needs a world, and this tree was set up without one"
-            )
-        missing = [m for m in methods if not callable(getattr(self.world, m, None))]
-        if missing:
-            raise WorldError(
-                f"{self.name} ({self.type_id}) needs a world with {', '.join(missing)}; "
-                f"{type(self.world).__name__} has none"
-            )
-        return self.world
 
     def capability(self, capability: type[C]) -> C:
         """The world as ``capability`` (one of :data:`requires`); WorldError says when it lacks it.

@@ -9,10 +9,10 @@ from pathlib import Path
 
 import pytest
 
-from godhs_bt.behaviour import Behaviour, Status
+from godhs_bt.bt.behaviour import Behaviour, Status
+from godhs_bt.bt.params import Key, Param
+from godhs_bt.bt.registry import BehaviourType, Registry, default_registry
 from godhs_bt.errors import RegistryError
-from godhs_bt.params import Key, Param
-from godhs_bt.registry import BehaviourType, Registry, default_registry
 
 
 class Ping(Behaviour):

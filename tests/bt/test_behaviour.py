@@ -5,10 +5,11 @@ from __future__ import annotations
 import py_trees
 import pytest
 
-from godhs_bt.behaviour import Behaviour, Status
+from godhs_bt.bt.behaviour import Behaviour, Status
+from godhs_bt.bt.events import Events, Recorder
+from godhs_bt.bt.params import Key, Param
+from godhs_bt.capabilities import Base
 from godhs_bt.errors import ParameterError, WorldError
-from godhs_bt.events import Events, Recorder
-from godhs_bt.params import Key, Param
 
 
 class Echo(Behaviour):
@@ -24,12 +25,13 @@ class Echo(Behaviour):
 
 
 class NeedsWorld(Behaviour):
-    """Asks the world for `teleport`."""
+    """Asks the world for its base."""
 
     type_id = "NeedsWorld"
+    requires = (Base,)
 
     def update(self) -> Status:
-        self.require_world("teleport")
+        self.capability(Base).stop_base()
         return Status.SUCCESS
 
 
@@ -89,13 +91,10 @@ def test_world_errors_fail_the_node_with_the_missing_capability() -> None:
 
     node.setup(world=Flat())
     node.tick_once()
-    assert (
-        node.status == Status.FAILURE
-        and "teleport" in node.feedback_message
-        and "Flat" in node.feedback_message
-    )
+    assert node.status == Status.FAILURE
+    assert node.feedback_message == "NeedsWorld (NeedsWorld) needs a world with Base; Flat has none"
 
 
-def test_require_world_raises_world_error() -> None:
+def test_capability_raises_world_error() -> None:
     with pytest.raises(WorldError):
-        NeedsWorld().require_world("x")
+        NeedsWorld().capability(Base)

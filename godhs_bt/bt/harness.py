@@ -14,66 +14,30 @@ model, then assert on the status of every tick and on every blackboard write::
 
 The node is built through the same spec loader as a tree file, so its
 parameters are checked exactly as they would be in a spec, and it is ticked by
-the same :class:`~godhs_bt.runner.Episode` as a real run: the world advances
+the same :class:`~godhs_bt.bt.runner.Episode` as a real run: the world advances
 one tick period between ticks.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import py_trees
 import yaml
 
-from godhs_bt.events import Recorder
-from godhs_bt.fake_world import FakeWorld, Place
-from godhs_bt.params import absolute_key
-from godhs_bt.reasoning.query import Reply, Request
-from godhs_bt.registry import Registry
-from godhs_bt.runner import Episode
-from godhs_bt.spec import loads_spec
+from godhs_bt.bt.events import Recorder
+from godhs_bt.bt.params import absolute_key
+from godhs_bt.bt.registry import Registry, default_registry
+from godhs_bt.bt.spec import loads_spec
+from godhs_bt.session import Session
+from godhs_bt.world import provided_by, world_type_of
 
-__all__ = ["FakeWorld", "Harness", "HarnessResult", "Place", "ScriptedLLM"]
+__all__ = ["Harness", "HarnessResult"]
 
 # Activity types of py_trees' stream that set a value (the first write of a key is INITIALISED).
 _WRITES = (py_trees.blackboard.ActivityType.WRITE.value, py_trees.blackboard.ActivityType.INITIALISED.value)
-
-
-class ScriptedLLM:
-    """A language model that answers from a list of replies, in order, and records each request.
-
-    Implements the reasoning layer's :class:`~godhs_bt.reasoning.query.Backend` protocol and is
-    handed to behaviours as the ``llm`` service. A scripted item that is an exception (such as
-    :class:`~godhs_bt.reasoning.query.BackendError`) is raised instead of answered, to test how
-    failures are handled. When the replies run out it raises AssertionError, so a test notices
-    a behaviour asking more often than expected.
-
-    Args:
-        replies: the raw reply texts (or exceptions to raise), in the order they are given.
-        model: the model name reported in each reply.
-    """
-
-    name = "scripted"
-
-    def __init__(self, replies: Iterable[str | BaseException], model: str = "scripted") -> None:
-        self.model = model
-        self.replies = list(replies)
-        self.requests: list[Request] = []
-
-    def complete(self, request: Request) -> Reply:
-        """The next scripted reply to ``request`` (or the next scripted exception, raised)."""
-        self.requests.append(request)
-        if len(self.requests) > len(self.replies):
-            raise AssertionError(
-                f"ScriptedLLM ran out of replies: request {len(self.requests)} but only "
-                f"{len(self.replies)} scripted"
-            )
-        item = self.replies[len(self.requests) - 1]
-        if isinstance(item, BaseException):
-            raise item
-        return Reply(text=item, model=self.model)
 
 
 @dataclass
@@ -124,14 +88,14 @@ class Harness:
         services: Mapping[str, Any] | None = None,
     ) -> None:
         self.root = root
-        self.world = world if world is not None else FakeWorld()
-        self.llm = llm
         self.recorder = Recorder()
         entries = {absolute_key(k): v for k, v in (blackboard or {}).items()}
-        all_services = dict(services or {})
-        if llm is not None:
-            all_services["llm"] = llm
-        self.episode = Episode(root, self.world, entries, all_services)
+        self.session = Session(
+            root=root, world=_world_or_fake(world), blackboard=entries, llm=llm, services=services
+        )
+        self.world = self.session.world
+        self.llm = llm
+        self.episode = self.session.episode
         self.episode.events.listen(self.recorder)
         self.result = HarnessResult(events=self.recorder.events)
 
@@ -162,9 +126,13 @@ class Harness:
 
         The spec's ``blackboard`` section is used unless ``blackboard`` is given.
         """
+        world = kwargs["world"] = _world_or_fake(kwargs.get("world"))
+        # The world's own behaviours (the fake world's GoToPlace, ...) are known to its specs.
+        kind = world_type_of(world)
+        registry = (registry or default_registry()).with_modules(kind.behaviours if kind else ())
         spec = loads_spec(text, label="<harness>", registry=registry)
         kwargs.setdefault("blackboard", spec.blackboard)
-        return cls(spec.build(tree), **kwargs)
+        return cls(spec.build(tree, provides=provided_by(world)), **kwargs)
 
     def tick(self, count: int = 1) -> HarnessResult:
         """Tick ``count`` times (the world advances after each tick), whatever the status."""
@@ -178,6 +146,10 @@ class Harness:
             if self._tick_once() != py_trees.common.Status.RUNNING:
                 break
         return self.result
+
+    def close(self) -> None:
+        """Stop the node if it still runs and close the world (the session's parts)."""
+        self.session.close()
 
     def get(self, key: str, default: Any = None) -> Any:
         """A blackboard entry (relative keys are taken from the root namespace)."""
@@ -202,3 +174,12 @@ class Harness:
         self.result.writes.extend(writes)
         self.result.writes_per_tick.append(writes)
         return status
+
+
+def _world_or_fake(world: Any) -> Any:
+    if world is not None:
+        return world
+    # Imported here: the fake world is a test double of godhs_bt.testing, which re-exports this module.
+    from godhs_bt.testing.fake_world import FakeWorld
+
+    return FakeWorld()

@@ -8,7 +8,7 @@ root succeeds (outcome ``found``), fails (``exhausted``), a budget runs out
 raises (``error``); it advances the world only between ticks, never after the
 last one, and stops a tree still running at the end, so that its behaviours
 clean up in ``terminate``. Status changes, reorders, logged writes and errors
-go to the episode's :class:`~godhs_bt.events.Events`, to which the JSON-lines
+go to the episode's :class:`~godhs_bt.bt.events.Events`, to which the JSON-lines
 log and the live status view listen.
 
 Behaviours must not block a tick: the wall-clock budget is checked between
@@ -26,8 +26,9 @@ from typing import Any
 
 import py_trees
 
+from godhs_bt.bt.events import Events
 from godhs_bt.errors import GodhsError
-from godhs_bt.events import Events
+from godhs_bt.services import Services
 from godhs_bt.world import World
 
 Status = py_trees.common.Status
@@ -84,7 +85,8 @@ class Episode:
         world: the world advanced between ticks, or None for a tree that needs none.
         blackboard: initial blackboard entries (absolute key -> value); the blackboard is
             cleared first, since py_trees keeps one per process.
-        services: further objects handed to every node's ``setup`` (e.g. ``llm``).
+        services: what the nodes get besides the world (the language model, ...), handed to
+            every node's ``setup`` as ``services``.
         events: the event stream; a new one by default. Add listeners before :meth:`setup`.
     """
 
@@ -93,7 +95,7 @@ class Episode:
         root: py_trees.behaviour.Behaviour,
         world: World | None = None,
         blackboard: Mapping[str, Any] | None = None,
-        services: Mapping[str, Any] | None = None,
+        services: Services | None = None,
         events: Events | None = None,
     ) -> None:
         self.root = root
@@ -102,7 +104,7 @@ class Episode:
         self.tree = py_trees.trees.BehaviourTree(root)
         self.ticks = 0
         self._initial = dict(blackboard or {})
-        self._services = dict(services or {})
+        self.services = services or Services()
         # Each node's status after the last tick, with the parent path and name its path was built from.
         self._statuses: dict[py_trees.behaviour.Behaviour, tuple[Status, str | None, str, str]] = {}
         self._is_setup = False
@@ -115,7 +117,7 @@ class Episode:
     def setup(self) -> None:
         """Reset the blackboard and hand the world, events and services to every node."""
         reset_blackboard(self._initial)
-        self.tree.setup(world=self.world, events=self.events, **self._services)
+        self.tree.setup(world=self.world, events=self.events, services=self.services)
         self._is_setup = True
 
     def step(self, advance: bool = True) -> Status:
@@ -141,6 +143,15 @@ class Episode:
     def _keep_reorder(self, event: dict[str, Any]) -> None:
         if event["event"] == "reorder":
             self._reorders.append({k: v for k, v in event.items() if k not in ("event", "sim_time_s")})
+
+    def stop(self) -> None:
+        """Stop the tree if it is still running, so that its behaviours clean up (motions stop).
+
+        An exception while stopping is sent as an ``error`` event and raised.
+        """
+        stopped = self._stop_running()
+        if stopped is not None:
+            raise stopped[0]
 
     def _stop_running(self) -> tuple[Exception, str] | None:
         """Stop a tree left RUNNING (a budget or an error), so that its behaviours clean up.

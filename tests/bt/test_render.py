@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from godhs_bt.render import tree_text, write_dot
-from godhs_bt.runner import Episode
-from godhs_bt.spec import loads_spec
+from godhs_bt.bt.render import tree_text, write_dot
+from godhs_bt.bt.runner import Episode
+from godhs_bt.bt.spec import loads_spec
 
 SPEC = """
 trees:

@@ -7,8 +7,8 @@ from typing import Any
 import pytest
 
 from godhs_bt.errors import WorldError
-from godhs_bt.fake_world import FakeWorld, Place
 from godhs_bt.testing import Harness
+from godhs_bt.testing.fake_world import FakeWorld, Place
 from godhs_bt.world import World, create_world
 
 PLACES = {

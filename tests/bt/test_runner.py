@@ -8,13 +8,14 @@ from typing import ClassVar
 import py_trees
 import pytest
 
-from godhs_bt.behaviour import Behaviour, Status
+from godhs_bt.bt.behaviour import Behaviour, Status
+from godhs_bt.bt.events import Recorder
+from godhs_bt.bt.registry import Registry, default_registry
+from godhs_bt.bt.runner import Episode, EpisodeResult, Outcome, reset_blackboard
+from godhs_bt.bt.spec import loads_spec
 from godhs_bt.errors import WorldError
-from godhs_bt.events import Recorder
-from godhs_bt.fake_world import FakeWorld, Place
-from godhs_bt.registry import Registry, default_registry
-from godhs_bt.runner import Episode, EpisodeResult, Outcome, reset_blackboard
-from godhs_bt.spec import loads_spec
+from godhs_bt.services import Services
+from godhs_bt.testing.fake_world import FakeWorld, Place
 
 
 class Boom(Behaviour):
@@ -426,10 +427,11 @@ def test_services_reach_every_behaviour() -> None:
         type_id = "Probe"
 
         def update(self) -> Status:
-            return Status.SUCCESS if self.services.get("llm") == "the model" else Status.FAILURE
+            return Status.SUCCESS if self.services.llm == "the model" else Status.FAILURE
 
     ep, _ = episode(
-        py_trees.composites.Sequence("Seq", memory=True, children=[Probe()]), services={"llm": "the model"}
+        py_trees.composites.Sequence("Seq", memory=True, children=[Probe()]),
+        services=Services(llm="the model"),
     )
     assert ep.run(max_ticks=5).outcome is Outcome.FOUND
 

@@ -25,9 +25,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from godhs_bt.behaviour import Behaviour, Status
+from godhs_bt.bt.behaviour import Behaviour, Status
+from godhs_bt.bt.params import Key, Param
+from godhs_bt.capabilities import Clock
 from godhs_bt.errors import WorldError
-from godhs_bt.params import Key, Param
+from godhs_bt.world import WorldType
 
 
 @dataclass
@@ -38,10 +40,6 @@ class Place:
     xy: tuple[float, float]
     items: list[str] = field(default_factory=list)
     objects: list[str] = field(default_factory=list)
-
-
-_SETTINGS = ("tick_period_s", "speed_mps", "start", "places")
-_PLACE_SETTINGS = ("xy", "items", "objects")
 
 
 class FakeWorld:
@@ -61,11 +59,10 @@ class FakeWorld:
         speed_mps: float = 1.0,
         tick_period_s: float = 0.1,
     ) -> None:
-        if not (_positive(tick_period_s) and _positive(speed_mps)):
-            raise WorldError(
-                f"tick_period_s and speed_mps must be finite numbers more than 0, "
-                f"got {tick_period_s!r} and {speed_mps!r}"
-            )
+        for name, value in (("tick_period_s", tick_period_s), ("speed_mps", speed_mps)):
+            problem = _positive(value)
+            if problem:
+                raise WorldError(f"fake world: '{name}' {problem}")
         self.places = dict(places or {})
         self.speed_mps = speed_mps
         self._tick_period_s = tick_period_s
@@ -80,28 +77,11 @@ class FakeWorld:
         self.goal: str | None = None
 
     @classmethod
-    def from_config(cls, config: Mapping[str, Any], seed: int = 0) -> FakeWorld:
-        """Build from a spec's ``world`` settings; WorldError names any bad setting."""
+    def from_config(cls, settings: Mapping[str, Any], seed: int = 0) -> FakeWorld:
+        """Build from a spec's checked ``world`` settings (see :data:`WORLD`)."""
         del seed  # nothing in this world is random
-        for key in config:
-            if key not in _SETTINGS:
-                raise WorldError(f"fake world has no setting {key!r}", choices=_SETTINGS)
-        places: dict[str, Place] = {}
-        raw_places = config.get("places", {})
-        if not isinstance(raw_places, Mapping):
-            raise WorldError("fake world: 'places' must be a mapping of place names to {xy, items, objects}")
-        for name, raw in raw_places.items():
-            places[str(name)] = _place(str(name), raw)
-        numbers = {}
-        for key, default in (("tick_period_s", 0.1), ("speed_mps", 1.0)):
-            value = config.get(key, default)
-            if not _positive(value):
-                raise WorldError(f"fake world: '{key}' must be a finite number more than 0, got {value!r}")
-            numbers[key] = float(value)
-        start = config.get("start")
-        if start is not None and not isinstance(start, str):
-            raise WorldError(f"fake world: 'start' must be a place name, got {start!r}", choices=places)
-        return cls(places, start, numbers["speed_mps"], numbers["tick_period_s"])
+        places = {str(name): _place(str(name), raw) for name, raw in settings["places"].items()}
+        return cls(places, settings["start"], float(settings["speed_mps"]), float(settings["tick_period_s"]))
 
     # -- World protocol ------------------------------------------------------------------------
 
@@ -169,6 +149,9 @@ class FakeWorld:
         return list(self.place(name).items)
 
 
+_PLACE_SETTINGS = ("xy", "items", "objects")
+
+
 def _finite(value: Any) -> bool:
     """A real number, not true/false, NaN or infinite (NaN passes every comparison)."""
     if not isinstance(value, (int, float)) or isinstance(value, bool):
@@ -179,8 +162,19 @@ def _finite(value: Any) -> bool:
         return False
 
 
-def _positive(value: Any) -> bool:
-    return _finite(value) and value > 0
+def _positive(value: Any) -> str | None:
+    if _finite(value) and value > 0:
+        return None
+    return f"must be a finite number more than 0, got {value!r}"
+
+
+def _places_problem(value: Any) -> str | None:
+    try:
+        for name, raw in value.items():
+            _place(str(name), raw)
+    except WorldError as exc:
+        return f"is not valid: {exc}"
+    return None
 
 
 def _place(name: str, raw: Any) -> Place:
@@ -201,12 +195,47 @@ def _place(name: str, raw: Any) -> Place:
     return Place(name, (float(xy[0]), float(xy[1])), lists["items"], lists["objects"])
 
 
+WORLD = WorldType(
+    name="fake",
+    factory="godhs_bt.testing.fake_world:FakeWorld",
+    provides=(Clock,),
+    settings=(
+        Param(
+            "places",
+            dict,
+            "place name -> {xy: [x, y], items: [...], objects: [...]}",
+            default={},
+            check=_places_problem,
+        ),
+        Param("start", str, "the place the robot starts at (the first place by default)", default=None),
+        Param("speed_mps", float, "walking speed [m/s]", default=1.0, check=_positive),
+        Param("tick_period_s", float, "simulated time per tick [s]", default=0.1, check=_positive),
+    ),
+    doc="named places with hidden items and a point robot walking between them (tests, the demo)",
+    behaviours=("godhs_bt.testing.fake_world",),
+)
+
+
 # ---------------------------------------------------------------------------------------------
 # Behaviours that act in the fake world
 # ---------------------------------------------------------------------------------------------
 
 
-class GoToPlace(Behaviour):
+class _InFakeWorld(Behaviour):
+    """Base of the fake world's behaviours, which ask it what no capability offers (not registered)."""
+
+    @property
+    def fake(self) -> FakeWorld:
+        """The world, which must be a FakeWorld; WorldError otherwise."""
+        if not isinstance(self.world, FakeWorld):
+            raise WorldError(
+                f"{self.name} ({self.type_id}) acts in the fake world (world type fake), "
+                f"not in {type(self.world).__name__ if self.world is not None else 'no world'}"
+            )
+        return self.world
+
+
+class GoToPlace(_InFakeWorld):
     """Walk to a place of the fake world: RUNNING on the way, SUCCESS on arrival."""
 
     type_id = "GoToPlace"
@@ -214,10 +243,10 @@ class GoToPlace(Behaviour):
     keys = (Key("arrived", "write", "the place the robot reached", default="{robot_place}", log=True),)
 
     def initialise(self) -> None:
-        self.require_world("go_to").go_to(self.p.place)
+        self.fake.go_to(self.p.place)
 
     def update(self) -> Status:
-        world = self.world
+        world = self.fake
         if world.at == self.p.place:
             self.write("arrived", self.p.place)
             self.feedback_message = f"at {self.p.place}"
@@ -228,7 +257,7 @@ class GoToPlace(Behaviour):
         return Status.RUNNING
 
 
-class SearchPlace(Behaviour):
+class SearchPlace(_InFakeWorld):
     """Search the place the robot is at for a target: RUNNING for `duration_s`, then SUCCESS if found."""
 
     type_id = "SearchPlace"
@@ -240,10 +269,10 @@ class SearchPlace(Behaviour):
     keys = (Key("found", "write", "where the target was found: {item, place}", default="{found}", log=True),)
 
     def initialise(self) -> None:
-        self._start_s = self.require_world("items_at").sim_time_s
+        self._start_s = self.fake.sim_time_s
 
     def update(self) -> Status:
-        world = self.world
+        world = self.fake
         if world.at != self.p.place:
             self.feedback_message = f"the robot is not at {self.p.place}"
             return Status.FAILURE
@@ -259,14 +288,14 @@ class SearchPlace(Behaviour):
         return Status.FAILURE
 
 
-class ObservePlace(Behaviour):
+class ObservePlace(_InFakeWorld):
     """Write the objects visible at the robot's place to a list on the blackboard, then SUCCESS."""
 
     type_id = "ObservePlace"
     keys = (Key("seen", "write", "labels of the objects seen here", default="{seen}", log=True),)
 
     def update(self) -> Status:
-        seen = self.require_world("visible_objects").visible_objects()
+        seen = self.fake.visible_objects()
         self.write("seen", seen)
         self.feedback_message = "saw " + (", ".join(seen) if seen else "nothing")
         return Status.SUCCESS

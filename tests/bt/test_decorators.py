@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
+from godhs_bt.bt.decorators import SimTimeout
+from godhs_bt.bt.spec import loads_spec
 from godhs_bt.errors import WorldError
-from godhs_bt.sim_timeout import SimTimeout
-from godhs_bt.spec import loads_spec
 from godhs_bt.testing import FakeWorld, Harness
 
 SPEC = "trees:\n  main:\n    root: {timeout: {seconds: 0.5, clock: sim, child: %s}}\n"

@@ -6,12 +6,12 @@ from typing import Any
 
 import pytest
 
+from godhs_bt.bt.events import Recorder
+from godhs_bt.bt.runner import Episode, Outcome
+from godhs_bt.bt.spec import loads_spec
 from godhs_bt.errors import SpecError
-from godhs_bt.events import Recorder
-from godhs_bt.fake_world import FakeWorld
-from godhs_bt.runner import Episode, Outcome
-from godhs_bt.spec import loads_spec
 from godhs_bt.testing import Harness
+from godhs_bt.testing.fake_world import FakeWorld
 
 
 def leaf_spec(body: str) -> str:

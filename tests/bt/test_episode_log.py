@@ -16,9 +16,9 @@ import numpy as np
 import py_trees
 import pytest
 
-from godhs_bt.episode_log import EpisodeLog, read_log, to_jsonable
-from godhs_bt.runner import Episode, Outcome
-from godhs_bt.spec import loads_spec
+from godhs_bt.bt.episode_log import EpisodeLog, read_log, to_jsonable
+from godhs_bt.bt.runner import Episode, Outcome
+from godhs_bt.bt.spec import loads_spec
 
 
 def _kill_after(script: str, ready: int, log: Path) -> list[str]:
@@ -63,7 +63,7 @@ def test_lines_logged_before_a_kill_are_all_in_the_file(tmp_path: Path) -> None:
     script = textwrap.dedent(
         """
         import sys, time
-        from godhs_bt.episode_log import EpisodeLog
+        from godhs_bt.bt.episode_log import EpisodeLog
         log = EpisodeLog(sys.argv[1])
         i = 0
         while True:
@@ -90,9 +90,9 @@ def test_a_killed_episode_keeps_its_log_up_to_the_last_tick(tmp_path: Path) -> N
     script = textwrap.dedent(
         """
         import sys, time
-        from godhs_bt.episode_log import EpisodeLog
-        from godhs_bt.runner import Episode
-        from godhs_bt.spec import loads_spec
+        from godhs_bt.bt.episode_log import EpisodeLog
+        from godhs_bt.bt.runner import Episode
+        from godhs_bt.bt.spec import loads_spec
         spec = loads_spec(
             "trees: {main: {root: {repeat: {times: forever, child: {Log: {message: again}}}}}}"
         )

@@ -1,0 +1,236 @@
+"""One episode assembled: spec, world, services and log, closed together on every exit.
+
+A :class:`Session` is the one place that wires an episode. It creates the world
+of the spec's ``world`` section (or takes the one it is given), builds the tree
+checked against that world's capabilities, makes the services (language model,
+prompts, reply cache, clock), opens the episode log and writes every record of
+it, and closes all of them when the episode ends: on success, on an error and
+on Ctrl-C. The command line, the test harness and the benchmarks build their
+episodes through it::
+
+    from godhs_bt import Session, load_spec
+
+    with Session(load_spec("trees/demo.yaml"), log="runs/demo.jsonl") as session:
+        result = session.run(max_ticks=1000)
+    print(result.outcome)
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from types import TracebackType
+from typing import TYPE_CHECKING, Any
+
+import py_trees
+
+from godhs_bt.bt.episode_log import EpisodeLog
+from godhs_bt.bt.events import Events
+from godhs_bt.bt.runner import Episode, EpisodeResult
+from godhs_bt.capabilities import Clock
+from godhs_bt.errors import GodhsError
+from godhs_bt.services import Services
+from godhs_bt.world import World, create_world, provided_by
+
+if TYPE_CHECKING:
+    from godhs_bt.bt.spec import Spec
+    from godhs_bt.reasoning.cache import ResponseCache
+    from godhs_bt.reasoning.query import Backend
+
+Node = py_trees.behaviour.Behaviour
+
+# ``cache=DEFAULT_CACHE``: the reply cache in the user's cache folder, for a model that is not the prior.
+DEFAULT_CACHE: Any = object()
+
+
+def default_cache_path() -> Path:
+    """The reply cache file of a user: ``$XDG_CACHE_HOME/godhs-bt/replies.sqlite``."""
+    return Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "godhs-bt" / "replies.sqlite"
+
+
+class Session:
+    """One episode of a tree in a world, with its services and log (a context manager).
+
+    Args:
+        spec: the loaded spec; its main tree runs unless ``tree`` names another.
+        root: a tree built by hand, instead of a spec.
+        tree: the spec's tree to run.
+        world: a world to run in, instead of the one of the spec's ``world`` section (the
+            session closes it too).
+        world_settings: settings over those of the spec's world section (``{"gui": True}``),
+            checked by the world type.
+        blackboard: entries over the spec's initial blackboard (absolute or root keys).
+        llm: the language model: ``"prior"``, ``"ollama:MODEL"``, a backend object, or None.
+        llm_host: the Ollama server (default: OLLAMA_HOST, else localhost).
+        llm_timeout_s: per-call timeout of the Ollama backend [s].
+        prompts: a folder of prompt files replacing the shipped ones, or loaded templates.
+        cache: the reply cache: a file, an open cache, None for none, or DEFAULT_CACHE for the
+            user cache folder when the model is not the prior.
+        seed: the random seed of the world.
+        log: the JSON-lines episode log to write, None for none.
+        services: further services of a user's own behaviours, by name.
+        events: the event stream (a new one by default); add listeners before running.
+
+    Raises:
+        GodhsError: a bad world setting, a tree that needs what the world lacks, an unknown
+            language model, unreadable prompts. What was opened before is closed again.
+    """
+
+    def __init__(
+        self,
+        spec: Spec | None = None,
+        *,
+        root: Node | None = None,
+        tree: str | None = None,
+        world: World | None = None,
+        world_settings: Mapping[str, Any] | None = None,
+        blackboard: Mapping[str, Any] | None = None,
+        llm: str | Backend | None = "prior",
+        llm_host: str | None = None,
+        llm_timeout_s: float = 60.0,
+        prompts: str | Path | Mapping[Any, Any] | None = None,
+        cache: str | Path | ResponseCache | None = None,
+        seed: int = 0,
+        log: str | Path | None = None,
+        services: Mapping[str, Any] | None = None,
+        events: Events | None = None,
+    ) -> None:
+        if (spec is None) == (root is None):
+            raise GodhsError("a session runs either a spec or a tree built by hand (root), not both")
+        self.spec = spec
+        self.seed = seed
+        self.world: World | None = world
+        self.log: EpisodeLog | None = None
+        self.events = events or Events()
+        self.services = Services(extra=dict(services or {}))
+        self._closed = False
+        try:
+            if self.world is None and spec is not None and spec.world is not None:
+                self.world = create_world({**spec.world, **(world_settings or {})}, seed=seed)
+            elif world_settings:
+                raise GodhsError(
+                    "world settings were given, and this run has no world section to apply them to"
+                )
+            if root is None:
+                assert spec is not None
+                # A world created from the spec is checked as its type declares; a world handed
+                # in (or none at all) by what it implements.
+                created_from_spec = world is None and self.world is not None
+                root = spec.build(tree, provides=None if created_from_spec else provided_by(self.world))
+            self.root = root
+            self._make_services(llm, llm_host, llm_timeout_s, prompts, cache)
+            initial = dict(spec.blackboard) if spec is not None else {}
+            initial.update({_absolute(k): v for k, v in (blackboard or {}).items()})
+            self.episode = Episode(root, self.world, initial, self.services, self.events)
+            if log is not None:
+                self.log = EpisodeLog(log)
+                self.log(self._spec_record(tree, llm))
+                self.events.listen(self.log)
+        except BaseException:
+            self.close()
+            raise
+
+    def _make_services(
+        self,
+        llm: str | Backend | None,
+        llm_host: str | None,
+        llm_timeout_s: float,
+        prompts: str | Path | Mapping[Any, Any] | None,
+        cache: str | Path | ResponseCache | None,
+    ) -> None:
+        services = self.services
+        if isinstance(llm, str):
+            from godhs_bt.reasoning.backends import make_backend
+
+            services.llm = make_backend(llm, host=llm_host, timeout_s=llm_timeout_s)
+        else:
+            services.llm = llm
+        if isinstance(prompts, (str, Path)):
+            from godhs_bt.reasoning.prompts import load_prompts
+
+            services.prompts = load_prompts(prompts)
+        elif prompts is not None:
+            services.prompts = dict(prompts)
+        if cache is DEFAULT_CACHE:
+            # The prior is deterministic and answers in microseconds: caching it would only add a file.
+            prior = services.llm is None or getattr(services.llm, "name", "") == "prior"
+            cache = None if prior else default_cache_path()
+        if isinstance(cache, (str, Path)):
+            from godhs_bt.reasoning.cache import ResponseCache
+
+            services.cache = ResponseCache(cache)
+        else:
+            services.cache = cache
+        services.clock = self.world if isinstance(self.world, Clock) else None
+
+    def _spec_record(self, tree: str | None, llm: Any) -> dict[str, Any]:
+        spec = self.spec
+        backend = self.services.llm
+        return {
+            "event": "spec",
+            "spec": spec.source.label if spec is not None else None,
+            "tree": tree or (spec.main if spec is not None else self.root.name),
+            "seed": self.seed,
+            "world": type(self.world).__name__ if self.world is not None else None,
+            "llm": f"{backend.name}:{backend.model}" if backend is not None else None,
+        }
+
+    # -- running -----------------------------------------------------------------------------------
+
+    def run(
+        self,
+        max_ticks: int = 100_000,
+        max_wall_s: float | None = None,
+        on_tick: Callable[[Episode], None] | None = None,
+        on_end: Callable[[Episode], None] | None = None,
+    ) -> EpisodeResult:
+        """Run the episode to its end (see :meth:`godhs_bt.bt.runner.Episode.run`)."""
+        return self.episode.run(max_ticks=max_ticks, max_wall_s=max_wall_s, on_tick=on_tick, on_end=on_end)
+
+    def step(self) -> py_trees.common.Status:
+        """Tick the tree once and advance the world (see :meth:`godhs_bt.bt.runner.Episode.step`)."""
+        return self.episode.step()
+
+    # -- closing -----------------------------------------------------------------------------------
+
+    def close(self) -> None:
+        """Stop a tree still running, then close the world, the cache, the model and the log.
+
+        Safe to call twice; each part is closed even when another fails to.
+        """
+        if self._closed:
+            return
+        self._closed = True
+        episode = getattr(self, "episode", None)
+        closers: list[Callable[[], Any]] = []
+        if episode is not None:
+            closers.append(episode.stop)
+        for part in (self.world, self.services.cache, self.services.llm, self.log):
+            close = getattr(part, "close", None)
+            if callable(close):
+                closers.append(close)
+        failure: BaseException | None = None
+        for close in closers:
+            try:
+                close()
+            except Exception as exc:  # the other parts are still closed; the first failure is raised
+                failure = failure or exc
+        if failure is not None:
+            raise failure
+
+    @property
+    def closed(self) -> bool:
+        return self._closed
+
+    def __enter__(self) -> Session:
+        return self
+
+    def __exit__(
+        self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
+    ) -> None:
+        self.close()
+
+
+def _absolute(key: str) -> str:
+    return key if key.startswith("/") else "/" + key
