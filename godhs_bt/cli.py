@@ -11,6 +11,7 @@ Heavy modules are imported inside the commands that need them, so that
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import os
 import sys
@@ -223,33 +224,32 @@ def _parse_sets(items: list[str]) -> dict[str, Any]:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from godhs_bt.bt.episode_log import EpisodeLog
     from godhs_bt.bt.render import tree_text
     from godhs_bt.bt.runner import Episode
     from godhs_bt.errors import GodhsError
-    from godhs_bt.world import create_world
+    from godhs_bt.session import Session
 
     if args.every < 1 or args.max_ticks < 1:
         raise GodhsError("--every and --max-ticks must be at least 1")
     spec = _load(args.spec)
-    root = spec.build(args.tree)
-    blackboard = {**spec.blackboard, **_parse_sets(args.set)}
-    world_settings = spec.world
-    if args.gui:
-        if world_settings is None:
-            raise GodhsError("--gui needs a world: this spec has no 'world' section")
-        world_settings = {**world_settings, "gui": True}
-    world = create_world(world_settings, seed=args.seed) if world_settings is not None else None
-    episode = Episode(root, world, blackboard, services=_llm_services(args))
-    log = None
+    if args.gui and spec.world is None:
+        raise GodhsError("--gui needs a world: this spec has no 'world' section")
+    log_path = None
     if not args.no_log:
         log_path = (
             args.log
             or Path("runs") / f"{Path(spec.source.label).stem}-{time.strftime('%Y%m%d-%H%M%S')}.jsonl"
         )
-        log = EpisodeLog(log_path)
-        episode.events.listen(log)
-        log({"event": "spec", "spec": spec.source.label, "tree": args.tree or spec.main, "seed": args.seed})
+    session = Session(
+        spec,
+        tree=args.tree,
+        world_settings={"gui": True} if args.gui else None,
+        blackboard=_parse_sets(args.set),
+        seed=args.seed,
+        log=log_path,
+        **_llm_options(args),
+    )
+    episode = session.episode
 
     if args.status:
 
@@ -272,25 +272,20 @@ def _run(args: argparse.Namespace) -> int:
         print(f"--- final, tick {ep.ticks}")
         print(tree_text(ep.root, status=True, ascii_only=args.ascii))
 
-    try:
-        result = episode.run(
+    with session:
+        result = session.run(
             max_ticks=args.max_ticks,
             max_wall_s=args.max_wall_s,
             on_tick=show_status if args.status else None,
             on_end=show_final if args.status else None,
         )
-    finally:
-        if world is not None:
-            world.close()
-        if log is not None:
-            log.close()
     print(
         f"outcome: {result.outcome.value} ({result.reason}) after {result.ticks} ticks, "
         f"{result.sim_time_s:.1f} s simulated, {result.wall_time_s:.2f} s wall, "
         f"{len(result.reorders)} reorder(s)"
     )
-    if log is not None:
-        print(f"episode log: {log.path}")
+    if session.log is not None:
+        print(f"episode log: {session.log.path}")
     if result.error is not None and result.user_error:
         print(f"godhs-bt: error: {result.error.partition(': ')[2]}", file=sys.stderr)
         return EXIT_USAGE
@@ -321,14 +316,28 @@ def _render(args: argparse.Namespace) -> int:
 def _nodes(args: argparse.Namespace) -> int:
     from godhs_bt.bt.registry import default_registry
     from godhs_bt.bt.spec import NODE_KINDS
+    from godhs_bt.world import world_types
 
     registry = default_registry()
+    kinds = world_types()
     if args.type_id:
+        # A type of a world's own (the fake world's GoToPlace) is found there too.
+        for kind in kinds.values():
+            registry = registry.with_modules(kind.behaviours)
         print(describe_type(registry.get(args.type_id), full=True))
         return EXIT_FOUND
     for btype in registry:
         print(describe_type(btype))
         print()
+    for kind in kinds.values():
+        own = registry.with_modules(kind.behaviours)
+        for btype in own:
+            if btype.type_id not in registry:
+                print(describe_type(btype) + f"\n  only in worlds of type {kind.name}")
+                print()
+    print("world types:")
+    for kind in kinds.values():
+        print(f"  {kind.name}: {kind.doc}; provides {', '.join(c.__name__ for c in kind.provides)}")
     print("node kinds: " + ", ".join(NODE_KINDS) + " (see the README's tree spec reference)")
     return EXIT_FOUND
 
@@ -352,6 +361,8 @@ def describe_type(btype: Any, full: bool = False) -> str:
         lines.append(f"  key   {key.name}: {key.access} ({default}{logged}) - {key.doc}")
     if not btype.params and not btype.keys:
         lines.append("  (no parameters)")
+    if btype.requires:
+        lines.append("  requires " + ", ".join(c.__name__ for c in btype.requires))
     return "\n".join(lines)
 
 
@@ -413,28 +424,17 @@ def _add_llm_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-cache", action="store_true", help="never read or write cached replies")
 
 
-def _llm_services(args: argparse.Namespace) -> dict[str, Any]:
-    """The language model, prompts and reply cache that behaviours get as services."""
-    from godhs_bt.reasoning.backends import make_backend
+def _llm_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The language-model options of ``run``, ``ask`` and ``eval-reasoner``, as Session takes them."""
+    from godhs_bt.session import DEFAULT_CACHE
 
-    services: dict[str, Any] = {
-        "llm": make_backend(args.llm, host=args.llm_host, timeout_s=args.llm_timeout_s)
+    return {
+        "llm": args.llm,
+        "llm_host": args.llm_host,
+        "llm_timeout_s": args.llm_timeout_s,
+        "prompts": args.prompts,
+        "cache": None if args.no_cache else (args.cache or DEFAULT_CACHE),
     }
-    if args.prompts is not None:
-        from godhs_bt.reasoning.prompts import load_prompts
-
-        services["prompts"] = load_prompts(args.prompts)
-    # The prior is deterministic and answers in microseconds: caching it would only add a file.
-    cache_path = args.cache
-    if cache_path is None and args.llm != "prior":
-        cache_path = (
-            Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "godhs-bt" / "replies.sqlite"
-        )
-    if cache_path is not None and not args.no_cache:
-        from godhs_bt.reasoning.cache import ResponseCache
-
-        services["cache"] = ResponseCache(cache_path)
-    return services
 
 
 def _ask(args: argparse.Namespace) -> int:
@@ -452,9 +452,12 @@ def _ask(args: argparse.Namespace) -> int:
         raise GodhsError("--candidates needs at least one candidate, e.g. --candidates fridge,table")
     if args.kind != "infer_room" and not args.target:
         raise GodhsError(f"{args.kind} needs --target, the object searched for")
-    services = _llm_services(args)
+    from godhs_bt.session import open_services
+
     query = Query(args.kind, candidates, target=args.target, objects=objects)
-    answer = ask(query, services["llm"], prompts=services.get("prompts"), cache=services.get("cache"))
+    with contextlib.closing(open_services(**_llm_options(args))) as services:
+        assert services.llm is not None
+        answer = ask(query, services.llm, prompts=services.prompts, cache=services.cache)
     if args.json:
         from godhs_bt.bt.episode_log import to_jsonable
 
@@ -488,8 +491,11 @@ def _eval_reasoner(args: argparse.Namespace) -> int:
     cases = load_cases(args.annotations)
     if args.limit is not None:
         cases = cases[: max(args.limit, 0)]
-    services = _llm_services(args)
-    results = evaluate(services["llm"], cases, prompts=services.get("prompts"), cache=services.get("cache"))
+    from godhs_bt.session import open_services
+
+    with contextlib.closing(open_services(**_llm_options(args))) as services:
+        assert services.llm is not None
+        results = evaluate(services.llm, cases, prompts=services.prompts, cache=services.cache)
     print(markdown(results, args.llm) if args.md else json.dumps(results))
     return EXIT_FOUND
 

@@ -36,3 +36,10 @@ class Services:
     cache: ResponseCache | None = None
     clock: Clock | None = None
     extra: dict[str, Any] = field(default_factory=dict)
+
+    def close(self) -> None:
+        """Close the reply cache and the language model's connection (safe to call twice)."""
+        for part in (self.cache, self.llm):
+            close = getattr(part, "close", None)
+            if callable(close):
+                close()

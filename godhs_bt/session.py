@@ -103,7 +103,7 @@ class Session:
         self.world: World | None = world
         self.log: EpisodeLog | None = None
         self.events = events or Events()
-        self.services = Services(extra=dict(services or {}))
+        self.services = Services()
         self._closed = False
         try:
             if self.world is None and spec is not None and spec.world is not None:
@@ -119,7 +119,9 @@ class Session:
                 created_from_spec = world is None and self.world is not None
                 root = spec.build(tree, provides=None if created_from_spec else provided_by(self.world))
             self.root = root
-            self._make_services(llm, llm_host, llm_timeout_s, prompts, cache)
+            self.services = open_services(
+                llm, llm_host, llm_timeout_s, prompts, cache, clock=self.world, extra=services
+            )
             initial = dict(spec.blackboard) if spec is not None else {}
             initial.update({_absolute(k): v for k, v in (blackboard or {}).items()})
             self.episode = Episode(root, self.world, initial, self.services, self.events)
@@ -130,39 +132,6 @@ class Session:
         except BaseException:
             self.close()
             raise
-
-    def _make_services(
-        self,
-        llm: str | Backend | None,
-        llm_host: str | None,
-        llm_timeout_s: float,
-        prompts: str | Path | Mapping[Any, Any] | None,
-        cache: str | Path | ResponseCache | None,
-    ) -> None:
-        services = self.services
-        if isinstance(llm, str):
-            from godhs_bt.reasoning.backends import make_backend
-
-            services.llm = make_backend(llm, host=llm_host, timeout_s=llm_timeout_s)
-        else:
-            services.llm = llm
-        if isinstance(prompts, (str, Path)):
-            from godhs_bt.reasoning.prompts import load_prompts
-
-            services.prompts = load_prompts(prompts)
-        elif prompts is not None:
-            services.prompts = dict(prompts)
-        if cache is DEFAULT_CACHE:
-            # The prior is deterministic and answers in microseconds: caching it would only add a file.
-            prior = services.llm is None or getattr(services.llm, "name", "") == "prior"
-            cache = None if prior else default_cache_path()
-        if isinstance(cache, (str, Path)):
-            from godhs_bt.reasoning.cache import ResponseCache
-
-            services.cache = ResponseCache(cache)
-        else:
-            services.cache = cache
-        services.clock = self.world if isinstance(self.world, Clock) else None
 
     def _spec_record(self, tree: str | None, llm: Any) -> dict[str, Any]:
         spec = self.spec
@@ -206,7 +175,7 @@ class Session:
         closers: list[Callable[[], Any]] = []
         if episode is not None:
             closers.append(episode.stop)
-        for part in (self.world, self.services.cache, self.services.llm, self.log):
+        for part in (self.world, self.services, self.log):
             close = getattr(part, "close", None)
             if callable(close):
                 closers.append(close)
@@ -230,6 +199,51 @@ class Session:
         self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
     ) -> None:
         self.close()
+
+
+def open_services(
+    llm: str | Backend | None = "prior",
+    llm_host: str | None = None,
+    llm_timeout_s: float = 60.0,
+    prompts: str | Path | Mapping[Any, Any] | None = None,
+    cache: str | Path | ResponseCache | None = None,
+    clock: Any = None,
+    extra: Mapping[str, Any] | None = None,
+) -> Services:
+    """The services of an episode (or of one query) from the options of :class:`Session`.
+
+    The caller closes them (:meth:`Services.close`); a session does so itself.
+    """
+    services = Services(extra=dict(extra or {}))
+    # Objects handed in are the services' from the start, so that a failure below closes them too.
+    if not isinstance(cache, (str, Path)) and cache is not DEFAULT_CACHE:
+        services.cache = cache
+    try:
+        if isinstance(llm, str):
+            from godhs_bt.reasoning.backends import make_backend
+
+            services.llm = make_backend(llm, host=llm_host, timeout_s=llm_timeout_s)
+        else:
+            services.llm = llm
+        if isinstance(prompts, (str, Path)):
+            from godhs_bt.reasoning.prompts import load_prompts
+
+            services.prompts = load_prompts(prompts)
+        elif prompts is not None:
+            services.prompts = dict(prompts)
+        if cache is DEFAULT_CACHE:
+            # The prior is deterministic and answers in microseconds: caching it would only add a file.
+            prior = services.llm is None or getattr(services.llm, "name", "") == "prior"
+            cache = None if prior else default_cache_path()
+        if isinstance(cache, (str, Path)):
+            from godhs_bt.reasoning.cache import ResponseCache
+
+            services.cache = ResponseCache(cache)
+        services.clock = clock if isinstance(clock, Clock) else None
+    except BaseException:
+        services.close()
+        raise
+    return services
 
 
 def _absolute(key: str) -> str:

@@ -189,3 +189,31 @@ def test_run_drives_darko_in_the_pybullet_world(capsys: pytest.CaptureFixture[st
     assert code == 0 and "outcome: found" in out
     poses = [json.loads(line)["value"] for line in log.read_text().splitlines() if '"/base_pose"' in line]
     assert poses[-1] == pytest.approx([4.5, 0.0, 1.5708], abs=0.04)
+
+
+def test_nodes_lists_the_capabilities_each_behaviour_requires(capsys: pytest.CaptureFixture[str]) -> None:
+    assert cli.main(["nodes"]) == 0
+    out = capsys.readouterr().out
+    blocks = {block.split()[0]: block for block in out.split("\n\n") if block.strip()}
+    assert "requires Base" in blocks["MoveBase"]
+    assert "requires Camera" in blocks["Capture"]
+    assert "requires" not in blocks["SortCarriers"]
+    assert "only in worlds of type fake" in blocks["GoToPlace"]
+    assert "darko:" in out and "provides Clock, Base, Arm, Lidar, Camera, Articulation" in out
+    assert cli.main(["nodes", "MoveArm"]) == 0
+    assert "requires Arm" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv", [["--help"], ["render", "demo"], ["render", "darko_drive"], ["nodes"]])
+def test_the_cli_starts_without_the_heavy_libraries_or_numpy(argv: list[str]) -> None:
+    code = (
+        "import sys; from godhs_bt import cli\n"
+        "try:\n"
+        f"    cli.main({argv!r})\n"
+        "except SystemExit:\n"
+        "    pass\n"
+        "heavy = ('numpy', 'pybullet', 'pinocchio', 'open3d')\n"
+        "print('HEAVY', sorted(m for m in heavy if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip().splitlines()[-1] == "HEAVY []"

@@ -12,6 +12,7 @@ import pytest
 import yaml
 
 from godhs_bt.bt.spec import loads_spec
+from godhs_bt.testing import fake_registry
 
 from .conftest import REPO
 
@@ -55,7 +56,9 @@ def test_every_node_example_builds() -> None:
                 "search_room": {"params": ["room", {"duration_s": 2.0}], "root": "Success"},
             }
         }
-        loads_spec(yaml.safe_dump(document), label=f"README {next(iter(node))}").build()
+        loads_spec(
+            yaml.safe_dump(document), label=f"README {next(iter(node))}", registry=fake_registry()
+        ).build()
 
 
 def test_the_behaviour_example_and_its_test_pass(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

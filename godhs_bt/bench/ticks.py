@@ -43,7 +43,8 @@ import yaml
 
 from godhs_bt.bench.report import markdown_table, write_results
 from godhs_bt.bt.ranked_expansion import RankedExpansion
-from godhs_bt.bt.runner import Episode, reset_blackboard
+from godhs_bt.bt.runner import reset_blackboard
+from godhs_bt.session import Session
 from godhs_bt.bt.spec import dispose, loads_spec
 
 Status = py_trees.common.Status
@@ -468,7 +469,8 @@ def run(sizes: Sizes, nodes: int = NODES) -> dict[str, Any]:
 
     # The episode resets the blackboard when it is set up, to the same entries.
     runner_root = spec.build()
-    episode = Episode(runner_root, None, entries)
+    session = Session(root=runner_root, blackboard=entries, llm=None)
+    episode = session.episode
     episode.setup()
 
     # py_trees' own tree manager, as the runner uses it: it walks the whole tree after each
@@ -492,6 +494,7 @@ def run(sizes: Sizes, nodes: int = NODES) -> dict[str, Any]:
     nodes_runner = sum(1 for _ in runner_root.iterate())
     if nodes_runner != fairness["nodes_spec"]:
         raise AssertionError(f"the runner's tree has {nodes_runner} nodes, not {fairness['nodes_spec']}")
+    session.close()
     for root in (spec_root, runner_root, pytrees_root, pytrees_managed.root):
         dispose(root)
 

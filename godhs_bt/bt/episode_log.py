@@ -81,6 +81,11 @@ class EpisodeLog:
         self._file.write(text + "\n")
         self._file.flush()
 
+    @property
+    def closed(self) -> bool:
+        """Whether the file is closed (every line written is on disk)."""
+        return self._file is None
+
     def close(self) -> None:
         if self._file is not None:
             self._file.close()

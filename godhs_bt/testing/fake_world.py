@@ -179,18 +179,18 @@ def _places_problem(value: Any) -> str | None:
 
 def _place(name: str, raw: Any) -> Place:
     if not isinstance(raw, Mapping):
-        raise WorldError(f"fake world: place '{name}' must be a mapping with xy, items, objects")
+        raise WorldError(f"place '{name}' must be a mapping with xy, items, objects")
     for key in raw:
         if key not in _PLACE_SETTINGS:
-            raise WorldError(f"fake world: place '{name}' has no setting {key!r}", choices=_PLACE_SETTINGS)
+            raise WorldError(f"place '{name}' has no setting {key!r}", choices=_PLACE_SETTINGS)
     xy = raw.get("xy")
     if not isinstance(xy, (list, tuple)) or len(xy) != 2 or not all(_finite(v) for v in xy):
-        raise WorldError(f"fake world: place '{name}' needs xy: [x, y] in metres, got {xy!r}")
+        raise WorldError(f"place '{name}' needs xy: [x, y] in metres, got {xy!r}")
     lists = {}
     for key in ("items", "objects"):
         value = raw.get(key, [])
         if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
-            raise WorldError(f"fake world: place '{name}': '{key}' must be a list of labels, got {value!r}")
+            raise WorldError(f"place '{name}': '{key}' must be a list of labels, got {value!r}")
         lists[key] = value
     return Place(name, (float(xy[0]), float(xy[1])), lists["items"], lists["objects"])
 

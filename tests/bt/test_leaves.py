@@ -115,7 +115,7 @@ def test_wait_without_a_world_fails_with_a_message_saying_so() -> None:
     episode.events.listen(recorder)
     result = episode.run(max_ticks=10)
 
-    message = "Pause (Wait) needs a world, and this tree was set up without one"
+    message = "Pause (Wait) needs a world with Clock, and this tree was set up without one"
     assert result.outcome is Outcome.EXHAUSTED
     assert result.ticks == 1
     assert root.feedback_message == message

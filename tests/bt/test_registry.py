@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import importlib
 import logging
+import subprocess
 import sys
 import textwrap
 from pathlib import Path
@@ -11,8 +13,9 @@ import pytest
 
 from godhs_bt.bt.behaviour import Behaviour, Status
 from godhs_bt.bt.params import Key, Param
-from godhs_bt.bt.registry import BehaviourType, Registry, default_registry
+from godhs_bt.bt.registry import BUILTIN_TABLES, BehaviourType, Registry, default_registry
 from godhs_bt.errors import RegistryError
+from godhs_bt.testing import fake_registry
 
 
 class Ping(Behaviour):
@@ -40,13 +43,41 @@ def test_default_registry_has_the_builtin_types() -> None:
         "CheckBlackboard",
         "Wait",
         "Log",
-        "GoToPlace",
-        "SearchPlace",
-        "ObservePlace",
-        "PromoteHinted",
+        "MoveBase",
+        "SortCarriers",
     ):
         assert type_id in registry
     assert registry.type_ids == sorted(registry.type_ids)
+
+
+def test_the_fake_worlds_behaviours_come_only_with_the_fake_world() -> None:
+    fake = ("GoToPlace", "SearchPlace", "ObservePlace", "PromoteHinted")
+    assert not any(type_id in default_registry() for type_id in fake)
+    registry = fake_registry()
+    assert all(type_id in registry for type_id in fake)
+    # The extension leaves the default registry as it was.
+    assert "GoToPlace" not in default_registry()
+
+
+def test_the_builtin_tables_list_exactly_the_types_their_modules_define() -> None:
+    for table_module in BUILTIN_TABLES:
+        table = importlib.import_module(table_module).TYPES
+        defined: dict[str, str] = {}
+        for module_name in sorted({target.partition(":")[0] for target in table.values()}):
+            scanned = Registry()
+            for btype in scanned.add_module(importlib.import_module(module_name)):
+                defined[btype.type_id] = module_name
+        assert {t: target.partition(":")[0] for t, target in table.items()} == defined
+
+
+def test_a_spec_imports_only_the_behaviour_modules_it_uses() -> None:
+    code = (
+        "import sys; from godhs_bt.bt.spec import loads_spec; "
+        "loads_spec('trees: {main: {root: {sequence: {memory: true, children: [Success, Log: {message: hi}]}}}}')"
+        ".build(); print(sorted(m for m in sys.modules if m.startswith('godhs_bt.behaviours')))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "['godhs_bt.behaviours']"
 
 
 def test_behaviour_type_of_class_takes_declarations_and_first_doc_line() -> None:

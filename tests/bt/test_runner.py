@@ -10,11 +10,12 @@ import pytest
 
 from godhs_bt.bt.behaviour import Behaviour, Status
 from godhs_bt.bt.events import Recorder
-from godhs_bt.bt.registry import Registry, default_registry
+from godhs_bt.bt.registry import Registry
 from godhs_bt.bt.runner import Episode, EpisodeResult, Outcome, reset_blackboard
 from godhs_bt.bt.spec import loads_spec
 from godhs_bt.errors import WorldError
 from godhs_bt.services import Services
+from godhs_bt.testing import fake_registry
 from godhs_bt.testing.fake_world import FakeWorld, Place
 
 
@@ -74,7 +75,7 @@ class Nap(Behaviour):
 
 def registry() -> Registry:
     registry = Registry()
-    for btype in default_registry():
+    for btype in fake_registry():
         registry.add(btype)
     for klass in (Boom, Refuse, Nap, Tidy, BadStop):
         registry.add(klass)
@@ -351,7 +352,7 @@ trees:
               - SetBlackboard: {key: "{/rooms}", value: [a, c, b]}
               - TickCounter: {duration: 1, completion_status: failure}
 """
-    spec = loads_spec(text)
+    spec = loads_spec(text, registry=fake_registry())
     ep, recorder = episode(spec.build(), blackboard=spec.blackboard)
     result = ep.run(max_ticks=50)
     assert result.outcome is Outcome.EXHAUSTED
@@ -389,7 +390,7 @@ trees:
                       - SetBlackboard: {key: "{/spots}", value: [c, b, a]}
                       - TickCounter: {duration: 1, completion_status: failure}
 """
-    spec = loads_spec(text)
+    spec = loads_spec(text, registry=fake_registry())
     ep, recorder = episode(spec.build(), blackboard=spec.blackboard)
     result = ep.run(max_ticks=50)
     assert result.outcome is Outcome.EXHAUSTED

@@ -14,10 +14,14 @@ from godhs_bt.bt.params import Ref
 from godhs_bt.bt.ranked_expansion import RankedExpansion
 from godhs_bt.bt.spec import bundled_trees, load_spec, loads_spec, resolve_spec_path
 from godhs_bt.errors import SpecError
+from godhs_bt.testing import fake_registry
+
+# The fake world's behaviours are used in specs without a world section here.
+REGISTRY = fake_registry()
 
 
 def load(text: str, label: str = "t.yaml"):
-    return loads_spec(textwrap.dedent(text), label=label)
+    return loads_spec(textwrap.dedent(text), label=label, registry=REGISTRY)
 
 
 def build(text: str) -> py_trees.behaviour.Behaviour:
@@ -208,7 +212,7 @@ def test_subtree_from_another_file(tmp_path: Path) -> None:
         "          - subtree: {ref: 'lib.yaml#visit', params: {what: hi}}\n"
         "          - subtree: {ref: lib.yaml}\n"
     )
-    root = load_spec(tmp_path / "top.yaml").build()
+    root = load_spec(tmp_path / "top.yaml", registry=REGISTRY).build()
     assert root.children[0].p.message == "hi"
     assert type(root.children[1]).__name__ == "Success"
 
@@ -396,3 +400,50 @@ def test_private_namespaces_stay_distinct_for_names_that_need_escaping() -> None
     )
     keys = [child._key_names["key"] for child in root.children]
     assert len(set(keys)) == 3 and keys[2] == "/a_b/note"
+
+
+# -- the world section and capabilities, checked at load -------------------------------------------
+
+
+def test_a_behaviour_needing_a_capability_the_world_lacks_fails_at_load_with_its_line() -> None:
+    exc = error_of(
+        """\
+        world: {type: fake, places: {hall: {xy: [0, 0]}}}
+        trees:
+          main:
+            root:
+              sequence:
+                memory: true
+                children:
+                  - Success
+                  - Capture: {name: Look}
+        """
+    )
+    assert exc.location is not None and exc.location.line == 9
+    assert "sequence" in exc.location.node_path and "[1]" in exc.location.node_path
+    assert "Capture needs a world with Camera" in exc.problem
+    assert "fake" in exc.problem and "provides Clock" in exc.problem
+
+
+@pytest.mark.parametrize(
+    ("world", "line", "words"),
+    [
+        ("world:\n  type: fake\n  tick: 0.1\n", 3, ["fake world has no setting 'tick'", "tick_period_s"]),
+        ("world:\n  type: fake\n  speed_mps: fast\n", 3, ["'speed_mps' must be a number"]),
+        ("world:\n  type: fake\n  start: [0, 0]\n", 3, ["'start' must be a string"]),
+        ("world:\n  type: moon\n", 2, ["unknown world type 'moon'", "fake"]),
+        ("world: fake\n", 1, ["world must be a mapping with a 'type'"]),
+    ],
+)
+def test_a_bad_world_setting_fails_at_load_with_its_line(world: str, line: int, words: list[str]) -> None:
+    exc = error_of(world + "trees: {main: {root: Success}}\n")
+    assert exc.location is not None and exc.location.line == line, str(exc)
+    for word in words:
+        assert word in str(exc), str(exc)
+
+
+def test_a_spec_without_a_world_is_checked_against_the_world_it_is_built_for() -> None:
+    spec = load("trees: {main: {root: {sequence: {memory: true, children: [Success, Capture]}}}}\n")
+    assert spec.build() is not None  # no world known: nothing to check yet
+    with pytest.raises(SpecError, match="Capture needs a world with Camera"):
+        spec.build(provides=())

@@ -37,13 +37,13 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from godhs_bt.bt.registry import default_registry
 from godhs_bt.bt.spec import KINDS, NODE_KINDS, Spec, bundled_trees, dispose, load_spec, loads_spec
 from godhs_bt.bt.spec.document import TOP_LEVEL_KEYS, TREE_KEYS
 from godhs_bt.errors import SpecError
+from godhs_bt.testing import fake_registry
 
 DECORATORS = tuple(name for name, kind in KINDS.items() if kind.group == "decorator")
-REGISTRY = default_registry()
+REGISTRY = fake_registry()
 TYPE_IDS = REGISTRY.type_ids
 KINDS = [*NODE_KINDS, *TYPE_IDS]
 LABEL = "fuzz.yaml"

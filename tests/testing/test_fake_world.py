@@ -7,8 +7,8 @@ from typing import Any
 import pytest
 
 from godhs_bt.errors import WorldError
-from godhs_bt.testing import Harness
-from godhs_bt.testing.fake_world import FakeWorld, Place
+from godhs_bt.testing import Harness, fake_registry
+from godhs_bt.testing.fake_world import WORLD, FakeWorld, Place
 from godhs_bt.world import World, create_world
 
 PLACES = {
@@ -32,7 +32,7 @@ def flat(**extra: Any) -> FakeWorld:
 
 
 def test_from_config_builds_the_places_and_settings() -> None:
-    world = FakeWorld.from_config(
+    world = WORLD.create(
         {"tick_period_s": 0.25, "speed_mps": 2, "start": "kitchen", "places": PLACES}, seed=3
     )
     assert world.tick_period_s == 0.25
@@ -43,7 +43,7 @@ def test_from_config_builds_the_places_and_settings() -> None:
 
 
 def test_from_config_defaults() -> None:
-    world = FakeWorld.from_config({"places": PLACES})
+    world = WORLD.create({"places": PLACES})
     assert (world.tick_period_s, world.speed_mps, world.sim_time_s) == (0.1, 1.0, 0.0)
     assert world.at == "hall"  # the first place
 
@@ -62,25 +62,28 @@ def test_a_spec_world_section_makes_a_fake_world() -> None:
             {"places": PLACES, "tick": 0.1},
             "fake world has no setting 'tick'; valid choices: places, speed_mps, start, tick_period_s",
         ),
-        ({"places": [1, 2]}, "fake world: 'places' must be a mapping of place names to {xy, items, objects}"),
-        ({"places": {"hall": [0, 0]}}, "fake world: place 'hall' must be a mapping with xy, items, objects"),
+        ({"places": [1, 2]}, "fake world setting 'places' must be a mapping, got [1, 2] (list)"),
+        (
+            {"places": {"hall": [0, 0]}},
+            "fake world setting 'places' is not valid: place 'hall' must be a mapping with xy, items, objects",
+        ),
         (
             {"places": {"hall": {"xy": [0, 0], "colour": "red"}}},
-            "fake world: place 'hall' has no setting 'colour'; valid choices: items, objects, xy",
+            "fake world setting 'places' is not valid: place 'hall' has no setting 'colour'; valid choices: items, objects, xy",
         ),
         (
             {"places": {"den": {"xy": [0, 0], "items": "orange"}}},
-            "fake world: place 'den': 'items' must be a list of labels, got 'orange'",
+            "fake world setting 'places' is not valid: place 'den': 'items' must be a list of labels, got 'orange'",
         ),
         (
             {"places": {"den": {"xy": [0, 0], "objects": ["sofa", 3]}}},
-            "fake world: place 'den': 'objects' must be a list of labels, got ['sofa', 3]",
+            "fake world setting 'places' is not valid: place 'den': 'objects' must be a list of labels, got ['sofa', 3]",
         ),
     ],
 )
 def test_bad_settings_are_named(config: dict[str, Any], message: str) -> None:
     with pytest.raises(WorldError) as info:
-        FakeWorld.from_config(config)
+        WORLD.create(config)
     assert str(info.value) == message
 
 
@@ -88,35 +91,39 @@ def test_bad_settings_are_named(config: dict[str, Any], message: str) -> None:
 def test_a_bad_xy_names_the_place_and_the_value(xy: Any) -> None:
     attic = {"xy": xy} if xy is not None else {}  # None: left out
     with pytest.raises(WorldError) as info:
-        FakeWorld.from_config({"places": {"hall": {"xy": [0, 0]}, "attic": attic}})
-    assert str(info.value) == f"fake world: place 'attic' needs xy: [x, y] in metres, got {xy!r}"
+        WORLD.create({"places": {"hall": {"xy": [0, 0]}, "attic": attic}})
+    assert str(info.value) == (
+        f"fake world setting 'places' is not valid: place 'attic' needs xy: [x, y] in metres, got {xy!r}"
+    )
 
 
 @pytest.mark.parametrize("key", ["tick_period_s", "speed_mps"])
 @pytest.mark.parametrize("value", [0, -0.1, "fast", True, None, float("nan"), float("inf")])
 def test_a_bad_number_names_the_setting_and_the_value(key: str, value: Any) -> None:
     with pytest.raises(WorldError) as info:
-        FakeWorld.from_config({"places": PLACES, key: value})
-    assert str(info.value) == f"fake world: '{key}' must be a finite number more than 0, got {value!r}"
+        WORLD.create({"places": PLACES, key: value})
+    message = str(info.value)
+    assert message.startswith(f"fake world setting '{key}' must be a")
+    assert message.endswith(f"got {value!r}") or f"got {value!r} (" in message
 
 
 def test_an_unknown_start_place_is_named_with_the_places() -> None:
     with pytest.raises(WorldError) as info:
-        FakeWorld.from_config({"places": PLACES, "start": "attic"})
+        WORLD.create({"places": PLACES, "start": "attic"})
     assert str(info.value) == "start place 'attic' is not a place; valid choices: hall, kitchen"
 
 
 def test_a_start_that_is_not_a_name_is_refused() -> None:
     with pytest.raises(WorldError) as info:
-        FakeWorld.from_config({"places": PLACES, "start": 3})
-    assert str(info.value).startswith("fake world: 'start' must be a place name, got 3")
+        WORLD.create({"places": PLACES, "start": 3})
+    assert str(info.value) == "fake world setting 'start' must be a string, got 3 (int)"
 
 
 @pytest.mark.parametrize(
     "kwargs", [{"tick_period_s": 0}, {"speed_mps": -1.0}, {"tick_period_s": float("nan")}]
 )
 def test_the_constructor_refuses_bad_numbers_too(kwargs: dict[str, float]) -> None:
-    with pytest.raises(WorldError, match="must be finite numbers more than 0"):
+    with pytest.raises(WorldError, match="must be a finite number more than 0"):
         FakeWorld(**kwargs)  # type: ignore[arg-type]
 
 
@@ -251,10 +258,10 @@ class Stub:
 
 
 def test_go_to_place_in_a_world_without_go_to_fails_naming_what_is_missing() -> None:
-    harness = Harness.behaviour("GoToPlace", {"place": "kitchen"}, world=Stub())
+    harness = Harness.behaviour("GoToPlace", {"place": "kitchen"}, world=Stub(), registry=fake_registry())
     result = harness.run(max_ticks=5)
     assert result.statuses == ["failure"]
-    assert result.feedback == ["GoToPlace (GoToPlace) needs a world with go_to; Stub has none"]
+    assert result.feedback == ["GoToPlace (GoToPlace) acts in the fake world (world type fake), not in Stub"]
 
 
 def test_search_place_runs_for_its_duration_then_finds_the_item() -> None:

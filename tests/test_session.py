@@ -1,0 +1,155 @@
+"""Session: one episode assembled from a spec and closed on every exit, checked, not assumed."""
+
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from godhs_bt.bt.behaviour import Behaviour, Status
+from godhs_bt.bt.episode_log import read_log
+from godhs_bt.bt.registry import Registry
+from godhs_bt.bt.spec import loads_spec
+from godhs_bt.capabilities import Camera
+from godhs_bt.errors import GodhsError, SpecError
+from godhs_bt.reasoning.cache import ResponseCache
+from godhs_bt.session import Session
+from godhs_bt.testing import FakeWorld, Place, ScriptedLLM, fake_registry
+
+
+class Boom(Behaviour):
+    """Raises a bug in update."""
+
+    type_id = "Boom"
+
+    def update(self) -> Status:
+        raise RuntimeError("a bug in a behaviour")
+
+
+class CtrlC(Behaviour):
+    """The user presses Ctrl-C while this node runs."""
+
+    type_id = "CtrlC"
+
+    def update(self) -> Status:
+        raise KeyboardInterrupt
+
+
+class Look(Behaviour):
+    """Needs a camera."""
+
+    type_id = "Look"
+    requires = (Camera,)
+
+    def update(self) -> Status:
+        self.capability(Camera).capture()
+        return Status.SUCCESS
+
+
+def registry() -> Registry:
+    extended = fake_registry()
+    local = Registry(parent=extended)
+    for klass in (Boom, CtrlC, Look):
+        local.add(klass)
+    return local
+
+
+def spec(root: str, world: str = "world: {type: fake, places: {hall: {xy: [0, 0]}}}\n") -> Any:
+    text = world + "trees:\n  main:\n    root:\n" + textwrap.indent(textwrap.dedent(root).strip(), " " * 6)
+    return loads_spec(text + "\n", label="s.yaml", registry=registry())
+
+
+class Parts:
+    """A session over a cache file and a log file, and what each of them says after it closed."""
+
+    def __init__(self, tmp_path: Path, root: str) -> None:
+        self.log_path = tmp_path / "episode.jsonl"
+        self.cache = ResponseCache(tmp_path / "replies.sqlite")
+        self.session = Session(spec(root), cache=self.cache, log=self.log_path, llm=ScriptedLLM([]))
+        self.world = self.session.world
+
+    def assert_all_closed(self) -> None:
+        assert self.session.closed
+        assert isinstance(self.world, FakeWorld) and self.world.closed
+        assert self.session.log is not None and self.session.log.closed
+        with pytest.raises(Exception, match="closed"):
+            self.cache.get("any key")
+
+
+def test_a_session_closes_world_cache_and_log_when_the_episode_succeeds(tmp_path: Path) -> None:
+    parts = Parts(tmp_path, "Success")
+    with parts.session as session:
+        result = session.run(max_ticks=10)
+    assert result.outcome.value == "found"
+    parts.assert_all_closed()
+    events = [e["event"] for e in read_log(parts.log_path)]
+    assert events[0] == "spec" and events[-1] == "episode_end"
+
+
+def test_a_session_closes_everything_when_a_behaviour_raises(tmp_path: Path) -> None:
+    parts = Parts(tmp_path, "Boom")
+    with parts.session as session:
+        result = session.run(max_ticks=10)
+    assert result.outcome.value == "error" and "a bug in a behaviour" in (result.error or "")
+    parts.assert_all_closed()
+    assert any(e["event"] == "error" for e in read_log(parts.log_path))
+
+
+def test_a_session_closes_everything_on_ctrl_c(tmp_path: Path) -> None:
+    parts = Parts(tmp_path, "sequence: {memory: true, children: [{TickCounter: {duration: 2}}, CtrlC]}")
+    with pytest.raises(KeyboardInterrupt), parts.session as session:
+        session.run(max_ticks=10)
+    parts.assert_all_closed()
+    # What was logged before the interrupt is in the file.
+    assert [e["event"] for e in read_log(parts.log_path)][:2] == ["spec", "episode_start"]
+
+
+def test_a_session_that_cannot_be_assembled_closes_what_it_opened(tmp_path: Path) -> None:
+    cache = ResponseCache(tmp_path / "replies.sqlite")
+    with pytest.raises(GodhsError, match="unknown language model"):
+        Session(spec("Success"), cache=cache, llm="gpt-17")
+    with pytest.raises(Exception, match="closed"):
+        cache.get("any key")
+
+
+def test_closing_twice_is_harmless(tmp_path: Path) -> None:
+    session = Session(spec("Success"), log=tmp_path / "e.jsonl")
+    session.close()
+    session.close()
+    assert session.closed
+
+
+def test_the_spec_record_names_spec_tree_seed_world_and_model(tmp_path: Path) -> None:
+    with Session(spec("Success"), log=tmp_path / "e.jsonl", seed=4) as session:
+        session.run(max_ticks=3)
+    record = read_log(tmp_path / "e.jsonl")[0]
+    assert {k: record[k] for k in ("event", "spec", "tree", "seed", "world", "llm")} == {
+        "event": "spec",
+        "spec": "s.yaml",
+        "tree": "main",
+        "seed": 4,
+        "world": "FakeWorld",
+        "llm": "prior:prior-v1",
+    }
+
+
+def test_a_world_handed_in_is_checked_against_the_tree_with_the_nodes_line() -> None:
+    text = "trees:\n  main:\n    root:\n      sequence:\n        memory: true\n        children: [Success, Look]\n"
+    loaded = loads_spec(text, label="look.yaml", registry=registry())
+    with pytest.raises(SpecError) as info:
+        Session(loaded, world=FakeWorld({"hall": Place("hall", (0, 0))}))
+    assert info.value.location is not None and info.value.location.line == 6
+    assert "Look needs a world with Camera" in str(info.value)
+
+
+def test_blackboard_entries_go_over_the_specs() -> None:
+    loaded = loads_spec("blackboard: {target: orange}\ntrees: {main: {root: Success}}\n", registry=registry())
+    with Session(loaded, blackboard={"target": "apple"}) as session:
+        assert session.episode._initial["/target"] == "apple"
+
+
+def test_world_settings_are_checked_by_the_world_type() -> None:
+    with pytest.raises(GodhsError, match="fake world has no setting 'gui'"):
+        Session(spec("Success"), world_settings={"gui": True})
