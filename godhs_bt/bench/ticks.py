@@ -44,8 +44,8 @@ import yaml
 from godhs_bt.bench.report import markdown_table, write_results
 from godhs_bt.bt.ranked_expansion import RankedExpansion
 from godhs_bt.bt.runner import reset_blackboard
-from godhs_bt.session import Session
 from godhs_bt.bt.spec import dispose, loads_spec
+from godhs_bt.session import Session
 
 Status = py_trees.common.Status
 

@@ -95,7 +95,7 @@ class NodeContext:
             raise self.error(f"{self.what} needs '{key}': {hint}")
         return self.body[key]
 
-    def bool(self, key: str, default: Any = REQUIRED) -> bool:
+    def flag(self, key: str, default: Any = REQUIRED) -> bool:
         if key not in self.body and default is not REQUIRED:
             return bool(default)
         value = self.require(key, "true or false")
@@ -378,7 +378,7 @@ class Builder:
         var = node.require("as", "the loop variable's name, e.g. room")
         if not isinstance(var, str) or not IDENT.match(var):
             raise at.error(f"{what}: 'as' must be an identifier, got {kind_of(var)}", line_of(body, "as"))
-        preempt = node.bool("preempt", default=False)
+        preempt = node.flag("preempt", default=False)
         reason = None
         if "reason" in body:
             reason = self.value(body["reason"], scope, at)

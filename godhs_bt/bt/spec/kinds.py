@@ -66,18 +66,18 @@ class NodeKind:
 
 def _sequence(node: NodeContext) -> Node:
     children = node.children()
-    return py_trees.composites.Sequence(name=node.name, memory=node.bool("memory"), children=children)
+    return py_trees.composites.Sequence(name=node.name, memory=node.flag("memory"), children=children)
 
 
 def _selector(node: NodeContext) -> Node:
     children = node.children()
-    return py_trees.composites.Selector(name=node.name, memory=node.bool("memory"), children=children)
+    return py_trees.composites.Selector(name=node.name, memory=node.flag("memory"), children=children)
 
 
 def _parallel(node: NodeContext) -> Node:
     children = node.children()
     policy_name = node.choice("policy", PARALLEL_POLICIES)
-    synchronise = node.bool("synchronise", default=False)
+    synchronise = node.flag("synchronise", default=False)
     policy: py_trees.common.ParallelPolicy.Base
     if policy_name == "success_on_one":
         if "synchronise" in node.body:
