@@ -10,7 +10,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 _EXPORTS = {
     "Behaviour": "godhs_bt.bt.behaviour",
@@ -32,6 +32,11 @@ _EXPORTS = {
     "EpisodeLog": "godhs_bt.bt.episode_log",
     "Events": "godhs_bt.bt.events",
     "World": "godhs_bt.world",
+    "WorldType": "godhs_bt.world",
+    "Session": "godhs_bt.session",
+    "Services": "godhs_bt.services",
+    "MotionState": "godhs_bt.capabilities",
+    "Harness": "godhs_bt.bt.harness",
     "create_world": "godhs_bt.world",
     "FakeWorld": "godhs_bt.testing.fake_world",
     "GodhsError": "godhs_bt.errors",
@@ -58,11 +63,13 @@ if TYPE_CHECKING:
     from godhs_bt.bt.behaviour import Behaviour, Status
     from godhs_bt.bt.episode_log import EpisodeLog
     from godhs_bt.bt.events import Events
+    from godhs_bt.bt.harness import Harness
     from godhs_bt.bt.params import Key, Param, Ref
     from godhs_bt.bt.ranked_expansion import RankedExpansion, Reorder
     from godhs_bt.bt.registry import BehaviourType, Registry, default_registry
     from godhs_bt.bt.runner import Episode, EpisodeResult, Outcome
     from godhs_bt.bt.spec import Spec, load_spec, loads_spec
+    from godhs_bt.capabilities import MotionState
     from godhs_bt.errors import (
         GodhsError,
         MissingDependencyError,
@@ -71,5 +78,7 @@ if TYPE_CHECKING:
         SpecError,
         WorldError,
     )
+    from godhs_bt.services import Services
+    from godhs_bt.session import Session
     from godhs_bt.testing.fake_world import FakeWorld
-    from godhs_bt.world import World, create_world
+    from godhs_bt.world import World, WorldType, create_world
