@@ -1,18 +1,23 @@
 """Moving DARKO's arm: the MoveArm behaviour.
 
-It talks to the world only through ``move_arm``, ``arm_joints`` and
-``stop_arm``, as MoveBase does through the base's methods, so the same tree
-moves the simulated and the real arm. The world checks the target (joint names,
+It talks to the world only through the :class:`~godhs_bt.capabilities.Arm`
+capability, as MoveBase does through Base, so the same tree moves the simulated
+and the real arm. The world checks the target (joint names,
 limits) and refuses what the arm cannot take with the reason; the behaviour
 only checks that the target has one of the accepted shapes, so that a spec
 error reads as one.
 """
+
+# mypy flags a protocol passed where type[C] is expected (python/mypy#4717), which is what
+# Behaviour.capability(Base) takes by design.
+# mypy: disable-error-code="type-abstract"
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 from typing import Any
 
+from godhs_bt.capabilities import Arm, Motion
 from godhs_bt.errors import ParameterError
 from godhs_bt.params import Key, Param
 
@@ -57,23 +62,16 @@ class MoveArm(FollowMotion):
         ),
     )
 
-    def start_motion(self) -> Any:
+    requires = (Arm,)
+
+    def start_motion(self) -> Motion:
         target = _target(self.p.target)
-        world = self.require_world("move_arm", "arm_joints", "stop_arm")
-        return world.move_arm(target)
+        return self.capability(Arm).move_arm(target)
 
-    def progress(self, motion: Any) -> str:
-        joints = self.world.arm_joints()
-        name, error_rad = max(
-            ((name, abs(value - joints[name])) for name, value in motion.target.items()),
-            key=lambda item: item[1],
-        )
-        return f"{error_rad:.3f} rad to go ({name})"
-
-    def finish(self, motion: Any) -> str:
-        joints = self.world.arm_joints()
+    def finish(self) -> str:
+        joints = self.capability(Arm).arm_joints()
         self.write("joints", joints)
         return "at " + ", ".join(f"{value:.2f}" for value in joints.values())
 
-    def stop_motion(self, motion: Any) -> None:
-        self.world.stop_arm()
+    def stop_motion(self) -> None:
+        self.capability(Arm).stop_arm()

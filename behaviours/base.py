@@ -1,15 +1,20 @@
 """Moving DARKO's base: the MoveBase behaviour.
 
-It talks to the world only through ``move_base``, ``base_pose`` and
-``stop_base`` (the pybullet world has them; a real robot's world would too), so
-the same tree drives the simulated and the real base.
+It talks to the world only through the :class:`~godhs_bt.capabilities.Base`
+capability (the pybullet world has it; a real robot's world would too), so the
+same tree drives the simulated and the real base.
 """
+
+# mypy flags a protocol passed where type[C] is expected (python/mypy#4717), which is what
+# Behaviour.capability(Base) takes by design.
+# mypy: disable-error-code="type-abstract"
 
 from __future__ import annotations
 
 import math
 from typing import Any
 
+from godhs_bt.capabilities import Base, Motion
 from godhs_bt.errors import ParameterError
 from godhs_bt.params import Key, Param
 
@@ -54,22 +59,17 @@ class MoveBase(FollowMotion):
         Param("path", list, "waypoints [[x, y], ...] (m) to pass first", default=[]),
     )
     keys = (Key("pose", "write", "the base pose [x, y, yaw] on arrival", default="{base_pose}", log=True),)
+    requires = (Base,)
 
-    def start_motion(self) -> Any:
+    def start_motion(self) -> Motion:
         target = _pose(self.p.target, "MoveBase target")
         path = _points(self.p.path, "MoveBase path")
-        world = self.require_world("move_base", "base_pose", "stop_base")
-        return world.move_base(target, path)
+        return self.capability(Base).move_base(target, path)
 
-    def progress(self, motion: Any) -> str:
-        x, y, _ = self.world.base_pose()
-        gx, gy = motion.waypoints[-1]
-        return f"{math.hypot(gx - x, gy - y):.2f} m to ({gx:.2f}, {gy:.2f})"
-
-    def finish(self, motion: Any) -> str:
-        pose = list(self.world.base_pose())
+    def finish(self) -> str:
+        pose = list(self.capability(Base).base_pose())
         self.write("pose", pose)
         return f"at ({pose[0]:.2f}, {pose[1]:.2f}, {pose[2]:.2f})"
 
-    def stop_motion(self, motion: Any) -> None:
-        self.world.stop_base()
+    def stop_motion(self) -> None:
+        self.capability(Base).stop_base()

@@ -2,15 +2,19 @@
 
 The search looks inside cabinets, fridges and drawers, so a tree has to open them first and
 close them after, and fall back (try another carrier, move closer) when that fails. Both
-behaviours talk to the world only through ``open_carrier``/``close_carrier``, ``carrier_state``
-and ``stop_carrier``, as MoveBase does through ``move_base``, so that a real robot's world can
-offer the same calls.
+behaviours talk to the world only through the :class:`~godhs_bt.capabilities.Articulation`
+capability, as MoveBase does through Base, so that a real robot's world can offer the same.
 """
+
+# mypy flags a protocol passed where type[C] is expected (python/mypy#4717), which is what
+# Behaviour.capability(Base) takes by design.
+# mypy: disable-error-code="type-abstract"
 
 from __future__ import annotations
 
-from typing import Any, ClassVar, Literal
+from typing import ClassVar, Literal
 
+from godhs_bt.capabilities import Articulation, Motion
 from godhs_bt.params import Key, Param
 
 from .motion import FollowMotion
@@ -25,28 +29,23 @@ class _MoveCarrier(FollowMotion):
     """
 
     goal: ClassVar[Literal["open", "closed"]]
-    start: ClassVar[str]
     keys = (_STATE,)
+    requires = (Articulation,)
 
-    success_state = "done"
+    def start_motion(self) -> Motion:
+        articulation = self.capability(Articulation)
+        if self.goal == "open":
+            return articulation.open_carrier(self.p.carrier)
+        return articulation.close_carrier(self.p.carrier)
 
-    def start_motion(self) -> Any:
-        world = self.require_world(self.start, "carrier_state", "stop_carrier")
-        return getattr(world, self.start)(self.p.carrier)
+    def finish(self) -> str:
+        joint = self.capability(Articulation).carrier_state(self.p.carrier)
+        self.write("state", {"carrier": joint.carrier, "open": self.goal == "open"})
+        return f"{joint.carrier} {joint.part} is {self.goal}"
 
-    def progress(self, motion: Any) -> str:
-        carrier = motion.carrier
-        now = self.world.carrier_state(carrier.name)
-        return f"{carrier.name} {carrier.part} at {now:.2f} of {motion.target:.2f} {carrier.unit}"
-
-    def finish(self, motion: Any) -> str:
-        carrier = motion.carrier
-        self.write("state", {"carrier": carrier.name, "open": self.goal == "open"})
-        return f"{carrier.name} {carrier.part} is {self.goal}"
-
-    def stop_motion(self, motion: Any) -> None:
+    def stop_motion(self) -> None:
         # Interrupted mid-motion, the door stays where it is rather than swinging on unattended.
-        self.world.stop_carrier(motion.carrier.name)
+        self.capability(Articulation).stop_carrier(self.p.carrier)
 
 
 class OpenCarrier(_MoveCarrier):
@@ -58,7 +57,6 @@ class OpenCarrier(_MoveCarrier):
 
     type_id = "OpenCarrier"
     goal = "open"
-    start = "open_carrier"
     params = (Param("carrier", str, "the carrier to open (its name in the world)"),)
 
 
@@ -71,5 +69,4 @@ class CloseCarrier(_MoveCarrier):
 
     type_id = "CloseCarrier"
     goal = "closed"
-    start = "close_carrier"
     params = (Param("carrier", str, "the carrier to close (its name in the world)"),)

@@ -1,39 +1,35 @@
 """Following a motion the world carries out: the shared body of MoveBase, MoveArm and the carrier behaviours.
 
 The world starts a motion (base, arm, door) and advances it between ticks; the
-motion object says whether it is still running, succeeded or ended with a
-reason. A behaviour that follows one starts it in ``initialise``, reports
-progress while it runs, does its own bookkeeping when it succeeds, fails with
-the world's reason otherwise, and stops the motion when the tree interrupts it
-(a robot must not keep moving for a branch that no longer runs).
+motion (:class:`godhs_bt.capabilities.Motion`) reports one
+:class:`~godhs_bt.capabilities.MotionState`, a progress text while it runs and a
+reason when it did not succeed. A behaviour that follows one starts it in
+``initialise``, shows the world's progress text while it runs, does its own
+bookkeeping when it succeeds, fails with the world's reason otherwise, and stops
+the motion when the tree interrupts it (a robot must not keep moving for a branch
+that no longer runs).
 """
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
-
 from godhs_bt.behaviour import Behaviour, Status
+from godhs_bt.capabilities import Motion, MotionState
 
 
 class FollowMotion(Behaviour):
     """Start a motion in ``initialise`` and follow it; subclasses say how (not registered itself)."""
 
-    # The motion state that means success ("arrived" for the base and the arm, "done" for doors).
-    success_state: ClassVar[str] = "arrived"
+    motion: Motion
 
-    def start_motion(self) -> Any:
+    def start_motion(self) -> Motion:
         """Ask the world to start the motion; returns the world's motion object."""
         raise NotImplementedError
 
-    def progress(self, motion: Any) -> str:
-        """The feedback message while the motion runs."""
-        raise NotImplementedError
-
-    def finish(self, motion: Any) -> str:
+    def finish(self) -> str:
         """Write what success leaves behind; returns the feedback message."""
         raise NotImplementedError
 
-    def stop_motion(self, motion: Any) -> None:
+    def stop_motion(self) -> None:
         """Stop the motion where it is."""
         raise NotImplementedError
 
@@ -42,16 +38,16 @@ class FollowMotion(Behaviour):
 
     def update(self) -> Status:
         motion = self.motion
-        if motion.state == "running":
-            self.feedback_message = self.progress(motion)
+        if motion.state is MotionState.RUNNING:
+            self.feedback_message = motion.feedback
             return Status.RUNNING
-        if motion.state == self.success_state:
-            self.feedback_message = self.finish(motion)
+        if motion.state is MotionState.SUCCEEDED:
+            self.feedback_message = self.finish()
             return Status.SUCCESS
         self.feedback_message = motion.reason
         return Status.FAILURE
 
     def terminate(self, new_status: Status) -> None:
         motion = getattr(self, "motion", None)
-        if new_status == Status.INVALID and motion is not None and not motion.done:
-            self.stop_motion(motion)
+        if new_status == Status.INVALID and motion is not None and not motion.state.done:
+            self.stop_motion()

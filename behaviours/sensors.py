@@ -3,43 +3,48 @@
 Perception behaviours further down the tree (mapping, detection, checking a
 carrier) take sensor data from the blackboard rather than asking the world
 themselves, so a tree states where each scan and image comes from and when it is
-taken. The behaviours talk to the world only through ``lidar_scan`` and
-``capture``, and make the point cloud with the images' own ``point_cloud`` (the
-pybullet world's :mod:`godhs_bt.sim.sensors` has them; a real robot's world would
-too). Their writes are not logged: a scan or an image is too big for a line of
-the episode log.
+taken. The behaviours talk to the world only through the
+:class:`~godhs_bt.capabilities.Lidar` and :class:`~godhs_bt.capabilities.Camera`
+capabilities, whose data are the types of :mod:`godhs_bt.sensing`, and make the
+point cloud with the images' own ``point_cloud``. Their writes are not logged: a
+scan or an image is too big for a line of the episode log. numpy is not imported
+here (the registry, and the CLI, load this module): the scan's own counts do.
 """
+
+# mypy flags a protocol passed where type[C] is expected (python/mypy#4717), which is what
+# Behaviour.capability(Base) takes by design.
+# mypy: disable-error-code="type-abstract"
 
 from __future__ import annotations
 
 from godhs_bt.behaviour import Behaviour, Status
+from godhs_bt.capabilities import Camera, Lidar
 from godhs_bt.params import Key, Param
 
 
 class Scan(Behaviour):
     """Take a LiDAR scan and write it to the blackboard: SUCCESS at once.
 
-    FAILURE with the reason when the world has no LiDAR (no ``lidar_scan``).
+    FAILURE with the reason when the world has no LiDAR.
     """
 
     type_id = "Scan"
     keys = (Key("scan", "write", "the LiDAR scan (a LidarScan)", default="{scan}"),)
+    requires = (Lidar,)
 
     def update(self) -> Status:
-        scan = self.require_world("lidar_scan").lidar_scan()
+        scan = self.capability(Lidar).lidar_scan()
         self.write("scan", scan)
-        import numpy as np  # here, not at import: the registry (and the CLI) load this module
-
-        hits = np.isfinite(scan.ranges_m)
-        nearest = f", nearest {scan.ranges_m[hits].min():.2f} m" if hits.any() else ""
-        self.feedback_message = f"{scan.ranges_m.size} rays, {int(hits.sum())} hits{nearest}"
+        nearest_m = scan.nearest_m
+        nearest = f", nearest {nearest_m:.2f} m" if nearest_m is not None else ""
+        self.feedback_message = f"{scan.ray_count} rays, {scan.hit_count} hits{nearest}"
         return Status.SUCCESS
 
 
 class Capture(Behaviour):
     """Capture the camera's RGB, depth and segmentation images, and their point cloud: SUCCESS at once.
 
-    FAILURE with the reason when the world has no camera (no ``capture``).
+    FAILURE with the reason when the world has no camera.
     """
 
     type_id = "Capture"
@@ -54,9 +59,10 @@ class Capture(Behaviour):
         Key("images", "write", "the camera images (CameraImages)", default="{images}"),
         Key("cloud", "write", "the point cloud (PointCloud), when with_cloud is true", default="{cloud}"),
     )
+    requires = (Camera,)
 
     def update(self) -> Status:
-        images = self.require_world("capture").capture()
+        images = self.capability(Camera).capture()
         self.write("images", images)
         height, width = images.depth_m.shape
         self.feedback_message = f"{width}x{height} images"

@@ -92,7 +92,9 @@ class SettingError(WorldError):
         setting: the offending setting's name, or None when the problem is a missing one.
     """
 
-    def __init__(self, problem: str, setting: str | None = None, choices: Iterable[str] | None = None) -> None:
+    def __init__(
+        self, problem: str, setting: str | None = None, choices: Iterable[str] | None = None
+    ) -> None:
         self.setting = setting
         super().__init__(problem, choices)
 

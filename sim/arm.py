@@ -16,12 +16,12 @@ arrived when, after the last waypoint, every joint is within
 
 A target the arm cannot take (an unknown joint, a value beyond a joint's limits
 from the URDF, a list of the wrong length) is refused: :meth:`Arm.move` returns
-an :class:`ArmMotion` in state "refused" with the reason, as ``move_base``
-does for the base, and the arm does not move. Nothing is raised, so a
+an :class:`ArmMotion` in state REFUSED with the reason, as the base does, and
+the arm does not move. Nothing is raised, so a
 behaviour fails with the reason like for any other ending.
 
 Collisions are checked after every physics step while the arm moves, and the
-arm stops where it is, in state "collided", at the first one:
+arm stops where it is, in state COLLIDED, at the first one:
 
 * with the scene: pybullet's contact points of the arm's links with any other
   body (obstacles by their name, the floor, carriers, ...), which the physics
@@ -49,14 +49,15 @@ import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
+from godhs_bt.capabilities import MotionState
 from godhs_bt.errors import WorldError
 
-if TYPE_CHECKING:
-    from .world import DarkoWorld
+from .physics import Physics
+from .robot import Robot
 
 # Peak speed of the quintic profile 10s^3 - 15s^4 + 6s^5 relative to the average speed.
 QUINTIC_PEAK = 1.875
@@ -69,8 +70,7 @@ HARDER_SLACK_N = 10.0
 # After the last waypoint the joints have this long to come within tolerance, so a motion
 # that cannot settle (a joint pushed off its target) ends instead of running for ever.
 SETTLE_S = 2.0
-# The arm's position motors, also DarkoWorld._hold_arm's: well above the Panda's joint torques,
-# so gravity never bends the arm.
+# The arm's position motors: well above the Panda's joint torques, so gravity never bends the arm.
 MOTOR_FORCE_NM = 200.0
 NAMED_CONFIGURATIONS = ("home",)
 
@@ -115,8 +115,9 @@ class ArmMotion:
 
     Attributes:
         target: the joint positions to reach by name [rad] (all 7; empty when refused).
-        state: "running", "arrived", "collided", "refused" or "stopped".
-        reason: why it ended, when it did not arrive.
+        state: where the motion stands.
+        reason: why it ended, when it did not succeed.
+        feedback: the largest joint error left while it runs.
         trajectory: the planned trajectory (None when refused).
         ticks_done: the ticks whose waypoints have been commanded.
         tolerated: contacts there at the start, with the deepest distance [m] and the
@@ -124,58 +125,63 @@ class ArmMotion:
     """
 
     target: dict[str, float]
-    state: str = "running"
+    state: MotionState = MotionState.RUNNING
     reason: str = ""
+    feedback: str = ""
     trajectory: JointTrajectory | None = None
     ticks_done: int = 0
     tolerated: dict[Contact, Touch] = field(default_factory=dict)
 
     @property
     def done(self) -> bool:
-        return self.state != "running"
+        return self.state.done
 
 
 class Arm:
-    """The Panda of a :class:`~godhs_bt.sim.world.DarkoWorld`: motions, motor commands, collision checks.
+    """The Panda of a :class:`~godhs_bt.sim.robot.Robot`: motions, motor commands, collision checks.
 
     Built once the robot is loaded and in its home configuration (the self-collision pairs
-    are chosen there). :meth:`control` is a controller of the world (once per tick) and
-    :meth:`check_contacts` a step check (after every physics step).
+    are chosen there), and holds the arm there. :meth:`control` runs once per tick,
+    :meth:`check_contacts` after every physics step and :meth:`report` after each tick.
 
     Args:
-        world: the world the arm belongs to.
+        physics: the physics handle (obstacles by name, the floor).
+        robot: the robot whose arm it drives.
+        tick_period_s: the time between two calls of :meth:`control` [s].
     """
 
-    def __init__(self, world: DarkoWorld) -> None:
-        self.world = world
-        p, c, robot = world.p, world.client, world.robot
-        arm = world.config.arm
+    def __init__(self, physics: Physics, robot: Robot, tick_period_s: float) -> None:
+        self.physics = physics
+        self.robot = robot
+        self.tick_period_s = tick_period_s
+        p, c, body = physics.p, physics.client, robot.body
+        arm = robot.config.arm
+        self.config = arm
         self.joints = arm.joints
-        self._indices = [world.joint_index(name) for name in arm.joints]
+        self._indices = [robot.joint_index(name) for name in arm.joints]
         self.limits_rad: dict[str, tuple[float, float]] = {}
         for name, index in zip(arm.joints, self._indices, strict=True):
-            info = p.getJointInfo(robot, index, physicsClientId=c)
+            info = p.getJointInfo(body, index, physicsClientId=c)
             self.limits_rad[name] = (float(info[8]), float(info[9]))
         self.max_speeds_radps = np.array(arm.max_joint_speed_radps) * arm.speed_scale
         # A joint whose waypoint stays put may still correct a tolerance's worth of drift per tick.
-        self._min_speeds_radps = np.minimum(
-            self.max_speeds_radps, arm.joint_tolerance_rad / world.tick_period_s
-        )
-        self.link_names = {index: name for name, index in world.links.items()}
+        self._min_speeds_radps = np.minimum(self.max_speeds_radps, arm.joint_tolerance_rad / tick_period_s)
+        self.link_names = {index: name for name, index in robot.links.items()}
         parents = {
-            index: int(p.getJointInfo(robot, index, physicsClientId=c)[16]) for index in world.links.values()
+            index: int(p.getJointInfo(body, index, physicsClientId=c)[16]) for index in robot.links.values()
         }
         # The links the arm's joints move: the first arm joint's link and everything below it.
         self.arm_links = {index for index in parents if self._indices[0] in _ancestry(index, parents)}
         self.self_pairs = self._self_collision_pairs(parents)
         self.motion: ArmMotion | None = None
+        self.hold(arm.home)
 
     # -- requests --------------------------------------------------------------------------------
 
     def positions_rad(self) -> np.ndarray:
         """The joint positions in the arm's joint order [rad]."""
-        p, c, robot = self.world.p, self.world.client, self.world.robot
-        return np.array([p.getJointState(robot, index, physicsClientId=c)[0] for index in self._indices])
+        p, c, body = self.physics.p, self.physics.client, self.robot.body
+        return np.array([p.getJointState(body, index, physicsClientId=c)[0] for index in self._indices])
 
     def move(self, target: Mapping[str, Any] | Sequence[Any] | str) -> ArmMotion:
         """Start a motion to ``target``, or refuse it with the reason (see the module docstring).
@@ -186,32 +192,42 @@ class Arm:
         """
         current = self.positions_rad()
         if self.motion is not None and not self.motion.done:
-            self.motion.state, self.motion.reason = "stopped", "replaced by a new arm motion"
+            self.motion.state, self.motion.reason = MotionState.STOPPED, "replaced by a new arm motion"
         try:
             goal = self.resolve(target, current)
         except WorldError as exc:
-            self.motion = ArmMotion(target={}, state="refused", reason=str(exc))
-            self.world._hold_arm(list(current))
+            self.motion = ArmMotion(target={}, state=MotionState.REFUSED, reason=str(exc))
+            self.hold(list(current))
             return self.motion
-        trajectory = JointTrajectory.synchronised(
-            current, goal, self.max_speeds_radps, self.world.tick_period_s
-        )
+        trajectory = JointTrajectory.synchronised(current, goal, self.max_speeds_radps, self.tick_period_s)
         self.motion = ArmMotion(
             target=dict(zip(self.joints, (float(v) for v in goal), strict=True)),
             trajectory=trajectory,
             tolerated={
                 contact: (distance_m - DEEPER_SLACK_M, force_n + HARDER_SLACK_N)
-                for contact, (distance_m, force_n) in self._contacts().items()
+                for contact, (distance_m, force_n) in self.contacts().items()
             },
         )
+        self.report()
         return self.motion
 
     def stop(self) -> None:
         """Stop the arm where it is."""
         motion = self.motion
         if motion is not None and not motion.done:
-            motion.state, motion.reason = "stopped", "stopped on request"
-        self.world._hold_arm(list(self.positions_rad()))
+            motion.state, motion.reason = MotionState.STOPPED, "stopped on request"
+        self.hold(list(self.positions_rad()))
+
+    def hold(self, positions: Sequence[float]) -> None:
+        """Hold the joints at ``positions`` (the arm's joint order) [rad], each at its full speed."""
+        p = self.physics.p
+        for index, target, speed in zip(
+            self._indices, positions, self.config.max_joint_speed_radps, strict=True
+        ):
+            p.setJointMotorControl2(
+                self.robot.body, index, p.POSITION_CONTROL, targetPosition=target,
+                maxVelocity=speed, force=MOTOR_FORCE_NM, physicsClientId=self.physics.client,
+            )  # fmt: skip
 
     def resolve(self, target: Mapping[str, Any] | Sequence[Any] | str, current_rad: np.ndarray) -> np.ndarray:
         """The goal positions in joint order for ``target``, the others kept at ``current_rad``.
@@ -225,7 +241,7 @@ class Arm:
                 raise WorldError(
                     f"the arm has no configuration named {target!r}", choices=NAMED_CONFIGURATIONS
                 )
-            values: dict[str, Any] = dict(zip(self.joints, self.world.config.arm.home, strict=True))
+            values: dict[str, Any] = dict(zip(self.joints, self.config.home, strict=True))
         elif isinstance(target, Mapping):
             for name in target:
                 if name not in self.joints:
@@ -261,7 +277,7 @@ class Arm:
     # -- the world's extension points --------------------------------------------------------
 
     def control(self) -> None:
-        """Command this tick's waypoint, or end the motion: arrived, or not settling in time."""
+        """Command this tick's waypoint, or end the motion: arrived, or blocked when it does not settle."""
         motion = self.motion
         if motion is None or motion.done or motion.trajectory is None:
             return
@@ -269,17 +285,17 @@ class Arm:
         current = self.positions_rad()
         if motion.ticks_done >= trajectory.ticks:
             errors = np.abs(trajectory.goal_rad - current)
-            if float(np.max(errors)) <= self.world.config.arm.joint_tolerance_rad:
-                motion.state = "arrived"
+            if float(np.max(errors)) <= self.config.joint_tolerance_rad:
+                motion.state = MotionState.SUCCEEDED
                 # Held at full speed from now on: the last waypoint's speed cap is only a creep.
-                self.world._hold_arm(list(trajectory.goal_rad))
+                self.hold(list(trajectory.goal_rad))
                 return
-            settling_s = (motion.ticks_done - trajectory.ticks) * self.world.tick_period_s
+            settling_s = (motion.ticks_done - trajectory.ticks) * self.tick_period_s
             if settling_s >= SETTLE_S:
                 worst = int(np.argmax(errors))
                 self._halt(
                     motion,
-                    "stopped",
+                    MotionState.BLOCKED,
                     f"{self.joints[worst]} did not settle: {errors[worst]:.3f} rad from its target "
                     f"{SETTLE_S:g} s after the trajectory ended",
                 )
@@ -287,15 +303,15 @@ class Arm:
         motion.ticks_done += 1
         waypoint = trajectory.waypoint(motion.ticks_done)
         speeds = np.clip(
-            np.abs(waypoint - current) / self.world.tick_period_s,
+            np.abs(waypoint - current) / self.tick_period_s,
             self._min_speeds_radps,
             self.max_speeds_radps,
         )
-        p, c, robot = self.world.p, self.world.client, self.world.robot
+        p, c = self.physics.p, self.physics.client
         for index, position, speed in zip(self._indices, waypoint, speeds, strict=True):
             p.setJointMotorControl2(
-                robot, index, p.POSITION_CONTROL, targetPosition=float(position), maxVelocity=float(speed),
-                positionGain=1.0, force=MOTOR_FORCE_NM, physicsClientId=c,
+                self.robot.body, index, p.POSITION_CONTROL, targetPosition=float(position),
+                maxVelocity=float(speed), positionGain=1.0, force=MOTOR_FORCE_NM, physicsClientId=c,
             )  # fmt: skip
 
     def check_contacts(self) -> None:
@@ -303,7 +319,7 @@ class Arm:
         motion = self.motion
         if motion is None or motion.done:
             return
-        contacts = self._contacts()
+        contacts = self.contacts()
         for contact in [c for c in motion.tolerated if c not in contacts]:
             del motion.tolerated[contact]  # parted: touching again is a new contact
         for contact, (distance_m, force_n) in contacts.items():
@@ -315,33 +331,45 @@ class Arm:
                     min(allowed[1], force_n + HARDER_SLACK_N),
                 )
                 continue
-            self._halt(motion, "collided", self.describe(contact))
+            self._halt(motion, MotionState.COLLIDED, self.describe(contact))
             return
+
+    def report(self) -> None:
+        """Update a running motion's feedback: the joint furthest from its target, and how far."""
+        motion = self.motion
+        if motion is None or motion.done:
+            return
+        current = dict(zip(self.joints, self.positions_rad(), strict=True))
+        name, error_rad = max(
+            ((name, abs(value - current[name])) for name, value in motion.target.items()),
+            key=lambda item: item[1],
+        )
+        motion.feedback = f"{error_rad:.3f} rad to go ({name})"
 
     # -- helpers -----------------------------------------------------------------------------
 
     def describe(self, contact: Contact) -> str:
         """A contact in words: "panda_link7 touches the shelf", "self-collision: ..."."""
         link, body, other_link = contact
-        if body == self.world.robot:
+        if body == self.robot.body:
             return f"self-collision: {self.link_names[link]} touches {self.link_names[other_link]}"
         return f"{self.link_names[link]} touches {self._body_name(body)}"
 
     def _body_name(self, body: int) -> str:
-        if body in self.world.obstacles:
-            return self.world.obstacles[body]
-        if body == self.world.floor:
+        if body in self.physics.obstacles:
+            return self.physics.obstacles[body]
+        if body == self.physics.floor:
             return "the floor"
-        name = self.world.p.getBodyInfo(body, physicsClientId=self.world.client)[1].decode()
+        name = self.physics.p.getBodyInfo(body, physicsClientId=self.physics.client)[1].decode()
         return f"body {body} ({name})"
 
-    def _halt(self, motion: ArmMotion, state: str, reason: str) -> None:
+    def _halt(self, motion: ArmMotion, state: MotionState, reason: str) -> None:
         motion.state, motion.reason = state, reason
-        self.world._hold_arm(list(self.positions_rad()))
+        self.hold(list(self.positions_rad()))
 
-    def _contacts(self) -> dict[Contact, Touch]:
+    def contacts(self) -> dict[Contact, Touch]:
         """The arm's contacts now: the scene's from the last physics step, the self-contacts measured."""
-        p, c, robot = self.world.p, self.world.client, self.world.robot
+        p, c, robot = self.physics.p, self.physics.client, self.robot.body
         found: dict[Contact, Touch] = {}
         for point in p.getContactPoints(bodyA=robot, physicsClientId=c) or ():
             link, body, other_link, distance_m, force_n = point[3], point[2], point[4], point[8], point[9]
@@ -359,7 +387,7 @@ class Arm:
 
     def _self_collision_pairs(self, parents: dict[int, int]) -> list[tuple[int, int]]:
         """The pairs of the robot's links to measure for self-collision (see the module docstring)."""
-        p, c, robot = self.world.p, self.world.client, self.world.robot
+        p, c, robot = self.physics.p, self.physics.client, self.robot.body
         solid = [i for i in sorted(parents) if p.getCollisionShapeData(robot, i, physicsClientId=c)]
 
         def solid_parent(index: int) -> int | None:

@@ -9,26 +9,28 @@ travel [m].
 
 The joint is driven by a position motor whose commanded velocity pybullet clamps to the
 carrier's speed, so it moves at a steady, known rate, at most ``speed * tick_period_s`` per
-tick, and a force limit lets anything in its way stop it. A per-tick controller (:func:`drive`)
-ends the motion when the joint is within tolerance of the goal, or as blocked when it has
-stopped short of it for :data:`STALL_TICKS` ticks, naming what it touches.
+tick, and a force limit lets anything in its way stop it. A per-tick controller
+(:meth:`Carriers.control`) ends the motion when the joint is within tolerance of the goal, or
+as blocked when it has stopped short of it for :data:`STALL_TICKS` ticks, naming what it touches.
 
 Reach stands in for the arm until grasping a handle exists: a carrier opens or closes only when
-the base (x, y) is within ``reach_m`` of the handle, checked when the motion starts. The carrier
-is also an obstacle in ``world.obstacles``, so the base stops against its shell and its open door.
+the base (x, y) is within ``reach_m`` of the handle, checked when the motion starts; farther,
+the motion is refused. The carrier is also an obstacle of the physics handle, so the base stops
+against its shell and its open door.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Collection, Sequence
+from collections.abc import Collection, Iterator, Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Literal
+from typing import Literal
 
+from godhs_bt.capabilities import CarrierJoint, MotionState
 from godhs_bt.errors import WorldError
 
-if TYPE_CHECKING:
-    from .world import DarkoWorld
+from .physics import BoxPart, Physics
+from .robot import Robot
 
 Goal = Literal["open", "closed"]
 
@@ -64,7 +66,7 @@ class Carrier:
     """An articulated carrier: a cabinet with one door or one drawer.
 
     Attributes:
-        name: its name, also its name among the world's obstacles.
+        name: its name, also its name among the obstacles.
         part: "door" (revolute joint) or "drawer" (prismatic joint).
         body: the pybullet body ID.
         open_position: the joint position when open [rad for a door, m for a drawer]; closed is 0.
@@ -104,16 +106,18 @@ class CarrierMotion:
     Attributes:
         carrier: the carrier moving.
         goal: "open" or "closed".
-        state: "running", "done", "out_of_reach", "blocked" or "stopped".
+        state: where the motion stands.
         reason: why it ended, when it did not get there.
+        feedback: where the joint is while it runs.
         last_position: the joint position at the previous tick, once the motion has run a tick.
         stalled_ticks: consecutive ticks in which the joint barely moved.
     """
 
     carrier: Carrier
     goal: Goal
-    state: str = "running"
+    state: MotionState = MotionState.RUNNING
     reason: str = ""
+    feedback: str = ""
     last_position: float | None = None
     stalled_ticks: int = 0
 
@@ -124,162 +128,368 @@ class CarrierMotion:
 
     @property
     def done(self) -> bool:
-        return self.state != "running"
+        return self.state.done
 
 
-# -- building ---------------------------------------------------------------------------------
+# -- the carriers of a world --------------------------------------------------------------------
 
 
-def add_hinged_box(
-    world: DarkoWorld,
-    name: str,
-    center: Sequence[float],
-    size_m: Sequence[float],
-    yaw: float = 0.0,
-    door: str = "front",
-    hinge: str = "left",
-    open_angle_rad: float = 1.6,
-    speed_radps: float = 0.8,
-    reach_m: float = DEFAULT_REACH_M,
-) -> Carrier:
-    """Add a cabinet standing on the floor with a door on a vertical hinge; returns the carrier.
+class Carriers(Mapping[str, Carrier]):
+    """The articulated carriers in a physics client, by name: built, moved and watched here.
 
     Args:
-        world: the world to add it to.
-        name: the carrier's name (unique among the world's carriers).
-        center: (x, y) of the box's footprint centre [m].
-        size_m: (length along the box's x, width along its y, height) [m].
-        yaw: the box's heading; its front faces +x rotated by ``yaw`` [rad].
-        door: the face the door covers: front, back, left or right.
-        hinge: the door's hinged edge as seen facing the door: left or right.
-        open_angle_rad: how far the door swings out when open.
-        speed_radps: how fast the door swings.
-        reach_m: how far from the handle the base may be to open or close the door.
-
-    Raises:
-        WorldError: naming a bad name, size, face, hinge or joint setting.
+        physics: the physics handle; every carrier becomes one of its obstacles.
+        robot: the robot, whose base must be within reach of a handle, and which is named
+            when it blocks a door.
+        tick_period_s: the time between two calls of :meth:`control` [s].
     """
-    _check_new(world, name, center)
-    _check_choice("door", door, FACES)
-    _check_choice("hinge", hinge, HINGES)
-    _check_range(f"{name}: open_angle_rad", open_angle_rad, 0.0, math.pi)
-    _check_range(f"{name}: speed_radps", speed_radps, 0.0, math.inf)
-    _check_range(f"{name}: reach_m", reach_m, 0.0, math.inf)
-    depth, width, height = _box_size(name, size_m, door)
-    p, c, t = world.p, world.client, PANEL_THICKNESS_M
-    # Seen facing the door, the left edge is at -y in the face's frame (+x out of the face); the
-    # door lies along +y from a left hinge and opens outward, which is a turn about -z.
-    side = 1.0 if hinge == "left" else -1.0
-    half = [t / 2, width / 2, height / 2 - FLOOR_GAP_M / 2]
-    offset = [t / 2, side * width / 2, 0.0]
-    collision = p.createCollisionShape(
-        p.GEOM_BOX, halfExtents=half, collisionFramePosition=offset, physicsClientId=c
-    )
-    visual = p.createVisualShape(
-        p.GEOM_BOX,
-        halfExtents=half,
-        visualFramePosition=offset,
-        rgbaColor=list(_MOVING_RGBA),
-        physicsClientId=c,
-    )
-    body = _multibody(
-        world, center, yaw + FACES[door], (depth, width, height),
-        link_shapes=(collision, visual),
-        link_position=(depth / 2, -side * width / 2, FLOOR_GAP_M / 2),
-        joint_type=p.JOINT_REVOLUTE, axis=(0.0, 0.0, -side), mass_kg=DOOR_MASS_KG,
-    )  # fmt: skip
-    carrier = Carrier(
-        name=name,
-        part="door",
-        body=body,
-        open_position=float(open_angle_rad),
-        speed=float(speed_radps),
-        tolerance=DOOR_TOLERANCE_RAD,
-        effort=DOOR_TORQUE_NM,
-        reach_m=float(reach_m),
-        handle_in_link=(t, side * (width - HANDLE_INSET_M), 0.0),
-    )
-    return _register(world, carrier)
+
+    def __init__(self, physics: Physics, robot: Robot, tick_period_s: float) -> None:
+        self.physics = physics
+        self.robot = robot
+        self.tick_period_s = tick_period_s
+        self._carriers: dict[str, Carrier] = {}
+
+    def __getitem__(self, name: str) -> Carrier:
+        return self._carriers[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._carriers)
+
+    def __len__(self) -> int:
+        return len(self._carriers)
+
+    # -- building -------------------------------------------------------------------------------
+
+    def add_hinged_box(
+        self,
+        name: str,
+        center: Sequence[float],
+        size_m: Sequence[float],
+        yaw: float = 0.0,
+        door: str = "front",
+        hinge: str = "left",
+        open_angle_rad: float = 1.6,
+        speed_radps: float = 0.8,
+        reach_m: float = DEFAULT_REACH_M,
+    ) -> Carrier:
+        """Add a cabinet standing on the floor with a door on a vertical hinge; returns the carrier.
+
+        Args:
+            name: the carrier's name (unique among the carriers).
+            center: (x, y) of the box's footprint centre [m].
+            size_m: (length along the box's x, width along its y, height) [m].
+            yaw: the box's heading; its front faces +x rotated by ``yaw`` [rad].
+            door: the face the door covers: front, back, left or right.
+            hinge: the door's hinged edge as seen facing the door: left or right.
+            open_angle_rad: how far the door swings out when open.
+            speed_radps: how fast the door swings.
+            reach_m: how far from the handle the base may be to open or close the door.
+
+        Raises:
+            WorldError: naming a bad name, size, face, hinge or joint setting.
+        """
+        self._check_new(name, center)
+        _check_choice("door", door, FACES)
+        _check_choice("hinge", hinge, HINGES)
+        _check_range(f"{name}: open_angle_rad", open_angle_rad, 0.0, math.pi)
+        _check_range(f"{name}: speed_radps", speed_radps, 0.0, math.inf)
+        _check_range(f"{name}: reach_m", reach_m, 0.0, math.inf)
+        depth, width, height = _box_size(name, size_m, door)
+        p, c, t = self.physics.p, self.physics.client, PANEL_THICKNESS_M
+        # Seen facing the door, the left edge is at -y in the face's frame (+x out of the face); the
+        # door lies along +y from a left hinge and opens outward, which is a turn about -z.
+        side = 1.0 if hinge == "left" else -1.0
+        half = [t / 2, width / 2, height / 2 - FLOOR_GAP_M / 2]
+        offset = [t / 2, side * width / 2, 0.0]
+        collision = p.createCollisionShape(
+            p.GEOM_BOX, halfExtents=half, collisionFramePosition=offset, physicsClientId=c
+        )
+        visual = p.createVisualShape(
+            p.GEOM_BOX,
+            halfExtents=half,
+            visualFramePosition=offset,
+            rgbaColor=list(_MOVING_RGBA),
+            physicsClientId=c,
+        )
+        body = self._multibody(
+            center, yaw + FACES[door], (depth, width, height),
+            link_shapes=(collision, visual),
+            link_position=(depth / 2, -side * width / 2, FLOOR_GAP_M / 2),
+            joint_type=p.JOINT_REVOLUTE, axis=(0.0, 0.0, -side), mass_kg=DOOR_MASS_KG,
+        )  # fmt: skip
+        carrier = Carrier(
+            name=name,
+            part="door",
+            body=body,
+            open_position=float(open_angle_rad),
+            speed=float(speed_radps),
+            tolerance=DOOR_TOLERANCE_RAD,
+            effort=DOOR_TORQUE_NM,
+            reach_m=float(reach_m),
+            handle_in_link=(t, side * (width - HANDLE_INSET_M), 0.0),
+        )
+        return self._register(carrier)
+
+    def add_drawer_box(
+        self,
+        name: str,
+        center: Sequence[float],
+        size_m: Sequence[float],
+        yaw: float = 0.0,
+        drawer: str = "front",
+        open_travel_m: float = 0.35,
+        speed_mps: float = 0.2,
+        reach_m: float = DEFAULT_REACH_M,
+    ) -> Carrier:
+        """Add a cabinet standing on the floor with one drawer filling a face; returns the carrier.
+
+        Args:
+            name: the carrier's name (unique among the carriers).
+            center: (x, y) of the box's footprint centre [m].
+            size_m: (length along the box's x, width along its y, height) [m].
+            yaw: the box's heading; its front faces +x rotated by ``yaw`` [rad].
+            drawer: the face the drawer pulls out of: front, back, left or right.
+            open_travel_m: how far the drawer pulls out when open; at most the drawer's depth.
+            speed_mps: how fast the drawer slides.
+            reach_m: how far from the handle the base may be to open or close the drawer.
+
+        Raises:
+            WorldError: naming a bad name, size, face or joint setting.
+        """
+        self._check_new(name, center)
+        _check_choice("drawer", drawer, FACES)
+        depth, width, height = _box_size(name, size_m, drawer)
+        p, t = self.physics.p, PANEL_THICKNESS_M
+        # The tray fills the shell's inside, less a gap on every side so that it slides clear of it.
+        gap = 2 * t
+        tray_depth, tray_width, tray_height = depth - 2 * t - gap, width - 2 * t - gap, height - 2 * t - gap
+        _check_range(f"{name}: open_travel_m", open_travel_m, 0.0, tray_depth)
+        _check_range(f"{name}: speed_mps", speed_mps, 0.0, math.inf)
+        _check_range(f"{name}: reach_m", reach_m, 0.0, math.inf)
+        # In the drawer's frame, at the middle of the box's open face with +x pulling out.
+        bottom = -tray_height / 2
+        parts: list[BoxPart] = [
+            ((t / 2, width / 2, height / 2 - t / 2), (t / 2, 0.0, 0.0)),  # the front, covering the face
+            ((tray_depth / 2, tray_width / 2, t / 2), (-tray_depth / 2, 0.0, bottom + t / 2)),
+            ((t / 2, tray_width / 2, tray_height / 2), (-tray_depth + t / 2, 0.0, 0.0)),
+            ((tray_depth / 2, t / 2, tray_height / 2), (-tray_depth / 2, -tray_width / 2 + t / 2, 0.0)),
+            ((tray_depth / 2, t / 2, tray_height / 2), (-tray_depth / 2, tray_width / 2 - t / 2, 0.0)),
+        ]
+        body = self._multibody(
+            center, yaw + FACES[drawer], (depth, width, height),
+            link_shapes=self.physics.shape_array(parts, _MOVING_RGBA),
+            link_position=(depth / 2, 0.0, 0.0),
+            joint_type=p.JOINT_PRISMATIC, axis=(1.0, 0.0, 0.0), mass_kg=DRAWER_MASS_KG,
+        )  # fmt: skip
+        carrier = Carrier(
+            name=name,
+            part="drawer",
+            body=body,
+            open_position=float(open_travel_m),
+            speed=float(speed_mps),
+            tolerance=DRAWER_TOLERANCE_M,
+            effort=DRAWER_FORCE_N,
+            reach_m=float(reach_m),
+            handle_in_link=(t, 0.0, 0.0),
+        )
+        return self._register(carrier)
+
+    def _check_new(self, name: str, center: Sequence[float]) -> None:
+        self.physics.check_open()
+        if not isinstance(name, str) or not name:
+            raise WorldError(f"a carrier's name must be non-empty text, got {name!r}")
+        if name in self._carriers:
+            raise WorldError(f"there is already a carrier called '{name}'")
+        if not (
+            isinstance(center, Sequence)
+            and len(center) == 2
+            and all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in center
+            )
+        ):
+            raise WorldError(f"{name}: center must be [x, y] in metres, got {center!r}")
+
+    def _multibody(
+        self,
+        center: Sequence[float],
+        face_yaw: float,
+        size: tuple[float, float, float],
+        link_shapes: tuple[int, int],
+        link_position: tuple[float, float, float],
+        joint_type: int,
+        axis: tuple[float, float, float],
+        mass_kg: float,
+    ) -> int:
+        """The static shell, open at the face towards +x of its frame (heading ``face_yaw``), and its link.
+
+        ``size`` is (depth, width, height) in that frame; ``link_position`` is the joint's place
+        relative to the shell's centre.
+        """
+        p, c, t = self.physics.p, self.physics.client, PANEL_THICKNESS_M
+        hx, hy, hz = (s / 2 for s in size)
+        shell = self.physics.shape_array(
+            [
+                ((hx, hy, t / 2), (0.0, 0.0, -hz + t / 2)),  # floor
+                ((hx, hy, t / 2), (0.0, 0.0, hz - t / 2)),  # top
+                ((t / 2, hy, hz), (-hx + t / 2, 0.0, 0.0)),  # back
+                ((hx, t / 2, hz), (0.0, -hy + t / 2, 0.0)),  # sides
+                ((hx, t / 2, hz), (0.0, hy - t / 2, 0.0)),
+            ],
+            _SHELL_RGBA,
+        )
+        return int(
+            p.createMultiBody(
+                0, shell[0], shell[1],
+                basePosition=[float(center[0]), float(center[1]), hz],
+                baseOrientation=p.getQuaternionFromEuler([0.0, 0.0, face_yaw]),
+                linkMasses=[mass_kg], linkCollisionShapeIndices=[link_shapes[0]],
+                linkVisualShapeIndices=[link_shapes[1]], linkPositions=[list(link_position)],
+                linkOrientations=[[0, 0, 0, 1]], linkInertialFramePositions=[[0, 0, 0]],
+                linkInertialFrameOrientations=[[0, 0, 0, 1]], linkParentIndices=[0],
+                linkJointTypes=[joint_type], linkJointAxis=[list(axis)], physicsClientId=c,
+            )
+        )  # fmt: skip
+
+    def _register(self, carrier: Carrier) -> Carrier:
+        self._carriers[carrier.name] = carrier
+        self.physics.obstacles[carrier.body] = carrier.name
+        # Held closed: without a motor the joint would swing freely when the base brushes it.
+        self._command(carrier, 0.0)
+        return carrier
+
+    # -- moving ---------------------------------------------------------------------------------
+
+    def carrier(self, name: str) -> Carrier:
+        """The carrier called ``name``; WorldError lists the known ones otherwise."""
+        self.physics.check_open()
+        try:
+            return self._carriers[name]
+        except (KeyError, TypeError):
+            raise WorldError(f"the world has no carrier {name!r}", choices=self._carriers) from None
+
+    def position(self, name: str) -> float:
+        """The joint position of the carrier ``name``: 0 closed [rad for a door, m for a drawer]."""
+        carrier = self.carrier(name)
+        p, c = self.physics.p, self.physics.client
+        return float(p.getJointState(carrier.body, JOINT, physicsClientId=c)[0])
+
+    def state(self, name: str) -> CarrierJoint:
+        """The state of the carrier ``name``'s door or drawer."""
+        carrier = self.carrier(name)
+        return CarrierJoint(
+            carrier=name,
+            part=carrier.part,
+            position=self.position(name),
+            open_position=carrier.open_position,
+            unit=carrier.unit,
+        )
+
+    def handle_xy(self, carrier: Carrier) -> tuple[float, float]:
+        """Where the handle is now, (x, y) in the world [m]; it moves with the door or drawer."""
+        p, c = self.physics.p, self.physics.client
+        state = p.getLinkState(carrier.body, JOINT, computeForwardKinematics=True, physicsClientId=c)
+        handle, _ = p.multiplyTransforms(state[4], state[5], list(carrier.handle_in_link), [0, 0, 0, 1])
+        return float(handle[0]), float(handle[1])
+
+    def start(self, name: str, goal: Goal) -> CarrierMotion:
+        """Start moving the carrier ``name`` towards ``goal``; :meth:`control` advances it every tick.
+
+        A carrier already at the goal has succeeded at once, wherever the base is: there is
+        nothing to do. Otherwise the base must be within reach of the handle, or the motion is
+        refused with the distance and the reach. A motion still running on the carrier is
+        stopped first.
+        """
+        carrier = self.carrier(name)
+        self.stop(name, reason=f"superseded by a motion to {goal}")
+        motion = CarrierMotion(carrier, goal)
+        carrier.motion = motion
+        if abs(self.position(name) - motion.target) <= carrier.tolerance:
+            motion.state = MotionState.SUCCEEDED
+            return motion
+        base_xy = self.robot.joint_positions(self.robot.config.base.joints[:2])
+        distance = math.dist(base_xy, self.handle_xy(carrier))
+        if distance > carrier.reach_m:
+            motion.state = MotionState.REFUSED
+            motion.reason = (
+                f"the {name} {carrier.part} is {distance:.2f} m from the base; reach is {carrier.reach_m:g} m"
+            )
+        self._report(carrier)
+        return motion
+
+    def stop(self, name: str, reason: str = "stopped on request") -> None:
+        """Stop the carrier ``name`` where it is, ending its running motion (if any) with ``reason``."""
+        carrier = self.carrier(name)
+        motion = carrier.motion
+        if motion is not None and not motion.done:
+            motion.state, motion.reason = MotionState.STOPPED, reason
+            self._command(carrier, self.position(name))
+
+    # -- the world's extension points ----------------------------------------------------------
+
+    def control(self) -> None:
+        """The per-tick controller: advance each running carrier motion; end it when there or blocked."""
+        dt = self.tick_period_s
+        for carrier in self._carriers.values():
+            motion = carrier.motion
+            if motion is None or motion.done:
+                continue
+            now = self.position(carrier.name)
+            if abs(now - motion.target) <= carrier.tolerance:
+                motion.state = MotionState.SUCCEEDED
+                self._command(carrier, motion.target)
+                continue
+            if motion.last_position is not None:
+                moved = abs(now - motion.last_position)
+                motion.stalled_ticks = (
+                    motion.stalled_ticks + 1 if moved < STALL_FRACTION * carrier.speed * dt else 0
+                )
+                if motion.stalled_ticks >= STALL_TICKS:
+                    motion.state = MotionState.BLOCKED
+                    motion.reason = (
+                        f"the {carrier.name} {carrier.part} stopped at {now:.2f} {carrier.unit}, short of "
+                        f"{motion.goal} at {motion.target:.2f} {carrier.unit}{self._blocker(carrier)}"
+                    )
+                    # Held where it stopped, so it does not keep pushing against what is in the way.
+                    self._command(carrier, now)
+                    continue
+            motion.last_position = now
+            self._command(carrier, motion.target)
+
+    def report(self) -> None:
+        """Update each running carrier motion's feedback: where its joint is, of where it goes."""
+        for carrier in self._carriers.values():
+            self._report(carrier)
+
+    def _report(self, carrier: Carrier) -> None:
+        motion = carrier.motion
+        if motion is None or motion.done:
+            return
+        now = self.position(carrier.name)
+        motion.feedback = f"{carrier.name} {carrier.part} at {now:.2f} of {motion.target:.2f} {carrier.unit}"
+
+    def _blocker(self, carrier: Carrier) -> str:
+        """The names of what the moving link touches, as ": blocked by ...", or "" if nothing named."""
+        p, c = self.physics.p, self.physics.client
+        touching = p.getContactPoints(bodyA=carrier.body, linkIndexA=JOINT, physicsClientId=c)
+        names: list[str] = []
+        for contact in touching or []:
+            other = contact[2]
+            name = "DARKO" if other == self.robot.body else self.physics.obstacles.get(other)
+            if name is not None and name not in names:
+                names.append(name)
+        return f": blocked by {', '.join(names)}" if names else ""
+
+    def _command(self, carrier: Carrier, target: float) -> None:
+        """Drive the joint towards ``target`` at no more than the carrier's speed."""
+        p = self.physics.p
+        p.setJointMotorControl2(
+            carrier.body, JOINT, p.POSITION_CONTROL, targetPosition=target, maxVelocity=carrier.speed,
+            force=carrier.effort, physicsClientId=self.physics.client,
+        )  # fmt: skip
 
 
-def add_drawer_box(
-    world: DarkoWorld,
-    name: str,
-    center: Sequence[float],
-    size_m: Sequence[float],
-    yaw: float = 0.0,
-    drawer: str = "front",
-    open_travel_m: float = 0.35,
-    speed_mps: float = 0.2,
-    reach_m: float = DEFAULT_REACH_M,
-) -> Carrier:
-    """Add a cabinet standing on the floor with one drawer filling a face; returns the carrier.
-
-    Args:
-        world: the world to add it to.
-        name: the carrier's name (unique among the world's carriers).
-        center: (x, y) of the box's footprint centre [m].
-        size_m: (length along the box's x, width along its y, height) [m].
-        yaw: the box's heading; its front faces +x rotated by ``yaw`` [rad].
-        drawer: the face the drawer pulls out of: front, back, left or right.
-        open_travel_m: how far the drawer pulls out when open; at most the drawer's depth.
-        speed_mps: how fast the drawer slides.
-        reach_m: how far from the handle the base may be to open or close the drawer.
-
-    Raises:
-        WorldError: naming a bad name, size, face or joint setting.
-    """
-    _check_new(world, name, center)
-    _check_choice("drawer", drawer, FACES)
-    depth, width, height = _box_size(name, size_m, drawer)
-    p, t = world.p, PANEL_THICKNESS_M
-    # The tray fills the shell's inside, less a gap on every side so that it slides clear of it.
-    gap = 2 * t
-    tray_depth, tray_width, tray_height = depth - 2 * t - gap, width - 2 * t - gap, height - 2 * t - gap
-    _check_range(f"{name}: open_travel_m", open_travel_m, 0.0, tray_depth)
-    _check_range(f"{name}: speed_mps", speed_mps, 0.0, math.inf)
-    _check_range(f"{name}: reach_m", reach_m, 0.0, math.inf)
-    # In the drawer's frame, at the middle of the box's open face with +x pulling out.
-    bottom = -tray_height / 2
-    parts = [
-        ((t / 2, width / 2, height / 2 - t / 2), (t / 2, 0.0, 0.0)),  # the front, covering the face
-        ((tray_depth / 2, tray_width / 2, t / 2), (-tray_depth / 2, 0.0, bottom + t / 2)),
-        ((t / 2, tray_width / 2, tray_height / 2), (-tray_depth + t / 2, 0.0, 0.0)),
-        ((tray_depth / 2, t / 2, tray_height / 2), (-tray_depth / 2, -tray_width / 2 + t / 2, 0.0)),
-        ((tray_depth / 2, t / 2, tray_height / 2), (-tray_depth / 2, tray_width / 2 - t / 2, 0.0)),
-    ]
-    body = _multibody(
-        world, center, yaw + FACES[drawer], (depth, width, height),
-        link_shapes=_shape_array(world, parts, _MOVING_RGBA),
-        link_position=(depth / 2, 0.0, 0.0),
-        joint_type=p.JOINT_PRISMATIC, axis=(1.0, 0.0, 0.0), mass_kg=DRAWER_MASS_KG,
-    )  # fmt: skip
-    carrier = Carrier(
-        name=name,
-        part="drawer",
-        body=body,
-        open_position=float(open_travel_m),
-        speed=float(speed_mps),
-        tolerance=DRAWER_TOLERANCE_M,
-        effort=DRAWER_FORCE_N,
-        reach_m=float(reach_m),
-        handle_in_link=(t, 0.0, 0.0),
-    )
-    return _register(world, carrier)
-
-
-def _check_new(world: DarkoWorld, name: str, center: Sequence[float]) -> None:
-    world._check_open()
-    if not isinstance(name, str) or not name:
-        raise WorldError(f"a carrier's name must be non-empty text, got {name!r}")
-    if name in world.carriers:
-        raise WorldError(f"there is already a carrier called '{name}'")
-    if not (
-        isinstance(center, Sequence)
-        and len(center) == 2
-        and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in center)
-    ):
-        raise WorldError(f"{name}: center must be [x, y] in metres, got {center!r}")
+# -- checks -----------------------------------------------------------------------------------
 
 
 def _check_choice(what: str, value: str, choices: Collection[str]) -> None:
@@ -307,183 +517,3 @@ def _box_size(name: str, size_m: Sequence[float], face: str) -> tuple[float, flo
     length, width, height = (float(v) for v in size_m)
     # A side face looks across the box's length; the front and back across its width.
     return (width, length, height) if face in ("left", "right") else (length, width, height)
-
-
-def _shape_array(
-    world: DarkoWorld,
-    parts: Sequence[tuple[tuple[float, float, float], tuple[float, float, float]]],
-    rgba: Sequence[float],
-) -> tuple[int, int]:
-    """One collision and one visual shape of several boxes, each (half extents, centre) [m]."""
-    p, c = world.p, world.client
-    halves = [list(h) for h, _ in parts]
-    centers = [list(x) for _, x in parts]
-    collision = p.createCollisionShapeArray(
-        [p.GEOM_BOX] * len(parts), halfExtents=halves, collisionFramePositions=centers, physicsClientId=c
-    )
-    visual = p.createVisualShapeArray(
-        [p.GEOM_BOX] * len(parts), halfExtents=halves, visualFramePositions=centers,
-        rgbaColors=[list(rgba)] * len(parts), physicsClientId=c,
-    )  # fmt: skip
-    return int(collision), int(visual)
-
-
-def _multibody(
-    world: DarkoWorld,
-    center: Sequence[float],
-    face_yaw: float,
-    size: tuple[float, float, float],
-    link_shapes: tuple[int, int],
-    link_position: tuple[float, float, float],
-    joint_type: int,
-    axis: tuple[float, float, float],
-    mass_kg: float,
-) -> int:
-    """The static shell, open at the face towards +x of its frame (heading ``face_yaw``), and its link.
-
-    ``size`` is (depth, width, height) in that frame; ``link_position`` is the joint's place
-    relative to the shell's centre.
-    """
-    p, c, t = world.p, world.client, PANEL_THICKNESS_M
-    hx, hy, hz = (s / 2 for s in size)
-    shell = _shape_array(
-        world,
-        [
-            ((hx, hy, t / 2), (0.0, 0.0, -hz + t / 2)),  # floor
-            ((hx, hy, t / 2), (0.0, 0.0, hz - t / 2)),  # top
-            ((t / 2, hy, hz), (-hx + t / 2, 0.0, 0.0)),  # back
-            ((hx, t / 2, hz), (0.0, -hy + t / 2, 0.0)),  # sides
-            ((hx, t / 2, hz), (0.0, hy - t / 2, 0.0)),
-        ],
-        _SHELL_RGBA,
-    )
-    return int(
-        p.createMultiBody(
-            0, shell[0], shell[1],
-            basePosition=[float(center[0]), float(center[1]), hz],
-            baseOrientation=p.getQuaternionFromEuler([0.0, 0.0, face_yaw]),
-            linkMasses=[mass_kg], linkCollisionShapeIndices=[link_shapes[0]],
-            linkVisualShapeIndices=[link_shapes[1]], linkPositions=[list(link_position)],
-            linkOrientations=[[0, 0, 0, 1]], linkInertialFramePositions=[[0, 0, 0]],
-            linkInertialFrameOrientations=[[0, 0, 0, 1]], linkParentIndices=[0],
-            linkJointTypes=[joint_type], linkJointAxis=[list(axis)], physicsClientId=c,
-        )
-    )  # fmt: skip
-
-
-def _register(world: DarkoWorld, carrier: Carrier) -> Carrier:
-    world.carriers[carrier.name] = carrier
-    world.obstacles[carrier.body] = carrier.name
-    # Held closed: without a motor the joint would swing freely when the base brushes it.
-    _command(world, carrier, 0.0)
-    return carrier
-
-
-# -- moving -----------------------------------------------------------------------------------
-
-
-def get(world: DarkoWorld, name: str) -> Carrier:
-    """The carrier called ``name``; WorldError lists the known ones otherwise."""
-    world._check_open()
-    try:
-        return world.carriers[name]
-    except (KeyError, TypeError):
-        raise WorldError(f"the world has no carrier {name!r}", choices=world.carriers) from None
-
-
-def position(world: DarkoWorld, name: str) -> float:
-    """The joint position of the carrier ``name``: 0 closed [rad for a door, m for a drawer]."""
-    carrier = get(world, name)
-    return float(world.p.getJointState(carrier.body, JOINT, physicsClientId=world.client)[0])
-
-
-def handle_xy(world: DarkoWorld, carrier: Carrier) -> tuple[float, float]:
-    """Where the handle is now, (x, y) in the world [m]; it moves with the door or drawer."""
-    p, c = world.p, world.client
-    state = p.getLinkState(carrier.body, JOINT, computeForwardKinematics=True, physicsClientId=c)
-    handle, _ = p.multiplyTransforms(state[4], state[5], list(carrier.handle_in_link), [0, 0, 0, 1])
-    return float(handle[0]), float(handle[1])
-
-
-def start(world: DarkoWorld, name: str, goal: Goal) -> CarrierMotion:
-    """Start moving the carrier ``name`` towards ``goal``; :func:`drive` advances it every tick.
-
-    A carrier already at the goal is done at once, wherever the base is: there is nothing to
-    do. Otherwise the base must be within reach of the handle, or the motion ends as
-    out_of_reach with the distance and the reach. A motion still running on the carrier is
-    stopped first.
-    """
-    carrier = get(world, name)
-    stop(world, name, reason=f"superseded by a motion to {goal}")
-    motion = CarrierMotion(carrier, goal)
-    carrier.motion = motion
-    if abs(position(world, name) - motion.target) <= carrier.tolerance:
-        motion.state = "done"
-        return motion
-    x, y, _ = world.base_pose()
-    distance = math.dist((x, y), handle_xy(world, carrier))
-    if distance > carrier.reach_m:
-        motion.state = "out_of_reach"
-        motion.reason = (
-            f"the {name} {carrier.part} is {distance:.2f} m from the base; reach is {carrier.reach_m:g} m"
-        )
-    return motion
-
-
-def stop(world: DarkoWorld, name: str, reason: str = "stopped on request") -> None:
-    """Stop the carrier ``name`` where it is, ending its running motion (if any) with ``reason``."""
-    carrier = get(world, name)
-    motion = carrier.motion
-    if motion is not None and not motion.done:
-        motion.state, motion.reason = "stopped", reason
-        _command(world, carrier, position(world, name))
-
-
-def drive(world: DarkoWorld) -> None:
-    """The per-tick controller: advance each running carrier motion; end it when there or blocked."""
-    dt = world.tick_period_s
-    for carrier in world.carriers.values():
-        motion = carrier.motion
-        if motion is None or motion.done:
-            continue
-        now = position(world, carrier.name)
-        if abs(now - motion.target) <= carrier.tolerance:
-            motion.state = "done"
-            _command(world, carrier, motion.target)
-            continue
-        if motion.last_position is not None:
-            moved = abs(now - motion.last_position)
-            motion.stalled_ticks = (
-                motion.stalled_ticks + 1 if moved < STALL_FRACTION * carrier.speed * dt else 0
-            )
-            if motion.stalled_ticks >= STALL_TICKS:
-                motion.state = "blocked"
-                motion.reason = (
-                    f"the {carrier.name} {carrier.part} stopped at {now:.2f} {carrier.unit}, short of "
-                    f"{motion.goal} at {motion.target:.2f} {carrier.unit}{_blocker(world, carrier)}"
-                )
-                # Held where it stopped, so it does not keep pushing against what is in the way.
-                _command(world, carrier, now)
-                continue
-        motion.last_position = now
-        _command(world, carrier, motion.target)
-
-
-def _blocker(world: DarkoWorld, carrier: Carrier) -> str:
-    """The names of what the moving link touches, as ": blocked by ...", or "" if nothing named."""
-    touching = world.p.getContactPoints(bodyA=carrier.body, linkIndexA=JOINT, physicsClientId=world.client)
-    names: list[str] = []
-    for contact in touching or []:
-        other = contact[2]
-        name = "DARKO" if other == world.robot else world.obstacles.get(other)
-        if name is not None and name not in names:
-            names.append(name)
-    return f": blocked by {', '.join(names)}" if names else ""
-
-
-def _command(world: DarkoWorld, carrier: Carrier, target: float) -> None:
-    """Drive the joint towards ``target`` at no more than the carrier's speed."""
-    world.p.setJointMotorControl2(
-        carrier.body, JOINT, world.p.POSITION_CONTROL, targetPosition=target, maxVelocity=carrier.speed,
-        force=carrier.effort, physicsClientId=world.client,
-    )  # fmt: skip

@@ -2,15 +2,18 @@
 
 The search needs a home it can look around in, drive through and open things in, with the
 ground truth of where each item is, so that a run can be scored. :func:`build_scene` turns a
-:class:`~godhs_bt.sim.scene.Scene` into bodies of a :class:`~godhs_bt.sim.world.DarkoWorld`:
+:class:`~godhs_bt.sim.scene.Scene` into bodies of a :class:`~godhs_bt.sim.physics.Physics` handle:
 
-* a floor over the scene's bounds (which become the world's ``floor_m``) and walls, 0.1 m
-  thick and 2.5 m high, along every room edge, with a gap where a door is. A door with
+* walls, 0.1 m thick and 2.5 m high, along every room edge, with a gap where a door is; the
+  floor under them (:func:`floor_bounds`) is built by the world before anything else.
+  A world without a scene has four outer walls around its floor instead
+  (:func:`build_outer_walls`). A door with
   ``open: false`` is an opening too for now: there is no door leaf yet, and the robot must be
   able to drive through every door.
 * each carrier as static boxes, one builder per model family; a cabinet with a door or a
   drawer is an articulated carrier of :mod:`godhs_bt.sim.carriers`, so it can be opened. Every
-  carrier is an obstacle named by its id, so ``label_of`` names it and the base stops at it.
+  carrier is an obstacle named by its id, so the world's ``label_of`` names it and the base
+  stops at it.
 * each item as a small dynamic primitive resting in the region of its carrier's feature
   (:func:`feature_regions`), after which the physics settles.
 
@@ -23,16 +26,15 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import numpy as np
 
+from godhs_bt.errors import WorldError
+
 from . import carriers as articulated
 from .catalogue import ITEMS
+from .physics import Physics, Ranges
 from .scene import EPS_M, Carrier, Scene, SceneError, footprints_overlap
-
-if TYPE_CHECKING:
-    from .world import DarkoWorld
 
 WALL_THICKNESS_M = 0.1
 WALL_HEIGHT_M = 2.5
@@ -346,53 +348,58 @@ class SceneModel:
         return feature_region(self.scene.carrier(carrier_id), feature, self.scene)
 
 
-def build_scene(world: DarkoWorld, scene: Scene, settle: bool = True) -> SceneModel:
-    """Build ``scene`` in ``world`` (see the module docstring); the robot goes to the scene's start.
+def floor_bounds(scene: Scene) -> Ranges:
+    """((x_min, x_max), (y_min, y_max)) of the floor a scene stands on [m].
 
-    The world's floor is replaced by one over the scene's bounds, and its own outer walls are
-    removed: the scene's walls enclose its rooms.
+    The scene's bounds and a wall's thickness around them: the floor reaches under the
+    exterior walls too, which stand just outside the rooms.
+    """
+    (x0, x1), (y0, y1) = scene.bounds_m
+    margin = WALL_THICKNESS_M
+    return (x0 - margin, x1 + margin), (y0 - margin, y1 + margin)
+
+
+def build_outer_walls(physics: Physics, floor_m: Ranges) -> list[int]:
+    """Four walls just outside the floor ((x_min, x_max), (y_min, y_max)) [m]; returns their body IDs."""
+    (x0, x1), (y0, y1) = floor_m
+    t, h = WALL_THICKNESS_M / 2, WALL_HEIGHT_M / 2
+    cx, cy, hx, hy = (x0 + x1) / 2, (y0 + y1) / 2, (x1 - x0) / 2, (y1 - y0) / 2
+    return [
+        physics.add_obstacle(name, center, half)
+        for name, center, half in (
+            ("the south wall", (cx, y0 - t, h), (hx + 2 * t, t, h)),
+            ("the north wall", (cx, y1 + t, h), (hx + 2 * t, t, h)),
+            ("the west wall", (x0 - t, cy, h), (t, hy, h)),
+            ("the east wall", (x1 + t, cy, h), (t, hy, h)),
+        )
+    ]
+
+
+def build_scene(
+    physics: Physics, carriers: articulated.Carriers, scene: Scene, rng: np.random.Generator
+) -> SceneModel:
+    """Build ``scene``'s walls, carriers and items (see the module docstring), then let the items settle.
+
+    Args:
+        physics: the physics handle, whose floor is already built (see :func:`floor_bounds`).
+        carriers: where the articulated carriers (a cabinet's door, a drawer) are added.
+        scene: the scene.
+        rng: the world's random generator, which spreads the items of a feature.
 
     Raises:
         SceneError: a carrier cannot be built (e.g. too small for its model).
     """
-    from godhs_bt.errors import WorldError
-
-    world._check_open()
+    physics.check_open()
     built = SceneModel(scene)
-    _build_floor(world, scene)
-    built.walls = _build_walls(world, scene)
+    built.walls = _build_walls(physics, scene)
     for carrier in scene.carriers:
         try:
-            built.carrier_bodies[carrier.id] = _build_carrier(world, carrier)
+            built.carrier_bodies[carrier.id] = _build_carrier(physics, carriers, carrier)
         except WorldError as exc:
             raise SceneError(f"{scene.source}: carrier '{carrier.id}' cannot be built: {exc}") from None
-    _build_items(world, scene, built)
-    if scene.start is not None:
-        p = world.p
-        for name, value in zip(world.config.base.joints, scene.start, strict=True):
-            p.resetJointState(world.robot, world.joint_index(name), value, physicsClientId=world.client)
-    if settle:
-        settle_items(world, list(built.item_types))
+    _build_items(physics, scene, built, rng)
+    settle_items(physics, list(built.item_types))
     return built
-
-
-def _build_floor(world: DarkoWorld, scene: Scene) -> None:
-    p, c = world.p, world.client
-    for body in getattr(world, "outer_walls", []):
-        p.removeBody(body, physicsClientId=c)
-        world.obstacles.pop(body, None)
-    if hasattr(world, "outer_walls"):
-        world.outer_walls.clear()
-    p.removeBody(world.floor, physicsClientId=c)
-    (x0, x1), (y0, y1) = scene.bounds_m
-    # Under the exterior walls too, which stand just outside the rooms.
-    margin = WALL_THICKNESS_M
-    world.floor = world._box(
-        ((x0 + x1) / 2, (y0 + y1) / 2, -0.05),
-        ((x1 - x0) / 2 + margin, (y1 - y0) / 2 + margin, 0.05),
-        (0.85, 0.82, 0.75, 1),
-    )
-    world.floor_m = scene.bounds_m
 
 
 Interval = tuple[float, float]
@@ -477,7 +484,7 @@ def wall_segments(scene: Scene) -> list[tuple[str, float, Interval, float]]:
     return segments
 
 
-def _build_walls(world: DarkoWorld, scene: Scene) -> list[int]:
+def _build_walls(physics: Physics, scene: Scene) -> list[int]:
     bodies = []
     half_t, half_h = WALL_THICKNESS_M / 2, WALL_HEIGHT_M / 2
     for axis, line, (low, high), offset in wall_segments(scene):
@@ -488,42 +495,32 @@ def _build_walls(world: DarkoWorld, scene: Scene) -> list[int]:
         else:
             center, half = (middle, line + offset, half_h), (half_len, half_t, half_h)
             name = f"the wall at y = {line:g}"
-        body = world._box(center, half, _WALL_RGBA)
-        world.obstacles[body] = name
-        bodies.append(body)
+        bodies.append(physics.add_obstacle(name, center, half, _WALL_RGBA))
     return bodies
 
 
-def _build_carrier(world: DarkoWorld, carrier: Carrier) -> int:
+def _build_carrier(physics: Physics, carriers: articulated.Carriers, carrier: Carrier) -> int:
     x, y, yaw = carrier.pose
     opening = carrier.model.opening
     if opening == "door":
-        return articulated.add_hinged_box(world, carrier.id, (x, y), carrier.size_m, yaw=yaw).body
+        return carriers.add_hinged_box(carrier.id, (x, y), carrier.size_m, yaw=yaw).body
     if opening == "drawer":
         # A drawer pulls out at most of its depth, so that it stays in its shell.
         tray_depth_m = carrier.size_m[0] - 4 * PANEL_M
         travel_m = min(0.35, 0.9 * tray_depth_m)
-        return articulated.add_drawer_box(
-            world, carrier.id, (x, y), carrier.size_m, yaw=yaw, open_travel_m=travel_m
+        return carriers.add_drawer_box(
+            carrier.id, (x, y), carrier.size_m, yaw=yaw, open_travel_m=travel_m
         ).body
     parts, colour = _parts(carrier)
-    p, c = world.p, world.client
-    halves = [list(h) for h, _ in parts]
-    centers = [list(m) for _, m in parts]
-    collision = p.createCollisionShapeArray(
-        [p.GEOM_BOX] * len(parts), halfExtents=halves, collisionFramePositions=centers, physicsClientId=c
-    )
-    visual = p.createVisualShapeArray(
-        [p.GEOM_BOX] * len(parts), halfExtents=halves, visualFramePositions=centers,
-        rgbaColors=[list(_RGBA[colour])] * len(parts), physicsClientId=c,
-    )  # fmt: skip
+    p, c = physics.p, physics.client
+    collision, visual = physics.shape_array(parts, _RGBA[colour])
     body = int(
         p.createMultiBody(
             0, collision, visual, basePosition=[x, y, 0.0],
             baseOrientation=p.getQuaternionFromEuler([0.0, 0.0, yaw]), physicsClientId=c,
         )
     )  # fmt: skip
-    world.obstacles[body] = carrier.id
+    physics.obstacles[body] = carrier.id
     return body
 
 
@@ -563,7 +560,7 @@ def _spread(region: Region, extents: Sequence[Vector], rng: np.random.Generator)
     return places
 
 
-def _build_items(world: DarkoWorld, scene: Scene, built: SceneModel) -> None:
+def _build_items(physics: Physics, scene: Scene, built: SceneModel, rng: np.random.Generator) -> None:
     groups: dict[tuple[str, str], list[int]] = {}
     for index, item in enumerate(scene.items):
         groups.setdefault((item.carrier, item.feature), []).append(index)
@@ -576,18 +573,18 @@ def _build_items(world: DarkoWorld, scene: Scene, built: SceneModel) -> None:
             if not mine:
                 continue
             extents = [_item_extent_m(scene.items[i].type) for i in mine]
-            for i, (lx, ly), extent in zip(mine, _spread(region, extents, world.rng), extents, strict=True):
+            for i, (lx, ly), extent in zip(mine, _spread(region, extents, rng), extents, strict=True):
                 item = scene.items[i]
                 position = region.to_world((lx, ly, region.surface_z + extent[2] / 2 + DROP_M))
-                body = _item_body(world, item.type, position, region.yaw)
+                body = _item_body(physics, item.type, position, region.yaw)
                 built.item_types[body] = item.type
                 built.item_places[body] = (carrier_id, feature)
                 built.placed_at[body] = position
-                world.labels[body] = item.type
+                physics.labels[body] = item.type
 
 
-def _item_body(world: DarkoWorld, type_name: str, position: Vector, yaw: float) -> int:
-    p, c = world.p, world.client
+def _item_body(physics: Physics, type_name: str, position: Vector, yaw: float) -> int:
+    p, c = physics.p, physics.client
     item = ITEMS[type_name]
     rgba = list(item.rgba)
     if item.shape == "sphere":
@@ -617,14 +614,14 @@ def _item_body(world: DarkoWorld, type_name: str, position: Vector, yaw: float) 
     return body
 
 
-def settle_items(world: DarkoWorld, bodies: Sequence[int]) -> int:
+def settle_items(physics: Physics, bodies: Sequence[int]) -> int:
     """Step the physics until the items are still (or for at most SETTLE_MAX_STEPS); returns the steps.
 
     The steps are not ticks: the world's clock does not run, since this happens before the robot acts.
     """
-    p, c = world.p, world.client
+    p, c = physics.p, physics.client
     for step in range(1, SETTLE_MAX_STEPS + 1):
-        p.stepSimulation(physicsClientId=c)
+        physics.step()
         if step < SETTLE_MIN_STEPS:
             continue
         speeds = [np.linalg.norm(p.getBaseVelocity(b, physicsClientId=c)[0]) for b in bodies]

@@ -165,16 +165,24 @@ def bundled_scenes() -> dict[str, Path]:
     return {item.name.removesuffix(".yaml"): Path(str(item)) for item in names}
 
 
-def resolve_scene_path(scene: str) -> Path:
-    """A scene given on the command line: a file, or the name of a bundled scene."""
+def find_scene(scene: str) -> tuple[Path | None, dict[str, Path]]:
+    """Where the scene ``scene`` (a file, or the name of a bundled scene) is, and the bundled scenes.
+
+    The path is None when ``scene`` is neither; nothing is parsed.
+    """
     path = Path(scene)
     if path.is_file():
-        return path
+        return path, {}
     bundled = bundled_scenes()
-    name = scene.removesuffix(".yaml")
-    if name in bundled:
-        return bundled[name]
-    raise SceneError(f"no scene file '{scene}' (not a file, not a bundled scene)", choices=bundled)
+    return bundled.get(scene.removesuffix(".yaml")), bundled
+
+
+def resolve_scene_path(scene: str) -> Path:
+    """A scene given on the command line or in a spec: a file, or the name of a bundled scene."""
+    path, bundled = find_scene(scene)
+    if path is None:
+        raise SceneError(f"no scene file '{scene}' (not a file, not a bundled scene)", choices=bundled)
+    return path
 
 
 def read_text(path: str | Path, what: str) -> str:

@@ -4,7 +4,8 @@ The search needs what the real robot would perceive, not the simulator's ground
 truth: the LiDAR gives ranges for mapping and for checking that a place is
 reachable, the camera gives colour, depth and (as the simulator's stand-in for a
 detector) a segmentation mask, and the depth image becomes a point cloud in the
-world frame with one body label per point. Everything is configured by
+world frame with one body label per point (the types of :mod:`godhs_bt.sensing`,
+which a real robot's drivers produce too). Everything is configured by
 robots/darko.yaml, so the simulated sensors have the beams, ranges, noise, image
 size and intrinsics of the real ones.
 
@@ -29,21 +30,20 @@ OpenGL at half-integer window coordinates, TinyRenderer at integers in its
 bottom-up frame buffer, which pybullet flips (so a row is sampled one pixel
 below its index, counted from the top). :func:`projection_matrix` shifts the
 principal point by the renderer's sampling offset, so that the rendered image
-and the back-projection in :func:`point_cloud` agree to a fraction of a pixel.
+and the back-projection in :func:`godhs_bt.sensing.point_cloud` agree to a fraction of a pixel.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-from godhs_bt.robot import LidarConfig
+from godhs_bt.robots.config import LidarConfig  # type: ignore[import-not-found]
+from godhs_bt.sensing import CameraImages, LidarScan
 
-if TYPE_CHECKING:
-    from .world import DarkoWorld
+from .physics import Physics
+from .robot import Robot
 
 # pybullet refuses batches of more than 16384 rays and answers only 16383 of a full one.
 RAY_BATCH_SIZE = 8192
@@ -53,80 +53,6 @@ GL_FROM_OPTICAL = np.diag([1.0, -1.0, -1.0, 1.0])
 # corner [px] (measured for TinyRenderer: see the module docstring).
 OPENGL_SAMPLE_PX = (0.5, 0.5)
 TINY_RENDERER_SAMPLE_PX = (0.0, 1.0)
-# Depth values within this fraction of the far plane are the background, not a surface.
-_FAR_FRACTION = 1.0 - 1e-6
-
-
-@dataclass
-class LidarScan:
-    """One LiDAR scan.
-
-    Ranges and bodies have one row per channel (elevation) and one column per beam
-    (azimuth), also for a planar LiDAR (one row).
-
-    Attributes:
-        angles_rad: azimuth of each beam in the LiDAR frame, 0 straight ahead (+x), counter-clockwise.
-        elevations_rad: elevation of each channel, 0 horizontal, positive up.
-        ranges_m: the measured range along each ray, noise included, within [min_range_m, max_range_m];
-            ``inf`` where nothing is hit within max_range_m (REP 117's "no return").
-        bodies: the pybullet body ID hit by each ray, -1 where nothing is hit; never the robot.
-        world_from_lidar: the LiDAR frame's pose in the world, 4x4 homogeneous.
-        min_range_m: the LiDAR's minimum range: nearer hits read as this.
-        max_range_m: the LiDAR's maximum range.
-        sim_time_s: the simulated time of the scan.
-    """
-
-    angles_rad: np.ndarray
-    elevations_rad: np.ndarray
-    ranges_m: np.ndarray
-    bodies: np.ndarray
-    world_from_lidar: np.ndarray
-    min_range_m: float
-    max_range_m: float
-    sim_time_s: float
-
-
-@dataclass
-class CameraImages:
-    """One capture of the RGB-D camera.
-
-    Attributes:
-        rgb: colour, height x width x 3, uint8.
-        depth_m: metric depth along the optical axis (the optical z of each pixel's surface point),
-            height x width float32; ``far_m`` where nothing is seen.
-        segmentation: the pybullet body ID seen at each pixel, height x width int32; -1 for none.
-        intrinsics: (fx, fy, cx, cy) [px], OpenCV convention (see the module docstring).
-        world_from_optical: the camera_optical_frame's pose in the world, 4x4 homogeneous.
-        near_m: the near clipping plane: nearer surfaces are not seen.
-        far_m: the far clipping plane.
-        sim_time_s: the simulated time of the capture.
-    """
-
-    rgb: np.ndarray
-    depth_m: np.ndarray
-    segmentation: np.ndarray
-    intrinsics: tuple[float, float, float, float]
-    world_from_optical: np.ndarray
-    near_m: float
-    far_m: float
-    sim_time_s: float
-
-    def point_cloud(self, stride: int = 1, max_depth_m: float | None = None) -> PointCloud:
-        """The capture's point cloud in the world frame (see :func:`point_cloud`)."""
-        return point_cloud(self, stride, max_depth_m)
-
-
-@dataclass
-class PointCloud:
-    """Points seen by the camera, in the world frame.
-
-    Attributes:
-        points: N x 3 positions in the world frame [m].
-        labels: the pybullet body ID each point lies on, N int32.
-    """
-
-    points: np.ndarray
-    labels: np.ndarray
 
 
 # -- LiDAR ------------------------------------------------------------------------------------
@@ -162,21 +88,27 @@ def lidar_rays(config: LidarConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     return azimuths, elevations, directions
 
 
-def lidar_scan(world: DarkoWorld) -> LidarScan:
+def lidar_scan(physics: Physics, robot: Robot, rng: np.random.Generator, sim_time_s: float) -> LidarScan:
     """Scan with the LiDAR: ``beams`` x ``channels`` rays from ``lidar_link``, as in darko.yaml.
 
-    Each range gets Gaussian noise of ``noise_std_m`` drawn from ``world.rng`` (one draw per ray,
+    Each range gets Gaussian noise of ``noise_std_m`` drawn from ``rng`` (one draw per ray,
     hit or not, so the sequence of draws does not depend on the scene and a seed gives the same
     scans), then is clipped to the LiDAR's range.
+
+    Args:
+        physics: the physics handle to cast the rays in.
+        robot: the robot carrying the LiDAR (its rays pass through the robot).
+        rng: the world's random generator.
+        sim_time_s: the world's time now, stamped on the scan [s].
     """
-    config = world.config.lidar
+    config = robot.config.lidar
     azimuths, elevations, directions = lidar_rays(config)
-    world_from_lidar = link_pose(world, config.frame)
+    world_from_lidar = robot.link_pose(config.frame)
     rotation, origin = world_from_lidar[:3, :3], world_from_lidar[:3, 3]
     starts = np.broadcast_to(origin, (directions.size // 3, 3))
     ends = origin + directions.reshape(-1, 3) @ rotation.T * config.max_range_m
-    bodies, fractions = _cast(world, starts, ends)
-    noise = world.rng.normal(0.0, config.noise_std_m, size=bodies.shape)
+    bodies, fractions = _cast(physics, starts, ends)
+    noise = rng.normal(0.0, config.noise_std_m, size=bodies.shape)
     measured = np.clip(fractions * config.max_range_m + noise, config.min_range_m, config.max_range_m)
     shape = directions.shape[:2]
     return LidarScan(
@@ -187,22 +119,22 @@ def lidar_scan(world: DarkoWorld) -> LidarScan:
         world_from_lidar=world_from_lidar,
         min_range_m=config.min_range_m,
         max_range_m=config.max_range_m,
-        sim_time_s=world.sim_time_s,
+        sim_time_s=sim_time_s,
     )
 
 
-def _cast(world: DarkoWorld, starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _cast(physics: Physics, starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The body ID (-1 for none) and hit fraction of each ray's nearest hit other than the robot."""
     bodies = np.empty(len(starts), dtype=np.int64)
     fractions = np.empty(len(starts))
     for first in range(0, len(starts), RAY_BATCH_SIZE):
         last = min(first + RAY_BATCH_SIZE, len(starts))
-        results = world.p.rayTestBatch(
+        results = physics.p.rayTestBatch(
             starts[first:last].tolist(),
             ends[first:last].tolist(),
             numThreads=0,  # let Bullet pick the threads; each ray's answer does not depend on them
-            collisionFilterMask=~world.ROBOT_COLLISION_GROUP,  # the rays pass through the robot
-            physicsClientId=world.client,
+            collisionFilterMask=~physics.robot_collision_group,  # the rays pass through the robot
+            physicsClientId=physics.client,
         )
         bodies[first:last] = [r[0] for r in results]
         fractions[first:last] = [r[2] for r in results]
@@ -248,18 +180,23 @@ def projection_matrix(
     )
 
 
-def capture(world: DarkoWorld) -> CameraImages:
+def capture(physics: Physics, robot: Robot, sim_time_s: float) -> CameraImages:
     """Render the camera's RGB, depth and segmentation images from ``camera_optical_frame``.
 
-    TinyRenderer when the world is headless, the OpenGL renderer when it has a window.
+    TinyRenderer when the physics runs headless, the OpenGL renderer when it has a window.
+
+    Args:
+        physics: the physics handle to render.
+        robot: the robot carrying the camera.
+        sim_time_s: the world's time now, stamped on the images [s].
     """
-    p, camera = world.p, world.config.camera
+    p, camera = physics.p, robot.config.camera
     width, height = camera.width_px, camera.height_px
-    world_from_optical = link_pose(world, camera.frame)
+    world_from_optical = robot.link_pose(camera.frame)
     view = GL_FROM_OPTICAL @ np.linalg.inv(world_from_optical)
     renderer, sample_px = (
         (p.ER_BULLET_HARDWARE_OPENGL, OPENGL_SAMPLE_PX)
-        if world.gui
+        if physics.gui
         else (p.ER_TINY_RENDERER, TINY_RENDERER_SAMPLE_PX)
     )
     projection = projection_matrix(camera.intrinsics, width, height, camera.near_m, camera.far_m, sample_px)
@@ -270,7 +207,7 @@ def capture(world: DarkoWorld) -> CameraImages:
         viewMatrix=view.flatten(order="F").tolist(),
         projectionMatrix=projection.flatten(order="F").tolist(),
         renderer=renderer,
-        physicsClientId=world.client,
+        physicsClientId=physics.client,
     )
     near, far = camera.near_m, camera.far_m
     z_buffer = np.asarray(depth_buffer, dtype=np.float64).reshape(height, width)
@@ -283,47 +220,5 @@ def capture(world: DarkoWorld) -> CameraImages:
         world_from_optical=world_from_optical,
         near_m=near,
         far_m=far,
-        sim_time_s=world.sim_time_s,
+        sim_time_s=sim_time_s,
     )
-
-
-def point_cloud(images: CameraImages, stride: int = 1, max_depth_m: float | None = None) -> PointCloud:
-    """Back-project the depth image into world-frame points, labelled with the segmentation.
-
-    Pixels that see nothing (segmentation -1, or depth at the far plane) give no point.
-
-    Args:
-        images: a capture.
-        stride: use every ``stride``-th pixel in both directions (1: every pixel).
-        max_depth_m: drop pixels deeper than this (None: keep all).
-    """
-    if stride < 1:
-        raise ValueError(f"point_cloud: stride must be at least 1, got {stride}")
-    fx, fy, cx, cy = images.intrinsics
-    depth = images.depth_m[::stride, ::stride].astype(np.float64)
-    labels = images.segmentation[::stride, ::stride]
-    height, width = images.depth_m.shape
-    v, u = np.mgrid[0:height:stride, 0:width:stride]
-    keep = (labels >= 0) & (depth < images.far_m * _FAR_FRACTION)
-    if max_depth_m is not None:
-        keep &= depth <= max_depth_m
-    z = depth[keep]
-    optical = np.stack([(u[keep] - cx) / fx * z, (v[keep] - cy) / fy * z, z], axis=1)
-    rotation, origin = images.world_from_optical[:3, :3], images.world_from_optical[:3, 3]
-    return PointCloud(points=optical @ rotation.T + origin, labels=labels[keep].astype(np.int32))
-
-
-# -- frames -----------------------------------------------------------------------------------
-
-
-def link_pose(world: DarkoWorld, link: str) -> np.ndarray:
-    """The pose of one of the robot's links (a URDF frame) in the world, 4x4 homogeneous."""
-    p = world.p
-    state = p.getLinkState(
-        world.robot, world.link_index(link), computeForwardKinematics=True, physicsClientId=world.client
-    )
-    # Entries 4 and 5 are the URDF link frame; 0 and 1 would be its centre of mass.
-    pose = np.eye(4)
-    pose[:3, :3] = np.reshape(p.getMatrixFromQuaternion(state[5]), (3, 3))
-    pose[:3, 3] = state[4]
-    return pose

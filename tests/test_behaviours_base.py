@@ -60,4 +60,4 @@ def test_an_interrupted_move_base_stops_the_base(world: DarkoWorld) -> None:
     harness = Harness.behaviour("MoveBase", {"target": [6.0, 0.0, 0.0]}, world=world)
     assert harness.tick(10).final == "running"
     harness.root.stop(harness.root.status.INVALID)
-    assert world.base_motion is not None and world.base_motion.state == "stopped"
+    assert world.base.motion is not None and world.base.motion.state == "stopped"

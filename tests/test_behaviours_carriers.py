@@ -31,7 +31,7 @@ def test_open_carrier_runs_while_the_door_moves_then_succeeds(world: DarkoWorld)
     assert [(e["key"], e["value"]) for e in result.of_kind("write")] == [
         ("/carrier_state", {"carrier": "cabinet", "open": True})
     ]
-    assert world.carrier_state("cabinet") == pytest.approx(1.6, abs=0.01)
+    assert world.carrier_state("cabinet").position == pytest.approx(1.6, abs=0.01)
 
 
 def test_close_carrier_closes_an_open_drawer_named_on_the_blackboard(world: DarkoWorld) -> None:
@@ -40,7 +40,7 @@ def test_close_carrier_closes_an_open_drawer_named_on_the_blackboard(world: Dark
     motion = world.open_carrier("drawers")
     while not motion.done:
         world.advance()
-    assert motion.state == "done", motion.reason
+    assert motion.state == "succeeded", motion.reason
     harness = Harness.behaviour(
         "CloseCarrier",
         {"carrier": "{which}", "state": "{drawer_state}"},
@@ -51,7 +51,7 @@ def test_close_carrier_closes_an_open_drawer_named_on_the_blackboard(world: Dark
     assert result.final == "success" and len(result.statuses) > 10
     assert result.writes == [("/drawer_state", {"carrier": "drawers", "open": False})]
     assert harness.get("drawer_state") == {"carrier": "drawers", "open": False}
-    assert world.carrier_state("drawers") == pytest.approx(0.0, abs=0.005)
+    assert world.carrier_state("drawers").position == pytest.approx(0.0, abs=0.005)
 
 
 def test_a_carrier_already_open_succeeds_at_once(world: DarkoWorld) -> None:
@@ -89,7 +89,7 @@ def test_an_unknown_carrier_fails_listing_the_known_ones(world: DarkoWorld) -> N
 def test_a_world_without_carriers_is_named(world: DarkoWorld) -> None:
     result = Harness.behaviour("OpenCarrier", {"carrier": "cabinet"}).run()
     assert result.statuses == ["failure"]
-    assert "needs a world with open_carrier, carrier_state, stop_carrier" in result.feedback[-1]
+    assert "needs a world with Articulation; FakeWorld has none" in result.feedback[-1]
 
 
 def test_an_interrupted_open_carrier_stops_the_door_where_it_is(world: DarkoWorld) -> None:
@@ -99,9 +99,9 @@ def test_an_interrupted_open_carrier_stops_the_door_where_it_is(world: DarkoWorl
     motion = world.carriers["cabinet"].motion
     assert motion is not None and motion.state == "stopped"
     world.advance()
-    stopped_at = world.carrier_state("cabinet")
+    stopped_at = world.carrier_state("cabinet").position
     for _ in range(10):
         world.advance()
     assert 0.1 < stopped_at < 1.0
-    assert world.carrier_state("cabinet") == pytest.approx(stopped_at, abs=0.01)
+    assert world.carrier_state("cabinet").position == pytest.approx(stopped_at, abs=0.01)
     assert harness.result.writes == []

@@ -8,7 +8,7 @@ from collections.abc import Iterator
 import numpy as np
 import pytest
 
-from godhs_bt.sim.sensors import CameraImages, LidarScan, PointCloud
+from godhs_bt.sensing import CameraImages, LidarScan, PointCloud
 from godhs_bt.sim.world import DarkoWorld
 from godhs_bt.testing import FakeWorld, Harness
 
@@ -47,7 +47,7 @@ def test_capture_writes_the_images_and_the_cloud(world: DarkoWorld) -> None:
     assert isinstance(images, CameraImages) and isinstance(cloud, PointCloud)
     assert images.rgb.shape == (world.config.camera.height_px, world.config.camera.width_px, 3)
     assert len(cloud.points) == np.count_nonzero(images.segmentation >= 0)
-    assert world.floor in cloud.labels
+    assert world.physics.floor in cloud.labels
     assert result.feedback[-1] == f"320x240 images, {len(cloud.points)} points"
     assert result.of_kind("write") == []
 
@@ -66,10 +66,10 @@ def test_a_bad_stride_is_refused_with_the_range() -> None:
         Harness.behaviour("Capture", {"stride": 0})
 
 
-@pytest.mark.parametrize(("type_id", "method"), [("Scan", "lidar_scan"), ("Capture", "capture")])
-def test_a_world_without_the_sensor_fails_with_the_reason(type_id: str, method: str) -> None:
+@pytest.mark.parametrize(("type_id", "capability"), [("Scan", "Lidar"), ("Capture", "Camera")])
+def test_a_world_without_the_sensor_fails_with_the_reason(type_id: str, capability: str) -> None:
     result = Harness.behaviour(type_id, {}, world=FakeWorld()).run()
     assert result.statuses == ["failure"]
-    assert result.feedback[-1] == f"{type_id} ({type_id}) needs a world with {method}; FakeWorld has none"
+    assert result.feedback[-1] == f"{type_id} ({type_id}) needs a world with {capability}; FakeWorld has none"
     assert [e["message"] for e in result.of_kind("error")] == [result.feedback[-1]]
     assert result.writes == []

@@ -9,7 +9,7 @@ import pybullet
 import pytest
 
 from godhs_bt.planning.kinematics import Kinematics, KinematicsError
-from godhs_bt.robot import load_robot_config, pybullet_urdf
+from godhs_bt.robots.config import load_robot_config, pybullet_urdf
 
 CONFIG = load_robot_config()
 FRAMES = ("camera_optical_frame", "panda_hand", "lidar_link")

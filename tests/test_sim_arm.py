@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from godhs_bt.robot import load_robot_config
+from godhs_bt.robots.config import load_robot_config
 from godhs_bt.sim.arm import ArmMotion
 from godhs_bt.sim.world import DarkoWorld
 
@@ -45,16 +45,21 @@ def move(
 
 def closest_m(world: DarkoWorld, link_a: str, link_b: str) -> float:
     """The distance between two of the robot's links [m], negative when they overlap, 1 m when farther."""
-    p, robot = world.p, world.robot
+    p, robot = world.physics.p, world.robot.body
     points = p.getClosestPoints(
-        robot, robot, 1.0, world.link_index(link_a), world.link_index(link_b), physicsClientId=world.client
+        robot,
+        robot,
+        1.0,
+        world.robot.link_index(link_a),
+        world.robot.link_index(link_b),
+        physicsClientId=world.physics.client,
     )
     return min((point[8] for point in points), default=1.0)
 
 
 def test_the_arm_reaches_a_target_within_tolerance(world: DarkoWorld) -> None:
     motion, samples = move(world, REACHABLE)
-    assert motion.state == "arrived", motion.reason
+    assert motion.state == "succeeded", motion.reason
     assert len(samples) > 10
     assert joints(world) == pytest.approx(REACHABLE, abs=world.config.arm.joint_tolerance_rad)
     assert motion.target == dict(zip(world.config.arm.joints, REACHABLE, strict=True))
@@ -77,7 +82,7 @@ def test_joint_speeds_stay_within_the_scaled_limits(world: DarkoWorld) -> None:
 def test_all_joints_start_and_arrive_together(world: DarkoWorld) -> None:
     start = joints(world)
     motion, samples = move(world, REACHABLE)
-    assert motion.state == "arrived"
+    assert motion.state == "succeeded"
     travel = np.array(REACHABLE) - start
     progress = (np.array(samples) - start) / travel  # 0 at the start, 1 at the target, per joint
     spread = progress.max(axis=1) - progress.min(axis=1)
@@ -90,7 +95,7 @@ def test_all_joints_start_and_arrive_together(world: DarkoWorld) -> None:
 def test_a_partial_target_keeps_the_other_joints(world: DarkoWorld) -> None:
     before = world.arm_joints()
     motion, _ = move(world, {"panda_joint1": 0.5, "panda_joint7": 0.0})
-    assert motion.state == "arrived"
+    assert motion.state == "succeeded"
     after = world.arm_joints()
     tolerance = world.config.arm.joint_tolerance_rad
     assert after["panda_joint1"] == pytest.approx(0.5, abs=tolerance)
@@ -102,7 +107,7 @@ def test_a_partial_target_keeps_the_other_joints(world: DarkoWorld) -> None:
 def test_home_is_a_named_target(world: DarkoWorld) -> None:
     move(world, REACHABLE)
     motion, _ = move(world, "home")
-    assert motion.state == "arrived"
+    assert motion.state == "succeeded"
     assert joints(world) == pytest.approx(world.config.arm.home, abs=world.config.arm.joint_tolerance_rad)
 
 
@@ -153,18 +158,13 @@ def test_after_a_collision_the_arm_moves_away_but_not_further_in(world: DarkoWor
     further, _ = move(world, {"panda_joint1": 1.5})
     assert further.state == "collided" and "the shelf" in further.reason
     back, _ = move(world, "home")
-    assert back.state == "arrived", back.reason
+    assert back.state == "succeeded", back.reason
 
 
 def test_folding_the_arm_into_itself_stops_it_with_a_self_collision(world: DarkoWorld) -> None:
     # The target itself is in collision: panda_link5 and panda_link7 overlap there.
     with DarkoWorld(walls=False) as probe:
-        probe.p.resetJointState(
-            probe.robot,
-            probe.joint_index("panda_joint6"),
-            FOLDED["panda_joint6"],
-            physicsClientId=probe.client,
-        )
+        probe.robot.reset_joints(["panda_joint6"], [FOLDED["panda_joint6"]])
         assert closest_m(probe, "panda_link5", "panda_link7") < -0.005
     assert closest_m(world, "panda_link5", "panda_link7") > 0.01  # not at home
     motion, _ = move(world, FOLDED)
@@ -175,7 +175,7 @@ def test_folding_the_arm_into_itself_stops_it_with_a_self_collision(world: Darko
     assert world.arm_joints()["panda_joint6"] > 0.05
     # And it can unfold again.
     back, _ = move(world, "home")
-    assert back.state == "arrived", back.reason
+    assert back.state == "succeeded", back.reason
 
 
 def test_leaning_the_arm_onto_the_base_is_a_self_collision(world: DarkoWorld) -> None:
@@ -187,7 +187,7 @@ def test_leaning_the_arm_onto_the_base_is_a_self_collision(world: DarkoWorld) ->
 def test_the_home_pose_has_no_self_contacts_and_neighbours_are_not_checked(world: DarkoWorld) -> None:
     for _ in range(3):
         world.advance()
-    assert world.arm._contacts() == {}
+    assert world.arm.contacts() == {}
     names = {(world.arm.link_names[a], world.arm.link_names[b]) for a, b in world.arm.self_pairs}
     assert ("panda_link5", "panda_link7") in names
     assert ("base_link", "panda_hand") in names
@@ -217,7 +217,7 @@ def test_a_new_motion_replaces_the_running_one(world: DarkoWorld) -> None:
         world.advance()
     second, _ = move(world, {"panda_joint1": -0.5})
     assert first.state == "stopped" and "replaced" in first.reason
-    assert second.state == "arrived"
+    assert second.state == "succeeded"
 
 
 def test_a_motion_that_cannot_settle_ends_with_the_reason() -> None:
@@ -225,7 +225,7 @@ def test_a_motion_that_cannot_settle_ends_with_the_reason() -> None:
     exact = dataclasses.replace(config, arm=dataclasses.replace(config.arm, joint_tolerance_rad=0.0))
     with DarkoWorld(exact) as world:
         motion, _ = move(world, {"panda_joint1": 0.3})
-    assert motion.state == "stopped"
+    assert motion.state == "blocked"
     assert "did not settle" in motion.reason and "after the trajectory ended" in motion.reason
 
 
@@ -235,7 +235,7 @@ def test_the_base_drives_while_the_arm_holds_and_both_move_at_once(world: DarkoW
         if base.done:
             break
         world.advance()
-    assert base.state == "arrived"
+    assert base.state == "succeeded"
     assert joints(world) == pytest.approx(world.config.arm.home, abs=world.config.arm.joint_tolerance_rad)
     base = world.move_base((0.0, 1.0, 0.5))
     arm = world.move_arm(REACHABLE)
@@ -243,7 +243,7 @@ def test_the_base_drives_while_the_arm_holds_and_both_move_at_once(world: DarkoW
         if base.done and arm.done:
             break
         world.advance()
-    assert base.state == "arrived" and arm.state == "arrived"
+    assert base.state == "succeeded" and arm.state == "succeeded"
 
 
 def test_the_arm_is_deterministic() -> None:

@@ -23,33 +23,33 @@ def run(world: DarkoWorld, motion: CarrierMotion, name: str, max_ticks: int = 10
     positions = []
     while not motion.done and len(positions) < max_ticks:
         world.advance()
-        positions.append(world.carrier_state(name))
+        positions.append(world.carrier_state(name).position)
     return positions
 
 
 def test_a_door_opens_tick_by_tick_at_its_speed_and_closes_again() -> None:
     with DarkoWorld(start=IN_REACH) as world:
         carrier = world.add_hinged_box(**CABINET)
-        assert world.carrier_state("cabinet") == pytest.approx(0.0, abs=1e-6)
+        assert world.carrier_state("cabinet").position == pytest.approx(0.0, abs=1e-6)
         motion = world.open_carrier("cabinet")
         assert motion.state == "running"
         angles = run(world, motion, "cabinet")
-        assert motion.state == "done", motion.reason
+        assert motion.state == "succeeded", motion.reason
         assert len(angles) >= 10  # 1.6 rad at 0.8 rad/s is 20 ticks of 0.1 s
         steps = [b - a for a, b in pairwise([0.0, *angles])]
         assert all(step >= -1e-6 for step in steps)
         assert max(steps) <= carrier.speed * world.tick_period_s * 1.01
-        assert world.carrier_state("cabinet") == pytest.approx(1.6, abs=carrier.tolerance)
+        assert world.carrier_state("cabinet").position == pytest.approx(1.6, abs=carrier.tolerance)
         # It stays open.
         for _ in range(5):
             world.advance()
-        assert world.carrier_state("cabinet") == pytest.approx(1.6, abs=carrier.tolerance)
+        assert world.carrier_state("cabinet").position == pytest.approx(1.6, abs=carrier.tolerance)
         motion = world.close_carrier("cabinet")
         angles = run(world, motion, "cabinet")
-        assert motion.state == "done", motion.reason
+        assert motion.state == "succeeded", motion.reason
         assert len(angles) >= 10
         assert all(b <= a + 1e-6 for a, b in pairwise(angles))
-        assert world.carrier_state("cabinet") == pytest.approx(0.0, abs=carrier.tolerance)
+        assert world.carrier_state("cabinet").position == pytest.approx(0.0, abs=carrier.tolerance)
 
 
 def test_a_drawer_slides_out_and_back_in() -> None:
@@ -58,36 +58,36 @@ def test_a_drawer_slides_out_and_back_in() -> None:
         assert carrier.part == "drawer" and carrier.unit == "m"
         motion = world.open_carrier("drawers")
         travel = run(world, motion, "drawers")
-        assert motion.state == "done", motion.reason
+        assert motion.state == "succeeded", motion.reason
         assert len(travel) >= 10  # 0.35 m at 0.2 m/s
         steps = [b - a for a, b in pairwise([0.0, *travel])]
         assert min(steps) >= -1e-6 and max(steps) <= carrier.speed * world.tick_period_s * 1.01
-        assert world.carrier_state("drawers") == pytest.approx(0.35, abs=carrier.tolerance)
+        assert world.carrier_state("drawers").position == pytest.approx(0.35, abs=carrier.tolerance)
         # The drawer's front has come 0.35 m towards the base.
-        front = world.p.getAABB(carrier.body, 0, physicsClientId=world.client)[0][0]
+        front = world.physics.p.getAABB(carrier.body, 0, physicsClientId=world.physics.client)[0][0]
         assert front == pytest.approx(1.73 - 0.35, abs=0.01)
         motion = world.close_carrier("drawers")
         run(world, motion, "drawers")
-        assert motion.state == "done", motion.reason
-        assert world.carrier_state("drawers") == pytest.approx(0.0, abs=carrier.tolerance)
+        assert motion.state == "succeeded", motion.reason
+        assert world.carrier_state("drawers").position == pytest.approx(0.0, abs=carrier.tolerance)
 
 
 def test_already_there_is_done_at_once_even_out_of_reach() -> None:
     with DarkoWorld() as world:
         world.add_hinged_box("cabinet", (5.0, 0.0), (0.5, 0.6, 1.0))
-        assert world.close_carrier("cabinet").state == "done"
+        assert world.close_carrier("cabinet").state == "succeeded"
 
 
 def test_out_of_reach_fails_at_once_naming_the_distance_and_the_reach() -> None:
     with DarkoWorld() as world:
         world.add_hinged_box(**CABINET)
         motion = world.open_carrier("cabinet")
-        assert motion.state == "out_of_reach"
+        assert motion.state == "refused"
         # The handle is at (1.73, -0.25), 1.75 m from the base at the origin.
         assert motion.reason == "the cabinet door is 1.75 m from the base; reach is 1.2 m"
         for _ in range(5):
             world.advance()
-        assert world.carrier_state("cabinet") == pytest.approx(0.0, abs=1e-3)
+        assert world.carrier_state("cabinet").position == pytest.approx(0.0, abs=1e-3)
         # 3.46 m from the base, within a reach of 4 m.
         world.add_drawer_box("drawers", (2.0, 3.0), (0.5, 0.6, 0.8), yaw=math.pi, reach_m=4.0)
         assert world.open_carrier("drawers").state == "running"
@@ -104,10 +104,10 @@ def test_a_box_in_the_sweep_blocks_the_door_with_a_reason() -> None:
         assert "short of open at 1.60 rad: blocked by a box" in motion.reason
         assert 0.1 < angles[-1] < 1.5
         # Held where it stopped: it neither pushes on nor falls back.
-        stopped_at = world.carrier_state("cabinet")
+        stopped_at = world.carrier_state("cabinet").position
         for _ in range(10):
             world.advance()
-        assert world.carrier_state("cabinet") == pytest.approx(stopped_at, abs=0.01)
+        assert world.carrier_state("cabinet").position == pytest.approx(stopped_at, abs=0.01)
 
 
 def test_the_base_in_the_sweep_blocks_the_door_and_is_not_pushed() -> None:
@@ -128,23 +128,23 @@ def test_stop_holds_the_joint_where_it_is() -> None:
         world.stop_carrier("cabinet")
         assert motion.state == "stopped" and motion.reason == "stopped on request"
         world.advance()
-        stopped_at = world.carrier_state("cabinet")
+        stopped_at = world.carrier_state("cabinet").position
         for _ in range(10):
             world.advance()
         assert 0.2 < stopped_at < 1.0
-        assert world.carrier_state("cabinet") == pytest.approx(stopped_at, abs=0.01)
+        assert world.carrier_state("cabinet").position == pytest.approx(stopped_at, abs=0.01)
         # A new motion takes over from a running one.
         opening = world.open_carrier("cabinet")
         closing = world.close_carrier("cabinet")
         assert opening.state == "stopped" and "superseded" in opening.reason
         run(world, closing, "cabinet")
-        assert closing.state == "done"
+        assert closing.state == "succeeded"
 
 
 def test_the_carrier_is_an_obstacle_for_the_base() -> None:
     with DarkoWorld() as world:
         carrier = world.add_hinged_box("cabinet", (3.0, 0.0), (0.5, 0.6, 1.0), yaw=math.pi)
-        assert world.obstacles[carrier.body] == "cabinet"
+        assert world.physics.obstacles[carrier.body] == "cabinet"
         assert world.carriers == {"cabinet": carrier}
         motion = world.move_base((5.0, 0.0, 0.0))
         for _ in range(300):
@@ -161,14 +161,18 @@ def test_a_door_on_another_face_hinged_on_the_right() -> None:
     with DarkoWorld(start=(-1.0, 2.1, 0.0)) as world:
         carrier = world.add_hinged_box("wardrobe", (0.0, 3.0), (1.0, 0.6, 1.8), door="right", hinge="right")
         # The right face (-y) is 1 m wide, at y = 2.7; hinged on its right seen from there (+x).
-        (x0, y0, _), (x1, y1, _) = world.p.getAABB(carrier.body, 0, physicsClientId=world.client)
+        (x0, y0, _), (x1, y1, _) = world.physics.p.getAABB(
+            carrier.body, 0, physicsClientId=world.physics.client
+        )
         assert (x0, x1) == pytest.approx((-0.5, 0.5), abs=1e-3)
         assert (y0, y1) == pytest.approx((2.68, 2.7), abs=1e-3)
         motion = world.open_carrier("wardrobe")
         run(world, motion, "wardrobe")
-        assert motion.state == "done", motion.reason
+        assert motion.state == "succeeded", motion.reason
         # Open, the door stands out from its hinge at (0.5, 2.7) away from the box.
-        (x0, y0, _), (x1, y1, _) = world.p.getAABB(carrier.body, 0, physicsClientId=world.client)
+        (x0, y0, _), (x1, y1, _) = world.physics.p.getAABB(
+            carrier.body, 0, physicsClientId=world.physics.client
+        )
         assert x1 == pytest.approx(0.5, abs=0.05) and y0 < 1.8 and y1 <= 2.7 + 1e-3
 
 

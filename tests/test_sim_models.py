@@ -14,9 +14,11 @@ import numpy as np
 import pybullet
 import pytest
 
+from godhs_bt.errors import SettingError
 from godhs_bt.sim.catalogue import MODELS
 from godhs_bt.sim.models import CLEARANCE_M, PANEL_M, SIDES_DEPTH_M, feature_regions
 from godhs_bt.sim.scene import Scene, SceneError, bundled_scenes, load_scene, loads_scene
+from godhs_bt.sim.settings import WORLD
 from godhs_bt.sim.world import DarkoWorld
 
 # The robot starts facing the fridge from its front-right, clear of its door's sweep and within
@@ -93,18 +95,19 @@ def scene() -> Scene:
 @pytest.fixture(scope="module")
 def world(scene: Scene) -> Iterator[DarkoWorld]:
     """A world with the home built; tests that move anything build their own."""
-    with DarkoWorld(floor_m=scene.bounds_m, walls=False) as w:
-        w.load_scene(scene)
+    with DarkoWorld(scene=scene) as w:
         yield w
 
 
 def position(world: DarkoWorld, body: int) -> np.ndarray:
-    return np.array(pybullet.getBasePositionAndOrientation(body, physicsClientId=world.client)[0])
+    return np.array(pybullet.getBasePositionAndOrientation(body, physicsClientId=world.physics.client)[0])
 
 
 def set_arm(world: DarkoWorld, positions: list[float]) -> None:
     for name, value in zip(world.config.arm.joints, positions, strict=True):
-        pybullet.resetJointState(world.robot, world.joint_index(name), value, physicsClientId=world.client)
+        pybullet.resetJointState(
+            world.robot.body, world.robot.joint_index(name), value, physicsClientId=world.physics.client
+        )
 
 
 def run(world: DarkoWorld, motion: object, max_ticks: int = 300) -> None:
@@ -121,7 +124,7 @@ def test_every_model_builds_and_is_an_obstacle_named_by_its_id(world: DarkoWorld
     for carrier in scene.carriers:
         body = model.carrier_bodies[carrier.id]
         assert world.label_of(body) == carrier.id
-        assert world.obstacles[body] == carrier.id
+        assert world.physics.obstacles[body] == carrier.id
     assert world.floor_m == scene.bounds_m
     assert world.base_pose() == pytest.approx(scene.start, abs=1e-3)
 
@@ -136,7 +139,7 @@ def test_items_settle_where_they_were_placed_and_are_labelled(world: DarkoWorld,
         assert position(world, body)[2] >= 0.0
         assert world.label_of(body) == item_type
         # Items are not obstacles: the base may push past a shoe.
-        assert body not in world.obstacles
+        assert body not in world.physics.obstacles
 
 
 def test_items_rest_in_the_region_of_their_feature(world: DarkoWorld, scene: Scene) -> None:
@@ -177,8 +180,9 @@ def test_feature_regions_lie_on_or_beside_their_carrier(scene: Scene) -> None:
 
 
 def test_an_orange_in_a_closed_fridge_is_seen_only_once_the_door_is_open(scene: Scene) -> None:
-    with DarkoWorld(floor_m=scene.bounds_m, walls=False) as world:
-        model = world.load_scene(scene)
+    with DarkoWorld(scene=scene) as world:
+        model = world.scene_model
+        assert model is not None
         orange = next(b for b, t in model.item_types.items() if t == "orange")
         assert model.item_places[orange] == ("fridge_1", "inside")
         set_arm(world, LOOK_INTO_FRIDGE)
@@ -187,7 +191,7 @@ def test_an_orange_in_a_closed_fridge_is_seen_only_once_the_door_is_open(scene: 
         assert model.carrier_bodies["fridge_1"] in closed
         motion = world.open_carrier("fridge_1")
         run(world, motion)
-        assert motion.state == "done", motion.reason
+        assert motion.state == "succeeded", motion.reason
         set_arm(world, LOOK_INTO_FRIDGE)
         assert np.count_nonzero(world.capture().segmentation == orange) >= 20
         # Opening the door did not disturb it.
@@ -195,8 +199,7 @@ def test_an_orange_in_a_closed_fridge_is_seen_only_once_the_door_is_open(scene: 
 
 
 def test_the_base_is_blocked_by_a_carrier_and_refused_a_target_in_one(scene: Scene) -> None:
-    with DarkoWorld(floor_m=scene.bounds_m, walls=False) as world:
-        world.load_scene(scene)
+    with DarkoWorld(scene=scene) as world:
         refused = world.move_base((4.6, 5.35, 0.0))
         assert refused.state == "refused" and "wardrobe_1" in refused.reason
         # Straight to the far side of the sofa, through it.
@@ -207,35 +210,36 @@ def test_the_base_is_blocked_by_a_carrier_and_refused_a_target_in_one(scene: Sce
 
 def test_walls_leave_the_doorway_open(world: DarkoWorld) -> None:
     # The door between the kitchen and the bathroom is 0.9 m wide at (8, 3); DARKO is 0.665 m wide.
-    assert world.footprint_problem(8.0, 3.0, 0.0) is None
-    assert "the wall at x = 8" in (world.footprint_problem(8.0, 4.5, 0.0) or "")
+    assert world.base.footprint_problem(8.0, 3.0, 0.0) is None
+    assert "the wall at x = 8" in (world.base.footprint_problem(8.0, 4.5, 0.0) or "")
     # The outer walls stand outside the rooms.
-    hit = pybullet.rayTest((0.5, 3.0, 1.0), (-0.5, 3.0, 1.0), physicsClientId=world.client)[0]
+    hit = pybullet.rayTest((0.5, 3.0, 1.0), (-0.5, 3.0, 1.0), physicsClientId=world.physics.client)[0]
     assert world.label_of(hit[0]) == "the wall at x = 0"
     assert hit[3][0] == pytest.approx(0.0, abs=1e-3)
-    assert world.footprint_problem(0.45, 4.0, 0.0) is None
+    assert world.base.footprint_problem(0.45, 4.0, 0.0) is None
 
 
 def test_a_scene_setting_builds_the_scene_and_bad_scenes_raise_scene_error(tmp_path: Path) -> None:
     path = tmp_path / "home.yaml"
     path.write_text(HOME, encoding="utf-8")
-    with DarkoWorld.from_config({"scene": str(path)}, seed=3) as world:
+    with DarkoWorld.from_config(WORLD.check({"scene": str(path)}), seed=3) as world:
         assert world.scene_model is not None
         assert world.scene_model.scene.name == "test_home"
         assert world.base_pose() == pytest.approx((1.6, 5.5, math.pi), abs=1e-3)
-    with pytest.raises(SceneError, match="no scene file"):
-        DarkoWorld.from_config({"scene": str(tmp_path / "missing.yaml")})
+    with pytest.raises(SettingError, match="setting 'scene' must be a scene file or the name of a bundled"):
+        WORLD.check({"scene": str(tmp_path / "missing.yaml")})
     bad = tmp_path / "bad.yaml"
     bad.write_text(HOME.replace("model: sink", "model: jacuzzi"), encoding="utf-8")
     with pytest.raises(SceneError, match="jacuzzi"):
-        DarkoWorld.from_config({"scene": str(bad)})
+        DarkoWorld.from_config(WORLD.check({"scene": str(bad)}))
 
 
 def test_placement_is_deterministic_for_a_seed(scene: Scene) -> None:
     placed = []
     for seed in (1, 1, 2):
-        with DarkoWorld(floor_m=scene.bounds_m, walls=False, seed=seed) as world:
-            model = world.load_scene(scene)
+        with DarkoWorld(scene=scene, seed=seed) as world:
+            model = world.scene_model
+            assert model is not None
             placed.append(sorted(model.placed_at.values()))
     assert placed[0] == placed[1]
 
@@ -243,7 +247,7 @@ def test_placement_is_deterministic_for_a_seed(scene: Scene) -> None:
 @pytest.mark.parametrize("name", sorted(bundled_scenes()) or [pytest.param("none", marks=pytest.mark.skip)])
 def test_every_bundled_scene_builds_and_settles(name: str) -> None:
     scene = load_scene(bundled_scenes()[name])
-    with DarkoWorld.from_config({"scene": name}) as world:
+    with DarkoWorld.from_config(WORLD.check({"scene": name})) as world:
         model = world.scene_model
         assert model is not None and len(model.item_types) == len(scene.items)
         for body in model.item_types:

@@ -11,14 +11,9 @@ import pybullet
 import pytest
 
 from godhs_bt.errors import WorldError
-from godhs_bt.robot import RobotConfig, load_robot_config
-from godhs_bt.sim.sensors import (
-    OPENGL_SAMPLE_PX,
-    TINY_RENDERER_SAMPLE_PX,
-    link_pose,
-    point_cloud,
-    projection_matrix,
-)
+from godhs_bt.robots.config import RobotConfig, load_robot_config
+from godhs_bt.sensing import point_cloud
+from godhs_bt.sim.sensors import OPENGL_SAMPLE_PX, TINY_RENDERER_SAMPLE_PX, projection_matrix
 from godhs_bt.sim.world import DarkoWorld
 
 LIDAR_XYZ_M = (0.30, 0.0, 0.62)  # lidar_link at the home base pose (robots/darko.urdf)
@@ -42,11 +37,13 @@ def with_camera(**changes: object) -> RobotConfig:
 
 def set_arm(world: DarkoWorld, positions: list[float]) -> None:
     for name, value in zip(world.config.arm.joints, positions, strict=True):
-        pybullet.resetJointState(world.robot, world.joint_index(name), value, physicsClientId=world.client)
+        pybullet.resetJointState(
+            world.robot.body, world.robot.joint_index(name), value, physicsClientId=world.physics.client
+        )
 
 
 def camera_pose(world: DarkoWorld) -> np.ndarray:
-    return link_pose(world, world.config.camera.frame)
+    return world.robot.link_pose(world.config.camera.frame)
 
 
 def project(images, point: np.ndarray) -> tuple[float, float]:
@@ -111,12 +108,15 @@ def test_the_robot_is_never_hit_and_rays_pass_its_parts(world: DarkoWorld) -> No
     box = world.add_box("a box behind", (-2.2, 0.0, 0.5), (0.2, 0.5, 0.5))  # face at x = -2.0
     # Straight back, the LiDAR's first hit is the arm's base.
     backwards = (LIDAR_XYZ_M[0] - 30.0, *LIDAR_XYZ_M[1:])
-    assert pybullet.rayTest(LIDAR_XYZ_M, backwards, physicsClientId=world.client)[0][0] == world.robot
+    assert (
+        pybullet.rayTest(LIDAR_XYZ_M, backwards, physicsClientId=world.physics.client)[0][0]
+        == world.robot.body
+    )
     scan = world.lidar_scan()
     assert scan.angles_rad[0] == -math.pi
     assert scan.bodies[0, 0] == box
     assert scan.ranges_m[0, 0] == pytest.approx(2.0 + LIDAR_XYZ_M[0], abs=0.05)
-    assert world.robot not in scan.bodies
+    assert world.robot.body not in scan.bodies
 
 
 def test_a_multi_channel_lidar_looks_past_the_base_at_the_floor() -> None:
@@ -125,9 +125,9 @@ def test_a_multi_channel_lidar_looks_past_the_base_at_the_floor() -> None:
         scan = world.lidar_scan()
         assert scan.ranges_m.shape == (16, 90)
         assert scan.elevations_rad[0] == pytest.approx(-math.radians(22.5))
-        assert world.robot not in scan.bodies
+        assert world.robot.body not in scan.bodies
         # The lowest channel reaches the floor beyond the base, 0.62 / sin(22.5 deg) away.
-        down = scan.ranges_m[0][scan.bodies[0] == world.floor]
+        down = scan.ranges_m[0][scan.bodies[0] == world.physics.floor]
         assert len(down) > 60
         assert np.median(down) == pytest.approx(0.62 / math.sin(math.radians(22.5)), abs=0.03)
 
@@ -203,14 +203,14 @@ def test_a_flat_face_has_its_depth_and_a_centred_box_is_centred(world: DarkoWorl
     box = world.add_box("a box", (pose[0, 3], pose[1, 3], top_m / 2), (half_x_m, half_y_m, top_m / 2))
     images = world.capture()
     mask = images.segmentation == box
-    assert box in images.segmentation and world.robot in images.segmentation
+    assert box in images.segmentation and world.robot.body in images.segmentation
     assert np.abs(images.depth_m[mask] - distance_m).max() < 0.01
     rows, cols = np.nonzero(mask)
     _, _, cx, cy = images.intrinsics
     assert (cols.min(), cols.max()) == (cx - 20, cx + 20)
     assert (rows.min(), rows.max()) == (cy - 15, cy + 15)
     # Nothing seen is the far plane, and the floor is seen at its depth too.
-    floor = images.segmentation == world.floor
+    floor = images.segmentation == world.physics.floor
     assert np.median(images.depth_m[floor]) == pytest.approx(pose[2, 3], abs=0.02)
 
 
@@ -237,8 +237,8 @@ def test_a_box_seen_obliquely_gives_a_cloud_of_its_extent(world: DarkoWorld) -> 
     # It shows its top and the side facing the camera, and those span the whole box.
     assert points.min(axis=0) == pytest.approx(center - half, abs=0.02)
     assert points.max(axis=0) == pytest.approx(center + half, abs=0.02)
-    assert set(np.unique(cloud.labels)) <= {box, world.floor, world.robot}
-    floor = cloud.points[cloud.labels == world.floor]
+    assert set(np.unique(cloud.labels)) <= {box, world.physics.floor, world.robot.body}
+    floor = cloud.points[cloud.labels == world.physics.floor]
     assert np.abs(floor[:, 2]).max() < 0.01
 
 
@@ -272,7 +272,7 @@ def test_stride_and_max_depth_thin_the_cloud(world: DarkoWorld) -> None:
     assert len(point_cloud(images, stride=2).points) == pytest.approx(len(full.points) / 4, rel=0.02)
     near = point_cloud(images, max_depth_m=0.8)  # the base's top, not the floor
     assert 0 < len(near.points) < len(full.points)
-    assert set(np.unique(near.labels)) == {world.robot}
+    assert set(np.unique(near.labels)) == {world.robot.body}
     with pytest.raises(ValueError, match="stride"):
         point_cloud(images, stride=0)
 
@@ -280,8 +280,8 @@ def test_stride_and_max_depth_thin_the_cloud(world: DarkoWorld) -> None:
 def test_bodies_have_labels(world: DarkoWorld) -> None:
     box = world.add_box("the sofa", (3.0, 0.0, 0.4), (0.4, 0.9, 0.4))
     assert world.label_of(box) == "the sofa"
-    assert world.label_of(world.robot) == "darko"
-    assert world.label_of(world.floor) == "floor"
+    assert world.label_of(world.robot.body) == "darko"
+    assert world.label_of(world.physics.floor) == "floor"
     assert world.label_of(-1) == "nothing"
     assert world.label_of(999) == "body 999"
 

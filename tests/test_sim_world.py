@@ -1,16 +1,22 @@
-"""The pybullet DARKO world: stepping, determinism, clean shutdown, and base motion."""
+"""The pybullet DARKO world: stepping, determinism, clean shutdown, settings and capabilities."""
 
 from __future__ import annotations
 
-import math
+import ast
+import subprocess
+import sys
 from collections.abc import Iterator
+from pathlib import Path
 
 import pybullet
 import pytest
 
-from godhs_bt.errors import WorldError
-from godhs_bt.sim.world import DarkoWorld, wrap_angle
-from godhs_bt.world import World, create_world
+from godhs_bt.errors import SettingError, WorldError
+from godhs_bt.sim.settings import WORLD
+from godhs_bt.sim.world import DarkoWorld
+from godhs_bt.world import World, provided_by
+
+from .conftest import REPO
 
 
 @pytest.fixture
@@ -38,66 +44,6 @@ def test_it_is_a_world_with_the_rates_of_darko_yaml(world: DarkoWorld) -> None:
     assert world.arm_joints()["panda_joint4"] == pytest.approx(-2.356, abs=1e-3)
 
 
-def test_the_base_arrives_within_tolerance_through_waypoints(world: DarkoWorld) -> None:
-    motion, ticks = drive(world, (3.0, 2.0, 1.2), path=[(2.0, 0.0)])
-    assert motion.state == "arrived", motion.reason
-    x, y, yaw = world.base_pose()
-    assert math.hypot(x - 3.0, y - 2.0) <= world.config.base.position_tolerance_m
-    assert abs(wrap_angle(yaw - 1.2)) <= world.config.base.yaw_tolerance_rad
-    # 2 m then about 2.24 m at no more than 1 m/s takes at least 4.2 s.
-    assert ticks * world.tick_period_s >= 4.2
-
-
-def test_speed_and_acceleration_stay_within_the_limits(world: DarkoWorld) -> None:
-    motion = world.move_base((5.0, 0.0, 0.0))
-    base = world.config.base
-    previous_x, previous_speed = 0.0, 0.0
-    while not motion.done:
-        world.advance()
-        x = world.base_pose()[0]
-        speed = (x - previous_x) / world.tick_period_s
-        assert speed <= base.max_speed_mps * 1.05
-        assert abs(speed - previous_speed) / world.tick_period_s <= base.max_accel_mps2 * 1.1
-        previous_x, previous_speed = x, speed
-    assert motion.state == "arrived"
-
-
-def test_a_wall_blocks_the_base_and_it_never_passes_through(world: DarkoWorld) -> None:
-    world.add_box("a cabinet", (4.0, 0.0, 0.5), (0.3, 0.6, 0.5))
-    motion, _ = drive(world, (7.0, 0.0, 0.0))
-    assert motion.state == "blocked"
-    assert "blocked by a cabinet" in motion.reason
-    x = world.base_pose()[0]
-    front = x + world.config.base.footprint_m[0] / 2
-    assert front <= 3.7 + 0.02  # the cabinet's face
-    # It can back away from the obstacle it stopped against.
-    motion, _ = drive(world, (1.0, 0.0, 0.0))
-    assert motion.state == "arrived"
-
-
-def test_a_target_in_an_obstacle_or_off_the_floor_is_refused(world: DarkoWorld) -> None:
-    world.add_box("a cabinet", (4.0, 0.0, 0.5), (0.3, 0.6, 0.5))
-    motion = world.move_base((4.0, 0.3, 0.0))
-    assert motion.state == "refused" and "lies in a cabinet" in motion.reason
-    motion = world.move_base((30.0, 0.0, 0.0))
-    assert motion.state == "refused" and "outside the floor" in motion.reason
-    world.advance()
-    assert world.base_pose() == pytest.approx((0.0, 0.0, 0.0), abs=1e-3)
-
-
-def test_stop_base_ends_the_motion(world: DarkoWorld) -> None:
-    motion = world.move_base((5.0, 0.0, 0.0))
-    for _ in range(10):
-        world.advance()
-    world.stop_base()
-    assert motion.state == "stopped"
-    for _ in range(10):
-        world.advance()
-    x_then = world.base_pose()[0]
-    world.advance()
-    assert world.base_pose()[0] == pytest.approx(x_then, abs=0.01)
-
-
 def test_same_seed_same_run() -> None:
     poses = []
     for _ in range(2):
@@ -112,7 +58,7 @@ def test_closing_releases_the_physics_client() -> None:
     clients = []
     for _ in range(20):
         w = DarkoWorld(walls=False)
-        clients.append(w.client)
+        clients.append(w.physics.client)
         w.close()
         w.close()
     assert all(not pybullet.getConnectionInfo(c)["isConnected"] for c in clients)
@@ -120,29 +66,86 @@ def test_closing_releases_the_physics_client() -> None:
         w.advance()
 
 
-def test_from_config_checks_the_settings() -> None:
-    world = create_world({"type": "darko", "start": [1.0, -1.0, 0.5], "walls": False})
+def test_the_world_type_creates_a_world_from_checked_settings() -> None:
+    world = WORLD.create({"start": [1.0, -1.0, 0.5], "walls": False})
     try:
         assert world.base_pose() == pytest.approx((1.0, -1.0, 0.5), abs=1e-6)  # type: ignore[attr-defined]
     finally:
         world.close()
-    for settings, words in [
-        ({"gravity": 1}, "no setting 'gravity'"),
-        ({"gui": "yes"}, "'gui' must be true or false"),
-        ({"start": [0, 0]}, "'start' must be [x, y, yaw]"),
-        ({"floor_m": [[0, -1], [0, 1]]}, "'floor_m' must be"),
-        ({"robot": "/no/such/darko.yaml"}, "cannot read robot parameters"),
-    ]:
-        with pytest.raises(Exception, match=words.replace("[", r"\[")):
-            DarkoWorld.from_config(settings)
+    with pytest.raises(Exception, match="cannot read robot parameters"):
+        WORLD.create({"robot": "/no/such/darko.yaml"})
 
 
-def test_joints_and_links_are_looked_up_by_name(world: DarkoWorld) -> None:
-    assert world.joint_index("panda_joint1") != world.joint_index("base_yaw")
-    with pytest.raises(WorldError) as info:
-        world.joint_index("elbow")
-    assert "panda_joint4" in (info.value.choices or [])
-    assert world.link_index("camera_optical_frame") >= 0
+@pytest.mark.parametrize(
+    ("settings", "setting", "words"),
+    [
+        (
+            {"gravity": 1},
+            "gravity",
+            "darko world has no setting 'gravity'; valid choices: floor_m, gui, robot",
+        ),
+        ({"gui": "yes"}, "gui", "setting 'gui' must be true or false, got 'yes'"),
+        ({"start": [0, 0]}, "start", "setting 'start' must be [x, y, yaw] (m, m, rad)"),
+        ({"start": "origin"}, "start", "setting 'start' must be a list"),
+        (
+            {"floor_m": [[0, -1], [0, 1]]},
+            "floor_m",
+            "setting 'floor_m' must be [[x_min, x_max], [y_min, y_max]]",
+        ),
+        (
+            {"scene": "no_such_home"},
+            "scene",
+            "setting 'scene' must be a scene file or the name of a bundled scene (corridor_apartment, "
+            "family_house, flat, many_carriers, studio); 'no_such_home' is neither",
+        ),
+    ],
+)
+def test_bad_settings_are_refused_naming_the_setting_and_what_is_valid(
+    settings: dict[str, object], setting: str, words: str
+) -> None:
+    with pytest.raises(SettingError) as info:
+        WORLD.check(settings)
+    assert words in str(info.value)
+    assert info.value.setting == setting
+
+
+def test_checked_settings_have_the_defaults_filled_in() -> None:
+    assert WORLD.check({"scene": "studio"}) == {
+        "robot": None,
+        "gui": False,
+        "floor_m": [[-6.0, 12.0], [-6.0, 6.0]],
+        "walls": True,
+        "start": [0.0, 0.0, 0.0],
+        "scene": "studio",
+    }
+
+
+def test_it_provides_what_its_world_type_declares(world: DarkoWorld) -> None:
+    assert provided_by(world) == WORLD.provides
+
+
+def test_the_settings_import_neither_numpy_nor_pybullet() -> None:
+    code = (
+        "import sys\n"
+        "from godhs_bt.sim.settings import WORLD\n"
+        "WORLD.check({'scene': 'flat', 'start': [1, 2, 0]})\n"
+        "print(sorted(m for m in ('numpy', 'pybullet') if m in sys.modules))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == "[]"
+
+
+@pytest.mark.parametrize("module", ["arm", "base", "carriers", "models", "sensors"])
+def test_the_robots_parts_do_not_import_the_world(module: str) -> None:
+    tree = ast.parse(Path(REPO, "sim", f"{module}.py").read_text(encoding="utf-8"))
+    imported = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            imported.add(("." * node.level) + (node.module or ""))
+            imported.update(("." * node.level) + alias.name for alias in node.names if not node.module)
+        elif isinstance(node, ast.Import):
+            imported.update(alias.name for alias in node.names)
+    assert not imported & {".world", "godhs_bt.sim.world", "sim.world"}
 
 
 def test_gui_without_a_display_is_refused_with_a_message(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -24,7 +24,7 @@ import numpy as np
 
 from godhs_bt.bench.report import markdown_table, write_results
 from godhs_bt.planning.kinematics import Kinematics
-from godhs_bt.robot import RobotConfig, load_robot_config
+from godhs_bt.robots.config import RobotConfig, load_robot_config  # type: ignore[import-not-found]
 
 TARGET_REALTIME_FACTOR = 20.0
 TARGET_CAMERA_MS = 40.0

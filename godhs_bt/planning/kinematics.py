@@ -16,7 +16,7 @@ import numpy as np
 
 from godhs_bt.deps import require
 from godhs_bt.errors import GodhsError
-from godhs_bt.robot import RobotConfig, package_dirs
+from godhs_bt.robots.config import RobotConfig, package_dirs  # type: ignore[import-not-found]
 
 
 class KinematicsError(GodhsError):

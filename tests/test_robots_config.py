@@ -10,7 +10,7 @@ from typing import Any
 import pytest
 import yaml
 
-from godhs_bt.robot import (
+from godhs_bt.robots.config import (
     PACKAGE_PREFIX,
     RobotConfigError,
     default_config_path,

@@ -1,0 +1,86 @@
+"""DARKO's base in the pybullet world: arriving through waypoints, limits, blocking, refusing, stopping."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+
+import pytest
+
+from godhs_bt.sim.base import wrap_angle
+from godhs_bt.sim.world import DarkoWorld
+
+
+@pytest.fixture
+def world() -> Iterator[DarkoWorld]:
+    with DarkoWorld() as w:
+        yield w
+
+
+def drive(world: DarkoWorld, target: tuple[float, float, float], path=(), max_ticks: int = 600):
+    motion = world.move_base(target, path)
+    ticks = 0
+    while not motion.done and ticks < max_ticks:
+        world.advance()
+        ticks += 1
+    return motion, ticks
+
+
+def test_the_base_arrives_within_tolerance_through_waypoints(world: DarkoWorld) -> None:
+    motion, ticks = drive(world, (3.0, 2.0, 1.2), path=[(2.0, 0.0)])
+    assert motion.state == "succeeded", motion.reason
+    x, y, yaw = world.base_pose()
+    assert math.hypot(x - 3.0, y - 2.0) <= world.config.base.position_tolerance_m
+    assert abs(wrap_angle(yaw - 1.2)) <= world.config.base.yaw_tolerance_rad
+    # 2 m then about 2.24 m at no more than 1 m/s takes at least 4.2 s.
+    assert ticks * world.tick_period_s >= 4.2
+
+
+def test_speed_and_acceleration_stay_within_the_limits(world: DarkoWorld) -> None:
+    motion = world.move_base((5.0, 0.0, 0.0))
+    base = world.config.base
+    previous_x, previous_speed = 0.0, 0.0
+    while not motion.done:
+        world.advance()
+        x = world.base_pose()[0]
+        speed = (x - previous_x) / world.tick_period_s
+        assert speed <= base.max_speed_mps * 1.05
+        assert abs(speed - previous_speed) / world.tick_period_s <= base.max_accel_mps2 * 1.1
+        previous_x, previous_speed = x, speed
+    assert motion.state == "succeeded"
+
+
+def test_a_wall_blocks_the_base_and_it_never_passes_through(world: DarkoWorld) -> None:
+    world.add_box("a cabinet", (4.0, 0.0, 0.5), (0.3, 0.6, 0.5))
+    motion, _ = drive(world, (7.0, 0.0, 0.0))
+    assert motion.state == "blocked"
+    assert "blocked by a cabinet" in motion.reason
+    x = world.base_pose()[0]
+    front = x + world.config.base.footprint_m[0] / 2
+    assert front <= 3.7 + 0.02  # the cabinet's face
+    # It can back away from the obstacle it stopped against.
+    motion, _ = drive(world, (1.0, 0.0, 0.0))
+    assert motion.state == "succeeded"
+
+
+def test_a_target_in_an_obstacle_or_off_the_floor_is_refused(world: DarkoWorld) -> None:
+    world.add_box("a cabinet", (4.0, 0.0, 0.5), (0.3, 0.6, 0.5))
+    motion = world.move_base((4.0, 0.3, 0.0))
+    assert motion.state == "refused" and "lies in a cabinet" in motion.reason
+    motion = world.move_base((30.0, 0.0, 0.0))
+    assert motion.state == "refused" and "outside the floor" in motion.reason
+    world.advance()
+    assert world.base_pose() == pytest.approx((0.0, 0.0, 0.0), abs=1e-3)
+
+
+def test_stop_base_ends_the_motion(world: DarkoWorld) -> None:
+    motion = world.move_base((5.0, 0.0, 0.0))
+    for _ in range(10):
+        world.advance()
+    world.stop_base()
+    assert motion.state == "stopped"
+    for _ in range(10):
+        world.advance()
+    x_then = world.base_pose()[0]
+    world.advance()
+    assert world.base_pose()[0] == pytest.approx(x_then, abs=0.01)
