@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from godhs_bt.bench.report import markdown_table, write_results
+from godhs_bt.capabilities import MotionState
 from godhs_bt.planning.kinematics import Kinematics
 from godhs_bt.robots.config import RobotConfig, load_robot_config  # type: ignore[import-not-found]
 
@@ -65,7 +66,7 @@ def realtime_factor(legs: int) -> dict[str, float]:
                 world.lidar_scan()
                 ticks += 1
             wall_s += time.perf_counter() - start
-            if motion.state != "arrived":
+            if motion.state is not MotionState.SUCCEEDED:
                 raise RuntimeError(f"the benchmark drive did not arrive: {motion.reason}")
         sim_s = ticks * world.tick_period_s
         return {"realtime_factor": sim_s / wall_s, "drive_sim_s": sim_s, "drive_wall_s": wall_s}
@@ -112,7 +113,7 @@ def fk_errors(configurations: int, seed: int = 11) -> dict[str, float]:
     world = _world()
     kinematics = Kinematics(world.config)
     rng = np.random.default_rng(seed)
-    p, frame = world.p, world.config.camera.frame
+    frame = world.config.camera.frame
     worst_mm, worst_deg = 0.0, 0.0
     try:
         for _ in range(configurations):
@@ -120,18 +121,8 @@ def fk_errors(configurations: int, seed: int = 11) -> dict[str, float]:
             for name in kinematics.joint_names:
                 low, high = kinematics.joint_limits(name)
                 values[name] = float(rng.uniform(max(low, -8.0), min(high, 8.0)))
-                p.resetJointState(
-                    world.robot, world.joint_index(name), values[name], physicsClientId=world.client
-                )
-            state = p.getLinkState(
-                world.robot,
-                world.link_index(frame),
-                computeForwardKinematics=True,
-                physicsClientId=world.client,
-            )
-            bullet = np.eye(4)
-            bullet[:3, :3] = np.array(p.getMatrixFromQuaternion(state[5])).reshape(3, 3)
-            bullet[:3, 3] = state[4]
+            world.robot.reset_joints(list(values), list(values.values()))
+            bullet = world.robot.link_pose(frame)
             pin = kinematics.frame_pose(kinematics.q(values), frame)
             worst_mm = max(worst_mm, float(np.linalg.norm(pin[:3, 3] - bullet[:3, 3])) * 1e3)
             cos = (np.trace(pin[:3, :3].T @ bullet[:3, :3]) - 1) / 2
