@@ -11,8 +11,9 @@ the end of that tick, with the motor's velocity capped at the speed that covers
 the rest of the way to it in one tick. With a position gain of 1 the joint then
 moves at that constant speed and reaches the waypoint as the tick ends: the
 velocity cap shapes the motion, the profile shapes the caps. The motion has
-arrived when, after the last waypoint, every joint is within
-``joint_tolerance_rad`` of its target.
+succeeded when, after the last waypoint, every joint is within
+``joint_tolerance_rad`` of its target; a joint that does not get there within
+:data:`SETTLE_S` (pushed off its target) ends it as BLOCKED.
 
 A target the arm cannot take (an unknown joint, a value beyond a joint's limits
 from the URDF, a list of the wrong length) is refused: :meth:`Arm.move` returns
@@ -277,7 +278,7 @@ class Arm:
     # -- the world's extension points --------------------------------------------------------
 
     def control(self) -> None:
-        """Command this tick's waypoint, or end the motion: arrived, or blocked when it does not settle."""
+        """Command this tick's waypoint, or end the motion: succeeded, or blocked when it does not settle."""
         motion = self.motion
         if motion is None or motion.done or motion.trajectory is None:
             return

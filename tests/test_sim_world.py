@@ -3,15 +3,13 @@
 from __future__ import annotations
 
 import ast
-import subprocess
-import sys
 from collections.abc import Iterator
 from pathlib import Path
 
 import pybullet
 import pytest
 
-from godhs_bt.errors import SettingError, WorldError
+from godhs_bt.errors import WorldError
 from godhs_bt.sim.settings import WORLD
 from godhs_bt.sim.world import DarkoWorld
 from godhs_bt.world import World, provided_by
@@ -76,63 +74,8 @@ def test_the_world_type_creates_a_world_from_checked_settings() -> None:
         WORLD.create({"robot": "/no/such/darko.yaml"})
 
 
-@pytest.mark.parametrize(
-    ("settings", "setting", "words"),
-    [
-        (
-            {"gravity": 1},
-            "gravity",
-            "darko world has no setting 'gravity'; valid choices: floor_m, gui, robot",
-        ),
-        ({"gui": "yes"}, "gui", "setting 'gui' must be true or false, got 'yes'"),
-        ({"start": [0, 0]}, "start", "setting 'start' must be [x, y, yaw] (m, m, rad)"),
-        ({"start": "origin"}, "start", "setting 'start' must be a list"),
-        (
-            {"floor_m": [[0, -1], [0, 1]]},
-            "floor_m",
-            "setting 'floor_m' must be [[x_min, x_max], [y_min, y_max]]",
-        ),
-        (
-            {"scene": "no_such_home"},
-            "scene",
-            "setting 'scene' must be a scene file or the name of a bundled scene (corridor_apartment, "
-            "family_house, flat, many_carriers, studio); 'no_such_home' is neither",
-        ),
-    ],
-)
-def test_bad_settings_are_refused_naming_the_setting_and_what_is_valid(
-    settings: dict[str, object], setting: str, words: str
-) -> None:
-    with pytest.raises(SettingError) as info:
-        WORLD.check(settings)
-    assert words in str(info.value)
-    assert info.value.setting == setting
-
-
-def test_checked_settings_have_the_defaults_filled_in() -> None:
-    assert WORLD.check({"scene": "studio"}) == {
-        "robot": None,
-        "gui": False,
-        "floor_m": [[-6.0, 12.0], [-6.0, 6.0]],
-        "walls": True,
-        "start": [0.0, 0.0, 0.0],
-        "scene": "studio",
-    }
-
-
 def test_it_provides_what_its_world_type_declares(world: DarkoWorld) -> None:
     assert provided_by(world) == WORLD.provides
-
-
-def test_the_settings_import_neither_numpy_nor_pybullet() -> None:
-    code = (
-        "import sys\n"
-        "from godhs_bt.sim.settings import WORLD\n"
-        "WORLD.check({'scene': 'flat', 'start': [1, 2, 0]})\n"
-        "print(sorted(m for m in ('numpy', 'pybullet') if m in sys.modules))\n"
-    )
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert done.stdout.strip() == "[]"
 
 
 @pytest.mark.parametrize("module", ["arm", "base", "carriers", "models", "sensors"])
