@@ -1,5 +1,5 @@
 # DARKO's parameters for godhs-bt: base, arm, camera, LiDAR, physics and tick rates.
-# Every entry is checked when the file is loaded (godhs_bt.robot.load_robot_config): a missing
+# Every entry is checked when the file is loaded (godhs_bt.robots.config.load_robot_config): a missing
 # entry, a wrong type or a value out of range is rejected with its name and the valid range.
 urdf: darko.urdf
 

@@ -13,6 +13,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from godhs_bt.errors import WorldError
+
+# godhs_bt.robots is robots/ through setuptools' package-dir, which mypy cannot follow.
 from godhs_bt.robots.config import RobotConfig, pybullet_urdf  # type: ignore[import-not-found]
 
 from .physics import Physics

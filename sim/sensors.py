@@ -39,6 +39,7 @@ import math
 
 import numpy as np
 
+# godhs_bt.robots is robots/ through setuptools' package-dir, which mypy cannot follow.
 from godhs_bt.robots.config import LidarConfig  # type: ignore[import-not-found]
 from godhs_bt.sensing import CameraImages, LidarScan
 

@@ -30,6 +30,8 @@ from typing import Any
 import numpy as np
 
 from godhs_bt.capabilities import CarrierJoint
+
+# godhs_bt.robots is robots/ through setuptools' package-dir, which mypy cannot follow.
 from godhs_bt.robots.config import RobotConfig, load_robot_config  # type: ignore[import-not-found]
 from godhs_bt.sensing import CameraImages, LidarScan
 
@@ -61,6 +63,7 @@ class DarkoWorld:
         robot: the robot handle (body ID, joints and links by name).
         base, arm, carriers: the robot's base, its arm, and the articulated carriers.
         floor_m: the floor the base must stay on [m].
+        rng: the world's random generator (sensor noise, item placement), seeded by ``seed``.
         scene_model: the scene built, with its ground truth; None without a scene.
     """
 

@@ -25,6 +25,8 @@ import numpy as np
 from godhs_bt.bench.report import markdown_table, write_results
 from godhs_bt.capabilities import MotionState
 from godhs_bt.planning.kinematics import Kinematics
+
+# godhs_bt.robots is robots/ through setuptools' package-dir, which mypy cannot follow.
 from godhs_bt.robots.config import RobotConfig, load_robot_config  # type: ignore[import-not-found]
 
 TARGET_REALTIME_FACTOR = 20.0

@@ -16,6 +16,8 @@ import numpy as np
 
 from godhs_bt.deps import require
 from godhs_bt.errors import GodhsError
+
+# godhs_bt.robots is robots/ through setuptools' package-dir, which mypy cannot follow.
 from godhs_bt.robots.config import RobotConfig, package_dirs  # type: ignore[import-not-found]
 
 
