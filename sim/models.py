@@ -4,12 +4,11 @@ The search needs a home it can look around in, drive through and open things in,
 ground truth of where each item is, so that a run can be scored. :func:`build_scene` turns a
 :class:`~godhs_bt.sim.scene.Scene` into bodies of a :class:`~godhs_bt.sim.physics.Physics` handle:
 
-* walls, 0.1 m thick and 2.5 m high, along every room edge, with a gap where a door is; the
-  floor under them (:func:`floor_bounds`) is built by the world before anything else.
-  A world without a scene has four outer walls around its floor instead
-  (:func:`build_outer_walls`). A door with
-  ``open: false`` is an opening too for now: there is no door leaf yet, and the robot must be
-  able to drive through every door.
+* walls, 0.1 m thick and 2.5 m high, along every room edge, with a gap where a door is. A door
+  with ``open: false`` is an opening too for now: there is no door leaf yet, and the robot must
+  be able to drive through every door. The floor under them (:func:`floor_bounds`) is built
+  by the world before anything else, once; a world without a scene has four outer walls
+  around its floor instead (:func:`build_outer_walls`).
 * each carrier as static boxes, one builder per model family; a cabinet with a door or a
   drawer is an articulated carrier of :mod:`godhs_bt.sim.carriers`, so it can be opened. Every
   carrier is an obstacle named by its id, so the world's ``label_of`` names it and the base
