@@ -117,7 +117,11 @@ class Session:
                 # A world created from the spec is checked as its type declares; a world handed
                 # in (or none at all) by what it implements.
                 created_from_spec = world is None and self.world is not None
-                root = spec.build(tree, provides=None if created_from_spec else provided_by(self.world))
+                root = (
+                    spec.build(tree)
+                    if created_from_spec
+                    else spec.build(tree, provided_by(self.world), _world_name(self.world))
+                )
             self.root = root
             self.services = open_services(
                 llm, llm_host, llm_timeout_s, prompts, cache, clock=self.world, extra=services
@@ -244,6 +248,10 @@ def open_services(
         services.close()
         raise
     return services
+
+
+def _world_name(world: World | None) -> str:
+    return f"this run's world ({type(world).__name__})" if world is not None else "a run without a world"
 
 
 def _absolute(key: str) -> str:

@@ -7,6 +7,8 @@ from collections.abc import Iterator
 
 import pytest
 
+from godhs_bt.behaviours.carriers import OpenCarrier
+from godhs_bt.errors import SpecError
 from godhs_bt.sim.world import DarkoWorld
 from godhs_bt.testing import Harness
 
@@ -86,8 +88,16 @@ def test_an_unknown_carrier_fails_listing_the_known_ones(world: DarkoWorld) -> N
     assert [e["message"] for e in result.of_kind("error")] == [result.feedback[-1]]
 
 
-def test_a_world_without_carriers_is_named(world: DarkoWorld) -> None:
-    result = Harness.behaviour("OpenCarrier", {"carrier": "cabinet"}).run()
+def test_a_world_without_carriers_fails_at_load() -> None:
+    with pytest.raises(SpecError) as info:
+        Harness.behaviour("OpenCarrier", {"carrier": "cabinet"})
+    assert "OpenCarrier needs a world with Articulation, which this run's world (FakeWorld)" in str(
+        info.value
+    )
+
+
+def test_a_node_built_by_hand_in_a_world_without_carriers_fails_naming_it() -> None:
+    result = Harness(OpenCarrier(carrier="cabinet")).run()
     assert result.statuses == ["failure"]
     assert "needs a world with Articulation; FakeWorld has none" in result.feedback[-1]
 

@@ -8,6 +8,8 @@ from collections.abc import Iterator
 import numpy as np
 import pytest
 
+from godhs_bt.bt.registry import default_registry
+from godhs_bt.errors import SpecError
 from godhs_bt.sensing import CameraImages, LidarScan, PointCloud
 from godhs_bt.sim.world import DarkoWorld
 from godhs_bt.testing import FakeWorld, Harness
@@ -68,7 +70,10 @@ def test_a_bad_stride_is_refused_with_the_range() -> None:
 
 @pytest.mark.parametrize(("type_id", "capability"), [("Scan", "Lidar"), ("Capture", "Camera")])
 def test_a_world_without_the_sensor_fails_with_the_reason(type_id: str, capability: str) -> None:
-    result = Harness.behaviour(type_id, {}, world=FakeWorld()).run()
+    with pytest.raises(SpecError, match=f"{type_id} needs a world with {capability}"):
+        Harness.behaviour(type_id, {}, world=FakeWorld())
+    # A node built by hand is not checked at load: it fails when it ticks, saying why.
+    result = Harness(default_registry().get(type_id).factory(name=type_id), world=FakeWorld()).run()
     assert result.statuses == ["failure"]
     assert result.feedback[-1] == f"{type_id} ({type_id}) needs a world with {capability}; FakeWorld has none"
     assert [e["message"] for e in result.of_kind("error")] == [result.feedback[-1]]

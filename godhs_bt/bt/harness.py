@@ -132,7 +132,9 @@ class Harness:
         registry = (registry or default_registry()).with_modules(kind.behaviours if kind else ())
         spec = loads_spec(text, label="<harness>", registry=registry)
         kwargs.setdefault("blackboard", spec.blackboard)
-        return cls(spec.build(tree, provides=provided_by(world)), **kwargs)
+        return cls(
+            spec.build(tree, provided_by(world), f"this run's world ({type(world).__name__})"), **kwargs
+        )
 
     def tick(self, count: int = 1) -> HarnessResult:
         """Tick ``count`` times (the world advances after each tick), whatever the status."""

@@ -169,13 +169,21 @@ class Builder:
         spec: the spec whose trees are built.
         provides: the capabilities of the world the tree will run in, each leaf checked
             against them; None when the world is not known yet.
+        world_name: what messages call that world (the spec's world type by default).
     """
 
-    def __init__(self, loader: Loader, spec: Spec, provides: tuple[type, ...] | None = None) -> None:
+    def __init__(
+        self,
+        loader: Loader,
+        spec: Spec,
+        provides: tuple[type, ...] | None = None,
+        world_name: str | None = None,
+    ) -> None:
         self.loader = loader
         self.spec = spec
         self.registry = spec.registry
         self.provides = provides
+        self.world_name = world_name
         self.count = 0
         self.stack: list[tuple[str, str]] = []
         self.namespaces: set[str] = set()
@@ -274,7 +282,7 @@ class Builder:
             return
         from godhs_bt.world import world_types
 
-        world = self.spec.world_type_name or "the world of this run"
+        world = self.world_name or self.spec.world_type_name or "the world of this run"
         suitable = [name for name, kind in world_types().items() if all(c in kind.provides for c in requires)]
         provided = ", ".join(c.__name__ for c in self.provides) or "nothing"
         raise at.error(
@@ -332,7 +340,7 @@ class Builder:
         segments = self._namespace((*scope.segments, segment(name)))
         inner = Scope(bindings, segments, "/" + "/".join(segments))
         inner_at = At(spec, definition.line, (*at.path, f"tree '{tree_name}'"))
-        builder = self if spec is self.spec else Builder(self.loader, spec, self.provides)
+        builder = self if spec is self.spec else Builder(self.loader, spec, self.provides, self.world_name)
         if builder is not self:
             builder.count, builder.stack, builder.namespaces = self.count, self.stack, self.namespaces
         self.stack.append(frame)

@@ -125,7 +125,10 @@ class Spec:
         return world_type(self.world["type"]).provides
 
     def build(
-        self, tree: str | None = None, provides: tuple[type, ...] | None = None
+        self,
+        tree: str | None = None,
+        provides: tuple[type, ...] | None = None,
+        world_name: str | None = None,
     ) -> py_trees.behaviour.Behaviour:
         """Build a fresh instance of a tree (the main one by default).
 
@@ -134,6 +137,7 @@ class Spec:
             provides: the capabilities of the world it will run in, when the spec has no
                 ``world`` section (with one, its world type's); every leaf is checked to need
                 only these.
+            world_name: what messages call that world (its class, for a world handed in).
 
         Raises:
             SpecError: if the tree is unknown, needs parameters, or has a leaf that needs a
@@ -149,7 +153,9 @@ class Spec:
                 "it can only be built as a subtree"
             )
         loader = self._loader or Loader(self.registry)
-        return Builder(loader, self, provides if provides is not None else self.provides).tree(definition)
+        if provides is None:
+            provides = self.provides
+        return Builder(loader, self, provides, world_name).tree(definition)
 
 
 def load_spec(spec: str | Path | Traversable, registry: Registry | None = None) -> Spec:
@@ -349,7 +355,7 @@ class Loader:
         # where they are instantiated.
         for name, definition in spec.trees.items():
             if name == spec.main or not definition.required_params:
-                root = Builder(self, spec).tree(definition)
+                root = Builder(self, spec, spec.provides).tree(definition)
                 dispose(root)
 
 
