@@ -1,9 +1,10 @@
-"""Shared fixtures: every test starts with an empty py_trees blackboard."""
+"""Shared fixtures and helpers: every test starts with an empty py_trees blackboard."""
 
 from __future__ import annotations
 
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import py_trees
 import pytest
@@ -17,3 +18,15 @@ def _clean_blackboard() -> Iterator[None]:
     yield
     py_trees.blackboard.Blackboard.clear()
     py_trees.blackboard.Blackboard.disable_activity_stream()
+
+
+def drive(
+    world: Any, target: tuple[float, float, float], path: Any = (), max_ticks: int = 600
+) -> tuple[Any, int]:
+    """Drive a world's base to ``target`` through ``path``, advancing it; returns (motion, ticks)."""
+    motion = world.move_base(target, path)
+    ticks = 0
+    while not motion.done and ticks < max_ticks:
+        world.advance()
+        ticks += 1
+    return motion, ticks

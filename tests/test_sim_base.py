@@ -10,20 +10,13 @@ import pytest
 from godhs_bt.sim.base import wrap_angle
 from godhs_bt.sim.world import DarkoWorld
 
+from .conftest import drive
+
 
 @pytest.fixture
 def world() -> Iterator[DarkoWorld]:
     with DarkoWorld() as w:
         yield w
-
-
-def drive(world: DarkoWorld, target: tuple[float, float, float], path=(), max_ticks: int = 600):
-    motion = world.move_base(target, path)
-    ticks = 0
-    while not motion.done and ticks < max_ticks:
-        world.advance()
-        ticks += 1
-    return motion, ticks
 
 
 def test_the_base_arrives_within_tolerance_through_waypoints(world: DarkoWorld) -> None:

@@ -14,22 +14,13 @@ from godhs_bt.sim.settings import WORLD
 from godhs_bt.sim.world import DarkoWorld
 from godhs_bt.world import World, provided_by
 
-from .conftest import REPO
+from .conftest import REPO, drive
 
 
 @pytest.fixture
 def world() -> Iterator[DarkoWorld]:
     with DarkoWorld() as w:
         yield w
-
-
-def drive(world: DarkoWorld, target: tuple[float, float, float], path=(), max_ticks: int = 600):
-    motion = world.move_base(target, path)
-    ticks = 0
-    while not motion.done and ticks < max_ticks:
-        world.advance()
-        ticks += 1
-    return motion, ticks
 
 
 def test_it_is_a_world_with_the_rates_of_darko_yaml(world: DarkoWorld) -> None:
