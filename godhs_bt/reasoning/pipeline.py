@@ -24,8 +24,6 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
-import jsonschema
-
 from godhs_bt.reasoning.cache import cache_key
 from godhs_bt.reasoning.prompts import PromptTemplate, load_prompts
 from godhs_bt.reasoning.query import ANSWER_FORM, Backend, BackendError, Query, QueryKind, Reply, Request
@@ -249,6 +247,10 @@ MAX_ERROR_CHARS = 300
 
 def validate(value: Any, schema: Mapping[str, Any]) -> list[str]:
     """What is wrong with ``value`` against ``schema``, one message per problem (empty: valid)."""
+    # Imported at the first validation: jsonschema takes longer to import than the CLI takes to
+    # start, and the tree's behaviours import this module whenever they are listed or loaded.
+    import jsonschema
+
     validator = jsonschema.Draft202012Validator(schema)
     try:
         errors = sorted(validator.iter_errors(value), key=lambda e: [str(p) for p in e.absolute_path])

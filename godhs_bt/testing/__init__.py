@@ -4,21 +4,40 @@
   and records every status and blackboard write (:mod:`godhs_bt.bt.harness`);
 * :class:`FakeWorld` is a world of named places with hidden items, and
   :class:`Place` one of them (:mod:`godhs_bt.testing.fake_world`, world type ``fake``);
-* :class:`ScriptedLLM` answers queries from a list of replies and records them.
+* :class:`ScriptedLLM` answers queries from a list of replies and records them;
+* :func:`fake_registry` is the default registry with the fake world's behaviours.
+
+The names are imported on first use: the fake world's declaration is read whenever a spec
+names world type ``fake``, which must not load the harness.
 """
 
-from godhs_bt.bt.harness import Harness, HarnessResult
-from godhs_bt.bt.registry import Registry, default_registry
-from godhs_bt.testing.fake_world import WORLD, FakeWorld, Place
-from godhs_bt.testing.scripted_llm import ScriptedLLM
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+_EXPORTS = {
+    "Harness": "godhs_bt.bt.harness",
+    "HarnessResult": "godhs_bt.bt.harness",
+    "FakeWorld": "godhs_bt.testing.fake_world",
+    "Place": "godhs_bt.testing.fake_world",
+    "fake_registry": "godhs_bt.testing.fake_world",
+    "ScriptedLLM": "godhs_bt.testing.scripted_llm",
+}
 
 __all__ = ["FakeWorld", "Harness", "HarnessResult", "Place", "ScriptedLLM", "fake_registry"]
 
 
-def fake_registry() -> Registry:
-    """The default registry with the fake world's behaviours (GoToPlace, SearchPlace, ...).
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'godhs_bt.testing' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
 
-    A spec whose world is of type ``fake`` has them anyway; this is for specs without a
-    world section, ticked in a FakeWorld by hand.
-    """
-    return default_registry().with_modules(WORLD.behaviours)
+
+if TYPE_CHECKING:
+    from godhs_bt.bt.harness import Harness, HarnessResult
+    from godhs_bt.testing.fake_world import FakeWorld, Place, fake_registry
+    from godhs_bt.testing.scripted_llm import ScriptedLLM

@@ -27,6 +27,7 @@ from typing import Any
 
 from godhs_bt.bt.behaviour import Behaviour, Status
 from godhs_bt.bt.params import Key, Param
+from godhs_bt.bt.registry import Registry, default_registry
 from godhs_bt.capabilities import Clock
 from godhs_bt.errors import WorldError
 from godhs_bt.world import WorldType
@@ -334,3 +335,12 @@ class PromoteHinted(Behaviour):
             self.write("ranking", new_ranking)
         self.feedback_message = "promoted " + ", ".join(front)
         return Status.SUCCESS
+
+
+def fake_registry() -> Registry:
+    """The default registry with the fake world's behaviours (GoToPlace, SearchPlace, ...).
+
+    A spec whose world is of type ``fake`` has them anyway; this is for specs without a
+    world section, ticked in a FakeWorld by hand.
+    """
+    return default_registry().with_modules(WORLD.behaviours)
