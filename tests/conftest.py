@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -10,6 +11,11 @@ import py_trees
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
+
+# Tests of PNG and SVG renderings need graphviz's `dot`, a system tool (CI installs it).
+needs_graphviz = pytest.mark.skipif(
+    shutil.which("dot") is None, reason="graphviz is not installed (apt-get install graphviz)"
+)
 
 
 @pytest.fixture(autouse=True)

@@ -14,6 +14,8 @@ from godhs_bt import cli
 from godhs_bt.bt.behaviour import Behaviour, Status
 from godhs_bt.bt.registry import default_registry
 
+from .conftest import needs_graphviz
+
 BAD_SPEC = "trees:\n  main:\n    root:\n      sequence:\n        memory: true\n        children: [Sucess]\n"
 
 
@@ -115,6 +117,7 @@ def test_internal_errors_are_exit_3_with_traceback_on_debug(
     assert code == 3 and "Traceback" in err
 
 
+@needs_graphviz
 def test_render_text_ascii_and_dot(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     code, out, _ = run_cli(capsys, "render", "demo")
     assert code == 0 and "ObjectSearch" in out and "Room[<room>]" in out

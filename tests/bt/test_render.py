@@ -8,6 +8,8 @@ from godhs_bt.bt.render import tree_text, write_dot
 from godhs_bt.bt.runner import Episode
 from godhs_bt.bt.spec import loads_spec
 
+from ..conftest import needs_graphviz
+
 SPEC = """
 trees:
   main:
@@ -31,6 +33,7 @@ def test_static_and_status_text() -> None:
     assert "Top [*]" in live and "Count [*]" in live and "Success [-]" in live
 
 
+@needs_graphviz
 def test_write_dot_writes_dot_and_images(tmp_path: Path) -> None:
     written = write_dot(loads_spec(SPEC).build(), tmp_path / "sub" / "t.dot")
     assert written[0] == tmp_path / "sub" / "t.dot"
