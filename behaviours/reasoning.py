@@ -6,7 +6,9 @@ the answer is in, then writes the validated answer to the key it declares and
 succeeds. It fails with the reason when the backend errs or no answer came
 within ``timeout_s`` (wall-clock: a model answers in real time, whatever the
 simulation's clock). Every attempt (prompt, raw reply, errors, corrections,
-latency, tokens) goes to the episode log as an ``llm`` event.
+latency, tokens) goes to the episode log as an ``llm`` event, with the wall time the
+behaviour waited for the answer (``wall_s``). While a query is pending the runner
+paces the world's time by it (``llm_time``, see :mod:`godhs_bt.bt.runner`).
 
 The backend is ``services.llm`` handed down in ``setup`` (the offline ``prior``
 by default in the CLI); ``services.prompts`` and ``services.cache`` are used
@@ -50,6 +52,8 @@ class _Ask(Behaviour):
             ask, query, backend, prompts=self.services.prompts, cache=self.services.cache
         )
         self._model = f"{getattr(backend, 'name', '?')}:{getattr(backend, 'model', '?')}"
+        # The runner paces the world's time by the queries pending (llm_time).
+        self.services.pending_queries.add(self._future)
 
     def update(self) -> Status:
         future = self._future
@@ -76,6 +80,7 @@ class _Ask(Behaviour):
             "llm",
             node=self.name,
             query=self.kind,
+            wall_s=round(time.monotonic() - self._started, 6),
             answer=answer.answer,
             fallback=answer.fallback,
             corrected=answer.corrected,
@@ -88,7 +93,10 @@ class _Ask(Behaviour):
 
     def terminate(self, new_status: Status) -> None:
         future = getattr(self, "_future", None)
-        if new_status == Status.INVALID and future is not None:
+        if future is None:
+            return
+        self.services.pending_queries.discard(future)
+        if new_status == Status.INVALID:
             future.cancel()  # a query already running finishes on its thread; its answer is dropped
 
 

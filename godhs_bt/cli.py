@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import importlib
+import logging
 import os
 import sys
 import time
@@ -22,6 +23,8 @@ from pathlib import Path
 from typing import Any
 
 EXIT_FOUND, EXIT_NOT_FOUND, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
+# 128 + SIGINT, as a shell reports a program that Ctrl-C ended.
+EXIT_INTERRUPTED = 130
 
 
 def _version() -> str:
@@ -43,8 +46,17 @@ def _parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
     parser.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
+    # --debug is taken after the subcommand too; there it must not reset one given before it.
+    debug = argparse.ArgumentParser(add_help=False)
+    debug.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
     commands.required = True
+    real_add_parser = commands.add_parser
+
+    def add_parser(name: str, **kwargs: Any) -> argparse.ArgumentParser:
+        return real_add_parser(name, parents=[debug, *kwargs.pop("parents", [])], **kwargs)
+
+    commands.add_parser = add_parser  # type: ignore[method-assign]
 
     run = commands.add_parser(
         "run",
@@ -59,17 +71,39 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--ascii", action="store_true", help="ASCII instead of unicode")
     run.add_argument("--max-ticks", type=int, default=100_000, metavar="N", help="tick budget (100000)")
     run.add_argument("--max-wall-s", type=float, default=600.0, metavar="S", help="wall-clock budget (600)")
+    run.add_argument(
+        "--rate", type=float, default=10.0, metavar="HZ", help="ticks per second without a world (10)"
+    )
+    run.add_argument(
+        "--llm-time",
+        choices=("wall", "paused", "free"),
+        default="wall",
+        help="the world's time while the model answers: with the wall clock (default), paused, or free",
+    )
     run.add_argument("--seed", type=int, default=0, help="random seed of the world (0)")
     run.add_argument("--gui", action="store_true", help="open the simulator's window (world type darko)")
+    run.add_argument(
+        "--fidelity", choices=("dynamic", "kinematic"), help="how the darko world moves the robot (dynamic)"
+    )
     _add_llm_options(run)
     run.add_argument(
         "--set",
         action="append",
         default=[],
         metavar="KEY=VALUE",
-        help="set a blackboard entry before the run (VALUE is read as YAML); repeatable",
+        help="set a blackboard entry the spec uses before the run (VALUE is read as YAML); repeatable",
     )
-    run.add_argument("--log", type=Path, metavar="FILE", help="episode log (default: runs/SPEC-TIME.jsonl)")
+    run.add_argument(
+        "--set-new",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="set a blackboard entry that no node reads (for your own behaviours); repeatable",
+    )
+    run.add_argument(
+        "--log", type=Path, metavar="FILE", help="episode log (default: runs/SPEC-TIME-ID.jsonl)"
+    )
+    run.add_argument("--append-log", action="store_true", help="append to --log FILE if it exists")
     run.add_argument("--no-log", action="store_true", help="write no episode log")
 
     render = commands.add_parser(
@@ -92,8 +126,15 @@ def _parser() -> argparse.ArgumentParser:
     )
     nodes.add_argument("type_id", nargs="?", metavar="TYPE", help="show one type in full")
 
+    from godhs_bt.bench import SUMMARIES
+
     bench = commands.add_parser(
-        "bench", help="run a benchmark", description="Run a benchmark; writes results/NAME.json."
+        "bench",
+        help="run a benchmark",
+        description="Run a benchmark; writes results/NAME.json and prints a Markdown table. A figure "
+        "that misses its target is marked in the table and named on stderr.",
+        epilog="benchmarks:\n" + "\n".join(f"  {name:<10} {line}" for name, line in SUMMARIES.items()),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     bench.add_argument("name", metavar="NAME")
     bench.add_argument("--quick", action="store_true", help="a short run (under a minute)")
@@ -168,6 +209,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     from godhs_bt.errors import GodhsError
 
+    _show_log_messages()
+
     try:
         handlers = {
             "run": _run,
@@ -185,7 +228,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_USAGE
     except KeyboardInterrupt:
         print("godhs-bt: interrupted", file=sys.stderr)
-        return EXIT_NOT_FOUND
+        return EXIT_INTERRUPTED
     except BrokenPipeError:
         # The reader went away (e.g. `| head`): stop quietly, as Unix tools do.
         devnull = os.open(os.devnull, os.O_WRONLY)
@@ -200,13 +243,40 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INTERNAL
 
 
+class _AfterStdout(logging.StreamHandler):
+    """Writes log messages to stderr after what stdout holds, so they print in the order they happened."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        sys.stdout.flush()
+        super().emit(record)
+
+
+def _show_log_messages() -> None:
+    """Warnings of godhs-bt's modules (a fallback answer, a skipped entry point) on stderr, in order."""
+    logger = logging.getLogger("godhs_bt")
+    if not any(isinstance(h, _AfterStdout) for h in logger.handlers):
+        handler = _AfterStdout(sys.stderr)
+        handler.setLevel(logging.WARNING)
+        handler.setFormatter(logging.Formatter("godhs-bt: %(levelname)s: %(message)s"))
+        logger.addHandler(handler)
+
+
 def _load(spec_arg: str) -> Any:
     from godhs_bt.bt.spec import load_spec, resolve_spec_path
 
     return load_spec(resolve_spec_path(spec_arg))
 
 
-def _parse_sets(items: list[str]) -> dict[str, Any]:
+def _new_log_path(spec_label: str) -> Path:
+    """runs/SPEC-DATE-TIME.MS-ID.jsonl: never the name of another run's log, however quick the runs."""
+    import uuid
+
+    now = time.time()
+    stamp = time.strftime("%Y%m%d-%H%M%S", time.localtime(now)) + f".{int(now * 1000) % 1000:03d}"
+    return Path("runs") / f"{Path(spec_label).stem}-{stamp}-{uuid.uuid4().hex[:6]}.jsonl"
+
+
+def _parse_sets(items: list[str], option: str) -> dict[str, Any]:
     from godhs_bt.bt import yaml_lines
     from godhs_bt.bt.params import absolute_key
     from godhs_bt.errors import GodhsError
@@ -215,38 +285,60 @@ def _parse_sets(items: list[str]) -> dict[str, Any]:
     for item in items:
         key, sep, text = item.partition("=")
         if not sep or not key:
-            raise GodhsError(f"--set takes KEY=VALUE, got {item!r}")
+            raise GodhsError(f"{option} takes KEY=VALUE, got {item!r}")
         try:
             entries[absolute_key(key.strip())] = yaml_lines.load(text) if text else ""
         except yaml_lines.YamlError as exc:
-            raise GodhsError(f"--set {key}: the value is not valid YAML: {exc.problem}") from None
+            raise GodhsError(f"{option} {key}: the value is not valid YAML: {exc.problem}") from None
     return entries
 
 
 def _run(args: argparse.Namespace) -> int:
     from godhs_bt.bt.render import tree_text
-    from godhs_bt.bt.runner import Episode
+    from godhs_bt.bt.runner import Episode, tree_keys
+    from godhs_bt.bt.spec import dispose
     from godhs_bt.errors import GodhsError
     from godhs_bt.session import Session
 
     if args.every < 1 or args.max_ticks < 1:
         raise GodhsError("--every and --max-ticks must be at least 1")
+    for option, value in (("--max-wall-s", args.max_wall_s), ("--rate", args.rate)):
+        if not 0 < value < float("inf"):
+            raise GodhsError(f"{option} must be a number more than 0, got {value:g}")
     spec = _load(args.spec)
-    if args.gui and spec.world is None:
-        raise GodhsError("--gui needs a world: this spec has no 'world' section")
+    world_settings: dict[str, Any] = {}
+    if args.gui:
+        world_settings["gui"] = True
+    if args.fidelity is not None:
+        world_settings["fidelity"] = args.fidelity
+    if world_settings and spec.world is None:
+        options = " and ".join(f"--{key}" for key in world_settings)
+        raise GodhsError(f"{options} need a world: this spec has no 'world' section")
+    entries = _parse_sets(args.set, "--set")
+    probe = spec.build(args.tree)
+    used = set(spec.blackboard) | tree_keys(probe)
+    dispose(probe)
+    unknown = sorted(key for key in entries if key not in used)
+    if unknown:
+        raise GodhsError(
+            f"--set {', '.join(k.lstrip('/') for k in unknown)}: no node of this spec reads it "
+            "(a typo?); use --set-new for an entry only your own code reads",
+            choices=[key.lstrip("/") for key in used],
+        )
+    entries.update(_parse_sets(args.set_new, "--set-new"))
     log_path = None
     if not args.no_log:
-        log_path = (
-            args.log
-            or Path("runs") / f"{Path(spec.source.label).stem}-{time.strftime('%Y%m%d-%H%M%S')}.jsonl"
-        )
+        log_path = args.log or _new_log_path(spec.source.label)
     session = Session(
         spec,
         tree=args.tree,
-        world_settings={"gui": True} if args.gui else None,
-        blackboard=_parse_sets(args.set),
+        world_settings=world_settings or None,
+        blackboard=entries,
         seed=args.seed,
         log=log_path,
+        append_log=args.append_log,
+        rate_hz=args.rate,
+        llm_time=args.llm_time,
         **_llm_options(args),
     )
     episode = session.episode
@@ -278,10 +370,17 @@ def _run(args: argparse.Namespace) -> int:
             max_wall_s=args.max_wall_s,
             on_tick=show_status if args.status else None,
             on_end=show_final if args.status else None,
+            handle_signals=True,
+        )
+    waiting = ""
+    if result.llm_wall_s > 0:
+        waiting = (
+            f", {result.llm_wall_s:.2f} s waiting for the model ({result.llm_sim_s:.1f} s simulated, "
+            f"llm_time {args.llm_time})"
         )
     print(
         f"outcome: {result.outcome.value} ({result.reason}) after {result.ticks} ticks, "
-        f"{result.sim_time_s:.1f} s simulated, {result.wall_time_s:.2f} s wall, "
+        f"{result.sim_time_s:.1f} s simulated, {result.wall_time_s:.2f} s wall{waiting}, "
         f"{len(result.reorders)} reorder(s)"
     )
     if session.log is not None:

@@ -9,6 +9,7 @@ hand (or lets :class:`~godhs_bt.testing.Harness` do it).
 
 from __future__ import annotations
 
+from concurrent.futures import Future
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -29,6 +30,8 @@ class Services:
         cache: the reply cache (None: every query reaches the model).
         clock: the world's clock (None without a world).
         extra: services of a user's own behaviours, by name.
+        pending_queries: the queries (futures) asked and not yet answered; the runner paces
+            the world's time by them (``llm_time``).
     """
 
     llm: Backend | None = None
@@ -36,6 +39,11 @@ class Services:
     cache: ResponseCache | None = None
     clock: Clock | None = None
     extra: dict[str, Any] = field(default_factory=dict)
+    pending_queries: set[Future[Any]] = field(default_factory=set)
+
+    def waiting_for_llm(self) -> bool:
+        """Whether a query asked by a behaviour is still being answered."""
+        return any(not query.done() for query in list(self.pending_queries))
 
     def close(self) -> None:
         """Close the reply cache and the language model's connection (safe to call twice)."""

@@ -18,6 +18,8 @@ episodes through it::
 from __future__ import annotations
 
 import os
+import signal
+import threading
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from types import TracebackType
@@ -68,7 +70,11 @@ class Session:
         cache: the reply cache: a file, an open cache, None for none, or DEFAULT_CACHE for the
             user cache folder when the model is not the prior.
         seed: the random seed of the world.
-        log: the JSON-lines episode log to write, None for none.
+        log: the JSON-lines episode log to write, None for none; an existing file is an error
+            unless ``append_log``.
+        append_log: append to an existing episode log instead of refusing it.
+        rate_hz: the tick rate without a world (see :class:`~godhs_bt.bt.runner.Episode`).
+        llm_time: what the world's time does while a query is pending: wall, paused or free.
         services: further services of a user's own behaviours, by name.
         events: the event stream (a new one by default); add listeners before running.
 
@@ -93,6 +99,9 @@ class Session:
         cache: str | Path | ResponseCache | None = None,
         seed: int = 0,
         log: str | Path | None = None,
+        append_log: bool = False,
+        rate_hz: float | None = None,
+        llm_time: str = "wall",
         services: Mapping[str, Any] | None = None,
         events: Events | None = None,
     ) -> None:
@@ -128,9 +137,11 @@ class Session:
             )
             initial = dict(spec.blackboard) if spec is not None else {}
             initial.update({_absolute(k): v for k, v in (blackboard or {}).items()})
-            self.episode = Episode(root, self.world, initial, self.services, self.events)
+            self.episode = Episode(
+                root, self.world, initial, self.services, self.events, rate_hz=rate_hz, llm_time=llm_time
+            )
             if log is not None:
-                self.log = EpisodeLog(log)
+                self.log = EpisodeLog(log, append=append_log)
                 self.log(self._spec_record(tree, llm))
                 self.events.listen(self.log)
         except BaseException:
@@ -157,9 +168,38 @@ class Session:
         max_wall_s: float | None = None,
         on_tick: Callable[[Episode], None] | None = None,
         on_end: Callable[[Episode], None] | None = None,
+        handle_signals: bool = False,
     ) -> EpisodeResult:
-        """Run the episode to its end (see :meth:`godhs_bt.bt.runner.Episode.run`)."""
-        return self.episode.run(max_ticks=max_ticks, max_wall_s=max_wall_s, on_tick=on_tick, on_end=on_end)
+        """Run the episode to its end (see :meth:`godhs_bt.bt.runner.Episode.run`).
+
+        Args:
+            max_ticks: the tick budget.
+            max_wall_s: the wall-clock budget [s]; None for none.
+            on_tick: called after every step.
+            on_end: called once the run is over, before nodes still running are stopped.
+            handle_signals: turn SIGINT (Ctrl-C) and SIGTERM into a clean end of the episode:
+                the tick in progress finishes, running behaviours are stopped (motions too),
+                ``episode_end`` says ``interrupted``. A second signal stops at once. Only in
+                the main thread; the previous handlers are restored afterwards.
+        """
+        if not handle_signals or threading.current_thread() is not threading.main_thread():
+            return self.episode.run(
+                max_ticks=max_ticks, max_wall_s=max_wall_s, on_tick=on_tick, on_end=on_end
+            )
+        episode = self.episode
+
+        def interrupt(signum: int, frame: Any) -> None:
+            name = signal.Signals(signum).name
+            if episode.interrupted is not None:
+                raise KeyboardInterrupt(f"{name} again")
+            episode.interrupt(f"interrupted by {name}")
+
+        previous = {sig: signal.signal(sig, interrupt) for sig in (signal.SIGINT, signal.SIGTERM)}
+        try:
+            return episode.run(max_ticks=max_ticks, max_wall_s=max_wall_s, on_tick=on_tick, on_end=on_end)
+        finally:
+            for sig, handler in previous.items():
+                signal.signal(sig, handler)
 
     def step(self) -> py_trees.common.Status:
         """Tick the tree once and advance the world (see :meth:`godhs_bt.bt.runner.Episode.step`)."""

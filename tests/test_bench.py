@@ -146,3 +146,21 @@ def test_reasoning_benchmark_writes_its_figures(tmp_path: Path, capsys: pytest.C
     assert results["fuzz_cases"] == 200 and results["fuzz_failures"] == 0
     out, err = capsys.readouterr()
     assert "| fuzz_failures |" in out and "falling back" not in err
+
+
+def test_a_missed_target_is_marked_in_the_table_and_named_on_stderr(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from godhs_bt.bench.report import at_least, at_most, print_table
+
+    rows = [
+        ("ratio", 1.31, "spec / py_trees", at_most(1.2)),
+        ("realtime_factor", 27.0, "sim / wall", at_least(20)),
+        ("nodes", 200, "count"),
+    ]
+    print_table("demo", rows, tmp_path / "demo.json")
+    out, err = capsys.readouterr()
+    assert "| ratio | **1.31** (missed) | spec / py_trees (target <= 1.2) |" in out
+    assert "| realtime_factor | 27 | sim / wall (target >= 20) |" in out
+    assert err.strip().splitlines() == ["godhs-bt bench demo: ratio = 1.31 misses its target <= 1.2"]
+    assert not at_least(20).met(float("nan"))

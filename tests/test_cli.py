@@ -189,7 +189,7 @@ def test_a_world_error_at_setup_is_a_usage_error(capsys: pytest.CaptureFixture[s
 def test_run_drives_darko_in_the_pybullet_world(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     log = tmp_path / "drive.jsonl"
     code, out, _ = run_cli(capsys, "run", "darko_drive", "--log", str(log))
-    assert code == 0 and "outcome: found" in out
+    assert code == 0 and "outcome: succeeded" in out
     poses = [json.loads(line)["value"] for line in log.read_text().splitlines() if '"/base_pose"' in line]
     assert poses[-1] == pytest.approx([4.5, 0.0, 1.5708], abs=0.04)
 

@@ -82,7 +82,7 @@ def test_a_session_closes_world_cache_and_log_when_the_episode_succeeds(tmp_path
     parts = Parts(tmp_path, "Success")
     with parts.session as session:
         result = session.run(max_ticks=10)
-    assert result.outcome.value == "found"
+    assert result.outcome.value == "succeeded"
     parts.assert_all_closed()
     events = [e["event"] for e in read_log(parts.log_path)]
     assert events[0] == "spec" and events[-1] == "episode_end"

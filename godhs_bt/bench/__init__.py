@@ -14,3 +14,12 @@ BENCHMARKS = {
     "scenes": "godhs_bt.bench.scenes",
     "reasoning": "godhs_bt.bench.reasoning",
 }
+
+# One line each for `godhs-bt bench --help`, which must not import the benchmarks to show them.
+SUMMARIES = {
+    "ticks": "a 200-node tree from a spec against the same tree built with py_trees: tick time ratio",
+    "cli": "start-up of godhs-bt --help and render demo against a bare python, heavy imports",
+    "sim": "the DARKO world: real-time factor, camera and LiDAR times, pinocchio vs pybullet",
+    "scenes": "each bundled scene: time to check the file and to build it in pybullet",
+    "reasoning": "the reasoning pipeline's overhead, the prior's speed, random replies fuzzed",
+}

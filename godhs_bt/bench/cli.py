@@ -131,7 +131,6 @@ def main(quick: bool, out_dir: Path, runs: int | None = None) -> int:
     print(table(results))
     print(f"\nwrote {path}")
     if results["heavy_modules_on_import"]:
-        print(
-            "heavy modules are imported with the framework: " + ", ".join(results["heavy_modules_on_import"])
-        )
+        heavy = ", ".join(results["heavy_modules_on_import"])
+        print(f"godhs-bt bench cli: heavy modules are imported with the framework: {heavy}", file=sys.stderr)
     return 0

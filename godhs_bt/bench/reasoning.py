@@ -22,7 +22,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from godhs_bt.bench.report import markdown_table, write_results
+from godhs_bt.bench.report import Row, at_most, print_table, write_results
 from godhs_bt.reasoning.pipeline import ask
 from godhs_bt.reasoning.prior import PriorBackend
 from godhs_bt.reasoning.query import ANSWER_FORM, Query, Reply, Request
@@ -155,19 +155,16 @@ def main(quick: bool, out_dir: Path, rounds: int | None = None, cases: int | Non
         "targets": {"pipeline_overhead_ms": 2.0, "prior_ms": 1.0, "fuzz_failures": 0},
     }
     path = write_results("reasoning", results, out_dir)
-    print(
-        markdown_table(
-            [
-                (
-                    "pipeline_overhead_ms",
-                    results["pipeline_overhead_ms"],
-                    "ask() minus the model, per query (<= 2)",
-                ),
-                ("prior_ms", results["prior_ms"], "the offline prior, per query (<= 1)"),
-                ("fuzz_cases", fuzz_cases, "random replies through ask()"),
-                ("fuzz_failures", fuzz_failures, "invalid answers or exceptions (target 0)"),
-            ]
-        )
-    )
-    print(f"\nwrote {path}")
+    rows: list[Row] = [
+        (
+            "pipeline_overhead_ms",
+            results["pipeline_overhead_ms"],
+            "ask() minus the model, per query",
+            at_most(2),
+        ),
+        ("prior_ms", results["prior_ms"], "the offline prior, per query", at_most(1)),
+        ("fuzz_cases", fuzz_cases, "random replies through ask()"),
+        ("fuzz_failures", fuzz_failures, "invalid answers or exceptions", at_most(0)),
+    ]
+    print_table("reasoning", rows, path)
     return 0

@@ -41,7 +41,7 @@ from typing import Any
 import py_trees
 import yaml
 
-from godhs_bt.bench.report import markdown_table, write_results
+from godhs_bt.bench.report import Row, at_most, print_table, write_results
 from godhs_bt.bt.ranked_expansion import RankedExpansion
 from godhs_bt.bt.runner import reset_blackboard
 from godhs_bt.bt.spec import dispose, loads_spec
@@ -522,15 +522,15 @@ def run(sizes: Sizes, nodes: int = NODES) -> dict[str, Any]:
     }
 
 
-def table(results: dict[str, Any]) -> str:
-    """The Markdown table of the figures."""
+def rows(results: dict[str, Any]) -> list[Row]:
+    """The figures, with their targets."""
     sizes = results["sizes"]
     per = f"median of {sizes['rounds']} rounds of {sizes['ticks_per_round']} ticks"
-    rows: list[tuple[str, Any, str]] = [
+    figures: list[Row] = [
         ("spec_load_ms", results["spec_load_ms"], f"loads_spec of the spec text, median of {sizes['loads']}"),
         ("us_per_tick_spec", results["us_per_tick_spec"], f"tree from the spec, tick_once; {per}"),
         ("us_per_tick_pytrees", results["us_per_tick_pytrees"], f"same tree built with py_trees; {per}"),
-        ("ratio", results["ratio"], f"spec / py_trees (target <= {results['target_ratio']})"),
+        ("ratio", results["ratio"], "spec / py_trees", at_most(results["target_ratio"])),
         ("ratio_round_median", results["ratio_round_median"], "median of the rounds' spec / py_trees"),
         ("us_per_tick_runner", results["us_per_tick_runner"], "Episode.step, no world (adds status events)"),
         ("ratio_runner", results["ratio_runner"], "runner / py_trees"),
@@ -546,19 +546,12 @@ def table(results: dict[str, Any]) -> str:
         ),
         ("nodes", results["nodes_spec"], f"py_trees tree: {results['nodes_pytrees']}"),
     ]
-    return markdown_table(rows)
-
-
-def _print_table(results: dict[str, Any], path: Path) -> None:
-    print(table(results))
-    print(f"\nwrote {path}")
-    if results["ratio"] > TARGET_RATIO:
-        print(f"ratio {results['ratio']:.3g} is above the target of {TARGET_RATIO}")
+    return figures
 
 
 def main(quick: bool, out_dir: Path, sizes: Sizes | None = None) -> int:
     """``godhs-bt bench ticks``: measure, write ``out_dir/ticks.json``, print the table."""
     results = run(sizes or (QUICK if quick else FULL))
     path = write_results("ticks", {"quick": quick, **results}, out_dir)
-    _print_table(results, path)
+    print_table("ticks", rows(results), path)
     return 0

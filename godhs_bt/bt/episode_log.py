@@ -1,4 +1,4 @@
-"""The JSON-lines episode log: one event a line, appended and flushed as it happens.
+"""The JSON-lines episode log: one event a line, written and flushed as it happens.
 
 A killed run keeps every line it wrote. Values that JSON cannot hold (numpy
 arrays, sets, enums, dataclasses, mapping keys other than text and numbers)
@@ -13,6 +13,8 @@ import json
 import time
 from pathlib import Path
 from typing import IO, Any
+
+from godhs_bt.errors import GodhsError
 
 
 def to_jsonable(value: Any) -> Any:
@@ -61,13 +63,25 @@ class EpisodeLog:
     """Writes episode events to a JSON-lines file (a listener for :class:`~godhs_bt.bt.events.Events`).
 
     Args:
-        path: the file; its folder is created, and an existing file is appended to.
+        path: the file; its folder is created.
+        append: append to an existing file; without it an existing file is an error, so that
+            two episodes never share a log by accident.
+
+    Raises:
+        GodhsError: the file exists (and ``append`` is not set) or cannot be opened.
     """
 
-    def __init__(self, path: str | Path) -> None:
+    def __init__(self, path: str | Path, append: bool = False) -> None:
         self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._file: IO[str] | None = self.path.open("a", encoding="utf-8")
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._file: IO[str] | None = self.path.open("a" if append else "x", encoding="utf-8")
+        except FileExistsError:
+            raise GodhsError(
+                f"the episode log {self.path} exists already: name another file, or append to it on purpose"
+            ) from None
+        except OSError as exc:
+            raise GodhsError(f"cannot write the episode log {self.path}: {exc}") from None
         self._start = time.monotonic()
 
     def __call__(self, event: dict[str, Any]) -> None:

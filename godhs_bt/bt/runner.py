@@ -3,15 +3,29 @@
 An :class:`Episode` owns one run of a tree in a world. Each :meth:`Episode.step`
 ticks the tree once and then advances the world by one tick period, so motion
 started in a tick happens between ticks. :meth:`Episode.run` steps until the
-root succeeds (outcome ``found``), fails (``exhausted``), a budget runs out
-(``budget``: ticks or wall-clock seconds, so every run ends) or a behaviour
+root succeeds (outcome ``found`` when the search wrote what it found to
+``/found``, ``succeeded`` otherwise), fails (``exhausted``), a budget runs out
+(``budget``: ticks or wall-clock seconds, so every run ends), it is interrupted
+(``interrupted``: Ctrl-C, SIGTERM, :meth:`Episode.interrupt`) or a behaviour
 raises (``error``); it advances the world only between ticks, never after the
 last one, and stops a tree still running at the end, so that its behaviours
 clean up in ``terminate``. Status changes, reorders, logged writes and errors
 go to the episode's :class:`~godhs_bt.bt.events.Events`, to which the JSON-lines
 log and the live status view listen.
 
-Behaviours must not block a tick: the wall-clock budget is checked between
+Ticks are paced, as py_trees' ``tick_tock(period_ms)`` paces them, so that a tick
+budget and a wall-clock timeout mean the same thing: without a world the runner
+sleeps to ``rate_hz``; with one, a tick is one tick period of the world's time,
+run as fast as the world computes it. While a language-model query is pending,
+``llm_time`` says what the world's time does:
+
+* ``wall`` (the default): it advances in step with the wall clock, one tick period
+  per tick period of real time, as on a robot that stands still while the model
+  thinks (a 2 s answer costs 2 s of sim time, however fast the simulation runs);
+* ``paused``: it stands still (the ticks go on at the world's tick period in real time);
+* ``free``: it runs at simulation speed.
+
+Behaviours must not block a tick: budgets and interrupts are checked between
 ticks and cannot interrupt one.
 """
 
@@ -37,18 +51,37 @@ Status = py_trees.common.Status
 _STATUS_TEXT = {status: status.name.lower() for status in Status}
 
 
+# What the world's time does while a language-model query is pending (see the module docstring).
+LLM_TIMES = ("wall", "paused", "free")
+# The blackboard entry a search writes what it found to; a tree that succeeds with it set found it.
+FOUND_KEY = "/found"
+
+
 class Outcome(str, enum.Enum):
     """How an episode ended."""
 
     FOUND = "found"
+    SUCCEEDED = "succeeded"
     EXHAUSTED = "exhausted"
     BUDGET = "budget"
+    INTERRUPTED = "interrupted"
     ERROR = "error"
 
     @property
     def exit_code(self) -> int:
-        """The CLI's exit code: 0 found, 1 ended without success, 3 internal error."""
-        return {Outcome.FOUND: 0, Outcome.EXHAUSTED: 1, Outcome.BUDGET: 1, Outcome.ERROR: 3}[self]
+        """The CLI's exit code: 0 success, 1 ended without success, 3 internal error, 130 interrupted."""
+        return _EXIT_CODES[self]
+
+
+_EXIT_CODES = {
+    Outcome.FOUND: 0,
+    Outcome.SUCCEEDED: 0,
+    Outcome.EXHAUSTED: 1,
+    Outcome.BUDGET: 1,
+    Outcome.ERROR: 3,
+    # 128 + SIGINT, as a shell reports a program that Ctrl-C ended.
+    Outcome.INTERRUPTED: 130,
+}
 
 
 @dataclass
@@ -65,6 +98,9 @@ class EpisodeResult:
     reorders: list[dict[str, Any]] = field(default_factory=list)
     # The error was a GodhsError (a bad setting, a missing world), not a bug in a behaviour.
     user_error: bool = False
+    # Time spent with a language-model query pending: wall-clock and the world's [s].
+    llm_wall_s: float = 0.0
+    llm_sim_s: float = 0.0
 
 
 def reset_blackboard(entries: Mapping[str, Any] | None = None) -> None:
@@ -75,6 +111,15 @@ def reset_blackboard(entries: Mapping[str, Any] | None = None) -> None:
     py_trees.blackboard.Blackboard.storage.clear()
     for key, value in (entries or {}).items():
         py_trees.blackboard.Blackboard.set(key, value)
+
+
+def tree_keys(root: py_trees.behaviour.Behaviour) -> set[str]:
+    """The absolute blackboard keys the nodes of a tree read or write (as they registered them)."""
+    keys: set[str] = set()
+    for node in root.iterate():
+        for client in getattr(node, "blackboards", []):
+            keys |= set(client.read) | set(client.write) | set(client.exclusive)
+    return keys
 
 
 class Episode:
@@ -88,6 +133,11 @@ class Episode:
         services: what the nodes get besides the world (the language model, ...), handed to
             every node's ``setup`` as ``services``.
         events: the event stream; a new one by default. Add listeners before :meth:`setup`.
+        rate_hz: the tick rate of :meth:`run` without a world (None: as fast as it goes).
+        llm_time: what the world's time does while a query is pending: wall, paused or free.
+
+    Raises:
+        GodhsError: a rate that is not a positive number, an unknown ``llm_time``.
     """
 
     def __init__(
@@ -97,7 +147,18 @@ class Episode:
         blackboard: Mapping[str, Any] | None = None,
         services: Services | None = None,
         events: Events | None = None,
+        rate_hz: float | None = None,
+        llm_time: str = "wall",
     ) -> None:
+        if rate_hz is not None and not (isinstance(rate_hz, (int, float)) and 0 < rate_hz < float("inf")):
+            raise GodhsError(
+                f"the tick rate must be a number of ticks per second more than 0, got {rate_hz!r}"
+            )
+        if llm_time not in LLM_TIMES:
+            raise GodhsError(f"unknown llm_time {llm_time!r}", choices=LLM_TIMES)
+        self.rate_hz = rate_hz
+        self.llm_time = llm_time
+        self._interrupted: str | None = None
         self.root = root
         self.world = world
         self.events = events or Events()
@@ -139,6 +200,18 @@ class Episode:
         if advance:
             self._advance_world()
         return self.root.status
+
+    @property
+    def interrupted(self) -> str | None:
+        """Why :meth:`interrupt` was called, None if it was not."""
+        return self._interrupted
+
+    def interrupt(self, reason: str = "interrupted") -> None:
+        """End :meth:`run` after the tick in progress, with outcome ``interrupted``.
+
+        Safe to call from a signal handler or another thread: it only sets a flag.
+        """
+        self._interrupted = reason
 
     def _keep_reorder(self, event: dict[str, Any]) -> None:
         if event["event"] == "reorder":
@@ -214,7 +287,7 @@ class Episode:
         on_tick: Callable[[Episode], None] | None = None,
         on_end: Callable[[Episode], None] | None = None,
     ) -> EpisodeResult:
-        """Step until success, failure, a budget or an error; never raises for a behaviour's error.
+        """Step until success, failure, a budget, an interrupt or an error; never raises for those.
 
         Args:
             max_ticks: the tick budget.
@@ -231,6 +304,8 @@ class Episode:
             world=type(self.world).__name__ if self.world is not None else None,
             max_ticks=max_ticks,
             max_wall_s=max_wall_s,
+            rate_hz=self.rate_hz,
+            llm_time=self.llm_time,
         )
         outcome, reason, error, trace = (
             Outcome.BUDGET,
@@ -239,15 +314,22 @@ class Episode:
             None,
         )
         user_error = False
+        pacer = _Pacer(self)
         try:
             if not self._is_setup:
                 self.setup()
             while self.ticks < max_ticks:
+                if self._interrupted is not None:
+                    outcome, reason = Outcome.INTERRUPTED, self._interrupted
+                    break
+                pacer.wait()
                 status = self.step(advance=False)
                 if on_tick is not None:
                     on_tick(self)
                 if status == Status.SUCCESS:
-                    outcome, reason = Outcome.FOUND, f"{self.root.name} succeeded"
+                    found = py_trees.blackboard.Blackboard.storage.get(FOUND_KEY) is not None
+                    outcome = Outcome.FOUND if found else Outcome.SUCCEEDED
+                    reason = f"{self.root.name} succeeded" + (f", {FOUND_KEY} is set" if found else "")
                     break
                 if status == Status.FAILURE:
                     outcome = Outcome.EXHAUSTED
@@ -258,6 +340,7 @@ class Episode:
                 if max_wall_s is not None and time.monotonic() - start > max_wall_s:
                     outcome, reason = Outcome.BUDGET, f"wall-clock budget of {max_wall_s} s used up"
                     break
+                pacer.after_tick()
         except Exception as exc:
             during = f"tick {self.ticks}" if self._is_setup else "setup"
             outcome, reason = Outcome.ERROR, f"{type(exc).__name__} during {during}"
@@ -282,6 +365,8 @@ class Episode:
             traceback=trace,
             reorders=self._reorders[first_reorder:],
             user_error=user_error,
+            llm_wall_s=pacer.llm_wall_s,
+            llm_sim_s=pacer.llm_sim_s,
         )
         self.events.emit(
             "episode_end",
@@ -290,5 +375,51 @@ class Episode:
             ticks=result.ticks,
             sim_time_s=result.sim_time_s,
             wall_time_s=round(result.wall_time_s, 6),
+            llm_wall_s=round(result.llm_wall_s, 6),
+            llm_sim_s=round(result.llm_sim_s, 6),
         )
         return result
+
+
+class _Pacer:
+    """Paces the ticks of :meth:`Episode.run` and counts the time spent waiting for the model.
+
+    Called around each step: :meth:`wait` before it (sleeping to the tick rate, or to the
+    wall clock while a query is pending in ``llm_time: wall``), :meth:`after_tick` after it
+    (holding the world's time while a query is pending in ``llm_time: paused``).
+    """
+
+    def __init__(self, episode: Episode) -> None:
+        self.episode = episode
+        self.llm_wall_s = 0.0
+        self.llm_sim_s = 0.0
+        self._last = time.monotonic()
+        self._waiting = False
+
+    def wait(self) -> None:
+        episode = self.episode
+        period = self._period()
+        if period is not None:
+            remaining = self._last + period - time.monotonic()
+            if remaining > 0:
+                time.sleep(remaining)
+        now = time.monotonic()
+        if self._waiting:
+            self.llm_wall_s += now - self._last
+            if episode.world is not None and episode._advance_due:
+                self.llm_sim_s += episode.world.tick_period_s
+        self._last = now
+
+    def after_tick(self) -> None:
+        episode = self.episode
+        self._waiting = episode.services.waiting_for_llm()
+        if self._waiting and episode.llm_time == "paused":
+            episode._advance_due = False
+
+    def _period(self) -> float | None:
+        episode = self.episode
+        if episode.world is None:
+            return 1.0 / episode.rate_hz if episode.rate_hz is not None else None
+        if self._waiting and episode.llm_time in ("wall", "paused"):
+            return episode.world.tick_period_s
+        return None

@@ -19,6 +19,7 @@ import pytest
 from godhs_bt.bt.episode_log import EpisodeLog, read_log, to_jsonable
 from godhs_bt.bt.runner import Episode, Outcome
 from godhs_bt.bt.spec import loads_spec
+from godhs_bt.errors import GodhsError
 
 
 def _kill_after(script: str, ready: int, log: Path) -> list[str]:
@@ -128,7 +129,7 @@ def test_an_episode_log_has_one_json_object_per_event_in_order(tmp_path: Path) -
     result = episode.run(max_ticks=10)
     log.close()
 
-    assert result.outcome is Outcome.FOUND
+    assert result.outcome is Outcome.SUCCEEDED
     events = read_log(log.path)
     kinds = [e["event"] for e in events]
     assert kinds[0] == "episode_start"
@@ -138,15 +139,18 @@ def test_an_episode_log_has_one_json_object_per_event_in_order(tmp_path: Path) -
         assert {"event", "tick", "sim_time_s", "wall_time_s"} <= set(event)
     (write,) = [e for e in events if e["event"] == "write"]
     assert (write["key"], write["value"]) == ("/flag", [1, 2])
-    assert events[-1]["outcome"] == "found"
+    assert events[-1]["outcome"] == "succeeded"
 
 
-def test_an_existing_log_is_appended_to(tmp_path: Path) -> None:
+def test_an_existing_log_is_refused_unless_appending_is_asked_for(tmp_path: Path) -> None:
     path = tmp_path / "run.jsonl"
     first = EpisodeLog(path)
     first({"event": "message", "message": "one"})
     first.close()
-    second = EpisodeLog(path)
+    with pytest.raises(GodhsError, match="exists already"):
+        EpisodeLog(path)
+    assert [e["message"] for e in read_log(path)] == ["one"]  # untouched
+    second = EpisodeLog(path, append=True)
     second({"event": "message", "message": "two"})
     second.close()
     assert [e["message"] for e in read_log(path)] == ["one", "two"]

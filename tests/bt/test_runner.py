@@ -102,7 +102,7 @@ def test_a_tree_that_succeeds_is_found() -> None:
     ep, _ = episode(build("{TickCounter: {duration: 2}}"), world=FakeWorld())
     result = ep.run(max_ticks=100)
     assert isinstance(result, EpisodeResult)
-    assert result.outcome is Outcome.FOUND
+    assert result.outcome is Outcome.SUCCEEDED
     assert result.ticks == 3
     assert result.reason == "TickCounter succeeded"
     assert (result.error, result.traceback) == (None, None)
@@ -179,21 +179,28 @@ def test_a_behaviour_raising_a_bug_ends_the_run_with_error_and_the_traceback() -
 def test_a_godhs_error_in_a_behaviour_fails_that_node_and_is_not_an_internal_error() -> None:
     ep, recorder = episode(build("{selector: {name: Sel, memory: false, children: [Refuse, Success]}}"))
     result = ep.run(max_ticks=10)
-    assert result.outcome is Outcome.FOUND
+    assert result.outcome is Outcome.SUCCEEDED
     (error,) = recorder.of_kind("error")
     assert (error["node"], error["message"]) == ("Refuse", "the door is locked")
 
 
 @pytest.mark.parametrize(
     ("outcome", "code"),
-    [(Outcome.FOUND, 0), (Outcome.EXHAUSTED, 1), (Outcome.BUDGET, 1), (Outcome.ERROR, 3)],
+    [
+        (Outcome.FOUND, 0),
+        (Outcome.SUCCEEDED, 0),
+        (Outcome.EXHAUSTED, 1),
+        (Outcome.BUDGET, 1),
+        (Outcome.ERROR, 3),
+        (Outcome.INTERRUPTED, 130),
+    ],
 )
 def test_exit_codes(outcome: Outcome, code: int) -> None:
     assert outcome.exit_code == code
 
 
 def test_outcomes_are_their_names_in_text() -> None:
-    assert [o.value for o in Outcome] == ["found", "exhausted", "budget", "error"]
+    assert [o.value for o in Outcome] == ["found", "succeeded", "exhausted", "budget", "interrupted", "error"]
     assert Outcome("budget") is Outcome.BUDGET
 
 
@@ -203,10 +210,10 @@ def test_outcomes_are_their_names_in_text() -> None:
 @pytest.mark.parametrize(
     ("root", "max_ticks", "outcome", "ticks"),
     [
-        ("{TickCounter: {duration: 3}}", 100, Outcome.FOUND, 4),
+        ("{TickCounter: {duration: 3}}", 100, Outcome.SUCCEEDED, 4),
         ("{TickCounter: {duration: 3, completion_status: failure}}", 100, Outcome.EXHAUSTED, 4),
         ("Running", 6, Outcome.BUDGET, 6),
-        ("Success", 100, Outcome.FOUND, 1),
+        ("Success", 100, Outcome.SUCCEEDED, 1),
     ],
 )
 def test_the_world_advances_once_between_ticks_and_not_after_the_last(
@@ -242,7 +249,7 @@ def test_a_run_continued_after_its_budget_advances_the_world_between_its_ticks()
     assert world.advances == 1
     # The first run stopped the tree, so the counter starts over: five more ticks.
     result = ep.run(max_ticks=10)
-    assert (result.outcome, result.ticks) == (Outcome.FOUND, 7)
+    assert (result.outcome, result.ticks) == (Outcome.SUCCEEDED, 7)
     assert world.advances == 6
 
 
@@ -259,7 +266,7 @@ def test_the_robot_moves_between_ticks() -> None:
     world = FakeWorld({"hall": Place("hall", (0, 0)), "den": Place("den", (1, 0))}, tick_period_s=0.25)
     ep, recorder = episode(build("{GoToPlace: {place: den}}"), world=world)
     result = ep.run(max_ticks=100)
-    assert (result.outcome, result.ticks) == (Outcome.FOUND, 5)
+    assert (result.outcome, result.ticks) == (Outcome.SUCCEEDED, 5)
     assert world.at == "den"
     writes = recorder.of_kind("write")
     assert [(e["tick"], e["key"], e["value"]) for e in writes] == [(5, "/robot_place", "den")]
@@ -311,9 +318,11 @@ def test_episode_start_and_end_frame_the_events() -> None:
         "world": "FakeWorld",
         "max_ticks": 50,
         "max_wall_s": 30.0,
+        "rate_hz": None,
+        "llm_time": "wall",
     }
     assert end["event"] == "episode_end"
-    assert (end["outcome"], end["reason"], end["ticks"]) == ("found", "TickCounter succeeded", 2)
+    assert (end["outcome"], end["reason"], end["ticks"]) == ("succeeded", "TickCounter succeeded", 2)
     assert end["sim_time_s"] == result.sim_time_s == 0.5
     assert end["wall_time_s"] >= 0
     assert [e["event"] for e in recorder.events].count("episode_start") == 1
@@ -410,7 +419,7 @@ def test_initial_blackboard_entries_replace_whatever_was_there() -> None:
     root = build('{CheckBlackboard: {key: "{target}", value: orange}}')
     ep, _ = episode(root, blackboard={"/target": "orange", "/rooms": ["a"]})
     result = ep.run(max_ticks=10)
-    assert result.outcome is Outcome.FOUND
+    assert result.outcome is Outcome.SUCCEEDED
     storage = py_trees.blackboard.Blackboard.storage
     assert storage == {"/target": "orange", "/rooms": ["a"]}
 
@@ -434,7 +443,7 @@ def test_services_reach_every_behaviour() -> None:
         py_trees.composites.Sequence("Seq", memory=True, children=[Probe()]),
         services=Services(llm="the model"),
     )
-    assert ep.run(max_ticks=5).outcome is Outcome.FOUND
+    assert ep.run(max_ticks=5).outcome is Outcome.SUCCEEDED
 
 
 def test_status_events_name_every_node_by_its_path() -> None:
