@@ -20,7 +20,8 @@ from werkzeug import Response as WResponse
 from godhs_bt.errors import GodhsError
 from godhs_bt.reasoning.backends import parse_llm_spec
 from godhs_bt.reasoning.ollama import DEFAULT_HOST, OllamaBackend
-from godhs_bt.reasoning.query import BackendError, Query, Request
+from godhs_bt.reasoning.pipeline import ask
+from godhs_bt.reasoning.query import BackendError, ModelUnreachable, Query, Request
 
 MODEL = "qwen2.5:7b"
 SCHEMA = {
@@ -186,16 +187,105 @@ def test_non_chat_body_is_a_backend_error(httpserver: HTTPServer) -> None:
         backend(httpserver).complete(REQUEST)
 
 
-def test_connection_refused_says_ollama_serve() -> None:
+def closed_port() -> int:
+    """A local port nothing listens on (bound, then released)."""
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
         sock.bind(("127.0.0.1", 0))
-        port = sock.getsockname()[1]
-    host = f"http://127.0.0.1:{port}"
+        return int(sock.getsockname()[1])
 
-    with pytest.raises(BackendError) as info:
-        OllamaBackend(MODEL, host=host, retries=2, backoff_s=0.01).complete(REQUEST)
 
-    assert str(info.value) == f"no Ollama server at {host}: start it with `ollama serve`"
+@pytest.fixture
+def connects(monkeypatch: pytest.MonkeyPatch) -> list[str]:
+    """The host names the process looked up: one per connection the client tried."""
+    looked_up: list[str] = []
+    getaddrinfo = socket.getaddrinfo
+
+    def counting(host: Any, *args: Any, **kwargs: Any) -> Any:
+        looked_up.append(str(host))
+        return getaddrinfo(host, *args, **kwargs)
+
+    monkeypatch.setattr(socket, "getaddrinfo", counting)
+    return looked_up
+
+
+def test_connection_refused_fails_at_once_naming_host_and_remedy(connects: list[str]) -> None:
+    host = f"http://127.0.0.1:{closed_port()}"
+    # A retry would wait at least backoff_s: one second more than the bound below allows.
+    unreachable = OllamaBackend(MODEL, host=host, retries=3, backoff_s=2.0)
+
+    start = time.perf_counter()
+    with pytest.raises(ModelUnreachable) as info:
+        unreachable.complete(REQUEST)
+
+    assert time.perf_counter() - start < 2.0
+    assert connects == ["127.0.0.1"]
+    assert isinstance(info.value, BackendError) and info.value.host == host
+    assert str(info.value) == (
+        f"no Ollama server at {host}: `ollama serve` is not running there (Connection refused); "
+        "start it with `ollama serve`, or set OLLAMA_HOST or --llm-host to a server that runs"
+    )
+
+
+def test_unknown_host_fails_at_once_naming_host_and_remedy(connects: list[str]) -> None:
+    host = "http://ollama.godhs-bt.invalid:11434"
+
+    with pytest.raises(ModelUnreachable) as info:
+        OllamaBackend(MODEL, host=host, retries=3, backoff_s=2.0).complete(REQUEST)
+
+    assert connects == ["ollama.godhs-bt.invalid"]
+    message = str(info.value)
+    assert message.startswith(f"no Ollama server at {host}: the host name is unknown (")
+    assert "OLLAMA_HOST or --llm-host" in message and "`ollama serve`" in message
+
+
+def test_an_unreachable_server_is_not_connected_again_until_the_recheck(connects: list[str]) -> None:
+    port = closed_port()
+    unreachable = OllamaBackend(MODEL, host=f"http://127.0.0.1:{port}", recheck_s=0.5)
+    with pytest.raises(ModelUnreachable) as first:
+        unreachable.complete(REQUEST)
+    server = HTTPServer(host="127.0.0.1", port=port)
+    server.expect_request("/api/chat").respond_with_json(chat_body('{"answer": ["kitchen"]}'))
+    server.start()
+    looked_up = len(connects)
+    try:
+        # The server is up now, but within recheck_s the backend does not look.
+        with pytest.raises(ModelUnreachable) as second:
+            unreachable.complete(REQUEST)
+        assert str(second.value) == str(first.value)
+        assert len(server.log) == 0 and len(connects) == looked_up
+
+        time.sleep(0.5)
+        assert unreachable.complete(REQUEST).text == '{"answer": ["kitchen"]}'
+        assert len(server.log) == 1
+    finally:
+        server.stop()
+
+
+def test_a_timeout_is_asked_again_by_the_pipeline_a_bounded_number_of_times(httpserver: HTTPServer) -> None:
+    def slow(_request: WRequest) -> WResponse:
+        time.sleep(0.3)
+        return WResponse(json.dumps(chat_body("{}")), content_type="application/json")
+
+    httpserver.expect_request("/api/chat").respond_with_handler(slow)
+
+    answer = ask(REQUEST.query, backend(httpserver, timeout_s=0.1), max_retries=2)
+
+    assert answer.fallback and len(answer.attempts) == 3
+    assert all("did not answer within 0.1 s" in a.errors[0] for a in answer.attempts)
+    # The server logs a request once its slow handler is done; wait, so none spills into another test.
+    deadline = time.monotonic() + 5.0
+    while len(httpserver.log) < 3 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert len(httpserver.log) == 3
+
+
+def test_a_5xx_is_retried_by_the_backend_within_each_bounded_attempt(httpserver: HTTPServer) -> None:
+    httpserver.expect_request("/api/chat").respond_with_json({"error": "busy"}, status=503)
+
+    answer = ask(REQUEST.query, backend(httpserver, retries=1), max_retries=1)
+
+    assert answer.fallback and len(answer.attempts) == 2
+    assert len(httpserver.log) == 4  # (1 + retries) requests in each of the (1 + max_retries) attempts
 
 
 @pytest.mark.parametrize(

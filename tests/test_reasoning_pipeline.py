@@ -25,7 +25,7 @@ from godhs_bt.reasoning.pipeline import (
     validate,
 )
 from godhs_bt.reasoning.prompts import load_prompts
-from godhs_bt.reasoning.query import BackendError, Query
+from godhs_bt.reasoning.query import BackendError, ModelUnreachable, Query
 from godhs_bt.reasoning.schema import answer_schema
 from godhs_bt.testing import ScriptedLLM
 
@@ -255,6 +255,13 @@ def test_ask_all_invalid_falls_back_and_logs(caplog: pytest.LogCaptureFixture) -
     assert len(answer.attempts) == 3 == len(llm.requests)
     assert "backend error: timeout" in answer.attempts[1].errors
     assert "falling back" in caplog.text
+
+
+def test_ask_raises_an_unreachable_model_without_asking_again() -> None:
+    llm = ScriptedLLM([ModelUnreachable("no Ollama server at http://h:1", host="http://h:1"), reply("top")])
+    with pytest.raises(ModelUnreachable, match="no Ollama server at http://h:1"):
+        ask(FEATURES, llm, max_retries=2)
+    assert len(llm.requests) == 1
 
 
 def test_ask_respects_max_retries() -> None:

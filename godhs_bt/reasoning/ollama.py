@@ -6,17 +6,25 @@ replayed and cached. The official client reports failures as bare
 ``ConnectionError``, ``ResponseError`` or httpx timeouts; this module turns
 them into :class:`~godhs_bt.reasoning.query.BackendError` messages that say
 what to do (start the server, pull the model), and retries only the failures
-that can pass by themselves (a server still starting, a 5xx).
+that can pass by themselves (a 5xx, a connection dropped mid-reply).
+
+A server that cannot be reached at all (connection refused, unknown host) is
+not one of them: it stays away for as long as nobody starts it, and retrying
+made every query of a run wait seconds before its fallback. The backend raises
+:class:`~godhs_bt.reasoning.query.ModelUnreachable` at once and raises it again,
+without connecting, for every query of the next ``recheck_s`` seconds; then one
+query tries again, so that a server started during a long run is found.
 """
 
 from __future__ import annotations
 
 import os
+import socket
 import time
 from typing import Any
 
 from godhs_bt.deps import require
-from godhs_bt.reasoning.query import BackendError, Reply, Request
+from godhs_bt.reasoning.query import BackendError, ModelUnreachable, Reply, Request
 
 DEFAULT_HOST = "http://127.0.0.1:11434"
 
@@ -29,9 +37,11 @@ class OllamaBackend:
         host: the server's URL; else ``$OLLAMA_HOST``; else ``http://127.0.0.1:11434``.
         timeout_s: how long one HTTP call may take (the reply is not streamed, so
             this bounds the whole generation).
-        retries: how many times a connection error or a 5xx is retried after the
+        retries: how many times a 5xx or a dropped connection is retried after the
             first attempt (so ``retries + 1`` attempts at most).
         backoff_s: the wait before the first retry; it doubles on each further one.
+        recheck_s: after the server was found unreachable, how long queries fail at
+            once with that error before one connects again [s].
         temperature: sampling temperature; 0 makes the answer the most likely one.
         seed: the sampler's seed, fixed so that answers repeat.
     """
@@ -45,6 +55,7 @@ class OllamaBackend:
         timeout_s: float = 60.0,
         retries: int = 3,
         backoff_s: float = 0.5,
+        recheck_s: float = 30.0,
         temperature: float = 0.0,
         seed: int = 0,
     ) -> None:
@@ -53,19 +64,30 @@ class OllamaBackend:
         self.timeout_s = timeout_s
         self.retries = retries
         self.backoff_s = backoff_s
+        self.recheck_s = recheck_s
         self.temperature = temperature
         self.seed = seed
         self._ollama = require("ollama")
         # The client lets httpx's timeouts and dropped connections through untranslated.
         self._httpx = require("httpx")
         self._client = self._ollama.Client(host=self.host, timeout=timeout_s)
+        # When the server was last found unreachable (time.monotonic) and the message then.
+        self._unreachable: tuple[float, str] | None = None
 
     def complete(self, request: Request) -> Reply:
         """Ask the model; the reply's text is the message content unchanged (parsing is the caller's).
 
         The latency covers every attempt, retries and their waits included,
         since that is what the caller waited.
+
+        Raises:
+            ModelUnreachable: nothing answers at the host (connection refused, unknown
+                host), now or at a query less than ``recheck_s`` ago.
+            BackendError: any other failure (model not pulled, timeout, server error).
         """
+        unreachable = self._unreachable
+        if unreachable is not None and time.monotonic() - unreachable[0] < self.recheck_s:
+            raise ModelUnreachable(unreachable[1], self.host)
         options: dict[str, Any] = {"temperature": self.temperature, "seed": self.seed, **request.options}
         start = time.perf_counter()
         attempt = 0
@@ -101,9 +123,10 @@ class OllamaBackend:
                     f"Ollama at {self.host} (model {self.model!r}) did not answer within {self.timeout_s:g} s"
                 ) from exc
             except ConnectionError as exc:
-                # The client turns httpx.ConnectError into a bare ConnectionError: nothing listens there.
-                failure = BackendError(f"no Ollama server at {self.host}: start it with `ollama serve`")
-                cause = exc
+                # The client turns httpx.ConnectError into a bare ConnectionError: no server there.
+                message = self._unreachable_message(exc)
+                self._unreachable = (time.monotonic(), message)
+                raise ModelUnreachable(message, self.host) from exc
             except self._httpx.TransportError as exc:
                 # A connection dropped mid-reply (server restarting, crashed runner) may pass on retry.
                 failure = BackendError(f"lost the connection to Ollama at {self.host}: {exc}")
@@ -123,4 +146,22 @@ class OllamaBackend:
             prompt_tokens=response.prompt_eval_count or 0,
             completion_tokens=response.eval_count or 0,
             latency_s=time.perf_counter() - start,
+        )
+
+    def _unreachable_message(self, error: ConnectionError) -> str:
+        """What to do about a connection that failed, told apart by the socket error underneath."""
+        root: BaseException = error
+        # The client raises its ConnectionError "from None", so the socket error is in the context chain.
+        while (inner := root.__cause__ or root.__context__) is not None:
+            root = inner
+        detail = root.strerror if isinstance(root, OSError) and root.strerror else str(root)
+        if isinstance(root, socket.gaierror):
+            return (
+                f"no Ollama server at {self.host}: the host name is unknown ({detail}); set "
+                "OLLAMA_HOST or --llm-host to the machine where `ollama serve` runs, or start it here "
+                "with `ollama serve`"
+            )
+        return (
+            f"no Ollama server at {self.host}: `ollama serve` is not running there ({detail}); start it "
+            "with `ollama serve`, or set OLLAMA_HOST or --llm-host to a server that runs"
         )

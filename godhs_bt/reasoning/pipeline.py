@@ -5,7 +5,10 @@ that do not exist, repeat or forget some, or not come at all. Each stage below i
 own function so that it can be tested alone, and :func:`ask` chains them so that the
 caller always gets an answer over the query's candidates -- corrected, asked again
 with the validation error as feedback, or, when nothing valid came back, a
-deterministic fallback -- with every attempt recorded for the episode log.
+deterministic fallback -- with every attempt recorded for the episode log. The one
+exception is a model that cannot be reached at all
+(:class:`~godhs_bt.reasoning.query.ModelUnreachable`): asking again cannot help, and a
+silent fallback would hide from the caller that no model took part, so it is raised.
 
 Stages: :func:`clean_labels` (perception labels into catalogue form) -> :func:`render`
 (system and user messages) -> ``Backend.complete`` -> :func:`parse_reply` (JSON out of
@@ -26,7 +29,16 @@ from typing import Any, Protocol
 
 from godhs_bt.reasoning.cache import cache_key
 from godhs_bt.reasoning.prompts import PromptTemplate, load_prompts
-from godhs_bt.reasoning.query import ANSWER_FORM, Backend, BackendError, Query, QueryKind, Reply, Request
+from godhs_bt.reasoning.query import (
+    ANSWER_FORM,
+    Backend,
+    BackendError,
+    ModelUnreachable,
+    Query,
+    QueryKind,
+    Reply,
+    Request,
+)
 from godhs_bt.reasoning.schema import answer_schema
 
 log = logging.getLogger(__name__)
@@ -451,6 +463,10 @@ def ask(
     gave an answer are stored, so a bad reply is not replayed.
 
     Nothing to decide (no candidates, or a ranking of one) asks nothing.
+
+    Raises:
+        ModelUnreachable: the backend cannot reach its model; no further attempt is made
+            (the caller decides: stop, or go on with :func:`fallback` of the cleaned query).
     """
     query = clean_query(query)
     if not query.candidates or (ANSWER_FORM[query.kind] == "rank" and len(query.candidates) == 1):
@@ -493,6 +509,8 @@ def _complete(backend: Backend, request: Request, attempt: Attempt) -> str | Non
     started = time.perf_counter()
     try:
         reply: Reply = backend.complete(request)
+    except ModelUnreachable:
+        raise
     except BackendError as exc:
         attempt.latency_s = time.perf_counter() - started
         attempt.errors.append(f"backend error: {exc}")

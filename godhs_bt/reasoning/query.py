@@ -76,6 +76,22 @@ class BackendError(GodhsError):
     """A backend could not answer (no server, model not pulled, timeout, server error)."""
 
 
+class ModelUnreachable(BackendError):
+    """Nothing answers where the model should be (connection refused, unknown host).
+
+    Unlike a timeout or a server error, this does not pass by asking again: the pipeline
+    raises it instead of retrying, and a backend keeps it for later queries rather than
+    connecting again for each.
+
+    Attributes:
+        host: where the model was looked for (the server's URL).
+    """
+
+    def __init__(self, problem: str, host: str) -> None:
+        self.host = host
+        super().__init__(problem)
+
+
 class Backend(Protocol):
     """Something that answers requests: the Ollama client, the offline prior, a scripted test double."""
 
