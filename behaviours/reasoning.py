@@ -8,6 +8,15 @@ within ``timeout_s`` (wall-clock: a model answers in real time, whatever the
 simulation's clock). Every attempt (prompt, raw reply, errors, corrections,
 latency, tokens) goes to the episode log as an ``llm`` event.
 
+A model that cannot be reached (no ``ollama serve`` at the host, an unknown host)
+does not fail the behaviour: it emits an ``error`` event with the message, writes
+the pipeline's deterministic fallback (the candidates in their given order), logs
+it as an ``llm`` event marked fallback, and succeeds with feedback saying so. A
+search without its model is slower, not impossible: the robot still visits every
+room, carrier and feature, only in the given order, whereas a failure would end
+the search. The backend remembers that it is unreachable, so the following
+queries of the tree fall back at once instead of each waiting on a connection.
+
 The backend is ``services.llm`` handed down in ``setup`` (the offline ``prior``
 by default in the CLI); ``services.prompts`` and ``services.cache`` are used
 when present.
@@ -21,8 +30,8 @@ from typing import Any, ClassVar
 
 from godhs_bt.bt.behaviour import Behaviour, Status
 from godhs_bt.bt.params import Key, Param
-from godhs_bt.reasoning.pipeline import ask
-from godhs_bt.reasoning.query import Query, QueryKind
+from godhs_bt.reasoning.pipeline import Answer, ask, clean_query, fallback
+from godhs_bt.reasoning.query import ModelUnreachable, Query, QueryKind
 
 FEATURES = ["top", "bottom", "sides", "inside"]
 
@@ -45,6 +54,7 @@ class _Ask(Behaviour):
             self._future: concurrent.futures.Future[Any] | None = None
             return
         query = self.query()
+        self._query = query
         self._started = time.monotonic()
         self._future = _POOL.submit(
             ask, query, backend, prompts=self.services.prompts, cache=self.services.cache
@@ -66,8 +76,14 @@ class _Ask(Behaviour):
                 return Status.FAILURE
             self.feedback_message = f"asking {self._model} ({waited:.1f} s)"
             return Status.RUNNING
+        unreachable = False
         try:
             answer = future.result()
+        except ModelUnreachable as exc:
+            self.events.emit("error", node=self.name, message=str(exc))
+            cleaned = clean_query(self._query)
+            answer = Answer(fallback(cleaned), cleaned, fallback=True)
+            unreachable = True
         except Exception as exc:  # the pipeline never raises for a bad reply; this is a real failure
             self.feedback_message = f"{self.kind} failed: {type(exc).__name__}: {exc}"
             self.events.emit("error", node=self.name, message=self.feedback_message)
@@ -83,7 +99,11 @@ class _Ask(Behaviour):
         )
         self.write(self.answer_key, list(answer.answer))
         shown = ", ".join(answer.answer[:5]) + (", ..." if len(answer.answer) > 5 else "")
-        self.feedback_message = f"{'fallback' if answer.fallback else 'answer'}: {shown or '(none)'}"
+        if unreachable:
+            label = "fallback (the model is unreachable)"
+        else:
+            label = "fallback" if answer.fallback else "answer"
+        self.feedback_message = f"{label}: {shown or '(none)'}"
         return Status.SUCCESS
 
     def terminate(self, new_status: Status) -> None:

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import socket
 import threading
 import time
 
 import pytest
 
+from godhs_bt.reasoning.ollama import OllamaBackend
 from godhs_bt.reasoning.prior import PriorBackend
 from godhs_bt.reasoning.query import BackendError, Reply, Request
 from godhs_bt.testing import Harness, ScriptedLLM
@@ -88,6 +90,23 @@ def test_backend_errors_end_in_the_logged_fallback() -> None:
     (event,) = harness.result.of_kind("llm")
     assert event["fallback"] is True
     assert "fallback" in harness.result.feedback[-1]
+
+
+def test_an_unreachable_model_logs_the_error_and_the_search_goes_on_with_the_given_order() -> None:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
+        sock.bind(("127.0.0.1", 0))
+        host = f"http://127.0.0.1:{sock.getsockname()[1]}"
+    unreachable = OllamaBackend("qwen2.5:7b", host=host)
+    harness = Harness.behaviour(
+        "SortRooms", {"target": "orange", "rooms": ["bedroom", "kitchen", "bathroom"]}, llm=unreachable
+    )
+    assert run_until_done(harness)[-1] == "success"
+    assert harness.get("room_ranking") == ["bedroom", "kitchen", "bathroom"]
+    (error,) = harness.result.of_kind("error")
+    assert error["message"].startswith(f"no Ollama server at {host}: ")
+    (event,) = harness.result.of_kind("llm")
+    assert event["fallback"] is True and event["answer"] == ["bedroom", "kitchen", "bathroom"]
+    assert harness.result.feedback[-1] == ("fallback (the model is unreachable): bedroom, kitchen, bathroom")
 
 
 def test_no_answer_in_time_fails_with_the_reason() -> None:
