@@ -14,8 +14,9 @@ the pipeline's deterministic fallback (the candidates in their given order), log
 it as an ``llm`` event marked fallback, and succeeds with feedback saying so. A
 search without its model is slower, not impossible: the robot still visits every
 room, carrier and feature, only in the given order, whereas a failure would end
-the search. The backend remembers that it is unreachable, so the following
-queries of the tree fall back at once instead of each waiting on a connection.
+the search. The Ollama backend remembers that its server is unreachable (for
+``recheck_s``), so the tree's following queries fall back at once instead of
+each trying to connect.
 
 The backend is ``services.llm`` handed down in ``setup`` (the offline ``prior``
 by default in the CLI); ``services.prompts`` and ``services.cache`` are used

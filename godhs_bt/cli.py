@@ -1,8 +1,9 @@
 """The ``godhs-bt`` command line: run, render, nodes, bench, scene.
 
 Exit codes: 0 the search found the target (or a non-search tree succeeded),
-1 it ended without success, 2 a usage, spec or config error (a message, no
-traceback), 3 an internal error (the traceback with ``--debug``).
+1 it ended without success, 2 a usage, spec or config error or a language
+model that cannot be reached (a message, no traceback), 3 an internal error
+(the traceback with ``--debug``).
 
 Heavy modules are imported inside the commands that need them, so that
 ``godhs-bt --help`` starts fast.
@@ -497,6 +498,14 @@ def _eval_reasoner(args: argparse.Namespace) -> int:
         assert services.llm is not None
         results = evaluate(services.llm, cases, prompts=services.prompts, cache=services.cache)
     print(markdown(results, args.llm) if args.md else json.dumps(results))
+    if results["pairs"] and results["fallbacks"] == results["pairs"]:
+        print(
+            f"godhs-bt: every answer was a fallback: {args.llm} gave no valid reply in "
+            f"{results['pairs']} pairs, so the figures score the annotations' receptacle order, not "
+            f"the model; `godhs-bt ask sort_carriers --llm {args.llm} ...` shows its replies",
+            file=sys.stderr,
+        )
+        return EXIT_NOT_FOUND
     return EXIT_FOUND
 
 

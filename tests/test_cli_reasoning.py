@@ -1,13 +1,18 @@
-"""godhs-bt ask and eval-reasoner, with the offline prior."""
+"""godhs-bt ask and eval-reasoner, with the offline prior, a model that cannot be reached and one
+that never gives a valid answer."""
 
 from __future__ import annotations
 
 import json
+import socket
 from pathlib import Path
+from typing import Any
 
 import pytest
 
 from godhs_bt import cli
+from godhs_bt.reasoning import backends
+from godhs_bt.reasoning.query import Reply, Request
 
 HOUSEKEEP = Path(__file__).resolve().parents[2] / "shared" / "data" / "housekeep" / "placements.json"
 
@@ -72,3 +77,86 @@ def test_eval_reasoner_rejects_a_bad_file(capsys: pytest.CaptureFixture[str], tm
     bad.write_text('{"objects": []}')
     code, _, err = run_cli(capsys, "eval-reasoner", "--annotations", str(bad))
     assert code == 2 and "room_receptacles" in err
+
+
+def placements(tmp_path: Path) -> Path:
+    """Three scorable (room, object) pairs in Housekeep's format, two annotators each."""
+    path = tmp_path / "placements.json"
+    ranks = {
+        "kitchen|fridge": [[1, 1], [-1, -1]],
+        "kitchen|table": [[2, 2], [1, 1]],
+        "bedroom|bed": [[-1, -1], [2, 1]],
+        "bedroom|shelf": [[-1, -1], [1, 2]],
+    }
+    data = {"room_receptacles": list(ranks), "objects": ["orange", "book"], "ranks": list(ranks.values())}
+    path.write_text(json.dumps(data), encoding="utf-8")
+    return path
+
+
+def closed_host() -> str:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
+        sock.bind(("127.0.0.1", 0))
+        return f"http://127.0.0.1:{sock.getsockname()[1]}"
+
+
+def test_ask_on_an_unknown_host_exits_2_with_one_message(capsys: pytest.CaptureFixture[str]) -> None:
+    host = "http://ollama.godhs-bt.invalid:11434"
+    code, out, err = run_cli(
+        capsys, "ask", "sort_rooms", "--target", "orange", "--candidates", "bedroom,kitchen",
+        "--llm", "ollama:qwen2.5:7b", "--llm-host", host, "--no-cache",
+    )  # fmt: skip
+    assert code == 2 and out == ""
+    (line,) = err.splitlines()
+    assert line.startswith(f"godhs-bt: error: no Ollama server at {host}: the host name is unknown")
+
+
+def test_eval_reasoner_stops_at_an_unreachable_model(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    host = closed_host()
+    connections: list[Any] = []
+    getaddrinfo = socket.getaddrinfo
+
+    def connecting(*args: Any, **kwargs: Any) -> Any:
+        connections.append(args)
+        return getaddrinfo(*args, **kwargs)
+
+    monkeypatch.setattr(socket, "getaddrinfo", connecting)
+
+    code, out, err = run_cli(
+        capsys, "eval-reasoner", "--annotations", str(placements(tmp_path)),
+        "--llm", "ollama:qwen2.5:7b", "--llm-host", host, "--no-cache",
+    )  # fmt: skip
+
+    assert code == 2 and out == ""
+    (line,) = err.splitlines()
+    assert line.startswith(f"godhs-bt: error: no Ollama server at {host}: `ollama serve` is not running")
+    assert len(connections) == 1  # the first pair's; the other two were not asked
+
+
+class Babbling:
+    """A model whose replies never hold an answer: every query ends in the fallback."""
+
+    name, model = "babbling", "babbling-1"
+
+    def complete(self, request: Request) -> Reply:
+        return Reply("I would look in the kitchen.", self.model)
+
+
+def test_eval_reasoner_counts_fallbacks_and_exits_1_when_all_are(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    annotations = str(placements(tmp_path))
+    code, out, err = run_cli(capsys, "eval-reasoner", "--annotations", annotations)
+    assert code == 0 and err == ""
+    assert json.loads(out)["fallbacks"] == 0 and json.loads(out)["pairs"] == 3
+
+    monkeypatch.setattr(backends, "make_backend", lambda *args, **kwargs: Babbling())
+    babbling = ("--annotations", annotations, "--llm", "ollama:babbling-1", "--no-cache")
+    code, out, err = run_cli(capsys, "eval-reasoner", *babbling)
+    assert code == 1
+    assert json.loads(out)["fallbacks"] == 3
+    assert "every answer was a fallback: ollama:babbling-1 gave no valid reply in 3 pairs" in err
+    code, out, _ = run_cli(capsys, "eval-reasoner", *babbling, "--md")
+    assert code == 1
+    assert "| backend | pairs | fallbacks |" in out and "| ollama:babbling-1 | 3 | 3 |" in out

@@ -14,6 +14,10 @@ and three figures compare its order with people's:
 * ``mrr``: the mean reciprocal rank of that majority choice in its order;
 * ``kendall_tau``: the mean Kendall tau between its order of the receptacles
   people placed the object on and their order by mean positive rank.
+
+``fallbacks`` counts the answers that were the pipeline's fallback (the
+receptacles in their given order) rather than the backend's: figures over
+fallbacks score the annotation file's order, not the model.
 """
 
 from __future__ import annotations
@@ -101,7 +105,11 @@ def evaluate(
     on_case: Callable[[int, int], None] | None = None,
     **ask_options: Any,
 ) -> dict[str, Any]:
-    """Ask ``backend`` every case and return ``top1``, ``mrr``, ``kendall_tau`` and ``pairs``."""
+    """Ask ``backend`` every case and return ``top1``, ``mrr``, ``kendall_tau``, ``pairs`` and ``fallbacks``.
+
+    Raises:
+        ModelUnreachable: the backend cannot reach its model; the remaining cases are not asked.
+    """
     top1 = reciprocal = 0.0
     taus: list[float] = []
     fallbacks = 0
@@ -133,9 +141,9 @@ def markdown(results: Mapping[str, Any], backend: str) -> str:
     """The figures as a Markdown table."""
     return "\n".join(
         [
-            "| backend | pairs | top1 | mrr | kendall_tau |",
-            "|---|---|---|---|---|",
-            f"| {backend} | {results['pairs']} | {results['top1']:.3f} | {results['mrr']:.3f} | "
-            f"{results['kendall_tau']:.3f} |",
+            "| backend | pairs | fallbacks | top1 | mrr | kendall_tau |",
+            "|---|---|---|---|---|---|",
+            f"| {backend} | {results['pairs']} | {results['fallbacks']} | {results['top1']:.3f} | "
+            f"{results['mrr']:.3f} | {results['kendall_tau']:.3f} |",
         ]
     )
