@@ -450,7 +450,7 @@ def ask(
     max_retries: int = 2,
     cache: Cache | None = None,
 ) -> Answer:
-    """Ask ``query`` of ``backend`` and return a valid answer, whatever the backend does.
+    """Ask ``query`` of ``backend`` and return a valid answer, whatever the backend replies.
 
     At most ``1 + max_retries`` attempts are made. A reply that parses and validates is
     taken as it is; one that parses but fails validation is :func:`correct`-ed if it can
