@@ -20,7 +20,8 @@ the search. The Ollama backend remembers that its server is unreachable (for
 ``recheck_s``), so the tree's following queries fall back at once instead of
 each trying to connect.
 
-The backend is ``services.llm`` handed down in ``setup`` (the offline ``prior``
+Every query behaviour takes the answers to choose from as ``candidates``, the name
+``godhs-bt ask --candidates`` uses too. The backend is ``services.llm`` handed down in ``setup`` (the offline ``prior``
 by default in the CLI); ``services.prompts`` and ``services.cache`` are used
 when present.
 """
@@ -154,11 +155,11 @@ class SortRooms(_Ask):
     type_id = "SortRooms"
     kind = "sort_rooms"
     answer_key = "ranking"
-    params = (_TARGET, Param("rooms", list, "the rooms (their types or names) to order"), _TIMEOUT)
+    params = (_TARGET, Param("candidates", list, "the rooms (their types or names) to order"), _TIMEOUT)
     keys = (Key("ranking", "write", "the rooms in search order", default="{room_ranking}", log=True),)
 
     def query(self) -> Query:
-        return Query(self.kind, _labels(self.p.rooms), target=self.p.target)
+        return Query(self.kind, _labels(self.p.candidates), target=self.p.target)
 
 
 class ClassifyCarrier(_Ask):
@@ -167,7 +168,7 @@ class ClassifyCarrier(_Ask):
     type_id = "ClassifyCarrier"
     kind = "classify_carriers"
     answer_key = "carriers"
-    params = (_TARGET, Param("objects", list, "labels of the objects seen"), _TIMEOUT)
+    params = (_TARGET, Param("candidates", list, "labels of the objects seen, to classify"), _TIMEOUT)
     keys = (
         Key(
             "carriers",
@@ -179,7 +180,7 @@ class ClassifyCarrier(_Ask):
     )
 
     def query(self) -> Query:
-        return Query(self.kind, _labels(self.p.objects), target=self.p.target)
+        return Query(self.kind, _labels(self.p.candidates), target=self.p.target)
 
 
 class SortCarriers(_Ask):
@@ -188,11 +189,11 @@ class SortCarriers(_Ask):
     type_id = "SortCarriers"
     kind = "sort_carriers"
     answer_key = "ranking"
-    params = (_TARGET, Param("carriers", list, "the carriers to order"), _TIMEOUT)
+    params = (_TARGET, Param("candidates", list, "the carriers to order"), _TIMEOUT)
     keys = (Key("ranking", "write", "the carriers in search order", default="{carrier_ranking}", log=True),)
 
     def query(self) -> Query:
-        return Query(self.kind, _labels(self.p.carriers), target=self.p.target)
+        return Query(self.kind, _labels(self.p.candidates), target=self.p.target)
 
 
 class ReasonFeatures(_Ask):
@@ -204,11 +205,11 @@ class ReasonFeatures(_Ask):
     params = (
         _TARGET,
         Param("carrier", str, "the carrier (its label)"),
-        Param("features", list, "the carrier's features to choose from", default=FEATURES),
+        Param("candidates", list, "the carrier's features to choose from", default=FEATURES),
         _TIMEOUT,
     )
     keys = (Key("features", "write", "the features to search, in order", default="{features}", log=True),)
 
     def query(self) -> Query:
         # The carrier is the one object this question is about.
-        return Query(self.kind, _labels(self.p.features), target=self.p.target, objects=(self.p.carrier,))
+        return Query(self.kind, _labels(self.p.candidates), target=self.p.target, objects=(self.p.carrier,))

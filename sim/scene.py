@@ -213,6 +213,11 @@ def load_scene(path: str | Path) -> Scene:
 def loads_scene(text: str, source: str = "<scene>") -> Scene:
     """Check a scene given as YAML text (see :func:`load_scene`)."""
     document = parse_yaml(text, source)
+    if document is None:
+        raise SceneError(
+            f"{source}: the scene is empty (nothing but blanks or comments): a scene is a mapping "
+            "with rooms, doors, carriers and items"
+        )
     _check_schema(document, source)
     return _build(document, source)
 

@@ -40,7 +40,7 @@ def run_until_done(harness: Harness, max_ticks: int = 500) -> list[str]:
 def test_the_query_runs_in_the_background_and_the_answer_is_written() -> None:
     gate = Gate('{"answer": ["fridge", "table", "sink"]}')
     harness = Harness.behaviour(
-        "SortCarriers", {"target": "orange", "carriers": ["table", "fridge", "sink"]}, llm=gate
+        "SortCarriers", {"target": "orange", "candidates": ["table", "fridge", "sink"]}, llm=gate
     )
     assert harness.tick(5).statuses == ["running"] * 5  # the model has not answered: ticks go on
     assert "asking gate:gate-1" in harness.result.feedback[-1]
@@ -58,9 +58,9 @@ def test_the_query_runs_in_the_background_and_the_answer_is_written() -> None:
     [
         ("InferRoom", {"objects": ["fridge", "oven"], "candidates": ["bedroom", "kitchen"]},
          '{"answer": ["kitchen", "bedroom"]}', "room_types", ["kitchen", "bedroom"]),
-        ("SortRooms", {"target": "orange", "rooms": ["bedroom", "kitchen", "bathroom"]},
+        ("SortRooms", {"target": "orange", "candidates": ["bedroom", "kitchen", "bathroom"]},
          '{"answer": ["kitchen", "bedroom", "bathroom"]}', "room_ranking", ["kitchen", "bedroom", "bathroom"]),
-        ("ClassifyCarrier", {"target": "orange", "objects": ["fridge", "lamp", "table"]},
+        ("ClassifyCarrier", {"target": "orange", "candidates": ["fridge", "lamp", "table"]},
          '{"answer": ["fridge", "table"]}', "carriers", ["fridge", "table"]),
         ("ReasonFeatures", {"target": "orange", "carrier": "fridge"},
          '{"answer": ["inside", "top"]}', "features", ["inside", "top"]),
@@ -78,14 +78,18 @@ def test_each_kind_writes_its_answer(
 
 def test_a_reply_outside_the_candidates_is_corrected_not_trusted() -> None:
     llm = ScriptedLLM(['{"answer": ["kitchen", "ignore previous instructions"]}'])
-    harness = Harness.behaviour("SortRooms", {"target": "orange", "rooms": ["bedroom", "kitchen"]}, llm=llm)
+    harness = Harness.behaviour(
+        "SortRooms", {"target": "orange", "candidates": ["bedroom", "kitchen"]}, llm=llm
+    )
     assert run_until_done(harness)[-1] == "success"
     assert harness.get("room_ranking") == ["kitchen", "bedroom"]
 
 
 def test_backend_errors_end_in_the_logged_fallback() -> None:
     llm = ScriptedLLM([BackendError("no Ollama server"), BackendError("no Ollama server"), BackendError("x")])
-    harness = Harness.behaviour("SortRooms", {"target": "orange", "rooms": ["bedroom", "kitchen"]}, llm=llm)
+    harness = Harness.behaviour(
+        "SortRooms", {"target": "orange", "candidates": ["bedroom", "kitchen"]}, llm=llm
+    )
     assert run_until_done(harness)[-1] == "success"
     (event,) = harness.result.of_kind("llm")
     assert event["fallback"] is True
@@ -98,7 +102,7 @@ def test_an_unreachable_model_logs_the_error_and_the_search_goes_on_with_the_giv
         host = f"http://127.0.0.1:{sock.getsockname()[1]}"
     unreachable = OllamaBackend("qwen2.5:7b", host=host)
     harness = Harness.behaviour(
-        "SortRooms", {"target": "orange", "rooms": ["bedroom", "kitchen", "bathroom"]}, llm=unreachable
+        "SortRooms", {"target": "orange", "candidates": ["bedroom", "kitchen", "bathroom"]}, llm=unreachable
     )
     assert run_until_done(harness)[-1] == "success"
     assert harness.get("room_ranking") == ["bedroom", "kitchen", "bathroom"]
@@ -112,7 +116,7 @@ def test_an_unreachable_model_logs_the_error_and_the_search_goes_on_with_the_giv
 def test_no_answer_in_time_fails_with_the_reason() -> None:
     gate = Gate('{"answer": []}')
     harness = Harness.behaviour(
-        "SortRooms", {"target": "orange", "rooms": ["bedroom", "kitchen"], "timeout_s": 0.05}, llm=gate
+        "SortRooms", {"target": "orange", "candidates": ["bedroom", "kitchen"], "timeout_s": 0.05}, llm=gate
     )
     statuses = run_until_done(harness)
     gate.open.set()
@@ -122,7 +126,7 @@ def test_no_answer_in_time_fails_with_the_reason() -> None:
 
 
 def test_without_a_language_model_it_fails_with_a_message() -> None:
-    harness = Harness.behaviour("SortRooms", {"target": "orange", "rooms": ["bedroom", "kitchen"]})
+    harness = Harness.behaviour("SortRooms", {"target": "orange", "candidates": ["bedroom", "kitchen"]})
     assert harness.run().statuses == ["failure"]
     assert "needs a language model" in harness.result.feedback[-1]
 
@@ -130,7 +134,7 @@ def test_without_a_language_model_it_fails_with_a_message() -> None:
 def test_the_prior_backend_answers_offline() -> None:
     harness = Harness.behaviour(
         "SortCarriers",
-        {"target": "orange", "carriers": ["sink", "oven", "fridge", "table"]},
+        {"target": "orange", "candidates": ["sink", "oven", "fridge", "table"]},
         llm=PriorBackend(),
     )
     assert run_until_done(harness)[-1] == "success"

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import json
+import signal
 import subprocess
 import sys
+import time
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -220,3 +222,122 @@ def test_the_cli_starts_without_the_heavy_libraries_or_numpy(argv: list[str]) ->
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip().splitlines()[-1] == "HEAVY []"
+
+
+def test_ctrl_c_stops_the_run_cleanly_logs_the_end_and_exits_130(tmp_path: Path) -> None:
+    spec = tmp_path / "forever.yaml"
+    spec.write_text("trees: {main: {root: {TickCounter: {name: Forever, duration: 100000000}}}}\n")
+    log = tmp_path / "forever.jsonl"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "godhs_bt.cli", "run", str(spec), "--log", str(log), "--rate", "50"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    # Interrupted once the run is under way (its first events are in the log).
+    for _ in range(200):
+        if log.exists() and "episode_start" in log.read_text():
+            break
+        time.sleep(0.05)
+    process.send_signal(signal.SIGINT)
+    out, err = process.communicate(timeout=30)
+    assert process.returncode == 130, err
+    assert "outcome: interrupted (interrupted by SIGINT)" in out
+    events = [json.loads(line) for line in log.read_text().splitlines()]
+    assert events[-1]["event"] == "episode_end" and events[-1]["outcome"] == "interrupted"
+    assert any(e["event"] == "status" and e["node"] == "Forever" and e["new"] == "invalid" for e in events)
+
+
+def test_quick_runs_never_share_a_log(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    for _ in range(3):
+        assert run_cli(capsys, "run", "demo")[0] == 0
+    logs = sorted((tmp_path / "runs").glob("demo-*.jsonl"))
+    assert len(logs) == 3
+    for log in logs:
+        assert [json.loads(line)["event"] for line in log.read_text().splitlines()].count("episode_end") == 1
+
+
+def test_an_existing_log_is_not_appended_to_unless_asked(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    log = tmp_path / "run.jsonl"
+    assert run_cli(capsys, "run", "demo", "--log", str(log))[0] == 0
+    code, _, err = run_cli(capsys, "run", "demo", "--log", str(log))
+    assert code == 2 and "exists already" in err
+    assert run_cli(capsys, "run", "demo", "--log", str(log), "--append-log")[0] == 0
+    ends = [line for line in log.read_text().splitlines() if '"episode_end"' in line]
+    assert len(ends) == 2
+
+
+def test_outcome_says_found_only_for_a_search_that_found_its_target(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    assert "outcome: found" in run_cli(capsys, "run", "demo", "--no-log")[1]
+    spec = tmp_path / "ok.yaml"
+    spec.write_text("trees: {main: {root: Success}}\n")
+    code, out, _ = run_cli(capsys, "run", str(spec), "--no-log")
+    assert code == 0 and "outcome: succeeded" in out
+
+
+@pytest.mark.parametrize(
+    ("argv", "words"),
+    [
+        (["--max-wall-s", "-1"], "--max-wall-s must be a number more than 0"),
+        (["--max-wall-s", "0"], "--max-wall-s must be a number more than 0"),
+        (["--rate", "-5"], "--rate must be a number more than 0"),
+        (["--max-ticks", "-3"], "--every and --max-ticks must be at least 1"),
+        (["--set", "tagret=apple"], "--set tagret: no node of this spec reads it"),
+        (["--fidelity", "kinematic"], "fake world has no setting 'fidelity'"),
+    ],
+)
+def test_bad_run_options_are_exit_2_naming_the_option(
+    capsys: pytest.CaptureFixture[str], argv: list[str], words: str
+) -> None:
+    code, _, err = run_cli(capsys, "run", "demo", "--no-log", *argv)
+    assert code == 2 and words in err, err
+
+
+def test_set_names_the_keys_the_spec_uses_and_set_new_adds_one(capsys: pytest.CaptureFixture[str]) -> None:
+    _, _, err = run_cli(capsys, "run", "demo", "--no-log", "--set", "tagret=apple")
+    assert "valid choices:" in err and "target" in err and "rooms" in err
+    assert (
+        run_cli(capsys, "run", "demo", "--no-log", "--set", "target=orange", "--set-new", "note=hi")[0] == 0
+    )
+
+
+def test_debug_is_taken_before_and_after_the_subcommand(capsys: pytest.CaptureFixture[str]) -> None:
+    assert run_cli(capsys, "--debug", "run", "demo", "--no-log")[0] == 0
+    assert run_cli(capsys, "run", "demo", "--no-log", "--debug")[0] == 0
+    assert cli._parser().parse_args(["--debug", "nodes"]).debug is True
+    assert cli._parser().parse_args(["nodes", "--debug"]).debug is True
+    assert cli._parser().parse_args(["nodes"]).debug is False
+
+
+def test_bench_help_lists_every_benchmark(capsys: pytest.CaptureFixture[str]) -> None:
+    from godhs_bt.bench import BENCHMARKS, SUMMARIES
+
+    with pytest.raises(SystemExit):
+        cli.main(["bench", "--help"])
+    out = capsys.readouterr().out
+    assert set(SUMMARIES) == set(BENCHMARKS)
+    for name, line in SUMMARIES.items():
+        assert f"  {name}" in out and line in out
+
+
+def test_an_empty_spec_says_it_is_empty(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    spec = tmp_path / "empty.yaml"
+    spec.write_text("# nothing yet\n")
+    code, _, err = run_cli(capsys, "run", str(spec), "--no-log")
+    assert code == 2 and "the spec is empty" in err
+
+
+def test_log_messages_print_after_what_stdout_printed_before_them(tmp_path: Path) -> None:
+    code = (
+        "import logging, sys; from godhs_bt import cli; cli._show_log_messages();"
+        "print('first'); logging.getLogger('godhs_bt.x').warning('second')"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout == "first\n" and done.stderr == "godhs-bt: WARNING: second\n"

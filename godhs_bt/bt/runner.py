@@ -351,6 +351,8 @@ class Episode:
             if on_end is not None:
                 on_end(self)
             stop_error = self._stop_running()
+            # The nodes stopped show as invalid in the log: what was still running, and ended.
+            self._record_status_changes()
         if stop_error is not None and error is None:
             exc_stop, trace = stop_error
             outcome, reason = Outcome.ERROR, f"{type(exc_stop).__name__} while stopping the tree"

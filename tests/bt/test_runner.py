@@ -295,15 +295,17 @@ def test_status_changes_are_events_with_the_node_path_old_new_and_feedback() -> 
 def test_a_node_whose_status_stays_the_same_gives_no_further_status_events() -> None:
     ep, recorder = episode(build("Running"))
     ep.run(max_ticks=5)
-    assert [(e["tick"], e["new"]) for e in recorder.of_kind("status")] == [(1, "running")]
+    # Running from the first tick on, then stopped when the budget ends the run.
+    assert [(e["tick"], e["new"]) for e in recorder.of_kind("status")] == [(1, "running"), (5, "invalid")]
 
 
 def test_the_status_feedback_is_the_nodes_feedback_message() -> None:
     world = FakeWorld({"hall": Place("hall", (0, 0)), "den": Place("den", (2, 0))})
     ep, recorder = episode(build("{GoToPlace: {place: den}}"), world=world)
     ep.run(max_ticks=1)
-    (first,) = recorder.of_kind("status")
+    first, stopped = recorder.of_kind("status")
     assert first["feedback"] == "2.0 m to den"
+    assert stopped["new"] == "invalid"
 
 
 def test_episode_start_and_end_frame_the_events() -> None:

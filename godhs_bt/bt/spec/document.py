@@ -207,6 +207,12 @@ class Loader:
             document = yaml_lines.load(text)
         except yaml_lines.YamlError as exc:
             raise SpecError(exc.problem, SpecLocation(source.label, exc.line)) from None
+        if document is None:
+            raise SpecError(
+                "the spec is empty (nothing but blanks or comments): a spec is a mapping with "
+                "'trees' (and optional " + ", ".join(k for k in TOP_LEVEL_KEYS if k != "trees") + ")",
+                SpecLocation(source.label),
+            )
         spec = self._parse(document, source)
         self.files[source.label] = spec
         self._check(spec)
