@@ -344,16 +344,20 @@ def _run(args: argparse.Namespace) -> int:
     )
     episode = session.episode
 
-    if args.status:
+    def show_event(event: dict[str, Any]) -> None:
+        # Errors always (a model that cannot be reached, a refused motion), on stderr after what
+        # stdout printed before them; reorders with the live status.
+        if event["event"] == "error" and event.get("node") is not None:
+            sys.stdout.flush()
+            print(
+                f"godhs-bt: tick {event['tick']}: error in {event['node']}: {event['message']}",
+                file=sys.stderr,
+            )
+        elif event["event"] == "reorder" and args.status:
+            print(f"tick {event['tick']}: {event['node']} reordered: {event['reason']}")
+            print(f"    {' > '.join(event['old'])}  ->  {' > '.join(event['new'])}")
 
-        def show_reorder(event: dict[str, Any]) -> None:
-            if event["event"] == "reorder":
-                print(f"tick {event['tick']}: {event['node']} reordered: {event['reason']}")
-                print(f"    {' > '.join(event['old'])}  ->  {' > '.join(event['new'])}")
-            elif event["event"] == "error":
-                print(f"tick {event['tick']}: error in {event.get('node')}: {event['message']}")
-
-        episode.events.listen(show_reorder)
+    episode.events.listen(show_event)
 
     def show_status(ep: Episode) -> None:
         if ep.ticks % args.every == 0:
