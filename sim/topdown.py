@@ -312,6 +312,14 @@ def _place_labels(ax: Axes, scene: Scene, marker_sizes: Sequence[float]) -> None
         cx, cy = to_px((ix, iy))
         half = size * px_per_pt / 2
         markers.append((cx - half, cy - half, cx + half, cy + half))
+    # Doorways and the robot's start are to be seen as much as the items are.
+    for door in scene.doors:
+        start, end, _, _ = _door_geometry(scene, door)
+        x0, y0, x1, y1 = px_box([start, end])
+        markers.append((x0 - 5, y0 - 5, x1 + 5, y1 + 5))
+    if scene.start is not None:
+        sx, sy = to_px(scene.start[:2])
+        markers.append((sx - 8, sy - 8, sx + 8, sy + 8))
     carriers = {carrier.id: px_box(carrier.footprint()) for carrier in scene.carriers}
     lines: list[Box] = []
     for room in scene.rooms:
@@ -342,10 +350,10 @@ def _place_labels(ax: Axes, scene: Scene, marker_sizes: Sequence[float]) -> None
                            "alpha": 0.7}}  # fmt: skip
     for room in scene.rooms:
         area = px_box([(room.x[0], room.y[0]), (room.x[1], room.y[1])])
-        # Room labels stay in their room, as near its top edge as they can.
-        top = (area[0], area[3] - 4, area[2], area[3] - 4)
+        # Room labels stay in their room, clear of its walls and as near its top edge as they can.
+        inside = (area[0] + 8, area[1] + 8, area[2] - 8, area[3] - 8)
         text = room.id if room.id == room.type else f"{room.id}\n({room.type})"
-        label(text, top, room_style, within=(area[0] + 4, area[1] + 4, area[2] - 4, area[3] - 4),
+        label(text, (inside[0], inside[3], inside[2], inside[3]), room_style, within=inside,
               carriers=carriers, cover_carrier_px=COVER_CARRIER_BY_ROOM_LABEL_PX)  # fmt: skip
 
     carrier_style = {"fontsize": 6.5, "color": "#2b2118", "zorder": 9,
@@ -356,7 +364,7 @@ def _place_labels(ax: Axes, scene: Scene, marker_sizes: Sequence[float]) -> None
 
     item_style = {"fontsize": 6, "color": "#1a1a1a", "zorder": 11,
                   "path_effects": [patheffects.withStroke(linewidth=2.0, foreground="white")]}  # fmt: skip
-    for item, box, size in zip(scene.items, markers, marker_sizes, strict=True):
+    for item, box, size in zip(scene.items, markers[: len(scene.items)], marker_sizes, strict=True):
         centre = ((box[0] + box[2]) / 2, (box[1] + box[3]) / 2)
         label(item.type, (*centre, *centre), item_style, carriers=carriers,
               gap_px=size * px_per_pt / 2 + 1.5, leader_px=size * px_per_pt / 2 + 4.0)  # fmt: skip
