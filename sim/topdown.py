@@ -116,9 +116,10 @@ def _grid(carrier: Carrier, count: int) -> tuple[int, int]:
 def plan_figure(scene: Scene, dpi: int = 110) -> Figure:
     """The top-down plan of ``scene`` as a matplotlib Figure with its own Agg canvas.
 
-    The figure is laid out and drawn once, so that its artists' window extents are final:
-    ``ax.texts`` of its one axes are the room, carrier and item labels, and the item markers
-    are the lines whose gid is ``item:<index into scene.items>``.
+    The figure is laid out before the labels are placed, and nothing moves afterwards, so the
+    window extents of its artists are those of the PNG: ``ax.texts`` of its one axes are the
+    room, carrier and item labels (and the robot's start arrow, without text), and the item
+    markers are the lines whose gid is ``item:<index into scene.items>``.
 
     Args:
         scene: the scene to draw.
@@ -140,7 +141,6 @@ def plan_figure(scene: Scene, dpi: int = 110) -> Figure:
     _draw_rooms(ax, scene)
     _draw_doors(ax, scene)
     _draw_carriers(ax, scene)
-    markers = _draw_items(ax, scene, scale * 72.0)
     if scene.start is not None:
         sx, sy, syaw = scene.start
         ax.plot(sx, sy, marker="*", markersize=13, color="#d62728", markeredgecolor="black", zorder=12)
@@ -159,10 +159,12 @@ def plan_figure(scene: Scene, dpi: int = 110) -> Figure:
     ax.set_ylabel("y [m]")
     ax.tick_params(labelsize=8)
     fig.tight_layout()
-    # The labels are placed in pixels, so the axes must have their final place and aspect first.
+    # Markers are sized and labels placed in pixels, so the axes must have their final place and
+    # aspect first.
     fig.canvas.draw()
+    (x0, _), (x1, _) = ax.transData.transform([(0.0, 0.0), (1.0, 0.0)])
+    markers = _draw_items(ax, scene, (x1 - x0) * 72.0 / dpi)
     _place_labels(ax, scene, markers)
-    fig.canvas.draw()
     return fig
 
 
@@ -391,7 +393,7 @@ class _Placer:
     A label is looked for on a grid of spots around what it names, nearest first; a spot is
     allowed when it keeps :data:`LABEL_PAD_PX` from every label placed and lies in the frame
     (and in ``within``); among the allowed, the cheapest wins: its distance to what it names
-    plus the cost of the markers, walls and other carriers it covers. The grid grows until a
+    plus the cost of the markers, lines and other carriers it covers. The grid grows until a
     spot is allowed.
     """
 
