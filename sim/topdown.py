@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .catalogue import FEATURES, ITEMS
-from .scene import Carrier, Door, Scene
+from .scene import EPS_M, Carrier, Door, Scene
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -209,9 +209,9 @@ def _door_geometry(scene: Scene, door: Door) -> tuple[tuple[float, float], tuple
     x, y = door.at
     half = door.width_m / 2
     first = scene.room(door.rooms[0])
-    if abs(x - first.x[0]) < 1e-6 or abs(x - first.x[1]) < 1e-6:
-        return (x, y - half), (x, y + half), True, 1.0 if abs(x - first.x[0]) < 1e-6 else -1.0
-    return (x - half, y), (x + half, y), False, 1.0 if abs(y - first.y[0]) < 1e-6 else -1.0
+    if abs(x - first.x[0]) < EPS_M or abs(x - first.x[1]) < EPS_M:
+        return (x, y - half), (x, y + half), True, 1.0 if abs(x - first.x[0]) < EPS_M else -1.0
+    return (x - half, y), (x + half, y), False, 1.0 if abs(y - first.y[0]) < EPS_M else -1.0
 
 
 def _draw_doors(ax: Axes, scene: Scene) -> None:
