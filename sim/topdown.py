@@ -73,6 +73,8 @@ SEARCH_RADIUS_PX = 110.0
 COVER_MARKER_PX = 60.0
 COVER_LINE_PX = 35.0
 COVER_CARRIER_PX = 30.0
+# Where along a candidate's leader line it is checked for crossing a label (fractions of it).
+LEADER_SAMPLES = np.linspace(0.1, 0.9, 9)
 # A room's label may move far within its room to stand on free floor.
 COVER_CARRIER_BY_ROOM_LABEL_PX = 400.0
 
@@ -338,13 +340,12 @@ def _place_labels(ax: Axes, scene: Scene, marker_sizes: Sequence[float]) -> None
     def label(text: str, anchor: Box, style: dict[str, Any], leader_px: float = 2.0, **where: Any) -> None:
         artist = ax.text(0.0, 0.0, text, ha="center", va="center", **style)
         extent = artist.get_window_extent(renderer)
-        box = placer.place(anchor, extent.width, extent.height, **where)
+        box, leader = placer.place(anchor, extent.width, extent.height, leader_px, **where)
         centre = ((box[0] + box[2]) / 2, (box[1] + box[3]) / 2)
-        artist.set_position(tuple(ax.transData.inverted().transform(centre)))
-        start, end = _nearest_points(anchor, box)
-        if math.dist(start, end) > leader_px:
-            inverse = ax.transData.inverted()
-            (ax_, ay), (bx, by) = inverse.transform(start), inverse.transform(end)
+        inverse = ax.transData.inverted()
+        artist.set_position(tuple(inverse.transform(centre)))
+        if leader is not None:
+            (ax_, ay), (bx, by) = inverse.transform(leader)
             ax.plot([ax_, bx], [ay, by], color="#555555", linewidth=0.5, zorder=8)
 
     room_style = {"fontsize": 9, "fontweight": "bold", "color": "#444444", "zorder": 13,
@@ -372,29 +373,14 @@ def _place_labels(ax: Axes, scene: Scene, marker_sizes: Sequence[float]) -> None
               gap_px=size * px_per_pt / 2 + 1.5, leader_px=size * px_per_pt / 2 + 4.0)  # fmt: skip
 
 
-def _nearest_points(a: Box, b: Box) -> tuple[tuple[float, float], tuple[float, float]]:
-    """The nearest points of two boxes (the same point where they overlap)."""
-
-    def near(lo: float, hi: float, other_lo: float, other_hi: float) -> tuple[float, float]:
-        if hi < other_lo:
-            return hi, other_lo
-        if other_hi < lo:
-            return lo, other_hi
-        middle = (max(lo, other_lo) + min(hi, other_hi)) / 2
-        return middle, middle
-
-    (ax_, bx), (ay, by) = near(a[0], a[2], b[0], b[2]), near(a[1], a[3], b[1], b[3])
-    return (ax_, ay), (bx, by)
-
-
 class _Placer:
     """Chooses label boxes that overlap no box chosen before, in a frame [px].
 
     A label is looked for on a grid of spots around what it names, nearest first; a spot is
     allowed when it keeps :data:`LABEL_PAD_PX` from every label placed and lies in the frame
     (and in ``within``); among the allowed, the cheapest wins: its distance to what it names
-    plus the cost of the markers, lines and other carriers it covers. The grid grows until a
-    spot is allowed.
+    plus the cost of the markers, lines and other carriers it covers and of the labels its
+    leader line would cross. The grid grows until a spot is allowed.
     """
 
     def __init__(self, frame: Box) -> None:
@@ -408,23 +394,30 @@ class _Placer:
         anchor: Box,
         width: float,
         height: float,
+        leader_px: float,
         within: Box | None = None,
         own: str | None = None,
         carriers: dict[str, Box] | None = None,
         gap_px: float = 1.0,
         cover_carrier_px: float = COVER_CARRIER_PX,
-    ) -> Box:
-        """The box of a ``width`` x ``height`` label [px] for what lies in ``anchor``; it is reserved.
+    ) -> tuple[Box, tuple[tuple[float, float], tuple[float, float]] | None]:
+        """A ``width`` x ``height`` label's box [px] for what lies in ``anchor``, and its leader line.
+
+        Both are reserved: later labels keep off the box and, where they can, off the leader.
 
         Args:
             anchor: the box of what the label names (a point for an item) [px].
             width: the label's width [px].
             height: the label's height [px].
+            leader_px: a label farther than this from its anchor gets a leader line [px].
             within: a box the label must lie in, or None for the whole frame.
             own: the carrier the label names, whose footprint it may cover freely.
             carriers: every carrier's footprint box, by id, to keep off; None to ignore them.
             gap_px: the distance kept from a point anchor [px].
             cover_carrier_px: the cost of covering other carriers, per unit of the label's area [px].
+
+        Returns:
+            The label's box (x0, y0, x1, y1) and the leader's (start, end), or None without one.
         """
         bounds = within or self.frame
         radius = SEARCH_RADIUS_PX
@@ -447,16 +440,28 @@ class _Placer:
             if allowed.any() or radius > largest:
                 break
             radius *= 2
-        cost = _gap(boxes, anchor) - (gap_px if anchor[0] == anchor[2] else 0.0)
+        starts, ends = _nearest_points(anchor, boxes)
+        lengths = np.hypot(*(ends - starts).T)
+        cost = lengths - (gap_px if anchor[0] == anchor[2] else 0.0)
         cost += 0.05 * np.hypot(centres[:, 0] - (anchor[0] + anchor[2]) / 2,
                                 centres[:, 1] - (anchor[1] + anchor[3]) / 2)  # fmt: skip
         cost += COVER_MARKER_PX * _overlaps(boxes, self.markers, 0.5).sum(axis=1)
         cost += COVER_LINE_PX * _overlaps(boxes, self.lines, 0.0).any(axis=1)
         cost += cover_carrier_px * _covered(boxes, others) / (width * height)
+        along = starts[:, None, :] + LEADER_SAMPLES[None, :, None] * (ends - starts)[:, None, :]
+        crossing = _inside(along.reshape(-1, 2), self.placed).reshape(len(boxes), -1).any(axis=1)
+        cost += COVER_MARKER_PX * (crossing & (lengths > leader_px))
         cost[~allowed] = np.inf
-        best = boxes[int(np.argmin(cost))]
-        self.placed = np.vstack((self.placed, best))
-        return (float(best[0]), float(best[1]), float(best[2]), float(best[3]))
+        best = int(np.argmin(cost))
+        self.placed = np.vstack((self.placed, boxes[best]))
+        box = (float(boxes[best, 0]), float(boxes[best, 1]), float(boxes[best, 2]), float(boxes[best, 3]))
+        if lengths[best] <= leader_px:
+            return box, None
+        start, end = starts[best], ends[best]
+        # The leader, as dots a few pixels apart, is a line later labels keep off.
+        dots = start + np.linspace(0.0, 1.0, max(2, int(lengths[best] / 3.0)))[:, None] * (end - start)
+        self.lines = np.vstack((self.lines, np.hstack((dots - 0.5, dots + 0.5))))
+        return box, ((float(start[0]), float(start[1])), (float(end[0]), float(end[1])))
 
     @staticmethod
     def _spots(anchor: Box, width: float, height: float, radius: float, gap_px: float) -> np.ndarray:
@@ -492,8 +497,25 @@ def _covered(boxes: np.ndarray, others: np.ndarray) -> np.ndarray:
     return np.asarray((across * up).sum(axis=1))
 
 
-def _gap(boxes: np.ndarray, anchor: Box) -> np.ndarray:
-    """The distance from each box to the anchor box (0 where they overlap) [px]."""
-    dx = np.maximum(0.0, np.maximum(boxes[:, 0] - anchor[2], anchor[0] - boxes[:, 2]))
-    dy = np.maximum(0.0, np.maximum(boxes[:, 1] - anchor[3], anchor[1] - boxes[:, 3]))
-    return np.asarray(np.hypot(dx, dy))
+def _inside(points: np.ndarray, boxes: np.ndarray) -> np.ndarray:
+    """(len(points), len(boxes)): whether each point lies inside each box."""
+    return (
+        (boxes[None, :, 0] < points[:, None, 0])
+        & (points[:, None, 0] < boxes[None, :, 2])
+        & (boxes[None, :, 1] < points[:, None, 1])
+        & (points[:, None, 1] < boxes[None, :, 3])
+    )
+
+
+def _nearest_points(anchor: Box, boxes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The nearest points of the anchor and of each box [px], each (len(boxes), 2).
+
+    Along an axis where the two overlap, both points lie in the middle of the overlap, so a box
+    touching or covering the anchor is at distance 0.
+    """
+    lows, highs = np.asarray(anchor[:2]), np.asarray(anchor[2:])
+    below, above = boxes[:, 2:] < lows, boxes[:, :2] > highs
+    middle = (np.maximum(lows, boxes[:, :2]) + np.minimum(highs, boxes[:, 2:])) / 2
+    starts = np.where(below, lows, np.where(above, highs, middle))
+    ends = np.where(below, boxes[:, 2:], np.where(above, boxes[:, :2], middle))
+    return starts, ends
