@@ -21,9 +21,9 @@ the search. The Ollama backend remembers that its server is unreachable (for
 each trying to connect.
 
 Every query behaviour takes the answers to choose from as ``candidates``, the name
-``godhs-bt ask --candidates`` uses too. The backend is ``services.llm`` handed down in ``setup`` (the offline ``prior``
-by default in the CLI); ``services.prompts`` and ``services.cache`` are used
-when present.
+``godhs-bt ask --candidates`` uses too. The backend is ``services.llm`` handed down
+in ``setup`` (the offline ``prior`` by default in the CLI); ``services.prompts`` and
+``services.cache`` are used when present.
 """
 
 from __future__ import annotations
