@@ -43,12 +43,21 @@ class Query:
         candidates: the allowed answers (room types, room names, object labels, features).
         target: the object searched for (all kinds but infer_room).
         objects: labels observed around (infer_room: in the room; sort_*: context).
+        room: the type of the room the candidates are in (sort_carriers, classify_carriers,
+            reason_features), when known.
+        room_objects: for sort_rooms, the objects seen in each candidate room, as
+            (room, labels) pairs: the paper ranks rooms "based on the objects in the room".
+        searched: candidates already searched without finding the target (a re-ranking
+            after a failed search).
     """
 
     kind: QueryKind
     candidates: tuple[str, ...]
     target: str | None = None
     objects: tuple[str, ...] = ()
+    room: str | None = None
+    room_objects: tuple[tuple[str, tuple[str, ...]], ...] = ()
+    searched: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
