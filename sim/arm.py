@@ -294,7 +294,7 @@ class Arm:
             settling_s = (motion.ticks_done - trajectory.ticks) * self.tick_period_s
             if settling_s >= SETTLE_S:
                 worst = int(np.argmax(errors))
-                self._halt(
+                self.halt(
                     motion,
                     MotionState.BLOCKED,
                     f"{self.joints[worst]} did not settle: {errors[worst]:.3f} rad from its target "
@@ -302,14 +302,17 @@ class Arm:
                 )
                 return
         motion.ticks_done += 1
-        waypoint = trajectory.waypoint(motion.ticks_done)
+        self.follow(motion, current, trajectory.waypoint(motion.ticks_done))
+
+    def follow(self, motion: ArmMotion, current_rad: np.ndarray, waypoint_rad: np.ndarray) -> None:
+        """Command the motors to reach ``waypoint_rad`` from ``current_rad`` as this tick ends."""
         speeds = np.clip(
-            np.abs(waypoint - current) / self.tick_period_s,
+            np.abs(waypoint_rad - current_rad) / self.tick_period_s,
             self._min_speeds_radps,
             self.max_speeds_radps,
         )
         p, c = self.physics.p, self.physics.client
-        for index, position, speed in zip(self._indices, waypoint, speeds, strict=True):
+        for index, position, speed in zip(self._indices, waypoint_rad, speeds, strict=True):
             p.setJointMotorControl2(
                 self.robot.body, index, p.POSITION_CONTROL, targetPosition=float(position),
                 maxVelocity=float(speed), positionGain=1.0, force=MOTOR_FORCE_NM, physicsClientId=c,
@@ -320,20 +323,32 @@ class Arm:
         motion = self.motion
         if motion is None or motion.done:
             return
-        contacts = self.contacts()
+        self.judge(motion, self.contacts())
+
+    def judge(self, motion: ArmMotion, contacts: Mapping[Contact, Touch]) -> None:
+        """Stop ``motion`` at a new or worse contact of ``contacts``; else follow the tolerated ones."""
+        collision = self.new_contact(motion, contacts)
+        if collision is not None:
+            self.halt(motion, MotionState.COLLIDED, self.describe(collision))
+            return
         for contact in [c for c in motion.tolerated if c not in contacts]:
             del motion.tolerated[contact]  # parted: touching again is a new contact
         for contact, (distance_m, force_n) in contacts.items():
+            allowed = motion.tolerated[contact]
+            # Easing off: going back in is held to the lightest touch reached.
+            motion.tolerated[contact] = (
+                max(allowed[0], distance_m - DEEPER_SLACK_M),
+                min(allowed[1], force_n + HARDER_SLACK_N),
+            )
+
+    @staticmethod
+    def new_contact(motion: ArmMotion, contacts: Mapping[Contact, Touch]) -> Contact | None:
+        """The first of ``contacts`` that was not there at the motion's start or got worse, or None."""
+        for contact, (distance_m, force_n) in contacts.items():
             allowed = motion.tolerated.get(contact)
-            if allowed is not None and distance_m >= allowed[0] and force_n <= allowed[1]:
-                # Easing off: going back in is held to the lightest touch reached.
-                motion.tolerated[contact] = (
-                    max(allowed[0], distance_m - DEEPER_SLACK_M),
-                    min(allowed[1], force_n + HARDER_SLACK_N),
-                )
-                continue
-            self._halt(motion, MotionState.COLLIDED, self.describe(contact))
-            return
+            if allowed is None or distance_m < allowed[0] or force_n > allowed[1]:
+                return contact
+        return None
 
     def report(self) -> None:
         """Update a running motion's feedback: the joint furthest from its target, and how far."""
@@ -364,7 +379,8 @@ class Arm:
         name = self.physics.p.getBodyInfo(body, physicsClientId=self.physics.client)[1].decode()
         return f"body {body} ({name})"
 
-    def _halt(self, motion: ArmMotion, state: MotionState, reason: str) -> None:
+    def halt(self, motion: ArmMotion, state: MotionState, reason: str) -> None:
+        """End ``motion`` in ``state`` with ``reason`` and hold the arm where it is."""
         motion.state, motion.reason = state, reason
         self.hold(list(self.positions_rad()))
 

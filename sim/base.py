@@ -186,20 +186,30 @@ class Base:
         motion = self.motion
         if motion is None or motion.done:
             return
+        obstacle = self.driven_into(motion.velocity)
+        if obstacle is not None:
+            self.block(motion, obstacle)
+
+    def driven_into(self, velocity: np.ndarray) -> str | None:
+        """The name of an obstacle the robot touches and ``velocity`` drives into, or None."""
         p, c = self.physics.p, self.physics.client
         obstacles = self.physics.obstacles
         for contact in p.getContactPoints(bodyA=self.robot.body, physicsClientId=c) or []:
             other, normal_on_obstacle = contact[2], contact[7]
             # Touching is blocked only when the base drives into the obstacle, so that a base
             # that stopped against a wall can back away from it.
-            into = motion.velocity[0] * normal_on_obstacle[0] + motion.velocity[1] * normal_on_obstacle[1]
+            into = velocity[0] * normal_on_obstacle[0] + velocity[1] * normal_on_obstacle[1]
             if other in obstacles and into < 0:
-                x, y, _ = self.pose()
-                motion.state = MotionState.BLOCKED
-                motion.reason = f"blocked by {obstacles[other]} at ({x:.2f}, {y:.2f})"
-                motion.velocity = np.zeros(3)
-                self._drive(motion.velocity)
-                return
+                return obstacles[other]
+        return None
+
+    def block(self, motion: BaseMotion, obstacle: str) -> None:
+        """End ``motion`` as blocked by ``obstacle`` and stop the base."""
+        x, y, _ = self.pose()
+        motion.state = MotionState.BLOCKED
+        motion.reason = f"blocked by {obstacle} at ({x:.2f}, {y:.2f})"
+        motion.velocity = np.zeros(3)
+        self._drive(motion.velocity)
 
     def report(self) -> None:
         """Update a running motion's feedback: the straight-line distance left to its target."""

@@ -425,6 +425,10 @@ class Carriers(Mapping[str, Carrier]):
             motion.state, motion.reason = MotionState.STOPPED, reason
             self._command(carrier, self.position(name))
 
+    def moving_bodies(self) -> list[int]:
+        """The bodies of the carriers whose door or drawer is moving."""
+        return [c.body for c in self._carriers.values() if c.motion is not None and not c.motion.done]
+
     # -- the world's extension points ----------------------------------------------------------
 
     def control(self) -> None:

@@ -14,7 +14,10 @@ ground truth of where each item is, so that a run can be scored. :func:`build_sc
   carrier is an obstacle named by its id, so the world's ``label_of`` names it and the base
   stops at it.
 * each item as a small dynamic primitive resting in the region of its carrier's feature
-  (:func:`feature_regions`), after which the physics settles.
+  (:func:`feature_regions`), after which the physics settles and each item rests as a static
+  body where it lies (:meth:`~godhs_bt.sim.physics.Physics.rest`), dynamic again only while
+  the robot or a door comes near it: items are looked at, not handled, and 52 dynamic
+  items would make every physics step of the flat twelve times dearer.
 
 Exterior walls stand outside the rooms, so furniture flush with an outer wall does not touch
 it; a wall between two rooms straddles the line they share (static bodies may overlap).
@@ -398,6 +401,8 @@ def build_scene(
             raise SceneError(f"{scene.source}: carrier '{carrier.id}' cannot be built: {exc}") from None
     _build_items(physics, scene, built, rng)
     settle_items(physics, list(built.item_types))
+    for body in built.item_types:
+        physics.rest(body)
     return built
 
 
@@ -620,7 +625,7 @@ def settle_items(physics: Physics, bodies: Sequence[int]) -> int:
     """
     p, c = physics.p, physics.client
     for step in range(1, SETTLE_MAX_STEPS + 1):
-        physics.step()
+        physics.integrate()
         if step < SETTLE_MIN_STEPS:
             continue
         speeds = [np.linalg.norm(p.getBaseVelocity(b, physicsClientId=c)[0]) for b in bodies]

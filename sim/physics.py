@@ -11,20 +11,29 @@ The handle keeps the registry of named bodies: obstacles by name (what the base 
 at and the arm must not touch), labels of bodies that are not obstacles (a scene's
 items), and the floor. Box and multi-box shapes are made here, once.
 
-Fidelity. Today the world is ``dynamic``: each part's per-tick controller sets the
-robot's motors and :meth:`Physics.step` lets the physics engine integrate the robot with
-the scene. A ``kinematic`` fidelity (the robot follows its paths at its limits and stops
-on contact, nothing of the robot integrated by the engine) slots in at exactly two
-places: the parts' per-tick controllers (which would set joint positions instead of
-motor targets) and this handle's :meth:`~Physics.step` (which would only update
-contacts). The registry, the shapes and the sensors stay the same.
+Resting bodies. A home's items are looked at, not handled, yet each dynamic body costs
+the engine every step (52 settled items make a physics step of the flat 12 times dearer
+than the empty floor). Once settled, an item therefore *rests*: :meth:`Physics.rest`
+makes it a static body (mass 0) where it lies, and :meth:`Physics.tick` wakes it (gives
+its mass back) as soon as the robot or a moving door comes near it, so that it is pushed
+as before, and lets it rest again once it is still and nothing is near.
+
+Fidelity. The ``dynamic`` fidelity is this class: each part's per-tick controller sets
+the robot's motors and :meth:`Physics.step` lets the physics engine integrate the robot
+with the scene. The ``kinematic`` fidelity (:mod:`godhs_bt.sim.kinematic`: the robot
+follows its paths at its limits and stops on contact, nothing integrated by the engine)
+is a second implementation of exactly two things: the parts' per-tick controllers (which
+set joint positions instead of motor targets) and this handle's :meth:`~Physics.step`
+and :meth:`~Physics.tick` (which only update contacts). The registry, the shapes, the
+scene's settling (:meth:`Physics.integrate`) and the sensors stay the same.
 """
 
 from __future__ import annotations
 
+import math
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
 from godhs_bt.deps import require
@@ -36,6 +45,11 @@ GRAVITY_MPS2 = 9.81
 OBSTACLE_RGBA = (0.6, 0.45, 0.3, 1.0)
 FLOOR_RGBA = (0.85, 0.82, 0.75, 1.0)
 FLOOR_THICKNESS_M = 0.1
+# Resting bodies wake within this distance of a moving body's bounding box [m]: more than the
+# base (1 m/s) or the hand moves in one 0.1 s tick, so a body is dynamic before it is touched.
+WAKE_MARGIN_M = 0.15
+# A woken body rests again once it is slower than this [m/s] (the speed at which items settle).
+REST_SPEED_MPS = 0.005
 
 # A box of a multi-box shape: (half extents, centre) [m] in the shape's frame.
 BoxPart = tuple[Sequence[float], Sequence[float]]
@@ -56,6 +70,8 @@ class Physics:
         obstacles: body ID -> the obstacle's name (walls, furniture, carriers).
         labels: body ID -> the label of a body that is no obstacle (a scene's item).
         floor: the floor's body ID, once it is built.
+        resting: body ID -> its mass [kg], for each body resting as a static body.
+        woken: body ID -> its mass [kg], for each resting body woken (dynamic until still again).
         robot_collision_group: the collision-filter group of the robot's links alone.
 
     Raises:
@@ -74,6 +90,8 @@ class Physics:
         self.obstacles: dict[int, str] = {}
         self.labels: dict[int, str] = {}
         self.floor: int | None = None
+        self.resting: dict[int, float] = {}
+        self.woken: dict[int, float] = {}
         p, c = self.p, self.client
         p.resetSimulation(physicsClientId=c)
         p.setGravity(0, 0, -GRAVITY_MPS2, physicsClientId=c)
@@ -84,9 +102,58 @@ class Physics:
         if self.client is None:
             raise WorldError("the DARKO world is closed")
 
-    def step(self) -> None:
-        """Run one physics step."""
+    def integrate(self) -> None:
+        """Let the physics engine integrate every dynamic body over one physics step."""
         self.p.stepSimulation(physicsClientId=self.client)
+
+    def step(self) -> None:
+        """One physics step of the robot: the engine integrates it with the scene."""
+        self.integrate()
+
+    def tick(self, steps: int, after_step: Callable[[], None], moving: Iterable[int]) -> None:
+        """One tick: wake what ``moving`` bodies come near, ``steps`` physics steps, rest what is still.
+
+        Args:
+            steps: the physics steps of one tick.
+            after_step: called after every step (the parts' contact checks).
+            moving: the bodies that may move this tick (the robot, carriers whose joint moves).
+        """
+        near = self._near(moving)
+        for body in near & self.resting.keys():
+            self.woken[body] = self.resting.pop(body)
+            self._set_mass(body, self.woken[body])
+        for _ in range(steps):
+            self.step()
+            after_step()
+        c = self.client
+        for body in [b for b in self.woken if b not in near]:
+            speed = math.hypot(*self.p.getBaseVelocity(body, physicsClientId=c)[0])
+            if speed < REST_SPEED_MPS:
+                self.rest(body)
+
+    def rest(self, body: int) -> None:
+        """Make ``body`` static where it lies, until :meth:`tick` wakes it (see the module docstring)."""
+        # Kept for waking: a static body's mass reads 0.
+        mass = self.woken.pop(body, None)
+        if mass is None:
+            mass = float(self.p.getDynamicsInfo(body, -1, physicsClientId=self.client)[0])
+        self.resting[body] = mass
+        self._set_mass(body, 0.0)
+
+    def _set_mass(self, body: int, mass_kg: float) -> None:
+        self.p.changeDynamics(body, -1, mass=mass_kg, physicsClientId=self.client)
+
+    def _near(self, moving: Iterable[int]) -> set[int]:
+        """The bodies whose bounding boxes come within WAKE_MARGIN_M of those of ``moving``."""
+        p, c = self.p, self.client
+        near: set[int] = set()
+        for body in moving:
+            links = range(-1, p.getNumJoints(body, physicsClientId=c))
+            boxes = [p.getAABB(body, link, physicsClientId=c) for link in links]
+            low = [min(b[0][i] for b in boxes) - WAKE_MARGIN_M for i in range(3)]
+            high = [max(b[1][i] for b in boxes) + WAKE_MARGIN_M for i in range(3)]
+            near.update(other for other, _ in p.getOverlappingObjects(low, high, physicsClientId=c) or ())
+        return near
 
     def close(self) -> None:
         """Disconnect the physics client (safe to call twice)."""

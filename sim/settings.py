@@ -19,6 +19,8 @@ from godhs_bt.world import WorldType
 
 # The flat of the GODHS paper spans x -6..12 m and y -6..6 m (18 m x 12 m).
 DEFAULT_FLOOR_M = ((-6.0, 12.0), (-6.0, 6.0))
+# How the world moves the robot: the physics engine integrates it, or it follows its commands.
+FIDELITIES = ("dynamic", "kinematic")
 
 
 def _is_number(value: Any) -> bool:
@@ -90,6 +92,15 @@ WORLD = WorldType(
             default=None,
             ref_ok=False,
             check=check_scene,
+        ),
+        Param(
+            "fidelity",
+            str,
+            "dynamic: the physics engine integrates the robot; kinematic: it follows its paths, "
+            "stopping on contact (faster, for sweeps of many episodes)",
+            default="dynamic",
+            choices=FIDELITIES,
+            ref_ok=False,
         ),
     ),
     doc="DARKO (omnidirectional base, Panda arm, LiDAR, wrist RGB-D camera) in pybullet",

@@ -11,7 +11,11 @@ and the robot handle (:mod:`godhs_bt.sim.robot`), never the world: the base
 Each :meth:`~DarkoWorld.advance` runs the parts' controllers once, steps the
 physics ``tick_period_s / physics_step_s`` times (both from darko.yaml) with the
 contact checks after every step, and then lets the parts report their motions'
-progress, so the behaviour tree sees the robot move between ticks. It runs
+progress, so the behaviour tree sees the robot move between ticks. That is the
+``dynamic`` fidelity; in the ``kinematic`` one (:mod:`godhs_bt.sim.kinematic`) the
+controllers set the joints where the tick takes them, stopping on contact, and
+the clock advances by the same tick period. A fidelity is one set of part
+implementations (:data:`PARTS`), so the world's code is the same for both. It runs
 headless unless ``gui`` is set, is deterministic for a given seed, and
 :meth:`~DarkoWorld.close` releases the physics client, so tests can open and
 close many worlds.
@@ -25,11 +29,13 @@ when ``walls`` is set. The world type's settings are declared in
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from godhs_bt.capabilities import CarrierJoint
+from godhs_bt.errors import WorldError
 from godhs_bt.robots.config import RobotConfig, load_robot_config
 from godhs_bt.sensing import CameraImages, LidarScan
 
@@ -37,10 +43,27 @@ from . import models, sensors
 from .arm import Arm, ArmMotion
 from .base import Base, BaseMotion
 from .carriers import Carrier, CarrierMotion, Carriers
+from .kinematic import KinematicArm, KinematicBase, KinematicCarriers, KinematicPhysics
 from .physics import Physics, Ranges
 from .robot import Robot
 from .scene import Scene, load_scene, resolve_scene_path
-from .settings import DEFAULT_FLOOR_M
+from .settings import DEFAULT_FLOOR_M, FIDELITIES
+
+
+@dataclass(frozen=True)
+class Fidelity:
+    """The implementations of the parts that a fidelity replaces (see :mod:`godhs_bt.sim.physics`)."""
+
+    physics: type[Physics]
+    base: type[Base]
+    arm: type[Arm]
+    carriers: type[Carriers]
+
+
+PARTS = {
+    "dynamic": Fidelity(Physics, Base, Arm, Carriers),
+    "kinematic": Fidelity(KinematicPhysics, KinematicBase, KinematicArm, KinematicCarriers),
+}
 
 
 class DarkoWorld:
@@ -54,8 +77,11 @@ class DarkoWorld:
         walls: surround that floor with walls, when there is no scene.
         start: the base's initial (x, y, yaw) [m, m, rad], unless the scene has a start.
         scene: a home to build: its bounds give the floor and its walls replace the outer ones.
+        fidelity: "dynamic" (the physics engine integrates the robot) or "kinematic" (the robot
+            follows its paths and trajectories, stopping on contact: :mod:`godhs_bt.sim.kinematic`).
 
     Attributes:
+        fidelity: the world's fidelity.
         config: the robot parameters.
         physics: the physics handle (pybullet client, named bodies).
         robot: the robot handle (body ID, joints and links by name).
@@ -74,10 +100,15 @@ class DarkoWorld:
         walls: bool = True,
         start: Sequence[float] = (0.0, 0.0, 0.0),
         scene: Scene | None = None,
+        fidelity: str = "dynamic",
     ) -> None:
+        if fidelity not in PARTS:
+            raise WorldError(f"the DARKO world has no fidelity {fidelity!r}", choices=FIDELITIES)
+        parts = PARTS[fidelity]
+        self.fidelity = fidelity
         self.config = config or load_robot_config()
         self.rng = np.random.default_rng(seed)
-        self.physics = Physics(self.config.sim.physics_step_s, gui=gui)
+        self.physics = parts.physics(self.config.sim.physics_step_s, gui=gui)
         self._steps = 0
         try:
             if scene is not None:
@@ -90,9 +121,9 @@ class DarkoWorld:
                     models.build_outer_walls(self.physics, floor_m)
             self.floor_m = floor_m
             self.robot = Robot(self.physics, self.config, start)
-            self.base = Base(self.physics, self.robot, floor_m, self.tick_period_s)
-            self.arm = Arm(self.physics, self.robot, self.tick_period_s)
-            self.carriers = Carriers(self.physics, self.robot, self.tick_period_s)
+            self.base = parts.base(self.physics, self.robot, floor_m, self.tick_period_s)
+            self.arm = parts.arm(self.physics, self.robot, self.tick_period_s)
+            self.carriers = parts.carriers(self.physics, self.robot, self.tick_period_s)
             self.scene_model: models.SceneModel | None = None
             if scene is not None:
                 self.scene_model = models.build_scene(self.physics, self.carriers, scene, self.rng)
@@ -125,6 +156,7 @@ class DarkoWorld:
             walls=settings["walls"],
             start=[float(v) for v in settings["start"]],
             scene=scene,
+            fidelity=settings["fidelity"],
         )
 
     # -- World and Clock ------------------------------------------------------------------------
@@ -143,15 +175,17 @@ class DarkoWorld:
         self.base.control()
         self.arm.control()
         self.carriers.control()
-        for _ in range(self.config.sim.steps_per_tick):
-            self.physics.step()
-            self._steps += 1
-            # After every physics step: a base pushing against a wall touches it only now and then.
-            self.base.check_contacts()
-            self.arm.check_contacts()
+        moving = [self.robot.body, *self.carriers.moving_bodies()]
+        self.physics.tick(self.config.sim.steps_per_tick, self._check_contacts, moving)
+        self._steps += self.config.sim.steps_per_tick
         self.base.report()
         self.arm.report()
         self.carriers.report()
+
+    def _check_contacts(self) -> None:
+        # After every physics step: a base pushing against a wall touches it only now and then.
+        self.base.check_contacts()
+        self.arm.check_contacts()
 
     def close(self) -> None:
         """Disconnect the physics client (safe to call twice)."""

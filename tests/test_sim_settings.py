@@ -17,7 +17,12 @@ from godhs_bt.sim.settings import WORLD, check_pose, check_ranges
         (
             {"gravity": 1},
             "gravity",
-            "darko world has no setting 'gravity'; valid choices: floor_m, gui, robot",
+            "darko world has no setting 'gravity'; valid choices: fidelity, floor_m, gui, robot",
+        ),
+        (
+            {"fidelity": "exact"},
+            "fidelity",
+            "setting 'fidelity' must be one of 'dynamic', 'kinematic', got 'exact'",
         ),
         ({"gui": "yes"}, "gui", "setting 'gui' must be true or false, got 'yes'"),
         ({"start": [0, 0]}, "start", "setting 'start' must be [x, y, yaw] (m, m, rad)"),
@@ -52,6 +57,7 @@ def test_checked_settings_have_the_defaults_filled_in() -> None:
         "walls": True,
         "start": [0.0, 0.0, 0.0],
         "scene": "studio",
+        "fidelity": "dynamic",
     }
 
 
