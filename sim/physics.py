@@ -92,6 +92,7 @@ class Physics:
         self.floor: int | None = None
         self.resting: dict[int, float] = {}
         self.woken: dict[int, float] = {}
+        self._solid: dict[int, list[int]] = {}
         p, c = self.p, self.client
         p.resetSimulation(physicsClientId=c)
         p.setGravity(0, 0, -GRAVITY_MPS2, physicsClientId=c)
@@ -143,13 +144,23 @@ class Physics:
     def _set_mass(self, body: int, mass_kg: float) -> None:
         self.p.changeDynamics(body, -1, mass=mass_kg, physicsClientId=self.client)
 
+    def _solid_links(self, body: int) -> list[int]:
+        """The links of ``body`` with a collision shape (-1 is its base), looked up once."""
+        links = self._solid.get(body)
+        if links is None:
+            p, c = self.p, self.client
+            everything = range(-1, p.getNumJoints(body, physicsClientId=c))
+            # A link without a shape (the base's prismatic joints) has a bounding box at the origin.
+            links = [link for link in everything if p.getCollisionShapeData(body, link, physicsClientId=c)]
+            self._solid[body] = links
+        return links
+
     def _near(self, moving: Iterable[int]) -> set[int]:
         """The bodies whose bounding boxes come within WAKE_MARGIN_M of those of ``moving``."""
         p, c = self.p, self.client
         near: set[int] = set()
         for body in moving:
-            links = range(-1, p.getNumJoints(body, physicsClientId=c))
-            boxes = [p.getAABB(body, link, physicsClientId=c) for link in links]
+            boxes = [p.getAABB(body, link, physicsClientId=c) for link in self._solid_links(body)]
             low = [min(b[0][i] for b in boxes) - WAKE_MARGIN_M for i in range(3)]
             high = [max(b[1][i] for b in boxes) + WAKE_MARGIN_M for i in range(3)]
             near.update(other for other, _ in p.getOverlappingObjects(low, high, physicsClientId=c) or ())

@@ -35,6 +35,7 @@ and the back-projection in :func:`godhs_bt.sensing.point_cloud` agree to a fract
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -58,12 +59,15 @@ TINY_RENDERER_SAMPLE_PX = (0.0, 1.0)
 # -- LiDAR ------------------------------------------------------------------------------------
 
 
+@functools.lru_cache(maxsize=8)
 def lidar_rays(config: LidarConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The LiDAR's beam azimuths, channel elevations and ray directions in its own frame.
 
     A full circle has ``beams`` azimuths evenly spaced from -pi (the last one short of +pi, which
     is the same direction); a narrower field of view spans it edge to edge. Channels span the
-    vertical field of view edge to edge; one channel is horizontal.
+    vertical field of view edge to edge; one channel is horizontal. Computed once per
+    configuration, since every scan casts the same rays: the arrays are read-only (each scan
+    hands out its azimuths and elevations).
 
     Returns:
         (azimuths_rad (beams,), elevations_rad (channels,), unit directions (channels, beams, 3)).
@@ -85,6 +89,8 @@ def lidar_rays(config: LidarConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]
         [np.cos(elevation) * np.cos(azimuth), np.cos(elevation) * np.sin(azimuth), np.sin(elevation)],
         axis=-1,
     )
+    for array in (azimuths, elevations, directions):
+        array.flags.writeable = False
     return azimuths, elevations, directions
 
 
@@ -105,9 +111,8 @@ def lidar_scan(physics: Physics, robot: Robot, rng: np.random.Generator, sim_tim
     azimuths, elevations, directions = lidar_rays(config)
     world_from_lidar = robot.link_pose(config.frame)
     rotation, origin = world_from_lidar[:3, :3], world_from_lidar[:3, 3]
-    starts = np.broadcast_to(origin, (directions.size // 3, 3))
     ends = origin + directions.reshape(-1, 3) @ rotation.T * config.max_range_m
-    bodies, fractions = _cast(physics, starts, ends)
+    bodies, fractions = _cast(physics, origin, ends)
     noise = rng.normal(0.0, config.noise_std_m, size=bodies.shape)
     measured = np.clip(fractions * config.max_range_m + noise, config.min_range_m, config.max_range_m)
     shape = directions.shape[:2]
@@ -123,21 +128,28 @@ def lidar_scan(physics: Physics, robot: Robot, rng: np.random.Generator, sim_tim
     )
 
 
-def _cast(physics: Physics, starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The body ID (-1 for none) and hit fraction of each ray's nearest hit other than the robot."""
-    bodies = np.empty(len(starts), dtype=np.int64)
-    fractions = np.empty(len(starts))
-    for first in range(0, len(starts), RAY_BATCH_SIZE):
-        last = min(first + RAY_BATCH_SIZE, len(starts))
+def _cast(physics: Physics, origin: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The body ID (-1 for none) and hit fraction of each ray from ``origin`` to one of ``ends``.
+
+    The nearest hit other than the robot's. The rays share their start, so one list of it is
+    handed over as every ray's start instead of converting a copy per ray.
+    """
+    bodies = np.empty(len(ends), dtype=np.int64)
+    fractions = np.empty(len(ends))
+    start = origin.tolist()
+    for first in range(0, len(ends), RAY_BATCH_SIZE):
+        last = min(first + RAY_BATCH_SIZE, len(ends))
         results = physics.p.rayTestBatch(
-            starts[first:last].tolist(),
+            [start] * (last - first),
             ends[first:last].tolist(),
             numThreads=0,  # let Bullet pick the threads; each ray's answer does not depend on them
             collisionFilterMask=~physics.robot_collision_group,  # the rays pass through the robot
             physicsClientId=physics.client,
         )
-        bodies[first:last] = [r[0] for r in results]
-        fractions[first:last] = [r[2] for r in results]
+        # Transposed in one go: (body, link, fraction, position, normal) per ray to one tuple per field.
+        hit_bodies, _, hit_fractions, _, _ = zip(*results, strict=True)
+        bodies[first:last] = hit_bodies
+        fractions[first:last] = hit_fractions
     return bodies, fractions
 
 

@@ -12,6 +12,12 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 
 
+@pytest.fixture(params=("dynamic", "kinematic"))
+def fidelity(request: pytest.FixtureRequest) -> str:
+    """Each of the DARKO world's fidelities: a test taking it runs once in each."""
+    return str(request.param)
+
+
 @pytest.fixture(autouse=True)
 def _clean_blackboard() -> Iterator[None]:
     py_trees.blackboard.Blackboard.clear()

@@ -117,12 +117,17 @@ def test_cli_writes_every_figure_and_imports_no_heavy_module(tmp_path: Path) -> 
 def test_sim_benchmark_writes_its_figures(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     from godhs_bt.bench import sim as sim_bench
 
-    tiny = sim_bench.Sizes(legs=1, renders=1, scans=2, fk_configurations=5)
+    tiny = sim_bench.Sizes(legs=1, carriers=1, renders=1, fk_configurations=5, scenes=("studio",))
     assert sim_bench.main(quick=True, out_dir=tmp_path, sizes=tiny) == 0
     results = _figures(
         tmp_path / "sim.json",
         (
             "realtime_factor",
+            "realtime_factor_lidar",
+            "realtime_factor_kinematic",
+            "realtime_factor_lidar_kinematic",
+            "slowest_scene_ratio",
+            "physics_step_ms",
             "camera_ms_320x240",
             "camera_ms_640x480",
             "lidar_ms",
@@ -132,8 +137,14 @@ def test_sim_benchmark_writes_its_figures(tmp_path: Path, capsys: pytest.Capture
     )
     # Agreement is asserted, as in the kinematics test; speed is not.
     assert results["fk_error_mm_max"] < 1.0 and results["fk_error_deg_max"] < 0.1
-    assert results["drive_sim_s"] > 0
-    assert "| realtime_factor |" in capsys.readouterr().out
+    assert set(results["worlds"]) == {"empty", "studio"}
+    for world in results["worlds"].values():
+        assert set(world) == {"dynamic", "kinematic"}
+        # Both fidelities drove the same route for the same simulated time, give or take a tick.
+        assert world["kinematic"]["drive_sim_s"] == pytest.approx(world["dynamic"]["drive_sim_s"], abs=0.2)
+        assert world["dynamic"]["drive_sim_s"] > 0
+    out = capsys.readouterr().out
+    assert "| studio | kinematic |" in out and "| realtime_factor |" in out
 
 
 def test_reasoning_benchmark_writes_its_figures(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -10,6 +10,7 @@ from collections import Counter
 import numpy as np
 import pytest
 
+from godhs_bt.sim.route import free_grid, reachable
 from godhs_bt.sim.scene import Carrier, Scene, bundled_scenes, footprints_overlap, load_scene, loads_scene
 
 from .conftest import REPO
@@ -92,68 +93,12 @@ def blocked_fronts(scene: Scene) -> list[str]:
     return problems
 
 
-def free_grid(scene: Scene) -> tuple[np.ndarray, tuple[float, float]]:
-    """Cells where the robot's centre may be with CLEAR_M / 2 to every wall and carrier."""
-    (x0, x1), (y0, y1) = scene.bounds_m
-    xs = np.arange(x0 + GRID_M / 2, x1, GRID_M)
-    ys = np.arange(y0 + GRID_M / 2, y1, GRID_M)
-    gx, gy = np.meshgrid(xs, ys, indexing="ij")
-    inside = np.zeros(gx.shape, bool)
-    for room in scene.rooms:
-        inside |= (gx > room.x[0]) & (gx < room.x[1]) & (gy > room.y[0]) & (gy < room.y[1])
-    # Obstacles: outside every room, on a wall (the rooms' borders) but not in a door, or under a carrier.
-    blocked = ~inside
-    for room in scene.rooms:
-        for axis, low, high in ((gx, room.x[0], room.x[1]), (gy, room.y[0], room.y[1])):
-            other = gy if axis is gx else gx
-            o_low, o_high = room.y if axis is gx else room.x
-            span = (other >= o_low) & (other <= o_high)
-            blocked |= span & (
-                (np.abs(axis - low) < GRID_M / 2 + 1e-9) | (np.abs(axis - high) < GRID_M / 2 + 1e-9)
-            )
-    for door in scene.doors:
-        half = door.width_m / 2
-        near = (np.abs(gx - door.at[0]) <= half) & (np.abs(gy - door.at[1]) <= half)
-        blocked &= ~near
-    for carrier in scene.carriers:
-        x, y, yaw = carrier.pose
-        cos, sin = math.cos(yaw), math.sin(yaw)
-        along = (gx - x) * cos + (gy - y) * sin
-        across = -(gx - x) * sin + (gy - y) * cos
-        blocked |= (np.abs(along) <= carrier.size_m[0] / 2) & (np.abs(across) <= carrier.size_m[1] / 2)
-    # Keep CLEAR_M / 2 from every obstacle.
-    radius = round(CLEAR_M / 2 / GRID_M)
-    near = np.zeros_like(blocked)
-    padded = np.pad(blocked, radius, constant_values=True)
-    for di in range(-radius, radius + 1):
-        for dj in range(-radius, radius + 1):
-            if di * di + dj * dj <= radius * radius:
-                near |= padded[
-                    radius + di : radius + di + blocked.shape[0], radius + dj : radius + dj + blocked.shape[1]
-                ]
-    return ~near, (x0, y0)
-
-
-def reachable(free: np.ndarray, origin: tuple[float, float], start: tuple[float, float]) -> np.ndarray:
-    seen = np.zeros_like(free)
-    i, j = int((start[0] - origin[0]) / GRID_M), int((start[1] - origin[1]) / GRID_M)
-    assert free[i, j], "the start is too close to a wall or a carrier"
-    seen[i, j] = True
-    frontier = [(i, j)]
-    while frontier:
-        i, j = frontier.pop()
-        for a, b in ((i + 1, j), (i - 1, j), (i, j + 1), (i, j - 1)):
-            if 0 <= a < free.shape[0] and 0 <= b < free.shape[1] and free[a, b] and not seen[a, b]:
-                seen[a, b] = True
-                frontier.append((a, b))
-    return seen
-
-
 def unreachable_carriers(scene: Scene) -> list[str]:
     """Carriers the robot (keeping CLEAR_M / 2 from everything) cannot drive in front of from the start."""
-    free, origin = free_grid(scene)
+    free, origin = grid = free_grid(scene, clearance_m=CLEAR_M / 2, grid_m=GRID_M)
     assert scene.start is not None
-    seen = reachable(free, origin, scene.start[:2])
+    seen = reachable(grid, scene.start[:2], GRID_M)
+    assert seen.any(), "the start is too close to a wall or a carrier"
     xs = origin[0] + (np.arange(free.shape[0]) + 0.5) * GRID_M
     ys = origin[1] + (np.arange(free.shape[1]) + 0.5) * GRID_M
     gx, gy = np.meshgrid(xs, ys, indexing="ij")

@@ -22,8 +22,8 @@ REACHABLE = [0.8, -0.3, -0.5, -1.6, 0.6, 1.2, 0.3]
 
 
 @pytest.fixture
-def world() -> Iterator[DarkoWorld]:
-    with DarkoWorld() as w:
+def world(fidelity: str) -> Iterator[DarkoWorld]:
+    with DarkoWorld(fidelity=fidelity) as w:
         yield w
 
 

@@ -1,4 +1,5 @@
-"""DARKO's base in the pybullet world: arriving through waypoints, limits, blocking, refusing, stopping."""
+"""DARKO's base in the pybullet world, in both fidelities: arriving through waypoints, limits, blocking,
+refusing, stopping."""
 
 from __future__ import annotations
 
@@ -14,8 +15,8 @@ from .conftest import drive
 
 
 @pytest.fixture
-def world() -> Iterator[DarkoWorld]:
-    with DarkoWorld() as w:
+def world(fidelity: str) -> Iterator[DarkoWorld]:
+    with DarkoWorld(fidelity=fidelity) as w:
         yield w
 
 

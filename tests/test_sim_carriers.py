@@ -27,8 +27,8 @@ def run(world: DarkoWorld, motion: CarrierMotion, name: str, max_ticks: int = 10
     return positions
 
 
-def test_a_door_opens_tick_by_tick_at_its_speed_and_closes_again() -> None:
-    with DarkoWorld(start=IN_REACH) as world:
+def test_a_door_opens_tick_by_tick_at_its_speed_and_closes_again(fidelity: str) -> None:
+    with DarkoWorld(start=IN_REACH, fidelity=fidelity) as world:
         carrier = world.add_hinged_box(**CABINET)
         assert world.carrier_state("cabinet").position == pytest.approx(0.0, abs=1e-6)
         motion = world.open_carrier("cabinet")
@@ -52,8 +52,8 @@ def test_a_door_opens_tick_by_tick_at_its_speed_and_closes_again() -> None:
         assert world.carrier_state("cabinet").position == pytest.approx(0.0, abs=carrier.tolerance)
 
 
-def test_a_drawer_slides_out_and_back_in() -> None:
-    with DarkoWorld(start=IN_REACH) as world:
+def test_a_drawer_slides_out_and_back_in(fidelity: str) -> None:
+    with DarkoWorld(start=IN_REACH, fidelity=fidelity) as world:
         carrier = world.add_drawer_box("drawers", (2.0, 0.0), (0.5, 0.6, 0.8), yaw=math.pi)
         assert carrier.part == "drawer" and carrier.unit == "m"
         motion = world.open_carrier("drawers")
@@ -72,14 +72,14 @@ def test_a_drawer_slides_out_and_back_in() -> None:
         assert world.carrier_state("drawers").position == pytest.approx(0.0, abs=carrier.tolerance)
 
 
-def test_already_there_is_done_at_once_even_out_of_reach() -> None:
-    with DarkoWorld() as world:
+def test_already_there_is_done_at_once_even_out_of_reach(fidelity: str) -> None:
+    with DarkoWorld(fidelity=fidelity) as world:
         world.add_hinged_box("cabinet", (5.0, 0.0), (0.5, 0.6, 1.0))
         assert world.close_carrier("cabinet").state == "succeeded"
 
 
-def test_out_of_reach_fails_at_once_naming_the_distance_and_the_reach() -> None:
-    with DarkoWorld() as world:
+def test_out_of_reach_fails_at_once_naming_the_distance_and_the_reach(fidelity: str) -> None:
+    with DarkoWorld(fidelity=fidelity) as world:
         world.add_hinged_box(**CABINET)
         motion = world.open_carrier("cabinet")
         assert motion.state == "refused"
@@ -93,8 +93,8 @@ def test_out_of_reach_fails_at_once_naming_the_distance_and_the_reach() -> None:
         assert world.open_carrier("drawers").state == "running"
 
 
-def test_a_box_in_the_sweep_blocks_the_door_with_a_reason() -> None:
-    with DarkoWorld(start=IN_REACH) as world:
+def test_a_box_in_the_sweep_blocks_the_door_with_a_reason(fidelity: str) -> None:
+    with DarkoWorld(start=IN_REACH, fidelity=fidelity) as world:
         world.add_hinged_box(**CABINET)
         world.add_box("a box", (1.4, 0.0, 0.3), (0.05, 0.05, 0.3))
         motion = world.open_carrier("cabinet")
@@ -110,8 +110,8 @@ def test_a_box_in_the_sweep_blocks_the_door_with_a_reason() -> None:
         assert world.carrier_state("cabinet").position == pytest.approx(stopped_at, abs=0.01)
 
 
-def test_the_base_in_the_sweep_blocks_the_door_and_is_not_pushed() -> None:
-    with DarkoWorld(start=(1.2, 0.0, 0.0)) as world:
+def test_the_base_in_the_sweep_blocks_the_door_and_is_not_pushed(fidelity: str) -> None:
+    with DarkoWorld(start=(1.2, 0.0, 0.0), fidelity=fidelity) as world:
         world.add_hinged_box(**CABINET)
         motion = world.open_carrier("cabinet")
         run(world, motion, "cabinet")
@@ -119,8 +119,8 @@ def test_the_base_in_the_sweep_blocks_the_door_and_is_not_pushed() -> None:
         assert world.base_pose() == pytest.approx((1.2, 0.0, 0.0), abs=0.01)
 
 
-def test_stop_holds_the_joint_where_it_is() -> None:
-    with DarkoWorld(start=IN_REACH) as world:
+def test_stop_holds_the_joint_where_it_is(fidelity: str) -> None:
+    with DarkoWorld(start=IN_REACH, fidelity=fidelity) as world:
         world.add_hinged_box(**CABINET)
         motion = world.open_carrier("cabinet")
         for _ in range(5):
@@ -141,8 +141,8 @@ def test_stop_holds_the_joint_where_it_is() -> None:
         assert closing.state == "succeeded"
 
 
-def test_the_carrier_is_an_obstacle_for_the_base() -> None:
-    with DarkoWorld() as world:
+def test_the_carrier_is_an_obstacle_for_the_base(fidelity: str) -> None:
+    with DarkoWorld(fidelity=fidelity) as world:
         carrier = world.add_hinged_box("cabinet", (3.0, 0.0), (0.5, 0.6, 1.0), yaw=math.pi)
         assert world.physics.obstacles[carrier.body] == "cabinet"
         assert world.carriers == {"cabinet": carrier}
@@ -156,9 +156,9 @@ def test_the_carrier_is_an_obstacle_for_the_base() -> None:
         assert "lies in cabinet" in world.move_base((3.0, 0.0, 0.0)).reason
 
 
-def test_a_door_on_another_face_hinged_on_the_right() -> None:
+def test_a_door_on_another_face_hinged_on_the_right(fidelity: str) -> None:
     # Beside the free edge of the door, clear of its sweep.
-    with DarkoWorld(start=(-1.0, 2.1, 0.0)) as world:
+    with DarkoWorld(start=(-1.0, 2.1, 0.0), fidelity=fidelity) as world:
         carrier = world.add_hinged_box("wardrobe", (0.0, 3.0), (1.0, 0.6, 1.8), door="right", hinge="right")
         # The right face (-y) is 1 m wide, at y = 2.7; hinged on its right seen from there (+x).
         (x0, y0, _), (x1, y1, _) = world.physics.p.getAABB(
@@ -176,8 +176,8 @@ def test_a_door_on_another_face_hinged_on_the_right() -> None:
         assert x1 == pytest.approx(0.5, abs=0.05) and y0 < 1.8 and y1 <= 2.7 + 1e-3
 
 
-def test_unknown_carriers_and_bad_settings_are_refused_with_the_choices() -> None:
-    with DarkoWorld() as world:
+def test_unknown_carriers_and_bad_settings_are_refused_with_the_choices(fidelity: str) -> None:
+    with DarkoWorld(fidelity=fidelity) as world:
         world.add_hinged_box(**CABINET)
         world.add_drawer_box("drawers", (2.0, 2.0), (0.5, 0.6, 0.8))
         for call in (world.open_carrier, world.close_carrier, world.carrier_state, world.stop_carrier):

@@ -1,4 +1,5 @@
-"""The physics handle: a client with named bodies, box shapes, one floor, the step, and closing."""
+"""The physics handle: a client with named bodies, box shapes, one floor, the step, resting bodies, the
+kinematic step, and closing."""
 
 from __future__ import annotations
 
@@ -6,7 +7,11 @@ import pybullet
 import pytest
 
 from godhs_bt.errors import WorldError
+from godhs_bt.sim.kinematic import KinematicPhysics
 from godhs_bt.sim.physics import Physics
+from godhs_bt.sim.world import DarkoWorld
+
+from .conftest import drive
 
 
 def test_boxes_obstacles_and_one_floor() -> None:
@@ -45,3 +50,51 @@ def test_a_step_integrates_and_a_closed_handle_says_so() -> None:
     assert not pybullet.getConnectionInfo(client)["isConnected"]
     with pytest.raises(WorldError, match="closed"):
         physics.check_open()
+
+
+def _crate(world: DarkoWorld, x: float, y: float) -> int:
+    """A 0.2 kg crate on the floor (no obstacle, like a scene's item), settled and resting."""
+    p, c = world.physics.p, world.physics.client
+    shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=[0.1, 0.1, 0.1], physicsClientId=c)
+    body = int(p.createMultiBody(0.2, shape, -1, basePosition=[x, y, 0.101], physicsClientId=c))
+    for _ in range(50):
+        world.physics.integrate()
+    world.physics.rest(body)
+    return body
+
+
+def test_a_resting_body_is_static_until_the_robot_comes_near_and_rests_again_when_still() -> None:
+    with DarkoWorld() as world:
+        p, c = world.physics.p, world.physics.client
+        crate = _crate(world, 1.2, 0.0)
+        far = _crate(world, -3.0, 3.0)
+        assert world.physics.resting == {crate: pytest.approx(0.2), far: pytest.approx(0.2)}
+        assert p.getDynamicsInfo(crate, -1, physicsClientId=c)[0] == 0.0
+        before = p.getBasePositionAndOrientation(crate, physicsClientId=c)[0]
+        # The base drives through where the crate is: it is woken and pushed, as a dynamic body.
+        motion, _ = drive(world, (2.5, 0.0, 0.0))
+        assert motion.state == "succeeded", motion.reason
+        after = p.getBasePositionAndOrientation(crate, physicsClientId=c)[0]
+        assert after[0] > before[0] + 0.5
+        assert far in world.physics.resting
+        # Once the base has left and the crate is still, it rests again where it lies.
+        drive(world, (-1.0, -3.0, 0.0))
+        for _ in range(20):
+            world.advance()
+        assert world.physics.resting == {crate: pytest.approx(0.2), far: pytest.approx(0.2)}
+        assert p.getBasePositionAndOrientation(crate, physicsClientId=c)[0] == pytest.approx(after, abs=0.01)
+
+
+def test_the_kinematic_handle_steps_without_integrating() -> None:
+    physics = KinematicPhysics(physics_step_s=1 / 240)
+    try:
+        p, c = physics.p, physics.client
+        shape = p.createCollisionShape(p.GEOM_SPHERE, radius=0.1, physicsClientId=c)
+        ball = p.createMultiBody(1.0, shape, -1, basePosition=[0, 0, 1], physicsClientId=c)
+        for _ in range(10):
+            physics.step()
+        assert p.getBasePositionAndOrientation(ball, physicsClientId=c)[0] == pytest.approx((0, 0, 1))
+        physics.integrate()  # settling a scene still integrates
+        assert p.getBasePositionAndOrientation(ball, physicsClientId=c)[0][2] < 1.0
+    finally:
+        physics.close()
