@@ -29,7 +29,7 @@ nothing pushes them (the base, for which items are no obstacles, passes them).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
 
@@ -107,7 +107,7 @@ class KinematicBase(Base):
 class KinematicArm(Arm):
     """The arm of the kinematic fidelity: each tick's waypoint is set, checked for contacts on the way."""
 
-    def hold(self, positions: object) -> None:
+    def hold(self, positions: Sequence[float]) -> None:
         """No motors: the joints stay where they were set."""
 
     def follow(self, motion: ArmMotion, current_rad: np.ndarray, waypoint_rad: np.ndarray) -> None:

@@ -1,4 +1,5 @@
-"""DARKO's arm in pybullet: synchronised, speed-limited trajectories, refusals, collisions, stopping."""
+"""DARKO's arm in pybullet, in both fidelities: synchronised, speed-limited trajectories, refusals,
+collisions, stopping."""
 
 from __future__ import annotations
 
@@ -221,6 +222,7 @@ def test_a_new_motion_replaces_the_running_one(world: DarkoWorld) -> None:
 
 
 def test_a_motion_that_cannot_settle_ends_with_the_reason() -> None:
+    # Dynamic only: the kinematic arm sets its joints, so it always settles.
     config = load_robot_config()
     exact = dataclasses.replace(config, arm=dataclasses.replace(config.arm, joint_tolerance_rad=0.0))
     with DarkoWorld(exact) as world:

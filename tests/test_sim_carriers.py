@@ -1,4 +1,5 @@
-"""Articulated carriers in the pybullet world: doors and drawers driven tick by tick, reach, blocking."""
+"""Articulated carriers in the pybullet world, in both fidelities: doors and drawers driven tick by tick,
+reach, blocking."""
 
 from __future__ import annotations
 
