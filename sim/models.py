@@ -16,8 +16,8 @@ ground truth of where each item is, so that a run can be scored. :func:`build_sc
 * each item as a small dynamic primitive resting in the region of its carrier's feature
   (:func:`feature_regions`), after which the physics settles and each item rests as a static
   body where it lies (:meth:`~godhs_bt.sim.physics.Physics.rest`), dynamic again only while
-  the robot or a door comes near it: items are looked at, not handled, and 52 dynamic
-  items would make every physics step of the flat twelve times dearer.
+  the robot or a door comes near it: items are looked at, not handled, and the flat's 52
+  items, dynamic, would make every physics step about twelve times dearer.
 
 Exterior walls stand outside the rooms, so furniture flush with an outer wall does not touch
 it; a wall between two rooms straddles the line they share (static bodies may overlap).

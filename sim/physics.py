@@ -12,8 +12,8 @@ at and the arm must not touch), labels of bodies that are not obstacles (a scene
 items), and the floor. Box and multi-box shapes are made here, once.
 
 Resting bodies. A home's items are looked at, not handled, yet each dynamic body costs
-the engine every step (52 settled items make a physics step of the flat 12 times dearer
-than the empty floor). Once settled, an item therefore *rests*: :meth:`Physics.rest`
+the engine every step (the flat's 52 settled items, dynamic, make its physics step about
+twelve times dearer than with them at rest). Once settled, an item therefore *rests*: :meth:`Physics.rest`
 makes it a static body (mass 0) where it lies, and :meth:`Physics.tick` wakes it (gives
 its mass back) as soon as the robot or a moving door comes near it, so that it is pushed
 as before, and lets it rest again once it is still and nothing is near.
