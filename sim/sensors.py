@@ -12,7 +12,13 @@ size and intrinsics of the real ones.
 The LiDAR is one batch of rays (``pybullet.rayTestBatch``) from the ``lidar_link``
 pose. Rays whose nearest hit is the robot itself take their nearest other hit
 instead, since a real LiDAR is mounted where it does not see the robot's parts
-as obstacles (and a map with the robot in it would be wrong). A scan is
+as obstacles (and a map with the robot in it would be wrong). The rays' mask
+leaves the robot out of the answers, but Bullet applies it only after testing a
+ray against each body whose own mask admits the rays' filter group: every ray
+starts inside the robot, so the robot's convex meshes made a scan twenty times
+dearer than the rest of the home. During a scan the robot's mask therefore
+leaves that group out (:func:`_robot_out_of_rays`), which changes no answer:
+nothing moves while the rays are cast, and the mask is restored after. A scan is
 taken at once when asked: ``rate_hz`` is for whoever schedules scans, and motion
 during a scan is not modelled.
 
@@ -35,8 +41,10 @@ and the back-projection in :func:`godhs_bt.sensing.point_cloud` agree to a fract
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import math
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -48,6 +56,8 @@ from .robot import Robot
 
 # pybullet refuses batches of more than 16384 rays and answers only 16383 of a full one.
 RAY_BATCH_SIZE = 8192
+# The collision-filter group of Bullet's ray queries (btBroadphaseProxy::DefaultFilter).
+RAY_FILTER_GROUP = 0x1
 # An OpenGL camera looks down its -z axis with +y up; the optical frame looks down +z with +y down.
 GL_FROM_OPTICAL = np.diag([1.0, -1.0, -1.0, 1.0])
 # Where each renderer samples pixel (0, 0) in OpenGL window coordinates counted from the top-left
@@ -112,7 +122,7 @@ def lidar_scan(physics: Physics, robot: Robot, rng: np.random.Generator, sim_tim
     world_from_lidar = robot.link_pose(config.frame)
     rotation, origin = world_from_lidar[:3, :3], world_from_lidar[:3, 3]
     ends = origin + directions.reshape(-1, 3) @ rotation.T * config.max_range_m
-    bodies, fractions = _cast(physics, origin, ends)
+    bodies, fractions = _cast(physics, robot, origin, ends)
     noise = rng.normal(0.0, config.noise_std_m, size=bodies.shape)
     measured = np.clip(fractions * config.max_range_m + noise, config.min_range_m, config.max_range_m)
     shape = directions.shape[:2]
@@ -128,7 +138,9 @@ def lidar_scan(physics: Physics, robot: Robot, rng: np.random.Generator, sim_tim
     )
 
 
-def _cast(physics: Physics, origin: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _cast(
+    physics: Physics, robot: Robot, origin: np.ndarray, ends: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """The body ID (-1 for none) and hit fraction of each ray from ``origin`` to one of ``ends``.
 
     The nearest hit other than the robot's. The rays share their start, so one list of it is
@@ -137,20 +149,35 @@ def _cast(physics: Physics, origin: np.ndarray, ends: np.ndarray) -> tuple[np.nd
     bodies = np.empty(len(ends), dtype=np.int64)
     fractions = np.empty(len(ends))
     start = origin.tolist()
-    for first in range(0, len(ends), RAY_BATCH_SIZE):
-        last = min(first + RAY_BATCH_SIZE, len(ends))
-        results = physics.p.rayTestBatch(
-            [start] * (last - first),
-            ends[first:last].tolist(),
-            numThreads=0,  # let Bullet pick the threads; each ray's answer does not depend on them
-            collisionFilterMask=~physics.robot_collision_group,  # the rays pass through the robot
-            physicsClientId=physics.client,
-        )
-        # Transposed in one go: (body, link, fraction, position, normal) per ray to one tuple per field.
-        hit_bodies, _, hit_fractions, _, _ = zip(*results, strict=True)
-        bodies[first:last] = hit_bodies
-        fractions[first:last] = hit_fractions
+    with _robot_out_of_rays(physics, robot):
+        for first in range(0, len(ends), RAY_BATCH_SIZE):
+            last = min(first + RAY_BATCH_SIZE, len(ends))
+            results = physics.p.rayTestBatch(
+                [start] * (last - first),
+                ends[first:last].tolist(),
+                numThreads=0,  # let Bullet pick the threads; each ray's answer does not depend on them
+                collisionFilterMask=~physics.robot_collision_group,  # the rays pass through the robot
+                physicsClientId=physics.client,
+            )
+            # Transposed in one go: (body, link, fraction, position, normal) per ray to one tuple per field.
+            hit_bodies, _, hit_fractions, _, _ = zip(*results, strict=True)
+            bodies[first:last] = hit_bodies
+            fractions[first:last] = hit_fractions
     return bodies, fractions
+
+
+@contextlib.contextmanager
+def _robot_out_of_rays(physics: Physics, robot: Robot) -> Iterator[None]:
+    """Keep Bullet from testing rays against the robot's links while they are cast (module docstring)."""
+    p, c, group = physics.p, physics.client, physics.robot_collision_group
+    links = range(-1, p.getNumJoints(robot.body, physicsClientId=c))
+    for link in links:
+        p.setCollisionFilterGroupMask(robot.body, link, group, ~RAY_FILTER_GROUP, physicsClientId=c)
+    try:
+        yield
+    finally:
+        for link in links:
+            p.setCollisionFilterGroupMask(robot.body, link, group, -1, physicsClientId=c)
 
 
 # -- camera -----------------------------------------------------------------------------------

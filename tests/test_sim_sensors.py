@@ -119,6 +119,24 @@ def test_the_robot_is_never_hit_and_rays_pass_its_parts(world: DarkoWorld) -> No
     assert world.robot.body not in scan.bodies
 
 
+def test_scanning_leaves_the_robots_contacts_and_motion_as_they_were() -> None:
+    # A scan keeps rays off the robot by changing its collision mask for the time of the cast.
+    poses = {}
+    for scanning in (True, False):
+        with DarkoWorld(start=(9.5, 0.0, 0.0)) as world:
+            world.add_box("a crate", (11.0, 0.0, 0.3), (0.1, 0.3, 0.3))
+            motion = world.move_base((11.5, 0.0, 0.0))
+            trace = []
+            while not motion.done:
+                world.advance()
+                trace.append(world.base_pose())
+                if scanning:
+                    world.lidar_scan()
+            assert motion.state == "blocked" and "a crate" in motion.reason
+            poses[scanning] = trace
+    assert poses[True] == poses[False]
+
+
 def test_a_multi_channel_lidar_looks_past_the_base_at_the_floor() -> None:
     config = with_lidar(channels=16, beams=90)
     with DarkoWorld(config) as world:
