@@ -15,8 +15,9 @@ instead, since a real LiDAR is mounted where it does not see the robot's parts
 as obstacles (and a map with the robot in it would be wrong). The rays' mask
 leaves the robot out of the answers, but Bullet applies it only after testing a
 ray against each body whose own mask admits the rays' filter group: every ray
-starts inside the robot, so the robot's convex meshes made a scan twenty times
-dearer than the rest of the home. During a scan the robot's mask therefore
+starts inside the robot, whose meshes then cost a 720-beam scan on the empty floor
+0.6 ms of its 1.5 ms (and made rays through the arm twenty times dearer than the
+rest of the home). During a scan the robot's mask therefore
 leaves that group out (:func:`_robot_out_of_rays`), which changes no answer:
 nothing moves while the rays are cast, and the mask is restored after. A scan is
 taken at once when asked: ``rate_hz`` is for whoever schedules scans, and motion
