@@ -12,7 +12,14 @@ size and intrinsics of the real ones.
 The LiDAR is one batch of rays (``pybullet.rayTestBatch``) from the ``lidar_link``
 pose. Rays whose nearest hit is the robot itself take their nearest other hit
 instead, since a real LiDAR is mounted where it does not see the robot's parts
-as obstacles (and a map with the robot in it would be wrong). A scan is
+as obstacles (and a map with the robot in it would be wrong). The rays' mask
+leaves the robot out of the answers, but Bullet applies it only after testing a
+ray against each body whose own mask admits the rays' filter group: every ray
+starts inside the robot, whose meshes then cost a 720-beam scan on the empty floor
+0.6 ms of its 1.5 ms (and made rays through the arm twenty times dearer than the
+rest of the home). During a scan the robot's mask therefore
+leaves that group out (:func:`_robot_out_of_rays`), which changes no answer:
+nothing moves while the rays are cast, and the mask is restored after. A scan is
 taken at once when asked: ``rate_hz`` is for whoever schedules scans, and motion
 during a scan is not modelled.
 
@@ -35,7 +42,10 @@ and the back-projection in :func:`godhs_bt.sensing.point_cloud` agree to a fract
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import math
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -47,6 +57,8 @@ from .robot import Robot
 
 # pybullet refuses batches of more than 16384 rays and answers only 16383 of a full one.
 RAY_BATCH_SIZE = 8192
+# The collision-filter group of Bullet's ray queries (btBroadphaseProxy::DefaultFilter).
+RAY_FILTER_GROUP = 0x1
 # An OpenGL camera looks down its -z axis with +y up; the optical frame looks down +z with +y down.
 GL_FROM_OPTICAL = np.diag([1.0, -1.0, -1.0, 1.0])
 # Where each renderer samples pixel (0, 0) in OpenGL window coordinates counted from the top-left
@@ -58,12 +70,15 @@ TINY_RENDERER_SAMPLE_PX = (0.0, 1.0)
 # -- LiDAR ------------------------------------------------------------------------------------
 
 
+@functools.lru_cache(maxsize=8)
 def lidar_rays(config: LidarConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The LiDAR's beam azimuths, channel elevations and ray directions in its own frame.
 
     A full circle has ``beams`` azimuths evenly spaced from -pi (the last one short of +pi, which
     is the same direction); a narrower field of view spans it edge to edge. Channels span the
-    vertical field of view edge to edge; one channel is horizontal.
+    vertical field of view edge to edge; one channel is horizontal. Computed once per
+    configuration, since every scan casts the same rays: the arrays are read-only (each scan
+    hands out its azimuths and elevations).
 
     Returns:
         (azimuths_rad (beams,), elevations_rad (channels,), unit directions (channels, beams, 3)).
@@ -85,6 +100,8 @@ def lidar_rays(config: LidarConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]
         [np.cos(elevation) * np.cos(azimuth), np.cos(elevation) * np.sin(azimuth), np.sin(elevation)],
         axis=-1,
     )
+    for array in (azimuths, elevations, directions):
+        array.flags.writeable = False
     return azimuths, elevations, directions
 
 
@@ -105,9 +122,8 @@ def lidar_scan(physics: Physics, robot: Robot, rng: np.random.Generator, sim_tim
     azimuths, elevations, directions = lidar_rays(config)
     world_from_lidar = robot.link_pose(config.frame)
     rotation, origin = world_from_lidar[:3, :3], world_from_lidar[:3, 3]
-    starts = np.broadcast_to(origin, (directions.size // 3, 3))
     ends = origin + directions.reshape(-1, 3) @ rotation.T * config.max_range_m
-    bodies, fractions = _cast(physics, starts, ends)
+    bodies, fractions = _cast(physics, robot, origin, ends)
     noise = rng.normal(0.0, config.noise_std_m, size=bodies.shape)
     measured = np.clip(fractions * config.max_range_m + noise, config.min_range_m, config.max_range_m)
     shape = directions.shape[:2]
@@ -123,22 +139,46 @@ def lidar_scan(physics: Physics, robot: Robot, rng: np.random.Generator, sim_tim
     )
 
 
-def _cast(physics: Physics, starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The body ID (-1 for none) and hit fraction of each ray's nearest hit other than the robot."""
-    bodies = np.empty(len(starts), dtype=np.int64)
-    fractions = np.empty(len(starts))
-    for first in range(0, len(starts), RAY_BATCH_SIZE):
-        last = min(first + RAY_BATCH_SIZE, len(starts))
-        results = physics.p.rayTestBatch(
-            starts[first:last].tolist(),
-            ends[first:last].tolist(),
-            numThreads=0,  # let Bullet pick the threads; each ray's answer does not depend on them
-            collisionFilterMask=~physics.robot_collision_group,  # the rays pass through the robot
-            physicsClientId=physics.client,
-        )
-        bodies[first:last] = [r[0] for r in results]
-        fractions[first:last] = [r[2] for r in results]
+def _cast(
+    physics: Physics, robot: Robot, origin: np.ndarray, ends: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The body ID (-1 for none) and hit fraction of each ray from ``origin`` to one of ``ends``.
+
+    The nearest hit other than the robot's. The rays share their start, so one list of it is
+    handed over as every ray's start instead of converting a copy per ray.
+    """
+    bodies = np.empty(len(ends), dtype=np.int64)
+    fractions = np.empty(len(ends))
+    start = origin.tolist()
+    with _robot_out_of_rays(physics, robot):
+        for first in range(0, len(ends), RAY_BATCH_SIZE):
+            last = min(first + RAY_BATCH_SIZE, len(ends))
+            results = physics.p.rayTestBatch(
+                [start] * (last - first),
+                ends[first:last].tolist(),
+                numThreads=0,  # let Bullet pick the threads; each ray's answer does not depend on them
+                collisionFilterMask=~physics.robot_collision_group,  # the rays pass through the robot
+                physicsClientId=physics.client,
+            )
+            # Transposed in one go: (body, link, fraction, position, normal) per ray to one tuple per field.
+            hit_bodies, _, hit_fractions, _, _ = zip(*results, strict=True)
+            bodies[first:last] = hit_bodies
+            fractions[first:last] = hit_fractions
     return bodies, fractions
+
+
+@contextlib.contextmanager
+def _robot_out_of_rays(physics: Physics, robot: Robot) -> Iterator[None]:
+    """Keep Bullet from testing rays against the robot's links while they are cast (module docstring)."""
+    p, c, group = physics.p, physics.client, physics.robot_collision_group
+    links = range(-1, p.getNumJoints(robot.body, physicsClientId=c))
+    for link in links:
+        p.setCollisionFilterGroupMask(robot.body, link, group, ~RAY_FILTER_GROUP, physicsClientId=c)
+    try:
+        yield
+    finally:
+        for link in links:
+            p.setCollisionFilterGroupMask(robot.body, link, group, -1, physicsClientId=c)
 
 
 # -- camera -----------------------------------------------------------------------------------
