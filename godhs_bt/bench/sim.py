@@ -36,7 +36,7 @@ from typing import Any
 
 import numpy as np
 
-from godhs_bt.bench.report import markdown_table, write_results
+from godhs_bt.bench.report import Row, at_least, at_most, print_table, write_results
 from godhs_bt.capabilities import MotionState
 from godhs_bt.planning.kinematics import Kinematics
 from godhs_bt.robots.config import RobotConfig, load_robot_config
@@ -239,40 +239,60 @@ def table(results: dict[str, Any]) -> str:
                 f"| {f['physics_step_ms']:.4g} | {f['lidar_ms']:.4g} | {f['camera_ms_320x240']:.4g} "
                 f"| {f['drive_sim_s']:.4g} |"
             )
-    rtf_note = (
-        f"sim s / wall s, LiDAR every tick, a frame every {CAMERA_PERIOD_S:g} s (target >= "
-        f"{TARGET_REALTIME_FACTOR:g} in every world)"
-    )
-    camera_note = f"RGB + depth + segmentation, TinyRenderer (target <= {TARGET_CAMERA_MS:g})"
-    figures = markdown_table(
-        [
-            ("realtime_factor", results["realtime_factor"], f"the empty floor: {rtf_note}"),
+    return "\n".join(lines)
+
+
+def rows(results: dict[str, Any]) -> list[Row]:
+    """The world-independent figures and, for every world, the figures that have targets."""
+    rtf_note = f"sim s / wall s, LiDAR every tick, a frame every {CAMERA_PERIOD_S:g} s"
+    figures: list[Row] = [
+        (
+            "realtime_factor",
+            results["realtime_factor"],
+            f"the empty floor: {rtf_note}",
+            at_least(TARGET_REALTIME_FACTOR),
+        ),
+        (
+            "slowest_scene_ratio",
+            results["slowest_scene_ratio"],
+            "the empty floor's realtime_factor over the slowest world's",
+            at_most(TARGET_SCENE_SLOWDOWN),
+        ),
+        (
+            "camera_ms_320x240",
+            results["camera_ms_320x240"],
+            "the empty floor: RGB + depth + segmentation, TinyRenderer",
+            at_most(TARGET_CAMERA_MS),
+        ),
+        ("camera_ms_640x480", results["camera_ms_640x480"], "same at 640x480"),
+        ("lidar_ms", results["lidar_ms"], "the empty floor: one scan, batched ray casting"),
+        ("fk_error_mm_max", results["fk_error_mm_max"], "camera frame, pinocchio vs pybullet"),
+        ("fk_error_deg_max", results["fk_error_deg_max"], "camera frame, pinocchio vs pybullet"),
+    ]
+    for name, by_fidelity in results["worlds"].items():
+        figures.append(
             (
-                "realtime_factor_lidar_kinematic",
-                results["realtime_factor_lidar_kinematic"],
-                f"the empty floor, kinematic, without the frames (target >= "
-                f"{TARGET_KINEMATIC_REALTIME_FACTOR:g} in every world)",
-            ),
+                f"realtime_factor {name}",
+                by_fidelity["dynamic"]["realtime_factor"],
+                f"dynamic: {rtf_note}",
+                at_least(TARGET_REALTIME_FACTOR),
+            )
+        )
+        figures.append(
             (
-                "slowest_scene_ratio",
-                results["slowest_scene_ratio"],
-                f"the empty floor's realtime_factor over the slowest world's (target <= "
-                f"{TARGET_SCENE_SLOWDOWN:g})",
-            ),
-            ("camera_ms_320x240", results["camera_ms_320x240"], f"the empty floor: {camera_note}"),
-            ("camera_ms_640x480", results["camera_ms_640x480"], "same at 640x480"),
-            ("lidar_ms", results["lidar_ms"], "the empty floor: one scan, batched ray casting"),
-            ("fk_error_mm_max", results["fk_error_mm_max"], "camera frame, pinocchio vs pybullet"),
-            ("fk_error_deg_max", results["fk_error_deg_max"], "camera frame, pinocchio vs pybullet"),
-        ]
-    )
-    return "\n".join(lines) + "\n\n" + figures
+                f"realtime_factor_lidar {name} kinematic",
+                by_fidelity["kinematic"]["realtime_factor_lidar"],
+                "kinematic, LiDAR every tick, without the frames",
+                at_least(TARGET_KINEMATIC_REALTIME_FACTOR),
+            )
+        )
+    return figures
 
 
 def main(quick: bool, out_dir: Path, sizes: Sizes | None = None) -> int:
     """``godhs-bt bench sim``: measure, write ``out_dir/sim.json``, print the tables."""
     results = run(sizes or (QUICK if quick else FULL))
     path = write_results("sim", {"quick": quick, **results}, out_dir)
-    print(table(results))
-    print(f"\nwrote {path}")
+    print(table(results) + "\n")
+    print_table("sim", rows(results), path)
     return 0
