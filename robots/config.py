@@ -346,16 +346,25 @@ def package_dirs() -> list[str]:
     return [str(require("pybullet_data").getDataPath())]
 
 
-def pybullet_urdf(config: RobotConfig) -> Path:
+def pybullet_urdf(config: RobotConfig, collision_visuals: bool = False) -> Path:
     """A copy of the URDF with mesh paths made absolute, for pybullet (which only looks beside it).
 
     The copy lives in the temporary folder under a name derived from its content, so it is
     written once per URDF and install.
+
+    Args:
+        config: the robot parameters naming the URDF.
+        collision_visuals: draw the links with their collision meshes. TinyRenderer (the
+            headless renderer) transforms every triangle of every visual shape for each frame,
+            and the Panda's visual meshes (about 1 MB each) cost two thirds of a 320 x 240
+            frame; its collision hulls look coarser and cost a fraction. The links, their
+            poses, collisions and segmentation IDs are the same either way.
     """
     data_dir = package_dirs()[0]
-    text = config.urdf_path.read_text(encoding="utf-8").replace(
-        PACKAGE_PREFIX, str(Path(data_dir) / "franka_panda") + "/"
-    )
+    text = config.urdf_path.read_text(encoding="utf-8")
+    if collision_visuals:
+        text = text.replace(PACKAGE_PREFIX + "meshes/visual/", PACKAGE_PREFIX + "meshes/collision/")
+    text = text.replace(PACKAGE_PREFIX, str(Path(data_dir) / "franka_panda") + "/")
     digest = hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
     target = Path(tempfile.gettempdir()) / f"godhs_bt-{digest}" / Path(config.urdf).name
     if not target.exists():

@@ -45,5 +45,8 @@ lidar:
   rate_hz: 10.0
 
 sim:
-  physics_step_s: 0.004166666666666667   # 240 Hz, pybullet's default
+  # 120 Hz: motors drive the base and the arm (velocity and position control), not forces, and at
+  # 240 Hz (pybullet's default) a furnished home cost twice the wall time for motions the tests
+  # cannot tell apart.
+  physics_step_s: 0.008333333333333333
   tick_period_s: 0.1                     # 10 Hz behaviour-tree ticks

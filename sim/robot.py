@@ -37,7 +37,9 @@ class Robot:
         self.physics = physics
         self.config = config
         p, c = physics.p, physics.client
-        self.body = int(p.loadURDF(str(pybullet_urdf(config)), useFixedBase=True, physicsClientId=c))
+        # Headless frames are rendered by TinyRenderer, for which the detailed meshes are costly.
+        urdf = pybullet_urdf(config, collision_visuals=not physics.gui)
+        self.body = int(p.loadURDF(str(urdf), useFixedBase=True, physicsClientId=c))
         # The robot's own collision group, which it shares with nothing: contacts are unchanged, and
         # the LiDAR's rays leave it out with one mask instead of re-casting the rays that hit it.
         for link in range(-1, p.getNumJoints(self.body, physicsClientId=c)):

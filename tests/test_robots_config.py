@@ -28,7 +28,7 @@ def test_the_shipped_parameters_load() -> None:
     assert config.arm.joints == tuple(f"panda_joint{i}" for i in range(1, 8))
     assert config.camera.fov == "d435_depth" and config.camera.fov_deg == (87.0, 58.0)
     assert config.camera.fovs_deg["godhs"] == (60.0, 33.75)
-    assert config.sim.steps_per_tick == 24
+    assert config.sim.steps_per_tick == 12
     assert config.urdf_path.is_file()
 
 
