@@ -1,7 +1,7 @@
 """The kinematic fidelity of the DARKO world: the robot follows its paths and stops on contact.
 
 A search benchmark runs many episodes, and in the dynamic fidelity most of an episode's
-wall time is the physics engine integrating the robot: 24 steps per tick. Here nothing is
+wall time is the physics engine integrating the robot, a dozen steps per tick. Here nothing is
 integrated. Each part is the dynamic part with the same controller (the base's speed and
 acceleration profile, the arm's synchronised quintic trajectories, the carriers' joint
 speed and stall rule) and only the carrying-out of a tick's command replaced: the joint
