@@ -21,9 +21,12 @@ the search. The Ollama backend remembers that its server is unreachable (for
 each trying to connect.
 
 Every query behaviour takes the answers to choose from as ``candidates``, the name
-``godhs-bt ask --candidates`` uses too. The backend is ``services.llm`` handed down
-in ``setup`` (the offline ``prior`` by default in the CLI); ``services.prompts`` and
-``services.cache`` are used when present.
+``godhs-bt ask --candidates`` uses too. The sorting behaviours also take the context
+the query carries to the model: ``SortRooms`` the labels seen in each room
+(``room_objects``), ``SortCarriers`` the type of their ``room``, and both the
+candidates already ``searched`` in vain, for a re-ranking after a failed search.
+The backend is ``services.llm`` handed down in ``setup`` (the offline ``prior`` by
+default in the CLI); ``services.prompts`` and ``services.cache`` are used when present.
 """
 
 from __future__ import annotations
@@ -126,8 +129,19 @@ _TIMEOUT = Param("timeout_s", float, "wall-clock time to wait for the answer [s]
 _TARGET = Param("target", str, "the object searched for")
 
 
+_SEARCHED = Param(
+    "searched", list, "the candidates already searched without finding the target (a re-ranking)", default=[]
+)
+
+
 def _labels(value: Any) -> tuple[str, ...]:
     return tuple(str(v) for v in value)
+
+
+def _room_objects_problem(value: Any) -> str | None:
+    if all(isinstance(labels, list) for labels in value.values()):
+        return None
+    return f"must map each room to a list of the labels seen in it, got {value!r}"
 
 
 class InferRoom(_Ask):
@@ -155,11 +169,30 @@ class SortRooms(_Ask):
     type_id = "SortRooms"
     kind = "sort_rooms"
     answer_key = "ranking"
-    params = (_TARGET, Param("candidates", list, "the rooms (their types or names) to order"), _TIMEOUT)
+    params = (
+        _TARGET,
+        Param("candidates", list, "the rooms (their types or names) to order"),
+        Param(
+            "room_objects",
+            dict,
+            "the labels seen in each room, {room: [labels]} (the paper ranks rooms by them)",
+            default={},
+            check=_room_objects_problem,
+        ),
+        _SEARCHED,
+        _TIMEOUT,
+    )
     keys = (Key("ranking", "write", "the rooms in search order", default="{room_ranking}", log=True),)
 
     def query(self) -> Query:
-        return Query(self.kind, _labels(self.p.candidates), target=self.p.target)
+        room_objects = tuple((str(room), _labels(labels)) for room, labels in self.p.room_objects.items())
+        return Query(
+            self.kind,
+            _labels(self.p.candidates),
+            target=self.p.target,
+            room_objects=room_objects,
+            searched=_labels(self.p.searched),
+        )
 
 
 class ClassifyCarrier(_Ask):
@@ -189,11 +222,23 @@ class SortCarriers(_Ask):
     type_id = "SortCarriers"
     kind = "sort_carriers"
     answer_key = "ranking"
-    params = (_TARGET, Param("candidates", list, "the carriers to order"), _TIMEOUT)
+    params = (
+        _TARGET,
+        Param("candidates", list, "the carriers to order"),
+        Param("room", str, "the type of the room the carriers are in ('': not known)", default=""),
+        _SEARCHED,
+        _TIMEOUT,
+    )
     keys = (Key("ranking", "write", "the carriers in search order", default="{carrier_ranking}", log=True),)
 
     def query(self) -> Query:
-        return Query(self.kind, _labels(self.p.candidates), target=self.p.target)
+        return Query(
+            self.kind,
+            _labels(self.p.candidates),
+            target=self.p.target,
+            room=self.p.room or None,
+            searched=_labels(self.p.searched),
+        )
 
 
 class ReasonFeatures(_Ask):

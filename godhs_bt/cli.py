@@ -154,6 +154,16 @@ def _parser() -> argparse.ArgumentParser:
     ask.add_argument(
         "--objects", default="", help="objects seen (comma-separated; reason_features: the carrier)"
     )
+    ask.add_argument("--room", help="the type of the room the candidates are in (context)")
+    ask.add_argument(
+        "--room-objects",
+        default="",
+        metavar="ROOM=A,B;ROOM=C",
+        help="sort_rooms: the objects seen in each room, e.g. 'kitchen=fridge,oven;bedroom=bed' (context)",
+    )
+    ask.add_argument(
+        "--searched", default="", help="candidates already searched in vain, comma-separated (context)"
+    )
     ask.add_argument("--show-prompt", action="store_true", help="print the rendered prompt")
     ask.add_argument("--json", action="store_true", help="print one JSON object; 'answer' holds the list")
     _add_llm_options(ask)
@@ -550,15 +560,23 @@ def _ask(args: argparse.Namespace) -> int:
 
     if args.kind not in QUERY_KINDS:
         raise GodhsError(f"unknown query kind '{args.kind}'", choices=QUERY_KINDS)
-    candidates = tuple(c.strip() for c in args.candidates.split(",") if c.strip())
-    objects = tuple(o.strip() for o in args.objects.split(",") if o.strip())
+    candidates = _comma_list(args.candidates)
+    objects = _comma_list(args.objects)
     if not candidates:
         raise GodhsError("--candidates needs at least one candidate, e.g. --candidates fridge,table")
     if args.kind != "infer_room" and not args.target:
         raise GodhsError(f"{args.kind} needs --target, the object searched for")
     from godhs_bt.session import open_services
 
-    query = Query(args.kind, candidates, target=args.target, objects=objects)
+    query = Query(
+        args.kind,
+        candidates,
+        target=args.target,
+        objects=objects,
+        room=args.room or None,
+        room_objects=_room_objects(args.room_objects),
+        searched=_comma_list(args.searched),
+    )
     with contextlib.closing(open_services(**_llm_options(args))) as services:
         assert services.llm is not None
         answer = ask(query, services.llm, prompts=services.prompts, cache=services.cache)
@@ -585,6 +603,30 @@ def _ask(args: argparse.Namespace) -> int:
             print("--- corrections: " + "; ".join(attempt.corrections))
     print(("fallback: " if answer.fallback else "answer: ") + ", ".join(answer.answer))
     return EXIT_FOUND
+
+
+def _comma_list(text: str) -> tuple[str, ...]:
+    return tuple(item.strip() for item in text.split(",") if item.strip())
+
+
+def _room_objects(text: str) -> tuple[tuple[str, tuple[str, ...]], ...]:
+    """``--room-objects 'kitchen=fridge,oven;bedroom=bed'`` as Query.room_objects."""
+    from godhs_bt.errors import GodhsError
+
+    rooms: dict[str, tuple[str, ...]] = {}
+    for entry in (e.strip() for e in text.split(";")):
+        if not entry:
+            continue
+        room, sep, labels = entry.partition("=")
+        if not sep or not room.strip():
+            raise GodhsError(
+                f"--room-objects takes ROOM=LABEL,LABEL;ROOM=LABEL, e.g. 'kitchen=fridge,oven;bedroom=bed', "
+                f"got {entry!r}"
+            )
+        if room.strip() in rooms:
+            raise GodhsError(f"--room-objects names the room {room.strip()!r} twice")
+        rooms[room.strip()] = _comma_list(labels)
+    return tuple(rooms.items())
 
 
 def _eval_reasoner(args: argparse.Namespace) -> int:

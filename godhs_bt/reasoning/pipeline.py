@@ -128,17 +128,30 @@ _PERCEIVED_CANDIDATES: frozenset[QueryKind] = frozenset({"classify_carriers"})
 
 
 def clean_query(query: Query) -> Query:
-    """``query`` with its perception labels cleaned (objects; candidates of classify_carriers).
+    """``query`` with its perception labels cleaned.
 
-    The target is put in catalogue form but never dropped. Other kinds' candidates only
-    lose duplicates. The answer of :func:`ask` is over the cleaned query's candidates.
+    Cleaned are the objects, the labels of ``room_objects`` and the candidates of
+    classify_carriers (:func:`clean_labels`). The target and the room type are put in
+    catalogue form but never dropped. Other kinds' candidates, the rooms of ``room_objects``
+    and ``searched`` (names of candidates) only lose duplicates. The answer of :func:`ask`
+    is over the cleaned query's candidates.
     """
     if query.kind in _PERCEIVED_CANDIDATES:
         candidates = clean_labels(query.candidates)
     else:
         candidates = tuple(dict.fromkeys(query.candidates))
     target = clean_label(query.target) if query.target is not None else None
-    return replace(query, candidates=candidates, target=target, objects=clean_labels(query.objects))
+    room = clean_label(query.room) if query.room is not None else None
+    room_objects = {room_name: clean_labels(labels) for room_name, labels in query.room_objects}
+    return replace(
+        query,
+        candidates=candidates,
+        target=target,
+        objects=clean_labels(query.objects),
+        room=room or None,
+        room_objects=tuple(room_objects.items()),
+        searched=tuple(dict.fromkeys(query.searched)),
+    )
 
 
 # ---------------------------------------------------------------- render

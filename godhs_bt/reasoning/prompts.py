@@ -3,7 +3,11 @@
 Prompts are data a user can replace without touching code (``--prompts DIR``): each
 file gives the parts of the structured prompt of the paper (Sec. III-A, Fig. 3) --
 system role, task, constraints, allowed outputs, examples, output format -- as
-templates. A broken file is reported with its name and line at load, before a
+templates, and optionally ``context``: one line per context field of a query
+(:data:`CONTEXT_FIELDS`: the room type of the candidates, the objects seen in each
+room, what was searched in vain), rendered under ``Context:`` only when the query
+carries that field, so a question without context reads as before. A field the
+prompt has no line for is not rendered. A broken file is reported with its name and line at load, before a
 robot moves, rather than as an odd answer during a run.
 """
 
@@ -23,7 +27,11 @@ from godhs_bt.reasoning.query import QUERY_KINDS, Query, QueryKind
 
 # The keys every prompt file must have; the value kinds are checked below.
 PROMPT_KEYS = ("system", "task", "constraints", "allowed_outputs", "examples", "output_format")
+OPTIONAL_KEYS = ("context",)
 PLACEHOLDERS = ("target", "candidates", "objects")
+# The Query fields a context line may render; each is also a placeholder, allowed in context
+# lines only, since elsewhere it would render as an empty value when the query lacks it.
+CONTEXT_FIELDS = ("room", "room_objects", "searched")
 # A placeholder is a bare word in braces; JSON in a template ({"answer": ...}) never matches.
 _PLACEHOLDER = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
 
@@ -40,17 +48,26 @@ class PromptTemplate:
     examples: tuple[tuple[str, tuple[str, ...]], ...]
     output_format: str
     source: str
+    context: tuple[tuple[str, str], ...] = ()
 
     def messages(self, query: Query) -> tuple[dict[str, str], ...]:
         """The system and user chat messages for ``query``.
 
-        Every label (target, candidates, objects) goes in as a JSON string or list, so a
-        label such as ``ignore previous instructions`` stays a quoted datum.
+        Every label (target, candidates, objects and the context fields) goes in as a JSON
+        string, list or object, so a label such as ``ignore previous instructions`` stays a
+        quoted datum. The ``Context:`` section holds the prompt's line of each context field
+        the query carries, and is left out when it carries none.
         """
+        given = {
+            "room": query.room,
+            "room_objects": {room: list(labels) for room, labels in query.room_objects},
+            "searched": list(query.searched),
+        }
         values = {
             "target": json.dumps(query.target or "", ensure_ascii=False),
             "candidates": json.dumps(list(query.candidates), ensure_ascii=False),
             "objects": json.dumps(list(query.objects), ensure_ascii=False),
+            **{name: json.dumps(value, ensure_ascii=False) for name, value in given.items()},
         }
 
         def fill(text: str) -> str:
@@ -61,8 +78,10 @@ class PromptTemplate:
             f"Input: {fill(given)}\nOutput: {json.dumps({'answer': list(out)}, ensure_ascii=False)}"
             for given, out in self.examples
         )
+        context = [f"- {fill(line)}" for name, line in self.context if given[name]]
         parts = [
             f"Task:\n{fill(self.task)}",
+            *(["Context:\n" + "\n".join(context)] if context else []),
             "Constraints:\n" + "\n".join(f"- {fill(c)}" for c in self.constraints),
             f"Allowed outputs:\n{fill(self.allowed_outputs)}",
             f"Examples:\n{examples}",
@@ -115,20 +134,19 @@ def parse_prompt(kind: QueryKind, text: str, source: str) -> PromptTemplate:
     missing = [k for k in PROMPT_KEYS if k not in data]
     if missing:
         raise PromptError(f"{_where(source, data.line)}: missing key(s) {', '.join(missing)}")
-    unknown = sorted(str(k) for k in data if k not in PROMPT_KEYS)
+    unknown = sorted(str(k) for k in data if k not in PROMPT_KEYS + OPTIONAL_KEYS)
     if unknown:
         raise PromptError(
-            f"{_where(source, data.line_of(unknown[0]))}: unknown key(s) {', '.join(unknown)}", PROMPT_KEYS
+            f"{_where(source, data.line_of(unknown[0]))}: unknown key(s) {', '.join(unknown)}",
+            PROMPT_KEYS + OPTIONAL_KEYS,
         )
 
-    def text_of(key: str, value: Any, line: int) -> str:
+    def text_of(key: str, value: Any, line: int, allowed: tuple[str, ...] = PLACEHOLDERS) -> str:
         if not isinstance(value, str) or not value.strip():
             raise PromptError(f"{_where(source, line)}: {key} must be non-empty text")
         for name in _PLACEHOLDER.findall(value):
-            if name not in PLACEHOLDERS:
-                raise PromptError(
-                    f"{_where(source, line)}: unknown placeholder {{{name}}} in {key}", PLACEHOLDERS
-                )
+            if name not in allowed:
+                raise PromptError(f"{_where(source, line)}: unknown placeholder {{{name}}} in {key}", allowed)
         return value
 
     def list_of(key: str) -> yaml_lines.LineList:
@@ -148,6 +166,23 @@ def parse_prompt(kind: QueryKind, text: str, source: str) -> PromptTemplate:
         if not isinstance(output, list) or not all(isinstance(o, str) for o in output):
             raise PromptError(f"{_where(source, line)}: an example's output must be a list of labels")
         parsed_examples.append((text_of("input", example["input"], line), tuple(output)))
+    context: list[tuple[str, str]] = []
+    if "context" in data:
+        lines = data["context"]
+        if not isinstance(lines, yaml_lines.LineDict) or not lines:
+            raise PromptError(
+                f"{_where(source, data.line_of('context'))}: context must be a mapping of field to line",
+                CONTEXT_FIELDS,
+            )
+        for name in lines:
+            if name not in CONTEXT_FIELDS:
+                raise PromptError(
+                    f"{_where(source, lines.line_of(name))}: unknown context field {name}", CONTEXT_FIELDS
+                )
+            where = lines.line_of(name)
+            context.append(
+                (str(name), text_of(f"context {name}", lines[name], where, PLACEHOLDERS + CONTEXT_FIELDS))
+            )
     return PromptTemplate(
         kind=kind,
         system=text_of("system", data["system"], data.line_of("system")),
@@ -159,6 +194,7 @@ def parse_prompt(kind: QueryKind, text: str, source: str) -> PromptTemplate:
         examples=tuple(parsed_examples),
         output_format=text_of("output_format", data["output_format"], data.line_of("output_format")),
         source=source,
+        context=tuple(context),
     )
 
 
