@@ -8,6 +8,7 @@ import time
 
 import pytest
 
+from godhs_bt.errors import GodhsError
 from godhs_bt.reasoning.ollama import OllamaBackend
 from godhs_bt.reasoning.prior import PriorBackend
 from godhs_bt.reasoning.query import BackendError, Reply, Request
@@ -146,3 +147,46 @@ def test_the_prior_backend_answers_offline() -> None:
     )
     assert run_until_done(harness)[-1] == "success"
     assert harness.get("features")[0] == "inside"
+
+
+def test_sort_rooms_and_sort_carriers_pass_their_context_into_the_query() -> None:
+    llm = ScriptedLLM(['{"answer": ["kitchen", "bedroom"]}'])
+    params = {
+        "target": "orange",
+        "candidates": ["bedroom", "kitchen"],
+        "room_objects": {"kitchen": ["fridge", "Ovens"], "bedroom": ["bed"]},
+        "searched": ["hall"],
+    }
+    run_until_done(Harness.behaviour("SortRooms", params, llm=llm))
+    query = llm.requests[0].query
+    assert dict(query.room_objects) == {"kitchen": ("fridge", "oven"), "bedroom": ("bed",)}
+    assert query.searched == ("hall",) and query.room is None
+
+    llm = ScriptedLLM(['{"answer": ["table", "fridge"]}'])
+    params = {
+        "target": "orange",
+        "candidates": ["fridge", "table"],
+        "room": "kitchen",
+        "searched": ["fridge"],
+    }
+    run_until_done(Harness.behaviour("SortCarriers", params, llm=llm))
+    query = llm.requests[0].query
+    assert (query.room, query.searched, query.room_objects) == ("kitchen", ("fridge",), ())
+    assert 'a room of type "kitchen"' in llm.requests[0].messages[1]["content"]
+
+
+def test_without_context_the_query_carries_none() -> None:
+    llm = ScriptedLLM(['{"answer": ["table", "fridge"]}'])
+    run_until_done(
+        Harness.behaviour("SortCarriers", {"target": "orange", "candidates": ["fridge", "table"]}, llm=llm)
+    )
+    query = llm.requests[0].query
+    assert (query.room, query.searched) == (None, ())
+    assert "Context:" not in llm.requests[0].messages[1]["content"]
+
+
+def test_room_objects_must_map_rooms_to_lists() -> None:
+    with pytest.raises(GodhsError, match=r"room_objects.*must map each room to a list"):
+        Harness.behaviour(
+            "SortRooms", {"target": "orange", "candidates": ["a", "b"], "room_objects": {"a": "fridge"}}
+        )

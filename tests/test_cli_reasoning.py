@@ -160,3 +160,81 @@ def test_eval_reasoner_counts_fallbacks_and_exits_1_when_all_are(
     code, out, _ = run_cli(capsys, "eval-reasoner", *babbling, "--md")
     assert code == 1
     assert "| backend | pairs | fallbacks |" in out and "| ollama:babbling-1 | 3 | 3 |" in out
+
+
+def test_ask_takes_the_context_options(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from godhs_bt.testing import ScriptedLLM
+
+    llm = ScriptedLLM(['{"answer": ["bathroom", "kitchen"]}'])
+    monkeypatch.setattr(backends, "make_backend", lambda *args, **kwargs: llm)
+    code, out, _ = run_cli(
+        capsys, "ask", "sort_rooms", "--target", "toothbrush", "--candidates", "kitchen,bathroom",
+        "--room-objects", "kitchen=fridge,oven; bathroom=sink", "--searched", "hall", "--room", "flat",
+        "--llm", "ollama:scripted", "--no-cache", "--json",
+    )  # fmt: skip
+    assert code == 0
+    query = llm.requests[0].query
+    assert query.room_objects == (("kitchen", ("fridge", "oven")), ("bathroom", ("sink",)))
+    assert (query.searched, query.room) == (("hall",), "flat")
+    assert json.loads(out)["query"]["room_objects"] == [
+        ["kitchen", ["fridge", "oven"]],
+        ["bathroom", ["sink"]],
+    ]
+
+
+@pytest.mark.parametrize(
+    ("value", "words"),
+    [("kitchen:fridge", "takes ROOM=LABEL,LABEL;ROOM=LABEL"), ("a=x;a=y", "names the room 'a' twice")],
+)
+def test_ask_refuses_a_bad_room_objects(capsys: pytest.CaptureFixture[str], value: str, words: str) -> None:
+    code, _, err = run_cli(
+        capsys, "ask", "sort_rooms", "--target", "orange", "--candidates", "a,b", "--room-objects", value
+    )
+    assert code == 2 and words in err
+
+
+def test_eval_reasoner_scores_scenes_with_baselines(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = run_cli(
+        capsys,
+        "eval-reasoner",
+        "--scene",
+        "studio",
+        "--scene",
+        "flat",
+        "--baseline",
+        "given",
+        "--baseline",
+        "random",
+    )
+    assert code == 0 and err == ""
+    results = json.loads(out)
+    assert list(results) == ["prior", "baseline:given", "baseline:random"]
+    for result in results.values():
+        assert list(result["scenes"]) == ["studio", "flat"]
+        for figures in [*result["scenes"].values(), result["mean"]]:
+            assert set(figures["levels"]) == {"room", "carrier", "feature"}
+            for level in figures["levels"].values():
+                assert set(level) == {"top1", "mrr"} and 0 <= level["top1"] <= level["mrr"] <= 1
+            assert set(figures["search"]) == {"R_r", "R_c", "R_i", "OSR"}
+            assert all(0 < rate <= 100 for rate in figures["search"].values())
+    code, out, _ = run_cli(capsys, "eval-reasoner", "--scene", "studio", "--md")
+    assert code == 0 and out.startswith("| backend | scene |") and "| prior | mean |" in out
+
+
+@pytest.mark.parametrize(
+    ("argv", "words"),
+    [
+        ((), "either --annotations FILE (human placements) or --scene FILE|NAME"),
+        (("--scene", "flat", "--annotations", "x.json"), "not both"),
+        (("--scene", "flat", "--scene", "flat"), "the scene 'flat' is given twice"),
+        (("--scene", "nowhere"), "no scene file 'nowhere'"),
+        (("--scene", "flat", "--limit", "3"), "--limit goes with --annotations"),
+    ],
+)
+def test_eval_reasoner_scene_errors(
+    capsys: pytest.CaptureFixture[str], argv: tuple[str, ...], words: str
+) -> None:
+    code, _, err = run_cli(capsys, "eval-reasoner", *argv)
+    assert code == 2 and words in err
