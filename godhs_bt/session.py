@@ -63,13 +63,15 @@ class Session:
         world_settings: settings over those of the spec's world section (``{"gui": True}``),
             checked by the world type.
         blackboard: entries over the spec's initial blackboard (absolute or root keys).
-        llm: the language model: ``"prior"``, ``"ollama:MODEL"``, a backend object, or None.
-        llm_host: the Ollama server (default: OLLAMA_HOST, else localhost).
-        llm_timeout_s: per-call timeout of the Ollama backend [s].
+        llm: the language model: ``"prior"``, ``"ollama:MODEL"``, ``"openai:MODEL"``,
+            ``"faulty:RATE:INNER"``, a backend object, or None.
+        llm_host: the model server (default: OLLAMA_HOST or OPENAI_BASE_URL, else localhost
+            for Ollama and OpenAI's API for openai).
+        llm_timeout_s: per-call timeout of the model server [s].
         prompts: a folder of prompt files replacing the shipped ones, or loaded templates.
         cache: the reply cache: a file, an open cache, None for none, or DEFAULT_CACHE for the
             user cache folder when the model is not the prior.
-        seed: the random seed of the world.
+        seed: the random seed of the world, and of a ``faulty`` backend's draws.
         log: the JSON-lines episode log to write, None for none; an existing file is an error
             unless ``append_log``.
         append_log: append to an existing episode log instead of refusing it.
@@ -133,7 +135,7 @@ class Session:
                 )
             self.root = root
             self.services = open_services(
-                llm, llm_host, llm_timeout_s, prompts, cache, clock=self.world, extra=services
+                llm, llm_host, llm_timeout_s, prompts, cache, clock=self.world, extra=services, seed=seed
             )
             initial = dict(spec.blackboard) if spec is not None else {}
             initial.update({_absolute(k): v for k, v in (blackboard or {}).items()})
@@ -253,6 +255,7 @@ def open_services(
     cache: str | Path | ResponseCache | None = None,
     clock: Any = None,
     extra: Mapping[str, Any] | None = None,
+    seed: int = 0,
 ) -> Services:
     """The services of an episode (or of one query) from the options of :class:`Session`.
 
@@ -266,7 +269,7 @@ def open_services(
         if isinstance(llm, str):
             from godhs_bt.reasoning.backends import make_backend
 
-            services.llm = make_backend(llm, host=llm_host, timeout_s=llm_timeout_s)
+            services.llm = make_backend(llm, host=llm_host, timeout_s=llm_timeout_s, seed=seed)
         else:
             services.llm = llm
         if isinstance(prompts, (str, Path)):

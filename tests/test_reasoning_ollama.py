@@ -302,5 +302,7 @@ def test_parse_llm_spec(text: str, expected: tuple[str, str]) -> None:
 
 @pytest.mark.parametrize("text", ["ollama", "ollama:", "gpt4", "prior:x", ""])
 def test_parse_llm_spec_lists_valid_forms(text: str) -> None:
-    with pytest.raises(GodhsError, match=r"valid choices: ollama:MODEL .*, prior"):
+    with pytest.raises(
+        GodhsError, match=r"valid choices: faulty:RATE:INNER .*, ollama:MODEL .*, openai:MODEL .*, prior"
+    ):
         parse_llm_spec(text)

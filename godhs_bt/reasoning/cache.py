@@ -2,7 +2,8 @@
 
 With temperature 0 and a fixed seed the same prompt gets the same answer, so
 a reply can be reused; the key covers everything that shapes it (backend,
-model, messages, schema). The store is one sqlite file because benchmark
+model, messages, schema, and the backend's reply options: temperature, seed,
+output mode). The store is one sqlite file because benchmark
 workers run as separate processes against the same cache: WAL mode lets
 readers proceed while one writer commits, and the busy timeout makes a
 writer wait for the lock instead of failing.
@@ -25,21 +26,44 @@ BUSY_TIMEOUT_S = 30.0
 
 
 def cache_key(
-    backend: str, model: str, messages: Sequence[Mapping[str, str]], schema: Mapping[str, Any]
+    backend: str,
+    model: str,
+    messages: Sequence[Mapping[str, str]],
+    schema: Mapping[str, Any],
+    options: Mapping[str, Any] | None = None,
 ) -> str:
     """The sha256 of the canonical JSON of what determines a reply.
 
     Keys are sorted and separators fixed, so equal inputs give equal keys
     whatever the dict order or the process.
+
+    Args:
+        backend: the backend's name.
+        model: the model's name.
+        messages: the chat messages sent.
+        schema: the answer's JSON schema.
+        options: the backend's :func:`reply_options` (temperature, seed, output mode).
     """
     payload = {
         "backend": backend,
         "model": model,
         "messages": [dict(m) for m in messages],
         "schema": schema,
+        "options": dict(options or {}),
     }
     canonical = json.dumps(payload, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
     return hashlib.sha256(canonical.encode("utf-8")).hexdigest()
+
+
+def reply_options(backend: object) -> Mapping[str, Any]:
+    """The options under which ``backend`` answers that change a reply, for :func:`cache_key`.
+
+    A model backend names them in a ``reply_options`` attribute (temperature,
+    seed, the output mode it currently asks in); a backend without one, such as
+    the deterministic prior, has none.
+    """
+    options = getattr(backend, "reply_options", None)
+    return options if isinstance(options, Mapping) else {}
 
 
 class ResponseCache:

@@ -74,6 +74,11 @@ class OllamaBackend:
         # When the server was last found unreachable (time.monotonic) and the message then.
         self._unreachable: tuple[float, str] | None = None
 
+    @property
+    def reply_options(self) -> dict[str, Any]:
+        """What besides the messages and the schema shapes a reply (part of the cache key)."""
+        return {"temperature": self.temperature, "seed": self.seed, "format": "json_schema"}
+
     def complete(self, request: Request) -> Reply:
         """Ask the model; the reply's text is the message content unchanged (parsing is the caller's).
 

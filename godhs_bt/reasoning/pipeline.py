@@ -27,7 +27,8 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
-from godhs_bt.reasoning.cache import cache_key
+from godhs_bt.reasoning.cache import cache_key, reply_options
+from godhs_bt.reasoning.faulty import InjectedFault
 from godhs_bt.reasoning.prompts import PromptTemplate, load_prompts
 from godhs_bt.reasoning.query import (
     ANSWER_FORM,
@@ -406,6 +407,8 @@ class Attempt:
         prompt_tokens, completion_tokens: the backend's token counts.
         cached: the reply came from the cache.
         valid: this attempt gave the answer.
+        fault: the fault a fault-injecting backend made of this call
+            (``godhs_bt.reasoning.faulty``), or None.
     """
 
     messages: tuple[Mapping[str, str], ...]
@@ -417,6 +420,7 @@ class Attempt:
     completion_tokens: int = 0
     cached: bool = False
     valid: bool = False
+    fault: str | None = None
 
     @property
     def tokens(self) -> int:
@@ -479,7 +483,11 @@ def ask(
     for _ in range(1 + max(0, max_retries)):
         attempt = Attempt(messages)
         attempts.append(attempt)
-        key = cache_key(backend.name, backend.model, messages, schema) if cache is not None else ""
+        key = (
+            cache_key(backend.name, backend.model, messages, schema, reply_options(backend))
+            if cache is not None
+            else ""
+        )
         text = cache.get(key) if cache is not None else None
         if text is not None:
             attempt.cached = True
@@ -514,8 +522,10 @@ def _complete(backend: Backend, request: Request, attempt: Attempt) -> str | Non
     except BackendError as exc:
         attempt.latency_s = time.perf_counter() - started
         attempt.errors.append(f"backend error: {exc}")
+        attempt.fault = exc.fault if isinstance(exc, InjectedFault) else None
         return None
     attempt.latency_s = reply.latency_s or time.perf_counter() - started
+    attempt.fault = reply.fault
     attempt.prompt_tokens = reply.prompt_tokens
     attempt.completion_tokens = reply.completion_tokens
     return reply.text

@@ -72,13 +72,19 @@ class Request:
 
 @dataclass(frozen=True)
 class Reply:
-    """A backend's raw answer and its cost."""
+    """A backend's raw answer and its cost.
+
+    Attributes:
+        fault: the fault a fault-injecting backend put in place of the model's answer
+            (see ``godhs_bt.reasoning.faulty``); None for a reply the model gave.
+    """
 
     text: str
     model: str
     prompt_tokens: int = 0
     completion_tokens: int = 0
     latency_s: float = 0.0
+    fault: str | None = None
 
 
 class BackendError(GodhsError):
