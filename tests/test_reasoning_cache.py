@@ -7,7 +7,14 @@ import sqlite3
 from pathlib import Path
 from typing import Any
 
-from godhs_bt.reasoning.cache import ResponseCache, cache_key
+from godhs_bt.reasoning.cache import ResponseCache, cache_key, reply_options
+from godhs_bt.reasoning.faulty import FaultyBackend
+from godhs_bt.reasoning.ollama import OllamaBackend
+from godhs_bt.reasoning.openai_backend import OpenAIBackend
+from godhs_bt.reasoning.pipeline import ask
+from godhs_bt.reasoning.prior import PriorBackend
+from godhs_bt.reasoning.query import Query
+from godhs_bt.testing import ScriptedLLM
 
 MESSAGES = (
     {"role": "system", "content": "Answer in JSON."},
@@ -37,6 +44,55 @@ def test_key_is_canonical_and_covers_every_input() -> None:
     assert cache_key("ollama", "llama3:8b", MESSAGES, SCHEMA) != key
     assert cache_key("prior", "qwen2.5:7b", MESSAGES, SCHEMA) != key
     assert cache_key("ollama", "qwen2.5:7b", MESSAGES[:1], SCHEMA) != key
+
+
+def test_key_covers_the_reply_options() -> None:
+    key = cache_key("ollama", "qwen2.5:7b", MESSAGES, SCHEMA, {"temperature": 0.0, "seed": 0})
+    assert key == cache_key("ollama", "qwen2.5:7b", MESSAGES, SCHEMA, {"seed": 0, "temperature": 0.0})
+    assert key != cache_key("ollama", "qwen2.5:7b", MESSAGES, SCHEMA, {"temperature": 0.7, "seed": 0})
+    assert key != cache_key("ollama", "qwen2.5:7b", MESSAGES, SCHEMA, {"temperature": 0.0, "seed": 1})
+    assert key != cache_key("ollama", "qwen2.5:7b", MESSAGES, SCHEMA)
+    schema_mode = {"temperature": 0.0, "seed": 0, "response_format": "json_schema"}
+    json_mode = {**schema_mode, "response_format": "json_object"}
+    assert cache_key("openai", "m", MESSAGES, SCHEMA, schema_mode) != cache_key(
+        "openai", "m", MESSAGES, SCHEMA, json_mode
+    )
+
+
+def test_reply_options_of_each_backend() -> None:
+    assert reply_options(OllamaBackend("m", temperature=0.2, seed=5)) == {
+        "temperature": 0.2,
+        "seed": 5,
+        "format": "json_schema",
+    }
+    openai = OpenAIBackend("m", base_url="http://127.0.0.1:1/v1", seed=5)
+    assert reply_options(openai) == {"temperature": 0.0, "seed": 5, "response_format": "json_schema"}
+    openai.response_format = "json_object"
+    assert reply_options(openai)["response_format"] == "json_object"
+    assert reply_options(FaultyBackend(openai, 0.5)) == reply_options(openai)
+    # The prior is deterministic: nothing but the prompt shapes its answer.
+    assert reply_options(PriorBackend()) == {}
+
+
+class Tuned(ScriptedLLM):
+    """A scripted model that answers under given reply options."""
+
+    def __init__(self, replies: list[str], **options: Any) -> None:
+        super().__init__(replies)
+        self.reply_options = options
+
+
+def test_two_option_sets_give_two_entries(tmp_path: Path) -> None:
+    query = Query("sort_rooms", ("kitchen", "bedroom"), target="mug")
+    answer = '{"answer": ["kitchen", "bedroom"]}'
+    with ResponseCache(tmp_path / "cache.sqlite") as cache:
+        ask(query, Tuned([answer], temperature=0.0, seed=0), cache=cache)
+        ask(query, Tuned([answer], temperature=0.0, seed=1), cache=cache)
+        # The first option set again: its reply comes from the cache, the model is not asked.
+        again = Tuned([], temperature=0.0, seed=0)
+        assert ask(query, again, cache=cache).attempts[0].cached and again.requests == []
+    with sqlite3.connect(tmp_path / "cache.sqlite") as conn:
+        assert conn.execute("SELECT COUNT(*) FROM replies").fetchone()[0] == 2
 
 
 def test_persists_across_instances(tmp_path: Path) -> None:
