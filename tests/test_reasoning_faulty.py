@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import collections
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -26,14 +27,20 @@ QUERIES = (
     Query("sort_carriers", ("table", "fridge", "sink"), target="orange", room="kitchen"),
     Query("reason_features", ("top", "bottom", "sides", "inside"), target="orange", objects=("fridge",)),
 )
+TARGETS = ("orange", "mug", "book", "phone", "towel", "remote", "apple", "pillow", "soap", "keys")
+
+
+def many_queries() -> list[Query]:
+    """Each of the five kinds asked for each of TARGETS: 50 different requests."""
+    return [replace(q, target=t, objects=(*q.objects, t)) for t in TARGETS for q in QUERIES]
 
 
 def test_at_rate_one_every_answer_is_the_logged_fallback_and_every_call_is_marked() -> None:
     faulty = FaultyBackend(PriorBackend(), 1.0, seed=11)
     hits: collections.Counter[str] = collections.Counter()
 
-    for _ in range(20):
-        for query in QUERIES:
+    for _ in range(2):  # asked again, the same requests meet the same faults
+        for query in many_queries():
             answer = ask(query, faulty, max_retries=2)
 
             assert answer.fallback and answer.answer == list(answer.query.candidates)
@@ -48,25 +55,24 @@ def test_at_rate_one_every_answer_is_the_logged_fallback_and_every_call_is_marke
                     assert attempt.reply is not None and attempt.errors
 
     assert set(hits) == set(FAULTS)  # 300 calls: every kind of fault came up
-    assert min(hits.values()) > 30
+    assert min(hits.values()) > 20 and all(count % 2 == 0 for count in hits.values())
 
 
 def test_at_a_partial_rate_answers_stay_valid_and_only_faulted_calls_are_marked() -> None:
     faulty = FaultyBackend(PriorBackend(), 0.5, seed=3)
     marked = clean = 0
 
-    for _ in range(20):
-        for query in QUERIES:
-            answer = ask(query, faulty, max_retries=2)
+    for query in many_queries():
+        answer = ask(query, faulty, max_retries=2)
 
-            candidates = set(answer.query.candidates)
-            assert set(answer.answer) <= candidates and len(set(answer.answer)) == len(answer.answer)
-            if ANSWER_FORM[query.kind] == "rank":
-                assert sorted(answer.answer) == sorted(candidates)
-            for attempt in answer.attempts:
-                marked += attempt.fault is not None
-                clean += attempt.fault is None
-                assert attempt.valid == (attempt is answer.attempts[-1] and not answer.fallback)
+        candidates = set(answer.query.candidates)
+        assert set(answer.answer) <= candidates and len(set(answer.answer)) == len(answer.answer)
+        if ANSWER_FORM[query.kind] == "rank":
+            assert sorted(answer.answer) == sorted(candidates)
+        for attempt in answer.attempts:
+            marked += attempt.fault is not None
+            clean += attempt.fault is None
+            assert attempt.valid == (attempt is answer.attempts[-1] and not answer.fallback)
 
     assert marked > 20 and clean > 20
 
@@ -82,31 +88,35 @@ def test_rate_zero_passes_every_call_through() -> None:
     assert all(r.text == '{"answer": ["kitchen", "bedroom"]}' and r.fault is None for r in replies)
 
 
-def draws(seed: int, calls: int = 40) -> list[str | None]:
-    """Which fault each of ``calls`` calls got, at rate 0.5."""
+def draws(seed: int) -> list[str | None]:
+    """Which fault each of the many queries' first request got, at rate 0.5."""
     faulty = FaultyBackend(PriorBackend(), 0.5, seed=seed)
-    request = Request(QUERIES[1], ({"role": "user", "content": "?"},), {})
     out: list[str | None] = []
-    for _ in range(calls):
+    for query in many_queries():
         try:
-            out.append(faulty.complete(request).fault)
+            out.append(faulty.complete(Request(query, ({"role": "user", "content": str(query)},), {})).fault)
         except InjectedFault as exc:
             out.append(exc.fault)
     return out
 
 
-def test_the_faults_are_drawn_from_the_seed() -> None:
+def test_the_faults_are_drawn_from_the_seed_and_the_request_not_the_call_order() -> None:
     assert draws(5) == draws(5)
     assert draws(5) != draws(6)
+    faulty = FaultyBackend(PriorBackend(), 0.5, seed=5)
+    requests = [Request(q, ({"role": "user", "content": str(q)},), {}) for q in many_queries()]
+    assert [faulty.draw(r) for r in reversed(requests)] == list(reversed(draws(5)))
 
 
 def test_the_faulted_replies_are_malformed_hallucinated_and_empty() -> None:
     faulty = FaultyBackend(PriorBackend(), 1.0)
     request = Request(QUERIES[1], ({"role": "user", "content": "?"},), {})
     texts: dict[str, str] = {}
-    while len(texts) < 3:
+    for number in range(100):
+        if len(texts) == 3:
+            break
         try:
-            reply = faulty.complete(request)
+            reply = faulty.complete(replace(request, messages=({"role": "user", "content": str(number)},)))
         except InjectedFault:
             continue
         assert reply.fault is not None

@@ -14,8 +14,12 @@ backend and is, with equal chance, one of :data:`FAULTS`:
 - ``empty``: an empty reply.
 
 None of them can pass validation or correction, so a faulted reply is never
-cached. The draws come from one seeded generator, so the same seed and the same
-sequence of calls give the same faults; which fault hit a call is in
+cached. Whether and how a call faults is drawn from the seed and the request
+(its messages and schema), not from the order of calls: the same request under
+the same seed always gets the same draw, so a rerun meets the same faults even
+when queries run on other threads or the cache answers some of them (a retry
+carries feedback, so it is a new request with a draw of its own). Which fault
+hit a call is in
 :attr:`Reply.fault <godhs_bt.reasoning.query.Reply.fault>` or
 :attr:`InjectedFault.fault`, and from there in the pipeline's attempt record and
 the episode log's ``llm`` events.
@@ -23,9 +27,9 @@ the episode log's ``llm`` events.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import random
-import threading
 from typing import Any, Literal
 
 from godhs_bt.errors import GodhsError
@@ -57,7 +61,7 @@ class FaultyBackend:
     Args:
         inner: the backend that answers the calls that do not fault.
         rate: the probability that a call faults, in [0, 1].
-        seed: the seed of the generator that draws which calls fault and how.
+        seed: the seed of the draws of which calls fault and how.
 
     Raises:
         GodhsError: ``rate`` is outside [0, 1].
@@ -73,14 +77,21 @@ class FaultyBackend:
         self.seed = seed
         inner_spec = f"{inner.name}:{inner.model}" if inner.model else inner.name
         self.model = f"{rate:g}:{inner_spec}"
-        self._random = random.Random(seed)
-        # Queries may run on worker threads; one lock keeps the draws in call order.
-        self._lock = threading.Lock()
 
     @property
     def reply_options(self) -> dict[str, Any]:
         """The inner backend's reply options: a reply that reaches the cache is the inner's."""
         return dict(reply_options(self.inner))
+
+    def draw(self, request: Request) -> Fault | None:
+        """The fault ``request`` gets under this backend's seed, or None for none."""
+        canonical = json.dumps(
+            {"seed": self.seed, "messages": [dict(m) for m in request.messages], "schema": request.schema},
+            sort_keys=True,
+            separators=(",", ":"),
+        )
+        draws = random.Random(hashlib.sha256(canonical.encode("utf-8")).digest())
+        return draws.choice(FAULTS) if draws.random() < self.rate else None
 
     def complete(self, request: Request) -> Reply:
         """The inner backend's reply, or, with probability ``rate``, a fault.
@@ -89,8 +100,7 @@ class FaultyBackend:
             InjectedFault: the call drew ``timeout`` or ``server_error``.
             BackendError: the inner backend's own failures, unchanged.
         """
-        with self._lock:
-            fault = self._random.choice(FAULTS) if self._random.random() < self.rate else None
+        fault = self.draw(request)
         if fault is None:
             return self.inner.complete(request)
         where = f"{self.inner.name} (model {self.inner.model!r})"
