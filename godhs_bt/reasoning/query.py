@@ -75,6 +75,10 @@ class Reply:
     """A backend's raw answer and its cost.
 
     Attributes:
+        text: the reply as the model wrote it (JSON, if all went well).
+        model: the model that answered, as the server names it.
+        prompt_tokens, completion_tokens: the server's token counts (0 when it gives none).
+        latency_s: how long the caller waited, retries included.
         fault: the fault a fault-injecting backend put in place of the model's answer
             (see ``godhs_bt.reasoning.faulty``); None for a reply the model gave.
     """
