@@ -542,10 +542,15 @@ def _scene(args: argparse.Namespace) -> int:
 
 def _add_llm_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "--llm", default="prior", metavar="BACKEND", help="prior (offline, the default) or ollama:MODEL"
+        "--llm",
+        default="prior",
+        metavar="BACKEND",
+        help="prior (offline, the default), ollama:MODEL, openai:MODEL or faulty:RATE:BACKEND",
     )
     parser.add_argument(
-        "--llm-host", metavar="URL", help="the Ollama server (default: OLLAMA_HOST or localhost)"
+        "--llm-host",
+        metavar="URL",
+        help="the model server (default: OLLAMA_HOST or localhost for ollama, OPENAI_BASE_URL for openai)",
     )
     parser.add_argument("--llm-timeout-s", type=float, default=60.0, metavar="S", help="per call (60)")
     parser.add_argument(

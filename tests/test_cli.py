@@ -234,10 +234,11 @@ def test_ctrl_c_stops_the_run_cleanly_logs_the_end_and_exits_130(tmp_path: Path)
         stderr=subprocess.PIPE,
         text=True,
     )
-    # Interrupted once the run is under way (its first events are in the log).
-    for _ in range(200):
-        if log.exists() and "episode_start" in log.read_text():
-            break
+    # Interrupted once the run is under way (its first events are in the log); a busy machine
+    # may take a while to start the interpreter.
+    deadline = time.monotonic() + 120
+    while not (log.exists() and "episode_start" in log.read_text()):
+        assert time.monotonic() < deadline and process.poll() is None, "the run did not start"
         time.sleep(0.05)
     process.send_signal(signal.SIGINT)
     out, err = process.communicate(timeout=30)
