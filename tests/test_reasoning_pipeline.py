@@ -9,19 +9,17 @@ from typing import Any
 import pytest
 
 from godhs_bt.reasoning.cache import cache_key
+from godhs_bt.reasoning.labels import clean_label, clean_labels, singular
 from godhs_bt.reasoning.pipeline import (
     CorrectionError,
     ReplyError,
     ask,
-    clean_label,
-    clean_labels,
     clean_query,
     correct,
     fallback,
     feedback_messages,
     parse_reply,
     render,
-    singular,
     validate,
 )
 from godhs_bt.reasoning.prompts import load_prompts

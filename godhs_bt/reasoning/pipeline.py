@@ -10,8 +10,8 @@ exception is a model that cannot be reached at all
 (:class:`~godhs_bt.reasoning.query.ModelUnreachable`): asking again cannot help, and a
 silent fallback would hide from the caller that no model took part, so it is raised.
 
-Stages: :func:`clean_labels` (perception labels into catalogue form) -> :func:`render`
-(system and user messages) -> ``Backend.complete`` -> :func:`parse_reply` (JSON out of
+Stages: :func:`~godhs_bt.reasoning.labels.clean_labels` (perception labels into surface form)
+-> :func:`render` (system and user messages) -> ``Backend.complete`` -> :func:`parse_reply` (JSON out of
 the text) -> :func:`validate` (jsonschema against :func:`~godhs_bt.reasoning.schema.answer_schema`)
 -> :func:`correct` (near-miss labels mapped onto candidates) -> :func:`fallback`.
 """
@@ -23,11 +23,12 @@ import json
 import logging
 import re
 import time
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
 from godhs_bt.reasoning.cache import cache_key
+from godhs_bt.reasoning.labels import clean_label, clean_labels
 from godhs_bt.reasoning.prompts import PromptTemplate, load_prompts
 from godhs_bt.reasoning.query import (
     ANSWER_FORM,
@@ -44,82 +45,6 @@ from godhs_bt.reasoning.schema import answer_schema
 log = logging.getLogger(__name__)
 
 # ---------------------------------------------------------------- clean
-
-# Labels a detector reports that are part of the building, not objects one searches on or for.
-NON_OBJECTS = frozenset({"wall", "floor", "ceiling", "door", "window", "doorway", "background", "unknown"})
-
-# Words whose final "s" is not a plural ending, or whose plural and singular look alike.
-# "glasses" stays: a detector's "glasses" are as often eyeglasses (a target) as drinking glasses.
-INVARIANT_WORDS = frozenset(
-    {"glasses", "scissors", "pants", "trousers", "jeans", "shorts", "clothes", "headphones", "tongs"}
-    | {"pliers", "lens", "canvas", "news", "series", "species", "chess", "dominoes", "sunglasses"}
-)
-IRREGULAR_PLURALS: Mapping[str, str] = {
-    "shelves": "shelf",
-    "knives": "knife",
-    "leaves": "leaf",
-    "loaves": "loaf",
-    "halves": "half",
-    "mice": "mouse",
-    "people": "person",
-    "children": "child",
-    "feet": "foot",
-    "teeth": "tooth",
-    "potatoes": "potato",
-    "tomatoes": "tomato",
-    "dishes": "dish",
-}
-_SEPARATORS = re.compile(r"[\s\-_]+")
-_NOT_LABEL = re.compile(r"[^\w]")
-
-
-def singular(word: str) -> str:
-    """One lower-case English word in the singular, by simple rules.
-
-    Rules, in order: :data:`INVARIANT_WORDS` and :data:`IRREGULAR_PLURALS`; words ending
-    in ``ss``, ``us``, ``is`` or of at most three letters are kept (glass, cactus,
-    tennis, gas); ``-ies`` -> ``-y`` (berries -> berry, but pies -> pie); ``-xes``,
-    ``-ches``, ``-shes``, ``-sses`` lose ``es`` (boxes -> box, benches -> bench);
-    any other final ``s`` is dropped (cups -> cup, sofas -> sofa, stoves -> stove).
-    """
-    if word in INVARIANT_WORDS:
-        return word
-    if word in IRREGULAR_PLURALS:
-        return IRREGULAR_PLURALS[word]
-    if len(word) <= 3 or not word.endswith("s") or word.endswith(("ss", "us", "is")):
-        return word
-    if word.endswith("ies"):
-        return word[:-3] + "y" if len(word) > 4 else word[:-1]
-    if word.endswith(("xes", "ches", "shes", "sses")):
-        return word[:-2]
-    return word[:-1]
-
-
-def clean_label(label: str) -> str:
-    """A label in catalogue form: lower case, words joined by one ``_``, the last word singular.
-
-    ``" Coffee-Tables "`` -> ``"coffee_table"``. Characters other than letters, digits
-    and ``_`` are dropped, so a label cannot carry quotes or markup into a prompt.
-    """
-    words = [_NOT_LABEL.sub("", w) for w in _SEPARATORS.split(label.strip().lower())]
-    words = [w for w in words if w]
-    if words:
-        words[-1] = singular(words[-1])
-    return "_".join(words)
-
-
-def clean_labels(labels: Iterable[str]) -> tuple[str, ...]:
-    """Labels in catalogue form (:func:`clean_label`), duplicates and :data:`NON_OBJECTS` dropped.
-
-    The first occurrence keeps its place, so a detector's order survives.
-    """
-    seen: dict[str, None] = {}
-    for label in labels:
-        cleaned = clean_label(label)
-        if cleaned and cleaned not in NON_OBJECTS:
-            seen.setdefault(cleaned, None)
-    return tuple(seen)
-
 
 # Kinds whose candidates are perception labels (the observed objects) and so are cleaned too;
 # the others' candidates are the caller's closed set (room types and names, features) and
