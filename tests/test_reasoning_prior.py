@@ -10,7 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from godhs_bt.reasoning.prior import PriorBackend
+from godhs_bt.reasoning.derivation import derive
+from godhs_bt.reasoning.prior import Knowledge, PriorBackend, shipped
 from godhs_bt.reasoning.query import ANSWER_FORM, Query, Request
 from godhs_bt.sim.catalogue import FEATURES, ITEMS, MODELS, ROOM_TYPES
 
@@ -42,13 +43,83 @@ def test_reason_features() -> None:
 
 
 def test_known_categories() -> None:
-    carriers = json.loads((DATA / "carriers.json").read_text())["likelihoods"]
-    rooms = json.loads((DATA / "rooms.json").read_text())["likelihoods"]
+    knowledge = shipped()
+    carriers, rooms = knowledge.carriers["likelihoods"], knowledge.rooms["likelihoods"]
     for item in ITEMS:
-        assert carriers[item] and rooms[item], item
+        name = knowledge.resolve(item, "object")
+        assert name and carriers[name] and rooms[name], item
+    for model in MODELS:
+        assert knowledge.resolve(model, "carrier"), model
     if SHARED.is_dir():
         for obj in json.loads((SHARED / "housekeep" / "placements.json").read_text())["objects"]:
-            assert carriers[obj] and rooms[obj], obj
+            name = knowledge.resolve(obj, "object")
+            assert name and carriers[name] and rooms[name], obj
+
+
+def test_every_room_type_has_a_likelihood() -> None:
+    rooms = shipped().rooms
+    assert tuple(rooms["room_types"]) == ROOM_TYPES
+    for label, row in rooms["likelihoods"].items():
+        assert set(row) <= set(ROOM_TYPES) and abs(sum(row.values()) - 1.0) < 1e-2, label
+
+
+@pytest.mark.parametrize(
+    ("target", "room"),
+    [("orange", "kitchen"), ("apple", "kitchen"), ("knife", "kitchen"), ("towel", "bathroom"),
+     ("toilet_paper", "bathroom"), ("plate", "kitchen"), ("remote_control", "living_room")],
+)  # fmt: skip
+def test_sort_rooms_puts_the_typical_room_first(target: str, room: str) -> None:
+    assert ask(Query("sort_rooms", ROOM_TYPES, target=target))[0] == room
+
+
+def test_orange_kitchen_above_dining_room() -> None:
+    assert ask(Query("sort_rooms", ("dining_room", "kitchen"), target="orange")) == ["kitchen", "dining_room"]
+
+
+def test_carriers_by_their_scene_ids() -> None:
+    candidates = ("pantry_shelf", "counter_stove", "sofa_1", "zorblax_9")
+    answer = ask(Query("sort_carriers", candidates, target="orange"))
+    assert answer[-1] == "zorblax_9" and answer.index("counter_stove") < answer.index("sofa_1")
+
+
+def test_carriers_in_the_room_context() -> None:
+    candidates = ("bottom_cabinet", "top_cabinet", "counter", "fridge", "sink")
+    in_kitchen = ask(Query("sort_carriers", candidates, target="orange", room="kitchen"))
+    assert in_kitchen[0] in ("fridge", "counter")
+    in_bathroom = ask(Query("sort_carriers", ("bathtub", "counter", "toilet", "sink"), target="toothpaste",
+                            room="bathroom"))  # fmt: skip
+    assert in_bathroom[0] in ("counter", "sink")
+
+
+def test_searched_candidates_rank_last() -> None:
+    candidates = ("fridge", "table", "sofa")
+    first = ask(Query("sort_carriers", candidates, target="orange"))[0]
+    again = ask(Query("sort_carriers", candidates, target="orange", searched=(first,)))
+    assert again[-1] == first
+    rooms = ask(
+        Query("sort_rooms", ("kitchen_1", "kitchen_2", "bedroom"), target="milk", searched=("kitchen_1",))
+    )
+    assert rooms[-1] == "kitchen_1" and rooms[0] == "kitchen_2"
+    features = ask(
+        Query("reason_features", FEATURES, target="milk", objects=("fridge",), searched=("inside",))
+    )
+    assert "inside" not in features
+
+
+def test_unknown_labels_rank_after_known_plausible_ones() -> None:
+    answer = ask(Query("sort_carriers", ("zorblax", "fridge", "counter", "toilet"), target="orange"))
+    assert answer.index("zorblax") > max(answer.index("fridge"), answer.index("counter"))
+    labels, unknown = shipped().labels(Query("sort_carriers", ("Fridges", "zorblax"), target="Oranges"))
+    assert labels == {"Fridges": "fridge", "Oranges": "orange"} and unknown == ("zorblax",)
+
+
+def test_tables_from_part_of_the_annotators_answer_too() -> None:
+    if not SHARED.is_dir():
+        pytest.skip("../shared/data is absent")
+    placements = json.loads((SHARED / "housekeep" / "placements.json").read_text())
+    backend = PriorBackend(Knowledge(derive(placements, annotators=(0, 1))))
+    query = Query("sort_carriers", ("fridge", "toilet", "bed"), target="orange", room="kitchen")
+    assert backend.answer(query)[0] == "fridge"
 
 
 def test_unknown_categories_get_generic_order() -> None:
@@ -97,5 +168,7 @@ def test_every_kind_every_item_deterministic_and_fast() -> None:
 def test_derive_script_reproduces_shipped_files(tmp_path: Path) -> None:
     script = REPO / "scripts" / "derive_prior.py"
     subprocess.run([sys.executable, str(script), "--data", str(SHARED), "--out", str(tmp_path)], check=True)
-    for shipped in DATA.iterdir():
-        assert (tmp_path / shipped.name).read_bytes() == shipped.read_bytes(), shipped.name
+    written = sorted(p.name for p in tmp_path.iterdir())
+    assert written == sorted(p.name for p in DATA.iterdir())
+    for name in written:
+        assert (tmp_path / name).read_bytes() == (DATA / name).read_bytes(), name

@@ -29,6 +29,7 @@ from typing import Any, Protocol
 
 from godhs_bt.reasoning.cache import cache_key
 from godhs_bt.reasoning.labels import clean_label, clean_labels
+from godhs_bt.reasoning.prior import PriorBackend, shipped
 from godhs_bt.reasoning.prompts import PromptTemplate, load_prompts
 from godhs_bt.reasoning.query import (
     ANSWER_FORM,
@@ -53,17 +54,21 @@ _PERCEIVED_CANDIDATES: frozenset[QueryKind] = frozenset({"classify_carriers"})
 
 
 def clean_query(query: Query) -> Query:
-    """``query`` with its perception labels cleaned (objects; candidates of classify_carriers).
+    """``query`` with its perception labels cleaned (objects; candidates and searched of classify_carriers).
 
     The target is put in catalogue form but never dropped. Other kinds' candidates only
     lose duplicates. The answer of :func:`ask` is over the cleaned query's candidates.
     """
     if query.kind in _PERCEIVED_CANDIDATES:
         candidates = clean_labels(query.candidates)
+        searched = clean_labels(query.searched)
     else:
         candidates = tuple(dict.fromkeys(query.candidates))
+        searched = tuple(dict.fromkeys(query.searched))
     target = clean_label(query.target) if query.target is not None else None
-    return replace(query, candidates=candidates, target=target, objects=clean_labels(query.objects))
+    return replace(
+        query, candidates=candidates, target=target, objects=clean_labels(query.objects), searched=searched
+    )
 
 
 # ---------------------------------------------------------------- render
@@ -359,6 +364,10 @@ class Answer:
         attempts: every ask, in order (none when there was nothing to decide).
         fallback: no attempt was valid; ``answer`` is :func:`fallback`.
         corrected: the accepted reply needed :func:`correct` changes.
+        labels: each label of the query that the prior's sources know, with the name it has there
+            (:func:`~godhs_bt.reasoning.labels.resolve`: ``counter_stove`` -> ``counter``).
+        unknown: the labels of the query that match nothing in the sources, which the prior
+            ranks after every known plausible one.
     """
 
     answer: list[str]
@@ -366,6 +375,8 @@ class Answer:
     attempts: list[Attempt] = field(default_factory=list)
     fallback: bool = False
     corrected: bool = False
+    labels: dict[str, str] = field(default_factory=dict)
+    unknown: tuple[str, ...] = ()
 
 
 def ask(
@@ -394,8 +405,10 @@ def ask(
             (the caller decides: stop, or go on with :func:`fallback` of the cleaned query).
     """
     query = clean_query(query)
+    knowledge = backend.knowledge if isinstance(backend, PriorBackend) else shipped()
+    labels, unknown = knowledge.labels(query)
     if not query.candidates or (ANSWER_FORM[query.kind] == "rank" and len(query.candidates) == 1):
-        return Answer(list(query.candidates), query)
+        return Answer(list(query.candidates), query, labels=labels, unknown=unknown)
     prompt = (prompts if prompts is not None else _shipped_prompts())[query.kind]
     schema = answer_schema(query)
     first = render(query, prompt)
@@ -417,7 +430,8 @@ def ask(
                 attempt.valid = True
                 if cache is not None and not attempt.cached:
                     cache.put(key, text)
-                return Answer(result, query, attempts, corrected=bool(attempt.corrections))
+                corrected = bool(attempt.corrections)
+                return Answer(result, query, attempts, corrected=corrected, labels=labels, unknown=unknown)
         messages = feedback_messages(first, attempt.reply, attempt.errors)
     answer = fallback(query)
     log.warning(
@@ -427,7 +441,7 @@ def ask(
         "; ".join(attempts[-1].errors)[:MAX_ERROR_CHARS],
         answer,
     )
-    return Answer(answer, query, attempts, fallback=True)
+    return Answer(answer, query, attempts, fallback=True, labels=labels, unknown=unknown)
 
 
 def _complete(backend: Backend, request: Request, attempt: Attempt) -> str | None:

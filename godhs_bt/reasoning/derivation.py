@@ -1,0 +1,426 @@
+"""How the offline prior's knowledge is derived from public annotations, as plain data in and out.
+
+scripts/derive_prior.py runs :func:`derive` on the shared sources and writes the result to
+godhs_bt/reasoning/data/; ``godhs-bt eval-reasoner --folds`` runs it in memory on part of the
+annotators, so that a figure is never scored on the judgements it was derived from. Every source
+label is named by :func:`godhs_bt.reasoning.labels.normalise`, the form queries are matched in.
+
+Sources (each optional but Housekeep):
+
+- Housekeep (MIT): per room and receptacle, each annotator's rank of an object (> 0 correctly placed,
+  1 being the first choice within the room);
+- ProcTHOR (Apache-2.0): ``placement-annotations.json`` (0 never / 1 sometimes / 2 typically, per
+  object type, for kitchens, living rooms, bedrooms and bathrooms) and ``receptacles.json`` (the share
+  ``p`` of a receptacle type's instances that held an object type in generated houses);
+- ALFRED (MIT): which object types a receptacle type accepts (feasibility, not likelihood).
+
+Carriers. An annotator's judgement scores 1/rank when positive, else 0 (the first choice counts most,
+which is what a search needs first). An object's score for a receptacle is the sum of these over the
+judgements, divided by their number plus SHRINK pseudo-judgements, so that a receptacle seen in one
+room does not outweigh one seen in ten. ``in_room`` holds it per room type (Housekeep's own
+room|receptacle pairs); ``likelihoods`` pools it over rooms and adds ProcTHOR's ``p`` and, for pairs
+ALFRED allows, ALFRED_BONUS. A compound receptacle also counts for its last word when no source names
+that word alone as a receptacle of Housekeep (``bottom_cabinet`` and ``top_cabinet`` make ``cabinet``),
+and the catalogue's carrier models that no source names take the receptacles in MODEL_SOURCES.
+Catalogue item types no source names take the mean of the categories in ITEM_PROXIES.
+
+Rooms. Four room types have evidence of their own: ProcTHOR's annotation of the label (0, 1, 2 ->
+0, 0.5, 1) or, for a label it does not annotate, the mean of those of its carriers weighted by the
+carrier scores above, or, for a receptacle, whether Housekeep has it in a room of that type. The
+other types follow ROOM_RULE: dining_room the mean of kitchen and living_room; restroom as bathroom;
+kids_room as bedroom; study and office half the mean of living_room and bedroom and half Housekeep's
+evidence for home offices; laundry_room, garage and storage_room half the best type's value times
+Housekeep's evidence for utility rooms, garages and closets or storage rooms; corridor and hall
+FLAT_ROOM times the best type's value (things are kept in passageways rarely, and alike).
+Housekeep's evidence for a room is the object's lift there (its share of positive judgements on
+the room's receptacles over the mean object's) relative to its best room's. Each row sums to one.
+
+Features. No data set covers them; the table follows the GODHS paper's examples (fridge: inside,
+top; table: top, bottom; bathtub: top) and the catalogue's features per model.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from godhs_bt.reasoning.labels import normalise
+
+SHRINK = 5
+ALFRED_BONUS = 0.02
+FLAT_ROOM = 0.1
+LEVELS = {0: 0.0, 1: 0.5, 2: 1.0}
+
+# ProcTHOR's room fields -> room types.
+PROCTHOR_ROOMS = {
+    "inKitchens": "kitchen",
+    "inLivingRooms": "living_room",
+    "inBedrooms": "bedroom",
+    "inBathrooms": "bathroom",
+}
+BASE_ROOMS = tuple(PROCTHOR_ROOMS.values())
+ROOM_TYPES = (
+    "corridor",
+    "hall",
+    "living_room",
+    "kitchen",
+    "dining_room",
+    "bedroom",
+    "study",
+    "office",
+    "bathroom",
+    "restroom",
+    "laundry_room",
+    "storage_room",
+    "garage",
+    "kids_room",
+)
+ROOM_RULE = (
+    "kitchen, living_room, bedroom, bathroom: their own evidence (ProcTHOR's annotation 0/1/2 -> "
+    "0/0.5/1, else the mean over the label's carriers weighted by its carrier scores, else for a "
+    "receptacle whether Housekeep has it in such a room); dining_room: mean of kitchen and living_room; "
+    "restroom: bathroom; kids_room: bedroom; study, office: half the mean of living_room and bedroom, "
+    "half Housekeep's home-office evidence times the best of the four; laundry_room, garage, "
+    f"storage_room: half the best of the four times Housekeep's evidence for that room; corridor, hall: "
+    f"{FLAT_ROOM} times the best of the four; Housekeep's evidence is the label's lift in the room (its "
+    "share of positive judgements on the room's receptacles over the mean label's) over its best "
+    "room's; each row normalised to sum to one"
+)
+
+# Catalogue carrier models no source names -> the Housekeep receptacles ("room|receptacle" or all
+# rooms' "receptacle") they stand for.
+MODEL_SOURCES = {
+    "kitchen_cabinet": ("kitchen|bottom_cabinet", "kitchen|top_cabinet"),
+    "wardrobe": ("closet|bottom_cabinet", "closet|shelf"),
+    "desk": ("home_office|table",),
+    "side_table": ("bedroom|bottom_cabinet",),
+    "tv_stand": ("living_room|bottom_cabinet", "television_room|bottom_cabinet"),
+    "dresser": ("chest",),
+}
+
+# Catalogue item types absent from the sources -> the Housekeep categories closest in where they are kept.
+ITEM_PROXIES = {
+    "milk": ("sparkling_water", "chocolate_milk_pods"),
+    "egg_carton": ("strawberry", "sparkling_water"),
+    "blanket": ("cushion", "bath_sheet"),
+    "shirt": ("hat", "cloth"),
+    "toothbrush": ("electric_toothbrush", "toothbrush_holder"),
+    "shampoo": ("hair_conditioner",),
+    "wallet": ("handbag",),
+    "glasses": ("magnifying_glass", "headphones"),
+    "notebook": ("folder", "book"),
+    "toy": ("stuffed_toy", "toy_vehicle"),
+    "candle": ("candle_holder",),
+    "bag": ("handbag", "backpack"),
+    "basket": ("easter_basket", "storage_bin"),
+    "hairdryer": ("hair_dryer",),
+    "cheese": ("butter_dish", "strawberry"),
+    "butter": ("butter_dish",),
+    "umbrella": ("hat", "backpack"),
+    "medicine": ("antidepressant", "dietary_supplement"),
+    "shoe": ("sneaker",),
+}
+
+# Where on a carrier to look, per catalogue model (GODHS paper examples; catalogue features).
+FEATURES = {
+    "table": {"top": 0.9, "bottom": 0.4},
+    "coffee_table": {"top": 0.9, "bottom": 0.4},
+    "counter": {"top": 0.9, "inside": 0.6, "sides": 0.1},
+    "kitchen_cabinet": {"inside": 0.9, "top": 0.5, "sides": 0.1},
+    "fridge": {"inside": 0.9, "top": 0.4, "sides": 0.1},
+    "shelf": {"inside": 0.9, "top": 0.5, "sides": 0.1},
+    "wardrobe": {"inside": 0.9, "top": 0.3},
+    "bed": {"top": 0.9, "bottom": 0.4, "sides": 0.3},
+    "sofa": {"top": 0.9, "bottom": 0.3, "sides": 0.3},
+    "desk": {"top": 0.9, "bottom": 0.3},
+    "nightstand": {"top": 0.9, "inside": 0.6},
+    "tv_stand": {"top": 0.8, "inside": 0.6},
+    "bathtub": {"top": 0.9, "sides": 0.1},
+    "sink": {"top": 0.9},
+    "toilet": {"top": 0.8, "sides": 0.2},
+    "chair": {"top": 0.9, "bottom": 0.3},
+    "dresser": {"top": 0.8, "inside": 0.8},
+}
+
+GENERIC_CARRIERS = ("table", "counter", "shelf", "kitchen_cabinet", "desk", "coffee_table", "sofa", "bed")
+GENERIC_ROOMS = ("living_room", "kitchen", "bedroom", "dining_room", "study", "office", "bathroom")
+GENERIC_FEATURES = {"top": 0.8, "inside": 0.5, "bottom": 0.3, "sides": 0.2}
+FEATURE_THRESHOLD = 0.25
+
+HOUSEKEEP = (
+    "Housekeep (Kant et al., 'Housekeep: Tidying Virtual Households using Commonsense Reasoning', "
+    "ECCV 2022), human placement annotations, file cos_eor/scripts/orm/amt_data/data.npy of its "
+    "repository; MIT, see HOUSEKEEP_LICENSE"
+)
+PROCTHOR_ROOMS_SOURCE = (
+    "ProcTHOR (Deitke et al., 'ProcTHOR: Large-Scale Embodied AI Using Procedural Generation', "
+    "NeurIPS 2022), procthor/databases/placement-annotations.json; Apache-2.0, see PROCTHOR_LICENSE"
+)
+PROCTHOR_RECEPTACLES_SOURCE = (
+    "ProcTHOR (Deitke et al., NeurIPS 2022), procthor/databases/receptacles.json; "
+    "Apache-2.0, see PROCTHOR_LICENSE"
+)
+ALFRED = (
+    "ALFRED (Shridhar et al., 'ALFRED: A Benchmark for Interpreting Grounded Instructions for "
+    "Everyday Tasks', CVPR 2020), gen/constants.py VAL_RECEPTACLE_OBJECTS; MIT, see ALFRED_LICENSE"
+)
+
+Table = dict[str, dict[str, float]]
+
+
+def derive(
+    placements: Mapping[str, Any],
+    annotators: Sequence[int] | None = None,
+    procthor_annotations: Mapping[str, Mapping[str, Any]] | None = None,
+    procthor_receptacles: Mapping[str, Mapping[str, Mapping[str, float]]] | None = None,
+    alfred: Mapping[str, Sequence[str]] | None = None,
+) -> dict[str, dict[str, Any]]:
+    """The prior's tables, by file name (carriers.json, rooms.json, features.json).
+
+    Args:
+        placements: Housekeep's placements (``room_receptacles``, ``objects``, ``ranks``).
+        annotators: which annotators' judgements to use (indices into each ``ranks[i][j]``); all
+            when None.
+        procthor_annotations: ProcTHOR's placement-annotations.json.
+        procthor_receptacles: ProcTHOR's receptacles.json.
+        alfred: ALFRED's ``receptacle_objects`` (receptacle type -> object types).
+    """
+    housekeep = _housekeep(placements, annotators)
+    pooled = _pooled(housekeep, procthor_receptacles or {}, alfred or {})
+    rooms = _rooms(housekeep, pooled, procthor_annotations or {})
+    sources = [HOUSEKEEP]
+    if procthor_receptacles:
+        sources.append(PROCTHOR_RECEPTACLES_SOURCE)
+    if alfred:
+        sources.append(ALFRED)
+    room_sources = [HOUSEKEEP] + ([PROCTHOR_ROOMS_SOURCE] if procthor_annotations else [])
+    used = (
+        "all annotators" if annotators is None else f"annotators {', '.join(str(a + 1) for a in annotators)}"
+    )
+    carriers_file: dict[str, Any] = {
+        "sources": sources,
+        "method": (
+            f"Housekeep ({used}): per judgement 1/rank if positive else 0, summed and divided by the "
+            f"judgements + {SHRINK}; in_room per room type, likelihoods pooled over rooms plus ProcTHOR's "
+            f"p plus {ALFRED_BONUS} where ALFRED allows the pair; labels normalised by "
+            "godhs_bt.reasoning.labels; see godhs_bt/reasoning/derivation.py"
+        ),
+        "generic": [normalise(c, "carrier") for c in GENERIC_CARRIERS],
+        "likelihoods": _rounded(pooled),
+        "in_room": {room: _rounded(table) for room, table in sorted(housekeep.in_room.items())},
+    }
+    rooms_file: dict[str, Any] = {
+        "sources": room_sources,
+        "method": ROOM_RULE,
+        "room_types": list(ROOM_TYPES),
+        "generic": list(GENERIC_ROOMS),
+        "likelihoods": _rounded(rooms),
+    }
+    features_file: dict[str, Any] = {
+        "sources": [
+            "hand-written after the GODHS paper's examples (fridge: inside, top; table: top, bottom; "
+            "bathtub: top) and the features of each model in godhs_bt.sim.catalogue; MIT, part of godhs-bt"
+        ],
+        "threshold": FEATURE_THRESHOLD,
+        "generic": GENERIC_FEATURES,
+        "likelihoods": {normalise(model, "carrier"): row for model, row in FEATURES.items()},
+    }
+    return {"carriers.json": carriers_file, "rooms.json": rooms_file, "features.json": features_file}
+
+
+class _Housekeep:
+    """Housekeep's judgements summed per (object, receptacle), pooled and per room type."""
+
+    def __init__(self) -> None:
+        self.score: dict[str, dict[str, float]] = defaultdict(lambda: defaultdict(float))
+        self.count: dict[str, dict[str, int]] = defaultdict(lambda: defaultdict(int))
+        self.room_score: dict[str, dict[str, dict[str, float]]] = defaultdict(
+            lambda: defaultdict(lambda: defaultdict(float))
+        )
+        self.room_count: dict[str, dict[str, dict[str, int]]] = defaultdict(
+            lambda: defaultdict(lambda: defaultdict(int))
+        )
+        # room type -> object -> (positive judgements, judgements) over the room's receptacles
+        self.room_share: dict[str, dict[str, list[int]]] = defaultdict(lambda: defaultdict(lambda: [0, 0]))
+        self.room_receptacles: dict[str, set[str]] = defaultdict(set)
+        self.in_room: dict[str, Table] = {}
+
+    def pooled(self) -> Table:
+        return {
+            obj: {c: s / (self.count[obj][c] + SHRINK) for c, s in row.items()}
+            for obj, row in self.score.items()
+        }
+
+
+def _keys(room: str, receptacle: str, receptacles: set[str]) -> list[str]:
+    """The carrier names one Housekeep receptacle counts for (itself, its head word, catalogue models)."""
+    name = normalise(receptacle, "carrier")
+    keys = [name]
+    head = name.rsplit("_", 1)[-1]
+    if head != name and head not in receptacles:
+        keys.append(head)
+    keys += [m for m, srcs in MODEL_SOURCES.items() if f"{room}|{receptacle}" in srcs or receptacle in srcs]
+    return keys
+
+
+def _housekeep(placements: Mapping[str, Any], annotators: Sequence[int] | None) -> _Housekeep:
+    pairs = [str(p).partition("|")[::2] for p in placements["room_receptacles"]]
+    receptacles = {normalise(r, "carrier") for _, r in pairs}
+    counts = _Housekeep()
+    objects = [normalise(o, "object") for o in placements["objects"]]
+    for i, (room, receptacle) in enumerate(pairs):
+        room_type = normalise(room, "room")
+        keys = _keys(room, receptacle, receptacles)
+        counts.room_receptacles[room_type].update(keys)
+        for j, obj in enumerate(objects):
+            votes = placements["ranks"][i][j]
+            chosen = [votes[a] for a in annotators] if annotators is not None else list(votes)
+            score = sum(1.0 / v for v in chosen if v > 0)
+            share = counts.room_share[room_type][obj]
+            share[0] += sum(v > 0 for v in chosen)
+            share[1] += len(chosen)
+            for key in keys:
+                counts.score[obj][key] += score
+                counts.count[obj][key] += len(chosen)
+                counts.room_score[room_type][obj][key] += score
+                counts.room_count[room_type][obj][key] += len(chosen)
+    counts.in_room = {
+        room: {
+            obj: {c: s / (counts.room_count[room][obj][c] + SHRINK) for c, s in row.items()}
+            for obj, row in table.items()
+        }
+        for room, table in counts.room_score.items()
+    }
+    return counts
+
+
+def _pooled(
+    housekeep: _Housekeep,
+    procthor: Mapping[str, Mapping[str, Mapping[str, float]]],
+    alfred: Mapping[str, Sequence[str]],
+) -> Table:
+    table: Table = defaultdict(dict, housekeep.pooled())
+    for receptacle, held in procthor.items():
+        carrier = normalise(receptacle, "carrier")
+        for obj_type, stats in held.items():
+            row = table[normalise(obj_type, "object")]
+            row[carrier] = row.get(carrier, 0.0) + float(stats["p"])
+    for receptacle, obj_types in alfred.items():
+        carrier = normalise(receptacle, "carrier")
+        for obj_type in obj_types:
+            row = table[normalise(obj_type, "object")]
+            row[carrier] = row.get(carrier, 0.0) + ALFRED_BONUS
+    _proxied(table)
+    return dict(table)
+
+
+def _proxied(table: Table) -> None:
+    for item, proxies in ITEM_PROXIES.items():
+        present = [normalise(p, "object") for p in proxies if normalise(p, "object") in table]
+        if normalise(item, "object") in table or not present:
+            continue
+        keys = sorted({k for p in present for k in table[p]})
+        table[normalise(item, "object")] = {
+            k: sum(table[p].get(k, 0.0) for p in present) / len(present) for k in keys
+        }
+
+
+def _rooms(housekeep: _Housekeep, pooled: Table, annotations: Mapping[str, Mapping[str, Any]]) -> Table:
+    own: dict[str, dict[str, float]] = {}
+    for field, room_type in PROCTHOR_ROOMS.items():
+        for obj_type, level in annotations.get(field, {}).items():
+            if level is not None:
+                own.setdefault(normalise(obj_type, "object"), {})[room_type] = LEVELS[int(level)]
+    held = {
+        c: {t: float(c in housekeep.room_receptacles.get(t, ())) for t in BASE_ROOMS}
+        for c in set().union(*housekeep.room_receptacles.values())
+    }
+    labels = sorted(set(pooled) | set(own) | set(held))
+    mean = {
+        c: sum(row.get(c, 0.0) for row in pooled.values()) / len(pooled)
+        for c in set().union(*pooled.values())
+    }
+    rooms: Table = {}
+    for label in labels:
+        base = own.get(label) or _via_carriers(pooled.get(label, {}), mean, own, held) or held.get(label)
+        if not base or not any(base.values()):
+            continue
+        evidence = _housekeep_evidence(housekeep, label)
+        rooms[label] = _by_rule(base, evidence)
+    return rooms
+
+
+def _via_carriers(
+    row: Mapping[str, float],
+    mean: Mapping[str, float],
+    own: Mapping[str, Mapping[str, float]],
+    held: Mapping[str, Mapping[str, float]],
+) -> dict[str, float] | None:
+    """The four base rooms' evidence of a label from its carriers, weighted by score times lift.
+
+    The lift (the label's score over the mean label's) keeps carriers that hold everything, which
+    every room has, from outvoting the few that set the label apart (an orange: fridge, not shelf).
+    """
+    # ProcTHOR's annotated carriers say which room they stand in; Housekeep's presence of a
+    # receptacle in a room is near flat (cabinets and shelves are everywhere), so it only serves
+    # when no annotated carrier holds the label.
+    for rooms_of in (own, held):
+        total = dict.fromkeys(BASE_ROOMS, 0.0)
+        weight = 0.0
+        for carrier, score in row.items():
+            rooms = rooms_of.get(carrier)
+            lift = score / mean[carrier] if mean.get(carrier) else 0.0
+            if rooms and lift > 1.0:
+                weight += score * lift
+                for t in BASE_ROOMS:
+                    total[t] += score * lift * rooms.get(t, 0.0)
+        if weight:
+            return {t: v / weight for t, v in total.items()}
+    return None
+
+
+def _housekeep_evidence(housekeep: _Housekeep, label: str) -> dict[str, float]:
+    """The label's lift per room type, relative to its best room's (0 to 1).
+
+    The lift is its share of positive judgements on the room's receptacles over the mean label's,
+    so that a room of all-purpose storage (a garage's shelves) does not claim every object.
+    """
+    lifts = {}
+    for room, by_obj in housekeep.room_share.items():
+        if label in by_obj and by_obj[label][1]:
+            mean = sum(pos / n for pos, n in by_obj.values() if n) / len(by_obj)
+            lifts[room] = by_obj[label][0] / by_obj[label][1] / mean if mean else 0.0
+    if not lifts:
+        lifts = {room: float(label in recs) for room, recs in housekeep.room_receptacles.items()}
+    best = max(lifts.values(), default=0.0)
+    return {room: lift / best for room, lift in lifts.items()} if best else {}
+
+
+def _by_rule(base: Mapping[str, float], evidence: Mapping[str, float]) -> dict[str, float]:
+    """Every room type's likelihood from the four base types and Housekeep's evidence (ROOM_RULE)."""
+    kitchen, living, bedroom, bathroom = (base.get(t, 0.0) for t in BASE_ROOMS)
+    best = max(kitchen, living, bedroom, bathroom)
+    room = {"kitchen": kitchen, "living_room": living, "bedroom": bedroom, "bathroom": bathroom}
+    room["dining_room"] = (kitchen + living) / 2
+    room["restroom"] = bathroom
+    room["kids_room"] = bedroom
+    for t in ("study", "office"):
+        room[t] = 0.5 * (living + bedroom) / 2 + 0.5 * best * evidence.get("office", 0.0)
+    for t in ("laundry_room", "garage", "storage_room"):
+        room[t] = 0.5 * best * evidence.get(t, 0.0)
+    room["corridor"] = room["hall"] = FLAT_ROOM * best
+    norm = sum(room.values()) or 1.0
+    return {t: room[t] / norm for t in ROOM_TYPES}
+
+
+def _rounded(table: Mapping[str, Mapping[str, float]]) -> dict[str, dict[str, float]]:
+    """Rows sorted by name, entries by descending value, to 4 decimals, zeros dropped."""
+    out = {}
+    for label, row in sorted(table.items()):
+        kept = {
+            k: round(v, 4) for k, v in sorted(row.items(), key=lambda kv: (-kv[1], kv[0])) if round(v, 4) > 0
+        }
+        if kept:
+            out[label] = kept
+    return out
