@@ -170,6 +170,12 @@ def _parser() -> argparse.ArgumentParser:
     )
     evaluate.add_argument("--md", action="store_true", help="a Markdown table instead of JSON")
     evaluate.add_argument("--limit", type=int, metavar="N", help="score only the first N pairs")
+    evaluate.add_argument(
+        "--folds",
+        type=int,
+        metavar="K",
+        help="split the annotators into K groups; score on each the prior derived from the others",
+    )
     _add_llm_options(evaluate)
 
     scene = commands.add_parser(
@@ -592,6 +598,15 @@ def _eval_reasoner(args: argparse.Namespace) -> int:
 
     from godhs_bt.reasoning.evaluation import evaluate, load_cases, markdown
 
+    if args.folds is not None:
+        from godhs_bt.errors import GodhsError
+        from godhs_bt.reasoning.evaluation import evaluate_folds, load_annotations
+
+        if args.llm != "prior":
+            raise GodhsError("--folds derives the prior from part of the annotators; it needs --llm prior")
+        folds = evaluate_folds(load_annotations(args.annotations), args.folds, limit=args.limit)
+        print(markdown(folds, args.llm) if args.md else json.dumps(folds))
+        return EXIT_FOUND
     cases = load_cases(args.annotations)
     if args.limit is not None:
         cases = cases[: max(args.limit, 0)]

@@ -85,7 +85,7 @@ def test_carriers_by_their_scene_ids() -> None:
 def test_carriers_in_the_room_context() -> None:
     candidates = ("bottom_cabinet", "top_cabinet", "counter", "fridge", "sink")
     in_kitchen = ask(Query("sort_carriers", candidates, target="orange", room="kitchen"))
-    assert in_kitchen[0] in ("fridge", "counter")
+    assert in_kitchen.index("fridge") < 3 and in_kitchen[-1] == "sink"
     in_bathroom = ask(Query("sort_carriers", ("bathtub", "counter", "toilet", "sink"), target="toothpaste",
                             room="bathroom"))  # fmt: skip
     assert in_bathroom[0] in ("counter", "sink")

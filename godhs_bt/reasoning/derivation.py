@@ -15,19 +15,26 @@ Sources (each optional but Housekeep):
 - ALFRED (MIT): which object types a receptacle type accepts (feasibility, not likelihood).
 
 Carriers. An annotator's judgement scores 1/rank when positive, else 0 (the first choice counts most,
-which is what a search needs first). An object's score for a receptacle is the sum of these over the
-judgements, divided by their number plus SHRINK pseudo-judgements, so that a receptacle seen in one
-room does not outweigh one seen in ten. ``in_room`` holds it per room type (Housekeep's own
-room|receptacle pairs); ``likelihoods`` pools it over rooms and adds ProcTHOR's ``p`` and, for pairs
-ALFRED allows, ALFRED_BONUS. A compound receptacle also counts for its last word when no source names
-that word alone as a receptacle of Housekeep (``bottom_cabinet`` and ``top_cabinet`` make ``cabinet``),
-and the catalogue's carrier models that no source names take the receptacles in MODEL_SOURCES.
+which is what a search needs first). An object's rate for a receptacle is the mean of these over its
+judgements in every room holding the receptacle, shrunk towards the receptacle's base rate (its mean
+over all objects) by empirical Bayes: a beta prior whose strength, in pseudo-judgements, is estimated
+by the method of moments from how far the objects' rates spread beyond what chance gives (at most
+MAX_STRENGTH). On Housekeep the spread is within chance, so the strength is MAX_STRENGTH: a receptacle's
+base rate (how often people put things there at all) leads and an object's own evidence moves it only
+where it is strong, which is what predicts other annotators best. ``in_room`` holds the rate per room
+type, the room's own judgements shrunk towards the pooled rate with the same strength;
+``likelihoods`` pools it over rooms and adds ProcTHOR's ``p`` and, for pairs ALFRED allows,
+ALFRED_BONUS. A compound receptacle also counts for its last word when ProcTHOR or
+ALFRED name that word as a receptacle and Housekeep does not (``bottom_cabinet`` and ``top_cabinet``
+make ``cabinet``), and the catalogue's carrier models that no source names take the receptacles in
+MODEL_SOURCES.
 Catalogue item types no source names take the mean of the categories in ITEM_PROXIES.
 
 Rooms. Four room types have evidence of their own: ProcTHOR's annotation of the label (0, 1, 2 ->
-0, 0.5, 1) or, for a label it does not annotate, the mean of those of its carriers weighted by the
-carrier scores above, or, for a receptacle, whether Housekeep has it in a room of that type. The
-other types follow ROOM_RULE: dining_room the mean of kitchen and living_room; restroom as bathroom;
+0, 0.5, 1) or, for a label it does not annotate, the mean of those of its carriers weighted by its
+raw Housekeep rate there times its lift (that rate over the mean object's), or, for a receptacle,
+whether Housekeep has it in a room of that type. The other types follow ROOM_RULE: dining_room the
+mean of kitchen and living_room; restroom as bathroom;
 kids_room as bedroom; study and office half the mean of living_room and bedroom and half Housekeep's
 evidence for home offices; laundry_room, garage and storage_room half the best type's value times
 Housekeep's evidence for utility rooms, garages and closets or storage rooms; corridor and hall
@@ -47,7 +54,7 @@ from typing import Any
 
 from godhs_bt.reasoning.labels import normalise
 
-SHRINK = 5
+MAX_STRENGTH = 1000.0
 ALFRED_BONUS = 0.02
 FLAT_ROOM = 0.1
 LEVELS = {0: 0.0, 1: 0.5, 2: 1.0}
@@ -186,9 +193,14 @@ def derive(
         procthor_receptacles: ProcTHOR's receptacles.json.
         alfred: ALFRED's ``receptacle_objects`` (receptacle type -> object types).
     """
-    housekeep = _housekeep(placements, annotators)
+    # Receptacle types the other sources name, which a compound Housekeep receptacle also counts for.
+    heads = {normalise(r, "carrier") for r in (*(procthor_receptacles or {}), *(alfred or {}))}
+    housekeep = _housekeep(placements, annotators, heads)
     pooled = _pooled(housekeep, procthor_receptacles or {}, alfred or {})
-    rooms = _rooms(housekeep, pooled, procthor_annotations or {})
+    # Rooms read an object's carriers from its unshrunk rates: the base rates carry no room signal.
+    raw = housekeep.raw()
+    _proxied(raw)
+    rooms = _rooms(housekeep, {**pooled, **raw}, procthor_annotations or {})
     sources = [HOUSEKEEP]
     if procthor_receptacles:
         sources.append(PROCTHOR_RECEPTACLES_SOURCE)
@@ -201,10 +213,13 @@ def derive(
     carriers_file: dict[str, Any] = {
         "sources": sources,
         "method": (
-            f"Housekeep ({used}): per judgement 1/rank if positive else 0, summed and divided by the "
-            f"judgements + {SHRINK}; in_room per room type, likelihoods pooled over rooms plus ProcTHOR's "
-            f"p plus {ALFRED_BONUS} where ALFRED allows the pair; labels normalised by "
-            "godhs_bt.reasoning.labels; see godhs_bt/reasoning/derivation.py"
+            f"Housekeep ({used}): per judgement 1/rank if positive else 0; an object's mean per "
+            "receptacle over its judgements, shrunk towards the receptacle's base rate by a beta prior "
+            f"of {housekeep.strength():.1f} pseudo-judgements (method of moments on first choices, at "
+            f"most {MAX_STRENGTH:g}); in_room per room type, shrunk towards the pooled rate with the "
+            f"same strength; likelihoods pooled over rooms plus ProcTHOR's p plus {ALFRED_BONUS} where "
+            "ALFRED allows the pair; labels normalised by godhs_bt.reasoning.labels; see "
+            "godhs_bt/reasoning/derivation.py"
         ),
         "generic": [normalise(c, "carrier") for c in GENERIC_CARRIERS],
         "likelihoods": _rounded(pooled),
@@ -235,6 +250,8 @@ class _Housekeep:
     def __init__(self) -> None:
         self.score: dict[str, dict[str, float]] = defaultdict(lambda: defaultdict(float))
         self.count: dict[str, dict[str, int]] = defaultdict(lambda: defaultdict(int))
+        # first choices per (object, receptacle): the Bernoulli judgements the prior strength is fit on
+        self.first: dict[str, dict[str, float]] = defaultdict(lambda: defaultdict(float))
         self.room_score: dict[str, dict[str, dict[str, float]]] = defaultdict(
             lambda: defaultdict(lambda: defaultdict(float))
         )
@@ -247,31 +264,106 @@ class _Housekeep:
         self.in_room: dict[str, Table] = {}
 
     def pooled(self) -> Table:
+        """Each object's rate per receptacle over all rooms, shrunk towards the receptacle's base rate.
+
+        The shrinkage is empirical Bayes: the prior strength is estimated from the spread of the
+        rates over the objects (:func:`_prior_strength`).
+        """
+        base = _base_rates(self.score, self.count)
+        strength = self.strength()
         return {
-            obj: {c: s / (self.count[obj][c] + SHRINK) for c, s in row.items()}
+            obj: {c: (s + strength * base[c]) / (self.count[obj][c] + strength) for c, s in row.items()}
             for obj, row in self.score.items()
         }
 
+    def strength(self) -> float:
+        """The prior strength, fit on first choices (:func:`_prior_strength`)."""
+        return _prior_strength(self.first, self.count)
 
-def _keys(room: str, receptacle: str, receptacles: set[str]) -> list[str]:
+    def raw(self) -> Table:
+        """Each object's mean judgement score per receptacle over all rooms, unshrunk."""
+        return {
+            obj: {c: s / self.count[obj][c] for c, s in row.items() if self.count[obj][c]}
+            for obj, row in self.score.items()
+        }
+
+    def per_room(self, pooled: Table, strength: float) -> dict[str, Table]:
+        """Each object's rate per receptacle in each room type, shrunk towards its pooled rate.
+
+        The room's own judgements of the object count against ``strength`` pseudo-judgements of the
+        pooled rate, the prior strength of :meth:`pooled`.
+        """
+        return {
+            room: {
+                obj: {
+                    c: (s + strength * pooled[obj][c]) / (self.room_count[room][obj][c] + strength)
+                    for c, s in row.items()
+                }
+                for obj, row in table.items()
+            }
+            for room, table in self.room_score.items()
+        }
+
+
+def _base_rates(
+    score: Mapping[str, Mapping[str, float]], count: Mapping[str, Mapping[str, int]]
+) -> dict[str, float]:
+    """Each receptacle's rate over all objects' judgements."""
+    total: dict[str, float] = defaultdict(float)
+    judged: dict[str, int] = defaultdict(int)
+    for obj, row in score.items():
+        for c, s in row.items():
+            total[c] += s
+            judged[c] += count[obj][c]
+    return {c: total[c] / judged[c] if judged[c] else 0.0 for c in total}
+
+
+def _prior_strength(
+    first: Mapping[str, Mapping[str, float]], count: Mapping[str, Mapping[str, int]]
+) -> float:
+    """A beta prior's pseudo-judgements, by the method of moments over every (object, receptacle).
+
+    Fit on first choices, which are Bernoulli judgements (chance gives a rate of mean m over n
+    judgements the variance m (1 - m) / n): the spread of the objects' first-choice rates beyond
+    chance is the spread of the true rates; the less of it, the more an object's own rate is noise
+    and the more it is shrunk towards the receptacle's base rate (MAX_STRENGTH when chance explains
+    all of it).
+    """
+    base = _base_rates(first, count)
+    spread = chance = prior = 0.0
+    for obj, row in first.items():
+        for c, hits in row.items():
+            n, m = count[obj][c], base[c]
+            if n:
+                spread += (hits / n - m) ** 2
+                chance += m * (1 - m) / n
+                prior += m * (1 - m)
+    if spread <= chance:
+        return MAX_STRENGTH
+    return min(max(prior / (spread - chance) - 1, 1.0), MAX_STRENGTH)
+
+
+def _keys(room: str, receptacle: str, receptacles: set[str], heads: set[str]) -> list[str]:
     """The carrier names one Housekeep receptacle counts for (itself, its head word, catalogue models)."""
     name = normalise(receptacle, "carrier")
     keys = [name]
     head = name.rsplit("_", 1)[-1]
-    if head != name and head not in receptacles:
+    if head != name and head not in receptacles and head in heads:
         keys.append(head)
     keys += [m for m, srcs in MODEL_SOURCES.items() if f"{room}|{receptacle}" in srcs or receptacle in srcs]
     return keys
 
 
-def _housekeep(placements: Mapping[str, Any], annotators: Sequence[int] | None) -> _Housekeep:
+def _housekeep(
+    placements: Mapping[str, Any], annotators: Sequence[int] | None, heads: set[str]
+) -> _Housekeep:
     pairs = [str(p).partition("|")[::2] for p in placements["room_receptacles"]]
     receptacles = {normalise(r, "carrier") for _, r in pairs}
     counts = _Housekeep()
     objects = [normalise(o, "object") for o in placements["objects"]]
     for i, (room, receptacle) in enumerate(pairs):
         room_type = normalise(room, "room")
-        keys = _keys(room, receptacle, receptacles)
+        keys = _keys(room, receptacle, receptacles, heads)
         counts.room_receptacles[room_type].update(keys)
         for j, obj in enumerate(objects):
             votes = placements["ranks"][i][j]
@@ -283,15 +375,10 @@ def _housekeep(placements: Mapping[str, Any], annotators: Sequence[int] | None) 
             for key in keys:
                 counts.score[obj][key] += score
                 counts.count[obj][key] += len(chosen)
+                counts.first[obj][key] += sum(v == 1 for v in chosen)
                 counts.room_score[room_type][obj][key] += score
                 counts.room_count[room_type][obj][key] += len(chosen)
-    counts.in_room = {
-        room: {
-            obj: {c: s / (counts.room_count[room][obj][c] + SHRINK) for c, s in row.items()}
-            for obj, row in table.items()
-        }
-        for room, table in counts.room_score.items()
-    }
+    counts.in_room = counts.per_room(counts.pooled(), counts.strength())
     return counts
 
 

@@ -15,6 +15,9 @@ and three figures compare its order with people's:
 * ``kendall_tau``: the mean Kendall tau between its order of the receptacles
   people placed the object on and their order by mean positive rank.
 
+With ``folds`` (:func:`evaluate_folds`), the prior is derived from some annotators and
+scored against the others' majority, so that its figures are never scored on its own data.
+
 ``fallbacks`` counts the answers that were the pipeline's fallback (the
 receptacles in their given order) rather than the backend's: figures over
 fallbacks score the annotation file's order, not the model.
@@ -46,8 +49,8 @@ class Case:
     majority_first: str
 
 
-def load_cases(path: str | Path) -> list[Case]:
-    """The scorable (room, object) pairs of an annotation file.
+def load_annotations(path: str | Path) -> dict[str, Any]:
+    """An annotation file's contents, checked to be in the placements format.
 
     Raises:
         GodhsError: when the file is not in the placements format (naming what is missing).
@@ -62,6 +65,21 @@ def load_cases(path: str | Path) -> list[Case]:
     pairs, objects, ranks = data["room_receptacles"], data["objects"], data["ranks"]
     if len(ranks) != len(pairs) or any(len(row) != len(objects) for row in ranks):
         raise GodhsError(f"{path}: 'ranks' must have one row per room_receptacle and one column per object")
+    return data
+
+
+def load_cases(path: str | Path) -> list[Case]:
+    """The scorable (room, object) pairs of an annotation file (see :func:`cases_of`).
+
+    Raises:
+        GodhsError: when the file is not in the placements format (naming what is missing).
+    """
+    return cases_of(load_annotations(path))
+
+
+def cases_of(data: Mapping[str, Any], annotators: Sequence[int] | None = None) -> list[Case]:
+    """The scorable (room, object) pairs of annotations, by some annotators' judgements (default: all)."""
+    pairs, objects, ranks = data["room_receptacles"], data["objects"], data["ranks"]
     by_room: dict[str, list[tuple[int, str]]] = defaultdict(list)
     for index, pair in enumerate(pairs):
         room, _, receptacle = str(pair).partition("|")
@@ -70,15 +88,11 @@ def load_cases(path: str | Path) -> list[Case]:
     for room, entries in by_room.items():
         receptacles = tuple(r for _, r in entries)
         for j, target in enumerate(objects):
-            positive = {r: tuple(v for v in ranks[i][j] if v > 0) for i, r in entries}
+            votes = {r: _chosen(ranks[i][j], annotators) for i, r in entries}
+            positive = {r: tuple(v for v in chosen if v > 0) for r, chosen in votes.items()}
             if not any(positive.values()):
                 continue
-            firsts = [
-                r
-                for annotator in range(len(ranks[entries[0][0]][j]))
-                for i, r in entries
-                if ranks[i][j][annotator] == 1
-            ]
+            firsts = [r for r, chosen in votes.items() for v in chosen if v == 1]
             if not firsts:
                 continue
             # Ties go to the receptacle listed first, so the majority is deterministic.
@@ -86,6 +100,10 @@ def load_cases(path: str | Path) -> list[Case]:
             majority = max(receptacles, key=lambda r: (counts.get(r, 0), -receptacles.index(r)))
             cases.append(Case(room, str(target), receptacles, positive, majority))
     return cases
+
+
+def _chosen(votes: Sequence[int], annotators: Sequence[int] | None) -> list[int]:
+    return list(votes) if annotators is None else [votes[a] for a in annotators]
 
 
 def kendall_tau(order: Sequence[str], reference: Mapping[str, float]) -> float | None:
@@ -114,7 +132,8 @@ def evaluate(
     taus: list[float] = []
     fallbacks = 0
     for number, case in enumerate(cases, 1):
-        answer = ask(Query("sort_carriers", case.receptacles, target=case.target), backend, **ask_options)
+        query = Query("sort_carriers", case.receptacles, target=case.target, room=case.room)
+        answer = ask(query, backend, **ask_options)
         order = list(answer.answer)
         fallbacks += answer.fallback
         top1 += bool(order) and order[0] == case.majority_first
@@ -137,13 +156,53 @@ def evaluate(
     }
 
 
+def evaluate_folds(data: Mapping[str, Any], folds: int, limit: int | None = None) -> dict[str, Any]:
+    """The prior scored on annotators it was not derived from, ``folds`` groups in turn.
+
+    The annotators are split into ``folds`` contiguous groups; for each, the prior's tables are
+    derived in memory from the other annotators (:func:`godhs_bt.reasoning.derivation.derive`, as
+    scripts/derive_prior.py does, but from the annotation file alone: the other sources are not
+    shipped) and scored (:func:`evaluate`) on the cases of that group's judgements.
+
+    Returns:
+        ``folds``: one entry per group (``annotators``, numbered from 1, and the figures of
+        :func:`evaluate`); ``mean``: each figure's mean over the folds.
+
+    Raises:
+        GodhsError: fewer than 2 folds, or more folds than annotators.
+    """
+    from godhs_bt.reasoning.derivation import derive
+    from godhs_bt.reasoning.prior import Knowledge, PriorBackend
+
+    count = len(data["ranks"][0][0]) if data["ranks"] and data["objects"] else 0
+    if not 2 <= folds <= count:
+        raise GodhsError(f"--folds must be between 2 and the number of annotators ({count}), not {folds}")
+    groups = [list(range(g * count // folds, (g + 1) * count // folds)) for g in range(folds)]
+    results = []
+    for group in groups:
+        others = [a for a in range(count) if a not in group]
+        backend = PriorBackend(Knowledge(derive(data, annotators=others)))
+        cases = cases_of(data, annotators=group)[: None if limit is None else max(limit, 0)]
+        results.append({"annotators": [a + 1 for a in group], **evaluate(backend, cases)})
+    figures = ("top1", "mrr", "kendall_tau", "pairs", "tau_pairs", "fallbacks")
+    mean = {f: sum(r[f] for r in results) / len(results) for f in figures}
+    return {"folds": results, "mean": mean}
+
+
 def markdown(results: Mapping[str, Any], backend: str) -> str:
-    """The figures as a Markdown table."""
+    """The figures as a Markdown table (one row per fold and their mean, for :func:`evaluate_folds`)."""
+    rows = [(backend, results)]
+    if "folds" in results:
+        rows = [(f"{backend}, annotators {','.join(map(str, r['annotators']))}", r) for r in results["folds"]]
+        rows.append((f"{backend}, mean", results["mean"]))
     return "\n".join(
         [
             "| backend | pairs | fallbacks | top1 | mrr | kendall_tau |",
             "|---|---|---|---|---|---|",
-            f"| {backend} | {results['pairs']} | {results['fallbacks']} | {results['top1']:.3f} | "
-            f"{results['mrr']:.3f} | {results['kendall_tau']:.3f} |",
+            *(
+                f"| {name} | {r['pairs']:g} | {r['fallbacks']:g} | {r['top1']:.3f} | "
+                f"{r['mrr']:.3f} | {r['kendall_tau']:.3f} |"
+                for name, r in rows
+            ),
         ]
     )
