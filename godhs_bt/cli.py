@@ -576,6 +576,8 @@ def _ask(args: argparse.Namespace) -> int:
             "answer": answer.answer,
             "fallback": answer.fallback,
             "corrected": answer.corrected,
+            "labels": answer.labels,
+            "unknown": answer.unknown,
             "attempts": answer.attempts,
         }
         print(json.dumps(record, default=to_jsonable))

@@ -50,6 +50,17 @@ def test_ask_json_and_prompt(capsys: pytest.CaptureFixture[str]) -> None:
     assert code == 0 and "--- prompt 1 (system)" in out and "orange" in out
 
 
+def test_ask_json_names_the_normalised_and_the_unknown_labels(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run_cli(
+        capsys, "ask", "sort_carriers", "--target", "Oranges", "--candidates", "counter_stove,pantry_shelf,zorblax",
+        "--json",
+    )  # fmt: skip
+    assert code == 0
+    record = json.loads(out)
+    assert record["labels"] == {"orange": "orange", "counter_stove": "counter", "pantry_shelf": "shelf"}
+    assert record["unknown"] == ["zorblax"] and record["answer"][-1] == "zorblax"
+
+
 def test_ask_errors_are_usage_errors(capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = run_cli(capsys, "ask", "guess", "--candidates", "a,b")
     assert code == 2 and "sort_carriers" in err
@@ -160,3 +171,34 @@ def test_eval_reasoner_counts_fallbacks_and_exits_1_when_all_are(
     code, out, _ = run_cli(capsys, "eval-reasoner", *babbling, "--md")
     assert code == 1
     assert "| backend | pairs | fallbacks |" in out and "| ollama:babbling-1 | 3 | 3 |" in out
+
+
+@pytest.mark.skipif(not HOUSEKEEP.is_file(), reason="the Housekeep annotations are not beside the repo")
+def test_eval_reasoner_folds_score_on_held_out_annotators(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run_cli(
+        capsys, "eval-reasoner", "--annotations", str(HOUSEKEEP), "--folds", "2", "--limit", "30"
+    )
+    assert code == 0
+    results = json.loads(out)
+    assert [f["annotators"] for f in results["folds"]] == [[1, 2], [3, 4, 5]]
+    for fold in results["folds"]:
+        assert fold["pairs"] == 30 and fold["fallbacks"] == 0
+    assert results["mean"]["top1"] == sum(f["top1"] for f in results["folds"]) / 2
+    code, out, _ = run_cli(
+        capsys, "eval-reasoner", "--annotations", str(HOUSEKEEP), "--folds", "5", "--limit", "5", "--md"
+    )
+    assert code == 0 and "| prior, annotators 5 | 5 |" in out and "| prior, mean |" in out
+
+
+def test_eval_reasoner_folds_need_the_prior_and_enough_annotators(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    annotations = str(placements(tmp_path))
+    code, out, _ = run_cli(capsys, "eval-reasoner", "--annotations", annotations, "--folds", "2")
+    assert code == 0 and [f["annotators"] for f in json.loads(out)["folds"]] == [[1], [2]]
+    code, _, err = run_cli(capsys, "eval-reasoner", "--annotations", annotations, "--folds", "3")
+    assert code == 2 and "between 2 and the number of annotators (2)" in err
+    code, _, err = run_cli(
+        capsys, "eval-reasoner", "--annotations", annotations, "--folds", "2", "--llm", "ollama:qwen2.5:7b"
+    )
+    assert code == 2 and "needs --llm prior" in err
