@@ -56,6 +56,16 @@ def test_known_categories() -> None:
             assert name and carriers[name] and rooms[name], obj
 
 
+def test_the_data_names_its_sources_and_carries_their_licences() -> None:
+    knowledge = shipped()
+    for table in (knowledge.carriers, knowledge.rooms):
+        text = " ".join(table["sources"])
+        for source, licence in (("Housekeep", "HOUSEKEEP"), ("ProcTHOR", "PROCTHOR"), ("ALFRED", "ALFRED")):
+            assert source in text and (DATA / f"{licence}_LICENSE").is_file()
+    assert "dining_room: mean of kitchen and living_room" in knowledge.rooms["method"]
+    assert "annotators 1, 2, 3, 4, 5" in knowledge.carriers["method"]
+
+
 def test_every_room_type_has_a_likelihood() -> None:
     rooms = shipped().rooms
     assert tuple(rooms["room_types"]) == ROOM_TYPES

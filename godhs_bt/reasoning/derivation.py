@@ -85,7 +85,8 @@ ROOM_TYPES = (
 )
 ROOM_RULE = (
     "kitchen, living_room, bedroom, bathroom: their own evidence (ProcTHOR's annotation 0/1/2 -> "
-    "0/0.5/1, else the mean over the label's carriers weighted by its carrier scores, else for a "
+    "0/0.5/1, else the mean over the label's carriers weighted by its raw Housekeep rate times lift, "
+    "else for a "
     "receptacle whether Housekeep has it in such a room); dining_room: mean of kitchen and living_room; "
     "restroom: bathroom; kids_room: bedroom; study, office: half the mean of living_room and bedroom, "
     "half Housekeep's home-office evidence times the best of the four; laundry_room, garage, "
@@ -206,7 +207,8 @@ def derive(
         sources.append(PROCTHOR_RECEPTACLES_SOURCE)
     if alfred:
         sources.append(ALFRED)
-    room_sources = [HOUSEKEEP] + ([PROCTHOR_ROOMS_SOURCE] if procthor_annotations else [])
+    # Rooms read a label's carriers, so they rest on the carriers' sources too.
+    room_sources = sources + ([PROCTHOR_ROOMS_SOURCE] if procthor_annotations else [])
     used = (
         "all annotators" if annotators is None else f"annotators {', '.join(str(a + 1) for a in annotators)}"
     )
