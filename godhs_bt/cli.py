@@ -199,6 +199,12 @@ def _parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--seed", type=int, default=0, help="seed of the random baseline (0)")
     evaluate.add_argument("--md", action="store_true", help="a Markdown table instead of JSON")
     evaluate.add_argument("--limit", type=int, metavar="N", help="score only the first N pairs")
+    evaluate.add_argument(
+        "--folds",
+        type=int,
+        metavar="K",
+        help="split the annotators into K groups; score on each the prior derived from the others",
+    )
     _add_llm_options(evaluate)
 
     scene = commands.add_parser(
@@ -612,6 +618,8 @@ def _ask(args: argparse.Namespace) -> int:
             "answer": answer.answer,
             "fallback": answer.fallback,
             "corrected": answer.corrected,
+            "labels": answer.labels,
+            "unknown": answer.unknown,
             "attempts": answer.attempts,
         }
         print(json.dumps(record, default=to_jsonable))
@@ -669,6 +677,14 @@ def _eval_reasoner(args: argparse.Namespace) -> int:
         raise GodhsError("--baseline goes with --scene, not with --annotations")
     from godhs_bt.reasoning.evaluation import evaluate, load_cases, markdown
 
+    if args.folds is not None:
+        from godhs_bt.reasoning.evaluation import evaluate_folds, load_annotations
+
+        if args.llm != "prior":
+            raise GodhsError("--folds derives the prior from part of the annotators; it needs --llm prior")
+        folds = evaluate_folds(load_annotations(args.annotations), args.folds, limit=args.limit)
+        print(markdown(folds, args.llm) if args.md else json.dumps(folds))
+        return EXIT_FOUND
     cases = load_cases(args.annotations)
     if args.limit is not None:
         cases = cases[: max(args.limit, 0)]

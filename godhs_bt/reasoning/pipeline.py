@@ -10,8 +10,8 @@ exception is a model that cannot be reached at all
 (:class:`~godhs_bt.reasoning.query.ModelUnreachable`): asking again cannot help, and a
 silent fallback would hide from the caller that no model took part, so it is raised.
 
-Stages: :func:`clean_labels` (perception labels into catalogue form) -> :func:`render`
-(system and user messages) -> ``Backend.complete`` -> :func:`parse_reply` (JSON out of
+Stages: :func:`~godhs_bt.reasoning.labels.clean_labels` (perception labels into surface form)
+-> :func:`render` (system and user messages) -> ``Backend.complete`` -> :func:`parse_reply` (JSON out of
 the text) -> :func:`validate` (jsonschema against :func:`~godhs_bt.reasoning.schema.answer_schema`)
 -> :func:`correct` (near-miss labels mapped onto candidates) -> :func:`fallback`.
 """
@@ -23,12 +23,14 @@ import json
 import logging
 import re
 import time
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
 from godhs_bt.reasoning.cache import cache_key, reply_options
 from godhs_bt.reasoning.faulty import InjectedFault
+from godhs_bt.reasoning.labels import clean_label, clean_labels
+from godhs_bt.reasoning.prior import PriorBackend, shipped
 from godhs_bt.reasoning.prompts import PromptTemplate, load_prompts
 from godhs_bt.reasoning.query import (
     ANSWER_FORM,
@@ -46,82 +48,6 @@ log = logging.getLogger(__name__)
 
 # ---------------------------------------------------------------- clean
 
-# Labels a detector reports that are part of the building, not objects one searches on or for.
-NON_OBJECTS = frozenset({"wall", "floor", "ceiling", "door", "window", "doorway", "background", "unknown"})
-
-# Words whose final "s" is not a plural ending, or whose plural and singular look alike.
-# "glasses" stays: a detector's "glasses" are as often eyeglasses (a target) as drinking glasses.
-INVARIANT_WORDS = frozenset(
-    {"glasses", "scissors", "pants", "trousers", "jeans", "shorts", "clothes", "headphones", "tongs"}
-    | {"pliers", "lens", "canvas", "news", "series", "species", "chess", "dominoes", "sunglasses"}
-)
-IRREGULAR_PLURALS: Mapping[str, str] = {
-    "shelves": "shelf",
-    "knives": "knife",
-    "leaves": "leaf",
-    "loaves": "loaf",
-    "halves": "half",
-    "mice": "mouse",
-    "people": "person",
-    "children": "child",
-    "feet": "foot",
-    "teeth": "tooth",
-    "potatoes": "potato",
-    "tomatoes": "tomato",
-    "dishes": "dish",
-}
-_SEPARATORS = re.compile(r"[\s\-_]+")
-_NOT_LABEL = re.compile(r"[^\w]")
-
-
-def singular(word: str) -> str:
-    """One lower-case English word in the singular, by simple rules.
-
-    Rules, in order: :data:`INVARIANT_WORDS` and :data:`IRREGULAR_PLURALS`; words ending
-    in ``ss``, ``us``, ``is`` or of at most three letters are kept (glass, cactus,
-    tennis, gas); ``-ies`` -> ``-y`` (berries -> berry, but pies -> pie); ``-xes``,
-    ``-ches``, ``-shes``, ``-sses`` lose ``es`` (boxes -> box, benches -> bench);
-    any other final ``s`` is dropped (cups -> cup, sofas -> sofa, stoves -> stove).
-    """
-    if word in INVARIANT_WORDS:
-        return word
-    if word in IRREGULAR_PLURALS:
-        return IRREGULAR_PLURALS[word]
-    if len(word) <= 3 or not word.endswith("s") or word.endswith(("ss", "us", "is")):
-        return word
-    if word.endswith("ies"):
-        return word[:-3] + "y" if len(word) > 4 else word[:-1]
-    if word.endswith(("xes", "ches", "shes", "sses")):
-        return word[:-2]
-    return word[:-1]
-
-
-def clean_label(label: str) -> str:
-    """A label in catalogue form: lower case, words joined by one ``_``, the last word singular.
-
-    ``" Coffee-Tables "`` -> ``"coffee_table"``. Characters other than letters, digits
-    and ``_`` are dropped, so a label cannot carry quotes or markup into a prompt.
-    """
-    words = [_NOT_LABEL.sub("", w) for w in _SEPARATORS.split(label.strip().lower())]
-    words = [w for w in words if w]
-    if words:
-        words[-1] = singular(words[-1])
-    return "_".join(words)
-
-
-def clean_labels(labels: Iterable[str]) -> tuple[str, ...]:
-    """Labels in catalogue form (:func:`clean_label`), duplicates and :data:`NON_OBJECTS` dropped.
-
-    The first occurrence keeps its place, so a detector's order survives.
-    """
-    seen: dict[str, None] = {}
-    for label in labels:
-        cleaned = clean_label(label)
-        if cleaned and cleaned not in NON_OBJECTS:
-            seen.setdefault(cleaned, None)
-    return tuple(seen)
-
-
 # Kinds whose candidates are perception labels (the observed objects) and so are cleaned too;
 # the others' candidates are the caller's closed set (room types and names, features) and
 # are kept as given -- singularising the feature "sides" would break it.
@@ -134,13 +60,16 @@ def clean_query(query: Query) -> Query:
     Cleaned are the objects, the labels of ``room_objects`` and the candidates of
     classify_carriers (:func:`clean_labels`). The target and the room type are put in
     catalogue form but never dropped. Other kinds' candidates, the rooms of ``room_objects``
-    and ``searched`` (names of candidates) only lose duplicates. The answer of :func:`ask`
+    and ``searched`` (names of candidates; cleaned like the candidates for classify_carriers)
+    only lose duplicates. The answer of :func:`ask`
     is over the cleaned query's candidates.
     """
     if query.kind in _PERCEIVED_CANDIDATES:
         candidates = clean_labels(query.candidates)
+        searched = clean_labels(query.searched)
     else:
         candidates = tuple(dict.fromkeys(query.candidates))
+        searched = tuple(dict.fromkeys(query.searched))
     target = clean_label(query.target) if query.target is not None else None
     room = clean_label(query.room) if query.room is not None else None
     room_objects = {room_name: clean_labels(labels) for room_name, labels in query.room_objects}
@@ -151,7 +80,7 @@ def clean_query(query: Query) -> Query:
         objects=clean_labels(query.objects),
         room=room or None,
         room_objects=tuple(room_objects.items()),
-        searched=tuple(dict.fromkeys(query.searched)),
+        searched=searched,
     )
 
 
@@ -451,6 +380,10 @@ class Answer:
         attempts: every ask, in order (none when there was nothing to decide).
         fallback: no attempt was valid; ``answer`` is :func:`fallback`.
         corrected: the accepted reply needed :func:`correct` changes.
+        labels: each label of the query that the prior's sources know, with the name it has there
+            (:func:`~godhs_bt.reasoning.labels.resolve`: ``counter_stove`` -> ``counter``).
+        unknown: the labels of the query that match nothing in the sources, which the prior
+            ranks after every known plausible one.
     """
 
     answer: list[str]
@@ -458,6 +391,8 @@ class Answer:
     attempts: list[Attempt] = field(default_factory=list)
     fallback: bool = False
     corrected: bool = False
+    labels: dict[str, str] = field(default_factory=dict)
+    unknown: tuple[str, ...] = ()
 
 
 def ask(
@@ -486,8 +421,10 @@ def ask(
             (the caller decides: stop, or go on with :func:`fallback` of the cleaned query).
     """
     query = clean_query(query)
+    knowledge = backend.knowledge if isinstance(backend, PriorBackend) else shipped()
+    labels, unknown = knowledge.labels(query)
     if not query.candidates or (ANSWER_FORM[query.kind] == "rank" and len(query.candidates) == 1):
-        return Answer(list(query.candidates), query)
+        return Answer(list(query.candidates), query, labels=labels, unknown=unknown)
     prompt = (prompts if prompts is not None else _shipped_prompts())[query.kind]
     schema = answer_schema(query)
     first = render(query, prompt)
@@ -513,7 +450,8 @@ def ask(
                 attempt.valid = True
                 if cache is not None and not attempt.cached:
                     cache.put(key, text)
-                return Answer(result, query, attempts, corrected=bool(attempt.corrections))
+                corrected = bool(attempt.corrections)
+                return Answer(result, query, attempts, corrected=corrected, labels=labels, unknown=unknown)
         messages = feedback_messages(first, attempt.reply, attempt.errors)
     answer = fallback(query)
     log.warning(
@@ -523,7 +461,7 @@ def ask(
         "; ".join(attempts[-1].errors)[:MAX_ERROR_CHARS],
         answer,
     )
-    return Answer(answer, query, attempts, fallback=True)
+    return Answer(answer, query, attempts, fallback=True, labels=labels, unknown=unknown)
 
 
 def _complete(backend: Backend, request: Request, attempt: Attempt) -> str | None:
