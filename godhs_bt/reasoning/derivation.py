@@ -54,6 +54,9 @@ from typing import Any
 
 from godhs_bt.reasoning.labels import normalise
 
+# The room types a home can have: the catalogue's, which every scene is checked against.
+from godhs_bt.sim.catalogue import ROOM_TYPES
+
 MAX_STRENGTH = 1000.0
 ALFRED_BONUS = 0.02
 FLAT_ROOM = 0.1
@@ -67,22 +70,6 @@ PROCTHOR_ROOMS = {
     "inBathrooms": "bathroom",
 }
 BASE_ROOMS = tuple(PROCTHOR_ROOMS.values())
-ROOM_TYPES = (
-    "corridor",
-    "hall",
-    "living_room",
-    "kitchen",
-    "dining_room",
-    "bedroom",
-    "study",
-    "office",
-    "bathroom",
-    "restroom",
-    "laundry_room",
-    "storage_room",
-    "garage",
-    "kids_room",
-)
 ROOM_RULE = (
     "kitchen, living_room, bedroom, bathroom: their own evidence (ProcTHOR's annotation 0/1/2 -> "
     "0/0.5/1, else the mean over the label's carriers weighted by its raw Housekeep rate times lift, "
