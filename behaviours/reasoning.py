@@ -132,6 +132,7 @@ _TARGET = Param("target", str, "the object searched for")
 _SEARCHED = Param(
     "searched", list, "the candidates already searched without finding the target (a re-ranking)", default=[]
 )
+_ROOM = Param("room", str, "the type of the room the carriers are in ('': not known)", default="")
 
 
 def _labels(value: Any) -> tuple[str, ...]:
@@ -201,7 +202,7 @@ class ClassifyCarrier(_Ask):
     type_id = "ClassifyCarrier"
     kind = "classify_carriers"
     answer_key = "carriers"
-    params = (_TARGET, Param("candidates", list, "labels of the objects seen, to classify"), _TIMEOUT)
+    params = (_TARGET, Param("candidates", list, "labels of the objects seen, to classify"), _ROOM, _TIMEOUT)
     keys = (
         Key(
             "carriers",
@@ -213,7 +214,7 @@ class ClassifyCarrier(_Ask):
     )
 
     def query(self) -> Query:
-        return Query(self.kind, _labels(self.p.candidates), target=self.p.target)
+        return Query(self.kind, _labels(self.p.candidates), target=self.p.target, room=self.p.room or None)
 
 
 class SortCarriers(_Ask):
@@ -225,7 +226,7 @@ class SortCarriers(_Ask):
     params = (
         _TARGET,
         Param("candidates", list, "the carriers to order"),
-        Param("room", str, "the type of the room the carriers are in ('': not known)", default=""),
+        _ROOM,
         _SEARCHED,
         _TIMEOUT,
     )
@@ -251,10 +252,17 @@ class ReasonFeatures(_Ask):
         _TARGET,
         Param("carrier", str, "the carrier (its label)"),
         Param("candidates", list, "the carrier's features to choose from", default=FEATURES),
+        _ROOM,
         _TIMEOUT,
     )
     keys = (Key("features", "write", "the features to search, in order", default="{features}", log=True),)
 
     def query(self) -> Query:
         # The carrier is the one object this question is about.
-        return Query(self.kind, _labels(self.p.candidates), target=self.p.target, objects=(self.p.carrier,))
+        return Query(
+            self.kind,
+            _labels(self.p.candidates),
+            target=self.p.target,
+            objects=(self.p.carrier,),
+            room=self.p.room or None,
+        )

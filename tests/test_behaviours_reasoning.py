@@ -5,6 +5,7 @@ from __future__ import annotations
 import socket
 import threading
 import time
+from typing import Any
 
 import pytest
 
@@ -173,6 +174,24 @@ def test_sort_rooms_and_sort_carriers_pass_their_context_into_the_query() -> Non
     query = llm.requests[0].query
     assert (query.room, query.searched, query.room_objects) == ("kitchen", ("fridge",), ())
     assert 'a room of type "kitchen"' in llm.requests[0].messages[1]["content"]
+
+
+@pytest.mark.parametrize(
+    ("type_id", "params", "reply"),
+    [
+        ("ClassifyCarrier", {"target": "orange", "candidates": ["fridge", "lamp"]}, '{"answer": ["fridge"]}'),
+        ("ReasonFeatures", {"target": "orange", "carrier": "fridge"}, '{"answer": ["inside"]}'),
+    ],
+)
+def test_classify_carrier_and_reason_features_pass_the_room_type(
+    type_id: str, params: dict[str, Any], reply: str
+) -> None:
+    llm = ScriptedLLM([reply])
+    run_until_done(Harness.behaviour(type_id, {**params, "room": "kitchen"}, llm=llm))
+    assert llm.requests[0].query.room == "kitchen"
+    llm = ScriptedLLM([reply])
+    run_until_done(Harness.behaviour(type_id, params, llm=llm))
+    assert llm.requests[0].query.room is None
 
 
 def test_without_context_the_query_carries_none() -> None:
