@@ -24,7 +24,7 @@ import time
 from typing import Any
 
 from godhs_bt.deps import require
-from godhs_bt.reasoning.query import BackendError, ModelUnreachable, Reply, Request
+from godhs_bt.reasoning.query import BackendError, Reachability, Reply, Request, root_cause
 
 DEFAULT_HOST = "http://127.0.0.1:11434"
 
@@ -64,15 +64,13 @@ class OllamaBackend:
         self.timeout_s = timeout_s
         self.retries = retries
         self.backoff_s = backoff_s
-        self.recheck_s = recheck_s
         self.temperature = temperature
         self.seed = seed
         self._ollama = require("ollama")
         # The client lets httpx's timeouts and dropped connections through untranslated.
         self._httpx = require("httpx")
         self._client = self._ollama.Client(host=self.host, timeout=timeout_s)
-        # When the server was last found unreachable (time.monotonic) and the message then.
-        self._unreachable: tuple[float, str] | None = None
+        self._reachability = Reachability(self.host, recheck_s)
 
     @property
     def reply_options(self) -> dict[str, Any]:
@@ -90,9 +88,7 @@ class OllamaBackend:
                 host), now or at a query less than ``recheck_s`` ago.
             BackendError: any other failure (model not pulled, timeout, server error).
         """
-        unreachable = self._unreachable
-        if unreachable is not None and time.monotonic() - unreachable[0] < self.recheck_s:
-            raise ModelUnreachable(unreachable[1], self.host)
+        self._reachability.check()
         options: dict[str, Any] = {"temperature": self.temperature, "seed": self.seed, **request.options}
         start = time.perf_counter()
         attempt = 0
@@ -129,9 +125,7 @@ class OllamaBackend:
                 ) from exc
             except ConnectionError as exc:
                 # The client turns httpx.ConnectError into a bare ConnectionError: no server there.
-                message = self._unreachable_message(exc)
-                self._unreachable = (time.monotonic(), message)
-                raise ModelUnreachable(message, self.host) from exc
+                raise self._reachability.failed(self._unreachable_message(exc)) from exc
             except self._httpx.TransportError as exc:
                 # A connection dropped mid-reply (server restarting, crashed runner) may pass on retry.
                 failure = BackendError(f"lost the connection to Ollama at {self.host}: {exc}")
@@ -155,10 +149,8 @@ class OllamaBackend:
 
     def _unreachable_message(self, error: ConnectionError) -> str:
         """What to do about a connection that failed, told apart by the socket error underneath."""
-        root: BaseException = error
         # The client raises its ConnectionError "from None", so the socket error is in the context chain.
-        while (inner := root.__cause__ or root.__context__) is not None:
-            root = inner
+        root = root_cause(error)
         detail = root.strerror if isinstance(root, OSError) and root.strerror else str(root)
         if isinstance(root, socket.gaierror):
             return (

@@ -33,7 +33,7 @@ import time
 from typing import Any, Literal
 
 from godhs_bt.deps import require
-from godhs_bt.reasoning.query import BackendError, ModelUnreachable, Reply, Request
+from godhs_bt.reasoning.query import BackendError, Reachability, Reply, Request
 
 log = logging.getLogger(__name__)
 
@@ -88,7 +88,6 @@ class OpenAIBackend:
         self.retries = retries
         self.backoff_s = backoff_s
         self.max_retry_after_s = max_retry_after_s
-        self.recheck_s = recheck_s
         self.temperature = temperature
         self.seed = seed
         self.response_format: ResponseFormat = "json_schema"
@@ -98,8 +97,7 @@ class OpenAIBackend:
         self._client = self._openai.OpenAI(
             base_url=self.host, api_key=self._key, timeout=timeout_s, max_retries=0
         )
-        # When the server was last found unreachable (time.monotonic) and the message then.
-        self._unreachable: tuple[float, str] | None = None
+        self._reachability = Reachability(self.host, recheck_s)
 
     @property
     def reply_options(self) -> dict[str, Any]:
@@ -118,9 +116,7 @@ class OpenAIBackend:
                 host), now or at a query less than ``recheck_s`` ago.
             BackendError: any other failure (bad key, unknown model, timeout, server error).
         """
-        unreachable = self._unreachable
-        if unreachable is not None and time.monotonic() - unreachable[0] < self.recheck_s:
-            raise ModelUnreachable(unreachable[1], self.host)
+        self._reachability.check()
         openai = self._openai
         start = time.perf_counter()
         attempt = 0
@@ -202,8 +198,7 @@ class OpenAIBackend:
             except openai.APIConnectionError as exc:
                 message = self._unreachable_message(exc)
                 if message is not None:
-                    self._unreachable = (time.monotonic(), message)
-                    raise ModelUnreachable(message, self.host) from exc
+                    raise self._reachability.failed(message) from exc
                 # A connection dropped mid-reply (server restarting) may pass on retry.
                 failure = BackendError(f"lost the connection to the server at {self.host}: {exc}")
                 cause = exc

@@ -10,6 +10,7 @@ searching).
 
 from __future__ import annotations
 
+import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal, Protocol
@@ -109,6 +110,44 @@ class ModelUnreachable(BackendError):
     def __init__(self, problem: str, host: str) -> None:
         self.host = host
         super().__init__(problem)
+
+
+class Reachability:
+    """A backend's memory that its server could not be reached, so that queries fail fast.
+
+    After a refused connection or an unknown host, every query for the next ``recheck_s``
+    seconds raises the same :class:`ModelUnreachable` without connecting; then one query
+    tries again, so a server started during a long run is found.
+
+    Args:
+        host: the server's URL, named in the error.
+        recheck_s: how long queries fail at once before one connects again [s].
+    """
+
+    def __init__(self, host: str, recheck_s: float) -> None:
+        self.host = host
+        self.recheck_s = recheck_s
+        # When the server was last found unreachable (time.monotonic) and the message then.
+        self._last: tuple[float, str] | None = None
+
+    def check(self) -> None:
+        """Raise the remembered ModelUnreachable if the server was found unreachable lately."""
+        last = self._last
+        if last is not None and time.monotonic() - last[0] < self.recheck_s:
+            raise ModelUnreachable(last[1], self.host)
+
+    def failed(self, message: str) -> ModelUnreachable:
+        """Remember that nothing answers at the host; returns the error to raise."""
+        self._last = (time.monotonic(), message)
+        return ModelUnreachable(message, self.host)
+
+
+def root_cause(error: BaseException) -> BaseException:
+    """The innermost exception of ``error``'s cause and context chain (the socket error, say)."""
+    root = error
+    while (inner := root.__cause__ or root.__context__) is not None:
+        root = inner
+    return root
 
 
 class Backend(Protocol):
