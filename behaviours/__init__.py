@@ -8,8 +8,7 @@ first access.
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from godhs_bt.deps import lazy_exports
 
 TYPES = {
     "MoveBase": "godhs_bt.behaviours.base:MoveBase",
@@ -28,11 +27,4 @@ TYPES = {
 __all__ = sorted(TYPES)
 
 
-def __getattr__(name: str) -> Any:
-    target = TYPES.get(name)
-    if target is None:
-        raise AttributeError(f"module 'godhs_bt.behaviours' has no attribute {name!r}")
-    module_name, _, attribute = target.partition(":")
-    value = getattr(importlib.import_module(module_name), attribute)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_exports(globals(), TYPES)

@@ -10,7 +10,9 @@ installs it.
 from __future__ import annotations
 
 import importlib
+from collections.abc import Callable, Mapping
 from types import ModuleType
+from typing import Any
 
 from godhs_bt.errors import MissingDependencyError
 
@@ -46,3 +48,36 @@ def require(module: str) -> ModuleType:
                     hint=f"its system library {lib} is missing: run `apt-get install {debian_package}`",
                 ) from exc
         raise MissingDependencyError(module, package) from exc
+
+
+def import_target(target: str) -> Any:
+    """The object that ``"module:attribute"`` names, imported now (a bare ``"module"``: the module).
+
+    Raises:
+        ImportError, AttributeError: as importing or the lookup raise them; callers name the target.
+    """
+    module_name, _, attribute = target.partition(":")
+    module = importlib.import_module(module_name)
+    return getattr(module, attribute) if attribute else module
+
+
+def lazy_exports(namespace: dict[str, Any], exports: Mapping[str, str]) -> Callable[[str], Any]:
+    """A module ``__getattr__`` that imports each of a package's exports on first use.
+
+    So that importing the package (and the CLI) stays cheap. Each export is kept in the
+    module's namespace once imported, so it is looked up only once.
+
+    Args:
+        namespace: the package's ``globals()``.
+        exports: name -> ``"module:attribute"``, or ``"module"`` when the attribute has the name.
+    """
+
+    def __getattr__(name: str) -> Any:
+        target = exports.get(name)
+        if target is None:
+            raise AttributeError(f"module {namespace['__name__']!r} has no attribute {name!r}")
+        value = import_target(target if ":" in target else f"{target}:{name}")
+        namespace[name] = value
+        return value
+
+    return __getattr__

@@ -21,7 +21,6 @@ group, each entry naming a :class:`WorldType`::
 from __future__ import annotations
 
 import functools
-import importlib
 import inspect
 import logging
 from collections.abc import Mapping, Sequence
@@ -31,6 +30,7 @@ from typing import Any, Protocol, runtime_checkable
 
 from godhs_bt.bt.params import Param
 from godhs_bt.capabilities import CAPABILITIES, Clock
+from godhs_bt.deps import import_target
 from godhs_bt.errors import SettingError, WorldError
 
 log = logging.getLogger(__name__)
@@ -120,9 +120,8 @@ class WorldType:
 
     def world_class(self) -> Any:
         """The class that builds this world type's worlds (imported now)."""
-        module_name, _, attribute = self.factory.partition(":")
         try:
-            return getattr(importlib.import_module(module_name), attribute)
+            return import_target(self.factory)
         except (ImportError, AttributeError) as exc:
             raise WorldError(f"world type '{self.name}' ({self.factory}) cannot be loaded: {exc}") from exc
 
@@ -174,9 +173,8 @@ def world_types() -> dict[str, WorldType]:
 
 @functools.cache
 def _declaration(name: str, target: str) -> WorldType:
-    module_name, _, attribute = target.partition(":")
     try:
-        declared = getattr(importlib.import_module(module_name), attribute)
+        declared = import_target(target)
     except (ImportError, AttributeError) as exc:
         raise WorldError(f"world type '{name}' ({target}) cannot be loaded: {exc}") from exc
     if not isinstance(declared, WorldType) or inspect.isclass(declared):

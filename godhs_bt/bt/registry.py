@@ -31,6 +31,7 @@ import py_trees
 
 from godhs_bt.bt.behaviour import Behaviour
 from godhs_bt.bt.params import Key, Param
+from godhs_bt.deps import import_target
 from godhs_bt.errors import RegistryError
 
 log = logging.getLogger(__name__)
@@ -174,9 +175,8 @@ class Registry:
         return None
 
     def _import(self, type_id: str, target: str) -> BehaviourType:
-        module_name, _, attribute = target.partition(":")
         try:
-            value = getattr(importlib.import_module(module_name), attribute)
+            value = import_target(target)
         except (ImportError, AttributeError) as exc:
             raise RegistryError(f"behaviour type '{type_id}' ({target}) cannot be loaded: {exc}") from exc
         btype = self.add(value)

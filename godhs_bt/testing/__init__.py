@@ -13,8 +13,9 @@ names world type ``fake``, which must not load the harness.
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from godhs_bt.deps import lazy_exports
 
 _EXPORTS = {
     "Harness": "godhs_bt.bt.harness",
@@ -28,13 +29,7 @@ _EXPORTS = {
 __all__ = ["FakeWorld", "Harness", "HarnessResult", "Place", "ScriptedLLM", "fake_registry"]
 
 
-def __getattr__(name: str) -> Any:
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'godhs_bt.testing' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_exports(globals(), _EXPORTS)
 
 
 if TYPE_CHECKING:
