@@ -279,9 +279,9 @@ def open_services(
         elif prompts is not None:
             services.prompts = dict(prompts)
         if cache is DEFAULT_CACHE:
-            # The prior is deterministic and answers in microseconds: caching it would only add a file.
-            prior = services.llm is None or getattr(services.llm, "name", "") == "prior"
-            cache = None if prior else default_cache_path()
+            # The prior is deterministic and answers in microseconds: caching it (also behind a
+            # wrapper such as faulty:RATE:prior) would only add a file.
+            cache = None if _answers_from_prior(services.llm) else default_cache_path()
         if isinstance(cache, (str, Path)):
             from godhs_bt.reasoning.cache import ResponseCache
 
@@ -295,6 +295,13 @@ def open_services(
 
 def _world_name(world: World | None) -> str:
     return f"this run's world ({type(world).__name__})" if world is not None else "a run without a world"
+
+
+def _answers_from_prior(backend: Any) -> bool:
+    """Whether the model that answers behind ``backend`` (and the wrappers around it) is the prior."""
+    while backend is not None and hasattr(backend, "inner"):
+        backend = backend.inner
+    return backend is None or getattr(backend, "name", "") == "prior"
 
 
 def _absolute(key: str) -> str:

@@ -15,7 +15,7 @@ from godhs_bt.bt.spec import loads_spec
 from godhs_bt.capabilities import Camera
 from godhs_bt.errors import GodhsError, SpecError
 from godhs_bt.reasoning.cache import ResponseCache
-from godhs_bt.session import Session
+from godhs_bt.session import DEFAULT_CACHE, Session, open_services
 from godhs_bt.testing import FakeWorld, Place, ScriptedLLM, fake_registry
 
 
@@ -153,3 +153,18 @@ def test_blackboard_entries_go_over_the_specs() -> None:
 def test_world_settings_are_checked_by_the_world_type() -> None:
     with pytest.raises(GodhsError, match="fake world has no setting 'gui'"):
         Session(spec("Success"), world_settings={"gui": True})
+
+
+@pytest.mark.parametrize(
+    ("llm", "cached"), [("prior", False), ("faulty:0.5:prior", False), ("ollama:m", True)]
+)
+def test_the_default_cache_is_opened_only_for_a_model_that_is_not_the_prior(
+    llm: str, cached: bool, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    services = open_services(llm, cache=DEFAULT_CACHE)
+    try:
+        assert (services.cache is not None) is cached
+        assert (tmp_path / "godhs-bt" / "replies.sqlite").exists() is cached
+    finally:
+        services.close()
