@@ -202,6 +202,15 @@ class Episode:
         return self.root.status
 
     @property
+    def advance_due(self) -> bool:
+        """Whether the world advances at the start of the next step (the tree still runs)."""
+        return self._advance_due
+
+    def hold_world(self) -> None:
+        """Leave the world where it is at the next step (its time does not pass for that tick)."""
+        self._advance_due = False
+
+    @property
     def interrupted(self) -> str | None:
         """Why :meth:`interrupt` was called, None if it was not."""
         return self._interrupted
@@ -395,20 +404,21 @@ class _Pacer:
         self.episode = episode
         self.llm_wall_s = 0.0
         self.llm_sim_s = 0.0
-        self._last = time.monotonic()
+        # When the last tick started; the first tick starts at once, as in py_trees' tick_tock.
+        self._last: float | None = None
         self._waiting = False
 
     def wait(self) -> None:
         episode = self.episode
         period = self._period()
-        if period is not None:
+        if period is not None and self._last is not None:
             remaining = self._last + period - time.monotonic()
             if remaining > 0:
                 time.sleep(remaining)
         now = time.monotonic()
-        if self._waiting:
+        if self._waiting and self._last is not None:
             self.llm_wall_s += now - self._last
-            if episode.world is not None and episode._advance_due:
+            if episode.world is not None and episode.advance_due:
                 self.llm_sim_s += episode.world.tick_period_s
         self._last = now
 
@@ -416,7 +426,7 @@ class _Pacer:
         episode = self.episode
         self._waiting = episode.services.waiting_for_llm()
         if self._waiting and episode.llm_time == "paused":
-            episode._advance_due = False
+            episode.hold_world()
 
     def _period(self) -> float | None:
         episode = self.episode

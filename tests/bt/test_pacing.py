@@ -101,3 +101,10 @@ def test_an_interrupt_ends_the_run_cleanly_with_outcome_interrupted() -> None:
 def test_bad_rates_and_llm_times_are_refused(rate: float, llm_time: str) -> None:
     with pytest.raises(GodhsError, match=r"tick rate|llm_time"):
         Session(loads_spec("trees: {main: {root: Success}}"), rate_hz=rate, llm_time=llm_time)
+
+
+def test_the_first_tick_is_not_delayed_by_the_rate() -> None:
+    # At 1 tick per second, a tree that succeeds at its first tick ends long before a period.
+    with Session(loads_spec("trees: {main: {root: Success}}"), rate_hz=1) as session:
+        result = session.run(max_ticks=10)
+    assert result.ticks == 1 and result.wall_time_s < 0.5
