@@ -47,14 +47,13 @@ from dataclasses import dataclass
 from typing import Any
 
 from godhs_bt.errors import GodhsError
+from godhs_bt.metrics import osr
 from godhs_bt.reasoning.pipeline import ask
 from godhs_bt.reasoning.query import Backend, Query, Reply, Request
 from godhs_bt.sim.scene import Carrier, Scene
 
 LEVELS = ("room", "carrier", "feature")
 RATES = ("R_r", "R_c", "R_i", "OSR")
-# OSR's weights of R_r, R_c and R_i (paper, Sec. IV-B).
-OSR_WEIGHTS = (0.2, 0.3, 0.5)
 
 
 @dataclass(frozen=True)
@@ -232,12 +231,6 @@ def score(scene: Scene, backend: Backend, **ask_options: Any) -> dict[str, Any]:
 def _rank(order: Sequence[str], wanted: str) -> int:
     """1-based position of ``wanted`` in ``order``; 0 when it is not there."""
     return order.index(wanted) + 1 if wanted in order else 0
-
-
-def osr(r_r: float, r_c: float, r_i: float) -> float:
-    """OSR = 0.2 R_r + 0.3 R_c + 0.5 R_i (paper, Sec. IV-B), in the unit of its arguments."""
-    w_r, w_c, w_i = OSR_WEIGHTS
-    return w_r * r_r + w_c * r_c + w_i * r_i
 
 
 def mean_over_scenes(results: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
