@@ -101,6 +101,51 @@ def test_carriers_in_the_room_context() -> None:
     assert in_bathroom[0] in ("counter", "sink")
 
 
+KITCHEN = ("shelf", "kitchen_cabinet", "fridge", "counter", "table", "chair")
+
+
+@pytest.mark.parametrize(
+    ("target", "room", "candidates", "first"),
+    [("egg_carton", "kitchen", KITCHEN, "fridge"), ("milk", "kitchen", KITCHEN, "fridge"),
+     ("pillow", "bedroom", ("shelf", "nightstand", "dresser", "bed", "wardrobe"), "bed"),
+     ("toilet_paper", "bathroom", ("kitchen_cabinet", "sink", "bathtub", "toilet"), "toilet")],
+)  # fmt: skip
+def test_object_specific_evidence_leads_over_popular_carriers(
+    target: str, room: str, candidates: tuple[str, ...], first: str
+) -> None:
+    # Housekeep's rates alone put the carriers that hold anything (cabinets, shelves) first.
+    assert ask(Query("sort_carriers", candidates, target=target, room=room))[0] == first
+
+
+@pytest.mark.parametrize(
+    ("target", "room"), [("toothbrush", "bathroom"), ("shampoo", "bathroom"), ("butter", "kitchen")]
+)
+def test_catalogue_items_take_the_rooms_of_their_proxies(target: str, room: str) -> None:
+    assert ask(Query("sort_rooms", ROOM_TYPES, target=target))[0] == room
+
+
+def test_the_furniture_seen_in_a_room_ranks_it() -> None:
+    seen = (("bedroom", ("bed", "nightstand")), ("study", ("desk", "chair")))
+    assert ask(Query("sort_rooms", ("bedroom", "study"), target="laptop", room_objects=seen)) == [
+        "study",
+        "bedroom",
+    ]
+    seen = (("living_room", ("sofa", "tv_stand")), ("bedroom", ("bed", "nightstand")))
+    rooms = ("living_room", "bedroom")
+    assert ask(Query("sort_rooms", rooms, target="pillow", room_objects=seen)) == ["bedroom", "living_room"]
+    # Furniture the tables do not know changes nothing.
+    unknown = (("bedroom", ("zorblax",)),)
+    assert ask(Query("sort_rooms", rooms, target="pillow", room_objects=unknown)) == ask(
+        Query("sort_rooms", rooms, target="pillow")
+    )
+
+
+def test_curated_evidence_keeps_the_best_of_names_for_one_thing() -> None:
+    # ProcTHOR's ToiletPaper and ALFRED's ToiletPaperRoll are one toilet_paper: the toilet stays its best.
+    curated = shipped().carriers["curated"]["toilet_paper"]
+    assert max(curated, key=curated.__getitem__) == "toilet" and curated["toilet"] == 1.0
+
+
 def test_searched_candidates_rank_last() -> None:
     candidates = ("fridge", "table", "sofa")
     first = ask(Query("sort_carriers", candidates, target="orange"))[0]

@@ -30,15 +30,24 @@ make ``cabinet``), and the catalogue's carrier models that no source names take 
 MODEL_SOURCES.
 Catalogue item types no source names take the mean of the categories in ITEM_PROXIES.
 
+Housekeep's rates are led by popularity, so they cannot tell a fridge's egg from a shelf's.
+``curated`` holds the object-specific evidence of the curated sources: ProcTHOR's ``p`` plus
+ALFRED_BONUS where ALFRED allows the pair, each object's row scaled to a best of 1, with the
+catalogue's models taking the receptacle types of CURATED_MODELS and the catalogue's items that
+AI2-THOR lacks the mean of their THOR_PROXIES. The prior adds it, weighted, to Housekeep's rates.
+
 Rooms. Four room types have evidence of their own: ProcTHOR's annotation of the label (0, 1, 2 ->
-0, 0.5, 1) or, for a label it does not annotate, the mean of those of its carriers weighted by its
-raw Housekeep rate there times its lift (that rate over the mean object's), or, for a receptacle,
-whether Housekeep has it in a room of that type. The other types follow ROOM_RULE: dining_room the
-mean of kitchen and living_room; restroom as bathroom;
-kids_room as bedroom; study and office half the mean of living_room and bedroom and half Housekeep's
-evidence for home offices; laundry_room, garage and storage_room half the best type's value times
-Housekeep's evidence for utility rooms, garages and closets or storage rooms; corridor and hall
-FLAT_ROOM times the best type's value (things are kept in passageways rarely, and alike).
+0, 0.5, 1), or of its THOR_PROXIES (their mean), or, for a label neither names, the mean of those of
+its carriers weighted by its raw Housekeep rate there times its lift (that rate over the mean
+object's), or, for a receptacle, whether Housekeep has it in a room of that type. The other types
+follow ROOM_RULE: dining_room the mean of kitchen and living_room; restroom as bathroom; kids_room
+half the bedroom's value and half that times Housekeep's evidence for children's rooms (a child's
+bedroom holds a child's things); study and office the larger of half the mean of living_room and
+bedroom plus half Housekeep's evidence for home offices, and the best type's value times the
+label's curated evidence on a desk (the furniture that makes a study); laundry_room, garage and
+storage_room half the best type's value times Housekeep's evidence for utility rooms, garages and
+closets or storage rooms; corridor and hall FLAT_ROOM times the best type's value (things are kept
+in passageways rarely, and alike).
 Housekeep's evidence for a room is the object's lift there (its share of positive judgements on
 the room's receptacles over the mean object's) relative to its best room's. Each row sums to one.
 
@@ -72,11 +81,14 @@ PROCTHOR_ROOMS = {
 BASE_ROOMS = tuple(PROCTHOR_ROOMS.values())
 ROOM_RULE = (
     "kitchen, living_room, bedroom, bathroom: their own evidence (ProcTHOR's annotation 0/1/2 -> "
-    "0/0.5/1, else the mean over the label's carriers weighted by its raw Housekeep rate times lift, "
+    "0/0.5/1, or the mean of its AI2-THOR proxies', else the mean over the label's carriers weighted "
+    "by its raw Housekeep rate times lift, "
     "else for a "
     "receptacle whether Housekeep has it in such a room); dining_room: mean of kitchen and living_room; "
-    "restroom: bathroom; kids_room: bedroom; study, office: half the mean of living_room and bedroom, "
-    "half Housekeep's home-office evidence times the best of the four; laundry_room, garage, "
+    "restroom: bathroom; kids_room: half bedroom, half bedroom times Housekeep's children's-room "
+    "evidence; study, office: the larger of half the mean of living_room and bedroom plus half "
+    "Housekeep's home-office evidence times the best of the four, and the best of the four times the "
+    "label's curated evidence on a desk; laundry_room, garage, "
     f"storage_room: half the best of the four times Housekeep's evidence for that room; corridor, hall: "
     f"{FLAT_ROOM} times the best of the four; Housekeep's evidence is the label's lift in the room (its "
     "share of positive judgements on the room's receptacles over the mean label's) over its best "
@@ -116,6 +128,45 @@ ITEM_PROXIES = {
     "medicine": ("antidepressant", "dietary_supplement"),
     "shoe": ("sneaker",),
 }
+
+# Catalogue item types that ProcTHOR and ALFRED do not name -> the AI2-THOR object types kept in
+# the same rooms and on the same furniture. They give the item ProcTHOR's room annotation and the
+# curated carrier evidence (the mean over the proxies); the project's own judgement, MIT.
+THOR_PROXIES = {
+    "orange": ("Apple", "Tomato"),
+    "banana": ("Apple", "Bread"),
+    "milk": ("Egg", "Lettuce"),
+    "egg_carton": ("Egg",),
+    "cheese": ("Egg", "Lettuce"),
+    "butter": ("Egg", "Lettuce"),
+    "shoe": ("Boots",),
+    "soap": ("SoapBar",),
+    "toothbrush": ("SoapBar", "SoapBottle"),
+    "shampoo": ("SoapBottle", "SoapBar"),
+    "towel": ("Towel", "HandTowel"),
+    "keys": ("KeyChain",),
+    "wallet": ("CreditCard",),
+    "glasses": ("Watch", "CellPhone"),
+    "notebook": ("Book", "Pen"),
+    "toy": ("TeddyBear",),
+    "blanket": ("Pillow",),
+    "medicine": ("SoapBottle", "TissueBox"),
+}
+
+# Catalogue carrier models that ProcTHOR and ALFRED name otherwise -> their receptacle types, whose
+# curated evidence the model takes (ALFRED's cabinets and drawers hold what kitchen cabinets and
+# dressers do; a nightstand is a side table with a drawer).
+CURATED_MODELS = {
+    "kitchen_cabinet": ("Cabinet",),
+    "counter": ("CounterTop", "Cabinet"),
+    "side_table": ("SideTable", "Drawer"),
+    "dresser": ("Dresser", "Drawer"),
+    "wardrobe": ("Drawer",),
+    "tv_stand": ("TVStand", "Cabinet"),
+}
+# The carrier that makes a room a study: a label's curated evidence there (over its best receptacle's)
+# is how much a study or an office claims it.
+DESK = "desk"
 
 # Where on a carrier to look, per catalogue model (GODHS paper examples; catalogue features).
 FEATURES = {
@@ -188,7 +239,8 @@ def derive(
     # Rooms read an object's carriers from its unshrunk rates: the base rates carry no room signal.
     raw = housekeep.raw()
     _proxied(raw)
-    rooms = _rooms(housekeep, {**pooled, **raw}, procthor_annotations or {})
+    curated = _curated(procthor_receptacles or {}, alfred or {})
+    rooms = _rooms(housekeep, {**pooled, **raw}, procthor_annotations or {}, curated)
     sources = [HOUSEKEEP]
     if procthor_receptacles:
         sources.append(PROCTHOR_RECEPTACLES_SOURCE)
@@ -207,12 +259,15 @@ def derive(
             f"of {housekeep.strength():.1f} pseudo-judgements (method of moments on first choices, at "
             f"most {MAX_STRENGTH:g}); in_room per room type, shrunk towards the pooled rate with the "
             f"same strength; likelihoods pooled over rooms plus ProcTHOR's p plus {ALFRED_BONUS} where "
-            "ALFRED allows the pair; labels normalised by godhs_bt.reasoning.labels; see "
+            "ALFRED allows the pair; curated: ProcTHOR's p plus the ALFRED bonus alone, each object's "
+            "row scaled to a best of 1, catalogue items by their AI2-THOR proxies; labels normalised "
+            "by godhs_bt.reasoning.labels; see "
             "godhs_bt/reasoning/derivation.py"
         ),
         "generic": [normalise(c, "carrier") for c in GENERIC_CARRIERS],
         "likelihoods": _rounded(pooled),
         "in_room": {room: _rounded(table) for room, table in sorted(housekeep.in_room.items())},
+        "curated": _rounded(curated),
     }
     rooms_file: dict[str, Any] = {
         "sources": room_sources,
@@ -391,6 +446,44 @@ def _pooled(
     return dict(table)
 
 
+def _curated(
+    procthor: Mapping[str, Mapping[str, Mapping[str, float]]], alfred: Mapping[str, Sequence[str]]
+) -> Table:
+    """Object-specific carrier evidence from the curated sources, each row scaled to a best of 1.
+
+    ProcTHOR's ``p`` of the pair plus ALFRED_BONUS where ALFRED allows it, for every receptacle type
+    they name, for the catalogue models of CURATED_MODELS (the best of their receptacle types) and for
+    the items of THOR_PROXIES (the mean over the proxies). Unlike Housekeep's rates, these set an
+    object apart: an egg's best receptacle is the fridge, a pillow's the bed.
+    """
+    raw: Table = defaultdict(dict)
+    for receptacle, held in procthor.items():
+        for obj_type, stats in held.items():
+            row = raw[obj_type]
+            row[receptacle] = row.get(receptacle, 0.0) + float(stats["p"])
+    for receptacle, obj_types in alfred.items():
+        for obj_type in obj_types:
+            row = raw[obj_type]
+            row[receptacle] = row.get(receptacle, 0.0) + ALFRED_BONUS
+    named: Table = defaultdict(dict)
+    for obj_type, row in raw.items():
+        # Types that name one thing (ToiletPaper, ToiletPaperRoll) keep the best of their evidence.
+        out = named[normalise(obj_type, "object")]
+        pairs = [(normalise(r, "carrier"), v) for r, v in row.items()]
+        for model, receptacles in CURATED_MODELS.items():
+            values = [row[r] for r in receptacles if r in row]
+            if values:
+                pairs.append((normalise(model, "carrier"), max(values)))
+        for carrier, value in pairs:
+            out[carrier] = max(out.get(carrier, 0.0), value)
+    for item, proxies in THOR_PROXIES.items():
+        rows = [named[normalise(p, "object")] for p in proxies if normalise(p, "object") in named]
+        if rows and normalise(item, "object") not in named:
+            keys = sorted({k for row in rows for k in row})
+            named[normalise(item, "object")] = {k: sum(r.get(k, 0.0) for r in rows) / len(rows) for k in keys}
+    return {obj: {k: v / max(row.values()) for k, v in row.items()} for obj, row in named.items() if row}
+
+
 def _proxied(table: Table) -> None:
     for item, proxies in ITEM_PROXIES.items():
         present = [normalise(p, "object") for p in proxies if normalise(p, "object") in table]
@@ -402,12 +495,20 @@ def _proxied(table: Table) -> None:
         }
 
 
-def _rooms(housekeep: _Housekeep, pooled: Table, annotations: Mapping[str, Mapping[str, Any]]) -> Table:
+def _rooms(
+    housekeep: _Housekeep, pooled: Table, annotations: Mapping[str, Mapping[str, Any]], curated: Table
+) -> Table:
     own: dict[str, dict[str, float]] = {}
     for field, room_type in PROCTHOR_ROOMS.items():
         for obj_type, level in annotations.get(field, {}).items():
             if level is not None:
                 own.setdefault(normalise(obj_type, "object"), {})[room_type] = LEVELS[int(level)]
+    for item, proxies in THOR_PROXIES.items():
+        rows = [own[normalise(p, "object")] for p in proxies if normalise(p, "object") in own]
+        if rows and normalise(item, "object") not in own:
+            own[normalise(item, "object")] = {
+                t: sum(r.get(t, 0.0) for r in rows) / len(rows) for t in BASE_ROOMS
+            }
     held = {
         c: {t: float(c in housekeep.room_receptacles.get(t, ())) for t in BASE_ROOMS}
         for c in set().union(*housekeep.room_receptacles.values())
@@ -423,7 +524,7 @@ def _rooms(housekeep: _Housekeep, pooled: Table, annotations: Mapping[str, Mappi
         if not base or not any(base.values()):
             continue
         evidence = _housekeep_evidence(housekeep, label)
-        rooms[label] = _by_rule(base, evidence)
+        rooms[label] = _by_rule(base, evidence, curated.get(label, {}).get(DESK, 0.0))
     return rooms
 
 
@@ -473,16 +574,20 @@ def _housekeep_evidence(housekeep: _Housekeep, label: str) -> dict[str, float]:
     return {room: lift / best for room, lift in lifts.items()} if best else {}
 
 
-def _by_rule(base: Mapping[str, float], evidence: Mapping[str, float]) -> dict[str, float]:
-    """Every room type's likelihood from the four base types and Housekeep's evidence (ROOM_RULE)."""
+def _by_rule(base: Mapping[str, float], evidence: Mapping[str, float], desk: float) -> dict[str, float]:
+    """Every room type's likelihood from the four base types and Housekeep's evidence (ROOM_RULE).
+
+    ``desk`` is the label's curated evidence on a desk over its best receptacle's (0 to 1).
+    """
     kitchen, living, bedroom, bathroom = (base.get(t, 0.0) for t in BASE_ROOMS)
     best = max(kitchen, living, bedroom, bathroom)
     room = {"kitchen": kitchen, "living_room": living, "bedroom": bedroom, "bathroom": bathroom}
     room["dining_room"] = (kitchen + living) / 2
     room["restroom"] = bathroom
-    room["kids_room"] = bedroom
+    room["kids_room"] = 0.5 * bedroom + 0.5 * bedroom * evidence.get("kids_room", 0.0)
     for t in ("study", "office"):
-        room[t] = 0.5 * (living + bedroom) / 2 + 0.5 * best * evidence.get("office", 0.0)
+        shared = 0.5 * (living + bedroom) / 2 + 0.5 * best * evidence.get("office", 0.0)
+        room[t] = max(shared, best * desk)
     for t in ("laundry_room", "garage", "storage_room"):
         room[t] = 0.5 * best * evidence.get(t, 0.0)
     room["corridor"] = room["hall"] = FLAT_ROOM * best

@@ -7,16 +7,19 @@ The shipped tables are in godhs_bt/reasoning/data/, made by scripts/derive_prior
 beside the data):
 
 - carriers.json: carrier likelihood per object category, pooled over rooms (``likelihoods``) and per
-  room type (``in_room``: Housekeep's room|receptacle judgements), from Housekeep, ProcTHOR and ALFRED;
+  room type (``in_room``: Housekeep's room|receptacle judgements), from Housekeep, ProcTHOR and ALFRED,
+  and the object-specific evidence of ProcTHOR and ALFRED alone (``curated``, a best of 1 per object);
 - rooms.json: likelihood of every room type of the catalogue per object category and per carrier;
 - features.json: feature likelihood per carrier model; a feature is selected when its likelihood
   exceeds the file's threshold.
 
 Every label is matched to the tables' vocabulary by :func:`godhs_bt.reasoning.labels.resolve`. A
-carrier is scored in the context of ``query.room`` when the tables know that room, with the pooled
-score breaking ties. Rankings put, in order: known plausible candidates (by score, then the generic
-order, then as given), candidates that match nothing, known implausible ones, and last those in
-``query.searched``, searched already in vain.
+carrier is scored by its Housekeep rate in the context of ``query.room`` (when the tables know that
+room) plus CURATED_WEIGHT times its curated evidence, the pooled rate plus the same breaking ties. A
+room of ``sort_rooms`` is scored by its type's likelihood, raised by the curated evidence for the
+target on the furniture ``query.room_objects`` lists there (FURNITURE_WEIGHT). Rankings put, in
+order: known plausible candidates (by score, then the generic order, then as given), candidates that
+match nothing, known implausible ones, and last those in ``query.searched``, searched already in vain.
 """
 
 from __future__ import annotations
@@ -35,6 +38,13 @@ from godhs_bt.reasoning.query import Query, Reply, Request
 # cannot veto a room the others point at.
 _ROOM_FLOOR = 0.01
 TABLES = ("carriers.json", "rooms.json", "features.json")
+# How much the curated, object-specific carrier evidence (best receptacle 1) counts beside Housekeep's
+# rates (0.1 to 0.45, led by how often people put anything there): enough that the fridge leads for
+# an egg, little enough that Housekeep's order stands among carriers the curated sources rate alike.
+CURATED_WEIGHT = 0.5
+# How much the furniture seen in a room raises its likelihood for sort_rooms (the best curated
+# evidence there, 0 to 1, multiplies the room type's likelihood by up to 1 + this).
+FURNITURE_WEIGHT = 1.0
 
 
 class Knowledge:
@@ -152,7 +162,7 @@ class PriorBackend:
     """
 
     name = "prior"
-    model = "prior-v2"
+    model = "prior-v3"
 
     def __init__(self, knowledge: Knowledge | None = None) -> None:
         self._knowledge = knowledge
@@ -209,7 +219,33 @@ class PriorBackend:
         if not row:
             # An unknown target: every known room is as plausible, in the generic order.
             return self._room_ranking(query, dict.fromkeys(query.candidates, 1.0))
-        return self._room_ranking(query, {c: row.get(rooms[c], 0.0) for c in query.candidates})
+        furniture = self._furniture_evidence(query)
+        return self._room_ranking(
+            query,
+            {
+                c: row.get(rooms[c], 0.0) * (1.0 + FURNITURE_WEIGHT * furniture.get(c, 0.0))
+                for c in query.candidates
+            },
+        )
+
+    def _furniture_evidence(self, query: Query) -> dict[str, float]:
+        """Per candidate room, the best curated evidence for the target on the furniture seen there.
+
+        The paper ranks rooms by the objects in them: a study with a desk is where a laptop is, more
+        than a bedroom the room type alone rates as high. 0 to 1; rooms with nothing seen get 0.
+        """
+        target = self.knowledge.resolve_any(query.target or "")
+        curated: Mapping[str, float] = (
+            self.knowledge.carriers.get("curated", {}).get(target, {}) if target else {}
+        )
+        if not curated:
+            return {}
+        seen = {clean_label(room): labels for room, labels in query.room_objects}
+        evidence = {}
+        for cand in query.candidates:
+            carriers = [self.knowledge.resolve(o, "carrier") for o in seen.get(clean_label(cand), ())]
+            evidence[cand] = max((curated.get(c, 0.0) for c in carriers if c), default=0.0)
+        return evidence
 
     def _carrier_scores(self, query: Query) -> dict[str, tuple[float, ...] | None]:
         """Each candidate's (score in the room, pooled score); None for a candidate no carrier."""
@@ -220,16 +256,18 @@ class PriorBackend:
         in_room: Mapping[str, float] = (
             data["in_room"].get(room, {}).get(target, {}) if room and target else {}
         )
+        curated: Mapping[str, float] = data.get("curated", {}).get(target, {}) if target else {}
         scores: dict[str, tuple[float, ...] | None] = {}
         for cand in query.candidates:
             key = self.knowledge.resolve(cand, "carrier")
             if key is None:
                 scores[cand] = None
-            elif not pooled:
+            elif not pooled and not curated:
                 # An unknown target ranks carriers by the generic order alone (see _rank's tie-break).
                 scores[cand] = (1.0,)
             else:
-                scores[cand] = (in_room.get(key, 0.0), pooled.get(key, 0.0))
+                own = CURATED_WEIGHT * curated.get(key, 0.0)
+                scores[cand] = (own + in_room.get(key, 0.0), own + pooled.get(key, 0.0))
         return scores
 
     def _carrier(self, label: str) -> str | None:
