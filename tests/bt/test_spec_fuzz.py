@@ -627,7 +627,9 @@ class _Mutator:
 
     def replace_with(self, document: Any, strategy: st.SearchStrategy[Any]) -> Any:
         path = self.pick(document, lambda p, _: True)
-        return self.put(document, path or (), self.draw(strategy))
+        # A copy: INTERESTING holds lists and dicts that later mutations of this document would
+        # otherwise change for every later example, which hypothesis reports as flaky generation.
+        return self.put(document, path or (), copy.deepcopy(self.draw(strategy)))
 
     def delete(self, document: Any) -> Any:
         path = self.pick(document, lambda p, _: bool(p))
