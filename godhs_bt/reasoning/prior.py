@@ -17,7 +17,7 @@ Every label is matched to the tables' vocabulary by :func:`godhs_bt.reasoning.la
 carrier is scored by its Housekeep rate in the context of ``query.room`` (when the tables know that
 room) plus CURATED_WEIGHT times its curated evidence, the pooled rate plus the same breaking ties. A
 room of ``sort_rooms`` is scored by its type's likelihood, raised by the curated evidence for the
-target on the furniture ``query.room_objects`` lists there (FURNITURE_WEIGHT). Rankings put, in
+target summed over the furniture ``query.room_objects`` lists there (FURNITURE_WEIGHT). Rankings put, in
 order: known plausible candidates (by score, then the generic order, then as given), candidates that
 match nothing, known implausible ones, and last those in ``query.searched``, searched already in vain.
 """
@@ -42,8 +42,8 @@ TABLES = ("carriers.json", "rooms.json", "features.json")
 # rates (0.1 to 0.45, led by how often people put anything there): enough that the fridge leads for
 # an egg, little enough that Housekeep's order stands among carriers the curated sources rate alike.
 CURATED_WEIGHT = 0.5
-# How much the furniture seen in a room raises its likelihood for sort_rooms (the best curated
-# evidence there, 0 to 1, multiplies the room type's likelihood by up to 1 + this).
+# How much the furniture seen in a room raises its likelihood for sort_rooms: the room type's
+# likelihood is multiplied by 1 + this times the curated evidence summed over that furniture.
 FURNITURE_WEIGHT = 1.0
 
 
@@ -229,10 +229,11 @@ class PriorBackend:
         )
 
     def _furniture_evidence(self, query: Query) -> dict[str, float]:
-        """Per candidate room, the best curated evidence for the target on the furniture seen there.
+        """Per candidate room, the curated evidence for the target summed over the furniture seen there.
 
         The paper ranks rooms by the objects in them: a study with a desk is where a laptop is, more
-        than a bedroom the room type alone rates as high. 0 to 1; rooms with nothing seen get 0.
+        than a bedroom the room type alone rates as high; and a room with more furniture that suits
+        the target has more places it may be (each model counts once). Rooms with nothing seen get 0.
         """
         target = self.knowledge.resolve_any(query.target or "")
         curated: Mapping[str, float] = (
@@ -244,7 +245,7 @@ class PriorBackend:
         evidence = {}
         for cand in query.candidates:
             carriers = [self.knowledge.resolve(o, "carrier") for o in seen.get(clean_label(cand), ())]
-            evidence[cand] = max((curated.get(c, 0.0) for c in carriers if c), default=0.0)
+            evidence[cand] = sum(curated.get(c, 0.0) for c in set(carriers) if c)
         return evidence
 
     def _carrier_scores(self, query: Query) -> dict[str, tuple[float, ...] | None]:
