@@ -145,6 +145,15 @@ class Camera(Protocol):
         """What a segmentation (or scan) ID shows: a carrier's or an item's label, "floor", "nothing"."""
         ...
 
+    def class_of(self, segment_id: int) -> str:
+        """The class a semantic segmentation network would name a segment ID: a carrier's model
+        ("fridge", never a carrier's ID), an item's type, "wall", "floor", "darko" or "nothing".
+
+        Only a perception adapter (:class:`godhs_bt.mapping.perception.SemSeg`) reads it: the
+        search knows carriers by what it detected, never by the world's names.
+        """
+        ...
+
 
 @dataclass(frozen=True)
 class CarrierJoint:

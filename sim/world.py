@@ -28,6 +28,7 @@ when ``walls`` is set. The world type's settings are declared in
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -110,6 +111,7 @@ class DarkoWorld:
         self.rng = np.random.default_rng(seed)
         self.physics = parts.physics(self.config.sim.physics_step_s, gui=gui)
         self._steps = 0
+        self._outer_walls: list[int] = []
         try:
             if scene is not None:
                 floor_m = scene.bounds_m
@@ -118,7 +120,7 @@ class DarkoWorld:
             else:
                 self.physics.add_floor(floor_m)
                 if walls:
-                    models.build_outer_walls(self.physics, floor_m)
+                    self._outer_walls = models.build_outer_walls(self.physics, floor_m)
             self.floor_m = floor_m
             self.robot = Robot(self.physics, self.config, start)
             self.base = parts.base(self.physics, self.robot, floor_m, self.tick_period_s)
@@ -271,6 +273,28 @@ class DarkoWorld:
             return "nothing"
         named = self.physics.obstacles.get(segment_id) or self.physics.labels.get(segment_id)
         return named or f"body {segment_id}"
+
+    def class_of(self, segment_id: int) -> str:
+        """The semantic class of a body ID: a carrier's model, an item's type, "wall", "floor", ...
+
+        See :meth:`godhs_bt.capabilities.Camera.class_of`. A body of no class the catalogue knows (an
+        obstacle a user added by name) is "obstacle".
+        """
+        if segment_id in (self.robot.body, self.physics.floor) or segment_id < 0:
+            return self.label_of(segment_id)
+        return self._classes.get(segment_id, "obstacle")
+
+    @functools.cached_property
+    def _classes(self) -> dict[int, str]:
+        classes: dict[int, str] = {}
+        if self.scene_model is not None:
+            built = self.scene_model
+            classes.update(dict.fromkeys(built.walls, "wall"))
+            for carrier in built.scene.carriers:
+                classes[built.carrier_bodies[carrier.id]] = carrier.model.name
+            classes.update(built.item_types)
+        classes.update(dict.fromkeys(self._outer_walls, "wall"))
+        return classes
 
     # -- Articulation ---------------------------------------------------------------------------
 

@@ -1,0 +1,179 @@
+"""The robot's carrier list: carrier instances built from detections.
+
+A detector names classes, not pieces of furniture: two fridges are two ``fridge`` detections, and one
+table seen from five places is five. :class:`CarrierMap` turns detections of the carrier models into
+instances with stable IDs (``table_1``, ``table_2`` in the order they were first found): a detection
+joins the instance of its class whose 3D box it overlaps (within ``merge_margin_m``), or starts a new
+one, and an instance seen again gathers the new points, so its box and footprint grow to the whole
+piece as the robot sees more of it. Two instances that come to overlap are merged (the older ID
+stays). This list, not the scene file, is what the search ranks.
+
+Each instance keeps its points (voxel-thinned, so a long exploration does not pile up copies), its
+box, its footprint (the points' 2D convex hull, from scipy) and its room, given by a function from a
+position to a room ID (a room segmentation), when there is one.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from godhs_bt.mapping.perception import Detection, PerceptionError
+
+RoomOf = Callable[[float, float], "str | None"]
+
+
+@dataclass
+class CarrierInstance:
+    """One piece of furniture the robot has detected.
+
+    Attributes:
+        id: the stable ID, ``<model>_<n>``.
+        label: the carrier model (the detections' class).
+        points: the points seen on it so far, N x 3 in the world frame [m], voxel-thinned.
+        box_min: their lower corner (x, y, z) [m].
+        box_max: their upper corner (x, y, z) [m].
+        detections: how many detections it gathered.
+        first_seen_s: the time of its first detection [s].
+        room: the room it stands in (by its footprint's centre), None before rooms are known.
+    """
+
+    id: str
+    label: str
+    points: np.ndarray
+    box_min: np.ndarray
+    box_max: np.ndarray
+    detections: int = 1
+    first_seen_s: float = 0.0
+    room: str | None = None
+    _footprint: np.ndarray | None = field(default=None, repr=False)
+
+    @property
+    def center(self) -> np.ndarray:
+        """The box's centre (x, y, z) [m]."""
+        return np.asarray((self.box_min + self.box_max) / 2.0)
+
+    def footprint(self) -> np.ndarray:
+        """The points' 2D convex hull on the floor, M x 2 [m] counter-clockwise (the box's corners
+        when the points are too few or collinear for a hull)."""
+        if self._footprint is None:
+            self._footprint = _hull(self.points[:, :2], self.box_min[:2], self.box_max[:2])
+        return self._footprint
+
+
+class CarrierMap:
+    """Detections of carrier models, merged into instances (see the module docstring).
+
+    Args:
+        carrier_models: the classes that are carriers (default: the catalogue's models); other
+            detections (items) are left to the caller.
+        merge_margin_m: boxes this close or overlapping belong to one instance [m].
+        voxel_m: the cell size points are thinned to [m].
+    """
+
+    def __init__(
+        self,
+        carrier_models: Iterable[str] | None = None,
+        merge_margin_m: float = 0.05,
+        voxel_m: float = 0.02,
+    ) -> None:
+        if carrier_models is None:
+            from godhs_bt.sim.catalogue import MODELS
+
+            carrier_models = MODELS
+        if merge_margin_m < 0 or voxel_m <= 0:
+            raise PerceptionError(
+                f"CarrierMap needs merge_margin_m >= 0 and voxel_m > 0, got {merge_margin_m} and {voxel_m}"
+            )
+        self.carrier_models = frozenset(carrier_models)
+        self.merge_margin_m = merge_margin_m
+        self.voxel_m = voxel_m
+        self.instances: dict[str, CarrierInstance] = {}
+        self._counts: dict[str, int] = {}
+
+    def update(self, detections: Iterable[Detection], room_of: RoomOf | None = None) -> list[str]:
+        """Fold detections into the instances; returns the IDs of the instances they touched.
+
+        Args:
+            detections: one capture's detections (other classes than carriers are skipped).
+            room_of: the room ID at a floor position (x, y), to assign the touched instances a room.
+        """
+        touched: dict[str, None] = {}
+        for detection in detections:
+            if detection.label not in self.carrier_models or len(detection.points) == 0:
+                continue
+            touched[self._fold(detection)] = None
+        for instance_id in list(touched):
+            if instance_id not in self.instances:  # merged into an older one meanwhile
+                touched.pop(instance_id)
+        if room_of is not None:
+            self.assign_rooms(room_of, touched)
+        return list(touched)
+
+    def assign_rooms(self, room_of: RoomOf, ids: Iterable[str] | None = None) -> None:
+        """Give instances (all by default) the room at their footprint's centre."""
+        for instance_id in self.instances if ids is None else ids:
+            instance = self.instances[instance_id]
+            x, y = instance.center[:2]
+            instance.room = room_of(float(x), float(y))
+
+    def in_room(self, room: str) -> list[CarrierInstance]:
+        """The instances in ``room``, in the order found."""
+        return [c for c in self.instances.values() if c.room == room]
+
+    def _fold(self, detection: Detection) -> str:
+        matches = [
+            c for c in self.instances.values() if c.label == detection.label and self._near(c, detection)
+        ]
+        if not matches:
+            count = self._counts.get(detection.label, 0) + 1
+            self._counts[detection.label] = count
+            instance_id = f"{detection.label}_{count}"
+            self.instances[instance_id] = CarrierInstance(
+                id=instance_id,
+                label=detection.label,
+                points=self._thin(detection.points),
+                box_min=detection.box_min.copy(),
+                box_max=detection.box_max.copy(),
+                first_seen_s=detection.sim_time_s,
+            )
+            return instance_id
+        keep, *others = matches  # the oldest (dicts keep insertion order)
+        points = [keep.points, detection.points, *(o.points for o in others)]
+        keep.points = self._thin(np.concatenate(points))
+        keep.box_min = np.minimum.reduce([keep.box_min, detection.box_min, *(o.box_min for o in others)])
+        keep.box_max = np.maximum.reduce([keep.box_max, detection.box_max, *(o.box_max for o in others)])
+        keep.detections += 1 + sum(o.detections for o in others)
+        keep._footprint = None
+        for other in others:
+            del self.instances[other.id]
+        return keep.id
+
+    def _near(self, instance: CarrierInstance, detection: Detection) -> bool:
+        margin = self.merge_margin_m
+        return bool(
+            np.all(detection.box_min <= instance.box_max + margin)
+            and np.all(instance.box_min <= detection.box_max + margin)
+        )
+
+    def _thin(self, points: np.ndarray) -> np.ndarray:
+        # One point per voxel (the first): a cheap voxel filter, in the voxel grid of the world frame
+        # so that thinning the same points twice changes nothing.
+        cells = np.floor(points / self.voxel_m).astype(np.int64)
+        _, first = np.unique(cells, axis=0, return_index=True)
+        return np.asarray(points[np.sort(first)])
+
+
+def _hull(xy: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    corners = np.array([[low[0], low[1]], [high[0], low[1]], [high[0], high[1]], [low[0], high[1]]])
+    if len(xy) < 3 or np.linalg.matrix_rank(xy - xy.mean(axis=0)) < 2:
+        return corners
+    from scipy.spatial import ConvexHull, QhullError
+
+    try:
+        hull = ConvexHull(xy)
+    except QhullError:
+        return corners
+    return np.asarray(xy[hull.vertices])
