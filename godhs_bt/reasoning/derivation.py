@@ -44,10 +44,10 @@ follow ROOM_RULE: dining_room the mean of kitchen and living_room; restroom as b
 half the bedroom's value and half that times Housekeep's evidence for children's rooms (a child's
 bedroom holds a child's things); study and office the larger of half the mean of living_room and
 bedroom plus half Housekeep's evidence for home offices, and the best type's value times the
-label's curated evidence on a desk (the furniture that makes a study); laundry_room, garage and
-storage_room half the best type's value times Housekeep's evidence for utility rooms, garages and
-closets or storage rooms; corridor and hall FLAT_ROOM times the best type's value (things are kept
-in passageways rarely, and alike).
+label's curated evidence on a desk (1 for the desk itself, the furniture that makes a study);
+laundry_room, garage and storage_room half the best type's value times Housekeep's evidence for
+utility rooms, garages and closets or storage rooms; corridor and hall FLAT_ROOM times the best
+type's value (things are kept in passageways rarely, and alike).
 Housekeep's evidence for a room is the object's lift there (its share of positive judgements on
 the room's receptacles over the mean object's) relative to its best room's. Each row sums to one.
 
@@ -88,7 +88,7 @@ ROOM_RULE = (
     "restroom: bathroom; kids_room: half bedroom, half bedroom times Housekeep's children's-room "
     "evidence; study, office: the larger of half the mean of living_room and bedroom plus half "
     "Housekeep's home-office evidence times the best of the four, and the best of the four times the "
-    "label's curated evidence on a desk; laundry_room, garage, "
+    "label's curated evidence on a desk (1 for a desk); laundry_room, garage, "
     f"storage_room: half the best of the four times Housekeep's evidence for that room; corridor, hall: "
     f"{FLAT_ROOM} times the best of the four; Housekeep's evidence is the label's lift in the room (its "
     "share of positive judgements on the room's receptacles over the mean label's) over its best "
@@ -520,11 +520,16 @@ def _rooms(
     }
     rooms: Table = {}
     for label in labels:
-        base = own.get(label) or _via_carriers(pooled.get(label, {}), mean, own, held) or held.get(label)
+        # An annotation of all zeros (ProcTHOR's Sink: sinks are placed as part of counters there)
+        # says nothing of the label's rooms: the next source speaks.
+        annotated = own.get(label) if any(own.get(label, {}).values()) else None
+        base = annotated or _via_carriers(pooled.get(label, {}), mean, own, held) or held.get(label)
         if not base or not any(base.values()):
             continue
         evidence = _housekeep_evidence(housekeep, label)
-        rooms[label] = _by_rule(base, evidence, curated.get(label, {}).get(DESK, 0.0))
+        # A desk is what makes a study: its own evidence there is whole.
+        desk = 1.0 if label == DESK else curated.get(label, {}).get(DESK, 0.0)
+        rooms[label] = _by_rule(base, evidence, desk)
     return rooms
 
 
