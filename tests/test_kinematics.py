@@ -97,3 +97,50 @@ def test_unknown_names_list_the_valid_ones() -> None:
         kinematics.frame_pose(kinematics.q(), "hnd")
     with pytest.raises(KinematicsError, match="12 values"):
         kinematics.frame_pose(np.zeros(3), "panda_hand")
+
+
+def test_frame_jacobian_matches_finite_differences_of_forward_kinematics() -> None:
+    arm = Kinematics(CONFIG).with_base_locked((0.3, -0.4, 1.1))
+    rng = np.random.default_rng(3)
+    q = arm.q(dict(zip(CONFIG.arm.joints, CONFIG.arm.home, strict=True)))
+    q[:7] += rng.uniform(-0.3, 0.3, 7)
+    frame = "camera_optical_frame"
+    jacobian = arm.frame_jacobian(q, frame, reference="local_world_aligned")
+    assert jacobian.shape == (6, arm.nq)
+    step = 1e-6
+    pose = arm.frame_pose(q, frame)
+    for column in range(arm.nq):
+        moved = q.copy()
+        moved[column] += step
+        after = arm.frame_pose(moved, frame)
+        linear = (after[:3, 3] - pose[:3, 3]) / step
+        skew = (after[:3, :3] @ pose[:3, :3].T - np.eye(3)) / step
+        angular = np.array([skew[2, 1], skew[0, 2], skew[1, 0]])
+        np.testing.assert_allclose(jacobian[:3, column], linear, atol=1e-5)
+        np.testing.assert_allclose(jacobian[3:, column], angular, atol=1e-5)
+    local = arm.frame_jacobian(q, frame)
+    rotation = pose[:3, :3]
+    np.testing.assert_allclose(local[:3], rotation.T @ jacobian[:3], atol=1e-9)
+    np.testing.assert_allclose(local[3:], rotation.T @ jacobian[3:], atol=1e-9)
+    with pytest.raises(KinematicsError, match="unknown reference frame 'body'"):
+        arm.frame_jacobian(q, frame, reference="body")
+
+
+def test_the_reach_bound_is_never_exceeded_and_is_the_sum_of_the_panda_links() -> None:
+    arm = Kinematics(CONFIG).with_base_locked((0.0, 0.0, 0.0))
+    bound = arm.reach_bound("panda_joint1", "camera_optical_frame")
+    # Panda: 0.316 + 0.0825 + hypot(0.0825, 0.384) + 0.088 to joint 7, then the rigid hand to the camera.
+    link7 = arm.frame_pose(arm.q(), "panda_link7")
+    camera = arm.frame_pose(arm.q(), "camera_optical_frame")
+    expected = 0.316 + 0.0825 + math.hypot(0.0825, 0.384) + 0.088
+    expected += float(np.linalg.norm((np.linalg.inv(link7) @ camera)[:3, 3]))
+    assert bound == pytest.approx(expected, abs=1e-6)
+    rng = np.random.default_rng(0)
+    shoulder = arm.frame_pose(arm.q(), "panda_link1")[:3, 3]
+    for _ in range(500):
+        q = arm.q()
+        for name in CONFIG.arm.joints:
+            q[arm.q_index(name)] = rng.uniform(*arm.joint_limits(name))
+        assert np.linalg.norm(arm.frame_pose(q, "camera_optical_frame")[:3, 3] - shoulder) <= bound
+    with pytest.raises(KinematicsError, match="not moved by joint 'panda_joint7'"):
+        arm.reach_bound("panda_joint7", "panda_link1")

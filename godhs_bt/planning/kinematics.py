@@ -48,7 +48,7 @@ class Kinematics:
         """The arm-only model with the base fixed at ``base_pose`` = (x [m], y [m], yaw [rad])."""
         reference = self.pin.neutral(self.model)
         for name, value in zip(self.config.base.joints, base_pose, strict=True):
-            reference[self._q_index(name)] = value
+            reference[self.q_index(name)] = value
         locked = [self._joint_id(name) for name in self.config.base.joints]
         reduced = self.pin.buildReducedModel(self.model, locked, reference)
         return Kinematics(self.config, _model=reduced)
@@ -57,32 +57,85 @@ class Kinematics:
         """A configuration vector: the model's neutral one with ``values`` (joint name -> value) set."""
         q = np.array(self.pin.neutral(self.model), dtype=float)
         for name, value in (values or {}).items():
-            q[self._q_index(name)] = value
+            q[self.q_index(name)] = value
         return q
 
     def frame_pose(self, q: np.ndarray, frame: str) -> np.ndarray:
         """The 4x4 pose of ``frame`` in the world for configuration ``q``."""
-        if len(q) != self.nq:
-            raise KinematicsError(
-                f"a configuration has {self.nq} values ({', '.join(self.joint_names)}), got {len(q)}"
-            )
+        self._check_size(q)
         frame_id = self._frame_id(frame)
         self.pin.forwardKinematics(self.model, self.data, q)
         placement = self.pin.updateFramePlacement(self.model, self.data, frame_id)
         return np.array(placement.homogeneous)
 
+    def frame_jacobian(self, q: np.ndarray, frame: str, reference: str = "local") -> np.ndarray:
+        """The 6 x nv Jacobian of ``frame`` at ``q``: rows (linear [m], angular [rad]) per joint velocity.
+
+        Args:
+            q: a configuration in the model's order.
+            frame: the frame's name.
+            reference: where the twist is expressed: ``local`` (the frame's own axes, what the
+                SE(3) log error of :mod:`godhs_bt.planning.ik` needs), ``local_world_aligned``
+                (the frame's origin, the world's axes) or ``world`` (the world's origin and axes).
+        """
+        self._check_size(q)
+        references = {
+            "local": self.pin.ReferenceFrame.LOCAL,
+            "local_world_aligned": self.pin.ReferenceFrame.LOCAL_WORLD_ALIGNED,
+            "world": self.pin.ReferenceFrame.WORLD,
+        }
+        if reference not in references:
+            raise KinematicsError(f"unknown reference frame '{reference}'", choices=references)
+        frame_id = self._frame_id(frame)
+        return np.array(
+            self.pin.computeFrameJacobian(self.model, self.data, q, frame_id, references[reference])
+        )
+
     def joint_limits(self, name: str) -> tuple[float, float]:
         """(lower, upper) limit of a joint [rad or m]."""
-        index = self._q_index(name)
+        index = self.q_index(name)
         return float(self.model.lowerPositionLimit[index]), float(self.model.upperPositionLimit[index])
+
+    def q_index(self, name: str) -> int:
+        """Where joint ``name`` sits in a configuration (and, all joints being 1-DoF, a velocity)."""
+        return int(self.model.joints[self._joint_id(name)].idx_q)
+
+    def reach_bound(self, joint: str, frame: str) -> float:
+        """An upper bound on the distance from ``joint``'s origin to ``frame``'s origin [m].
+
+        The sum of the link lengths between them (triangle inequality), plus the travel of any
+        prismatic joint on the way, so no configuration puts ``frame`` farther than this: a
+        target beyond it is out of reach, not a failure of a solver.
+
+        Raises:
+            KinematicsError: unknown names, or ``frame`` does not move with ``joint``.
+        """
+        top = self._joint_id(joint)
+        frame_obj = self.model.frames[self._frame_id(frame)]
+        bound = float(np.linalg.norm(frame_obj.placement.translation))
+        current = int(frame_obj.parentJoint)
+        while current != top:
+            if current == 0:
+                raise KinematicsError(f"frame '{frame}' is not moved by joint '{joint}'")
+            bound += float(np.linalg.norm(self.model.jointPlacements[current].translation))
+            if "Prismatic" in self.model.joints[current].shortname():
+                index = int(self.model.joints[current].idx_q)
+                bound += float(
+                    max(abs(self.model.lowerPositionLimit[index]), abs(self.model.upperPositionLimit[index]))
+                )
+            current = int(self.model.parents[current])
+        return bound
+
+    def _check_size(self, q: np.ndarray) -> None:
+        if len(q) != self.nq:
+            raise KinematicsError(
+                f"a configuration has {self.nq} values ({', '.join(self.joint_names)}), got {len(q)}"
+            )
 
     def _joint_id(self, name: str) -> int:
         if not self.model.existJointName(name):
             raise KinematicsError(f"unknown joint '{name}'", choices=self.joint_names)
         return int(self.model.getJointId(name))
-
-    def _q_index(self, name: str) -> int:
-        return int(self.model.joints[self._joint_id(name)].idx_q)
 
     def _frame_id(self, name: str) -> int:
         if not self.model.existFrame(name):

@@ -1,0 +1,105 @@
+"""Self-collision of DARKO from the collision geometry of its URDF (pinocchio + coal).
+
+An IK solution (paper Sec. III-B, stage 4) is only a valid CH-to-EE mapping if the arm does
+not run into itself or into the base. The URDF gives every link a collision shape (the base a
+box, the Panda links the convex hulls shipped in pybullet_data); pinocchio loads them into a
+``GeometryModel`` and coal tests the pairs.
+
+Which pairs are tested: all pairs of links, less
+
+* adjacent links (same joint, or parent and child joint), whose shapes touch at the joint by
+  construction, and
+* pairs in contact at the arm's home configuration (``arm.home`` of darko.yaml), which the
+  robot holds safely, so their contact is an overlap of the coarse hulls, not a collision
+  (MoveIt's setup assistant disables such "default" pairs the same way; the hand and its
+  fingers are one such pair).
+
+The hulls are coarse, so the test is conservative: it may refuse a configuration the real arm
+could take (link5 against link7 at joint6 near its lower limit), never the other way round.
+Scene collisions (arm against the carrier) are not tested here.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from godhs_bt.deps import require
+from godhs_bt.planning.errors import IKError
+from godhs_bt.planning.kinematics import Kinematics
+from godhs_bt.robots.config import package_dirs
+
+
+def collision_support() -> str:
+    """Empty when pinocchio can test collisions here; else why not (for docs and results)."""
+    pin = require("pinocchio")
+    if not (bool(getattr(pin, "WITH_COLLISION", False)) or bool(getattr(pin, "WITH_HPP_FCL", False))):
+        return "the installed pinocchio is built without collision support (coal / hpp-fcl)"
+    return ""
+
+
+class SelfCollision:
+    """Tests configurations of a :class:`Kinematics` model for self-collision.
+
+    Args:
+        kinematics: the model (full, or arm-only at a locked base pose); its configurations
+            are what :meth:`colliding_pairs` takes.
+        safe_q: a configuration known to be free (default: the arm's home, other joints
+            neutral): pairs in contact there are not tested (see the module docstring).
+
+    Raises:
+        IKError: pinocchio has no collision support (see :func:`collision_support`).
+    """
+
+    def __init__(self, kinematics: Kinematics, safe_q: np.ndarray | None = None) -> None:
+        problem = collision_support()
+        if problem:
+            raise IKError(f"cannot test self-collision: {problem}")
+        self.pin = require("pinocchio")
+        self.kinematics = kinematics
+        model = kinematics.model
+        geometry = self.pin.buildGeomFromUrdf(
+            model, str(kinematics.config.urdf_path), self.pin.COLLISION, package_dirs=package_dirs()
+        )
+        objects = geometry.geometryObjects
+        for first in range(len(objects)):
+            for second in range(first + 1, len(objects)):
+                a, b = int(objects[first].parentJoint), int(objects[second].parentJoint)
+                if a != b and int(model.parents[a]) != b and int(model.parents[b]) != a:
+                    geometry.addCollisionPair(self.pin.CollisionPair(first, second))
+        self.geometry = geometry
+        self.geometry_data = geometry.createData()
+        if safe_q is None:
+            arm = kinematics.config.arm
+            safe_q = kinematics.q(dict(zip(arm.joints, arm.home, strict=True)))
+        default = self._colliding(safe_q)
+        for first, second in default:
+            geometry.removeCollisionPair(self.pin.CollisionPair(first, second))
+        self.geometry_data = geometry.createData()
+        self.disabled_at_home: list[tuple[str, str]] = [self._names(pair) for pair in default]
+
+    @property
+    def pair_count(self) -> int:
+        """How many pairs of collision shapes are tested."""
+        return len(self.geometry.collisionPairs)
+
+    def colliding_pairs(self, q: np.ndarray) -> list[tuple[str, str]]:
+        """The pairs of links (by collision shape name) in contact at ``q``; empty when free."""
+        return [self._names(pair) for pair in self._colliding(q)]
+
+    def _colliding(self, q: np.ndarray) -> list[tuple[int, int]]:
+        model, data = self.kinematics.model, self.kinematics.data
+        self.pin.computeCollisions(model, data, self.geometry, self.geometry_data, q, False)
+        return [
+            (int(pair.first), int(pair.second))
+            for index, pair in enumerate(self.geometry.collisionPairs)
+            if self.geometry_data.collisionResults[index].isCollision()
+        ]
+
+    def _names(self, pair: Sequence[int]) -> tuple[str, str]:
+        objects = self.geometry.geometryObjects
+        return (str(objects[pair[0]].name), str(objects[pair[1]].name))
+
+
+__all__ = ["SelfCollision", "collision_support"]

@@ -1,0 +1,313 @@
+"""Inverse kinematics of DARKO's arm by Levenberg-Marquardt (paper Sec. III-B, stage 4).
+
+The fast geometric reach test picks chassis (CH) poses; IK then decides, for each pair of a CH
+pose and an EE pose, whether the arm really reaches the EE pose from there ("if numerically
+stable solutions exist, the mapping is added to the dictionary P_CH^EE"; the paper cites
+Nakamura's damped least squares). This module solves one such pair on the arm-only model of
+:meth:`Kinematics.with_base_locked`:
+
+* error: the SE(3) log ``e = log6(oMf^-1 oMt)`` of the transform from the frame to the target,
+  a 6-vector in the frame's own axes; its Jacobian is ``-Jlog6(fMt^-1) J_local``;
+* step: ``dq = -J^T (J J^T + lambda I)^-1 e`` on the arm's joints only (the fingers keep
+  their seed), then projected onto the joint limits;
+* damping schedule: a step that lowers ``|e|`` is taken and lambda shrinks (towards
+  Gauss-Newton, fast near the solution); one that does not is refused and lambda grows
+  (towards a short gradient step), until lambda passes ``max_damping`` and the seed is given up;
+* seeds: the caller's, the arm's home, the model's neutral configuration, then random
+  configurations within the limits from a seeded generator, so results are reproducible;
+* success: position error within ``position_tolerance_m`` (1 mm) and orientation error within
+  ``orientation_tolerance_rad`` (0.5 deg), both measured on the final forward kinematics, and
+  no self-collision (:mod:`godhs_bt.planning.collision`) when a checker is given.
+
+A target farther from the arm's first joint than :meth:`Kinematics.reach_bound` is refused
+before any iteration, with that reason.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from godhs_bt.planning.collision import SelfCollision
+from godhs_bt.planning.errors import IKError
+from godhs_bt.planning.kinematics import Kinematics, KinematicsError
+
+
+@dataclass(frozen=True)
+class IKOptions:
+    """How hard the solver tries, and what counts as reached.
+
+    Attributes:
+        position_tolerance_m: largest position error of a solution [m].
+        orientation_tolerance_rad: largest orientation error of a solution [rad].
+        max_iterations: iterations per seed.
+        random_seeds: random seeds after the given, home and neutral ones.
+        rng_seed: seed of the generator of the random seeds.
+        initial_damping: lambda at the start of each seed.
+        max_damping: above this lambda the seed is stuck (a local minimum or the limits).
+    """
+
+    position_tolerance_m: float = 1e-3
+    orientation_tolerance_rad: float = math.radians(0.5)
+    max_iterations: int = 100
+    random_seeds: int = 8
+    rng_seed: int = 0
+    initial_damping: float = 1e-3
+    max_damping: float = 1e6
+
+    def __post_init__(self) -> None:
+        for name in ("position_tolerance_m", "orientation_tolerance_rad", "initial_damping", "max_damping"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and value > 0 and math.isfinite(value)):
+                raise IKError(f"IK option {name} must be a positive number, got {value!r}")
+        for name in ("max_iterations", "random_seeds"):
+            value = getattr(self, name)
+            if not isinstance(value, int) or value < (1 if name == "max_iterations" else 0):
+                raise IKError(f"IK option {name} must be a whole number >= 1, got {value!r}")
+
+
+@dataclass
+class IKResult:
+    """The outcome of one IK request.
+
+    Attributes:
+        success: the target was reached within the tolerances (and, when tested, without
+            self-collision).
+        q: the configuration reached (the best attempt on failure), in the model's order.
+        position_error_m: distance between the frame and the target at ``q`` [m].
+        orientation_error_rad: rotation angle between the frame and the target at ``q`` [rad].
+        iterations: iterations over all seeds tried.
+        seeds_tried: how many seeds were started.
+        reason: why the request failed; empty on success.
+        self_collision_checked: whether ``q`` was tested for self-collision (False when no
+            checker was given).
+        colliding_pairs: on a self-collision failure, the pairs in contact at ``q``.
+    """
+
+    success: bool
+    q: np.ndarray
+    position_error_m: float
+    orientation_error_rad: float
+    iterations: int
+    seeds_tried: int
+    reason: str = ""
+    self_collision_checked: bool = False
+    colliding_pairs: list[tuple[str, str]] = field(default_factory=list)
+
+
+def pose_error(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
+    """(position error [m], rotation angle [rad]) between two 4x4 poses."""
+    position = float(np.linalg.norm(a[:3, 3] - b[:3, 3]))
+    cos = (float(np.trace(a[:3, :3].T @ b[:3, :3])) - 1.0) / 2.0
+    return position, math.acos(max(-1.0, min(1.0, cos)))
+
+
+class IKSolver:
+    """Levenberg-Marquardt IK of one frame of an arm-only model (see the module docstring).
+
+    Args:
+        kinematics: the model, normally ``Kinematics(config).with_base_locked(ch_pose)``.
+        frame: the frame to place (default: the camera's optical frame, the EE pose of GODHS).
+        joints: the joints IK moves (default: the arm's seven joints); the others keep their
+            value from the seed.
+        options: tolerances, iterations and seeds.
+        self_collision: a checker for solutions; None skips the test (and results say so).
+        shoulder_joint: the joint whose origin :meth:`Kinematics.reach_bound` measures from.
+
+    Raises:
+        KinematicsError: an unknown frame or joint.
+    """
+
+    def __init__(
+        self,
+        kinematics: Kinematics,
+        frame: str | None = None,
+        joints: Sequence[str] | None = None,
+        options: IKOptions | None = None,
+        self_collision: SelfCollision | None = None,
+        shoulder_joint: str | None = None,
+    ) -> None:
+        self.pin = kinematics.pin
+        self.kinematics = kinematics
+        config = kinematics.config
+        self.frame = frame or config.camera.frame
+        self.options = options or IKOptions()
+        self.self_collision = self_collision
+        self.joints = tuple(joints or config.arm.joints)
+        self._frame_id = kinematics.model.getFrameId(self.frame)
+        kinematics.frame_pose(kinematics.q(), self.frame)  # checks the frame's name
+        self._active = np.array([kinematics.q_index(name) for name in self.joints])
+        self._lower = np.array(kinematics.model.lowerPositionLimit, dtype=float)
+        self._upper = np.array(kinematics.model.upperPositionLimit, dtype=float)
+        shoulder = shoulder_joint or self.joints[0]
+        self.reach_m = kinematics.reach_bound(shoulder, self.frame)
+        self._shoulder_id = kinematics.model.getJointId(shoulder)
+        self._home = kinematics.q(
+            {name: value for name, value in zip(config.arm.joints, config.arm.home, strict=True)}
+            if set(config.arm.joints) <= set(kinematics.joint_names)
+            else {}
+        )
+
+    def shoulder_position(self) -> np.ndarray:
+        """Where the shoulder joint's origin is in the world [m]; it does not move with the arm."""
+        model, data = self.kinematics.model, self.kinematics.data
+        self.pin.forwardKinematics(model, data, self.kinematics.q())
+        return np.array(data.oMi[self._shoulder_id].translation)
+
+    def random_configuration(self, rng: np.random.Generator, base: np.ndarray | None = None) -> np.ndarray:
+        """A configuration with the IK joints uniform within their limits, the others from ``base``."""
+        q = np.array(self._home if base is None else base, dtype=float)
+        q[self._active] = rng.uniform(self._lower[self._active], self._upper[self._active])
+        return q
+
+    def solve(self, target: np.ndarray, seed: np.ndarray | None = None) -> IKResult:
+        """Place the frame at ``target`` (4x4 world pose).
+
+        Args:
+            target: the frame's wanted pose in the world, a rigid transform.
+            seed: a first configuration to start from (e.g. the arm's current one).
+
+        Raises:
+            IKError: ``target`` is not a 4x4 rigid transform, or ``seed`` has the wrong size.
+        """
+        target = _checked_target(target)
+        if seed is not None and len(seed) != self.kinematics.nq:
+            raise KinematicsError(
+                f"an IK seed has {self.kinematics.nq} values "
+                f"({', '.join(self.kinematics.joint_names)}), got {len(seed)}"
+            )
+        distance = float(np.linalg.norm(target[:3, 3] - self.shoulder_position()))
+        if distance > self.reach_m:
+            return IKResult(
+                success=False,
+                q=np.array(self._home if seed is None else seed, dtype=float),
+                position_error_m=math.nan,
+                orientation_error_rad=math.nan,
+                iterations=0,
+                seeds_tried=0,
+                reason=(
+                    f"the target is {distance:.3f} m from {self.joints[0]}, beyond the arm's reach "
+                    f"bound of {self.reach_m:.3f} m to {self.frame}"
+                ),
+            )
+        target_se3 = self.pin.SE3(target[:3, :3].copy(), target[:3, 3].copy())
+        options = self.options
+        rng = np.random.default_rng(options.rng_seed)
+        seeds = [s for s in (seed, self._home, self.kinematics.q()) if s is not None]
+        seeds += [self.random_configuration(rng, seeds[0]) for _ in range(options.random_seeds)]
+        best: IKResult | None = None
+        collided: IKResult | None = None
+        iterations = 0
+        for tried, start in enumerate(seeds, start=1):
+            start = np.clip(np.array(start, dtype=float), self._lower, self._upper)
+            q, used = self._descend(start, target_se3)
+            iterations += used
+            position, orientation = pose_error(self.kinematics.frame_pose(q, self.frame), target)
+            attempt = IKResult(False, q, position, orientation, iterations, tried)
+            if self._within_tolerance(position, orientation):
+                if self.self_collision is None:
+                    attempt.success = True
+                    return attempt
+                attempt.self_collision_checked = True
+                attempt.colliding_pairs = self.self_collision.colliding_pairs(q)
+                if not attempt.colliding_pairs:
+                    attempt.success = True
+                    return attempt
+                collided = collided or attempt
+            elif best is None or _cost(attempt) < _cost(best):
+                best = attempt
+        if collided is not None:
+            pairs = ", ".join(f"{a}-{b}" for a, b in collided.colliding_pairs)
+            collided.reason = f"every solution found collides with the robot itself ({pairs})"
+            collided.iterations, collided.seeds_tried = iterations, len(seeds)
+            return collided
+        assert best is not None
+        best.iterations, best.seeds_tried = iterations, len(seeds)
+        tolerance_deg = math.degrees(options.orientation_tolerance_rad)
+        tolerances = f"{options.position_tolerance_m * 1000:g} mm, {tolerance_deg:g} deg"
+        best.reason = (
+            f"no seed of {len(seeds)} converged: best position error {best.position_error_m * 1000:.1f} mm, "
+            f"orientation {math.degrees(best.orientation_error_rad):.2f} deg (tolerances {tolerances})"
+        )
+        return best
+
+    def _within_tolerance(self, position: float, orientation: float) -> bool:
+        return (
+            position <= self.options.position_tolerance_m
+            and orientation <= self.options.orientation_tolerance_rad
+        )
+
+    def _error(self, q: np.ndarray, target: Any) -> tuple[np.ndarray, Any]:
+        """The SE(3) log error at ``q`` and the frame-to-target transform it came from."""
+        model, data = self.kinematics.model, self.kinematics.data
+        self.pin.forwardKinematics(model, data, q)
+        placement = self.pin.updateFramePlacement(model, data, self._frame_id)
+        frame_to_target = placement.actInv(target)
+        return np.array(self.pin.log6(frame_to_target).vector), frame_to_target
+
+    def _descend(self, q: np.ndarray, target: Any) -> tuple[np.ndarray, int]:
+        """Levenberg-Marquardt from ``q``; returns the last accepted configuration and iterations."""
+        options = self.options
+        damping = options.initial_damping
+        error, frame_to_target = self._error(q, target)
+        cost = float(error @ error)
+        iteration = 0
+        for iteration in range(1, options.max_iterations + 1):
+            position, orientation = _log_errors(frame_to_target)
+            if self._within_tolerance(position, orientation):
+                return q, iteration - 1
+            jacobian = self.kinematics.frame_jacobian(q, self.frame)[:, self._active]
+            jacobian = -np.array(self.pin.Jlog6(frame_to_target.inverse())) @ jacobian
+            while True:
+                step = -jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + damping * np.eye(6), error)
+                candidate = q.copy()
+                candidate[self._active] = np.clip(
+                    q[self._active] + step, self._lower[self._active], self._upper[self._active]
+                )
+                candidate_error, candidate_transform = self._error(candidate, target)
+                candidate_cost = float(candidate_error @ candidate_error)
+                if candidate_cost < cost:
+                    q, error, cost = candidate, candidate_error, candidate_cost
+                    frame_to_target = candidate_transform
+                    damping = max(damping / 3.0, 1e-9)
+                    break
+                damping *= 4.0
+                if damping > options.max_damping:
+                    return q, iteration
+        return q, iteration
+
+
+def _log_errors(frame_to_target: Any) -> tuple[float, float]:
+    """(position error [m], rotation angle [rad]) of a frame-to-target transform (a pinocchio SE3)."""
+    translation = np.asarray(frame_to_target.translation)
+    rotation = np.asarray(frame_to_target.rotation)
+    cos = (float(np.trace(rotation)) - 1.0) / 2.0
+    return float(np.linalg.norm(translation)), math.acos(max(-1.0, min(1.0, cos)))
+
+
+def _cost(result: IKResult) -> float:
+    # A metre and a radian weigh alike, as in the log error the solver descends.
+    return result.position_error_m + result.orientation_error_rad
+
+
+def _checked_target(target: np.ndarray) -> np.ndarray:
+    array = np.asarray(target, dtype=float)
+    if array.shape != (4, 4) or not np.all(np.isfinite(array)):
+        raise IKError(f"an IK target must be a finite 4x4 pose, got an array of shape {array.shape}")
+    rotation = array[:3, :3]
+    if (
+        not np.allclose(rotation.T @ rotation, np.eye(3), atol=1e-6)
+        or np.linalg.det(rotation) <= 0
+        or not np.allclose(array[3], [0, 0, 0, 1])
+    ):
+        raise IKError(
+            "an IK target must be a rigid transform: orthonormal rotation, det +1, last row 0 0 0 1"
+        )
+    return array
+
+
+__all__ = ["IKOptions", "IKResult", "IKSolver", "pose_error"]
