@@ -1,0 +1,369 @@
+"""PredictFeatureMap: the feature maps M_F of a carrier (paper Sec. III-B, stage 1, eqs. 1-3).
+
+From the carrier's point cloud M_C (N x 3, world frame) and its occupied footprint grid M_C*
+(:class:`FootprintGrid`), each feature the reasoning layer may rank becomes a set of points
+the camera has to see:
+
+* ``top`` (eq. 1): for each occupied footprint cell, the highest point of M_C in it. The point
+  is put at the cell's centre at that height, so the map is a regular grid on the surface.
+* ``sides`` (eq. 2): for each cell on the footprint's boundary dM_C* (an occupied cell with a
+  free 4-neighbour), points from z = 0 up to the highest point of M_C in that cell, every
+  ``z_step_m``. They sit on the cell's outer edge (the centre moved half a cell along the
+  outward normal, the sum of the directions to the free neighbours), where the surface is.
+* ``bottom`` (eq. 3): the footprint cells' centres at a fixed height ``z_F0`` (the floor under
+  a table or a bed, seen from the side).
+* ``inside``: the interior volume of the carrier's box (:class:`CarrierBox`), sampled on a
+  grid: behind the front of a cabinet with a door (the door open), in the tray of a drawer
+  pulled out by its travel, or between the boards of a shelf. The paper names "a dedicated
+  geometric analysis" without giving it; this one assumes the carrier's box, its panel
+  thickness and its board heights are known (from its model), not found in the cloud.
+
+Each map also carries, per point, the outward normal of the surface it lies on (up for top,
+bottom and inside, horizontal for sides), for viewpoint generation. Degenerate input (an empty
+cloud, points on a line or a single point, an empty footprint, a cloud that misses the
+footprint) raises :class:`FeatureMapError` naming what is wrong.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from godhs_bt.planning.errors import FeatureMapError
+
+FEATURES = ("top", "sides", "bottom", "inside")
+OPENINGS = ("", "door", "drawer")
+
+# Four neighbours of a cell as (di, dj): +x, -x, +y, -y.
+_NEIGHBOURS = ((1, 0), (-1, 0), (0, 1), (0, -1))
+
+
+@dataclass(frozen=True)
+class FootprintGrid:
+    """M_C*: the floor cells a carrier occupies.
+
+    Attributes:
+        cells: boolean grid, ``cells[i, j]`` for the cell ``i`` along x and ``j`` along y.
+        origin_xy: the world position of the lower corner of cell (0, 0) [m].
+        resolution_m: the side of a cell [m].
+    """
+
+    cells: np.ndarray
+    origin_xy: tuple[float, float]
+    resolution_m: float
+
+    def __post_init__(self) -> None:
+        cells = np.asarray(self.cells)
+        if cells.ndim != 2 or cells.dtype != bool:
+            raise FeatureMapError(
+                f"a footprint grid must be a 2D boolean array, got {cells.ndim}D of {cells.dtype}"
+            )
+        if not (math.isfinite(self.resolution_m) and self.resolution_m > 0):
+            raise FeatureMapError(f"a footprint grid's resolution must be positive, got {self.resolution_m}")
+        if not all(math.isfinite(v) for v in self.origin_xy) or len(self.origin_xy) != 2:
+            raise FeatureMapError(f"a footprint grid's origin must be a finite (x, y), got {self.origin_xy}")
+
+    @classmethod
+    def from_points(cls, points: np.ndarray, resolution_m: float, padding_cells: int = 1) -> FootprintGrid:
+        """The footprint of a cloud: the cells its points fall in, projected onto the floor.
+
+        Args:
+            points: N x 3 points [m].
+            resolution_m: the side of a cell [m].
+            padding_cells: free cells around the occupied ones, so the boundary is inside the grid.
+        """
+        points = checked_cloud(points)
+        if not (math.isfinite(resolution_m) and resolution_m > 0):
+            raise FeatureMapError(f"a footprint grid's resolution must be positive, got {resolution_m}")
+        low = points[:, :2].min(axis=0) - padding_cells * resolution_m
+        index = np.floor((points[:, :2] - low) / resolution_m).astype(int)
+        cells = np.zeros(tuple(index.max(axis=0) + 1 + padding_cells), dtype=bool)
+        cells[index[:, 0], index[:, 1]] = True
+        return cls(cells, (float(low[0]), float(low[1])), float(resolution_m))
+
+    def cell_of(self, xy: np.ndarray) -> np.ndarray:
+        """The (i, j) cell of each point (N x 2 ints); may lie outside the grid."""
+        return np.floor((np.asarray(xy)[:, :2] - np.asarray(self.origin_xy)) / self.resolution_m).astype(int)
+
+    def center_of(self, ij: np.ndarray) -> np.ndarray:
+        """The world (x, y) of the centres of cells ``ij`` (N x 2)."""
+        return np.asarray(self.origin_xy) + (np.asarray(ij, dtype=float) + 0.5) * self.resolution_m
+
+    def occupied(self) -> np.ndarray:
+        """The (i, j) of the occupied cells, N x 2."""
+        return np.argwhere(self.cells)
+
+    def boundary(self) -> np.ndarray:
+        """dM_C*: the occupied cells with at least one free 4-neighbour (outside the grid is free)."""
+        padded = np.pad(self.cells, 1, constant_values=False)
+        free_neighbour = np.zeros_like(self.cells)
+        for di, dj in _NEIGHBOURS:
+            free_neighbour |= ~padded[1 + di : padded.shape[0] - 1 + di, 1 + dj : padded.shape[1] - 1 + dj]
+        return self.cells & free_neighbour
+
+    def free_sides(self, ij: np.ndarray) -> np.ndarray:
+        """For cells ``ij``: the sum of the directions (+-1, 0), (0, +-1) to their free 4-neighbours (N x 2).
+
+        Half a cell along it from the centre is the cell's outer edge (its corner for a corner
+        cell); normalised, it is the outward normal. A cell free on opposite sides only (a wall
+        one cell thin) gets +x, having no net direction.
+        """
+        padded = np.pad(self.cells, 1, constant_values=False)
+        sides = np.zeros((len(ij), 2))
+        for di, dj in _NEIGHBOURS:
+            free = ~padded[ij[:, 0] + 1 + di, ij[:, 1] + 1 + dj]
+            sides[free] += (di, dj)
+        sides[~sides.any(axis=1)] = (1.0, 0.0)
+        return sides
+
+
+@dataclass(frozen=True)
+class CarrierBox:
+    """A carrier's box and what is inside it, in the carrier's frame (origin at its footprint
+    centre on the floor, +x its front), as the scene's carrier models build them.
+
+    Attributes:
+        center_xy: the footprint centre in the world [m].
+        yaw_rad: the carrier's heading (its +x axis) [rad].
+        size_m: (length along x, width along y, height) [m].
+        opening: ``door`` (hinged on the front), ``drawer`` (pulls out of the front) or empty.
+        panel_m: the thickness of its walls and boards [m].
+        levels_m: a shelf's board tops, lowest first, the last the top board [m]; empty if none.
+        drawer_travel_m: how far an open drawer is pulled out of the front [m].
+    """
+
+    center_xy: tuple[float, float]
+    yaw_rad: float
+    size_m: tuple[float, float, float]
+    opening: str = ""
+    panel_m: float = 0.02
+    levels_m: tuple[float, ...] = ()
+    drawer_travel_m: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.opening not in OPENINGS:
+            raise FeatureMapError(f"unknown carrier opening '{self.opening}'", choices=OPENINGS)
+        if len(self.size_m) != 3 or not all(math.isfinite(v) and v > 0 for v in self.size_m):
+            raise FeatureMapError(f"a carrier's size must be three positive lengths, got {self.size_m}")
+        if not (0 <= self.panel_m < min(self.size_m) / 2):
+            raise FeatureMapError(
+                f"a carrier's panel must be thinner than half its smallest side, got {self.panel_m} m"
+            )
+        if list(self.levels_m) != sorted(self.levels_m) or any(
+            not (0 <= z <= self.size_m[2]) for z in self.levels_m
+        ):
+            raise FeatureMapError(
+                f"shelf levels must rise from 0 to the height {self.size_m[2]} m, got {self.levels_m}"
+            )
+
+    def to_world(self, local: np.ndarray) -> np.ndarray:
+        """Points of the carrier's frame (N x 3) in the world."""
+        cos, sin = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
+        rotation = np.array([[cos, -sin, 0.0], [sin, cos, 0.0], [0.0, 0.0, 1.0]])
+        return np.asarray(local) @ rotation.T + np.array([*self.center_xy, 0.0])
+
+    def interiors(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """The inside volumes as (low, high) corners in the carrier's frame [m].
+
+        Raises:
+            FeatureMapError: the carrier has neither an opening nor shelf levels.
+        """
+        half_x, half_y, height = self.size_m[0] / 2, self.size_m[1] / 2, self.size_m[2]
+        t = self.panel_m
+        if len(self.levels_m) >= 2:
+            return [
+                (np.array([-half_x + t, -half_y + t, low]), np.array([half_x, half_y - t, high - t]))
+                for low, high in zip(self.levels_m[:-1], self.levels_m[1:], strict=True)
+                if high - t > low
+            ]
+        if self.opening == "door":
+            return [(np.array([-half_x + t, -half_y + t, t]), np.array([half_x - t, half_y - t, height - t]))]
+        if self.opening == "drawer":
+            travel = self.drawer_travel_m
+            return [
+                (
+                    np.array([-half_x + t + travel, -half_y + 2 * t, 2 * t]),
+                    np.array([half_x - t + travel, half_y - 2 * t, height - 2 * t]),
+                )
+            ]
+        raise FeatureMapError(
+            "this carrier has no inside: give it an opening ('door' or 'drawer') or shelf levels"
+        )
+
+
+@dataclass(frozen=True)
+class FeatureMap:
+    """M_F of one feature: the points to see and the outward normal of each.
+
+    Attributes:
+        feature: ``top``, ``sides``, ``bottom`` or ``inside``.
+        points: N x 3 world positions [m].
+        normals: N x 3 unit outward normals.
+    """
+
+    feature: str
+    points: np.ndarray
+    normals: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.points)
+
+    @property
+    def centroid(self) -> np.ndarray:
+        return np.asarray(self.points.mean(axis=0))
+
+
+def checked_cloud(points: np.ndarray) -> np.ndarray:
+    """``points`` as an N x 3 float array, refused if empty, not finite or degenerate.
+
+    Degenerate: a single point, or all points on one line (their spread has fewer than two
+    directions), from which no surface can be told.
+
+    Raises:
+        FeatureMapError: naming what is wrong.
+    """
+    array = np.asarray(points, dtype=float)
+    if array.ndim != 2 or array.shape[1] != 3:
+        raise FeatureMapError(f"a carrier cloud must be an N x 3 array of points, got shape {array.shape}")
+    if len(array) == 0:
+        raise FeatureMapError("the carrier cloud is empty: the carrier was not seen")
+    if not np.all(np.isfinite(array)):
+        raise FeatureMapError(f"the carrier cloud has {int(np.sum(~np.isfinite(array)))} non-finite values")
+    spread = np.linalg.svd(array - array.mean(axis=0), compute_uv=False)
+    if len(array) < 3 or spread[1] <= 1e-9 * max(spread[0], 1e-12):
+        raise FeatureMapError(
+            f"the carrier cloud's {len(array)} points lie on a line or at one point: no surface to plan for"
+        )
+    return array
+
+
+def predict_feature_map(
+    feature: str,
+    cloud: np.ndarray,
+    footprint: FootprintGrid,
+    carrier: CarrierBox | None = None,
+    bottom_z_m: float = 0.05,
+    z_step_m: float | None = None,
+    inside_step_m: float | None = None,
+) -> FeatureMap:
+    """PredictFeatureMap: the points of ``feature`` (see the module docstring).
+
+    Args:
+        feature: ``top``, ``sides``, ``bottom`` or ``inside``.
+        cloud: M_C, N x 3 world points of the carrier [m].
+        footprint: M_C*, the carrier's occupied cells.
+        carrier: the carrier's box; needed for ``inside`` only.
+        bottom_z_m: z_F0 of eq. 3, the height of the bottom map [m].
+        z_step_m: vertical spacing of the side points (default: the grid's resolution) [m].
+        inside_step_m: spacing of the inside samples (default: the grid's resolution) [m].
+
+    Raises:
+        FeatureMapError: an unknown feature, degenerate input, or ``inside`` without a box.
+    """
+    if feature not in FEATURES:
+        raise FeatureMapError(f"unknown feature '{feature}'", choices=FEATURES)
+    cloud = checked_cloud(cloud)
+    occupied = footprint.occupied()
+    if len(occupied) == 0:
+        raise FeatureMapError("the carrier's footprint grid has no occupied cell")
+    if feature == "inside":
+        if carrier is None:
+            raise FeatureMapError("the inside feature needs the carrier's box (CarrierBox)")
+        return _inside(carrier, inside_step_m or footprint.resolution_m)
+    if feature == "bottom":
+        points = np.column_stack([footprint.center_of(occupied), np.full(len(occupied), bottom_z_m)])
+        return FeatureMap("bottom", points, np.tile([0.0, 0.0, 1.0], (len(points), 1)))
+    top_z = _highest_per_cell(cloud, footprint)
+    if feature == "top":
+        ij = np.argwhere(np.isfinite(top_z) & footprint.cells)
+        points = np.column_stack([footprint.center_of(ij), top_z[ij[:, 0], ij[:, 1]]])
+        return FeatureMap("top", points, np.tile([0.0, 0.0, 1.0], (len(points), 1)))
+    return _sides(footprint, top_z, z_step_m or footprint.resolution_m)
+
+
+def _highest_per_cell(cloud: np.ndarray, footprint: FootprintGrid) -> np.ndarray:
+    """max z of M_C per footprint cell (NaN where no point falls), as a grid like ``cells``."""
+    ij = footprint.cell_of(cloud)
+    shape = footprint.cells.shape
+    inside = (ij[:, 0] >= 0) & (ij[:, 0] < shape[0]) & (ij[:, 1] >= 0) & (ij[:, 1] < shape[1])
+    inside &= footprint.cells[np.clip(ij[:, 0], 0, shape[0] - 1), np.clip(ij[:, 1], 0, shape[1] - 1)]
+    if not inside.any():
+        raise FeatureMapError(
+            f"no point of the carrier cloud ({len(cloud)} points) falls in an occupied cell of its footprint"
+        )
+    top = np.full(shape, -np.inf)
+    np.maximum.at(top, (ij[inside, 0], ij[inside, 1]), cloud[inside, 2])
+    top[np.isinf(top)] = np.nan
+    return top
+
+
+def _sides(footprint: FootprintGrid, top_z: np.ndarray, z_step_m: float) -> FeatureMap:
+    ij = np.argwhere(footprint.boundary() & np.isfinite(top_z))
+    free_sides = footprint.free_sides(ij)
+    edge_xy = footprint.center_of(ij) + free_sides * footprint.resolution_m / 2
+    normals_xy = free_sides / np.linalg.norm(free_sides, axis=1, keepdims=True)
+    points, normals = [], []
+    for xy, normal, height in zip(edge_xy, normals_xy, top_z[ij[:, 0], ij[:, 1]], strict=True):
+        # Eq. 2: z over [0, max z]; the floor itself is z = 0, so the first sample is at 0.
+        zs = np.arange(0.0, height + 1e-9, z_step_m)
+        points.append(np.column_stack([np.tile(xy, (len(zs), 1)), zs]))
+        normals.append(np.tile([normal[0], normal[1], 0.0], (len(zs), 1)))
+    return FeatureMap("sides", np.concatenate(points), np.concatenate(normals))
+
+
+def _inside(carrier: CarrierBox, step_m: float) -> FeatureMap:
+    samples = []
+    for low, high in carrier.interiors():
+        axes = [_samples(a, b, step_m) for a, b in zip(low, high, strict=True)]
+        grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+        samples.append(grid)
+    points = carrier.to_world(np.concatenate(samples))
+    return FeatureMap("inside", points, np.tile([0.0, 0.0, 1.0], (len(points), 1)))
+
+
+def _samples(low: float, high: float, step_m: float) -> np.ndarray:
+    """Points every ``step_m`` over [low, high], centred in it (at least the midpoint)."""
+    count = max(1, math.floor((high - low) / step_m) + 1)
+    span = (count - 1) * step_m
+    return np.asarray(low + (high - low - span) / 2 + np.arange(count) * step_m)
+
+
+def box_cloud(
+    low: Sequence[float], high: Sequence[float], spacing_m: float, faces: Sequence[str] = ("all",)
+) -> np.ndarray:
+    """Points on the faces of an axis-aligned box every ``spacing_m``: a carrier cloud with a known answer.
+
+    Args:
+        low: the box's lower corner [m].
+        high: its upper corner [m].
+        spacing_m: the spacing of the points on each face [m].
+        faces: which faces: ``+x``, ``-x``, ``+y``, ``-y``, ``+z``, ``-z`` or ``all``.
+    """
+    names = ("-x", "+x", "-y", "+y", "-z", "+z") if "all" in faces else tuple(faces)
+    low_a, high_a = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
+    axes = [_samples(a, b, spacing_m) for a, b in zip(low_a, high_a, strict=True)]
+    points = []
+    for name in names:
+        axis = "xyz".index(name[1])
+        others = [k for k in range(3) if k != axis]
+        grid = np.meshgrid(axes[others[0]], axes[others[1]], indexing="ij")
+        face = np.empty((grid[0].size, 3))
+        face[:, others[0]] = grid[0].ravel()
+        face[:, others[1]] = grid[1].ravel()
+        face[:, axis] = high_a[axis] if name[0] == "+" else low_a[axis]
+        points.append(face)
+    return np.concatenate(points)
+
+
+__all__ = [
+    "FEATURES",
+    "CarrierBox",
+    "FeatureMap",
+    "FootprintGrid",
+    "box_cloud",
+    "checked_cloud",
+    "predict_feature_map",
+]
