@@ -202,11 +202,14 @@ class FeatureMap:
         feature: ``top``, ``sides``, ``bottom`` or ``inside``.
         points: N x 3 world positions [m].
         normals: N x 3 unit outward normals.
+        on_surface: the points lie on the carrier's surface (top, sides), so its own cloud is
+            right at them; bottom and inside points are in free space.
     """
 
     feature: str
     points: np.ndarray
     normals: np.ndarray
+    on_surface: bool = False
 
     def __len__(self) -> int:
         return len(self.points)
@@ -280,7 +283,7 @@ def predict_feature_map(
     if feature == "top":
         ij = np.argwhere(np.isfinite(top_z) & footprint.cells)
         points = np.column_stack([footprint.center_of(ij), top_z[ij[:, 0], ij[:, 1]]])
-        return FeatureMap("top", points, np.tile([0.0, 0.0, 1.0], (len(points), 1)))
+        return FeatureMap("top", points, np.tile([0.0, 0.0, 1.0], (len(points), 1)), on_surface=True)
     return _sides(footprint, top_z, z_step_m or footprint.resolution_m)
 
 
@@ -311,7 +314,7 @@ def _sides(footprint: FootprintGrid, top_z: np.ndarray, z_step_m: float) -> Feat
         zs = np.arange(0.0, height + 1e-9, z_step_m)
         points.append(np.column_stack([np.tile(xy, (len(zs), 1)), zs]))
         normals.append(np.tile([normal[0], normal[1], 0.0], (len(zs), 1)))
-    return FeatureMap("sides", np.concatenate(points), np.concatenate(normals))
+    return FeatureMap("sides", np.concatenate(points), np.concatenate(normals), on_surface=True)
 
 
 def _inside(carrier: CarrierBox, step_m: float) -> FeatureMap:

@@ -1,0 +1,363 @@
+"""DetermineEEPoses: camera (EE) poses that together see a feature (paper Sec. III-B, stage 2).
+
+An EE pose is ``p_EE = (x, y, z, phi, theta, psi)``: the camera's position, roll, pitch and
+yaw, with the paper's view direction ``v_dir = (cos theta cos psi, cos theta sin psi,
+sin theta)`` (theta > 0 looks up). :meth:`EEPose.matrix` turns it into the pose of the
+camera's optical frame (z along ``v_dir``, x to the image's right, y down), which is what IK
+places.
+
+Candidates stand on rings around the feature (:func:`godhs_bt.planning.rings.offset_ring`)
+at several standoffs and heights, face it (yaw along the ring's inward normal), and take
+each pitch of a set, roll 0. A candidate "earns one point" for each feature point that is
+
+* inside the camera's field of view: the paper's horizontal and vertical angle test. Its
+  formula, read in world axes, only holds for a camera looking along a world axis; here the
+  angles are measured in the camera's own frame, where it becomes the pinhole frustum test:
+  ``|atan2(x, z)| < FoV_h / 2`` and ``|atan2(y, z)| < FoV_v / 2`` for the point at (x, y, z)
+  in the optical frame, the same frustum the simulated camera renders;
+* within the depth range: ``near_m <= z <= max_depth_m`` (depth along the optical axis, as a
+  depth camera measures it);
+* not occluded by the carrier: a ray from the camera to the point must not hit the carrier
+  cloud before it (:class:`Occluder`, open3d ray casting on a mesh of voxel cubes).
+
+A greedy set cover then takes the candidate with the most points not yet covered until a
+share ``target_share`` (default 95 %) of the feature's points is covered, or no candidate
+adds any.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from godhs_bt.deps import require
+from godhs_bt.planning.errors import ViewpointError
+from godhs_bt.planning.features import FeatureMap, checked_cloud
+from godhs_bt.planning.rings import offset_ring
+from godhs_bt.robots.config import RobotConfig
+
+# The optical frame in the camera's body frame (x forward, y left, z up): z_opt = x, x_opt = -y,
+# y_opt = -z (REP 103's optical convention).
+_BODY_FROM_OPTICAL = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
+
+
+@dataclass(frozen=True)
+class EEPose:
+    """A camera pose of the paper: position [m], roll ``phi``, pitch ``theta``, yaw ``psi`` [rad]."""
+
+    x: float
+    y: float
+    z: float
+    phi: float = 0.0
+    theta: float = 0.0
+    psi: float = 0.0
+
+    @property
+    def position(self) -> np.ndarray:
+        return np.array([self.x, self.y, self.z])
+
+    @property
+    def view_direction(self) -> np.ndarray:
+        """The paper's ``v_dir``, the optical axis, a unit vector."""
+        return np.array(
+            [
+                math.cos(self.theta) * math.cos(self.psi),
+                math.cos(self.theta) * math.sin(self.psi),
+                math.sin(self.theta),
+            ]
+        )
+
+    def matrix(self) -> np.ndarray:
+        """The 4x4 world pose of the camera's optical frame."""
+        # Body frame: yaw about z, then pitch (positive up, so about -y), then roll about x.
+        cz, sz = math.cos(self.psi), math.sin(self.psi)
+        cy, sy = math.cos(-self.theta), math.sin(-self.theta)
+        cx, sx = math.cos(self.phi), math.sin(self.phi)
+        yaw = np.array([[cz, -sz, 0.0], [sz, cz, 0.0], [0.0, 0.0, 1.0]])
+        pitch = np.array([[cy, 0.0, sy], [0.0, 1.0, 0.0], [-sy, 0.0, cy]])
+        roll = np.array([[1.0, 0.0, 0.0], [0.0, cx, -sx], [0.0, sx, cx]])
+        pose = np.eye(4)
+        pose[:3, :3] = yaw @ pitch @ roll @ _BODY_FROM_OPTICAL
+        pose[:3, 3] = self.position
+        return pose
+
+
+@dataclass(frozen=True)
+class CameraModel:
+    """What the camera sees: field of view [deg] and depth range [m]."""
+
+    horizontal_fov_deg: float
+    vertical_fov_deg: float
+    near_m: float
+    max_depth_m: float
+
+    def __post_init__(self) -> None:
+        for name in ("horizontal_fov_deg", "vertical_fov_deg"):
+            if not (0 < getattr(self, name) < 180):
+                raise ViewpointError(f"camera {name} must be in (0, 180), got {getattr(self, name)}")
+        if not (0 <= self.near_m < self.max_depth_m):
+            raise ViewpointError(
+                f"camera depth range must be 0 <= near < max, got {self.near_m} and {self.max_depth_m} m"
+            )
+
+    @classmethod
+    def from_config(cls, config: RobotConfig, max_depth_m: float = 1.5) -> CameraModel:
+        """The camera of darko.yaml (its selected FoV and near plane).
+
+        Args:
+            config: the robot parameters.
+            max_depth_m: the farthest a feature point counts as seen [m]; the D435 measures
+                up to ``camera.far_m`` (10 m), but an item must be large enough in the image to
+                be recognised, hence a shorter default.
+        """
+        horizontal, vertical = config.camera.fov_deg
+        return cls(horizontal, vertical, config.camera.near_m, min(max_depth_m, config.camera.far_m))
+
+    def in_view(self, pose: EEPose, points: np.ndarray) -> np.ndarray:
+        """Which points pass the FoV angle test and the depth range from ``pose`` (bool mask)."""
+        matrix = pose.matrix()
+        optical = (np.asarray(points) - matrix[:3, 3]) @ matrix[:3, :3]
+        x, y, z = optical[:, 0], optical[:, 1], optical[:, 2]
+        horizontal = np.abs(np.arctan2(x, z)) < math.radians(self.horizontal_fov_deg) / 2
+        vertical = np.abs(np.arctan2(y, z)) < math.radians(self.vertical_fov_deg) / 2
+        return np.asarray(horizontal & vertical & (z >= self.near_m) & (z <= self.max_depth_m))
+
+
+class Occluder:
+    """The carrier as an obstacle to sight: its cloud as a mesh of voxel cubes, ray cast by open3d.
+
+    Each cell of a grid of ``voxel_m`` that holds points of the cloud becomes a cube; the cubes
+    of neighbouring cells share their faces, so a cloud sampled at most half a voxel apart (a
+    D435 cloud at 1 m is about 6 mm apart) gives a closed surface; a sparser one may leave
+    holes where a row of cells stays empty. A point in free space (the bottom,
+    the inside) is unoccluded when the ray from the camera reaches it without a hit; a point on
+    the carrier's surface (the top, the sides) when the first hit is no nearer than
+    ``surface_tolerance_m`` before it, so that its own surface's cubes, which stand up to a
+    voxel proud of it, do not hide it. A ray that grazes the surface at less than about
+    asin(voxel / tolerance) (30 deg with the default of 2 voxels) hits those cubes earlier,
+    so such grazing views count as occluded: the test errs towards "not seen".
+
+    Args:
+        cloud: the carrier cloud M_C, N x 3 [m].
+        voxel_m: the cube side [m].
+        surface_tolerance_m: see above (default 2 voxels) [m].
+    """
+
+    def __init__(self, cloud: np.ndarray, voxel_m: float = 0.02, surface_tolerance_m: float | None = None):
+        if not (math.isfinite(voxel_m) and voxel_m > 0):
+            raise ViewpointError(f"an occluder's voxel size must be positive, got {voxel_m}")
+        cloud = checked_cloud(cloud)
+        self.o3d = require("open3d")
+        self.voxel_m = voxel_m
+        self.surface_tolerance_m = 2.0 * voxel_m if surface_tolerance_m is None else surface_tolerance_m
+        keys = np.unique(np.floor(cloud / voxel_m).astype(np.int64), axis=0)
+        corners = np.array([[i, j, k] for i in (0, 1) for j in (0, 1) for k in (0, 1)])
+        # Shared corners are computed alike for neighbouring cubes, so they coincide exactly.
+        vertices = ((keys[:, None, :] + corners[None]) * voxel_m).reshape(-1, 3)
+        # Twelve triangles of a cube on the corner numbering 4 i + 2 j + k above.
+        faces = np.array(
+            [
+                [0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
+                [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3],
+            ]
+        )  # fmt: skip
+        triangles = (faces[None] + 8 * np.arange(len(keys))[:, None, None]).reshape(-1, 3)
+        self.scene = self.o3d.t.geometry.RaycastingScene()
+        self.scene.add_triangles(
+            self.o3d.core.Tensor(vertices.astype(np.float32)),
+            self.o3d.core.Tensor(triangles.astype(np.uint32)),
+        )
+        self.voxel_count = len(keys)
+
+    def unoccluded(self, origin: np.ndarray, points: np.ndarray, on_surface: bool = True) -> np.ndarray:
+        """Which ``points`` the ray from ``origin`` reaches without hitting the carrier first (bool mask).
+
+        Args:
+            origin: the camera's position [m].
+            points: the points to test, N x 3 [m].
+            on_surface: the points lie on the carrier's surface (see the class docstring).
+        """
+        points = np.asarray(points, dtype=float)
+        if len(points) == 0:
+            return np.zeros(0, dtype=bool)
+        offsets = points - np.asarray(origin, dtype=float)
+        distances = np.linalg.norm(offsets, axis=1)
+        directions = offsets / np.maximum(distances, 1e-12)[:, None]
+        rays = np.hstack([np.tile(origin, (len(points), 1)), directions]).astype(np.float32)
+        hits = self.scene.cast_rays(self.o3d.core.Tensor(rays))["t_hit"].numpy()
+        tolerance = self.surface_tolerance_m if on_surface else 0.0
+        return np.asarray(hits >= distances - tolerance)
+
+
+@dataclass(frozen=True)
+class ViewpointOptions:
+    """Where candidate EE poses stand and look.
+
+    Attributes:
+        heights_m: camera heights above the floor [m].
+        standoffs_m: distances of the rings outside the feature's rectangle [m].
+        pitches_deg: pitches theta (negative looks down) [deg].
+        spacing_m: spacing of candidates along a ring [m].
+        target_share: the share of feature points the chosen poses must cover, in (0, 1].
+        max_poses: at most this many poses are chosen.
+    """
+
+    heights_m: tuple[float, ...] = (0.4, 0.7, 1.0, 1.3, 1.6)
+    standoffs_m: tuple[float, ...] = (0.3, 0.6)
+    pitches_deg: tuple[float, ...] = (-80.0, -60.0, -40.0, -20.0, 0.0)
+    spacing_m: float = 0.3
+    target_share: float = 0.95
+    max_poses: int = 30
+
+    def __post_init__(self) -> None:
+        for name in ("heights_m", "standoffs_m", "pitches_deg"):
+            if not getattr(self, name):
+                raise ViewpointError(f"viewpoint option {name} must list at least one value")
+        if any(s <= 0 for s in self.standoffs_m) or self.spacing_m <= 0:
+            raise ViewpointError("viewpoint standoffs and spacing must be positive lengths")
+        if not (0 < self.target_share <= 1):
+            raise ViewpointError(f"target_share must be in (0, 1], got {self.target_share}")
+        if self.max_poses < 1:
+            raise ViewpointError(f"max_poses must be at least 1, got {self.max_poses}")
+
+
+@dataclass
+class EEPlan:
+    """The chosen EE poses of one feature and what they see.
+
+    Attributes:
+        feature: the feature's name.
+        poses: the chosen poses, in the order the greedy cover took them.
+        seen: for each chosen pose, the indices of the feature points it sees.
+        covered: for each feature point, whether some chosen pose sees it.
+        share: the covered share of the feature's points.
+        target_share: the share asked for.
+        candidates: how many candidate poses were scored.
+        reason: why ``share`` is below ``target_share``; empty when reached.
+    """
+
+    feature: str
+    poses: list[EEPose]
+    seen: list[np.ndarray]
+    covered: np.ndarray
+    share: float
+    target_share: float
+    candidates: int
+    reason: str = ""
+    stats: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def complete(self) -> bool:
+        return self.share >= self.target_share
+
+
+def candidate_ee_poses(feature: FeatureMap, options: ViewpointOptions) -> list[EEPose]:
+    """Candidate EE poses on rings around ``feature`` (see the module docstring)."""
+    poses = []
+    for standoff in options.standoffs_m:
+        positions, inward = offset_ring(feature.points, standoff, options.spacing_m)
+        for (x, y), (nx, ny) in zip(positions, inward, strict=True):
+            psi = math.atan2(ny, nx)
+            for z in options.heights_m:
+                for pitch in options.pitches_deg:
+                    poses.append(EEPose(float(x), float(y), float(z), 0.0, math.radians(pitch), psi))
+    return poses
+
+
+def visibility(
+    feature: FeatureMap, poses: Sequence[EEPose], camera: CameraModel, occluder: Occluder | None
+) -> tuple[np.ndarray, dict[str, int]]:
+    """Which pose sees which point: (poses x points bool, counts of pairs in view and unoccluded)."""
+    seen = np.zeros((len(poses), len(feature)), dtype=bool)
+    in_view_pairs = 0
+    for row, pose in enumerate(poses):
+        in_view = camera.in_view(pose, feature.points)
+        in_view_pairs += int(in_view.sum())
+        if occluder is not None and in_view.any():
+            index = np.flatnonzero(in_view)
+            in_view[index] = occluder.unoccluded(pose.position, feature.points[index], feature.on_surface)
+        seen[row] = in_view
+    return seen, {"in_view_pairs": in_view_pairs, "unoccluded_pairs": int(seen.sum())}
+
+
+def determine_ee_poses(
+    feature: FeatureMap,
+    camera: CameraModel,
+    occluder: Occluder | None,
+    options: ViewpointOptions | None = None,
+    candidates: Sequence[EEPose] | None = None,
+) -> EEPlan:
+    """DetermineEEPoses: a greedy set of EE poses covering ``target_share`` of ``feature``.
+
+    Args:
+        feature: the feature map to see.
+        camera: the field of view and depth range.
+        occluder: the carrier as an obstacle to sight; None ignores occlusion.
+        options: rings, heights, pitches and the share to reach.
+        candidates: poses to choose from instead of :func:`candidate_ee_poses`'s.
+
+    Raises:
+        ViewpointError: the feature has no points, or no candidate sees any of them.
+    """
+    options = options or ViewpointOptions()
+    if len(feature) == 0:
+        raise ViewpointError(f"feature '{feature.feature}' has no points to see")
+    poses = list(candidates) if candidates is not None else candidate_ee_poses(feature, options)
+    if not poses:
+        raise ViewpointError("no candidate EE pose to choose from")
+    seen, stats = visibility(feature, poses, camera, occluder)
+    if not seen.any():
+        raise ViewpointError(
+            f"no EE pose sees any of the {len(feature)} points of feature '{feature.feature}': of "
+            f"{len(poses)} candidates (heights {min(options.heights_m):g}..{max(options.heights_m):g} m, "
+            f"standoffs {', '.join(f'{s:g}' for s in options.standoffs_m)} m), "
+            f"{stats['in_view_pairs']} pose-point pairs are in view and range, all of them occluded"
+            if stats["in_view_pairs"]
+            else f"no EE pose sees any of the {len(feature)} points of feature '{feature.feature}': "
+            f"none of {len(poses)} candidates has one in its field of view and depth range"
+        )
+    covered = np.zeros(len(feature), dtype=bool)
+    chosen: list[int] = []
+    needed = math.ceil(options.target_share * len(feature) - 1e-9)
+    while covered.sum() < needed and len(chosen) < options.max_poses:
+        gains = (seen & ~covered).sum(axis=1)
+        best = int(np.argmax(gains))  # ties: the first candidate, so the plan is deterministic
+        if gains[best] == 0:
+            break
+        chosen.append(best)
+        covered |= seen[best]
+    share = float(covered.mean())
+    reason = ""
+    if share < options.target_share:
+        limit = "max_poses" if len(chosen) == options.max_poses else "no candidate sees more"
+        reason = (
+            f"the chosen {len(chosen)} EE poses cover {share:.1%} of feature '{feature.feature}', "
+            f"below the {options.target_share:.0%} asked ({limit}; "
+            f"{int((~seen.any(axis=0)).sum())} of its {len(feature)} points no candidate sees)"
+        )
+    return EEPlan(
+        feature=feature.feature,
+        poses=[poses[i] for i in chosen],
+        seen=[np.flatnonzero(seen[i]) for i in chosen],
+        covered=covered,
+        share=share,
+        target_share=options.target_share,
+        candidates=len(poses),
+        reason=reason,
+        stats=stats,
+    )
+
+
+__all__ = [
+    "CameraModel",
+    "EEPlan",
+    "EEPose",
+    "Occluder",
+    "ViewpointOptions",
+    "candidate_ee_poses",
+    "determine_ee_poses",
+    "visibility",
+]

@@ -1,0 +1,121 @@
+"""DetermineEEPoses: the chosen EE poses see what they claim, checked without the planner's own tests."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from godhs_bt.planning.errors import ViewpointError
+from godhs_bt.planning.features import CarrierBox, FootprintGrid, box_cloud, predict_feature_map
+from godhs_bt.planning.viewpoints import (
+    CameraModel,
+    EEPose,
+    Occluder,
+    ViewpointOptions,
+    determine_ee_poses,
+)
+from godhs_bt.robots.config import load_robot_config
+
+CONFIG = load_robot_config()
+# The GODHS code's narrower field of view and a short depth range, so that one pose is not enough.
+CAMERA = CameraModel(60.0, 33.75, CONFIG.camera.near_m, 1.0)
+TABLE = ((1.0, 2.0, 0.0), (2.2, 2.8, 0.75))
+
+
+def _inside_box(points: np.ndarray, low, high, margin: float = 1e-3) -> np.ndarray:
+    return np.all((points > np.add(low, margin)) & (points < np.subtract(high, margin)), axis=-1)
+
+
+def _independently_seen(pose: EEPose, point: np.ndarray, boxes) -> bool:
+    """The pinhole frustum, the depth range and a sampled segment clear of every solid box."""
+    optical = np.linalg.inv(pose.matrix()) @ np.append(point, 1.0)
+    x, y, z = optical[:3]
+    in_fov = (
+        z > 0 and abs(x / z) < math.tan(math.radians(30)) and abs(y / z) < math.tan(math.radians(33.75 / 2))
+    )
+    in_range = CAMERA.near_m <= z <= CAMERA.max_depth_m
+    # The segment up to 1 cm before the point (the point is on a box's face).
+    distance = float(np.linalg.norm(point - pose.position))
+    steps = np.linspace(0.0, 1.0 - 0.01 / distance, 400)[:, None]
+    segment = pose.position + steps * (point - pose.position)
+    clear = not any(_inside_box(segment, low, high).any() for low, high in boxes)
+    return bool(in_fov and in_range and clear)
+
+
+def test_the_top_of_a_box_is_covered_and_every_covered_point_is_truly_seen() -> None:
+    cloud = box_cloud(*TABLE, spacing_m=0.01)
+    top = predict_feature_map("top", cloud, FootprintGrid.from_points(cloud, 0.05))
+    plan = determine_ee_poses(top, CAMERA, Occluder(cloud))
+    assert plan.complete and not plan.reason
+    assert plan.share >= 0.95
+    assert len(plan.poses) > 1  # the narrow camera needs several views
+    union = np.zeros(len(top), dtype=bool)
+    for pose, seen in zip(plan.poses, plan.seen, strict=True):
+        union[seen] = True
+        for index in seen:
+            assert _independently_seen(pose, top.points[index], [TABLE]), (pose, top.points[index])
+    assert np.array_equal(union, plan.covered)
+    assert plan.share == pytest.approx(union.mean())
+
+
+def test_a_panel_on_the_table_hides_what_is_behind_it() -> None:
+    panel = ((1.55, 2.0, 0.75), (1.65, 2.8, 1.5))  # a 10 cm board across the table, 0.75 m tall
+    cloud = np.concatenate([box_cloud(*TABLE, spacing_m=0.01), box_cloud(*panel, spacing_m=0.01)])
+    top = predict_feature_map("top", cloud, FootprintGrid.from_points(cloud, 0.05))
+    plan = determine_ee_poses(top, CAMERA, Occluder(cloud), ViewpointOptions(target_share=0.9))
+    assert plan.stats["unoccluded_pairs"] < plan.stats["in_view_pairs"]
+    # Both halves of the table are seen, each from its own side of the panel.
+    assert top.points[plan.covered, 0].min() < 1.3 and top.points[plan.covered, 0].max() > 1.9
+    for pose, seen in zip(plan.poses, plan.seen, strict=True):
+        for index in seen:
+            assert _independently_seen(pose, top.points[index], [TABLE, panel]), (pose, top.points[index])
+
+
+def test_the_ee_pose_looks_along_the_papers_view_direction() -> None:
+    pose = EEPose(1.0, 2.0, 1.2, 0.0, math.radians(-30), math.radians(120))
+    matrix = pose.matrix()
+    np.testing.assert_allclose(matrix[:3, 2], pose.view_direction, atol=1e-12)
+    np.testing.assert_allclose(matrix[:3, :3].T @ matrix[:3, :3], np.eye(3), atol=1e-12)
+    assert matrix[2, 0] == pytest.approx(0.0, abs=1e-12)  # roll 0: the image's x axis is level
+    assert matrix[2, 1] < 0  # the image's y axis points down
+
+
+def test_a_closed_cabinet_inside_is_seen_by_no_pose() -> None:
+    cabinet = CarrierBox((0.0, 0.0), 0.0, (0.6, 0.8, 0.9), opening="door")
+    cloud = box_cloud((-0.3, -0.4, 0.0), (0.3, 0.4, 0.9), 0.01)  # the door closed: every face
+    inside = predict_feature_map("inside", cloud, FootprintGrid.from_points(cloud, 0.05), cabinet)
+    with pytest.raises(
+        ViewpointError, match=r"no EE pose sees any of the .* points of feature 'inside'.*occluded"
+    ):
+        determine_ee_poses(inside, CAMERA, Occluder(cloud))
+
+
+def test_an_open_cabinet_is_seen_through_its_front() -> None:
+    cabinet = CarrierBox((0.0, 0.0), 0.0, (0.6, 0.8, 0.9), opening="door")
+    faces = ("-x", "+y", "-y", "+z", "-z")  # no front: the door is open
+    cloud = box_cloud((-0.3, -0.4, 0.0), (0.3, 0.4, 0.9), 0.01, faces=faces)
+    inside = predict_feature_map(
+        "inside", cloud, FootprintGrid.from_points(cloud, 0.05), cabinet, inside_step_m=0.1
+    )
+    plan = determine_ee_poses(inside, CAMERA, Occluder(cloud), ViewpointOptions(target_share=0.6))
+    assert plan.poses
+    assert all(pose.x > 0.3 for pose in plan.poses)  # every view is from the front
+
+
+def test_an_unreachable_share_is_reported_not_hidden() -> None:
+    cloud = box_cloud(*TABLE, spacing_m=0.01)
+    bottom = predict_feature_map("bottom", cloud, FootprintGrid.from_points(cloud, 0.05))
+    plan = determine_ee_poses(bottom, CAMERA, Occluder(cloud))  # a solid box hides its bottom
+    assert not plan.complete
+    assert "below the 95% asked" in plan.reason and "no candidate sees" in plan.reason
+
+
+def test_bad_options_name_what_is_wrong() -> None:
+    with pytest.raises(ViewpointError, match="target_share must be in"):
+        ViewpointOptions(target_share=1.5)
+    with pytest.raises(ViewpointError, match="heights_m must list"):
+        ViewpointOptions(heights_m=())
+    with pytest.raises(ViewpointError, match="horizontal_fov_deg must be in"):
+        CameraModel(0.0, 30.0, 0.1, 1.0)
