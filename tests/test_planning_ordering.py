@@ -98,7 +98,7 @@ def test_bad_orders_name_what_is_wrong() -> None:
         optimal_order()
     with pytest.raises(OrderingError, match="square"):
         optimal_order(distances=np.zeros((2, 3)))
-    with pytest.raises(OrderingError, match="permutation of 0..2"):
+    with pytest.raises(OrderingError, match=r"permutation of 0\.\.2"):
         optimal_order(np.zeros((3, 2)), initial_orders=[[0, 0, 1]])
     with pytest.raises(OrderingError, match="finite N x d"):
         polar_order(np.array([math.nan, 1.0]), (0, 0))

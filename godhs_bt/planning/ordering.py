@@ -20,6 +20,7 @@ path lengths around the carrier from an occupancy grid are the honest distances)
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 
@@ -158,7 +159,7 @@ def _positions(points: np.ndarray) -> np.ndarray:
 
 
 def _length(matrix: np.ndarray, tour: Sequence[int]) -> float:
-    return float(sum(matrix[a, b] for a, b in zip(tour[:-1], tour[1:], strict=True)))
+    return float(sum(matrix[a, b] for a, b in itertools.pairwise(tour)))
 
 
 def _held_karp(matrix: np.ndarray, fixed_start: bool) -> list[int]:
