@@ -88,6 +88,15 @@ class FootprintGrid:
         """The (i, j) cell of each point (N x 2 ints); may lie outside the grid."""
         return np.floor((np.asarray(xy)[:, :2] - np.asarray(self.origin_xy)) / self.resolution_m).astype(int)
 
+    def covers(self, xy: np.ndarray) -> np.ndarray:
+        """Which points (N x 2 or N x 3) fall in a True cell (bool mask); outside the grid is False."""
+        ij = self.cell_of(xy)
+        shape = self.cells.shape
+        inside = (ij[:, 0] >= 0) & (ij[:, 0] < shape[0]) & (ij[:, 1] >= 0) & (ij[:, 1] < shape[1])
+        result = np.zeros(len(ij), dtype=bool)
+        result[inside] = self.cells[ij[inside, 0], ij[inside, 1]]
+        return result
+
     def center_of(self, ij: np.ndarray) -> np.ndarray:
         """The world (x, y) of the centres of cells ``ij`` (N x 2)."""
         return np.asarray(self.origin_xy) + (np.asarray(ij, dtype=float) + 0.5) * self.resolution_m
@@ -290,14 +299,12 @@ def predict_feature_map(
 def _highest_per_cell(cloud: np.ndarray, footprint: FootprintGrid) -> np.ndarray:
     """max z of M_C per footprint cell (NaN where no point falls), as a grid like ``cells``."""
     ij = footprint.cell_of(cloud)
-    shape = footprint.cells.shape
-    inside = (ij[:, 0] >= 0) & (ij[:, 0] < shape[0]) & (ij[:, 1] >= 0) & (ij[:, 1] < shape[1])
-    inside &= footprint.cells[np.clip(ij[:, 0], 0, shape[0] - 1), np.clip(ij[:, 1], 0, shape[1] - 1)]
+    inside = footprint.covers(cloud)
     if not inside.any():
         raise FeatureMapError(
             f"no point of the carrier cloud ({len(cloud)} points) falls in an occupied cell of its footprint"
         )
-    top = np.full(shape, -np.inf)
+    top = np.full(footprint.cells.shape, -np.inf)
     np.maximum.at(top, (ij[inside, 0], ij[inside, 1]), cloud[inside, 2])
     top[np.isinf(top)] = np.nan
     return top

@@ -1,0 +1,416 @@
+"""DetermineCHPoses: chassis poses from which the arm reaches the EE poses (paper Sec. III-B, stages 3-4).
+
+A CH pose is ``p_CH = (x, y, theta)``. Candidates stand on rings around the carrier's
+footprint (:func:`godhs_bt.planning.rings.offset_ring`) at a few clearances, with the arm's
+side towards the carrier: DARKO's Panda is mounted at the rear of the base facing backwards
+(darko.urdf, ``arm_mount``), so the base's yaw is the ring's inward normal plus pi. A candidate
+is free when the base's rectangle (``base.footprint_m`` of darko.yaml plus a margin), sampled
+every few centimetres, lies on free floor (:class:`FreeSpace`: a boolean grid, e.g. the
+inflated occupancy map inverted, or the floor polygon of the scene when there is no map) and
+off the carrier's own footprint.
+
+The fast geometric test of the paper: a candidate reaches an EE pose when the distance from
+the arm's shoulder (the origin of ``panda_joint1``) to the wrist the EE pose needs lies within
+the arm's reach (:class:`ArmReach`, sampled from the robot model's forward kinematics). The greedy
+choice (the paper's "one point" per EE pose connected) takes the free candidate reaching most
+EE poses not yet reached, until all are or none adds any. Each (CH, EE) pair is then verified
+by IK (:mod:`godhs_bt.planning.ik`) on the arm-only model at that CH pose; an EE pose that
+fails at every chosen CH pose is tried from further free candidates that reach it
+geometrically, best first, within a budget. What stays unreached is reported with a reason.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from godhs_bt.planning.collision import SelfCollision
+from godhs_bt.planning.errors import ChassisError
+from godhs_bt.planning.features import FootprintGrid
+from godhs_bt.planning.ik import IKOptions, IKSolver
+from godhs_bt.planning.kinematics import Kinematics
+from godhs_bt.planning.rings import offset_ring
+from godhs_bt.planning.viewpoints import EEPose
+
+
+@dataclass(frozen=True)
+class CHPose:
+    """A chassis pose: position [m] and yaw ``theta`` [rad]."""
+
+    x: float
+    y: float
+    theta: float
+
+    def as_tuple(self) -> tuple[float, float, float]:
+        return (self.x, self.y, self.theta)
+
+
+@dataclass(frozen=True)
+class ArmReach:
+    """Where the arm's shoulder sits on the base and how far its wrist gets from it.
+
+    The fast test measures to the wrist (the origin of ``panda_link7``, on joint 7's axis)
+    rather than to the camera: the wrist is rigidly placed in the camera's frame, so where
+    it must be follows from the EE pose's position and orientation both, and a camera that
+    looks steeply down from high up puts its wrist out of reach even when the camera itself
+    would not be.
+
+    Attributes:
+        shoulder_in_base: the shoulder's position (origin of ``panda_joint1``) in the base frame [m].
+        wrist_in_camera: the wrist's position in the camera's optical frame [m].
+        min_reach_m: the smallest shoulder-to-wrist distance over the samples [m].
+        max_reach_m: the largest [m] (a sampled maximum, below the kinematic bound).
+    """
+
+    shoulder_in_base: tuple[float, float, float]
+    wrist_in_camera: tuple[float, float, float]
+    min_reach_m: float
+    max_reach_m: float
+
+    @classmethod
+    def from_kinematics(
+        cls,
+        kinematics: Kinematics,
+        frame: str | None = None,
+        wrist_frame: str = "panda_link7",
+        samples: int = 4000,
+        rng_seed: int = 0,
+    ) -> ArmReach:
+        """Sample forward kinematics of the arm with the base at the origin.
+
+        Args:
+            kinematics: DARKO's full model (base joints included).
+            frame: the EE frame (default: the camera's optical frame).
+            wrist_frame: the frame whose origin is the wrist.
+            samples: random arm configurations within the joint limits.
+            rng_seed: their generator's seed.
+        """
+        frame = frame or kinematics.config.camera.frame
+        arm = kinematics.with_base_locked((0.0, 0.0, 0.0))
+        solver = IKSolver(arm, frame=frame)
+        shoulder = solver.shoulder_position()
+        home = arm.q()
+        wrist = (np.linalg.inv(arm.frame_pose(home, frame)) @ arm.frame_pose(home, wrist_frame))[:3, 3]
+        rng = np.random.default_rng(rng_seed)
+        distances = [
+            float(
+                np.linalg.norm(
+                    arm.frame_pose(solver.random_configuration(rng), wrist_frame)[:3, 3] - shoulder
+                )
+            )
+            for _ in range(samples)
+        ]
+        return cls(
+            (float(shoulder[0]), float(shoulder[1]), float(shoulder[2])),
+            (float(wrist[0]), float(wrist[1]), float(wrist[2])),
+            min(distances),
+            max(distances),
+        )
+
+    def shoulder_in_world(self, pose: CHPose) -> np.ndarray:
+        """The shoulder's world position with the base at ``pose`` [m]."""
+        cos, sin = math.cos(pose.theta), math.sin(pose.theta)
+        x, y, z = self.shoulder_in_base
+        return np.array([pose.x + cos * x - sin * y, pose.y + sin * x + cos * y, z])
+
+    def wrist_in_world(self, pose: EEPose) -> np.ndarray:
+        """Where the wrist must be for the camera to be at ``pose`` [m]."""
+        matrix = pose.matrix()
+        return np.asarray(matrix[:3, :3] @ np.array(self.wrist_in_camera) + matrix[:3, 3])
+
+
+class FreeSpace:
+    """Where the base may stand: a grid of free cells, or a floor polygon.
+
+    Args:
+        grid: cells True where the floor is free (e.g. an inflated occupancy map, inverted);
+            outside the grid counts as not free.
+        polygon: the floor's outline, N x 2 vertices [m] (used when there is no map).
+    """
+
+    def __init__(self, grid: FootprintGrid | None = None, polygon: np.ndarray | None = None) -> None:
+        if (grid is None) == (polygon is None):
+            raise ChassisError("free space is a grid of free cells or a floor polygon: give exactly one")
+        if polygon is not None:
+            polygon = np.asarray(polygon, dtype=float)
+            if polygon.ndim != 2 or polygon.shape[1] != 2 or len(polygon) < 3:
+                raise ChassisError(
+                    f"a floor polygon needs at least 3 (x, y) vertices, got shape {polygon.shape}"
+                )
+        self.grid = grid
+        self.polygon = polygon
+
+    def is_free(self, points_xy: np.ndarray) -> np.ndarray:
+        """Which points (N x 2) lie on free floor (bool mask)."""
+        points_xy = np.asarray(points_xy, dtype=float)
+        if self.grid is not None:
+            return self.grid.covers(points_xy)
+        assert self.polygon is not None
+        return _in_polygon(self.polygon, points_xy)
+
+
+@dataclass(frozen=True)
+class ChassisOptions:
+    """Where candidate CH poses stand and how the choice is verified.
+
+    Attributes:
+        clearances_m: gaps between the base's rear edge and the carrier's rectangle [m].
+        spacing_m: spacing of candidates along a ring [m].
+        yaw_offsets_rad: yaws tried at each position, relative to "arm towards the carrier".
+        margin_m: margin added round the base's footprint for the free test [m].
+        reach_scale: share of the sampled max reach the fast test allows (the edge of the
+            workspace is reachable only in few orientations).
+        verify_ik: check every (CH, EE) pair with IK.
+        self_collision: test IK solutions for self-collision.
+        extra_candidates: how many more candidates are tried for EE poses IK refused.
+    """
+
+    clearances_m: tuple[float, ...] = (0.05, 0.2, 0.35)
+    spacing_m: float = 0.25
+    yaw_offsets_rad: tuple[float, ...] = (0.0,)
+    margin_m: float = 0.03
+    reach_scale: float = 0.9
+    verify_ik: bool = True
+    self_collision: bool = True
+    extra_candidates: int = 6
+    ik: IKOptions = field(default_factory=IKOptions)
+
+
+@dataclass
+class CHPlan:
+    """The chosen CH poses and the EE poses each one reaches (the paper's P_CH^EE).
+
+    Attributes:
+        poses: the chosen CH poses (those with at least one EE pose).
+        assignments: for each chosen CH pose, (EE index, arm configuration) pairs; the
+            configuration is None when IK was not asked for.
+        unreached: EE index -> why no chosen CH pose reaches it.
+        candidates: how many candidate CH poses there were.
+        free_candidates: how many of them were free.
+    """
+
+    poses: list[CHPose]
+    assignments: list[list[tuple[int, np.ndarray | None]]]
+    unreached: dict[int, str]
+    candidates: int
+    free_candidates: int
+
+    @property
+    def complete(self) -> bool:
+        return not self.unreached
+
+
+def base_footprint_points(
+    pose: CHPose, size_m: Sequence[float], margin_m: float, step_m: float
+) -> np.ndarray:
+    """Points every ``step_m`` over the base's rectangle (plus margin) at ``pose``, N x 2 [m]."""
+    half_x, half_y = size_m[0] / 2 + margin_m, size_m[1] / 2 + margin_m
+    xs = np.linspace(-half_x, half_x, max(2, math.ceil(2 * half_x / step_m) + 1))
+    ys = np.linspace(-half_y, half_y, max(2, math.ceil(2 * half_y / step_m) + 1))
+    local = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
+    cos, sin = math.cos(pose.theta), math.sin(pose.theta)
+    return np.asarray(local @ np.array([[cos, sin], [-sin, cos]]) + (pose.x, pose.y))
+
+
+def candidate_ch_poses(carrier: FootprintGrid, base_length_m: float, options: ChassisOptions) -> list[CHPose]:
+    """Candidate CH poses on rings round the carrier's footprint, the arm's side towards it."""
+    cells = carrier.occupied()
+    # The footprint's cell corners, so the ring clears the cells, not their centres.
+    corners = np.concatenate(
+        [
+            carrier.center_of(cells) + np.array([dx, dy]) * carrier.resolution_m / 2
+            for dx in (-1, 1)
+            for dy in (-1, 1)
+        ]
+    )
+    poses = []
+    for clearance in options.clearances_m:
+        positions, inward = offset_ring(corners, clearance + base_length_m / 2, options.spacing_m)
+        for (x, y), (nx, ny) in zip(positions, inward, strict=True):
+            for offset in options.yaw_offsets_rad:
+                theta = math.atan2(ny, nx) + math.pi + offset
+                poses.append(CHPose(float(x), float(y), math.atan2(math.sin(theta), math.cos(theta))))
+    return poses
+
+
+def determine_ch_poses(
+    ee_poses: Sequence[EEPose],
+    carrier: FootprintGrid,
+    free: FreeSpace,
+    kinematics: Kinematics,
+    reach: ArmReach | None = None,
+    options: ChassisOptions | None = None,
+) -> CHPlan:
+    """DetermineCHPoses and CHToEEPoses: CH poses reaching ``ee_poses``, verified by IK.
+
+    Args:
+        ee_poses: the EE (camera) poses to reach.
+        carrier: the carrier's footprint M_C* (never stood on).
+        free: where the base may stand.
+        kinematics: DARKO's full model.
+        reach: the arm's reach (default: sampled from ``kinematics``).
+        options: rings, yaws, margins and verification.
+
+    Raises:
+        ChassisError: no EE pose, no free candidate, or no free candidate reaching any EE pose.
+    """
+    options = options or ChassisOptions()
+    if not ee_poses:
+        raise ChassisError("no EE pose to reach: plan the EE poses first")
+    if not carrier.cells.any():
+        raise ChassisError("the carrier's footprint grid has no occupied cell")
+    config = kinematics.config
+    reach = reach or ArmReach.from_kinematics(kinematics)
+    candidates = candidate_ch_poses(carrier, config.base.footprint_m[0], options)
+    step = min(0.05, carrier.resolution_m)
+    free_candidates = []
+    for pose in candidates:
+        points = base_footprint_points(pose, config.base.footprint_m, options.margin_m, step)
+        if free.is_free(points).all() and not carrier.covers(points).any():
+            free_candidates.append(pose)
+    if not free_candidates:
+        raise ChassisError(
+            f"no free chassis pose around the carrier: all {len(candidates)} candidates on rings "
+            f"{', '.join(f'{c:g}' for c in options.clearances_m)} m from it put the base "
+            f"({config.base.footprint_m[0]:g} x {config.base.footprint_m[1]:g} m) on occupied or "
+            "unknown floor (a carrier against walls, or in a niche narrower than the base)"
+        )
+    wrists = np.array([reach.wrist_in_world(pose) for pose in ee_poses])
+    shoulders = np.array([reach.shoulder_in_world(pose) for pose in free_candidates])
+    distances = np.linalg.norm(shoulders[:, None, :] - wrists[None, :, :], axis=-1)
+    reaches = (distances >= reach.min_reach_m) & (distances <= options.reach_scale * reach.max_reach_m)
+    if not reaches.any():
+        raise ChassisError(
+            f"no free chassis pose reaches any of the {len(ee_poses)} EE poses: the nearest is "
+            f"{distances.min():.2f} m from a shoulder to the wrist they need, the arm reaches "
+            f"{options.reach_scale * reach.max_reach_m:.2f} m"
+        )
+    chosen = _greedy_cover(reaches)
+    assignments: dict[int, list[tuple[int, np.ndarray | None]]] = {}
+    unreached: dict[int, str] = {}
+    if not options.verify_ik:
+        for candidate in chosen:
+            assignments[candidate] = []
+        for ee in range(len(ee_poses)):
+            reaching = [c for c in chosen if reaches[c, ee]]
+            if reaching:
+                assignments[reaching[0]].append((ee, None))
+            else:
+                unreached[ee] = _reach_reason(distances[:, ee], reach, options)
+    else:
+        assignments, unreached = _verify(
+            ee_poses, free_candidates, chosen, reaches, distances, kinematics, reach, options
+        )
+    order = [c for c in assignments if assignments[c]]
+    return CHPlan(
+        poses=[free_candidates[c] for c in order],
+        assignments=[assignments[c] for c in order],
+        unreached=unreached,
+        candidates=len(candidates),
+        free_candidates=len(free_candidates),
+    )
+
+
+def _greedy_cover(reaches: np.ndarray) -> list[int]:
+    covered = np.zeros(reaches.shape[1], dtype=bool)
+    chosen: list[int] = []
+    while True:
+        gains = (reaches & ~covered).sum(axis=1)
+        best = int(np.argmax(gains))
+        if gains[best] == 0:
+            return chosen
+        chosen.append(best)
+        covered |= reaches[best]
+
+
+def _verify(
+    ee_poses: Sequence[EEPose],
+    candidates: Sequence[CHPose],
+    chosen: list[int],
+    reaches: np.ndarray,
+    distances: np.ndarray,
+    kinematics: Kinematics,
+    reach: ArmReach,
+    options: ChassisOptions,
+) -> tuple[dict[int, list[tuple[int, np.ndarray | None]]], dict[int, str]]:
+    """IK for every geometrically reaching (chosen CH, EE) pair; more candidates for the refused."""
+    # Self-collision depends on the arm's joints only, so one checker serves every base pose.
+    checker = SelfCollision(kinematics.with_base_locked((0.0, 0.0, 0.0))) if options.self_collision else None
+    solvers: dict[int, IKSolver] = {}
+
+    def solve(candidate: int, ee: int) -> tuple[np.ndarray | None, str]:
+        if candidate not in solvers:
+            arm = kinematics.with_base_locked(candidates[candidate].as_tuple())
+            solvers[candidate] = IKSolver(arm, options=options.ik, self_collision=checker)
+        result = solvers[candidate].solve(ee_poses[ee].matrix())
+        return (result.q if result.success else None), result.reason
+
+    assignments: dict[int, list[tuple[int, np.ndarray | None]]] = {c: [] for c in chosen}
+    # EE index -> why not: the fast test's reason, or the last IK failure's.
+    failures: dict[int, str] = {}
+    for ee in range(len(ee_poses)):
+        if not reaches[:, ee].any():
+            failures[ee] = _reach_reason(distances[:, ee], reach, options)
+            continue
+        for candidate in chosen:
+            if reaches[candidate, ee]:
+                q, reason = solve(candidate, ee)
+                if q is not None:
+                    assignments[candidate].append((ee, q))
+                    failures.pop(ee, None)
+                    break
+                failures[ee] = f"IK failed from every CH pose tried: {reason}"
+    # EE poses refused by IK everywhere: further candidates that reach them, most such first.
+    extra = 0
+    while failures and extra < options.extra_candidates:
+        left = sorted(failures)
+        tried = set(assignments)
+        gains = reaches[:, left].sum(axis=1)
+        gains[list(tried)] = 0
+        best = int(np.argmax(gains))
+        if gains[best] == 0:
+            break
+        extra += 1
+        assignments[best] = []
+        for ee in left:
+            if reaches[best, ee]:
+                q, _ = solve(best, ee)
+                if q is not None:
+                    assignments[best].append((ee, q))
+                    del failures[ee]
+    return assignments, failures
+
+
+def _reach_reason(distances: np.ndarray, reach: ArmReach, options: ChassisOptions) -> str:
+    limit = options.reach_scale * reach.max_reach_m
+    return (
+        f"out of reach: no free CH pose has it {reach.min_reach_m:.2f}..{limit:.2f} m from the arm's "
+        f"shoulder to the wrist (the nearest is {float(distances.min()):.2f} m away)"
+    )
+
+
+def _in_polygon(polygon: np.ndarray, points_xy: np.ndarray) -> np.ndarray:
+    """Even-odd rule: a point is inside when a ray to +x crosses the outline an odd number of times."""
+    x, y = points_xy[:, 0][:, None], points_xy[:, 1][:, None]
+    x0, y0 = polygon[:, 0][None], polygon[:, 1][None]
+    x1, y1 = np.roll(polygon[:, 0], -1)[None], np.roll(polygon[:, 1], -1)[None]
+    straddles = (y0 > y) != (y1 > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        crossing_x = x0 + (y - y0) * (x1 - x0) / (y1 - y0)
+    crossings = straddles & (x < crossing_x)
+    return np.asarray(crossings.sum(axis=1) % 2 == 1)
+
+
+__all__ = [
+    "ArmReach",
+    "CHPlan",
+    "CHPose",
+    "ChassisOptions",
+    "FreeSpace",
+    "base_footprint_points",
+    "candidate_ch_poses",
+    "determine_ch_poses",
+]
