@@ -1,4 +1,119 @@
-"""Pose planning for GODHS: kinematics, EE viewpoints, chassis poses, IK and ordering.
+"""Pose planning for GODHS: kinematics, feature maps, EE viewpoints, chassis poses, IK and ordering.
 
 Pure numerical code on numpy, open3d and pinocchio; nothing here knows of trees or pybullet.
+The stages of the paper's Sec. III-B, one module each: :mod:`.features` (PredictFeatureMap),
+:mod:`.viewpoints` (DetermineEEPoses), :mod:`.chassis` (DetermineCHPoses and the IK check of
+each CH-EE pair), :mod:`.ik` and :mod:`.collision` (Levenberg-Marquardt IK, self-collision),
+:mod:`.ordering` (PosesSorting). The names are imported on first use, so that importing the
+package (and the CLI) does not load pinocchio or open3d.
 """
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from godhs_bt.deps import lazy_exports
+
+_EXPORTS = {
+    "Kinematics": "godhs_bt.planning.kinematics",
+    "KinematicsError": "godhs_bt.planning.kinematics",
+    "PlanningError": "godhs_bt.planning.errors",
+    "FeatureMapError": "godhs_bt.planning.errors",
+    "ViewpointError": "godhs_bt.planning.errors",
+    "ChassisError": "godhs_bt.planning.errors",
+    "IKError": "godhs_bt.planning.errors",
+    "OrderingError": "godhs_bt.planning.errors",
+    "IKOptions": "godhs_bt.planning.ik",
+    "IKResult": "godhs_bt.planning.ik",
+    "IKSolver": "godhs_bt.planning.ik",
+    "SelfCollision": "godhs_bt.planning.collision",
+    "CarrierBox": "godhs_bt.planning.features",
+    "FeatureMap": "godhs_bt.planning.features",
+    "FootprintGrid": "godhs_bt.planning.features",
+    "predict_feature_map": "godhs_bt.planning.features",
+    "CameraModel": "godhs_bt.planning.viewpoints",
+    "EEPlan": "godhs_bt.planning.viewpoints",
+    "EEPose": "godhs_bt.planning.viewpoints",
+    "Occluder": "godhs_bt.planning.viewpoints",
+    "ViewpointOptions": "godhs_bt.planning.viewpoints",
+    "determine_ee_poses": "godhs_bt.planning.viewpoints",
+    "ArmReach": "godhs_bt.planning.chassis",
+    "CHPlan": "godhs_bt.planning.chassis",
+    "CHPose": "godhs_bt.planning.chassis",
+    "ChassisOptions": "godhs_bt.planning.chassis",
+    "FreeSpace": "godhs_bt.planning.chassis",
+    "determine_ch_poses": "godhs_bt.planning.chassis",
+    "lexicographic_order": "godhs_bt.planning.ordering",
+    "optimal_order": "godhs_bt.planning.ordering",
+    "path_length": "godhs_bt.planning.ordering",
+    "polar_order": "godhs_bt.planning.ordering",
+}
+
+__all__ = [
+    "ArmReach",
+    "CHPlan",
+    "CHPose",
+    "CameraModel",
+    "CarrierBox",
+    "ChassisError",
+    "ChassisOptions",
+    "EEPlan",
+    "EEPose",
+    "FeatureMap",
+    "FeatureMapError",
+    "FootprintGrid",
+    "FreeSpace",
+    "IKError",
+    "IKOptions",
+    "IKResult",
+    "IKSolver",
+    "Kinematics",
+    "KinematicsError",
+    "Occluder",
+    "OrderingError",
+    "PlanningError",
+    "SelfCollision",
+    "ViewpointError",
+    "ViewpointOptions",
+    "determine_ch_poses",
+    "determine_ee_poses",
+    "lexicographic_order",
+    "optimal_order",
+    "path_length",
+    "polar_order",
+    "predict_feature_map",
+]
+
+__getattr__ = lazy_exports(globals(), _EXPORTS)
+
+
+if TYPE_CHECKING:
+    from godhs_bt.planning.chassis import (
+        ArmReach,
+        ChassisOptions,
+        CHPlan,
+        CHPose,
+        FreeSpace,
+        determine_ch_poses,
+    )
+    from godhs_bt.planning.collision import SelfCollision
+    from godhs_bt.planning.errors import (
+        ChassisError,
+        FeatureMapError,
+        IKError,
+        OrderingError,
+        PlanningError,
+        ViewpointError,
+    )
+    from godhs_bt.planning.features import CarrierBox, FeatureMap, FootprintGrid, predict_feature_map
+    from godhs_bt.planning.ik import IKOptions, IKResult, IKSolver
+    from godhs_bt.planning.kinematics import Kinematics, KinematicsError
+    from godhs_bt.planning.ordering import lexicographic_order, optimal_order, path_length, polar_order
+    from godhs_bt.planning.viewpoints import (
+        CameraModel,
+        EEPlan,
+        EEPose,
+        Occluder,
+        ViewpointOptions,
+        determine_ee_poses,
+    )
