@@ -1,0 +1,30 @@
+"""Mapping for GODHS: occupancy grids, the scene-map merge, room segmentation, paths and frontiers.
+
+The exploration phase of the paper's Algorithm 1 (lines 2-8) as pure algorithms on numpy,
+scipy and scikit-image: LidarToMap (:mod:`~godhs_bt.mapping.grid`), UpdateSceneMap
+(:mod:`~godhs_bt.mapping.scene_map`), the rooms of a map (:mod:`~godhs_bt.mapping.rooms`), the
+base's paths on it (:mod:`~godhs_bt.mapping.paths`) and where to explore next
+(:mod:`~godhs_bt.mapping.frontiers`). Nothing here knows of trees or of pybullet; the
+behaviours are thin adapters around these functions. The names are imported on first use, so
+that importing the package stays cheap.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from godhs_bt.deps import lazy_exports
+
+_EXPORTS = {
+    "OccupancyGrid": "godhs_bt.mapping.grid",
+    "LogOddsModel": "godhs_bt.mapping.grid",
+    "IntegrationReport": "godhs_bt.mapping.grid",
+    "MappingError": "godhs_bt.mapping.grid",
+}
+
+__all__ = ["IntegrationReport", "LogOddsModel", "MappingError", "OccupancyGrid"]
+
+__getattr__ = lazy_exports(globals(), _EXPORTS)
+
+if TYPE_CHECKING:
+    from godhs_bt.mapping.grid import IntegrationReport, LogOddsModel, MappingError, OccupancyGrid

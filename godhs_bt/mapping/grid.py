@@ -1,0 +1,577 @@
+"""The occupancy grid the robot builds from its sensors: LidarToMap of the paper's Algorithm 1.
+
+GODHS explores an unknown home and turns LiDAR scans into a room map M_R, merged into the scene
+map M_S (:mod:`godhs_bt.mapping.scene_map`); the base plans its paths on it
+(:mod:`godhs_bt.mapping.paths`), the rooms are cut out of it (:mod:`godhs_bt.mapping.rooms`) and
+exploration goes to its frontiers (:mod:`godhs_bt.mapping.frontiers`). An
+:class:`OccupancyGrid` holds one log-odds value per cell, 0.05 m cells by default as in the
+GODHS code, so that repeated observations add up and a noisy beam is outvoted by the next ones.
+
+The world <-> cell transform is explicit and the same for every grid: cell (i, j) of a grid
+with ``offset_cells`` (i0, j0) covers x in [(i0 + i) r, (i0 + i + 1) r) and y in
+[(j0 + j) r, (j0 + j + 1) r) for the resolution r. Arrays are indexed [i, j], i along x and j
+along y. Every grid's cells thus lie on one lattice anchored at the world's origin, so two
+grids of the same resolution merge cell for cell, whatever their extents.
+
+:meth:`OccupancyGrid.integrate` ray-traces every beam of a :class:`~godhs_bt.sensing.LidarScan`
+from the LiDAR's pose: the cells a beam passes are evidence of free space, the cell where it
+ends is evidence of an obstacle, and a beam with no return (``inf``) only clears. The grid grows
+when a scan (or the pose) reaches beyond it. Only what lies in the *obstacle band*, between
+just above the floor and the robot's height, is an obstacle to the base: a beam of a tilted
+channel that ends on the floor clears the cells below it, and one that ends above the robot
+clears only the stretch it spends inside the band. The same band lets
+:meth:`OccupancyGrid.integrate_points` fuse 3D points (a depth camera's, or more LiDAR
+channels) as obstacles: the single-channel LiDAR at 0.62 m misses beds (0.5 m), coffee tables
+and nightstands and sees only the legs of a table, but the base must plan around them.
+
+Bad input does not raise: NaN, zero and out-of-range ranges are dropped and counted in the
+returned :class:`IntegrationReport` (and logged when a whole scan is lost); a pose with a
+non-finite entry is an error, since nothing of the scan can be placed.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from godhs_bt.errors import GodhsError
+from godhs_bt.sensing import LidarScan
+
+log = logging.getLogger(__name__)
+
+# The GODHS code's map resolution [m].
+DEFAULT_RESOLUTION_M = 0.05
+# Obstacles to the base lie between these heights [m]: above the floor (and the LiDAR's noise
+# on it), and below the top of DARKO with the Panda at home (its link 7 at 1.26 m) with a margin.
+DEFAULT_BAND_M = (0.05, 1.4)
+# A grid that must grow grows by this much more on the side it grows [cells], so that a robot
+# driving out of its map does not reallocate it at every scan.
+GROW_MARGIN_CELLS = 40
+# Ranges within this of the LiDAR's limits are within them (the driver clips to the limits) [m].
+RANGE_TOLERANCE_M = 1e-6
+# Samples per cell along a ray: two, so that a ray crossing a cell's corner still marks it.
+SAMPLES_PER_CELL = 2.0
+# At most this many ray samples are held at once (memory of a 128-channel scan).
+MAX_SAMPLES_PER_BATCH = 2_000_000
+# A log-odds value this close to 0 is "never observed" (probability 0.5).
+UNKNOWN_EPS = 1e-6
+
+Bounds = tuple[tuple[float, float], tuple[float, float]]
+
+
+class MappingError(GodhsError):
+    """A mapping input cannot be used: a bad pose, a bad parameter, grids that do not fit."""
+
+
+def _log_odds(probability: float) -> float:
+    return math.log(probability / (1.0 - probability))
+
+
+@dataclass(frozen=True)
+class LogOddsModel:
+    """How one observation changes a cell, as probabilities (OctoMap's defaults).
+
+    Attributes:
+        hit: the probability that a cell is occupied after one beam ended in it.
+        miss: that probability after one beam passed through it.
+        clamp_min: the lowest probability a cell keeps, so that a moved obstacle is re-learnt.
+        clamp_max: the highest probability a cell keeps.
+    """
+
+    hit: float = 0.7
+    miss: float = 0.4
+    clamp_min: float = 0.12
+    clamp_max: float = 0.97
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.clamp_min < self.miss < 0.5 < self.hit < self.clamp_max < 1.0:
+            raise MappingError(
+                f"log-odds model: need 0 < clamp_min < miss < 0.5 < hit < clamp_max < 1, got "
+                f"clamp_min={self.clamp_min}, miss={self.miss}, hit={self.hit}, clamp_max={self.clamp_max}"
+            )
+
+    @property
+    def hit_log_odds(self) -> float:
+        return _log_odds(self.hit)
+
+    @property
+    def miss_log_odds(self) -> float:
+        return _log_odds(self.miss)
+
+    @property
+    def limits_log_odds(self) -> tuple[float, float]:
+        return _log_odds(self.clamp_min), _log_odds(self.clamp_max)
+
+
+@dataclass(frozen=True)
+class IntegrationReport:
+    """What one scan (or point set) did to the grid.
+
+    Attributes:
+        rays: the rays (or points) given.
+        obstacles: rays that marked an obstacle (ended inside the obstacle band).
+        cleared: rays with no return, which only cleared free space.
+        out_of_band: rays that ended below or above the obstacle band (floor, ceiling): they
+            cleared the stretch inside the band only.
+        dropped_nan: rays dropped for a NaN range (or a point with a non-finite coordinate).
+        dropped_zero: rays dropped for a zero range (a driver's "no measurement").
+        dropped_out_of_range: rays dropped for a range outside [min_range_m, max_range_m].
+        grown: whether the grid grew to hold the scan.
+    """
+
+    rays: int
+    obstacles: int
+    cleared: int
+    out_of_band: int
+    dropped_nan: int
+    dropped_zero: int
+    dropped_out_of_range: int
+    grown: bool
+
+    @property
+    def dropped(self) -> int:
+        """Rays not used at all."""
+        return self.dropped_nan + self.dropped_zero + self.dropped_out_of_range
+
+
+class OccupancyGrid:
+    """A 2D log-odds occupancy grid on the world's cell lattice (see the module docstring).
+
+    Args:
+        resolution_m: the side of a cell [m].
+        bounds_m: ((x_min, x_max), (y_min, y_max)) to cover from the start [m]; None: empty,
+            grown by the first scan.
+        model: how observations update a cell.
+
+    Raises:
+        MappingError: a resolution that is not positive, or bounds with min > max.
+    """
+
+    def __init__(
+        self,
+        resolution_m: float = DEFAULT_RESOLUTION_M,
+        bounds_m: Bounds | None = None,
+        model: LogOddsModel | None = None,
+    ) -> None:
+        if not (math.isfinite(resolution_m) and resolution_m > 0.0):
+            raise MappingError(f"an occupancy grid needs a resolution above 0 m, got {resolution_m!r}")
+        self.resolution_m = float(resolution_m)
+        self.model = model or LogOddsModel()
+        self.offset_cells = (0, 0)
+        self.log_odds = np.zeros((0, 0), dtype=np.float32)
+        if bounds_m is not None:
+            (x0, x1), (y0, y1) = bounds_m
+            if not (x0 <= x1 and y0 <= y1):
+                raise MappingError(f"grid bounds must be ((x_min, x_max), (y_min, y_max)), got {bounds_m}")
+            r = self.resolution_m
+            # The cells that overlap the bounds; the upper bounds are the grid's edge, not in a cell beyond.
+            low = (math.floor(x0 / r + 1e-9), math.floor(y0 / r + 1e-9))
+            high = (math.ceil(x1 / r - 1e-9), math.ceil(y1 / r - 1e-9))
+            self.offset_cells = low
+            self.log_odds = np.zeros((max(high[0] - low[0], 1), max(high[1] - low[1], 1)), dtype=np.float32)
+
+    # -- building ------------------------------------------------------------------------------
+
+    @classmethod
+    def from_log_odds(
+        cls,
+        log_odds: np.ndarray,
+        offset_cells: tuple[int, int],
+        resolution_m: float = DEFAULT_RESOLUTION_M,
+        model: LogOddsModel | None = None,
+    ) -> OccupancyGrid:
+        """A grid of ``log_odds`` (indexed [i, j]), its cell (0, 0) at ``offset_cells`` of the lattice."""
+        grid = cls(resolution_m, model=model)
+        values = np.asarray(log_odds, dtype=np.float32)
+        if values.ndim != 2:
+            raise MappingError(f"log-odds must be a 2D array indexed [i, j], got shape {values.shape}")
+        grid.log_odds = values.copy()
+        grid.offset_cells = (int(offset_cells[0]), int(offset_cells[1]))
+        return grid
+
+    @classmethod
+    def from_masks(
+        cls,
+        occupied: np.ndarray,
+        free: np.ndarray,
+        offset_cells: tuple[int, int] = (0, 0),
+        resolution_m: float = DEFAULT_RESOLUTION_M,
+        model: LogOddsModel | None = None,
+    ) -> OccupancyGrid:
+        """A grid certain of its cells: occupied ones at the top clamp, free ones at the bottom.
+
+        Cells in neither mask are unknown, cells in both occupied. For maps known beforehand (a
+        floor plan, a test's ground truth).
+        """
+        occupied = np.asarray(occupied, dtype=bool)
+        free = np.asarray(free, dtype=bool)
+        if occupied.shape != free.shape:
+            raise MappingError(f"occupied and free masks differ in shape: {occupied.shape} vs {free.shape}")
+        model = model or LogOddsModel()
+        low, high = model.limits_log_odds
+        values = np.where(occupied, high, np.where(free, low, 0.0))
+        return cls.from_log_odds(values, offset_cells, resolution_m, model)
+
+    def copy(self) -> OccupancyGrid:
+        """An independent copy."""
+        return OccupancyGrid.from_log_odds(self.log_odds, self.offset_cells, self.resolution_m, self.model)
+
+    # -- the world <-> cell transform ------------------------------------------------------------
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """(cells along x, cells along y)."""
+        return (int(self.log_odds.shape[0]), int(self.log_odds.shape[1]))
+
+    @property
+    def origin_m(self) -> tuple[float, float]:
+        """The (x, y) of the corner of cell (0, 0) [m]."""
+        return (self.offset_cells[0] * self.resolution_m, self.offset_cells[1] * self.resolution_m)
+
+    @property
+    def cell_bounds(self) -> tuple[int, int, int, int]:
+        """(i_min, j_min, i_end, j_end) on the world's lattice, ends exclusive."""
+        i0, j0 = self.offset_cells
+        return (i0, j0, i0 + self.shape[0], j0 + self.shape[1])
+
+    @property
+    def bounds_m(self) -> Bounds:
+        """((x_min, x_max), (y_min, y_max)) covered by the grid [m]."""
+        i0, j0, i1, j1 = self.cell_bounds
+        r = self.resolution_m
+        return ((i0 * r, i1 * r), (j0 * r, j1 * r))
+
+    def lattice_cells(self, xy: np.ndarray | Sequence[float]) -> np.ndarray:
+        """The world-lattice cells (k_x, k_y) of points (N x 2, or one (x, y)) [m]; int64."""
+        # The tiny shift keeps a point on a cell's lower edge in that cell despite rounding (0.15 / 0.05).
+        return np.floor(np.asarray(xy, dtype=float) / self.resolution_m + 1e-9).astype(np.int64)
+
+    def _continuous(self, xy: np.ndarray) -> np.ndarray:
+        """Points (N x 2) [m] in grid-cell units: cell (i, j) spans [i, i + 1) x [j, j + 1)."""
+        return xy / self.resolution_m + 1e-9 - np.asarray(self.offset_cells, dtype=float)
+
+    def cells_of(self, xy: np.ndarray | Sequence[float]) -> np.ndarray:
+        """The grid cells (i, j) of points (N x 2, or one (x, y)) [m]; may lie outside the grid."""
+        return self.lattice_cells(xy) - np.asarray(self.offset_cells, dtype=np.int64)
+
+    def cell_of(self, x: float, y: float) -> tuple[int, int]:
+        """The grid cell (i, j) of the point (x, y) [m]; may lie outside the grid (see :meth:`in_grid`)."""
+        i, j = self.cells_of((x, y))
+        return int(i), int(j)
+
+    def centres_of(self, cells: np.ndarray | Sequence[int]) -> np.ndarray:
+        """The (x, y) centres of grid cells (N x 2, or one (i, j)) [m]."""
+        index = np.asarray(cells, dtype=float) + np.asarray(self.offset_cells, dtype=float)
+        return (index + 0.5) * self.resolution_m
+
+    def centre_of(self, i: int, j: int) -> tuple[float, float]:
+        """The (x, y) centre of grid cell (i, j) [m]."""
+        x, y = self.centres_of((i, j))
+        return float(x), float(y)
+
+    def in_grid(self, i: int, j: int) -> bool:
+        """Whether (i, j) is a cell of the grid."""
+        return 0 <= i < self.shape[0] and 0 <= j < self.shape[1]
+
+    # -- what the cells hold ------------------------------------------------------------------------
+
+    def probability(self) -> np.ndarray:
+        """The occupancy probability of every cell, 0.5 where unknown."""
+        return np.asarray(1.0 / (1.0 + np.exp(-self.log_odds.astype(np.float64))))
+
+    def occupied(self) -> np.ndarray:
+        """Cells more likely occupied than not (bool, indexed [i, j])."""
+        return np.asarray(self.log_odds > UNKNOWN_EPS)
+
+    def free(self) -> np.ndarray:
+        """Cells more likely free than not."""
+        return np.asarray(self.log_odds < -UNKNOWN_EPS)
+
+    def unknown(self) -> np.ndarray:
+        """Cells never observed (or observed as often free as occupied)."""
+        return np.asarray(np.abs(self.log_odds) <= UNKNOWN_EPS)
+
+    def known(self) -> np.ndarray:
+        """Cells free or occupied."""
+        return ~self.unknown()
+
+    # -- growing ------------------------------------------------------------------------------------
+
+    def expanded(self, cell_bounds: tuple[int, int, int, int]) -> OccupancyGrid:
+        """A copy covering at least ``cell_bounds`` (i_min, j_min, i_end, j_end); new cells unknown."""
+        i0, j0, i1, j1 = self.cell_bounds
+        if self.log_odds.size == 0:
+            i0, j0, i1, j1 = cell_bounds
+        low_i, low_j = min(i0, cell_bounds[0]), min(j0, cell_bounds[1])
+        high_i, high_j = max(i1, cell_bounds[2]), max(j1, cell_bounds[3])
+        values = np.zeros((high_i - low_i, high_j - low_j), dtype=np.float32)
+        if self.log_odds.size:
+            values[i0 - low_i : i1 - low_i, j0 - low_j : j1 - low_j] = self.log_odds
+        return OccupancyGrid.from_log_odds(values, (low_i, low_j), self.resolution_m, self.model)
+
+    def grow_to_include(self, xy: np.ndarray, margin_cells: int = GROW_MARGIN_CELLS) -> bool:
+        """Grow the grid (in place) so that every point of ``xy`` (N x 2) [m] lies in it.
+
+        The grid grows by ``margin_cells`` beyond the points on each side where it grows.
+
+        Returns:
+            Whether it grew.
+        """
+        points = np.asarray(xy, dtype=float).reshape(-1, 2)
+        if not len(points):
+            return False
+        cells = self.lattice_cells(points)
+        low, high = cells.min(axis=0), cells.max(axis=0) + 1
+        i0, j0, i1, j1 = self.cell_bounds
+        if self.log_odds.size and low[0] >= i0 and low[1] >= j0 and high[0] <= i1 and high[1] <= j1:
+            return False
+        if self.log_odds.size:
+            # Only the sides that must grow get the margin; the others keep their extent.
+            want = (
+                int(low[0]) - margin_cells if low[0] < i0 else i0,
+                int(low[1]) - margin_cells if low[1] < j0 else j0,
+                int(high[0]) + margin_cells if high[0] > i1 else i1,
+                int(high[1]) + margin_cells if high[1] > j1 else j1,
+            )
+        else:
+            want = (
+                int(low[0]) - margin_cells,
+                int(low[1]) - margin_cells,
+                int(high[0]) + margin_cells,
+                int(high[1]) + margin_cells,
+            )
+        grown = self.expanded(want)
+        self.log_odds, self.offset_cells = grown.log_odds, grown.offset_cells
+        return True
+
+    # -- observations -------------------------------------------------------------------------------
+
+    def integrate(
+        self,
+        scan: LidarScan,
+        world_from_lidar: np.ndarray | None = None,
+        band_m: tuple[float, float] = DEFAULT_BAND_M,
+        clear_range_m: float | None = None,
+    ) -> IntegrationReport:
+        """Ray-trace every beam of ``scan`` into the grid (see the module docstring).
+
+        Args:
+            scan: the scan; ranges ``inf`` are beams with no return.
+            world_from_lidar: the LiDAR's pose in the world, 4x4 (the one the world reported
+                with the scan); None: the scan's own ``world_from_lidar``.
+            band_m: (low, high): the heights between which a surface is an obstacle [m].
+            clear_range_m: how far a beam with no return clears [m]; None: the LiDAR's maximum range.
+
+        Returns:
+            What the scan did, with the beams dropped and why.
+
+        Raises:
+            MappingError: the pose is not a finite 4x4 transform, or the band is empty.
+        """
+        pose = _checked_pose(scan.world_from_lidar if world_from_lidar is None else world_from_lidar)
+        _check_band(band_m)
+        ranges = np.asarray(scan.ranges_m, dtype=float)
+        azimuth = np.broadcast_to(np.asarray(scan.angles_rad, dtype=float)[None, :], ranges.shape)
+        elevation = np.broadcast_to(np.asarray(scan.elevations_rad, dtype=float)[:, None], ranges.shape)
+        directions = (
+            np.stack(
+                [np.cos(elevation) * np.cos(azimuth), np.cos(elevation) * np.sin(azimuth), np.sin(elevation)],
+                axis=-1,
+            ).reshape(-1, 3)
+            @ pose[:3, :3].T
+        )
+        ranges = ranges.reshape(-1)
+        nan = np.isnan(ranges)
+        zero = ranges == 0.0
+        no_return = np.isposinf(ranges)
+        hit = (
+            np.isfinite(ranges)
+            & ~zero
+            & (ranges >= scan.min_range_m - RANGE_TOLERANCE_M)
+            & (ranges <= scan.max_range_m + RANGE_TOLERANCE_M)
+        )
+        out_of_range = ~(nan | zero | no_return | hit)
+        reach = float(scan.max_range_m if clear_range_m is None else clear_range_m)
+        used = hit | no_return
+        lengths = np.where(hit, ranges, reach)[used]
+        ends = pose[:3, 3] + directions[used] * lengths[:, None]
+        obstacles, out_of_band, grown = self._integrate_rays(pose[:3, 3], ends, hit[used], band_m)
+        report = IntegrationReport(
+            rays=int(ranges.size),
+            obstacles=obstacles,
+            cleared=int(np.count_nonzero(no_return)),
+            out_of_band=out_of_band,
+            dropped_nan=int(np.count_nonzero(nan)),
+            dropped_zero=int(np.count_nonzero(zero)),
+            dropped_out_of_range=int(np.count_nonzero(out_of_range)),
+            grown=grown,
+        )
+        _log_dropped(report, f"scan at t = {scan.sim_time_s:.2f} s")
+        return report
+
+    def integrate_points(
+        self,
+        points_m: np.ndarray,
+        sensor_origin_m: Sequence[float] | np.ndarray | None = None,
+        band_m: tuple[float, float] = DEFAULT_BAND_M,
+    ) -> IntegrationReport:
+        """Fuse 3D points (N x 3, world frame) as obstacles where they lie in the obstacle band.
+
+        A depth camera's point cloud (:class:`godhs_bt.sensing.PointCloud`) shows the low
+        obstacles the planar LiDAR misses. With ``sensor_origin_m``, each point is also a ray
+        from the sensor that clears the cells it passes inside the band.
+
+        Args:
+            points_m: the points [m]; rows with a non-finite coordinate are dropped and counted.
+            sensor_origin_m: where the rays start (the camera's optical centre) [m]; None: only
+                mark the obstacles.
+            band_m: (low, high): the heights between which a surface is an obstacle [m].
+
+        Raises:
+            MappingError: ``points_m`` is not N x 3, the origin is not finite, or the band is empty.
+        """
+        _check_band(band_m)
+        points = np.asarray(points_m, dtype=float)
+        if points.ndim != 2 or points.shape[1] != 3:
+            raise MappingError(f"points must be an N x 3 array of (x, y, z) [m], got shape {points.shape}")
+        finite = np.isfinite(points).all(axis=1)
+        kept = points[finite]
+        if sensor_origin_m is None:
+            in_band = (kept[:, 2] >= band_m[0]) & (kept[:, 2] <= band_m[1])
+            grown = self.grow_to_include(kept[in_band, :2])
+            hits = np.zeros(self.log_odds.size, dtype=bool)
+            hits[self._flat(self.cells_of(kept[in_band, :2]))] = True
+            self._update(np.zeros_like(hits), hits)
+            obstacles, out_of_band = int(np.count_nonzero(in_band)), int(np.count_nonzero(~in_band))
+        else:
+            origin = np.asarray(sensor_origin_m, dtype=float).reshape(-1)
+            if origin.shape != (3,) or not np.isfinite(origin).all():
+                raise MappingError(f"the sensor origin must be finite (x, y, z) [m], got {sensor_origin_m!r}")
+            rays_hit = np.ones(len(kept), dtype=bool)
+            obstacles, out_of_band, grown = self._integrate_rays(origin, kept, rays_hit, band_m)
+        report = IntegrationReport(
+            rays=len(points),
+            obstacles=obstacles,
+            cleared=0,
+            out_of_band=out_of_band,
+            dropped_nan=int(np.count_nonzero(~finite)),
+            dropped_zero=0,
+            dropped_out_of_range=0,
+            grown=grown,
+        )
+        _log_dropped(report, "point set")
+        return report
+
+    def _integrate_rays(
+        self, origin: np.ndarray, ends: np.ndarray, hit: np.ndarray, band_m: tuple[float, float]
+    ) -> tuple[int, int, bool]:
+        """Update the grid with rays from ``origin`` to ``ends`` (N x 3); ``hit``: the ray ended on a surface.
+
+        Returns:
+            (rays that marked an obstacle, hits outside the band, whether the grid grew).
+        """
+        low_z, high_z = band_m
+        dz = ends[:, 2] - origin[2]
+        # The stretch t in [enter, leave] of each ray (origin + t (end - origin)) inside the band.
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t_low = (low_z - origin[2]) / dz
+            t_high = (high_z - origin[2]) / dz
+        flat = dz == 0.0
+        inside_flat = low_z <= origin[2] <= high_z
+        enter = np.where(flat, 0.0 if inside_flat else 1.0, np.clip(np.minimum(t_low, t_high), 0.0, 1.0))
+        leave = np.where(flat, 1.0 if inside_flat else 0.0, np.clip(np.maximum(t_low, t_high), 0.0, 1.0))
+        end_in_band = (ends[:, 2] >= low_z) & (ends[:, 2] <= high_z)
+        obstacle = hit & end_in_band
+        through = leave > enter
+        start_xy = origin[:2] + enter[:, None] * (ends[:, :2] - origin[:2])
+        stop_xy = origin[:2] + leave[:, None] * (ends[:, :2] - origin[:2])
+        grown = self.grow_to_include(
+            np.vstack([origin[None, :2], start_xy[through], stop_xy[through], ends[obstacle, :2]])
+        )
+        hits = np.zeros(self.log_odds.size, dtype=bool)
+        hits[self._flat(self.cells_of(ends[obstacle, :2]))] = True
+        self._update(self._traverse(start_xy[through], stop_xy[through], obstacle[through]), hits)
+        return int(np.count_nonzero(obstacle)), int(np.count_nonzero(hit & ~end_in_band)), grown
+
+    def _traverse(self, starts: np.ndarray, stops: np.ndarray, ends_on_obstacle: np.ndarray) -> np.ndarray:
+        """The cells the segments pass (flat bool), less the end cells of those that end on an obstacle."""
+        a, b = self._continuous(starts), self._continuous(stops)
+        counts = np.ceil(np.abs(b - a).max(axis=1, initial=0.0) * SAMPLES_PER_CELL).astype(np.int64) + 1
+        passed = np.zeros(self.log_odds.size, dtype=bool)
+        first = 0
+        while first < len(counts):
+            # Rays in batches of at most MAX_SAMPLES_PER_BATCH samples (a single long ray alone).
+            total = np.cumsum(counts[first:])
+            last = first + max(1, int(np.searchsorted(total, MAX_SAMPLES_PER_BATCH, side="right")))
+            n = counts[first:last]
+            ray = np.repeat(np.arange(first, last), n)
+            step = np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)
+            t = step / np.maximum(n - 1, 1)[ray - first]
+            cells = np.floor(a[ray] + t[:, None] * (b[ray] - a[ray])).astype(np.int64)
+            end_cells = np.floor(b[ray]).astype(np.int64)
+            keep = ~(ends_on_obstacle[ray] & (cells == end_cells).all(axis=1))
+            passed[self._flat(cells[keep])] = True
+            first = last
+        return passed
+
+    def _flat(self, cells: np.ndarray) -> np.ndarray:
+        """Flat indices of grid cells (N x 2) that lie in the grid."""
+        cells = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
+        nx, ny = self.shape
+        inside = (cells[:, 0] >= 0) & (cells[:, 0] < nx) & (cells[:, 1] >= 0) & (cells[:, 1] < ny)
+        return np.asarray(cells[inside, 0] * ny + cells[inside, 1])
+
+    def _update(self, passed: np.ndarray, hits: np.ndarray) -> None:
+        """One update per cell and scan: a hit where a beam ended, a miss where beams only passed.
+
+        Where a beam ended, passing beams do not clear the cell (OctoMap's rule), or a wall seen
+        at a grazing angle would wash out.
+        """
+        low, high = self.model.limits_log_odds
+        values = self.log_odds.reshape(-1)
+        misses = passed & ~hits
+        values[misses] = np.clip(values[misses] + self.model.miss_log_odds, low, high)
+        values[hits] = np.clip(values[hits] + self.model.hit_log_odds, low, high)
+
+
+def _checked_pose(pose: np.ndarray) -> np.ndarray:
+    matrix = np.asarray(pose, dtype=float)
+    if matrix.shape != (4, 4) or not np.isfinite(matrix).all():
+        raise MappingError(
+            f"the LiDAR pose must be a finite 4x4 homogeneous transform, got {np.array2string(matrix)}"
+        )
+    return matrix
+
+
+def _check_band(band_m: tuple[float, float]) -> None:
+    low, high = band_m
+    if not (math.isfinite(low) and math.isfinite(high) and low < high):
+        raise MappingError(f"the obstacle band must be (low, high) heights with low < high [m], got {band_m}")
+
+
+def _log_dropped(report: IntegrationReport, what: str) -> None:
+    if report.dropped and report.dropped == report.rays:
+        log.warning(
+            "%s: every one of its %d rays was dropped (NaN %d, zero %d, out of range %d)",
+            what, report.rays, report.dropped_nan, report.dropped_zero, report.dropped_out_of_range,
+        )  # fmt: skip
+    elif report.dropped:
+        log.debug(
+            "%s: %d of %d rays dropped (NaN %d, zero %d, out of range %d)",
+            what, report.dropped, report.rays, report.dropped_nan, report.dropped_zero,
+            report.dropped_out_of_range,
+        )  # fmt: skip
+
+
+__all__ = [
+    "DEFAULT_BAND_M",
+    "DEFAULT_RESOLUTION_M",
+    "IntegrationReport",
+    "LogOddsModel",
+    "MappingError",
+    "OccupancyGrid",
+]
