@@ -20,11 +20,23 @@ _EXPORTS = {
     "LogOddsModel": "godhs_bt.mapping.grid",
     "IntegrationReport": "godhs_bt.mapping.grid",
     "MappingError": "godhs_bt.mapping.grid",
+    "update_scene_map": "godhs_bt.mapping.scene_map",
+    "added_cells": "godhs_bt.mapping.scene_map",
+    "ResolutionMismatchError": "godhs_bt.mapping.scene_map",
 }
 
-__all__ = ["IntegrationReport", "LogOddsModel", "MappingError", "OccupancyGrid"]
+__all__ = [
+    "IntegrationReport",
+    "LogOddsModel",
+    "MappingError",
+    "OccupancyGrid",
+    "ResolutionMismatchError",
+    "added_cells",
+    "update_scene_map",
+]
 
 __getattr__ = lazy_exports(globals(), _EXPORTS)
 
 if TYPE_CHECKING:
     from godhs_bt.mapping.grid import IntegrationReport, LogOddsModel, MappingError, OccupancyGrid
+    from godhs_bt.mapping.scene_map import ResolutionMismatchError, added_cells, update_scene_map
