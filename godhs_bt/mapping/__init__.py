@@ -23,6 +23,10 @@ _EXPORTS = {
     "update_scene_map": "godhs_bt.mapping.scene_map",
     "added_cells": "godhs_bt.mapping.scene_map",
     "ResolutionMismatchError": "godhs_bt.mapping.scene_map",
+    "segment_rooms": "godhs_bt.mapping.rooms",
+    "RoomRegion": "godhs_bt.mapping.rooms",
+    "RoomSegmentation": "godhs_bt.mapping.rooms",
+    "iou": "godhs_bt.mapping.rooms",
 }
 
 __all__ = [
@@ -31,7 +35,11 @@ __all__ = [
     "MappingError",
     "OccupancyGrid",
     "ResolutionMismatchError",
+    "RoomRegion",
+    "RoomSegmentation",
     "added_cells",
+    "iou",
+    "segment_rooms",
     "update_scene_map",
 ]
 
@@ -39,4 +47,5 @@ __getattr__ = lazy_exports(globals(), _EXPORTS)
 
 if TYPE_CHECKING:
     from godhs_bt.mapping.grid import IntegrationReport, LogOddsModel, MappingError, OccupancyGrid
+    from godhs_bt.mapping.rooms import RoomRegion, RoomSegmentation, iou, segment_rooms
     from godhs_bt.mapping.scene_map import ResolutionMismatchError, added_cells, update_scene_map

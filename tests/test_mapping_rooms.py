@@ -1,0 +1,139 @@
+"""Room segmentation: the bundled scenes' rooms recovered from their ground-truth occupancy grids.
+
+The ground truth is rasterised from the scene file with the simulator's own wall layout
+(:func:`godhs_bt.sim.models.wall_segments`: walls along every room edge, gaps at the doors), so
+the grid holds the walls the robot would map; carriers, when asked for, are obstacles too, as
+they are in a map that fuses the low obstacles the LiDAR misses.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from godhs_bt.mapping.grid import MappingError, OccupancyGrid
+from godhs_bt.mapping.rooms import iou, segment_rooms
+from godhs_bt.sim.models import WALL_THICKNESS_M, wall_segments
+from godhs_bt.sim.scene import Scene, bundled_scenes, load_scene
+
+SCENES = sorted(bundled_scenes())
+
+
+def scene_grid(
+    scene: Scene, resolution_m: float = 0.05, carriers: bool = False
+) -> tuple[OccupancyGrid, dict[str, np.ndarray]]:
+    """The ground-truth grid of a scene and each room's free cells in it.
+
+    Walls are occupied, the floor of the rooms free, everything outside unknown; a cell belongs
+    to what its centre lies in.
+    """
+    (x0, x1), (y0, y1) = scene.bounds_m
+    frame = OccupancyGrid(resolution_m, bounds_m=((x0 - 0.5, x1 + 0.5), (y0 - 0.5, y1 + 0.5)))
+    nx, ny = frame.shape
+    centres = frame.centres_of(np.argwhere(np.ones((nx, ny), dtype=bool))).reshape(nx, ny, 2)
+    cx, cy = centres[..., 0], centres[..., 1]
+    occupied = np.zeros((nx, ny), dtype=bool)
+    half = WALL_THICKNESS_M / 2
+    for axis, line, (low, high), offset in wall_segments(scene):
+        across, along = (cx, cy) if axis == "x" else (cy, cx)
+        occupied |= (np.abs(across - (line + offset)) <= half) & (along >= low) & (along <= high)
+    if carriers:
+        for carrier in scene.carriers:
+            x, y, yaw = carrier.pose
+            cos, sin = math.cos(yaw), math.sin(yaw)
+            ahead, aside = (cx - x) * cos + (cy - y) * sin, -(cx - x) * sin + (cy - y) * cos
+            occupied |= (np.abs(ahead) <= carrier.size_m[0] / 2) & (np.abs(aside) <= carrier.size_m[1] / 2)
+    rooms = {
+        room.id: (cx > room.x[0]) & (cx < room.x[1]) & (cy > room.y[0]) & (cy < room.y[1]) & ~occupied
+        for room in scene.rooms
+    }
+    free = np.logical_or.reduce(list(rooms.values()))
+    return OccupancyGrid.from_masks(occupied, free, frame.offset_cells, resolution_m), rooms
+
+
+def room_ious(scene_name: str, carriers: bool = False) -> dict[str, tuple[float, float]]:
+    """Each ground-truth room's best IoU with a segmented room, and its area [m²]."""
+    grid, truth = scene_grid(load_scene(bundled_scenes()[scene_name]), carriers=carriers)
+    found = segment_rooms(grid)
+    return {
+        room_id: (
+            max((iou(mask, found.mask(room.label)) for room in found.rooms), default=0.0),
+            float(np.count_nonzero(mask)) * grid.resolution_m**2,
+        )
+        for room_id, mask in truth.items()
+    }
+
+
+def test_the_flats_seven_rooms_are_recovered() -> None:
+    grid, truth = scene_grid(load_scene(bundled_scenes()["flat"]))
+    found = segment_rooms(grid)
+    assert len(found.rooms) == 7
+    for room_id, mask in truth.items():
+        best = max(iou(mask, found.mask(room.label)) for room in found.rooms)
+        assert best >= 0.8, f"{room_id}: IoU {best:.2f}"
+    # The open 2 m doorways from the corridor to the living room and the kitchen split them too.
+    corridor, living = found.room_at(3.0, -1.5), found.room_at(-2.0, 3.0)
+    assert corridor is not None and living is not None and corridor.label != living.label
+    assert found.doorways[grid.cell_of(1.5, 0.0)] and found.doorways[grid.cell_of(0.0, -1.5)]
+
+
+@pytest.mark.parametrize("carriers", [False, True], ids=["walls", "furnished"])
+@pytest.mark.parametrize("scene_name", SCENES)
+def test_every_room_over_4_m2_of_every_bundled_scene_is_recovered(scene_name: str, carriers: bool) -> None:
+    ious = room_ious(scene_name, carriers)
+    poor = {room: f"{value:.2f}" for room, (value, area) in ious.items() if area > 4.0 and value < 0.7}
+    assert not poor, f"{scene_name}: rooms with IoU < 0.7: {poor}"
+
+
+def test_a_room_knows_its_area_bounding_box_and_outline_in_the_world() -> None:
+    grid, _ = scene_grid(load_scene(bundled_scenes()["flat"]))
+    bedroom = segment_rooms(grid).room_at(8.0, 3.0)
+    assert bedroom is not None
+    (bx0, bx1), (by0, by1) = bedroom.bbox_m
+    # The bedroom is x 3 .. 12, y 0 .. 6, less the walls' cells (and plus its doorway's).
+    assert (bx0, bx1) == pytest.approx((3.0, 12.0), abs=0.1)
+    assert (by0, by1) == pytest.approx((0.0, 6.0), abs=0.15)
+    assert bedroom.area_m2 == pytest.approx(9.0 * 6.0, rel=0.03)
+    assert bedroom.centroid_m == pytest.approx((7.5, 3.0), abs=0.1)
+    xs, ys = np.array(bedroom.polygon_m).T
+    shoelace = 0.5 * float(np.dot(xs, np.roll(ys, -1)) - np.dot(ys, np.roll(xs, -1)))
+    assert shoelace == pytest.approx(bedroom.area_m2, rel=0.03)  # counter-clockwise: positive
+    assert xs.min() >= bx0 - 1e-9 and xs.max() <= bx1 + 1e-9 and ys.min() >= by0 - 1e-9
+    assert len(bedroom.polygon_m) <= 16
+    assert len(bedroom.cells) == round(bedroom.area_m2 / grid.resolution_m**2)
+
+
+def test_two_open_areas_joined_by_a_passage_are_two_rooms() -> None:
+    # Two 5 m x 5 m areas joined by a 2 m wide, 2 m long passage: no wall line, two wide basins.
+    cells = 0.05
+    free = np.zeros((240, 100), dtype=bool)
+    free[:100, :] = True
+    free[140:, :] = True
+    free[100:140, 30:70] = True
+    grid = OccupancyGrid.from_masks(np.pad(~free, 1, constant_values=True), np.pad(free, 1), (0, 0), cells)
+    found = segment_rooms(grid)
+    assert len(found.rooms) == 2
+    left, right = found.room_at(2.5, 2.5), found.room_at(9.5, 2.5)
+    assert left is not None and right is not None and left.label != right.label
+    assert left.area_m2 == pytest.approx(right.area_m2, rel=0.05)
+    assert not found.doorways.any()
+
+
+def test_a_doorway_wider_than_the_widest_door_joins_its_rooms() -> None:
+    grid, _ = scene_grid(load_scene(bundled_scenes()["flat"]))
+    found = segment_rooms(grid, max_door_width_m=1.5)
+    corridor, living = found.room_at(3.0, -1.5), found.room_at(-2.0, 3.0)
+    # The 2 m doorways are not sealed, but the distance transform still sees two wide basins.
+    assert corridor is not None and living is not None
+    assert not found.doorways[grid.cell_of(1.5, 0.0)] and found.doorways[grid.cell_of(4.5, 0.0)]
+
+
+def test_bad_sizes_are_refused_and_an_empty_map_has_no_rooms() -> None:
+    with pytest.raises(MappingError, match="min_room_area_m2 must be above 0"):
+        segment_rooms(OccupancyGrid(), min_room_area_m2=0.0)
+    empty = segment_rooms(OccupancyGrid(bounds_m=((0.0, 1.0), (0.0, 1.0))))
+    assert empty.rooms == () and empty.room_at(0.5, 0.5) is None
+    with pytest.raises(MappingError, match="no room labelled 3"):
+        empty.mask(3)
