@@ -27,17 +27,31 @@ _EXPORTS = {
     "RoomRegion": "godhs_bt.mapping.rooms",
     "RoomSegmentation": "godhs_bt.mapping.rooms",
     "iou": "godhs_bt.mapping.rooms",
+    "PathPlanner": "godhs_bt.mapping.paths",
+    "Path": "godhs_bt.mapping.paths",
+    "PathError": "godhs_bt.mapping.paths",
+    "StartBlockedError": "godhs_bt.mapping.paths",
+    "GoalBlockedError": "godhs_bt.mapping.paths",
+    "NoPathError": "godhs_bt.mapping.paths",
+    "footprint_radius_m": "godhs_bt.mapping.paths",
 }
 
 __all__ = [
+    "GoalBlockedError",
     "IntegrationReport",
     "LogOddsModel",
     "MappingError",
+    "NoPathError",
     "OccupancyGrid",
+    "Path",
+    "PathError",
+    "PathPlanner",
     "ResolutionMismatchError",
     "RoomRegion",
     "RoomSegmentation",
+    "StartBlockedError",
     "added_cells",
+    "footprint_radius_m",
     "iou",
     "segment_rooms",
     "update_scene_map",
@@ -47,5 +61,14 @@ __getattr__ = lazy_exports(globals(), _EXPORTS)
 
 if TYPE_CHECKING:
     from godhs_bt.mapping.grid import IntegrationReport, LogOddsModel, MappingError, OccupancyGrid
+    from godhs_bt.mapping.paths import (
+        GoalBlockedError,
+        NoPathError,
+        Path,
+        PathError,
+        PathPlanner,
+        StartBlockedError,
+        footprint_radius_m,
+    )
     from godhs_bt.mapping.rooms import RoomRegion, RoomSegmentation, iou, segment_rooms
     from godhs_bt.mapping.scene_map import ResolutionMismatchError, added_cells, update_scene_map

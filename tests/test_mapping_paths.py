@@ -1,0 +1,154 @@
+"""The base's path planner on occupancy maps with known answers: around a wall, through a doorway, none."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from godhs_bt.mapping.grid import MappingError, OccupancyGrid
+from godhs_bt.mapping.paths import (
+    GoalBlockedError,
+    NoPathError,
+    Path,
+    PathPlanner,
+    StartBlockedError,
+    footprint_radius_m,
+)
+from godhs_bt.robots.config import load_robot_config
+
+CELL_M = 0.05
+
+
+def box(width_m: float, height_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """(occupied, free) of a walled box, cell (0, 0) at the world's origin, walls one cell thick."""
+    nx, ny = round(width_m / CELL_M), round(height_m / CELL_M)
+    occupied = np.zeros((nx, ny), dtype=bool)
+    occupied[[0, -1], :] = True
+    occupied[:, [0, -1]] = True
+    return occupied, ~occupied
+
+
+def cells(x0: float, x1: float, y0: float, y1: float) -> tuple[slice, slice]:
+    return slice(round(x0 / CELL_M), round(x1 / CELL_M)), slice(round(y0 / CELL_M), round(y1 / CELL_M))
+
+
+def planner(occupied: np.ndarray, free: np.ndarray, **options: float | None) -> PathPlanner:
+    return PathPlanner(OccupancyGrid.from_masks(occupied, free & ~occupied), radius_m=0.3, **options)
+
+
+def crossings(path: Path, x: float) -> list[float]:
+    """The y at which the path's legs cross the line x = ``x``."""
+    found = []
+    for (ax, ay), (bx, by) in itertools.pairwise(path.waypoints_m):
+        if (ax - x) * (bx - x) < 0:
+            found.append(ay + (by - ay) * (x - ax) / (bx - ax))
+    return found
+
+
+def test_the_footprint_radius_is_half_the_bases_width_from_darko_yaml() -> None:
+    assert footprint_radius_m() == pytest.approx(0.665 / 2)
+    assert footprint_radius_m(load_robot_config()) == pytest.approx(
+        min(load_robot_config().base.footprint_m) / 2
+    )
+
+
+def test_an_open_floor_gives_a_straight_path_of_two_waypoints() -> None:
+    path = planner(*box(6.0, 4.0)).plan((1.0, 1.0), (5.0, 3.0))
+    assert path.waypoints_m == ((1.0, 1.0), (5.0, 3.0))
+    assert path.length_m == pytest.approx(math.hypot(4.0, 2.0))
+    assert path.cost_m == pytest.approx(path.length_m, rel=0.08)
+    assert path.goal_moved_m == 0.0
+
+
+def test_a_path_goes_around_a_wall_keeping_the_base_clear_of_it() -> None:
+    occupied, free = box(6.0, 4.0)
+    occupied[cells(2.95, 3.05, 0.0, 3.0)] = True  # a wall from the south up to y = 3, open above
+    plan = planner(occupied, free)
+    path = plan.plan((1.0, 1.0), (5.0, 1.0))
+    assert (
+        len(path.waypoints_m) >= 3
+        and path.waypoints_m[0] == (1.0, 1.0)
+        and path.waypoints_m[-1] == (5.0, 1.0)
+    )
+    # It crosses x = 3 above the wall's end, with the base's radius and margin to spare.
+    (y,) = crossings(path, 3.0)
+    assert 3.0 + 0.35 <= y <= 4.0 - 0.35
+    assert 2 * math.hypot(2.0, 2.35) - 0.1 <= path.length_m <= 8.0
+    assert plan.is_clear(path)
+    for point in path.waypoints_m:
+        assert plan.traversable[plan.grid.cell_of(*point)]
+
+
+def test_a_path_between_two_rooms_passes_their_doorway() -> None:
+    occupied, free = box(8.0, 4.0)
+    occupied[cells(3.95, 4.05, 0.0, 4.0)] = True
+    occupied[cells(3.95, 4.05, 2.5, 3.5)] = False  # a 1 m doorway at y 2.5 .. 3.5
+    path = planner(occupied, free).plan((1.0, 1.0), (7.0, 1.0))
+    (y,) = crossings(path, 4.0)
+    assert 2.5 + 0.3 <= y <= 3.5 - 0.3
+
+
+def test_a_closed_doorway_leaves_no_path_and_says_so() -> None:
+    occupied, free = box(8.0, 4.0)
+    occupied[cells(3.95, 4.05, 0.0, 4.0)] = True
+    with pytest.raises(NoPathError, match=r"no path from \(1\.00, 1\.00\) to \(7\.00, 1\.00\)"):
+        planner(occupied, free).plan((1.0, 1.0), (7.0, 1.0))
+
+
+def test_a_doorway_narrower_than_the_base_is_no_way_through() -> None:
+    occupied, free = box(8.0, 4.0)
+    occupied[cells(3.95, 4.05, 0.0, 4.0)] = True
+    occupied[cells(3.95, 4.05, 2.5, 3.0)] = False  # 0.5 m: narrower than the base's 0.6 m disc
+    with pytest.raises(NoPathError):
+        planner(occupied, free).plan((1.0, 1.0), (7.0, 1.0))
+
+
+def test_a_goal_inside_an_obstacle_moves_to_the_nearest_reachable_cell_or_is_refused() -> None:
+    occupied, free = box(6.0, 4.0)
+    occupied[cells(3.5, 4.5, 1.5, 2.5)] = True  # a 1 m cupboard in the middle
+    plan = planner(occupied, free)
+    path = plan.plan((1.0, 2.0), (4.0, 2.0))
+    assert 0.5 + 0.3 <= path.goal_moved_m <= 0.5 + 0.3 + 0.15
+    assert path.requested_goal_m == (4.0, 2.0) and path.waypoints_m[-1] == path.goal_m
+    assert plan.traversable[plan.grid.cell_of(*path.goal_m)]
+    strict = planner(occupied, free, goal_tolerance_m=0.5)
+    with pytest.raises(GoalBlockedError, match=r"the goal \(4\.00, 2\.00\) is in an obstacle.*0\.50 m"):
+        strict.plan((1.0, 2.0), (4.0, 2.0))
+    with pytest.raises(GoalBlockedError, match="outside the map"):
+        plan.plan((1.0, 2.0), (40.0, 2.0))
+
+
+def test_a_start_against_a_wall_moves_out_a_start_outside_the_map_is_refused() -> None:
+    plan = planner(*box(6.0, 4.0))
+    path = plan.plan((0.1, 2.0), (3.0, 2.0))
+    assert path.start_m != (0.1, 2.0) and plan.traversable[plan.grid.cell_of(*path.start_m)]
+    assert path.waypoints_m[0] == path.start_m and path.start_m[0] <= 0.45
+    with pytest.raises(StartBlockedError, match=r"the start \(-3\.00, 2\.00\) is outside the map"):
+        plan.plan((-3.0, 2.0), (3.0, 2.0))
+    with pytest.raises(StartBlockedError, match="beyond the start tolerance"):
+        planner(*box(6.0, 4.0), start_tolerance_m=0.1).plan((0.1, 2.0), (3.0, 2.0))
+
+
+def test_unknown_space_is_blocked_unless_it_is_given_a_cost() -> None:
+    occupied, free = box(8.0, 4.0)
+    free[cells(3.0, 5.0, 0.0, 4.0)] = False  # a band never seen between the two halves
+    with pytest.raises(NoPathError):
+        planner(occupied, free).plan((1.0, 2.0), (7.0, 2.0))
+    path = planner(occupied, free, unknown_cost=3.0).plan((1.0, 2.0), (7.0, 2.0))
+    # 2 m of unknown at three times the cost of the 4 m of free floor.
+    assert path.cost_m == pytest.approx(4.0 + 3 * 2.0, rel=0.03)
+    with pytest.raises(MappingError, match="unknown_cost must be at least 1"):
+        planner(occupied, free, unknown_cost=0.5)
+
+
+def test_a_path_blocked_by_a_new_obstacle_is_no_longer_clear() -> None:
+    occupied, free = box(6.0, 4.0)
+    path = planner(occupied, free).plan((1.0, 2.0), (5.0, 2.0))
+    occupied[cells(2.9, 3.1, 1.0, 3.0)] = True  # a box put down across it
+    replanner = planner(occupied, free)
+    assert not replanner.is_clear(path)
+    detour = replanner.plan((1.0, 2.0), (5.0, 2.0))
+    assert replanner.is_clear(detour) and detour.length_m > path.length_m
