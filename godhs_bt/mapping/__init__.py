@@ -34,9 +34,16 @@ _EXPORTS = {
     "GoalBlockedError": "godhs_bt.mapping.paths",
     "NoPathError": "godhs_bt.mapping.paths",
     "footprint_radius_m": "godhs_bt.mapping.paths",
+    "Frontier": "godhs_bt.mapping.frontiers",
+    "frontier_cells": "godhs_bt.mapping.frontiers",
+    "find_frontiers": "godhs_bt.mapping.frontiers",
+    "rank_frontiers": "godhs_bt.mapping.frontiers",
+    "nearest_frontier": "godhs_bt.mapping.frontiers",
+    "coverage": "godhs_bt.mapping.frontiers",
 }
 
 __all__ = [
+    "Frontier",
     "GoalBlockedError",
     "IntegrationReport",
     "LogOddsModel",
@@ -51,8 +58,13 @@ __all__ = [
     "RoomSegmentation",
     "StartBlockedError",
     "added_cells",
+    "coverage",
+    "find_frontiers",
     "footprint_radius_m",
+    "frontier_cells",
     "iou",
+    "nearest_frontier",
+    "rank_frontiers",
     "segment_rooms",
     "update_scene_map",
 ]
@@ -60,6 +72,14 @@ __all__ = [
 __getattr__ = lazy_exports(globals(), _EXPORTS)
 
 if TYPE_CHECKING:
+    from godhs_bt.mapping.frontiers import (
+        Frontier,
+        coverage,
+        find_frontiers,
+        frontier_cells,
+        nearest_frontier,
+        rank_frontiers,
+    )
     from godhs_bt.mapping.grid import IntegrationReport, LogOddsModel, MappingError, OccupancyGrid
     from godhs_bt.mapping.paths import (
         GoalBlockedError,

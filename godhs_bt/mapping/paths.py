@@ -73,7 +73,8 @@ def footprint_radius_m(config: RobotConfig | None = None) -> float:
     return min(config.base.footprint_m) / 2
 
 
-@dataclass(frozen=True)
+# Compared by identity: its arrays have no single truth value.
+@dataclass(frozen=True, eq=False)
 class Path:
     """A path for the base.
 

@@ -61,7 +61,8 @@ DOOR_DIRECTIONS_DEG = (0.0, 90.0)
 _FOUR = ndimage.generate_binary_structure(2, 1)
 
 
-@dataclass(frozen=True)
+# Compared by identity: its arrays have no single truth value.
+@dataclass(frozen=True, eq=False)
 class RoomRegion:
     """One room cut out of a map.
 
@@ -82,7 +83,8 @@ class RoomRegion:
     polygon_m: tuple[tuple[float, float], ...]
 
 
-@dataclass(frozen=True)
+# Compared by identity: its arrays have no single truth value.
+@dataclass(frozen=True, eq=False)
 class RoomSegmentation:
     """The rooms of a grid.
 
