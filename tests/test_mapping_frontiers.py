@@ -11,7 +11,6 @@ from godhs_bt.mapping.frontiers import (
     coverage,
     find_frontiers,
     frontier_cells,
-    nearest_frontier,
     rank_frontiers,
 )
 from godhs_bt.mapping.grid import MappingError, OccupancyGrid
@@ -79,8 +78,6 @@ def test_the_nearest_frontier_is_the_cheapest_to_reach_not_the_closest() -> None
     assert first.centroid_m[0] > 6.0 and second.centroid_m[0] < 3.0
     assert first.cost_m < second.cost_m
     assert first.goal_m is not None and planner.traversable[grid.cell_of(*first.goal_m)]
-    nearest = nearest_frontier(grid, robot, planner)
-    assert nearest is not None and (nearest.goal_m, nearest.cost_m) == (first.goal_m, first.cost_m)
     with pytest.raises(MappingError, match="built on the grid"):
         rank_frontiers(grid.copy(), robot, planner)
 
@@ -92,9 +89,8 @@ def test_unreachable_frontiers_are_dropped_and_none_left_means_done() -> None:
     free = ~occupied
     free[60:79, 1:79] = False
     grid = OccupancyGrid.from_masks(occupied, free, (0, 0), CELL_M)
-    assert (
-        find_frontiers(grid) and nearest_frontier(grid, (1.0, 2.0), PathPlanner(grid, radius_m=0.3)) is None
-    )
+    assert find_frontiers(grid)
+    assert rank_frontiers(grid, (1.0, 2.0), PathPlanner(grid, radius_m=0.3)) == []
 
 
 def test_coverage_counts_the_reference_free_space_known_free() -> None:
@@ -135,11 +131,11 @@ def test_nearest_frontier_exploration_maps_the_flat_and_finds_its_rooms() -> Non
     goals: list[tuple[float, float]] = []
     while len(goals) < 60:
         grid.integrate(lidar(truth, *robot))
-        frontier = nearest_frontier(grid, robot, PathPlanner(grid))
-        if frontier is None:
+        ranked = rank_frontiers(grid, robot, PathPlanner(grid))
+        if not ranked:
             break
-        assert frontier.goal_m is not None
-        robot = frontier.goal_m
+        assert ranked[0].goal_m is not None
+        robot = ranked[0].goal_m
         goals.append(robot)
     else:
         pytest.fail("exploration did not end after 60 frontiers")

@@ -38,7 +38,6 @@ _EXPORTS = {
     "frontier_cells": "godhs_bt.mapping.frontiers",
     "find_frontiers": "godhs_bt.mapping.frontiers",
     "rank_frontiers": "godhs_bt.mapping.frontiers",
-    "nearest_frontier": "godhs_bt.mapping.frontiers",
     "coverage": "godhs_bt.mapping.frontiers",
 }
 
@@ -63,7 +62,6 @@ __all__ = [
     "footprint_radius_m",
     "frontier_cells",
     "iou",
-    "nearest_frontier",
     "rank_frontiers",
     "segment_rooms",
     "update_scene_map",
@@ -77,7 +75,6 @@ if TYPE_CHECKING:
         coverage,
         find_frontiers,
         frontier_cells,
-        nearest_frontier,
         rank_frontiers,
     )
     from godhs_bt.mapping.grid import IntegrationReport, LogOddsModel, MappingError, OccupancyGrid

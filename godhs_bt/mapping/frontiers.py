@@ -7,7 +7,8 @@ unknown 8-neighbour; frontier cells that touch (8-connected, :func:`scipy.ndimag
 form one :class:`Frontier`. A frontier shorter than ``min_size_m`` is noise (a cell the scans
 missed between two beams, the gap under a chair) and is ignored. The nearest frontier is the
 one with the cheapest path from the robot on a :class:`~godhs_bt.mapping.paths.PathPlanner`
-(one cost search from the robot serves every frontier); frontiers no path reaches are dropped.
+(one cost search from the robot serves every frontier); frontiers no path reaches are dropped
+(:func:`rank_frontiers`).
 Exploration ends when none is left, or when :func:`coverage` reaches what the caller asks.
 """
 
@@ -86,6 +87,8 @@ def rank_frontiers(
 ) -> list[Frontier]:
     """The reachable frontiers of ``grid``, nearest (cheapest path from ``robot_m``) first.
 
+    The first is nearest-frontier exploration's next goal; none left means exploration is over.
+
     Args:
         grid: the map.
         robot_m: the robot's (x, y) [m].
@@ -114,20 +117,6 @@ def rank_frontiers(
         )
     ranked.sort(key=lambda frontier: (frontier.cost_m, -frontier.size_m))
     return ranked
-
-
-def nearest_frontier(
-    grid: OccupancyGrid,
-    robot_m: Sequence[float],
-    planner: PathPlanner | None = None,
-    min_size_m: float = MIN_FRONTIER_M,
-) -> Frontier | None:
-    """The reachable frontier with the cheapest path from ``robot_m``; None when exploration is over.
-
-    See :func:`rank_frontiers` for the arguments and errors.
-    """
-    ranked = rank_frontiers(grid, robot_m, planner, min_size_m)
-    return ranked[0] if ranked else None
 
 
 def coverage(grid: OccupancyGrid, reference: OccupancyGrid | float) -> float:
@@ -169,6 +158,5 @@ __all__ = [
     "coverage",
     "find_frontiers",
     "frontier_cells",
-    "nearest_frontier",
     "rank_frontiers",
 ]
