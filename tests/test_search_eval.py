@@ -9,6 +9,7 @@ from typing import ClassVar
 import pytest
 
 from godhs_bt.errors import GodhsError
+from godhs_bt.reasoning.prior import PriorBackend
 from godhs_bt.reasoning.query import Reply, Request
 from godhs_bt.reasoning.search_eval import (
     GivenOrder,
@@ -20,7 +21,7 @@ from godhs_bt.reasoning.search_eval import (
     score,
     search_cost,
 )
-from godhs_bt.sim.scene import loads_scene
+from godhs_bt.sim.scene import bundled_scenes, load_scene, loads_scene
 
 # Two tables of one model and a fridge in the kitchen, a bed in the bedroom; 2 + 2 + 3 + 3 = 10
 # regions. Two oranges (on the second table, in the fridge) and a book under the bed.
@@ -165,3 +166,15 @@ def test_a_scene_without_items_is_refused() -> None:
     empty = SCENE.split("items:")[0] + "items: []\n"
     with pytest.raises(GodhsError, match="no items"):
         score(loads_scene(empty), GivenOrder())
+
+
+@pytest.mark.parametrize("name", sorted(bundled_scenes()))
+def test_the_prior_searches_every_bundled_scene_better_than_chance(name: str) -> None:
+    # The offline prior is the default reasoner: on every home it must cut the search well below a
+    # random order's (about half the home) and rank rooms and carriers better than chance.
+    scene = load_scene(bundled_scenes()[name])
+    prior = score(scene, PriorBackend())
+    chance = score(scene, RandomOrder(seed=0))
+    assert prior["search"]["OSR"] < 0.7 * chance["search"]["OSR"]
+    for level in ("room", "carrier"):
+        assert prior["levels"][level]["mrr"] > chance["levels"][level]["mrr"], level
