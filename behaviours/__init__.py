@@ -22,6 +22,14 @@ TYPES = {
     "ClassifyCarrier": "godhs_bt.behaviours.reasoning:ClassifyCarrier",
     "SortCarriers": "godhs_bt.behaviours.reasoning:SortCarriers",
     "ReasonFeatures": "godhs_bt.behaviours.reasoning:ReasonFeatures",
+    "GetCarrierCloud": "godhs_bt.behaviours.planning:GetCarrierCloud",
+    "PredictFeatureMap": "godhs_bt.behaviours.planning:PredictFeatureMap",
+    "DetermineEEPoses": "godhs_bt.behaviours.planning:DetermineEEPoses",
+    "DetermineCHPoses": "godhs_bt.behaviours.planning:DetermineCHPoses",
+    "SortPoses": "godhs_bt.behaviours.planning:SortPoses",
+    "NavigateToCHPose": "godhs_bt.behaviours.planning:NavigateToCHPose",
+    "NavigateToEEPose": "godhs_bt.behaviours.planning:NavigateToEEPose",
+    "TargetVisible": "godhs_bt.behaviours.planning:TargetVisible",
 }
 
 __all__ = sorted(TYPES)

@@ -22,6 +22,8 @@ counter-clockwise from +x):
 * :class:`Camera`: RGB, depth and segmentation at the camera's pose
   (:class:`godhs_bt.sensing.CameraImages`), and what a segmentation ID is.
 * :class:`Articulation`: open, close and stop a carrier's door or drawer, and its state.
+* :class:`SceneGeometry`: a carrier's surfaces and box, and the floor plan: the stand-in for the
+  mapping's GetCarrierPCL and explored map until they exist (see the class).
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ from __future__ import annotations
 import enum
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 if TYPE_CHECKING:
     from godhs_bt.sensing import CameraImages, LidarScan
@@ -195,7 +197,79 @@ class Articulation(Protocol):
         ...
 
 
-CAPABILITIES: tuple[type, ...] = (Clock, Base, Arm, Lidar, Camera, Articulation)
+@dataclass(frozen=True)
+class CarrierSurface:
+    """A carrier's surface points and its box, as the pose planner needs them.
+
+    Attributes:
+        carrier: the carrier's name.
+        model: its model (``fridge``).
+        points: N x 3 points on its surfaces in the world frame, door or drawer where they are now [m].
+        center_xy: its footprint centre [m].
+        yaw_rad: its heading, the direction its front faces [rad].
+        size_m: (length along its x, width along its y, height) [m].
+        opening: ``door``, ``drawer`` or empty.
+        panel_m: the thickness of its walls and boards [m].
+        levels_m: a shelf's board tops, lowest first, the last the top board [m]; empty if none.
+        drawer_travel_m: how far its drawer pulls out when open [m]; 0 without one.
+        sweep: M x 3 points on its door or drawer at positions from closed to open (asked with
+            ``swept``), the room it needs to open; None when not asked.
+    """
+
+    carrier: str
+    model: str
+    points: Any
+    center_xy: tuple[float, float]
+    yaw_rad: float
+    size_m: tuple[float, float, float]
+    opening: str = ""
+    panel_m: float = 0.02
+    levels_m: tuple[float, ...] = ()
+    drawer_travel_m: float = 0.0
+    sweep: Any = None
+
+
+@dataclass(frozen=True)
+class FloorMap:
+    """A floor plan on the mapping lattice: which cells are occupied and which are free floor.
+
+    Attributes:
+        occupied: bool grid indexed [i, j] (walls, carriers).
+        free: bool grid of the same shape (floor inside a room and clear of both).
+        offset_cells: the lattice index of cell (0, 0) (cell (i, j) spans
+            ``[(offset + i) * resolution, (offset + i + 1) * resolution)``).
+        resolution_m: the side of a cell [m].
+    """
+
+    occupied: Any
+    free: Any
+    offset_cells: tuple[int, int]
+    resolution_m: float
+
+
+@runtime_checkable
+class SceneGeometry(Protocol):
+    """What the pose planner reads about carriers and the floor, until mapping provides it.
+
+    GODHS plans a feature's poses from the carrier's cloud M_C and footprint M_C*, which the
+    mapping's GetCarrierPCL will take from the robot's own captures, and drives on the map the
+    exploration built. Neither exists yet, so a world offers both from its model of the scene:
+    the carrier's surfaces sampled like a dense depth cloud, and the floor plan. Only the
+    planning behaviours' GetCarrierCloud and the map they drive on read it, so that replacing it
+    with the mapping's output changes one behaviour, not the planner.
+    """
+
+    def carrier_surface(self, name: str, spacing_m: float, swept: bool = False) -> CarrierSurface:
+        """The carrier ``name``'s surfaces sampled every ``spacing_m``, and its box; with ``swept``,
+        its door or drawer at positions from closed to open too (``sweep``): the room it needs."""
+        ...
+
+    def floor_map(self, resolution_m: float) -> FloorMap:
+        """The floor plan at ``resolution_m`` per cell."""
+        ...
+
+
+CAPABILITIES: tuple[type, ...] = (Clock, Base, Arm, Lidar, Camera, Articulation, SceneGeometry)
 
 
 def capability_names(capabilities: Sequence[type]) -> list[str]:
@@ -210,9 +284,12 @@ __all__ = [
     "Base",
     "Camera",
     "CarrierJoint",
+    "CarrierSurface",
     "Clock",
+    "FloorMap",
     "Lidar",
     "Motion",
     "MotionState",
+    "SceneGeometry",
     "capability_names",
 ]

@@ -77,6 +77,7 @@ class Base:
         self.tick_period_s = tick_period_s
         self.limits = robot.config.base
         self.motion: BaseMotion | None = None
+        self._probe_body: int | None = None
         self._drive(np.zeros(3))
 
     def pose(self) -> tuple[float, float, float]:
@@ -126,10 +127,37 @@ class Base:
             [min(xs), min(ys), 0.05], [max(xs), max(ys), 0.6], physicsClientId=self.physics.client
         )
         obstacles = self.physics.obstacles
-        for body, _link in overlapping or []:
-            if body in obstacles:
-                return f"lies in {obstacles[body]}"
+        candidates = {body for body, _link in overlapping or [] if body in obstacles}
+        if not candidates:
+            return None
+        # The boxes' overlap is only a first test: a turned base's box, and a carrier's whose
+        # door swings, are much larger than what they bound. The exact one is a probe of the
+        # footprint's shape at the target.
+        p, c = self.physics.p, self.physics.client
+        probe = self._probe()
+        p.resetBasePositionAndOrientation(
+            probe, [x, y, 0.325], p.getQuaternionFromEuler([0.0, 0.0, yaw]), physicsClientId=c
+        )
+        try:
+            for body in sorted(candidates):
+                if p.getClosestPoints(probe, body, 0.0, physicsClientId=c):
+                    return f"lies in {obstacles[body]}"
+        finally:
+            p.resetBasePositionAndOrientation(probe, [0.0, 0.0, -10.0], [0, 0, 0, 1], physicsClientId=c)
         return None
+
+    def _probe(self) -> int:
+        """A body of the footprint's shape (0.05 to 0.6 m high) colliding with nothing, below the floor."""
+        if self._probe_body is None:
+            p, c = self.physics.p, self.physics.client
+            length, width = self.limits.footprint_m
+            shape = p.createCollisionShape(
+                p.GEOM_BOX, halfExtents=[length / 2, width / 2, 0.275], physicsClientId=c
+            )
+            body = int(p.createMultiBody(0, shape, -1, [0.0, 0.0, -10.0], physicsClientId=c))
+            p.setCollisionFilterGroupMask(body, -1, 0, 0, physicsClientId=c)
+            self._probe_body = body
+        return self._probe_body
 
     # -- the world's extension points ------------------------------------------------------------
 

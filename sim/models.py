@@ -507,7 +507,10 @@ def _build_carrier(physics: Physics, carriers: articulated.Carriers, carrier: Ca
     x, y, yaw = carrier.pose
     opening = carrier.model.opening
     if opening == "door":
-        return carriers.add_hinged_box(carrier.id, (x, y), carrier.size_m, yaw=yaw).body
+        # The reach stand-in is from the base's centre: a base clear of the door's swing stands
+        # at least the door's width from its hinge, so the width is added to the arm's reach.
+        reach_m = articulated.DEFAULT_REACH_M + carrier.size_m[1]
+        return carriers.add_hinged_box(carrier.id, (x, y), carrier.size_m, yaw=yaw, reach_m=reach_m).body
     if opening == "drawer":
         # A drawer pulls out at most of its depth, so that it stays in its shell.
         tray_depth_m = carrier.size_m[0] - 4 * PANEL_M

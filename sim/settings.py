@@ -14,7 +14,7 @@ import math
 from typing import Any
 
 from godhs_bt.bt.params import Param
-from godhs_bt.capabilities import Arm, Articulation, Base, Camera, Clock, Lidar
+from godhs_bt.capabilities import Arm, Articulation, Base, Camera, Clock, Lidar, SceneGeometry
 from godhs_bt.world import WorldType
 
 # The flat of the GODHS paper spans x -6..12 m and y -6..6 m (18 m x 12 m).
@@ -60,7 +60,7 @@ def check_scene(value: str) -> str | None:
 WORLD = WorldType(
     name="darko",
     factory="godhs_bt.sim.world:DarkoWorld",
-    provides=(Clock, Base, Arm, Lidar, Camera, Articulation),
+    provides=(Clock, Base, Arm, Lidar, Camera, Articulation, SceneGeometry),
     settings=(
         Param(
             "robot", str, "the robot parameter file (darko.yaml when left out)", default=None, ref_ok=False

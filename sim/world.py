@@ -28,6 +28,7 @@ when ``walls`` is set. The world type's settings are declared in
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -35,12 +36,12 @@ from typing import Any
 
 import numpy as np
 
-from godhs_bt.capabilities import CarrierJoint
+from godhs_bt.capabilities import CarrierJoint, CarrierSurface, FloorMap
 from godhs_bt.errors import WorldError
 from godhs_bt.robots.config import RobotConfig, load_robot_config
 from godhs_bt.sensing import CameraImages, LidarScan
 
-from . import models, sensors
+from . import geometry, models, sensors
 from .arm import Arm, ArmMotion
 from .base import Base, BaseMotion
 from .carriers import Carrier, CarrierMotion, Carriers
@@ -313,6 +314,33 @@ class DarkoWorld:
     def carrier_state(self, name: str) -> CarrierJoint:
         """The state of the carrier ``name``'s door or drawer (position 0 is closed)."""
         return self.carriers.state(name)
+
+    # -- SceneGeometry --------------------------------------------------------------------------
+
+    def carrier_surface(self, name: str, spacing_m: float, swept: bool = False) -> CarrierSurface:
+        """The scene's carrier ``name``: its surfaces every ``spacing_m`` as they are now, and its box.
+
+        See :mod:`godhs_bt.sim.geometry`; raises WorldError in a world without a scene.
+        """
+        built = self._built_scene("a carrier's surfaces")
+        carrier = self.carriers.get(name)
+        travel = carrier.open_position if carrier is not None and carrier.part == "drawer" else 0.0
+        surface = geometry.carrier_surface(
+            self.physics, built.scene, built.carrier_bodies, name, spacing_m, drawer_travel_m=travel
+        )
+        if swept and carrier is not None:
+            sweep = geometry.swept_points(self.physics, carrier.body, carrier.open_position, spacing_m)
+            surface = dataclasses.replace(surface, sweep=sweep)
+        return surface
+
+    def floor_map(self, resolution_m: float) -> FloorMap:
+        """The scene's floor plan on the mapping lattice (see :func:`godhs_bt.sim.geometry.floor_masks`)."""
+        return geometry.floor_masks(self._built_scene("a floor map").scene, resolution_m)
+
+    def _built_scene(self, what: str) -> models.SceneModel:
+        if self.scene_model is None:
+            raise WorldError(f"{what} comes from the world's scene, and this world was built without one")
+        return self.scene_model
 
     # -- building the world ---------------------------------------------------------------------
 

@@ -18,11 +18,13 @@ from godhs_bt.planning.errors import ChassisError
 from godhs_bt.planning.features import FootprintGrid, box_cloud, predict_feature_map
 from godhs_bt.planning.ik import pose_error
 from godhs_bt.planning.kinematics import Kinematics
-from godhs_bt.planning.viewpoints import CameraModel, EEPose, Occluder, determine_ee_poses
+from godhs_bt.planning.viewpoints import CameraModel, EEPose, Occluder, ViewpointOptions, determine_ee_poses
 from godhs_bt.robots.config import load_robot_config
 
 CONFIG = load_robot_config()
 TABLE = ((1.0, 2.0, 0.0), (2.2, 2.8, 0.75))
+# The heights DARKO reaches from anywhere round a table; higher ones are the reach test's to drop.
+LOW = ViewpointOptions(heights_m=(0.4, 0.7, 1.0, 1.3))
 ROOM = np.array([[-2.0, -2.0], [6.0, -2.0], [6.0, 6.0], [-2.0, 6.0]])
 
 
@@ -60,7 +62,7 @@ def test_every_ee_pose_of_the_table_top_is_reached_by_a_free_ch_pose_verified_by
 ) -> None:
     cloud, grid = table
     top = predict_feature_map("top", cloud, grid)
-    ee = determine_ee_poses(top, CameraModel(60.0, 33.75, CONFIG.camera.near_m, 1.0), Occluder(cloud))
+    ee = determine_ee_poses(top, CameraModel(60.0, 33.75, CONFIG.camera.near_m, 1.0), Occluder(cloud), LOW)
     free = FreeSpace(polygon=ROOM)
     plan = determine_ch_poses(ee.poses, grid, free, kinematics, reach)
     assert plan.complete, plan.unreached
@@ -101,7 +103,7 @@ def test_a_table_in_a_corner_is_reached_from_its_free_sides(kinematics, reach, t
         (-1.0, -1.0), (6.0, 6.0), walls=[((-1.0, -1.0), (1.0, 6.0)), ((-1.0, -1.0), (6.0, 2.0))]
     )
     sides = predict_feature_map("top", cloud, grid)
-    ee = determine_ee_poses(sides, CameraModel(60.0, 33.75, CONFIG.camera.near_m, 1.0), Occluder(cloud))
+    ee = determine_ee_poses(sides, CameraModel(60.0, 33.75, CONFIG.camera.near_m, 1.0), Occluder(cloud), LOW)
     plan = determine_ch_poses(ee.poses, grid, FreeSpace(grid=free_grid), kinematics, reach)
     assert plan.poses
     for ch in plan.poses:

@@ -50,28 +50,27 @@ def test_top_of_a_box_on_a_box_is_the_highest_surface_per_cell() -> None:
     np.testing.assert_allclose(top.points[x > 0.45, 2], 0.5)
 
 
-def test_sides_are_the_boundary_from_the_floor_to_the_top(table) -> None:
+def test_sides_are_the_floor_beside_the_carrier_as_the_scenes_place_items(table) -> None:
     cloud, grid = table
-    sides = predict_feature_map("sides", cloud, grid, z_step_m=0.05)
-    boundary = grid.boundary()
-    assert boundary.sum() < grid.cells.sum()  # the interior cells are not boundary
+    sides = predict_feature_map("sides", cloud, grid, step_m=0.05)
     xy = sides.points[:, :2]
-    on_edge = (
-        np.isclose(xy[:, 0], xy[:, 0].min())
-        | np.isclose(xy[:, 0], xy[:, 0].max())
-        | np.isclose(xy[:, 1], xy[:, 1].min())
-        | np.isclose(xy[:, 1], xy[:, 1].max())
-    )
-    assert on_edge.all()
-    # The outer edge of the boundary cells is the box's face, within one cell.
-    assert xy[:, 0].min() == pytest.approx(1.0, abs=0.05) and xy[:, 0].max() == pytest.approx(2.2, abs=0.05)
-    assert sides.points[:, 2].min() == 0.0
-    assert sides.points[:, 2].max() == pytest.approx(0.75, abs=0.05)
-    # Normals are horizontal and point away from the box's centre.
-    assert np.allclose(sides.normals[:, 2], 0)
-    assert (np.sum((xy - (1.6, 2.4)) * sides.normals[:, :2], axis=1) > 0).all()
-    # One column per boundary cell, from z = 0 up every 5 cm.
-    assert len(sides) == int(boundary.sum()) * len(np.arange(0.0, 0.75 + 1e-9, 0.05))
+    assert not grid.covers(xy).any()  # beside the table, never under it
+    # Within 0.3 m of the box (plus a cell, the footprint's rounding), on the floor's item height.
+    dx = np.maximum(0, np.maximum(1.0 - xy[:, 0], xy[:, 0] - 2.2))
+    dy = np.maximum(0, np.maximum(2.0 - xy[:, 1], xy[:, 1] - 2.8))
+    assert (np.hypot(dx, dy) <= 0.3 + 0.06).all()
+    np.testing.assert_allclose(sides.points[:, 2], 0.05)
+    # With the carrier's box: its left and right strips only (its +-y), as in the scene's regions.
+    box = CarrierBox((1.6, 2.4), 0.0, (1.2, 0.8, 0.75))
+    strips = predict_feature_map("sides", cloud, grid, box, step_m=0.05)
+    assert (np.abs(strips.points[:, 0] - 1.6) <= 0.6).all()
+    assert ((strips.points[:, 1] >= 2.8) | (strips.points[:, 1] <= 2.0)).all()
+    assert (np.abs(strips.points[:, 1] - 2.4) <= 0.4 + 0.3).all()
+    # Floor that is not free (a wall along the +y side) takes its strip away.
+    free = FootprintGrid(np.ones((60, 40), dtype=bool), (0.0, 1.0), 0.05)
+    free.cells[:, round((2.8 - 1.0) / 0.05) :] = False
+    walled = predict_feature_map("sides", cloud, grid, box, step_m=0.05, floor=free)
+    assert (walled.points[:, 1] < 2.4).all() and len(walled) == len(strips) // 2
 
 
 def test_bottom_is_the_footprint_at_a_fixed_height(table) -> None:
@@ -96,7 +95,7 @@ def test_inside_of_a_shelf_is_between_its_boards_and_a_drawer_is_pulled_out() ->
     shelf = CarrierBox((0.0, 0.0), 0.0, (0.35, 0.8, 1.2), levels_m=(0.02, 0.6, 1.2))
     cloud = box_cloud((-0.175, -0.4, 0.0), (0.175, 0.4, 1.2), 0.02)
     grid = FootprintGrid.from_points(cloud, 0.05)
-    inside = predict_feature_map("inside", cloud, grid, shelf, inside_step_m=0.05)
+    inside = predict_feature_map("inside", cloud, grid, shelf, step_m=0.05)
     z = inside.points[:, 2]
     assert ((z >= 0.02) & (z <= 0.58 + 1e-9) | (z >= 0.6) & (z <= 1.18 + 1e-9)).all()
     assert (z < 0.58).any() and (z > 0.6).any()

@@ -96,9 +96,7 @@ def test_an_open_cabinet_is_seen_through_its_front() -> None:
     cabinet = CarrierBox((0.0, 0.0), 0.0, (0.6, 0.8, 0.9), opening="door")
     faces = ("-x", "+y", "-y", "+z", "-z")  # no front: the door is open
     cloud = box_cloud((-0.3, -0.4, 0.0), (0.3, 0.4, 0.9), 0.01, faces=faces)
-    inside = predict_feature_map(
-        "inside", cloud, FootprintGrid.from_points(cloud, 0.05), cabinet, inside_step_m=0.1
-    )
+    inside = predict_feature_map("inside", cloud, FootprintGrid.from_points(cloud, 0.05), cabinet, step_m=0.1)
     plan = determine_ee_poses(inside, CAMERA, Occluder(cloud), ViewpointOptions(target_share=0.6))
     assert plan.poses
     assert all(pose.x > 0.3 for pose in plan.poses)  # every view is from the front

@@ -34,6 +34,7 @@ from godhs_bt.planning.ik import IKOptions, IKSolver
 from godhs_bt.planning.kinematics import Kinematics
 from godhs_bt.planning.rings import offset_ring
 from godhs_bt.planning.viewpoints import EEPose
+from godhs_bt.robots.config import RobotConfig
 
 
 @dataclass(frozen=True)
@@ -236,6 +237,32 @@ def candidate_ch_poses(carrier: FootprintGrid, base_length_m: float, options: Ch
     return poses
 
 
+def free_ch_candidates(
+    carrier: FootprintGrid, free: FreeSpace, config: RobotConfig, options: ChassisOptions
+) -> tuple[list[CHPose], int]:
+    """The candidate CH poses whose base, with its margin, stands on free floor off the carrier,
+    and how many candidates there were."""
+    candidates = candidate_ch_poses(carrier, config.base.footprint_m[0], options)
+    step = min(0.05, carrier.resolution_m)
+    free_candidates = []
+    for pose in candidates:
+        points = base_footprint_points(pose, config.base.footprint_m, options.margin_m, step)
+        if free.is_free(points).all() and not carrier.covers(points).any():
+            free_candidates.append(pose)
+    return free_candidates, len(candidates)
+
+
+def reach_matrix(
+    ee_poses: Sequence[EEPose], ch_poses: Sequence[CHPose], reach: ArmReach, options: ChassisOptions
+) -> tuple[np.ndarray, np.ndarray]:
+    """The fast geometric test: (CH x EE reaches, CH x EE shoulder-to-wrist distances [m])."""
+    wrists = np.array([reach.wrist_in_world(pose) for pose in ee_poses]).reshape(-1, 3)
+    shoulders = np.array([reach.shoulder_in_world(pose) for pose in ch_poses]).reshape(-1, 3)
+    distances = np.linalg.norm(shoulders[:, None, :] - wrists[None, :, :], axis=-1)
+    reaches = (distances >= reach.min_reach_m) & (distances <= options.reach_scale * reach.max_reach_m)
+    return reaches, distances
+
+
 def determine_ch_poses(
     ee_poses: Sequence[EEPose],
     carrier: FootprintGrid,
@@ -264,24 +291,15 @@ def determine_ch_poses(
         raise ChassisError("the carrier's footprint grid has no occupied cell")
     config = kinematics.config
     reach = reach or ArmReach.from_kinematics(kinematics)
-    candidates = candidate_ch_poses(carrier, config.base.footprint_m[0], options)
-    step = min(0.05, carrier.resolution_m)
-    free_candidates = []
-    for pose in candidates:
-        points = base_footprint_points(pose, config.base.footprint_m, options.margin_m, step)
-        if free.is_free(points).all() and not carrier.covers(points).any():
-            free_candidates.append(pose)
+    free_candidates, candidates = free_ch_candidates(carrier, free, config, options)
     if not free_candidates:
         raise ChassisError(
-            f"no free chassis pose around the carrier: all {len(candidates)} candidates on rings "
+            f"no free chassis pose around the carrier: all {candidates} candidates on rings "
             f"{', '.join(f'{c:g}' for c in options.clearances_m)} m from it put the base "
             f"({config.base.footprint_m[0]:g} x {config.base.footprint_m[1]:g} m) on occupied or "
             "unknown floor (a carrier against walls, or in a niche narrower than the base)"
         )
-    wrists = np.array([reach.wrist_in_world(pose) for pose in ee_poses])
-    shoulders = np.array([reach.shoulder_in_world(pose) for pose in free_candidates])
-    distances = np.linalg.norm(shoulders[:, None, :] - wrists[None, :, :], axis=-1)
-    reaches = (distances >= reach.min_reach_m) & (distances <= options.reach_scale * reach.max_reach_m)
+    reaches, distances = reach_matrix(ee_poses, free_candidates, reach, options)
     if not reaches.any():
         raise ChassisError(
             f"no free chassis pose reaches any of the {len(ee_poses)} EE poses: the nearest is "
@@ -309,7 +327,7 @@ def determine_ch_poses(
         poses=[free_candidates[c] for c in order],
         assignments=[assignments[c] for c in order],
         unreached=unreached,
-        candidates=len(candidates),
+        candidates=candidates,
         free_candidates=len(free_candidates),
     )
 
@@ -413,4 +431,6 @@ __all__ = [
     "base_footprint_points",
     "candidate_ch_poses",
     "determine_ch_poses",
+    "free_ch_candidates",
+    "reach_matrix",
 ]

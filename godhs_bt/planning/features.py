@@ -6,10 +6,17 @@ the camera has to see:
 
 * ``top`` (eq. 1): for each occupied footprint cell, the highest point of M_C in it. The point
   is put at the cell's centre at that height, so the map is a regular grid on the surface.
-* ``sides`` (eq. 2): for each cell on the footprint's boundary dM_C* (an occupied cell with a
-  free 4-neighbour), points from z = 0 up to the highest point of M_C in that cell, every
-  ``z_step_m``. They sit on the cell's outer edge (the centre moved half a cell along the
-  outward normal, the sum of the directions to the free neighbours), where the surface is.
+* ``sides``: the floor beside the carrier, within ``sides_depth_m`` (0.3 m) of it, sampled on
+  a grid at ``bottom_z_m``: with the carrier's box, the strips along its left and right (the
+  model's +-y faces); without one, the ring of cells round the footprint. The paper's eq. 2
+  takes the carrier's vertical boundary surfaces instead, the points from z = 0 up to the
+  top over the footprint's boundary dM_C*. The scenes here (``godhs_bt.sim.catalogue``, the
+  regions of ``godhs_bt.sim.models``) put an item on ``sides`` on the floor within 0.3 m
+  beside the carrier, which is where people leave a bag by a sofa or a towel by a bathtub,
+  and an item lies on a surface rather than stands on a vertical face: a plan that covers
+  the faces (eq. 2) would see the floor there only by chance, and the search would miss the
+  item. With ``floor`` (the free floor), points off it (in a wall, under another carrier)
+  are dropped, since no item can be there and no camera pose could see them.
 * ``bottom`` (eq. 3): the footprint cells' centres at a fixed height ``z_F0`` (the floor under
   a table or a bed, seen from the side).
 * ``inside``: the interior volume of the carrier's box (:class:`CarrierBox`), sampled on a
@@ -258,8 +265,9 @@ def predict_feature_map(
     footprint: FootprintGrid,
     carrier: CarrierBox | None = None,
     bottom_z_m: float = 0.05,
-    z_step_m: float | None = None,
-    inside_step_m: float | None = None,
+    step_m: float | None = None,
+    floor: FootprintGrid | None = None,
+    sides_depth_m: float = 0.3,
 ) -> FeatureMap:
     """PredictFeatureMap: the points of ``feature`` (see the module docstring).
 
@@ -268,9 +276,10 @@ def predict_feature_map(
         cloud: M_C, N x 3 world points of the carrier [m].
         footprint: M_C*, the carrier's occupied cells.
         carrier: the carrier's box; needed for ``inside`` only.
-        bottom_z_m: z_F0 of eq. 3, the height of the bottom map [m].
-        z_step_m: vertical spacing of the side points (default: the grid's resolution) [m].
-        inside_step_m: spacing of the inside samples (default: the grid's resolution) [m].
+        bottom_z_m: z_F0 of eq. 3, the height of the bottom and the sides maps [m].
+        step_m: spacing of the inside and sides samples (default: the grid's resolution) [m].
+        floor: the free floor; sides points off it are dropped.
+        sides_depth_m: how far beside the carrier the sides reach [m].
 
     Raises:
         FeatureMapError: an unknown feature, degenerate input, or ``inside`` without a box.
@@ -284,16 +293,18 @@ def predict_feature_map(
     if feature == "inside":
         if carrier is None:
             raise FeatureMapError("the inside feature needs the carrier's box (CarrierBox)")
-        return _inside(carrier, inside_step_m or footprint.resolution_m)
+        return _inside(carrier, step_m or footprint.resolution_m)
     if feature == "bottom":
         points = np.column_stack([footprint.center_of(occupied), np.full(len(occupied), bottom_z_m)])
         return FeatureMap("bottom", points, np.tile([0.0, 0.0, 1.0], (len(points), 1)))
+    if feature == "sides":
+        return _floor_sides(
+            footprint, carrier, floor, step_m or footprint.resolution_m, bottom_z_m, sides_depth_m
+        )
     top_z = _highest_per_cell(cloud, footprint)
-    if feature == "top":
-        ij = np.argwhere(np.isfinite(top_z) & footprint.cells)
-        points = np.column_stack([footprint.center_of(ij), top_z[ij[:, 0], ij[:, 1]]])
-        return FeatureMap("top", points, np.tile([0.0, 0.0, 1.0], (len(points), 1)), on_surface=True)
-    return _sides(footprint, top_z, z_step_m or footprint.resolution_m)
+    ij = np.argwhere(np.isfinite(top_z) & footprint.cells)
+    points = np.column_stack([footprint.center_of(ij), top_z[ij[:, 0], ij[:, 1]]])
+    return FeatureMap("top", points, np.tile([0.0, 0.0, 1.0], (len(points), 1)), on_surface=True)
 
 
 def _highest_per_cell(cloud: np.ndarray, footprint: FootprintGrid) -> np.ndarray:
@@ -310,18 +321,43 @@ def _highest_per_cell(cloud: np.ndarray, footprint: FootprintGrid) -> np.ndarray
     return top
 
 
-def _sides(footprint: FootprintGrid, top_z: np.ndarray, z_step_m: float) -> FeatureMap:
-    ij = np.argwhere(footprint.boundary() & np.isfinite(top_z))
-    free_sides = footprint.free_sides(ij)
-    edge_xy = footprint.center_of(ij) + free_sides * footprint.resolution_m / 2
-    normals_xy = free_sides / np.linalg.norm(free_sides, axis=1, keepdims=True)
-    points, normals = [], []
-    for xy, normal, height in zip(edge_xy, normals_xy, top_z[ij[:, 0], ij[:, 1]], strict=True):
-        # Eq. 2: z over [0, max z]; the floor itself is z = 0, so the first sample is at 0.
-        zs = np.arange(0.0, height + 1e-9, z_step_m)
-        points.append(np.column_stack([np.tile(xy, (len(zs), 1)), zs]))
-        normals.append(np.tile([normal[0], normal[1], 0.0], (len(zs), 1)))
-    return FeatureMap("sides", np.concatenate(points), np.concatenate(normals), on_surface=True)
+def _floor_sides(
+    footprint: FootprintGrid,
+    carrier: CarrierBox | None,
+    floor: FootprintGrid | None,
+    step_m: float,
+    z_m: float,
+    depth_m: float,
+) -> FeatureMap:
+    """The floor beside the carrier (see the module docstring)."""
+    if carrier is not None:
+        half_x, half_y = carrier.size_m[0] / 2, carrier.size_m[1] / 2
+        xs = _samples(-half_x, half_x, step_m)
+        ys = _samples(half_y, half_y + depth_m, step_m)
+        grid = np.stack(np.meshgrid(xs, np.concatenate([ys, -ys]), indexing="ij"), axis=-1).reshape(-1, 2)
+        points = carrier.to_world(np.column_stack([grid, np.full(len(grid), z_m)]))
+    else:
+        # Cells within depth_m of the footprint: the footprint grown by that many cells, less itself.
+        reach = math.ceil(depth_m / footprint.resolution_m)
+        padded = np.pad(footprint.cells, reach, constant_values=False)
+        grown = np.zeros_like(padded)
+        for di in range(-reach, reach + 1):
+            for dj in range(-reach, reach + 1):
+                if di * di + dj * dj <= reach * reach:
+                    grown |= np.roll(np.roll(padded, di, axis=0), dj, axis=1)
+        ring = grown & ~padded
+        origin = np.asarray(footprint.origin_xy) - reach * footprint.resolution_m
+        xy = origin + (np.argwhere(ring) + 0.5) * footprint.resolution_m
+        points = np.column_stack([xy, np.full(len(xy), z_m)])
+    points = points[~footprint.covers(points)]
+    if floor is not None:
+        points = points[floor.covers(points)]
+    if len(points) == 0:
+        raise FeatureMapError(
+            f"the carrier has no free floor within {depth_m:g} m beside it: "
+            "its sides are walls or other carriers"
+        )
+    return FeatureMap("sides", points, np.tile([0.0, 0.0, 1.0], (len(points), 1)))
 
 
 def _inside(carrier: CarrierBox, step_m: float) -> FeatureMap:

@@ -108,6 +108,7 @@ def optimal_order(
     start: Sequence[float] | None = None,
     initial_orders: Sequence[Sequence[int]] = (),
     exact_limit: int = 10,
+    first_fixed: bool = False,
 ) -> list[int]:
     """A shortest open path through all poses (see the module docstring).
 
@@ -118,6 +119,8 @@ def optimal_order(
         initial_orders: orders to improve on (e.g. the paper's) when the set is too big for
             the exact search; the result is never longer than any of them.
         exact_limit: at most this many poses are solved exactly (Held-Karp, O(2^n n^2)).
+        first_fixed: with ``distances``, row 0 is where the robot is: the path starts there
+            and the result, like with ``start``, leaves it out.
 
     Raises:
         OrderingError: neither or both of ``points`` and ``distances``, or a bad matrix.
@@ -126,13 +129,14 @@ def optimal_order(
         raise OrderingError("give the poses' positions (points) or a distance matrix (distances), not both")
     if distances is not None:
         if start is not None:
-            raise OrderingError("start goes with points; with a distance matrix, make it row 0 yourself")
+            raise OrderingError("start goes with points; with a distance matrix, make it row 0 (first_fixed)")
         matrix = np.asarray(distances, dtype=float)
         if matrix.ndim != 2 or matrix.shape[0] != matrix.shape[1] or not np.all(np.isfinite(matrix)):
             raise OrderingError(f"a distance matrix must be square and finite, got shape {matrix.shape}")
     else:
         matrix = distance_matrix(np.asarray(points), start)
-    offset = 1 if start is not None else 0
+    fixed = start is not None or (distances is not None and first_fixed)
+    offset = 1 if fixed else 0
     count = len(matrix) - offset
     for order in initial_orders:
         if sorted(order) != list(range(count)):
@@ -142,11 +146,11 @@ def optimal_order(
     if count <= 1:
         return list(range(count))
     if count <= exact_limit:
-        nodes = _held_karp(matrix, fixed_start=start is not None)
+        nodes = _held_karp(matrix, fixed_start=fixed)
     else:
         tours = [[i + offset for i in order] for order in initial_orders]
         tours.append(_nearest_neighbour(matrix))
-        improved = [_two_opt(matrix, tour, fixed_start=start is not None) for tour in tours]
+        improved = [_two_opt(matrix, tour, fixed_start=fixed) for tour in tours]
         nodes = min(improved, key=lambda tour: _length(matrix, tour))
     return [node - offset for node in nodes if node >= offset]
 

@@ -197,8 +197,11 @@ class ViewpointOptions:
     """Where candidate EE poses stand and look.
 
     Attributes:
-        heights_m: camera heights above the floor [m]; the default stops at 1.3 m, about the
-            highest DARKO's arm holds the camera looking down (its shoulder is at 0.89 m).
+        heights_m: camera heights above the floor [m]; the default goes up to 1.9 m, above
+            what DARKO's arm holds looking down (its shoulder is at 0.89 m), so that high
+            surfaces get every candidate the arm can reach: which ones it can is the chassis
+            stage's reach test, applied to the candidates before the cover
+            (:func:`godhs_bt.planning.inspection.plan_feature`), not a guess in this list.
         standoffs_m: distances of the rings outside the feature's rectangle [m].
         pitches_deg: pitches theta (negative looks down) [deg].
         spacing_m: spacing of candidates along a ring [m].
@@ -206,7 +209,7 @@ class ViewpointOptions:
         max_poses: at most this many poses are chosen.
     """
 
-    heights_m: tuple[float, ...] = (0.4, 0.7, 1.0, 1.3)
+    heights_m: tuple[float, ...] = (0.4, 0.7, 1.0, 1.3, 1.6, 1.9)
     standoffs_m: tuple[float, ...] = (0.3, 0.6)
     pitches_deg: tuple[float, ...] = (-80.0, -60.0, -40.0, -20.0, 0.0)
     spacing_m: float = 0.3

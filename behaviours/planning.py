@@ -1,0 +1,612 @@
+"""The pose planner in the tree: a carrier's cloud, its feature map, EE and CH poses, their order,
+and the motions and the check that inspect one feature (paper Sec. III-B and Algorithm 1's Feature).
+
+The behaviours are thin adapters round :mod:`godhs_bt.planning.inspection`, each one stage:
+
+* ``GetCarrierCloud``: M_C and M_C* of a carrier, and the floor map, from the world's
+  :class:`~godhs_bt.capabilities.SceneGeometry` (the carrier's surfaces sampled every 1 cm, the
+  door or drawer where it is now; see :mod:`godhs_bt.sim.geometry` for why not captures). It
+  stands in for the mapping's GetCarrierPCL and the explored map;
+* ``PredictFeatureMap``, ``DetermineEEPoses``, ``DetermineCHPoses`` (with the IK of each pair)
+  and ``SortPoses`` (``order``: the paper's four configurations of Table II and ``optimal``),
+  which writes the ordered CH -> EE plan as a list of views, one per EE pose in visiting order,
+  each naming its CH pose and its arm configuration;
+* ``NavigateToCHPose`` (the arm folded home, then the base along a path planned on the floor
+  map, through Base), ``NavigateToEEPose`` (the IK solution as an arm trajectory through Arm,
+  which stops on contact) and ``TargetVisible`` (a capture's detections through SemSeg).
+
+The slow stages (EE and CH poses with their ray casting and IK) run on a worker thread and
+return RUNNING until done, so a tick never waits. Every failure (an empty cloud, a feature no
+pose can see, no free CH pose, IK failing everywhere, a path that does not exist) ends the
+behaviour with FAILURE, the reason as its feedback, an ``error`` event in the log and the reason
+on the blackboard (``{plan_reason}``), so a search can move on to the next feature.
+
+Heavy libraries (numpy, pinocchio, open3d, scikit-image) are imported when a behaviour first
+runs, never when the registry or the CLI imports this module.
+"""
+
+# mypy flags a protocol passed where type[C] is expected (python/mypy#4717), which is what
+# Behaviour.capability(Base) takes by design.
+
+from __future__ import annotations
+
+import concurrent.futures
+import functools
+import math
+from collections.abc import Callable
+from typing import Any
+
+from godhs_bt.bt.behaviour import Behaviour, Status
+from godhs_bt.bt.params import Key, Param
+from godhs_bt.capabilities import Arm, Base, Camera, Motion, MotionState, SceneGeometry
+from godhs_bt.errors import GodhsError
+
+from .motion import FollowMotion
+
+FEATURES = ("top", "bottom", "sides", "inside")
+ORDERS = ("unsorted", "ee", "ch", "both", "optimal")
+MAP_RESOLUTION_M = 0.05
+# How close the base must be to a CH pose to count as there (it is then not driven again).
+AT_POSE_M, AT_POSE_RAD = 0.03, 0.05
+
+_POOL = concurrent.futures.ThreadPoolExecutor(max_workers=2, thread_name_prefix="godhs-plan")
+
+_REASON = Key(
+    "reason", "write", "why the plan failed, for the search to move on", default="{plan_reason}", log=True
+)
+_CLOUD = Key("cloud", "read", "the carrier's cloud (CarrierCloud)", default="{carrier_cloud}")
+_FLOOR = Key("floor", "read", "the floor map (FloorMap)", default="{floor_map}")
+
+
+# -- shared pieces --------------------------------------------------------------------------
+
+
+@functools.lru_cache(maxsize=2)
+def robot_model(urdf: str | None = None) -> tuple[Any, Any]:
+    """(Kinematics, ArmReach) of DARKO, built once per process (the reach samples 4000 configurations)."""
+    from godhs_bt.planning.chassis import ArmReach
+    from godhs_bt.planning.kinematics import Kinematics
+    from godhs_bt.robots.config import load_robot_config
+
+    kinematics = Kinematics(load_robot_config(urdf) if urdf else load_robot_config())
+    return kinematics, ArmReach.from_kinematics(kinematics)
+
+
+def carrier_cloud(geometry: SceneGeometry, carrier: str, spacing_m: float = 0.01, swept: bool = False) -> Any:
+    """The :class:`~godhs_bt.planning.inspection.CarrierCloud` of ``carrier`` from ``geometry``:
+    its surfaces (M_C), their footprint (M_C*) and its box, the adapter from the world's model
+    to the planner's CarrierBox."""
+    import numpy as np
+
+    from godhs_bt.planning.features import CarrierBox
+    from godhs_bt.planning.inspection import CarrierCloud
+
+    surface = geometry.carrier_surface(carrier, spacing_m, swept=swept)
+    length, width, height = surface.size_m
+    box = CarrierBox(
+        surface.center_xy, surface.yaw_rad, (length, width, height), surface.opening, surface.panel_m,
+        tuple(surface.levels_m), surface.drawer_travel_m,
+    )  # fmt: skip
+    from godhs_bt.planning.features import FootprintGrid, checked_cloud
+
+    points = checked_cloud(surface.points)
+    # The sweep widens M_C* only (where the base must not stand), not M_C: a door half open
+    # does not hide the inside from a camera once it is open.
+    occupied = points if surface.sweep is None else np.concatenate([points, surface.sweep])
+    source = f"the {surface.model}'s model surfaces every {spacing_m:g} m"
+    return CarrierCloud(carrier, points, FootprintGrid.from_points(occupied, MAP_RESOLUTION_M), box, source)
+
+
+def floor_grid(floor: Any) -> Any:
+    """The free cells of a :class:`~godhs_bt.capabilities.FloorMap` as a planner FootprintGrid."""
+    from godhs_bt.planning.features import FootprintGrid
+
+    r = floor.resolution_m
+    return FootprintGrid(floor.free, (floor.offset_cells[0] * r, floor.offset_cells[1] * r), r)
+
+
+def path_planner(floor: Any, radius_m: float | None = None, margin_m: float = 0.05) -> Any:
+    """A grid path planner (:class:`godhs_bt.mapping.paths.PathPlanner`) on the floor map.
+
+    ``radius_m`` None is half the base's width; CH poses, 5 cm from their carrier, lie in the
+    inflated band, so the last leg goes straight from the nearest free cell.
+    """
+    from godhs_bt.mapping.grid import OccupancyGrid
+    from godhs_bt.mapping.paths import PathPlanner
+
+    grid = OccupancyGrid.from_masks(floor.occupied, floor.free, floor.offset_cells, floor.resolution_m)
+    return PathPlanner(grid, radius_m=radius_m, margin_m=margin_m)
+
+
+def base_path(floor: Any, start: Any, goal: Any) -> Any:
+    """A path for the base that keeps its half diagonal clear where it can (the diagonal legs of a
+    smoothed path swing its corners out), else half its width (a 1 m doorway, passed head on)."""
+    from godhs_bt.mapping.paths import PathError
+
+    kinematics, _ = robot_model()
+    length, width = kinematics.config.base.footprint_m
+    try:
+        return path_planner(floor, radius_m=math.hypot(length, width) / 2).plan(start, goal)
+    except PathError:
+        return path_planner(floor).plan(start, goal)
+
+
+def ch_distances(planner: Any) -> Callable[[Any], Any]:
+    """N x 2 positions -> N x N path lengths on the planner's grid (SortPoses' and Table II's CH metric)."""
+    import numpy as np
+
+    def distances(nodes: Any) -> Any:
+        nodes = np.asarray(nodes, dtype=float)
+        matrix = np.zeros((len(nodes), len(nodes)))
+        for a in range(len(nodes)):
+            costs = planner.costs_from(nodes[a])
+            for b in range(len(nodes)):
+                if a != b:
+                    matrix[a, b] = _cost_at(planner, costs, nodes[b])
+        # Paths are the same both ways; the mean hides the moved start or goal cells' asymmetry.
+        return (matrix + matrix.T) / 2
+
+    return distances
+
+
+def _cost_at(planner: Any, costs: Any, xy: Any) -> float:
+    """The path cost to ``xy``, from the nearest reachable cell within 0.5 m (CH poses stand in
+    the inflated band next to the carrier), plus the straight step from there."""
+    import numpy as np
+
+    grid = planner.grid
+    i, j = grid.cell_of(float(xy[0]), float(xy[1]))
+    reach = round(0.5 / grid.resolution_m)
+    low_i, low_j = max(0, i - reach), max(0, j - reach)
+    window = costs[low_i : i + reach + 1, low_j : j + reach + 1]
+    cells = np.argwhere(np.isfinite(window))
+    if len(cells) == 0:
+        return float(np.hypot(*(np.asarray(xy) - planner.grid.centre_of(i, j))) + 1e3)
+    centres = grid.centres_of((*cells, low_i, low_j))
+    total = window[cells[:, 0], cells[:, 1]] + np.linalg.norm(centres - np.asarray(xy)[:2], axis=1)
+    return float(total.min())
+
+
+class _Stage(Behaviour):
+    """A planning stage: its work on a worker thread, RUNNING until done; GodhsErrors are reasons.
+
+    Subclasses give ``work()``, run on the thread, and ``done(result)``, run in the tick, which
+    writes and returns the feedback. Not registered itself.
+    """
+
+    _future: concurrent.futures.Future[Any] | None = None
+
+    def work(self) -> Any:
+        raise NotImplementedError
+
+    def done(self, result: Any) -> str:
+        raise NotImplementedError
+
+    def initialise(self) -> None:
+        self._future = _POOL.submit(self.work)
+        # The runner paces the world's time by pending work as by a pending query (llm_time):
+        # by default a robot waits as long for its planner as the planner takes.
+        self.services.pending_queries.add(self._future)
+
+    def update(self) -> Status:
+        future = self._future
+        if future is None or not future.done():
+            self.feedback_message = "planning"
+            return Status.RUNNING
+        self.services.pending_queries.discard(future)
+        self._future = None
+        try:
+            result = future.result()
+        except GodhsError as exc:
+            return self.refuse(str(exc))
+        self.feedback_message = self.done(result)
+        return Status.SUCCESS
+
+    def refuse(self, reason: str) -> Status:
+        """FAILURE with ``reason`` as the feedback, on the blackboard and as an error event."""
+        self.feedback_message = reason
+        self.write("reason", f"{self.name}: {reason}")
+        self.events.emit("error", node=self.name, message=reason)
+        return Status.FAILURE
+
+    def terminate(self, new_status: Status) -> None:
+        if self._future is not None:
+            # The thread cannot be interrupted; its result is dropped.
+            self._future.cancel()
+            self.services.pending_queries.discard(self._future)
+            self._future = None
+
+    def options(self) -> Any:
+        from godhs_bt.planning.inspection import InspectionOptions
+        from godhs_bt.planning.viewpoints import CameraModel
+
+        kinematics, _ = robot_model()
+        config = kinematics.config
+        fov = tuple(self.p.fov_deg) if self.p.fov_deg else config.camera.fov_deg
+        return InspectionOptions(CameraModel(fov[0], fov[1], config.camera.near_m, self.p.max_depth_m))
+
+
+_CAMERA_PARAMS = (
+    Param(
+        "fov_deg",
+        list,
+        "[horizontal, vertical] field of view to plan for (deg); [] for darko.yaml's",
+        default=[],
+    ),
+    Param("max_depth_m", float, "the farthest a feature point counts as seen (m)", default=1.5, minimum=0.1),
+)
+
+
+# -- the stages -----------------------------------------------------------------------------
+
+
+class GetCarrierCloud(_Stage):
+    """M_C and M_C* of a carrier and the floor map, from the world's model of the scene: SUCCESS at once.
+
+    Stands in for the mapping's GetCarrierPCL (see the module docstring). FAILURE with the
+    reason for a carrier the world does not know.
+    """
+
+    type_id = "GetCarrierCloud"
+    params = (
+        Param("carrier", str, "the carrier (its name in the world)"),
+        Param("spacing_m", float, "the spacing of the cloud's points (m), at most half the occluder's voxel",
+              default=0.01, minimum=0.002),
+        Param("swept", bool, "add the door's or drawer's sweep from closed to open to the footprint, "
+              "so that CH poses leave it room to open", default=True),
+    )  # fmt: skip
+    keys = (
+        Key("cloud", "write", "the carrier's cloud (CarrierCloud)", default="{carrier_cloud}"),
+        Key("floor", "write", "the floor map (FloorMap)", default="{floor_map}"),
+        _REASON,
+    )
+    requires = (SceneGeometry,)
+
+    def initialise(self) -> None:
+        self._future = None
+
+    def update(self) -> Status:
+        geometry = self.capability(SceneGeometry)
+        try:
+            cloud = carrier_cloud(geometry, self.p.carrier, self.p.spacing_m, self.p.swept)
+            floor = geometry.floor_map(MAP_RESOLUTION_M)
+        except GodhsError as exc:
+            return self.refuse(str(exc))
+        self.write("cloud", cloud)
+        self.write("floor", floor)
+        self.feedback_message = (
+            f"{len(cloud.points)} points, {int(cloud.footprint.cells.sum())} footprint cells"
+        )
+        return Status.SUCCESS
+
+
+class PredictFeatureMap(_Stage):
+    """M_F of one feature of the carrier (top, bottom, sides, inside): SUCCESS at once.
+
+    FAILURE with the reason for a degenerate cloud or a feature the carrier has not (an inside
+    without an opening or shelves, sides with no free floor beside it).
+    """
+
+    type_id = "PredictFeatureMap"
+    params = (Param("feature", str, "the feature", choices=FEATURES),)
+    keys = (
+        _CLOUD,
+        _FLOOR,
+        Key("feature_map", "write", "the feature's points (FeatureMap)", default="{feature_map}"),
+        _REASON,
+    )
+
+    def initialise(self) -> None:
+        self._future = None
+
+    def update(self) -> Status:
+        from godhs_bt.planning.features import predict_feature_map
+
+        cloud = self.read("cloud")
+        try:
+            feature = predict_feature_map(
+                self.p.feature, cloud.points, cloud.footprint, cloud.box, floor=floor_grid(self.read("floor"))
+            )
+        except GodhsError as exc:
+            return self.refuse(str(exc))
+        self.write("feature_map", feature)
+        self.feedback_message = f"{len(feature)} points of {self.p.feature}"
+        return Status.SUCCESS
+
+
+class DetermineEEPoses(_Stage):
+    """EE (camera) poses that together see the feature, among those the arm can reach: RUNNING, then SUCCESS.
+
+    FAILURE with the reason when no candidate is within reach or none sees the feature.
+    """
+
+    type_id = "DetermineEEPoses"
+    params = (
+        *_CAMERA_PARAMS,
+        Param("occlusion", bool, "test sight lines against the carrier; false plans where to stand before "
+              "a door is opened (the inside is hidden behind it)", default=True),
+    )  # fmt: skip
+    keys = (
+        _CLOUD,
+        _FLOOR,
+        Key("feature_map", "read", "the feature's points", default="{feature_map}"),
+        Key("ee_plan", "write", "the EE poses and what each sees (EEPlan)", default="{ee_plan}"),
+        _REASON,
+    )
+
+    def initialise(self) -> None:
+        self._args = (self.read("cloud"), self.read("feature_map"), self.read("floor"), self.options())
+        super().initialise()
+
+    def work(self) -> Any:
+        from godhs_bt.planning.chassis import FreeSpace
+        from godhs_bt.planning.inspection import ee_stage
+
+        cloud, feature, floor, options = self._args
+        kinematics, reach = robot_model()
+        free = FreeSpace(grid=floor_grid(floor))
+        return ee_stage(cloud, feature, free, kinematics, reach, options, occlusion=self.p.occlusion)[0]
+
+    def done(self, result: Any) -> str:
+        self.write("ee_plan", result)
+        note = f" ({result.reason})" if result.reason else ""
+        return f"{len(result.poses)} EE poses cover {result.share:.0%}{note}"
+
+
+class DetermineCHPoses(_Stage):
+    """CH poses from which the arm reaches the EE poses, each pair verified by IK: RUNNING, then SUCCESS.
+
+    FAILURE with the reason when no free CH pose stands round the carrier, none reaches an EE
+    pose, or IK fails for every EE pose.
+    """
+
+    type_id = "DetermineCHPoses"
+    keys = (
+        _CLOUD,
+        _FLOOR,
+        Key("ee_plan", "read", "the EE poses", default="{ee_plan}"),
+        Key("ch_plan", "write", "the CH poses and their EE poses with IK (CHPlan)", default="{ch_plan}"),
+        _REASON,
+    )
+
+    def initialise(self) -> None:
+        self._args = (self.read("cloud"), self.read("ee_plan"), self.read("floor"))
+        super().initialise()
+
+    def work(self) -> Any:
+        from godhs_bt.planning.chassis import FreeSpace
+        from godhs_bt.planning.inspection import InspectionOptions, ch_stage
+        from godhs_bt.planning.viewpoints import CameraModel
+
+        cloud, ee, floor = self._args
+        kinematics, reach = robot_model()
+        options = InspectionOptions(CameraModel.from_config(kinematics.config))
+        return ch_stage(cloud, ee, FreeSpace(grid=floor_grid(floor)), kinematics, reach, options)
+
+    def done(self, result: Any) -> str:
+        self.write("ch_plan", result)
+        pairs = sum(len(a) for a in result.assignments)
+        unreached = f", {len(result.unreached)} EE poses unreached" if result.unreached else ""
+        return f"{len(result.poses)} CH poses reach {pairs} EE poses{unreached}"
+
+
+class SortPoses(_Stage):
+    """Order the plan's CH and EE poses and write it as views to visit: RUNNING, then SUCCESS.
+
+    ``order``: ``unsorted`` (the planner's own), ``ee`` (lexicographic EE poses per CH pose),
+    ``ch`` (CH poses by polar angle round the carrier, eq. 4), ``both`` (the paper's) or
+    ``optimal`` (the shortest tours). CH distances are path lengths on the floor map.
+    """
+
+    type_id = "SortPoses"
+    params = (Param("order", str, "the order", default="both", choices=ORDERS),)
+    keys = (
+        _CLOUD,
+        _FLOOR,
+        Key("ee_plan", "read", "the EE poses", default="{ee_plan}"),
+        Key("ch_plan", "read", "the CH poses", default="{ch_plan}"),
+        Key("plan", "write", "the ordered plan: {carrier, order, views: [{id, ch, ee, joints}]}",
+            default="{pose_plan}", log=False),
+        _REASON,
+    )  # fmt: skip
+    requires = (Base,)
+
+    def initialise(self) -> None:
+        x, y, _ = self.capability(Base).base_pose()
+        self._args = (
+            self.read("cloud"),
+            self.read("ee_plan"),
+            self.read("ch_plan"),
+            self.read("floor"),
+            (x, y),
+        )
+        super().initialise()
+
+    def work(self) -> Any:
+        from godhs_bt.planning.inspection import InspectionPlan, sort_plan
+
+        cloud, ee, ch, floor, start = self._args
+        plan = InspectionPlan(cloud.carrier, None, ee, ch, (0, 0), {})  # type: ignore[arg-type]
+        steps = sort_plan(
+            plan, self.p.order, start, cloud.centroid_xy, ch_distances(path_planner(floor, margin_m=0.0))
+        )
+        return plan_views(cloud.carrier, self.p.order, steps)
+
+    def done(self, result: Any) -> str:
+        self.write("plan", result)
+        views = result["views"]
+        return f"{len({v['ch_index'] for v in views})} CH poses, {len(views)} views, order {self.p.order}"
+
+
+def plan_views(carrier: str, order: str, steps: Any) -> dict[str, Any]:
+    """An ordered plan as plain data for the blackboard and the log: one view per EE pose."""
+    kinematics, _ = robot_model()
+    arm = kinematics.with_base_locked((0.0, 0.0, 0.0))
+    names = kinematics.config.arm.joints
+    views = []
+    for index, step in enumerate(steps):
+        for ee_index, pose, q in step.ee:
+            views.append(
+                {
+                    "id": f"ch{index}_ee{ee_index}",
+                    "ch_index": index,
+                    "ch": [round(step.ch.x, 4), round(step.ch.y, 4), round(step.ch.theta, 4)],
+                    "ee": [pose.x, pose.y, pose.z, pose.phi, pose.theta, pose.psi],
+                    "joints": {name: float(q[arm.q_index(name)]) for name in names} if q is not None else {},
+                }
+            )
+    return {"carrier": carrier, "order": order, "views": views}
+
+
+# -- motions and the check ------------------------------------------------------------------
+
+
+class NavigateToCHPose(Behaviour):
+    """Drive the base to a CH pose: arm folded home, then along a path on the floor map.
+
+    The base first steps ``approach_m`` forward (away from the carrier its arm faced), drives
+    the path at its heading of the start, turns on the way to a point ``approach_m`` in front
+    of the CH pose, and backs in: CH poses stand 5 cm from the carrier (an open door beside
+    them), which a base turning or sliding sideways next to it would touch, and the grid path
+    keeps half the base's width clear (it passes a 1 m doorway with its narrow side first),
+    which a base turning on the way would not keep. A step refused (something in front) is left out.
+    RUNNING while the arm or the base moves, SUCCESS at the pose (at once when already there),
+    FAILURE with the reason when no path leads there or a motion is blocked or refused.
+    """
+
+    type_id = "NavigateToCHPose"
+    params = (
+        Param("pose", list, "the CH pose [x, y, theta] (m, m, rad)"),
+        Param("approach_m", float, "the straight step out of the last pose and into this one (m)",
+              default=0.4, minimum=0.0),
+    )  # fmt: skip
+    keys = (_FLOOR, _REASON)
+    requires = (Base, Arm)
+
+    def initialise(self) -> None:
+        self.motion: Motion | None = None
+        self.phases: list[str] = []
+        x, y, yaw = self.capability(Base).base_pose()
+        tx, ty, tyaw = (float(v) for v in self.p.pose)
+        if math.hypot(tx - x, ty - y) > AT_POSE_M or abs(math.remainder(tyaw - yaw, math.tau)) > AT_POSE_RAD:
+            self.phases = ["arm", "depart", "path", "approach", "pose"]
+            self.motion = self.capability(Arm).move_arm("home")
+
+    def update(self) -> Status:
+        while True:
+            if not self.phases:
+                x, y, yaw = self.capability(Base).base_pose()
+                self.feedback_message = f"at ({x:.2f}, {y:.2f}, {yaw:.2f})"
+                return Status.SUCCESS
+            assert self.motion is not None
+            if self.motion.state is MotionState.RUNNING:
+                self.feedback_message = f"{self.phases[0]}: {self.motion.feedback}"
+                return Status.RUNNING
+            optional = self.phases[0] in ("depart", "approach") and self.motion.state is MotionState.REFUSED
+            if self.motion.state is not MotionState.SUCCEEDED and not optional:
+                return self._refuse(f"{self.phases[0]}: {self.motion.reason}")
+            self.phases.pop(0)
+            if not self.phases:
+                continue
+            base = self.capability(Base)
+            x, y, yaw = base.base_pose()
+            tx, ty, tyaw = (float(v) for v in self.p.pose)
+            step = self.p.approach_m
+            if self.phases[0] == "depart":
+                self.motion = base.move_base((x + step * math.cos(yaw), y + step * math.sin(yaw), yaw))
+                continue
+            if self.phases[0] == "approach":
+                self.motion = base.move_base((tx + step * math.cos(tyaw), ty + step * math.sin(tyaw), tyaw))
+                continue
+            if self.phases[0] == "pose":
+                self.motion = base.move_base(self.p.pose)
+                continue
+            goal = (tx + step * math.cos(tyaw), ty + step * math.sin(tyaw))
+            try:
+                path = base_path(self.read("floor"), (x, y), goal)
+            except GodhsError as exc:
+                return self._refuse(f"no path to the CH pose: {exc}")
+            waypoints = list(path.waypoints_m)
+            if len(waypoints) <= 2:
+                self.phases.pop(0)
+                self.motion = base.move_base((goal[0], goal[1], tyaw))
+                continue
+            last = waypoints[-2]
+            self.motion = base.move_base((last[0], last[1], yaw), waypoints[1:-2])
+
+    def _refuse(self, reason: str) -> Status:
+        self.feedback_message = reason
+        self.write("reason", f"{self.name}: {reason}")
+        self.events.emit("error", node=self.name, message=reason)
+        return Status.FAILURE
+
+    def terminate(self, new_status: Status) -> None:
+        motion = getattr(self, "motion", None)
+        if new_status == Status.INVALID and motion is not None and not motion.state.done:
+            self.capability(Base).stop_base()
+            self.capability(Arm).stop_arm()
+
+
+class NavigateToEEPose(FollowMotion):
+    """Move the arm to an EE pose's IK solution (a joint trajectory): RUNNING, SUCCESS on arrival.
+
+    FAILURE with the reason when the arm touches the scene or itself (it stops there) or the
+    configuration is refused; an EE pose without a solution fails at once.
+    """
+
+    type_id = "NavigateToEEPose"
+    params = (Param("joints", dict, "the IK solution {joint name: rad}"),)
+    keys = (_REASON,)
+    requires = (Arm,)
+
+    def start_motion(self) -> Motion:
+        if not self.p.joints:
+            raise GodhsError("this EE pose has no IK solution")
+        return self.capability(Arm).move_arm(dict(self.p.joints))
+
+    def finish(self) -> str:
+        return "at the EE pose"
+
+    def update(self) -> Status:
+        status = super().update()
+        if status == Status.FAILURE:
+            self.write("reason", f"{self.name}: {self.feedback_message}")
+        return status
+
+    def stop_motion(self) -> None:
+        self.capability(Arm).stop_arm()
+
+
+class TargetVisible(Behaviour):
+    """SUCCESS when an item of the target's type is among the capture's detections (SemSeg), else FAILURE.
+
+    Writes what was found (``{found}``: the type, its pixels and position) on success; the
+    detections are the perception adapter's, so only class labels are read, never the world's
+    instance names.
+    """
+
+    type_id = "TargetVisible"
+    params = (
+        Param("target", str, "the item type searched for"),
+        Param("min_pixels", int, "the smallest segment that counts as seen", default=20, minimum=1),
+    )
+    keys = (
+        Key("images", "read", "the capture (CameraImages)", default="{images}"),
+        Key("found", "write", "what was found: {type, pixels, position}", default="{found}", log=True),
+    )
+    requires = (Camera,)
+
+    def update(self) -> Status:
+        from godhs_bt.mapping.perception import SemSeg, SemSegConfig
+
+        seg = SemSeg(self.capability(Camera).class_of, SemSegConfig(min_pixels=self.p.min_pixels))
+        detections = seg.detect(self.read("images"))
+        for detection in detections:
+            if detection.label == self.p.target:
+                position = [round(float(v), 3) for v in detection.center]
+                self.write("found", {"type": self.p.target, "pixels": detection.pixels, "position": position})
+                self.feedback_message = f"{self.p.target} seen ({detection.pixels} px) at {position}"
+                return Status.SUCCESS
+        labels = sorted({d.label for d in detections})
+        self.feedback_message = f"no {self.p.target}; seen: {', '.join(labels) or 'nothing'}"
+        return Status.FAILURE

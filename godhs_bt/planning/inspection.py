@@ -1,0 +1,373 @@
+"""One feature's inspection plan: the five stages of the paper's Sec. III-B in a row, and its orders.
+
+:func:`plan_feature` runs PredictFeatureMap, DetermineEEPoses, DetermineCHPoses and the IK of
+each (CH, EE) pair on a carrier's cloud (:class:`CarrierCloud`) and the free floor, and
+:func:`sort_plan` gives the plan an order: the paper's four configurations of Table II
+(``unsorted``: the planner's own order, the greedy cover's; ``ee``: EE poses of each CH pose
+lexicographically; ``ch``: CH poses by polar angle round the carrier's centroid, eq. 4;
+``both``) and ``optimal``, the shortest tours (exact for up to 10 poses). The behaviours of
+``godhs_bt.behaviours.planning`` and ``godhs-bt bench planner`` both call these, so the tree
+and the benchmark plan alike.
+
+Two choices made here, beyond the paper:
+
+* EE candidates are kept only when some free CH candidate reaches them by the fast reach test
+  (:func:`~godhs_bt.planning.chassis.reach_matrix`), before the greedy cover: the cover then
+  picks among poses the robot can take, at any height, instead of among a fixed list of
+  heights guessed to be reachable.
+* CH distances: a straight line between two chassis poses may cut through the carrier, so
+  the caller may pass ``ch_distances``, which maps N x 2 positions to an N x N matrix of path
+  lengths (from a grid planner on the map); without it, distances are Euclidean.
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from godhs_bt.planning.chassis import (
+    ArmReach,
+    ChassisOptions,
+    CHPlan,
+    CHPose,
+    FreeSpace,
+    determine_ch_poses,
+    free_ch_candidates,
+    reach_matrix,
+)
+from godhs_bt.planning.errors import ChassisError, OrderingError, ViewpointError
+from godhs_bt.planning.features import (
+    CarrierBox,
+    FeatureMap,
+    FootprintGrid,
+    checked_cloud,
+    predict_feature_map,
+)
+from godhs_bt.planning.kinematics import Kinematics
+from godhs_bt.planning.ordering import lexicographic_order, optimal_order, path_length, polar_order
+from godhs_bt.planning.viewpoints import (
+    CameraModel,
+    EEPlan,
+    EEPose,
+    Occluder,
+    ViewpointOptions,
+    candidate_ee_poses,
+    determine_ee_poses,
+)
+
+ORDERS = ("unsorted", "ee", "ch", "both", "optimal")
+
+Distances = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass(frozen=True)
+class CarrierCloud:
+    """What the planner knows of one carrier: M_C, M_C* and, when known, its box.
+
+    Attributes:
+        carrier: the carrier's name.
+        points: M_C, N x 3 world points [m].
+        footprint: M_C*, its occupied floor cells.
+        box: its box (for the inside and the sides features); None when unknown.
+        source: where the cloud came from, in words (for logs and the benchmark's report).
+    """
+
+    carrier: str
+    points: np.ndarray
+    footprint: FootprintGrid
+    box: CarrierBox | None = None
+    source: str = ""
+
+    @classmethod
+    def from_points(
+        cls, carrier: str, points: np.ndarray, resolution_m: float = 0.05, box: CarrierBox | None = None,
+        source: str = "",
+    ) -> CarrierCloud:  # fmt: skip
+        """M_C* from M_C: the cells its points fall in (see :meth:`FootprintGrid.from_points`)."""
+        points = checked_cloud(points)
+        return cls(carrier, points, FootprintGrid.from_points(points, resolution_m), box, source)
+
+    @property
+    def centroid_xy(self) -> np.ndarray:
+        """(x_bar, y_bar) of eq. 4 [m]."""
+        return np.asarray(self.points[:, :2].mean(axis=0))
+
+
+@dataclass(frozen=True)
+class InspectionOptions:
+    """The camera and the options of each stage.
+
+    Attributes:
+        camera: the field of view and depth range.
+        viewpoints: EE candidate rings, heights, pitches, the share to cover.
+        chassis: CH candidate rings, margins, IK.
+        voxel_m: the occluder's voxel [m]; the cloud must be at most half of it apart.
+        floor_sides: drop sides points off the free floor.
+    """
+
+    camera: CameraModel
+    viewpoints: ViewpointOptions = field(default_factory=ViewpointOptions)
+    chassis: ChassisOptions = field(default_factory=lambda: ChassisOptions(spacing_m=0.1))
+    voxel_m: float = 0.02
+    floor_sides: bool = True
+
+
+@dataclass
+class InspectionPlan:
+    """P_CH^EE of one feature, unordered, with what each stage found.
+
+    Attributes:
+        carrier: the carrier's name.
+        feature_map: M_F.
+        ee: the EE plan (poses, what each sees, the share covered).
+        ch: the CH plan (poses, their EE poses with IK solutions, what stayed unreached).
+        ee_candidates: EE candidates generated, and kept after the reach test.
+        stage_ms: wall time of each stage [ms].
+    """
+
+    carrier: str
+    feature_map: FeatureMap
+    ee: EEPlan
+    ch: CHPlan
+    ee_candidates: tuple[int, int]
+    stage_ms: dict[str, float]
+
+    @property
+    def coverage(self) -> float:
+        """The share of M_F seen by the EE poses that some CH pose reaches with IK."""
+        reached = [index for pairs in self.ch.assignments for index, _ in pairs]
+        covered = np.zeros(len(self.feature_map), dtype=bool)
+        for index in reached:
+            covered[self.ee.seen[index]] = True
+        return float(covered.mean()) if len(covered) else 0.0
+
+
+@dataclass(frozen=True)
+class Step:
+    """One CH pose of an ordered plan and its EE poses in the order to visit them.
+
+    Attributes:
+        ch: the chassis pose.
+        ee: (EE index in the plan, EE pose, arm configuration in the arm-only model's order).
+    """
+
+    ch: CHPose
+    ee: tuple[tuple[int, EEPose, np.ndarray | None], ...]
+
+
+def plan_feature(
+    cloud: CarrierCloud,
+    feature: str,
+    free: FreeSpace,
+    kinematics: Kinematics,
+    reach: ArmReach,
+    options: InspectionOptions,
+    floor: FootprintGrid | None = None,
+) -> InspectionPlan:
+    """PredictFeatureMap, DetermineEEPoses, DetermineCHPoses and the IK of each pair.
+
+    Args:
+        cloud: the carrier.
+        feature: ``top``, ``sides``, ``bottom`` or ``inside``.
+        free: where the base may stand.
+        kinematics: DARKO's full model.
+        reach: the arm's reach (:meth:`ArmReach.from_kinematics`).
+        options: the camera and the stages' options.
+        floor: the free floor as a grid, for the sides feature.
+
+    Raises:
+        PlanningError: the stage that failed, with why (an empty cloud, a feature no pose can
+            see or reach, no free CH pose, IK failing everywhere).
+    """
+    times: dict[str, float] = {}
+    clock = time.perf_counter()
+
+    def lap(stage: str) -> None:
+        nonlocal clock
+        now = time.perf_counter()
+        times[stage] = (now - clock) * 1e3
+        clock = now
+
+    feature_map = predict_feature_map(
+        feature, cloud.points, cloud.footprint, cloud.box, floor=floor if options.floor_sides else None
+    )
+    lap("feature_map")
+    ee, counts = ee_stage(cloud, feature_map, free, kinematics, reach, options, lap)
+    ch = ch_stage(cloud, ee, free, kinematics, reach, options)
+    lap("ch_poses_ik")
+    return InspectionPlan(cloud.carrier, feature_map, ee, ch, counts, times)
+
+
+def ee_stage(
+    cloud: CarrierCloud,
+    feature_map: FeatureMap,
+    free: FreeSpace,
+    kinematics: Kinematics,
+    reach: ArmReach,
+    options: InspectionOptions,
+    lap: Callable[[str], None] = lambda stage: None,
+    occlusion: bool = True,
+) -> tuple[EEPlan, tuple[int, int]]:
+    """DetermineEEPoses on the candidates some free CH candidate reaches; (plan, (candidates, kept)).
+
+    Raises:
+        ViewpointError: no candidate within reach, or none sees the feature.
+    """
+    occluder = Occluder(cloud.points, options.voxel_m) if occlusion else None
+    lap("occluder")
+    candidates = candidate_ee_poses(feature_map, options.viewpoints)
+    ch_candidates, _ = free_ch_candidates(cloud.footprint, free, kinematics.config, options.chassis)
+    reaches = np.asarray(reach_matrix(candidates, ch_candidates, reach, options.chassis)[0])
+    kept = [pose for index, pose in enumerate(candidates) if reaches[:, index].any()]
+    if not kept:
+        raise ViewpointError(
+            f"no EE candidate of feature '{feature_map.feature}' of {cloud.carrier} is within the arm's "
+            f"reach from any of the {len(ch_candidates)} free chassis poses around it ({len(candidates)} "
+            f"candidates at heights {min(options.viewpoints.heights_m):g}.."
+            f"{max(options.viewpoints.heights_m):g} m)"
+        )
+    lap("ee_candidates")
+    ee = determine_ee_poses(feature_map, options.camera, occluder, options.viewpoints, candidates=kept)
+    lap("ee_poses")
+    return ee, (len(candidates), len(kept))
+
+
+def ch_stage(
+    cloud: CarrierCloud,
+    ee: EEPlan,
+    free: FreeSpace,
+    kinematics: Kinematics,
+    reach: ArmReach,
+    options: InspectionOptions,
+) -> CHPlan:
+    """DetermineCHPoses and the IK of each pair; refuses a plan in which IK failed everywhere.
+
+    Raises:
+        ChassisError: no free CH pose, none in reach, or IK failing for every EE pose.
+    """
+    ch = determine_ch_poses(ee.poses, cloud.footprint, free, kinematics, reach, options.chassis)
+    if not ch.poses:
+        raise _ik_everywhere(len(ee.poses), sorted(set(ch.unreached.values())))
+    return ch
+
+
+def _ik_everywhere(count: int, reasons: Sequence[str]) -> ChassisError:
+    return ChassisError(
+        f"IK failed for all {count} EE poses from every chosen chassis pose: " + "; ".join(reasons[:3])
+    )
+
+
+def sort_plan(
+    plan: InspectionPlan,
+    order: str,
+    start_xy: Sequence[float],
+    centroid_xy: Sequence[float],
+    ch_distances: Distances | None = None,
+) -> list[Step]:
+    """The plan's CH poses, each with its EE poses, in one of :data:`ORDERS` (see the module docstring).
+
+    Args:
+        plan: the unordered plan.
+        order: ``unsorted``, ``ee``, ``ch``, ``both`` or ``optimal``.
+        start_xy: where the base is [m]: the polar order starts at its angle, the optimal
+            CH tour at it.
+        centroid_xy: the carrier cloud's centroid (eq. 4) [m].
+        ch_distances: N x 2 positions -> N x N path lengths (see the module docstring).
+
+    Raises:
+        OrderingError: an unknown order.
+    """
+    if order not in ORDERS:
+        raise OrderingError(f"unknown pose order '{order}'", choices=ORDERS)
+    ch_poses = plan.ch.poses
+    positions = np.array([[p.x, p.y] for p in ch_poses]).reshape(-1, 2)
+    if order in ("ch", "both"):
+        ch_order = polar_order(positions, centroid_xy, start_xy=start_xy)
+    elif order == "optimal":
+        matrix = ch_matrix(positions, start_xy, ch_distances)
+        ch_order = optimal_order(distances=matrix, first_fixed=True)
+    else:
+        ch_order = list(range(len(ch_poses)))
+    steps = []
+    for index in ch_order:
+        pairs = plan.ch.assignments[index]
+        poses = [plan.ee.poses[ee] for ee, _ in pairs]
+        if order in ("ee", "both"):
+            ee_order = lexicographic_order(poses)
+        elif order == "optimal":
+            ee_order = optimal_order(points=np.array([p.position for p in poses]).reshape(-1, 3))
+        else:
+            ee_order = list(range(len(poses)))
+        steps.append(Step(ch_poses[index], tuple((pairs[k][0], poses[k], pairs[k][1]) for k in ee_order)))
+    return steps
+
+
+def ch_matrix(positions: np.ndarray, start_xy: Sequence[float], ch_distances: Distances | None) -> np.ndarray:
+    """Distances between the start (row 0) and the CH positions (N x 2) [m]."""
+    nodes = np.vstack(
+        [np.asarray(start_xy, dtype=float)[:2], np.asarray(positions, dtype=float).reshape(-1, 2)]
+    )
+    if ch_distances is None:
+        return np.asarray(np.linalg.norm(nodes[:, None] - nodes[None], axis=-1))
+    matrix = np.asarray(ch_distances(nodes), dtype=float)
+    if matrix.shape != (len(nodes), len(nodes)) or not np.all(np.isfinite(matrix)):
+        raise OrderingError(
+            f"CH distances must be a finite {len(nodes)} x {len(nodes)} matrix, got {matrix.shape}"
+        )
+    return matrix
+
+
+@dataclass(frozen=True)
+class PathRatios:
+    """Table II's figures of one ordered plan: executed over shortest path lengths [m]."""
+
+    ee_m: float
+    ee_shortest_m: float
+    ch_m: float
+    ch_shortest_m: float
+
+    @property
+    def ee_ratio(self) -> float:
+        return self.ee_m / self.ee_shortest_m if self.ee_shortest_m > 0 else 1.0
+
+    @property
+    def ch_ratio(self) -> float:
+        return self.ch_m / self.ch_shortest_m if self.ch_shortest_m > 0 else 1.0
+
+
+def path_ratios(
+    steps: Sequence[Step], start_xy: Sequence[float], ch_distances: Distances | None = None
+) -> PathRatios:
+    """The EE path (the camera's positions, per CH pose) and the CH path (from the start) of
+    ``steps``, against the shortest tours through the same poses (Table II's yardstick)."""
+    ee_m = ee_best = 0.0
+    for step in steps:
+        points = np.array([pose.position for _, pose, _ in step.ee]).reshape(-1, 3)
+        ee_m += path_length(points, range(len(points)))
+        ee_best += path_length(points, optimal_order(points=points))
+    positions = np.array([[s.ch.x, s.ch.y] for s in steps]).reshape(-1, 2)
+    matrix = ch_matrix(positions, start_xy, ch_distances)
+    ch_m = float(sum(matrix[k, k + 1] for k in range(len(steps))))
+    best = [0, *(k + 1 for k in optimal_order(distances=matrix, first_fixed=True))]
+    ch_best = float(sum(matrix[a, b] for a, b in itertools.pairwise(best)))
+    return PathRatios(ee_m, ee_best, ch_m, ch_best)
+
+
+__all__ = [
+    "ORDERS",
+    "CarrierCloud",
+    "InspectionOptions",
+    "InspectionPlan",
+    "PathRatios",
+    "Step",
+    "ch_matrix",
+    "ch_stage",
+    "ee_stage",
+    "path_ratios",
+    "plan_feature",
+    "sort_plan",
+]

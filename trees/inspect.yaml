@@ -1,0 +1,75 @@
+version: 1
+description: >
+  Inspect one feature of one carrier (the Feature level of GODHS, paper Sec. III-B): the
+  carrier's cloud, its feature map, EE poses that see it, CH poses that reach them (IK for each
+  pair), their order, then for each view in turn drive the base to its CH pose, move the arm to
+  its EE pose, capture and look for the target. For `inside` the robot first drives to the
+  plan's first CH pose, opens the door or drawer and plans again with it open. Succeeds when an
+  item of the target's type is in view; fails, with the reason in {plan_reason}, when the
+  feature cannot be planned or no view shows the target. Defaults: the orange inside the
+  fridge of the paper's flat.
+  `godhs-bt run trees/inspect.yaml --set carrier=kitchen_table --set feature=top --set target=apple`
+main: main
+
+blackboard:
+  carrier: fridge
+  feature: inside
+  target: orange
+  order: both
+
+world:
+  type: darko
+  scene: flat
+  fidelity: kinematic
+
+trees:
+  plan:
+    description: The five planning stages, writing {pose_plan}.
+    params: [carrier, feature, order, {occlusion: true}]
+    root:
+      sequence:
+        name: Plan
+        memory: true
+        children:
+          - GetCarrierCloud: {carrier: "{carrier}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", reason: "{/plan_reason}"}
+          - PredictFeatureMap: {feature: "{feature}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", feature_map: "{/feature_map}", reason: "{/plan_reason}"}
+          - DetermineEEPoses: {occlusion: "{occlusion}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", feature_map: "{/feature_map}", ee_plan: "{/ee_plan}", reason: "{/plan_reason}"}
+          - DetermineCHPoses: {cloud: "{/carrier_cloud}", floor: "{/floor_map}", ee_plan: "{/ee_plan}", ch_plan: "{/ch_plan}", reason: "{/plan_reason}"}
+          - SortPoses: {order: "{order}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", ee_plan: "{/ee_plan}", ch_plan: "{/ch_plan}", plan: "{/pose_plan}", reason: "{/plan_reason}"}
+
+  main:
+    root:
+      sequence:
+        name: Inspect
+        memory: true
+        children:
+          # Before a door is opened its inside is hidden: this plan only says where to stand.
+          - subtree:
+              ref: plan
+              name: PlanClosed
+              params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", occlusion: false}
+          - selector:
+              name: OpenIfInside
+              memory: true
+              children:
+                - inverter: {child: {CheckBlackboard: {name: IsInside, key: "{feature}", value: inside}}}
+                - sequence:
+                    name: Open
+                    memory: true
+                    children:
+                      - NavigateToCHPose: {name: ToDoor, pose: "{pose_plan.views.0.ch}"}
+                      - OpenCarrier: {carrier: "{carrier}"}
+                      - subtree: {ref: plan, name: PlanOpen, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}"}}
+          - ranked:
+              name: Views
+              over: "{pose_plan.views}"
+              as: view
+              child:
+                sequence:
+                  name: View
+                  memory: true
+                  children:
+                    - NavigateToCHPose: {pose: "{view.ch}"}
+                    - NavigateToEEPose: {joints: "{view.joints}"}
+                    - Capture: {with_cloud: false}
+                    - TargetVisible: {target: "{target}"}
