@@ -135,11 +135,18 @@ def ch_distances(planner: Any) -> Callable[[Any], Any]:
     """N x 2 positions -> N x N path lengths on the planner's grid (SortPoses' and Table II's CH metric)."""
     import numpy as np
 
+    from godhs_bt.mapping.paths import PathError
+
     def distances(nodes: Any) -> Any:
         nodes = np.asarray(nodes, dtype=float)
         matrix = np.zeros((len(nodes), len(nodes)))
         for a in range(len(nodes)):
-            costs = planner.costs_from(nodes[a])
+            try:
+                costs = planner.costs_from(nodes[a])
+            except PathError:
+                # A node the grid cannot start from (in an obstacle's inflated band) keeps straight lines.
+                matrix[a] = np.linalg.norm(nodes - nodes[a], axis=1)
+                continue
             for b in range(len(nodes)):
                 if a != b:
                     matrix[a, b] = _cost_at(planner, costs, nodes[b])
@@ -162,7 +169,7 @@ def _cost_at(planner: Any, costs: Any, xy: Any) -> float:
     cells = np.argwhere(np.isfinite(window))
     if len(cells) == 0:
         return float(np.hypot(*(np.asarray(xy) - planner.grid.centre_of(i, j))) + 1e3)
-    centres = grid.centres_of((*cells, low_i, low_j))
+    centres = grid.centres_of(cells + np.array([low_i, low_j]))
     total = window[cells[:, 0], cells[:, 1]] + np.linalg.norm(centres - np.asarray(xy)[:2], axis=1)
     return float(total.min())
 
