@@ -226,6 +226,14 @@ VALID_BODIES: dict[str, dict[str, Any]] = {
     "SuccessEveryN": {"n": 3},
     "TickCounter": {"duration": 2, "completion_status": "failure"},
     "Wait": {"seconds": 1.0},
+    "GetCarrierCloud": {"carrier": "fridge", "spacing_m": 0.02, "swept": False},
+    "PredictFeatureMap": {"feature": "top", "feature_map": "{feature_map}"},
+    "DetermineEEPoses": {"occlusion": False, "max_depth_m": 1.2, "fov_deg": [60, 40]},
+    "DetermineCHPoses": {"ch_plan": "{ch_plan}"},
+    "SortPoses": {"order": "optimal", "plan": "{plan}"},
+    "NavigateToCHPose": {"pose": [1.0, 0.5, 0.0], "approach_m": 0.3},
+    "NavigateToEEPose": {"joints": {"panda_joint4": -2.0}},
+    "TargetVisible": {"target": "orange", "min_pixels": 10},
 }
 
 
