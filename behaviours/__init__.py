@@ -22,6 +22,13 @@ TYPES = {
     "ClassifyCarrier": "godhs_bt.behaviours.reasoning:ClassifyCarrier",
     "SortCarriers": "godhs_bt.behaviours.reasoning:SortCarriers",
     "ReasonFeatures": "godhs_bt.behaviours.reasoning:ReasonFeatures",
+    "UpdateMap": "godhs_bt.behaviours.mapping:UpdateMap",
+    "DetectCarriers": "godhs_bt.behaviours.mapping:DetectCarriers",
+    "SegmentRooms": "godhs_bt.behaviours.mapping:SegmentRooms",
+    "InferRoomTypes": "godhs_bt.behaviours.mapping:InferRoomTypes",
+    "ListCarriers": "godhs_bt.behaviours.mapping:ListCarriers",
+    "NavigateTo": "godhs_bt.behaviours.mapping:NavigateTo",
+    "Explore": "godhs_bt.behaviours.mapping:Explore",
 }
 
 __all__ = sorted(TYPES)

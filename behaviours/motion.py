@@ -16,6 +16,20 @@ from godhs_bt.bt.behaviour import Behaviour, Status
 from godhs_bt.capabilities import Motion, MotionState
 
 
+def follow(motion: Motion) -> tuple[Status, str]:
+    """What a behaviour following ``motion`` returns now, and its feedback.
+
+    RUNNING with the world's progress text, SUCCESS (the caller says what it left behind) or
+    FAILURE with the world's reason. MoveBase, MoveArm, the carrier behaviours, NavigateTo
+    and Explore all follow their motions through this one function.
+    """
+    if motion.state is MotionState.RUNNING:
+        return Status.RUNNING, motion.feedback
+    if motion.state is MotionState.SUCCEEDED:
+        return Status.SUCCESS, ""
+    return Status.FAILURE, motion.reason
+
+
 class FollowMotion(Behaviour):
     """Start a motion in ``initialise`` and follow it; subclasses say how (not registered itself)."""
 
@@ -37,15 +51,9 @@ class FollowMotion(Behaviour):
         self.motion = self.start_motion()
 
     def update(self) -> Status:
-        motion = self.motion
-        if motion.state is MotionState.RUNNING:
-            self.feedback_message = motion.feedback
-            return Status.RUNNING
-        if motion.state is MotionState.SUCCEEDED:
-            self.feedback_message = self.finish()
-            return Status.SUCCESS
-        self.feedback_message = motion.reason
-        return Status.FAILURE
+        status, message = follow(self.motion)
+        self.feedback_message = self.finish() if status == Status.SUCCESS else message
+        return status
 
     def terminate(self, new_status: Status) -> None:
         motion = getattr(self, "motion", None)

@@ -13,6 +13,7 @@ BENCHMARKS = {
     "sim": "godhs_bt.bench.sim",
     "scenes": "godhs_bt.bench.scenes",
     "reasoning": "godhs_bt.bench.reasoning",
+    "explore": "godhs_bt.bench.explore",
 }
 
 # One line each for `godhs-bt bench --help`, which must not import the benchmarks to show them.
@@ -22,4 +23,5 @@ SUMMARIES = {
     "sim": "the DARKO world: real-time factor, camera and LiDAR times, pinocchio vs pybullet",
     "scenes": "each bundled scene: time to check the file and to build it in pybullet",
     "reasoning": "the reasoning pipeline's overhead, the prior's speed, random replies fuzzed",
+    "explore": "explore each bundled home: coverage, rooms, room types, carriers found, time",
 }

@@ -25,6 +25,8 @@ _EXPORTS = {
     "PerceptionError": "godhs_bt.mapping.perception",
     "CarrierMap": "godhs_bt.mapping.instances",
     "CarrierInstance": "godhs_bt.mapping.instances",
+    "ItemMap": "godhs_bt.mapping.instances",
+    "ItemSighting": "godhs_bt.mapping.instances",
     "OccupancyGrid": "godhs_bt.mapping.grid",
     "LogOddsModel": "godhs_bt.mapping.grid",
     "IntegrationReport": "godhs_bt.mapping.grid",
@@ -57,6 +59,8 @@ __all__ = [
     "Frontier",
     "GoalBlockedError",
     "IntegrationReport",
+    "ItemMap",
+    "ItemSighting",
     "LogOddsModel",
     "MappingError",
     "NoPathError",
@@ -93,7 +97,7 @@ if TYPE_CHECKING:
         rank_frontiers,
     )
     from godhs_bt.mapping.grid import IntegrationReport, LogOddsModel, MappingError, OccupancyGrid
-    from godhs_bt.mapping.instances import CarrierInstance, CarrierMap
+    from godhs_bt.mapping.instances import CarrierInstance, CarrierMap, ItemMap, ItemSighting
     from godhs_bt.mapping.paths import (
         GoalBlockedError,
         NoPathError,

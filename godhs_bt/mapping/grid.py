@@ -216,6 +216,50 @@ class OccupancyGrid:
         values = np.where(occupied, high, np.where(free, low, 0.0))
         return cls.from_log_odds(values, offset_cells, resolution_m, model)
 
+    def to_record(self) -> dict[str, object]:
+        """The grid as a small JSON-able record: each cell's state (unknown, free, occupied) packed.
+
+        For the episode log (``godhs-bt map show`` draws it): the states, one byte a cell,
+        zlib-compressed and base64-encoded, with the shape, offset and resolution;
+        :meth:`from_record` reads it back (as a grid certain of its cells).
+        """
+        import base64
+        import zlib
+
+        states = np.where(self.occupied(), 2, np.where(self.free(), 1, 0)).astype(np.uint8)
+        return {
+            "resolution_m": self.resolution_m,
+            "offset_cells": list(self.offset_cells),
+            "shape": list(self.shape),
+            "states": base64.b64encode(zlib.compress(states.tobytes(), 9)).decode("ascii"),
+        }
+
+    @classmethod
+    def from_record(cls, record: dict[str, object]) -> OccupancyGrid:
+        """The grid of a :meth:`to_record` record.
+
+        Raises:
+            MappingError: the record lacks a field or its states do not fill its shape.
+        """
+        import base64
+        import binascii
+        import zlib
+
+        try:
+            shape = tuple(int(n) for n in record["shape"])  # type: ignore[attr-defined]
+            offset = tuple(int(n) for n in record["offset_cells"])  # type: ignore[attr-defined]
+            resolution = float(record["resolution_m"])  # type: ignore[arg-type]
+            raw = zlib.decompress(base64.b64decode(str(record["states"])))
+        except (KeyError, TypeError, ValueError, binascii.Error, zlib.error) as exc:
+            raise MappingError(
+                f"not a grid record (resolution_m, offset_cells, shape, states): {type(exc).__name__}: {exc}"
+            ) from None
+        states = np.frombuffer(raw, dtype=np.uint8)
+        if len(shape) != 2 or states.size != shape[0] * shape[1]:
+            raise MappingError(f"a grid record of shape {shape} holds {states.size} cells")
+        states = states.reshape(shape)
+        return cls.from_masks(states == 2, states == 1, (offset[0], offset[1]), resolution)
+
     def copy(self) -> OccupancyGrid:
         """An independent copy."""
         return OccupancyGrid.from_log_odds(self.log_odds, self.offset_cells, self.resolution_m, self.model)

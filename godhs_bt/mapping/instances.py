@@ -166,6 +166,79 @@ class CarrierMap:
         return np.asarray(points[np.sort(first)])
 
 
+@dataclass
+class ItemSighting:
+    """Where the robot has seen an item of one type (items are not told apart, only counted).
+
+    Attributes:
+        label: the item type (the detections' class).
+        center: the mean centre of its detections (x, y, z) [m].
+        detections: how many detections it gathered.
+        room: the room it lies in, None before rooms are known.
+    """
+
+    label: str
+    center: np.ndarray
+    detections: int = 1
+    room: str | None = None
+
+
+class ItemMap:
+    """Detections of items, merged by type and place: the objects a room is typed by besides its carriers.
+
+    InferRoom (Algorithm 1, line 5) asks which room type the objects seen in a room suggest; an
+    item on a carrier (a towel, a pot) says as much about a room as the carrier does. Detections
+    of one type whose centres lie within ``merge_distance_m`` are one sighting.
+
+    Args:
+        carrier_models: the classes that are carriers, left to :class:`CarrierMap` (default: the
+            catalogue's models).
+        merge_distance_m: detections of one type this close are one sighting [m].
+    """
+
+    def __init__(self, carrier_models: Iterable[str] | None = None, merge_distance_m: float = 0.5) -> None:
+        if carrier_models is None:
+            from godhs_bt.sim.catalogue import MODELS
+
+            carrier_models = MODELS
+        if merge_distance_m < 0:
+            raise PerceptionError(f"ItemMap needs merge_distance_m >= 0, got {merge_distance_m}")
+        self.carrier_models = frozenset(carrier_models)
+        self.merge_distance_m = merge_distance_m
+        self.sightings: list[ItemSighting] = []
+
+    def update(self, detections: Iterable[Detection]) -> int:
+        """Fold the item detections in; returns how many new sightings they made."""
+        new = 0
+        for detection in detections:
+            if detection.label in self.carrier_models or len(detection.points) == 0:
+                continue
+            center = detection.center
+            near = [
+                s
+                for s in self.sightings
+                if s.label == detection.label
+                and float(np.linalg.norm(s.center - center)) <= self.merge_distance_m
+            ]
+            if near:
+                sighting = near[0]
+                sighting.center = (sighting.center * sighting.detections + center) / (sighting.detections + 1)
+                sighting.detections += 1
+            else:
+                self.sightings.append(ItemSighting(detection.label, center))
+                new += 1
+        return new
+
+    def assign_rooms(self, room_of: RoomOf) -> None:
+        """Give every sighting the room at its centre."""
+        for sighting in self.sightings:
+            sighting.room = room_of(float(sighting.center[0]), float(sighting.center[1]))
+
+    def in_room(self, room: str) -> list[ItemSighting]:
+        """The sightings in ``room``, in the order found."""
+        return [s for s in self.sightings if s.room == room]
+
+
 def _hull(xy: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
     corners = np.array([[low[0], low[1]], [high[0], low[1]], [high[0], high[1]], [low[0], high[1]]])
     if len(xy) < 3 or np.linalg.matrix_rank(xy - xy.mean(axis=0)) < 2:

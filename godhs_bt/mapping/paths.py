@@ -114,6 +114,12 @@ class PathPlanner:
         goal_tolerance_m: how far a blocked goal may move to the nearest reachable cell [m].
         start_tolerance_m: how far a blocked start may move to the nearest traversable cell;
             None: the inflation radius, so that a base touching an obstacle can leave [m].
+        tight_m: where the clearance is below this, the base is in a tight spot (a doorway): its
+            path costs up to ``tight_cost`` more per metre there, so it keeps to the middle, and it
+            enters and leaves each tight stretch at a waypoint, so it crosses a doorway straight
+            rather than clipping a jamb with a corner (the planner sees a disc, the base is a
+            rectangle). None: no tight spots [m].
+        tight_cost: the extra cost per metre right at an obstacle, falling to 0 at ``tight_m``.
 
     Attributes:
         inflation_m: the distance kept from the centre of every occupied cell [m].
@@ -132,6 +138,8 @@ class PathPlanner:
         unknown_cost: float | None = None,
         goal_tolerance_m: float = GOAL_TOLERANCE_M,
         start_tolerance_m: float | None = None,
+        tight_m: float | None = None,
+        tight_cost: float = 4.0,
     ) -> None:
         radius = footprint_radius_m() if radius_m is None else float(radius_m)
         for name, value in (
@@ -161,6 +169,11 @@ class PathPlanner:
             self.costs[grid.unknown()] = float(unknown_cost)
         self.costs[near | occupied] = np.inf
         self.traversable = np.isfinite(self.costs)
+        self.tight = np.zeros_like(occupied)
+        if tight_m is not None and clearance is not None:
+            self.tight = clearance < float(tight_m)
+            penalty = float(tight_cost) * np.clip((float(tight_m) - clearance) / float(tight_m), 0.0, 1.0)
+            self.costs = np.where(self.traversable, self.costs + penalty, np.inf)
 
     # -- planning ----------------------------------------------------------------------------
 
@@ -285,10 +298,17 @@ class PathPlanner:
 
     def _smooth(self, cells: np.ndarray, start: Point, goal: Point) -> list[Point]:
         """Line-of-sight shortcuts: from each kept cell, the farthest later one in sight is kept next."""
+        tight = self.tight[cells[:, 0], cells[:, 1]]
+        # Where a tight stretch begins or ends is kept, so that the base crosses it along the path.
+        fixed = set((np.flatnonzero(tight[1:] != tight[:-1]) + 1).tolist())
         kept = [0]
         while kept[-1] < len(cells) - 1:
             anchor, ahead = kept[-1], kept[-1] + 1
-            while ahead + 1 < len(cells) and self._in_sight(cells[anchor], cells[ahead + 1]):
+            while (
+                ahead not in fixed
+                and ahead + 1 < len(cells)
+                and self._in_sight(cells[anchor], cells[ahead + 1])
+            ):
                 ahead += 1
             kept.append(ahead)
         if len(kept) == 1:

@@ -108,6 +108,38 @@ class RoomSegmentation:
         label = int(self.labels[i, j])
         return next(room for room in self.rooms if room.label == label)
 
+    def nearest_room(self, x: float, y: float, max_distance_m: float = 1.0) -> RoomRegion | None:
+        """The room holding (x, y), or else the room of the nearest room cell within ``max_distance_m``.
+
+        A carrier's centre lies in its own footprint, which is an obstacle and in no room; the
+        free floor in front of it is, and the carrier stands in that room. None when no room
+        cell lies that near.
+        """
+        room = self.room_at(x, y)
+        if room is not None:
+            return room
+        i, j = self.grid.cell_of(x, y)
+        radius = math.ceil(max_distance_m / self.grid.resolution_m)
+        nx, ny = self.labels.shape
+        i0, i1, j0, j1 = (
+            max(i - radius, 0),
+            min(i + radius + 1, nx),
+            max(j - radius, 0),
+            min(j + radius + 1, ny),
+        )
+        if i0 >= i1 or j0 >= j1:
+            return None
+        window = self.labels[i0:i1, j0:j1]
+        cells = np.argwhere(window > 0)
+        if not len(cells):
+            return None
+        distance = np.hypot(cells[:, 0] + i0 - i, cells[:, 1] + j0 - j)
+        best = int(np.argmin(distance))
+        if distance[best] * self.grid.resolution_m > max_distance_m:
+            return None
+        label = int(window[cells[best, 0], cells[best, 1]])
+        return next(room for room in self.rooms if room.label == label)
+
     def mask(self, label: int) -> np.ndarray:
         """The cells of room ``label`` (bool, indexed [i, j])."""
         if not any(room.label == label for room in self.rooms):
