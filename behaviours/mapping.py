@@ -775,16 +775,16 @@ class NavigateTo(Behaviour):
                 self.feedback_message = f"no path: {exc}"
                 return Status.FAILURE
             self._write_path()
-        replans = self.route.replans
+        replans = self.route.replans + self.route.map_replans
         status, message = self.route.update(grid)
-        if self.route.replans != replans:
+        if self.route.replans + self.route.map_replans != replans:
             self._write_path()
         if status == Status.SUCCESS:
             pose = list(self.capability(Base).base_pose())
             self.write("pose", pose)
             message = f"at ({pose[0]:.2f}, {pose[1]:.2f}, {pose[2]:.2f})"
-            if self.route.replans:
-                message += f" after {self.route.replans} replan(s)"
+            if self.route.replans + self.route.map_replans:
+                message += f" after {self.route.replans + self.route.map_replans} replan(s)"
         self.feedback_message = message
         return status
 
@@ -811,7 +811,7 @@ class Explore(Behaviour):
 
     SUCCESS when no reachable frontier is left, or when the map covers ``coverage_target`` of
     ``free_area_m2`` (when given). FAILURE with the reason after ``max_goals`` frontiers, or when the
-    arm cannot take the look pose. Interrupted, it stops the base and the arm. The grid, the robot's
+    base cannot plan from where it stands. Interrupted, it stops the base and the arm. The grid, the robot's
     path and the carriers are logged once, in a ``map`` event, when it ends.
     """
 
@@ -907,7 +907,8 @@ class Explore(Behaviour):
         self.wall_started = time.monotonic()
         self.timings: dict[str, list[float]] = {"scan_update_ms": [], "capture_ms": [], "plan_ms": []}
         self._track()
-        self._look(self.turns[0])
+        # Straighten up first, not turning: turning the folded arm sweeps its elbow out of the footprint.
+        self._look(self.capability(Arm).arm_joints().get("panda_joint1", 0.0))
 
     def update(self) -> Status:
         self.ticks += 1
@@ -934,10 +935,13 @@ class Explore(Behaviour):
         if status == Status.RUNNING:
             self.feedback_message = f"arm to the look pose: {message}"
             return Status.RUNNING
-        if status == Status.FAILURE:
-            self.feedback_message = f"the arm cannot take the look pose: {message}"
-            return Status.FAILURE
         self.phase = "scan"
+        if status == Status.FAILURE:
+            # Furniture next to the start: the look-arounds further on try again.
+            self.feedback_message = f"the arm cannot take the look pose here: {message}"
+            self._update_map()
+            self.phase = "plan"
+            return Status.RUNNING
         return self._scan()
 
     def _scan(self) -> Status:
@@ -1051,9 +1055,9 @@ class Explore(Behaviour):
         if motion is not None and motion.state.done and motion.state is not MotionState.SUCCEEDED:
             # Blocked: a fresh scan first, so that the route replans on a map that shows why.
             self._update_map()
-        replans = self.route.replans
+        replans = self.route.replans + self.route.map_replans
         status, message = self.route.update(self.grid)
-        if self.route.replans != replans:
+        if self.route.replans + self.route.map_replans != replans:
             self._face_route()
         if status == Status.FAILURE:
             self.failed_goals.append(self.goal)

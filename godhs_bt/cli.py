@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import importlib
+import inspect
 import logging
 import os
 import sys
@@ -86,6 +87,9 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument(
         "--fidelity", choices=("dynamic", "kinematic"), help="how the darko world moves the robot (dynamic)"
     )
+    run.add_argument(
+        "--scene", metavar="NAME|FILE", help="the home of the darko world: a bundled scene or a scene file"
+    )
     _add_llm_options(run)
     run.add_argument(
         "--set",
@@ -140,6 +144,9 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("name", metavar="NAME")
     bench.add_argument("--quick", action="store_true", help="a short run (under a minute)")
     bench.add_argument("--out", type=Path, default=Path("results"), metavar="DIR", help="results folder")
+    bench.add_argument(
+        "--fidelity", choices=("dynamic", "kinematic"), help="the darko world's fidelity (bench explore)"
+    )
 
     ask = commands.add_parser(
         "ask",
@@ -237,6 +244,20 @@ def _parser() -> argparse.ArgumentParser:
     )
     show.add_argument("file", metavar="FILE")
     show.add_argument("--png", type=Path, required=True, metavar="OUT", help="the PNG to write")
+
+    mapping = commands.add_parser(
+        "map", help="draw what an exploration mapped", description="Draw the map of an episode log."
+    )
+    map_commands = mapping.add_subparsers(dest="map_command", metavar="SUBCOMMAND")
+    map_commands.required = True
+    map_show = map_commands.add_parser(
+        "show",
+        help="draw an episode's map",
+        description="Draw the occupancy map, the rooms with their inferred types, the robot's path and "
+        "the carriers with their IDs, from an episode log of an exploration.",
+    )
+    map_show.add_argument("log", type=Path, metavar="LOG", help="the episode log (JSON lines)")
+    map_show.add_argument("--png", type=Path, required=True, metavar="OUT", help="the PNG to write")
     return parser
 
 
@@ -254,6 +275,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "nodes": _nodes,
             "bench": _bench,
             "scene": _scene,
+            "map": _map,
             "ask": _ask,
             "eval-reasoner": _eval_reasoner,
         }
@@ -347,6 +369,8 @@ def _run(args: argparse.Namespace) -> int:
         world_settings["gui"] = True
     if args.fidelity is not None:
         world_settings["fidelity"] = args.fidelity
+    if args.scene is not None:
+        world_settings["scene"] = args.scene
     if world_settings and spec.world is None:
         options = " and ".join(f"--{key}" for key in world_settings)
         raise GodhsError(f"{options} need a world: this spec has no 'world' section")
@@ -512,7 +536,10 @@ def _bench(args: argparse.Namespace) -> int:
     if args.name not in BENCHMARKS:
         raise GodhsError(f"unknown benchmark '{args.name}'", choices=BENCHMARKS)
     module = importlib.import_module(BENCHMARKS[args.name])
-    return int(module.main(quick=args.quick, out_dir=args.out))
+    options = {"fidelity": args.fidelity} if args.fidelity is not None else {}
+    if options and "fidelity" not in inspect.signature(module.main).parameters:
+        raise GodhsError(f"bench {args.name} has no --fidelity (it is for bench explore)")
+    return int(module.main(quick=args.quick, out_dir=args.out, **options))
 
 
 def _scene_counts(scene: Any) -> str:
@@ -544,6 +571,13 @@ def _scene(args: argparse.Namespace) -> int:
 
     print(f"wrote {draw(scene, args.png)}: {_scene_counts(scene)}")
     return EXIT_FOUND
+
+
+def _map(args: argparse.Namespace) -> int:
+    from godhs_bt.map_view import draw
+
+    print(f"wrote {draw(args.log, args.png)}")
+    return 0
 
 
 def _add_llm_options(parser: argparse.ArgumentParser) -> None:

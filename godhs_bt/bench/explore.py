@@ -173,8 +173,16 @@ def explore(scene_name: str, fidelity: str = "kinematic", seed: int = 0) -> dict
     wall_s = time.perf_counter() - started
     storage = py_trees.blackboard.Blackboard.storage
     grid, rooms = storage.get("/grid"), storage.get("/rooms")
-    if grid is None:
-        raise RuntimeError(f"exploring {scene_name} made no map: {result.outcome.value} ({result.reason})")
+    if grid is None:  # scored as nothing found, so that the other scenes still run
+        failed: dict[str, Any] = {name: math.nan for name in COLUMNS}
+        return {
+            **failed,
+            "outcome": result.outcome.value,
+            "reason": result.reason,
+            "room_types": {},
+            "missed_carriers": ["(no map)"],
+            "room_ious": {},
+        }
     report = storage.get("/explore_report") or {}
     figures = score(
         load_scene(resolve_scene_path(scene_name)),

@@ -1,0 +1,100 @@
+"""``godhs-bt map show LOG --png OUT``: what an exploration built, drawn from its episode log.
+
+The mapping behaviours log what they made once, when it is final, as ``map`` events
+(:mod:`godhs_bt.behaviours.mapping`): Explore the occupancy grid (packed, see
+:meth:`~godhs_bt.mapping.grid.OccupancyGrid.to_record`), the base's path and the carriers;
+SegmentRooms the rooms' outlines; InferRoomTypes their types; ListCarriers the carriers with their
+rooms. The latest value of each is drawn: the grid (free, occupied, unknown), each room's outline
+with its ID and inferred type, the robot's path from its start, and each carrier's footprint with
+its ID. matplotlib is imported here only, when a picture is drawn.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from godhs_bt.errors import GodhsError
+
+FIELDS = ("grid", "rooms", "room_types", "carriers", "trajectory")
+
+
+def map_layers(events: list[dict[str, Any]]) -> dict[str, Any]:
+    """The latest value of each of :data:`FIELDS` among the log's ``map`` events."""
+    layers: dict[str, Any] = {}
+    for event in events:
+        if event.get("event") != "map":
+            continue
+        layers.update({name: event[name] for name in FIELDS if name in event})
+    return layers
+
+
+def draw(log: str | Path, png: str | Path) -> Path:
+    """Draw the map of episode log ``log`` into ``png``; returns the PNG's path.
+
+    Raises:
+        GodhsError: the log cannot be read or holds no map (no Explore ran to its end).
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from godhs_bt.bt.episode_log import read_log
+    from godhs_bt.mapping.grid import OccupancyGrid
+
+    try:
+        events = read_log(log)
+    except OSError as exc:
+        raise GodhsError(f"cannot read the episode log {log}: {exc}") from None
+    layers = map_layers(events)
+    if "grid" not in layers:
+        raise GodhsError(f"{log} holds no map: no 'map' event with a grid (an Explore that ended logs one)")
+    grid = OccupancyGrid.from_record(layers["grid"])
+    states = np.where(grid.occupied(), 0.0, np.where(grid.free(), 1.0, 0.6))
+    (x0, x1), (y0, y1) = grid.bounds_m
+    figure, axes = plt.subplots(figsize=(max(6.0, (x1 - x0) * 0.6), max(4.0, (y1 - y0) * 0.6)))
+    axes.imshow(states.T, origin="lower", extent=(x0, x1, y0, y1), cmap="gray", vmin=0, vmax=1)
+    types = layers.get("room_types", {})
+    colours = plt.get_cmap("tab10")
+    for index, room in enumerate(layers.get("rooms", [])):
+        polygon = np.array(room["polygon"])
+        if len(polygon) < 3:
+            continue
+        closed = np.vstack([polygon, polygon[:1]])
+        axes.fill(closed[:, 0], closed[:, 1], color=colours(index % 10), alpha=0.25)
+        axes.plot(closed[:, 0], closed[:, 1], color=colours(index % 10), linewidth=1.2)
+        label = f"{room['id']}\n{types.get(room['id'], '?')}"
+        axes.text(
+            room["centroid"][0],
+            room["centroid"][1],
+            label,
+            ha="center",
+            va="center",
+            fontsize=9,
+            weight="bold",
+        )
+    path = np.array(layers.get("trajectory", []))
+    if len(path):
+        axes.plot(path[:, 0], path[:, 1], color="red", linewidth=1.5, label="robot's path")
+        axes.plot(*path[0], marker="*", color="red", markersize=12, label="start")
+    for carrier in layers.get("carriers", []):
+        footprint = np.array(carrier["footprint"])
+        if len(footprint) >= 3:
+            closed = np.vstack([footprint, footprint[:1]])
+            axes.fill(closed[:, 0], closed[:, 1], color="tab:orange", alpha=0.7)
+        axes.annotate(carrier["id"], carrier["xy"], fontsize=6, ha="center", va="bottom", color="darkblue")
+    axes.set_xlabel("x [m]")
+    axes.set_ylabel("y [m]")
+    axes.set_aspect("equal")
+    axes.set_title(
+        f"{Path(log).name}: {len(layers.get('rooms', []))} rooms, {len(layers.get('carriers', []))} carriers"
+    )
+    if len(path):
+        axes.legend(loc="upper right", fontsize=8)
+    out = Path(png)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(out, dpi=110, bbox_inches="tight")
+    plt.close(figure)
+    return out

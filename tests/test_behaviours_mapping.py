@@ -1,0 +1,345 @@
+"""The mapping behaviours against real pybullet worlds (kinematic fidelity), with the harness,
+and the explore tree end to end on the paper's flat."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+import py_trees
+import pytest
+
+from godhs_bt.behaviours.mapping import LOOK_POSE, room_id
+from godhs_bt.bench.explore import explore, truth_grid
+from godhs_bt.mapping.grid import OccupancyGrid
+from godhs_bt.mapping.instances import CarrierMap, ItemMap
+from godhs_bt.mapping.perception import Detection
+from godhs_bt.reasoning.prior import PriorBackend
+from godhs_bt.sim.scene import bundled_scenes, load_scene
+from godhs_bt.sim.world import DarkoWorld
+from godhs_bt.testing import Harness
+
+FLAT = load_scene(bundled_scenes()["flat"])
+
+
+@pytest.fixture
+def world() -> Iterator[DarkoWorld]:
+    with DarkoWorld(fidelity="kinematic") as w:
+        yield w
+
+
+@pytest.fixture
+def flat() -> Iterator[DarkoWorld]:
+    with DarkoWorld(scene=FLAT, fidelity="kinematic") as w:
+        yield w
+
+
+def take_pose(world: DarkoWorld, pose: list[float]) -> None:
+    motion = world.move_arm(pose)
+    while not motion.state.done:
+        world.advance()
+    assert motion.state == "succeeded", motion.reason
+
+
+def set_entry(key: str, value: object) -> None:
+    py_trees.blackboard.Blackboard.storage[key] = value
+
+
+# -- UpdateMap ------------------------------------------------------------------------------------
+
+
+def test_update_map_traces_the_scan_and_merges_the_scene_map(world: DarkoWorld) -> None:
+    world.add_box("a wall", (2.5, 0.0, 0.5), (0.1, 1.0, 0.5))
+    yaml = "trees: {main: {root: {sequence: {memory: true, children: [Scan, UpdateMap]}}}}"
+    harness = Harness.from_yaml(yaml, world=world)
+    assert harness.run().final == "success"
+    grid, scene_map = harness.get("grid"), harness.get("scene_map")
+    assert isinstance(grid, OccupancyGrid) and isinstance(scene_map, OccupancyGrid)
+    assert grid.occupied()[grid.cell_of(2.42, 0.0)] and grid.free()[grid.cell_of(1.5, 0.0)]
+    assert np.array_equal(scene_map.known(), grid.known())
+    assert "720 of 720 rays" in harness.root.children[1].feedback_message
+
+
+def test_update_map_replaces_the_grid_and_keeps_what_the_scene_map_knew(world: DarkoWorld) -> None:
+    first = OccupancyGrid.from_masks(np.ones((4, 4), bool), np.zeros((4, 4), bool), (20, -2))
+    yaml = "trees: {main: {root: {sequence: {memory: true, children: [Scan, UpdateMap]}}}}"
+    harness = Harness.from_yaml(yaml, world=world, blackboard={"grid": first, "scene_map": first})
+    assert harness.run().final == "success"
+    # A new grid object (a reader holding the old one sees the map changed by its identity).
+    assert harness.get("grid") is not first
+    # M_S keeps the cells it knew (occupied at x 1.0 .. 1.2), however the new scan saw them.
+    assert harness.get("scene_map").occupied()[harness.get("scene_map").cell_of(1.02, 0.02)]
+
+
+def test_update_map_fuses_the_low_obstacles_only_the_camera_sees(world: DarkoWorld) -> None:
+    # A box 0.3 m high under the LiDAR (0.62 m), below the wrist camera, which looks down behind the base.
+    world.add_box("a low box", (-0.9, 0.0, 0.15), (0.15, 0.15, 0.15))
+    yaml = """
+trees: {main: {root: {sequence: {memory: true, children: [
+  Scan, {UpdateMap: {name: LidarOnly, grid: "{lidar_grid}"}},
+  {Capture: {stride: 2}}, {UpdateMap: {name: Fused, fuse_cloud: true}}]}}}}
+"""
+    harness = Harness.from_yaml(yaml, world=world)
+    assert harness.run().final == "success"
+    cell = (-0.8, 0.0)
+    lidar_grid, fused = harness.get("lidar_grid"), harness.get("grid")
+    assert not lidar_grid.occupied()[lidar_grid.cell_of(*cell)]
+    assert fused.occupied()[fused.cell_of(*cell)]
+    assert "camera points as obstacles" in harness.root.children[3].feedback_message
+    # The robot's own body is no obstacle.
+    assert not fused.occupied()[fused.cell_of(0.0, 0.0)]
+
+
+def test_update_map_without_a_scan_fails_saying_what_is_missing(world: DarkoWorld) -> None:
+    result = Harness.behaviour("UpdateMap", {}, world=world).run()
+    assert result.statuses == ["failure"]
+    assert result.feedback[-1] == "no LiDAR scan at /scan (take a Scan first)"
+    result = Harness.behaviour("UpdateMap", {"fuse_cloud": True}, world=world).run()
+    assert "no point cloud at /cloud" in result.feedback[-1]
+
+
+# -- DetectCarriers -------------------------------------------------------------------------------
+
+
+DETECT = """
+trees: {main: {root: {sequence: {memory: true, children: [
+  Capture, {DetectCarriers: {miss_rate: MISS}}]}}}}
+"""
+
+
+def test_detect_carriers_builds_the_carrier_list_from_a_capture(flat: DarkoWorld) -> None:
+    # From the corridor's start, looking at the kitchen's doorway (panda_joint1 0: the camera looks to -x).
+    take_pose(flat, LOOK_POSE)
+    harness = Harness.from_yaml(DETECT.replace("MISS", "0.0"), world=flat)
+    assert harness.run().final == "success"
+    carriers, items = harness.get("carrier_map"), harness.get("items_seen")
+    assert isinstance(carriers, CarrierMap) and isinstance(items, ItemMap)
+    assert carriers.instances
+    models = {c.model.name for c in FLAT.carriers}
+    assert {c.label for c in carriers.instances.values()} <= models
+    assert all(c.id.startswith(c.label + "_") for c in carriers.instances.values())
+    feedback = harness.root.children[1].feedback_message
+    assert f"{len(carriers.instances)} carriers so far" in feedback
+
+
+def test_detect_carriers_misses_everything_with_a_miss_rate_of_one(flat: DarkoWorld) -> None:
+    take_pose(flat, LOOK_POSE)
+    harness = Harness.from_yaml(DETECT.replace("MISS", "1.0"), world=flat)
+    assert harness.run().final == "success"
+    assert harness.get("carrier_map").instances == {}
+
+
+def test_detect_carriers_without_a_capture_fails_and_bad_rates_are_refused(flat: DarkoWorld) -> None:
+    result = Harness.behaviour("DetectCarriers", {}, world=flat).run()
+    assert result.feedback[-1] == "no capture at /images (take a Capture first)"
+    with pytest.raises(Exception, match="miss_rate"):
+        Harness.behaviour("DetectCarriers", {"miss_rate": 1.5}, world=flat)
+
+
+# -- SegmentRooms and InferRoomTypes ----------------------------------------------------------------
+
+
+def detection(label: str, x: float, y: float) -> Detection:
+    points = np.array([[x - 0.2, y - 0.2, 0.4], [x + 0.2, y + 0.2, 0.9]])
+    return Detection(label, 100, points, points.min(axis=0), points.max(axis=0), 0.0)
+
+
+def known_objects() -> tuple[CarrierMap, ItemMap]:
+    carriers, items = CarrierMap(), ItemMap()
+    found = [
+        detection("fridge", -5.55, -5.6),
+        detection("counter", -3.3, -5.65),
+        detection("bed", 10.95, 3.0),
+    ]
+    found.append(detection("pot", -4.55, -5.65))
+    carriers.update(found)
+    items.update(found)
+    return carriers, items
+
+
+def test_segment_rooms_cuts_the_map_and_gives_carriers_their_rooms(world: DarkoWorld) -> None:
+    grid, _ = truth_grid(FLAT)
+    carriers, items = known_objects()
+    harness = Harness.behaviour(
+        "SegmentRooms",
+        {},
+        world=world,
+        blackboard={"grid": grid, "carrier_map": carriers, "items_seen": items},
+    )
+    result = harness.run()
+    assert result.statuses == ["success"]
+    rooms = harness.get("rooms")
+    assert len(rooms.rooms) == 7 and harness.get("room_ids") == [room_id(r.label) for r in rooms.rooms]
+    kitchen = rooms.room_at(-1.0, -1.0)
+    bedroom = rooms.room_at(8.0, 3.0)
+    assert carriers.instances["fridge_1"].room == room_id(kitchen.label)
+    assert carriers.instances["bed_1"].room == room_id(bedroom.label)
+    assert items.sightings[0].room == room_id(kitchen.label)
+    assert result.feedback[-1].startswith("7 rooms: room_")
+    (event,) = result.of_kind("map")
+    assert {r["id"] for r in event["rooms"]} == set(harness.get("room_ids"))
+
+
+def test_segment_rooms_without_a_map_fails(world: DarkoWorld) -> None:
+    result = Harness.behaviour("SegmentRooms", {}, world=world).run()
+    assert result.feedback[-1] == "no occupancy grid at /grid (explore or UpdateMap first)"
+    empty = OccupancyGrid(bounds_m=((0.0, 1.0), (0.0, 1.0)))
+    result = Harness.behaviour("SegmentRooms", {}, world=world, blackboard={"grid": empty}).run()
+    assert result.final == "failure" and "holds no room" in result.feedback[-1]
+
+
+INFER = "trees: {main: {root: {sequence: {memory: true, children: [SegmentRooms, InferRoomTypes]}}}}"
+
+
+def test_infer_room_types_asks_about_each_room_with_what_was_seen_in_it(world: DarkoWorld) -> None:
+    grid, _ = truth_grid(FLAT)
+    carriers, items = known_objects()
+    blackboard = {"grid": grid, "carrier_map": carriers, "items_seen": items}
+    harness = Harness.from_yaml(INFER, world=world, blackboard=blackboard, llm=PriorBackend())
+    result = harness.run(max_ticks=5000)
+    assert result.final == "success"
+    rooms, types, objects = harness.get("rooms"), harness.get("room_types"), harness.get("room_objects")
+    kitchen = room_id(rooms.room_at(-1.0, -1.0).label)
+    bedroom = room_id(rooms.room_at(8.0, 3.0).label)
+    assert types[kitchen] == "kitchen" and types[bedroom] == "bedroom"
+    assert sorted(objects[kitchen]) == ["counter", "fridge", "pot"]
+    # Nothing seen: not asked, explicitly unknown.
+    assert [room for room, kind in types.items() if kind == "unknown"] == [
+        room for room, labels in objects.items() if not labels
+    ]
+    assert len(result.of_kind("llm")) == 2
+    assert any(e.get("room_types") == types for e in result.of_kind("map"))
+
+
+def test_infer_room_types_needs_rooms_and_a_model(world: DarkoWorld) -> None:
+    result = Harness.behaviour("InferRoomTypes", {}, world=world, llm=PriorBackend()).run()
+    assert result.feedback[-1] == "no rooms at /rooms (SegmentRooms first)"
+    grid, _ = truth_grid(FLAT)
+    harness = Harness.from_yaml(INFER, world=world, blackboard={"grid": grid})
+    assert harness.run().final == "failure"
+    assert "needs a language model" in harness.root.children[1].feedback_message
+
+
+# -- NavigateTo -----------------------------------------------------------------------------------
+
+
+def scanned_grid(world: DarkoWorld, *around: tuple[float, float]) -> OccupancyGrid:
+    """The map of scans from ``around``, 5 m ahead of the start (behind what stands in between) and the start."""
+    grid = OccupancyGrid()
+    joints = list(world.config.base.joints)
+    for x, y in (*around, (5.0, 0.0), (0.0, 0.0)):
+        world.robot.reset_joints(joints, [x, y, 0.0])
+        grid.integrate(world.lidar_scan())
+    return grid
+
+
+def test_navigate_to_plans_round_an_obstacle_and_arrives(world: DarkoWorld) -> None:
+    world.add_box("a cupboard", (1.5, 0.0, 0.5), (0.3, 0.6, 0.5))
+    harness = Harness.behaviour(
+        "NavigateTo", {"goal": [3.0, 0.0]}, world=world, blackboard={"grid": scanned_grid(world)}
+    )
+    result = harness.run(max_ticks=400)
+    assert result.final == "success", result.feedback[-1]
+    assert set(result.statuses[:-1]) == {"running"}
+    assert result.feedback[1].startswith("waypoint 1 of ")
+    path = harness.get("path")
+    assert len(path) >= 3 and path[-1] == pytest.approx([3.0, 0.0], abs=0.05)
+    assert all(abs(y) > 0.6 for _, y in path[1:-1])  # round the cupboard, not through it
+    assert harness.get("base_pose")[:2] == pytest.approx([3.0, 0.0], abs=0.05)
+    assert result.feedback[-1].startswith("at (3.00, ")
+
+
+def test_navigate_to_a_goal_in_an_obstacle_goes_beside_it_or_fails_naming_it(world: DarkoWorld) -> None:
+    world.add_box("a cupboard", (3.0, 0.0, 0.5), (0.3, 0.3, 0.5))
+    grid = scanned_grid(world, (3.0, 2.0), (3.0, -2.0))
+    harness = Harness.behaviour("NavigateTo", {"goal": [3.0, 0.0]}, world=world, blackboard={"grid": grid})
+    result = harness.run(max_ticks=400)
+    assert result.final == "success", result.feedback[-1]
+    x, y, _ = world.base_pose()
+    assert 0.6 < np.hypot(x - 3.0, y) <= 1.05
+    result = Harness.behaviour(
+        "NavigateTo", {"goal": [3.0, 0.0], "goal_tolerance_m": 0.1}, world=world, blackboard={"grid": grid}
+    ).run()
+    assert result.statuses == ["failure"]
+    # Only the cupboard's faces are mapped: its inside is unknown space, named as such.
+    assert result.feedback[-1].startswith("no path: the goal (3.00, 0.00) is in unknown space")
+    assert result.feedback[-1].endswith("beyond the goal tolerance of 0.10 m")
+
+
+def test_navigate_to_replans_when_the_map_blocks_its_path(world: DarkoWorld) -> None:
+    grid = scanned_grid(world)
+    harness = Harness.behaviour(
+        "NavigateTo", {"goal": [4.0, 0.0, 0.0]}, world=world, blackboard={"grid": grid}
+    )
+    assert harness.tick(3).final == "running"
+    first = harness.get("path")
+    assert len(first) == 2  # straight ahead
+    # A newer map shows a wall across the way.
+    blocked = grid.copy()
+    i, j = blocked.cell_of(2.5, 0.0)
+    blocked.log_odds[i : i + 2, j - 12 : j + 12] = blocked.model.limits_log_odds[1]
+    set_entry("/grid", blocked)
+    result = harness.run(max_ticks=400)
+    assert any(f.startswith("replanned (the map changed") for f in result.feedback)
+    assert result.final == "success" and "after 1 replan(s)" in result.feedback[-1]
+    assert len(harness.get("path")) > 2
+
+
+def test_navigate_to_without_a_map_or_with_a_bad_goal_fails(world: DarkoWorld) -> None:
+    result = Harness.behaviour("NavigateTo", {"goal": [1.0, 0.0]}, world=world).run()
+    assert result.feedback[-1] == "no occupancy grid at /grid to plan on (UpdateMap first)"
+    grid = scanned_grid(world)
+    result = Harness.behaviour("NavigateTo", {"goal": [1.0]}, world=world, blackboard={"grid": grid}).run()
+    assert "NavigateTo goal must be [x, y] or [x, y, yaw]" in result.feedback[-1]
+
+
+def test_an_interrupted_navigate_to_stops_the_base(world: DarkoWorld) -> None:
+    harness = Harness.behaviour(
+        "NavigateTo", {"goal": [6.0, 0.0]}, world=world, blackboard={"grid": scanned_grid(world)}
+    )
+    assert harness.tick(10).final == "running"
+    harness.root.stop(harness.root.status.INVALID)
+    assert world.base.motion is not None and world.base.motion.state == "stopped"
+
+
+# -- Explore --------------------------------------------------------------------------------------
+
+
+def test_explore_runs_tick_by_tick_and_gives_up_at_its_goal_budget(flat: DarkoWorld) -> None:
+    harness = Harness.behaviour("Explore", {"max_goals": 2}, world=flat)
+    result = harness.run(max_ticks=2000)
+    assert result.final == "failure"
+    assert result.feedback[-1].startswith("gave up after 2 frontiers (max_goals)")
+    assert set(result.statuses[:-1]) == {"running"}
+    assert any(f.startswith("looking around") for f in result.feedback)
+    assert any(f.startswith("frontier 1 ") for f in result.feedback)
+    assert isinstance(harness.get("grid"), OccupancyGrid) and harness.get("carrier_map").instances
+    (event,) = result.of_kind("map")  # logged once, when it ended
+    assert OccupancyGrid.from_record(event["grid"]).shape == harness.get("grid").shape
+    assert len(event["trajectory"]) >= 2 and event["carriers"]
+
+
+def test_an_interrupted_explore_stops_the_base_and_the_arm(flat: DarkoWorld) -> None:
+    harness = Harness.behaviour("Explore", {}, world=flat)
+    assert harness.tick(80).final == "running"
+    harness.root.stop(harness.root.status.INVALID)
+    assert flat.arm.motion is not None and flat.arm.motion.state.done
+    assert len(harness.result.of_kind("map")) == 1
+
+
+def test_the_explore_tree_maps_the_flat_finds_its_rooms_and_carriers() -> None:
+    figures = explore("flat", "kinematic")
+    assert figures["outcome"] == "succeeded", figures["reason"]
+    assert figures["free_space_coverage"] >= 0.95
+    assert figures["rooms_found"] == 7
+    poor = {room: value for room, value in figures["room_ious"].items() if value < 0.8}
+    # Known shortfall: the bathroom's corner behind its cabinet is never seen (the robot does not
+    # get through the bathroom's 1 m door), which leaves it near 0.7.
+    assert len(poor) <= 1 and figures["room_iou_min"] >= 0.65, f"rooms with IoU < 0.8: {poor}"
+    wrong = {room: t for room, t in figures["room_types"].items() if not t["correct"]}
+    # The prior types the rooms whose furniture says what they are; the corridor (a shoe shelf),
+    # the study (shelves, a desk) and the restroom (a toilet, a sink) it takes for others.
+    assert figures["room_types_correct"] >= 0.57, f"wrong room types: {wrong}"
+    assert figures["carriers_found"] >= 0.9, f"missed: {figures['missed_carriers']}"
+    assert figures["false_carriers"] <= 1
+    assert figures["explore_wall_s"] < 60.0
