@@ -3,7 +3,9 @@ and the explore tree end to end on the paper's flat."""
 
 from __future__ import annotations
 
+import json
 from collections.abc import Iterator
+from pathlib import Path
 
 import numpy as np
 import py_trees
@@ -343,3 +345,56 @@ def test_the_explore_tree_maps_the_flat_finds_its_rooms_and_carriers() -> None:
     assert figures["carriers_found"] >= 0.9, f"missed: {figures['missed_carriers']}"
     assert figures["false_carriers"] <= 1
     assert figures["explore_wall_s"] < 60.0
+
+
+# -- the log and godhs-bt map show ----------------------------------------------------------------
+
+
+def test_a_grid_record_reads_back_as_the_same_cells() -> None:
+    grid, _ = truth_grid(FLAT)
+    back = OccupancyGrid.from_record(grid.to_record())
+    assert back.offset_cells == grid.offset_cells and back.shape == grid.shape
+    assert np.array_equal(back.occupied(), grid.occupied()) and np.array_equal(back.free(), grid.free())
+    with pytest.raises(Exception, match="not a grid record"):
+        OccupancyGrid.from_record({"shape": [1, 1]})
+
+
+def test_map_show_draws_the_logged_map(tmp_path: Path) -> None:
+    from godhs_bt.cli import main
+
+    grid, _ = truth_grid(FLAT)
+    events = [
+        {"event": "map", "grid": grid.to_record(), "trajectory": [[3, -1.5], [1, -1]], "carriers": []},
+        {
+            "event": "map",
+            "rooms": [
+                {
+                    "id": "room_1",
+                    "centroid": [3, -1.5],
+                    "area_m2": 18,
+                    "polygon": [[0, -3], [6, -3], [6, 0], [0, 0]],
+                }
+            ],
+        },
+        {"event": "map", "room_types": {"room_1": "corridor"}},
+        {
+            "event": "map",
+            "carriers": [
+                {"id": "shelf_1", "xy": [3, -2.8], "footprint": [[2.6, -2.9], [3.4, -2.9], [3.4, -2.6]]}
+            ],
+        },
+    ]
+    log = tmp_path / "run.jsonl"
+    log.write_text("".join(json.dumps(e) + "\n" for e in events), encoding="utf-8")
+    out = tmp_path / "map.png"
+    assert main(["map", "show", str(log), "--png", str(out)]) == 0
+    assert out.read_bytes()[:4] == b"\x89PNG"
+    (tmp_path / "empty.jsonl").write_text('{"event": "episode_end"}\n', encoding="utf-8")
+    assert main(["map", "show", str(tmp_path / "empty.jsonl"), "--png", str(out)]) == 2
+
+
+def test_run_takes_another_scene_for_the_world(capsys: pytest.CaptureFixture[str]) -> None:
+    from godhs_bt.cli import main
+
+    assert main(["run", "explore", "--scene", "no_such_home", "--no-log"]) == 2
+    assert "no_such_home" in capsys.readouterr().err
