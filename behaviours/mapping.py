@@ -46,7 +46,7 @@ from godhs_bt.capabilities import Arm, Base, Camera, Lidar, Motion, MotionState
 from godhs_bt.errors import GodhsError, ParameterError
 
 from .motion import follow
-from .reasoning import _POOL
+from .reasoning import _POOL, emit_answer
 
 if TYPE_CHECKING:
     from godhs_bt.mapping.grid import OccupancyGrid
@@ -665,17 +665,7 @@ class InferRoomTypes(Behaviour):
                 self.feedback_message = f"infer_room for {room} failed: {type(exc).__name__}: {exc}"
                 self.events.emit("error", node=self.name, message=self.feedback_message)
                 return Status.FAILURE
-            self.events.emit(
-                "llm",
-                node=self.name,
-                query="infer_room",
-                room=room,
-                wall_s=round(waited, 6),
-                answer=answer.answer,
-                fallback=answer.fallback,
-                corrected=answer.corrected,
-                attempts=answer.attempts,
-            )
+            emit_answer(self.events, self.name, "infer_room", waited, answer, room=room)
             types[room] = answer.answer[0] if answer.answer else self.UNKNOWN
         self.write("room_objects", self._objects)
         self.write("room_types", types)

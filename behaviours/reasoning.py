@@ -36,6 +36,7 @@ import time
 from typing import Any, ClassVar
 
 from godhs_bt.bt.behaviour import Behaviour, Status
+from godhs_bt.bt.events import Events
 from godhs_bt.bt.params import Key, Param
 from godhs_bt.reasoning.pipeline import Answer, ask, clean_query, fallback
 from godhs_bt.reasoning.query import ModelUnreachable, Query, QueryKind
@@ -44,6 +45,22 @@ FEATURES = ["top", "bottom", "sides", "inside"]
 
 # One pool for every query of the process: queries are I/O bound (HTTP) or quick (the prior).
 _POOL = concurrent.futures.ThreadPoolExecutor(max_workers=4, thread_name_prefix="godhs-llm")
+
+
+def emit_answer(events: Events, node: str, kind: str, wall_s: float, answer: Answer, **context: Any) -> None:
+    """Log an answer as one ``llm`` event: the wall time waited for it, the answer, whether it is the
+    fallback or was corrected, every attempt, and the ``context`` the asker adds (a room's ID)."""
+    events.emit(
+        "llm",
+        node=node,
+        query=kind,
+        wall_s=round(wall_s, 6),
+        **context,
+        answer=answer.answer,
+        fallback=answer.fallback,
+        corrected=answer.corrected,
+        attempts=answer.attempts,
+    )
 
 
 class _Ask(Behaviour):
@@ -97,16 +114,7 @@ class _Ask(Behaviour):
             self.feedback_message = f"{self.kind} failed: {type(exc).__name__}: {exc}"
             self.events.emit("error", node=self.name, message=self.feedback_message)
             return Status.FAILURE
-        self.events.emit(
-            "llm",
-            node=self.name,
-            query=self.kind,
-            wall_s=round(time.monotonic() - self._started, 6),
-            answer=answer.answer,
-            fallback=answer.fallback,
-            corrected=answer.corrected,
-            attempts=answer.attempts,
-        )
+        emit_answer(self.events, self.name, self.kind, time.monotonic() - self._started, answer)
         self.write(self.answer_key, list(answer.answer))
         shown = ", ".join(answer.answer[:5]) + (", ..." if len(answer.answer) > 5 else "")
         if unreachable:

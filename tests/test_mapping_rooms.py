@@ -8,14 +8,12 @@ they are in a map that fuses the low obstacles the LiDAR misses.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
+from godhs_bt.bench.explore import truth_grid
 from godhs_bt.mapping.grid import MappingError, OccupancyGrid
 from godhs_bt.mapping.rooms import iou, segment_rooms
-from godhs_bt.sim.models import WALL_THICKNESS_M, wall_segments
 from godhs_bt.sim.scene import Scene, bundled_scenes, load_scene
 
 SCENES = sorted(bundled_scenes())
@@ -29,28 +27,7 @@ def scene_grid(
     Walls are occupied, the floor of the rooms free, everything outside unknown; a cell belongs
     to what its centre lies in.
     """
-    (x0, x1), (y0, y1) = scene.bounds_m
-    frame = OccupancyGrid(resolution_m, bounds_m=((x0 - 0.5, x1 + 0.5), (y0 - 0.5, y1 + 0.5)))
-    nx, ny = frame.shape
-    centres = frame.centres_of(np.argwhere(np.ones((nx, ny), dtype=bool))).reshape(nx, ny, 2)
-    cx, cy = centres[..., 0], centres[..., 1]
-    occupied = np.zeros((nx, ny), dtype=bool)
-    half = WALL_THICKNESS_M / 2
-    for axis, line, (low, high), offset in wall_segments(scene):
-        across, along = (cx, cy) if axis == "x" else (cy, cx)
-        occupied |= (np.abs(across - (line + offset)) <= half) & (along >= low) & (along <= high)
-    if carriers:
-        for carrier in scene.carriers:
-            x, y, yaw = carrier.pose
-            cos, sin = math.cos(yaw), math.sin(yaw)
-            ahead, aside = (cx - x) * cos + (cy - y) * sin, -(cx - x) * sin + (cy - y) * cos
-            occupied |= (np.abs(ahead) <= carrier.size_m[0] / 2) & (np.abs(aside) <= carrier.size_m[1] / 2)
-    rooms = {
-        room.id: (cx > room.x[0]) & (cx < room.x[1]) & (cy > room.y[0]) & (cy < room.y[1]) & ~occupied
-        for room in scene.rooms
-    }
-    free = np.logical_or.reduce(list(rooms.values()))
-    return OccupancyGrid.from_masks(occupied, free, frame.offset_cells, resolution_m), rooms
+    return truth_grid(scene, resolution_m, carriers)
 
 
 def room_ious(scene_name: str, carriers: bool = False) -> dict[str, tuple[float, float]]:
