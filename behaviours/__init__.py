@@ -30,6 +30,13 @@ TYPES = {
     "NavigateToCHPose": "godhs_bt.behaviours.planning:NavigateToCHPose",
     "NavigateToEEPose": "godhs_bt.behaviours.planning:NavigateToEEPose",
     "TargetVisible": "godhs_bt.behaviours.planning:TargetVisible",
+    "UpdateMap": "godhs_bt.behaviours.mapping:UpdateMap",
+    "DetectCarriers": "godhs_bt.behaviours.mapping:DetectCarriers",
+    "SegmentRooms": "godhs_bt.behaviours.mapping:SegmentRooms",
+    "InferRoomTypes": "godhs_bt.behaviours.mapping:InferRoomTypes",
+    "ListCarriers": "godhs_bt.behaviours.mapping:ListCarriers",
+    "NavigateTo": "godhs_bt.behaviours.mapping:NavigateTo",
+    "Explore": "godhs_bt.behaviours.mapping:Explore",
 }
 
 __all__ = sorted(TYPES)

@@ -14,6 +14,7 @@ BENCHMARKS = {
     "scenes": "godhs_bt.bench.scenes",
     "reasoning": "godhs_bt.bench.reasoning",
     "planner": "godhs_bt.bench.planner",
+    "explore": "godhs_bt.bench.explore",
 }
 
 # One line each for `godhs-bt bench --help`, which must not import the benchmarks to show them.
@@ -24,4 +25,5 @@ SUMMARIES = {
     "scenes": "each bundled scene: time to check the file and to build it in pybullet",
     "reasoning": "the reasoning pipeline's overhead, the prior's speed, random replies fuzzed",
     "planner": "the pose planner's orders against the paper's Table II, plan times, coverage",
+    "explore": "explore each bundled home: coverage, rooms, room types, carriers found, time",
 }

@@ -234,6 +234,13 @@ VALID_BODIES: dict[str, dict[str, Any]] = {
     "NavigateToCHPose": {"pose": [1.0, 0.5, 0.0], "approach_m": 0.3},
     "NavigateToEEPose": {"joints": {"panda_joint4": -2.0}},
     "TargetVisible": {"target": "orange", "min_pixels": 10},
+    "UpdateMap": {"fuse_cloud": True},
+    "DetectCarriers": {"min_pixels": 30, "seed": 2},
+    "SegmentRooms": {},
+    "InferRoomTypes": {"timeout_s": 5.0},
+    "ListCarriers": {},
+    "NavigateTo": {"goal": [1.0, 2.0], "max_replans": 2},
+    "Explore": {"max_goals": 5, "scan_every": 3},
 }
 
 
