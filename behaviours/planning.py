@@ -48,6 +48,9 @@ ORDERS = ("unsorted", "ee", "ch", "both", "optimal")
 MAP_RESOLUTION_M = 0.05
 # How close the base must be to a CH pose to count as there (it is then not driven again).
 AT_POSE_M, AT_POSE_RAD = 0.03, 0.05
+# The clearance a path keeps round the robot's outline [m]: the base cuts a path's corners by up
+# to this much, passing a waypoint within 0.15 m and braking its speed within its acceleration.
+DRIVE_MARGIN_M = 0.12
 
 _POOL = concurrent.futures.ThreadPoolExecutor(max_workers=2, thread_name_prefix="godhs-plan")
 
@@ -94,7 +97,8 @@ def carrier_cloud(geometry: SceneGeometry, carrier: str, spacing_m: float = 0.01
     # does not hide the inside from a camera once it is open.
     occupied = points if surface.sweep is None else np.concatenate([points, surface.sweep])
     source = f"the {surface.model}'s model surfaces every {spacing_m:g} m"
-    return CarrierCloud(carrier, points, FootprintGrid.from_points(occupied, MAP_RESOLUTION_M), box, source)
+    footprint = FootprintGrid.from_points(occupied, MAP_RESOLUTION_M)
+    return CarrierCloud(carrier, points, footprint, box, source, surface.sweep)
 
 
 def floor_grid(floor: Any) -> Any:
@@ -118,17 +122,146 @@ def path_planner(floor: Any, radius_m: float | None = None, margin_m: float = 0.
     return PathPlanner(grid, radius_m=radius_m, margin_m=margin_m)
 
 
-def base_path(floor: Any, start: Any, goal: Any) -> Any:
-    """A path for the base that keeps its half diagonal clear where it can (the diagonal legs of a
-    smoothed path swing its corners out), else half its width (a 1 m doorway, passed head on)."""
+def drive_space(floor: Any, heading_rad: float, cloud: Any = None) -> Any:
+    """The floor map's cells where the robot, driving at ``heading_rad`` with its arm folded, would
+    touch something: its configuration space at that heading, as a bool grid of the floor's shape.
+
+    The robot is two boxes (:func:`drive_obstacles`): the base's rectangle, which must keep off
+    every occupied cell (the carrier as it is now among them: an open door), and the folded
+    arm's overhang past the rear (:class:`~godhs_bt.planning.chassis.ArmOverhang`), 1 m up,
+    which must keep off what stands at its height. Each occupied grid is dilated by its box
+    turned to the heading, which is exact for a base that holds its heading.
+    """
+    from scipy import ndimage
+
+    kinematics, reach = robot_model()
+    length, width = kinematics.config.base.footprint_m
+    r = floor.resolution_m
+    base_box = ((-length / 2, length / 2), (-width / 2, width / 2))
+    occupied, tall = drive_obstacles(floor, cloud, reach.overhang)
+    space = ndimage.binary_dilation(occupied, _box_kernel(base_box, heading_rad, r))
+    if reach.overhang is not None and tall.any():
+        arm_box = (reach.overhang.x_m, reach.overhang.y_m)
+        space |= ndimage.binary_dilation(tall, _box_kernel(arm_box, heading_rad, r))
+    return space
+
+
+def drive_obstacles(floor: Any, cloud: Any, overhang: Any) -> tuple[Any, Any]:
+    """(what the base keeps off, what the folded arm keeps off) on the floor's grid.
+
+    The base keeps off the floor's occupied cells and ``cloud``'s footprint (the carrier as it
+    is now, with its door's sweep). The arm, 1 m up, passes over a low carrier: it keeps off
+    the occupied cells but those of the carrier, and the cells where the carrier's cloud has
+    points at the arm's height. Other carriers' heights are unknown here; they count as tall.
+    """
+    import numpy as np
+
+    occupied = np.asarray(floor.occupied, dtype=bool).copy()
+    if cloud is None:
+        return occupied, occupied
+    r = floor.resolution_m
+    i, j = np.meshgrid(np.arange(occupied.shape[0]), np.arange(occupied.shape[1]), indexing="ij")
+    centres = np.stack([(floor.offset_cells[0] + i + 0.5) * r, (floor.offset_cells[1] + j + 0.5) * r], -1)
+    centres = centres.reshape(-1, 2)
+    carrier = cloud.footprint.covers(centres).reshape(occupied.shape)
+    tall = occupied & ~carrier
+    band = overhang.band(cloud.occupied_points, r) if overhang is not None else None
+    if band is not None:
+        tall |= band.covers(centres).reshape(occupied.shape)
+    return occupied | carrier, tall
+
+
+def _box_kernel(box: tuple[tuple[float, float], tuple[float, float]], heading_rad: float, r: float) -> Any:
+    """The structuring element that dilates obstacles into where the centre of ``box`` (in the
+    base frame [m]) turned to ``heading_rad`` may not stand, on cells of ``r`` [m]."""
+    import numpy as np
+
+    (x0, x1), (y0, y1) = box
+    xs = np.linspace(x0, x1, max(2, math.ceil((x1 - x0) / (r / 2)) + 1))
+    ys = np.linspace(y0, y1, max(2, math.ceil((y1 - y0) / (r / 2)) + 1))
+    local = np.stack(np.meshgrid(xs, ys, indexing="ij"), -1).reshape(-1, 2)
+    cos, sin = math.cos(heading_rad), math.sin(heading_rad)
+    world = local @ np.array([[cos, sin], [-sin, cos]])
+    offsets = np.unique(np.round(world / r).astype(int), axis=0)
+    reach = int(np.abs(offsets).max())
+    kernel = np.zeros((2 * reach + 1, 2 * reach + 1), dtype=bool)
+    # Dilation puts an obstacle's cell c into every cell c - o: a box at c - o covers c.
+    kernel[reach - offsets[:, 0], reach - offsets[:, 1]] = True
+    return kernel
+
+
+def drive_planner(floor: Any, heading_rad: float, cloud: Any = None) -> Any:
+    """A grid path planner for the robot holding ``heading_rad`` (its :func:`drive_space`), with
+    :data:`DRIVE_MARGIN_M` to spare.
+
+    Its start may lie in the dilated band: the robot stands where its arm overhangs the
+    carrier it has just inspected, and leaves it straight ahead.
+    """
+    from godhs_bt.mapping.grid import OccupancyGrid
+    from godhs_bt.mapping.paths import PathPlanner
+
+    space = drive_space(floor, heading_rad, cloud)
+    grid = OccupancyGrid.from_masks(space, ~space & floor.free, floor.offset_cells, floor.resolution_m)
+    return PathPlanner(grid, radius_m=0.0, margin_m=DRIVE_MARGIN_M, start_tolerance_m=0.6)
+
+
+Leg = tuple[list[tuple[float, float]], tuple[float, float, float]]
+
+
+def ch_route(floor: Any, cloud: Any, start: Any, goal: Any) -> list[Leg]:
+    """The base's motions from ``start`` to ``goal`` (x, y, yaw): (waypoints, target) legs.
+
+    Holding the start's heading to a place where the robot turns in place (its base's
+    half-diagonal clear of every obstacle, its folded arm's reach clear of what stands at the
+    arm's height), turning there, holding the goal's heading to the goal; the place is the
+    one of least total path cost. When the headings agree, one path. When the robot fits no
+    such route, a path that keeps half the base's width clear, the heading turned on the way
+    (a doorway passed only narrow side first), on which the robot may touch something.
+
+    Raises:
+        PathError: no path at all.
+    """
+    import numpy as np
+    from scipy import ndimage
+
     from godhs_bt.mapping.paths import PathError
 
-    kinematics, _ = robot_model()
-    length, width = kinematics.config.base.footprint_m
+    sx, sy, syaw = (float(v) for v in start)
+    gx, gy, gyaw = (float(v) for v in goal)
+    final: Leg = ([], (gx, gy, gyaw))
     try:
-        return path_planner(floor, radius_m=math.hypot(length, width) / 2).plan(start, goal)
+        ahead = drive_planner(floor, syaw, cloud)
+        if abs(math.remainder(gyaw - syaw, math.tau)) <= AT_POSE_RAD:
+            path = ahead.plan((sx, sy), (gx, gy))
+            return [_leg(path, syaw), final]
+        behind = drive_planner(floor, gyaw, cloud)
+        costs = ahead.costs_from((sx, sy)) + behind.costs_from((gx, gy))
+        kinematics, reach = robot_model()
+        length, width = kinematics.config.base.footprint_m
+        occupied, tall = drive_obstacles(floor, cloud, reach.overhang)
+        r = floor.resolution_m
+        clear = ndimage.distance_transform_edt(~occupied) * r >= math.hypot(length, width) / 2 + 0.05
+        if reach.overhang is not None and tall.any():
+            (x0, x1), (y0, y1) = reach.overhang.x_m, reach.overhang.y_m
+            arm = max(math.hypot(x, y) for x in (x0, x1) for y in (y0, y1))
+            clear &= ndimage.distance_transform_edt(~tall) * r >= arm + 0.05
+        costs[~clear] = np.inf
+        if not np.isfinite(costs).any():
+            raise PathError("no place on the way where the robot can turn to the CH pose's heading")
+        i, j = np.unravel_index(int(np.argmin(costs)), costs.shape)
+        turn = ((floor.offset_cells[0] + i + 0.5) * r, (floor.offset_cells[1] + j + 0.5) * r)
+        first, second = ahead.plan((sx, sy), turn), behind.plan(turn, (gx, gy))
+        return [_leg(first, syaw), ([], (turn[0], turn[1], gyaw)), _leg(second, gyaw), final]
     except PathError:
-        return path_planner(floor).plan(start, goal)
+        path = path_planner(floor).plan((sx, sy), (gx, gy))
+        return [_leg(path, syaw), final]
+
+
+def _leg(path: Any, heading_rad: float) -> Leg:
+    """A path as one base motion: through its waypoints to its end, holding ``heading_rad``."""
+    points = [(float(x), float(y)) for x, y in path.waypoints_m]
+    end = points[-1]
+    return points[1:-1], (end[0], end[1], heading_rad)
 
 
 def ch_distances(planner: Any) -> Callable[[Any], Any]:
@@ -265,8 +398,10 @@ class GetCarrierCloud(_Stage):
     keys = (
         Key("cloud", "write", "the carrier's cloud (CarrierCloud)", default="{carrier_cloud}"),
         Key("floor", "write", "the floor map (FloorMap)", default="{floor_map}"),
+        Key("opening", "write", "what opens the carrier: door, drawer, or '' for nothing (a shelf, a table)",
+            default="{carrier_opening}"),
         _REASON,
-    )
+    )  # fmt: skip
     requires = (SceneGeometry,)
 
     def initialise(self) -> None:
@@ -281,6 +416,7 @@ class GetCarrierCloud(_Stage):
             return self.refuse(str(exc))
         self.write("cloud", cloud)
         self.write("floor", floor)
+        self.write("opening", cloud.box.opening)
         self.feedback_message = (
             f"{len(cloud.points)} points, {int(cloud.footprint.cells.sum())} footprint cells"
         )
@@ -469,34 +605,35 @@ def plan_views(carrier: str, order: str, steps: Any) -> dict[str, Any]:
 
 
 class NavigateToCHPose(Behaviour):
-    """Drive the base to a CH pose: arm folded home, then along a path on the floor map.
+    """Drive the base to a CH pose: arm folded home, a step out, then a route on the floor map.
 
-    The base first steps ``approach_m`` forward (away from the carrier its arm faced), drives
-    the path at its heading of the start, turns on the way to a point ``approach_m`` in front
-    of the CH pose, and backs in: CH poses stand 5 cm from the carrier (an open door beside
-    them), which a base turning or sliding sideways next to it would touch, and the grid path
-    keeps half the base's width clear (it passes a 1 m doorway with its narrow side first),
-    which a base turning on the way would not keep. A step refused (something in front) is left out.
+    The base first steps ``depart_m`` forward (away from the carrier its arm faced), then
+    follows :func:`ch_route`: holding its heading to a place where it can turn in place, turning
+    there, and holding the CH pose's heading to it. A base that holds its heading is planned
+    for exactly, as its rectangle and the folded arm's overhang past its rear
+    (:func:`drive_space`); turning sweeps both round, which only the place chosen for it leaves
+    room for. The depart step is left out when refused (something in front).
     RUNNING while the arm or the base moves, SUCCESS at the pose (at once when already there),
-    FAILURE with the reason when no path leads there or a motion is blocked or refused.
+    FAILURE with the reason when no route leads there or a motion is blocked or refused.
     """
 
     type_id = "NavigateToCHPose"
     params = (
         Param("pose", list, "the CH pose [x, y, theta] (m, m, rad)"),
-        Param("approach_m", float, "the straight step out of the last pose and into this one (m)",
-              default=0.4, minimum=0.0),
+        Param("depart_m", float, "the straight step out of the last pose, ahead (m)", default=0.4,
+              minimum=0.0),
     )  # fmt: skip
-    keys = (_FLOOR, _REASON)
+    keys = (_FLOOR, _CLOUD, _REASON)
     requires = (Base, Arm)
 
     def initialise(self) -> None:
         self.motion: Motion | None = None
         self.phases: list[str] = []
+        self.legs: list[tuple[list[tuple[float, float]], tuple[float, float, float]]] = []
         x, y, yaw = self.capability(Base).base_pose()
         tx, ty, tyaw = (float(v) for v in self.p.pose)
         if math.hypot(tx - x, ty - y) > AT_POSE_M or abs(math.remainder(tyaw - yaw, math.tau)) > AT_POSE_RAD:
-            self.phases = ["arm", "depart", "path", "approach", "pose"]
+            self.phases = ["arm", "depart", "route"]
             self.motion = self.capability(Arm).move_arm("home")
 
     def update(self) -> Status:
@@ -509,37 +646,27 @@ class NavigateToCHPose(Behaviour):
             if self.motion.state is MotionState.RUNNING:
                 self.feedback_message = f"{self.phases[0]}: {self.motion.feedback}"
                 return Status.RUNNING
-            optional = self.phases[0] in ("depart", "approach") and self.motion.state is MotionState.REFUSED
+            optional = self.phases[0] == "depart" and self.motion.state is MotionState.REFUSED
             if self.motion.state is not MotionState.SUCCEEDED and not optional:
                 return self._refuse(f"{self.phases[0]}: {self.motion.reason}")
-            self.phases.pop(0)
-            if not self.phases:
-                continue
             base = self.capability(Base)
             x, y, yaw = base.base_pose()
-            tx, ty, tyaw = (float(v) for v in self.p.pose)
-            step = self.p.approach_m
-            if self.phases[0] == "depart":
+            if self.phases[0] == "arm":
+                self.phases.pop(0)
+                step = self.p.depart_m
                 self.motion = base.move_base((x + step * math.cos(yaw), y + step * math.sin(yaw), yaw))
                 continue
-            if self.phases[0] == "approach":
-                self.motion = base.move_base((tx + step * math.cos(tyaw), ty + step * math.sin(tyaw), tyaw))
-                continue
-            if self.phases[0] == "pose":
-                self.motion = base.move_base(self.p.pose)
-                continue
-            goal = (tx + step * math.cos(tyaw), ty + step * math.sin(tyaw))
-            try:
-                path = base_path(self.read("floor"), (x, y), goal)
-            except GodhsError as exc:
-                return self._refuse(f"no path to the CH pose: {exc}")
-            waypoints = list(path.waypoints_m)
-            if len(waypoints) <= 2:
+            if self.phases[0] == "depart":
                 self.phases.pop(0)
-                self.motion = base.move_base((goal[0], goal[1], tyaw))
+                try:
+                    self.legs = ch_route(self.read("floor"), self.read("cloud"), (x, y, yaw), self.p.pose)
+                except GodhsError as exc:
+                    return self._refuse(f"no route to the CH pose: {exc}")
+            if not self.legs:
+                self.phases.pop(0)
                 continue
-            last = waypoints[-2]
-            self.motion = base.move_base((last[0], last[1], yaw), waypoints[1:-2])
+            waypoints, target = self.legs.pop(0)
+            self.motion = base.move_base(target, waypoints)
 
     def _refuse(self, reason: str) -> Status:
         self.feedback_message = reason

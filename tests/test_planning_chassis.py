@@ -13,6 +13,7 @@ from godhs_bt.planning.chassis import (
     FreeSpace,
     base_footprint_points,
     determine_ch_poses,
+    free_ch_candidates,
 )
 from godhs_bt.planning.errors import ChassisError
 from godhs_bt.planning.features import FootprintGrid, box_cloud, predict_feature_map
@@ -158,3 +159,29 @@ def test_the_reach_is_measured_to_the_wrist_below_the_kinematic_bound(kinematics
     camera = arm.frame_pose(home, CONFIG.camera.frame)
     wrist = camera[:3, :3] @ np.array(reach.wrist_in_camera) + camera[:3, 3]
     np.testing.assert_allclose(wrist, arm.frame_pose(home, "panda_link7")[:3, 3], atol=1e-9)
+
+
+def test_the_folded_arm_overhangs_the_rear_of_the_base_at_its_home_configuration(reach) -> None:
+    overhang = reach.overhang
+    assert overhang is not None
+    rear = -CONFIG.base.footprint_m[0] / 2
+    # The hand of the Panda, mounted at the rear facing backwards, 0.29 m past the edge, 1 m up.
+    assert overhang.x_m[1] == pytest.approx(rear) and overhang.x_m[0] < rear - 0.25
+    assert 1.0 < overhang.z_m[0] < overhang.z_m[1] < 1.4
+
+
+def test_a_ch_pose_whose_folded_arm_would_be_in_a_tall_carrier_is_not_free(reach) -> None:
+    # A tall cabinet and a low table of the same footprint: the arm's overhang, 1 m up, passes
+    # over the table's top but not into the cabinet's front.
+    low, high = (1.0, 2.0, 0.0), (2.2, 2.8, 0.0)
+    free = FreeSpace(polygon=ROOM)
+    options = ChassisOptions(clearances_m=(0.05,))
+    counts = {}
+    for name, height in (("table", 0.75), ("cabinet", 1.8)):
+        cloud = box_cloud(low, (high[0], high[1], height), spacing_m=0.02)
+        grid = FootprintGrid.from_points(cloud, 0.05)
+        plain, _ = free_ch_candidates(grid, free, CONFIG, options)
+        folded, _ = free_ch_candidates(grid, free, CONFIG, options, reach.overhang, cloud)
+        counts[name] = (len(plain), len(folded))
+    assert counts["table"][1] == counts["table"][0] > 0
+    assert counts["cabinet"][1] == 0 < counts["cabinet"][0]

@@ -3,8 +3,9 @@ description: >
   Inspect one feature of one carrier (the Feature level of GODHS, paper Sec. III-B): the
   carrier's cloud, its feature map, EE poses that see it, CH poses that reach them (IK for each
   pair), their order, then for each view in turn drive the base to its CH pose, move the arm to
-  its EE pose, capture and look for the target. For `inside` the robot first drives to the
-  plan's first CH pose, opens the door or drawer and plans again with it open. Succeeds when an
+  its EE pose, capture and look for the target. For `inside` behind a door or drawer the robot
+  first drives to the first CH pose of a plan made without sight lines, opens it and plans
+  again with it open; a shelf's inside, a top, a bottom or sides are planned once. Succeeds when an
   item of the target's type is in view; fails, with the reason in {plan_reason}, when the
   feature cannot be planned or no view shows the target. Defaults: the orange inside the
   fridge of the paper's flat.
@@ -25,13 +26,13 @@ world:
 trees:
   plan:
     description: The five planning stages, writing {pose_plan}.
-    params: [carrier, feature, order, {occlusion: true}]
+    params: [carrier, feature, order, {occlusion: true}, {swept: true}]
     root:
       sequence:
         name: Plan
         memory: true
         children:
-          - GetCarrierCloud: {carrier: "{carrier}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", reason: "{/plan_reason}"}
+          - GetCarrierCloud: {carrier: "{carrier}", swept: "{swept}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", reason: "{/plan_reason}"}
           - PredictFeatureMap: {feature: "{feature}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", feature_map: "{/feature_map}", reason: "{/plan_reason}"}
           - DetermineEEPoses: {occlusion: "{occlusion}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", feature_map: "{/feature_map}", ee_plan: "{/ee_plan}", reason: "{/plan_reason}"}
           - DetermineCHPoses: {cloud: "{/carrier_cloud}", floor: "{/floor_map}", ee_plan: "{/ee_plan}", ch_plan: "{/ch_plan}", reason: "{/plan_reason}"}
@@ -43,23 +44,40 @@ trees:
         name: Inspect
         memory: true
         children:
-          # Before a door is opened its inside is hidden: this plan only says where to stand.
-          - subtree:
-              ref: plan
-              name: PlanClosed
-              params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", occlusion: false}
+          - GetCarrierCloud: {name: LookUp, carrier: "{carrier}"}
+          # Three ways to plan, each behind its own guard, so that a plan failing in one does not
+          # fall through to another: one plan with sight lines; for an inside behind a door or
+          # drawer (closed, its inside is hidden) a plan of where to stand, the door opened
+          # from there, and a plan with it open.
           - selector:
-              name: OpenIfInside
+              name: PlanFeature
               memory: true
               children:
-                - inverter: {child: {CheckBlackboard: {name: IsInside, key: "{feature}", value: inside}}}
                 - sequence:
-                    name: Open
+                    name: InView
                     memory: true
                     children:
+                      - selector:
+                          name: NotBehindDoor
+                          memory: true
+                          children:
+                            - inverter: {child: {CheckBlackboard: {name: IsInside, key: "{feature}", value: inside}}}
+                            - CheckBlackboard: {name: NoOpening, key: "{carrier_opening}", value: ""}
+                      - subtree: {ref: plan, name: PlanInView, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}"}}
+                - sequence:
+                    name: BehindDoor
+                    memory: true
+                    children:
+                      - CheckBlackboard: {name: IsInside, key: "{feature}", value: inside}
+                      - CheckBlackboard: {name: HasOpening, key: "{carrier_opening}", op: ne, value: ""}
+                      - subtree:
+                          ref: plan
+                          name: PlanClosed
+                          params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", occlusion: false}
                       - NavigateToCHPose: {name: ToDoor, pose: "{pose_plan.views.0.ch}"}
                       - OpenCarrier: {carrier: "{carrier}"}
-                      - subtree: {ref: plan, name: PlanOpen, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}"}}
+                      # Open, the door stands where it is: the robot may stand in its sweep, before the opening.
+                      - subtree: {ref: plan, name: PlanOpen, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", swept: false}}
           - ranked:
               name: Views
               over: "{pose_plan.views}"

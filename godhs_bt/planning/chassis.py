@@ -50,6 +50,79 @@ class CHPose:
 
 
 @dataclass(frozen=True)
+class ArmOverhang:
+    """The folded arm's part beyond the rear of the base's rectangle: a box in the base frame.
+
+    DARKO's Panda, mounted at the base's rear facing backwards, holds its hand 0.29 m past the
+    rear edge at its home configuration (1.04 to 1.34 m up), where the base drives and backs
+    into its CH poses with the arm folded. A CH pose or a path that clears only the base's
+    rectangle puts that hand into a tall carrier or an open door (the flat's fridge, whose
+    door, opened, stands in the way to the CH pose in front of it).
+
+    Attributes:
+        x_m: (rear, front) of the box along the base's x [m].
+        y_m: (right, left) of the box along the base's y [m].
+        z_m: (bottom, top) of the box above the floor [m].
+    """
+
+    x_m: tuple[float, float]
+    y_m: tuple[float, float]
+    z_m: tuple[float, float]
+
+    @classmethod
+    def from_kinematics(cls, kinematics: Kinematics, q: np.ndarray | None = None) -> ArmOverhang | None:
+        """The overhang of the arm's collision shapes at ``q`` (default: its home configuration).
+
+        None when no shape reaches past the base's rectangle, or pinocchio cannot load the
+        collision shapes (:func:`~godhs_bt.planning.collision.collision_support`).
+        """
+        from godhs_bt.planning.collision import collision_support, shape_boxes
+
+        if collision_support():
+            return None
+        config = kinematics.config
+        if q is None:
+            q = kinematics.q(dict(zip(config.arm.joints, config.arm.home, strict=True)))
+        half_length, half_width = config.base.footprint_m[0] / 2, config.base.footprint_m[1] / 2
+        parts = []
+        for name, (low, high) in shape_boxes(kinematics, q, "base_link").items():
+            if name.startswith("base_link"):
+                continue
+            # The part of each shape behind the rear edge; the rest stands over the base.
+            if low[0] < -half_length:
+                parts.append((low, np.array([min(high[0], -half_length), high[1], high[2]])))
+            elif high[0] > half_length or abs(low[1]) > half_width or abs(high[1]) > half_width:
+                parts.append((low, high))
+        if not parts:
+            return None
+        low = np.min([part[0] for part in parts], axis=0)
+        high = np.max([part[1] for part in parts], axis=0)
+        return cls(
+            (float(low[0]), float(high[0])), (float(low[1]), float(high[1])), (float(low[2]), float(high[2]))
+        )
+
+    def points(self, pose: CHPose, step_m: float, margin_m: float = 0.0) -> np.ndarray:
+        """Points every ``step_m`` over the box (plus margin) with the base at ``pose``, N x 2 [m]."""
+        (x0, x1), (y0, y1) = self.x_m, self.y_m
+        xs = np.linspace(x0 - margin_m, x1, max(2, math.ceil((x1 - x0 + margin_m) / step_m) + 1))
+        ys = np.linspace(
+            y0 - margin_m, y1 + margin_m, max(2, math.ceil((y1 - y0 + 2 * margin_m) / step_m) + 1)
+        )
+        local = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
+        cos, sin = math.cos(pose.theta), math.sin(pose.theta)
+        return np.asarray(local @ np.array([[cos, sin], [-sin, cos]]) + (pose.x, pose.y))
+
+    def band(self, points: np.ndarray, resolution_m: float, margin_m: float = 0.05) -> FootprintGrid | None:
+        """The footprint of the ``points`` (N x 3) at the box's height (plus margin): what the
+        folded arm must keep off; None when no point is there."""
+        z = np.asarray(points)[:, 2]
+        inside = (z >= self.z_m[0] - margin_m) & (z <= self.z_m[1] + margin_m)
+        if not inside.any():
+            return None
+        return FootprintGrid.from_points(np.asarray(points)[inside], resolution_m)
+
+
+@dataclass(frozen=True)
 class ArmReach:
     """Where the arm's shoulder sits on the base and how far its wrist gets from it.
 
@@ -64,12 +137,14 @@ class ArmReach:
         wrist_in_camera: the wrist's position in the camera's optical frame [m].
         min_reach_m: the smallest shoulder-to-wrist distance over the samples [m].
         max_reach_m: the largest [m] (a sampled maximum, below the kinematic bound).
+        overhang: the folded arm past the base's rear (None: none, or not known).
     """
 
     shoulder_in_base: tuple[float, float, float]
     wrist_in_camera: tuple[float, float, float]
     min_reach_m: float
     max_reach_m: float
+    overhang: ArmOverhang | None = None
 
     @classmethod
     def from_kinematics(
@@ -109,6 +184,7 @@ class ArmReach:
             (float(wrist[0]), float(wrist[1]), float(wrist[2])),
             min(distances),
             max(distances),
+            ArmOverhang.from_kinematics(kinematics),
         )
 
     def shoulder_in_world(self, pose: CHPose) -> np.ndarray:
@@ -238,17 +314,37 @@ def candidate_ch_poses(carrier: FootprintGrid, base_length_m: float, options: Ch
 
 
 def free_ch_candidates(
-    carrier: FootprintGrid, free: FreeSpace, config: RobotConfig, options: ChassisOptions
+    carrier: FootprintGrid,
+    free: FreeSpace,
+    config: RobotConfig,
+    options: ChassisOptions,
+    overhang: ArmOverhang | None = None,
+    carrier_points: np.ndarray | None = None,
 ) -> tuple[list[CHPose], int]:
     """The candidate CH poses whose base, with its margin, stands on free floor off the carrier,
-    and how many candidates there were."""
+    and how many candidates there were.
+
+    With ``overhang``, the folded arm past the base's rear must be free too: over free floor,
+    or over the carrier where ``carrier_points`` (its cloud and its door's sweep, N x 3) has
+    nothing at the arm's height (a table top below the hand, not a fridge's front).
+    """
     candidates = candidate_ch_poses(carrier, config.base.footprint_m[0], options)
     step = min(0.05, carrier.resolution_m)
+    band = None
+    if overhang is not None and carrier_points is not None and len(carrier_points):
+        band = overhang.band(carrier_points, carrier.resolution_m)
     free_candidates = []
     for pose in candidates:
         points = base_footprint_points(pose, config.base.footprint_m, options.margin_m, step)
-        if free.is_free(points).all() and not carrier.covers(points).any():
-            free_candidates.append(pose)
+        if not free.is_free(points).all() or carrier.covers(points).any():
+            continue
+        if overhang is not None:
+            arm = overhang.points(pose, step, options.margin_m)
+            if not (free.is_free(arm) | carrier.covers(arm)).all():
+                continue
+            if band is not None and band.covers(arm).any():
+                continue
+        free_candidates.append(pose)
     return free_candidates, len(candidates)
 
 
@@ -270,6 +366,7 @@ def determine_ch_poses(
     kinematics: Kinematics,
     reach: ArmReach | None = None,
     options: ChassisOptions | None = None,
+    carrier_points: np.ndarray | None = None,
 ) -> CHPlan:
     """DetermineCHPoses and CHToEEPoses: CH poses reaching ``ee_poses``, verified by IK.
 
@@ -280,6 +377,8 @@ def determine_ch_poses(
         kinematics: DARKO's full model.
         reach: the arm's reach (default: sampled from ``kinematics``).
         options: rings, yaws, margins and verification.
+        carrier_points: the carrier's cloud and its door's sweep (N x 3), which the reach's
+            folded-arm overhang keeps off (see :func:`free_ch_candidates`); None: not tested.
 
     Raises:
         ChassisError: no EE pose, no free candidate, or no free candidate reaching any EE pose.
@@ -291,7 +390,9 @@ def determine_ch_poses(
         raise ChassisError("the carrier's footprint grid has no occupied cell")
     config = kinematics.config
     reach = reach or ArmReach.from_kinematics(kinematics)
-    free_candidates, candidates = free_ch_candidates(carrier, free, config, options)
+    free_candidates, candidates = free_ch_candidates(
+        carrier, free, config, options, reach.overhang, carrier_points
+    )
     if not free_candidates:
         raise ChassisError(
             f"no free chassis pose around the carrier: all {candidates} candidates on rings "
@@ -423,6 +524,7 @@ def _in_polygon(polygon: np.ndarray, points_xy: np.ndarray) -> np.ndarray:
 
 
 __all__ = [
+    "ArmOverhang",
     "ArmReach",
     "CHPlan",
     "CHPose",

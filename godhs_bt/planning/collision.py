@@ -102,4 +102,35 @@ class SelfCollision:
         return (str(objects[pair[0]].name), str(objects[pair[1]].name))
 
 
-__all__ = ["SelfCollision", "collision_support"]
+def shape_boxes(
+    kinematics: Kinematics, q: np.ndarray, frame: str
+) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """The axis-aligned box of every collision shape of the URDF at ``q``, in ``frame`` [m].
+
+    Shape name -> (lower corner, upper corner): each shape's own bounding box, its eight
+    corners carried into ``frame``, boxed again (so a little larger than the shape).
+    """
+    pin = require("pinocchio")
+    model, data = kinematics.model, kinematics.data
+    geometry = pin.buildGeomFromUrdf(
+        model, str(kinematics.config.urdf_path), pin.COLLISION, package_dirs=package_dirs()
+    )
+    geometry_data = geometry.createData()
+    pin.forwardKinematics(model, data, q)
+    pin.updateGeometryPlacements(model, data, geometry, geometry_data)
+    to_frame = np.linalg.inv(kinematics.frame_pose(q, frame))
+    boxes = {}
+    for index, shape in enumerate(geometry.geometryObjects):
+        shape.geometry.computeLocalAABB()
+        low, high = np.asarray(shape.geometry.aabb_local.min_), np.asarray(shape.geometry.aabb_local.max_)
+        corners = np.array(
+            [[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])]
+        )
+        placement = geometry_data.oMg[index]
+        world = corners @ np.asarray(placement.rotation).T + np.asarray(placement.translation)
+        local = world @ to_frame[:3, :3].T + to_frame[:3, 3]
+        boxes[str(shape.name)] = (local.min(axis=0), local.max(axis=0))
+    return boxes
+
+
+__all__ = ["SelfCollision", "collision_support", "shape_boxes"]

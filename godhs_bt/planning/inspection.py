@@ -74,6 +74,8 @@ class CarrierCloud:
         footprint: M_C*, its occupied floor cells.
         box: its box (for the inside and the sides features); None when unknown.
         source: where the cloud came from, in words (for logs and the benchmark's report).
+        sweep: where its door or drawer passes while it opens, N x 3 [m] (in the footprint
+            already; here for the folded arm's test at its height); None when unknown or none.
     """
 
     carrier: str
@@ -81,6 +83,7 @@ class CarrierCloud:
     footprint: FootprintGrid
     box: CarrierBox | None = None
     source: str = ""
+    sweep: np.ndarray | None = None
 
     @classmethod
     def from_points(
@@ -90,6 +93,11 @@ class CarrierCloud:
         """M_C* from M_C: the cells its points fall in (see :meth:`FootprintGrid.from_points`)."""
         points = checked_cloud(points)
         return cls(carrier, points, FootprintGrid.from_points(points, resolution_m), box, source)
+
+    @property
+    def occupied_points(self) -> np.ndarray:
+        """M_C and the sweep of its door or drawer, N x 3 [m]: what stands round the carrier at any height."""
+        return self.points if self.sweep is None else np.concatenate([self.points, self.sweep])
 
     @property
     def centroid_xy(self) -> np.ndarray:
@@ -220,7 +228,9 @@ def ee_stage(
     occluder = Occluder(cloud.points, options.voxel_m) if occlusion else None
     lap("occluder")
     candidates = candidate_ee_poses(feature_map, options.viewpoints)
-    ch_candidates, _ = free_ch_candidates(cloud.footprint, free, kinematics.config, options.chassis)
+    ch_candidates, _ = free_ch_candidates(
+        cloud.footprint, free, kinematics.config, options.chassis, reach.overhang, cloud.occupied_points
+    )
     reaches = np.asarray(reach_matrix(candidates, ch_candidates, reach, options.chassis)[0])
     kept = [pose for index, pose in enumerate(candidates) if reaches[:, index].any()]
     if not kept:
@@ -249,7 +259,9 @@ def ch_stage(
     Raises:
         ChassisError: no free CH pose, none in reach, or IK failing for every EE pose.
     """
-    ch = determine_ch_poses(ee.poses, cloud.footprint, free, kinematics, reach, options.chassis)
+    ch = determine_ch_poses(
+        ee.poses, cloud.footprint, free, kinematics, reach, options.chassis, cloud.occupied_points
+    )
     if not ch.poses:
         raise _ik_everywhere(len(ee.poses), sorted(set(ch.unreached.values())))
     return ch

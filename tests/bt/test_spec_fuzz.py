@@ -231,7 +231,7 @@ VALID_BODIES: dict[str, dict[str, Any]] = {
     "DetermineEEPoses": {"occlusion": False, "max_depth_m": 1.2, "fov_deg": [60, 40]},
     "DetermineCHPoses": {"ch_plan": "{ch_plan}"},
     "SortPoses": {"order": "optimal", "plan": "{plan}"},
-    "NavigateToCHPose": {"pose": [1.0, 0.5, 0.0], "approach_m": 0.3},
+    "NavigateToCHPose": {"pose": [1.0, 0.5, 0.0], "depart_m": 0.3},
     "NavigateToEEPose": {"joints": {"panda_joint4": -2.0}},
     "TargetVisible": {"target": "orange", "min_pixels": 10},
     "UpdateMap": {"fuse_cloud": True},
