@@ -258,6 +258,25 @@ def _parser() -> argparse.ArgumentParser:
     )
     map_show.add_argument("log", type=Path, metavar="LOG", help="the episode log (JSON lines)")
     map_show.add_argument("--png", type=Path, required=True, metavar="OUT", help="the PNG to write")
+
+    planning = commands.add_parser(
+        "plan", help="draw a feature's pose plan", description="Plan one feature of a carrier and draw it."
+    )
+    plan_commands = planning.add_subparsers(dest="plan_command", metavar="SUBCOMMAND")
+    plan_commands.required = True
+    plan_show = plan_commands.add_parser(
+        "show",
+        help="draw a feature's plan",
+        description="Plan one feature of one carrier of a scene as the tree does and draw it from above "
+        "and from the side: the carrier cloud, the feature map, the EE poses as camera frusta, the CH "
+        "poses and both tours.",
+    )
+    plan_show.add_argument("--scene", required=True, metavar="NAME|FILE", help="a bundled scene or a file")
+    plan_show.add_argument("--carrier", required=True, metavar="ID", help="the carrier's ID in the scene")
+    plan_show.add_argument("--feature", required=True, metavar="F", help="top, bottom, sides or inside")
+    plan_show.add_argument("--order", default="both", metavar="ORDER",
+                           help="unsorted, ee, ch, both (default) or optimal")  # fmt: skip
+    plan_show.add_argument("--png", type=Path, required=True, metavar="OUT", help="the PNG to write")
     return parser
 
 
@@ -276,6 +295,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "bench": _bench,
             "scene": _scene,
             "map": _map,
+            "plan": _plan,
             "ask": _ask,
             "eval-reasoner": _eval_reasoner,
         }
@@ -577,6 +597,13 @@ def _map(args: argparse.Namespace) -> int:
     from godhs_bt.map_view import draw
 
     print(f"wrote {draw(args.log, args.png)}")
+    return 0
+
+
+def _plan(args: argparse.Namespace) -> int:
+    from godhs_bt.plan_view import draw
+
+    print(f"wrote {draw(args.scene, args.carrier, args.feature, args.png, args.order)}")
     return 0
 
 
