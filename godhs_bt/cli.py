@@ -245,32 +245,22 @@ def _parser() -> argparse.ArgumentParser:
     show.add_argument("file", metavar="FILE")
     show.add_argument("--png", type=Path, required=True, metavar="OUT", help="the PNG to write")
 
-    mapping = commands.add_parser(
-        "map", help="draw what an exploration mapped", description="Draw the map of an episode log."
-    )
-    map_commands = mapping.add_subparsers(dest="map_command", metavar="SUBCOMMAND")
-    map_commands.required = True
-    map_show = map_commands.add_parser(
-        "show",
-        help="draw an episode's map",
-        description="Draw the occupancy map, the rooms with their inferred types, the robot's path and "
-        "the carriers with their IDs, from an episode log of an exploration.",
-    )
+    map_show = _show_command(
+        commands,
+        ("map", "draw what an exploration mapped", "Draw the map of an episode log."),
+        ("draw an episode's map", "Draw the occupancy map, the rooms with their inferred types, the robot's "
+         "path and the carriers with their IDs, from an episode log of an exploration."),
+    )  # fmt: skip
     map_show.add_argument("log", type=Path, metavar="LOG", help="the episode log (JSON lines)")
     map_show.add_argument("--png", type=Path, required=True, metavar="OUT", help="the PNG to write")
 
-    planning = commands.add_parser(
-        "plan", help="draw a feature's pose plan", description="Plan one feature of a carrier and draw it."
-    )
-    plan_commands = planning.add_subparsers(dest="plan_command", metavar="SUBCOMMAND")
-    plan_commands.required = True
-    plan_show = plan_commands.add_parser(
-        "show",
-        help="draw a feature's plan",
-        description="Plan one feature of one carrier of a scene as the tree does and draw it from above "
-        "and from the side: the carrier cloud, the feature map, the EE poses as camera frusta, the CH "
-        "poses and both tours.",
-    )
+    plan_show = _show_command(
+        commands,
+        ("plan", "draw a feature's pose plan", "Plan one feature of a carrier and draw it."),
+        ("draw a feature's plan", "Plan one feature of one carrier of a scene as the tree does and draw it "
+         "from above and from the side: the carrier cloud, the feature map, the EE poses as camera "
+         "frusta, the CH poses and both tours."),
+    )  # fmt: skip
     plan_show.add_argument("--scene", required=True, metavar="NAME|FILE", help="a bundled scene or a file")
     plan_show.add_argument("--carrier", required=True, metavar="ID", help="the carrier's ID in the scene")
     plan_show.add_argument("--feature", required=True, metavar="F", help="top, bottom, sides or inside")
@@ -278,6 +268,18 @@ def _parser() -> argparse.ArgumentParser:
                            help="unsorted, ee, ch, both (default) or optimal")  # fmt: skip
     plan_show.add_argument("--png", type=Path, required=True, metavar="OUT", help="the PNG to write")
     return parser
+
+
+def _show_command(
+    commands: Any, command: tuple[str, str, str], show: tuple[str, str]
+) -> argparse.ArgumentParser:
+    """``godhs-bt COMMAND show``: the command (name, help, description) and its show subcommand
+    (help, description), whose parser is returned for its arguments."""
+    name, help_text, description = command
+    parser = commands.add_parser(name, help=help_text, description=description)
+    subcommands = parser.add_subparsers(dest=f"{name}_command", metavar="SUBCOMMAND")
+    subcommands.required = True
+    return subcommands.add_parser("show", help=show[0], description=show[1])
 
 
 def main(argv: Sequence[str] | None = None) -> int:
