@@ -74,7 +74,7 @@ JOINT1_LIMIT_RAD = 2.85
 WAYPOINT_PASSED_M = 0.3
 # A frontier goal is explored once no frontier cell lies within this of it [m].
 GOAL_EXPLORED_M = 0.5
-# A frontier whose goal lies this near one the base failed to reach is not tried again [m].
+# No goal lies this near one the base failed to reach, or reached and saw nothing new from [m].
 FAILED_GOAL_M = 0.5
 # Explore's goals keep this far from every obstacle: the base's half diagonal (0.505 m) and a margin,
 # so that it stands there whatever its heading. The planner keeps the base's centre half its width
@@ -131,8 +131,12 @@ def updated_maps(
     resolution_m: float,
     points: Any = None,
     origin: Any = None,
+    footprint: tuple[Any, Any] | None = None,
 ) -> tuple[OccupancyGrid, OccupancyGrid, str]:
     """LidarToMap and UpdateSceneMap: a new grid with the scan (and points) traced in, the new M_S.
+
+    With ``footprint``, the base's ((x, y, yaw), (length, width)), the floor under the base is
+    observed free too (:meth:`~godhs_bt.mapping.grid.OccupancyGrid.clear_footprint`).
 
     Returns:
         (the grid, the scene map, what the update did, for a feedback message).
@@ -148,6 +152,8 @@ def updated_maps(
     if points is not None and len(points):
         report = new.integrate_points(points, origin)
         done.append(f"{report.obstacles} camera points as obstacles")
+    if footprint is not None:
+        new.clear_footprint(*footprint)
     merged = update_scene_map(scene_map, new)
     return new, merged, ", ".join(done) or "nothing to add"
 
@@ -223,6 +229,18 @@ def carrier_records(carriers: CarrierMap) -> list[dict[str, Any]]:
 def room_id(label: int) -> str:
     """The ID of the room with segmentation label ``label``."""
     return f"room_{label}"
+
+
+def base_planner(
+    grid: OccupancyGrid, base: Base, goal_yaw: float | None, goal_tolerance_m: float = 1.0
+) -> PathPlanner:
+    """The planner for a drive of ``base`` on ``grid``: with the base's rectangle at its heading
+    when it keeps its heading (``goal_yaw`` None), so that its corners clear every door jamb; with
+    the disc of half its width when it turns on the way (see :class:`~godhs_bt.mapping.paths.PathPlanner`)."""
+    from godhs_bt.mapping.paths import PathPlanner
+
+    heading = base.base_pose()[2] if goal_yaw is None else None
+    return PathPlanner(grid, goal_tolerance_m=goal_tolerance_m, tight_m=TIGHT_M, heading_rad=heading)
 
 
 def _clear_point(grid: OccupancyGrid, path: Path, clearance_m: float) -> tuple[float, float] | None:
@@ -339,9 +357,7 @@ class Route:
         return status, message
 
     def _planner(self, grid: OccupancyGrid) -> PathPlanner:
-        from godhs_bt.mapping.paths import PathPlanner
-
-        return PathPlanner(grid, goal_tolerance_m=self.goal_tolerance_m, tight_m=TIGHT_M)
+        return base_planner(grid, self.base, self.goal[2], goal_tolerance_m=self.goal_tolerance_m)
 
     def stop(self) -> None:
         """Stop the base if the route's motion still runs."""
@@ -851,6 +867,13 @@ class Explore(Behaviour):
         Param("cloud_stride", int, "camera points from every stride-th pixel", default=4, minimum=1),
         Param("min_frontier_m", float, "smaller frontiers are ignored [m]", default=0.5, minimum=0.0),
         Param(
+            "view_range_m",
+            float,
+            "a goal where the base cannot stand in a frontier may be this far from it [m]",
+            default=1.5,
+            minimum=0.0,
+        ),
+        Param(
             "max_replans", int, "replans of one drive before the frontier is given up", default=3, minimum=0
         ),
         _RESOLUTION,
@@ -884,6 +907,7 @@ class Explore(Behaviour):
         self.look_index = 0
         self.route: Route | None = None
         self.goal: tuple[float, float] | None = None
+        self.target: tuple[float, float] = (0.0, 0.0)
         self.arm_motion: Motion | None = None
         self.trajectory: list[list[float]] = []
         self.path_m = 0.0
@@ -893,6 +917,9 @@ class Explore(Behaviour):
         self.perception = Perception(
             self.capability(Camera), self.p, self.read("carriers", None), self.read("items", None)
         )
+        from godhs_bt.robots.config import load_robot_config
+
+        self.base_size_m = load_robot_config().base.footprint_m
         self.started_s = self.events.sim_time_s
         self.wall_started = time.monotonic()
         self.timings: dict[str, list[float]] = {"scan_update_ms": [], "capture_ms": [], "plan_ms": []}
@@ -981,7 +1008,7 @@ class Explore(Behaviour):
 
     def _plan(self) -> Status:
         from godhs_bt.mapping.frontiers import coverage, rank_frontiers
-        from godhs_bt.mapping.paths import PathError, PathPlanner
+        from godhs_bt.mapping.paths import PathError
 
         assert self.grid is not None
         started = time.perf_counter()
@@ -991,18 +1018,22 @@ class Explore(Behaviour):
             covered = coverage(self.grid, self.p.free_area_m2)
             if covered >= self.p.coverage_target:
                 return self._done(f"the map covers {covered:.0%} of the {self.p.free_area_m2:g} m² of floor")
-        planner = PathPlanner(self.grid)
+        planner = base_planner(self.grid, base, None)
         try:
-            ranked = rank_frontiers(self.grid, (x, y), planner, self.p.min_frontier_m)
+            ranked = rank_frontiers(
+                self.grid,
+                (x, y),
+                planner,
+                self.p.min_frontier_m,
+                stand_clearance_m=GOAL_CLEARANCE_M,
+                view_range_m=self.p.view_range_m,
+                avoid_m=self.failed_goals,
+                avoid_radius_m=FAILED_GOAL_M,
+            )
         except PathError as exc:
             self.feedback_message = f"cannot plan from where the base stands: {exc}"
             return Status.FAILURE
         self.timings["plan_ms"].append((time.perf_counter() - started) * 1e3)
-        ranked = [
-            f
-            for f in ranked
-            if f.goal_m is not None and all(math.dist(f.goal_m, g) > FAILED_GOAL_M for g in self.failed_goals)
-        ]
         if not ranked:
             return self._done("no reachable frontier is left")
         if self.goals >= self.p.max_goals:
@@ -1011,9 +1042,9 @@ class Explore(Behaviour):
             )
             return Status.FAILURE
         best = ranked[0]
-        assert best.goal_m is not None
+        assert best.goal_m is not None and best.target_m is not None
         self.goals += 1
-        self.goal = best.goal_m
+        self.goal, self.target = best.goal_m, best.target_m
         self.route = Route(base, (*best.goal_m, None), self.p.max_replans, 1.0, GOAL_CLEARANCE_M)
         try:
             self.route.start(self.grid)
@@ -1034,7 +1065,7 @@ class Explore(Behaviour):
         seen = ""
         if self.ticks % self.p.scan_every == 0:
             self._update_map()
-            if self._explored(self.goal):
+            if self._explored(self.target):
                 self.route.stop()
                 self.phase = "scan"
                 self.feedback_message = f"frontier {self.goals} explored on the way"
@@ -1052,15 +1083,15 @@ class Explore(Behaviour):
         if status == Status.FAILURE:
             self.failed_goals.append(self.goal)
             self.phase = "scan"
-            self.feedback_message = f"frontier {self.goals} given up: {message}"
+            self.feedback_message = f"frontier {self.goals} given up here: {message}"
             return Status.RUNNING
         if status == Status.SUCCESS:
             self.phase = "scan"
             message = "arrived"
             self._update_map()
-            if not self._explored(self.goal):
-                # Seen from as near as the base can stand, and still a frontier: not worth a second drive.
-                self.failed_goals.append(self.goal)
+            if not self._explored(self.target):
+                # Seen from here and still a frontier: what stays is not seen from anywhere near.
+                self.failed_goals += [self.goal, self.target]
         self.feedback_message = f"to frontier {self.goals}: {message}{seen}"
         return Status.RUNNING
 
@@ -1069,7 +1100,13 @@ class Explore(Behaviour):
     def _update_map(self) -> None:
         started = time.perf_counter()
         scan = self.capability(Lidar).lidar_scan()
-        self.grid, self.scene_map, _ = updated_maps(self.grid, self.scene_map, scan, self.p.resolution_m)
+        self.grid, self.scene_map, _ = updated_maps(
+            self.grid,
+            self.scene_map,
+            scan,
+            self.p.resolution_m,
+            footprint=(self.capability(Base).base_pose(), self.base_size_m),
+        )
         self.write("grid", self.grid)
         self.write("scene_map", self.scene_map)
         self.timings["scan_update_ms"].append((time.perf_counter() - started) * 1e3)

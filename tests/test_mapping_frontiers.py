@@ -150,3 +150,33 @@ def test_nearest_frontier_exploration_maps_the_flat_and_finds_its_rooms() -> Non
         window = labels[i0 : i0 + truth.shape[0], j0 : j0 + truth.shape[1]]
         best = max(iou(mask, window == room.label) for room in found.rooms)
         assert best >= 0.8, f"{room_id}: IoU {best:.2f} after exploring"
+
+
+def test_a_room_seen_through_a_doorway_is_explored_from_inside_it_not_from_the_doorway() -> None:
+    # A hall (x 0 .. 4 m) and a room (x 4 .. 8 m) behind a 1 m doorway at y 2.5 .. 3.5; the hall is
+    # mapped, of the room only the strip seen through the doorway, 3 m deep.
+    occupied = np.zeros((160, 120), dtype=bool)
+    occupied[[0, -1], :] = occupied[:, [0, -1]] = True
+    occupied[79:81, :] = True
+    occupied[79:81, 50:70] = False
+    free = np.zeros_like(occupied)
+    free[:80, :] = True
+    free[80:140, 50:70] = True
+    grid = OccupancyGrid.from_masks(occupied, free & ~occupied, (0, 0), CELL_M)
+    planner = PathPlanner(grid)
+    robot = (2.0, 3.0)
+    (plain,) = rank_frontiers(grid, robot, planner)
+    (standing,) = rank_frontiers(grid, robot, planner, stand_clearance_m=0.55, view_range_m=1.5)
+    assert plain.goal_m is not None and standing.goal_m is not None and standing.target_m is not None
+    clearance = lambda xy: np.hypot(*(grid.centres_of(np.argwhere(occupied)) - xy).T).min()  # noqa: E731
+    # The cheapest frontier cell is just past the jambs, too near them to stand in and look round; the
+    # goal is farther in the room.
+    assert plain.goal_m[0] < 4.6 and clearance(plain.goal_m) < 0.5
+    assert standing.goal_m[0] > plain.goal_m[0] and clearance(standing.goal_m) >= 0.55
+    # A goal the robot failed at is avoided, and another cell of the same frontier is chosen.
+    (again,) = rank_frontiers(
+        grid, robot, planner, stand_clearance_m=0.55, view_range_m=1.5, avoid_m=[standing.goal_m]
+    )
+    assert again.goal_m is not None and math.dist(again.goal_m, standing.goal_m) > 0.5
+    with pytest.raises(MappingError, match="view_range_m must be 0 or more"):
+        rank_frontiers(grid, robot, planner, view_range_m=-1.0)

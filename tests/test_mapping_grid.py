@@ -88,8 +88,9 @@ def test_a_full_scan_of_a_round_room_maps_its_wall_and_its_floor() -> None:
     grid.integrate(scan(np.full(720, 2.0), at=pose(1.0, -1.0, yaw=0.7)))
     walls = grid.centres_of(np.argwhere(grid.occupied()))
     radii = np.hypot(walls[:, 0] - 1.0, walls[:, 1] + 1.0)
-    # The wall is a ring of cells at 2 m, one or two cells thick: about 2 pi 2 m / 0.05 m of them.
-    assert radii.min() > 2.0 - 0.05 and radii.max() < 2.0 + 0.05
+    # The wall is a ring of cells at 2 m, one or two cells thick: about 2 pi 2 m / 0.05 m of them,
+    # their centres in the wall, up to a cell beyond its surface (a cell is what its centre is in).
+    assert radii.min() > 2.0 - 0.025 and radii.max() < 2.0 + 0.075
     assert 240 < len(walls) < 500
     for angle in np.linspace(0.0, math.tau, 13):
         assert state(grid, 1.0 + 1.9 * math.cos(angle), -1.0 + 1.9 * math.sin(angle)) == "free"
@@ -215,3 +216,17 @@ def test_a_grid_can_be_built_from_known_masks_and_copied() -> None:
         OccupancyGrid.from_masks(occupied, free[:2])
     with pytest.raises(MappingError, match="clamp_min < miss"):
         LogOddsModel(hit=0.4)
+
+
+def test_the_floor_under_the_base_is_observed_free() -> None:
+    grid = OccupancyGrid()
+    cleared = grid.clear_footprint((1.0, 2.0, math.pi / 2), (0.76, 0.665))
+    # About 0.76 m x 0.665 m of 5 cm cells, turned: 0.76 m along y.
+    assert 180 < cleared < 230
+    assert state(grid, 1.0, 2.35) == "free" and state(grid, 1.3, 2.0) == "free"
+    assert state(grid, 1.0, 2.45) in ("unknown", "outside") and state(grid, 1.4, 2.0) in (
+        "unknown",
+        "outside",
+    )
+    with pytest.raises(MappingError, match="positive size"):
+        grid.clear_footprint((1.0, 2.0, 0.0), (0.0, 0.5))

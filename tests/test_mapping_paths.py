@@ -152,3 +152,28 @@ def test_a_path_blocked_by_a_new_obstacle_is_no_longer_clear() -> None:
     assert not replanner.is_clear(path)
     detour = replanner.plan((1.0, 2.0), (5.0, 2.0))
     assert replanner.is_clear(detour) and detour.length_m > path.length_m
+
+
+def test_with_its_heading_the_base_plans_with_its_rectangle_and_clears_the_jambs_with_its_corners() -> None:
+    # A 1 m doorway at y 2.5 .. 3.5 in a wall at x = 4, the goal round the corner behind the jamb.
+    occupied, free = box(8.0, 6.0)
+    occupied[cells(3.95, 4.05, 0.0, 6.0)] = True
+    occupied[cells(3.95, 4.05, 2.5, 3.5)] = False
+    grid = OccupancyGrid.from_masks(occupied, free & ~occupied)
+    length, width = load_robot_config().base.footprint_m
+    for heading in (0.0, math.pi / 2):
+        planner = PathPlanner(grid, heading_rad=heading)
+        path = planner.plan((1.0, 1.0), (5.0, 1.0))
+        cos, sin = abs(math.cos(heading)), abs(math.sin(heading))
+        half_x, half_y = (length * cos + width * sin) / 2, (length * sin + width * cos) / 2
+        walls = grid.centres_of(np.argwhere(occupied))
+        for x, y in grid.centres_of(path.cells):
+            # No wall cell's centre within the base's rectangle at that heading.
+            inside = (np.abs(walls[:, 0] - x) < half_x) & (np.abs(walls[:, 1] - y) < half_y)
+            assert not inside.any(), (heading, x, y)
+    # The disc of half the width cuts the jamb's corner where the rectangle would not fit.
+    disc = PathPlanner(grid)
+    rectangle = PathPlanner(grid, heading_rad=0.0)
+    assert np.count_nonzero(rectangle.traversable) < np.count_nonzero(disc.traversable)
+    with pytest.raises(MappingError, match="heading_rad must be finite"):
+        PathPlanner(grid, heading_rad=math.nan)

@@ -457,6 +457,41 @@ class OccupancyGrid:
         _log_dropped(report, f"scan at t = {scan.sim_time_s:.2f} s")
         return report
 
+    def clear_footprint(self, pose: Sequence[float], size_m: Sequence[float]) -> int:
+        """Observe the floor under the robot as free: one miss for every cell whose centre lies in
+        its footprint, a ``size_m`` (length, width) rectangle at ``pose`` (x, y, yaw) [m, m, rad].
+
+        The LiDAR never sees the floor the base stands on, so the robot's own footprint would stay
+        an unknown hole, ringed by a frontier that follows it wherever it goes; a robot standing
+        there is the evidence that it is free (a costmap's footprint clearing).
+
+        Returns:
+            How many cells were cleared.
+
+        Raises:
+            MappingError: a pose or size that is not finite, or a size that is not positive.
+        """
+        x, y, yaw = (float(v) for v in pose[:3])
+        length, width = (float(v) for v in size_m[:2])
+        if not all(math.isfinite(v) for v in (x, y, yaw)) or not (length > 0.0 and width > 0.0):
+            raise MappingError(
+                f"clear_footprint needs a finite pose (x, y, yaw) and a positive size (length, width), "
+                f"got {tuple(pose)!r} and {tuple(size_m)!r}"
+            )
+        half = math.hypot(length, width) / 2
+        self.grow_to_include(np.array([[x - half, y - half], [x + half, y + half]]))
+        i0, j0 = self.cell_of(x - half, y - half)
+        i1, j1 = self.cell_of(x + half, y + half)
+        cells = np.argwhere(np.ones((i1 - i0 + 1, j1 - j0 + 1), dtype=bool)) + np.array([i0, j0])
+        offset = self.centres_of(cells) - np.array([x, y])
+        ahead = offset @ np.array([math.cos(yaw), math.sin(yaw)])
+        aside = offset @ np.array([-math.sin(yaw), math.cos(yaw)])
+        inside = cells[(np.abs(ahead) <= length / 2) & (np.abs(aside) <= width / 2)]
+        passed = np.zeros(self.log_odds.size, dtype=bool)
+        passed[self._flat(inside)] = True
+        self._update(passed, np.zeros_like(passed))
+        return len(inside)
+
     def integrate_points(
         self,
         points_m: np.ndarray,
@@ -536,13 +571,26 @@ class OccupancyGrid:
         grown = self.grow_to_include(
             np.vstack([origin[None, :2], start_xy[through], stop_xy[through], ends[obstacle, :2]])
         )
+        # A cell is an obstacle when its centre lies in one (as a floor plan is rasterised): a beam
+        # ends on a surface, so the obstacle is the cell half a cell beyond the end, not the one the
+        # end lies in, which a surface on a cell's edge (a wall on the lattice) only touches.
+        horizontal = ends[:, :2] - origin[:2]
+        norm = np.linalg.norm(horizontal, axis=1, keepdims=True)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            beyond = np.where(norm > 0.0, horizontal / norm, 0.0) * (self.resolution_m / 2)
+        hit_cells = np.floor(self._continuous(ends[:, :2] + beyond)).astype(np.int64)
         hits = np.zeros(self.log_odds.size, dtype=bool)
-        hits[self._flat(self.cells_of(ends[obstacle, :2]))] = True
-        self._update(self._traverse(start_xy[through], stop_xy[through], obstacle[through]), hits)
+        hits[self._flat(hit_cells[obstacle])] = True
+        self._update(
+            self._traverse(start_xy[through], stop_xy[through], obstacle[through], hit_cells[through]), hits
+        )
         return int(np.count_nonzero(obstacle)), int(np.count_nonzero(hit & ~end_in_band)), grown
 
-    def _traverse(self, starts: np.ndarray, stops: np.ndarray, ends_on_obstacle: np.ndarray) -> np.ndarray:
-        """The cells the segments pass (flat bool), less the end cells of those that end on an obstacle."""
+    def _traverse(
+        self, starts: np.ndarray, stops: np.ndarray, ends_on_obstacle: np.ndarray, hit_cells: np.ndarray
+    ) -> np.ndarray:
+        """The cells the segments pass (flat bool), less the obstacle cell (``hit_cells``, lattice
+        indices) of those that end on an obstacle."""
         a, b = self._continuous(starts), self._continuous(stops)
         counts = np.ceil(np.abs(b - a).max(axis=1, initial=0.0) * SAMPLES_PER_CELL).astype(np.int64) + 1
         passed = np.zeros(self.log_odds.size, dtype=bool)
@@ -556,7 +604,7 @@ class OccupancyGrid:
             step = np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)
             t = step / np.maximum(n - 1, 1)[ray - first]
             cells = np.floor(a[ray] + t[:, None] * (b[ray] - a[ray])).astype(np.int64)
-            end_cells = np.floor(b[ray]).astype(np.int64)
+            end_cells = hit_cells[ray]
             keep = ~(ends_on_obstacle[ray] & (cells == end_cells).all(axis=1))
             passed[self._flat(cells[keep])] = True
             first = last

@@ -15,6 +15,15 @@ omnidirectional and passes a 1 m doorway sideways or head on, which a disc of it
 (0.5 m) would never fit through. The path is for the base's centre; the base keeps its narrow
 side across a narrow passage (the waypoints carry no heading).
 
+A disc of half the width is too small, though, where the base turns round a door jamb: its
+corners reach 0.5 m from its centre, and a path that cuts the corner of a doorway at 0.4 m
+from the jamb has the base's corner in the wall. With ``heading_rad``, the heading the
+omnidirectional base keeps while it drives (it need not turn to move sideways), the planner
+plans with the base's rectangle instead: the occupied cells dilated by the rectangle
+(``footprint_m``, plus the margin) at that heading are exactly the centres where the base would
+touch an obstacle (the configuration space of a translating rectangle), so a path that keeps
+off them clears every jamb with the base's corners, and passes a 1 m doorway head on or sideways.
+
 Where a request cannot be met as asked, the planner says so or adapts, never silently: a start
 in the inflated band next to a wall (where a base that stopped against it stands) moves to the
 nearest traversable cell within ``start_tolerance_m``; a goal in an obstacle or in unknown space
@@ -120,6 +129,9 @@ class PathPlanner:
             rather than clipping a jamb with a corner (the planner sees a disc, the base is a
             rectangle). None: no tight spots [m].
         tight_cost: the extra cost per metre right at an obstacle, falling to 0 at ``tight_m``.
+        heading_rad: the heading the base keeps along the path: plan with its rectangle at that
+            heading (see the module docstring) rather than the disc of ``radius_m``; None: the disc.
+        footprint_m: the base's (length, width) for ``heading_rad``; None: darko.yaml's [m].
 
     Attributes:
         inflation_m: the distance kept from the centre of every occupied cell [m].
@@ -140,6 +152,8 @@ class PathPlanner:
         start_tolerance_m: float | None = None,
         tight_m: float | None = None,
         tight_cost: float = 4.0,
+        heading_rad: float | None = None,
+        footprint_m: Sequence[float] | None = None,
     ) -> None:
         radius = footprint_radius_m() if radius_m is None else float(radius_m)
         for name, value in (
@@ -163,7 +177,12 @@ class PathPlanner:
         # Distances between cell centres; half a cell more, since an occupied cell reaches that
         # much towards its neighbour.
         clearance = np.asarray(ndimage.distance_transform_edt(~occupied)) * r if occupied.any() else None
-        near = clearance < self.inflation_m + r / 2 if clearance is not None else np.zeros_like(occupied)
+        if clearance is None:
+            near = np.zeros_like(occupied)
+        elif heading_rad is not None:
+            near = _rectangle_dilation(occupied, r, heading_rad, footprint_m, margin_m)
+        else:
+            near = clearance < self.inflation_m + r / 2
         self.costs = np.where(grid.free(), 1.0, np.inf)
         if unknown_cost is not None:
             self.costs[grid.unknown()] = float(unknown_cost)
@@ -326,6 +345,38 @@ class PathPlanner:
         draw = require("skimage.draw")
         rows, cols = draw.line(a[0], a[1], b[0], b[1])
         return np.stack([rows, cols], axis=1)
+
+
+def _rectangle_dilation(
+    occupied: np.ndarray,
+    resolution_m: float,
+    heading_rad: float,
+    footprint_m: Sequence[float] | None,
+    margin_m: float,
+) -> np.ndarray:
+    """The cells where a base of ``footprint_m`` (length, width), grown by ``margin_m`` on every
+    side, at ``heading_rad``, would overlap an occupied cell (bool, indexed [i, j])."""
+    if footprint_m is None:
+        from godhs_bt.robots.config import load_robot_config
+
+        footprint_m = load_robot_config().base.footprint_m
+    length, width = (float(v) for v in footprint_m[:2])
+    if not (math.isfinite(heading_rad) and length > 0.0 and width > 0.0):
+        raise MappingError(
+            f"path planner: heading_rad must be finite and footprint_m a positive (length, width) [m], "
+            f"got {heading_rad!r} and {tuple(footprint_m)!r}"
+        )
+    # Half a cell more, since an occupied cell reaches that much towards its neighbour.
+    half = (length / 2 + margin_m + resolution_m / 2, width / 2 + margin_m + resolution_m / 2)
+    reach = math.ceil(math.hypot(*half) / resolution_m)
+    offsets = np.arange(-reach, reach + 1) * resolution_m
+    di, dj = np.meshgrid(offsets, offsets, indexing="ij")
+    cos, sin = math.cos(heading_rad), math.sin(heading_rad)
+    ahead, aside = di * cos + dj * sin, -di * sin + dj * cos
+    footprint = (np.abs(ahead) <= half[0]) & (np.abs(aside) <= half[1])
+    # Padded, so that the grid's edge is not read as an obstacle.
+    padded = np.pad(occupied, reach)
+    return np.asarray(ndimage.binary_dilation(padded, structure=footprint)[reach:-reach, reach:-reach])
 
 
 def _point(xy: Sequence[float], what: str) -> Point:
