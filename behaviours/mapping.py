@@ -484,7 +484,8 @@ class DetectCarriers(Behaviour):
 class SegmentRooms(Behaviour):
     """Cut the grid's free space into rooms, and give each carrier and item its room; SUCCESS at once.
 
-    The rooms R of Algorithm 1 come from the robot's own map (:func:`~godhs_bt.mapping.rooms.segment_rooms`);
+    The rooms R of Algorithm 1 come from the robot's own map (:func:`~godhs_bt.mapping.rooms.segment_rooms`),
+    the detected carriers' footprints taken as obstacles (the LiDAR passes over beds and bathtubs);
     a room's ID is ``room_<label>``. A carrier's centre lies in its own footprint, an obstacle, so it
     gets the room whose floor lies nearest, within ``carrier_room_m``. FAILURE with the reason when
     there is no grid or it holds no room.
@@ -527,8 +528,12 @@ class SegmentRooms(Behaviour):
                 f"no occupancy grid at {self.key_name('grid')} (explore or UpdateMap first)"
             )
             return Status.FAILURE
+        carriers, items = self.read("carriers", None), self.read("items", None)
         rooms = segment_rooms(
-            grid, max_door_width_m=self.p.max_door_width_m, min_room_area_m2=self.p.min_room_area_m2
+            grid,
+            max_door_width_m=self.p.max_door_width_m,
+            min_room_area_m2=self.p.min_room_area_m2,
+            furniture_m=[c.footprint() for c in carriers.instances.values()] if carriers is not None else (),
         )
         if not rooms.rooms:
             self.feedback_message = "the map holds no room: no free area is enclosed (explore first)"
@@ -540,7 +545,6 @@ class SegmentRooms(Behaviour):
             region = rooms.nearest_room(x, y, self.p.carrier_room_m)
             return room_id(region.label) if region is not None else None
 
-        carriers, items = self.read("carriers", None), self.read("items", None)
         if carriers is not None:
             carriers.assign_rooms(room_of)
             self.write("carriers", carriers)

@@ -10,10 +10,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy import ndimage
 
 from godhs_bt.bench.explore import truth_grid
 from godhs_bt.mapping.grid import MappingError, OccupancyGrid
-from godhs_bt.mapping.rooms import iou, segment_rooms
+from godhs_bt.mapping.rooms import _footprints, iou, segment_rooms
 from godhs_bt.sim.scene import Scene, bundled_scenes, load_scene
 
 SCENES = sorted(bundled_scenes())
@@ -114,3 +115,41 @@ def test_bad_sizes_are_refused_and_an_empty_map_has_no_rooms() -> None:
     assert empty.rooms == () and empty.room_at(0.5, 0.5) is None
     with pytest.raises(MappingError, match="no room labelled 3"):
         empty.mask(3)
+
+
+def carrier_corners(scene: Scene) -> list[np.ndarray]:
+    """Each carrier's footprint rectangle, 4 x 2 (x, y) [m]."""
+    corners = []
+    for carrier in scene.carriers:
+        x, y, yaw = carrier.pose
+        half = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * np.asarray(carrier.size_m[:2]) / 2
+        turn = np.array([[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]])
+        corners.append(half @ turn.T + np.array([x, y]))
+    return corners
+
+
+@pytest.mark.parametrize("scene_name", ["studio", "flat"])
+def test_rooms_of_an_explored_map_hollow_furniture_and_furniture_the_lidar_missed(scene_name: str) -> None:
+    # As explored: the LiDAR outlines a cupboard and leaves its inside unknown, and passes over a bed;
+    # an outline as thin as a wall must not pass for a door jamb (the studio's fridge and pantry
+    # cabinet, 1.5 m apart, would cut its kitchen in two).
+    scene = load_scene(bundled_scenes()[scene_name])
+    walls, _ = scene_grid(scene)
+    furnished, furnished_truth = scene_grid(scene, carriers=True)
+    occupied, free = walls.occupied(), walls.free()
+    solid = furnished.occupied() & ~occupied
+    outline = solid & ~ndimage.binary_erosion(solid)
+    tall = [c.size_m[2] > 0.62 for c in scene.carriers]
+    corners = carrier_corners(scene)
+    # Tall carriers as outlines, low ones not in the grid at all but given as detected furniture.
+    standing = _footprints(walls, [c for c, t in zip(corners, tall, strict=True) if t]) & solid
+    explored = OccupancyGrid.from_masks(
+        occupied | (outline & standing), free & ~standing, walls.offset_cells, walls.resolution_m
+    )
+    found = segment_rooms(explored, furniture_m=[c for c, t in zip(corners, tall, strict=True) if not t])
+    assert len(found.rooms) == len(scene.rooms)
+    for room_id, mask in furnished_truth.items():
+        best = max(iou(mask, found.mask(room.label)) for room in found.rooms)
+        assert best >= 0.8, f"{room_id}: IoU {best:.2f}"
+    with pytest.raises(MappingError, match="furniture footprint must be 3 or more"):
+        segment_rooms(walls, furniture_m=[np.zeros((2, 2))])

@@ -53,6 +53,10 @@ WIDER_BY_M = 0.25
 MIN_ROOM_AREA_M2 = 2.0
 MIN_BASIN_RADIUS_M = 1.2
 MIN_PERSISTENCE_M = 0.6
+# Gaps in an obstacle up to this wide are speckle, closed before obstacles are told apart by
+# thickness [m]; and unknown pockets up to this large that obstacles enclose are their insides [m²].
+SPECKLE_M = 0.1
+POCKET_M2 = 4.0
 # Directions of the wall lines looked for [deg]: the map's axes. Diagonal lines also find the
 # gaps between the corners of furniture (in the bundled scenes, furnished, they cut rooms apart).
 DOOR_DIRECTIONS_DEG = (0.0, 90.0)
@@ -156,6 +160,7 @@ def segment_rooms(
     min_basin_radius_m: float = MIN_BASIN_RADIUS_M,
     min_persistence_m: float = MIN_PERSISTENCE_M,
     door_directions_deg: Sequence[float] = DOOR_DIRECTIONS_DEG,
+    furniture_m: Sequence[np.ndarray] = (),
 ) -> RoomSegmentation:
     """The rooms of ``grid``'s free space (see the module docstring).
 
@@ -170,6 +175,9 @@ def segment_rooms(
         min_persistence_m: and when it rises this much above the level where it joins another [m].
         door_directions_deg: the directions of wall lines to look for doorways in [deg]; empty:
             use the distance transform alone.
+        furniture_m: footprints of furniture the robot has detected (polygons, M x 2 (x, y) [m]),
+            obstacles of the rooms though the map may show them free: the LiDAR passes over a bed
+            or a bathtub, so the grid alone counts its floor into the room.
 
     Raises:
         MappingError: a size that is not positive.
@@ -188,10 +196,14 @@ def segment_rooms(
     segmentation = require("skimage.segmentation")
     r = grid.resolution_m
     free, occupied = grid.free(), grid.occupied()
+    if len(furniture_m):
+        footprints = _footprints(grid, furniture_m)
+        free, occupied = free & ~footprints, occupied | footprints
+    solid = _solid(occupied, grid.unknown(), r)
     doorways = np.zeros_like(free)
     for direction in door_directions_deg:
         doorways |= _doorways(
-            occupied, free, direction, max_door_width_m / r, max_wall_m / r, min_jamb_m / r, r
+            occupied, solid, free, direction, max_door_width_m / r, max_wall_m / r, min_jamb_m / r, r
         )
     sealed = free & ~doorways
     markers = _markers(sealed, r, min_room_area_m2, min_basin_radius_m, min_persistence_m)
@@ -201,6 +213,23 @@ def segment_rooms(
     rooms = [room for room in found if room is not None]
     rooms.sort(key=lambda room: -room.area_m2)
     return RoomSegmentation(grid=grid, labels=labels, rooms=tuple(rooms), doorways=doorways)
+
+
+def _footprints(grid: OccupancyGrid, polygons: Sequence[np.ndarray]) -> np.ndarray:
+    """The cells whose centres lie in any of ``polygons`` (M x 2 (x, y) [m]; bool, indexed [i, j])."""
+    draw = require("skimage.draw")
+    mask = np.zeros(grid.shape, dtype=bool)
+    for polygon in polygons:
+        corners = np.asarray(polygon, dtype=float).reshape(-1, 2)
+        if len(corners) < 3 or not np.isfinite(corners).all():
+            raise MappingError(
+                f"a furniture footprint must be 3 or more finite (x, y) corners [m], got {corners.tolist()!r}"
+            )
+        # In cell units, cell centres at integers: the polygon's cells are those it holds the centre of.
+        cells = corners / grid.resolution_m - np.asarray(grid.offset_cells, dtype=float) - 0.5
+        rows, cols = draw.polygon(cells[:, 0], cells[:, 1], shape=grid.shape)
+        mask[rows, cols] = True
+    return mask
 
 
 def _line(length_cells: float, direction_deg: float) -> np.ndarray:
@@ -216,8 +245,36 @@ def _line(length_cells: float, direction_deg: float) -> np.ndarray:
     return footprint
 
 
+def _solid(occupied: np.ndarray, unknown: np.ndarray, resolution_m: float) -> np.ndarray:
+    """The obstacles as solids, for telling walls from furniture by thickness.
+
+    On an explored map a piece of furniture is seldom a solid blob: the LiDAR outlines a fridge
+    and leaves its inside unknown, and the camera's rays that pass over a cabinet's top to the
+    floor behind clear cells of its footprint, so that it shows speckled. Either way its outline
+    is as thin as a wall, and its side would pass for a door jamb. Speckle gaps are closed (a
+    closing of ``SPECKLE_M``) and the unknown pockets that obstacles enclose (no larger than
+    ``POCKET_M2``; not touching the map's edge) are filled.
+    """
+    radius = max(1, round(SPECKLE_M / resolution_m))
+    disc = np.hypot(*np.mgrid[-radius : radius + 1, -radius : radius + 1]) <= radius
+    solid = np.asarray(ndimage.binary_closing(np.pad(occupied, radius), structure=disc))[
+        radius:-radius, radius:-radius
+    ]
+    solid |= occupied
+    pockets, _ = ndimage.label(unknown & ~solid, structure=_FOUR)
+    if pockets.max() == 0:
+        return solid
+    sizes = np.bincount(pockets.ravel())
+    edge = np.unique(np.concatenate([pockets[[0, -1], :].ravel(), pockets[:, [0, -1]].ravel()]))
+    small = sizes * resolution_m**2 <= POCKET_M2
+    small[0] = False
+    small[edge] = False
+    return solid | small[pockets]
+
+
 def _doorways(
     occupied: np.ndarray,
+    solid: np.ndarray,
     free: np.ndarray,
     direction_deg: float,
     door_cells: float,
@@ -234,7 +291,7 @@ def _doorways(
     across = _line(wall_cells + 1, direction_deg + 90.0)
     # ... and no thicker than a wall across it: a cupboard's side is not a jamb.
     walls = ndimage.binary_opening(padded, structure=_line(jamb_cells, direction_deg))
-    walls &= ~ndimage.binary_opening(padded, structure=across)
+    walls &= ~ndimage.binary_opening(np.pad(solid, pad), structure=across)
     # Padded, so that the closing does not read the grid's edge as an obstacle or as free.
     closed = ndimage.binary_closing(walls, structure=along)[pad:-pad, pad:-pad]
     filled = closed & ~occupied & free
