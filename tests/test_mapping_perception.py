@@ -160,3 +160,22 @@ def test_rooms_are_assigned_by_position() -> None:
     )
     assert [c.id for c in carriers.in_room("study")] == ["desk_1"]
     assert [c.id for c in carriers.in_room("bedroom")] == ["bed_1"]
+
+
+def test_two_carriers_side_by_side_detected_apart_stay_two() -> None:
+    # Two counters in a run, their boxes touching: one capture shows both, as two detections.
+    carriers = CarrierMap()
+    carriers.update(
+        [
+            _detection("counter", (6.05, 5.95, 0), (7.25, 6.55, 0.9)),
+            _detection("counter", (7.25, 5.95, 0), (8.45, 6.55, 0.9)),
+        ]
+    )
+    assert list(carriers.instances) == ["counter_1", "counter_2"]
+    # Seen again, one at a time or both, and by a view of the top that spans both: still two.
+    carriers.update([_detection("counter", (6.3, 5.95, 0.5), (7.25, 6.55, 0.9), t=1.0)])
+    carriers.update([_detection("counter", (7.0, 5.95, 0.8), (8.0, 6.55, 0.9), t=2.0)])
+    assert list(carriers.instances) == ["counter_1", "counter_2"]
+    first, second = carriers.instances.values()
+    assert first.box_max[0] == pytest.approx(7.25, abs=0.01)
+    assert first.detections == 2 and second.detections == 2

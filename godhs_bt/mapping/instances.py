@@ -8,6 +8,11 @@ one, and an instance seen again gathers the new points, so its box and footprint
 piece as the robot sees more of it. Two instances that come to overlap are merged (the older ID
 stays). This list, not the scene file, is what the search ranks.
 
+Two pieces of one model side by side (a run of counters, two shelves back to back) have boxes that
+touch, and box overlap alone would make them one carrier, centred between them, matching neither.
+The detector tells them apart, though, whenever both are in one capture: two detections of one
+capture are never folded into one instance, and two instances once detected apart are never merged.
+
 Each instance keeps its points (voxel-thinned, so a long exploration does not pile up copies), its
 box, its footprint (the points' 2D convex hull, from scipy) and its room, given by a function from a
 position to a room ID (a room segmentation), when there is one.
@@ -92,6 +97,8 @@ class CarrierMap:
         self.voxel_m = voxel_m
         self.instances: dict[str, CarrierInstance] = {}
         self._counts: dict[str, int] = {}
+        # Pairs of instances detected apart in one capture: never merged.
+        self._apart: set[frozenset[str]] = set()
 
     def update(self, detections: Iterable[Detection], room_of: RoomOf | None = None) -> list[str]:
         """Fold detections into the instances; returns the IDs of the instances they touched.
@@ -104,10 +111,12 @@ class CarrierMap:
         for detection in detections:
             if detection.label not in self.carrier_models or len(detection.points) == 0:
                 continue
-            touched[self._fold(detection)] = None
+            touched[self._fold(detection, taken=set(touched))] = None
         for instance_id in list(touched):
             if instance_id not in self.instances:  # merged into an older one meanwhile
                 touched.pop(instance_id)
+        # Told apart in one capture, so two pieces for good, however close they stand.
+        self._apart.update(frozenset((a, b)) for a in touched for b in touched if a < b)
         if room_of is not None:
             self.assign_rooms(room_of, touched)
         return list(touched)
@@ -123,10 +132,20 @@ class CarrierMap:
         """The instances in ``room``, in the order found."""
         return [c for c in self.instances.values() if c.room == room]
 
-    def _fold(self, detection: Detection) -> str:
+    def _fold(self, detection: Detection, taken: set[str]) -> str:
+        # Not an instance another detection of this capture is (the network told the two apart),
+        # and of the rest the one it overlaps most, with those not told apart from that one.
         matches = [
-            c for c in self.instances.values() if c.label == detection.label and self._near(c, detection)
+            c
+            for c in self.instances.values()
+            if c.label == detection.label and c.id not in taken and self._near(c, detection)
         ]
+        if matches:
+            order = {instance_id: rank for rank, instance_id in enumerate(self.instances)}
+            best = max(matches, key=lambda c: (_overlap(c, detection), -order[c.id]))
+            matches = [
+                c for c in matches if c is best or frozenset((c.id, best.id)) not in self._apart
+            ]  # still oldest first
         if not matches:
             count = self._counts.get(detection.label, 0) + 1
             self._counts[detection.label] = count
@@ -237,6 +256,12 @@ class ItemMap:
     def in_room(self, room: str) -> list[ItemSighting]:
         """The sightings in ``room``, in the order found."""
         return [s for s in self.sightings if s.room == room]
+
+
+def _overlap(instance: CarrierInstance, detection: Detection) -> float:
+    """The volume the boxes of an instance and a detection share [m³] (0 when they only touch)."""
+    sides = np.minimum(instance.box_max, detection.box_max) - np.maximum(instance.box_min, detection.box_min)
+    return float(np.prod(np.clip(sides, 0.0, None)))
 
 
 def _hull(xy: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
