@@ -37,6 +37,7 @@ TYPES = {
     "ListCarriers": "godhs_bt.behaviours.mapping:ListCarriers",
     "NavigateTo": "godhs_bt.behaviours.mapping:NavigateTo",
     "Explore": "godhs_bt.behaviours.mapping:Explore",
+    "GetCarrierPCL": "godhs_bt.behaviours.mapping:GetCarrierPCL",
 }
 
 __all__ = sorted(TYPES)

@@ -19,6 +19,8 @@ carriers and rooms on the blackboard:
   when the base is blocked or the map changes under the path.
 * ``Explore``: nearest-frontier exploration, tick by tick: scan, map, rank frontiers, drive to the
   nearest, look around with the wrist camera and detect carriers on the way.
+* ``GetCarrierPCL``: each carrier's cloud M_C, fused from its views (more views around it when
+  too few), and its footprint M_C* for the planner.
 
 The grid on the blackboard is replaced by a new object at every update, never changed in place,
 so a behaviour holding the grid it planned on sees that the map changed by its identity, and a
@@ -1202,3 +1204,212 @@ class Explore(Behaviour):
             trajectory=self.trajectory,
             carriers=carrier_records(self.perception.carriers),
         )
+
+
+class GetCarrierPCL(Behaviour):
+    """GetCarrierPCL (Algorithm 1, line 12): each carrier's cloud M_C and footprint M_C* for the planner.
+
+    For every carrier of the carrier list (or those of ``carrier_ids``), the points its views
+    already gave the carrier instance are fused (:func:`~godhs_bt.mapping.carrier_cloud.fuse_carrier_cloud`:
+    voxel downsampling and statistical outlier removal, open3d). A carrier seen in fewer than
+    ``min_points`` is looked at again from a ring of ``ring_views`` poses around its box,
+    ``ring_distance_m`` beyond it: the base drives to each (a Route on the grid), the wrist camera
+    is turned to the carrier in ``look_pose`` and a capture goes through SemSeg into the carrier list;
+    then the fusion is tried again. A carrier still too sparse is reported in ``skipped`` (with
+    the reason) and left out of ``clouds``, not a failure: the search skips it.
+
+    SUCCESS when every carrier is fused or skipped, with ``clouds`` {carrier ID: {"cloud": M x 3
+    array [m], "footprint": FootprintGrid}}; RUNNING while it drives and looks. FAILURE when there
+    is no carrier list, or a carrier ID asked for is not in it (the message names the valid ones).
+    """
+
+    type_id = "GetCarrierPCL"
+    params = (
+        Param("carrier_ids", list, "the carriers to fuse ([]: every carrier of the list)", default=[]),
+        Param(
+            "min_points", int, "a carrier cloud needs this many points after fusion", default=200, minimum=1
+        ),
+        Param("voxel_m", float, "the voxel side the cloud is thinned to [m]", default=0.01, minimum=0.001),
+        Param("ring_views", int, "views around a sparse carrier (0: none)", default=4, minimum=0),
+        Param(
+            "ring_distance_m",
+            float,
+            "the ring's poses stand this far beyond the carrier's box [m]",
+            default=0.9,
+            minimum=0.3,
+        ),
+        Param(
+            "look_pose",
+            list,
+            "the arm's joint positions for a view (panda_joint1 is turned)",
+            default=LOOK_POSE,
+        ),
+        Param("footprint_resolution_m", float, "the footprint grid's cell [m]", default=0.05, minimum=0.005),
+        *_SEMSEG,
+    )
+    keys = (
+        _GRID_IN,
+        _CARRIERS,
+        _ITEMS,
+        Key("clouds", "write", "carrier ID -> {cloud, footprint}", default="{carrier_clouds}"),
+        Key("skipped", "write", "carrier ID -> why it has no cloud", default="{skipped_carriers}", log=True),
+    )
+    requires = (Base, Arm, Camera)
+
+    def initialise(self) -> None:
+        self.clouds: dict[str, dict[str, Any]] = {}
+        self.skipped: dict[str, str] = {}
+        self.carriers: CarrierMap | None = self.read("carriers", None)
+        self.pending: list[str] = []
+        self.current: str | None = None
+        self.ring: list[tuple[float, float]] = []
+        self.route: Route | None = None
+        self.arm_motion: Motion | None = None
+        self.phase = "next"
+        self.perception: Perception | None = None
+        if self.carriers is None:
+            return
+        self.pending = [str(c) for c in self.p.carrier_ids] or list(self.carriers.instances)
+        self.unknown = [c for c in self.pending if c not in self.carriers.instances]
+
+    def update(self) -> Status:
+        if self.carriers is None:
+            self.feedback_message = f"no carrier list at {self.key_name('carriers')} (Explore first)"
+            return Status.FAILURE
+        if self.unknown:
+            self.feedback_message = (
+                f"no carrier {', '.join(self.unknown)} in the carrier list; carriers are: "
+                f"{', '.join(self.carriers.instances) or 'none'}"
+            )
+            return Status.FAILURE
+        status: Status = getattr(self, f"_{self.phase}")()
+        return status
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status == Status.INVALID:
+            route = getattr(self, "route", None)
+            if route is not None:
+                route.stop()
+            motion = getattr(self, "arm_motion", None)
+            if motion is not None and not motion.state.done:
+                self.capability(Arm).stop_arm()
+
+    # -- the phases ---------------------------------------------------------------------------
+
+    def _next(self) -> Status:
+        from godhs_bt.mapping.carrier_cloud import SparseCloudError
+
+        assert self.carriers is not None
+        if self.current is None:
+            if not self.pending:
+                return self._done()
+            self.current = self.pending.pop(0)
+            self.ring = []
+            tried_ring = False
+        else:
+            tried_ring = True
+        instance = self.carriers.instances.get(self.current)
+        if instance is None:  # merged into another meanwhile: that one is fused in its turn
+            self.current = None
+            return Status.RUNNING
+        try:
+            self._fuse(instance)
+        except SparseCloudError as exc:
+            if tried_ring or not self.p.ring_views or self.read("grid", None) is None:
+                self.skipped[instance.id] = str(exc)
+                self.events.emit("error", node=self.name, message=f"{instance.id} skipped: {exc}")
+                self.current = None
+                self.feedback_message = f"{instance.id} skipped: {exc}"
+                return Status.RUNNING
+            self.ring = self._ring(instance)
+            self.feedback_message = f"{instance.id} too sparse ({exc}); {len(self.ring)} views around it"
+            return self._drive_next()
+        self.feedback_message = f"{instance.id}: {len(self.clouds[instance.id]['cloud'])} points"
+        self.current = None
+        return Status.RUNNING
+
+    def _drive_next(self) -> Status:
+        from godhs_bt.mapping.paths import PathError
+
+        while self.ring:
+            goal = self.ring.pop(0)
+            self.route = Route(self.capability(Base), (*goal, None), 2, 0.5, GOAL_CLEARANCE_M)
+            try:
+                self.route.start(self.read("grid"))
+            except PathError:
+                continue
+            self.phase = "drive"
+            return Status.RUNNING
+        self.phase = "next"  # the last fusion attempt
+        return Status.RUNNING
+
+    def _drive(self) -> Status:
+        assert self.route is not None and self.current is not None and self.carriers is not None
+        status, message = self.route.update(self.read("grid"))
+        if status == Status.RUNNING:
+            self.feedback_message = f"to a view of {self.current}: {message}"
+            return Status.RUNNING
+        instance = self.carriers.instances.get(self.current)
+        if status == Status.FAILURE or instance is None:
+            return self._drive_next()
+        x, y, yaw = self.capability(Base).base_pose()
+        cx, cy = float(instance.center[0]), float(instance.center[1])
+        # The camera looks along yaw + pi + panda_joint1 (the arm is mounted facing backwards).
+        joint1 = (math.atan2(cy - y, cx - x) - yaw) % math.tau - math.pi
+        pose = [float(v) for v in self.p.look_pose]
+        pose[0] = max(-JOINT1_LIMIT_RAD, min(JOINT1_LIMIT_RAD, joint1))
+        self.arm_motion = self.capability(Arm).move_arm(pose)
+        self.phase = "aim"
+        return Status.RUNNING
+
+    def _aim(self) -> Status:
+        assert self.arm_motion is not None
+        status, message = follow(self.arm_motion)
+        if status == Status.RUNNING:
+            self.feedback_message = f"turning the camera to {self.current}: {message}"
+            return Status.RUNNING
+        if status == Status.SUCCESS:
+            if self.perception is None:
+                self.perception = Perception(
+                    self.capability(Camera), self.p, self.carriers, self.read("items", None)
+                )
+            self.feedback_message = (
+                f"view of {self.current}: {self.perception.see(self.capability(Camera).capture())}"
+            )
+            self.write("carriers", self.perception.carriers)
+            self.write("items", self.perception.items)
+        return self._drive_next()
+
+    # -- the parts ----------------------------------------------------------------------------
+
+    def _fuse(self, instance: Any) -> None:
+        from godhs_bt.mapping.carrier_cloud import fuse_carrier_cloud
+        from godhs_bt.planning.features import FootprintGrid
+
+        cloud = fuse_carrier_cloud(
+            instance.points, voxel_m=self.p.voxel_m, min_points=self.p.min_points, what=instance.id
+        )
+        footprint = FootprintGrid.from_points(cloud, self.p.footprint_resolution_m)
+        self.clouds[instance.id] = {"cloud": cloud, "footprint": footprint}
+
+    def _ring(self, instance: Any) -> list[tuple[float, float]]:
+        """Poses round the carrier's box, ``ring_distance_m`` beyond its half diagonal, nearest first."""
+        import numpy as np
+
+        cx, cy = float(instance.center[0]), float(instance.center[1])
+        half = float(np.hypot(*(instance.box_max[:2] - instance.box_min[:2]))) / 2
+        radius = half + self.p.ring_distance_m
+        x, y, _ = self.capability(Base).base_pose()
+        poses = [
+            (cx + radius * math.cos(a), cy + radius * math.sin(a))
+            for a in np.linspace(0.0, math.tau, self.p.ring_views, endpoint=False)
+        ]
+        return sorted(poses, key=lambda p: math.dist(p, (x, y)))
+
+    def _done(self) -> Status:
+        self.write("clouds", self.clouds)
+        self.write("skipped", self.skipped)
+        self.feedback_message = f"{len(self.clouds)} carrier clouds" + (
+            f"; skipped (seen too little): {', '.join(self.skipped)}" if self.skipped else ""
+        )
+        return Status.SUCCESS

@@ -398,3 +398,59 @@ def test_run_takes_another_scene_for_the_world(capsys: pytest.CaptureFixture[str
 
     assert main(["run", "explore", "--scene", "no_such_home", "--no-log"]) == 2
     assert "no_such_home" in capsys.readouterr().err
+
+
+# -- GetCarrierPCL --------------------------------------------------------------------------------
+
+PCL = """
+trees: {main: {root: {sequence: {memory: true, children: [
+  Capture, DetectCarriers, Scan, UpdateMap, {GetCarrierPCL: {ring_views: RING, min_points: 150}}]}}}}
+"""
+
+
+def test_get_carrier_pcl_fuses_each_seen_carrier_and_skips_the_glimpsed(flat: DarkoWorld) -> None:
+    from godhs_bt.planning.features import FootprintGrid
+
+    take_pose(flat, LOOK_POSE)
+    harness = Harness.from_yaml(PCL.replace("RING", "0"), world=flat)
+    result = harness.run(max_ticks=50)
+    assert result.final == "success", result.feedback[-1]
+    carriers, clouds, skipped = (
+        harness.get("carrier_map"),
+        harness.get("carrier_clouds"),
+        harness.get("skipped_carriers"),
+    )
+    assert set(clouds) | set(skipped) == set(carriers.instances) and clouds
+    for carrier_id, entry in clouds.items():
+        instance = carriers.instances[carrier_id]
+        cloud, footprint = entry["cloud"], entry["footprint"]
+        assert cloud.shape[1] == 3 and len(cloud) >= 150
+        # Thinned and cleared of outliers: no more points than seen, all within the carrier's box.
+        assert len(cloud) <= len(instance.points)
+        assert (cloud >= instance.box_min - 1e-6).all() and (cloud <= instance.box_max + 1e-6).all()
+        assert isinstance(footprint, FootprintGrid) and footprint.cells.any()
+    for why in skipped.values():
+        assert "a cloud needs at least 150" in why
+
+
+def test_get_carrier_pcl_looks_again_at_a_sparse_carrier_from_a_ring_of_views(flat: DarkoWorld) -> None:
+    take_pose(flat, LOOK_POSE)
+    # No carrier is seen well enough for this many points: each gets its ring of views, then is skipped.
+    start = flat.base_pose()
+    harness = Harness.from_yaml(PCL.replace("RING", "2").replace("150", "1000000"), world=flat)
+    result = harness.run(max_ticks=6000)
+    assert result.final == "success", result.feedback[-1]
+    # The base drove to the views (the camera turned to each carrier there).
+    assert np.hypot(flat.base_pose()[0] - start[0], flat.base_pose()[1] - start[1]) > 0.5
+    skipped = harness.get("skipped_carriers")
+    assert skipped and set(skipped) == set(harness.get("carrier_map").instances)
+    assert harness.get("carrier_clouds") == {}
+
+
+def test_get_carrier_pcl_names_an_unknown_carrier_and_needs_a_list(flat: DarkoWorld) -> None:
+    result = Harness.behaviour("GetCarrierPCL", {}, world=flat).run()
+    assert result.feedback[-1] == "no carrier list at /carrier_map (Explore first)"
+    result = Harness.behaviour(
+        "GetCarrierPCL", {"carrier_ids": ["sofa_9"]}, world=flat, blackboard={"carrier_map": CarrierMap()}
+    ).run()
+    assert result.final == "failure" and "no carrier sofa_9 in the carrier list" in result.feedback[-1]

@@ -45,6 +45,8 @@ _EXPORTS = {
     "GoalBlockedError": "godhs_bt.mapping.paths",
     "NoPathError": "godhs_bt.mapping.paths",
     "footprint_radius_m": "godhs_bt.mapping.paths",
+    "fuse_carrier_cloud": "godhs_bt.mapping.carrier_cloud",
+    "SparseCloudError": "godhs_bt.mapping.carrier_cloud",
     "Frontier": "godhs_bt.mapping.frontiers",
     "frontier_cells": "godhs_bt.mapping.frontiers",
     "find_frontiers": "godhs_bt.mapping.frontiers",
@@ -74,12 +76,14 @@ __all__ = [
     "RoomSegmentation",
     "SemSeg",
     "SemSegConfig",
+    "SparseCloudError",
     "StartBlockedError",
     "added_cells",
     "coverage",
     "find_frontiers",
     "footprint_radius_m",
     "frontier_cells",
+    "fuse_carrier_cloud",
     "iou",
     "rank_frontiers",
     "segment_rooms",
@@ -89,6 +93,7 @@ __all__ = [
 __getattr__ = lazy_exports(globals(), _EXPORTS)
 
 if TYPE_CHECKING:
+    from godhs_bt.mapping.carrier_cloud import SparseCloudError, fuse_carrier_cloud
     from godhs_bt.mapping.frontiers import (
         Frontier,
         coverage,

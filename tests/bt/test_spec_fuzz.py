@@ -241,6 +241,7 @@ VALID_BODIES: dict[str, dict[str, Any]] = {
     "ListCarriers": {},
     "NavigateTo": {"goal": [1.0, 2.0], "max_replans": 2},
     "Explore": {"max_goals": 5, "scan_every": 3},
+    "GetCarrierPCL": {"ring_views": 2, "min_points": 100},
 }
 
 
