@@ -585,13 +585,49 @@ def _room_objects(
     return objects
 
 
+# A corridor by its shape: at least this many times longer than wide, and no wider than this [m].
+CORRIDOR = "corridor"
+CORRIDOR_ELONGATION = 3.0
+CORRIDOR_MAX_WIDTH_M = 2.2
+CORRIDOR_MIN_NEIGHBOURS = 3
+
+
+def _corridor_shaped(rooms: RoomSegmentation, room: Any) -> bool:
+    """Whether a room is a corridor by its shape: long and narrow (along its cells' principal
+    axis), with doorways into ``CORRIDOR_MIN_NEIGHBOURS`` rooms or more (a narrow laundry room
+    has one)."""
+    import numpy as np
+    from scipy import ndimage
+
+    resolution_m = rooms.grid.resolution_m
+    cells = room.cells.astype(float) * resolution_m
+    if len(cells) < 3:
+        return False
+    centred = cells - cells.mean(axis=0)
+    _, vectors = np.linalg.eigh(np.cov(centred.T))
+    along = centred @ vectors[:, -1]
+    length = float(along.max() - along.min()) + resolution_m
+    width = room.area_m2 / length
+    if length < CORRIDOR_ELONGATION * width or width > CORRIDOR_MAX_WIDTH_M:
+        return False
+    # The rooms it touches cell to cell: through a doorway (a wall lies between it and the others).
+    near = ndimage.binary_dilation(rooms.labels == room.label)
+    neighbours = set(np.unique(rooms.labels[near]).tolist()) - {0, room.label}
+    return len(neighbours) >= CORRIDOR_MIN_NEIGHBOURS
+
+
 class InferRoomTypes(Behaviour):
     """InferRoom for every segmented room: the room's type from the carriers and items seen in it.
 
     One ``infer_room`` query per room (the labels seen in it as ``objects``, ``candidates`` the
     room types), asked together on the reasoning layer's worker threads: RUNNING until all are
     answered, then SUCCESS with room ID -> type written. A room where nothing was detected is not
-    asked about (a model would only guess): its type is the explicit ``unknown``. FAILURE with the
+    asked about (a model would only guess): its type is the explicit ``unknown``. A room shaped
+    like a corridor (at least ``CORRIDOR_ELONGATION`` times longer than wide, no wider than
+    ``CORRIDOR_MAX_WIDTH_M``, opening into ``CORRIDOR_MIN_NEIGHBOURS`` rooms or more) is a
+    corridor by that rule, when ``corridor`` is a candidate, and not
+    asked about: the objects in a corridor (a shelf, a coat rack) say little, and a model told
+    only them names the room they suggest, but a corridor is what its shape is. FAILURE with the
     reason when a query fails or no answer came within ``timeout_s``; a model that cannot be
     reached gives each room the first candidate (the pipeline's fallback), logged as an error.
     """
@@ -637,8 +673,13 @@ class InferRoomTypes(Behaviour):
 
             candidates = ROOM_TYPES
         self._model = f"{getattr(backend, 'name', '?')}:{getattr(backend, 'model', '?')}"
+        self._shaped = (
+            {room_id(r.label): CORRIDOR for r in rooms.rooms if _corridor_shaped(rooms, r)}
+            if rooms is not None and CORRIDOR in candidates
+            else {}
+        )
         for room, labels in self._objects.items():
-            if not labels:
+            if not labels or room in self._shaped:
                 continue
             query = Query("infer_room", candidates, objects=tuple(labels))
             future = _POOL.submit(
@@ -675,7 +716,7 @@ class InferRoomTypes(Behaviour):
         for room in self._objects:
             future = self._futures.get(room)
             if future is None:
-                types[room] = self.UNKNOWN
+                types[room] = self._shaped.get(room, self.UNKNOWN)
                 continue
             try:
                 answer = future.result()

@@ -454,3 +454,21 @@ def test_get_carrier_pcl_names_an_unknown_carrier_and_needs_a_list(flat: DarkoWo
         "GetCarrierPCL", {"carrier_ids": ["sofa_9"]}, world=flat, blackboard={"carrier_map": CarrierMap()}
     ).run()
     assert result.final == "failure" and "no carrier sofa_9 in the carrier list" in result.feedback[-1]
+
+
+def test_a_long_narrow_room_opening_into_many_is_a_corridor_by_its_shape(world: DarkoWorld) -> None:
+    # The corridor apartment's 15 m x 1.6 m corridor, a shelf in it: the shelf alone says little.
+    scene = load_scene(bundled_scenes()["corridor_apartment"])
+    grid, _ = truth_grid(scene)
+    carriers = CarrierMap()
+    carriers.update([detection("shelf", 14.7, 0.8), detection("bed", 9.5, -2.0)])
+    blackboard = {"grid": grid, "carrier_map": carriers, "items_seen": ItemMap()}
+    harness = Harness.from_yaml(INFER, world=world, blackboard=blackboard, llm=PriorBackend())
+    assert harness.run(max_ticks=5000).final == "success"
+    rooms, types = harness.get("rooms"), harness.get("room_types")
+    corridor = room_id(rooms.room_at(7.0, 0.8).label)
+    bedroom = room_id(rooms.room_at(9.5, -1.0).label)
+    assert types[corridor] == "corridor" and types[bedroom] == "bedroom"
+    # Rooms of the same few objects but of a room's shape are asked about: a laundry room 2.5 m wide
+    # opens into one room only.
+    assert sum(kind == "corridor" for kind in types.values()) == 1
