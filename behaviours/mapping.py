@@ -228,6 +228,20 @@ def carrier_records(carriers: CarrierMap) -> list[dict[str, Any]]:
     ]
 
 
+def look_joints(look_pose: list[float], joint1: float) -> list[float]:
+    """The arm's look pose with panda_joint1 at ``joint1`` (within its limit) [rad]."""
+    pose = [float(v) for v in look_pose]
+    pose[0] = max(-JOINT1_LIMIT_RAD, min(JOINT1_LIMIT_RAD, joint1))
+    return pose
+
+
+def joint1_towards(base_pose: tuple[float, float, float], x: float, y: float) -> float:
+    """panda_joint1 in the look pose for the camera to look at (x, y) from ``base_pose`` [rad]:
+    it looks along yaw + pi + panda_joint1 (the arm is mounted facing backwards)."""
+    bx, by, yaw = base_pose
+    return (math.atan2(y - by, x - bx) - yaw) % math.tau - math.pi
+
+
 def room_id(label: int) -> str:
     """The ID of the room with segmentation label ``label``."""
     return f"room_{label}"
@@ -1027,9 +1041,7 @@ class Explore(Behaviour):
         return Status.RUNNING
 
     def _look(self, joint1: float) -> None:
-        pose = [float(v) for v in self.p.look_pose]
-        pose[0] = max(-JOINT1_LIMIT_RAD, min(JOINT1_LIMIT_RAD, joint1))
-        self.arm_motion = self.capability(Arm).move_arm(pose)
+        self.arm_motion = self.capability(Arm).move_arm(look_joints(self.p.look_pose, joint1))
 
     def _looking(self) -> Status:
         assert self.arm_motion is not None
@@ -1180,9 +1192,7 @@ class Explore(Behaviour):
         assert self.route is not None and self.route.path is not None
         (x0, y0), (x1, y1) = self.route.path.waypoints_m[:2]
         _, _, yaw = self.capability(Base).base_pose()
-        # The camera looks along yaw + pi + panda_joint1 (the arm is mounted facing backwards).
-        joint1 = (math.atan2(y1 - y0, x1 - x0) - yaw - math.pi + math.pi) % math.tau - math.pi
-        self._look(joint1)
+        self._look(joint1_towards((x0, y0, yaw), x1, y1))
 
     def _explored(self, goal: tuple[float, float]) -> bool:
         from godhs_bt.mapping.frontiers import frontier_cells
@@ -1393,13 +1403,8 @@ class GetCarrierPCL(Behaviour):
         instance = self.carriers.instances.get(self.current)
         if status == Status.FAILURE or instance is None:
             return self._drive_next()
-        x, y, yaw = self.capability(Base).base_pose()
-        cx, cy = float(instance.center[0]), float(instance.center[1])
-        # The camera looks along yaw + pi + panda_joint1 (the arm is mounted facing backwards).
-        joint1 = (math.atan2(cy - y, cx - x) - yaw) % math.tau - math.pi
-        pose = [float(v) for v in self.p.look_pose]
-        pose[0] = max(-JOINT1_LIMIT_RAD, min(JOINT1_LIMIT_RAD, joint1))
-        self.arm_motion = self.capability(Arm).move_arm(pose)
+        joint1 = joint1_towards(self.capability(Base).base_pose(), *map(float, instance.center[:2]))
+        self.arm_motion = self.capability(Arm).move_arm(look_joints(self.p.look_pose, joint1))
         self.phase = "aim"
         return Status.RUNNING
 
