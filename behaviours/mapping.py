@@ -19,6 +19,8 @@ carriers and rooms on the blackboard:
   when the base is blocked or the map changes under the path.
 * ``Explore``: nearest-frontier exploration, tick by tick: scan, map, rank frontiers, drive to the
   nearest, look around with the wrist camera and detect carriers on the way.
+* ``GetCarrierPCL``: each carrier's cloud M_C, fused from its views (more views around it when
+  too few), and its footprint M_C* for the planner.
 
 The grid on the blackboard is replaced by a new object at every update, never changed in place,
 so a behaviour holding the grid it planned on sees that the map changed by its identity, and a
@@ -74,7 +76,7 @@ JOINT1_LIMIT_RAD = 2.85
 WAYPOINT_PASSED_M = 0.3
 # A frontier goal is explored once no frontier cell lies within this of it [m].
 GOAL_EXPLORED_M = 0.5
-# A frontier whose goal lies this near one the base failed to reach is not tried again [m].
+# No goal lies this near one the base failed to reach, or reached and saw nothing new from [m].
 FAILED_GOAL_M = 0.5
 # Explore's goals keep this far from every obstacle: the base's half diagonal (0.505 m) and a margin,
 # so that it stands there whatever its heading. The planner keeps the base's centre half its width
@@ -131,8 +133,12 @@ def updated_maps(
     resolution_m: float,
     points: Any = None,
     origin: Any = None,
+    footprint: tuple[Any, Any] | None = None,
 ) -> tuple[OccupancyGrid, OccupancyGrid, str]:
     """LidarToMap and UpdateSceneMap: a new grid with the scan (and points) traced in, the new M_S.
+
+    With ``footprint``, the base's ((x, y, yaw), (length, width)), the floor under the base is
+    observed free too (:meth:`~godhs_bt.mapping.grid.OccupancyGrid.clear_footprint`).
 
     Returns:
         (the grid, the scene map, what the update did, for a feedback message).
@@ -148,6 +154,8 @@ def updated_maps(
     if points is not None and len(points):
         report = new.integrate_points(points, origin)
         done.append(f"{report.obstacles} camera points as obstacles")
+    if footprint is not None:
+        new.clear_footprint(*footprint)
     merged = update_scene_map(scene_map, new)
     return new, merged, ", ".join(done) or "nothing to add"
 
@@ -220,9 +228,35 @@ def carrier_records(carriers: CarrierMap) -> list[dict[str, Any]]:
     ]
 
 
+def look_joints(look_pose: list[float], joint1: float) -> list[float]:
+    """The arm's look pose with panda_joint1 at ``joint1`` (within its limit) [rad]."""
+    pose = [float(v) for v in look_pose]
+    pose[0] = max(-JOINT1_LIMIT_RAD, min(JOINT1_LIMIT_RAD, joint1))
+    return pose
+
+
+def joint1_towards(base_pose: tuple[float, float, float], x: float, y: float) -> float:
+    """panda_joint1 in the look pose for the camera to look at (x, y) from ``base_pose`` [rad]:
+    it looks along yaw + pi + panda_joint1 (the arm is mounted facing backwards)."""
+    bx, by, yaw = base_pose
+    return (math.atan2(y - by, x - bx) - yaw) % math.tau - math.pi
+
+
 def room_id(label: int) -> str:
     """The ID of the room with segmentation label ``label``."""
     return f"room_{label}"
+
+
+def base_planner(
+    grid: OccupancyGrid, base: Base, goal_yaw: float | None, goal_tolerance_m: float = 1.0
+) -> PathPlanner:
+    """The planner for a drive of ``base`` on ``grid``: with the base's rectangle at its heading
+    when it keeps its heading (``goal_yaw`` None), so that its corners clear every door jamb; with
+    the disc of half its width when it turns on the way (see :class:`~godhs_bt.mapping.paths.PathPlanner`)."""
+    from godhs_bt.mapping.paths import PathPlanner
+
+    heading = base.base_pose()[2] if goal_yaw is None else None
+    return PathPlanner(grid, goal_tolerance_m=goal_tolerance_m, tight_m=TIGHT_M, heading_rad=heading)
 
 
 def _clear_point(grid: OccupancyGrid, path: Path, clearance_m: float) -> tuple[float, float] | None:
@@ -339,9 +373,7 @@ class Route:
         return status, message
 
     def _planner(self, grid: OccupancyGrid) -> PathPlanner:
-        from godhs_bt.mapping.paths import PathPlanner
-
-        return PathPlanner(grid, goal_tolerance_m=self.goal_tolerance_m, tight_m=TIGHT_M)
+        return base_planner(grid, self.base, self.goal[2], goal_tolerance_m=self.goal_tolerance_m)
 
     def stop(self) -> None:
         """Stop the base if the route's motion still runs."""
@@ -468,7 +500,8 @@ class DetectCarriers(Behaviour):
 class SegmentRooms(Behaviour):
     """Cut the grid's free space into rooms, and give each carrier and item its room; SUCCESS at once.
 
-    The rooms R of Algorithm 1 come from the robot's own map (:func:`~godhs_bt.mapping.rooms.segment_rooms`);
+    The rooms R of Algorithm 1 come from the robot's own map (:func:`~godhs_bt.mapping.rooms.segment_rooms`),
+    the detected carriers' footprints taken as obstacles (the LiDAR passes over beds and bathtubs);
     a room's ID is ``room_<label>``. A carrier's centre lies in its own footprint, an obstacle, so it
     gets the room whose floor lies nearest, within ``carrier_room_m``. FAILURE with the reason when
     there is no grid or it holds no room.
@@ -511,8 +544,12 @@ class SegmentRooms(Behaviour):
                 f"no occupancy grid at {self.key_name('grid')} (explore or UpdateMap first)"
             )
             return Status.FAILURE
+        carriers, items = self.read("carriers", None), self.read("items", None)
         rooms = segment_rooms(
-            grid, max_door_width_m=self.p.max_door_width_m, min_room_area_m2=self.p.min_room_area_m2
+            grid,
+            max_door_width_m=self.p.max_door_width_m,
+            min_room_area_m2=self.p.min_room_area_m2,
+            furniture_m=[c.footprint() for c in carriers.instances.values()] if carriers is not None else (),
         )
         if not rooms.rooms:
             self.feedback_message = "the map holds no room: no free area is enclosed (explore first)"
@@ -524,7 +561,6 @@ class SegmentRooms(Behaviour):
             region = rooms.nearest_room(x, y, self.p.carrier_room_m)
             return room_id(region.label) if region is not None else None
 
-        carriers, items = self.read("carriers", None), self.read("items", None)
         if carriers is not None:
             carriers.assign_rooms(room_of)
             self.write("carriers", carriers)
@@ -563,13 +599,49 @@ def _room_objects(
     return objects
 
 
+# A corridor by its shape: at least this many times longer than wide, and no wider than this [m].
+CORRIDOR = "corridor"
+CORRIDOR_ELONGATION = 3.0
+CORRIDOR_MAX_WIDTH_M = 2.2
+CORRIDOR_MIN_NEIGHBOURS = 3
+
+
+def _corridor_shaped(rooms: RoomSegmentation, room: Any) -> bool:
+    """Whether a room is a corridor by its shape: long and narrow (along its cells' principal
+    axis), with doorways into ``CORRIDOR_MIN_NEIGHBOURS`` rooms or more (a narrow laundry room
+    has one)."""
+    import numpy as np
+    from scipy import ndimage
+
+    resolution_m = rooms.grid.resolution_m
+    cells = room.cells.astype(float) * resolution_m
+    if len(cells) < 3:
+        return False
+    centred = cells - cells.mean(axis=0)
+    _, vectors = np.linalg.eigh(np.cov(centred.T))
+    along = centred @ vectors[:, -1]
+    length = float(along.max() - along.min()) + resolution_m
+    width = room.area_m2 / length
+    if length < CORRIDOR_ELONGATION * width or width > CORRIDOR_MAX_WIDTH_M:
+        return False
+    # The rooms it touches cell to cell: through a doorway (a wall lies between it and the others).
+    near = ndimage.binary_dilation(rooms.labels == room.label)
+    neighbours = set(np.unique(rooms.labels[near]).tolist()) - {0, room.label}
+    return len(neighbours) >= CORRIDOR_MIN_NEIGHBOURS
+
+
 class InferRoomTypes(Behaviour):
     """InferRoom for every segmented room: the room's type from the carriers and items seen in it.
 
     One ``infer_room`` query per room (the labels seen in it as ``objects``, ``candidates`` the
     room types), asked together on the reasoning layer's worker threads: RUNNING until all are
     answered, then SUCCESS with room ID -> type written. A room where nothing was detected is not
-    asked about (a model would only guess): its type is the explicit ``unknown``. FAILURE with the
+    asked about (a model would only guess): its type is the explicit ``unknown``. A room shaped
+    like a corridor (at least ``CORRIDOR_ELONGATION`` times longer than wide, no wider than
+    ``CORRIDOR_MAX_WIDTH_M``, opening into ``CORRIDOR_MIN_NEIGHBOURS`` rooms or more) is a
+    corridor by that rule, when ``corridor`` is a candidate, and not
+    asked about: the objects in a corridor (a shelf, a coat rack) say little, and a model told
+    only them names the room they suggest, but a corridor is what its shape is. FAILURE with the
     reason when a query fails or no answer came within ``timeout_s``; a model that cannot be
     reached gives each room the first candidate (the pipeline's fallback), logged as an error.
     """
@@ -615,8 +687,13 @@ class InferRoomTypes(Behaviour):
 
             candidates = ROOM_TYPES
         self._model = f"{getattr(backend, 'name', '?')}:{getattr(backend, 'model', '?')}"
+        self._shaped = (
+            {room_id(r.label): CORRIDOR for r in rooms.rooms if _corridor_shaped(rooms, r)}
+            if rooms is not None and CORRIDOR in candidates
+            else {}
+        )
         for room, labels in self._objects.items():
-            if not labels:
+            if not labels or room in self._shaped:
                 continue
             query = Query("infer_room", candidates, objects=tuple(labels))
             future = _POOL.submit(
@@ -653,7 +730,7 @@ class InferRoomTypes(Behaviour):
         for room in self._objects:
             future = self._futures.get(room)
             if future is None:
-                types[room] = self.UNKNOWN
+                types[room] = self._shaped.get(room, self.UNKNOWN)
                 continue
             try:
                 answer = future.result()
@@ -851,6 +928,13 @@ class Explore(Behaviour):
         Param("cloud_stride", int, "camera points from every stride-th pixel", default=4, minimum=1),
         Param("min_frontier_m", float, "smaller frontiers are ignored [m]", default=0.5, minimum=0.0),
         Param(
+            "view_range_m",
+            float,
+            "a goal where the base cannot stand in a frontier may be this far from it [m]",
+            default=1.5,
+            minimum=0.0,
+        ),
+        Param(
             "max_replans", int, "replans of one drive before the frontier is given up", default=3, minimum=0
         ),
         _RESOLUTION,
@@ -884,6 +968,7 @@ class Explore(Behaviour):
         self.look_index = 0
         self.route: Route | None = None
         self.goal: tuple[float, float] | None = None
+        self.target: tuple[float, float] = (0.0, 0.0)
         self.arm_motion: Motion | None = None
         self.trajectory: list[list[float]] = []
         self.path_m = 0.0
@@ -893,6 +978,9 @@ class Explore(Behaviour):
         self.perception = Perception(
             self.capability(Camera), self.p, self.read("carriers", None), self.read("items", None)
         )
+        from godhs_bt.robots.config import load_robot_config
+
+        self.base_size_m = load_robot_config().base.footprint_m
         self.started_s = self.events.sim_time_s
         self.wall_started = time.monotonic()
         self.timings: dict[str, list[float]] = {"scan_update_ms": [], "capture_ms": [], "plan_ms": []}
@@ -953,9 +1041,7 @@ class Explore(Behaviour):
         return Status.RUNNING
 
     def _look(self, joint1: float) -> None:
-        pose = [float(v) for v in self.p.look_pose]
-        pose[0] = max(-JOINT1_LIMIT_RAD, min(JOINT1_LIMIT_RAD, joint1))
-        self.arm_motion = self.capability(Arm).move_arm(pose)
+        self.arm_motion = self.capability(Arm).move_arm(look_joints(self.p.look_pose, joint1))
 
     def _looking(self) -> Status:
         assert self.arm_motion is not None
@@ -981,7 +1067,7 @@ class Explore(Behaviour):
 
     def _plan(self) -> Status:
         from godhs_bt.mapping.frontiers import coverage, rank_frontiers
-        from godhs_bt.mapping.paths import PathError, PathPlanner
+        from godhs_bt.mapping.paths import PathError
 
         assert self.grid is not None
         started = time.perf_counter()
@@ -991,18 +1077,22 @@ class Explore(Behaviour):
             covered = coverage(self.grid, self.p.free_area_m2)
             if covered >= self.p.coverage_target:
                 return self._done(f"the map covers {covered:.0%} of the {self.p.free_area_m2:g} m² of floor")
-        planner = PathPlanner(self.grid)
+        planner = base_planner(self.grid, base, None)
         try:
-            ranked = rank_frontiers(self.grid, (x, y), planner, self.p.min_frontier_m)
+            ranked = rank_frontiers(
+                self.grid,
+                (x, y),
+                planner,
+                self.p.min_frontier_m,
+                stand_clearance_m=GOAL_CLEARANCE_M,
+                view_range_m=self.p.view_range_m,
+                avoid_m=self.failed_goals,
+                avoid_radius_m=FAILED_GOAL_M,
+            )
         except PathError as exc:
             self.feedback_message = f"cannot plan from where the base stands: {exc}"
             return Status.FAILURE
         self.timings["plan_ms"].append((time.perf_counter() - started) * 1e3)
-        ranked = [
-            f
-            for f in ranked
-            if f.goal_m is not None and all(math.dist(f.goal_m, g) > FAILED_GOAL_M for g in self.failed_goals)
-        ]
         if not ranked:
             return self._done("no reachable frontier is left")
         if self.goals >= self.p.max_goals:
@@ -1011,9 +1101,9 @@ class Explore(Behaviour):
             )
             return Status.FAILURE
         best = ranked[0]
-        assert best.goal_m is not None
+        assert best.goal_m is not None and best.target_m is not None
         self.goals += 1
-        self.goal = best.goal_m
+        self.goal, self.target = best.goal_m, best.target_m
         self.route = Route(base, (*best.goal_m, None), self.p.max_replans, 1.0, GOAL_CLEARANCE_M)
         try:
             self.route.start(self.grid)
@@ -1034,7 +1124,7 @@ class Explore(Behaviour):
         seen = ""
         if self.ticks % self.p.scan_every == 0:
             self._update_map()
-            if self._explored(self.goal):
+            if self._explored(self.target):
                 self.route.stop()
                 self.phase = "scan"
                 self.feedback_message = f"frontier {self.goals} explored on the way"
@@ -1052,15 +1142,15 @@ class Explore(Behaviour):
         if status == Status.FAILURE:
             self.failed_goals.append(self.goal)
             self.phase = "scan"
-            self.feedback_message = f"frontier {self.goals} given up: {message}"
+            self.feedback_message = f"frontier {self.goals} given up here: {message}"
             return Status.RUNNING
         if status == Status.SUCCESS:
             self.phase = "scan"
             message = "arrived"
             self._update_map()
-            if not self._explored(self.goal):
-                # Seen from as near as the base can stand, and still a frontier: not worth a second drive.
-                self.failed_goals.append(self.goal)
+            if not self._explored(self.target):
+                # Seen from here and still a frontier: what stays is not seen from anywhere near.
+                self.failed_goals += [self.goal, self.target]
         self.feedback_message = f"to frontier {self.goals}: {message}{seen}"
         return Status.RUNNING
 
@@ -1069,7 +1159,13 @@ class Explore(Behaviour):
     def _update_map(self) -> None:
         started = time.perf_counter()
         scan = self.capability(Lidar).lidar_scan()
-        self.grid, self.scene_map, _ = updated_maps(self.grid, self.scene_map, scan, self.p.resolution_m)
+        self.grid, self.scene_map, _ = updated_maps(
+            self.grid,
+            self.scene_map,
+            scan,
+            self.p.resolution_m,
+            footprint=(self.capability(Base).base_pose(), self.base_size_m),
+        )
         self.write("grid", self.grid)
         self.write("scene_map", self.scene_map)
         self.timings["scan_update_ms"].append((time.perf_counter() - started) * 1e3)
@@ -1096,9 +1192,7 @@ class Explore(Behaviour):
         assert self.route is not None and self.route.path is not None
         (x0, y0), (x1, y1) = self.route.path.waypoints_m[:2]
         _, _, yaw = self.capability(Base).base_pose()
-        # The camera looks along yaw + pi + panda_joint1 (the arm is mounted facing backwards).
-        joint1 = (math.atan2(y1 - y0, x1 - x0) - yaw - math.pi + math.pi) % math.tau - math.pi
-        self._look(joint1)
+        self._look(joint1_towards((x0, y0, yaw), x1, y1))
 
     def _explored(self, goal: tuple[float, float]) -> bool:
         from godhs_bt.mapping.frontiers import frontier_cells
@@ -1161,3 +1255,207 @@ class Explore(Behaviour):
             trajectory=self.trajectory,
             carriers=carrier_records(self.perception.carriers),
         )
+
+
+class GetCarrierPCL(Behaviour):
+    """GetCarrierPCL (Algorithm 1, line 12): each carrier's cloud M_C and footprint M_C* for the planner.
+
+    For every carrier of the carrier list (or those of ``carrier_ids``), the points its views
+    already gave the carrier instance are fused (:func:`~godhs_bt.mapping.carrier_cloud.fuse_carrier_cloud`:
+    voxel downsampling and statistical outlier removal, open3d). A carrier seen in fewer than
+    ``min_points`` is looked at again from a ring of ``ring_views`` poses around its box,
+    ``ring_distance_m`` beyond it: the base drives to each (a Route on the grid), the wrist camera
+    is turned to the carrier in ``look_pose`` and a capture goes through SemSeg into the carrier list;
+    then the fusion is tried again. A carrier still too sparse is reported in ``skipped`` (with
+    the reason) and left out of ``clouds``, not a failure: the search skips it.
+
+    SUCCESS when every carrier is fused or skipped, with ``clouds`` {carrier ID: {"cloud": M x 3
+    array [m], "footprint": FootprintGrid}}; RUNNING while it drives and looks. FAILURE when there
+    is no carrier list, or a carrier ID asked for is not in it (the message names the valid ones).
+    """
+
+    type_id = "GetCarrierPCL"
+    params = (
+        Param("carrier_ids", list, "the carriers to fuse ([]: every carrier of the list)", default=[]),
+        Param(
+            "min_points", int, "a carrier cloud needs this many points after fusion", default=200, minimum=1
+        ),
+        Param("voxel_m", float, "the voxel side the cloud is thinned to [m]", default=0.01, minimum=0.001),
+        Param("ring_views", int, "views around a sparse carrier (0: none)", default=4, minimum=0),
+        Param(
+            "ring_distance_m",
+            float,
+            "the ring's poses stand this far beyond the carrier's box [m]",
+            default=0.9,
+            minimum=0.3,
+        ),
+        Param(
+            "look_pose",
+            list,
+            "the arm's joint positions for a view (panda_joint1 is turned)",
+            default=LOOK_POSE,
+        ),
+        Param("footprint_resolution_m", float, "the footprint grid's cell [m]", default=0.05, minimum=0.005),
+        *_SEMSEG,
+    )
+    keys = (
+        _GRID_IN,
+        _CARRIERS,
+        _ITEMS,
+        Key("clouds", "write", "carrier ID -> {cloud, footprint}", default="{carrier_clouds}"),
+        Key("skipped", "write", "carrier ID -> why it has no cloud", default="{skipped_carriers}", log=True),
+    )
+    requires = (Base, Arm, Camera)
+
+    def initialise(self) -> None:
+        self.clouds: dict[str, dict[str, Any]] = {}
+        self.skipped: dict[str, str] = {}
+        self.carriers: CarrierMap | None = self.read("carriers", None)
+        self.pending: list[str] = []
+        self.current: str | None = None
+        self.ring: list[tuple[float, float]] = []
+        self.route: Route | None = None
+        self.arm_motion: Motion | None = None
+        self.phase = "next"
+        self.perception: Perception | None = None
+        if self.carriers is None:
+            return
+        self.pending = [str(c) for c in self.p.carrier_ids] or list(self.carriers.instances)
+        self.unknown = [c for c in self.pending if c not in self.carriers.instances]
+
+    def update(self) -> Status:
+        if self.carriers is None:
+            self.feedback_message = f"no carrier list at {self.key_name('carriers')} (Explore first)"
+            return Status.FAILURE
+        if self.unknown:
+            self.feedback_message = (
+                f"no carrier {', '.join(self.unknown)} in the carrier list; carriers are: "
+                f"{', '.join(self.carriers.instances) or 'none'}"
+            )
+            return Status.FAILURE
+        status: Status = getattr(self, f"_{self.phase}")()
+        return status
+
+    def terminate(self, new_status: Status) -> None:
+        if new_status == Status.INVALID:
+            route = getattr(self, "route", None)
+            if route is not None:
+                route.stop()
+            motion = getattr(self, "arm_motion", None)
+            if motion is not None and not motion.state.done:
+                self.capability(Arm).stop_arm()
+
+    # -- the phases ---------------------------------------------------------------------------
+
+    def _next(self) -> Status:
+        from godhs_bt.mapping.carrier_cloud import SparseCloudError
+
+        assert self.carriers is not None
+        if self.current is None:
+            if not self.pending:
+                return self._done()
+            self.current = self.pending.pop(0)
+            self.ring = []
+            tried_ring = False
+        else:
+            tried_ring = True
+        instance = self.carriers.instances.get(self.current)
+        if instance is None:  # merged into another meanwhile: that one is fused in its turn
+            self.current = None
+            return Status.RUNNING
+        try:
+            self._fuse(instance)
+        except SparseCloudError as exc:
+            if tried_ring or not self.p.ring_views or self.read("grid", None) is None:
+                self.skipped[instance.id] = str(exc)
+                self.events.emit("error", node=self.name, message=f"{instance.id} skipped: {exc}")
+                self.current = None
+                self.feedback_message = f"{instance.id} skipped: {exc}"
+                return Status.RUNNING
+            self.ring = self._ring(instance)
+            self.feedback_message = f"{instance.id} too sparse ({exc}); {len(self.ring)} views around it"
+            return self._drive_next()
+        self.feedback_message = f"{instance.id}: {len(self.clouds[instance.id]['cloud'])} points"
+        self.current = None
+        return Status.RUNNING
+
+    def _drive_next(self) -> Status:
+        from godhs_bt.mapping.paths import PathError
+
+        while self.ring:
+            goal = self.ring.pop(0)
+            self.route = Route(self.capability(Base), (*goal, None), 2, 0.5, GOAL_CLEARANCE_M)
+            try:
+                self.route.start(self.read("grid"))
+            except PathError:
+                continue
+            self.phase = "drive"
+            return Status.RUNNING
+        self.phase = "next"  # the last fusion attempt
+        return Status.RUNNING
+
+    def _drive(self) -> Status:
+        assert self.route is not None and self.current is not None and self.carriers is not None
+        status, message = self.route.update(self.read("grid"))
+        if status == Status.RUNNING:
+            self.feedback_message = f"to a view of {self.current}: {message}"
+            return Status.RUNNING
+        instance = self.carriers.instances.get(self.current)
+        if status == Status.FAILURE or instance is None:
+            return self._drive_next()
+        joint1 = joint1_towards(self.capability(Base).base_pose(), *map(float, instance.center[:2]))
+        self.arm_motion = self.capability(Arm).move_arm(look_joints(self.p.look_pose, joint1))
+        self.phase = "aim"
+        return Status.RUNNING
+
+    def _aim(self) -> Status:
+        assert self.arm_motion is not None
+        status, message = follow(self.arm_motion)
+        if status == Status.RUNNING:
+            self.feedback_message = f"turning the camera to {self.current}: {message}"
+            return Status.RUNNING
+        if status == Status.SUCCESS:
+            if self.perception is None:
+                self.perception = Perception(
+                    self.capability(Camera), self.p, self.carriers, self.read("items", None)
+                )
+            self.feedback_message = (
+                f"view of {self.current}: {self.perception.see(self.capability(Camera).capture())}"
+            )
+            self.write("carriers", self.perception.carriers)
+            self.write("items", self.perception.items)
+        return self._drive_next()
+
+    # -- the parts ----------------------------------------------------------------------------
+
+    def _fuse(self, instance: Any) -> None:
+        from godhs_bt.mapping.carrier_cloud import fuse_carrier_cloud
+        from godhs_bt.planning.features import FootprintGrid
+
+        cloud = fuse_carrier_cloud(
+            instance.points, voxel_m=self.p.voxel_m, min_points=self.p.min_points, what=instance.id
+        )
+        footprint = FootprintGrid.from_points(cloud, self.p.footprint_resolution_m)
+        self.clouds[instance.id] = {"cloud": cloud, "footprint": footprint}
+
+    def _ring(self, instance: Any) -> list[tuple[float, float]]:
+        """Poses round the carrier's box, ``ring_distance_m`` beyond its half diagonal, nearest first."""
+        import numpy as np
+
+        cx, cy = float(instance.center[0]), float(instance.center[1])
+        half = float(np.hypot(*(instance.box_max[:2] - instance.box_min[:2]))) / 2
+        radius = half + self.p.ring_distance_m
+        x, y, _ = self.capability(Base).base_pose()
+        poses = [
+            (cx + radius * math.cos(a), cy + radius * math.sin(a))
+            for a in np.linspace(0.0, math.tau, self.p.ring_views, endpoint=False)
+        ]
+        return sorted(poses, key=lambda p: math.dist(p, (x, y)))
+
+    def _done(self) -> Status:
+        self.write("clouds", self.clouds)
+        self.write("skipped", self.skipped)
+        self.feedback_message = f"{len(self.clouds)} carrier clouds" + (
+            f"; skipped (seen too little): {', '.join(self.skipped)}" if self.skipped else ""
+        )
+        return Status.SUCCESS
