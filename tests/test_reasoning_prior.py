@@ -227,3 +227,22 @@ def test_derive_script_reproduces_shipped_files(tmp_path: Path) -> None:
     assert written == sorted(p.name for p in DATA.iterdir())
     for name in written:
         assert (tmp_path / name).read_bytes() == (DATA / name).read_bytes(), name
+
+
+@pytest.mark.parametrize(
+    ("furniture", "room"),
+    [(("desk", "chair", "shelf"), "study"), (("bed", "nightstand", "shelf"), "bedroom"),
+     (("sofa", "tv_stand", "shelf"), "living_room"), (("fridge", "counter", "chair"), "kitchen"),
+     (("bathtub", "toilet", "sink"), "bathroom")],
+)  # fmt: skip
+def test_infer_room_reads_the_furniture_that_defines_a_room(furniture: tuple[str, ...], room: str) -> None:
+    # A desk, a chair and shelves make a study, though ProcTHOR puts desks in bedrooms: a bedroom
+    # is told by its bed, which was not seen.
+    assert ask(Query("infer_room", ROOM_TYPES, objects=furniture))[0] == room
+
+
+def test_defining_furniture_singles_out_few_room_types() -> None:
+    defining = shipped().rooms["defining"]
+    assert "bed" in defining["bedroom"] and defining["study"] == ["desk"]
+    assert "bathtub" not in defining["restroom"]
+    assert not any("shelf" in models or "chair" in models for models in defining.values())

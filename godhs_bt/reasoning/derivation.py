@@ -47,7 +47,11 @@ bedroom plus half Housekeep's evidence for home offices, and the best type's val
 label's curated evidence on a desk (1 for the desk itself, the furniture that makes a study);
 laundry_room, garage and storage_room half the best type's value times Housekeep's evidence for
 utility rooms, garages and closets or storage rooms; corridor and hall FLAT_ROOM times the best
-type's value (things are kept in passageways rarely, and alike).
+type's value (things are kept in passageways rarely, and alike). The desk's own row gives the four
+base types half their value (ProcTHOR's homes have no studies, so its desks stand in bedrooms), and
+the bathtub's gives a restroom nothing. ``defining`` lists, per room type, the catalogue's carrier
+models that single it out (DEFINING_SHARE), which ``infer_room`` expects to see in a room of that
+type.
 Housekeep's evidence for a room is the object's lift there (its share of positive judgements on
 the room's receptacles over the mean object's) relative to its best room's. Each row sums to one.
 
@@ -90,7 +94,8 @@ ROOM_RULE = (
     "Housekeep's home-office evidence times the best of the four, and the best of the four times the "
     "label's curated evidence on a desk (1 for a desk); laundry_room, garage, "
     f"storage_room: half the best of the four times Housekeep's evidence for that room; corridor, hall: "
-    f"{FLAT_ROOM} times the best of the four; Housekeep's evidence is the label's lift in the room (its "
+    f"{FLAT_ROOM} times the best of the four; the desk's own row halves the four base types, the "
+    "bathtub's gives restroom nothing; Housekeep's evidence is the label's lift in the room (its "
     "share of positive judgements on the room's receptacles over the mean label's) over its best "
     "room's; each row normalised to sum to one"
 )
@@ -167,6 +172,14 @@ CURATED_MODELS = {
 # The carrier that makes a room a study: a label's curated evidence there (over its best receptacle's)
 # is how much a study or an office claims it.
 DESK = "desk"
+# The carrier a restroom lacks and a bathroom has.
+BATH = "bathtub"
+# A carrier model defines the room types where its likelihood is within DEFINING_SHARE of its best,
+# when it singles out at most DEFINING_TYPES of them and its best is at least DEFINING_LIFT times a
+# flat row's (1 / the number of room types): a bed defines a bedroom, a shelf defines nothing.
+DEFINING_SHARE = 0.9
+DEFINING_TYPES = 3
+DEFINING_LIFT = 2.0
 
 # Where on a carrier to look, per catalogue model (GODHS paper examples; catalogue features).
 FEATURES = {
@@ -275,6 +288,7 @@ def derive(
         "room_types": list(ROOM_TYPES),
         "generic": list(GENERIC_ROOMS),
         "likelihoods": _rounded(rooms),
+        "defining": _defining(rooms),
     }
     features_file: dict[str, Any] = {
         "sources": [
@@ -529,7 +543,7 @@ def _rooms(
         evidence = _housekeep_evidence(housekeep, label)
         # A desk is what makes a study: its own evidence there is whole.
         desk = 1.0 if label == DESK else curated.get(label, {}).get(DESK, 0.0)
-        rooms[label] = _by_rule(base, evidence, desk)
+        rooms[label] = _by_rule(base, evidence, desk, label)
     return rooms
 
 
@@ -579,16 +593,23 @@ def _housekeep_evidence(housekeep: _Housekeep, label: str) -> dict[str, float]:
     return {room: lift / best for room, lift in lifts.items()} if best else {}
 
 
-def _by_rule(base: Mapping[str, float], evidence: Mapping[str, float], desk: float) -> dict[str, float]:
+def _by_rule(
+    base: Mapping[str, float], evidence: Mapping[str, float], desk: float, label: str = ""
+) -> dict[str, float]:
     """Every room type's likelihood from the four base types and Housekeep's evidence (ROOM_RULE).
 
     ``desk`` is the label's curated evidence on a desk over its best receptacle's (0 to 1).
     """
     kitchen, living, bedroom, bathroom = (base.get(t, 0.0) for t in BASE_ROOMS)
     best = max(kitchen, living, bedroom, bathroom)
+    if label == DESK:
+        # ProcTHOR's homes have no studies, so it puts their desks in bedrooms and living rooms; in a
+        # home with a study, the desk is the study's. The base types keep half.
+        kitchen, living, bedroom, bathroom = (v / 2 for v in (kitchen, living, bedroom, bathroom))
     room = {"kitchen": kitchen, "living_room": living, "bedroom": bedroom, "bathroom": bathroom}
     room["dining_room"] = (kitchen + living) / 2
-    room["restroom"] = bathroom
+    # A restroom is a toilet and a basin: no bath.
+    room["restroom"] = 0.0 if label == BATH else bathroom
     room["kids_room"] = 0.5 * bedroom + 0.5 * bedroom * evidence.get("kids_room", 0.0)
     for t in ("study", "office"):
         shared = 0.5 * (living + bedroom) / 2 + 0.5 * best * evidence.get("office", 0.0)
@@ -598,6 +619,27 @@ def _by_rule(base: Mapping[str, float], evidence: Mapping[str, float], desk: flo
     room["corridor"] = room["hall"] = FLAT_ROOM * best
     norm = sum(room.values()) or 1.0
     return {t: room[t] / norm for t in ROOM_TYPES}
+
+
+def _defining(rooms: Table) -> dict[str, list[str]]:
+    """Per room type, the catalogue's carrier models that define it (see DEFINING_SHARE).
+
+    ``infer_room`` reads a room in which none of its type's defining furniture was seen as unlikely
+    of that type: a room with a desk and no bed is a study before it is a bedroom.
+    """
+    from godhs_bt.sim.catalogue import MODELS
+
+    defining: dict[str, list[str]] = {}
+    for model in sorted({normalise(m, "carrier") for m in MODELS}):
+        row = rooms.get(model)
+        if not row:
+            continue
+        best = max(row.values())
+        types = [t for t, v in row.items() if v >= DEFINING_SHARE * best]
+        if best >= DEFINING_LIFT / len(ROOM_TYPES) and len(types) <= DEFINING_TYPES:
+            for room_type in types:
+                defining.setdefault(room_type, []).append(model)
+    return {t: defining[t] for t in ROOM_TYPES if t in defining}
 
 
 def _rounded(table: Mapping[str, Mapping[str, float]]) -> dict[str, dict[str, float]]:

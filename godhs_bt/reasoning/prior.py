@@ -9,7 +9,8 @@ beside the data):
 - carriers.json: carrier likelihood per object category, pooled over rooms (``likelihoods``) and per
   room type (``in_room``: Housekeep's room|receptacle judgements), from Housekeep, ProcTHOR and ALFRED,
   and the object-specific evidence of ProcTHOR and ALFRED alone (``curated``, a best of 1 per object);
-- rooms.json: likelihood of every room type of the catalogue per object category and per carrier;
+- rooms.json: likelihood of every room type of the catalogue per object category and per carrier,
+  and the carrier models that define each room type (``defining``: a bed for a bedroom);
 - features.json: feature likelihood per carrier model; a feature is selected when its likelihood
   exceeds the file's threshold.
 
@@ -37,6 +38,8 @@ from godhs_bt.reasoning.query import Query, Reply, Request
 # Below this a room likelihood counts as "no evidence" in infer_room's product, so one odd object
 # cannot veto a room the others point at.
 _ROOM_FLOOR = 0.01
+# The factor for a room type none of whose defining furniture (rooms.json "defining") was seen.
+_UNDEFINED = 0.25
 TABLES = ("carriers.json", "rooms.json", "features.json")
 # How much the curated, object-specific carrier evidence (best receptacle 1) counts beside Housekeep's
 # rates (0.1 to 0.45, led by how often people put anything there): enough that the fridge leads for
@@ -206,11 +209,18 @@ class PriorBackend:
         # Naive Bayes over the observed objects (and furniture) with a floor; unknown labels add nothing.
         # Scores are shifted to stay positive, since the ranking reads 0 as "implausible".
         rows = [row for row in map(self._room_row, query.objects) if row is not None]
+        seen = {self.knowledge.resolve(o, "carrier") for o in query.objects}
+        defining: Mapping[str, list[str]] = self.knowledge.rooms.get("defining", {})
         score = {}
         for cand in query.candidates:
             room = self.knowledge.resolve(cand, "room")
             logs = [math.log(max(row.get(room or "", 0.0), _ROOM_FLOOR)) for row in rows]
-            score[cand] = sum(logs) - len(rows) * math.log(_ROOM_FLOOR) + 1.0
+            # Furniture that defines the type and was not seen is evidence against it (a bedroom
+            # without a bed), which a product over the objects seen cannot express.
+            furniture = defining.get(room or "", ())
+            if rows and furniture and not seen.intersection(furniture):
+                logs.append(math.log(_UNDEFINED))
+            score[cand] = sum(logs) - (len(rows) + 1) * math.log(_ROOM_FLOOR) + 1.0
         return self._room_ranking(query, score)
 
     def _sort_rooms(self, query: Query) -> list[str]:
