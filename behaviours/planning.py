@@ -208,7 +208,9 @@ def drive_planner(floor: Any, heading_rad: float, cloud: Any = None) -> Any:
 Leg = tuple[list[tuple[float, float]], tuple[float, float, float]]
 
 
-def ch_route(floor: Any, cloud: Any, start: Any, goal: Any) -> list[Leg]:
+def ch_route(
+    floor: Any, cloud: Any, start: Any, goal: Any, planners: dict[float, Any] | None = None
+) -> list[Leg]:
     """The base's motions from ``start`` to ``goal`` (x, y, yaw): (waypoints, target) legs.
 
     Holding the start's heading to a place where the robot turns in place (its base's
@@ -217,6 +219,9 @@ def ch_route(floor: Any, cloud: Any, start: Any, goal: Any) -> list[Leg]:
     one of least total path cost. When the headings agree, one path. When the robot fits no
     such route, a path that keeps half the base's width clear, the heading turned on the way
     (a doorway passed only narrow side first), on which the robot may touch something.
+
+    ``planners``: a cache of :func:`drive_planner` by heading, for many routes on one floor
+    and cloud (:func:`route_distances`).
 
     Raises:
         PathError: no path at all.
@@ -229,12 +234,19 @@ def ch_route(floor: Any, cloud: Any, start: Any, goal: Any) -> list[Leg]:
     sx, sy, syaw = (float(v) for v in start)
     gx, gy, gyaw = (float(v) for v in goal)
     final: Leg = ([], (gx, gy, gyaw))
+    cache: dict[float, Any] = {} if planners is None else planners
+
+    def planner(heading: float) -> Any:
+        if heading not in cache:
+            cache[heading] = drive_planner(floor, heading, cloud)
+        return cache[heading]
+
     try:
-        ahead = drive_planner(floor, syaw, cloud)
+        ahead = planner(syaw)
         if abs(math.remainder(gyaw - syaw, math.tau)) <= AT_POSE_RAD:
             path = ahead.plan((sx, sy), (gx, gy))
             return [_leg(path, syaw), final]
-        behind = drive_planner(floor, gyaw, cloud)
+        behind = planner(gyaw)
         costs = ahead.costs_from((sx, sy)) + behind.costs_from((gx, gy))
         kinematics, reach = robot_model()
         length, width = kinematics.config.base.footprint_m
@@ -264,47 +276,54 @@ def _leg(path: Any, heading_rad: float) -> Leg:
     return points[1:-1], (end[0], end[1], heading_rad)
 
 
-def ch_distances(planner: Any) -> Callable[[Any], Any]:
-    """N x 2 positions -> N x N path lengths on the planner's grid (SortPoses' and Table II's CH metric)."""
+def depart_pose(floor: Any, cloud: Any, pose: Any, depart_m: float) -> tuple[float, float, float]:
+    """Where NavigateToCHPose's step out of ``pose`` ends: ``depart_m`` ahead, or ``pose`` itself
+    when the base's rectangle there is off the free floor or on the carrier (the world refuses it)."""
+    import numpy as np
+
+    from godhs_bt.planning.chassis import CHPose, base_footprint_points
+
+    x, y, yaw = (float(v) for v in pose)
+    ahead = (x + depart_m * math.cos(yaw), y + depart_m * math.sin(yaw), yaw)
+    kinematics, _ = robot_model()
+    points = base_footprint_points(CHPose(*ahead), kinematics.config.base.footprint_m, 0.0, 0.05)
+    free = floor_grid(floor).covers(points).all() and not np.any(cloud.footprint.covers(points))
+    return ahead if depart_m > 0 and free else (x, y, yaw)
+
+
+def route_distances(floor: Any, cloud: Any, depart_m: float = 0.4) -> Callable[[Any], Any]:
+    """N x 3 poses (x, y, yaw) -> N x N lengths of what NavigateToCHPose drives from each to each [m].
+
+    The optimal order's CH metric (SortPoses) and Table II's yardstick (``bench planner``): the
+    step out (:func:`depart_pose`) and the :func:`ch_route` from there, which holds a heading
+    and turns only where the robot can, so it is longer than a path on the grid and not the
+    same both ways. A pair with no route costs its straight line plus 1 km, so that a tour
+    takes it last.
+    """
     import numpy as np
 
     from godhs_bt.mapping.paths import PathError
 
     def distances(nodes: Any) -> Any:
-        nodes = np.asarray(nodes, dtype=float)
+        nodes = np.asarray(nodes, dtype=float).reshape(-1, 3)
+        planners: dict[float, Any] = {}
         matrix = np.zeros((len(nodes), len(nodes)))
         for a in range(len(nodes)):
-            try:
-                costs = planner.costs_from(nodes[a])
-            except PathError:
-                # A node the grid cannot start from (in an obstacle's inflated band) keeps straight lines.
-                matrix[a] = np.linalg.norm(nodes - nodes[a], axis=1)
-                continue
+            start = depart_pose(floor, cloud, nodes[a], depart_m)
+            step = math.hypot(start[0] - nodes[a][0], start[1] - nodes[a][1])
             for b in range(len(nodes)):
-                if a != b:
-                    matrix[a, b] = _cost_at(planner, costs, nodes[b])
-        # Paths are the same both ways; the mean hides the moved start or goal cells' asymmetry.
-        return (matrix + matrix.T) / 2
+                if a == b:
+                    continue
+                try:
+                    legs = ch_route(floor, cloud, start, nodes[b], planners)
+                except PathError:
+                    matrix[a, b] = float(np.linalg.norm(nodes[b, :2] - nodes[a, :2])) + 1e3
+                    continue
+                points = [start[:2], *(p for waypoints, target in legs for p in (*waypoints, target[:2]))]
+                matrix[a, b] = step + float(np.linalg.norm(np.diff(np.array(points), axis=0), axis=1).sum())
+        return matrix
 
     return distances
-
-
-def _cost_at(planner: Any, costs: Any, xy: Any) -> float:
-    """The path cost to ``xy``, from the nearest reachable cell within 0.5 m (CH poses stand in
-    the inflated band next to the carrier), plus the straight step from there."""
-    import numpy as np
-
-    grid = planner.grid
-    i, j = grid.cell_of(float(xy[0]), float(xy[1]))
-    reach = round(0.5 / grid.resolution_m)
-    low_i, low_j = max(0, i - reach), max(0, j - reach)
-    window = costs[low_i : i + reach + 1, low_j : j + reach + 1]
-    cells = np.argwhere(np.isfinite(window))
-    if len(cells) == 0:
-        return float(np.hypot(*(np.asarray(xy) - planner.grid.centre_of(i, j))) + 1e3)
-    centres = grid.centres_of(cells + np.array([low_i, low_j]))
-    total = window[cells[:, 0], cells[:, 1]] + np.linalg.norm(centres - np.asarray(xy)[:2], axis=1)
-    return float(total.min())
 
 
 class _Stage(Behaviour):
@@ -538,7 +557,9 @@ class SortPoses(_Stage):
 
     ``order``: ``unsorted`` (the planner's own), ``ee`` (lexicographic EE poses per CH pose),
     ``ch`` (CH poses by polar angle round the carrier, eq. 4), ``both`` (the paper's) or
-    ``optimal`` (the shortest tours). CH distances are path lengths on the floor map.
+    ``optimal`` (the shortest tours): CH distances are the routes NavigateToCHPose drives
+    (:func:`route_distances`, with its default step out), EE distances the camera's path as
+    the arm moves between the IK solutions (``camera_distances``).
     """
 
     type_id = "SortPoses"
@@ -555,24 +576,22 @@ class SortPoses(_Stage):
     requires = (Base,)
 
     def initialise(self) -> None:
-        x, y, _ = self.capability(Base).base_pose()
         self._args = (
             self.read("cloud"),
             self.read("ee_plan"),
             self.read("ch_plan"),
             self.read("floor"),
-            (x, y),
+            self.capability(Base).base_pose(),
         )
         super().initialise()
 
     def work(self) -> Any:
-        from godhs_bt.planning.inspection import InspectionPlan, sort_plan
+        from godhs_bt.planning.inspection import InspectionPlan, camera_distances, sort_plan
 
         cloud, ee, ch, floor, start = self._args
         plan = InspectionPlan(cloud.carrier, None, ee, ch, (0, 0), {})  # type: ignore[arg-type]
-        steps = sort_plan(
-            plan, self.p.order, start, cloud.centroid_xy, ch_distances(path_planner(floor, margin_m=0.0))
-        )
+        arc = camera_distances(robot_model()[0])
+        steps = sort_plan(plan, self.p.order, start, cloud.centroid_xy, route_distances(floor, cloud), arc)
         return plan_views(cloud.carrier, self.p.order, steps)
 
     def done(self, result: Any) -> str:

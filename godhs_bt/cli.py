@@ -145,7 +145,9 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("--quick", action="store_true", help="a short run (under a minute)")
     bench.add_argument("--out", type=Path, default=Path("results"), metavar="DIR", help="results folder")
     bench.add_argument(
-        "--fidelity", choices=("dynamic", "kinematic"), help="the darko world's fidelity (bench explore)"
+        "--fidelity",
+        choices=("dynamic", "kinematic"),
+        help="the darko world's fidelity (bench explore, bench planner)",
     )
 
     ask = commands.add_parser(
@@ -560,7 +562,7 @@ def _bench(args: argparse.Namespace) -> int:
     module = importlib.import_module(BENCHMARKS[args.name])
     options = {"fidelity": args.fidelity} if args.fidelity is not None else {}
     if options and "fidelity" not in inspect.signature(module.main).parameters:
-        raise GodhsError(f"bench {args.name} has no --fidelity (it is for bench explore)")
+        raise GodhsError(f"bench {args.name} has no --fidelity (it is for bench explore and bench planner)")
     return int(module.main(quick=args.quick, out_dir=args.out, **options))
 
 

@@ -32,14 +32,13 @@ def plan(scene: str, carrier: str, feature: str, order: str = "both") -> dict[st
     from godhs_bt.behaviours.planning import (
         ORDERS,
         carrier_cloud,
-        ch_distances,
         floor_grid,
-        path_planner,
         robot_model,
+        route_distances,
     )
     from godhs_bt.capabilities import MotionState
     from godhs_bt.planning.chassis import FreeSpace
-    from godhs_bt.planning.inspection import InspectionOptions, plan_feature, sort_plan
+    from godhs_bt.planning.inspection import InspectionOptions, camera_distances, plan_feature, sort_plan
     from godhs_bt.planning.viewpoints import CameraModel
     from godhs_bt.sim.route import approach
     from godhs_bt.sim.scene import load_scene, resolve_scene_path
@@ -67,8 +66,9 @@ def plan(scene: str, carrier: str, feature: str, order: str = "both") -> dict[st
         floor = world.floor_map(0.05)
         grid = floor_grid(floor)
         result = plan_feature(cloud, feature, FreeSpace(grid=grid), kinematics, reach, options, floor=grid)
+        distances = route_distances(floor, cloud)
         steps = sort_plan(
-            result, order, start, cloud.centroid_xy, ch_distances(path_planner(floor, margin_m=0.0))
+            result, order, (*start, 0.0), cloud.centroid_xy, distances, camera_distances(kinematics)
         )
     return {
         "cloud": cloud,

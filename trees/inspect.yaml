@@ -87,7 +87,31 @@ trees:
                   name: View
                   memory: true
                   children:
-                    - NavigateToCHPose: {pose: "{view.ch}"}
-                    - NavigateToEEPose: {joints: "{view.joints}"}
-                    - Capture: {with_cloud: false}
+                    - subtree: {ref: visit, params: {ch: "{view.ch}", joints: "{view.joints}"}}
                     - TargetVisible: {target: "{target}"}
+
+  visit:
+    description: One view of {pose_plan}, as the robot takes it - the base to its CH pose, the arm to its EE pose, a capture.
+    params: [ch, joints]
+    root:
+      sequence:
+        name: Visit
+        memory: true
+        children:
+          - NavigateToCHPose: {pose: "{ch}"}
+          - NavigateToEEPose: {joints: "{joints}"}
+          - Capture: {with_cloud: false}
+
+  tour:
+    description: >
+      Every view of {pose_plan} in its order, looking for nothing (a view that fails is passed
+      by, as in main); what `godhs-bt bench planner` executes for each order. It ends in
+      FAILURE once all views have been taken.
+    root:
+      ranked:
+        name: Tour
+        over: "{pose_plan.views}"
+        as: view
+        child:
+          success_is_failure:
+            child: {subtree: {ref: visit, params: {ch: "{view.ch}", joints: "{view.joints}"}}}

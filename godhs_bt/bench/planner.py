@@ -1,18 +1,44 @@
-"""The pose planner against the paper's Table II: path ratios of its four sorting orders and the optimum.
+"""The pose planner against the paper's Table II: each order executed by the robot, its paths and time.
 
-For carrier features of the bundled scenes (``--quick``: a few of the flat's), each is planned
-once (:func:`godhs_bt.planning.inspection.plan_feature`) with the GODHS code's camera (60 x 33.75
-deg, 1 m), from the carrier's model surfaces every 1 cm (the world's SceneGeometry, as the
-tree's GetCarrierCloud) and the scene's floor plan, from the approach point in front of the
-carrier; then each configuration orders the same poses, and its EE and CH paths are compared
-with the shortest tours through them (CH distances: path lengths on the floor grid). Not yet
-done: executing each order with the robot, so there is no measured ``time_ratio`` (null).
+For carrier features of the bundled scenes (``--quick``: four of the flat's; the full run a
+deterministic sample, :data:`FULL_SAMPLE`), each feature is planned once
+(:func:`godhs_bt.planning.inspection.plan_feature`, timed on one core) with the GODHS code's
+camera (60 x 33.75 deg, 1 m), from the carrier's model surfaces every 1 cm (the world's
+SceneGeometry, as the tree's GetCarrierCloud; an inside behind a door or drawer with it
+opened first) and the scene's floor plan. Then each configuration (``unsorted``, ``ee``,
+``ch``, ``both``, ``optimal``) orders the same poses (SortPoses' :func:`sort_plan`, its CH
+metric the routes NavigateToCHPose drives) and the robot executes them, in the kinematic
+fidelity by default, from the same start in front of the carrier: trees/inspect.yaml's
+``tour`` tree, the views the inspect tree takes (NavigateToCHPose, NavigateToEEPose,
+Capture), with the base's pose and the camera's position sampled every tick.
+
+Figures, per configuration (means over the features executed):
+
+* ``ee_ratio``: the camera's path at each CH pose, from its first capture to its last, over
+  the shortest path through the same camera positions (straight lines, exact by Held-Karp);
+* ``ch_ratio``: the base's path from the start to its last capture, over the shortest tour
+  from the start through the same CH poses, measured in routes NavigateToCHPose drives
+  (:func:`~godhs_bt.behaviours.planning.route_distances`: its step out, then a path that
+  holds a heading and turns where the robot can), exact by Held-Karp;
+* ``time_ratio``: the execution's sim time over the ``unsorted`` one's, feature by feature.
+
+Beside them ``plan_ms`` (median and 95th percentile per feature), ``ik_ms_median`` per
+(CH, EE) pair, ``coverage_median``: the share of the feature map that the planner's own
+visibility test (FoV, depth range, ray casting on the carrier) gives the EE poses the robot
+captured at in the executed ``both`` order (the paper's; captures are counted when the
+camera stood within 2 cm of the planned pose), and ``scaling_ms``: plan time against the
+cloud's size.
 """
 
 from __future__ import annotations
 
+import os
 import statistics
+import sys
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -30,148 +56,350 @@ QUICK = [
     ("flat", "bed", "top"),
     ("flat", "shoe_shelf", "inside"),
 ]
+# The full run takes every FULL_SAMPLE-th carrier feature of the bundled scenes, in a fixed
+# order (scene, then the scene file's carriers, then their features): all of them (419) would
+# take about an hour here.
+FULL_SAMPLE = 4
+# How far in front of the carrier's front face the robot may begin, the first free one [m].
+START_M = (1.2, 1.6, 2.0, 0.8, 2.5)
+# A capture counts as taken at a planned EE pose when the camera is this close to it [m].
+CAPTURED_M = 0.02
+MAX_TOUR_TICKS = 20_000
 
 
-def _features(quick: bool) -> list[tuple[str, str, str]]:
+def features(quick: bool) -> list[tuple[str, str, str]]:
+    """The (scene, carrier, feature) triples benchmarked (see :data:`QUICK`, :data:`FULL_SAMPLE`)."""
     from godhs_bt.sim.scene import bundled_scenes, load_scene
 
     if quick:
-        return QUICK
-    out = []
-    for name, path in sorted(bundled_scenes().items()):
-        for carrier in load_scene(path).carriers:
-            out += [
-                (name, carrier.id, f)
-                for f in carrier.model.features
-                if f != "inside" or not carrier.model.opening
-            ]
-    return out
+        return list(QUICK)
+    every = [
+        (name, carrier.id, feature)
+        for name, path in sorted(bundled_scenes().items())
+        for carrier in load_scene(path).carriers
+        for feature in carrier.model.features
+    ]
+    return every[::FULL_SAMPLE]
 
 
-def run(quick: bool) -> dict[str, Any]:
+@contextmanager
+def one_core() -> Iterator[int]:
+    """Run on one CPU (the lowest of this process's), so that plan times are one core's."""
+    cores = os.sched_getaffinity(0)
+    core = min(cores)
+    os.sched_setaffinity(0, {core})
+    try:
+        yield core
+    finally:
+        os.sched_setaffinity(0, cores)
+
+
+def free_start(floor: Any, cloud: Any, model: Any) -> tuple[float, float, float]:
+    """Where each order starts: on the carrier's centre line in front of it, its arm towards it,
+    at the first distance of :data:`START_M` where the robot, so turned, is clear of everything
+    (a sofa's coffee table stands at 1.2 m).
+
+    Raises:
+        GodhsError: no such place, naming the distances tried.
+    """
+    from godhs_bt.behaviours.planning import drive_space
+    from godhs_bt.errors import GodhsError
+    from godhs_bt.sim.route import approach
+
+    yaw = float(model.pose[2])
+    blocked = drive_space(floor, yaw, cloud)
+    r = floor.resolution_m
+    for distance in START_M:
+        x, y = approach(model, distance)
+        i, j = int(x // r) - floor.offset_cells[0], int(y // r) - floor.offset_cells[1]
+        inside = 0 <= i < blocked.shape[0] and 0 <= j < blocked.shape[1]
+        if inside and floor.free[i, j] and not blocked[i, j]:
+            return (x, y, yaw)
+    raise GodhsError(
+        f"no free start in front of {model.id}: the robot does not fit at "
+        + ", ".join(f"{d:g}" for d in START_M)
+        + " m from its front"
+    )
+
+
+def place_robot(world: Any, pose: tuple[float, float, float]) -> None:
+    """Put the base at ``pose`` and the arm at home at once, holding there (each order's start)."""
+    config = world.config
+    world.robot.reset_joints(config.base.joints, list(pose))
+    world.robot.reset_joints(config.arm.joints, list(config.arm.home))
+    world.stop_base()
+    world.stop_arm()
+
+
+@dataclass
+class Execution:
+    """One order executed: the track, its sim time [s], the EE indices captured, the views that failed."""
+
+    track: Any
+    sim_s: float
+    captured: set[int]
+    failed: dict[str, str]
+
+
+def execute(
+    world: Any, tour: Any, views: dict[str, Any], floor: Any, cloud: Any, ee_positions: Any
+) -> Execution:
+    """Run trees/inspect.yaml's ``tour`` on ``views`` (plan_views) from where the robot is.
+
+    ``ee_positions``: the plan's EE positions by EE index (N x 3), to tell which were captured.
+    """
+    import numpy as np
+    import py_trees
+
+    from godhs_bt.behaviours.planning import robot_model
+    from godhs_bt.bt.runner import Episode
+    from godhs_bt.planning.inspection import Track
+    from godhs_bt.world import provided_by
+
+    camera = world.config.camera.frame
+    arm = robot_model()[0].with_base_locked((0.0, 0.0, 0.0))
+    base = [world.base_pose()]
+    cameras = [world.robot.link_pose(camera)[:3, 3].copy()]
+    joints = [arm.q(world.arm_joints())]
+    captures: list[int] = []
+    last: list[Any] = [None]
+
+    def sample(_: Any) -> None:
+        base.append(world.base_pose())
+        cameras.append(world.robot.link_pose(camera)[:3, 3].copy())
+        joints.append(arm.q(world.arm_joints()))
+        images = py_trees.blackboard.Blackboard.storage.get("/images")
+        if images is not None and images is not last[0]:
+            last[0] = images
+            captures.append(len(base) - 1)
+
+    root = tour.build("tour", provided_by(world), type(world).__name__)
+    episode = Episode(root, world, {"/pose_plan": views, "/floor_map": floor, "/carrier_cloud": cloud})
+    failed: dict[str, str] = {}
+
+    def keep(event: dict[str, Any]) -> None:
+        if event["event"] == "error" and event["node"]:
+            failed.setdefault(event["node"], event["message"])
+
+    episode.events.listen(keep)
+    began = world.sim_time_s
+    episode.run(max_ticks=MAX_TOUR_TICKS, on_tick=sample)
+    track = Track(np.array(base), np.array(cameras), tuple(captures), np.array(joints))
+    captured = set()
+    for row in captures:
+        distances = np.linalg.norm(ee_positions - track.camera[row], axis=1)
+        if len(distances) and distances.min() <= CAPTURED_M:
+            captured.add(int(np.argmin(distances)))
+    return Execution(track, world.sim_time_s - began, captured, failed)
+
+
+def _open(world: Any, carrier: str) -> None:
+    from godhs_bt.capabilities import MotionState
+    from godhs_bt.errors import GodhsError
+
+    motion = world.open_carrier(carrier)
+    for _ in range(600):
+        if motion.state.done:
+            break
+        world.advance()
+    if motion.state is not MotionState.SUCCEEDED:
+        raise GodhsError(f"could not open {carrier} to plan its inside: {motion.reason}")
+
+
+def _percentile(values: list[float], share: float) -> float | None:
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, int(share * len(ordered)))] if ordered else None
+
+
+def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
+    """Plan and execute every benchmarked feature in every order; the figures of ``planner.json``."""
+    import numpy as np
+
     from godhs_bt.behaviours.planning import (
         carrier_cloud,
-        ch_distances,
         floor_grid,
-        path_planner,
+        plan_views,
         robot_model,
+        route_distances,
     )
+    from godhs_bt.bt.spec import load_spec, resolve_spec_path
     from godhs_bt.errors import GodhsError
     from godhs_bt.planning.chassis import FreeSpace
-    from godhs_bt.planning.inspection import ORDERS, InspectionOptions, path_ratios, plan_feature, sort_plan
+    from godhs_bt.planning.inspection import (
+        ORDERS,
+        InspectionOptions,
+        camera_distances,
+        executed_ratios,
+        plan_feature,
+        sort_plan,
+    )
     from godhs_bt.planning.viewpoints import CameraModel
-    from godhs_bt.sim.route import approach
     from godhs_bt.sim.scene import load_scene, resolve_scene_path
     from godhs_bt.sim.world import DarkoWorld
 
     kinematics, reach = robot_model()
     options = InspectionOptions(CameraModel(60.0, 33.75, kinematics.config.camera.near_m, 1.0))
-    ratios: dict[str, dict[str, list[float]]] = {o: {"ee": [], "ch": []} for o in ORDERS}
+    tour = load_spec(resolve_spec_path("inspect"))
+    arc = camera_distances(kinematics)
+    ratios: dict[str, dict[str, list[float]]] = {o: {"ee": [], "ch": [], "time": []} for o in ORDERS}
     plan_ms: list[float] = []
+    ik_ms: list[float] = []
     coverage: list[float] = []
+    planned_coverage: list[float] = []
+    per_feature: dict[str, dict[str, Any]] = {}
     failures: dict[str, str] = {}
     scaling: dict[str, float] = {}
     worlds: dict[str, Any] = {}
+    chosen = features(quick)
     try:
-        for scene_name, carrier, feature in _features(quick):
+        for scene_name, carrier, feature in chosen:
+            name = f"{scene_name}/{carrier}/{feature}"
             if scene_name not in worlds:
                 scene = load_scene(resolve_scene_path(scene_name))
-                world = DarkoWorld(scene=scene, fidelity="kinematic")
-                floor = world.floor_map(0.05)
-                worlds[scene_name] = (world, scene, floor, ch_distances(path_planner(floor, margin_m=0.0)))
-            world, scene, floor, distances = worlds[scene_name]
-            cloud = carrier_cloud(world, carrier)
-            start = approach(scene.carrier(carrier), 1.2)
+                world = DarkoWorld(scene=scene, fidelity=fidelity)
+                worlds[scene_name] = (world, scene, world.floor_map(0.05))
+            world, scene, floor = worlds[scene_name]
+            model = scene.carrier(carrier)
             grid = floor_grid(floor)
-            began = time.perf_counter()
             try:
-                plan = plan_feature(
-                    cloud, feature, FreeSpace(grid=grid), kinematics, reach, options, floor=grid
-                )
+                start = free_start(floor, carrier_cloud(world, carrier), model)
+                place_robot(world, start)
+                opened = feature == "inside" and bool(model.model.opening)
+                if opened:
+                    _open(world, carrier)
+                cloud = carrier_cloud(world, carrier)
+                with one_core():
+                    began = time.perf_counter()
+                    plan = plan_feature(
+                        cloud, feature, FreeSpace(grid=grid), kinematics, reach, options, floor=grid
+                    )
+                    plan_ms.append((time.perf_counter() - began) * 1e3)
+                ik_ms += plan.ch.ik_ms
+                planned_coverage.append(plan.coverage)
+                distances = route_distances(floor, cloud)
+                positions = np.array([p.position for p in plan.ee.poses]).reshape(-1, 3)
+                row: dict[str, Any] = {"plan_ms": round(plan_ms[-1], 1), "planned_coverage": plan.coverage}
+                for order in ORDERS:
+                    steps = sort_plan(plan, order, start, cloud.centroid_xy, distances, arc)
+                    place_robot(world, start)
+                    done = execute(world, tour, plan_views(carrier, order, steps), floor, cloud, positions)
+                    r = executed_ratios(done.track, distances, arc)
+                    row[order] = {
+                        "ee_ratio": r.ee_ratio, "ch_ratio": r.ch_ratio, "ee_m": r.ee_m, "ch_m": r.ch_m,
+                        "sim_s": done.sim_s, "captures": len(done.track.captures), "failed": done.failed,
+                    }  # fmt: skip
+                    if order == "both":
+                        covered = np.zeros(len(plan.feature_map), dtype=bool)
+                        for index in done.captured:
+                            covered[plan.ee.seen[index]] = True
+                        row["coverage"] = float(covered.mean()) if len(covered) else 0.0
+                if opened:
+                    world.close_carrier(carrier)
             except GodhsError as exc:
-                failures[f"{scene_name}/{carrier}/{feature}"] = str(exc)
+                failures[name] = str(exc)
                 continue
-            plan_ms.append((time.perf_counter() - began) * 1e3)
-            coverage.append(plan.coverage)
+            coverage.append(row["coverage"])
             for order in ORDERS:
-                steps = sort_plan(plan, order, start, cloud.centroid_xy, distances)
-                r = path_ratios(steps, start, distances)
-                ratios[order]["ee"].append(r.ee_ratio)
-                ratios[order]["ch"].append(r.ch_ratio)
-        world, scene, floor, _ = worlds[QUICK[0][0]] if QUICK[0][0] in worlds else next(iter(worlds.values()))
+                ratios[order]["ee"].append(row[order]["ee_ratio"])
+                ratios[order]["ch"].append(row[order]["ch_ratio"])
+                unsorted = row["unsorted"]["sim_s"]
+                ratios[order]["time"].append(row[order]["sim_s"] / unsorted if unsorted > 0 else 1.0)
+            per_feature[name] = row
+        world, _, floor = worlds["flat"] if "flat" in worlds else next(iter(worlds.values()))
         grid = floor_grid(floor)
-        for points, spacing in (("1k", 0.048), ("10k", 0.015), ("100k", 0.0048)):
-            cloud = carrier_cloud(world, QUICK[0][1], spacing)
-            began = time.perf_counter()
-            plan_feature(cloud, "top", FreeSpace(grid=grid), kinematics, reach, options, floor=grid)
-            scaling[points] = round((time.perf_counter() - began) * 1e3, 1)
-            scaling[f"{points}_points"] = len(cloud.points)
+        with one_core():
+            for points, spacing in (("1k", 0.048), ("10k", 0.015), ("100k", 0.0048)):
+                cloud = carrier_cloud(world, QUICK[0][1], spacing)
+                began = time.perf_counter()
+                plan_feature(cloud, "top", FreeSpace(grid=grid), kinematics, reach, options, floor=grid)
+                scaling[points] = round((time.perf_counter() - began) * 1e3, 1)
+                scaling[f"{points}_points"] = len(cloud.points)
     finally:
         for world, *_ in worlds.values():
             world.close()
     configs = {
         order: {
-            "ee_ratio": statistics.mean(ratios[order]["ee"]) if ratios[order]["ee"] else None,
-            "ch_ratio": statistics.mean(ratios[order]["ch"]) if ratios[order]["ch"] else None,
-            "time_ratio": None,
+            key: statistics.mean(values) if values else None
+            for key, values in (
+                ("ee_ratio", ratios[order]["ee"]),
+                ("ch_ratio", ratios[order]["ch"]),
+                ("time_ratio", ratios[order]["time"]),
+            )
         }
         for order in ORDERS
     }
-    ms = sorted(plan_ms)
     return {
         "configs": configs,
         "paper": PAPER,
-        "planned": len(plan_ms),
+        "features": len(chosen),
+        "sampled": None if quick else f"every {FULL_SAMPLE}th carrier feature of the bundled scenes",
+        "executed": len(per_feature),
         "failed": failures,
-        "plan_ms_median": statistics.median(ms) if ms else None,
-        "plan_ms_p95": ms[min(len(ms) - 1, int(0.95 * len(ms)))] if ms else None,
+        "fidelity": fidelity,
+        "plan_ms_median": statistics.median(plan_ms) if plan_ms else None,
+        "plan_ms_p95": _percentile(plan_ms, 0.95),
+        "ik_ms_median": statistics.median(ik_ms) if ik_ms else None,
+        "ik_pairs": len(ik_ms),
         "coverage_median": statistics.median(coverage) if coverage else None,
+        "planned_coverage_median": statistics.median(planned_coverage) if planned_coverage else None,
         "scaling_ms": scaling,
+        "per_feature": per_feature,
         "clouds": "model surfaces every 1 cm (SceneGeometry), as GetCarrierCloud in the tree",
+        "coverage": "the planner's visibility (FoV, depth, occlusion) at the EE poses captured in 'both'",
         "camera": "60 x 33.75 deg, 1 m (the GODHS code's)",
+        "plan_cores": 1,
     }
 
 
-def main(quick: bool, out_dir: Path) -> int:
-    """``godhs-bt bench planner``: plan, write ``out_dir/planner.json``, print the tables."""
-    results = run(quick)
-    path = write_results("planner", {"quick": quick, **results}, out_dir)
+def _cell(value: Any) -> str:
+    return f"{value:.2f}" if isinstance(value, float) else "-"
+
+
+def table(results: dict[str, Any]) -> tuple[str, list[Any]]:
+    """Table II (the paper's rows beside ours) and the figures' rows with their targets."""
     header = [
         f"{name} ({who})" for name in ("EE ratio", "CH ratio", "time ratio") for who in ("paper", "ours")
     ]
-    lines = ["| configuration | " + " | ".join(header) + " |",
-             "|---|---|---|---|---|---|---|"]  # fmt: skip
+    lines = ["| configuration | " + " | ".join(header) + " |", "|---" * 7 + "|"]
     for order, ours in results["configs"].items():
         paper = PAPER.get(order, {})
-
-        def cell(value: Any) -> str:
-            return f"{value:.2f}" if isinstance(value, float) else "-"
-
-        lines.append(
-            f"| {order} | "
-            + " | ".join(
-                f"{cell(paper.get(k))} | {cell(ours[k])}" for k in ("ee_ratio", "ch_ratio", "time_ratio")
-            )
-            + " |"
-        )
-    optimal = results["configs"]["optimal"]
+        cells = [f"{_cell(paper.get(k))} | {_cell(ours[k])}" for k in ("ee_ratio", "ch_ratio", "time_ratio")]
+        lines.append(f"| {order} | " + " | ".join(cells) + " |")
+    configs = results["configs"]
+    optimal, both = configs["optimal"], configs["both"]
+    faster = (
+        optimal["time_ratio"] - both["time_ratio"]
+        if isinstance(optimal["time_ratio"], float) and isinstance(both["time_ratio"], float)
+        else None
+    )
     rows: list[Any] = [
-        ("optimal ee_ratio", optimal["ee_ratio"], "", at_most(1.10)),
-        ("optimal ch_ratio", optimal["ch_ratio"], "", at_most(1.10)),
-        ("plan_ms_median", results["plan_ms_median"], f"over {results['planned']} features", at_most(500)),
+        ("optimal ee_ratio", optimal["ee_ratio"], "executed", at_most(1.10)),
+        ("optimal ch_ratio", optimal["ch_ratio"], "executed", at_most(1.10)),
+        ("optimal time_ratio - both's", faster, "optimal must be faster than both", at_most(-1e-9)),
+        ("plan_ms_median", results["plan_ms_median"], f"over {results['executed']} features, one core",
+         at_most(500)),
         ("plan_ms_p95", results["plan_ms_p95"], ""),
-        (
-            "coverage_median",
-            results["coverage_median"],
-            "share of M_F seen from reached poses",
-            at_least(0.9),
-        ),
+        ("ik_ms_median", results["ik_ms_median"], f"per (CH, EE) pair, {results['ik_pairs']} pairs"),
+        ("coverage_median", results["coverage_median"], "share of M_F seen from the poses captured",
+         at_least(0.9)),
         ("features failed", len(results["failed"]), "with a reason in the JSON"),
-    ]
-    print("\n".join(lines) + "\n\n" + markdown_table(rows))
-    print(f"\nclouds: {results['clouds']}; scaling (ms): {results['scaling_ms']}\nwrote {path}", flush=True)
-    import sys
+    ]  # fmt: skip
+    return "\n".join(lines), rows
 
+
+def main(quick: bool, out_dir: Path, fidelity: str | None = None) -> int:
+    """``godhs-bt bench planner``: plan and execute, write ``out_dir/planner.json``, print the tables."""
+    results = run(quick, fidelity or "kinematic")
+    path = write_results("planner", {"quick": quick, **results}, out_dir)
+    lines, rows = table(results)
+    print(lines + "\n\n" + markdown_table(rows))
+    sampled = f"; {results['sampled']}" if results["sampled"] else ""
+    print(
+        f"\n{results['executed']} of {results['features']} features executed{sampled}; clouds: "
+        f"{results['clouds']}; coverage: {results['coverage']}; scaling (ms): {results['scaling_ms']}\n"
+        f"wrote {path}",
+        flush=True,
+    )
     for line in missed_targets(rows):
         print(f"godhs-bt bench planner: {line}", file=sys.stderr)
     return 0

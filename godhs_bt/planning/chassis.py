@@ -22,6 +22,7 @@ geometrically, best first, within a budget. What stays unreached is reported wit
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -253,7 +254,9 @@ class ChassisOptions:
     verify_ik: bool = True
     self_collision: bool = True
     extra_candidates: int = 6
-    ik: IKOptions = field(default_factory=IKOptions)
+    # Fewer seeds and iterations than a lone IK request: a pair the reach test passed converges
+    # in a few dozen iterations or not at all, and failed pairs cost the planner the most.
+    ik: IKOptions = field(default_factory=lambda: IKOptions(random_seeds=6, max_iterations=60))
 
 
 @dataclass
@@ -267,6 +270,7 @@ class CHPlan:
         unreached: EE index -> why no chosen CH pose reaches it.
         candidates: how many candidate CH poses there were.
         free_candidates: how many of them were free.
+        ik_ms: the wall time of each (CH, EE) pair's IK, in the order solved [ms].
     """
 
     poses: list[CHPose]
@@ -274,6 +278,7 @@ class CHPlan:
     unreached: dict[int, str]
     candidates: int
     free_candidates: int
+    ik_ms: list[float] = field(default_factory=list)
 
     @property
     def complete(self) -> bool:
@@ -410,6 +415,7 @@ def determine_ch_poses(
     chosen = _greedy_cover(reaches)
     assignments: dict[int, list[tuple[int, np.ndarray | None]]] = {}
     unreached: dict[int, str] = {}
+    ik_ms: list[float] = []
     if not options.verify_ik:
         for candidate in chosen:
             assignments[candidate] = []
@@ -421,7 +427,7 @@ def determine_ch_poses(
                 unreached[ee] = _reach_reason(distances[:, ee], reach, options)
     else:
         assignments, unreached = _verify(
-            ee_poses, free_candidates, chosen, reaches, distances, kinematics, reach, options
+            ee_poses, free_candidates, chosen, reaches, distances, kinematics, reach, options, ik_ms
         )
     order = [c for c in assignments if assignments[c]]
     return CHPlan(
@@ -430,6 +436,7 @@ def determine_ch_poses(
         unreached=unreached,
         candidates=candidates,
         free_candidates=len(free_candidates),
+        ik_ms=ik_ms,
     )
 
 
@@ -454,17 +461,33 @@ def _verify(
     kinematics: Kinematics,
     reach: ArmReach,
     options: ChassisOptions,
+    ik_ms: list[float],
 ) -> tuple[dict[int, list[tuple[int, np.ndarray | None]]], dict[int, str]]:
-    """IK for every geometrically reaching (chosen CH, EE) pair; more candidates for the refused."""
+    """IK for every geometrically reaching (chosen CH, EE) pair (each one's time appended to
+    ``ik_ms``); more candidates for the refused."""
     # Self-collision depends on the arm's joints only, so one checker serves every base pose.
     checker = SelfCollision(kinematics.with_base_locked((0.0, 0.0, 0.0))) if options.self_collision else None
     solvers: dict[int, IKSolver] = {}
+    # The solutions found at each CH pose. The last seeds the next pair there, so that they lie
+    # on one branch of the arm's IK and the arm moves little between its EE poses. The tree
+    # reaches a CH pose's first EE pose from the folded arm (home) and the others from any of
+    # them, in whatever order is chosen later, each in a straight joint-space move: a solution
+    # counts only when the moves from home and from every earlier solution there are free.
+    found: dict[int, list[np.ndarray]] = {}
 
     def solve(candidate: int, ee: int) -> tuple[np.ndarray | None, str]:
         if candidate not in solvers:
             arm = kinematics.with_base_locked(candidates[candidate].as_tuple())
             solvers[candidate] = IKSolver(arm, options=options.ik, self_collision=checker)
-        result = solvers[candidate].solve(ee_poses[ee].matrix())
+            found[candidate] = []
+        solver, earlier = solvers[candidate], found[candidate]
+        began = time.perf_counter()
+        result = solver.solve(
+            ee_poses[ee].matrix(), seed=earlier[-1] if earlier else None, paths_from=[solver.home, *earlier]
+        )
+        ik_ms.append((time.perf_counter() - began) * 1e3)
+        if result.success:
+            earlier.append(result.q)
         return (result.q if result.success else None), result.reason
 
     assignments: dict[int, list[tuple[int, np.ndarray | None]]] = {c: [] for c in chosen}

@@ -16,6 +16,9 @@ Which pairs are tested: all pairs of links, less
 
 The hulls are coarse, so the test is conservative: it may refuse a configuration the real arm
 could take (link5 against link7 at joint6 near its lower limit), never the other way round.
+Shapes closer than ``margin_m`` (1 cm) count as touching: pybullet's hulls of the same meshes
+stand up to a few millimetres proud of coal's, and the world stops an arm at pybullet's first
+contact (link5 against the hand, 1 mm deep, on a move coal found free).
 Scene collisions (arm against the carrier) are not tested here.
 """
 
@@ -47,12 +50,15 @@ class SelfCollision:
             are what :meth:`colliding_pairs` takes.
         safe_q: a configuration known to be free (default: the arm's home, other joints
             neutral): pairs in contact there are not tested (see the module docstring).
+        margin_m: shapes this close count as touching [m] (see the module docstring).
 
     Raises:
         IKError: pinocchio has no collision support (see :func:`collision_support`).
     """
 
-    def __init__(self, kinematics: Kinematics, safe_q: np.ndarray | None = None) -> None:
+    def __init__(
+        self, kinematics: Kinematics, safe_q: np.ndarray | None = None, margin_m: float = 0.01
+    ) -> None:
         problem = collision_support()
         if problem:
             raise IKError(f"cannot test self-collision: {problem}")
@@ -77,6 +83,10 @@ class SelfCollision:
         for first, second in default:
             geometry.removeCollisionPair(self.pin.CollisionPair(first, second))
         self.geometry_data = geometry.createData()
+        # After the pairs at home are found without it: the margin would disable pairs that
+        # merely come near there.
+        for request in self.geometry_data.collisionRequests:
+            request.security_margin = margin_m
         self.disabled_at_home: list[tuple[str, str]] = [self._names(pair) for pair in default]
 
     @property
@@ -87,6 +97,12 @@ class SelfCollision:
     def colliding_pairs(self, q: np.ndarray) -> list[tuple[str, str]]:
         """The pairs of links (by collision shape name) in contact at ``q``; empty when free."""
         return [self._names(pair) for pair in self._colliding(q)]
+
+    def collides(self, q: np.ndarray) -> bool:
+        """Whether any tested pair is in contact at ``q`` (stops at the first: cheaper than
+        :meth:`colliding_pairs`, for the many configurations of a move)."""
+        model, data = self.kinematics.model, self.kinematics.data
+        return bool(self.pin.computeCollisions(model, data, self.geometry, self.geometry_data, q, True))
 
     def _colliding(self, q: np.ndarray) -> list[tuple[int, int]]:
         model, data = self.kinematics.model, self.kinematics.data

@@ -152,6 +152,11 @@ class IKSolver:
             else {}
         )
 
+    @property
+    def home(self) -> np.ndarray:
+        """The arm's home configuration (darko.yaml's ``arm.home``) in the model's order, a copy."""
+        return np.array(self._home, dtype=float)
+
     def shoulder_position(self) -> np.ndarray:
         """Where the shoulder joint's origin is in the world [m]; it does not move with the arm."""
         model, data = self.kinematics.model, self.kinematics.data
@@ -164,12 +169,18 @@ class IKSolver:
         q[self._active] = rng.uniform(self._lower[self._active], self._upper[self._active])
         return q
 
-    def solve(self, target: np.ndarray, seed: np.ndarray | None = None) -> IKResult:
+    def solve(
+        self, target: np.ndarray, seed: np.ndarray | None = None, paths_from: Sequence[np.ndarray] = ()
+    ) -> IKResult:
         """Place the frame at ``target`` (4x4 world pose).
 
         Args:
             target: the frame's wanted pose in the world, a rigid transform.
             seed: a first configuration to start from (e.g. the arm's current one).
+            paths_from: configurations the arm will move from to the solution, in a straight
+                line in joint space (the world's arm trajectories): with a self-collision
+                checker, a solution counts only when each such move is free too
+                (:meth:`free_path`), else the next seed is tried.
 
         Raises:
             IKError: ``target`` is not a 4x4 rigid transform, or ``seed`` has the wrong size.
@@ -215,6 +226,10 @@ class IKSolver:
                 attempt.self_collision_checked = True
                 attempt.colliding_pairs = self.self_collision.colliding_pairs(q)
                 if not attempt.colliding_pairs:
+                    attempt.colliding_pairs = next(
+                        (touching for start in paths_from if (touching := self.path_collisions(start, q))), []
+                    )
+                if not attempt.colliding_pairs:
                     attempt.success = True
                     return attempt
                 collided = collided or attempt
@@ -222,7 +237,9 @@ class IKSolver:
                 best = attempt
         if collided is not None:
             pairs = ", ".join(f"{a}-{b}" for a, b in collided.colliding_pairs)
-            collided.reason = f"every solution found collides with the robot itself ({pairs})"
+            collided.reason = (
+                f"every solution found, or the arm's move to it, collides with the robot itself ({pairs})"
+            )
             collided.iterations, collided.seeds_tried = iterations, len(seeds)
             return collided
         assert best is not None
@@ -234,6 +251,21 @@ class IKSolver:
             f"orientation {math.degrees(best.orientation_error_rad):.2f} deg (tolerances {tolerances})"
         )
         return best
+
+    def path_collisions(
+        self, start: np.ndarray, goal: np.ndarray, step_rad: float = 0.05
+    ) -> list[tuple[str, str]]:
+        """The pairs in contact somewhere on the straight joint-space move from ``start`` to
+        ``goal``, sampled at most ``step_rad`` apart on every joint; empty when free (or no checker)."""
+        if self.self_collision is None:
+            return []
+        start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
+        steps = max(1, math.ceil(float(np.max(np.abs(goal - start))) / step_rad))
+        for fraction in np.linspace(0.0, 1.0, steps + 1)[1:-1]:
+            q = start + fraction * (goal - start)
+            if self.self_collision.collides(q):
+                return self.self_collision.colliding_pairs(q)
+        return []
 
     def _within_tolerance(self, position: float, orientation: float) -> bool:
         return (

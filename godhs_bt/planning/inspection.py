@@ -15,14 +15,26 @@ Two choices made here, beyond the paper:
   (:func:`~godhs_bt.planning.chassis.reach_matrix`), before the greedy cover: the cover then
   picks among poses the robot can take, at any height, instead of among a fixed list of
   heights guessed to be reachable.
-* CH distances: a straight line between two chassis poses may cut through the carrier, so
-  the caller may pass ``ch_distances``, which maps N x 2 positions to an N x N matrix of path
-  lengths (from a grid planner on the map); without it, distances are Euclidean.
+* CH distances: a straight line between two chassis poses may cut through the carrier, and
+  a base that holds its heading on the way and turns only where it can drives further still,
+  so the caller may pass ``ch_distances``, which maps N x 3 poses (x, y, yaw) to an N x N
+  matrix of what the base drives from each to each (the tree's: the routes NavigateToCHPose
+  drives, :func:`godhs_bt.behaviours.planning.route_distances`); without it, distances are
+  Euclidean.
+
+Table II's figures of an executed plan (:func:`executed_ratios`) come from a :class:`Track`,
+the base's and the camera's positions sampled while the robot took the views: the EE path
+at each CH pose, from its first capture to its last, and the CH path from the start to the
+last capture, each over the shortest path through the same poses (exact by Held-Karp for up
+to 10, :func:`~godhs_bt.planning.ordering.optimal_order`): the camera positions of the
+captures at that CH pose (straight lines), and the CH poses the base stopped at from the
+start (``ch_distances``).
 """
 
 from __future__ import annotations
 
 import itertools
+import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -276,19 +288,23 @@ def _ik_everywhere(count: int, reasons: Sequence[str]) -> ChassisError:
 def sort_plan(
     plan: InspectionPlan,
     order: str,
-    start_xy: Sequence[float],
+    start: Sequence[float],
     centroid_xy: Sequence[float],
     ch_distances: Distances | None = None,
+    ee_distances: Distances | None = None,
 ) -> list[Step]:
     """The plan's CH poses, each with its EE poses, in one of :data:`ORDERS` (see the module docstring).
 
     Args:
         plan: the unordered plan.
         order: ``unsorted``, ``ee``, ``ch``, ``both`` or ``optimal``.
-        start_xy: where the base is [m]: the polar order starts at its angle, the optimal
-            CH tour at it.
+        start: where the base is, (x, y, yaw) [m, m, rad]: the polar order starts at its
+            angle, the optimal CH tour at it.
         centroid_xy: the carrier cloud's centroid (eq. 4) [m].
-        ch_distances: N x 2 positions -> N x N path lengths (see the module docstring).
+        ch_distances: N x 3 poses -> N x N lengths driven (see the module docstring).
+        ee_distances: N arm configurations (IK solutions) -> N x N lengths of the camera's
+            path from each to each (:func:`camera_distances`), the optimal EE tour's metric;
+            None: straight lines between the EE positions.
 
     Raises:
         OrderingError: an unknown order.
@@ -296,11 +312,11 @@ def sort_plan(
     if order not in ORDERS:
         raise OrderingError(f"unknown pose order '{order}'", choices=ORDERS)
     ch_poses = plan.ch.poses
-    positions = np.array([[p.x, p.y] for p in ch_poses]).reshape(-1, 2)
+    ch_array = np.array([p.as_tuple() for p in ch_poses]).reshape(-1, 3)
     if order in ("ch", "both"):
-        ch_order = polar_order(positions, centroid_xy, start_xy=start_xy)
+        ch_order = polar_order(ch_array[:, :2], centroid_xy, start_xy=start[:2])
     elif order == "optimal":
-        matrix = ch_matrix(positions, start_xy, ch_distances)
+        matrix = ch_matrix(ch_array, start, ch_distances)
         ch_order = optimal_order(distances=matrix, first_fixed=True)
     else:
         ch_order = list(range(len(ch_poses)))
@@ -308,8 +324,11 @@ def sort_plan(
     for index in ch_order:
         pairs = plan.ch.assignments[index]
         poses = [plan.ee.poses[ee] for ee, _ in pairs]
+        solutions = [q for _, q in pairs]
         if order in ("ee", "both"):
             ee_order = lexicographic_order(poses)
+        elif order == "optimal" and ee_distances is not None and all(q is not None for q in solutions):
+            ee_order = optimal_order(distances=np.asarray(ee_distances(np.array(solutions))))
         elif order == "optimal":
             ee_order = optimal_order(points=np.array([p.position for p in poses]).reshape(-1, 3))
         else:
@@ -318,13 +337,14 @@ def sort_plan(
     return steps
 
 
-def ch_matrix(positions: np.ndarray, start_xy: Sequence[float], ch_distances: Distances | None) -> np.ndarray:
-    """Distances between the start (row 0) and the CH positions (N x 2) [m]."""
+def ch_matrix(poses: np.ndarray, start: Sequence[float], ch_distances: Distances | None) -> np.ndarray:
+    """Lengths driven between the start (row 0) and the CH poses (N x 3: x, y, yaw) [m]."""
+    start = [float(v) for v in start]
     nodes = np.vstack(
-        [np.asarray(start_xy, dtype=float)[:2], np.asarray(positions, dtype=float).reshape(-1, 2)]
+        [[*start[:2], start[2] if len(start) > 2 else 0.0], np.asarray(poses, float).reshape(-1, 3)]
     )
     if ch_distances is None:
-        return np.asarray(np.linalg.norm(nodes[:, None] - nodes[None], axis=-1))
+        return np.asarray(np.linalg.norm(nodes[:, None, :2] - nodes[None, :, :2], axis=-1))
     matrix = np.asarray(ch_distances(nodes), dtype=float)
     if matrix.shape != (len(nodes), len(nodes)) or not np.all(np.isfinite(matrix)):
         raise OrderingError(
@@ -334,8 +354,35 @@ def ch_matrix(positions: np.ndarray, start_xy: Sequence[float], ch_distances: Di
 
 
 @dataclass(frozen=True)
+class Track:
+    """What the robot did while it took a plan's views, sampled once per tick.
+
+    Attributes:
+        base: T x 3 base poses (x, y, yaw) [m, m, rad]; row 0 is the start.
+        camera: T x 3 positions of the camera's optical frame [m].
+        captures: the rows at which a view was captured, in time order.
+        arm: T x J arm configurations (what ``ee_distances`` takes); None when not recorded.
+    """
+
+    base: np.ndarray
+    camera: np.ndarray
+    captures: tuple[int, ...]
+    arm: np.ndarray | None = None
+
+    def stops(self, at_pose_m: float = 0.03) -> list[list[int]]:
+        """The captures grouped by CH pose: consecutive captures with the base within ``at_pose_m``."""
+        groups: list[list[int]] = []
+        for row in self.captures:
+            if groups and np.linalg.norm(self.base[row, :2] - self.base[groups[-1][-1], :2]) <= at_pose_m:
+                groups[-1].append(row)
+            else:
+                groups.append([row])
+        return groups
+
+
+@dataclass(frozen=True)
 class PathRatios:
-    """Table II's figures of one ordered plan: executed over shortest path lengths [m]."""
+    """Table II's figures of one executed plan: executed over shortest path lengths [m]."""
 
     ee_m: float
     ee_shortest_m: float
@@ -351,21 +398,69 @@ class PathRatios:
         return self.ch_m / self.ch_shortest_m if self.ch_shortest_m > 0 else 1.0
 
 
-def path_ratios(
-    steps: Sequence[Step], start_xy: Sequence[float], ch_distances: Distances | None = None
+def camera_distances(kinematics: Kinematics, step_rad: float = 0.05) -> Distances:
+    """N arm configurations (the arm-only model's order) -> N x N lengths of the camera's path [m]
+    as the arm moves from each to each in a straight line in joint space, as the world's arm
+    trajectories do (forward kinematics every ``step_rad`` on the joint that moves most).
+
+    The arm's shortest way between two EE poses is this arc, not the straight line between the
+    camera's positions, which a joint-space move seldom follows: the optimal EE tour and Table
+    II's EE yardstick are measured in it.
+    """
+    arm = kinematics.with_base_locked((0.0, 0.0, 0.0))
+    frame = kinematics.config.camera.frame
+
+    def distances(configurations: np.ndarray) -> np.ndarray:
+        qs = np.asarray(configurations, dtype=float)
+        matrix = np.zeros((len(qs), len(qs)))
+        for a, b in itertools.combinations(range(len(qs)), 2):
+            steps = max(1, math.ceil(float(np.max(np.abs(qs[b] - qs[a]))) / step_rad))
+            fractions = np.linspace(0.0, 1.0, steps + 1)
+            points = np.array([arm.frame_pose(qs[a] + f * (qs[b] - qs[a]), frame)[:3, 3] for f in fractions])
+            matrix[a, b] = matrix[b, a] = _polyline_m(points)
+        return matrix
+
+    return distances
+
+
+def _polyline_m(points: np.ndarray) -> float:
+    return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum()) if len(points) > 1 else 0.0
+
+
+def executed_ratios(
+    track: Track,
+    ch_distances: Distances | None = None,
+    ee_distances: Distances | None = None,
+    at_pose_m: float = 0.03,
 ) -> PathRatios:
-    """The EE path (the camera's positions, per CH pose) and the CH path (from the start) of
-    ``steps``, against the shortest tours through the same poses (Table II's yardstick)."""
+    """The EE and CH paths the robot took (``track``) against the shortest through the same poses.
+
+    See the module docstring. Without captures, every length is 0 (and both ratios 1).
+
+    Args:
+        track: the executed plan.
+        ch_distances: N x 3 poses -> N x N lengths driven (default: straight lines).
+        ee_distances: N arm configurations -> N x N lengths of the camera's path between them
+            (with ``track.arm``; default: straight lines between the camera's positions).
+        at_pose_m: captures with the base this close are at one CH pose [m].
+    """
+    stops = track.stops(at_pose_m)
+    if not stops:
+        return PathRatios(0.0, 0.0, 0.0, 0.0)
     ee_m = ee_best = 0.0
-    for step in steps:
-        points = np.array([pose.position for _, pose, _ in step.ee]).reshape(-1, 3)
-        ee_m += path_length(points, range(len(points)))
-        ee_best += path_length(points, optimal_order(points=points))
-    positions = np.array([[s.ch.x, s.ch.y] for s in steps]).reshape(-1, 2)
-    matrix = ch_matrix(positions, start_xy, ch_distances)
-    ch_m = float(sum(matrix[k, k + 1] for k in range(len(steps))))
-    best = [0, *(k + 1 for k in optimal_order(distances=matrix, first_fixed=True))]
-    ch_best = float(sum(matrix[a, b] for a, b in itertools.pairwise(best)))
+    for rows in stops:
+        ee_m += _polyline_m(track.camera[rows[0] : rows[-1] + 1])
+        if ee_distances is not None and track.arm is not None:
+            matrix = np.asarray(ee_distances(track.arm[rows]), dtype=float)
+            best = optimal_order(distances=matrix)
+            ee_best += float(sum(matrix[a, b] for a, b in itertools.pairwise(best)))
+        else:
+            points = track.camera[rows]
+            ee_best += path_length(points, optimal_order(points=points))
+    ch_m = _polyline_m(track.base[: stops[-1][-1] + 1, :2])
+    matrix = ch_matrix(track.base[[rows[0] for rows in stops]], track.base[0], ch_distances)
+    tour = [0, *(k + 1 for k in optimal_order(distances=matrix, first_fixed=True))]
+    ch_best = float(sum(matrix[a, b] for a, b in itertools.pairwise(tour)))
     return PathRatios(ee_m, ee_best, ch_m, ch_best)
 
 
@@ -376,10 +471,12 @@ __all__ = [
     "InspectionPlan",
     "PathRatios",
     "Step",
+    "Track",
+    "camera_distances",
     "ch_matrix",
     "ch_stage",
     "ee_stage",
-    "path_ratios",
+    "executed_ratios",
     "plan_feature",
     "sort_plan",
 ]
