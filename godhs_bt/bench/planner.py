@@ -58,8 +58,8 @@ QUICK = [
 ]
 # The full run takes every FULL_SAMPLE-th carrier feature of the bundled scenes, in a fixed
 # order (scene, then the scene file's carriers, then their features): all of them (419) would
-# take about an hour here.
-FULL_SAMPLE = 4
+# take over an hour here (about 8 s each: a plan and five executions).
+FULL_SAMPLE = 8
 # How far in front of the carrier's front face the robot may begin, the first free one [m].
 START_M = (1.2, 1.6, 2.0, 0.8, 2.5)
 # A capture counts as taken at a planned EE pose when the camera is this close to it [m].
@@ -178,8 +178,11 @@ def execute(
     failed: dict[str, str] = {}
 
     def keep(event: dict[str, Any]) -> None:
+        # NavigateToCHPose reports an error event, NavigateToEEPose only its failure's feedback.
         if event["event"] == "error" and event["node"]:
             failed.setdefault(event["node"], event["message"])
+        elif event["event"] == "status" and event["new"] == "failure" and "Navigate" in event["node"]:
+            failed.setdefault(event["node"], event["feedback"])
 
     episode.events.listen(keep)
     began = world.sim_time_s
