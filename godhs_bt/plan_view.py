@@ -20,6 +20,23 @@ from godhs_bt.errors import GodhsError
 FEATURES = ("top", "bottom", "sides", "inside")
 
 
+def open_to_plan(world: Any, carrier: str) -> None:
+    """Open ``carrier``'s door or drawer in ``world``, advancing it until done (at most 600 ticks).
+
+    Raises:
+        GodhsError: it did not open, with the world's reason.
+    """
+    from godhs_bt.capabilities import MotionState
+
+    motion = world.open_carrier(carrier)
+    for _ in range(600):
+        if motion.state.done:
+            break
+        world.advance()
+    if motion.state is not MotionState.SUCCEEDED:
+        raise GodhsError(f"could not open {carrier} to plan its inside: {motion.reason}")
+
+
 def plan(scene: str, carrier: str, feature: str, order: str = "both") -> dict[str, Any]:
     """Plan ``feature`` of ``carrier`` in ``scene``: the cloud, the feature map, the ordered steps.
 
@@ -36,7 +53,6 @@ def plan(scene: str, carrier: str, feature: str, order: str = "both") -> dict[st
         robot_model,
         route_distances,
     )
-    from godhs_bt.capabilities import MotionState
     from godhs_bt.planning.chassis import FreeSpace
     from godhs_bt.planning.inspection import InspectionOptions, camera_distances, plan_feature, sort_plan
     from godhs_bt.planning.viewpoints import CameraModel
@@ -55,13 +71,7 @@ def plan(scene: str, carrier: str, feature: str, order: str = "both") -> dict[st
         if feature == "inside" and cloud.box is not None and cloud.box.opening:
             # The robot opens it from in front, put there at once: only the open door matters here.
             world.robot.reset_joints(world.robot.config.base.joints, (start[0], start[1], 0.0))
-            motion = world.open_carrier(carrier)
-            for _ in range(600):
-                if motion.state.done:
-                    break
-                world.advance()
-            if motion.state is not MotionState.SUCCEEDED:
-                raise GodhsError(f"could not open {carrier} to plan its inside: {motion.reason}")
+            open_to_plan(world, carrier)
             cloud = carrier_cloud(world, carrier)
         floor = world.floor_map(0.05)
         grid = floor_grid(floor)

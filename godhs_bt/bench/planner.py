@@ -196,19 +196,6 @@ def execute(
     return Execution(track, world.sim_time_s - began, captured, failed)
 
 
-def _open(world: Any, carrier: str) -> None:
-    from godhs_bt.capabilities import MotionState
-    from godhs_bt.errors import GodhsError
-
-    motion = world.open_carrier(carrier)
-    for _ in range(600):
-        if motion.state.done:
-            break
-        world.advance()
-    if motion.state is not MotionState.SUCCEEDED:
-        raise GodhsError(f"could not open {carrier} to plan its inside: {motion.reason}")
-
-
 def _percentile(values: list[float], share: float) -> float | None:
     ordered = sorted(values)
     return ordered[min(len(ordered) - 1, int(share * len(ordered)))] if ordered else None
@@ -227,6 +214,7 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
     )
     from godhs_bt.bt.spec import load_spec, resolve_spec_path
     from godhs_bt.errors import GodhsError
+    from godhs_bt.plan_view import open_to_plan
     from godhs_bt.planning.chassis import FreeSpace
     from godhs_bt.planning.inspection import (
         ORDERS,
@@ -269,7 +257,7 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
                 place_robot(world, start)
                 opened = feature == "inside" and bool(model.model.opening)
                 if opened:
-                    _open(world, carrier)
+                    open_to_plan(world, carrier)
                 cloud = carrier_cloud(world, carrier)
                 with one_core():
                     began = time.perf_counter()
