@@ -117,3 +117,23 @@ def test_bad_options_name_what_is_wrong() -> None:
         ViewpointOptions(heights_m=())
     with pytest.raises(ViewpointError, match="horizontal_fov_deg must be in"):
         CameraModel(0.0, 30.0, 0.1, 1.0)
+
+
+def test_the_lazy_cover_chooses_as_a_greedy_cover_over_the_full_visibility_matrix() -> None:
+    from godhs_bt.planning.viewpoints import candidate_ee_poses, visibility
+
+    panel = ((1.55, 2.0, 0.75), (1.65, 2.8, 1.5))
+    cloud = np.concatenate([box_cloud(*TABLE, spacing_m=0.01), box_cloud(*panel, spacing_m=0.01)])
+    top = predict_feature_map("top", cloud, FootprintGrid.from_points(cloud, 0.05))
+    options = ViewpointOptions(target_share=0.9)
+    occluder = Occluder(cloud)
+    plan = determine_ee_poses(top, CAMERA, occluder, options)
+    candidates = candidate_ee_poses(top, options)
+    seen, stats = visibility(top, candidates, CAMERA, occluder)
+    covered, chosen = np.zeros(len(top), dtype=bool), []
+    while covered.mean() < 0.9:
+        gains = (seen & ~covered).sum(axis=1)
+        chosen.append(int(np.argmax(gains)))
+        covered |= seen[chosen[-1]]
+    assert plan.poses == [candidates[i] for i in chosen]
+    assert plan.stats["ray_cast_pairs"] < stats["in_view_pairs"]

@@ -253,7 +253,8 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
             model = scene.carrier(carrier)
             grid = floor_grid(floor)
             try:
-                start = free_start(floor, carrier_cloud(world, carrier), model)
+                # With the door's sweep: the robot must not stand where the door swings open.
+                start = free_start(floor, carrier_cloud(world, carrier, swept=True), model)
                 place_robot(world, start)
                 opened = feature == "inside" and bool(model.model.opening)
                 if opened:
