@@ -14,7 +14,10 @@ the arm's shoulder (the origin of ``panda_joint1``) to the wrist the EE pose nee
 the arm's reach (:class:`ArmReach`, sampled from the robot model's forward kinematics). The greedy
 choice (the paper's "one point" per EE pose connected) takes the free candidate reaching most
 EE poses not yet reached, until all are or none adds any. Each (CH, EE) pair is then verified
-by IK (:mod:`godhs_bt.planning.ik`) on the arm-only model at that CH pose; an EE pose that
+by IK (:mod:`godhs_bt.planning.ik`) on the arm-only model at that CH pose, its solution and
+the arm's moves to it tested against the robot itself and against the scene round the carrier
+(:func:`scene_obstacles`: the carrier's cloud, the floor plan's blocked cells near the CH
+poses as columns up to a wall's height, the floor); an EE pose that
 fails at every chosen CH pose is tried from further free candidates that reach it
 geometrically, best first, within a budget. What stays unreached is reported with a reason.
 """
@@ -28,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from godhs_bt.planning.collision import SelfCollision
+from godhs_bt.planning.collision import SceneCollision, SceneObstacles, SelfCollision
 from godhs_bt.planning.errors import ChassisError
 from godhs_bt.planning.features import FootprintGrid
 from godhs_bt.planning.ik import IKOptions, IKSolver
@@ -243,6 +246,10 @@ class ChassisOptions:
             workspace is reachable only in few orientations).
         verify_ik: check every (CH, EE) pair with IK.
         self_collision: test IK solutions for self-collision.
+        scene_collision: test IK solutions, and the arm's moves to them, against the scene
+            (when the caller gives its obstacles).
+        scene_margin_m: the arm's margin to the scene [m].
+        wall_height_m: how high the floor plan's blocked cells stand for the arm [m].
         extra_candidates: how many more candidates are tried for EE poses IK refused.
     """
 
@@ -253,6 +260,9 @@ class ChassisOptions:
     reach_scale: float = 0.9
     verify_ik: bool = True
     self_collision: bool = True
+    scene_collision: bool = True
+    scene_margin_m: float = 0.01
+    wall_height_m: float = 2.5
     extra_candidates: int = 6
     # Fewer seeds and iterations than a lone IK request: a pair the reach test passed converges
     # in a few dozen iterations or not at all, and failed pairs cost the planner the most.
@@ -372,6 +382,7 @@ def determine_ch_poses(
     reach: ArmReach | None = None,
     options: ChassisOptions | None = None,
     carrier_points: np.ndarray | None = None,
+    scene_points: np.ndarray | None = None,
 ) -> CHPlan:
     """DetermineCHPoses and CHToEEPoses: CH poses reaching ``ee_poses``, verified by IK.
 
@@ -384,6 +395,9 @@ def determine_ch_poses(
         options: rings, yaws, margins and verification.
         carrier_points: the carrier's cloud and its door's sweep (N x 3), which the reach's
             folded-arm overhang keeps off (see :func:`free_ch_candidates`); None: not tested.
+        scene_points: the carrier's cloud as it stands now (M_C, its door where it is, no
+            sweep), which IK solutions and the arm's moves must keep off with the walls and
+            the floor (:func:`scene_obstacles`); None: the scene is not tested.
 
     Raises:
         ChassisError: no EE pose, no free candidate, or no free candidate reaching any EE pose.
@@ -413,6 +427,10 @@ def determine_ch_poses(
             f"{options.reach_scale * reach.max_reach_m:.2f} m"
         )
     chosen = _greedy_cover(reaches)
+    obstacles = None
+    if options.verify_ik and options.scene_collision and scene_points is not None:
+        shoulders = [reach.shoulder_in_world(free_candidates[c]) for c in np.flatnonzero(reaches.any(axis=1))]
+        obstacles = scene_obstacles(scene_points, carrier, free, np.array(shoulders), reach, options)
     assignments: dict[int, list[tuple[int, np.ndarray | None]]] = {}
     unreached: dict[int, str] = {}
     ik_ms: list[float] = []
@@ -427,8 +445,9 @@ def determine_ch_poses(
                 unreached[ee] = _reach_reason(distances[:, ee], reach, options)
     else:
         assignments, unreached = _verify(
-            ee_poses, free_candidates, chosen, reaches, distances, kinematics, reach, options, ik_ms
-        )
+            ee_poses, free_candidates, chosen, reaches, distances, kinematics, reach, options, ik_ms,
+            obstacles,
+        )  # fmt: skip
     order = [c for c in assignments if assignments[c]]
     return CHPlan(
         poses=[free_candidates[c] for c in order],
@@ -462,6 +481,7 @@ def _verify(
     reach: ArmReach,
     options: ChassisOptions,
     ik_ms: list[float],
+    obstacles: SceneObstacles | None = None,
 ) -> tuple[dict[int, list[tuple[int, np.ndarray | None]]], dict[int, str]]:
     """IK for every geometrically reaching (chosen CH, EE) pair (each one's time appended to
     ``ik_ms``); more candidates for the refused."""
@@ -478,7 +498,10 @@ def _verify(
     def solve(candidate: int, ee: int) -> tuple[np.ndarray | None, str]:
         if candidate not in solvers:
             arm = kinematics.with_base_locked(candidates[candidate].as_tuple())
-            solvers[candidate] = IKSolver(arm, options=options.ik, self_collision=checker)
+            scene = SceneCollision(arm, obstacles, options.scene_margin_m) if obstacles else None
+            solvers[candidate] = IKSolver(
+                arm, options=options.ik, self_collision=checker, scene_collision=scene
+            )
             found[candidate] = []
         solver, earlier = solvers[candidate], found[candidate]
         began = time.perf_counter()
@@ -526,6 +549,47 @@ def _verify(
     return assignments, failures
 
 
+def scene_obstacles(
+    carrier_points: np.ndarray,
+    carrier: FootprintGrid,
+    free: FreeSpace,
+    shoulders: np.ndarray,
+    reach: ArmReach,
+    options: ChassisOptions,
+) -> SceneObstacles:
+    """What the arm must keep off at the CH poses whose shoulders are at ``shoulders`` (N x 3).
+
+    The carrier's cloud; the floor plan's blocked cells (not free) within the arm's reach of
+    a shoulder, on a lattice anchored at the world's origin (the mapping's), less the
+    carrier's own footprint and the cells next to it (the cloud stands for the carrier,
+    which the arm reaches over and into), each a column up to ``options.wall_height_m`` or
+    the arm's highest reach; the floor under the carrier.
+    """
+    cell = free.grid.resolution_m if free.grid is not None else 0.05
+    radius = reach.max_reach_m + float(np.linalg.norm(reach.wrist_in_camera)) + options.scene_margin_m
+    low = np.floor((shoulders[:, :2].min(axis=0) - radius) / cell).astype(int)
+    high = np.ceil((shoulders[:, :2].max(axis=0) + radius) / cell).astype(int)
+    i, j = np.meshgrid(np.arange(low[0], high[0]), np.arange(low[1], high[1]), indexing="ij")
+    centres = (np.stack([i.ravel(), j.ravel()], axis=1) + 0.5) * cell
+    near = np.zeros(len(centres), dtype=bool)
+    for shoulder in shoulders:
+        near |= np.linalg.norm(centres - shoulder[:2], axis=1) <= radius
+    centres = centres[near]
+    blocked = ~free.is_free(centres)
+    for dx in (-cell, 0.0, cell):
+        for dy in (-cell, 0.0, cell):
+            blocked &= ~carrier.covers(centres + np.array([dx, dy]))
+    top = float(shoulders[:, 2].max()) + radius
+    points = np.asarray(carrier_points, dtype=float).reshape(-1, 3)
+    return SceneObstacles.from_points(
+        points,
+        centres[blocked],
+        cell,
+        min(options.wall_height_m, top),
+        floor_xy=points[:, :2].mean(axis=0) if len(points) else None,
+    )
+
+
 def _reach_reason(distances: np.ndarray, reach: ArmReach, options: ChassisOptions) -> str:
     limit = options.reach_scale * reach.max_reach_m
     return (
@@ -558,4 +622,5 @@ __all__ = [
     "determine_ch_poses",
     "free_ch_candidates",
     "reach_matrix",
+    "scene_obstacles",
 ]

@@ -1,4 +1,4 @@
-"""Self-collision of DARKO from the collision geometry of its URDF (pinocchio + coal).
+"""Self-collision and scene collision of DARKO's arm from its URDF's collision geometry (pinocchio + coal).
 
 An IK solution (paper Sec. III-B, stage 4) is only a valid CH-to-EE mapping if the arm does
 not run into itself or into the base. The URDF gives every link a collision shape (the base a
@@ -19,12 +19,26 @@ could take (link5 against link7 at joint6 near its lower limit), never the other
 Shapes closer than ``margin_m`` (1 cm) count as touching: pybullet's hulls of the same meshes
 stand up to a few millimetres proud of coal's, and the world stops an arm at pybullet's first
 contact (link5 against the hand, 1 mm deep, on a move coal found free).
-Scene collisions (arm against the carrier) are not tested here.
+
+Scene collision (:class:`SceneCollision`) tests the arm's moving links against what stands
+round one carrier (:class:`SceneObstacles`): the carrier's cloud as a coal octree of its
+occupied voxels (the cloud the robot perceives, so no ground truth is needed), the floor plan's
+blocked cells near the carrier as columns up to a wall's height in a second octree, and the
+floor as a slab. An octree costs a few tens of microseconds per configuration against the
+arm's hulls, where boxes of the voxels, one collision pair each, would cost milliseconds.
+Its margin is 1 cm: the octree's voxels (2 cm) already stand up to a voxel proud of the points
+they hold, so the arm keeps 1 to 3 cm off the carrier's surfaces, enough for a base that stops
+a centimetre off its CH pose. The shapes rigid with the camera (link7, the hand, its fingers)
+are also tested at an EE pose alone, before IK (:meth:`SceneCollision.wrist_pairs`): a camera
+pose that puts the hand in a board is refused without a descent.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -40,6 +54,21 @@ def collision_support() -> str:
     if not (bool(getattr(pin, "WITH_COLLISION", False)) or bool(getattr(pin, "WITH_HPP_FCL", False))):
         return "the installed pinocchio is built without collision support (coal / hpp-fcl)"
     return ""
+
+
+class CollisionCheck(Protocol):
+    """What IK asks of a collision test: the pairs in contact at ``q``, and whether there are any."""
+
+    def colliding_pairs(self, q: np.ndarray) -> list[tuple[str, str]]: ...
+
+    def collides(self, q: np.ndarray) -> bool: ...
+
+
+def _urdf_geometry(kinematics: Kinematics) -> Any:
+    pin = require("pinocchio")
+    return pin.buildGeomFromUrdf(
+        kinematics.model, str(kinematics.config.urdf_path), pin.COLLISION, package_dirs=package_dirs()
+    )
 
 
 class SelfCollision:
@@ -65,9 +94,7 @@ class SelfCollision:
         self.pin = require("pinocchio")
         self.kinematics = kinematics
         model = kinematics.model
-        geometry = self.pin.buildGeomFromUrdf(
-            model, str(kinematics.config.urdf_path), self.pin.COLLISION, package_dirs=package_dirs()
-        )
+        geometry = _urdf_geometry(kinematics)
         objects = geometry.geometryObjects
         for first in range(len(objects)):
             for second in range(first + 1, len(objects)):
@@ -128,9 +155,7 @@ def shape_boxes(
     """
     pin = require("pinocchio")
     model, data = kinematics.model, kinematics.data
-    geometry = pin.buildGeomFromUrdf(
-        model, str(kinematics.config.urdf_path), pin.COLLISION, package_dirs=package_dirs()
-    )
+    geometry = _urdf_geometry(kinematics)
     geometry_data = geometry.createData()
     pin.forwardKinematics(model, data, q)
     pin.updateGeometryPlacements(model, data, geometry, geometry_data)
@@ -149,4 +174,173 @@ def shape_boxes(
     return boxes
 
 
-__all__ = ["SelfCollision", "collision_support", "shape_boxes"]
+@dataclass(frozen=True)
+class SceneObstacles:
+    """What the arm must keep off round one carrier, in the world frame: named coal shapes.
+
+    Built once per plan and shared by the :class:`SceneCollision` of every CH pose.
+
+    Attributes:
+        shapes: (name, coal collision geometry, its translation in the world [m]) per obstacle:
+            ``carrier``, ``walls``, ``floor``.
+        voxel_m: the side of the carrier octree's voxels [m].
+    """
+
+    shapes: tuple[tuple[str, Any, tuple[float, float, float]], ...]
+    voxel_m: float
+
+    @classmethod
+    def from_points(
+        cls,
+        carrier_points: np.ndarray,
+        blocked_xy: np.ndarray | None = None,
+        cell_m: float = 0.05,
+        wall_height_m: float = 2.5,
+        voxel_m: float = 0.02,
+        floor_xy: Sequence[float] | None = None,
+    ) -> SceneObstacles:
+        """The obstacles from the carrier's cloud and the floor plan's blocked cells.
+
+        Args:
+            carrier_points: the carrier's cloud M_C, N x 3 world points [m].
+            blocked_xy: centres of the floor plan's blocked cells near the carrier (walls,
+                other furniture), M x 2 [m]; each stands as a column from the floor to
+                ``wall_height_m``. None or empty: no walls.
+            cell_m: the side of those cells [m] (the columns' voxels).
+            wall_height_m: how high a blocked cell stands [m].
+            voxel_m: the side of the carrier octree's voxels [m].
+            floor_xy: (x, y) round which a 10 m floor slab lies under z = 0; None: no floor.
+        """
+        coal = require("coal")
+        shapes: list[tuple[str, Any, tuple[float, float, float]]] = []
+        points = np.asarray(carrier_points, dtype=float).reshape(-1, 3)
+        if len(points):
+            shapes.append(("carrier", coal.makeOctree(points, voxel_m), (0.0, 0.0, 0.0)))
+        if blocked_xy is not None and len(blocked_xy):
+            layers = (np.arange(max(1, math.ceil(wall_height_m / cell_m))) + 0.5) * cell_m
+            xy = np.asarray(blocked_xy, dtype=float).reshape(-1, 2)
+            columns = np.column_stack([np.repeat(xy, len(layers), axis=0), np.tile(layers, len(xy))])
+            shapes.append(("walls", coal.makeOctree(columns, cell_m), (0.0, 0.0, 0.0)))
+        if floor_xy is not None:
+            centre = (float(floor_xy[0]), float(floor_xy[1]), -0.05)
+            shapes.append(("floor", coal.Box(10.0, 10.0, 0.1), centre))
+        return cls(tuple(shapes), float(voxel_m))
+
+
+class SceneCollision:
+    """Tests configurations of an arm-only model at one CH pose against :class:`SceneObstacles`.
+
+    Only the links that move with the arm's joints are tested (the base and the arm's fixed
+    link0 stand where the chassis test put them, off the carrier and the walls).
+
+    Args:
+        kinematics: the arm-only model with the base locked at the CH pose (its universe is
+            the world, where the obstacles are).
+        obstacles: what stands round the carrier.
+        margin_m: shapes this close count as touching [m] (see the module docstring).
+
+    Raises:
+        IKError: pinocchio has no collision support (see :func:`collision_support`).
+    """
+
+    def __init__(self, kinematics: Kinematics, obstacles: SceneObstacles, margin_m: float = 0.01) -> None:
+        problem = collision_support()
+        if problem:
+            raise IKError(f"cannot test scene collision: {problem}")
+        self.pin = require("pinocchio")
+        self.kinematics = kinematics
+        geometry = _cached_geometry(kinematics).copy()
+        objects = geometry.geometryObjects
+        moving = [index for index, shape in enumerate(objects) if int(shape.parentJoint) != 0]
+        for name, shape, translation in obstacles.shapes:
+            placement = self.pin.SE3(np.eye(3), np.array(translation))
+            obstacle = geometry.addGeometryObject(self.pin.GeometryObject(name, 0, placement, shape))
+            for link in moving:
+                geometry.addCollisionPair(self.pin.CollisionPair(link, obstacle))
+        self.geometry = geometry
+        self.geometry_data = geometry.createData()
+        for request in self.geometry_data.collisionRequests:
+            request.security_margin = margin_m
+        self._coal = require("coal")
+        self._request = self._coal.CollisionRequest()
+        self._request.security_margin = margin_m
+        self._obstacles = [
+            (name, shape, self._coal.Transform3s(np.eye(3), np.array(translation)))
+            for name, shape, translation in obstacles.shapes
+        ]
+        self._wrist = self._wrist_shapes()
+
+    def _wrist_shapes(self) -> list[tuple[str, Any, np.ndarray]]:
+        """The shapes rigid with the camera (the last arm joint's link, the hand, the fingers at
+        home), each with its placement in the camera's frame."""
+        config = self.kinematics.config
+        model, data = self.kinematics.model, self.kinematics.data
+        home = self.kinematics.q(dict(zip(config.arm.joints, config.arm.home, strict=True)))
+        last = model.getJointId(config.arm.joints[-1])
+        # Pinocchio numbers joints depth first: the fingers, children of the hand, come after it.
+        rigid = set(range(last, model.njoints))
+        self.pin.forwardKinematics(model, data, home)
+        self.pin.updateGeometryPlacements(model, data, self.geometry, self.geometry_data)
+        to_camera = np.linalg.inv(self.kinematics.frame_pose(home, config.camera.frame))
+        return [
+            (str(shape.name), shape.geometry, to_camera @ np.array(self.geometry_data.oMg[index].homogeneous))
+            for index, shape in enumerate(self.geometry.geometryObjects)
+            if int(shape.parentJoint) in rigid
+        ]
+
+    def wrist_pairs(self, camera_pose: np.ndarray) -> list[tuple[str, str]]:
+        """The (shape, obstacle) pairs in contact with the camera at ``camera_pose`` (4x4, world)
+        for the shapes rigid with it: whatever IK finds for that pose has them there, so a pose
+        with any is refused before IK (``panda_hand_0`` in a shelf's board)."""
+        pairs = []
+        for name, shape, in_camera in self._wrist:
+            placed = np.asarray(camera_pose) @ in_camera
+            transform = self._coal.Transform3s(placed[:3, :3].copy(), placed[:3, 3].copy())
+            for obstacle, other, where in self._obstacles:
+                result = self._coal.CollisionResult()
+                if self._coal.collide(shape, transform, other, where, self._request, result):
+                    pairs.append((name, obstacle))
+        return pairs
+
+    @property
+    def pair_count(self) -> int:
+        """How many (link, obstacle) pairs are tested."""
+        return len(self.geometry.collisionPairs)
+
+    def colliding_pairs(self, q: np.ndarray) -> list[tuple[str, str]]:
+        """The (link shape, obstacle) pairs in contact at ``q``; empty when free."""
+        model, data = self.kinematics.model, self.kinematics.data
+        self.pin.computeCollisions(model, data, self.geometry, self.geometry_data, q, False)
+        objects = self.geometry.geometryObjects
+        return [
+            (str(objects[pair.first].name), str(objects[pair.second].name))
+            for index, pair in enumerate(self.geometry.collisionPairs)
+            if self.geometry_data.collisionResults[index].isCollision()
+        ]
+
+    def collides(self, q: np.ndarray) -> bool:
+        """Whether any link touches any obstacle at ``q`` (stops at the first)."""
+        model, data = self.kinematics.model, self.kinematics.data
+        return bool(self.pin.computeCollisions(model, data, self.geometry, self.geometry_data, q, True))
+
+
+_GEOMETRY: dict[tuple[str, int], Any] = {}
+
+
+def _cached_geometry(kinematics: Kinematics) -> Any:
+    """The URDF's collision shapes for an arm-only model, loaded once: every CH pose's arm-only
+    model has the same joints (only the locked base's placement differs), so one serves all."""
+    key = (str(kinematics.config.urdf_path), int(kinematics.nq))
+    if key not in _GEOMETRY:
+        _GEOMETRY[key] = _urdf_geometry(kinematics)
+    return _GEOMETRY[key]
+
+
+__all__ = [
+    "CollisionCheck",
+    "SceneCollision",
+    "SceneObstacles",
+    "SelfCollision",
+    "collision_support",
+    "shape_boxes",
+]

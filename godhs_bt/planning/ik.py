@@ -17,7 +17,9 @@ Nakamura's damped least squares). This module solves one such pair on the arm-on
   configurations within the limits from a seeded generator, so results are reproducible;
 * success: position error within ``position_tolerance_m`` (1 mm) and orientation error within
   ``orientation_tolerance_rad`` (0.5 deg), both measured on the final forward kinematics, and
-  no self-collision (:mod:`godhs_bt.planning.collision`) when a checker is given.
+  no self-collision and no scene collision (:mod:`godhs_bt.planning.collision`: the arm
+  against the carrier's cloud, the walls and the floor) when checkers are given, neither at
+  the solution nor on the straight joint-space moves to it that the caller names.
 
 A target farther from the arm's first joint than :meth:`Kinematics.reach_bound` is refused
 before any iteration, with that reason.
@@ -32,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from godhs_bt.planning.collision import SelfCollision
+from godhs_bt.planning.collision import CollisionCheck, SceneCollision
 from godhs_bt.planning.errors import IKError
 from godhs_bt.planning.kinematics import Kinematics, KinematicsError
 
@@ -76,7 +78,7 @@ class IKResult:
 
     Attributes:
         success: the target was reached within the tolerances (and, when tested, without
-            self-collision).
+            self-collision or scene collision).
         q: the configuration reached (the best attempt on failure), in the model's order.
         position_error_m: distance between the frame and the target at ``q`` [m].
         orientation_error_rad: rotation angle between the frame and the target at ``q`` [rad].
@@ -85,7 +87,10 @@ class IKResult:
         reason: why the request failed; empty on success.
         self_collision_checked: whether ``q`` was tested for self-collision (False when no
             checker was given).
-        colliding_pairs: on a self-collision failure, the pairs in contact at ``q``.
+        scene_collision_checked: whether ``q`` was tested against the scene.
+        colliding_pairs: on a collision failure, the pairs in contact (at ``q`` or on a move
+            to it): two links of the robot, or a link and an obstacle (``carrier``, ...).
+        collision: on a collision failure, what the arm hit: ``self`` or ``scene``.
     """
 
     success: bool
@@ -96,7 +101,9 @@ class IKResult:
     seeds_tried: int
     reason: str = ""
     self_collision_checked: bool = False
+    scene_collision_checked: bool = False
     colliding_pairs: list[tuple[str, str]] = field(default_factory=list)
+    collision: str = ""
 
 
 def pose_error(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
@@ -116,6 +123,8 @@ class IKSolver:
             value from the seed.
         options: tolerances, iterations and seeds.
         self_collision: a checker for solutions; None skips the test (and results say so).
+        scene_collision: a checker of the arm against the scene at this model's CH pose
+            (:class:`~godhs_bt.planning.collision.SceneCollision`); None skips it.
         shoulder_joint: the joint whose origin :meth:`Kinematics.reach_bound` measures from.
 
     Raises:
@@ -128,8 +137,9 @@ class IKSolver:
         frame: str | None = None,
         joints: Sequence[str] | None = None,
         options: IKOptions | None = None,
-        self_collision: SelfCollision | None = None,
+        self_collision: CollisionCheck | None = None,
         shoulder_joint: str | None = None,
+        scene_collision: SceneCollision | None = None,
     ) -> None:
         self.pin = kinematics.pin
         self.kinematics = kinematics
@@ -137,6 +147,10 @@ class IKSolver:
         self.frame = frame or config.camera.frame
         self.options = options or IKOptions()
         self.self_collision = self_collision
+        self.scene_collision = scene_collision
+        self._checks = [
+            (kind, check) for kind, check in (("self", self_collision), ("scene", scene_collision)) if check
+        ]
         self.joints = tuple(joints or config.arm.joints)
         self._frame_id = kinematics.model.getFrameId(self.frame)
         kinematics.frame_pose(kinematics.q(), self.frame)  # checks the frame's name
@@ -178,9 +192,9 @@ class IKSolver:
             target: the frame's wanted pose in the world, a rigid transform.
             seed: a first configuration to start from (e.g. the arm's current one).
             paths_from: configurations the arm will move from to the solution, in a straight
-                line in joint space (the world's arm trajectories): with a self-collision
-                checker, a solution counts only when each such move is free too
-                (:meth:`free_path`), else the next seed is tried.
+                line in joint space (the world's arm trajectories): with collision checkers,
+                a solution counts only when each such move is free too
+                (:meth:`path_collisions`), else the next seed is tried.
 
         Raises:
             IKError: ``target`` is not a 4x4 rigid transform, or ``seed`` has the wrong size.
@@ -205,6 +219,21 @@ class IKSolver:
                     f"bound of {self.reach_m:.3f} m to {self.frame}"
                 ),
             )
+        touching = self.scene_collision.wrist_pairs(target) if self.scene_collision is not None else []
+        if touching:
+            pairs = ", ".join(f"{a}-{b}" for a, b in touching)
+            return IKResult(
+                success=False,
+                q=np.array(self._home if seed is None else seed, dtype=float),
+                position_error_m=math.nan,
+                orientation_error_rad=math.nan,
+                iterations=0,
+                seeds_tried=0,
+                reason=f"the hand at the target collides with the scene ({pairs})",
+                scene_collision_checked=True,
+                colliding_pairs=touching,
+                collision="scene",
+            )
         target_se3 = self.pin.SE3(target[:3, :3].copy(), target[:3, 3].copy())
         options = self.options
         rng = np.random.default_rng(options.rng_seed)
@@ -220,15 +249,13 @@ class IKSolver:
             position, orientation = pose_error(self.kinematics.frame_pose(q, self.frame), target)
             attempt = IKResult(False, q, position, orientation, iterations, tried)
             if self._within_tolerance(position, orientation):
-                if self.self_collision is None:
-                    attempt.success = True
-                    return attempt
-                attempt.self_collision_checked = True
-                attempt.colliding_pairs = self.self_collision.colliding_pairs(q)
-                if not attempt.colliding_pairs:
-                    attempt.colliding_pairs = next(
-                        (touching for start in paths_from if (touching := self.path_collisions(start, q))), []
-                    )
+                attempt.self_collision_checked = self.self_collision is not None
+                attempt.scene_collision_checked = self.scene_collision is not None
+                attempt.collision, attempt.colliding_pairs = self._collisions(q)
+                for start in paths_from if not attempt.colliding_pairs else ():
+                    attempt.collision, attempt.colliding_pairs = self._path_collisions(start, q)
+                    if attempt.colliding_pairs:
+                        break
                 if not attempt.colliding_pairs:
                     attempt.success = True
                     return attempt
@@ -237,9 +264,8 @@ class IKSolver:
                 best = attempt
         if collided is not None:
             pairs = ", ".join(f"{a}-{b}" for a, b in collided.colliding_pairs)
-            collided.reason = (
-                f"every solution found, or the arm's move to it, collides with the robot itself ({pairs})"
-            )
+            what = "the robot itself" if collided.collision == "self" else "the scene"
+            collided.reason = f"every solution found, or the arm's move to it, collides with {what} ({pairs})"
             collided.iterations, collided.seeds_tried = iterations, len(seeds)
             return collided
         assert best is not None
@@ -256,16 +282,29 @@ class IKSolver:
         self, start: np.ndarray, goal: np.ndarray, step_rad: float = 0.05
     ) -> list[tuple[str, str]]:
         """The pairs in contact somewhere on the straight joint-space move from ``start`` to
-        ``goal``, sampled at most ``step_rad`` apart on every joint; empty when free (or no checker)."""
-        if self.self_collision is None:
-            return []
+        ``goal``, sampled at most ``step_rad`` apart on every joint (the robot's own, then the
+        scene's); empty when free (or no checker)."""
+        return self._path_collisions(start, goal, step_rad)[1]
+
+    def _collisions(self, q: np.ndarray) -> tuple[str, list[tuple[str, str]]]:
+        """(``self`` or ``scene``, the pairs in contact) at ``q``; ("", []) when free."""
+        for kind, check in self._checks:
+            if check.collides(q):
+                return kind, check.colliding_pairs(q)
+        return "", []
+
+    def _path_collisions(
+        self, start: np.ndarray, goal: np.ndarray, step_rad: float = 0.05
+    ) -> tuple[str, list[tuple[str, str]]]:
+        if not self._checks:
+            return "", []
         start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
         steps = max(1, math.ceil(float(np.max(np.abs(goal - start))) / step_rad))
         for fraction in np.linspace(0.0, 1.0, steps + 1)[1:-1]:
-            q = start + fraction * (goal - start)
-            if self.self_collision.collides(q):
-                return self.self_collision.colliding_pairs(q)
-        return []
+            kind, pairs = self._collisions(start + fraction * (goal - start))
+            if pairs:
+                return kind, pairs
+        return "", []
 
     def _within_tolerance(self, position: float, orientation: float) -> bool:
         return (

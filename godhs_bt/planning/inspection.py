@@ -272,8 +272,9 @@ def ch_stage(
         ChassisError: no free CH pose, none in reach, or IK failing for every EE pose.
     """
     ch = determine_ch_poses(
-        ee.poses, cloud.footprint, free, kinematics, reach, options.chassis, cloud.occupied_points
-    )
+        ee.poses, cloud.footprint, free, kinematics, reach, options.chassis, cloud.occupied_points,
+        cloud.points,
+    )  # fmt: skip
     if not ch.poses:
         raise _ik_everywhere(len(ee.poses), sorted(set(ch.unreached.values())))
     return ch
