@@ -147,3 +147,16 @@ def test_walls_stand_round_the_ch_poses_but_not_over_the_carrier() -> None:
     assert arm.frame_pose(stretched, FRAME)[1, 3] < 1.0
     pairs = scene.colliding_pairs(stretched)
     assert pairs and {obstacle for _, obstacle in pairs} == {"walls"}, pairs
+
+
+def test_the_hand_test_of_an_ee_pose_culls_as_coal_finds(placed) -> None:
+    target = placed.frame_pose(_reaching(placed), FRAME)
+    centre = target[:3, 3]
+    box = box_cloud(centre - 0.12, centre + 0.12, 0.01)
+    scene = SceneCollision(placed, SceneObstacles.from_points(box, floor_xy=BASE[:2]))
+    inside, beside, low = target.copy(), target.copy(), target.copy()
+    beside[:3, 3] += (0.0, 0.6, 0.0)
+    low[2, 3] = 0.02
+    assert scene.wrist_pairs(inside) and not scene.wrist_pairs(beside)
+    assert any(obstacle == "floor" for _, obstacle in scene.wrist_pairs(low))
+    assert scene.wrist_free([inside, beside, low]).tolist() == [False, True, False]

@@ -162,16 +162,12 @@ def shape_boxes(
     to_frame = np.linalg.inv(kinematics.frame_pose(q, frame))
     boxes = {}
     for index, shape in enumerate(geometry.geometryObjects):
-        shape.geometry.computeLocalAABB()
-        low, high = np.asarray(shape.geometry.aabb_local.min_), np.asarray(shape.geometry.aabb_local.max_)
-        corners = np.array(
-            [[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])]
-        )
-        placement = geometry_data.oMg[index]
-        world = corners @ np.asarray(placement.rotation).T + np.asarray(placement.translation)
-        local = world @ to_frame[:3, :3].T + to_frame[:3, 3]
+        local = _box_corners(shape.geometry, to_frame @ np.asarray(geometry_data.oMg[index].homogeneous))
         boxes[str(shape.name)] = (local.min(axis=0), local.max(axis=0))
     return boxes
+
+
+_COARSE_M = 0.05
 
 
 @dataclass(frozen=True)
@@ -184,10 +180,13 @@ class SceneObstacles:
         shapes: (name, coal collision geometry, its translation in the world [m]) per obstacle:
             ``carrier``, ``walls``, ``floor``.
         voxel_m: the side of the carrier octree's voxels [m].
+        coarse: the carrier's and the walls' points thinned to one per 5 cm voxel, N x 3 [m]:
+            what :meth:`SceneCollision.wrist_free` culls with before coal.
     """
 
     shapes: tuple[tuple[str, Any, tuple[float, float, float]], ...]
     voxel_m: float
+    coarse: np.ndarray
 
     @classmethod
     def from_points(
@@ -214,6 +213,7 @@ class SceneObstacles:
         coal = require("coal")
         shapes: list[tuple[str, Any, tuple[float, float, float]]] = []
         points = np.asarray(carrier_points, dtype=float).reshape(-1, 3)
+        solid = [points]
         if len(points):
             shapes.append(("carrier", coal.makeOctree(points, voxel_m), (0.0, 0.0, 0.0)))
         if blocked_xy is not None and len(blocked_xy):
@@ -221,10 +221,11 @@ class SceneObstacles:
             xy = np.asarray(blocked_xy, dtype=float).reshape(-1, 2)
             columns = np.column_stack([np.repeat(xy, len(layers), axis=0), np.tile(layers, len(xy))])
             shapes.append(("walls", coal.makeOctree(columns, cell_m), (0.0, 0.0, 0.0)))
+            solid.append(columns)
         if floor_xy is not None:
             centre = (float(floor_xy[0]), float(floor_xy[1]), -0.05)
             shapes.append(("floor", coal.Box(10.0, 10.0, 0.1), centre))
-        return cls(tuple(shapes), float(voxel_m))
+        return cls(tuple(shapes), float(voxel_m), _voxel_centres(np.concatenate(solid), _COARSE_M))
 
 
 class SceneCollision:
@@ -269,6 +270,9 @@ class SceneCollision:
             for name, shape, translation in obstacles.shapes
         ]
         self._wrist = self._wrist_shapes()
+        self._coarse = obstacles.coarse
+        self._floor = any(name == "floor" for name, _, _ in obstacles.shapes)
+        self._margin_m = margin_m
 
     def _wrist_shapes(self) -> list[tuple[str, Any, np.ndarray]]:
         """The shapes rigid with the camera (the last arm joint's link, the hand, the fingers at
@@ -302,6 +306,30 @@ class SceneCollision:
                     pairs.append((name, obstacle))
         return pairs
 
+    def wrist_free(self, camera_poses: Sequence[np.ndarray]) -> np.ndarray:
+        """Which of the camera poses (4x4, world) leave the shapes rigid with the camera free
+        (:meth:`wrist_pairs` empty), as a bool mask. A sphere round those shapes culls the poses
+        with no obstacle voxel near (most of them) before coal tests the others."""
+        from scipy.spatial import cKDTree
+
+        poses = np.asarray(camera_poses, dtype=float).reshape(-1, 4, 4)
+        free = np.ones(len(poses), dtype=bool)
+        if not len(poses) or not self._wrist:
+            return free
+        corners = np.concatenate([_box_corners(shape, in_camera) for _, shape, in_camera in self._wrist])
+        centre = (corners.min(axis=0) + corners.max(axis=0)) / 2
+        radius = float(np.linalg.norm(corners - centre, axis=1).max()) + self._margin_m
+        centres = poses[:, :3, :3] @ centre + poses[:, :3, 3]
+        near = centres[:, 2] - radius <= self._margin_m if self._floor else np.zeros(len(poses), dtype=bool)
+        if len(self._coarse):
+            # A coarse voxel's centre stands within half its diagonal of what the voxel holds.
+            reach = radius + _COARSE_M * math.sqrt(3) / 2
+            counts = cKDTree(self._coarse).query_ball_point(centres, reach, return_length=True)
+            near |= np.asarray(counts) > 0
+        for index in np.flatnonzero(near):
+            free[index] = not self.wrist_pairs(poses[index])
+        return free
+
     @property
     def pair_count(self) -> int:
         """How many (link, obstacle) pairs are tested."""
@@ -322,6 +350,28 @@ class SceneCollision:
         """Whether any link touches any obstacle at ``q`` (stops at the first)."""
         model, data = self.kinematics.model, self.kinematics.data
         return bool(self.pin.computeCollisions(model, data, self.geometry, self.geometry_data, q, True))
+
+
+def _voxel_centres(points: np.ndarray, voxel_m: float) -> np.ndarray:
+    """The centres of the voxels (anchored at the origin) that hold ``points``, M x 3 [m]."""
+    if not len(points):
+        return np.zeros((0, 3))
+    cells = np.floor(points / voxel_m).astype(np.int64)
+    low = cells.min(axis=0)
+    span = cells.max(axis=0) - low + 1
+    # One integer per cell: a 1-D unique sorts far faster than np.unique(axis=0)'s rows.
+    keys = np.unique(np.ravel_multi_index((cells - low).T, span))
+    return (np.column_stack(np.unravel_index(keys, span)) + low + 0.5) * voxel_m
+
+
+def _box_corners(shape: Any, placement: np.ndarray) -> np.ndarray:
+    """The eight corners of a coal shape's local bounding box, carried by ``placement`` (4x4)."""
+    shape.computeLocalAABB()
+    low, high = np.asarray(shape.aabb_local.min_), np.asarray(shape.aabb_local.max_)
+    corners = np.array(
+        [[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])]
+    )
+    return np.asarray(corners @ placement[:3, :3].T + placement[:3, 3])
 
 
 _GEOMETRY: dict[tuple[str, int], Any] = {}

@@ -51,6 +51,7 @@ from godhs_bt.planning.chassis import (
     free_ch_candidates,
     reach_matrix,
 )
+from godhs_bt.planning.collision import SceneCollision, SceneObstacles, collision_support
 from godhs_bt.planning.errors import ChassisError, OrderingError, ViewpointError
 from godhs_bt.planning.features import (
     CarrierBox,
@@ -245,6 +246,9 @@ def ee_stage(
     )
     reaches = np.asarray(reach_matrix(candidates, ch_candidates, reach, options.chassis)[0])
     kept = [pose for index, pose in enumerate(candidates) if reaches[:, index].any()]
+    if kept and options.chassis.verify_ik and options.chassis.scene_collision and collision_support() == "":
+        free_hand = wrist_free(cloud, kept, kinematics, options)
+        kept = [pose for pose, free in zip(kept, free_hand, strict=True) if free]
     if not kept:
         raise ViewpointError(
             f"no EE candidate of feature '{feature_map.feature}' of {cloud.carrier} is within the arm's "
@@ -256,6 +260,18 @@ def ee_stage(
     ee = determine_ee_poses(feature_map, options.camera, occluder, options.viewpoints, candidates=kept)
     lap("ee_poses")
     return ee, (len(candidates), len(kept))
+
+
+def wrist_free(
+    cloud: CarrierCloud, poses: Sequence[EEPose], kinematics: Kinematics, options: InspectionOptions
+) -> np.ndarray:
+    """Which EE poses leave the hand (the shapes rigid with the camera) off the carrier and the
+    floor, whatever the arm does (:meth:`~godhs_bt.planning.collision.SceneCollision.wrist_free`):
+    the greedy cover then picks among poses the arm can take, not ones IK would refuse."""
+    obstacles = SceneObstacles.from_points(cloud.points, floor_xy=tuple(cloud.centroid_xy))
+    arm = kinematics.with_base_locked((0.0, 0.0, 0.0))
+    scene = SceneCollision(arm, obstacles, options.chassis.scene_margin_m)
+    return scene.wrist_free([pose.matrix() for pose in poses])
 
 
 def ch_stage(
