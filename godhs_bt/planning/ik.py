@@ -207,33 +207,18 @@ class IKSolver:
             )
         distance = float(np.linalg.norm(target[:3, 3] - self.shoulder_position()))
         if distance > self.reach_m:
-            return IKResult(
-                success=False,
-                q=np.array(self._home if seed is None else seed, dtype=float),
-                position_error_m=math.nan,
-                orientation_error_rad=math.nan,
-                iterations=0,
-                seeds_tried=0,
-                reason=(
-                    f"the target is {distance:.3f} m from {self.joints[0]}, beyond the arm's reach "
-                    f"bound of {self.reach_m:.3f} m to {self.frame}"
-                ),
+            return self._refused(
+                seed,
+                f"the target is {distance:.3f} m from {self.joints[0]}, beyond the arm's reach "
+                f"bound of {self.reach_m:.3f} m to {self.frame}",
             )
         touching = self.scene_collision.wrist_pairs(target) if self.scene_collision is not None else []
         if touching:
             pairs = ", ".join(f"{a}-{b}" for a, b in touching)
-            return IKResult(
-                success=False,
-                q=np.array(self._home if seed is None else seed, dtype=float),
-                position_error_m=math.nan,
-                orientation_error_rad=math.nan,
-                iterations=0,
-                seeds_tried=0,
-                reason=f"the hand at the target collides with the scene ({pairs})",
-                scene_collision_checked=True,
-                colliding_pairs=touching,
-                collision="scene",
-            )
+            refused = self._refused(seed, f"the hand at the target collides with the scene ({pairs})")
+            refused.scene_collision_checked, refused.colliding_pairs = True, touching
+            refused.collision = "scene"
+            return refused
         target_se3 = self.pin.SE3(target[:3, :3].copy(), target[:3, 3].copy())
         options = self.options
         rng = np.random.default_rng(options.rng_seed)
@@ -277,6 +262,11 @@ class IKSolver:
             f"orientation {math.degrees(best.orientation_error_rad):.2f} deg (tolerances {tolerances})"
         )
         return best
+
+    def _refused(self, seed: np.ndarray | None, reason: str) -> IKResult:
+        """A failure before any iteration: the seed (or home) kept, errors unknown."""
+        q = np.array(self._home if seed is None else seed, dtype=float)
+        return IKResult(False, q, math.nan, math.nan, iterations=0, seeds_tried=0, reason=reason)
 
     def path_collisions(
         self, start: np.ndarray, goal: np.ndarray, step_rad: float = 0.05
