@@ -131,15 +131,22 @@ def test_walls_stand_round_the_ch_poses_but_not_over_the_carrier() -> None:
     reach = ArmReach.from_kinematics(kinematics, samples=500)
     table = box_cloud((1.0, 2.0, 0.0), (2.2, 2.8, 0.75), 0.01)
     footprint = FootprintGrid.from_points(table, 0.05)
-    # A room from x = -2 to 6 and y = 1 to 6 on a 5 cm grid: the wall y < 1 is 1 m from the table.
+    # A room from x = -2 to 6 and y = 1 to 5 on a 5 cm grid: the wall y < 1 is 1 m from the table,
+    # whose footprint is blocked on the floor plan as well (as the world's floor map has it).
     cells = np.zeros((160, 100), dtype=bool)
     cells[:, 20:] = True
+    cells[60:84, 40:56] = False
     free = FreeSpace(grid=FootprintGrid(cells, (-2.0, 0.0), 0.05))
     # The base faces +y, its arm (at the rear) towards the wall, the folded hand 15 cm off it.
     pose = (1.6, 1.8, math.pi / 2)
-    shoulder = ArmReach.shoulder_in_world(reach, CHPose(*pose))
+    shoulder = reach.shoulder_in_world(CHPose(*pose))
     obstacles = scene_obstacles(table, footprint, free, shoulder[None], reach, ChassisOptions())
     assert [name for name, _, _ in obstacles.shapes] == ["carrier", "walls", "floor"]
+    over_table = (
+        (obstacles.coarse[:, 0] > 1.0) & (obstacles.coarse[:, 0] < 2.2)
+        & (obstacles.coarse[:, 1] > 2.0) & (obstacles.coarse[:, 1] < 2.8)
+    )  # fmt: skip
+    assert over_table.any() and obstacles.coarse[over_table, 2].max() < 0.8
     arm = kinematics.with_base_locked(pose)
     scene = SceneCollision(arm, obstacles)
     assert scene.colliding_pairs(_home(arm)) == []
