@@ -265,7 +265,7 @@ def _clear_point(grid: OccupancyGrid, path: Path, clearance_m: float) -> tuple[f
     import numpy as np
     from scipy import ndimage
 
-    occupied = grid.occupied()
+    occupied = grid.obstacles()
     if not occupied.any():
         return None
     clearance = np.asarray(ndimage.distance_transform_edt(~occupied)) * grid.resolution_m

@@ -230,3 +230,99 @@ def test_the_floor_under_the_base_is_observed_free() -> None:
     )
     with pytest.raises(MappingError, match="positive size"):
         grid.clear_footprint((1.0, 2.0, 0.0), (0.0, 0.5))
+
+
+# -- the off-plane layer ------------------------------------------------------------------------
+
+CAMERA = (0.0, 0.0, 1.7)
+
+
+def coffee_table(x: float = 2.0, y: float = 0.0, size_m: float = 0.6, top_m: float = 0.45) -> np.ndarray:
+    """The points a camera sees on a coffee table's top, one every 2.5 cm."""
+    side = np.arange(-size_m / 2, size_m / 2 + 1e-9, 0.025)
+    xs, ys = np.meshgrid(x + side, y + side, indexing="ij")
+    return np.column_stack([xs.ravel(), ys.ravel(), np.full(xs.size, top_m)])
+
+
+def round_room_scan(at: np.ndarray, radius_m: float = 4.0) -> LidarScan:
+    """A horizontal scan at the LiDAR's height of a round room of ``radius_m`` around the origin."""
+    angles = np.linspace(-math.pi, math.pi, 720, endpoint=False)
+    x, y = at[0, 3], at[1, 3]
+    # The distance along each beam to the circle: |p + t d| = R.
+    along = x * np.cos(angles) + y * np.sin(angles)
+    ranges = -along + np.sqrt(along**2 - (x * x + y * y - radius_m**2))
+    return scan(ranges, at=at, angles_rad=angles)
+
+
+def test_a_coffee_table_the_camera_saw_stays_an_obstacle_however_many_scans_pass_over_it() -> None:
+    grid = OccupancyGrid()
+    report = grid.integrate_points(coffee_table(), sensor_origin_m=CAMERA)
+    assert report.obstacles == report.off_plane == 625
+    assert grid.off_plane_occupied()[grid.cell_of(2.0, 0.0)]
+    for k in range(50):
+        grid.integrate(round_room_scan(pose(0.3 * math.cos(k), 0.3 * math.sin(k))))
+    # The LiDAR's beams at 0.62 m passed over the table's top at 0.45 m: its plane holds the floor
+    # free there, and the rooms and frontiers see it so; the planning map keeps the table.
+    assert state(grid, 2.0, 0.0) == "free" and state(grid, 2.25, 0.25) == "free"
+    obstacles = grid.obstacles()
+    for x, y in ((2.0, 0.0), (1.72, -0.28), (2.28, 0.28)):
+        assert obstacles[grid.cell_of(x, y)]
+    assert not obstacles[grid.cell_of(1.6, 0.0)] and not obstacles[grid.cell_of(2.4, 0.0)]
+    # The table's cells are the camera's: 12 x 12 cells of 5 cm for the top's 0.6 m, up to two more
+    # columns and rows (a hit is the cell half a cell beyond it, and the edges lie on cell lines).
+    assert 144 <= np.count_nonzero(grid.off_plane_occupied()) <= 196
+
+
+def test_a_lidar_only_map_leaves_the_off_plane_layer_unknown_and_plans_on_the_plane() -> None:
+    grid = OccupancyGrid()
+    for k in range(5):
+        grid.integrate(round_room_scan(pose(0.2 * k, 0.0)))
+    # A horizontal beam says nothing of what lies below or above its plane: that layer stays
+    # unknown, adds no obstacle, and the planning map is the plane layer's.
+    assert not grid.off_plane_occupied().any() and not grid.off_plane_free().any()
+    assert np.array_equal(grid.obstacles(), grid.occupied())
+    assert state(grid, 2.0, 0.0) == "free"
+
+
+def test_a_tilted_channel_marks_low_furniture_off_the_plane_and_clears_the_floor_it_sees() -> None:
+    # Down at -30 deg: one beam ends on a coffee table's top at 0.45 m (0.17 m down, 0.29 m out),
+    # one on the floor 1.07 m out; horizontal beams pass over both to walls at 3 m.
+    down = math.radians(-30.0)
+    ranges = np.array([[0.17 / math.sin(-down), 0.62 / math.sin(-down)], [3.0, 3.0]])
+    grid = OccupancyGrid()
+    report = grid.integrate(
+        scan(ranges, angles_rad=np.array([math.pi / 2, 0.0]), elevations_rad=np.array([down, 0.0]))
+    )
+    assert (report.obstacles, report.off_plane, report.floor) == (3, 1, 1)
+    assert grid.off_plane_occupied()[grid.cell_of(0.0, 0.32)]
+    # The floor beam passed below the band's 0.05 m over its last 0.05 / tan(30 deg) = 0.09 m.
+    assert grid.off_plane_free()[grid.cell_of(1.05, 0.0)]
+    assert not grid.off_plane_free()[grid.cell_of(0.9, 0.0)]
+    # The wall at 3 m was seen by horizontal beams only: it is in the plane layer alone.
+    assert state(grid, 3.01, 0.0) == "occupied" and not grid.off_plane_occupied()[grid.cell_of(3.01, 0.0)]
+
+
+def test_the_floor_seen_where_a_table_stood_clears_it_from_the_off_plane_layer() -> None:
+    grid = OccupancyGrid()
+    grid.integrate_points(coffee_table(), sensor_origin_m=CAMERA)
+    # The table is moved: the camera sees the floor there. One hit (+0.85) needs three misses (-0.41).
+    floor = coffee_table(top_m=0.0)
+    for _ in range(2):
+        grid.integrate_points(floor, sensor_origin_m=CAMERA)
+    assert grid.off_plane_occupied()[grid.cell_of(2.0, 0.0)]
+    report = grid.integrate_points(floor, sensor_origin_m=CAMERA)
+    assert report.floor == len(floor) and report.obstacles == 0
+    assert not grid.obstacles()[grid.cell_of(2.0, 0.0)] and grid.off_plane_free()[grid.cell_of(2.0, 0.0)]
+
+
+def test_both_layers_survive_growth_copies_and_the_footprint() -> None:
+    grid = OccupancyGrid()
+    grid.integrate_points(coffee_table(), sensor_origin_m=CAMERA)
+    grid.integrate(scan([2.0], angles_rad=np.zeros(1), at=pose(-6.0, 5.0)))
+    copy = grid.copy()
+    assert copy.off_plane_occupied()[copy.cell_of(2.0, 0.0)] and copy.offset_cells == grid.offset_cells
+    for _ in range(3):  # one hit outweighs two misses
+        copy.clear_footprint((2.0, 0.0, 0.0), (0.76, 0.665))
+    assert not copy.obstacles()[copy.cell_of(2.0, 0.0)] and grid.obstacles()[grid.cell_of(2.0, 0.0)]
+    with pytest.raises(MappingError, match="off-plane layer"):
+        OccupancyGrid.from_log_odds(np.zeros((3, 3)), (0, 0), off_plane_log_odds=np.zeros((2, 3)))

@@ -18,6 +18,7 @@ from godhs_bt.mapping.paths import (
     footprint_radius_m,
 )
 from godhs_bt.robots.config import load_robot_config
+from godhs_bt.sensing import LidarScan
 
 CELL_M = 0.05
 
@@ -177,3 +178,43 @@ def test_with_its_heading_the_base_plans_with_its_rectangle_and_clears_the_jambs
     assert np.count_nonzero(rectangle.traversable) < np.count_nonzero(disc.traversable)
     with pytest.raises(MappingError, match="heading_rad must be finite"):
         PathPlanner(grid, heading_rad=math.nan)
+
+
+def test_the_path_keeps_off_a_coffee_table_only_the_camera_saw_though_the_lidar_passes_over_it() -> None:
+    occupied, free = box(6.0, 4.0)
+    grid = OccupancyGrid.from_masks(occupied, free & ~occupied)
+    assert PathPlanner(grid, radius_m=0.3).plan((1.0, 2.0), (5.0, 2.0)).waypoints_m == (
+        (1.0, 2.0),
+        (5.0, 2.0),
+    )
+    # A 0.45 m coffee table, 1 m x 1 m, in the way at x 2.5 .. 3.5, y 1.5 .. 2.5: its top seen by
+    # the camera at 1.7 m above the start; then fifty horizontal LiDAR scans at 0.62 m pass over it.
+    side = np.arange(0.0, 1.0 + 1e-9, 0.025)
+    xs, ys = np.meshgrid(2.5 + side, 1.5 + side, indexing="ij")
+    grid.integrate_points(
+        np.column_stack([xs.ravel(), ys.ravel(), np.full(xs.size, 0.45)]), sensor_origin_m=(1.0, 2.0, 1.7)
+    )
+    angles = np.linspace(-math.pi, math.pi, 720, endpoint=False)
+    for _ in range(50):
+        grid.integrate(
+            LidarScan(
+                angles_rad=angles,
+                elevations_rad=np.zeros(1),
+                ranges_m=np.full((1, angles.size), math.inf),
+                bodies=np.full((1, angles.size), -1),
+                world_from_lidar=np.array([[1, 0, 0, 1.0], [0, 1, 0, 2.0], [0, 0, 1, 0.62], [0, 0, 0, 1.0]]),
+                min_range_m=0.3,
+                max_range_m=30.0,
+                sim_time_s=0.0,
+            ),
+            clear_range_m=4.5,
+        )
+    assert grid.free()[grid.cell_of(3.0, 2.0)]  # the plane layer has lost the table
+    plan = PathPlanner(grid, radius_m=0.3)
+    path = plan.plan((1.0, 2.0), (5.0, 2.0))
+    # Round the table, the base's 0.3 m and the margin from its edge: above y = 2.85 or below 1.15.
+    (y,) = crossings(path, 3.0)
+    assert y >= 2.5 + 0.35 or y <= 1.5 - 0.35
+    assert len(path.waypoints_m) >= 3 and plan.is_clear(path)
+    with pytest.raises(GoalBlockedError, match="in an obstacle"):
+        PathPlanner(grid, radius_m=0.3, goal_tolerance_m=0.1).plan((1.0, 2.0), (3.0, 2.0))

@@ -66,3 +66,16 @@ def test_maps_of_different_resolutions_are_refused_naming_both() -> None:
         update_scene_map(grid(["."], (0, 0)), grid(["."], (0, 0), resolution_m=0.1))
     assert isinstance(caught.value, GodhsError)
     assert "build the room map at 0.05 m" in str(caught.value)
+
+
+def test_the_off_plane_layer_merges_by_the_same_rule() -> None:
+    scene = grid(["..", ".."], (0, 0))
+    room = grid(["..", ".."], (0, 0))
+    # The room map's camera saw a low table in cell (1, 1), which the scene map's plane holds free.
+    room.off_plane_log_odds[1, 1] = 0.85
+    scene.off_plane_log_odds[0, 0] = -0.4
+    room.off_plane_log_odds[0, 0] = 0.85
+    merged = update_scene_map(scene, room)
+    assert picture(merged) == ["..", ".."]
+    assert merged.obstacles()[1, 1] and not merged.obstacles()[0, 0]
+    assert merged.off_plane_free()[0, 0]

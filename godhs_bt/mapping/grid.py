@@ -24,6 +24,29 @@ clears only the stretch it spends inside the band. The same band lets
 channels) as obstacles: the single-channel LiDAR at 0.62 m misses beds (0.5 m), coffee tables
 and nightstands and sees only the legs of a table, but the base must plan around them.
 
+Why two layers: a horizontal beam at 0.62 m that passes over a coffee table (0.45 m) or under
+a table's top (0.75 m) is evidence that nothing stands *at 0.62 m* there, not that the cell is
+free, yet in a single layer its misses outvote the camera's hits within a few scans and the
+table is washed out of the map. So the grid holds two log-odds layers on the same cells:
+
+* the *plane layer* (``log_odds``), as described above: every ray clears the band stretch it
+  passes and marks the cell it ends in. It is the occupancy the rooms are cut out of and the
+  frontiers are found on (:meth:`OccupancyGrid.occupied`, :meth:`~OccupancyGrid.free`).
+* the *off-plane layer* (``off_plane_log_odds``): what lies in the band off the LiDAR's
+  horizontal plane. Only rays that are not horizontal update it (depth-camera points, the
+  tilted channels of a multi-channel LiDAR; a ray rising or falling by less than
+  :data:`PLANE_SLOPE` of its length counts as horizontal): a hit in the band marks its cell, and
+  a ray that ends on the floor clears the cells it passes below the band's bottom, where it has
+  seen the floor and so that nothing stands there. A ray passing over a cell higher up says
+  nothing about it here (nothing shorter than the ray would have stopped it), and a horizontal
+  beam never touches this layer. The robot's own footprint clears it too.
+
+The base plans on the union of the two (:meth:`OccupancyGrid.obstacles`): a cell is an
+obstacle when either layer holds it occupied. A cell no off-plane ray has seen is *unknown* in
+that layer and adds nothing: the planning map there is the plane layer's (free where the LiDAR
+saw free floor), so a LiDAR-only map plans as before, optimistically about what only the camera
+could show; the camera, turned to where the base drives, adds the low furniture on the way.
+
 Bad input does not raise: NaN, zero and out-of-range ranges are dropped and counted in the
 returned :class:`IntegrationReport` (and logged when a whole scan is lost); a pose with a
 non-finite entry is an error, since nothing of the scan can be placed.
@@ -59,6 +82,10 @@ SAMPLES_PER_CELL = 2.0
 MAX_SAMPLES_PER_BATCH = 2_000_000
 # A log-odds value this close to 0 is "never observed" (probability 0.5).
 UNKNOWN_EPS = 1e-6
+# A ray whose height changes by less than this share of its length (sin 1 deg) is horizontal: it
+# lies in the LiDAR's plane (a base pitching a little in dynamic fidelity keeps it there) and
+# does not update the off-plane layer.
+PLANE_SLOPE = math.sin(math.radians(1.0))
 
 Bounds = tuple[tuple[float, float], tuple[float, float]]
 
@@ -121,6 +148,10 @@ class IntegrationReport:
         dropped_zero: rays dropped for a zero range (a driver's "no measurement").
         dropped_out_of_range: rays dropped for a range outside [min_range_m, max_range_m].
         grown: whether the grid grew to hold the scan.
+        off_plane: of the ``obstacles``, the rays that were not horizontal, which marked the
+            obstacle in the off-plane layer too.
+        floor: rays that ended on the floor off the plane, which cleared the off-plane layer
+            where they passed below the band.
     """
 
     rays: int
@@ -131,6 +162,8 @@ class IntegrationReport:
     dropped_zero: int
     dropped_out_of_range: int
     grown: bool
+    off_plane: int = 0
+    floor: int = 0
 
     @property
     def dropped(self) -> int:
@@ -139,7 +172,9 @@ class IntegrationReport:
 
 
 class OccupancyGrid:
-    """A 2D log-odds occupancy grid on the world's cell lattice (see the module docstring).
+    """A 2D log-odds occupancy grid on the world's cell lattice, in two layers (see the module docstring).
+
+    ``log_odds`` is the plane layer, ``off_plane_log_odds`` the off-plane layer; both indexed [i, j].
 
     Args:
         resolution_m: the side of a cell [m].
@@ -163,6 +198,7 @@ class OccupancyGrid:
         self.model = model or LogOddsModel()
         self.offset_cells = (0, 0)
         self.log_odds = np.zeros((0, 0), dtype=np.float32)
+        self.off_plane_log_odds = np.zeros((0, 0), dtype=np.float32)
         if bounds_m is not None:
             (x0, x1), (y0, y1) = bounds_m
             if not (x0 <= x1 and y0 <= y1):
@@ -173,6 +209,7 @@ class OccupancyGrid:
             high = (math.ceil(x1 / r - 1e-9), math.ceil(y1 / r - 1e-9))
             self.offset_cells = low
             self.log_odds = np.zeros((max(high[0] - low[0], 1), max(high[1] - low[1], 1)), dtype=np.float32)
+            self.off_plane_log_odds = np.zeros_like(self.log_odds)
 
     # -- building ------------------------------------------------------------------------------
 
@@ -183,13 +220,27 @@ class OccupancyGrid:
         offset_cells: tuple[int, int],
         resolution_m: float = DEFAULT_RESOLUTION_M,
         model: LogOddsModel | None = None,
+        off_plane_log_odds: np.ndarray | None = None,
     ) -> OccupancyGrid:
-        """A grid of ``log_odds`` (indexed [i, j]), its cell (0, 0) at ``offset_cells`` of the lattice."""
+        """A grid of ``log_odds`` (indexed [i, j]), its cell (0, 0) at ``offset_cells`` of the lattice.
+
+        ``off_plane_log_odds`` (the same shape) is its off-plane layer; None: unknown throughout.
+        """
         grid = cls(resolution_m, model=model)
         values = np.asarray(log_odds, dtype=np.float32)
         if values.ndim != 2:
             raise MappingError(f"log-odds must be a 2D array indexed [i, j], got shape {values.shape}")
         grid.log_odds = values.copy()
+        if off_plane_log_odds is None:
+            grid.off_plane_log_odds = np.zeros_like(grid.log_odds)
+        else:
+            off_plane = np.asarray(off_plane_log_odds, dtype=np.float32)
+            if off_plane.shape != values.shape:
+                raise MappingError(
+                    f"the off-plane layer must have the plane layer's shape {values.shape}, "
+                    f"got {off_plane.shape}"
+                )
+            grid.off_plane_log_odds = off_plane.copy()
         grid.offset_cells = (int(offset_cells[0]), int(offset_cells[1]))
         return grid
 
@@ -262,7 +313,9 @@ class OccupancyGrid:
 
     def copy(self) -> OccupancyGrid:
         """An independent copy."""
-        return OccupancyGrid.from_log_odds(self.log_odds, self.offset_cells, self.resolution_m, self.model)
+        return OccupancyGrid.from_log_odds(
+            self.log_odds, self.offset_cells, self.resolution_m, self.model, self.off_plane_log_odds
+        )
 
     # -- the world <-> cell transform ------------------------------------------------------------
 
@@ -343,6 +396,18 @@ class OccupancyGrid:
         """Cells free or occupied."""
         return ~self.unknown()
 
+    def off_plane_occupied(self) -> np.ndarray:
+        """Cells the off-plane layer holds more likely occupied than not: low furniture, table tops."""
+        return np.asarray(self.off_plane_log_odds > UNKNOWN_EPS)
+
+    def off_plane_free(self) -> np.ndarray:
+        """Cells where a ray off the plane saw the floor more often than an obstacle."""
+        return np.asarray(self.off_plane_log_odds < -UNKNOWN_EPS)
+
+    def obstacles(self) -> np.ndarray:
+        """The planning map's obstacles: cells occupied in either layer (see the module docstring)."""
+        return self.occupied() | self.off_plane_occupied()
+
     # -- growing ------------------------------------------------------------------------------------
 
     def expanded(self, cell_bounds: tuple[int, int, int, int]) -> OccupancyGrid:
@@ -353,9 +418,11 @@ class OccupancyGrid:
         low_i, low_j = min(i0, cell_bounds[0]), min(j0, cell_bounds[1])
         high_i, high_j = max(i1, cell_bounds[2]), max(j1, cell_bounds[3])
         values = np.zeros((high_i - low_i, high_j - low_j), dtype=np.float32)
+        off_plane = np.zeros_like(values)
         if self.log_odds.size:
             values[i0 - low_i : i1 - low_i, j0 - low_j : j1 - low_j] = self.log_odds
-        return OccupancyGrid.from_log_odds(values, (low_i, low_j), self.resolution_m, self.model)
+            off_plane[i0 - low_i : i1 - low_i, j0 - low_j : j1 - low_j] = self.off_plane_log_odds
+        return OccupancyGrid.from_log_odds(values, (low_i, low_j), self.resolution_m, self.model, off_plane)
 
     def grow_to_include(self, xy: np.ndarray, margin_cells: int = GROW_MARGIN_CELLS) -> bool:
         """Grow the grid (in place) so that every point of ``xy`` (N x 2) [m] lies in it.
@@ -390,6 +457,7 @@ class OccupancyGrid:
             )
         grown = self.expanded(want)
         self.log_odds, self.offset_cells = grown.log_odds, grown.offset_cells
+        self.off_plane_log_odds = grown.off_plane_log_odds
         return True
 
     # -- observations -------------------------------------------------------------------------------
@@ -443,23 +511,26 @@ class OccupancyGrid:
         used = hit | no_return
         lengths = np.where(hit, ranges, reach)[used]
         ends = pose[:3, 3] + directions[used] * lengths[:, None]
-        obstacles, out_of_band, grown = self._integrate_rays(pose[:3, 3], ends, hit[used], band_m)
+        traced = self._integrate_rays(pose[:3, 3], ends, hit[used], band_m)
         report = IntegrationReport(
             rays=int(ranges.size),
-            obstacles=obstacles,
+            obstacles=traced.obstacles,
             cleared=int(np.count_nonzero(no_return)),
-            out_of_band=out_of_band,
+            out_of_band=traced.out_of_band,
             dropped_nan=int(np.count_nonzero(nan)),
             dropped_zero=int(np.count_nonzero(zero)),
             dropped_out_of_range=int(np.count_nonzero(out_of_range)),
-            grown=grown,
+            grown=traced.grown,
+            off_plane=traced.off_plane,
+            floor=traced.floor,
         )
         _log_dropped(report, f"scan at t = {scan.sim_time_s:.2f} s")
         return report
 
     def clear_footprint(self, pose: Sequence[float], size_m: Sequence[float]) -> int:
         """Observe the floor under the robot as free: one miss for every cell whose centre lies in
-        its footprint, a ``size_m`` (length, width) rectangle at ``pose`` (x, y, yaw) [m, m, rad].
+        its footprint, a ``size_m`` (length, width) rectangle at ``pose`` (x, y, yaw) [m, m, rad],
+        in both layers (nothing stands where the base stands).
 
         The LiDAR never sees the floor the base stands on, so the robot's own footprint would stay
         an unknown hole, ringed by a frontier that follows it wherever it goes; a robot standing
@@ -490,6 +561,7 @@ class OccupancyGrid:
         passed = np.zeros(self.log_odds.size, dtype=bool)
         passed[self._flat(inside)] = True
         self._update(passed, np.zeros_like(passed))
+        self._update(passed, np.zeros_like(passed), self.off_plane_log_odds)
         return len(inside)
 
     def integrate_points(
@@ -502,7 +574,10 @@ class OccupancyGrid:
 
         A depth camera's point cloud (:class:`godhs_bt.sensing.PointCloud`) shows the low
         obstacles the planar LiDAR misses. With ``sensor_origin_m``, each point is also a ray
-        from the sensor that clears the cells it passes inside the band.
+        from the sensor that clears the cells it passes inside the band in the plane layer, and,
+        when it ends on the floor, the cells it passes below the band in the off-plane layer; the
+        obstacles of rays that are not horizontal go into both layers. Without an origin, every
+        point in the band marks its cell in both layers.
 
         Args:
             points_m: the points [m]; rows with a non-finite coordinate are dropped and counted.
@@ -525,34 +600,34 @@ class OccupancyGrid:
             hits = np.zeros(self.log_odds.size, dtype=bool)
             hits[self._flat(self.cells_of(kept[in_band, :2]))] = True
             self._update(np.zeros_like(hits), hits)
-            obstacles, out_of_band = int(np.count_nonzero(in_band)), int(np.count_nonzero(~in_band))
+            self._update(np.zeros_like(hits), hits, self.off_plane_log_odds)
+            obstacles = int(np.count_nonzero(in_band))
+            traced = _Traced(obstacles, int(np.count_nonzero(~in_band)), grown, obstacles, 0)
         else:
             origin = np.asarray(sensor_origin_m, dtype=float).reshape(-1)
             if origin.shape != (3,) or not np.isfinite(origin).all():
                 raise MappingError(f"the sensor origin must be finite (x, y, z) [m], got {sensor_origin_m!r}")
             rays_hit = np.ones(len(kept), dtype=bool)
-            obstacles, out_of_band, grown = self._integrate_rays(origin, kept, rays_hit, band_m)
+            traced = self._integrate_rays(origin, kept, rays_hit, band_m)
         report = IntegrationReport(
             rays=len(points),
-            obstacles=obstacles,
+            obstacles=traced.obstacles,
             cleared=0,
-            out_of_band=out_of_band,
+            out_of_band=traced.out_of_band,
             dropped_nan=int(np.count_nonzero(~finite)),
             dropped_zero=0,
             dropped_out_of_range=0,
-            grown=grown,
+            grown=traced.grown,
+            off_plane=traced.off_plane,
+            floor=traced.floor,
         )
         _log_dropped(report, "point set")
         return report
 
     def _integrate_rays(
         self, origin: np.ndarray, ends: np.ndarray, hit: np.ndarray, band_m: tuple[float, float]
-    ) -> tuple[int, int, bool]:
-        """Update the grid with rays from ``origin`` to ``ends`` (N x 3); ``hit``: the ray ended on a surface.
-
-        Returns:
-            (rays that marked an obstacle, hits outside the band, whether the grid grew).
-        """
+    ) -> _Traced:
+        """Update both layers with rays from ``origin`` to ``ends`` (N x 3); ``hit``: ended on a surface."""
         low_z, high_z = band_m
         dz = ends[:, 2] - origin[2]
         # The stretch t in [enter, leave] of each ray (origin + t (end - origin)) inside the band.
@@ -568,8 +643,12 @@ class OccupancyGrid:
         through = leave > enter
         start_xy = origin[:2] + enter[:, None] * (ends[:, :2] - origin[:2])
         stop_xy = origin[:2] + leave[:, None] * (ends[:, :2] - origin[:2])
+        sloped = np.abs(dz) > PLANE_SLOPE * np.linalg.norm(ends - origin, axis=1)
+        # A sloped ray that ends below the band has seen the floor over the stretch it spends there.
+        floor = hit & sloped & (ends[:, 2] < low_z) & (dz < 0.0)
+        floor_xy = origin[:2] + np.clip(t_low, 0.0, 1.0)[:, None] * (ends[:, :2] - origin[:2])
         grown = self.grow_to_include(
-            np.vstack([origin[None, :2], start_xy[through], stop_xy[through], ends[obstacle, :2]])
+            np.vstack([origin[None, :2], start_xy[through], stop_xy[through], ends[obstacle | floor, :2]])
         )
         # A cell is an obstacle when its centre lies in one (as a floor plan is rasterised): a beam
         # ends on a surface, so the obstacle is the cell half a cell beyond the end, not the one the
@@ -584,7 +663,23 @@ class OccupancyGrid:
         self._update(
             self._traverse(start_xy[through], stop_xy[through], obstacle[through], hit_cells[through]), hits
         )
-        return int(np.count_nonzero(obstacle)), int(np.count_nonzero(hit & ~end_in_band)), grown
+        off_plane = obstacle & sloped
+        off_plane_hits = np.zeros_like(hits)
+        off_plane_hits[self._flat(hit_cells[off_plane])] = True
+        seen_floor = self._traverse(
+            floor_xy[floor],
+            ends[floor, :2],
+            np.zeros(int(np.count_nonzero(floor)), dtype=bool),
+            hit_cells[floor],
+        )
+        self._update(seen_floor, off_plane_hits, self.off_plane_log_odds)
+        return _Traced(
+            obstacles=int(np.count_nonzero(obstacle)),
+            out_of_band=int(np.count_nonzero(hit & ~end_in_band)),
+            grown=grown,
+            off_plane=int(np.count_nonzero(off_plane)),
+            floor=int(np.count_nonzero(floor)),
+        )
 
     def _traverse(
         self, starts: np.ndarray, stops: np.ndarray, ends_on_obstacle: np.ndarray, hit_cells: np.ndarray
@@ -617,17 +712,30 @@ class OccupancyGrid:
         inside = (cells[:, 0] >= 0) & (cells[:, 0] < nx) & (cells[:, 1] >= 0) & (cells[:, 1] < ny)
         return np.asarray(cells[inside, 0] * ny + cells[inside, 1])
 
-    def _update(self, passed: np.ndarray, hits: np.ndarray) -> None:
-        """One update per cell and scan: a hit where a beam ended, a miss where beams only passed.
+    def _update(self, passed: np.ndarray, hits: np.ndarray, layer: np.ndarray | None = None) -> None:
+        """One update per cell and scan of ``layer`` (None: the plane layer): a hit where a beam
+        ended, a miss where beams only passed.
 
         Where a beam ended, passing beams do not clear the cell (OctoMap's rule), or a wall seen
         at a grazing angle would wash out.
         """
         low, high = self.model.limits_log_odds
-        values = self.log_odds.reshape(-1)
+        values = (self.log_odds if layer is None else layer).reshape(-1)
         misses = passed & ~hits
         values[misses] = np.clip(values[misses] + self.model.miss_log_odds, low, high)
         values[hits] = np.clip(values[hits] + self.model.hit_log_odds, low, high)
+
+
+@dataclass(frozen=True)
+class _Traced:
+    """What a batch of rays did: rays that marked an obstacle, hits outside the band, whether the
+    grid grew, obstacles marked off the plane, rays that saw the floor off the plane."""
+
+    obstacles: int
+    out_of_band: int
+    grown: bool
+    off_plane: int
+    floor: int
 
 
 def _checked_pose(pose: np.ndarray) -> np.ndarray:
@@ -662,6 +770,7 @@ def _log_dropped(report: IntegrationReport, what: str) -> None:
 __all__ = [
     "DEFAULT_BAND_M",
     "DEFAULT_RESOLUTION_M",
+    "PLANE_SLOPE",
     "IntegrationReport",
     "LogOddsModel",
     "MappingError",

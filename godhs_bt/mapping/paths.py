@@ -3,8 +3,10 @@
 The base drives between rooms and to frontiers on the map it has built, so its planner must
 keep the base's footprint clear of every obstacle it knows, treat what it has not seen as it is
 told (blocked, or dear), and hand the base a few waypoints rather than a staircase of cells. A
-:class:`PathPlanner` inflates the occupied cells of an
-:class:`~godhs_bt.mapping.grid.OccupancyGrid` by the base's radius (half its width from
+:class:`PathPlanner` inflates the obstacles of an
+:class:`~godhs_bt.mapping.grid.OccupancyGrid` (:meth:`~godhs_bt.mapping.grid.OccupancyGrid.obstacles`:
+the cells occupied in the LiDAR's plane or off it, so that the base keeps off the beds and
+coffee tables only the camera sees) by the base's radius (half its width from
 robots/darko.yaml, plus a margin), finds the cheapest 8-connected path with scikit-image's
 minimum-cost-path search (:class:`skimage.graph.MCP_Geometric`, Dijkstra on the grid), and
 shortcuts it into waypoints wherever the straight line between two of them stays on
@@ -173,7 +175,7 @@ class PathPlanner:
         self.goal_tolerance_m = float(goal_tolerance_m)
         self.start_tolerance_m = self.inflation_m if start_tolerance_m is None else float(start_tolerance_m)
         r = grid.resolution_m
-        occupied = grid.occupied()
+        occupied = grid.obstacles()
         # Distances between cell centres; half a cell more, since an occupied cell reaches that
         # much towards its neighbour.
         clearance = np.asarray(ndimage.distance_transform_edt(~occupied)) * r if occupied.any() else None
@@ -305,7 +307,7 @@ class PathPlanner:
         )
 
     def _what(self, cell: tuple[int, int]) -> str:
-        if self.grid.occupied()[cell]:
+        if self.grid.obstacles()[cell]:
             return "in an obstacle"
         if self.grid.unknown()[cell]:
             return "in unknown space"

@@ -6,7 +6,8 @@ map knows stays as it is, so a room mapped once is not re-decided by a later, pa
 it. The two maps may cover different extents and start at different corners; since every
 grid's cells lie on the world's cell lattice (:mod:`godhs_bt.mapping.grid`), they merge cell
 for cell. Maps of different resolutions would need resampling, which blurs walls, so they are
-refused.
+refused. Both layers of the grid (the LiDAR's plane and what lies off it) merge by the same
+rule, each on its own: a cell the scene map knows in one layer keeps it there.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import math
 
 import numpy as np
 
-from .grid import MappingError, OccupancyGrid
+from .grid import UNKNOWN_EPS, MappingError, OccupancyGrid
 
 
 class ResolutionMismatchError(MappingError):
@@ -32,7 +33,7 @@ def update_scene_map(scene_map: OccupancyGrid | None, room_map: OccupancyGrid) -
     Returns:
         A new grid covering both extents; the inputs are not changed. Where the scene map knows a
         cell (free or occupied) it keeps its value; where it does not, the room map's value is
-        taken (unknown where neither knows it).
+        taken (unknown where neither knows it); in each layer.
 
     Raises:
         ResolutionMismatchError: the maps' resolutions differ.
@@ -50,9 +51,13 @@ def update_scene_map(scene_map: OccupancyGrid | None, room_map: OccupancyGrid) -
         return merged
     i0, j0 = (room_map.offset_cells[k] - merged.offset_cells[k] for k in (0, 1))
     nx, ny = room_map.shape
-    window = merged.log_odds[i0 : i0 + nx, j0 : j0 + ny]
-    new = merged.unknown()[i0 : i0 + nx, j0 : j0 + ny] & room_map.known()
-    window[new] = room_map.log_odds[new]
+    for merged_layer, room_layer in (
+        (merged.log_odds, room_map.log_odds),
+        (merged.off_plane_log_odds, room_map.off_plane_log_odds),
+    ):
+        window = merged_layer[i0 : i0 + nx, j0 : j0 + ny]
+        new = (np.abs(window) <= UNKNOWN_EPS) & (np.abs(room_layer) > UNKNOWN_EPS)
+        window[new] = room_layer[new]
     return merged
 
 
