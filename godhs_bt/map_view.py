@@ -4,9 +4,10 @@ The mapping behaviours log what they made once, when it is final, as ``map`` eve
 (:mod:`godhs_bt.behaviours.mapping`): Explore the occupancy grid (packed, see
 :meth:`~godhs_bt.mapping.grid.OccupancyGrid.to_record`), the base's path and the carriers;
 SegmentRooms the rooms' outlines; InferRoomTypes their types; ListCarriers the carriers with their
-rooms. The latest value of each is drawn: the grid (free, occupied, unknown), each room's outline
-with its ID and inferred type, the robot's path from its start, and each carrier's footprint with
-its ID. matplotlib is imported here only, when a picture is drawn.
+rooms. The latest value of each is drawn: the grid (free, occupied, unknown, and in dark grey the
+obstacles only its off-plane layer holds: low furniture the LiDAR passes over), each room's
+outline with its ID and inferred type, the robot's path from its start, and each carrier's
+footprint with its ID. matplotlib is imported here only, when a picture is drawn.
 """
 
 from __future__ import annotations
@@ -52,7 +53,9 @@ def draw(log: str | Path, png: str | Path) -> Path:
     if "grid" not in layers:
         raise GodhsError(f"{log} holds no map: no 'map' event with a grid (an Explore that ended logs one)")
     grid = OccupancyGrid.from_record(layers["grid"])
-    states = np.where(grid.occupied(), 0.0, np.where(grid.free(), 1.0, 0.6))
+    states = np.where(
+        grid.occupied(), 0.0, np.where(grid.off_plane_occupied(), 0.35, np.where(grid.free(), 1.0, 0.6))
+    )
     (x0, x1), (y0, y1) = grid.bounds_m
     figure, axes = plt.subplots(figsize=(max(6.0, (x1 - x0) * 0.6), max(4.0, (y1 - y0) * 0.6)))
     axes.imshow(states.T, origin="lower", extent=(x0, x1, y0, y1), cmap="gray", vmin=0, vmax=1)

@@ -326,3 +326,19 @@ def test_both_layers_survive_growth_copies_and_the_footprint() -> None:
     assert not copy.obstacles()[copy.cell_of(2.0, 0.0)] and grid.obstacles()[grid.cell_of(2.0, 0.0)]
     with pytest.raises(MappingError, match="off-plane layer"):
         OccupancyGrid.from_log_odds(np.zeros((3, 3)), (0, 0), off_plane_log_odds=np.zeros((2, 3)))
+
+
+def test_a_record_keeps_both_layers_and_an_old_one_reads_with_the_off_plane_layer_unknown() -> None:
+    grid = OccupancyGrid()
+    grid.integrate(round_room_scan(pose(0.0, 0.0)))
+    grid.integrate_points(coffee_table(), sensor_origin_m=CAMERA)
+    record = grid.to_record()
+    back = OccupancyGrid.from_record(record)
+    assert np.array_equal(back.occupied(), grid.occupied()) and np.array_equal(back.free(), grid.free())
+    assert np.array_equal(back.obstacles(), grid.obstacles())
+    old = OccupancyGrid.from_record({k: v for k, v in record.items() if k != "off_plane_states"})
+    assert np.array_equal(old.occupied(), grid.occupied()) and not old.off_plane_occupied().any()
+    with pytest.raises(MappingError, match="not a grid record"):
+        OccupancyGrid.from_record({**record, "off_plane_states": "not base64 zlib"})
+    with pytest.raises(MappingError, match=r"of shape \(1, 1\) holds \d+ cells"):
+        OccupancyGrid.from_record({**record, "shape": [1, 1]})

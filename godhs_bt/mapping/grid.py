@@ -270,46 +270,42 @@ class OccupancyGrid:
     def to_record(self) -> dict[str, object]:
         """The grid as a small JSON-able record: each cell's state (unknown, free, occupied) packed.
 
-        For the episode log (``godhs-bt map show`` draws it): the states, one byte a cell,
-        zlib-compressed and base64-encoded, with the shape, offset and resolution;
+        For the episode log (``godhs-bt map show`` draws it): the states of each layer, one byte
+        a cell, zlib-compressed and base64-encoded (``states`` the plane layer's,
+        ``off_plane_states`` the off-plane layer's), with the shape, offset and resolution;
         :meth:`from_record` reads it back (as a grid certain of its cells).
         """
-        import base64
-        import zlib
-
-        states = np.where(self.occupied(), 2, np.where(self.free(), 1, 0)).astype(np.uint8)
         return {
             "resolution_m": self.resolution_m,
             "offset_cells": list(self.offset_cells),
             "shape": list(self.shape),
-            "states": base64.b64encode(zlib.compress(states.tobytes(), 9)).decode("ascii"),
+            "states": _packed_states(self.log_odds),
+            "off_plane_states": _packed_states(self.off_plane_log_odds),
         }
 
     @classmethod
     def from_record(cls, record: dict[str, object]) -> OccupancyGrid:
-        """The grid of a :meth:`to_record` record.
+        """The grid of a :meth:`to_record` record (one without ``off_plane_states``, from a log
+        written before the grid had two layers, has that layer unknown).
 
         Raises:
             MappingError: the record lacks a field or its states do not fill its shape.
         """
-        import base64
-        import binascii
-        import zlib
-
         try:
             shape = tuple(int(n) for n in record["shape"])  # type: ignore[attr-defined]
             offset = tuple(int(n) for n in record["offset_cells"])  # type: ignore[attr-defined]
             resolution = float(record["resolution_m"])  # type: ignore[arg-type]
-            raw = zlib.decompress(base64.b64decode(str(record["states"])))
-        except (KeyError, TypeError, ValueError, binascii.Error, zlib.error) as exc:
+            states = _unpacked_states(record["states"], shape)
+            off_plane = record.get("off_plane_states")
+            off_plane_states = None if off_plane is None else _unpacked_states(off_plane, shape)
+        except (KeyError, TypeError, ValueError) as exc:
             raise MappingError(
                 f"not a grid record (resolution_m, offset_cells, shape, states): {type(exc).__name__}: {exc}"
             ) from None
-        states = np.frombuffer(raw, dtype=np.uint8)
-        if len(shape) != 2 or states.size != shape[0] * shape[1]:
-            raise MappingError(f"a grid record of shape {shape} holds {states.size} cells")
-        states = states.reshape(shape)
-        return cls.from_masks(states == 2, states == 1, (offset[0], offset[1]), resolution)
+        grid = cls.from_masks(states == 2, states == 1, (offset[0], offset[1]), resolution)
+        if off_plane_states is not None:
+            grid.off_plane_log_odds = cls.from_masks(off_plane_states == 2, off_plane_states == 1).log_odds
+        return grid
 
     def copy(self) -> OccupancyGrid:
         """An independent copy."""
@@ -736,6 +732,35 @@ class _Traced:
     grown: bool
     off_plane: int
     floor: int
+
+
+def _packed_states(log_odds: np.ndarray) -> str:
+    """A layer's cell states (0 unknown, 1 free, 2 occupied), a byte a cell, compressed and base64-encoded."""
+    import base64
+    import zlib
+
+    states = np.where(log_odds > UNKNOWN_EPS, 2, np.where(log_odds < -UNKNOWN_EPS, 1, 0)).astype(np.uint8)
+    return base64.b64encode(zlib.compress(states.tobytes(), 9)).decode("ascii")
+
+
+def _unpacked_states(packed: object, shape: tuple[int, ...]) -> np.ndarray:
+    """The states of :func:`_packed_states`, of ``shape``.
+
+    Raises:
+        ValueError: ``packed`` is not such states, or does not fill ``shape``.
+    """
+    import base64
+    import binascii
+    import zlib
+
+    try:
+        raw = zlib.decompress(base64.b64decode(str(packed)))
+    except (binascii.Error, zlib.error) as exc:
+        raise ValueError(f"states that do not unpack ({exc})") from None
+    states = np.frombuffer(raw, dtype=np.uint8)
+    if len(shape) != 2 or states.size != shape[0] * shape[1]:
+        raise MappingError(f"a grid record of shape {shape} holds {states.size} cells")
+    return states.reshape(shape)
 
 
 def _checked_pose(pose: np.ndarray) -> np.ndarray:
