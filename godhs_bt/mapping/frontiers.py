@@ -150,7 +150,7 @@ def rank_frontiers(
     reachable = np.isfinite(costs) & ~avoided
     standing = reachable
     if stand_clearance_m > 0.0:
-        occupied = grid.obstacles()
+        occupied = grid.occupied()
         if occupied.any():
             clearance = np.asarray(ndimage.distance_transform_edt(~occupied)) * grid.resolution_m
             standing = reachable & (clearance >= stand_clearance_m)
