@@ -150,6 +150,9 @@ def rank_frontiers(
     reachable = np.isfinite(costs) & ~avoided
     standing = reachable
     if stand_clearance_m > 0.0:
+        # The plane layer's obstacles, not the planning map's: kept from the camera's low furniture
+        # too, goals moved off the doorways of small furnished rooms (a bathroom) and left their
+        # corners unmapped; the path to a goal keeps off that furniture all the same.
         occupied = grid.occupied()
         if occupied.any():
             clearance = np.asarray(ndimage.distance_transform_edt(~occupied)) * grid.resolution_m
