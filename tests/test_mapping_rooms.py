@@ -153,3 +153,34 @@ def test_rooms_of_an_explored_map_hollow_furniture_and_furniture_the_lidar_misse
         assert best >= 0.8, f"{room_id}: IoU {best:.2f}"
     with pytest.raises(MappingError, match="furniture footprint must be 3 or more"):
         segment_rooms(walls, furniture_m=[np.zeros((2, 2))])
+
+
+def test_a_doorway_whose_jambs_were_seen_in_part_is_sealed() -> None:
+    # A 6 m x 5 m room and a 3 m x 3 m kitchen above it through a 2 m doorway (x 0.5 .. 2.5 in the
+    # wall at y 5, two cells thick), mapped from the room: the left jamb's far face is unknown, and
+    # the right one is seen only through a cupboard's gaps (far face speckled, near face unknown)
+    # up to x 3.5. Its wall line is whole only 3 m from the left jamb, more than a doorway is wide,
+    # and the kitchen's basin is too shallow to be a room of its own: the two merge unless the
+    # jambs' unseen cells count as the wall they continue.
+    cells = 0.05
+    x, y = (np.mgrid[0:124, 0:164] + 0.5) * cells - 0.1  # x -0.1 .. 6.1, y -0.1 .. 8.1
+    inside_main = (x > 0.0) & (x < 6.0) & (y > 0.0) & (y < 4.95)
+    inside_kitchen = (x > 0.0) & (x < 2.95) & (y > 5.05) & (y < 8.0)
+    doorway = (x > 0.5) & (x < 2.5) & (y > 4.9) & (y < 5.1)
+    free = inside_main | inside_kitchen | doorway
+    outer = ~((x > 0.0) & (x < 6.0) & (y > 0.0) & (y < 8.0)) & (x < 6.05) & (y < 8.05)
+    kitchen_wall = (np.abs(x - 3.0) < 0.05) & (y > 5.0) & (y < 8.0)
+    near, far = (y > 4.95) & (y < 5.0), (y > 5.0) & (y < 5.05)
+    speckled = np.round(x / cells).astype(int) % 3 == 0
+    occupied = outer | kitchen_wall
+    occupied |= near & (x < 0.5)  # the left jamb: its near face only
+    occupied |= far & (x > 2.5) & (x < 3.5) & ~speckled  # the right jamb: its far face, speckled
+    occupied |= (near | far) & (x > 3.5)  # the wall, whole
+    occupied &= ~free
+    grid = OccupancyGrid.from_masks(occupied, free, (-2, -2), cells)
+    found = segment_rooms(grid)
+    main, kitchen = found.room_at(3.0, 2.5), found.room_at(1.5, 6.5)
+    assert main is not None and kitchen is not None and main.label != kitchen.label
+    assert found.doorways[grid.cell_of(1.5, 4.975)]
+    assert kitchen.area_m2 == pytest.approx(2.95 * 2.95, rel=0.1)
+    assert main.area_m2 == pytest.approx(6.0 * 4.95, rel=0.1)

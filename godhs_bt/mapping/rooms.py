@@ -11,9 +11,12 @@ an :class:`~godhs_bt.mapping.grid.OccupancyGrid` into rooms in three steps:
    morphological closing); the free cells it fills are a doorway where they form a band
    thinner than a wall across the direction, and where the floor on both sides reaches past
    the jambs along the wall line (a hall crossing the line of the wall between two rooms is
-   as wide as the gap on both sides). A 2 m doorway between a hall and a living room is
-   sealed, though the hall is no wider than the doorway; a narrow corridor is not, since what
-   a closing fills in it is as thick as the corridor is long.
+   as wide as the gap on both sides). A wall is followed across its thickness and along its
+   line through the cells not seen free (for up to a doorway's width), so that a jamb the robot
+   saw only in part (from one side, speckled, behind a cupboard) still ends the gap. A 2 m
+   doorway between a hall and a living room is sealed, though the hall is no wider than the
+   doorway; a narrow corridor is not, since what a closing fills in it is as thick as the
+   corridor is long.
 2. **Markers are the wide basins of the distance transform** of the sealed free space: each
    sealed-off part, split further where its distance to the nearest wall has two basins, each
    at least ``min_basin_radius_m`` deep and rising ``min_persistence_m`` above the level where
@@ -292,6 +295,15 @@ def _doorways(
     # ... and no thicker than a wall across it: a cupboard's side is not a jamb.
     walls = ndimage.binary_opening(padded, structure=_line(jamb_cells, direction_deg))
     walls &= ~ndimage.binary_opening(np.pad(solid, pad), structure=across)
+    # A jamb the robot saw only in part (the far face of a wall it mapped from a doorway, a wall
+    # stub behind a wardrobe, whose thick solid is no wall) still belongs to the wall's line: the
+    # wall is followed across its thickness and then along its line, for up to a doorway's width,
+    # through every cell not seen free (obstacle or unknown). Floor stops it, so a wall's true end
+    # stays where the floor beyond it was seen.
+    unseen = ~np.pad(free, pad)
+    steps = ((_line(2.0, direction_deg + 90.0), wall_cells / 2), (_line(2.0, direction_deg), door_cells))
+    for step, reach in steps:
+        walls = ndimage.binary_dilation(walls, structure=step, iterations=max(1, round(reach)), mask=unseen)
     # Padded, so that the closing does not read the grid's edge as an obstacle or as free.
     closed = ndimage.binary_closing(walls, structure=along)[pad:-pad, pad:-pad]
     filled = closed & ~occupied & free
