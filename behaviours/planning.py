@@ -77,19 +77,14 @@ def robot_model(urdf: str | None = None) -> tuple[Any, Any]:
 
 def carrier_cloud(geometry: SceneGeometry, carrier: str, spacing_m: float = 0.01, swept: bool = False) -> Any:
     """The :class:`~godhs_bt.planning.inspection.CarrierCloud` of ``carrier`` from ``geometry``:
-    its surfaces (M_C), their footprint (M_C*) and its box, the adapter from the world's model
-    to the planner's CarrierBox."""
+    its surfaces (M_C), their footprint (M_C*) and its box, the adapter from the world's
+    CarrierSurface to the planner's CarrierCloud."""
     import numpy as np
 
-    from godhs_bt.planning.features import CarrierBox
     from godhs_bt.planning.inspection import CarrierCloud
 
     surface = geometry.carrier_surface(carrier, spacing_m, swept=swept)
-    length, width, height = surface.size_m
-    box = CarrierBox(
-        surface.center_xy, surface.yaw_rad, (length, width, height), surface.opening, surface.panel_m,
-        tuple(surface.levels_m), surface.drawer_travel_m,
-    )  # fmt: skip
+    box = surface.box
     from godhs_bt.planning.features import FootprintGrid, checked_cloud
 
     points = checked_cloud(surface.points)

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 if TYPE_CHECKING:
+    from godhs_bt.planning.features import CarrierBox
     from godhs_bt.sensing import CameraImages, LidarScan
 
 
@@ -205,13 +206,8 @@ class CarrierSurface:
         carrier: the carrier's name.
         model: its model (``fridge``).
         points: N x 3 points on its surfaces in the world frame, door or drawer where they are now [m].
-        center_xy: its footprint centre [m].
-        yaw_rad: its heading, the direction its front faces [rad].
-        size_m: (length along its x, width along its y, height) [m].
-        opening: ``door``, ``drawer`` or empty.
-        panel_m: the thickness of its walls and boards [m].
-        levels_m: a shelf's board tops, lowest first, the last the top board [m]; empty if none.
-        drawer_travel_m: how far its drawer pulls out when open [m]; 0 without one.
+        box: its box (centre, heading, size, opening, panels, shelf levels, drawer travel), in the
+            planner's own type, which predicts its inside from it.
         sweep: M x 3 points on its door or drawer at positions from closed to open (asked with
             ``swept``), the room it needs to open; None when not asked.
     """
@@ -219,13 +215,7 @@ class CarrierSurface:
     carrier: str
     model: str
     points: Any
-    center_xy: tuple[float, float]
-    yaw_rad: float
-    size_m: tuple[float, float, float]
-    opening: str = ""
-    panel_m: float = 0.02
-    levels_m: tuple[float, ...] = ()
-    drawer_travel_m: float = 0.0
+    box: CarrierBox
     sweep: Any = None
 
 

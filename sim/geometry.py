@@ -102,10 +102,9 @@ def carrier_surface(
         levels = tuple(_shelf_levels(carrier.size_m[2]))
     elif model == "tv_stand":
         levels = (PANEL_THICKNESS_M, carrier.size_m[2])
-    return CarrierSurface(
-        carrier=name,
-        model=model,
-        points=surface_points(physics, bodies[name], spacing_m),
+    from godhs_bt.planning.features import CarrierBox
+
+    box = CarrierBox(
         center_xy=(carrier.pose[0], carrier.pose[1]),
         yaw_rad=carrier.pose[2],
         size_m=carrier.size_m,
@@ -113,6 +112,9 @@ def carrier_surface(
         panel_m=PANEL_THICKNESS_M,
         levels_m=levels,
         drawer_travel_m=drawer_travel_m,
+    )
+    return CarrierSurface(
+        carrier=name, model=model, points=surface_points(physics, bodies[name], spacing_m), box=box
     )
 
 
