@@ -599,11 +599,25 @@ def _room_objects(
     return objects
 
 
-# A corridor by its shape: at least this many times longer than wide, and no wider than this [m].
+# A corridor by its shape: at least this many times longer than wide, and no wider than this [m],
+# opening into this many rooms or more.
 CORRIDOR = "corridor"
 CORRIDOR_ELONGATION = 3.0
 CORRIDOR_MAX_WIDTH_M = 2.2
 CORRIDOR_MIN_NEIGHBOURS = 3
+# A corridor by its place: opening into this many rooms or more, with at most one carrier per this
+# many square metres (a passage is kept clear; a living room that many rooms open into is furnished).
+HUB_MIN_NEIGHBOURS = 4
+HUB_M2_PER_CARRIER = 8.0
+
+
+def _neighbours(rooms: RoomSegmentation, room: Any) -> int:
+    """How many rooms a room touches cell to cell: through a doorway (walls lie between rooms)."""
+    import numpy as np
+    from scipy import ndimage
+
+    near = ndimage.binary_dilation(rooms.labels == room.label)
+    return len(set(np.unique(rooms.labels[near]).tolist()) - {0, room.label})
 
 
 def _corridor_shaped(rooms: RoomSegmentation, room: Any) -> bool:
@@ -611,7 +625,6 @@ def _corridor_shaped(rooms: RoomSegmentation, room: Any) -> bool:
     axis), with doorways into ``CORRIDOR_MIN_NEIGHBOURS`` rooms or more (a narrow laundry room
     has one)."""
     import numpy as np
-    from scipy import ndimage
 
     resolution_m = rooms.grid.resolution_m
     cells = room.cells.astype(float) * resolution_m
@@ -624,10 +637,13 @@ def _corridor_shaped(rooms: RoomSegmentation, room: Any) -> bool:
     width = room.area_m2 / length
     if length < CORRIDOR_ELONGATION * width or width > CORRIDOR_MAX_WIDTH_M:
         return False
-    # The rooms it touches cell to cell: through a doorway (a wall lies between it and the others).
-    near = ndimage.binary_dilation(rooms.labels == room.label)
-    neighbours = set(np.unique(rooms.labels[near]).tolist()) - {0, room.label}
-    return len(neighbours) >= CORRIDOR_MIN_NEIGHBOURS
+    return _neighbours(rooms, room) >= CORRIDOR_MIN_NEIGHBOURS
+
+
+def _hub(rooms: RoomSegmentation, room: Any, carriers: int) -> bool:
+    """Whether a room is a corridor by its place: the room most others open into, kept clear
+    (``HUB_MIN_NEIGHBOURS`` rooms or more, at most one carrier per ``HUB_M2_PER_CARRIER``)."""
+    return carriers * HUB_M2_PER_CARRIER <= room.area_m2 and _neighbours(rooms, room) >= HUB_MIN_NEIGHBOURS
 
 
 class InferRoomTypes(Behaviour):
@@ -638,12 +654,14 @@ class InferRoomTypes(Behaviour):
     answered, then SUCCESS with room ID -> type written. A room where nothing was detected is not
     asked about (a model would only guess): its type is the explicit ``unknown``. A room shaped
     like a corridor (at least ``CORRIDOR_ELONGATION`` times longer than wide, no wider than
-    ``CORRIDOR_MAX_WIDTH_M``, opening into ``CORRIDOR_MIN_NEIGHBOURS`` rooms or more) is a
-    corridor by that rule, when ``corridor`` is a candidate, and not
-    asked about: the objects in a corridor (a shelf, a coat rack) say little, and a model told
-    only them names the room they suggest, but a corridor is what its shape is. FAILURE with the
-    reason when a query fails or no answer came within ``timeout_s``; a model that cannot be
-    reached gives each room the first candidate (the pipeline's fallback), logged as an error.
+    ``CORRIDOR_MAX_WIDTH_M``, opening into ``CORRIDOR_MIN_NEIGHBOURS`` rooms or more), or placed
+    like one (opening into ``HUB_MIN_NEIGHBOURS`` rooms or more and holding at most one carrier per
+    ``HUB_M2_PER_CARRIER`` m²), is a corridor by that rule, when ``corridor`` is a candidate, and
+    not asked about: the objects in a corridor (a shelf, a coat rack) say little, and a model told
+    only them names the room they suggest, but a corridor is what its shape and place make it.
+    FAILURE with the reason when a query fails or no answer came within ``timeout_s``; a model that
+    cannot be reached gives each room the first candidate (the pipeline's fallback), logged as an
+    error.
     """
 
     type_id = "InferRoomTypes"
@@ -687,8 +705,14 @@ class InferRoomTypes(Behaviour):
 
             candidates = ROOM_TYPES
         self._model = f"{getattr(backend, 'name', '?')}:{getattr(backend, 'model', '?')}"
+        carriers: CarrierMap | None = self.read("carriers", None)
+
+        def passage(region: Any) -> bool:
+            held = len(carriers.in_room(room_id(region.label))) if carriers is not None else 0
+            return _corridor_shaped(rooms, region) or _hub(rooms, region, held)
+
         self._shaped = (
-            {room_id(r.label): CORRIDOR for r in rooms.rooms if _corridor_shaped(rooms, r)}
+            {room_id(r.label): CORRIDOR for r in rooms.rooms if passage(r)}
             if rooms is not None and CORRIDOR in candidates
             else {}
         )

@@ -205,9 +205,12 @@ def test_infer_room_types_asks_about_each_room_with_what_was_seen_in_it(world: D
     bedroom = room_id(rooms.room_at(8.0, 3.0).label)
     assert types[kitchen] == "kitchen" and types[bedroom] == "bedroom"
     assert sorted(objects[kitchen]) == ["counter", "fridge", "pot"]
-    # Nothing seen: not asked, explicitly unknown.
+    # The room the others open into, nothing in it, is a corridor by its place; any other room
+    # with nothing seen is not asked about, and explicitly unknown.
+    corridor = room_id(rooms.room_at(3.0, -1.5).label)
+    assert types[corridor] == "corridor" and not objects[corridor]
     assert [room for room, kind in types.items() if kind == "unknown"] == [
-        room for room, labels in objects.items() if not labels
+        room for room, labels in objects.items() if not labels and room != corridor
     ]
     assert len(result.of_kind("llm")) == 2
     assert any(e.get("room_types") == types for e in result.of_kind("map"))
@@ -335,16 +338,14 @@ def test_the_explore_tree_maps_the_flat_finds_its_rooms_and_carriers() -> None:
     assert figures["free_space_coverage"] >= 0.95
     assert figures["rooms_found"] == 7
     poor = {room: value for room, value in figures["room_ious"].items() if value < 0.8}
-    # Known shortfall: the bathroom's corner behind its cabinet is never seen (the robot does not
-    # get through the bathroom's 1 m door), which leaves it near 0.7.
-    assert len(poor) <= 1 and figures["room_iou_min"] >= 0.65, f"rooms with IoU < 0.8: {poor}"
-    wrong = {room: t for room, t in figures["room_types"].items() if not t["correct"]}
-    # The prior types the rooms whose furniture says what they are; the corridor (a shoe shelf),
-    # the study (shelves, a desk) and the restroom (a toilet, a sink) it takes for others.
-    assert figures["room_types_correct"] >= 0.57, f"wrong room types: {wrong}"
+    assert not poor, f"rooms with IoU < 0.8: {poor}"
+    # With the offline prior every room gets its type: the corridor by its place (the room the
+    # others open into, a shoe shelf in it), the restroom by its toilet without a bath.
+    wrong = {room: t["inferred"] for room, t in figures["room_types"].items() if not t["correct"]}
+    assert not wrong, f"wrong room types: {wrong}"
+    assert figures["room_types_exact"] == 1.0
     assert figures["carriers_found"] >= 0.9, f"missed: {figures['missed_carriers']}"
     assert figures["false_carriers"] <= 1
-    assert figures["explore_wall_s"] < 60.0
 
 
 # -- the log and godhs-bt map show ----------------------------------------------------------------

@@ -157,7 +157,7 @@ def test_spec_forms(spec: str, rate: float, inner: str) -> None:
     assert isinstance(made, FaultyBackend)
     assert (made.rate, made.seed) == (rate, 9)
     assert f"{made.inner.name}:{made.inner.model}".startswith(inner)
-    assert f"{made.name}:{made.model}" == f"faulty:{rate:g}:{inner if inner != 'prior' else 'prior:prior-v3'}"
+    assert f"{made.name}:{made.model}" == f"faulty:{rate:g}:{inner if inner != 'prior' else 'prior:prior-v4'}"
 
 
 @pytest.mark.parametrize(
@@ -197,7 +197,7 @@ def test_the_episode_log_says_which_fault_hit_which_call(tmp_path: Path) -> None
         with Session(spec, llm="faulty:1.0:prior", cache=None, log=log, seed=7) as session:
             session.run(max_ticks=200, max_wall_s=10.0)
         records = read_log(log)
-        assert records[0]["llm"] == "faulty:1:prior:prior-v3"
+        assert records[0]["llm"] == "faulty:1:prior:prior-v4"
         (event,) = [r for r in records if r["event"] == "llm"]
         assert event["fallback"] is True
         logged.append([a["fault"] for a in event["attempts"]])

@@ -233,7 +233,7 @@ def test_derive_script_reproduces_shipped_files(tmp_path: Path) -> None:
     ("furniture", "room"),
     [(("desk", "chair", "shelf"), "study"), (("bed", "nightstand", "shelf"), "bedroom"),
      (("sofa", "tv_stand", "shelf"), "living_room"), (("fridge", "counter", "chair"), "kitchen"),
-     (("bathtub", "toilet", "sink"), "bathroom")],
+     (("bathtub", "toilet", "sink"), "bathroom"), (("toilet", "sink"), "restroom")],
 )  # fmt: skip
 def test_infer_room_reads_the_furniture_that_defines_a_room(furniture: tuple[str, ...], room: str) -> None:
     # A desk, a chair and shelves make a study, though ProcTHOR puts desks in bedrooms: a bedroom
@@ -246,3 +246,17 @@ def test_defining_furniture_singles_out_few_room_types() -> None:
     assert "bed" in defining["bedroom"] and defining["study"] == ["desk"]
     assert "bathtub" not in defining["restroom"]
     assert not any("shelf" in models or "chair" in models for models in defining.values())
+
+
+def test_a_bathroom_is_told_from_a_restroom_by_its_bath() -> None:
+    # What the two share (a toilet, a basin) cannot tell them apart; the bath can.
+    assert shipped().rooms["defining"]["bathroom"] == ["bathtub"]
+    ranked = ask(Query("infer_room", ROOM_TYPES, objects=("toilet", "sink", "toilet_paper", "soap")))
+    assert ranked[:2] == ["restroom", "bathroom"]
+
+
+def test_alike_room_types_are_those_no_observation_separates() -> None:
+    alike = shipped().alike_room_types()
+    assert alike["corridor"] == {"corridor", "hall"} and alike["study"] == {"study", "office"}
+    assert alike["bathroom"] == {"bathroom"} and alike["bedroom"] == {"bedroom"}
+    assert set(alike) == set(ROOM_TYPES)

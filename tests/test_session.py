@@ -131,7 +131,7 @@ def test_the_spec_record_names_spec_tree_seed_world_and_model(tmp_path: Path) ->
         "tree": "main",
         "seed": 4,
         "world": "FakeWorld",
-        "llm": "prior:prior-v3",
+        "llm": "prior:prior-v4",
     }
 
 

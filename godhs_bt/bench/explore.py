@@ -10,7 +10,9 @@ produced against the scene's ground truth, which only this scoring reads:
   rasterised from the scene with the simulator's own wall layout) that the map knows as free;
 * ``room_iou_min``: over the scene's rooms, the worst best-IoU with a segmented room;
 * ``room_types_correct``: the share of the scene's rooms whose best-matching segmented room was
-  typed as the scene says (``room_types`` lists them);
+  typed as the scene says, or as a type the prior's tables cannot tell apart from it
+  (:meth:`~godhs_bt.reasoning.prior.Knowledge.alike_room_types`: a corridor and a hall, a study and
+  an office); ``room_types_exact`` without that allowance (``room_types`` lists them);
 * ``carriers_found``: the share of the scene's carriers matched by a detected carrier of the same
   model whose centre lies within half the carrier's larger side (at least 0.5 m) of its pose,
   each used once, nearest first; ``carrier_position_error_m_median`` is the matched ones' median
@@ -112,6 +114,7 @@ def score(
     from godhs_bt.behaviours.mapping import room_id
     from godhs_bt.mapping.frontiers import coverage
     from godhs_bt.mapping.rooms import iou
+    from godhs_bt.reasoning.prior import shipped
 
     truth, room_masks = truth_grid(scene)
     ious: dict[str, float] = {}
@@ -126,6 +129,7 @@ def score(
         r0, s0 = (truth.offset_cells[k] - expanded.offset_cells[k] for k in (0, 1))
         window = labels[r0 : r0 + truth.shape[0], s0 : s0 + truth.shape[1]]
     types = {room.id: room.type for room in scene.rooms}
+    alike = shipped().alike_room_types()
     for room, mask in room_masks.items():
         best, best_label = 0.0, None
         for region in rooms.rooms if rooms is not None else ():
@@ -134,7 +138,12 @@ def score(
                 best, best_label = value, region.label
         ious[room] = round(best, 4)
         inferred = room_types.get(room_id(best_label)) if best_label is not None else None
-        typed[room] = {"type": types[room], "inferred": inferred, "correct": inferred == types[room]}
+        typed[room] = {
+            "type": types[room],
+            "inferred": inferred,
+            "exact": inferred == types[room],
+            "correct": inferred in alike.get(types[room], {types[room]}),
+        }
     matched, false = match_carriers(scene, carriers)
     errors = [distance for _, distance in matched.values()]
     return {
@@ -144,6 +153,7 @@ def score(
         "rooms_found": len(rooms.rooms) if rooms is not None else 0,
         "rooms_in_scene": len(scene.rooms),
         "room_types_correct": round(sum(t["correct"] for t in typed.values()) / len(typed), 4),
+        "room_types_exact": round(sum(t["exact"] for t in typed.values()) / len(typed), 4),
         "room_types": typed,
         "carriers_found": round(len(matched) / len(scene.carriers), 4),
         "carriers_in_scene": len(scene.carriers),
@@ -215,6 +225,7 @@ COLUMNS = (
     "free_space_coverage",
     "room_iou_min",
     "room_types_correct",
+    "room_types_exact",
     "carriers_found",
     "carrier_position_error_m_median",
     "false_carriers",
@@ -246,7 +257,7 @@ def rows(results: dict[str, Any]) -> list[Row]:
             figures.append((f"room_iou_min {name}", f["room_iou_min"], "", at_least(TARGET_FLAT_IOU)))
         else:
             figures.append((f"room_iou_min {name}", f["room_iou_min"], ""))
-        wrong = [room for room, t in f["room_types"].items() if not t["correct"]]
+        wrong = [f"{room} as {t['inferred']}" for room, t in f["room_types"].items() if not t["correct"]]
         figures.append(
             (f"room_types_correct {name}", f["room_types_correct"], "wrong: " + (", ".join(wrong) or "none"))
         )

@@ -51,7 +51,7 @@ type's value (things are kept in passageways rarely, and alike). The desk's own 
 base types half their value (ProcTHOR's homes have no studies, so its desks stand in bedrooms), and
 the bathtub's gives a restroom nothing. ``defining`` lists, per room type, the catalogue's carrier
 models that single it out (DEFINING_SHARE), which ``infer_room`` expects to see in a room of that
-type.
+type; a bathroom's is its bath alone, which is what sets it apart from a restroom.
 Housekeep's evidence for a room is the object's lift there (its share of positive judgements on
 the room's receptacles over the mean object's) relative to its best room's. Each row sums to one.
 
@@ -639,6 +639,11 @@ def _defining(rooms: Table) -> dict[str, list[str]]:
         if best >= DEFINING_LIFT / len(ROOM_TYPES) and len(types) <= DEFINING_TYPES:
             for room_type in types:
                 defining.setdefault(room_type, []).append(model)
+    # A restroom is a bathroom without a bath (ROOM_RULE): what the two share (a toilet, a basin)
+    # cannot tell them apart, so a bathroom is defined by its bath alone, and a room with a toilet
+    # and no bath seen reads as a restroom first.
+    if BATH in defining.get("bathroom", ()):
+        defining["bathroom"] = [BATH]
     return {t: defining[t] for t in ROOM_TYPES if t in defining}
 
 

@@ -84,6 +84,26 @@ class Knowledge:
         """The vocabulary word ``label`` names as an object, else as a carrier, or None."""
         return self.resolve(label, "object") or self.resolve(label, "carrier")
 
+    def alike_room_types(self) -> dict[str, frozenset[str]]:
+        """Per room type, the types the tables cannot tell apart from it (itself included).
+
+        Two types are alike when every object gives them the same likelihood and the same furniture
+        defines them (a corridor and a hall; a study and an office): no observation can separate
+        them, so ``infer_room`` cannot either (sort_rooms ranks them alike too).
+        """
+        types: list[str] = list(self.rooms["room_types"])
+        rows: Mapping[str, Mapping[str, float]] = self.rooms["likelihoods"]
+        defining: Mapping[str, list[str]] = self.rooms.get("defining", {})
+
+        def signature(room_type: str) -> tuple[Any, ...]:
+            column = tuple(sorted((label, row.get(room_type, 0.0)) for label, row in rows.items()))
+            return column, tuple(sorted(defining.get(room_type, ())))
+
+        groups: dict[tuple[Any, ...], set[str]] = {}
+        for room_type in types:
+            groups.setdefault(signature(room_type), set()).add(room_type)
+        return {t: frozenset(groups[signature(t)]) for t in types}
+
     def labels(self, query: Query) -> tuple[dict[str, str], tuple[str, ...]]:
         """Each label of ``query`` that the vocabulary knows, with its name there, and those it does not.
 
@@ -165,7 +185,7 @@ class PriorBackend:
     """
 
     name = "prior"
-    model = "prior-v3"
+    model = "prior-v4"
 
     def __init__(self, knowledge: Knowledge | None = None) -> None:
         self._knowledge = knowledge
