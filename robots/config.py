@@ -14,6 +14,7 @@ valid range. Nothing here imports pybullet or pinocchio.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import math
 import os
@@ -221,6 +222,18 @@ def load_robot_config(path: str | Path | None = None) -> RobotConfig:
         RobotConfigError: naming the entry that is missing, mistyped or out of range.
     """
     path = Path(path) if path is not None else default_config_path()
+    try:
+        stat = path.stat()
+    except OSError as exc:
+        raise RobotConfigError(f"cannot read robot parameters {path}: {exc}") from None
+    # Read once per version of the file: planners and behaviours ask for it on every plan, and
+    # parsing it costs milliseconds each time. The config is frozen, so sharing it is safe.
+    return _load(str(path), stat.st_mtime_ns, stat.st_size)
+
+
+@functools.lru_cache(maxsize=32)
+def _load(name: str, mtime_ns: int, size: int) -> RobotConfig:
+    path = Path(name)
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:

@@ -180,6 +180,30 @@ def test_with_its_heading_the_base_plans_with_its_rectangle_and_clears_the_jambs
         PathPlanner(grid, heading_rad=math.nan)
 
 
+@pytest.mark.parametrize("heading", [0.0, 0.3, math.pi / 4, 2.0, -1.1])
+def test_the_base_rectangle_blocks_exactly_the_cells_where_it_would_touch_an_obstacle(heading: float) -> None:
+    # Checked cell by cell against the definition: a cell is blocked when an occupied cell's centre
+    # lies in the base's rectangle (grown by the margin and half a cell) centred there.
+    rng = np.random.default_rng(7)
+    occupied, free = box(4.0, 3.0)
+    occupied |= rng.random(occupied.shape) < 0.003
+    grid = OccupancyGrid.from_masks(occupied, free & ~occupied)
+    length, width, margin, r = 0.8, 0.6, 0.05, grid.resolution_m
+    planner = PathPlanner(
+        grid, heading_rad=heading, footprint_m=(length, width), margin_m=margin, radius_m=0.3
+    )
+    half = (length / 2 + margin + r / 2, width / 2 + margin + r / 2)
+    obstacles = np.argwhere(grid.obstacles()).astype(float)
+    cos, sin = math.cos(heading), math.sin(heading)
+    for i, j in itertools.product(range(0, occupied.shape[0], 3), range(0, occupied.shape[1], 3)):
+        di, dj = (obstacles[:, 0] - i) * r, (obstacles[:, 1] - j) * r
+        touches = ((np.abs(di * cos + dj * sin) <= half[0]) & (np.abs(-di * sin + dj * cos) <= half[1])).any()
+        if touches:
+            assert not planner.traversable[i, j], (i, j)
+        elif free[i, j] and not occupied[i, j]:
+            assert planner.traversable[i, j], (i, j)
+
+
 def test_the_path_keeps_off_a_coffee_table_only_the_camera_saw_though_the_lidar_passes_over_it() -> None:
     occupied, free = box(6.0, 4.0)
     grid = OccupancyGrid.from_masks(occupied, free & ~occupied)
