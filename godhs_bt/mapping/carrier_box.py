@@ -1,0 +1,219 @@
+"""A carrier's box from what the robot saw of it: the planner's CarrierBox from M_C and the map.
+
+The pose planner needs more of a carrier than its cloud for two features: the inside (behind a
+door or drawer on the front, or between a shelf's boards) and the sides (the floor beside it).
+Both are read off the box: its centre, its heading (+x out of its front), its size, what opens
+it and its board heights. Here that box is estimated from the fused cloud alone, with no look at
+the scene file:
+
+* the footprint is the smallest rectangle round the cloud's points seen from above (the
+  rectangle of least area has a side along one of the convex hull's edges);
+* the front is the side that faces the room: furniture stands with its back to a wall or to
+  other furniture, so of the four sides the one with the most free floor in front of it on the
+  map is the front; a tie goes to a long side (shelves and counters open on a long side), so a
+  square carrier free on two sides (a fridge at the end of a row) may be given the wrong front;
+* the height is the cloud's highest point;
+* what opens it comes from the model's entry in the catalogue (a fridge has a door on its front),
+  as a recogniser's class knowledge would; and
+* for a model with an inside but no door or drawer (a shelf), the boards are the heights at
+  which the cloud holds a horizontal layer of points spread over the footprint.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from godhs_bt.errors import GodhsError
+from godhs_bt.mapping.grid import OccupancyGrid
+from godhs_bt.planning.features import CarrierBox
+
+# Rectangles within this factor of the smallest area round a cloud are told apart by fit.
+NEAR_MINIMAL = 1.15
+# How far in front of a side the free floor is counted [m]: the strip the robot would stand in.
+FRONT_STRIP_M = (0.1, 0.6)
+# Free shares closer than this count as a tie (the long side wins).
+FRONT_TIE = 0.1
+# A board: a horizontal layer (BOARD_BIN_M thick) holding at least this share of the footprint's
+# cells, merged with layers within BOARD_MERGE_M (a board's top and its underside).
+BOARD_BIN_M = 0.01
+BOARD_COVER = 0.5
+BOARD_MERGE_M = 0.04
+# The thickness of boards and walls assumed for the inside [m]: the catalogue's panels.
+PANEL_M = 0.02
+
+
+class CarrierBoxError(GodhsError):
+    """A carrier's box cannot be estimated from its cloud (too few points, or a flat line)."""
+
+
+def estimate_box(
+    points: np.ndarray,
+    model: str,
+    grid: OccupancyGrid | None = None,
+    drawer_travel_m: float = 0.3,
+) -> CarrierBox:
+    """The box of a carrier of ``model`` whose fused cloud is ``points`` (see the module docstring).
+
+    Args:
+        points: M_C, N x 3 world points [m] (voxel-thinned, outliers removed).
+        model: the carrier's class as perception names it (``fridge``); a class the catalogue
+            does not know opens with nothing.
+        grid: the robot's occupancy map, for the front; without one, the front is a long side.
+        drawer_travel_m: how far a drawer is pulled out when open [m].
+
+    Raises:
+        CarrierBoxError: fewer than 3 points, non-finite points, or points along one line.
+    """
+    cloud = np.asarray(points, dtype=float)
+    if cloud.ndim != 2 or cloud.shape[1] != 3 or len(cloud) < 3 or not np.isfinite(cloud).all():
+        raise CarrierBoxError(
+            f"a carrier's box needs an N x 3 cloud of 3 finite points or more, got shape {cloud.shape}"
+        )
+    centre, axes, half = min_area_rectangle(cloud[:, :2])
+    height = float(cloud[:, 2].max())
+    if height <= 0.0:
+        raise CarrierBoxError(
+            f"the carrier's cloud lies at or below the floor (highest point {height:.3f} m)"
+        )
+    front = _front(centre, axes, half, grid)
+    normal = axes[front // 2] * (1 if front % 2 == 0 else -1)
+    depth, width = 2 * half[front // 2], 2 * half[1 - front // 2]
+    opening = _opening(model)
+    levels: tuple[float, ...] = ()
+    if not opening and "inside" in _features(model):
+        levels = board_levels(cloud, centre, axes, half, height)
+    panel = min(PANEL_M, 0.49 * min(depth, width, height))
+    return CarrierBox(
+        center_xy=(float(centre[0]), float(centre[1])),
+        yaw_rad=math.atan2(float(normal[1]), float(normal[0])),
+        size_m=(depth, width, height),
+        opening=opening,
+        panel_m=panel,
+        levels_m=levels,
+        drawer_travel_m=drawer_travel_m if opening == "drawer" else 0.0,
+    )
+
+
+def min_area_rectangle(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The rectangle round 2D points: its centre, its two unit axes (rows) and half sizes.
+
+    Of the rectangles with a side along a convex hull edge (the smallest is among them), those
+    within ``NEAR_MINIMAL`` of the smallest area are candidates, and the one whose sides the
+    points lie closest to wins: a carrier in a corner is seen on two faces only, an L whose hull
+    is a triangle, and the rectangle along the triangle's long edge is as small as the true one.
+
+    Raises:
+        CarrierBoxError: the points lie on a line or at one point.
+    """
+    from scipy.spatial import ConvexHull, QhullError
+
+    try:
+        hull = xy[ConvexHull(xy).vertices]
+    except (QhullError, ValueError) as exc:
+        raise CarrierBoxError(
+            "the carrier's cloud seen from above is a line or a point: no footprint"
+        ) from exc
+    candidates: list[tuple[float, float, np.ndarray, np.ndarray, np.ndarray]] = []
+    for a, b in zip(hull, np.roll(hull, -1, axis=0), strict=True):
+        edge = b - a
+        length = float(np.hypot(*edge))
+        if length == 0.0:
+            continue
+        u = edge / length
+        axes = np.array([u, [-u[1], u[0]]])
+        local = xy @ axes.T
+        low, high = local.min(axis=0), local.max(axis=0)
+        to_side = np.minimum(local - low, high - local).min(axis=1)
+        candidates.append((float(np.prod(high - low)), float(to_side.mean()), axes, low, high))
+    smallest = min(c[0] for c in candidates)
+    _, _, axes, low, high = min(
+        (c for c in candidates if c[0] <= NEAR_MINIMAL * smallest), key=lambda c: c[1]
+    )
+    centre = ((low + high) / 2) @ axes
+    return centre, axes, (high - low) / 2
+
+
+def _front(centre: np.ndarray, axes: np.ndarray, half: np.ndarray, grid: OccupancyGrid | None) -> int:
+    """Which side is the front: 0 and 1 are +axes[0] and -axes[0], 2 and 3 +axes[1] and -axes[1]."""
+    long_sides = (2, 3) if half[0] > half[1] else (0, 1)
+    if grid is None:
+        return long_sides[0]
+    shares = [_free_share(grid, centre, axes, half, side) for side in range(4)]
+    best = max(shares)
+    ties = [side for side in range(4) if shares[side] >= best - FRONT_TIE]
+    long_ties = [side for side in ties if side in long_sides]
+    if long_ties:
+        return max(long_ties, key=lambda side: shares[side])
+    return max(ties, key=lambda side: shares[side])
+
+
+def _free_share(
+    grid: OccupancyGrid, centre: np.ndarray, axes: np.ndarray, half: np.ndarray, side: int
+) -> float:
+    """The share of free cells in the strip ``FRONT_STRIP_M`` beyond one side, across its span."""
+    along = side // 2
+    sign = 1.0 if side % 2 == 0 else -1.0
+    step = grid.resolution_m / 2
+    out = np.arange(FRONT_STRIP_M[0], FRONT_STRIP_M[1], step)
+    across = np.arange(-half[1 - along], half[1 - along] + 1e-9, step)
+    d, s = np.meshgrid(out, across, indexing="ij")
+    local = np.zeros((d.size, 2))
+    local[:, along] = sign * (half[along] + d.ravel())
+    local[:, 1 - along] = s.ravel()
+    world = centre + local @ axes
+    # Floor to stand on: free in the LiDAR's plane and not under anything the camera saw.
+    free = grid.free() & ~grid.obstacles()
+    cells = grid.cells_of(world)
+    inside = (cells >= 0).all(axis=1) & (cells[:, 0] < free.shape[0]) & (cells[:, 1] < free.shape[1])
+    hits = free[cells[inside, 0], cells[inside, 1]]
+    return float(hits.sum()) / len(cells)
+
+
+def board_levels(
+    cloud: np.ndarray, centre: np.ndarray, axes: np.ndarray, half: np.ndarray, height: float
+) -> tuple[float, ...]:
+    """A shelf's board tops, lowest first and the top last, from the layers of its cloud.
+
+    A board shows as a layer of points spread over the footprint (its top seen from above or its
+    underside from below); a side panel or a back shows as a thin line in every layer. The
+    bottom (the floor board) and the top are always boards.
+    """
+    local = (cloud[:, :2] - centre) @ axes.T
+    cell = 0.05
+    shape = np.maximum(np.ceil(2 * half / cell).astype(int), 1)
+    ij = np.clip(np.floor((local + half) / cell).astype(int), 0, shape - 1)
+    flat = ij[:, 0] * shape[1] + ij[:, 1]
+    layers = np.floor(cloud[:, 2] / BOARD_BIN_M).astype(int)
+    found: list[float] = []
+    for layer in np.unique(layers):
+        covered = len(np.unique(flat[layers == layer]))
+        if covered >= BOARD_COVER * shape[0] * shape[1]:
+            found.append((layer + 1) * BOARD_BIN_M)
+    merged: list[float] = []
+    for z in found:
+        if merged and z - merged[-1] <= BOARD_MERGE_M:
+            merged[-1] = z
+        else:
+            merged.append(z)
+    levels = [z for z in merged if PANEL_M * 2 < z < height - BOARD_MERGE_M]
+    return (min(PANEL_M, height / 2), *levels, height)
+
+
+def _opening(model: str) -> str:
+    from godhs_bt.sim.catalogue import MODELS
+
+    entry = MODELS.get(model)
+    return entry.opening if entry is not None else ""
+
+
+def _features(model: str) -> Sequence[str]:
+    from godhs_bt.sim.catalogue import MODELS
+
+    entry = MODELS.get(model)
+    return entry.features if entry is not None else ()
+
+
+__all__ = ["CarrierBoxError", "board_levels", "estimate_box", "min_area_rectangle"]

@@ -1,0 +1,104 @@
+"""A carrier's box from its cloud: footprint, front, height, opening and boards, against known boxes."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from godhs_bt.mapping.carrier_box import CarrierBoxError, estimate_box
+from godhs_bt.mapping.grid import OccupancyGrid
+from godhs_bt.planning.features import CarrierBox, box_cloud
+
+
+def cloud_of(
+    box: CarrierBox, faces: tuple[str, ...] = ("all",), boards: tuple[float, ...] = ()
+) -> np.ndarray:
+    """Points on ``box``'s faces (in its frame: +x its front), and on boards at ``boards`` heights."""
+    length, width, height = box.size_m
+    low, high = (-length / 2, -width / 2, 0.0), (length / 2, width / 2, height)
+    local = [box_cloud(low, high, 0.01, faces)]
+    for z in boards:
+        local.append(box_cloud((-length / 2, -width / 2, z), (length / 2, width / 2, z), 0.01, ("+z",)))
+    return box.to_world(np.concatenate(local))
+
+
+def room_with_wall_behind(box: CarrierBox, beside: bool = False) -> OccupancyGrid:
+    """A 6 m x 6 m room, free but for a wall 0.1 m behind the carrier's back (its -x side) and,
+    ``beside``, a wall and other furniture against its sides: a niche."""
+    resolution = 0.05
+    cells = round(6.0 / resolution)
+    centres = (np.indices((cells, cells)).reshape(2, -1).T + 0.5) * resolution - 3.0
+    cos, sin = math.cos(box.yaw_rad), math.sin(box.yaw_rad)
+    dx, dy = centres[:, 0] - box.center_xy[0], centres[:, 1] - box.center_xy[1]
+    ahead, aside = dx * cos + dy * sin, -dx * sin + dy * cos
+    wall = ahead < -box.size_m[0] / 2 - 0.02
+    if beside:
+        wall |= (np.abs(aside) > box.size_m[1] / 2 + 0.02) & (np.abs(ahead) < box.size_m[0] / 2)
+    wall = wall.reshape(cells, cells)
+    return OccupancyGrid.from_masks(
+        wall, ~wall, offset_cells=(-cells // 2, -cells // 2), resolution_m=resolution
+    )
+
+
+def assert_same_box(found: CarrierBox, truth: CarrierBox, yaw_mod: float = math.tau) -> None:
+    assert math.dist(found.center_xy, truth.center_xy) < 0.01
+    turn = (found.yaw_rad - truth.yaw_rad) % yaw_mod
+    assert min(turn, yaw_mod - turn) < math.radians(1)
+    assert np.allclose(found.size_m, truth.size_m, atol=0.01)
+
+
+@pytest.mark.parametrize("yaw", [0.0, 0.4, math.pi / 2, 2.5, -2.0])
+def test_the_box_of_a_whole_cabinet_cloud_is_the_cabinet(yaw: float) -> None:
+    truth = CarrierBox((1.0, -0.5), yaw, (0.6, 0.8, 0.9), opening="door")
+    found = estimate_box(cloud_of(truth), "kitchen_cabinet", room_with_wall_behind(truth))
+    # The wall behind tells the front from the back.
+    assert_same_box(found, truth)
+    assert found.opening == "door" and found.levels_m == ()
+
+
+def test_a_fridge_in_a_corner_seen_on_two_faces_keeps_its_axes() -> None:
+    # Front (+x) and one side (+y) seen: from above an L, whose hull is a triangle. The map has
+    # it in a niche, so only its front faces free floor.
+    truth = CarrierBox((0.0, 0.0), math.pi / 2, (0.7, 0.7, 1.8), opening="door")
+    found = estimate_box(cloud_of(truth, ("+x", "+y")), "fridge", room_with_wall_behind(truth, beside=True))
+    assert_same_box(found, truth)
+
+
+def test_without_a_map_the_front_is_a_long_side() -> None:
+    truth = CarrierBox((0.0, 0.0), 0.3, (0.35, 0.8, 1.8))
+    found = estimate_box(cloud_of(truth), "shelf")
+    assert_same_box(found, truth, yaw_mod=math.pi)
+
+
+def test_a_shelf_s_boards_are_found_in_its_cloud() -> None:
+    truth = CarrierBox((2.0, 1.0), 0.0, (0.35, 0.8, 1.8))
+    boards = (0.47, 0.92, 1.36)
+    found = estimate_box(
+        cloud_of(truth, ("-x", "-y", "+y", "+z"), boards), "shelf", room_with_wall_behind(truth)
+    )
+    assert found.levels_m[0] <= 0.02 and found.levels_m[-1] == pytest.approx(1.8, abs=0.011)
+    assert np.allclose(found.levels_m[1:-1], boards, atol=0.011)
+    # Its inside is between the boards: the planner can search it.
+    assert len(found.interiors()) == len(boards) + 1
+
+
+def test_a_class_the_catalogue_does_not_know_opens_with_nothing() -> None:
+    truth = CarrierBox((0.0, 0.0), 0.0, (0.5, 0.5, 0.5))
+    assert estimate_box(cloud_of(truth), "hatstand").opening == ""
+    assert estimate_box(cloud_of(truth), "nightstand").opening == "drawer"
+
+
+@pytest.mark.parametrize(
+    ("points", "why"),
+    [
+        (np.zeros((2, 3)), "3 finite points or more"),
+        (np.array([[0.0, 0.0, 0.5], [1.0, 0.0, 0.5], [2.0, 0.0, 0.7]]), "a line or a point"),
+        (np.array([[0.0, 0.0, -0.1], [1.0, 0.0, -0.1], [0.0, 1.0, -0.2]]), "at or below the floor"),
+        (np.full((5, 3), np.nan), "3 finite points or more"),
+    ],
+)
+def test_a_cloud_with_no_box_in_it_is_refused_saying_why(points: np.ndarray, why: str) -> None:
+    with pytest.raises(CarrierBoxError, match=why):
+        estimate_box(points, "table")
