@@ -48,9 +48,14 @@ ORDERS = ("unsorted", "ee", "ch", "both", "optimal")
 MAP_RESOLUTION_M = 0.05
 # How close the base must be to a CH pose to count as there (it is then not driven again).
 AT_POSE_M, AT_POSE_RAD = 0.03, 0.05
-# The clearance a path keeps round the robot's outline [m]: the base cuts a path's corners by up
-# to this much, passing a waypoint within 0.15 m and braking its speed within its acceleration.
-DRIVE_MARGIN_M = 0.12
+# The clearance a path keeps round the robot's outline [m]. The base stops at each corner of a
+# route (one motion per straight segment), so it never cuts one, and the margin only covers the
+# grid's cells; wider, it shut the CH poses in a corner between a cabinet and a wall (0.95 m for
+# the 0.76 m base) and the gaps between a sofa and its coffee table.
+DRIVE_MARGIN_M = 0.05
+# The margin of the base's rectangle in the step out's test [m]: a floor-map cell is free when its
+# centre is, so a rectangle on free cells may still reach half a cell into a carrier.
+DEPART_MARGIN_M = 0.05
 
 _POOL = concurrent.futures.ThreadPoolExecutor(max_workers=2, thread_name_prefix="godhs-plan")
 
@@ -185,9 +190,9 @@ def _box_kernel(box: tuple[tuple[float, float], tuple[float, float]], heading_ra
     return kernel
 
 
-def drive_planner(floor: Any, heading_rad: float, cloud: Any = None) -> Any:
+def drive_planner(floor: Any, heading_rad: float, cloud: Any = None, margin_m: float = DRIVE_MARGIN_M) -> Any:
     """A grid path planner for the robot holding ``heading_rad`` (its :func:`drive_space`), with
-    :data:`DRIVE_MARGIN_M` to spare.
+    ``margin_m`` to spare.
 
     Its start may lie in the dilated band: the robot stands where its arm overhangs the
     carrier it has just inspected, and leaves it straight ahead.
@@ -197,7 +202,7 @@ def drive_planner(floor: Any, heading_rad: float, cloud: Any = None) -> Any:
 
     space = drive_space(floor, heading_rad, cloud)
     grid = OccupancyGrid.from_masks(space, ~space & floor.free, floor.offset_cells, floor.resolution_m)
-    return PathPlanner(grid, radius_m=0.0, margin_m=DRIVE_MARGIN_M, start_tolerance_m=0.6)
+    return PathPlanner(grid, radius_m=0.0, margin_m=margin_m, start_tolerance_m=0.6)
 
 
 Leg = tuple[list[tuple[float, float]], tuple[float, float, float]]
@@ -215,8 +220,12 @@ def ch_route(
     such route, a path that keeps half the base's width clear, the heading turned on the way
     (a doorway passed only narrow side first), on which the robot may touch something.
 
-    ``planners``: a cache of :func:`drive_planner` by heading, for many routes on one floor
-    and cloud (:func:`route_distances`).
+    A start or a goal inside the margin's band (a CH pose in a slot between a cabinet and a
+    wall) is left or entered along a path without the margin, not in a straight line to the
+    nearest cell with it, which may cut through the carrier.
+
+    ``planners``: a cache of :func:`drive_planner` by heading and margin, for many routes on one
+    floor and cloud (:func:`route_distances`).
 
     Raises:
         PathError: no path at all.
@@ -229,18 +238,26 @@ def ch_route(
     sx, sy, syaw = (float(v) for v in start)
     gx, gy, gyaw = (float(v) for v in goal)
     final: Leg = ([], (gx, gy, gyaw))
-    cache: dict[float, Any] = {} if planners is None else planners
+    cache: dict[Any, Any] = {} if planners is None else planners
 
-    def planner(heading: float) -> Any:
-        if heading not in cache:
-            cache[heading] = drive_planner(floor, heading, cloud)
-        return cache[heading]
+    def planner(heading: float, margin_m: float = DRIVE_MARGIN_M) -> Any:
+        if (heading, margin_m) not in cache:
+            cache[heading, margin_m] = drive_planner(floor, heading, cloud, margin_m)
+        return cache[heading, margin_m]
+
+    def plan(heading: float, a: tuple[float, float], b: tuple[float, float]) -> list[tuple[float, float]]:
+        points = [(float(x), float(y)) for x, y in planner(heading).plan(a, b).waypoints_m]
+        lead, tail = [a], [b]
+        if math.dist(points[0], a) > 1e-6:
+            lead = _escape(planner(heading, 0.0), a, points[0])
+        if math.dist(points[-1], b) > 1e-6:
+            tail = _escape(planner(heading, 0.0), points[-1], b)
+        return [*lead[:-1], *points, *tail[1:]]
 
     try:
         ahead = planner(syaw)
         if abs(math.remainder(gyaw - syaw, math.tau)) <= AT_POSE_RAD:
-            path = ahead.plan((sx, sy), (gx, gy))
-            return [_leg(path, syaw), final]
+            return [*_legs(plan(syaw, (sx, sy), (gx, gy)), syaw), final]
         behind = planner(gyaw)
         costs = ahead.costs_from((sx, sy)) + behind.costs_from((gx, gy))
         kinematics, reach = robot_model()
@@ -257,23 +274,40 @@ def ch_route(
             raise PathError("no place on the way where the robot can turn to the CH pose's heading")
         i, j = np.unravel_index(int(np.argmin(costs)), costs.shape)
         turn = ((floor.offset_cells[0] + i + 0.5) * r, (floor.offset_cells[1] + j + 0.5) * r)
-        first, second = ahead.plan((sx, sy), turn), behind.plan(turn, (gx, gy))
-        return [_leg(first, syaw), ([], (turn[0], turn[1], gyaw)), _leg(second, gyaw), final]
+        first, second = plan(syaw, (sx, sy), turn), plan(gyaw, turn, (gx, gy))
+        return [*_legs(first, syaw), ([], (turn[0], turn[1], gyaw)), *_legs(second, gyaw), final]
     except PathError:
         path = path_planner(floor).plan((sx, sy), (gx, gy))
-        return [_leg(path, syaw), final]
+        return [*_legs([(float(x), float(y)) for x, y in path.waypoints_m], syaw), final]
 
 
-def _leg(path: Any, heading_rad: float) -> Leg:
-    """A path as one base motion: through its waypoints to its end, holding ``heading_rad``."""
-    points = [(float(x), float(y)) for x, y in path.waypoints_m]
-    end = points[-1]
-    return points[1:-1], (end[0], end[1], heading_rad)
+def _escape(planner: Any, a: tuple[float, float], b: tuple[float, float]) -> list[tuple[float, float]]:
+    """From ``a`` to ``b`` on ``planner`` (without a margin), or straight where it finds no path."""
+    from godhs_bt.mapping.paths import PathError
+
+    try:
+        points = [(float(x), float(y)) for x, y in planner.plan(a, b).waypoints_m]
+    except PathError:
+        return [a, b]
+    return [a, *points[1:-1], b]
+
+
+def _legs(points: list[tuple[float, float]], heading_rad: float) -> list[Leg]:
+    """A path's points (the start first) as base motions, one per straight segment, holding
+    ``heading_rad``.
+
+    A motion through waypoints passes each within 0.15 m and swings round it at speed, which
+    puts the base's corner into the furniture a path skirts (a coffee table beside a sofa);
+    stopping at each corner drives the path as planned, and as long as :func:`route_distances`
+    says.
+    """
+    return [([], (x, y, heading_rad)) for x, y in points[1:]]
 
 
 def depart_pose(floor: Any, cloud: Any, pose: Any, depart_m: float) -> tuple[float, float, float]:
     """Where NavigateToCHPose's step out of ``pose`` ends: ``depart_m`` ahead, or ``pose`` itself
-    when the base's rectangle there is off the free floor or on the carrier (the world refuses it)."""
+    when the base's rectangle there (with :data:`DEPART_MARGIN_M`) is off the free floor or on
+    the carrier (the world would refuse it, or the base touch a neighbour on the way)."""
     import numpy as np
 
     from godhs_bt.planning.chassis import CHPose, base_footprint_points
@@ -281,7 +315,7 @@ def depart_pose(floor: Any, cloud: Any, pose: Any, depart_m: float) -> tuple[flo
     x, y, yaw = (float(v) for v in pose)
     ahead = (x + depart_m * math.cos(yaw), y + depart_m * math.sin(yaw), yaw)
     kinematics, _ = robot_model()
-    points = base_footprint_points(CHPose(*ahead), kinematics.config.base.footprint_m, 0.0, 0.05)
+    points = base_footprint_points(CHPose(*ahead), kinematics.config.base.footprint_m, DEPART_MARGIN_M, 0.05)
     free = floor_grid(floor).covers(points).all() and not np.any(cloud.footprint.covers(points))
     return ahead if depart_m > 0 and free else (x, y, yaw)
 
@@ -626,7 +660,9 @@ class NavigateToCHPose(Behaviour):
     there, and holding the CH pose's heading to it. A base that holds its heading is planned
     for exactly, as its rectangle and the folded arm's overhang past its rear
     (:func:`drive_space`); turning sweeps both round, which only the place chosen for it leaves
-    room for. The depart step is left out when refused (something in front).
+    room for. The depart step is left out where :func:`depart_pose` finds no room for it on
+    the floor map, or the world refuses it (something in front). The route's corners are
+    driven one straight motion each.
     RUNNING while the arm or the base moves, SUCCESS at the pose (at once when already there),
     FAILURE with the reason when no route leads there or a motion is blocked or refused.
     """
@@ -667,8 +703,10 @@ class NavigateToCHPose(Behaviour):
             x, y, yaw = base.base_pose()
             if self.phases[0] == "arm":
                 self.phases.pop(0)
-                step = self.p.depart_m
-                self.motion = base.move_base((x + step * math.cos(yaw), y + step * math.sin(yaw), yaw))
+                # Decided on the floor map as route_distances decides it, so that the tour's
+                # lengths are what the base drives.
+                step = depart_pose(self.read("floor"), self.read("cloud"), (x, y, yaw), self.p.depart_m)
+                self.motion = base.move_base(step)
                 continue
             if self.phases[0] == "depart":
                 self.phases.pop(0)

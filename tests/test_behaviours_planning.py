@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import itertools
+import math
 import time
 from collections.abc import Iterator
 
+import numpy as np
 import pytest
 
 from godhs_bt.sim.scene import load_scene, resolve_scene_path
@@ -87,3 +90,41 @@ trees:
     )
     assert harness.run().final == "failure"
     assert harness.root.children[-1].feedback_message.startswith("no unicorn; seen: ")
+
+
+def _segment_touches(space: object, floor: object, a: tuple[float, float], b: tuple[float, float]) -> bool:
+    """Whether the base, holding its heading from ``a`` to ``b``, stands in ``space`` (its
+    configuration space at that heading) anywhere on the way, sampled every 1 cm."""
+    r = floor.resolution_m  # type: ignore[attr-defined]
+    offset = floor.offset_cells  # type: ignore[attr-defined]
+    for t in np.linspace(0.0, 1.0, max(2, math.ceil(math.dist(a, b) / 0.01) + 1)):
+        x, y = a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])
+        if space[int(x // r) - offset[0], int(y // r) - offset[1]]:  # type: ignore[index]
+            return True
+    return False
+
+
+def test_a_route_out_of_a_slot_between_a_cabinet_and_a_wall_follows_the_slot(world: DarkoWorld) -> None:
+    # The flat's kitchen_cabinet_2 stands 0.95 m from the kitchen's east wall: a CH pose between
+    # them has the 0.76 m base within the drive margin of both. The nearest cell with the margin
+    # is diagonally past the cabinet's corner; the route goes along the slot first, and each of
+    # its straight motions keeps the base off everything.
+    from godhs_bt.behaviours.planning import carrier_cloud, ch_route, drive_space, route_distances
+
+    floor = world.floor_map(0.05)
+    cloud = carrier_cloud(world, "kitchen_cabinet_2")
+    start, goal = (-0.47, -5.33, 0.03), (-0.97, -4.85, 1.6)
+    legs = ch_route(floor, cloud, start, goal)
+    assert all(not waypoints for waypoints, _ in legs)
+    here, heading = start[:2], start[2]
+    spaces = {}
+    for _, (x, y, yaw) in legs:
+        if abs(yaw - heading) < 1e-6:
+            space = spaces.setdefault(heading, drive_space(floor, heading, cloud))
+            assert not _segment_touches(space, floor, here, (x, y)), (here, (x, y), heading)
+        here, heading = (x, y), yaw
+    # What route_distances prices is what the legs drive.
+    targets = [start, *(target for _, target in legs)]
+    driven = sum(math.dist(a[:2], b[:2]) for a, b in itertools.pairwise(targets))
+    priced = route_distances(floor, cloud, depart_m=0.0)(np.array([start, goal]))[0, 1]
+    assert priced == pytest.approx(driven, abs=1e-6)
