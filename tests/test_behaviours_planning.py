@@ -128,3 +128,39 @@ def test_a_route_out_of_a_slot_between_a_cabinet_and_a_wall_follows_the_slot(wor
     driven = sum(math.dist(a[:2], b[:2]) for a, b in itertools.pairwise(targets))
     priced = route_distances(floor, cloud, depart_m=0.0)(np.array([start, goal]))[0, 1]
     assert priced == pytest.approx(driven, abs=1e-6)
+
+
+def test_the_optimal_ch_tour_is_never_longer_than_the_polar_order_in_driven_lengths(
+    world: DarkoWorld,
+) -> None:
+    # The bed's top needs CH poses on several of its sides; both tours are priced in what the
+    # base drives (route_distances), and the optimal one is exact (Held-Karp) in that cost.
+    from godhs_bt.behaviours.planning import carrier_cloud, floor_grid, robot_model, route_distances
+    from godhs_bt.planning.chassis import FreeSpace
+    from godhs_bt.planning.inspection import InspectionOptions, ch_matrix, plan_feature, seen_from, sort_plan
+    from godhs_bt.planning.viewpoints import CameraModel, Occluder
+
+    kinematics, reach = robot_model()
+    options = InspectionOptions(CameraModel(60.0, 33.75, kinematics.config.camera.near_m, 1.0))
+    floor = world.floor_map(0.05)
+    cloud = carrier_cloud(world, "bed")
+    grid = floor_grid(floor)
+    plan = plan_feature(cloud, "top", FreeSpace(grid=grid), kinematics, reach, options, floor=grid)
+    assert len(plan.ch.poses) >= 3
+    start = (7.5, 1.5, 0.0)
+    distances = route_distances(floor, cloud)
+    poses = np.array([p.as_tuple() for p in plan.ch.poses])
+    matrix = ch_matrix(poses, start, distances)
+
+    def driven(order: str) -> float:
+        steps = sort_plan(plan, order, start, cloud.centroid_xy, distances)
+        tour = [0, *(plan.ch.poses.index(step.ch) + 1 for step in steps)]
+        return float(sum(matrix[a, b] for a, b in itertools.pairwise(tour)))
+
+    assert driven("optimal") <= driven("both") + 1e-9
+    assert driven("optimal") <= driven("unsorted") + 1e-9
+    # The camera frames of the planned EE poses see, by seen_from, what the plan says they see.
+    reached = sorted(index for pairs in plan.ch.assignments for index, _ in pairs)
+    frames = [plan.ee.poses[index].matrix() for index in reached]
+    seen = seen_from(plan.feature_map, frames, options.camera, Occluder(cloud.points, options.voxel_m))
+    assert seen.mean() == pytest.approx(plan.coverage)

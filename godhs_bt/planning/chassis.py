@@ -348,19 +348,22 @@ def free_ch_candidates(
     band = None
     if overhang is not None and carrier_points is not None and len(carrier_points):
         band = overhang.band(carrier_points, carrier.resolution_m)
-    free_candidates = []
-    for pose in candidates:
-        points = base_footprint_points(pose, config.base.footprint_m, options.margin_m, step)
-        if not free.is_free(points).all() or carrier.covers(points).any():
-            continue
-        if overhang is not None:
-            arm = overhang.points(pose, step, options.margin_m)
-            if not (free.is_free(arm) | carrier.covers(arm)).all():
-                continue
-            if band is not None and band.covers(arm).any():
-                continue
-        free_candidates.append(pose)
-    return free_candidates, len(candidates)
+    if not candidates:
+        return [], 0
+    # All candidates' sample points in one array (candidate x point), tested at once.
+    base = np.stack(
+        [base_footprint_points(p, config.base.footprint_m, options.margin_m, step) for p in candidates]
+    )
+    flat = base.reshape(-1, 2)
+    ok = (free.is_free(flat) & ~carrier.covers(flat)).reshape(base.shape[:2]).all(axis=1)
+    if overhang is not None:
+        arm = np.stack([overhang.points(p, step, options.margin_m) for p in candidates])
+        flat = arm.reshape(-1, 2)
+        clear = free.is_free(flat) | carrier.covers(flat)
+        if band is not None:
+            clear &= ~band.covers(flat)
+        ok &= clear.reshape(arm.shape[:2]).all(axis=1)
+    return [pose for pose, good in zip(candidates, ok, strict=True) if good], len(candidates)
 
 
 def reach_matrix(
@@ -383,6 +386,7 @@ def determine_ch_poses(
     options: ChassisOptions | None = None,
     carrier_points: np.ndarray | None = None,
     scene_points: np.ndarray | None = None,
+    known_candidates: tuple[list[CHPose], int] | None = None,
 ) -> CHPlan:
     """DetermineCHPoses and CHToEEPoses: CH poses reaching ``ee_poses``, verified by IK.
 
@@ -398,6 +402,8 @@ def determine_ch_poses(
         scene_points: the carrier's cloud as it stands now (M_C, its door where it is, no
             sweep), which IK solutions and the arm's moves must keep off with the walls and
             the floor (:func:`scene_obstacles`); None: the scene is not tested.
+        known_candidates: :func:`free_ch_candidates` of these arguments, when the caller has
+            them already (the EE stage's reach test asks for them too).
 
     Raises:
         ChassisError: no EE pose, no free candidate, or no free candidate reaching any EE pose.
@@ -409,7 +415,7 @@ def determine_ch_poses(
         raise ChassisError("the carrier's footprint grid has no occupied cell")
     config = kinematics.config
     reach = reach or ArmReach.from_kinematics(kinematics)
-    free_candidates, candidates = free_ch_candidates(
+    free_candidates, candidates = known_candidates or free_ch_candidates(
         carrier, free, config, options, reach.overhang, carrier_points
     )
     if not free_candidates:

@@ -217,8 +217,12 @@ def plan_feature(
         feature, cloud.points, cloud.footprint, cloud.box, floor=floor if options.floor_sides else None
     )
     lap("feature_map")
-    ee, counts = ee_stage(cloud, feature_map, free, kinematics, reach, options, lap)
-    ch = ch_stage(cloud, ee, free, kinematics, reach, options)
+    # Both stages test the same free CH candidates: once here.
+    candidates = free_ch_candidates(
+        cloud.footprint, free, kinematics.config, options.chassis, reach.overhang, cloud.occupied_points
+    )
+    ee, counts = ee_stage(cloud, feature_map, free, kinematics, reach, options, lap, ch_candidates=candidates)
+    ch = ch_stage(cloud, ee, free, kinematics, reach, options, ch_candidates=candidates)
     lap("ch_poses_ik")
     return InspectionPlan(cloud.carrier, feature_map, ee, ch, counts, times)
 
@@ -232,8 +236,12 @@ def ee_stage(
     options: InspectionOptions,
     lap: Callable[[str], None] = lambda stage: None,
     occlusion: bool = True,
+    ch_candidates: tuple[list[CHPose], int] | None = None,
 ) -> tuple[EEPlan, tuple[int, int]]:
     """DetermineEEPoses on the candidates some free CH candidate reaches; (plan, (candidates, kept)).
+
+    ``ch_candidates``: :func:`~godhs_bt.planning.chassis.free_ch_candidates` of the cloud and
+    options, when the caller has them.
 
     Raises:
         ViewpointError: no candidate within reach, or none sees the feature.
@@ -241,10 +249,10 @@ def ee_stage(
     occluder = Occluder(cloud.points, options.voxel_m) if occlusion else None
     lap("occluder")
     candidates = candidate_ee_poses(feature_map, options.viewpoints)
-    ch_candidates, _ = free_ch_candidates(
+    free_poses, _ = ch_candidates or free_ch_candidates(
         cloud.footprint, free, kinematics.config, options.chassis, reach.overhang, cloud.occupied_points
     )
-    reaches = np.asarray(reach_matrix(candidates, ch_candidates, reach, options.chassis)[0])
+    reaches = np.asarray(reach_matrix(candidates, free_poses, reach, options.chassis)[0])
     kept = [pose for index, pose in enumerate(candidates) if reaches[:, index].any()]
     if kept and options.chassis.verify_ik and options.chassis.scene_collision and collision_support() == "":
         free_hand = wrist_free(cloud, kept, kinematics, options)
@@ -252,7 +260,7 @@ def ee_stage(
     if not kept:
         raise ViewpointError(
             f"no EE candidate of feature '{feature_map.feature}' of {cloud.carrier} is within the arm's "
-            f"reach from any of the {len(ch_candidates)} free chassis poses around it ({len(candidates)} "
+            f"reach from any of the {len(free_poses)} free chassis poses around it ({len(candidates)} "
             f"candidates at heights {min(options.viewpoints.heights_m):g}.."
             f"{max(options.viewpoints.heights_m):g} m)"
         )
@@ -281,15 +289,18 @@ def ch_stage(
     kinematics: Kinematics,
     reach: ArmReach,
     options: InspectionOptions,
+    ch_candidates: tuple[list[CHPose], int] | None = None,
 ) -> CHPlan:
     """DetermineCHPoses and the IK of each pair; refuses a plan in which IK failed everywhere.
+
+    ``ch_candidates``: as for :func:`ee_stage`.
 
     Raises:
         ChassisError: no free CH pose, none in reach, or IK failing for every EE pose.
     """
     ch = determine_ch_poses(
         ee.poses, cloud.footprint, free, kinematics, reach, options.chassis, cloud.occupied_points,
-        cloud.points,
+        cloud.points, ch_candidates,
     )  # fmt: skip
     if not ch.poses:
         raise _ik_everywhere(len(ee.poses), sorted(set(ch.unreached.values())))
@@ -440,6 +451,26 @@ def camera_distances(kinematics: Kinematics, step_rad: float = 0.05) -> Distance
     return distances
 
 
+def seen_from(
+    feature_map: FeatureMap, views: Sequence[np.ndarray], camera: CameraModel, occluder: Occluder | None
+) -> np.ndarray:
+    """Which points of ``feature_map`` some camera frame of ``views`` (4 x 4 optical frames, world)
+    sees by the planner's own test: the FoV, the depth range and, with ``occluder``, sight lines."""
+    seen = np.zeros(len(feature_map), dtype=bool)
+    if not len(views) or not len(feature_map):
+        return seen
+    frames = np.asarray(views, dtype=float).reshape(-1, 4, 4)
+    in_view = camera.in_view_of(list(frames), feature_map.points)
+    for frame, mask in zip(frames, in_view, strict=True):
+        candidates = np.flatnonzero(mask & ~seen)
+        if len(candidates) and occluder is not None:
+            origins = np.repeat(frame[None, :3, 3], len(candidates), axis=0)
+            visible = occluder.unoccluded(origins, feature_map.points[candidates], feature_map.on_surface)
+            candidates = candidates[visible]
+        seen[candidates] = True
+    return seen
+
+
 def _polyline_m(points: np.ndarray) -> float:
     return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum()) if len(points) > 1 else 0.0
 
@@ -495,5 +526,6 @@ __all__ = [
     "ee_stage",
     "executed_ratios",
     "plan_feature",
+    "seen_from",
     "sort_plan",
 ]

@@ -392,6 +392,18 @@ def _lazy_cover(
     return seen, stats
 
 
+def _heights_note(feature: FeatureMap, poses: Sequence[EEPose]) -> str:
+    """Where the feature and the candidates are in height, and, for a surface above every
+    candidate, that none could see it (a top is seen from above it, a camera below looks at
+    its underside)."""
+    low, high = float(feature.points[:, 2].min()), float(feature.points[:, 2].max())
+    top = max(pose.z for pose in poses)
+    note = f" (the feature is {low:.2f}..{high:.2f} m up, the candidates at most {top:.2f} m)"
+    if feature.feature == "top" and low > top:
+        note += ": the top stands above every camera pose the arm reaches, so no pose can see it"
+    return note
+
+
 def determine_ee_poses(
     feature: FeatureMap,
     camera: CameraModel,
@@ -428,6 +440,7 @@ def determine_ee_poses(
             if stats["in_view_pairs"]
             else f"no EE pose sees any of the {len(feature)} points of feature '{feature.feature}': "
             f"none of {len(poses)} candidates has one in its field of view and depth range"
+            + _heights_note(feature, poses)
         )
     covered = np.zeros(len(feature), dtype=bool)
     for row in chosen:
