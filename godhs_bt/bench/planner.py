@@ -60,8 +60,10 @@ QUICK = [
 # order (scene, then the scene file's carriers, then their features): all of them (419) would
 # take over an hour here (about 8 s each: a plan and five executions).
 FULL_SAMPLE = 8
-# How far in front of the carrier's front face the robot may begin, the first free one [m].
+# How far in front of a face of the carrier the robot may begin, the first free one [m], and how
+# far aside of the face's centre line.
 START_M = (1.2, 1.6, 2.0, 0.8, 2.5)
+START_SIDE_M = (0.0, 0.5, -0.5)
 # A capture counts as taken at a planned EE pose when the camera is this close to it [m].
 CAPTURED_M = 0.02
 MAX_TOUR_TICKS = 20_000
@@ -95,30 +97,49 @@ def one_core() -> Iterator[int]:
 
 
 def free_start(floor: Any, cloud: Any, model: Any) -> tuple[float, float, float]:
-    """Where each order starts: on the carrier's centre line in front of it, its arm towards it,
-    at the first distance of :data:`START_M` where the robot, so turned, is clear of everything
-    (a sofa's coffee table stands at 1.2 m).
+    """Where each order starts: in front of one of the carrier's faces, on the face's centre
+    line or half a metre to either side, its arm towards it; the first place, by face (front,
+    left, right, back), offset and then distance of :data:`START_M`, where the robot, so
+    turned, is clear of everything (a sofa's coffee table stands at 1.2 m; a chair's front is
+    its table's side).
 
     Raises:
         GodhsError: no such place, naming the distances tried.
     """
+    import math
+
     from godhs_bt.behaviours.planning import drive_space
     from godhs_bt.errors import GodhsError
-    from godhs_bt.sim.route import approach
 
-    yaw = float(model.pose[2])
-    blocked = drive_space(floor, yaw, cloud)
+    x0, y0, yaw0 = (float(v) for v in model.pose)
+    length, width = float(model.size_m[0]), float(model.size_m[1])
     r = floor.resolution_m
-    for distance in START_M:
-        x, y = approach(model, distance)
-        i, j = int(x // r) - floor.offset_cells[0], int(y // r) - floor.offset_cells[1]
-        inside = 0 <= i < blocked.shape[0] and 0 <= j < blocked.shape[1]
-        if inside and floor.free[i, j] and not blocked[i, j]:
-            return (x, y, yaw)
+    spaces: dict[float, Any] = {}
+    for turn, half in (
+        (0.0, length / 2),
+        (math.pi / 2, width / 2),
+        (-math.pi / 2, width / 2),
+        (math.pi, length / 2),
+    ):
+        yaw = math.remainder(yaw0 + turn, math.tau)
+        if yaw not in spaces:
+            spaces[yaw] = drive_space(floor, yaw, cloud)
+        blocked = spaces[yaw]
+        for side in START_SIDE_M:
+            for distance in START_M:
+                reach = half + distance
+                x = x0 + reach * math.cos(yaw) - side * math.sin(yaw)
+                y = y0 + reach * math.sin(yaw) + side * math.cos(yaw)
+                i, j = int(x // r) - floor.offset_cells[0], int(y // r) - floor.offset_cells[1]
+                inside = 0 <= i < blocked.shape[0] and 0 <= j < blocked.shape[1]
+                if inside and floor.free[i, j] and not blocked[i, j]:
+                    return (x, y, yaw)
     raise GodhsError(
-        f"no free start in front of {model.id}: the robot does not fit at "
+        f"no free start round {model.id}: the robot does not fit at "
         + ", ".join(f"{d:g}" for d in START_M)
-        + " m from its front"
+        + " m from any of its faces, on their centre lines or "
+        + ", ".join(f"{abs(s):g}" for s in START_SIDE_M if s > 0)
+        + " m aside"
     )
 
 
@@ -133,12 +154,14 @@ def place_robot(world: Any, pose: tuple[float, float, float]) -> None:
 
 @dataclass
 class Execution:
-    """One order executed: the track, its sim time [s], the EE indices captured, the views that failed."""
+    """One order executed: the track, its sim time [s], the EE indices captured, the views that
+    failed, and the camera's optical frame (4 x 4, world) at each capture."""
 
     track: Any
     sim_s: float
     captured: set[int]
     failed: dict[str, str]
+    frames: list[Any]
 
 
 def execute(
@@ -162,6 +185,7 @@ def execute(
     cameras = [world.robot.link_pose(camera)[:3, 3].copy()]
     joints = [arm.q(world.arm_joints())]
     captures: list[int] = []
+    frames: list[Any] = []
     last: list[Any] = [None]
 
     def sample(_: Any) -> None:
@@ -172,6 +196,7 @@ def execute(
         if images is not None and images is not last[0]:
             last[0] = images
             captures.append(len(base) - 1)
+            frames.append(world.robot.link_pose(camera).copy())
 
     root = tour.build("tour", provided_by(world), type(world).__name__)
     episode = Episode(root, world, {"/pose_plan": views, "/floor_map": floor, "/carrier_cloud": cloud})
@@ -193,7 +218,20 @@ def execute(
         distances = np.linalg.norm(ee_positions - track.camera[row], axis=1)
         if len(distances) and distances.min() <= CAPTURED_M:
             captured.add(int(np.argmin(distances)))
-    return Execution(track, world.sim_time_s - began, captured, failed)
+    return Execution(track, world.sim_time_s - began, captured, failed, frames)
+
+
+def failed_stage(exc: Exception) -> str:
+    """Where a feature's plan failed, in words: which planner stage, or the benchmark's set-up."""
+    from godhs_bt.planning.errors import ChassisError, FeatureMapError, ViewpointError
+
+    if isinstance(exc, FeatureMapError):
+        return "feature map"
+    if isinstance(exc, ViewpointError):
+        return "EE poses (no pose sees it)"
+    if isinstance(exc, ChassisError):
+        return "CH poses and IK"
+    return "set-up (start, door)"
 
 
 def _percentile(values: list[float], share: float) -> float | None:
@@ -222,9 +260,10 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
         camera_distances,
         executed_ratios,
         plan_feature,
+        seen_from,
         sort_plan,
     )
-    from godhs_bt.planning.viewpoints import CameraModel
+    from godhs_bt.planning.viewpoints import CameraModel, Occluder
     from godhs_bt.sim.scene import load_scene, resolve_scene_path
     from godhs_bt.sim.world import DarkoWorld
 
@@ -239,6 +278,7 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
     planned_coverage: list[float] = []
     per_feature: dict[str, dict[str, Any]] = {}
     failures: dict[str, str] = {}
+    stages: dict[str, str] = {}
     scaling: dict[str, float] = {}
     worlds: dict[str, Any] = {}
     chosen = features(quick)
@@ -260,6 +300,7 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
                 if opened:
                     open_to_plan(world, carrier)
                 cloud = carrier_cloud(world, carrier)
+                occluder = Occluder(cloud.points, options.voxel_m)
                 with one_core():
                     began = time.perf_counter()
                     plan = plan_feature(
@@ -281,14 +322,17 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
                         "sim_s": done.sim_s, "captures": len(done.track.captures), "failed": done.failed,
                     }  # fmt: skip
                     if order == "both":
-                        covered = np.zeros(len(plan.feature_map), dtype=bool)
-                        for index in done.captured:
-                            covered[plan.ee.seen[index]] = True
-                        row["coverage"] = float(covered.mean()) if len(covered) else 0.0
+                        # From where the camera was at each capture, not the planned EE pose: the
+                        # base stops within its tolerance of a CH pose, which moves the camera by
+                        # centimetres.
+                        seen = seen_from(plan.feature_map, done.frames, options.camera, occluder)
+                        row["coverage"] = float(seen.mean()) if len(seen) else 0.0
+                        row["captured_planned"] = len(done.captured)
                 if opened:
                     world.close_carrier(carrier)
             except GodhsError as exc:
                 failures[name] = str(exc)
+                stages[name] = failed_stage(exc)
                 continue
             coverage.append(row["coverage"])
             for order in ORDERS:
@@ -327,6 +371,8 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
         "sampled": None if quick else f"every {FULL_SAMPLE}th carrier feature of the bundled scenes",
         "executed": len(per_feature),
         "failed": failures,
+        "failed_stage": stages,
+        "planned_share": len(per_feature) / len(chosen) if chosen else None,
         "fidelity": fidelity,
         "plan_ms_median": statistics.median(plan_ms) if plan_ms else None,
         "plan_ms_p95": _percentile(plan_ms, 0.95),
@@ -337,7 +383,12 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
         "scaling_ms": scaling,
         "per_feature": per_feature,
         "clouds": "model surfaces every 1 cm (SceneGeometry), as GetCarrierCloud in the tree",
-        "coverage": "the planner's visibility (FoV, depth, occlusion) at the EE poses captured in 'both'",
+        "coverage": (
+            "the planner's visibility (FoV, depth, occlusion) from the camera's frame at each "
+            "capture of 'both'; "
+            "coverage_median is over the features with a plan (executed), planned_share the share "
+            "of features with one; each feature without a plan is in 'failed' with its reason"
+        ),
         "camera": "60 x 33.75 deg, 1 m (the GODHS code's)",
         "plan_cores": 1,
     }
@@ -372,11 +423,20 @@ def table(results: dict[str, Any]) -> tuple[str, list[Any]]:
          at_most(500)),
         ("plan_ms_p95", results["plan_ms_p95"], ""),
         ("ik_ms_median", results["ik_ms_median"], f"per (CH, EE) pair, {results['ik_pairs']} pairs"),
-        ("coverage_median", results["coverage_median"], "share of M_F seen from the poses captured",
+        ("coverage_median", results["coverage_median"],
+         f"share of M_F seen from the poses captured, over the {results['executed']} features with a plan",
          at_least(0.9)),
-        ("features failed", len(results["failed"]), "with a reason in the JSON"),
+        ("planned_share", results["planned_share"], f"features with a plan, of {results['features']}"),
+        ("features failed", len(results["failed"]), "with a reason in the JSON: " + _stage_counts(results)),
     ]  # fmt: skip
     return "\n".join(lines), rows
+
+
+def _stage_counts(results: dict[str, Any]) -> str:
+    counts: dict[str, int] = {}
+    for stage in results["failed_stage"].values():
+        counts[stage] = counts.get(stage, 0) + 1
+    return ", ".join(f"{stage} {count}" for stage, count in sorted(counts.items())) or "none"
 
 
 def main(quick: bool, out_dir: Path, fidelity: str | None = None) -> int:
