@@ -38,6 +38,7 @@ TYPES = {
     "NavigateTo": "godhs_bt.behaviours.mapping:NavigateTo",
     "Explore": "godhs_bt.behaviours.mapping:Explore",
     "GetCarrierPCL": "godhs_bt.behaviours.mapping:GetCarrierPCL",
+    "GetMappedCarrier": "godhs_bt.behaviours.mapped_carrier:GetMappedCarrier",
 }
 
 __all__ = sorted(TYPES)

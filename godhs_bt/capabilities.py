@@ -197,6 +197,11 @@ class Articulation(Protocol):
         """The state of the carrier ``name``'s door or drawer."""
         ...
 
+    def articulated_at(self, x: float, y: float) -> str | None:
+        """The name the world opens by of the carrier with a door or drawer standing at (x, y) [m],
+        or None: how a carrier the robot found on its own map is handed to ``open_carrier``."""
+        ...
+
 
 @dataclass(frozen=True)
 class CarrierSurface:

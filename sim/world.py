@@ -315,6 +315,15 @@ class DarkoWorld:
         """The state of the carrier ``name``'s door or drawer (position 0 is closed)."""
         return self.carriers.state(name)
 
+    def articulated_at(self, x: float, y: float) -> str | None:
+        """The articulated carrier whose footprint (its carcass's box seen from above) holds (x, y)."""
+        p, client = self.physics.p, self.physics.client
+        for name, carrier in self.carriers.items():
+            low, high = p.getAABB(carrier.body, -1, physicsClientId=client)
+            if low[0] <= x <= high[0] and low[1] <= y <= high[1]:
+                return name
+        return None
+
     # -- SceneGeometry --------------------------------------------------------------------------
 
     def carrier_surface(self, name: str, spacing_m: float, swept: bool = False) -> CarrierSurface:

@@ -163,6 +163,9 @@ class Param:
         ok = isinstance(value, self.type)
         if self.type is float:
             ok = isinstance(value, (int, float))
+        if self.type is list:
+            # A blackboard value may be a tuple (a carrier's centre); a spec writes lists.
+            ok = isinstance(value, (list, tuple))
         if self.type in (int, float) and isinstance(value, bool):
             ok = False
         if self.type is float and ok:

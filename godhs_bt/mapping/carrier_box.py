@@ -202,6 +202,34 @@ def board_levels(
     return (min(PANEL_M, height / 2), *levels, height)
 
 
+def opening_sweep(box: CarrierBox, spacing_m: float = 0.05) -> np.ndarray | None:
+    """Where the carrier's door or drawer may pass while it opens, N x 3 world points [m], or None.
+
+    Which edge a door hangs on cannot be told from a cloud of it closed, so a door sweeps both
+    quarter discs before its front (radius: its width, from either front corner); a drawer the
+    box before the front as deep as it travels. Points lie on the floor, at mid-height and at the
+    top, where the base and the folded arm would meet them.
+    """
+    if not box.opening:
+        return None
+    depth, width, height = box.size_m
+    step = max(float(spacing_m), 0.005)
+    reach = width if box.opening == "door" else box.drawer_travel_m
+    if reach <= 0.0:
+        return None
+    ahead = np.arange(step / 2, reach, step)
+    aside = np.arange(-width / 2 + step / 2, width / 2, step)
+    a, b = np.meshgrid(ahead, aside, indexing="ij")
+    a, b = a.ravel(), b.ravel()
+    if box.opening == "door":
+        near_hinge = np.minimum(np.hypot(a, b + width / 2), np.hypot(a, b - width / 2))
+        keep = near_hinge <= width
+        a, b = a[keep], b[keep]
+    levels = (0.0, height / 2, height)
+    local = np.concatenate([np.stack([depth / 2 + a, b, np.full_like(a, z)], axis=1) for z in levels])
+    return box.to_world(local)
+
+
 def _opening(model: str) -> str:
     from godhs_bt.sim.catalogue import MODELS
 
@@ -216,4 +244,4 @@ def _features(model: str) -> Sequence[str]:
     return entry.features if entry is not None else ()
 
 
-__all__ = ["CarrierBoxError", "board_levels", "estimate_box", "min_area_rectangle"]
+__all__ = ["CarrierBoxError", "board_levels", "estimate_box", "min_area_rectangle", "opening_sweep"]

@@ -227,6 +227,7 @@ VALID_BODIES: dict[str, dict[str, Any]] = {
     "TickCounter": {"duration": 2, "completion_status": "failure"},
     "Wait": {"seconds": 1.0},
     "GetCarrierCloud": {"carrier": "fridge", "spacing_m": 0.02, "swept": False},
+    "GetMappedCarrier": {"carrier": "fridge_1", "swept": False},
     "PredictFeatureMap": {"feature": "top", "feature_map": "{feature_map}"},
     "DetermineEEPoses": {"occlusion": False, "max_depth_m": 1.2, "fov_deg": [60, 40]},
     "DetermineCHPoses": {"ch_plan": "{ch_plan}"},

@@ -1,0 +1,139 @@
+"""The planner's view of a carrier the robot found itself: the GetMappedCarrier behaviour.
+
+The pose planner takes a carrier as a :class:`~godhs_bt.planning.inspection.CarrierCloud` (M_C,
+M_C* and the carrier's box) and the floor as a :class:`~godhs_bt.capabilities.FloorMap`.
+GetCarrierCloud reads both from the world's model of the scene; this behaviour makes them from
+what the robot mapped: the carrier list (DetectCarriers), the fused clouds (GetCarrierPCL) and
+the occupancy grid, with the box estimated by :func:`~godhs_bt.mapping.carrier_box.estimate_box`.
+It writes the same keys as GetCarrierCloud, so the planning stages after it run unchanged.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from godhs_bt.bt.behaviour import Status
+from godhs_bt.bt.params import Key, Param
+from godhs_bt.capabilities import Articulation
+
+from .planning import _REASON, MAP_RESOLUTION_M, _Stage
+
+# How far before a carrier's front its approach pose stands [m]: room to turn, the carrier in view.
+APPROACH_M = 1.0
+
+
+class GetMappedCarrier(_Stage):
+    """M_C, M_C* and the box of a carrier of the robot's carrier list, and the map as the floor.
+
+    The cloud is GetCarrierPCL's fusion of the captures; the box is estimated from it and the
+    grid (the front faces free floor; what opens it is the model's); with ``swept`` the room its
+    door or drawer needs to open joins the footprint, so that CH poses leave it free. The world's
+    name for opening it (``handle``) comes from the Articulation capability, asked where the
+    carrier stands. FAILURE with the reason when the carrier is not in the list, has no cloud
+    (GetCarrierPCL skipped it: the reason it gave), or its cloud holds no box.
+    """
+
+    type_id = "GetMappedCarrier"
+    params = (
+        Param("carrier", str, "the carrier's ID in the robot's carrier list (fridge_1)"),
+        Param("swept", bool, "add the door's or drawer's sweep to the footprint, so that CH poses "
+              "leave it room to open", default=True),
+    )  # fmt: skip
+    keys = (
+        Key("carriers", "read", "the carrier list (CarrierMap)", default="{carrier_map}"),
+        Key("clouds", "read", "carrier ID -> {cloud, footprint} (GetCarrierPCL)", default="{carrier_clouds}"),
+        Key("skipped", "read", "carrier ID -> why it has no cloud", default="{skipped_carriers}"),
+        Key("grid", "read", "the occupancy grid", default="{grid}"),
+        Key("cloud", "write", "the carrier's cloud (CarrierCloud)", default="{carrier_cloud}"),
+        Key("floor", "write", "the floor map (FloorMap)", default="{floor_map}"),
+        Key("opening", "write", "what opens the carrier: door, drawer, or ''", default="{carrier_opening}"),
+        Key("approach", "write", "[x, y, yaw]: 1 m before the carrier's front, facing it (NavigateTo's goal)",
+            default="{carrier_approach}"),
+        Key("handle", "write", "the world's name for opening it ('' when nothing opens it)",
+            default="{carrier_handle}", log=True),
+        _REASON,
+    )  # fmt: skip
+    requires = (Articulation,)
+    _no_handle = ""
+
+    def initialise(self) -> None:
+        self._inputs = self._gather()
+        if isinstance(self._inputs, str):
+            self._future = None
+            return
+        super().initialise()
+
+    def update(self) -> Status:
+        if isinstance(self._inputs, str):
+            return self.refuse(self._inputs)
+        status = super().update()
+        if status == Status.SUCCESS and self._no_handle:
+            return self.refuse(self._no_handle)
+        return status
+
+    def _gather(self) -> tuple[Any, ...] | str:
+        carriers = self.read("carriers", None)
+        if carriers is None:
+            return f"no carrier list at {self.key_name('carriers')} (explore first)"
+        carrier = self.p.carrier
+        instance = carriers.instances.get(carrier)
+        if instance is None:
+            known = ", ".join(sorted(carriers.instances)) or "none"
+            return f"no carrier {carrier} in the carrier list; it holds {known}"
+        entry = (self.read("clouds", None) or {}).get(carrier)
+        if entry is None:
+            why = (self.read("skipped", None) or {}).get(carrier, "GetCarrierPCL did not fuse it")
+            return f"{carrier} has no cloud: {why}"
+        grid = self.read("grid", None)
+        if grid is None:
+            return f"no occupancy grid at {self.key_name('grid')} (explore first)"
+        return carrier, instance.label, entry["cloud"], grid
+
+    def work(self) -> Any:
+        import numpy as np
+
+        from godhs_bt.capabilities import FloorMap
+        from godhs_bt.mapping.carrier_box import estimate_box, opening_sweep
+        from godhs_bt.planning.features import FootprintGrid, checked_cloud
+        from godhs_bt.planning.inspection import CarrierCloud
+
+        assert not isinstance(self._inputs, str)
+        carrier, model, points, grid = self._inputs
+        points = checked_cloud(points)
+        box = estimate_box(points, model, grid)
+        sweep = opening_sweep(box) if self.p.swept else None
+        occupied = points if sweep is None else np.concatenate([points, sweep])
+        footprint = FootprintGrid.from_points(occupied, MAP_RESOLUTION_M)
+        source = f"the {model}'s fused camera captures ({len(points)} points)"
+        cloud = CarrierCloud(carrier, points, footprint, box, source, sweep)
+        obstacles = grid.obstacles()
+        floor = FloorMap(obstacles, grid.free() & ~obstacles, grid.offset_cells, grid.resolution_m)
+        return cloud, floor
+
+    def done(self, result: Any) -> str:
+        cloud, floor = result
+        handle = ""
+        self._no_handle = ""
+        if cloud.box.opening:
+            x, y = cloud.box.center_xy
+            handle = self.capability(Articulation).articulated_at(x, y) or ""
+            if not handle:
+                self._no_handle = (
+                    f"the world opens no {cloud.box.opening} at {cloud.carrier} ({x:.2f}, {y:.2f})"
+                )
+        self.write("cloud", cloud)
+        self.write("floor", floor)
+        self.write("opening", cloud.box.opening)
+        self.write("handle", handle)
+        box = cloud.box
+        ahead = box.size_m[0] / 2 + APPROACH_M
+        self.write(
+            "approach",
+            [
+                box.center_xy[0] + ahead * math.cos(box.yaw_rad),
+                box.center_xy[1] + ahead * math.sin(box.yaw_rad),
+                math.remainder(box.yaw_rad + math.pi, math.tau),
+            ],
+        )
+        return f"{len(cloud.points)} points, {cloud.box.opening or 'nothing'} to open, from {cloud.source}"
