@@ -1269,6 +1269,12 @@ class GetCarrierPCL(Behaviour):
     then the fusion is tried again. A carrier still too sparse is reported in ``skipped`` (with
     the reason) and left out of ``clouds``, not a failure: the search skips it.
 
+    The ring's poses lie where the robot may not have been, behind the carrier or in a room seen
+    through its doorway, so the map they are planned on may not show the way there. While it
+    drives, the LiDAR is scanned into the grid and the scene map every ``scan_every`` ticks, and
+    at once when the base is blocked, so that a blocked route is replanned on a map that shows
+    why (on the map the path came from, the planner would give the same path again).
+
     SUCCESS when every carrier is fused or skipped, with ``clouds`` {carrier ID: {"cloud": M x 3
     array [m], "footprint": FootprintGrid}}; RUNNING while it drives and looks. FAILURE when there
     is no carrier list, or a carrier ID asked for is not in it (the message names the valid ones).
@@ -1296,18 +1302,22 @@ class GetCarrierPCL(Behaviour):
             default=LOOK_POSE,
         ),
         Param("footprint_resolution_m", float, "the footprint grid's cell [m]", default=0.05, minimum=0.005),
+        Param("scan_every", int, "ticks between two scans while the base drives", default=5, minimum=1),
+        _RESOLUTION,
         *_SEMSEG,
     )
     keys = (
-        _GRID_IN,
+        _GRID,
+        _SCENE_MAP,
         _CARRIERS,
         _ITEMS,
         Key("clouds", "write", "carrier ID -> {cloud, footprint}", default="{carrier_clouds}"),
         Key("skipped", "write", "carrier ID -> why it has no cloud", default="{skipped_carriers}", log=True),
     )
-    requires = (Base, Arm, Camera)
+    requires = (Base, Arm, Lidar, Camera)
 
     def initialise(self) -> None:
+        self.ticks = 0
         self.clouds: dict[str, dict[str, Any]] = {}
         self.skipped: dict[str, str] = {}
         self.carriers: CarrierMap | None = self.read("carriers", None)
@@ -1396,6 +1406,11 @@ class GetCarrierPCL(Behaviour):
 
     def _drive(self) -> Status:
         assert self.route is not None and self.current is not None and self.carriers is not None
+        self.ticks += 1
+        motion = self.route.motion
+        blocked = motion is not None and motion.state.done and motion.state is not MotionState.SUCCEEDED
+        if blocked or self.ticks % self.p.scan_every == 0:
+            self._update_map()
         status, message = self.route.update(self.read("grid"))
         if status == Status.RUNNING:
             self.feedback_message = f"to a view of {self.current}: {message}"
@@ -1427,6 +1442,20 @@ class GetCarrierPCL(Behaviour):
         return self._drive_next()
 
     # -- the parts ----------------------------------------------------------------------------
+
+    def _update_map(self) -> None:
+        from godhs_bt.robots.config import load_robot_config
+
+        base = self.capability(Base)
+        grid, scene_map, _ = updated_maps(
+            self.read("grid", None),
+            self.read("scene_map", None),
+            self.capability(Lidar).lidar_scan(),
+            self.p.resolution_m,
+            footprint=(base.base_pose(), load_robot_config().base.footprint_m),
+        )
+        self.write("grid", grid)
+        self.write("scene_map", scene_map)
 
     def _fuse(self, instance: Any) -> None:
         from godhs_bt.mapping.carrier_cloud import fuse_carrier_cloud

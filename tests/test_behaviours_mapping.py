@@ -435,16 +435,35 @@ def test_get_carrier_pcl_fuses_each_seen_carrier_and_skips_the_glimpsed(flat: Da
 
 def test_get_carrier_pcl_looks_again_at_a_sparse_carrier_from_a_ring_of_views(flat: DarkoWorld) -> None:
     take_pose(flat, LOOK_POSE)
-    # No carrier is seen well enough for this many points: each gets its ring of views, then is skipped.
+    # From the corridor the kitchen's chairs show a leg or a backrest: too little for a cloud. The
+    # ring's poses lie in the kitchen, where one scan from the corridor does not show the way.
+    first = Harness.from_yaml(PCL.replace("RING", "0"), world=flat)
+    assert first.run(max_ticks=50).final == "success"
+    carriers, grid = first.get("carrier_map"), first.get("grid")
+    first_seen = {c.id: (len(c.points), c.detections) for c in carriers.instances.values()}
+    sparse = sorted(first.get("skipped_carriers"), key=lambda c: first_seen[c][0])[:2]
+    assert sparse, "every carrier was seen well enough from the corridor"
+
     start = flat.base_pose()
-    harness = Harness.from_yaml(PCL.replace("RING", "2").replace("150", "1000000"), world=flat)
+    harness = Harness.behaviour(
+        "GetCarrierPCL",
+        {"carrier_ids": sparse, "ring_views": 2, "min_points": 150},
+        world=flat,
+        blackboard={"carrier_map": carriers, "grid": grid, "scene_map": first.get("scene_map")},
+    )
     result = harness.run(max_ticks=6000)
     assert result.final == "success", result.feedback[-1]
-    # The base drove to the views (the camera turned to each carrier there).
     assert np.hypot(flat.base_pose()[0] - start[0], flat.base_pose()[1] - start[1]) > 0.5
-    skipped = harness.get("skipped_carriers")
-    assert skipped and set(skipped) == set(harness.get("carrier_map").instances)
-    assert harness.get("carrier_clouds") == {}
+    after = harness.get("carrier_map").instances
+    clouds = harness.get("carrier_clouds")
+    for carrier_id in sparse:
+        # The ring's captures joined the carrier seen first, not a new instance of its model.
+        points, detections = first_seen[carrier_id]
+        assert after[carrier_id].detections > detections and len(after[carrier_id].points) > points
+    # A carrier too sparse at the first look has its cloud after the ring.
+    assert set(clouds) == set(sparse), harness.get("skipped_carriers")
+    # The drives kept the map: what the scans on the way saw is in the grid.
+    assert harness.get("grid") is not grid
 
 
 def test_get_carrier_pcl_names_an_unknown_carrier_and_needs_a_list(flat: DarkoWorld) -> None:
