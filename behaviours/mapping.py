@@ -877,9 +877,11 @@ class Explore(Behaviour):
     A frontier explored meanwhile (no frontier cell left near its goal) ends that drive early.
 
     SUCCESS when no reachable frontier is left, or when the map covers ``coverage_target`` of
-    ``free_area_m2`` (when given). FAILURE with the reason after ``max_goals`` frontiers, or when the
-    base cannot plan from where it stands. Interrupted, it stops the base and the arm. The grid, the robot's
-    path and the carriers are logged once, in a ``map`` event, when it ends.
+    ``free_area_m2`` (when given); then the carriers seen only in parts that the finished map does
+    not tell apart are joined (:meth:`~godhs_bt.mapping.instances.CarrierMap.join_unseparated`).
+    FAILURE with the reason after ``max_goals`` frontiers, or when the base cannot plan from where
+    it stands. Interrupted, it stops the base and the arm. The grid, the robot's path and the
+    carriers are logged once, in a ``map`` event, when it ends.
     """
 
     type_id = "Explore"
@@ -973,6 +975,7 @@ class Explore(Behaviour):
         self.trajectory: list[list[float]] = []
         self.path_m = 0.0
         self.logged = False
+        self.joined: list[tuple[str, str]] = []
         self.grid: OccupancyGrid | None = self.read("grid", None)
         self.scene_map: OccupancyGrid | None = self.read("scene_map", None)
         self.perception = Perception(
@@ -1216,6 +1219,10 @@ class Explore(Behaviour):
 
     def _done(self, why: str) -> Status:
         assert self.grid is not None
+        # On the finished map: a piece seen only in parts, the gap between them never seen, is one.
+        self.joined = self.perception.carriers.join_unseparated(self.grid)
+        if self.joined:
+            self.write("carriers", self.perception.carriers)
         self.write("trajectory", self.trajectory)
         self.write("report", self.report(why))
         self.feedback_message = (
@@ -1237,6 +1244,7 @@ class Explore(Behaviour):
             "sim_s": round(self.events.sim_time_s - self.started_s, 3),
             "wall_s": round(time.monotonic() - self.wall_started, 3),
             "carriers": len(self.perception.carriers.instances),
+            "joined_carriers": [f"{part} into {piece}" for piece, part in self.joined],
             "items": len(self.perception.items.sightings),
             **{
                 name: round(statistics.median(values), 3) if values else None

@@ -9,6 +9,7 @@ import pybullet
 import pytest
 
 from godhs_bt.capabilities import Camera
+from godhs_bt.mapping.grid import LogOddsModel, OccupancyGrid
 from godhs_bt.mapping.instances import CarrierMap
 from godhs_bt.mapping.perception import Detection, PerceptionError, SemSeg, SemSegConfig
 from godhs_bt.sim.catalogue import ITEMS, MODELS
@@ -179,3 +180,60 @@ def test_two_carriers_side_by_side_detected_apart_stay_two() -> None:
     first, second = carriers.instances.values()
     assert first.box_max[0] == pytest.approx(7.25, abs=0.01)
     assert first.detections == 2 and second.detections == 2
+
+
+def _map(bare: tuple[float, float] | None = None, wall_x: float | None = None) -> OccupancyGrid:
+    """A 4 m x 2 m room seen free by the LiDAR, the camera's layer unknown; a table leg at
+    (0.4, 0.75) in the plane; ``bare``: a band of x the camera saw bare floor in; ``wall_x``: a
+    wall across the room there."""
+    low, high = LogOddsModel().limits_log_odds
+    plane = np.full((80, 40), low, dtype=np.float32)
+    off_plane = np.zeros_like(plane)
+    x = (np.arange(80) + 0.5) * 0.05
+    plane[8, 15] = high
+    if bare is not None:
+        off_plane[(x > bare[0]) & (x < bare[1]), :] = low
+    if wall_x is not None:
+        plane[np.abs(x - wall_x) < 0.05, :] = high
+    return OccupancyGrid.from_log_odds(plane, (0, 0), 0.05, off_plane_log_odds=off_plane)
+
+
+def _two_parts(gap_m: float = 0.4, label: str = "table") -> CarrierMap:
+    # One table seen in two captures through a doorway: its west edge, then its east edge.
+    carriers = CarrierMap(voxel_m=0.05)
+    carriers.update([_detection(label, (0.1, 0.1, 0), (0.3, 0.9, 0.75))])
+    carriers.update([_detection(label, (0.3 + gap_m, 0.1, 0), (0.5 + gap_m, 0.9, 0.75), t=1.0)])
+    assert list(carriers.instances) == [f"{label}_1", f"{label}_2"]
+    return carriers
+
+
+def test_parts_of_one_carrier_with_an_unseen_gap_are_joined() -> None:
+    carriers = _two_parts()
+    assert carriers.join_unseparated(_map()) == [("table_1", "table_2")]
+    (table,) = carriers.instances.values()
+    assert table.id == "table_1" and table.detections == 2
+    assert table.box_min[0] == pytest.approx(0.1, abs=0.05) and table.box_max[0] == pytest.approx(
+        0.9, abs=0.05
+    )
+
+
+def test_parts_with_bare_floor_or_a_wall_between_or_too_long_for_one_piece_stay_apart() -> None:
+    # The camera saw bare floor between them: two tables.
+    carriers = _two_parts()
+    assert carriers.join_unseparated(_map(bare=(0.35, 0.45))) == []
+    # A wall runs across the gap: two rooms, two tables (its own leg is no wall).
+    assert carriers.join_unseparated(_map(wall_x=0.5)) == []
+    # Two shelves' far ends, 1.9 m from end to end: no shelf is that long, however unseen the gap.
+    shelves = _two_parts(gap_m=1.5, label="shelf")
+    assert shelves.join_unseparated(_map()) == [] and len(shelves.instances) == 2
+
+
+def test_parts_told_apart_in_one_capture_are_not_joined() -> None:
+    carriers = CarrierMap(voxel_m=0.05)
+    carriers.update(
+        [
+            _detection("table", (0.1, 0.1, 0), (0.3, 0.9, 0.75)),
+            _detection("table", (0.7, 0.1, 0), (0.9, 0.9, 0.75)),
+        ]
+    )
+    assert carriers.join_unseparated(_map()) == [] and len(carriers.instances) == 2

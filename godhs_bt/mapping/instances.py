@@ -13,6 +13,18 @@ touch, and box overlap alone would make them one carrier, centred between them, 
 The detector tells them apart, though, whenever both are in one capture: two detections of one
 capture are never folded into one instance, and two instances once detected apart are never merged.
 
+Box overlap also splits a piece the robot only ever saw in parts: a table glimpsed twice through a
+doorway, its east edge from one place and a west leg from another, gives two ``table`` instances
+with its unseen middle between them. Once the map is complete, :meth:`CarrierMap.join_unseparated`
+joins such parts, by what the map holds between them: two pieces stand apart when the camera saw
+bare floor between them (off-plane free cells: nothing in the obstacle band there) or a wall runs
+across the gap (occupied cells of the LiDAR's plane that cut one box off from the other); a gap
+with neither was never seen, so nothing tells the parts apart. Two shelves side by side, each seen
+only at its far end, look the same, though; what tells them apart is that one shelf is not that
+long. So parts are joined only into a piece no longer than pieces of their model come: the
+catalogue's typical size (a detector's class prior) by :data:`LARGEST_PIECE_FACTOR`. Instances
+told apart in one capture stay apart here too.
+
 Each instance keeps its points (voxel-thinned, so a long exploration does not pile up copies), its
 box, its footprint (the points' 2D convex hull, from scipy) and its room, given by a function from a
 position to a room ID (a room segmentation), when there is one.
@@ -22,12 +34,21 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from godhs_bt.mapping.perception import Detection, PerceptionError
 
+if TYPE_CHECKING:
+    from godhs_bt.mapping.grid import OccupancyGrid
+
 RoomOf = Callable[[float, float], "str | None"]
+
+# Pieces of one model vary around its typical size: the bundled homes' tables are up to a third
+# longer than the catalogue's. Parts are joined into a piece at most this many times the
+# typical longest side.
+LARGEST_PIECE_FACTOR = 1.5
 
 
 @dataclass
@@ -76,6 +97,9 @@ class CarrierMap:
             detections (items) are left to the caller.
         merge_margin_m: boxes this close or overlapping belong to one instance [m].
         voxel_m: the cell size points are thinned to [m].
+        typical_size_m: each model's typical longest side on the floor [m] (default: the
+            catalogue's), which :meth:`join_unseparated` keeps a joined piece within; a model
+            without one is never joined.
     """
 
     def __init__(
@@ -83,11 +107,16 @@ class CarrierMap:
         carrier_models: Iterable[str] | None = None,
         merge_margin_m: float = 0.05,
         voxel_m: float = 0.02,
+        typical_size_m: dict[str, float] | None = None,
     ) -> None:
-        if carrier_models is None:
+        if carrier_models is None or typical_size_m is None:
             from godhs_bt.sim.catalogue import MODELS
 
-            carrier_models = MODELS
+            if carrier_models is None:
+                carrier_models = MODELS
+            if typical_size_m is None:
+                typical_size_m = {name: max(model.size_m[:2]) for name, model in MODELS.items()}
+        self.typical_size_m = dict(typical_size_m)
         if merge_margin_m < 0 or voxel_m <= 0:
             raise PerceptionError(
                 f"CarrierMap needs merge_margin_m >= 0 and voxel_m > 0, got {merge_margin_m} and {voxel_m}"
@@ -120,6 +149,64 @@ class CarrierMap:
         if room_of is not None:
             self.assign_rooms(room_of, touched)
         return list(touched)
+
+    def join_unseparated(self, grid: OccupancyGrid) -> list[tuple[str, str]]:
+        """Join instances of one model that nothing on ``grid`` tells apart (see the module docstring).
+
+        Two instances of one model, never detected apart in one capture and side by side in height,
+        are one piece when their common box is no longer on the floor than
+        ``LARGEST_PIECE_FACTOR`` times the model's typical size and, in that box's rectangle on
+        the floor, outside their own boxes, no cell is off-plane free (bare floor seen) and the
+        cells the LiDAR's plane holds occupied do not cut one box off from the other
+        (4-connected). The older ID stays.
+
+        Returns:
+            The (kept, joined) ID pairs, in the order joined.
+        """
+        from scipy import ndimage
+
+        bare = grid.off_plane_free()
+        walls = grid.occupied()
+        joined: list[tuple[str, str]] = []
+        merged = True
+        while merged:  # a join grows a box, which may bring a third part within reach
+            merged = False
+            ids = list(self.instances)
+            for n, a in enumerate(ids):
+                for b in ids[n + 1 :]:
+                    keep, part = self.instances[a], self.instances[b]
+                    if keep.label != part.label or frozenset((a, b)) in self._apart:
+                        continue
+                    if keep.box_min[2] > part.box_max[2] or part.box_min[2] > keep.box_max[2]:
+                        continue
+                    sides = np.maximum(keep.box_max, part.box_max) - np.minimum(keep.box_min, part.box_min)
+                    largest = LARGEST_PIECE_FACTOR * self.typical_size_m.get(keep.label, 0.0)
+                    if float(max(sides[0], sides[1])) > largest:
+                        continue
+                    if _separated(grid, bare, walls, keep, part, ndimage.label):
+                        continue
+                    self._absorb(keep, part)
+                    joined.append((a, b))
+                    merged = True
+                    break
+                if merged:
+                    break
+        return joined
+
+    def _absorb(self, keep: CarrierInstance, part: CarrierInstance) -> None:
+        keep.points = self._thin(np.concatenate([keep.points, part.points]))
+        keep.box_min = np.minimum(keep.box_min, part.box_min)
+        keep.box_max = np.maximum(keep.box_max, part.box_max)
+        keep.detections += part.detections
+        keep.first_seen_s = min(keep.first_seen_s, part.first_seen_s)
+        keep._footprint = None
+        del self.instances[part.id]
+        # What was told apart from the part is told apart from the piece it belongs to.
+        for pair in [p for p in self._apart if part.id in p]:
+            self._apart.discard(pair)
+            (other,) = pair - {part.id}
+            if other != keep.id:
+                self._apart.add(frozenset((keep.id, other)))
 
     def assign_rooms(self, room_of: RoomOf, ids: Iterable[str] | None = None) -> None:
         """Give instances (all by default) the room at their footprint's centre."""
@@ -256,6 +343,38 @@ class ItemMap:
     def in_room(self, room: str) -> list[ItemSighting]:
         """The sightings in ``room``, in the order found."""
         return [s for s in self.sightings if s.room == room]
+
+
+def _separated(
+    grid: OccupancyGrid,
+    bare: np.ndarray,
+    walls: np.ndarray,
+    a: CarrierInstance,
+    b: CarrierInstance,
+    label: Callable[..., tuple[np.ndarray, int]],
+) -> bool:
+    """Whether ``grid`` shows bare floor between the boxes of ``a`` and ``b``, or a wall across."""
+
+    def cells(low: np.ndarray, high: np.ndarray) -> tuple[slice, slice]:
+        (i0, j0), (i1, j1) = (
+            grid.cell_of(float(low[0]), float(low[1])),
+            grid.cell_of(float(high[0]), float(high[1])),
+        )
+        nx, ny = grid.shape
+        return slice(max(i0, 0), min(i1 + 1, nx)), slice(max(j0, 0), min(j1 + 1, ny))
+
+    union = np.zeros(grid.shape, dtype=bool)
+    union[cells(np.minimum(a.box_min, b.box_min), np.maximum(a.box_max, b.box_max))] = True
+    own_a, own_b = np.zeros_like(union), np.zeros_like(union)
+    own_a[cells(a.box_min, a.box_max)] = True
+    own_b[cells(b.box_min, b.box_max)] = True
+    if not (own_a.any() and own_b.any()):  # off the map: nothing seen between them either way
+        return True
+    gap = union & ~own_a & ~own_b
+    if (gap & bare).any():
+        return True
+    components, _ = label(union & ~(gap & walls))
+    return not (set(np.unique(components[own_a])) & set(np.unique(components[own_b]))) - {0}
 
 
 def _overlap(instance: CarrierInstance, detection: Detection) -> float:
