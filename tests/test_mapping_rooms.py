@@ -130,9 +130,10 @@ def carrier_corners(scene: Scene) -> list[np.ndarray]:
 
 @pytest.mark.parametrize("scene_name", ["studio", "flat"])
 def test_rooms_of_an_explored_map_hollow_furniture_and_furniture_the_lidar_missed(scene_name: str) -> None:
-    # As explored: the LiDAR outlines a cupboard and leaves its inside unknown, and passes over a bed;
-    # an outline as thin as a wall must not pass for a door jamb (the studio's fridge and pantry
-    # cabinet, 1.5 m apart, would cut its kitchen in two).
+    # As explored: the LiDAR outlines a cupboard and leaves its inside unknown, and passes over a bed,
+    # which the camera detected. Without the outlines' insides filled the flat's rooms are cut apart
+    # (test_hollow_furniture_is_no_door_jamb shows that case alone); without the detected furniture's
+    # footprints the floor under the bed is counted into the bedroom.
     scene = load_scene(bundled_scenes()[scene_name])
     walls, _ = scene_grid(scene)
     furnished, furnished_truth = scene_grid(scene, carriers=True)
@@ -146,13 +147,35 @@ def test_rooms_of_an_explored_map_hollow_furniture_and_furniture_the_lidar_misse
     explored = OccupancyGrid.from_masks(
         occupied | (outline & standing), free & ~standing, walls.offset_cells, walls.resolution_m
     )
-    found = segment_rooms(explored, furniture_m=[c for c, t in zip(corners, tall, strict=True) if not t])
+    low = [c for c, t in zip(corners, tall, strict=True) if not t]
+    found = segment_rooms(explored, furniture_m=low)
     assert len(found.rooms) == len(scene.rooms)
     for room_id, mask in furnished_truth.items():
         best = max(iou(mask, found.mask(room.label)) for room in found.rooms)
         assert best >= 0.8, f"{room_id}: IoU {best:.2f}"
+    # The floor the LiDAR saw under a bed or a coffee table is no room's: a room's area is its floor.
+    assert low and not found.labels[_footprints(walls, low)].any()
     with pytest.raises(MappingError, match="furniture footprint must be 3 or more"):
         segment_rooms(walls, furniture_m=[np.zeros((2, 2))])
+
+
+def test_hollow_furniture_is_no_door_jamb() -> None:
+    # A 6 m x 6 m room, two cupboards (0.6 m x 1.75 m) standing out from opposite walls with 2.4 m
+    # between them, mapped by the LiDAR: their outlines, a cell thick, and their insides unknown.
+    # Taken as drawn, their sides are as thin as walls and as long as jambs, the 2.4 m between them
+    # a doorway, and the room two. Filled in (unknown pockets enclosed by obstacles are insides),
+    # they are 0.6 m thick, no wall; the gap is no narrower than the room's distance field allows.
+    cells = 0.05
+    x, y = (np.mgrid[0:124, 0:124] + 0.5) * cells - 0.1  # x, y -0.1 .. 6.1
+    room = (x > 0.0) & (x < 6.0) & (y > 0.0) & (y < 6.0)
+    occupied, free = ~room, room.copy()
+    for cupboard in ((x > 2.7) & (x < 3.3) & (y < 1.8), (x > 2.7) & (x < 3.3) & (y > 4.2)):
+        cupboard &= room
+        occupied |= cupboard & ~ndimage.binary_erosion(cupboard)
+        free &= ~cupboard
+    found = segment_rooms(OccupancyGrid.from_masks(occupied, free, (-2, -2), cells))
+    assert len(found.rooms) == 1 and not found.doorways.any()
+    assert found.rooms[0].area_m2 == pytest.approx(36.0 - 2 * 0.6 * 1.8, rel=0.05)
 
 
 def test_a_doorway_whose_jambs_were_seen_in_part_is_sealed() -> None:
