@@ -19,8 +19,11 @@ from godhs_bt.capabilities import Articulation
 
 from .planning import _REASON, MAP_RESOLUTION_M, _Stage
 
-# How far before a carrier's front its approach pose stands [m]: room to turn, the carrier in view.
+# An approach pose stands near the point this far before the carrier's front [m], at least the
+# second this far, and at most the third from the point: room to turn, the carrier in view.
 APPROACH_M = 1.0
+APPROACH_MIN_M = 0.6
+APPROACH_SEARCH_M = 2.0
 
 
 class GetMappedCarrier(_Stage):
@@ -38,7 +41,9 @@ class GetMappedCarrier(_Stage):
     params = (
         Param("carrier", str, "the carrier's ID in the robot's carrier list (fridge_1)"),
         Param("swept", bool, "add the door's or drawer's sweep to the footprint, so that CH poses "
-              "leave it room to open", default=True),
+              "leave it room to open (or, open, keep off it)", default=True),
+        Param("opened", bool, "the door or drawer is open now (as far as the world's joint says): its "
+              "closed front leaves the cloud, the door or drawer where it stands joins it", default=False),
     )  # fmt: skip
     keys = (
         Key("carriers", "read", "the carrier list (CarrierMap)", default="{carrier_map}"),
@@ -48,7 +53,7 @@ class GetMappedCarrier(_Stage):
         Key("cloud", "write", "the carrier's cloud (CarrierCloud)", default="{carrier_cloud}"),
         Key("floor", "write", "the floor map (FloorMap)", default="{floor_map}"),
         Key("opening", "write", "what opens the carrier: door, drawer, or ''", default="{carrier_opening}"),
-        Key("approach", "write", "[x, y, yaw]: 1 m before the carrier's front, facing it (NavigateTo's goal)",
+        Key("approach", "write", "[x, y, yaw]: before the carrier's front, facing it, where the robot fits",
             default="{carrier_approach}"),
         Key("handle", "write", "the world's name for opening it ('' when nothing opens it)",
             default="{carrier_handle}", log=True),
@@ -88,31 +93,47 @@ class GetMappedCarrier(_Stage):
         grid = self.read("grid", None)
         if grid is None:
             return f"no occupancy grid at {self.key_name('grid')} (explore first)"
-        return carrier, instance.label, entry["cloud"], grid
+        position = None
+        if self.p.opened:
+            # How far the robot opened it: the world's joint, found where the carrier stands.
+            centre = (instance.box_min[:2] + instance.box_max[:2]) / 2
+            articulation = self.capability(Articulation)
+            handle = articulation.articulated_at(float(centre[0]), float(centre[1]))
+            if handle is not None:
+                position = articulation.carrier_state(handle).position
+        return carrier, instance.label, entry["cloud"], grid, position
 
     def work(self) -> Any:
         import numpy as np
 
         from godhs_bt.capabilities import FloorMap
-        from godhs_bt.mapping.carrier_box import estimate_box, opening_sweep
+        from godhs_bt.mapping.carrier_box import estimate_box, opened_front, opening_sweep
         from godhs_bt.planning.features import FootprintGrid, checked_cloud
         from godhs_bt.planning.inspection import CarrierCloud
 
         assert not isinstance(self._inputs, str)
-        carrier, model, points, grid = self._inputs
+        carrier, model, points, grid, position = self._inputs
         points = checked_cloud(points)
         box = estimate_box(points, model, grid)
         sweep = opening_sweep(box) if self.p.swept else None
         occupied = points if sweep is None else np.concatenate([points, sweep])
         footprint = FootprintGrid.from_points(occupied, MAP_RESOLUTION_M)
+        if self.p.opened and box.opening and position is not None:
+            # The cloud was captured closed: its front (the door or the drawer's face, a handle
+            # on it) no longer hides the inside, and the door or drawer stands before it now,
+            # where the IK, the CH poses and the camera must reckon with it.
+            points = np.concatenate([points[~in_front_panel(points, box)], opened_front(box, position)])
+            footprint = FootprintGrid.from_points(
+                points if sweep is None else np.concatenate([points, sweep]), MAP_RESOLUTION_M
+            )
         source = f"the {model}'s fused camera captures ({len(points)} points)"
         cloud = CarrierCloud(carrier, points, footprint, box, source, sweep)
         obstacles = grid.obstacles()
         floor = FloorMap(obstacles, grid.free() & ~obstacles, grid.offset_cells, grid.resolution_m)
-        return cloud, floor
+        return cloud, floor, approach_pose(floor, cloud)
 
     def done(self, result: Any) -> str:
-        cloud, floor = result
+        cloud, floor, approach = result
         handle = ""
         self._no_handle = ""
         if cloud.box.opening:
@@ -126,14 +147,49 @@ class GetMappedCarrier(_Stage):
         self.write("floor", floor)
         self.write("opening", cloud.box.opening)
         self.write("handle", handle)
-        box = cloud.box
-        ahead = box.size_m[0] / 2 + APPROACH_M
-        self.write(
-            "approach",
-            [
-                box.center_xy[0] + ahead * math.cos(box.yaw_rad),
-                box.center_xy[1] + ahead * math.sin(box.yaw_rad),
-                math.remainder(box.yaw_rad + math.pi, math.tau),
-            ],
-        )
+        self.write("approach", approach)
         return f"{len(cloud.points)} points, {cloud.box.opening or 'nothing'} to open, from {cloud.source}"
+
+
+def approach_pose(floor: Any, cloud: Any) -> list[float]:
+    """A pose facing the carrier before its front where the robot fits holding that heading with
+    its folded arm (:func:`~godhs_bt.behaviours.planning.drive_planner`): of the cells at least
+    ``APPROACH_MIN_M`` before the front and within ``APPROACH_SEARCH_M`` of the point
+    ``APPROACH_M`` before it, the nearest to that point; the point itself when none fits, which
+    a drive to it then refuses with the reason."""
+    import numpy as np
+
+    from .planning import drive_planner
+
+    box = cloud.box
+    cos, sin = math.cos(box.yaw_rad), math.sin(box.yaw_rad)
+    facing = math.remainder(box.yaw_rad + math.pi, math.tau)
+    front = box.size_m[0] / 2
+    nominal = np.array(
+        [box.center_xy[0] + (front + APPROACH_M) * cos, box.center_xy[1] + (front + APPROACH_M) * sin]
+    )
+    planner = drive_planner(floor, facing, cloud)
+    cells = np.argwhere(planner.traversable)
+    if len(cells):
+        centres = planner.grid.centres_of(cells)
+        ahead = (centres[:, 0] - box.center_xy[0]) * cos + (centres[:, 1] - box.center_xy[1]) * sin
+        distance = np.hypot(*(centres - nominal).T)
+        fits = (ahead >= front + APPROACH_MIN_M) & (distance <= APPROACH_SEARCH_M)
+        if fits.any():
+            x, y = centres[np.flatnonzero(fits)[np.argmin(distance[fits])]]
+            return [float(x), float(y), facing]
+    return [float(nominal[0]), float(nominal[1]), facing]
+
+
+def in_front_panel(points: Any, box: Any, margin_m: float = 0.01) -> Any:
+    """Which points lie on the carrier's front panel: within its thickness of the front, or
+    beyond it (a handle), across its width (bool per point)."""
+    import numpy as np
+
+    cos, sin = math.cos(box.yaw_rad), math.sin(box.yaw_rad)
+    dx, dy = points[:, 0] - box.center_xy[0], points[:, 1] - box.center_xy[1]
+    ahead, aside = dx * cos + dy * sin, -dx * sin + dy * cos
+    front = box.size_m[0] / 2
+    return np.asarray(
+        (ahead >= front - box.panel_m - margin_m) & (np.abs(aside) <= box.size_m[1] / 2 + margin_m)
+    )

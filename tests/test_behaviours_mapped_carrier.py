@@ -17,7 +17,7 @@ from godhs_bt.testing import Harness
 
 FLAT = load_scene(bundled_scenes()["flat"])
 # In the kitchen, the wrist camera (the arm faces backwards) turned to the fridge in its corner.
-KITCHEN = dataclasses.replace(FLAT, start=(-4.2, -3.9, 0.9))
+KITCHEN = dataclasses.replace(FLAT, start=(-4.5, -4.2, 0.9))
 
 LOOK = """
 trees: {main: {root: {sequence: {memory: true, children: [
@@ -69,3 +69,47 @@ def test_a_carrier_not_in_the_list_or_without_a_cloud_is_refused_saying_why(kitc
     assert "no carrier sofa_3 in the carrier list; it holds " in reason and "fridge_1" in reason
     result = Harness.behaviour("GetMappedCarrier", {"carrier": "fridge_1"}, world=kitchen).run()
     assert result.final == "failure" and "no carrier list at /carrier_map" in result.feedback[-1]
+
+
+def test_open_the_closed_front_leaves_the_cloud_and_the_door_joins_it(kitchen: DarkoWorld) -> None:
+    from godhs_bt.behaviours.mapped_carrier import in_front_panel
+
+    harness = Harness.from_yaml(LOOK.replace("CARRIER", "fridge_1"), world=kitchen)
+    assert run_until_done(harness) == "success"
+    closed = harness.get("carrier_cloud")
+    assert in_front_panel(closed.points, closed.box).sum() > 100  # the door and its handle, seen
+    motion = kitchen.open_carrier("fridge")
+    while not motion.state.done:
+        kitchen.advance()
+    assert motion.state == "succeeded", motion.reason
+    opened = Harness.behaviour(
+        "GetMappedCarrier", {"carrier": "fridge_1", "opened": True, "swept": False}, world=kitchen,
+        blackboard={key: harness.get(key) for key in ("carrier_map", "carrier_clouds", "grid")},
+    )  # fmt: skip
+    assert run_until_done(opened) == "success", opened.result.feedback[-1]
+    cloud = opened.get("carrier_cloud")
+    front = cloud.box.size_m[0] / 2
+    ahead = (cloud.points[:, :2] - cloud.box.center_xy) @ [
+        math.cos(cloud.box.yaw_rad),
+        math.sin(cloud.box.yaw_rad),
+    ]
+    # Nothing left on the closed front across its width but the door's own hinge edge; the door out before it.
+    assert (ahead > front + 0.5).sum() > 100
+    assert cloud.box == closed.box
+
+
+def test_the_approach_pose_stands_before_the_front_where_the_robot_fits(kitchen: DarkoWorld) -> None:
+    from godhs_bt.behaviours.planning import drive_planner
+
+    harness = Harness.from_yaml(LOOK.replace("CARRIER", "fridge_1"), world=kitchen)
+    assert run_until_done(harness) == "success"
+    cloud, floor = harness.get("carrier_cloud"), harness.get("floor_map")
+    x, y, yaw = harness.get("carrier_approach")
+    planner = drive_planner(floor, yaw, cloud)
+    assert planner.traversable[planner.grid.cell_of(x, y)]
+    ahead = (x - cloud.box.center_xy[0]) * math.cos(cloud.box.yaw_rad) + (
+        y - cloud.box.center_xy[1]
+    ) * math.sin(cloud.box.yaw_rad)
+    assert ahead >= cloud.box.size_m[0] / 2 + 0.6
+    # Facing the carrier.
+    assert abs(math.remainder(yaw - cloud.box.yaw_rad - math.pi, math.tau)) < 1e-6

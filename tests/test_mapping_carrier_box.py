@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from godhs_bt.mapping.carrier_box import CarrierBoxError, estimate_box
+from godhs_bt.mapping.carrier_box import CarrierBoxError, estimate_box, opened_front, opening_sweep
 from godhs_bt.mapping.grid import OccupancyGrid
 from godhs_bt.planning.features import CarrierBox, box_cloud
 
@@ -102,3 +102,29 @@ def test_a_class_the_catalogue_does_not_know_opens_with_nothing() -> None:
 def test_a_cloud_with_no_box_in_it_is_refused_saying_why(points: np.ndarray, why: str) -> None:
     with pytest.raises(CarrierBoxError, match=why):
         estimate_box(points, "table")
+
+
+def test_an_opened_door_is_drawn_on_both_possible_hinges_swung_outward() -> None:
+    box = CarrierBox((0.0, 0.0), 0.0, (0.7, 0.7, 1.8), opening="door")
+    wide = opened_front(box, math.pi / 2)
+    # Square to the front at either corner, reaching a door's width out, floor to top.
+    assert wide[:, 0].min() == pytest.approx(0.35) and wide[:, 0].max() == pytest.approx(1.05)
+    assert set(np.round(np.abs(wide[:, 1]), 3)) == {0.35}
+    assert wide[:, 2].min() == 0.0 and wide[:, 2].max() == pytest.approx(1.8, abs=0.02)
+    half = opened_front(box, math.pi / 4)
+    assert half[:, 0].max() == pytest.approx(0.35 + 0.7 * math.cos(math.pi / 4), abs=1e-6)
+    drawer = CarrierBox((0.0, 0.0), 0.0, (0.4, 0.45, 0.55), opening="drawer")
+    assert np.allclose(opened_front(drawer, 0.3)[:, 0], 0.5)
+    assert len(opened_front(CarrierBox((0.0, 0.0), 0.0, (1, 1, 1)), 1.0)) == 0
+
+
+def test_a_sweep_lies_before_the_front_within_a_door_s_width_of_a_corner() -> None:
+    box = CarrierBox((1.0, 2.0), math.pi / 2, (0.6, 0.8, 0.9), opening="door")
+    sweep = opening_sweep(box)
+    assert sweep is not None
+    ahead = sweep[:, 1] - 2.0  # the front faces +y
+    assert (ahead > 0.3).all() and (ahead <= 0.3 + 0.8 + 1e-9).all()
+    corners = np.array([[1.4, 2.3], [0.6, 2.3]])
+    near = np.min(np.hypot(*(sweep[:, None, :2] - corners[None]).transpose(2, 0, 1)), axis=1)
+    assert (near <= 0.8 + 1e-9).all()
+    assert opening_sweep(CarrierBox((0.0, 0.0), 0.0, (1, 1, 1))) is None

@@ -230,6 +230,42 @@ def opening_sweep(box: CarrierBox, spacing_m: float = 0.05) -> np.ndarray | None
     return box.to_world(local)
 
 
+def opened_front(box: CarrierBox, position: float, spacing_m: float = 0.02) -> np.ndarray:
+    """Where the carrier's door or drawer stands when opened to ``position`` (a door's angle
+    [rad], a drawer's travel [m]), N x 3 world points [m] on it; empty when nothing opens it.
+
+    A door is drawn hung on either front corner (which one cannot be told from the closed
+    cloud), each swung outward by the angle: the robot keeps off both.
+    """
+    depth, width, height = box.size_m
+    front = depth / 2
+    step = max(float(spacing_m), 0.005)
+    heights = np.arange(0.0, height + 1e-9, step)
+    if box.opening == "door":
+        along = np.arange(0.0, width + 1e-9, step)
+        panels = []
+        for side in (1.0, -1.0):
+            # Hinged at the corner on ``side``; closed, the door runs from it across the front.
+            hinge = np.array([front, side * width / 2])
+            closed = np.array([0.0, -side])
+            turn = -side * float(position)
+            cos, sin = math.cos(turn), math.sin(turn)
+            direction = np.array([cos * closed[0] + sin * closed[1], -sin * closed[0] + cos * closed[1]])
+            if direction[0] < 0:  # the door swings outward, away from the carcass
+                direction = np.array([-direction[0], direction[1]])
+            xy = hinge + along[:, None] * direction
+            a, z = np.meshgrid(np.arange(len(xy)), heights, indexing="ij")
+            panels.append(np.column_stack([xy[a.ravel()], z.ravel()]))
+        return box.to_world(np.concatenate(panels))
+    if box.opening == "drawer":
+        travel = max(float(position), 0.0)
+        aside = np.arange(-width / 2, width / 2 + 1e-9, step)
+        a, z = np.meshgrid(aside, heights, indexing="ij")
+        face = np.column_stack([np.full(a.size, front + travel), a.ravel(), z.ravel()])
+        return box.to_world(face)
+    return np.zeros((0, 3))
+
+
 def _opening(model: str) -> str:
     from godhs_bt.sim.catalogue import MODELS
 
@@ -244,4 +280,11 @@ def _features(model: str) -> Sequence[str]:
     return entry.features if entry is not None else ()
 
 
-__all__ = ["CarrierBoxError", "board_levels", "estimate_box", "min_area_rectangle", "opening_sweep"]
+__all__ = [
+    "CarrierBoxError",
+    "board_levels",
+    "estimate_box",
+    "min_area_rectangle",
+    "opened_front",
+    "opening_sweep",
+]

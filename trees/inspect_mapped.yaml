@@ -1,0 +1,130 @@
+version: 1
+description: >
+  Inspect one feature of a carrier the robot found itself: explore the unknown home (LiDAR and
+  camera into the map, SemSeg into the carrier list, GetCarrierPCL's fused clouds), then plan
+  the feature from the robot's own cloud of the carrier, its box estimated from that cloud and
+  the map (GetMappedCarrier), and take the views as trees/inspect.yaml does. Nothing of the
+  scene file is read but by the world and SemSeg. Carriers are named as the robot found them
+  (fridge_1, shelf_2; `godhs-bt map show` draws them). Defaults: the orange inside the fridge of
+  the paper's flat.
+  `godhs-bt run trees/inspect_mapped.yaml --set carrier=table_1 --set feature=top --set target=apple`
+main: main
+
+blackboard:
+  carrier: fridge_1
+  feature: inside
+  target: orange
+  order: both
+
+world:
+  type: darko
+  scene: flat
+  fidelity: kinematic
+
+trees:
+  explore:
+    description: Explore the unknown home and fuse every carrier's cloud (as trees/explore.yaml does).
+    root:
+      sequence:
+        name: Explore
+        memory: true
+        children:
+          - Explore: {name: Explore}
+          - SegmentRooms: {name: SegmentRooms}
+          - ListCarriers: {name: ListCarriers}
+          - GetCarrierPCL: {name: GetCarrierPCL}
+
+  plan:
+    description: The five planning stages, writing {pose_plan}.
+    params: [carrier, feature, order, {occlusion: true}, {swept: true}, {opened: false}]
+    root:
+      sequence:
+        name: Plan
+        memory: true
+        children:
+          - GetMappedCarrier: {carrier: "{carrier}", swept: "{swept}", opened: "{opened}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", handle: "{/carrier_handle}", approach: "{/carrier_approach}", reason: "{/plan_reason}"}
+          - PredictFeatureMap: {feature: "{feature}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", feature_map: "{/feature_map}", reason: "{/plan_reason}"}
+          - DetermineEEPoses: {occlusion: "{occlusion}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", feature_map: "{/feature_map}", ee_plan: "{/ee_plan}", reason: "{/plan_reason}"}
+          - DetermineCHPoses: {cloud: "{/carrier_cloud}", floor: "{/floor_map}", ee_plan: "{/ee_plan}", ch_plan: "{/ch_plan}", reason: "{/plan_reason}"}
+          - SortPoses: {order: "{order}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", ee_plan: "{/ee_plan}", ch_plan: "{/ch_plan}", plan: "{/pose_plan}", reason: "{/plan_reason}"}
+
+  main:
+    root:
+      sequence:
+        name: Inspect
+        memory: true
+        children:
+          - subtree: {ref: explore, name: ExploreHome}
+          - GetMappedCarrier: {name: LookUp, carrier: "{carrier}"}
+          # Near the carrier on the explored map first: the CH poses' routes are short ones.
+          - NavigateToCHPose: {name: ToCarrier, pose: "{carrier_approach}"}
+          # Three ways to plan, each behind its own guard, so that a plan failing in one does not
+          # fall through to another: one plan with sight lines; for an inside behind a door or
+          # drawer (closed, its inside is hidden) a plan of where to stand, the door opened
+          # from there, and a plan with it open.
+          - selector:
+              name: PlanFeature
+              memory: true
+              children:
+                - sequence:
+                    name: InView
+                    memory: true
+                    children:
+                      - selector:
+                          name: NotBehindDoor
+                          memory: true
+                          children:
+                            - inverter: {child: {CheckBlackboard: {name: IsInside, key: "{feature}", value: inside}}}
+                            - CheckBlackboard: {name: NoOpening, key: "{carrier_opening}", value: ""}
+                      - subtree: {ref: plan, name: PlanInView, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}"}}
+                - sequence:
+                    name: BehindDoor
+                    memory: true
+                    children:
+                      - CheckBlackboard: {name: IsInside, key: "{feature}", value: inside}
+                      - CheckBlackboard: {name: HasOpening, key: "{carrier_opening}", op: ne, value: ""}
+                      - subtree:
+                          ref: plan
+                          name: PlanClosed
+                          params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", occlusion: false}
+                      - NavigateToCHPose: {name: ToDoor, pose: "{pose_plan.views.0.ch}"}
+                      - OpenCarrier: {carrier: "{carrier_handle}"}
+                      # Open: the closed front no longer hides the inside, and the door stands before it.
+                      - subtree: {ref: plan, name: PlanOpen, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", opened: true, swept: false}}
+          - ranked:
+              name: Views
+              over: "{pose_plan.views}"
+              as: view
+              child:
+                sequence:
+                  name: View
+                  memory: true
+                  children:
+                    - subtree: {ref: visit, params: {ch: "{view.ch}", joints: "{view.joints}"}}
+                    - TargetVisible: {target: "{target}"}
+
+  visit:
+    description: One view of {pose_plan}, as the robot takes it - the base to its CH pose, the arm to its EE pose, a capture.
+    params: [ch, joints]
+    root:
+      sequence:
+        name: Visit
+        memory: true
+        children:
+          - NavigateToCHPose: {pose: "{ch}"}
+          - NavigateToEEPose: {joints: "{joints}"}
+          - Capture: {with_cloud: false}
+
+  tour:
+    description: >
+      Every view of {pose_plan} in its order, looking for nothing (a view that fails is passed
+      by, as in main); what `godhs-bt bench planner` executes for each order. It ends in
+      FAILURE once all views have been taken.
+    root:
+      ranked:
+        name: Tour
+        over: "{pose_plan.views}"
+        as: view
+        child:
+          success_is_failure:
+            child: {subtree: {ref: visit, params: {ch: "{view.ch}", joints: "{view.joints}"}}}
