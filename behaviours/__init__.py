@@ -39,6 +39,9 @@ TYPES = {
     "Explore": "godhs_bt.behaviours.mapping:Explore",
     "GetCarrierPCL": "godhs_bt.behaviours.mapping:GetCarrierPCL",
     "GetMappedCarrier": "godhs_bt.behaviours.mapped_carrier:GetMappedCarrier",
+    "NameRooms": "godhs_bt.behaviours.search:NameRooms",
+    "RoomCarriers": "godhs_bt.behaviours.search:RoomCarriers",
+    "CarrierFeatures": "godhs_bt.behaviours.search:CarrierFeatures",
 }
 
 __all__ = sorted(TYPES)

@@ -90,6 +90,9 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument(
         "--scene", metavar="NAME|FILE", help="the home of the darko world: a bundled scene or a scene file"
     )
+    run.add_argument(
+        "--target", metavar="TYPE", help="the object to search for: --set target=TYPE (trees that search)"
+    )
     _add_llm_options(run)
     run.add_argument(
         "--set",
@@ -376,6 +379,7 @@ def _parse_sets(items: list[str], option: str) -> dict[str, Any]:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from godhs_bt.bt.params import absolute_key
     from godhs_bt.bt.render import tree_text
     from godhs_bt.bt.runner import Episode, tree_keys
     from godhs_bt.bt.spec import dispose
@@ -399,6 +403,8 @@ def _run(args: argparse.Namespace) -> int:
         options = " and ".join(f"--{key}" for key in world_settings)
         raise GodhsError(f"{options} need a world: this spec has no 'world' section")
     entries = _parse_sets(args.set, "--set")
+    if args.target is not None:
+        entries[absolute_key("target")] = args.target
     probe = spec.build(args.tree)
     used = set(spec.blackboard) | tree_keys(probe)
     dispose(probe)

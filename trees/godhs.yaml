@@ -1,0 +1,168 @@
+version: 1
+description: >
+  GODHS (the paper's Algorithm 1): explore the unknown home, type its rooms and list its
+  carriers; ask the language model in which order to search the rooms; in each room, which of
+  its carriers could hold the target and in which order; on each carrier, which of its features;
+  then plan and take the views of each feature until the target is in view. Every ranking is the
+  model's (the offline prior by default, `--llm ollama:qwen2.5:7b` for a real one), every carrier,
+  cloud and room the robot's own. Defaults: the orange in the paper's flat.
+  `godhs-bt run godhs --scene flat --target orange`
+main: main
+
+blackboard:
+  target: orange
+  order: both
+
+world:
+  type: darko
+  scene: flat
+  fidelity: kinematic
+
+trees:
+  main:
+    root:
+      sequence:
+        name: ObjectSearch
+        memory: true
+        children:
+          - sequence:
+              name: ExploreHome
+              memory: true
+              children:
+                - Explore: {name: Explore}
+                - SegmentRooms: {name: SegmentRooms}
+                - InferRoomTypes: {name: InferRoomTypes}
+                - ListCarriers: {name: ListCarriers}
+                - GetCarrierPCL: {name: GetCarrierPCL}
+          - NameRooms: {name: NameRooms}
+          - SortRooms: {name: SortRooms, target: "{target}", candidates: "{room_names}", room_objects: "{named_room_objects}"}
+          - ranked:
+              name: Rooms
+              over: "{room_ranking}"
+              as: room
+              child:
+                subtree: {ref: room, name: Room, params: {room: "{room}", target: "{target}", order: "{order}"}}
+
+  room:
+    description: The Room level - drive into the room, keep the carriers that could hold the target, rank them, search each.
+    params: [room, target, order]
+    root:
+      sequence:
+        name: Room
+        memory: true
+        children:
+          - RoomCarriers: {room: "{room}", index: "{/room_index}", carriers: "{/carrier_map}", ids: "{/room_carriers}", room_type: "{/room_type}", goal: "{/room_goal}"}
+          - failure_is_success:
+              child: {NavigateTo: {name: MoveToRoom, goal: "{/room_goal}", goal_tolerance_m: 2.0}}
+          - ClassifyCarrier: {target: "{target}", candidates: "{/room_carriers}", room: "{/room_type}", carriers: "{/room_candidates}"}
+          - SortCarriers: {target: "{target}", candidates: "{/room_candidates}", room: "{/room_type}", ranking: "{/carrier_ranking}"}
+          - ranked:
+              name: Carriers
+              over: "{/carrier_ranking}"
+              as: carrier
+              child:
+                subtree: {ref: carrier, name: Carrier, params: {carrier: "{carrier}", target: "{target}", order: "{order}"}}
+
+  carrier:
+    description: The Carrier level - ask which of the carrier's features to search and in which order, search each.
+    params: [carrier, target, order]
+    root:
+      sequence:
+        name: Carrier
+        memory: true
+        children:
+          - CarrierFeatures: {carrier: "{carrier}", carriers: "{/carrier_map}", label: "{/carrier_label}", features: "{/carrier_features}"}
+          - ReasonFeatures: {target: "{target}", carrier: "{/carrier_label}", candidates: "{/carrier_features}", room: "{/room_type}", features: "{/feature_ranking}"}
+          - ranked:
+              name: Features
+              over: "{/feature_ranking}"
+              as: feature
+              child:
+                subtree: {ref: feature, name: Feature, params: {carrier: "{carrier}", feature: "{feature}", target: "{target}", order: "{order}"}}
+
+  feature:
+    description: >
+      The Feature level (paper Sec. III-B): plan one feature of one carrier of the robot's own
+      list from its cloud and box, open the door or drawer first for an inside, take the views in
+      order and succeed at the first that shows the target.
+    params: [carrier, feature, target, order]
+    root:
+      sequence:
+        name: Feature
+        memory: true
+        children:
+          - SetBlackboard: {name: ThisFeature, key: "{/feature}", value: "{feature}"}
+          - GetMappedCarrier: {name: LookUp, carrier: "{carrier}"}
+          # Near the carrier on the explored map first: the CH poses' routes are short ones.
+          - NavigateToCHPose: {name: ToCarrier, pose: "{/carrier_approach}"}
+          # Three ways to plan, each behind its own guard, so that a plan failing in one does not
+          # fall through to another: one plan with sight lines; for an inside behind a door or
+          # drawer (closed, its inside is hidden) a plan of where to stand, the door opened
+          # from there, and a plan with it open.
+          - selector:
+              name: PlanFeature
+              memory: true
+              children:
+                - sequence:
+                    name: InView
+                    memory: true
+                    children:
+                      - selector:
+                          name: NotBehindDoor
+                          memory: true
+                          children:
+                            - inverter: {child: {CheckBlackboard: {name: IsInside, key: "{/feature}", value: inside}}}
+                            - CheckBlackboard: {name: NoOpening, key: "{/carrier_opening}", value: ""}
+                      - subtree: {ref: plan, name: PlanInView, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}"}}
+                - sequence:
+                    name: BehindDoor
+                    memory: true
+                    children:
+                      - CheckBlackboard: {name: IsInside, key: "{/feature}", value: inside}
+                      - CheckBlackboard: {name: HasOpening, key: "{/carrier_opening}", op: ne, value: ""}
+                      - subtree:
+                          ref: plan
+                          name: PlanClosed
+                          params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", occlusion: false}
+                      - NavigateToCHPose: {name: ToDoor, pose: "{/pose_plan.views.0.ch}"}
+                      - OpenCarrier: {carrier: "{/carrier_handle}"}
+                      # Open: the closed front no longer hides the inside, and the door stands before it.
+                      - subtree: {ref: plan, name: PlanOpen, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", opened: true, swept: false}}
+          - ranked:
+              name: Views
+              over: "{/pose_plan.views}"
+              as: view
+              child:
+                sequence:
+                  name: View
+                  memory: true
+                  children:
+                    - subtree: {ref: visit, params: {ch: "{view.ch}", joints: "{view.joints}"}}
+                    - TargetVisible: {target: "{target}"}
+
+  plan:
+    description: The five planning stages, writing {pose_plan}.
+    params: [carrier, feature, order, {occlusion: true}, {swept: true}, {opened: false}]
+    root:
+      sequence:
+        name: Plan
+        memory: true
+        children:
+          - GetMappedCarrier: {carrier: "{carrier}", swept: "{swept}", opened: "{opened}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", handle: "{/carrier_handle}", approach: "{/carrier_approach}", reason: "{/plan_reason}"}
+          - PredictFeatureMap: {feature: "{feature}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", feature_map: "{/feature_map}", reason: "{/plan_reason}"}
+          - DetermineEEPoses: {occlusion: "{occlusion}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", feature_map: "{/feature_map}", ee_plan: "{/ee_plan}", reason: "{/plan_reason}"}
+          - DetermineCHPoses: {cloud: "{/carrier_cloud}", floor: "{/floor_map}", ee_plan: "{/ee_plan}", ch_plan: "{/ch_plan}", reason: "{/plan_reason}"}
+          - SortPoses: {order: "{order}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", ee_plan: "{/ee_plan}", ch_plan: "{/ch_plan}", plan: "{/pose_plan}", reason: "{/plan_reason}"}
+
+  visit:
+    description: One view of {pose_plan}, as the robot takes it - the base to its CH pose, the arm to its EE pose, a capture.
+    params: [ch, joints]
+    root:
+      sequence:
+        name: Visit
+        memory: true
+        children:
+          - NavigateToCHPose: {pose: "{ch}"}
+          - NavigateToEEPose: {joints: "{joints}"}
+          - Capture: {with_cloud: false}
+
