@@ -42,6 +42,7 @@ TYPES = {
     "NameRooms": "godhs_bt.behaviours.search:NameRooms",
     "RoomCarriers": "godhs_bt.behaviours.search:RoomCarriers",
     "CarrierFeatures": "godhs_bt.behaviours.search:CarrierFeatures",
+    "MarkSearched": "godhs_bt.behaviours.search:MarkSearched",
 }
 
 __all__ = sorted(TYPES)

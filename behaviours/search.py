@@ -11,6 +11,8 @@ expansions of trees/godhs.yaml walk:
   room's ID, type and a goal to drive to.
 * ``RoomCarriers`` lists the carriers of one named room, in the order found.
 * ``CarrierFeatures`` gives one carrier's class and the features its model has.
+* ``MarkSearched`` logs what the search starts (a carrier, a feature region) as a ``search``
+  event, from which :func:`godhs_bt.metrics.search_rates` counts R_r, R_c and R_i.
 """
 
 from __future__ import annotations
@@ -140,4 +142,33 @@ class CarrierFeatures(Behaviour):
         self.write("label", instance.label)
         self.write("features", features)
         self.feedback_message = f"{self.p.carrier}: a {instance.label} ({', '.join(features)})"
+        return Status.SUCCESS
+
+
+class MarkSearched(Behaviour):
+    """Log that the search starts a carrier (``level: carrier``, when its first feature inspection
+    starts) or a feature region (``level: region``, when its first view pose is executed), as a
+    ``search`` event with the carrier's ID, class and centre: what the metrics count. SUCCESS;
+    FAILURE when the carrier is not in the list."""
+
+    type_id = "MarkSearched"
+    params = (
+        Param("level", str, "what starts: a carrier or a feature region", choices=("carrier", "region")),
+        Param("carrier", str, "the carrier's ID (fridge_1)"),
+        Param("feature", str, "the feature, for a region", default=""),
+    )
+    keys = (Key("carriers", "read", "the carrier list (CarrierMap)", default="{carrier_map}"),)
+
+    def update(self) -> Status:
+        carriers = self.read("carriers", None)
+        instance = carriers.instances.get(self.p.carrier) if carriers is not None else None
+        if instance is None:
+            self.feedback_message = f"no carrier {self.p.carrier} in the carrier list"
+            return Status.FAILURE
+        centre = (instance.box_min[:2] + instance.box_max[:2]) / 2
+        what = {"level": self.p.level, "carrier": self.p.carrier, "model": instance.label}
+        if self.p.level == "region":
+            what["feature"] = self.p.feature
+        self.events.emit("search", node=self.name, **what, xy=[round(float(v), 3) for v in centre])
+        self.feedback_message = f"searching {self.p.carrier} {self.p.feature}".rstrip()
         return Status.SUCCESS

@@ -1,17 +1,185 @@
 """The search metrics of the paper (Sec. IV-B), shared by every evaluation of a search.
 
 Rates are fractions of what a home holds that a search went through (lower is better):
-R_r of its rooms, R_c of its carriers, R_i of its feature regions. The overall search
-rate weighs them as the paper does.
+R_r of its rooms, R_c of its carriers, R_i of its feature regions (one feature of one
+carrier). The overall search rate weighs them as the paper does.
+
+They are counted from an episode's log and the scene's ground truth, the only place besides
+the perception adapter that reads it. The search tree marks what it starts (``search`` events,
+see :class:`~godhs_bt.behaviours.search.MarkSearched`): a carrier when its first feature
+inspection starts, a region when its first view pose is executed. The robot names carriers as
+it found them (``fridge_1``); each is matched to the scene's carrier of the same model whose
+centre is nearest its own, within half the scene carrier's larger side (at least
+``MATCH_MIN_M``), each used once. A room counts once one of its carriers does (passing through
+does not), and the carrier and region of a search's view count as searched whether or not the
+target is there. A carrier the robot searched that matches none of the scene's (a false
+carrier) counts nowhere in the rates and is reported apart.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
 # OSR's weights of R_r, R_c and R_i.
 OSR_WEIGHTS = (0.2, 0.3, 0.5)
+# A detected carrier matches a scene carrier of its model within this distance at least [m].
+MATCH_MIN_M = 0.5
 
 
 def osr(r_r: float, r_c: float, r_i: float) -> float:
     """OSR = 0.2 R_r + 0.3 R_c + 0.5 R_i, in the unit of its arguments (fractions or percent)."""
     w_r, w_c, w_i = OSR_WEIGHTS
     return w_r * r_r + w_c * r_c + w_i * r_i
+
+
+def match_carriers(
+    scene: Any, detected: Sequence[Mapping[str, Any]]
+) -> tuple[dict[str, tuple[str, float]], list[str]]:
+    """Scene carrier ID -> (detected ID, distance [m]) of the matched ones, and the unmatched detected IDs.
+
+    ``detected``: one mapping per carrier the robot found, with ``id``, ``model`` and ``xy`` (its
+    centre [m]). Pairs are taken nearest first, each carrier on either side used once.
+    """
+    pairs = []
+    for carrier in scene.carriers:
+        tolerance = max(MATCH_MIN_M, max(carrier.size_m[0], carrier.size_m[1]) / 2)
+        for found in detected:
+            if found["model"] != carrier.model.name:
+                continue
+            distance = math.dist(found["xy"], carrier.pose[:2])
+            if distance <= tolerance:
+                pairs.append((distance, carrier.id, found["id"]))
+    matched: dict[str, tuple[str, float]] = {}
+    used: set[str] = set()
+    for distance, carrier_id, found_id in sorted(pairs):
+        if carrier_id in matched or found_id in used:
+            continue
+        matched[carrier_id] = (found_id, distance)
+        used.add(found_id)
+    return matched, [f["id"] for f in detected if f["id"] not in used]
+
+
+@dataclass(frozen=True)
+class SearchRates:
+    """What one episode searched of its home, in the paper's rates (percent).
+
+    Attributes:
+        rooms: the scene's rooms searched, in the order first searched.
+        carriers: the scene's carriers searched, in order.
+        regions: the scene's (carrier, feature) regions searched, in order.
+        false_carriers: the robot's carriers searched that match no scene carrier.
+        rooms_total, carriers_total, regions_total: what the scene holds.
+    """
+
+    rooms: tuple[str, ...]
+    carriers: tuple[str, ...]
+    regions: tuple[tuple[str, str], ...]
+    false_carriers: tuple[str, ...]
+    rooms_total: int
+    carriers_total: int
+    regions_total: int
+    matched: Mapping[str, str] = field(default_factory=dict)
+
+    @property
+    def r_r(self) -> float:
+        return 100.0 * len(self.rooms) / self.rooms_total if self.rooms_total else 0.0
+
+    @property
+    def r_c(self) -> float:
+        return 100.0 * len(self.carriers) / self.carriers_total if self.carriers_total else 0.0
+
+    @property
+    def r_i(self) -> float:
+        return 100.0 * len(self.regions) / self.regions_total if self.regions_total else 0.0
+
+    @property
+    def osr(self) -> float:
+        return osr(self.r_r, self.r_c, self.r_i)
+
+    def as_dict(self) -> dict[str, Any]:
+        """The rates rounded to 0.01 and what they count, for the JSON summary."""
+        return {
+            "R_r": round(self.r_r, 2),
+            "R_c": round(self.r_c, 2),
+            "R_i": round(self.r_i, 2),
+            "OSR": round(self.osr, 2),
+            "rooms_searched": list(self.rooms),
+            "carriers_searched": list(self.carriers),
+            "regions_searched": [list(r) for r in self.regions],
+            "false_carriers_searched": list(self.false_carriers),
+            "rooms_total": self.rooms_total,
+            "carriers_total": self.carriers_total,
+            "regions_total": self.regions_total,
+        }
+
+
+def regions_of(scene: Any) -> list[tuple[str, str]]:
+    """Every feature region of the scene: (carrier ID, feature) for each feature of each carrier's model."""
+    return [(carrier.id, feature) for carrier in scene.carriers for feature in carrier.model.features]
+
+
+def search_rates(events: Iterable[Mapping[str, Any]], scene: Any) -> SearchRates:
+    """R_r, R_c and R_i of an episode from its ``search`` events (see the module docstring)."""
+    marks = [e for e in events if e.get("event") == "search"]
+    detected: dict[str, dict[str, Any]] = {}
+    for mark in marks:
+        found = {"id": mark["carrier"], "model": mark["model"], "xy": mark["xy"]}
+        detected.setdefault(mark["carrier"], found)
+    matched, false = match_carriers(scene, list(detected.values()))
+    truth_of = {found: carrier for carrier, (found, _) in matched.items()}
+    regions_in_scene = set(regions_of(scene))
+    rooms: dict[str, None] = {}
+    carriers: dict[str, None] = {}
+    regions: dict[tuple[str, str], None] = {}
+    for mark in marks:
+        carrier_id = truth_of.get(mark["carrier"])
+        if carrier_id is None:
+            continue
+        carrier = scene.carrier(carrier_id)
+        rooms.setdefault(carrier.room, None)
+        carriers.setdefault(carrier_id, None)
+        if mark.get("level") == "region":
+            region = (carrier_id, str(mark.get("feature")))
+            if region in regions_in_scene:
+                regions.setdefault(region, None)
+    return SearchRates(
+        rooms=tuple(rooms),
+        carriers=tuple(carriers),
+        regions=tuple(regions),
+        false_carriers=tuple(false),
+        rooms_total=len(scene.rooms),
+        carriers_total=len(scene.carriers),
+        regions_total=len(regions_in_scene),
+        matched={found: carrier for found, carrier in truth_of.items()},
+    )
+
+
+def found_item(target: str, position: Sequence[float] | None, scene: Any) -> dict[str, str] | None:
+    """Which of the scene's items of type ``target`` the robot saw at ``position``: the one on the
+    carrier whose centre is nearest (any item of the type counts as the target found)."""
+    if position is None:
+        return None
+    items = [item for item in scene.items if item.type == target]
+    if not items:
+        return None
+
+    def distance(item: Any) -> float:
+        return math.dist(scene.carrier(item.carrier).pose[:2], position[:2])
+
+    best = min(items, key=distance)
+    return {"type": best.type, "carrier": best.carrier, "feature": best.feature}
+
+
+__all__ = [
+    "MATCH_MIN_M",
+    "OSR_WEIGHTS",
+    "SearchRates",
+    "found_item",
+    "match_carriers",
+    "osr",
+    "regions_of",
+    "search_rates",
+]

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from godhs_bt.metrics import osr
+from godhs_bt.metrics import found_item, osr, regions_of, search_rates
+from godhs_bt.sim.scene import bundled_scenes, load_scene
 
 
 def test_osr_weighs_rooms_carriers_and_regions_as_the_paper_does() -> None:
@@ -12,3 +13,78 @@ def test_osr_weighs_rooms_carriers_and_regions_as_the_paper_does() -> None:
     assert osr(0.0, 1.0, 0.0) == pytest.approx(0.3)
     assert osr(0.0, 0.0, 1.0) == pytest.approx(0.5)
     assert osr(40.0, 30.0, 20.0) == pytest.approx(27.0)  # percent in, percent out
+
+
+# -- R_r, R_c, R_i from an episode's search events, counted by hand on the paper's flat -------------
+
+FLAT = load_scene(bundled_scenes()["flat"])
+
+
+def mark(
+    level: str, carrier: str, model: str, xy: tuple[float, float], feature: str = ""
+) -> dict[str, object]:
+    event: dict[str, object] = {
+        "event": "search",
+        "level": level,
+        "carrier": carrier,
+        "model": model,
+        "xy": list(xy),
+    }
+    if feature:
+        event["feature"] = feature
+    return event
+
+
+def test_the_flat_holds_7_rooms_38_carriers_and_94_feature_regions() -> None:
+    assert (len(FLAT.rooms), len(FLAT.carriers), len(regions_of(FLAT))) == (7, 38, 94)
+
+
+def test_rates_count_each_room_carrier_and_region_once_by_the_scene_s_truth() -> None:
+    events = [
+        {"event": "status", "node": "Explore"},  # not a search event: ignored
+        mark("carrier", "fridge_1", "fridge", (-5.56, -5.58)),
+        mark("region", "fridge_1", "fridge", (-5.56, -5.58), "top"),
+        mark("region", "fridge_1", "fridge", (-5.56, -5.58), "top"),  # another view of it: once
+        mark("region", "fridge_1", "fridge", (-5.56, -5.58), "inside"),
+        # A carrier whose inspection started, none of whose views ran: it and its room count.
+        mark("carrier", "shelf_3", "shelf", (8.02, -5.76)),
+        # A sofa where the flat has none: a false carrier, counted nowhere.
+        mark("carrier", "sofa_9", "sofa", (-2.0, -2.0)),
+        mark("region", "sofa_9", "sofa", (-2.0, -2.0), "top"),
+    ]
+    rates = search_rates(events, FLAT)
+    assert rates.rooms == ("kitchen", "study")
+    assert rates.carriers == ("fridge", "study_shelf_1")
+    assert rates.regions == (("fridge", "top"), ("fridge", "inside"))
+    assert rates.false_carriers == ("sofa_9",)
+    assert rates.r_r == pytest.approx(100 * 2 / 7)
+    assert rates.r_c == pytest.approx(100 * 2 / 38)
+    assert rates.r_i == pytest.approx(100 * 2 / 94)
+    assert rates.osr == pytest.approx(0.2 * 200 / 7 + 0.3 * 200 / 38 + 0.5 * 200 / 94)
+    assert rates.as_dict()["OSR"] == round(rates.osr, 2)
+
+
+def test_two_of_the_robot_s_carriers_on_one_scene_carrier_count_it_once() -> None:
+    # The nearer one is the table; the farther, 0.45 m off, matches nothing left.
+    events = [
+        mark("carrier", "table_1", "table", (-3.0, -2.6)),
+        mark("carrier", "table_2", "table", (-3.3, -2.25)),
+    ]
+    rates = search_rates(events, FLAT)
+    assert rates.carriers == ("kitchen_table",) and rates.false_carriers == ("table_2",)
+    assert rates.matched == {"table_1": "kitchen_table"}
+
+
+def test_no_search_is_no_rate() -> None:
+    rates = search_rates([], FLAT)
+    assert (rates.r_r, rates.r_c, rates.r_i, rates.osr) == (0.0, 0.0, 0.0, 0.0)
+
+
+def test_the_item_found_is_the_target_s_on_the_carrier_nearest_where_it_was_seen() -> None:
+    assert found_item("orange", [-5.3, -5.7, 0.06], FLAT) == {
+        "type": "orange",
+        "carrier": "fridge",
+        "feature": "inside",
+    }
+    assert found_item("orange", None, FLAT) is None
+    assert found_item("unicorn", [0.0, 0.0, 0.0], FLAT) is None

@@ -92,6 +92,8 @@ trees:
         memory: true
         children:
           - SetBlackboard: {name: ThisFeature, key: "{/feature}", value: "{feature}"}
+          # What the metrics count: the carrier once its first feature inspection starts.
+          - MarkSearched: {name: SearchingCarrier, level: carrier, carrier: "{carrier}"}
           - GetMappedCarrier: {name: LookUp, carrier: "{carrier}"}
           # Near the carrier on the explored map first: the CH poses' routes are short ones.
           - NavigateToCHPose: {name: ToCarrier, pose: "{/carrier_approach}"}
@@ -137,6 +139,8 @@ trees:
                   name: View
                   memory: true
                   children:
+                    # ... and the region once its first view pose is executed.
+                    - MarkSearched: {name: SearchingRegion, level: region, carrier: "{carrier}", feature: "{feature}"}
                     - subtree: {ref: visit, params: {ch: "{view.ch}", joints: "{view.joints}"}}
                     - TargetVisible: {target: "{target}"}
 

@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from godhs_bt.bench.report import Row, at_least, at_most, print_table, write_results
+from godhs_bt.metrics import match_carriers
 
 TARGET_COVERAGE = 0.95
 TARGET_FLAT_IOU = 0.8
@@ -44,9 +45,6 @@ TARGET_CARRIERS = 0.95
 TARGET_FALSE_CARRIERS = 1
 TARGET_FLAT_WALL_S = 60.0
 QUICK_SCENES = ("flat",)
-# A carrier counts as found by a detection of its model whose centre is this near its pose, or
-# half the carrier's larger side when that is more [m].
-MATCH_MIN_M = 0.5
 
 
 def truth_grid(
@@ -82,29 +80,6 @@ def truth_grid(
     }
     free = np.logical_or.reduce(list(rooms.values()))
     return OccupancyGrid.from_masks(occupied, free, frame.offset_cells, resolution_m), rooms
-
-
-def match_carriers(
-    scene: Any, detected: list[dict[str, Any]]
-) -> tuple[dict[str, tuple[str, float]], list[str]]:
-    """Scene carrier ID -> (detected ID, distance [m]) of the matched ones, and the unmatched detected IDs."""
-    pairs = []
-    for carrier in scene.carriers:
-        tolerance = max(MATCH_MIN_M, max(carrier.size_m[0], carrier.size_m[1]) / 2)
-        for found in detected:
-            if found["model"] != carrier.model.name:
-                continue
-            distance = math.dist(found["xy"], carrier.pose[:2])
-            if distance <= tolerance:
-                pairs.append((distance, carrier.id, found["id"]))
-    matched: dict[str, tuple[str, float]] = {}
-    used: set[str] = set()
-    for distance, carrier_id, found_id in sorted(pairs):
-        if carrier_id in matched or found_id in used:
-            continue
-        matched[carrier_id] = (found_id, distance)
-        used.add(found_id)
-    return matched, [f["id"] for f in detected if f["id"] not in used]
 
 
 def score(
