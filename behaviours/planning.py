@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import concurrent.futures
 import functools
+import itertools
 import math
 from collections.abc import Callable
 from typing import Any
@@ -254,28 +255,71 @@ def ch_route(
             tail = _escape(planner(heading, 0.0), points[-1], b)
         return [*lead[:-1], *points, *tail[1:]]
 
+    clear_cache: list[Any] = []
+
+    def turnable() -> Any:
+        """The cells where the robot can turn in place: its half-diagonal clear of every obstacle,
+        its folded arm's reach clear of what stands at the arm's height."""
+        if not clear_cache:
+            kinematics, reach = robot_model()
+            length, width = kinematics.config.base.footprint_m
+            occupied, tall = drive_obstacles(floor, cloud, reach.overhang)
+            r = floor.resolution_m
+            clear = ndimage.distance_transform_edt(~occupied) * r >= math.hypot(length, width) / 2 + 0.05
+            if reach.overhang is not None and tall.any():
+                (x0, x1), (y0, y1) = reach.overhang.x_m, reach.overhang.y_m
+                arm = max(math.hypot(x, y) for x in (x0, x1) for y in (y0, y1))
+                clear &= ndimage.distance_transform_edt(~tall) * r >= arm + 0.05
+            clear_cache.append(clear)
+        return clear_cache[0]
+
+    def place(costs: Any, what: str) -> tuple[float, float]:
+        costs = np.where(turnable(), costs, np.inf)
+        if not np.isfinite(costs).any():
+            raise PathError(f"no place on the way where the robot can turn {what}")
+        i, j = np.unravel_index(int(np.argmin(costs)), costs.shape)
+        r = floor.resolution_m
+        return ((floor.offset_cells[0] + i + 0.5) * r, (floor.offset_cells[1] + j + 0.5) * r)
+
+    def via() -> list[Leg]:
+        # Neither heading fits the whole way (a doorway the base passes only narrow side first):
+        # turn where it can nearest the start, cross at a heading that fits, turn again nearest
+        # the goal.
+        first_turn = place(planner(syaw).costs_from((sx, sy)), "after the start")
+        last_turn = place(planner(gyaw).costs_from((gx, gy)), "before the CH pose")
+        best: tuple[float, float, list[tuple[float, float]]] | None = None
+        for h in {round(math.remainder(syaw + k * math.pi / 2, math.tau), 9) for k in range(4)}:
+            try:
+                middle = plan(h, first_turn, last_turn)
+            except PathError:
+                continue
+            length = sum(math.dist(a, b) for a, b in itertools.pairwise(middle))
+            if best is None or length < best[0]:
+                best = (length, h, middle)
+        if best is None:
+            raise PathError("no heading fits the way between the turns")
+        _, h, middle = best
+        return [
+            *_legs(plan(syaw, (sx, sy), first_turn), syaw),
+            ([], (first_turn[0], first_turn[1], h)),
+            *_legs(middle, h),
+            ([], (last_turn[0], last_turn[1], gyaw)),
+            *_legs(plan(gyaw, last_turn, (gx, gy)), gyaw),
+            final,
+        ]
+
     try:
         ahead = planner(syaw)
         if abs(math.remainder(gyaw - syaw, math.tau)) <= AT_POSE_RAD:
             return [*_legs(plan(syaw, (sx, sy), (gx, gy)), syaw), final]
         behind = planner(gyaw)
-        costs = ahead.costs_from((sx, sy)) + behind.costs_from((gx, gy))
-        kinematics, reach = robot_model()
-        length, width = kinematics.config.base.footprint_m
-        occupied, tall = drive_obstacles(floor, cloud, reach.overhang)
-        r = floor.resolution_m
-        clear = ndimage.distance_transform_edt(~occupied) * r >= math.hypot(length, width) / 2 + 0.05
-        if reach.overhang is not None and tall.any():
-            (x0, x1), (y0, y1) = reach.overhang.x_m, reach.overhang.y_m
-            arm = max(math.hypot(x, y) for x in (x0, x1) for y in (y0, y1))
-            clear &= ndimage.distance_transform_edt(~tall) * r >= arm + 0.05
-        costs[~clear] = np.inf
-        if not np.isfinite(costs).any():
-            raise PathError("no place on the way where the robot can turn to the CH pose's heading")
-        i, j = np.unravel_index(int(np.argmin(costs)), costs.shape)
-        turn = ((floor.offset_cells[0] + i + 0.5) * r, (floor.offset_cells[1] + j + 0.5) * r)
+        turn = place(ahead.costs_from((sx, sy)) + behind.costs_from((gx, gy)), "to the CH pose's heading")
         first, second = plan(syaw, (sx, sy), turn), plan(gyaw, turn, (gx, gy))
         return [*_legs(first, syaw), ([], (turn[0], turn[1], gyaw)), *_legs(second, gyaw), final]
+    except PathError:
+        pass
+    try:
+        return via()
     except PathError:
         path = path_planner(floor).plan((sx, sy), (gx, gy))
         return [*_legs([(float(x), float(y)) for x, y in path.waypoints_m], syaw), final]
