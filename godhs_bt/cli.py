@@ -447,6 +447,10 @@ def _run(args: argparse.Namespace) -> int:
             print(f"    {' > '.join(event['old'])}  ->  {' > '.join(event['new'])}")
 
     episode.events.listen(show_event)
+    recorded: list[dict[str, Any]] = []
+    episode.events.listen(
+        lambda event: recorded.append(event) if event["event"] in ("search", "llm", "write") else None
+    )
 
     def show_status(ep: Episode) -> None:
         if ep.ticks % args.every == 0:
@@ -479,6 +483,7 @@ def _run(args: argparse.Namespace) -> int:
     )
     if session.log is not None:
         print(f"episode log: {session.log.path}")
+    _search_summary(session, recorded, result, entries)
     if result.error is not None and result.user_error:
         print(f"godhs-bt: error: {result.error.partition(': ')[2]}", file=sys.stderr)
         return EXIT_USAGE
@@ -490,6 +495,41 @@ def _run(args: argparse.Namespace) -> int:
             hint = "run again with --debug for the traceback (it is also in the log)"
             print(f"godhs-bt: {hint}", file=sys.stderr)
     return result.outcome.exit_code
+
+
+def _search_summary(session: Any, events: list[dict[str, Any]], result: Any, entries: dict[str, Any]) -> None:
+    """For a search (its tree marked what it searched) in a world with a scene: print the search's
+    figures and write them as JSON beside the episode log (SPEC-TIME-ID.summary.json)."""
+    import json
+
+    from godhs_bt.bt.params import absolute_key
+    from godhs_bt.metrics import search_summary
+
+    scene_model = getattr(session.world, "scene_model", None)
+    if scene_model is None or not any(e["event"] == "search" for e in events):
+        return
+    import py_trees
+
+    target = entries.get(absolute_key("target"), py_trees.blackboard.Blackboard.storage.get("/target"))
+    summary = search_summary(events, scene_model.scene, target)
+    summary.update(
+        outcome=result.outcome.value,
+        sim_time_s=round(result.sim_time_s, 2),
+        wall_time_s=round(result.wall_time_s, 2),
+        scene=scene_model.scene.name,
+    )
+    item = summary["found_item"]
+    where = f" ({item['type']} on the {item['feature']} of {item['carrier']})" if item else ""
+    print(
+        f"search: {'found' if summary['found'] else 'not found'} {target}{where}; "
+        f"R_r {summary['R_r']:.1f}%, R_c {summary['R_c']:.1f}%, R_i {summary['R_i']:.1f}%, "
+        f"OSR {summary['OSR']:.1f}%; {summary['llm_calls']} LLM calls, "
+        f"{summary['llm_corrections']} corrected, {summary['llm_fallbacks']} fallbacks"
+    )
+    if session.log is not None:
+        path = session.log.path.with_suffix(".summary.json")
+        path.write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+        print(f"search summary: {path}")
 
 
 def _render(args: argparse.Namespace) -> int:

@@ -173,6 +173,25 @@ def found_item(target: str, position: Sequence[float] | None, scene: Any) -> dic
     return {"type": best.type, "carrier": best.carrier, "feature": best.feature}
 
 
+def search_summary(events: Sequence[Mapping[str, Any]], scene: Any, target: str | None) -> dict[str, Any]:
+    """What one search episode did, for its JSON summary: whether and where the target was found
+    (any item of its type counts; which one is named), the rates, and the language model's calls,
+    corrections and fallbacks."""
+    found = [e for e in events if e.get("event") == "write" and e.get("key") == "/found"]
+    seen = found[-1]["value"] if found else None
+    llm = [e for e in events if e.get("event") == "llm"]
+    where = found_item(target, seen.get("position"), scene) if (seen and target) else None
+    return {
+        "target": target,
+        "found": seen is not None,
+        "found_item": where,
+        **search_rates(events, scene).as_dict(),
+        "llm_calls": len(llm),
+        "llm_corrections": sum(bool(e.get("corrected")) for e in llm),
+        "llm_fallbacks": sum(bool(e.get("fallback")) for e in llm),
+    }
+
+
 __all__ = [
     "MATCH_MIN_M",
     "OSR_WEIGHTS",
@@ -182,4 +201,5 @@ __all__ = [
     "osr",
     "regions_of",
     "search_rates",
+    "search_summary",
 ]

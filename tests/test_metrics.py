@@ -88,3 +88,29 @@ def test_the_item_found_is_the_target_s_on_the_carrier_nearest_where_it_was_seen
     }
     assert found_item("orange", None, FLAT) is None
     assert found_item("unicorn", [0.0, 0.0, 0.0], FLAT) is None
+
+
+def test_a_search_s_summary_names_the_item_found_and_the_model_s_calls() -> None:
+    from godhs_bt.metrics import search_summary
+
+    events = [
+        mark("carrier", "fridge_1", "fridge", (-5.56, -5.58)),
+        mark("region", "fridge_1", "fridge", (-5.56, -5.58), "inside"),
+        {"event": "llm", "corrected": True, "fallback": False},
+        {"event": "llm", "corrected": False, "fallback": True},
+        {
+            "event": "write",
+            "key": "/found",
+            "value": {"type": "orange", "pixels": 90, "position": [-5.3, -5.7, 0.1]},
+        },
+    ]
+    summary = search_summary(events, FLAT, "orange")
+    assert summary["found"] and summary["found_item"] == {
+        "type": "orange",
+        "carrier": "fridge",
+        "feature": "inside",
+    }
+    assert (summary["llm_calls"], summary["llm_corrections"], summary["llm_fallbacks"]) == (2, 1, 1)
+    assert summary["rooms_searched"] == ["kitchen"]
+    missed = search_summary(events[:2], FLAT, "orange")
+    assert not missed["found"] and missed["found_item"] is None

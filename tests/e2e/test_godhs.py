@@ -1,31 +1,38 @@
-"""trees/godhs.yaml, the whole search: the paper's feasibility example in its flat.
+"""`godhs-bt run godhs`, the whole search: the paper's feasibility example in its flat.
 
 From the corridor of an unknown home the robot explores, types the rooms, and searches in the
 order the offline prior gives, until the orange is in view. The known answer is the scene's: the
-orange inside the fridge, seen in the last capture.
+orange inside the fridge. The run is checked as a user sees it: the exit code, the summary line
+and the JSON summary beside the episode log.
 """
 
 from __future__ import annotations
 
-import py_trees
+import json
+from pathlib import Path
 
-from godhs_bt.bt.runner import Outcome
-from godhs_bt.bt.spec import load_spec, resolve_spec_path
-from godhs_bt.session import Session
+import pytest
 
-from .test_inspect import MIN_PIXELS, item_pixels
+from godhs_bt.cli import main
 
 
-def test_godhs_finds_the_orange_in_the_flat_s_fridge_searching_the_kitchen_first() -> None:
-    spec = load_spec(resolve_spec_path("godhs"))
-    with Session(spec, blackboard={"target": "orange"}, log=None) as session:
-        result = session.run(max_ticks=20000, max_wall_s=600)
-        storage = py_trees.blackboard.Blackboard.storage
-        images, scene = storage.get("/images"), session.world.scene_model  # type: ignore[union-attr]
-        ranking, index = storage.get("/room_ranking"), storage.get("/room_index")
-    assert result.outcome is Outcome.FOUND, result.reason
-    assert item_pixels(images, scene, "fridge", "inside", "orange") >= MIN_PIXELS
-    # The kitchen ranked first; its first carrier the fridge, its first feature the inside.
-    assert index[ranking[0]]["type"] == "kitchen"
-    assert storage.get("/carrier_ranking")[0].startswith("fridge_")
-    assert storage.get("/feature_ranking")[0] == "inside"
+def test_godhs_finds_the_orange_in_the_flat_s_fridge_searching_the_kitchen_first(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    log = tmp_path / "orange.jsonl"
+    code = main(["run", "godhs", "--scene", "flat", "--target", "orange", "--log", str(log)])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert "search: found orange (orange on the inside of fridge)" in out
+    summary = json.loads(log.with_suffix(".summary.json").read_text())
+    assert summary["found"] and summary["found_item"] == {
+        "type": "orange",
+        "carrier": "fridge",
+        "feature": "inside",
+    }
+    # The kitchen ranked first, in it the fridge, on it the inside: one of each searched.
+    assert summary["rooms_searched"] == ["kitchen"]
+    assert summary["carriers_searched"] == ["fridge"]
+    assert summary["regions_searched"] == [["fridge", "inside"]]
+    assert summary["OSR"] == pytest.approx(0.2 * 100 / 7 + 0.3 * 100 / 38 + 0.5 * 100 / 94, abs=0.01)
+    assert summary["llm_calls"] >= 5 and summary["llm_fallbacks"] == 0
