@@ -79,7 +79,9 @@ def test_the_behaviour_example_and_its_test_pass(tmp_path: Path, monkeypatch: py
             sys.modules.pop(name, None)
 
 
-def test_the_two_commands_are_there_and_ci_runs_the_test_command() -> None:
-    assert "\ngodhs-bt run demo --status\n" in README
+def test_the_two_commands_are_there_and_ci_runs_both() -> None:
+    main_job = "godhs-bt run godhs --scene flat --target orange"
+    assert f"\n{main_job}\n" in README
     assert "\npython -m pytest -q\n" in README
-    assert "python -m pytest -q" in (REPO / ".ci" / "run").read_text()
+    ci = (REPO / ".ci" / "run").read_text()
+    assert "python -m pytest -q" in ci and main_job in ci
