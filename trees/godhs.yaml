@@ -12,6 +12,14 @@ main: main
 blackboard:
   target: orange
   order: both
+  # What revises the rankings (paper Sec. III-C): after a room or a carrier searched without
+  # finding the target, the model ranks those left again, told what was searched.
+  rerank_after_room: true
+  rerank_after_carrier: true
+  searched_rooms: []
+  searched_carriers: []
+  rooms_reason: ""
+  carriers_reason: ""
 
 world:
   type: darko
@@ -40,8 +48,23 @@ trees:
               name: Rooms
               over: "{room_ranking}"
               as: room
+              reason: "{rooms_reason}"
               child:
-                subtree: {ref: room, name: Room, params: {room: "{room}", target: "{target}", order: "{order}"}}
+                selector:
+                  name: RoomOrReRank
+                  memory: true
+                  children:
+                    - subtree: {ref: room, name: Room, params: {room: "{room}", target: "{target}", order: "{order}"}}
+                    # Searched without success: the model ranks the rooms left, told what was searched.
+                    - sequence:
+                        name: ReRankRooms
+                        memory: true
+                        children:
+                          - CheckBlackboard: {name: AfterRoom, key: "{/rerank_after_room}", value: true}
+                          - AppendBlackboard: {key: "{/searched_rooms}", value: "{room}"}
+                          - SetBlackboard: {key: "{/rooms_reason}", value: "a room searched without finding the target"}
+                          - SortRooms: {target: "{target}", candidates: "{/room_names}", room_objects: "{/named_room_objects}", searched: "{/searched_rooms}", ranking: "{/room_ranking}"}
+                          - Failure: {name: RoomNotFound}
 
   room:
     description: The Room level - drive into the room, keep the carriers that could hold the target, rank them, search each.
@@ -60,8 +83,22 @@ trees:
               name: Carriers
               over: "{/carrier_ranking}"
               as: carrier
+              reason: "{/carriers_reason}"
               child:
-                subtree: {ref: carrier, name: Carrier, params: {carrier: "{carrier}", target: "{target}", order: "{order}"}}
+                selector:
+                  name: CarrierOrReRank
+                  memory: true
+                  children:
+                    - subtree: {ref: carrier, name: Carrier, params: {carrier: "{carrier}", target: "{target}", order: "{order}"}}
+                    - sequence:
+                        name: ReRankCarriers
+                        memory: true
+                        children:
+                          - CheckBlackboard: {name: AfterCarrier, key: "{/rerank_after_carrier}", value: true}
+                          - AppendBlackboard: {key: "{/searched_carriers}", value: "{carrier}"}
+                          - SetBlackboard: {key: "{/carriers_reason}", value: "a carrier searched without finding the target"}
+                          - SortCarriers: {target: "{target}", candidates: "{/room_candidates}", room: "{/room_type}", searched: "{/searched_carriers}", ranking: "{/carrier_ranking}"}
+                          - Failure: {name: CarrierNotFound}
 
   carrier:
     description: The Carrier level - ask which of the carrier's features to search and in which order, search each.

@@ -84,6 +84,27 @@ class SetBlackboard(Behaviour):
         return Status.SUCCESS
 
 
+class AppendBlackboard(Behaviour):
+    """Append a value to the list at a blackboard key (a new list when unset), then SUCCESS.
+
+    The list is replaced, not changed in place, so that a reader holding the old one (a ranked
+    expansion comparing rankings) sees the change. FAILURE when the key holds something else.
+    """
+
+    type_id = "AppendBlackboard"
+    params = (Param("value", None, "the value to append (literal or {key})"),)
+    keys = (Key("key", "readwrite", "the list to append to", log=True),)
+
+    def update(self) -> Status:
+        current = self.read("key", [])
+        if not isinstance(current, (list, tuple)):
+            self.feedback_message = f"{self.key_name('key')} holds {current!r}, not a list to append to"
+            return Status.FAILURE
+        self.write("key", [*current, self.p.value])
+        self.feedback_message = f"{self.key_name('key')}: {len(current) + 1} entries"
+        return Status.SUCCESS
+
+
 _OPS: dict[str, Callable[[Any, Any], bool]] = {
     "eq": operator.eq,
     "ne": operator.ne,
@@ -160,6 +181,7 @@ TYPES = {
         "SuccessEveryN",
         "Periodic",
         "SetBlackboard",
+        "AppendBlackboard",
         "CheckBlackboard",
         "Wait",
         "Log",

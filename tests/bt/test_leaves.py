@@ -149,6 +149,25 @@ def test_set_blackboard_copies_another_entry() -> None:
     assert result.writes == [("/copy", "den")]
 
 
+def test_append_blackboard_starts_a_list_then_appends_to_a_new_copy() -> None:
+    harness = Harness.behaviour("AppendBlackboard", {"key": "{searched}", "value": "kitchen_1"})
+    assert harness.run(max_ticks=5).final == "success"
+    first = harness.get("searched")
+    assert first == ["kitchen_1"]
+    harness = Harness.behaviour(
+        "AppendBlackboard", {"key": "{searched}", "value": "hall_1"}, blackboard={"searched": first}
+    )
+    assert harness.run(max_ticks=5).final == "success"
+    # A new list: a ranked expansion holding the old one sees the change.
+    assert harness.get("searched") == ["kitchen_1", "hall_1"] and first == ["kitchen_1"]
+
+
+def test_append_blackboard_to_something_not_a_list_fails_saying_what_is_there() -> None:
+    harness = Harness.behaviour("AppendBlackboard", {"key": "{n}", "value": 2}, blackboard={"n": 1})
+    result = harness.run(max_ticks=5)
+    assert result.final == "failure" and result.feedback[-1] == "/n holds 1, not a list to append to"
+
+
 def test_set_blackboard_overwrites() -> None:
     harness = Harness.behaviour("SetBlackboard", {"key": "{n}", "value": 2}, blackboard={"n": 1})
     harness.run(max_ticks=5)

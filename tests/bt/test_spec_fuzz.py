@@ -222,6 +222,7 @@ VALID_BODIES: dict[str, dict[str, Any]] = {
     "Scan": {"scan": "{scan}"},
     "SearchPlace": {"place": "kitchen", "target": "{target}", "duration_s": 1.5},
     "SetBlackboard": {"key": "{note}", "value": [1, 2]},
+    "AppendBlackboard": {"key": "{notes}", "value": 3},
     "Success": {},
     "SuccessEveryN": {"n": 3},
     "TickCounter": {"duration": 2, "completion_status": "failure"},
