@@ -34,20 +34,6 @@ trees:
           - ListCarriers: {name: ListCarriers}
           - GetCarrierPCL: {name: GetCarrierPCL}
 
-  plan:
-    description: The five planning stages, writing {pose_plan}.
-    params: [carrier, feature, order, {occlusion: true}, {swept: true}, {opened: false}]
-    root:
-      sequence:
-        name: Plan
-        memory: true
-        children:
-          - GetMappedCarrier: {carrier: "{carrier}", swept: "{swept}", opened: "{opened}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", handle: "{/carrier_handle}", approach: "{/carrier_approach}", reason: "{/plan_reason}"}
-          - PredictFeatureMap: {feature: "{feature}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", feature_map: "{/feature_map}", reason: "{/plan_reason}"}
-          - DetermineEEPoses: {occlusion: "{occlusion}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", feature_map: "{/feature_map}", ee_plan: "{/ee_plan}", reason: "{/plan_reason}"}
-          - DetermineCHPoses: {cloud: "{/carrier_cloud}", floor: "{/floor_map}", ee_plan: "{/ee_plan}", ch_plan: "{/ch_plan}", reason: "{/plan_reason}"}
-          - SortPoses: {order: "{order}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", ee_plan: "{/ee_plan}", ch_plan: "{/ch_plan}", plan: "{/pose_plan}", reason: "{/plan_reason}"}
-
   main:
     root:
       sequence:
@@ -55,9 +41,25 @@ trees:
         memory: true
         children:
           - subtree: {ref: explore, name: ExploreHome}
+          - subtree: {ref: feature, name: Feature, params: {carrier: "{carrier}", feature: "{feature}", target: "{target}", order: "{order}"}}
+
+  feature:
+    description: >
+      The Feature level (paper Sec. III-B): plan one feature of one carrier of the robot's own
+      list from its cloud and box, open the door or drawer first for an inside, take the views in
+      order and succeed at the first that shows the target.
+    params: [carrier, feature, target, order]
+    root:
+      sequence:
+        name: Feature
+        memory: true
+        children:
+          - SetBlackboard: {name: ThisFeature, key: "{/feature}", value: "{feature}"}
+          # What the metrics count: the carrier once its first feature inspection starts.
+          - MarkSearched: {name: SearchingCarrier, level: carrier, carrier: "{carrier}"}
           - GetMappedCarrier: {name: LookUp, carrier: "{carrier}"}
           # Near the carrier on the explored map first: the CH poses' routes are short ones.
-          - NavigateToCHPose: {name: ToCarrier, pose: "{carrier_approach}"}
+          - NavigateToCHPose: {name: ToCarrier, pose: "{/carrier_approach}"}
           # Three ways to plan, each behind its own guard, so that a plan failing in one does not
           # fall through to another: one plan with sight lines; for an inside behind a door or
           # drawer (closed, its inside is hidden) a plan of where to stand, the door opened
@@ -74,34 +76,50 @@ trees:
                           name: NotBehindDoor
                           memory: true
                           children:
-                            - inverter: {child: {CheckBlackboard: {name: IsInside, key: "{feature}", value: inside}}}
-                            - CheckBlackboard: {name: NoOpening, key: "{carrier_opening}", value: ""}
+                            - inverter: {child: {CheckBlackboard: {name: IsInside, key: "{/feature}", value: inside}}}
+                            - CheckBlackboard: {name: NoOpening, key: "{/carrier_opening}", value: ""}
                       - subtree: {ref: plan, name: PlanInView, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}"}}
                 - sequence:
                     name: BehindDoor
                     memory: true
                     children:
-                      - CheckBlackboard: {name: IsInside, key: "{feature}", value: inside}
-                      - CheckBlackboard: {name: HasOpening, key: "{carrier_opening}", op: ne, value: ""}
+                      - CheckBlackboard: {name: IsInside, key: "{/feature}", value: inside}
+                      - CheckBlackboard: {name: HasOpening, key: "{/carrier_opening}", op: ne, value: ""}
                       - subtree:
                           ref: plan
                           name: PlanClosed
                           params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", occlusion: false}
-                      - NavigateToCHPose: {name: ToDoor, pose: "{pose_plan.views.0.ch}"}
-                      - OpenCarrier: {carrier: "{carrier_handle}"}
+                      - NavigateToCHPose: {name: ToDoor, pose: "{/pose_plan.views.0.ch}"}
+                      - OpenCarrier: {carrier: "{/carrier_handle}"}
                       # Open: the closed front no longer hides the inside, and the door stands before it.
                       - subtree: {ref: plan, name: PlanOpen, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", opened: true, swept: false}}
           - ranked:
               name: Views
-              over: "{pose_plan.views}"
+              over: "{/pose_plan.views}"
               as: view
               child:
                 sequence:
                   name: View
                   memory: true
                   children:
+                    # ... and the region once its first view pose is executed.
+                    - MarkSearched: {name: SearchingRegion, level: region, carrier: "{carrier}", feature: "{feature}"}
                     - subtree: {ref: visit, params: {ch: "{view.ch}", joints: "{view.joints}"}}
                     - TargetVisible: {target: "{target}"}
+
+  plan:
+    description: The five planning stages, writing {pose_plan}.
+    params: [carrier, feature, order, {occlusion: true}, {swept: true}, {opened: false}]
+    root:
+      sequence:
+        name: Plan
+        memory: true
+        children:
+          - GetMappedCarrier: {carrier: "{carrier}", swept: "{swept}", opened: "{opened}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", handle: "{/carrier_handle}", approach: "{/carrier_approach}", reason: "{/plan_reason}"}
+          - PredictFeatureMap: {feature: "{feature}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", feature_map: "{/feature_map}", reason: "{/plan_reason}"}
+          - DetermineEEPoses: {occlusion: "{occlusion}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", feature_map: "{/feature_map}", ee_plan: "{/ee_plan}", reason: "{/plan_reason}"}
+          - DetermineCHPoses: {cloud: "{/carrier_cloud}", floor: "{/floor_map}", ee_plan: "{/ee_plan}", ch_plan: "{/ch_plan}", reason: "{/plan_reason}"}
+          - SortPoses: {order: "{order}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", ee_plan: "{/ee_plan}", ch_plan: "{/ch_plan}", plan: "{/pose_plan}", reason: "{/plan_reason}"}
 
   visit:
     description: One view of {pose_plan}, as the robot takes it - the base to its CH pose, the arm to its EE pose, a capture.
@@ -115,16 +133,3 @@ trees:
           - NavigateToEEPose: {joints: "{joints}"}
           - Capture: {with_cloud: false}
 
-  tour:
-    description: >
-      Every view of {pose_plan} in its order, looking for nothing (a view that fails is passed
-      by, as in main); what `godhs-bt bench planner` executes for each order. It ends in
-      FAILURE once all views have been taken.
-    root:
-      ranked:
-        name: Tour
-        over: "{pose_plan.views}"
-        as: view
-        child:
-          success_is_failure:
-            child: {subtree: {ref: visit, params: {ch: "{view.ch}", joints: "{view.joints}"}}}
