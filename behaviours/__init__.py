@@ -43,6 +43,7 @@ TYPES = {
     "RoomCarriers": "godhs_bt.behaviours.search:RoomCarriers",
     "CarrierFeatures": "godhs_bt.behaviours.search:CarrierFeatures",
     "MarkSearched": "godhs_bt.behaviours.search:MarkSearched",
+    "Order": "godhs_bt.behaviours.search:Order",
 }
 
 __all__ = sorted(TYPES)

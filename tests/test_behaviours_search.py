@@ -94,3 +94,54 @@ def test_a_carrier_s_features_are_its_model_s() -> None:
         "CarrierFeatures", {"carrier": "sofa_2"}, blackboard={"carrier_map": carriers}
     ).run()
     assert result.final == "failure" and "no carrier sofa_2" in result.feedback[-1]
+
+
+# -- Order: the baselines' rankings ---------------------------------------------------------------
+
+
+def three_carriers() -> CarrierMap:
+    carriers = CarrierMap()
+    # Found in this order: east, north, west of (0, 0).
+    for t, (label, x, y) in enumerate((("fridge", 2.0, 0.0), ("table", 0.0, 2.0), ("bed", -2.0, 0.0))):
+        found = detection(label, x, y)
+        carriers.update([type(found)(**{**found.__dict__, "sim_time_s": float(t)})])
+    return carriers
+
+
+def order(by: str, **params: object) -> list[str]:
+    harness = Harness.behaviour("Order", {"by": by, **params}, blackboard={"carrier_map": three_carriers()})
+    assert harness.run().final == "success", harness.result.feedback[-1]
+    return harness.get("ranking")
+
+
+def test_carriers_are_ordered_as_found_by_bearing_or_at_random_from_a_seed() -> None:
+    assert order("exploration") == ["fridge_1", "table_1", "bed_1"]
+    # Counter-clockwise from +x round (0, 0): east, north, west.
+    assert order("sweep", around=[0.0, 0.0]) == ["fridge_1", "table_1", "bed_1"]
+    assert order("sweep", around=[0.0, 1.0]) == ["table_1", "bed_1", "fridge_1"]
+    draws = {tuple(order("random", seed=seed)) for seed in range(12)}
+    assert len(draws) > 1 and all(sorted(d) == ["bed_1", "fridge_1", "table_1"] for d in draws)
+    assert order("random", seed=5) == order("random", seed=5)
+    assert order("given", exclude=["table_1"]) == ["fridge_1", "bed_1"]
+
+
+def test_rooms_are_ordered_by_their_first_carrier_seen_and_unknown_items_are_refused() -> None:
+    carriers = three_carriers()
+    carriers.assign_rooms(lambda x, y: "room_1" if x > 1 else "room_2")
+    index = {"bedroom_1": {"id": "room_2"}, "kitchen_1": {"id": "room_1"}, "hall_1": {"id": "room_9"}}
+    harness = Harness.behaviour(
+        "Order",
+        {"items": ["bedroom_1", "hall_1", "kitchen_1"], "by": "exploration"},
+        blackboard={"carrier_map": carriers, "room_index": index},
+    )
+    assert harness.run().final == "success"
+    # The kitchen's fridge was seen first; the hall, where nothing was seen, last.
+    assert harness.get("ranking") == ["kitchen_1", "bedroom_1", "hall_1"]
+    result = Harness.behaviour("Order", {"items": ["attic_1"]}, blackboard={"carrier_map": carriers}).run()
+    assert result.final == "failure" and "cannot order attic_1" in result.feedback[-1]
+    result = Harness.behaviour(
+        "Order",
+        {"items": ["kitchen_1"], "by": "sweep"},
+        blackboard={"carrier_map": carriers, "room_index": index},
+    ).run()
+    assert result.final == "failure" and "orders carriers, not rooms" in result.feedback[-1]

@@ -33,16 +33,7 @@ trees:
         name: ObjectSearch
         memory: true
         children:
-          - sequence:
-              name: ExploreHome
-              memory: true
-              children:
-                - Explore: {name: Explore}
-                - SegmentRooms: {name: SegmentRooms}
-                - InferRoomTypes: {name: InferRoomTypes}
-                - ListCarriers: {name: ListCarriers}
-                - GetCarrierPCL: {name: GetCarrierPCL}
-          - NameRooms: {name: NameRooms}
+          - subtree: {ref: explore, name: ExploreHome}
           - SortRooms: {name: SortRooms, target: "{target}", candidates: "{room_names}", room_objects: "{named_room_objects}"}
           - ranked:
               name: Rooms
@@ -65,6 +56,22 @@ trees:
                           - SetBlackboard: {key: "{/rooms_reason}", value: "a room searched without finding the target"}
                           - SortRooms: {target: "{target}", candidates: "{/room_names}", room_objects: "{/named_room_objects}", searched: "{/searched_rooms}", ranking: "{/room_ranking}"}
                           - Failure: {name: RoomNotFound}
+
+  explore:
+    description: >
+      Algorithm 1, lines 2-8 and 11-12: explore the unknown home, cut the map into rooms and
+      type them, list the carriers and fuse their clouds; then name the rooms by their types.
+    root:
+      sequence:
+        name: ExploreHome
+        memory: true
+        children:
+          - Explore: {name: Explore}
+          - SegmentRooms: {name: SegmentRooms}
+          - InferRoomTypes: {name: InferRoomTypes}
+          - ListCarriers: {name: ListCarriers}
+          - GetCarrierPCL: {name: GetCarrierPCL}
+          - NameRooms: {name: NameRooms}
 
   room:
     description: The Room level - drive into the room, keep the carriers that could hold the target, rank them, search each.

@@ -233,6 +233,7 @@ VALID_BODIES: dict[str, dict[str, Any]] = {
     "RoomCarriers": {"room": "kitchen_1"},
     "CarrierFeatures": {"carrier": "fridge_1"},
     "MarkSearched": {"level": "region", "carrier": "fridge_1", "feature": "inside"},
+    "Order": {"items": ["kitchen_1"], "by": "random", "seed": 3},
     "PredictFeatureMap": {"feature": "top", "feature_map": "{feature_map}"},
     "DetermineEEPoses": {"occlusion": False, "max_depth_m": 1.2, "fov_deg": [60, 40]},
     "DetermineCHPoses": {"ch_plan": "{ch_plan}"},
