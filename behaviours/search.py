@@ -186,7 +186,8 @@ class Order(Behaviour):
     sweep of the room) or ``nearest`` (carriers by the length of the base's path from where it
     stands, on the occupancy grid; those it cannot reach last, nearest first). ``items`` empty:
     every carrier of the list; ``exclude``: items left out (those already searched). SUCCESS with
-    ``ranking``; FAILURE when an item is neither a named room nor a carrier of the list.
+    ``ranking``; FAILURE when an order that looks items up (``exploration``, ``sweep``,
+    ``nearest``) is given one that is neither a named room nor a carrier of the list.
     """
 
     type_id = "Order"
@@ -213,11 +214,12 @@ class Order(Behaviour):
         index = self.read("index", None) or {}
         items = [str(i) for i in self.p.items] or list(instances)
         items = [i for i in items if i not in {str(e) for e in self.p.exclude}]
+        by = self.p.by
+        # Given and random orders take any items (features too); the others look them up.
         unknown = [i for i in items if i not in index and i not in instances]
-        if unknown:
+        if unknown and by not in ("given", "random"):
             self.feedback_message = f"cannot order {', '.join(unknown)}: neither a named room nor a carrier"
             return Status.FAILURE
-        by = self.p.by
         if by == "random":
             ranked = sorted(items)
             random.Random(f"{self.p.seed}:{','.join(ranked)}").shuffle(ranked)

@@ -123,6 +123,8 @@ def test_carriers_are_ordered_as_found_by_bearing_or_at_random_from_a_seed() -> 
     assert len(draws) > 1 and all(sorted(d) == ["bed_1", "fridge_1", "table_1"] for d in draws)
     assert order("random", seed=5) == order("random", seed=5)
     assert order("given", exclude=["table_1"]) == ["fridge_1", "bed_1"]
+    # Any items in the given and random orders: a carrier's features.
+    assert order("given", items=["top", "inside"]) == ["top", "inside"]
 
 
 def test_rooms_are_ordered_by_their_first_carrier_seen_and_unknown_items_are_refused() -> None:
@@ -137,7 +139,9 @@ def test_rooms_are_ordered_by_their_first_carrier_seen_and_unknown_items_are_ref
     assert harness.run().final == "success"
     # The kitchen's fridge was seen first; the hall, where nothing was seen, last.
     assert harness.get("ranking") == ["kitchen_1", "bedroom_1", "hall_1"]
-    result = Harness.behaviour("Order", {"items": ["attic_1"]}, blackboard={"carrier_map": carriers}).run()
+    result = Harness.behaviour(
+        "Order", {"items": ["attic_1"], "by": "exploration"}, blackboard={"carrier_map": carriers}
+    ).run()
     assert result.final == "failure" and "cannot order attic_1" in result.feedback[-1]
     result = Harness.behaviour(
         "Order",
