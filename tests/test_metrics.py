@@ -114,3 +114,31 @@ def test_a_search_s_summary_names_the_item_found_and_the_model_s_calls() -> None
     assert summary["rooms_searched"] == ["kitchen"]
     missed = search_summary(events[:2], FLAT, "orange")
     assert not missed["found"] and missed["found_item"] is None
+
+
+def test_random_room_orders_search_as_many_rooms_as_expected() -> None:
+    # Rooms in the Order behaviour's random order, each searched (one carrier marked) until the
+    # kitchen, where the orange is: R_r's mean over many seeds is the analytic (n + 1) / 2n of a
+    # uniformly random position, within its 99% confidence interval.
+    import statistics
+
+    from godhs_bt.testing import Harness
+
+    rooms = [room.id for room in FLAT.rooms]
+    first_carrier = {room: next(c for c in FLAT.carriers if c.room == room) for room in rooms}
+    rates = []
+    for seed in range(300):
+        harness = Harness.behaviour("Order", {"items": rooms, "by": "random", "seed": seed})
+        assert harness.run().final == "success"
+        events = []
+        for room in harness.get("ranking"):
+            carrier = first_carrier[room]
+            events.append(
+                mark("carrier", f"{carrier.model.name}_{room}", carrier.model.name, carrier.pose[:2])
+            )
+            if room == "kitchen":
+                break
+        rates.append(search_rates(events, FLAT).r_r)
+    expected = 100 * (len(rooms) + 1) / 2 / len(rooms)
+    half_width = 2.576 * statistics.stdev(rates) / len(rates) ** 0.5
+    assert abs(statistics.mean(rates) - expected) <= half_width
