@@ -217,9 +217,11 @@ def ch_route(
     Holding the start's heading to a place where the robot turns in place (its base's
     half-diagonal clear of every obstacle, its folded arm's reach clear of what stands at the
     arm's height), turning there, holding the goal's heading to the goal; the place is the
-    one of least total path cost. When the headings agree, one path. When the robot fits no
-    such route, a path that keeps half the base's width clear, the heading turned on the way
-    (a doorway passed only narrow side first), on which the robot may touch something.
+    one of least total path cost. When the headings agree, one path. When neither heading fits
+    the whole way, a turn nearest each end and a heading that fits between. When the robot fits
+    no such route, a path that keeps half the base's width clear, each segment driven lengthwise
+    (turned in place at its start: a doorway passed narrow side first), on which the robot may
+    touch something.
 
     A start or a goal inside the margin's band (a CH pose in a slot between a cabinet and a
     wall) is left or entered along a path without the margin, not in a straight line to the
@@ -322,7 +324,7 @@ def ch_route(
         return via()
     except PathError:
         path = path_planner(floor).plan((sx, sy), (gx, gy))
-        return [*_legs([(float(x), float(y)) for x, y in path.waypoints_m], syaw), final]
+        return [*_legs_along([(float(x), float(y)) for x, y in path.waypoints_m], syaw), final]
 
 
 def _escape(planner: Any, a: tuple[float, float], b: tuple[float, float]) -> list[tuple[float, float]]:
@@ -346,6 +348,25 @@ def _legs(points: list[tuple[float, float]], heading_rad: float) -> list[Leg]:
     says.
     """
     return [([], (x, y, heading_rad)) for x, y in points[1:]]
+
+
+def _legs_along(points: list[tuple[float, float]], heading_rad: float) -> list[Leg]:
+    """A path's points as base motions, each segment driven lengthwise: turned in place at its
+    start to its direction (or the opposite one, whichever is nearer the heading held), so the
+    base's narrow side leads through the half-width gap the path keeps clear (a doorway)."""
+    legs: list[Leg] = []
+    heading = heading_rad
+    for (ax, ay), (bx, by) in itertools.pairwise(points):
+        if math.dist((ax, ay), (bx, by)) < 1e-9:
+            continue
+        along = math.atan2(by - ay, bx - ax)
+        reverse = math.remainder(along + math.pi, math.tau)
+        turned = min((along, reverse), key=lambda h: abs(math.remainder(h - heading, math.tau)))
+        if abs(math.remainder(turned - heading, math.tau)) > AT_POSE_RAD:
+            legs.append(([], (ax, ay, turned)))
+            heading = turned
+        legs.append(([], (bx, by, heading)))
+    return legs
 
 
 def depart_pose(floor: Any, cloud: Any, pose: Any, depart_m: float) -> tuple[float, float, float]:

@@ -44,3 +44,37 @@ def test_a_route_turns_to_cross_a_doorway_neither_end_s_heading_fits(world: Dark
             space = drive_space(floor, heading, cloud)
             assert not _segment_touches(space, floor, here, (x, y)), (here, (x, y), heading)
         here, heading = (x, y), yaw
+
+
+@pytest.mark.parametrize("goal", [(4.5, -1.5, 0.0), (-3.0, -4.0, 0.0)])
+def test_the_robot_drives_out_of_the_restroom_through_its_1_m_door(goal: tuple[float, float, float]) -> None:
+    import dataclasses
+    import time
+
+    from godhs_bt.behaviours.planning import carrier_cloud
+    from godhs_bt.testing import Harness
+
+    start = (1.5, -4.3, 0.0)
+    scene = dataclasses.replace(load_scene(resolve_scene_path("flat")), start=start)
+    with DarkoWorld(scene=scene, fidelity="kinematic") as w:
+        blackboard = {"floor_map": w.floor_map(0.05), "carrier_cloud": carrier_cloud(w, "restroom_toilet")}
+        harness = Harness.behaviour("NavigateToCHPose", {"pose": list(goal)}, world=w, blackboard=blackboard)
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and harness.tick().final == "running":
+            time.sleep(0.002)
+        assert harness.result.final == "success", harness.result.feedback[-1]
+        assert math.dist(w.base_pose()[:2], goal[:2]) < 0.05
+
+
+def test_a_fallback_path_is_driven_lengthwise_turning_at_each_corner() -> None:
+    from godhs_bt.behaviours.planning import _legs_along
+
+    legs = _legs_along([(0.0, 0.0), (2.0, 0.0), (2.0, -3.0)], heading_rad=3.0)
+    targets = [target for _, target in legs]
+    # Along +x: turned to pi, the nearer of 0 and pi to 3.0; then along -y: turned to -pi/2.
+    assert targets == [
+        (0.0, 0.0, pytest.approx(math.pi)),
+        (2.0, 0.0, pytest.approx(math.pi)),
+        (2.0, 0.0, pytest.approx(-math.pi / 2)),
+        (2.0, -3.0, pytest.approx(-math.pi / 2)),
+    ]
