@@ -30,9 +30,10 @@ raises :class:`SceneError` with the file, the line and the rule broken.
 
 from __future__ import annotations
 
+import difflib
 import json
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -301,7 +302,7 @@ def _build(document: Mapping[str, Any], source: str) -> Scene:
     for index, raw in enumerate(document.get("carriers", [])):
         model = MODELS.get(raw["model"])
         if model is None:
-            raise fail(["carriers", index, "model"], f"unknown carrier model {raw['model']!r}", MODELS)
+            raise fail(["carriers", index, "model"], _unknown("carrier model", raw["model"], MODELS), MODELS)
         if raw["room"] not in by_id:
             raise fail(["carriers", index, "room"], f"carrier '{raw['id']}' is in an unknown room", by_id)
         if any(c.id == raw["id"] for c in carriers):
@@ -329,7 +330,7 @@ def _build(document: Mapping[str, Any], source: str) -> Scene:
     items: list[Item] = []
     for index, raw in enumerate(document.get("items", [])):
         if raw["type"] not in ITEMS:
-            raise fail(["items", index, "type"], f"unknown item type {raw['type']!r}", ITEMS)
+            raise fail(["items", index, "type"], _unknown("item type", raw["type"], ITEMS), ITEMS)
         carrier_found = carriers_by_id.get(raw["carrier"])
         if carrier_found is None:
             rule = f"item on a carrier that does not exist: '{raw['carrier']}'"
@@ -351,6 +352,12 @@ def _build(document: Mapping[str, Any], source: str) -> Scene:
         start=start_pose,
         source=source,
     )
+
+
+def _unknown(what: str, name: str, known: Iterable[str]) -> str:
+    """The rule for a name the catalogue lacks, with the closest names (its choices are many)."""
+    close = difflib.get_close_matches(name, known, n=3, cutoff=0.6)
+    return f"unknown {what} {name!r}" + (f" (did you mean {', '.join(close)}?)" if close else "")
 
 
 def _overlap(a: tuple[float, float], b: tuple[float, float]) -> float:

@@ -56,6 +56,29 @@ def test_known_categories() -> None:
             assert name and carriers[name] and rooms[name], obj
 
 
+def test_every_catalogue_item_has_evidence_of_its_own() -> None:
+    # Each item's rooms are ranked by its own row, not by the generic order an unknown label gets;
+    # its carriers by its own rates. Items the data sets do not name take proxies (derivation.py).
+    knowledge = shipped()
+    generic = ask(Query("sort_rooms", ROOM_TYPES, target="zorblax"))
+    assert generic[: len(knowledge.rooms["generic"])] == list(knowledge.rooms["generic"])
+    for item in ITEMS:
+        name = knowledge.resolve(item, "object")
+        assert name is not None, item
+        row = knowledge.rooms["likelihoods"][name]
+        first = ask(Query("sort_rooms", ROOM_TYPES, target=item))[0]
+        assert row.get(first, 0.0) == max(row.get(t, 0.0) for t in ROOM_TYPES) > 0, item
+        assert knowledge.carriers["likelihoods"][name], item
+
+
+def test_a_scenes_own_item_type_takes_the_generic_order() -> None:
+    # A type only a scene declares (a stapler) is in no table: rooms and carriers come in the generic
+    # order, which the search then revises as it goes.
+    assert ask(Query("sort_rooms", ROOM_TYPES, target="stapler")) == ask(
+        Query("sort_rooms", ROOM_TYPES, target="zorblax")
+    )
+
+
 def test_the_data_names_its_sources_and_carries_their_licences() -> None:
     knowledge = shipped()
     for table in (knowledge.carriers, knowledge.rooms):

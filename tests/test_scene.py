@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from godhs_bt.sim.catalogue import FEATURES, ITEMS, MODELS
+from godhs_bt.sim.catalogue import FEATURES, ITEM_CATEGORIES, ITEM_SHAPES, ITEMS, MODELS
 from godhs_bt.sim.scene import SceneError, load_scene, loads_scene, schema
 
 GOOD = """\
@@ -86,7 +86,8 @@ def bad(old: str, new: str) -> str:
             7,
             ["unreachable room", "'bath' from 'main'"],
         ),
-        (bad("type: orange", "type: unicorn"), 15, ["unknown item type 'unicorn'", "orange"]),
+        (bad("type: orange", "type: unicorn"), 15, ["unknown item type 'unicorn'", "apple", "(1"]),
+        (bad("type: orange", "type: orang"), 15, ["unknown item type 'orang' (did you mean orange"]),
         (bad("type: bathroom", "type: spa"), 7, ["unknown type 'spa'", "bathroom"]),
         (bad("rooms: [main, bath]", "rooms: [main, attic]"), 9, ["unknown room 'attic'"]),
         (bad("start: [1.0, 1.0, 0.0]", "start: [20.0, 1.0, 0.0]"), 4, ["the start (20, 1) is in no room"]),
@@ -117,7 +118,10 @@ def test_the_catalogue_is_consistent() -> None:
         assert model.features and set(model.features) <= set(FEATURES), model.name
         assert all(s > 0 for s in model.size_m)
     for item in ITEMS.values():
-        assert {"sphere": 1, "box": 3, "cylinder": 2}[item.shape] == len(item.size_m), item.name
+        assert ITEM_SHAPES[item.shape] == len(item.size_m), item.name
+        assert item.category in ITEM_CATEGORIES and all(0 < v <= 1.0 for v in item.size_m), item.name
+    # Labels must tell an item from a carrier.
+    assert not set(ITEMS) & set(MODELS)
     # The paper's feature examples: a fridge -> inside, top; a table -> top, bottom; a bathtub -> top.
     assert {"inside", "top"} <= set(MODELS["fridge"].features)
     assert {"top", "bottom"} <= set(MODELS["table"].features)
@@ -139,3 +143,10 @@ def test_doors_on_horizontal_walls() -> None:
     assert loads_scene(text).doors[0].open is True
     with pytest.raises(SceneError, match=r"fit in x 1 .. 3"):
         loads_scene(text.replace("at: [2, 3]", "at: [2.8, 3]"))
+
+
+def test_the_catalogue_covers_the_common_household_things() -> None:
+    assert len(ITEMS) >= 100
+    groups = {name: [i for i in ITEMS.values() if i.category == name] for name in ITEM_CATEGORIES}
+    for group in ("tools", "toiletries", "clothes", "packaged_food", "electronics", "toys"):
+        assert len(groups[group]) >= 10, group

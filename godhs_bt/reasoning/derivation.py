@@ -132,6 +132,22 @@ ITEM_PROXIES = {
     "umbrella": ("hat", "backpack"),
     "medicine": ("antidepressant", "dietary_supplement"),
     "shoe": ("sneaker",),
+    "toothpaste": ("toothbrush_holder", "electric_toothbrush"),
+    "razor": ("electric_toothbrush", "beard_color_gel"),
+    "comb": ("hair_straightener", "hairdryer"),
+    "deodorant": ("skin_moisturizer", "face_moisturizer"),
+    # Clothes are kept where Housekeep's hats and gloves are (wardrobes, dressers, beds).
+    "sock": ("glove", "shoe"),
+    "jacket": ("hat", "backpack"),
+    "trousers": ("hat", "cloth"),
+    "dress": ("hat", "cloth"),
+    "sweater": ("hat", "cloth"),
+    "scarf": ("hat", "glove"),
+    "belt": ("hat", "handbag"),
+    "game_console": ("nintendo_switch", "video_game"),
+    # AI2-THOR annotates their rooms but no receptacle holds them in ProcTHOR's houses.
+    "boot": ("shoe",),
+    "scrub_brush": ("dustpan_and_brush", "sponge"),
 }
 
 # Catalogue item types that ProcTHOR and ALFRED do not name -> the AI2-THOR object types kept in
@@ -156,6 +172,11 @@ THOR_PROXIES = {
     "toy": ("TeddyBear",),
     "blanket": ("Pillow",),
     "medicine": ("SoapBottle", "TissueBox"),
+    "toothpaste": ("SoapBottle", "SoapBar"),
+    "razor": ("SoapBar", "SoapBottle"),
+    "comb": ("SoapBar", "TissueBox"),
+    "deodorant": ("SoapBottle",),
+    "game_console": ("RemoteControl", "Laptop"),
 }
 
 # Catalogue carrier models that ProcTHOR and ALFRED name otherwise -> their receptacle types, whose
