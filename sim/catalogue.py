@@ -46,12 +46,24 @@ class CarrierModel:
         features: the features items can be on or in.
         size_m: default (length, width, height) [m].
         opening: "door" (a hinged door on the front), "drawer" (a drawer in the front) or "" (open).
+        built_as: the catalogue model whose body it is built with; empty for the catalogue's own
+            (a scene's declared models borrow one, see :func:`declared_model`).
     """
 
     name: str
     features: tuple[str, ...]
     size_m: tuple[float, float, float]
     opening: str = ""
+    built_as: str = ""
+
+    @property
+    def body(self) -> str:
+        """The name of the model whose body this model has (its own for the catalogue's)."""
+        return self.built_as or self.name
+
+
+# The openings a carrier model may have; "" is an open model (no door, no drawer).
+OPENINGS = ("door", "drawer", "")
 
 
 _MODELS = (
@@ -77,6 +89,22 @@ _MODELS = (
 MODELS: dict[str, CarrierModel] = {model.name: model for model in _MODELS}
 
 
+def declared_model(
+    name: str, features: tuple[str, ...], size_m: tuple[float, float, float], opening: str
+) -> CarrierModel:
+    """A carrier model a scene declares, built with the body of the catalogue model it is most like.
+
+    A model with a door or a drawer is a cabinet of its own size either way (the body follows the
+    opening); an open model with an inside is built as a shelf (boards about 0.4 m apart, open at the
+    front), any other open model as a table (a top on four legs, free underneath).
+    """
+    if opening:
+        built_as = "kitchen_cabinet" if opening == "door" else "dresser"
+    else:
+        built_as = "shelf" if "inside" in features else "table"
+    return CarrierModel(name, features, size_m, opening, built_as)
+
+
 # The groups item types belong to, so that a reader (and a test) can see what the catalogue covers.
 ITEM_CATEGORIES = (
     "food",
@@ -89,6 +117,7 @@ ITEM_CATEGORIES = (
     "toys",
     "stationery",
     "household",
+    "other",
 )
 # The shapes an item's primitive can have, with how many sizes [m] each takes.
 ITEM_SHAPES = {"sphere": 1, "box": 3, "cylinder": 2}
@@ -103,7 +132,7 @@ class ItemType:
         shape: "sphere", "box" or "cylinder".
         size_m: sphere (diameter,), box (x, y, z), cylinder (diameter, height) [m].
         rgba: its colour.
-        category: its group (one of ITEM_CATEGORIES).
+        category: its group (one of ITEM_CATEGORIES; "other" for a scene's own that names none).
     """
 
     name: str

@@ -98,9 +98,9 @@ def carrier_surface(
     carrier = scene.carrier(name)
     model = carrier.model.name
     levels: tuple[float, ...] = ()
-    if model == "shelf":
+    if carrier.model.body == "shelf":
         levels = tuple(_shelf_levels(carrier.size_m[2]))
-    elif model == "tv_stand":
+    elif carrier.model.body == "tv_stand":
         levels = (PANEL_THICKNESS_M, carrier.size_m[2])
     from godhs_bt.planning.features import CarrierBox
 

@@ -34,7 +34,7 @@ import numpy as np
 from godhs_bt.errors import WorldError
 
 from . import carriers as articulated
-from .catalogue import ITEMS
+from .catalogue import ItemType
 from .physics import Physics, Ranges
 from .scene import EPS_M, Carrier, Scene, SceneError, footprints_overlap
 
@@ -146,7 +146,7 @@ def _shelf_levels(height: float) -> list[float]:
 
 def _parts(carrier: Carrier) -> tuple[list[Part], str]:
     """The static boxes of an open (not articulated) carrier, and their colour."""
-    model = carrier.model.name
+    model = carrier.model.body
     length, width, height = carrier.size_m
     lx, ly, t = length / 2, width / 2, PANEL_M
     if model in ("table", "coffee_table", "desk"):
@@ -232,7 +232,7 @@ def feature_regions(carrier: Carrier, feature: str, scene: Scene | None = None) 
             f"a {carrier.model.name} has no feature '{feature}' (carrier '{carrier.id}')",
             choices=carrier.model.features,
         )
-    model = carrier.model.name
+    model = carrier.model.body
     length, width, height = carrier.size_m
     lx, ly, t = length / 2, width / 2, PANEL_M
 
@@ -531,9 +531,8 @@ def _build_carrier(physics: Physics, carriers: articulated.Carriers, carrier: Ca
     return body
 
 
-def _item_extent_m(type_name: str) -> Vector:
+def _item_extent_m(item: ItemType) -> Vector:
     """An item's (x, y, z) extent [m]."""
-    item = ITEMS[type_name]
     if item.shape == "sphere":
         return (item.size_m[0],) * 3
     if item.shape == "cylinder":
@@ -579,20 +578,19 @@ def _build_items(physics: Physics, scene: Scene, built: SceneModel, rng: np.rand
             mine = indices[which :: len(regions)]
             if not mine:
                 continue
-            extents = [_item_extent_m(scene.items[i].type) for i in mine]
+            extents = [_item_extent_m(scene.item_type(scene.items[i].type)) for i in mine]
             for i, (lx, ly), extent in zip(mine, _spread(region, extents, rng), extents, strict=True):
                 item = scene.items[i]
                 position = region.to_world((lx, ly, region.surface_z + extent[2] / 2 + DROP_M))
-                body = _item_body(physics, item.type, position, region.yaw)
+                body = _item_body(physics, scene.item_type(item.type), position, region.yaw)
                 built.item_types[body] = item.type
                 built.item_places[body] = (carrier_id, feature)
                 built.placed_at[body] = position
                 physics.labels[body] = item.type
 
 
-def _item_body(physics: Physics, type_name: str, position: Vector, yaw: float) -> int:
+def _item_body(physics: Physics, item: ItemType, position: Vector, yaw: float) -> int:
     p, c = physics.p, physics.client
-    item = ITEMS[type_name]
     rgba = list(item.rgba)
     if item.shape == "sphere":
         radius = item.size_m[0] / 2

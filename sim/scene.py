@@ -23,6 +23,20 @@ room, a pose (x, y, yaw) and optionally a size (the model's default
 otherwise). An item has a type from the catalogue, the carrier it is on or in,
 and one of that carrier's features.
 
+A scene may declare item types and carrier models the catalogue lacks, so that a user can search
+for a stapler on a workbench without editing the catalogue::
+
+    item_types:
+      stapler: {shape: box, size_m: [0.15, 0.04, 0.06], rgba: [0.8, 0.1, 0.1], category: stationery}
+    carrier_models:
+      workbench: {features: [top, bottom], size_m: [0.8, 1.6, 0.9], opening: none}
+
+An item type has a shape (sphere, box, cylinder), its sizes (a sphere's diameter; a box's x, y, z;
+a cylinder's diameter and height) and a colour (rgb or rgba, 0 to 1), and optionally a category;
+a carrier model has its features, its default size and its opening (door, drawer or none). A
+declared name may not be one of the catalogue's, nor name both an item type and a carrier model:
+segmentation labels must tell them apart.
+
 Loading checks the structure against the JSON schema shipped beside this
 module (``scene.schema.json``), then the rules a home must follow; a bad scene
 raises :class:`SceneError` with the file, the line and the rule broken.
@@ -33,19 +47,32 @@ from __future__ import annotations
 import difflib
 import json
 import math
-from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from godhs_bt.bt import yaml_lines
 from godhs_bt.errors import GodhsError
 
-from .catalogue import ITEMS, MODELS, ROOM_TYPES, CarrierModel
+from .catalogue import (
+    ITEM_CATEGORIES,
+    ITEM_SHAPES,
+    ITEMS,
+    MODELS,
+    ROOM_TYPES,
+    CarrierModel,
+    ItemType,
+    declared_model,
+)
 
 # Two lengths closer than this are the same (walls that meet, a door on a wall).
 EPS_M = 1e-6
+# The least side of a declared carrier model's default size [m]: its panels, boards and legs must fit.
+MIN_CARRIER_SIDE_M = 0.2
+# What a shape's sizes are, for messages.
+_SIZES = {"sphere": "(diameter)", "box": "(x, y, z)", "cylinder": "(diameter, height)"}
 
 
 class SceneError(GodhsError):
@@ -121,6 +148,16 @@ class Scene:
     items: tuple[Item, ...]
     start: tuple[float, float, float] | None
     source: str
+    # The scene's own item types and carrier models (its ``item_types:`` and ``carrier_models:``).
+    item_types: Mapping[str, ItemType] = field(default_factory=dict)
+    carrier_models: Mapping[str, CarrierModel] = field(default_factory=dict)
+
+    def item_type(self, name: str) -> ItemType:
+        """The item type ``name``: the scene's own, else the catalogue's."""
+        found = self.item_types.get(name) or ITEMS.get(name)
+        if found is None:
+            raise SceneError(f"{self.source}: no item type '{name}'", choices=[*ITEMS, *self.item_types])
+        return found
 
     def room(self, room_id: str) -> Room:
         """The room called ``room_id``."""
@@ -298,11 +335,15 @@ def _build(document: Mapping[str, Any], source: str) -> Scene:
             f"unreachable room: no door leads to '{unreachable[0]}' from '{first_room.id}'",
         )
 
+    models = _declared_models(document, fail)
+    item_types = _declared_items(document, fail, models)
+
     carriers: list[Carrier] = []
     for index, raw in enumerate(document.get("carriers", [])):
-        model = MODELS.get(raw["model"])
+        model = models.get(raw["model"]) or MODELS.get(raw["model"])
         if model is None:
-            raise fail(["carriers", index, "model"], _unknown("carrier model", raw["model"], MODELS), MODELS)
+            rule = _unknown("carrier model", raw["model"], [*MODELS, *models], "carrier_models")
+            raise fail(["carriers", index, "model"], rule, [*MODELS, *models])
         if raw["room"] not in by_id:
             raise fail(["carriers", index, "room"], f"carrier '{raw['id']}' is in an unknown room", by_id)
         if any(c.id == raw["id"] for c in carriers):
@@ -329,8 +370,9 @@ def _build(document: Mapping[str, Any], source: str) -> Scene:
 
     items: list[Item] = []
     for index, raw in enumerate(document.get("items", [])):
-        if raw["type"] not in ITEMS:
-            raise fail(["items", index, "type"], _unknown("item type", raw["type"], ITEMS), ITEMS)
+        if raw["type"] not in ITEMS and raw["type"] not in item_types:
+            rule = _unknown("item type", raw["type"], [*ITEMS, *item_types], "item_types")
+            raise fail(["items", index, "type"], rule, [*ITEMS, *item_types])
         carrier_found = carriers_by_id.get(raw["carrier"])
         if carrier_found is None:
             rule = f"item on a carrier that does not exist: '{raw['carrier']}'"
@@ -351,13 +393,78 @@ def _build(document: Mapping[str, Any], source: str) -> Scene:
         items=tuple(items),
         start=start_pose,
         source=source,
+        item_types=item_types,
+        carrier_models=models,
     )
 
 
-def _unknown(what: str, name: str, known: Iterable[str]) -> str:
-    """The rule for a name the catalogue lacks, with the closest names (its choices are many)."""
+class _Fail(Protocol):
+    """The error for a rule broken at ``path`` of the document being checked (its file and line)."""
+
+    def __call__(self, path: Sequence[Any], rule: str, choices: Any = None) -> SceneError: ...
+
+
+def _unknown(what: str, name: str, known: Sequence[str], section: str) -> str:
+    """The rule for a name neither the catalogue nor the scene declares, with the closest names."""
     close = difflib.get_close_matches(name, known, n=3, cutoff=0.6)
-    return f"unknown {what} {name!r}" + (f" (did you mean {', '.join(close)}?)" if close else "")
+    hint = f" (did you mean {', '.join(close)}?)" if close else ""
+    return f"unknown {what} {name!r}{hint}: not in the catalogue, and the scene's {section}: declares no such"
+
+
+def _declared_models(document: Mapping[str, Any], fail: _Fail) -> dict[str, CarrierModel]:
+    """The scene's ``carrier_models:``, checked (schema-valid already)."""
+    models: dict[str, CarrierModel] = {}
+    for name, raw in document.get("carrier_models", {}).items():
+        where = ["carrier_models", name]
+        if name in MODELS:
+            rule = f"carrier model '{name}' is in the catalogue already: use it, or name yours otherwise"
+            raise fail(where, rule)
+        if name in ITEMS:
+            raise fail(
+                where, f"carrier model '{name}' is the name of a catalogue item type: labels would clash"
+            )
+        opening = "" if raw["opening"] == "none" else str(raw["opening"])
+        features = tuple(str(f) for f in raw["features"])
+        if opening and "inside" not in features:
+            rule = f"carrier model '{name}' has a {opening}, which opens onto an inside: add 'inside'"
+            raise fail([*where, "features"], rule)
+        size = tuple(float(v) for v in raw["size_m"])
+        if min(size) < MIN_CARRIER_SIDE_M:
+            rule = (
+                f"carrier model '{name}': every side of size_m must be at least {MIN_CARRIER_SIDE_M:g} m "
+                f"(its panels, boards and legs must fit), got {list(size)}"
+            )
+            raise fail([*where, "size_m"], rule)
+        models[name] = declared_model(name, features, (size[0], size[1], size[2]), opening)
+    return models
+
+
+def _declared_items(
+    document: Mapping[str, Any], fail: _Fail, models: Mapping[str, CarrierModel]
+) -> dict[str, ItemType]:
+    """The scene's ``item_types:``, checked (schema-valid already)."""
+    items: dict[str, ItemType] = {}
+    for name, raw in document.get("item_types", {}).items():
+        where = ["item_types", name]
+        if name in ITEMS:
+            rule = f"item type '{name}' is in the catalogue already: use it, or name yours otherwise"
+            raise fail(where, rule)
+        if name in MODELS or name in models:
+            raise fail(where, f"item type '{name}' is the name of a carrier model: labels would clash")
+        shape, size = str(raw["shape"]), tuple(float(v) for v in raw["size_m"])
+        if len(size) != ITEM_SHAPES[shape]:
+            rule = (
+                f"item type '{name}': a {shape} takes {ITEM_SHAPES[shape]} size(s) {_SIZES[shape]} [m], "
+                f"got {len(size)}"
+            )
+            raise fail([*where, "size_m"], rule)
+        category = str(raw.get("category", "other"))
+        if category not in ITEM_CATEGORIES:
+            rule = f"item type '{name}' has an unknown category {category!r}"
+            raise fail([*where, "category"], rule, ITEM_CATEGORIES)
+        rgba = [float(v) for v in raw["rgba"]] + [1.0] * (4 - len(raw["rgba"]))
+        items[name] = ItemType(name, shape, size, (rgba[0], rgba[1], rgba[2], rgba[3]), category)
+    return items
 
 
 def _overlap(a: tuple[float, float], b: tuple[float, float]) -> float:

@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .catalogue import FEATURES, ITEMS
+from .catalogue import FEATURES
 from .scene import EPS_M, Carrier, Door, Scene
 
 if TYPE_CHECKING:
@@ -267,7 +267,7 @@ def _draw_items(ax: Axes, scene: Scene, pt_per_m: float) -> list[float]:
         columns, rows = _grid(carrier, counts[item.carrier])
         cell_m = min(carrier.size_m[0] / columns, carrier.size_m[1] / rows)
         size = max(MIN_MARKER_PT, min(MARKER_PT, MARKER_CELL_FRACTION * cell_m * pt_per_m))
-        rgba = ITEMS[item.type].rgba
+        rgba = scene.item_type(item.type).rgba
         ax.plot(ix, iy, marker=FEATURE_MARKERS[item.feature], markersize=size, color=rgba,
                 markeredgecolor="black", markeredgewidth=0.6, zorder=10, gid=f"item:{index}")  # fmt: skip
         sizes.append(size)

@@ -5,10 +5,14 @@ from __future__ import annotations
 import textwrap
 from pathlib import Path
 
+import numpy as np
+import pybullet
 import pytest
 
+from godhs_bt.mapping.perception import SemSeg
 from godhs_bt.sim.catalogue import FEATURES, ITEM_CATEGORIES, ITEM_SHAPES, ITEMS, MODELS
 from godhs_bt.sim.scene import SceneError, load_scene, loads_scene, schema
+from godhs_bt.sim.world import DarkoWorld
 
 GOOD = """\
 version: 1
@@ -86,7 +90,7 @@ def bad(old: str, new: str) -> str:
             7,
             ["unreachable room", "'bath' from 'main'"],
         ),
-        (bad("type: orange", "type: unicorn"), 15, ["unknown item type 'unicorn'", "apple", "(1"]),
+        (bad("type: orange", "type: unicorn"), 15, ["unknown item type 'unicorn'", "item_types:"]),
         (bad("type: orange", "type: orang"), 15, ["unknown item type 'orang' (did you mean orange"]),
         (bad("type: bathroom", "type: spa"), 7, ["unknown type 'spa'", "bathroom"]),
         (bad("rooms: [main, bath]", "rooms: [main, attic]"), 9, ["unknown room 'attic'"]),
@@ -150,3 +154,126 @@ def test_the_catalogue_covers_the_common_household_things() -> None:
     groups = {name: [i for i in ITEMS.values() if i.category == name] for name in ITEM_CATEGORIES}
     for group in ("tools", "toiletries", "clothes", "packaged_food", "electronics", "toys"):
         assert len(groups[group]) >= 10, group
+    assert not groups["other"]  # kept for a scene's own types that name no group
+
+
+# A study with a workbench (an open model with a top and a bottom), a tool cabinet (a door) and a
+# spice rack (open, with an inside); a stapler and a toaster of the scene's own on them.
+DECLARED = """\
+version: 1
+name: workshop
+start: [0.8, 2.0, 3.14159265]
+rooms:
+  - {id: main, type: study, x: [0, 6], y: [0, 4]}
+item_types:
+  stapler: {shape: box, size_m: [0.16, 0.05, 0.07], rgba: [0.8, 0.1, 0.1], category: stationery}
+  glue_stick: {shape: cylinder, size_m: [0.03, 0.1], rgba: [0.9, 0.9, 0.2, 1.0]}
+carrier_models:
+  workbench: {features: [top, bottom], size_m: [0.8, 1.6, 0.9], opening: none}
+  tool_cabinet: {features: [top, inside], size_m: [0.5, 0.8, 1.2], opening: door}
+  spice_rack: {features: [inside, top], size_m: [0.3, 0.6, 0.8], opening: none}
+carriers:
+  - {id: bench, model: workbench, room: main, pose: [2.6, 2.0, 1.5707963]}
+  - {id: cabinet, model: tool_cabinet, room: main, pose: [5.7, 1.0, 3.14159265]}
+  - {id: rack, model: spice_rack, room: main, pose: [5.8, 3.0, 3.14159265]}
+items:
+  - {type: stapler, carrier: bench, feature: top}
+  - {type: glue_stick, carrier: cabinet, feature: inside}
+  - {type: pen, carrier: rack, feature: inside}
+"""
+
+
+def test_a_scene_declares_its_own_item_types_and_carrier_models() -> None:
+    scene = loads_scene(DECLARED, "workshop.yaml")
+    stapler = scene.item_type("stapler")
+    assert (stapler.shape, stapler.size_m, stapler.category) == ("box", (0.16, 0.05, 0.07), "stationery")
+    assert stapler.rgba == (0.8, 0.1, 0.1, 1.0)  # an rgb colour is opaque
+    assert scene.item_type("glue_stick").category == "other"
+    assert scene.item_type("pen") is ITEMS["pen"]
+    bench = scene.carrier("bench").model
+    assert (bench.name, bench.features, bench.opening, bench.body) == (
+        "workbench",
+        ("top", "bottom"),
+        "",
+        "table",
+    )
+    assert scene.carrier("bench").size_m == (0.8, 1.6, 0.9)  # the declared default
+    assert scene.carrier("cabinet").model.opening == "door"
+    assert scene.carrier("rack").model.body == "shelf"
+    assert "stapler" not in ITEMS and "workbench" not in MODELS  # the catalogue is untouched
+
+
+# The Panda's look-out pose (behaviours.mapping.LOOK_POSE): the wrist camera 1.7 m up, looking out
+# behind the base, so the robot faces away from the bench to see its top.
+LOOK_POSE = [0.0, -0.26, 0.0, -0.2, 0.0, 1.2, 0.785]
+
+
+def test_declared_types_build_in_the_world_and_segment_by_their_names() -> None:
+    scene = loads_scene(DECLARED, "workshop.yaml")
+    with DarkoWorld(scene=scene, fidelity="kinematic") as world:
+        for name, value in zip(world.config.arm.joints, LOOK_POSE, strict=True):
+            index = world.robot.joint_index(name)
+            pybullet.resetJointState(world.robot.body, index, value, physicsClientId=world.physics.client)
+        model = world.scene_model
+        assert model is not None
+        stapler = next(b for b, t in model.item_types.items() if t == "stapler")
+        assert model.item_places[stapler] == ("bench", "top")
+        assert model.placed_at[stapler][2] == pytest.approx(0.9 + 0.07 / 2, abs=0.01)  # on the bench
+        assert {c: world.class_of(b) for c, b in model.carrier_bodies.items()} == {
+            "bench": "workbench", "cabinet": "tool_cabinet", "rack": "spice_rack",
+        }  # fmt: skip
+        assert world.carrier_state("cabinet").part == "door"  # a declared door opens like the catalogue's
+        images = world.capture()
+        assert np.count_nonzero(images.segmentation == stapler) >= 50
+        labels = {d.label for d in SemSeg(world.class_of).detect(images)}
+        assert {"stapler", "workbench"} <= labels
+
+
+def declared(old: str, new: str) -> str:
+    assert old in DECLARED, old
+    return DECLARED.replace(old, new)
+
+
+@pytest.mark.parametrize(
+    ("text", "line", "words"),
+    [
+        (declared("  stapler:", "  orange:").replace("type: stapler", "type: orange"), 7,
+         ["item type 'orange' is in the catalogue already"]),
+        (declared("  workbench:", "  table:").replace("model: workbench", "model: table"), 10,
+         ["carrier model 'table' is in the catalogue already"]),
+        (declared("  glue_stick:", "  workbench:").replace("type: glue_stick", "type: workbench"), 8,
+         ["item type 'workbench' is the name of a carrier model"]),
+        (declared("  spice_rack:", "  box:").replace("model: spice_rack", "model: box"), 12,
+         ["carrier model 'box' is the name of a catalogue item type"]),
+        (declared("shape: box", "shape: cone"), 7, ["item_types/stapler/shape", "'cone' is not one of",
+                                                    "'sphere', 'box', 'cylinder'"]),
+        (declared("size_m: [0.16, 0.05, 0.07]", "size_m: [0.16, 0.05]"), 7,
+         ["item type 'stapler': a box takes 3 size(s) (x, y, z) [m], got 2"]),
+        (declared("size_m: [0.16, 0.05, 0.07]", "size_m: [0.16, -0.05, 0.07]"), 7,
+         ["item_types/stapler/size_m/1", "-0.05 is less than or equal to the minimum of 0"]),
+        (declared("category: stationery", "category: office_supplies"), 7,
+         ["unknown category 'office_supplies'", "packaged_food, stationery, toiletries, tools, toys"]),
+        (declared("rgba: [0.8, 0.1, 0.1]", "rgba: [200, 10, 10]"), 7, ["item_types/stapler/rgba/0"]),
+        (declared("rgba: [0.8, 0.1, 0.1], ", ""), 7, ["item_types/stapler", "'rgba' is a required property"]),
+        (declared("opening: none}\n  tool", "opening: hatch}\n  tool"), 10,
+         ["carrier_models/workbench/opening", "'hatch' is not one of", "'door', 'drawer', 'none'"]),
+        (declared("features: [top, bottom]", "features: [top, under]"), 10,
+         ["carrier_models/workbench/features/1", "'under' is not one of"]),
+        (declared(", opening: none}\n  tool", "}\n  tool"), 10, ["'opening' is a required property"]),
+        (declared("features: [top, inside], size_m: [0.5, 0.8, 1.2]", "features: [top], size_m: [0.5, 0.8, 1.2]"),
+         11, ["carrier model 'tool_cabinet' has a door, which opens onto an inside: add 'inside'"]),
+        (declared("size_m: [0.3, 0.6, 0.8]", "size_m: [0.3, 0.05, 0.8]"), 12,
+         ["carrier model 'spice_rack': every side of size_m must be at least 0.2 m"]),
+        (declared("  stapler:", "  Stapler!:"), 7, ["item_types", "does not match"]),
+        (declared("{type: stapler, carrier: bench, feature: top}", "{type: stapler, carrier: bench, feature: inside}"),
+         18, ["a workbench has no 'inside'", "bottom, top"]),
+        (declared("model: workbench,", "model: workbnch,"), 14, ["unknown carrier model 'workbnch' (did you mean workbench"]),
+    ],
+)  # fmt: skip
+def test_bad_declarations_are_rejected_with_line_and_rule(text: str, line: int, words: list[str]) -> None:
+    with pytest.raises(SceneError) as info:
+        loads_scene(text, "workshop.yaml")
+    message = str(info.value)
+    assert message.startswith(f"workshop.yaml:{line}:"), message
+    for word in words:
+        assert word in message, message
