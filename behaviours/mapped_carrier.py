@@ -101,7 +101,7 @@ class GetMappedCarrier(_Stage):
             handle = articulation.articulated_at(float(centre[0]), float(centre[1]))
             if handle is not None:
                 position = articulation.carrier_state(handle).position
-        return carrier, instance.label, entry["cloud"], grid, position
+        return carrier, instance.label, entry["cloud"], grid, position, carriers.models
 
     def work(self) -> Any:
         import numpy as np
@@ -112,9 +112,9 @@ class GetMappedCarrier(_Stage):
         from godhs_bt.planning.inspection import CarrierCloud
 
         assert not isinstance(self._inputs, str)
-        carrier, model, points, grid, position = self._inputs
+        carrier, model, points, grid, position, models = self._inputs
         points = checked_cloud(points)
-        box = estimate_box(points, model, grid)
+        box = estimate_box(points, model, grid, models=models)
         sweep = opening_sweep(box) if self.p.swept else None
         occupied = points if sweep is None else np.concatenate([points, sweep])
         footprint = FootprintGrid.from_points(occupied, MAP_RESOLUTION_M)

@@ -197,8 +197,14 @@ class Perception:
         )
         self.semseg: SemSeg = SemSeg(camera.class_of, config)
         self.max_depth_m = float(params.max_depth_m)
-        self.carriers = carriers if carriers is not None else CarrierMap(merge_margin_m=params.merge_margin_m)
-        self.items = items if items is not None else ItemMap()
+        # The detector's carrier classes: the catalogue's and the scene's own.
+        models = camera.carrier_classes()
+        self.carriers = (
+            carriers
+            if carriers is not None
+            else CarrierMap(merge_margin_m=params.merge_margin_m, models=models)
+        )
+        self.items = items if items is not None else ItemMap(carrier_models=models)
 
     def see(self, images: CameraImages) -> str:
         """Detect in one capture and fold the detections in; returns what it saw."""

@@ -127,15 +127,13 @@ class CarrierFeatures(Behaviour):
     )
 
     def update(self) -> Status:
-        from godhs_bt.sim.catalogue import MODELS
-
         carriers = self.read("carriers", None)
         instance = carriers.instances.get(self.p.carrier) if carriers is not None else None
         if instance is None:
             known = ", ".join(sorted(carriers.instances)) if carriers is not None else "none"
             self.feedback_message = f"no carrier {self.p.carrier} in the carrier list; it holds {known}"
             return Status.FAILURE
-        model = MODELS.get(instance.label)
+        model = carriers.models.get(instance.label)
         features = list(model.features) if model is not None else list(FEATURES)
         self.write("label", instance.label)
         self.write("features", features)

@@ -36,6 +36,7 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 if TYPE_CHECKING:
     from godhs_bt.planning.features import CarrierBox
     from godhs_bt.sensing import CameraImages, LidarScan
+    from godhs_bt.sim.catalogue import CarrierModel
 
 
 class MotionState(str, enum.Enum):
@@ -154,6 +155,15 @@ class Camera(Protocol):
 
         Only a perception adapter (:class:`godhs_bt.mapping.perception.SemSeg`) reads it: the
         search knows carriers by what it detected, never by the world's names.
+        """
+        ...
+
+    def carrier_classes(self) -> Mapping[str, CarrierModel]:
+        """The classes ``class_of`` names that are carriers, each with its model (features, typical
+        size, opening): the catalogue's and those a scene declares.
+
+        A detector's label set, as a network's class list would be: it says what a class is, never
+        where anything is.
         """
         ...
 

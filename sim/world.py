@@ -45,6 +45,7 @@ from . import geometry, models, sensors
 from .arm import Arm, ArmMotion
 from .base import Base, BaseMotion
 from .carriers import Carrier, CarrierMotion, Carriers
+from .catalogue import MODELS, CarrierModel
 from .kinematic import KinematicArm, KinematicBase, KinematicCarriers, KinematicPhysics
 from .physics import Physics, Ranges
 from .robot import Robot
@@ -284,6 +285,11 @@ class DarkoWorld:
         if segment_id in (self.robot.body, self.physics.floor) or segment_id < 0:
             return self.label_of(segment_id)
         return self._classes.get(segment_id, "obstacle")
+
+    def carrier_classes(self) -> dict[str, CarrierModel]:
+        """The catalogue's models and the scene's (:meth:`godhs_bt.capabilities.Camera.carrier_classes`)."""
+        declared = self.scene_model.scene.carrier_models if self.scene_model is not None else {}
+        return {**MODELS, **declared}
 
     @functools.cached_property
     def _classes(self) -> dict[int, str]:

@@ -94,3 +94,16 @@ def test_a_carrier_s_features_are_its_model_s() -> None:
         "CarrierFeatures", {"carrier": "sofa_2"}, blackboard={"carrier_map": carriers}
     ).run()
     assert result.final == "failure" and "no carrier sofa_2" in result.feedback[-1]
+
+
+def test_a_scene_s_own_carrier_model_has_its_declared_features() -> None:
+    from godhs_bt.sim.catalogue import MODELS, declared_model
+
+    workbench = declared_model("workbench", ("top", "bottom"), (0.8, 1.6, 0.9), "")
+    carriers = CarrierMap(models={**MODELS, "workbench": workbench})
+    carriers.update([detection("workbench", 2.0, 2.0)])
+    harness = Harness.behaviour(
+        "CarrierFeatures", {"carrier": "workbench_1"}, blackboard={"carrier_map": carriers}
+    )
+    assert harness.run().final == "success"
+    assert harness.get("carrier_features") == ["top", "bottom"]

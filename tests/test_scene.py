@@ -9,6 +9,8 @@ import numpy as np
 import pybullet
 import pytest
 
+from godhs_bt.mapping.carrier_box import estimate_box
+from godhs_bt.mapping.instances import CarrierMap, ItemMap
 from godhs_bt.mapping.perception import SemSeg
 from godhs_bt.sim.catalogue import FEATURES, ITEM_CATEGORIES, ITEM_SHAPES, ITEMS, MODELS
 from godhs_bt.sim.scene import SceneError, load_scene, loads_scene, schema
@@ -225,8 +227,19 @@ def test_declared_types_build_in_the_world_and_segment_by_their_names() -> None:
         assert world.carrier_state("cabinet").part == "door"  # a declared door opens like the catalogue's
         images = world.capture()
         assert np.count_nonzero(images.segmentation == stapler) >= 50
-        labels = {d.label for d in SemSeg(world.class_of).detect(images)}
-        assert {"stapler", "workbench"} <= labels
+        detections = SemSeg(world.class_of).detect(images)
+        assert {"stapler", "workbench"} <= {d.label for d in detections}
+        # The detector's classes reach the robot's map: the workbench is a carrier, the stapler an item.
+        classes = world.carrier_classes()
+        assert classes["workbench"] is scene.carrier("bench").model and classes["fridge"] is MODELS["fridge"]
+        carriers, items = CarrierMap(models=classes), ItemMap(carrier_models=classes)
+        carriers.update(detections)
+        items.update(detections)
+        assert "workbench" in {c.label for c in carriers.instances.values()}
+        assert "stapler" in {i.label for i in items.sightings}
+        assert "workbench" not in {i.label for i in items.sightings}
+        cabinet = next(d for d in detections if d.label == "tool_cabinet")
+        assert estimate_box(cabinet.points, "tool_cabinet", models=classes).opening == "door"
 
 
 def declared(old: str, new: str) -> str:

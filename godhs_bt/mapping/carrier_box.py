@@ -22,13 +22,17 @@ the scene file:
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from godhs_bt.errors import GodhsError
 from godhs_bt.mapping.grid import OccupancyGrid
 from godhs_bt.planning.features import CarrierBox
+
+if TYPE_CHECKING:
+    from godhs_bt.sim.catalogue import CarrierModel
 
 # Rectangles within this factor of the smallest area round a cloud are told apart by fit.
 NEAR_MINIMAL = 1.15
@@ -54,6 +58,7 @@ def estimate_box(
     model: str,
     grid: OccupancyGrid | None = None,
     drawer_travel_m: float = 0.3,
+    models: Mapping[str, CarrierModel] | None = None,
 ) -> CarrierBox:
     """The box of a carrier of ``model`` whose fused cloud is ``points`` (see the module docstring).
 
@@ -63,6 +68,8 @@ def estimate_box(
             does not know opens with nothing.
         grid: the robot's occupancy map, for the front; without one, the front is a long side.
         drawer_travel_m: how far a drawer is pulled out when open [m].
+        models: the carrier classes with their models (default: the catalogue's; a carrier list's
+            :attr:`~godhs_bt.mapping.instances.CarrierMap.models` adds a scene's own).
 
     Raises:
         CarrierBoxError: fewer than 3 points, non-finite points, or points along one line.
@@ -81,9 +88,10 @@ def estimate_box(
     front = _front(centre, axes, half, grid)
     normal = axes[front // 2] * (1 if front % 2 == 0 else -1)
     depth, width = 2 * half[front // 2], 2 * half[1 - front // 2]
-    opening = _opening(model)
+    entry = _entry(model, models)
+    opening = entry.opening if entry is not None else ""
     levels: tuple[float, ...] = ()
-    if not opening and "inside" in _features(model):
+    if not opening and entry is not None and "inside" in entry.features:
         levels = board_levels(cloud, centre, axes, half, height)
     panel = min(PANEL_M, 0.49 * min(depth, width, height))
     return CarrierBox(
@@ -266,18 +274,12 @@ def opened_front(box: CarrierBox, position: float, spacing_m: float = 0.02) -> n
     return np.zeros((0, 3))
 
 
-def _opening(model: str) -> str:
-    from godhs_bt.sim.catalogue import MODELS
+def _entry(model: str, models: Mapping[str, CarrierModel] | None) -> CarrierModel | None:
+    if models is None:
+        from godhs_bt.sim.catalogue import MODELS
 
-    entry = MODELS.get(model)
-    return entry.opening if entry is not None else ""
-
-
-def _features(model: str) -> Sequence[str]:
-    from godhs_bt.sim.catalogue import MODELS
-
-    entry = MODELS.get(model)
-    return entry.features if entry is not None else ()
+        models = MODELS
+    return models.get(model)
 
 
 __all__ = [

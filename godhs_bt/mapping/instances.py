@@ -32,7 +32,7 @@ position to a room ID (a room segmentation), when there is one.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -42,6 +42,7 @@ from godhs_bt.mapping.perception import Detection, PerceptionError
 
 if TYPE_CHECKING:
     from godhs_bt.mapping.grid import OccupancyGrid
+    from godhs_bt.sim.catalogue import CarrierModel
 
 RoomOf = Callable[[float, float], "str | None"]
 
@@ -93,13 +94,16 @@ class CarrierMap:
     """Detections of carrier models, merged into instances (see the module docstring).
 
     Args:
-        carrier_models: the classes that are carriers (default: the catalogue's models); other
+        carrier_models: the classes that are carriers (default: those of ``models``); other
             detections (items) are left to the caller.
         merge_margin_m: boxes this close or overlapping belong to one instance [m].
         voxel_m: the cell size points are thinned to [m].
         typical_size_m: each model's typical longest side on the floor [m] (default: the
-            catalogue's), which :meth:`join_unseparated` keeps a joined piece within; a model
+            models'), which :meth:`join_unseparated` keeps a joined piece within; a model
             without one is never joined.
+        models: the carrier classes with their models, as the detector knows them
+            (:meth:`godhs_bt.capabilities.Camera.carrier_classes`; default: the catalogue's), which
+            say what a carrier of a class opens with and where on it things can be (:attr:`models`).
     """
 
     def __init__(
@@ -108,14 +112,17 @@ class CarrierMap:
         merge_margin_m: float = 0.05,
         voxel_m: float = 0.02,
         typical_size_m: dict[str, float] | None = None,
+        models: Mapping[str, CarrierModel] | None = None,
     ) -> None:
-        if carrier_models is None or typical_size_m is None:
+        if models is None:
             from godhs_bt.sim.catalogue import MODELS
 
-            if carrier_models is None:
-                carrier_models = MODELS
-            if typical_size_m is None:
-                typical_size_m = {name: max(model.size_m[:2]) for name, model in MODELS.items()}
+            models = MODELS
+        self.models: dict[str, CarrierModel] = dict(models)
+        if carrier_models is None:
+            carrier_models = self.models
+        if typical_size_m is None:
+            typical_size_m = {name: max(model.size_m[:2]) for name, model in self.models.items()}
         self.typical_size_m = dict(typical_size_m)
         if merge_margin_m < 0 or voxel_m <= 0:
             raise PerceptionError(
