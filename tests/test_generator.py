@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from godhs_bt.sim.catalogue import ITEMS
 from godhs_bt.sim.generator import (
     default_placements,
     generate,
@@ -57,6 +58,7 @@ def test_a_users_table_restricts_the_items() -> None:
 
 def test_the_default_table_is_valid() -> None:
     table = default_placements()
+    assert set(table.entries) == set(ITEMS)  # every catalogue item can be generated
     assert table.allows("orange", "kitchen", "fridge", "inside")
     assert not table.allows("orange", "bathroom", "bathtub", "top")
 

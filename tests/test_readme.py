@@ -83,3 +83,15 @@ def test_the_two_commands_are_there_and_ci_runs_the_test_command() -> None:
     assert "\ngodhs-bt run demo --status\n" in README
     assert "\npython -m pytest -q\n" in README
     assert "python -m pytest -q" in (REPO / ".ci" / "run").read_text()
+
+
+def test_the_scene_examples_load() -> None:
+    from godhs_bt.sim.catalogue import ITEMS
+    from godhs_bt.sim.scene import loads_scene
+
+    home = next(b for b in blocks("yaml") if b.startswith("# my_home.yaml"))
+    assert loads_scene(home, "my_home.yaml").items[0].type == "orange"
+    workshop = next(b for b in blocks("yaml") if b.startswith("# my_workshop.yaml"))
+    scene = loads_scene(workshop, "my_workshop.yaml")
+    assert scene.carrier("bench").model.name == "workbench" and scene.item_type("stapler").shape == "box"
+    assert f"Item types (`godhs_bt.sim.catalogue.ITEMS`): {len(ITEMS)} common" in README.replace("\n", " ")
