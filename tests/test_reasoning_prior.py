@@ -141,8 +141,11 @@ def test_object_specific_evidence_leads_over_popular_carriers(
 
 
 @pytest.mark.parametrize(
-    ("target", "room"), [("toothbrush", "bathroom"), ("shampoo", "bathroom"), ("butter", "kitchen")]
-)
+    ("target", "room"),
+    [("toothbrush", "bathroom"), ("shampoo", "bathroom"), ("butter", "kitchen"), ("toothpaste", "bathroom"),
+     ("cereal", "kitchen"), ("tomato_soup_can", "kitchen"), ("jacket", "bedroom"), ("sock", "bedroom"),
+     ("washcloth", "bathroom"), ("toy_basketball", "bedroom")],
+)  # fmt: skip
 def test_catalogue_items_take_the_rooms_of_their_proxies(target: str, room: str) -> None:
     assert ask(Query("sort_rooms", ROOM_TYPES, target=target))[0] == room
 
