@@ -206,7 +206,8 @@ def test_tables_from_part_of_the_annotators_answer_too() -> None:
 def test_unknown_categories_get_generic_order() -> None:
     carriers = ("bed", "table", "zorblax")
     assert ask(Query("sort_carriers", carriers, target="flux capacitor")) == ["table", "bed", "zorblax"]
-    assert ask(Query("classify_carriers", carriers, target="flux capacitor")) == ["table", "bed"]
+    # An unknown label may be a carrier (a scene's own model): kept, after the known ones.
+    assert ask(Query("classify_carriers", carriers, target="flux capacitor")) == ["table", "bed", "zorblax"]
     assert ask(Query("reason_features", FEATURES, target="x", objects=("zorblax",))) == [
         "top",
         "inside",

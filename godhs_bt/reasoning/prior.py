@@ -21,6 +21,8 @@ room of ``sort_rooms`` is scored by its type's likelihood, raised by the curated
 target summed over the furniture ``query.room_objects`` lists there (FURNITURE_WEIGHT). Rankings put, in
 order: known plausible candidates (by score, then the generic order, then as given), candidates that
 match nothing, known implausible ones, and last those in ``query.searched``, searched already in vain.
+``classify_carriers`` keeps the plausible ones and those that match nothing (a carrier model only a
+scene declares), and drops the rest.
 """
 
 from __future__ import annotations
@@ -307,7 +309,14 @@ class PriorBackend:
     def _classify_carriers(self, query: Query) -> list[str]:
         scores = self._carrier_scores(query)
         ranked = _rank(query, scores, self.knowledge.carriers["generic"], self._carrier)
-        return [c for c in ranked if any(scores[c] or ())]
+        # A label the tables know as an object (an apple) is no carrier, and a known carrier that
+        # never holds the target is dropped; a label they do not know at all (a scene's own
+        # workbench) may be a carrier, and stays, after the known ones.
+        return [
+            c
+            for c in ranked
+            if any(scores[c] or ()) or (scores[c] is None and self.knowledge.resolve(c, "object") is None)
+        ]
 
     def _sort_carriers(self, query: Query) -> list[str]:
         return _rank(query, self._carrier_scores(query), self.knowledge.carriers["generic"], self._carrier)
