@@ -42,6 +42,8 @@ TYPES = {
     "NameRooms": "godhs_bt.behaviours.search:NameRooms",
     "RoomCarriers": "godhs_bt.behaviours.search:RoomCarriers",
     "CarrierFeatures": "godhs_bt.behaviours.search:CarrierFeatures",
+    "MarkSearched": "godhs_bt.behaviours.search:MarkSearched",
+    "Order": "godhs_bt.behaviours.search:Order",
 }
 
 __all__ = sorted(TYPES)

@@ -12,6 +12,14 @@ main: main
 blackboard:
   target: orange
   order: both
+  # What revises the rankings (paper Sec. III-C): after a room or a carrier searched without
+  # finding the target, the model ranks those left again, told what was searched.
+  rerank_after_room: true
+  rerank_after_carrier: true
+  searched_rooms: []
+  searched_carriers: []
+  rooms_reason: ""
+  carriers_reason: ""
 
 world:
   type: darko
@@ -25,23 +33,45 @@ trees:
         name: ObjectSearch
         memory: true
         children:
-          - sequence:
-              name: ExploreHome
-              memory: true
-              children:
-                - Explore: {name: Explore}
-                - SegmentRooms: {name: SegmentRooms}
-                - InferRoomTypes: {name: InferRoomTypes}
-                - ListCarriers: {name: ListCarriers}
-                - GetCarrierPCL: {name: GetCarrierPCL}
-          - NameRooms: {name: NameRooms}
+          - subtree: {ref: explore, name: ExploreHome}
           - SortRooms: {name: SortRooms, target: "{target}", candidates: "{room_names}", room_objects: "{named_room_objects}"}
           - ranked:
               name: Rooms
               over: "{room_ranking}"
               as: room
+              reason: "{rooms_reason}"
               child:
-                subtree: {ref: room, name: Room, params: {room: "{room}", target: "{target}", order: "{order}"}}
+                selector:
+                  name: RoomOrReRank
+                  memory: true
+                  children:
+                    - subtree: {ref: room, name: Room, params: {room: "{room}", target: "{target}", order: "{order}"}}
+                    # Searched without success: the model ranks the rooms left, told what was searched.
+                    - sequence:
+                        name: ReRankRooms
+                        memory: true
+                        children:
+                          - CheckBlackboard: {name: AfterRoom, key: "{/rerank_after_room}", value: true}
+                          - AppendBlackboard: {key: "{/searched_rooms}", value: "{room}"}
+                          - SetBlackboard: {key: "{/rooms_reason}", value: "a room searched without finding the target"}
+                          - SortRooms: {target: "{target}", candidates: "{/room_names}", room_objects: "{/named_room_objects}", searched: "{/searched_rooms}", ranking: "{/room_ranking}"}
+                          - Failure: {name: RoomNotFound}
+
+  explore:
+    description: >
+      Algorithm 1, lines 2-8 and 11-12: explore the unknown home, cut the map into rooms and
+      type them, list the carriers and fuse their clouds; then name the rooms by their types.
+    root:
+      sequence:
+        name: ExploreHome
+        memory: true
+        children:
+          - Explore: {name: Explore}
+          - SegmentRooms: {name: SegmentRooms}
+          - InferRoomTypes: {name: InferRoomTypes}
+          - ListCarriers: {name: ListCarriers}
+          - GetCarrierPCL: {name: GetCarrierPCL}
+          - NameRooms: {name: NameRooms}
 
   room:
     description: The Room level - drive into the room, keep the carriers that could hold the target, rank them, search each.
@@ -60,8 +90,22 @@ trees:
               name: Carriers
               over: "{/carrier_ranking}"
               as: carrier
+              reason: "{/carriers_reason}"
               child:
-                subtree: {ref: carrier, name: Carrier, params: {carrier: "{carrier}", target: "{target}", order: "{order}"}}
+                selector:
+                  name: CarrierOrReRank
+                  memory: true
+                  children:
+                    - subtree: {ref: carrier, name: Carrier, params: {carrier: "{carrier}", target: "{target}", order: "{order}"}}
+                    - sequence:
+                        name: ReRankCarriers
+                        memory: true
+                        children:
+                          - CheckBlackboard: {name: AfterCarrier, key: "{/rerank_after_carrier}", value: true}
+                          - AppendBlackboard: {key: "{/searched_carriers}", value: "{carrier}"}
+                          - SetBlackboard: {key: "{/carriers_reason}", value: "a carrier searched without finding the target"}
+                          - SortCarriers: {target: "{target}", candidates: "{/room_candidates}", room: "{/room_type}", searched: "{/searched_carriers}", ranking: "{/carrier_ranking}"}
+                          - Failure: {name: CarrierNotFound}
 
   carrier:
     description: The Carrier level - ask which of the carrier's features to search and in which order, search each.
@@ -78,91 +122,4 @@ trees:
               over: "{/feature_ranking}"
               as: feature
               child:
-                subtree: {ref: feature, name: Feature, params: {carrier: "{carrier}", feature: "{feature}", target: "{target}", order: "{order}"}}
-
-  feature:
-    description: >
-      The Feature level (paper Sec. III-B): plan one feature of one carrier of the robot's own
-      list from its cloud and box, open the door or drawer first for an inside, take the views in
-      order and succeed at the first that shows the target.
-    params: [carrier, feature, target, order]
-    root:
-      sequence:
-        name: Feature
-        memory: true
-        children:
-          - SetBlackboard: {name: ThisFeature, key: "{/feature}", value: "{feature}"}
-          - GetMappedCarrier: {name: LookUp, carrier: "{carrier}"}
-          # Near the carrier on the explored map first: the CH poses' routes are short ones.
-          - NavigateToCHPose: {name: ToCarrier, pose: "{/carrier_approach}"}
-          # Three ways to plan, each behind its own guard, so that a plan failing in one does not
-          # fall through to another: one plan with sight lines; for an inside behind a door or
-          # drawer (closed, its inside is hidden) a plan of where to stand, the door opened
-          # from there, and a plan with it open.
-          - selector:
-              name: PlanFeature
-              memory: true
-              children:
-                - sequence:
-                    name: InView
-                    memory: true
-                    children:
-                      - selector:
-                          name: NotBehindDoor
-                          memory: true
-                          children:
-                            - inverter: {child: {CheckBlackboard: {name: IsInside, key: "{/feature}", value: inside}}}
-                            - CheckBlackboard: {name: NoOpening, key: "{/carrier_opening}", value: ""}
-                      - subtree: {ref: plan, name: PlanInView, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}"}}
-                - sequence:
-                    name: BehindDoor
-                    memory: true
-                    children:
-                      - CheckBlackboard: {name: IsInside, key: "{/feature}", value: inside}
-                      - CheckBlackboard: {name: HasOpening, key: "{/carrier_opening}", op: ne, value: ""}
-                      - subtree:
-                          ref: plan
-                          name: PlanClosed
-                          params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", occlusion: false}
-                      - NavigateToCHPose: {name: ToDoor, pose: "{/pose_plan.views.0.ch}"}
-                      - OpenCarrier: {carrier: "{/carrier_handle}"}
-                      # Open: the closed front no longer hides the inside, and the door stands before it.
-                      - subtree: {ref: plan, name: PlanOpen, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", opened: true, swept: false}}
-          - ranked:
-              name: Views
-              over: "{/pose_plan.views}"
-              as: view
-              child:
-                sequence:
-                  name: View
-                  memory: true
-                  children:
-                    - subtree: {ref: visit, params: {ch: "{view.ch}", joints: "{view.joints}"}}
-                    - TargetVisible: {target: "{target}"}
-
-  plan:
-    description: The five planning stages, writing {pose_plan}.
-    params: [carrier, feature, order, {occlusion: true}, {swept: true}, {opened: false}]
-    root:
-      sequence:
-        name: Plan
-        memory: true
-        children:
-          - GetMappedCarrier: {carrier: "{carrier}", swept: "{swept}", opened: "{opened}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", handle: "{/carrier_handle}", approach: "{/carrier_approach}", reason: "{/plan_reason}"}
-          - PredictFeatureMap: {feature: "{feature}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", feature_map: "{/feature_map}", reason: "{/plan_reason}"}
-          - DetermineEEPoses: {occlusion: "{occlusion}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", feature_map: "{/feature_map}", ee_plan: "{/ee_plan}", reason: "{/plan_reason}"}
-          - DetermineCHPoses: {cloud: "{/carrier_cloud}", floor: "{/floor_map}", ee_plan: "{/ee_plan}", ch_plan: "{/ch_plan}", reason: "{/plan_reason}"}
-          - SortPoses: {order: "{order}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", ee_plan: "{/ee_plan}", ch_plan: "{/ch_plan}", plan: "{/pose_plan}", reason: "{/plan_reason}"}
-
-  visit:
-    description: One view of {pose_plan}, as the robot takes it - the base to its CH pose, the arm to its EE pose, a capture.
-    params: [ch, joints]
-    root:
-      sequence:
-        name: Visit
-        memory: true
-        children:
-          - NavigateToCHPose: {pose: "{ch}"}
-          - NavigateToEEPose: {joints: "{joints}"}
-          - Capture: {with_cloud: false}
-
+                subtree: {ref: "inspect_mapped.yaml#feature", name: Feature, params: {carrier: "{carrier}", feature: "{feature}", target: "{target}", order: "{order}"}}

@@ -1,37 +1,42 @@
-"""trees/godhs.yaml, the whole search: the paper's feasibility example in its flat.
+"""`godhs-bt run godhs`, the whole search: the paper's feasibility example in its flat.
 
 From the corridor of an unknown home the robot explores, types the rooms, and searches in the
 order the offline prior gives, until the orange is in view. The known answer is the scene's: the
-orange inside the fridge, seen in the last capture. A scene's own item type on its own carrier
-model is searched for the same way.
+orange inside the fridge. The run is checked as a user sees it: the exit code, the summary line
+and the JSON summary beside the episode log. A scene's own item type on its own carrier model is
+searched for the same way.
 """
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
-import py_trees
+import pytest
 
-from godhs_bt.bt.runner import Outcome
-from godhs_bt.bt.spec import load_spec, resolve_spec_path
-from godhs_bt.session import Session
-
-from .test_inspect import MIN_PIXELS, item_pixels
+from godhs_bt.cli import main
 
 
-def test_godhs_finds_the_orange_in_the_flat_s_fridge_searching_the_kitchen_first() -> None:
-    spec = load_spec(resolve_spec_path("godhs"))
-    with Session(spec, blackboard={"target": "orange"}, log=None) as session:
-        result = session.run(max_ticks=20000, max_wall_s=600)
-        storage = py_trees.blackboard.Blackboard.storage
-        images, scene = storage.get("/images"), session.world.scene_model  # type: ignore[union-attr]
-        ranking, index = storage.get("/room_ranking"), storage.get("/room_index")
-    assert result.outcome is Outcome.FOUND, result.reason
-    assert item_pixels(images, scene, "fridge", "inside", "orange") >= MIN_PIXELS
-    # The kitchen ranked first; its first carrier the fridge, its first feature the inside.
-    assert index[ranking[0]]["type"] == "kitchen"
-    assert storage.get("/carrier_ranking")[0].startswith("fridge_")
-    assert storage.get("/feature_ranking")[0] == "inside"
+def test_godhs_finds_the_orange_in_the_flat_s_fridge_searching_the_kitchen_first(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    log = tmp_path / "orange.jsonl"
+    code = main(["run", "godhs", "--scene", "flat", "--target", "orange", "--log", str(log)])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert "search: found orange (orange on the inside of fridge)" in out
+    summary = json.loads(log.with_suffix(".summary.json").read_text())
+    assert summary["found"] and summary["found_item"] == {
+        "type": "orange",
+        "carrier": "fridge",
+        "feature": "inside",
+    }
+    # The kitchen ranked first, in it the fridge, on it the inside: one of each searched.
+    assert summary["rooms_searched"] == ["kitchen"]
+    assert summary["carriers_searched"] == ["fridge"]
+    assert summary["regions_searched"] == [["fridge", "inside"]]
+    assert summary["OSR"] == pytest.approx(0.2 * 100 / 7 + 0.3 * 100 / 38 + 0.5 * 100 / 94, abs=0.01)
+    assert summary["llm_calls"] >= 5 and summary["llm_fallbacks"] == 0
 
 
 # A study of the user's own: a workbench and a stapler the catalogue does not have, beside a desk and
@@ -56,14 +61,15 @@ items:
 """
 
 
-def test_godhs_finds_a_scene_s_own_stapler_on_its_own_workbench(tmp_path: Path) -> None:
-    path = tmp_path / "workshop.yaml"
-    path.write_text(WORKSHOP, encoding="utf-8")
-    spec = load_spec(resolve_spec_path("godhs"))
-    settings = {"scene": str(path), "fidelity": "kinematic"}
-    with Session(spec, world_settings=settings, blackboard={"target": "stapler"}, log=None) as session:
-        result = session.run(max_ticks=6000, max_wall_s=300)
-        storage = py_trees.blackboard.Blackboard.storage
-        images, scene = storage.get("/images"), session.world.scene_model  # type: ignore[union-attr]
-    assert result.outcome is Outcome.FOUND, result.reason
-    assert item_pixels(images, scene, "bench", "top", "stapler") >= MIN_PIXELS
+def test_godhs_finds_a_scene_s_own_stapler_on_its_own_workbench(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    scene, log = tmp_path / "workshop.yaml", tmp_path / "stapler.jsonl"
+    scene.write_text(WORKSHOP, encoding="utf-8")
+    args = ["run", "godhs", "--scene", str(scene), "--target", "stapler", "--fidelity", "kinematic"]
+    code = main([*args, "--log", str(log)])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    summary = json.loads(log.with_suffix(".summary.json").read_text())
+    assert "search: found stapler" in out
+    assert summary["found_item"] == {"type": "stapler", "carrier": "bench", "feature": "top"}
