@@ -117,8 +117,9 @@ class RoomCarriers(Behaviour):
 
 
 class CarrierFeatures(Behaviour):
-    """One carrier's class and the features its model has (the catalogue's; all four for a class
-    the catalogue does not know): SUCCESS; FAILURE when the carrier is not in the list."""
+    """One carrier's class and the features its model has (as the carrier list's models give them,
+    a scene's own among them; all four for a class they lack): SUCCESS; FAILURE when the carrier is
+    not in the list."""
 
     type_id = "CarrierFeatures"
     params = (Param("carrier", str, "the carrier's ID (fridge_1)"),)
@@ -129,15 +130,13 @@ class CarrierFeatures(Behaviour):
     )
 
     def update(self) -> Status:
-        from godhs_bt.sim.catalogue import MODELS
-
         carriers = self.read("carriers", None)
         instance = carriers.instances.get(self.p.carrier) if carriers is not None else None
         if instance is None:
             known = ", ".join(sorted(carriers.instances)) if carriers is not None else "none"
             self.feedback_message = f"no carrier {self.p.carrier} in the carrier list; it holds {known}"
             return Status.FAILURE
-        model = MODELS.get(instance.label)
+        model = carriers.models.get(instance.label)
         features = list(model.features) if model is not None else list(FEATURES)
         self.write("label", instance.label)
         self.write("features", features)

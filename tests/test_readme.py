@@ -85,3 +85,15 @@ def test_the_two_commands_are_there_and_ci_runs_both() -> None:
     assert "\npython -m pytest -q\n" in README
     ci = (REPO / ".ci" / "run").read_text()
     assert "python -m pytest -q" in ci and main_job in ci
+
+
+def test_the_scene_examples_load() -> None:
+    from godhs_bt.sim.catalogue import ITEMS
+    from godhs_bt.sim.scene import loads_scene
+
+    home = next(b for b in blocks("yaml") if b.startswith("# my_home.yaml"))
+    assert loads_scene(home, "my_home.yaml").items[0].type == "orange"
+    workshop = next(b for b in blocks("yaml") if b.startswith("# my_workshop.yaml"))
+    scene = loads_scene(workshop, "my_workshop.yaml")
+    assert scene.carrier("bench").model.name == "workbench" and scene.item_type("stapler").shape == "box"
+    assert f"Item types (`godhs_bt.sim.catalogue.ITEMS`): {len(ITEMS)} common" in README.replace("\n", " ")

@@ -3,7 +3,8 @@
 From the corridor of an unknown home the robot explores, types the rooms, and searches in the
 order the offline prior gives, until the orange is in view. The known answer is the scene's: the
 orange inside the fridge. The run is checked as a user sees it: the exit code, the summary line
-and the JSON summary beside the episode log.
+and the JSON summary beside the episode log. A scene's own item type on its own carrier model is
+searched for the same way.
 """
 
 from __future__ import annotations
@@ -36,3 +37,39 @@ def test_godhs_finds_the_orange_in_the_flat_s_fridge_searching_the_kitchen_first
     assert summary["regions_searched"] == [["fridge", "inside"]]
     assert summary["OSR"] == pytest.approx(0.2 * 100 / 7 + 0.3 * 100 / 38 + 0.5 * 100 / 94, abs=0.01)
     assert summary["llm_calls"] >= 5 and summary["llm_fallbacks"] == 0
+
+
+# A study of the user's own: a workbench and a stapler the catalogue does not have, beside a desk and
+# a shelf it does.
+WORKSHOP = """\
+version: 1
+name: workshop
+start: [1.5, 2.5, 0.0]
+rooms:
+  - {id: shop, type: study, x: [0, 8], y: [0, 5]}
+item_types:
+  stapler: {shape: box, size_m: [0.16, 0.05, 0.07], rgba: [0.8, 0.1, 0.1], category: stationery}
+carrier_models:
+  workbench: {features: [top, bottom], size_m: [0.8, 1.6, 0.9], opening: none}
+carriers:
+  - {id: bench, model: workbench, room: shop, pose: [7.5, 2.5, 3.1416]}
+  - {id: desk_1, model: desk, room: shop, pose: [4.0, 4.6, -1.5708]}
+  - {id: shelf_1, model: shelf, room: shop, pose: [4.0, 0.22, 1.5708]}
+items:
+  - {type: stapler, carrier: bench, feature: top}
+  - {type: pen, carrier: desk_1, feature: top}
+"""
+
+
+def test_godhs_finds_a_scene_s_own_stapler_on_its_own_workbench(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    scene, log = tmp_path / "workshop.yaml", tmp_path / "stapler.jsonl"
+    scene.write_text(WORKSHOP, encoding="utf-8")
+    args = ["run", "godhs", "--scene", str(scene), "--target", "stapler", "--fidelity", "kinematic"]
+    code = main([*args, "--log", str(log)])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    summary = json.loads(log.with_suffix(".summary.json").read_text())
+    assert "search: found stapler" in out
+    assert summary["found_item"] == {"type": "stapler", "carrier": "bench", "feature": "top"}
