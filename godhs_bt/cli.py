@@ -503,6 +503,7 @@ def _search_summary(session: Any, events: list[dict[str, Any]], result: Any, ent
     import json
 
     from godhs_bt.bt.params import absolute_key
+    from godhs_bt.errors import GodhsError
     from godhs_bt.metrics import search_summary
 
     scene_model = getattr(session.world, "scene_model", None)
@@ -527,9 +528,17 @@ def _search_summary(session: Any, events: list[dict[str, Any]], result: Any, ent
         f"{summary['llm_corrections']} corrected, {summary['llm_fallbacks']} fallbacks"
     )
     if session.log is not None:
+        from godhs_bt.map_view import draw
+
         path = session.log.path.with_suffix(".summary.json")
         path.write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
         print(f"search summary: {path}")
+        try:
+            picture = draw(session.log.path, session.log.path.with_suffix(".png"))
+        except GodhsError as exc:  # a search that ended before its exploration did
+            print(f"search map: none ({exc})")
+        else:
+            print(f"search map: {picture}")
 
 
 def _render(args: argparse.Namespace) -> int:

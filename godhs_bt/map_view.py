@@ -7,7 +7,9 @@ SegmentRooms the rooms' outlines; InferRoomTypes their types; ListCarriers the c
 rooms. The latest value of each is drawn: the grid (free, occupied, unknown, and in dark grey the
 obstacles only its off-plane layer holds: low furniture the LiDAR passes over), each room's
 outline with its ID and inferred type, the robot's path from its start, and each carrier's
-footprint with its ID. matplotlib is imported here only, when a picture is drawn.
+footprint with its ID. A search's log adds the carriers it searched (its ``search`` events,
+outlined in blue) and where the target was seen (``{found}``, a star). matplotlib is imported
+here only, when a picture is drawn.
 """
 
 from __future__ import annotations
@@ -82,19 +84,29 @@ def draw(log: str | Path, png: str | Path) -> Path:
     if len(path):
         axes.plot(path[:, 0], path[:, 1], color="red", linewidth=1.5, label="robot's path")
         axes.plot(*path[0], marker="*", color="red", markersize=12, label="start")
+    searched = {e["carrier"] for e in events if e.get("event") == "search"}
     for carrier in layers.get("carriers", []):
         footprint = np.array(carrier["footprint"])
         if len(footprint) >= 3:
             closed = np.vstack([footprint, footprint[:1]])
             axes.fill(closed[:, 0], closed[:, 1], color="tab:orange", alpha=0.7)
+            if carrier["id"] in searched:
+                axes.plot(closed[:, 0], closed[:, 1], color="tab:blue", linewidth=2.0)
         axes.annotate(carrier["id"], carrier["xy"], fontsize=6, ha="center", va="bottom", color="darkblue")
+    if searched:
+        axes.plot([], [], color="tab:blue", linewidth=2.0, label=f"searched ({len(searched)} carriers)")
+    found = [e["value"] for e in events if e.get("event") == "write" and e.get("key") == "/found"]
+    if found and found[-1].get("position") is not None:
+        x, y = found[-1]["position"][:2]
+        axes.plot(x, y, marker="*", color="lime", markeredgecolor="black", markersize=16, linestyle="",
+                  label=f"{found[-1]['type']} found")  # fmt: skip
     axes.set_xlabel("x [m]")
     axes.set_ylabel("y [m]")
     axes.set_aspect("equal")
     axes.set_title(
         f"{Path(log).name}: {len(layers.get('rooms', []))} rooms, {len(layers.get('carriers', []))} carriers"
     )
-    if len(path):
+    if len(path) or searched:
         axes.legend(loc="upper right", fontsize=8)
     out = Path(png)
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -26,6 +26,7 @@ def test_godhs_finds_the_orange_in_the_flat_s_fridge_searching_the_kitchen_first
     assert code == 0, out
     assert "search: found orange (orange on the inside of fridge)" in out
     summary = json.loads(log.with_suffix(".summary.json").read_text())
+    assert log.with_suffix(".png").read_bytes().startswith(b"\x89PNG")
     assert summary["found"] and summary["found_item"] == {
         "type": "orange",
         "carrier": "fridge",
@@ -71,5 +72,6 @@ def test_godhs_finds_a_scene_s_own_stapler_on_its_own_workbench(
     out = capsys.readouterr().out
     assert code == 0, out
     summary = json.loads(log.with_suffix(".summary.json").read_text())
+    assert log.with_suffix(".png").read_bytes().startswith(b"\x89PNG")
     assert "search: found stapler" in out
     assert summary["found_item"] == {"type": "stapler", "carrier": "bench", "feature": "top"}
