@@ -457,6 +457,20 @@ def _run(args: argparse.Namespace) -> int:
             print(f"--- tick {ep.ticks}, sim time {ep.events.sim_time_s:.1f} s")
             print(tree_text(ep.root, status=True, ascii_only=args.ascii))
 
+    shown_at, shown_width = [0.0], [0]
+
+    def show_progress(ep: Episode) -> None:
+        # One line, rewritten about once a second on a terminal: where the tree is now.
+        now = time.monotonic()
+        if now - shown_at[0] < 1.0:
+            return
+        shown_at[0] = now
+        running = [n for n in ep.root.iterate() if n.status.name == "RUNNING" and not n.children]
+        where = running[-1].name if running else ep.root.name
+        line = f"tick {ep.ticks}, {ep.events.sim_time_s:.0f} s simulated: {where}"[:120]
+        print("\r" + line.ljust(shown_width[0]), end="", flush=True)
+        shown_width[0] = len(line)
+
     def show_final(ep: Episode) -> None:
         # Before the runner stops what is still running, so the last statuses are shown.
         print(f"--- final, tick {ep.ticks}")
@@ -466,10 +480,12 @@ def _run(args: argparse.Namespace) -> int:
         result = session.run(
             max_ticks=args.max_ticks,
             max_wall_s=args.max_wall_s,
-            on_tick=show_status if args.status else None,
+            on_tick=show_status if args.status else (show_progress if sys.stdout.isatty() else None),
             on_end=show_final if args.status else None,
             handle_signals=True,
         )
+    if shown_width[0]:
+        print("\r" + " " * shown_width[0] + "\r", end="")
     waiting = ""
     if result.llm_wall_s > 0:
         waiting = (
