@@ -49,7 +49,7 @@ trees:
                 subtree: {ref: room, name: Room, params: {room: "{room}", target: "{target}", order: "{order}", carrier_order: "{carrier_order}", feature_order: "{feature_order}", seed: "{seed}"}}
 
   room:
-    description: One room - drive in, order its carriers, search each.
+    description: One room - order its carriers, search each.
     params: [room, target, order, carrier_order, feature_order, seed]
     root:
       sequence:
@@ -57,8 +57,9 @@ trees:
         memory: true
         children:
           - RoomCarriers: {room: "{room}", ids: "{/room_carriers}", room_type: "{/room_type}", goal: "{/room_goal}"}
-          - failure_is_success:
-              child: {NavigateTo: {name: MoveToRoom, goal: "{/room_goal}", goal_tolerance_m: 2.0}}
+          # No separate drive into the room: each carrier's approach pose is driven to with the
+          # folded arm's reach in mind, which a drive to the room's centre is not (it can put the
+          # arm against the furniture in the middle, a kitchen table).
           - Order: {name: OrderCarriers, items: "{/room_carriers}", by: "{carrier_order}", seed: "{seed}", around: "{/room_goal}", ranking: "{/carrier_ranking}"}
           - ranked:
               name: Carriers

@@ -74,7 +74,7 @@ trees:
           - NameRooms: {name: NameRooms}
 
   room:
-    description: The Room level - drive into the room, keep the carriers that could hold the target, rank them, search each.
+    description: The Room level - keep the carriers that could hold the target, rank them, search each.
     params: [room, target, order]
     root:
       sequence:
@@ -82,8 +82,9 @@ trees:
         memory: true
         children:
           - RoomCarriers: {room: "{room}", index: "{/room_index}", carriers: "{/carrier_map}", ids: "{/room_carriers}", room_type: "{/room_type}", goal: "{/room_goal}"}
-          - failure_is_success:
-              child: {NavigateTo: {name: MoveToRoom, goal: "{/room_goal}", goal_tolerance_m: 2.0}}
+          # No separate drive into the room: each carrier's approach pose is driven to with the
+          # folded arm's reach in mind, which a drive to the room's centre is not (it can put the
+          # arm against the furniture in the middle, a kitchen table).
           - ClassifyCarrier: {target: "{target}", candidates: "{/room_carriers}", room: "{/room_type}", carriers: "{/room_candidates}"}
           - SortCarriers: {target: "{target}", candidates: "{/room_candidates}", room: "{/room_type}", ranking: "{/carrier_ranking}"}
           - ranked:
