@@ -555,7 +555,12 @@ class DetermineCHPoses(_Stage):
     keys = (
         _CLOUD,
         _FLOOR,
-        Key("ee_plan", "read", "the EE poses", default="{ee_plan}"),
+        Key(
+            "ee_plan",
+            "readwrite",
+            "the EE poses; written with the replacements of those IK refused",
+            default="{ee_plan}",
+        ),
         Key("ch_plan", "write", "the CH poses and their EE poses with IK (CHPlan)", default="{ch_plan}"),
         _REASON,
     )
@@ -575,10 +580,12 @@ class DetermineCHPoses(_Stage):
         return ch_stage(cloud, ee, FreeSpace(grid=floor_grid(floor)), kinematics, reach, options)
 
     def done(self, result: Any) -> str:
-        self.write("ch_plan", result)
-        pairs = sum(len(a) for a in result.assignments)
-        unreached = f", {len(result.unreached)} EE poses unreached" if result.unreached else ""
-        return f"{len(result.poses)} CH poses reach {pairs} EE poses{unreached}"
+        ee, ch = result
+        self.write("ee_plan", ee)
+        self.write("ch_plan", ch)
+        pairs = sum(len(a) for a in ch.assignments)
+        unreached = f", {len(ch.unreached)} EE poses unreached" if ch.unreached else ""
+        return f"{len(ch.poses)} CH poses reach {pairs} EE poses{unreached}"
 
 
 class SortPoses(_Stage):

@@ -10,6 +10,7 @@ from collections.abc import Iterator
 import numpy as np
 import pytest
 
+from godhs_bt.planning.viewpoints import CameraModel
 from godhs_bt.sim.scene import load_scene, resolve_scene_path
 from godhs_bt.sim.world import DarkoWorld
 from godhs_bt.testing import Harness
@@ -164,3 +165,21 @@ def test_the_optimal_ch_tour_is_never_longer_than_the_polar_order_in_driven_leng
     frames = [plan.ee.poses[index].matrix() for index in reached]
     seen = seen_from(plan.feature_map, frames, options.camera, Occluder(cloud.points, options.voxel_m))
     assert seen.mean() == pytest.approx(plan.coverage)
+
+
+def test_ee_poses_ik_refuses_are_replaced_so_the_plan_still_sees_the_bed_sides(world: DarkoWorld) -> None:
+    # The greedy cover takes low views of the floor beside the bed that the arm can only reach
+    # through its own base; replaced by the next best views, the sides are still covered.
+    from godhs_bt.behaviours.planning import carrier_cloud, floor_grid, robot_model
+    from godhs_bt.planning.chassis import FreeSpace
+    from godhs_bt.planning.inspection import InspectionOptions, plan_feature
+
+    kinematics, reach = robot_model()
+    options = InspectionOptions(CameraModel(60.0, 33.75, kinematics.config.camera.near_m, 1.0))
+    grid = floor_grid(world.floor_map(0.05))
+    cloud = carrier_cloud(world, "bed")
+    plan = plan_feature(cloud, "sides", FreeSpace(grid=grid), kinematics, reach, options, floor=grid)
+    assert plan.ee.refused and set(plan.ch.unreached) == plan.ee.refused
+    reached = {index for pairs in plan.ch.assignments for index, _ in pairs}
+    assert not reached & plan.ee.refused
+    assert plan.coverage >= 0.9 and plan.coverage == pytest.approx(plan.ee.share)

@@ -137,3 +137,24 @@ def test_the_lazy_cover_chooses_as_a_greedy_cover_over_the_full_visibility_matri
         covered |= seen[chosen[-1]]
     assert plan.poses == [candidates[i] for i in chosen]
     assert plan.stats["ray_cast_pairs"] < stats["in_view_pairs"]
+
+
+def test_a_refused_pose_is_replaced_by_the_next_best_candidates_for_what_only_it_saw() -> None:
+    cloud = box_cloud(*TABLE, spacing_m=0.01)
+    top = predict_feature_map("top", cloud, FootprintGrid.from_points(cloud, 0.05))
+    plan = determine_ee_poses(top, CAMERA, Occluder(cloud))
+    first = list(plan.poses)
+    replaced = plan.copy()
+    added = replaced.replace([0])
+    # The original plan is left as it was.
+    assert plan.poses == first and not plan.refused
+    assert added and all(index >= len(first) for index in added)
+    assert replaced.refused == {0} and first[0] not in replaced.poses[len(first) :]
+    union = np.zeros(len(top), dtype=bool)
+    for index, seen in enumerate(replaced.seen):
+        if index != 0:
+            union[seen] = True
+    assert np.array_equal(union, replaced.covered) and replaced.share >= 0.95
+    # Marking without covering again only takes the refused pose's points away.
+    marked = plan.copy()
+    assert marked.replace([0], cover=False) == [] and marked.share < plan.share

@@ -251,6 +251,10 @@ class ChassisOptions:
         scene_margin_m: the arm's margin to the scene [m].
         wall_height_m: how high the floor plan's blocked cells stand for the arm [m].
         extra_candidates: how many more candidates are tried for EE poses IK refused.
+        ik_tries: at most this many of the chosen CH poses that reach an EE pose are tried by
+            IK for it, before the extra candidates: an EE pose refused by the first few is
+            mostly refused by all (the arm in its own base, a wall beside the carrier), and
+            the EE stage can replace it (:func:`godhs_bt.planning.inspection.ch_stage`).
     """
 
     clearances_m: tuple[float, ...] = (0.05, 0.2, 0.35)
@@ -264,6 +268,7 @@ class ChassisOptions:
     scene_margin_m: float = 0.01
     wall_height_m: float = 2.5
     extra_candidates: int = 6
+    ik_tries: int = 3
     # Fewer seeds and iterations than a lone IK request: a pair the reach test passed converges
     # in a few dozen iterations or not at all, and failed pairs cost the planner the most.
     ik: IKOptions = field(default_factory=lambda: IKOptions(random_seeds=6, max_iterations=60))
@@ -408,61 +413,126 @@ def determine_ch_poses(
     Raises:
         ChassisError: no EE pose, no free candidate, or no free candidate reaching any EE pose.
     """
-    options = options or ChassisOptions()
-    if not ee_poses:
-        raise ChassisError("no EE pose to reach: plan the EE poses first")
-    if not carrier.cells.any():
-        raise ChassisError("the carrier's footprint grid has no occupied cell")
-    config = kinematics.config
-    reach = reach or ArmReach.from_kinematics(kinematics)
-    free_candidates, candidates = known_candidates or free_ch_candidates(
-        carrier, free, config, options, reach.overhang, carrier_points
+    planner = CHPlanner(
+        carrier, free, kinematics, reach, options, carrier_points, scene_points, known_candidates
     )
-    if not free_candidates:
-        raise ChassisError(
-            f"no free chassis pose around the carrier: all {candidates} candidates on rings "
-            f"{', '.join(f'{c:g}' for c in options.clearances_m)} m from it put the base "
-            f"({config.base.footprint_m[0]:g} x {config.base.footprint_m[1]:g} m) on occupied or "
-            "unknown floor (a carrier against walls, or in a niche narrower than the base)"
+    planner.add(ee_poses)
+    return planner.plan()
+
+
+class CHPlanner:
+    """DetermineCHPoses over EE poses given in rounds: :meth:`add` the first ones, then more (the
+    replacements of those IK refused), and :meth:`plan` the result.
+
+    Each round chooses greedily among the free candidates for its EE poses, after the CH poses
+    chosen so far (a replacement is tried first where the robot stops anyway), and the IK at
+    each CH pose goes on from the solutions found there in earlier rounds, so every move
+    between two of them is tested, whatever round they came from. The arguments are those of
+    :func:`determine_ch_poses`.
+
+    Raises:
+        ChassisError: no free candidate round the carrier (at construction).
+    """
+
+    def __init__(
+        self,
+        carrier: FootprintGrid,
+        free: FreeSpace,
+        kinematics: Kinematics,
+        reach: ArmReach | None = None,
+        options: ChassisOptions | None = None,
+        carrier_points: np.ndarray | None = None,
+        scene_points: np.ndarray | None = None,
+        known_candidates: tuple[list[CHPose], int] | None = None,
+    ) -> None:
+        self.options = options = options or ChassisOptions()
+        if not carrier.cells.any():
+            raise ChassisError("the carrier's footprint grid has no occupied cell")
+        config = kinematics.config
+        self.reach = reach = reach or ArmReach.from_kinematics(kinematics)
+        self.carrier, self.free, self.kinematics = carrier, free, kinematics
+        self.scene_points = scene_points
+        self.free_candidates, self.candidates = known_candidates or free_ch_candidates(
+            carrier, free, config, options, reach.overhang, carrier_points
         )
-    reaches, distances = reach_matrix(ee_poses, free_candidates, reach, options)
-    if not reaches.any():
-        raise ChassisError(
-            f"no free chassis pose reaches any of the {len(ee_poses)} EE poses: the nearest is "
-            f"{distances.min():.2f} m from a shoulder to the wrist they need, the arm reaches "
-            f"{options.reach_scale * reach.max_reach_m:.2f} m"
+        if not self.free_candidates:
+            raise ChassisError(
+                f"no free chassis pose around the carrier: all {self.candidates} candidates on rings "
+                f"{', '.join(f'{c:g}' for c in options.clearances_m)} m from it put the base "
+                f"({config.base.footprint_m[0]:g} x {config.base.footprint_m[1]:g} m) on occupied or "
+                "unknown floor (a carrier against walls, or in a niche narrower than the base)"
+            )
+        self.ee_poses: list[EEPose] = []
+        self.reaches = np.zeros((len(self.free_candidates), 0), dtype=bool)
+        self.distances = np.zeros((len(self.free_candidates), 0))
+        # Candidate -> its (EE index, configuration) pairs, in the order chosen.
+        self.assignments: dict[int, list[tuple[int, np.ndarray | None]]] = {}
+        self.unreached: dict[int, str] = {}
+        self.ik_ms: list[float] = []
+        self._verifier = (
+            _Verifier(kinematics, self.free_candidates, options, self.ik_ms) if options.verify_ik else None
         )
-    chosen = _greedy_cover(reaches)
-    obstacles = None
-    if options.verify_ik and options.scene_collision and scene_points is not None:
-        shoulders = [reach.shoulder_in_world(free_candidates[c]) for c in np.flatnonzero(reaches.any(axis=1))]
-        obstacles = scene_obstacles(scene_points, carrier, free, np.array(shoulders), reach, options)
-    assignments: dict[int, list[tuple[int, np.ndarray | None]]] = {}
-    unreached: dict[int, str] = {}
-    ik_ms: list[float] = []
-    if not options.verify_ik:
-        for candidate in chosen:
-            assignments[candidate] = []
-        for ee in range(len(ee_poses)):
-            reaching = [c for c in chosen if reaches[c, ee]]
-            if reaching:
-                assignments[reaching[0]].append((ee, None))
-            else:
-                unreached[ee] = _reach_reason(distances[:, ee], reach, options)
-    else:
-        assignments, unreached = _verify(
-            ee_poses, free_candidates, chosen, reaches, distances, kinematics, reach, options, ik_ms,
-            obstacles,
-        )  # fmt: skip
-    order = [c for c in assignments if assignments[c]]
-    return CHPlan(
-        poses=[free_candidates[c] for c in order],
-        assignments=[assignments[c] for c in order],
-        unreached=unreached,
-        candidates=candidates,
-        free_candidates=len(free_candidates),
-        ik_ms=ik_ms,
-    )
+
+    def add(self, ee_poses: Sequence[EEPose]) -> list[int]:
+        """Reach ``ee_poses`` (appended to those added before); the indices of those that stay unreached.
+
+        Raises:
+            ChassisError: no EE pose was ever added, or no free candidate reaches any EE pose
+                of the first round.
+        """
+        first = len(self.ee_poses)
+        if not ee_poses and not first:
+            raise ChassisError("no EE pose to reach: plan the EE poses first")
+        reaches, distances = reach_matrix(ee_poses, self.free_candidates, self.reach, self.options)
+        if not first and not reaches.any():
+            raise ChassisError(
+                f"no free chassis pose reaches any of the {len(ee_poses)} EE poses: the nearest is "
+                f"{distances.min():.2f} m from a shoulder to the wrist they need, the arm reaches "
+                f"{self.options.reach_scale * self.reach.max_reach_m:.2f} m"
+            )
+        self.ee_poses += list(ee_poses)
+        self.reaches = np.hstack([self.reaches, reaches])
+        self.distances = np.hstack([self.distances, distances])
+        new = list(range(first, len(self.ee_poses)))
+        # The CH poses chosen so far first, then the greedy choice for this round's EE poses.
+        chosen = list(self.assignments)
+        chosen += [c for c in _greedy_cover(reaches) if c not in self.assignments]
+        if self._verifier is None:
+            for candidate in chosen:
+                self.assignments.setdefault(candidate, [])
+            for ee in new:
+                reaching = [c for c in chosen if self.reaches[c, ee]]
+                if reaching:
+                    self.assignments[reaching[0]].append((ee, None))
+                else:
+                    self.unreached[ee] = _reach_reason(self.distances[:, ee], self.reach, self.options)
+            return [ee for ee in new if ee in self.unreached]
+        if self.options.scene_collision and self.scene_points is not None:
+            known = self._verifier.obstacles
+            wanted = [int(c) for c in np.flatnonzero(reaches.any(axis=1)) if c not in known]
+            if wanted:
+                shoulders = np.array([self.reach.shoulder_in_world(self.free_candidates[c]) for c in wanted])
+                obstacles = scene_obstacles(
+                    self.scene_points, self.carrier, self.free, shoulders, self.reach, self.options
+                )
+                self._verifier.obstacles.update(dict.fromkeys(wanted, obstacles))
+        failures = self._verifier.verify(
+            self.ee_poses, new, chosen, self.reaches, self.distances, self.reach, self.assignments
+        )
+        self.unreached.update(failures)
+        return sorted(failures)
+
+    def plan(self) -> CHPlan:
+        """The CH poses with at least one EE pose, in the order chosen, and what stayed unreached."""
+        order = [c for c in self.assignments if self.assignments[c]]
+        return CHPlan(
+            poses=[self.free_candidates[c] for c in order],
+            assignments=[self.assignments[c] for c in order],
+            unreached=dict(sorted(self.unreached.items())),
+            candidates=self.candidates,
+            free_candidates=len(self.free_candidates),
+            ik_ms=self.ik_ms,
+        )
 
 
 def _greedy_cover(reaches: np.ndarray) -> list[int]:
@@ -477,82 +547,96 @@ def _greedy_cover(reaches: np.ndarray) -> list[int]:
         covered |= reaches[best]
 
 
-def _verify(
-    ee_poses: Sequence[EEPose],
-    candidates: Sequence[CHPose],
-    chosen: list[int],
-    reaches: np.ndarray,
-    distances: np.ndarray,
-    kinematics: Kinematics,
-    reach: ArmReach,
-    options: ChassisOptions,
-    ik_ms: list[float],
-    obstacles: SceneObstacles | None = None,
-) -> tuple[dict[int, list[tuple[int, np.ndarray | None]]], dict[int, str]]:
-    """IK for every geometrically reaching (chosen CH, EE) pair (each one's time appended to
-    ``ik_ms``); more candidates for the refused."""
-    # Self-collision depends on the arm's joints only, so one checker serves every base pose.
-    checker = SelfCollision(kinematics.with_base_locked((0.0, 0.0, 0.0))) if options.self_collision else None
-    solvers: dict[int, IKSolver] = {}
-    # The solutions found at each CH pose. The last seeds the next pair there, so that they lie
-    # on one branch of the arm's IK and the arm moves little between its EE poses. The tree
-    # reaches a CH pose's first EE pose from the folded arm (home) and the others from any of
-    # them, in whatever order is chosen later, each in a straight joint-space move: a solution
-    # counts only when the moves from home and from every earlier solution there are free.
-    found: dict[int, list[np.ndarray]] = {}
+class _Verifier:
+    """IK for (CH, EE) pairs, one solver per CH candidate kept across rounds (each pair's time
+    appended to ``ik_ms``); ``obstacles``: candidate -> the scene round it, when tested."""
 
-    def solve(candidate: int, ee: int) -> tuple[np.ndarray | None, str]:
-        if candidate not in solvers:
-            arm = kinematics.with_base_locked(candidates[candidate].as_tuple())
-            scene = SceneCollision(arm, obstacles, options.scene_margin_m) if obstacles else None
-            solvers[candidate] = IKSolver(
-                arm, options=options.ik, self_collision=checker, scene_collision=scene
+    def __init__(
+        self,
+        kinematics: Kinematics,
+        candidates: Sequence[CHPose],
+        options: ChassisOptions,
+        ik_ms: list[float],
+    ) -> None:
+        self.kinematics, self.candidates, self.options, self.ik_ms = kinematics, candidates, options, ik_ms
+        # Self-collision depends on the arm's joints only, so one checker serves every base pose.
+        self.checker = (
+            SelfCollision(kinematics.with_base_locked((0.0, 0.0, 0.0))) if options.self_collision else None
+        )
+        self.obstacles: dict[int, SceneObstacles] = {}
+        self.solvers: dict[int, IKSolver] = {}
+        # The solutions found at each CH pose. The last seeds the next pair there, so that they
+        # lie on one branch of the arm's IK and the arm moves little between its EE poses. The
+        # tree reaches a CH pose's first EE pose from the folded arm (home) and the others from
+        # any of them, in whatever order is chosen later, each in a straight joint-space move:
+        # a solution counts only when the moves from home and from every earlier solution
+        # there are free.
+        self.found: dict[int, list[np.ndarray]] = {}
+
+    def solve(self, candidate: int, pose: EEPose) -> tuple[np.ndarray | None, str]:
+        if candidate not in self.solvers:
+            arm = self.kinematics.with_base_locked(self.candidates[candidate].as_tuple())
+            obstacles = self.obstacles.get(candidate)
+            scene = SceneCollision(arm, obstacles, self.options.scene_margin_m) if obstacles else None
+            self.solvers[candidate] = IKSolver(
+                arm, options=self.options.ik, self_collision=self.checker, scene_collision=scene
             )
-            found[candidate] = []
-        solver, earlier = solvers[candidate], found[candidate]
+            self.found[candidate] = []
+        solver, earlier = self.solvers[candidate], self.found[candidate]
         began = time.perf_counter()
         result = solver.solve(
-            ee_poses[ee].matrix(), seed=earlier[-1] if earlier else None, paths_from=[solver.home, *earlier]
+            pose.matrix(), seed=earlier[-1] if earlier else None, paths_from=[solver.home, *earlier]
         )
-        ik_ms.append((time.perf_counter() - began) * 1e3)
+        self.ik_ms.append((time.perf_counter() - began) * 1e3)
         if result.success:
             earlier.append(result.q)
         return (result.q if result.success else None), result.reason
 
-    assignments: dict[int, list[tuple[int, np.ndarray | None]]] = {c: [] for c in chosen}
-    # EE index -> why not: the fast test's reason, or the last IK failure's.
-    failures: dict[int, str] = {}
-    for ee in range(len(ee_poses)):
-        if not reaches[:, ee].any():
-            failures[ee] = _reach_reason(distances[:, ee], reach, options)
-            continue
+    def verify(
+        self,
+        ee_poses: Sequence[EEPose],
+        new: Sequence[int],
+        chosen: list[int],
+        reaches: np.ndarray,
+        distances: np.ndarray,
+        reach: ArmReach,
+        assignments: dict[int, list[tuple[int, np.ndarray | None]]],
+    ) -> dict[int, str]:
+        """IK for every geometrically reaching (chosen CH, new EE) pair, filling ``assignments``;
+        more candidates for the refused. Returns EE index -> why no CH pose reaches it."""
         for candidate in chosen:
-            if reaches[candidate, ee]:
-                q, reason = solve(candidate, ee)
+            assignments.setdefault(candidate, [])
+        # EE index -> why not: the fast test's reason, or the last IK failure's.
+        failures: dict[int, str] = {}
+        for ee in new:
+            if not reaches[:, ee].any():
+                failures[ee] = _reach_reason(distances[:, ee], reach, self.options)
+                continue
+            for candidate in [c for c in chosen if reaches[c, ee]][: self.options.ik_tries]:
+                q, reason = self.solve(candidate, ee_poses[ee])
                 if q is not None:
                     assignments[candidate].append((ee, q))
                     failures.pop(ee, None)
                     break
                 failures[ee] = f"IK failed from every CH pose tried: {reason}"
-    # EE poses refused by IK everywhere: further candidates that reach them, most such first.
-    extra = 0
-    while failures and extra < options.extra_candidates:
-        left = sorted(failures)
-        tried = set(assignments)
-        gains = reaches[:, left].sum(axis=1)
-        gains[list(tried)] = 0
-        best = int(np.argmax(gains))
-        if gains[best] == 0:
-            break
-        extra += 1
-        assignments[best] = []
-        for ee in left:
-            if reaches[best, ee]:
-                q, _ = solve(best, ee)
-                if q is not None:
-                    assignments[best].append((ee, q))
-                    del failures[ee]
-    return assignments, failures
+        # EE poses refused by IK everywhere: further candidates that reach them, most such first.
+        extra = 0
+        while failures and extra < self.options.extra_candidates:
+            left = sorted(failures)
+            gains = reaches[:, left].sum(axis=1)
+            gains[list(assignments)] = 0
+            best = int(np.argmax(gains))
+            if gains[best] == 0:
+                break
+            extra += 1
+            assignments[best] = []
+            for ee in left:
+                if reaches[best, ee]:
+                    q, _ = self.solve(best, ee_poses[ee])
+                    if q is not None:
+                        assignments[best].append((ee, q))
+                        del failures[ee]
+        return failures
 
 
 def scene_obstacles(
@@ -620,6 +704,7 @@ __all__ = [
     "ArmOverhang",
     "ArmReach",
     "CHPlan",
+    "CHPlanner",
     "CHPose",
     "ChassisOptions",
     "FreeSpace",

@@ -45,9 +45,9 @@ from godhs_bt.planning.chassis import (
     ArmReach,
     ChassisOptions,
     CHPlan,
+    CHPlanner,
     CHPose,
     FreeSpace,
-    determine_ch_poses,
     free_ch_candidates,
     reach_matrix,
 )
@@ -128,6 +128,8 @@ class InspectionOptions:
         chassis: CH candidate rings, margins, IK.
         voxel_m: the occluder's voxel [m]; the cloud must be at most half of it apart.
         floor_sides: drop sides points off the free floor.
+        replace_rounds: how many times EE poses that IK refuses from every CH pose tried are
+            replaced by the cover's next best candidates (:func:`ch_stage`).
     """
 
     camera: CameraModel
@@ -135,6 +137,7 @@ class InspectionOptions:
     chassis: ChassisOptions = field(default_factory=lambda: ChassisOptions(spacing_m=0.1))
     voxel_m: float = 0.02
     floor_sides: bool = True
+    replace_rounds: int = 3
 
 
 @dataclass
@@ -222,7 +225,7 @@ def plan_feature(
         cloud.footprint, free, kinematics.config, options.chassis, reach.overhang, cloud.occupied_points
     )
     ee, counts = ee_stage(cloud, feature_map, free, kinematics, reach, options, lap, ch_candidates=candidates)
-    ch = ch_stage(cloud, ee, free, kinematics, reach, options, ch_candidates=candidates)
+    ee, ch = ch_stage(cloud, ee, free, kinematics, reach, options, ch_candidates=candidates)
     lap("ch_poses_ik")
     return InspectionPlan(cloud.carrier, feature_map, ee, ch, counts, times)
 
@@ -290,21 +293,39 @@ def ch_stage(
     reach: ArmReach,
     options: InspectionOptions,
     ch_candidates: tuple[list[CHPose], int] | None = None,
-) -> CHPlan:
+) -> tuple[EEPlan, CHPlan]:
     """DetermineCHPoses and the IK of each pair; refuses a plan in which IK failed everywhere.
+
+    An EE pose IK refuses from every CH pose tried is a candidate the greedy cover took for
+    what it sees, not for whether the arm can take it (the fast reach test passed it: the arm's
+    links in its own base, a wall beside the carrier). Its points are then covered again from
+    the cover's next best candidates (:meth:`~godhs_bt.planning.viewpoints.EEPlan.replace`),
+    and those reached in turn, up to ``options.replace_rounds`` times: without it, a plan lost
+    the views of every refused pose (the flat's bed sides 41 % covered where its EE poses saw
+    them all). Returns the EE plan with its replacements (``ee`` stays as it was) and the CH plan.
 
     ``ch_candidates``: as for :func:`ee_stage`.
 
     Raises:
         ChassisError: no free CH pose, none in reach, or IK failing for every EE pose.
     """
-    ch = determine_ch_poses(
-        ee.poses, cloud.footprint, free, kinematics, reach, options.chassis, cloud.occupied_points,
-        cloud.points, ch_candidates,
+    ee = ee.copy()
+    planner = CHPlanner(
+        cloud.footprint, free, kinematics, reach, options.chassis, cloud.occupied_points, cloud.points,
+        ch_candidates,
     )  # fmt: skip
+    refused = planner.add(ee.poses)
+    for _ in range(options.replace_rounds):
+        if not refused:
+            break
+        added = ee.replace(refused)
+        refused = planner.add([ee.poses[i] for i in added]) if added else []
+    if refused:
+        ee.replace(refused, cover=False)
+    ch = planner.plan()
     if not ch.poses:
         raise _ik_everywhere(len(ee.poses), sorted(set(ch.unreached.values())))
-    return ch
+    return ee, ch
 
 
 def _ik_everywhere(count: int, reasons: Sequence[str]) -> ChassisError:

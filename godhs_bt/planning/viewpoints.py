@@ -27,16 +27,19 @@ wall, lie beyond the 1 m the camera counts (the flat's bed top: 78 % coverage fr
 A greedy set cover then takes the candidate with the most points not yet covered until a
 share ``target_share`` (default 95 %) of the feature's points is covered, or no candidate
 adds any. It ray casts lazily: the FoV and depth test of all pairs at once bounds what each
-candidate sees, and only candidates whose bound leads are ray cast (:func:`_lazy_cover`),
-with the same choice as over the full visibility matrix (:func:`visibility`).
+candidate sees, and only candidates whose bound leads are ray cast (:class:`CoverPool`),
+with the same choice as over the full visibility matrix (:func:`visibility`). The cover keeps
+its candidates (:class:`CoverPool`), so that the poses the IK stage refuses are replaced by the
+next best ones for the points only they saw (:meth:`EEPlan.replace`).
 """
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
@@ -264,15 +267,18 @@ class EEPlan:
 
     Attributes:
         feature: the feature's name.
-        poses: the chosen poses, in the order the greedy cover took them.
+        poses: the chosen poses, in the order the greedy cover took them (replacements last).
         seen: for each chosen pose, the indices of the feature points it sees.
-        covered: for each feature point, whether some chosen pose sees it.
+        covered: for each feature point, whether some chosen pose not refused sees it.
         share: the covered share of the feature's points.
         target_share: the share asked for.
         candidates: how many candidate poses were scored.
         reason: why ``share`` is below ``target_share``; empty when reached.
         stats: pose-point pairs in view (``in_view_pairs``), ray cast, found unoccluded among
             those, and the points in no candidate's view.
+        refused: indices of ``poses`` a later stage refused (no IK solution), replaced where
+            the candidates allowed.
+        pool: the cover's candidates, for :meth:`replace`; None when it cannot go on.
     """
 
     feature: str
@@ -284,10 +290,65 @@ class EEPlan:
     candidates: int
     reason: str = ""
     stats: dict[str, int] = field(default_factory=dict)
+    refused: set[int] = field(default_factory=set)
+    pool: CoverPool | None = field(default=None, repr=False, compare=False)
 
     @property
     def complete(self) -> bool:
         return self.share >= self.target_share
+
+    def copy(self) -> EEPlan:
+        """A plan to :meth:`replace` poses in, leaving this one as it is."""
+        return dataclasses.replace(
+            self,
+            poses=list(self.poses),
+            seen=list(self.seen),
+            covered=self.covered.copy(),
+            stats=dict(self.stats),
+            refused=set(self.refused),
+            pool=self.pool.copy() if self.pool is not None else None,
+        )
+
+    def replace(self, refused: Sequence[int], cover: bool = True) -> list[int]:
+        """Mark poses ``refused`` and, with ``cover``, cover what only they saw with the next
+        best candidates.
+
+        Returns the indices in :attr:`poses` of the poses added (none without a pool, or when
+        no candidate sees more). ``covered``, ``share`` and ``reason`` follow.
+        """
+        self.refused |= {int(i) for i in refused}
+        covered = np.zeros(len(self.covered), dtype=bool)
+        for index, seen in enumerate(self.seen):
+            if index not in self.refused:
+                covered[seen] = True
+        added: list[int] = []
+        if self.pool is not None and cover:
+            limit = self.pool.options.max_poses - (len(self.poses) - len(self.refused))
+            for row in self.pool.cover(covered, max(0, limit)):
+                added.append(len(self.poses))
+                self.poses.append(self.pool.poses[row])
+                self.seen.append(np.flatnonzero(self.pool.seen[row]))
+                covered |= self.pool.seen[row]
+            self.stats.update(self.pool.stats())
+        self.covered = covered
+        self.share = float(covered.mean()) if len(covered) else 0.0
+        self.reason = _short_reason(self, self.pool.options.max_poses if self.pool else None)
+        return added
+
+
+def _short_reason(plan: EEPlan, max_poses: int | None) -> str:
+    """Why ``plan`` covers less than asked, or empty."""
+    if plan.share >= plan.target_share:
+        return ""
+    kept = len(plan.poses) - len(plan.refused)
+    limit = "max_poses" if kept == max_poses else "no candidate sees more"
+    refused = f", {len(plan.refused)} refused later" if plan.refused else ""
+    return (
+        f"the chosen {kept} EE poses cover {plan.share:.1%} of feature '{plan.feature}', "
+        f"below the {plan.target_share:.0%} asked ({limit}{refused}; "
+        f"{plan.stats.get('never_in_view', 0)} of its {len(plan.covered)} points in no candidate's "
+        "field of view and depth range)"
+    )
 
 
 def candidate_ee_poses(feature: FeatureMap, options: ViewpointOptions) -> list[EEPose]:
@@ -332,64 +393,90 @@ def visibility(
     return seen, {"in_view_pairs": in_view_pairs, "unoccluded_pairs": int(seen.sum())}
 
 
-def _lazy_cover(
-    feature: FeatureMap,
-    poses: Sequence[EEPose],
-    camera: CameraModel,
-    occluder: Occluder | None,
-    options: ViewpointOptions,
-) -> tuple[np.ndarray, dict[str, Any]]:
-    """The greedy set cover, ray casting only the candidates it must (lazy greedy).
+class CoverPool:
+    """The candidates a greedy cover chooses from, with what it knows of each, kept so that the
+    cover can go on: poses a later stage refuses (IK finds no collision-free arm configuration
+    for them) are replaced by the next best candidates for the points left uncovered
+    (:meth:`EEPlan.replace`), without ray casting again what was cast.
 
     A candidate's points in view bound what it sees, and its gain only shrinks as the cover
-    grows, so a candidate is ray cast only when its bound is the largest left; the one taken
-    is the first (lowest index) of the largest exact gains, as a greedy cover over the full
-    visibility matrix would take. On the flat's carriers this casts a few per cent of the rays
-    :func:`visibility` would. Returns (poses x points: exact rows for the candidates ray
-    cast, the FoV bound for the others; stats, with ``chosen_rows``).
+    grows, so a candidate is ray cast only when its bound is the largest left (lazy greedy);
+    the one taken is the first (lowest index) of the largest exact gains, as a greedy cover
+    over the full visibility matrix would take. On the flat's carriers this casts a few per
+    cent of the rays :func:`visibility` would.
     """
-    in_view = np.zeros((len(poses), len(feature)), dtype=bool)
-    block = max(1, 200_000 // max(1, len(feature)))
-    for first in range(0, len(poses), block):
-        chunk = poses[first : first + block]
-        in_view[first : first + len(chunk)] = camera.in_view_of([p.matrix() for p in chunk], feature.points)
-    seen = in_view.copy()
-    exact = np.zeros(len(poses), dtype=bool) if occluder is not None else np.ones(len(poses), dtype=bool)
-    covered = np.zeros(len(feature), dtype=bool)
-    chosen: list[int] = []
-    needed = math.ceil(options.target_share * len(feature) - 1e-9)
-    cast = 0
-    # Upper bounds of the gains; a row is fresh when its bound is its exact gain for this cover.
-    bound = seen.sum(axis=1)
-    fresh = np.zeros(len(poses), dtype=bool)
-    while covered.sum() < needed and len(chosen) < options.max_poses:
-        best = int(np.argmax(bound))
-        if bound[best] == 0:
-            break
-        if not fresh[best]:
-            if not exact[best]:
-                assert occluder is not None
-                index = np.flatnonzero(in_view[best])
-                seen[best, index] = occluder.unoccluded(
-                    poses[best].position, feature.points[index], feature.on_surface
-                )
-                exact[best] = True
-                cast += len(index)
-            bound[best] = int((seen[best] & ~covered).sum())
-            fresh[best] = True
-            continue
-        chosen.append(best)
-        covered |= seen[best]
-        bound[best] = 0
-        fresh[:] = False
-    stats: dict[str, Any] = {
-        "in_view_pairs": int(in_view.sum()),
-        "ray_cast_pairs": cast,
-        "unoccluded_pairs": int(seen[exact].sum()),
-        "never_in_view": int((~in_view.any(axis=0)).sum()),
-        "chosen_rows": chosen,
-    }
-    return seen, stats
+
+    def __init__(
+        self,
+        feature: FeatureMap,
+        poses: Sequence[EEPose],
+        camera: CameraModel,
+        occluder: Occluder | None,
+        options: ViewpointOptions,
+    ) -> None:
+        self.feature = feature
+        self.poses = list(poses)
+        self.occluder = occluder
+        self.options = options
+        self.in_view = np.zeros((len(self.poses), len(feature)), dtype=bool)
+        block = max(1, 200_000 // max(1, len(feature)))
+        for first in range(0, len(self.poses), block):
+            chunk = self.poses[first : first + block]
+            self.in_view[first : first + len(chunk)] = camera.in_view_of(
+                [p.matrix() for p in chunk], feature.points
+            )
+        # Exact rows for the candidates ray cast, the FoV bound for the others.
+        self.seen = self.in_view.copy()
+        self.exact = np.full(len(self.poses), occluder is None)
+        # Candidates taken or refused, never offered again.
+        self.used = np.zeros(len(self.poses), dtype=bool)
+        self.ray_cast_pairs = 0
+
+    def cover(self, covered: np.ndarray, limit: int) -> list[int]:
+        """Greedily take candidates until ``target_share`` of the points is covered, with
+        ``covered`` (bool per point) seen already, at most ``limit`` of them; their rows."""
+        covered = covered.copy()
+        needed = math.ceil(self.options.target_share * len(self.feature) - 1e-9)
+        bound = np.where(self.used, 0, (self.seen & ~covered).sum(axis=1))
+        fresh = np.zeros(len(self.poses), dtype=bool)
+        chosen: list[int] = []
+        while covered.sum() < needed and len(chosen) < limit:
+            best = int(np.argmax(bound))
+            if bound[best] == 0:
+                break
+            if not fresh[best]:
+                if not self.exact[best]:
+                    assert self.occluder is not None
+                    index = np.flatnonzero(self.in_view[best])
+                    self.seen[best, index] = self.occluder.unoccluded(
+                        self.poses[best].position, self.feature.points[index], self.feature.on_surface
+                    )
+                    self.exact[best] = True
+                    self.ray_cast_pairs += len(index)
+                bound[best] = int((self.seen[best] & ~covered).sum())
+                fresh[best] = True
+                continue
+            chosen.append(best)
+            self.used[best] = True
+            covered |= self.seen[best]
+            bound[best] = 0
+            fresh[:] = False
+        return chosen
+
+    def copy(self) -> CoverPool:
+        """A pool that covers on from this one's state without changing it (the occluder shared)."""
+        pool = copy.copy(self)
+        pool.poses = list(self.poses)
+        pool.seen, pool.exact, pool.used = self.seen.copy(), self.exact.copy(), self.used.copy()
+        return pool
+
+    def stats(self) -> dict[str, int]:
+        return {
+            "in_view_pairs": int(self.in_view.sum()),
+            "ray_cast_pairs": self.ray_cast_pairs,
+            "unoccluded_pairs": int(self.seen[self.exact].sum()),
+            "never_in_view": int((~self.in_view.any(axis=0)).sum()),
+        }
 
 
 def _heights_note(feature: FeatureMap, poses: Sequence[EEPose]) -> str:
@@ -429,8 +516,9 @@ def determine_ee_poses(
     poses = list(candidates) if candidates is not None else candidate_ee_poses(feature, options)
     if not poses:
         raise ViewpointError("no candidate EE pose to choose from")
-    seen, stats = _lazy_cover(feature, poses, camera, occluder, options)
-    chosen = stats.pop("chosen_rows")
+    pool = CoverPool(feature, poses, camera, occluder, options)
+    chosen = pool.cover(np.zeros(len(feature), dtype=bool), options.max_poses)
+    stats = pool.stats()
     if not chosen:
         raise ViewpointError(
             f"no EE pose sees any of the {len(feature)} points of feature '{feature.feature}': of "
@@ -444,32 +532,25 @@ def determine_ee_poses(
         )
     covered = np.zeros(len(feature), dtype=bool)
     for row in chosen:
-        covered |= seen[row]
-    share = float(covered.mean())
-    reason = ""
-    if share < options.target_share:
-        limit = "max_poses" if len(chosen) == options.max_poses else "no candidate sees more"
-        reason = (
-            f"the chosen {len(chosen)} EE poses cover {share:.1%} of feature '{feature.feature}', "
-            f"below the {options.target_share:.0%} asked ({limit}; "
-            f"{stats['never_in_view']} of its {len(feature)} points in no candidate's field of view "
-            "and depth range)"
-        )
-    return EEPlan(
+        covered |= pool.seen[row]
+    plan = EEPlan(
         feature=feature.feature,
         poses=[poses[i] for i in chosen],
-        seen=[np.flatnonzero(seen[i]) for i in chosen],
+        seen=[np.flatnonzero(pool.seen[i]) for i in chosen],
         covered=covered,
-        share=share,
+        share=float(covered.mean()),
         target_share=options.target_share,
         candidates=len(poses),
-        reason=reason,
         stats=stats,
+        pool=pool,
     )
+    plan.reason = _short_reason(plan, options.max_poses)
+    return plan
 
 
 __all__ = [
     "CameraModel",
+    "CoverPool",
     "EEPlan",
     "EEPose",
     "Occluder",
