@@ -149,6 +149,12 @@ def _parser() -> argparse.ArgumentParser:
         choices=("dynamic", "kinematic"),
         help="the darko world's fidelity (bench explore, bench planner)",
     )
+    bench.add_argument(
+        "--all-features",
+        action="store_true",
+        help="bench planner: plan every carrier feature of the bundled scenes without executing; "
+        "writes planner_all_features.json (with --quick, every 8th)",
+    )
 
     ask = commands.add_parser(
         "ask",
@@ -560,9 +566,13 @@ def _bench(args: argparse.Namespace) -> int:
     if args.name not in BENCHMARKS:
         raise GodhsError(f"unknown benchmark '{args.name}'", choices=BENCHMARKS)
     module = importlib.import_module(BENCHMARKS[args.name])
-    options = {"fidelity": args.fidelity} if args.fidelity is not None else {}
+    options: dict[str, Any] = {"fidelity": args.fidelity} if args.fidelity is not None else {}
     if options and "fidelity" not in inspect.signature(module.main).parameters:
         raise GodhsError(f"bench {args.name} has no --fidelity (it is for bench explore and bench planner)")
+    if args.all_features:
+        if "all_features" not in inspect.signature(module.main).parameters:
+            raise GodhsError(f"bench {args.name} has no --all-features (it is for bench planner)")
+        options["all_features"] = True
     return int(module.main(quick=args.quick, out_dir=args.out, **options))
 
 

@@ -197,3 +197,20 @@ def test_bench_planner_starts_at_another_face_when_the_front_is_taken() -> None:
         # The arm (at the base's rear) faces the fridge: the fridge is behind the base.
         fx, fy = model.pose[0], model.pose[1]
         assert math.cos(yaw) * (fx - x) + math.sin(yaw) * (fy - y) < 0
+
+
+def test_bench_planner_plan_only_gives_every_feature_a_plan_or_a_reason() -> None:
+    # The sweep over every carrier feature (bench planner --all-features) takes minutes; two
+    # features of the flat here: a chair's top, planned, and a 1.8 m shelf's top, above every
+    # camera pose the arm reaches.
+    from godhs_bt.bench.planner import every_feature, plan_only, plan_only_table
+
+    chosen = [("flat", "kitchen_chair_2", "top"), ("flat", "study_shelf_1", "top")]
+    assert set(chosen) <= set(every_feature())
+    sweep = plan_only(chosen)
+    chair, shelf = (sweep["per_feature"]["/".join(f)] for f in chosen)
+    assert chair["planned"] and chair["coverage"] >= 0.9 and chair["ee_poses"] >= 1
+    assert not shelf["planned"] and shelf["stage"] == "EE poses (no pose sees it)"
+    assert "above every camera pose" in shelf["reason"]
+    assert (sweep["features"], sweep["planned"], sweep["without_plan"]) == (2, 1, 1)
+    assert "| flat/study_shelf_1/top | EE poses (no pose sees it) |" in plan_only_table(sweep)

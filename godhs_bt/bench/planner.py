@@ -69,19 +69,22 @@ CAPTURED_M = 0.02
 MAX_TOUR_TICKS = 20_000
 
 
-def features(quick: bool) -> list[tuple[str, str, str]]:
-    """The (scene, carrier, feature) triples benchmarked (see :data:`QUICK`, :data:`FULL_SAMPLE`)."""
+def every_feature() -> list[tuple[str, str, str]]:
+    """Every (scene, carrier, feature) of the bundled scenes, in a fixed order: scene, then the
+    scene file's carriers, then their features."""
     from godhs_bt.sim.scene import bundled_scenes, load_scene
 
-    if quick:
-        return list(QUICK)
-    every = [
+    return [
         (name, carrier.id, feature)
         for name, path in sorted(bundled_scenes().items())
         for carrier in load_scene(path).carriers
         for feature in carrier.model.features
     ]
-    return every[::FULL_SAMPLE]
+
+
+def features(quick: bool) -> list[tuple[str, str, str]]:
+    """The (scene, carrier, feature) triples benchmarked (see :data:`QUICK`, :data:`FULL_SAMPLE`)."""
+    return list(QUICK) if quick else every_feature()[::FULL_SAMPLE]
 
 
 @contextmanager
@@ -394,6 +397,115 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
     }
 
 
+def plan_only(chosen: list[tuple[str, str, str]], fidelity: str = "kinematic") -> dict[str, Any]:
+    """Plan each of ``chosen`` without executing it, as :func:`run` plans (the same start, door
+    opened first, the same options): per feature, planned or not and why, and the counts.
+
+    A feature is ``planned`` when the planner returns a plan (some EE pose seen and reached by
+    IK); its ``coverage`` is the share of its map the reached EE poses see by the planner's
+    own test, and a plan below the target share says why in ``reason``. One without a plan has
+    the planner's reason and the ``stage`` that gave it.
+    """
+    from godhs_bt.behaviours.planning import carrier_cloud, floor_grid, robot_model
+    from godhs_bt.errors import GodhsError
+    from godhs_bt.plan_view import open_to_plan
+    from godhs_bt.planning.chassis import FreeSpace
+    from godhs_bt.planning.inspection import InspectionOptions, plan_feature
+    from godhs_bt.planning.viewpoints import CameraModel
+    from godhs_bt.sim.scene import load_scene, resolve_scene_path
+    from godhs_bt.sim.world import DarkoWorld
+
+    kinematics, reach = robot_model()
+    options = InspectionOptions(CameraModel(60.0, 33.75, kinematics.config.camera.near_m, 1.0))
+    rows: dict[str, dict[str, Any]] = {}
+    began_sweep = time.perf_counter()
+    world: Any = None
+    current = ""
+    try:
+        for scene_name, carrier, feature in chosen:
+            if scene_name != current:
+                if world is not None:
+                    world.close()
+                scene = load_scene(resolve_scene_path(scene_name))
+                world = DarkoWorld(scene=scene, fidelity=fidelity)
+                floor, current = world.floor_map(0.05), scene_name
+            model = scene.carrier(carrier)
+            grid = floor_grid(floor)
+            row: dict[str, Any]
+            opened = False
+            try:
+                place_robot(world, free_start(floor, carrier_cloud(world, carrier, swept=True), model))
+                if feature == "inside" and model.model.opening:
+                    open_to_plan(world, carrier)
+                    opened = True
+                cloud = carrier_cloud(world, carrier)
+                with one_core():
+                    began = time.perf_counter()
+                    plan = plan_feature(
+                        cloud, feature, FreeSpace(grid=grid), kinematics, reach, options, floor=grid
+                    )
+                    ms = (time.perf_counter() - began) * 1e3
+                row = {
+                    "planned": True,
+                    "coverage": round(plan.coverage, 4),
+                    "plan_ms": round(ms, 1),
+                    "points": len(plan.feature_map),
+                    "ee_poses": sum(len(a) for a in plan.ch.assignments),
+                    "ch_poses": len(plan.ch.poses),
+                    "refused_ee_poses": len(plan.ch.unreached),
+                }
+                if plan.ee.reason:
+                    row["reason"] = plan.ee.reason
+            except GodhsError as exc:
+                row = {"planned": False, "stage": failed_stage(exc), "reason": str(exc)}
+            finally:
+                if opened:
+                    world.close_carrier(carrier)
+            rows[f"{scene_name}/{carrier}/{feature}"] = row
+    finally:
+        if world is not None:
+            world.close()
+    planned = [row for row in rows.values() if row["planned"]]
+    stages: dict[str, int] = {}
+    for row in rows.values():
+        if not row["planned"]:
+            stages[row["stage"]] = stages.get(row["stage"], 0) + 1
+    coverage = [row["coverage"] for row in planned]
+    plan_ms = [row["plan_ms"] for row in planned]
+    return {
+        "features": len(rows),
+        "planned": len(planned),
+        "without_plan": len(rows) - len(planned),
+        "without_plan_by_stage": dict(sorted(stages.items())),
+        "coverage_median": statistics.median(coverage) if coverage else None,
+        "coverage_at_least_0.9": sum(c >= 0.9 for c in coverage),
+        "plan_ms_median": statistics.median(plan_ms) if plan_ms else None,
+        "plan_ms_p95": _percentile(plan_ms, 0.95),
+        "sweep_s": round(time.perf_counter() - began_sweep, 1),
+        "per_feature": rows,
+    }
+
+
+def plan_only_table(results: dict[str, Any]) -> str:
+    """The sweep's counts, and each feature without a plan with its reason."""
+    rows: list[Any] = [
+        ("features", results["features"], "every carrier feature of the bundled scenes"),
+        ("planned", results["planned"], "a plan with at least one EE pose seen and reached"),
+        ("without a plan", results["without_plan"], "by stage: " + (
+            ", ".join(f"{k} {v}" for k, v in results["without_plan_by_stage"].items()) or "none")),
+        ("coverage_median", results["coverage_median"], "of the planned features, by the planner's test"),
+        ("coverage >= 0.9", results["coverage_at_least_0.9"], f"of {results['planned']} planned"),
+        ("plan_ms_median", results["plan_ms_median"], "one core", at_most(500)),
+        ("plan_ms_p95", results["plan_ms_p95"], ""),
+        ("sweep_s", results["sweep_s"], "wall time of the sweep"),
+    ]  # fmt: skip
+    lines = [markdown_table(rows), "", "| feature | stage | reason |", "|---|---|---|"]
+    for name, row in results["per_feature"].items():
+        if not row["planned"]:
+            lines.append(f"| {name} | {row['stage']} | {row['reason']} |")
+    return "\n".join(lines)
+
+
 def _cell(value: Any) -> str:
     return f"{value:.2f}" if isinstance(value, float) else "-"
 
@@ -439,8 +551,19 @@ def _stage_counts(results: dict[str, Any]) -> str:
     return ", ".join(f"{stage} {count}" for stage, count in sorted(counts.items())) or "none"
 
 
-def main(quick: bool, out_dir: Path, fidelity: str | None = None) -> int:
-    """``godhs-bt bench planner``: plan and execute, write ``out_dir/planner.json``, print the tables."""
+def main(quick: bool, out_dir: Path, fidelity: str | None = None, all_features: bool = False) -> int:
+    """``godhs-bt bench planner``: plan and execute, write ``out_dir/planner.json``, print the tables.
+
+    With ``all_features``: plan every carrier feature of the bundled scenes without executing
+    (:func:`plan_only`), write ``out_dir/planner_all_features.json`` (``quick``: every
+    :data:`FULL_SAMPLE`-th), print the counts and every feature without a plan with its reason.
+    """
+    if all_features:
+        chosen = every_feature()
+        sweep = plan_only(chosen[::FULL_SAMPLE] if quick else chosen, fidelity or "kinematic")
+        path = write_results("planner_all_features", {"quick": quick, **sweep}, out_dir)
+        print(plan_only_table(sweep) + f"\n\nwrote {path}", flush=True)
+        return 0
     results = run(quick, fidelity or "kinematic")
     path = write_results("planner", {"quick": quick, **results}, out_dir)
     lines, rows = table(results)
