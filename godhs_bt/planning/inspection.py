@@ -50,6 +50,7 @@ from godhs_bt.planning.chassis import (
     FreeSpace,
     free_ch_candidates,
     reach_matrix,
+    scene_obstacles,
 )
 from godhs_bt.planning.collision import SceneCollision, SceneObstacles, collision_support
 from godhs_bt.planning.errors import ChassisError, OrderingError, ViewpointError
@@ -258,7 +259,8 @@ def ee_stage(
     reaches = np.asarray(reach_matrix(candidates, free_poses, reach, options.chassis)[0])
     kept = [pose for index, pose in enumerate(candidates) if reaches[:, index].any()]
     if kept and options.chassis.verify_ik and options.chassis.scene_collision and collision_support() == "":
-        free_hand = wrist_free(cloud, kept, kinematics, options)
+        reaching = [free_poses[c] for c in np.flatnonzero(reaches.any(axis=1))]
+        free_hand = wrist_free(cloud, kept, kinematics, options, free, reaching, reach)
         kept = [pose for pose, free in zip(kept, free_hand, strict=True) if free]
     if not kept:
         raise ViewpointError(
@@ -274,12 +276,28 @@ def ee_stage(
 
 
 def wrist_free(
-    cloud: CarrierCloud, poses: Sequence[EEPose], kinematics: Kinematics, options: InspectionOptions
+    cloud: CarrierCloud,
+    poses: Sequence[EEPose],
+    kinematics: Kinematics,
+    options: InspectionOptions,
+    free: FreeSpace | None = None,
+    ch_poses: Sequence[CHPose] = (),
+    reach: ArmReach | None = None,
 ) -> np.ndarray:
     """Which EE poses leave the hand (the shapes rigid with the camera) off the carrier and the
     floor, whatever the arm does (:meth:`~godhs_bt.planning.collision.SceneCollision.wrist_free`):
-    the greedy cover then picks among poses the arm can take, not ones IK would refuse."""
-    obstacles = SceneObstacles.from_points(cloud.points, floor_xy=tuple(cloud.centroid_xy))
+    the greedy cover then picks among poses the arm can take, not ones IK would refuse.
+
+    With ``free``, ``ch_poses`` and ``reach``, off the walls and other carriers within the
+    arm's reach of those CH poses too, as IK tests them (:func:`scene_obstacles`): rings round
+    a carrier against a wall put candidates in it, which the cover took and IK refused, pose
+    after pose at the same place (a shelf's sides two thirds covered).
+    """
+    if free is not None and ch_poses and reach is not None:
+        shoulders = np.array([reach.shoulder_in_world(pose) for pose in ch_poses])
+        obstacles = scene_obstacles(cloud.points, cloud.footprint, free, shoulders, reach, options.chassis)
+    else:
+        obstacles = SceneObstacles.from_points(cloud.points, floor_xy=tuple(cloud.centroid_xy))
     arm = kinematics.with_base_locked((0.0, 0.0, 0.0))
     scene = SceneCollision(arm, obstacles, options.chassis.scene_margin_m)
     return scene.wrist_free([pose.matrix() for pose in poses])
