@@ -24,8 +24,9 @@ from godhs_bt.robots.config import load_robot_config
 
 CONFIG = load_robot_config()
 TABLE = ((1.0, 2.0, 0.0), (2.2, 2.8, 0.75))
-# The heights DARKO reaches from anywhere round a table; higher ones are the reach test's to drop.
-LOW = ViewpointOptions(heights_m=(0.4, 0.7, 1.0, 1.3))
+# The heights DARKO reaches from anywhere round a table, and the ring over the top nearest its
+# edge; higher ones, and ones further in, are the reach test's to drop.
+LOW = ViewpointOptions(heights_m=(0.4, 0.7, 1.0, 1.3), over_top_m=(0.25,))
 ROOM = np.array([[-2.0, -2.0], [6.0, -2.0], [6.0, 6.0], [-2.0, 6.0]])
 
 

@@ -158,3 +158,26 @@ def test_a_refused_pose_is_replaced_by_the_next_best_candidates_for_what_only_it
     # Marking without covering again only takes the refused pose's points away.
     marked = plan.copy()
     assert marked.replace([0], cover=False) == [] and marked.share < plan.share
+
+
+def test_a_deep_open_tray_is_seen_from_over_it_and_a_tall_inside_looking_up() -> None:
+    from godhs_bt.planning.features import FeatureMap
+
+    # A tray 0.7 m deep, open at the top: from beside it, its walls hide its bottom half, and
+    # from its standoff ring its bottom lies beyond the 1 m depth range.
+    low, high = (0.0, 0.0, 0.1), (0.4, 0.8, 0.8)
+    cloud = box_cloud(low, high, 0.01, faces=("-x", "+x", "-y", "+y", "-z"))
+    axes = [np.arange(a + 0.05, b, 0.1) for a, b in zip(low, high, strict=True)]
+    grid = np.stack(np.meshgrid(*axes), -1)
+    tray = FeatureMap("inside", grid.reshape(-1, 3), np.tile([0.0, 0.0, 1.0], (grid.size // 3, 1)))
+    plan = determine_ee_poses(tray, CAMERA, Occluder(cloud), ViewpointOptions(target_share=0.9))
+    assert plan.complete
+    assert any(0 < p.x < 0.4 and 0 < p.y < 0.8 and p.z > 0.8 for p in plan.poses)
+    outside = ViewpointOptions(target_share=0.9, over_top_m=())
+    assert determine_ee_poses(tray, CAMERA, Occluder(cloud), outside).share < 0.9
+    # A shelf's level 1.4..1.8 m up, above every camera but 1.6 and 1.9 m, which the arm
+    # does not reach: seen from 1.3 m looking up.
+    shelf = FeatureMap("inside", tray.points + np.array([0.0, 0.0, 1.0]), tray.normals)
+    reachable = ViewpointOptions(heights_m=(0.7, 1.0, 1.3), target_share=0.5)
+    plan = determine_ee_poses(shelf, CAMERA, None, reachable)
+    assert plan.complete and all(p.theta > 0 for p in plan.poses)

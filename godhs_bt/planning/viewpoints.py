@@ -233,18 +233,25 @@ class ViewpointOptions:
             surfaces get every candidate the arm can reach: which ones it can is the chassis
             stage's reach test, applied to the candidates before the cover
             (:func:`godhs_bt.planning.inspection.plan_feature`), not a guess in this list.
+        under_heights_m: camera heights added for the bottom, to see under the carrier
+            (the floor under a bed lies below its frame 0.25 m up) [m].
         standoffs_m: distances of the rings outside the feature's rectangle [m].
-        over_top_m: distances of rings inside a top's rectangle [m] (see the module docstring).
+        over_top_m: distances of rings inside a top's or an inside's rectangle, at the heights
+            above it [m] (see the module docstring).
         pitches_deg: pitches theta (negative looks down) [deg].
+        pitches_up_deg: pitches added where a feature in free space (an inside) rises above
+            the camera: the upper levels of a shelf or a fridge are seen looking up [deg].
         spacing_m: spacing of candidates along a ring [m].
         target_share: the share of feature points the chosen poses must cover, in (0, 1].
         max_poses: at most this many poses are chosen.
     """
 
     heights_m: tuple[float, ...] = (0.4, 0.7, 1.0, 1.3, 1.6, 1.9)
+    under_heights_m: tuple[float, ...] = (0.25,)
     standoffs_m: tuple[float, ...] = (0.3, 0.6)
-    over_top_m: tuple[float, ...] = (0.25,)
+    over_top_m: tuple[float, ...] = (0.25, 0.5)
     pitches_deg: tuple[float, ...] = (-80.0, -60.0, -40.0, -20.0, 0.0)
+    pitches_up_deg: tuple[float, ...] = (20.0, 40.0)
     spacing_m: float = 0.3
     target_share: float = 0.95
     max_poses: int = 30
@@ -317,6 +324,8 @@ class EEPlan:
         no candidate sees more). ``covered``, ``share`` and ``reason`` follow.
         """
         self.refused |= {int(i) for i in refused}
+        if self.pool is not None and cover:
+            self.pool.ban_near([self.poses[int(i)] for i in refused])
         covered = np.zeros(len(self.covered), dtype=bool)
         for index, seen in enumerate(self.seen):
             if index not in self.refused:
@@ -354,18 +363,30 @@ def _short_reason(plan: EEPlan, max_poses: int | None) -> str:
 def candidate_ee_poses(feature: FeatureMap, options: ViewpointOptions) -> list[EEPose]:
     """Candidate EE poses on rings around ``feature`` (see the module docstring)."""
     poses = []
-    rings = [offset_ring(feature.points, standoff, options.spacing_m) for standoff in options.standoffs_m]
-    if feature.feature == "top":
+    rings = [
+        (*offset_ring(feature.points, standoff, options.spacing_m), False) for standoff in options.standoffs_m
+    ]
+    if feature.feature in ("top", "inside"):
         # Just outside, then moved in along the inward normals: the ring over the surface.
         edge_m = 0.01
         for inset in options.over_top_m:
             positions, inward = offset_ring(feature.points, edge_m, options.spacing_m)
-            rings.append((positions + inward * (edge_m + inset), inward))
-    for positions, inward in rings:
+            rings.append((positions + inward * (edge_m + inset), inward, True))
+    heights = options.heights_m
+    if feature.feature == "bottom":
+        heights = tuple(sorted({*options.under_heights_m, *heights}))
+    highest = float(feature.points[:, 2].max())
+    for positions, inward, over in rings:
         for (x, y), (nx, ny) in zip(positions, inward, strict=True):
             psi = math.atan2(ny, nx)
-            for z in options.heights_m:
-                for pitch in options.pitches_deg:
+            for z in heights:
+                # Over the feature only above it: below, the camera would be in the carrier.
+                if over and z <= highest:
+                    continue
+                pitches = options.pitches_deg
+                if not feature.on_surface and z < highest:
+                    pitches = (*pitches, *options.pitches_up_deg)
+                for pitch in pitches:
                     poses.append(EEPose(float(x), float(y), float(z), 0.0, math.radians(pitch), psi))
     return poses
 
@@ -462,6 +483,22 @@ class CoverPool:
             bound[best] = 0
             fresh[:] = False
         return chosen
+
+    def ban_near(self, poses: Sequence[EEPose], distance_m: float = 0.5) -> None:
+        """Offer no more the candidates at the height and pitch of one of ``poses`` within
+        ``distance_m`` of it: whether the arm takes a pose changes little along a ring, so the
+        neighbours of a pose IK refused from every CH pose tried are mostly refused too, and
+        the cover would take them one round after another (low views beside a desk)."""
+        if not poses or not self.poses:
+            return
+        table = np.array([(p.x, p.y, p.z, p.theta) for p in self.poses])
+        for pose in poses:
+            near = (
+                (np.hypot(table[:, 0] - pose.x, table[:, 1] - pose.y) <= distance_m)
+                & (np.abs(table[:, 2] - pose.z) < 1e-6)
+                & (np.abs(table[:, 3] - pose.theta) < 1e-6)
+            )
+            self.used |= near
 
     def copy(self) -> CoverPool:
         """A pool that covers on from this one's state without changing it (the occluder shared)."""
