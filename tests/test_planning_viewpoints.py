@@ -181,3 +181,22 @@ def test_a_deep_open_tray_is_seen_from_over_it_and_a_tall_inside_looking_up() ->
     reachable = ViewpointOptions(heights_m=(0.7, 1.0, 1.3), target_share=0.5)
     plan = determine_ee_poses(shelf, CAMERA, None, reachable)
     assert plan.complete and all(p.theta > 0 for p in plan.poses)
+
+
+def test_every_point_inside_an_open_cabinet_is_in_sight_straight_out_of_its_front() -> None:
+    # The inside's samples keep off the walls: none lies in the occluder's voxel cubes of a wall,
+    # where no ray from anywhere would reach it.
+    from godhs_bt.planning.features import INSIDE_CLEARANCE_M
+
+    cabinet = CarrierBox((0.0, 0.0), 0.0, (0.6, 0.8, 0.9), opening="door")
+    faces = ("-x", "+y", "-y", "+z", "-z")
+    # Both faces of its 2 cm panels, as the scenes' model surfaces.
+    outer = box_cloud((-0.3, -0.4, 0.0), (0.3, 0.4, 0.9), 0.01, faces=faces)
+    inner = box_cloud((-0.28, -0.38, 0.02), (0.3, 0.38, 0.88), 0.01, faces=faces)
+    cloud = np.concatenate([outer, inner])
+    inside = predict_feature_map("inside", cloud, FootprintGrid.from_points(cloud, 0.05), cabinet)
+    local = np.abs(inside.points - (0.0, 0.0, 0.45))
+    assert (local[:, 1] <= 0.4 - 0.02 - INSIDE_CLEARANCE_M + 1e-9).all()
+    assert (local[:, 2] <= 0.45 - 0.02 - INSIDE_CLEARANCE_M + 1e-9).all()
+    in_front = inside.points * (0.0, 1.0, 1.0) + (0.6, 0.0, 0.0)
+    assert Occluder(cloud).unoccluded(in_front, inside.points, on_surface=False).all()

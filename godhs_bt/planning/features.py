@@ -20,8 +20,9 @@ the camera has to see:
 * ``bottom`` (eq. 3): the footprint cells' centres at a fixed height ``z_F0`` (the floor under
   a table or a bed, seen from the side).
 * ``inside``: the interior volume of the carrier's box (:class:`CarrierBox`), sampled on a
-  grid: behind the front of a cabinet with a door (the door open), in the tray of a drawer
-  pulled out by its travel, or between the boards of a shelf. The paper names "a dedicated
+  grid :data:`INSIDE_CLEARANCE_M` off its walls and boards: behind the front of a cabinet
+  with a door (the door open), in the tray of a drawer pulled out by its travel, or between
+  the boards of a shelf. The paper names "a dedicated
   geometric analysis" without giving it; this one assumes the carrier's box, its panel
   thickness and its board heights are known (from its model), not found in the cloud.
 
@@ -360,9 +361,19 @@ def _floor_sides(
     return FeatureMap("sides", points, np.tile([0.0, 0.0, 1.0], (len(points), 1)))
 
 
+# How far the inside's samples keep off its walls and boards [m]. Samples a few millimetres off
+# a wall lie in the occluder's voxel cubes of that wall (which stand up to a voxel, 2 cm, proud
+# of it), so no ray reached them: a fifth of a cabinet's inside counted unobservable from any
+# pose. An item's centre keeps that far off the walls anyway.
+INSIDE_CLEARANCE_M = 0.03
+
+
 def _inside(carrier: CarrierBox, step_m: float) -> FeatureMap:
     samples = []
     for low, high in carrier.interiors():
+        # A volume thinner than twice the clearance keeps its midplane.
+        inset = np.minimum(INSIDE_CLEARANCE_M, (high - low) / 2)
+        low, high = low + inset, high - inset
         axes = [_samples(a, b, step_m) for a, b in zip(low, high, strict=True)]
         grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
         samples.append(grid)
@@ -406,6 +417,7 @@ def box_cloud(
 
 __all__ = [
     "FEATURES",
+    "INSIDE_CLEARANCE_M",
     "CarrierBox",
     "FeatureMap",
     "FootprintGrid",
