@@ -212,5 +212,8 @@ def test_bench_planner_plan_only_gives_every_feature_a_plan_or_a_reason() -> Non
     assert chair["planned"] and chair["coverage"] >= 0.9 and chair["ee_poses"] >= 1
     assert not shelf["planned"] and shelf["stage"] == "EE poses (no pose sees it)"
     assert "above every camera pose" in shelf["reason"]
+    # Proved by sampling: no camera pose the robot reaches sees a point of the shelf's top.
+    assert shelf["observable_share"] == 0.0 and shelf["highest_camera_m"] < 1.8
+    assert chair["observable_share"] == 1.0 and chair["coverage_of_observable"] == chair["coverage"]
     assert (sweep["features"], sweep["planned"], sweep["without_plan"]) == (2, 1, 1)
     assert "| flat/study_shelf_1/top | EE poses (no pose sees it) |" in plan_only_table(sweep)

@@ -200,3 +200,25 @@ def test_every_point_inside_an_open_cabinet_is_in_sight_straight_out_of_its_fron
     assert (local[:, 2] <= 0.45 - 0.02 - INSIDE_CLEARANCE_M + 1e-9).all()
     in_front = inside.points * (0.0, 1.0, 1.0) + (0.6, 0.0, 0.0)
     assert Occluder(cloud).unoccluded(in_front, inside.points, on_surface=False).all()
+
+
+def test_pose_matrices_are_the_poses_matrices() -> None:
+    from godhs_bt.planning.viewpoints import pose_matrices
+
+    rng = np.random.default_rng(3)
+    poses = [EEPose(*rng.uniform(-2, 2, 3), *rng.uniform(-math.pi, math.pi, 3)) for _ in range(20)]
+    np.testing.assert_allclose(pose_matrices(poses), [p.matrix() for p in poses], atol=1e-12)
+
+
+def test_a_top_is_not_seen_through_its_board_from_below() -> None:
+    # A 2 cm board: a camera under it looking up would see its top within the occlusion test's
+    # surface tolerance (two voxels), but a surface is seen only from the side it faces.
+    from godhs_bt.planning.viewpoints import feature_in_view
+
+    cloud = box_cloud((0.0, 0.0, 0.98), (0.6, 0.6, 1.0), 0.01)
+    top = predict_feature_map("top", cloud, FootprintGrid.from_points(cloud, 0.05))
+    below = EEPose(0.3, -0.3, 0.5, 0.0, math.radians(40), math.pi / 2)
+    above = EEPose(0.3, -0.3, 1.5, 0.0, math.radians(-40), math.pi / 2)
+    assert CAMERA.in_view(below, top.points).any()
+    assert not feature_in_view(top, CAMERA, [below.matrix()]).any()
+    assert feature_in_view(top, CAMERA, [above.matrix()]).any()

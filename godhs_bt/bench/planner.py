@@ -67,6 +67,8 @@ START_SIDE_M = (0.0, 0.5, -0.5)
 # A capture counts as taken at a planned EE pose when the camera is this close to it [m].
 CAPTURED_M = 0.02
 MAX_TOUR_TICKS = 20_000
+# Camera poses sampled per feature to tell its observable points (:func:`observability`).
+OBSERVABLE_SAMPLES = 20_000
 
 
 def every_feature() -> list[tuple[str, str, str]]:
@@ -237,6 +239,37 @@ def failed_stage(exc: Exception) -> str:
     return "set-up (start, door)"
 
 
+def observability(
+    cloud: Any,
+    feature_map: Any,
+    grid: Any,
+    kinematics: Any,
+    reach: Any,
+    options: Any,
+    reached: Any,
+    seen: Any,
+) -> dict[str, Any]:
+    """What of ``feature_map`` some reachable camera pose sees, and the share of it ``seen``.
+
+    Observable: what :func:`~godhs_bt.planning.inspection.observable_points` finds with
+    :data:`OBSERVABLE_SAMPLES` poses, and what poses the robot can take see (``reached``,
+    bool per point: the plan's IK-reached EE poses, the executed captures). ``seen``: bool per
+    point, the coverage measured.
+    """
+    from godhs_bt.planning.chassis import FreeSpace
+    from godhs_bt.planning.inspection import observable_points
+
+    found = observable_points(
+        cloud, feature_map, FreeSpace(grid=grid), kinematics, reach, options, samples=OBSERVABLE_SAMPLES
+    )
+    observable = found.observable | reached
+    return {
+        "observable_share": round(float(observable.mean()), 4) if len(observable) else 0.0,
+        "coverage_of_observable": round(float(seen[observable].mean()), 4) if observable.any() else None,
+        "highest_camera_m": round(found.highest_m, 2) if found.reachable else None,
+    }
+
+
 def _percentile(values: list[float], share: float) -> float | None:
     ordered = sorted(values)
     return ordered[min(len(ordered) - 1, int(share * len(ordered)))] if ordered else None
@@ -279,6 +312,7 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
     ik_ms: list[float] = []
     coverage: list[float] = []
     planned_coverage: list[float] = []
+    coverage_observable: list[float] = []
     per_feature: dict[str, dict[str, Any]] = {}
     failures: dict[str, str] = {}
     stages: dict[str, str] = {}
@@ -331,6 +365,10 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
                         seen = seen_from(plan.feature_map, done.frames, options.camera, occluder)
                         row["coverage"] = float(seen.mean()) if len(seen) else 0.0
                         row["captured_planned"] = len(done.captured)
+                covered = seen | plan.ee.covered
+                row.update(
+                    observability(cloud, plan.feature_map, grid, kinematics, reach, options, covered, seen)
+                )
                 if opened:
                     world.close_carrier(carrier)
             except GodhsError as exc:
@@ -338,6 +376,8 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
                 stages[name] = failed_stage(exc)
                 continue
             coverage.append(row["coverage"])
+            if row["coverage_of_observable"] is not None:
+                coverage_observable.append(row["coverage_of_observable"])
             for order in ORDERS:
                 ratios[order]["ee"].append(row[order]["ee_ratio"])
                 ratios[order]["ch"].append(row[order]["ch_ratio"])
@@ -383,33 +423,49 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
         "ik_pairs": len(ik_ms),
         "coverage_median": statistics.median(coverage) if coverage else None,
         "planned_coverage_median": statistics.median(planned_coverage) if planned_coverage else None,
+        "coverage_of_observable_median": statistics.median(coverage_observable)
+        if coverage_observable
+        else None,
         "scaling_ms": scaling,
         "per_feature": per_feature,
         "clouds": "model surfaces every 1 cm (SceneGeometry), as GetCarrierCloud in the tree",
         "coverage": (
             "the planner's visibility (FoV, depth, occlusion) from the camera's frame at each "
             "capture of 'both'; "
-            "coverage_median is over the features with a plan (executed), planned_share the share "
-            "of features with one; each feature without a plan is in 'failed' with its reason"
+            "coverage_median is over the features with a plan (executed), of all the points of "
+            "their maps, and the target is on it; coverage_of_observable_median the same over "
+            "the points some reachable camera pose sees (per feature observable_share: "
+            f"{OBSERVABLE_SAMPLES} camera poses sampled, aimed at its points from all directions, "
+            "kept when the reach test and the hand test pass, with the points the plan's poses "
+            "and the captures see); planned_share the share of features with a plan; each "
+            "feature without a plan is in 'failed' with its reason"
         ),
         "camera": "60 x 33.75 deg, 1 m (the GODHS code's)",
         "plan_cores": 1,
     }
 
 
-def plan_only(chosen: list[tuple[str, str, str]], fidelity: str = "kinematic") -> dict[str, Any]:
+def plan_only(
+    chosen: list[tuple[str, str, str]], fidelity: str = "kinematic", observable: bool = True
+) -> dict[str, Any]:
     """Plan each of ``chosen`` without executing it, as :func:`run` plans (the same start, door
     opened first, the same options): per feature, planned or not and why, and the counts.
 
     A feature is ``planned`` when the planner returns a plan (some EE pose seen and reached by
     IK); its ``coverage`` is the share of its map the reached EE poses see by the planner's
     own test, and a plan below the target share says why in ``reason``. One without a plan has
-    the planner's reason and the ``stage`` that gave it.
+    the planner's reason and the ``stage`` that gave it. With ``observable``, each feature
+    whose map could be made has :func:`observability`'s figures too (a top no reachable pose
+    sees has ``observable_share`` 0).
     """
+    import numpy as np
+
     from godhs_bt.behaviours.planning import carrier_cloud, floor_grid, robot_model
     from godhs_bt.errors import GodhsError
     from godhs_bt.plan_view import open_to_plan
     from godhs_bt.planning.chassis import FreeSpace
+    from godhs_bt.planning.errors import ChassisError, ViewpointError
+    from godhs_bt.planning.features import predict_feature_map
     from godhs_bt.planning.inspection import InspectionOptions, plan_feature
     from godhs_bt.planning.viewpoints import CameraModel
     from godhs_bt.sim.scene import load_scene, resolve_scene_path
@@ -456,8 +512,23 @@ def plan_only(chosen: list[tuple[str, str, str]], fidelity: str = "kinematic") -
                 }
                 if plan.ee.reason:
                     row["reason"] = plan.ee.reason
+                if observable:
+                    covered = plan.ee.covered
+                    row.update(
+                        observability(
+                            cloud, plan.feature_map, grid, kinematics, reach, options, covered, covered
+                        )
+                    )
             except GodhsError as exc:
                 row = {"planned": False, "stage": failed_stage(exc), "reason": str(exc)}
+                if observable and isinstance(exc, (ViewpointError, ChassisError)):
+                    # Nothing seen: is there anything a reachable pose could see?
+                    feature_map = predict_feature_map(
+                        feature, cloud.points, cloud.footprint, cloud.box, floor=grid
+                    )
+                    none = np.zeros(len(feature_map), dtype=bool)
+                    found = observability(cloud, feature_map, grid, kinematics, reach, options, none, none)
+                    row.update(found)
             finally:
                 if opened:
                     world.close_carrier(carrier)
@@ -471,14 +542,21 @@ def plan_only(chosen: list[tuple[str, str, str]], fidelity: str = "kinematic") -
         if not row["planned"]:
             stages[row["stage"]] = stages.get(row["stage"], 0) + 1
     coverage = [row["coverage"] for row in planned]
+    of_observable = [row["coverage_of_observable"] for row in planned if row.get("coverage_of_observable")]
     plan_ms = [row["plan_ms"] for row in planned]
     return {
         "features": len(rows),
         "planned": len(planned),
         "without_plan": len(rows) - len(planned),
         "without_plan_by_stage": dict(sorted(stages.items())),
+        "without_plan_none_observable": sum(
+            not row["planned"] and row.get("observable_share") == 0.0 for row in rows.values()
+        ),
         "coverage_median": statistics.median(coverage) if coverage else None,
         "coverage_at_least_0.9": sum(c >= 0.9 for c in coverage),
+        "coverage_of_observable_median": statistics.median(of_observable) if of_observable else None,
+        "coverage_of_observable_at_least_0.9": sum(c >= 0.9 for c in of_observable),
+        "observable_samples": OBSERVABLE_SAMPLES if observable else 0,
         "plan_ms_median": statistics.median(plan_ms) if plan_ms else None,
         "plan_ms_p95": _percentile(plan_ms, 0.95),
         "sweep_s": round(time.perf_counter() - began_sweep, 1),
@@ -493,8 +571,15 @@ def plan_only_table(results: dict[str, Any]) -> str:
         ("planned", results["planned"], "a plan with at least one EE pose seen and reached"),
         ("without a plan", results["without_plan"], "by stage: " + (
             ", ".join(f"{k} {v}" for k, v in results["without_plan_by_stage"].items()) or "none")),
-        ("coverage_median", results["coverage_median"], "of the planned features, by the planner's test"),
+        ("without a plan, nothing observable", results["without_plan_none_observable"],
+         "no sampled reachable camera pose sees any point of them"),
+        ("coverage_median", results["coverage_median"],
+         "of the planned features' points, by the planner's test"),
         ("coverage >= 0.9", results["coverage_at_least_0.9"], f"of {results['planned']} planned"),
+        ("coverage_of_observable_median", results["coverage_of_observable_median"],
+         "of the points some reachable camera pose sees (sampled)"),
+        ("coverage_of_observable >= 0.9", results["coverage_of_observable_at_least_0.9"],
+         f"of {results['planned']} planned"),
         ("plan_ms_median", results["plan_ms_median"], "one core", at_most(500)),
         ("plan_ms_p95", results["plan_ms_p95"], ""),
         ("sweep_s", results["sweep_s"], "wall time of the sweep"),
@@ -502,7 +587,9 @@ def plan_only_table(results: dict[str, Any]) -> str:
     lines = [markdown_table(rows), "", "| feature | stage | reason |", "|---|---|---|"]
     for name, row in results["per_feature"].items():
         if not row["planned"]:
-            lines.append(f"| {name} | {row['stage']} | {row['reason']} |")
+            seen = row.get("observable_share")
+            note = f" (observable share {seen:.2f})" if seen is not None else ""
+            lines.append(f"| {name} | {row['stage']} | {row['reason']}{note} |")
     return "\n".join(lines)
 
 
@@ -538,6 +625,9 @@ def table(results: dict[str, Any]) -> tuple[str, list[Any]]:
         ("coverage_median", results["coverage_median"],
          f"share of M_F seen from the poses captured, over the {results['executed']} features with a plan",
          at_least(0.9)),
+        ("coverage_of_observable_median", results["coverage_of_observable_median"],
+         "the same share of the points some reachable camera pose sees (sampled; the target is on "
+         "coverage_median)"),
         ("planned_share", results["planned_share"], f"features with a plan, of {results['features']}"),
         ("features failed", len(results["failed"]), "with a reason in the JSON: " + _stage_counts(results)),
     ]  # fmt: skip

@@ -37,7 +37,7 @@ from godhs_bt.planning.features import FootprintGrid
 from godhs_bt.planning.ik import IKOptions, IKSolver
 from godhs_bt.planning.kinematics import Kinematics
 from godhs_bt.planning.rings import offset_ring
-from godhs_bt.planning.viewpoints import EEPose
+from godhs_bt.planning.viewpoints import EEPose, pose_matrices
 from godhs_bt.robots.config import RobotConfig
 
 
@@ -375,7 +375,8 @@ def reach_matrix(
     ee_poses: Sequence[EEPose], ch_poses: Sequence[CHPose], reach: ArmReach, options: ChassisOptions
 ) -> tuple[np.ndarray, np.ndarray]:
     """The fast geometric test: (CH x EE reaches, CH x EE shoulder-to-wrist distances [m])."""
-    wrists = np.array([reach.wrist_in_world(pose) for pose in ee_poses]).reshape(-1, 3)
+    matrices = pose_matrices(ee_poses)
+    wrists = (matrices[:, :3, :3] @ np.array(reach.wrist_in_camera) + matrices[:, :3, 3]).reshape(-1, 3)
     shoulders = np.array([reach.shoulder_in_world(pose) for pose in ch_poses]).reshape(-1, 3)
     distances = np.linalg.norm(shoulders[:, None, :] - wrists[None, :, :], axis=-1)
     reaches = (distances >= reach.min_reach_m) & (distances <= options.reach_scale * reach.max_reach_m)

@@ -71,6 +71,7 @@ from godhs_bt.planning.viewpoints import (
     ViewpointOptions,
     candidate_ee_poses,
     determine_ee_poses,
+    feature_in_view,
 )
 
 ORDERS = ("unsorted", "ee", "ch", "both", "optimal")
@@ -499,7 +500,7 @@ def seen_from(
     if not len(views) or not len(feature_map):
         return seen
     frames = np.asarray(views, dtype=float).reshape(-1, 4, 4)
-    in_view = camera.in_view_of(list(frames), feature_map.points)
+    in_view = feature_in_view(feature_map, camera, list(frames))
     for frame, mask in zip(frames, in_view, strict=True):
         candidates = np.flatnonzero(mask & ~seen)
         if len(candidates) and occluder is not None:
@@ -508,6 +509,113 @@ def seen_from(
             candidates = candidates[visible]
         seen[candidates] = True
     return seen
+
+
+@dataclass(frozen=True)
+class Observability:
+    """Which points of a feature map some camera pose the robot could take sees, by dense sampling.
+
+    Attributes:
+        observable: per point, whether some sampled pose sees it.
+        samples: camera poses sampled.
+        reachable: how many of them passed the reach test and the hand test (the poses tried).
+        highest_m: the highest camera among those [m] (NaN when none).
+    """
+
+    observable: np.ndarray
+    samples: int
+    reachable: int
+    highest_m: float
+
+    @property
+    def share(self) -> float:
+        return float(self.observable.mean()) if len(self.observable) else 0.0
+
+
+def observable_points(
+    cloud: CarrierCloud,
+    feature_map: FeatureMap,
+    free: FreeSpace,
+    kinematics: Kinematics,
+    reach: ArmReach,
+    options: InspectionOptions,
+    samples: int = 20_000,
+    rng_seed: int = 0,
+    ch_candidates: tuple[list[CHPose], int] | None = None,
+) -> Observability:
+    """The points of ``feature_map`` that some reachable camera pose sees, found by sampling.
+
+    Independent of the EE stage's rings, heights and pitches: each sample aims the camera at a
+    random point of the map from a random direction (uniform on the sphere) at a random
+    distance within the depth range, with a small random tilt of the aim within the field of
+    view, roll 0. A sample counts when some free CH candidate reaches it by the fast reach
+    test and its hand stands clear of the carrier, the floor and the walls (:func:`wrist_free`);
+    IK is not asked, so the set is if anything larger than what the arm takes, and the share of
+    it a plan covers a lower bound of its share of what can be seen. What no sample sees is,
+    to the sampling's density, unobservable with this camera: under a bed beyond the depth
+    range from either side, a drawer's back under the carrier's top, a shelf's top above the
+    highest camera.
+    """
+    rng = np.random.default_rng(rng_seed)
+    points = feature_map.points
+    camera = options.camera
+    targets = points[rng.integers(len(points), size=samples)]
+    direction = rng.normal(size=(samples, 3))
+    direction /= np.linalg.norm(direction, axis=1, keepdims=True)
+    distance = rng.uniform(max(camera.near_m, 0.05), camera.max_depth_m, size=samples)
+    positions = targets + direction * distance[:, None]
+    # The aim tilted off the target by up to a third of the field of view, so that targets
+    # need not sit at the image's centre.
+    look = -direction
+    psi = np.arctan2(look[:, 1], look[:, 0]) + rng.uniform(-1, 1, samples) * math.radians(
+        camera.horizontal_fov_deg / 3
+    )
+    theta = np.arcsin(np.clip(look[:, 2], -1, 1)) + rng.uniform(-1, 1, samples) * math.radians(
+        camera.vertical_fov_deg / 3
+    )
+    # A camera within the carrier's footprint below its top would be in the carrier (or the arm
+    # reaching into it under its top): left out, as a ray from in there hits its surfaces from
+    # behind, which the occlusion test of surface points would not tell.
+    footprint = cloud.footprint
+    top = np.full(footprint.cells.shape, -np.inf)
+    on = footprint.covers(cloud.points)
+    ij = footprint.cell_of(cloud.points[on])
+    np.maximum.at(top, (ij[:, 0], ij[:, 1]), cloud.points[on, 2])
+    under = footprint.covers(positions)
+    cells = footprint.cell_of(positions[under])
+    below = np.zeros(samples, dtype=bool)
+    below[under] = positions[under, 2] < top[cells[:, 0], cells[:, 1]]
+    keep = (positions[:, 2] > 0.02) & ~below
+    poses = [
+        EEPose(float(x), float(y), float(z), 0.0, float(t), float(p))
+        for (x, y, z), t, p, k in zip(positions, theta, psi, keep, strict=True)
+        if k
+    ]
+    free_poses, _ = ch_candidates or free_ch_candidates(
+        cloud.footprint, free, kinematics.config, options.chassis, reach.overhang, cloud.occupied_points
+    )
+    reachable: list[EEPose] = []
+    if poses and free_poses:
+        reaches = np.asarray(reach_matrix(poses, free_poses, reach, options.chassis)[0])
+        reachable = [pose for index, pose in enumerate(poses) if reaches[:, index].any()]
+        if reachable and collision_support() == "":
+            reaching = [free_poses[c] for c in np.flatnonzero(reaches.any(axis=1))]
+            hand = wrist_free(cloud, reachable, kinematics, options, free, reaching, reach)
+            reachable = [pose for pose, ok in zip(reachable, hand, strict=True) if ok]
+    observable = np.zeros(len(points), dtype=bool)
+    occluder = Occluder(cloud.points, options.voxel_m)
+    block = max(1, 200_000 // max(1, len(points)))
+    for first in range(0, len(reachable), block):
+        chunk = reachable[first : first + block]
+        in_view = feature_in_view(feature_map, camera, [pose.matrix() for pose in chunk]) & ~observable
+        rows, columns = np.nonzero(in_view)
+        if not len(rows):
+            continue
+        origins = np.array([pose.position for pose in chunk])[rows]
+        seen = occluder.unoccluded(origins, points[columns], feature_map.on_surface)
+        observable[columns[seen]] = True
+    highest = max((pose.z for pose in reachable), default=math.nan)
+    return Observability(observable, samples, len(reachable), highest)
 
 
 def _polyline_m(points: np.ndarray) -> float:
@@ -556,6 +664,7 @@ __all__ = [
     "CarrierCloud",
     "InspectionOptions",
     "InspectionPlan",
+    "Observability",
     "PathRatios",
     "Step",
     "Track",
@@ -564,6 +673,7 @@ __all__ = [
     "ch_stage",
     "ee_stage",
     "executed_ratios",
+    "observable_points",
     "plan_feature",
     "seen_from",
     "sort_plan",

@@ -95,6 +95,21 @@ class EEPose:
         return pose
 
 
+def pose_matrices(poses: Sequence[EEPose]) -> np.ndarray:
+    """:meth:`EEPose.matrix` of many poses at once, N x 4 x 4 (the candidates number thousands)."""
+    table = np.array([(p.phi, p.theta, p.psi, p.x, p.y, p.z) for p in poses], dtype=float).reshape(-1, 6)
+    phi, theta, psi = table[:, 0], -table[:, 1], table[:, 2]
+    cz, sz, cy, sy, cx, sx = np.cos(psi), np.sin(psi), np.cos(theta), np.sin(theta), np.cos(phi), np.sin(phi)
+    zero, one = np.zeros(len(table)), np.ones(len(table))
+    yaw = np.stack([cz, -sz, zero, sz, cz, zero, zero, zero, one], axis=1).reshape(-1, 3, 3)
+    pitch = np.stack([cy, zero, sy, zero, one, zero, -sy, zero, cy], axis=1).reshape(-1, 3, 3)
+    roll = np.stack([one, zero, zero, zero, cx, -sx, zero, sx, cx], axis=1).reshape(-1, 3, 3)
+    matrices = np.tile(np.eye(4), (len(table), 1, 1))
+    matrices[:, :3, :3] = yaw @ pitch @ roll @ _BODY_FROM_OPTICAL
+    matrices[:, :3, 3] = table[:, 3:]
+    return matrices
+
+
 @dataclass(frozen=True)
 class CameraModel:
     """What the camera sees: field of view [deg] and depth range [m]."""
@@ -130,7 +145,7 @@ class CameraModel:
         """Which points pass the FoV angle test and the depth range from ``pose`` (bool mask)."""
         return self.in_view_of([pose.matrix()], points)[0]
 
-    def in_view_of(self, matrices: Sequence[np.ndarray], points: np.ndarray) -> np.ndarray:
+    def in_view_of(self, matrices: Sequence[np.ndarray] | np.ndarray, points: np.ndarray) -> np.ndarray:
         """:meth:`in_view` for many camera poses (4x4 optical frames) at once: poses x points bool."""
         frames = np.asarray(matrices, dtype=float).reshape(-1, 4, 4)
         # Each point in each optical frame: (p - t) R, for all poses in one batched product.
@@ -143,6 +158,21 @@ class CameraModel:
         horizontal = np.abs(x) < z * math.tan(math.radians(self.horizontal_fov_deg) / 2)
         vertical = np.abs(y) < z * math.tan(math.radians(self.vertical_fov_deg) / 2)
         return np.asarray(horizontal & vertical & (z >= self.near_m) & (z <= self.max_depth_m) & (z > 0))
+
+
+def feature_in_view(
+    feature: FeatureMap, camera: CameraModel, matrices: Sequence[np.ndarray] | np.ndarray
+) -> np.ndarray:
+    """:meth:`CameraModel.in_view_of` for the points of ``feature`` (poses x points bool), and,
+    for a feature on the carrier's surface, only from the side its normal faces: a top seen
+    from below is the underside of its board, which the occlusion test's tolerance for the
+    surface's own cubes would let through where the board is thinner than it."""
+    seen = camera.in_view_of(matrices, feature.points)
+    if feature.on_surface and len(seen):
+        positions = np.asarray(matrices, dtype=float).reshape(-1, 4, 4)[:, :3, 3]
+        facing = positions @ feature.normals.T > np.sum(feature.points * feature.normals, axis=1)
+        seen &= facing
+    return np.asarray(seen)
 
 
 class Occluder:
@@ -403,7 +433,7 @@ def visibility(
     block = max(1, 200_000 // max(1, len(feature)))
     for first in range(0, len(poses), block):
         chunk = poses[first : first + block]
-        seen[first : first + len(chunk)] = camera.in_view_of([p.matrix() for p in chunk], feature.points)
+        seen[first : first + len(chunk)] = feature_in_view(feature, camera, pose_matrices(chunk))
     in_view_pairs = int(seen.sum())
     if occluder is not None and in_view_pairs:
         origins = np.array([p.position for p in poses])
@@ -443,15 +473,14 @@ class CoverPool:
         block = max(1, 200_000 // max(1, len(feature)))
         for first in range(0, len(self.poses), block):
             chunk = self.poses[first : first + block]
-            self.in_view[first : first + len(chunk)] = camera.in_view_of(
-                [p.matrix() for p in chunk], feature.points
-            )
+            self.in_view[first : first + len(chunk)] = feature_in_view(feature, camera, pose_matrices(chunk))
         # Exact rows for the candidates ray cast, the FoV bound for the others.
         self.seen = self.in_view.copy()
         self.exact = np.full(len(self.poses), occluder is None)
         # Candidates taken or refused, never offered again.
         self.used = np.zeros(len(self.poses), dtype=bool)
         self.ray_cast_pairs = 0
+        self.cast_batch = 8
 
     def cover(self, covered: np.ndarray, limit: int) -> list[int]:
         """Greedily take candidates until ``target_share`` of the points is covered, with
@@ -467,13 +496,11 @@ class CoverPool:
                 break
             if not fresh[best]:
                 if not self.exact[best]:
-                    assert self.occluder is not None
-                    index = np.flatnonzero(self.in_view[best])
-                    self.seen[best, index] = self.occluder.unoccluded(
-                        self.poses[best].position, self.feature.points[index], self.feature.on_surface
-                    )
-                    self.exact[best] = True
-                    self.ray_cast_pairs += len(index)
+                    # The next few in line are ray cast with it, in one call: most of them are
+                    # cast a moment later anyway, and a call costs more than its rays here.
+                    waiting = np.flatnonzero(~self.exact & (bound > 0) & ~self.used)
+                    ahead = waiting[np.argsort(-bound[waiting], kind="stable")[: self.cast_batch]]
+                    self._cast([best, *(int(row) for row in ahead if row != best)][: self.cast_batch])
                 bound[best] = int((self.seen[best] & ~covered).sum())
                 fresh[best] = True
                 continue
@@ -483,6 +510,25 @@ class CoverPool:
             bound[best] = 0
             fresh[:] = False
         return chosen
+
+    def _cast(self, rows: Sequence[int]) -> None:
+        """Ray cast the points in view of candidates ``rows``, making their rows exact."""
+        assert self.occluder is not None
+        columns = [np.flatnonzero(self.in_view[row]) for row in rows]
+        origins = np.concatenate(
+            [
+                np.repeat(self.poses[row].position[None], len(c), axis=0)
+                for row, c in zip(rows, columns, strict=True)
+            ]
+        )
+        points = self.feature.points[np.concatenate(columns)]
+        visible = self.occluder.unoccluded(origins, points, self.feature.on_surface)
+        start = 0
+        for row, index in zip(rows, columns, strict=True):
+            self.seen[row, index] = visible[start : start + len(index)]
+            start += len(index)
+            self.exact[row] = True
+        self.ray_cast_pairs += len(points)
 
     def ban_near(self, poses: Sequence[EEPose], distance_m: float = 0.5) -> None:
         """Offer no more the candidates at the height and pitch of one of ``poses`` within
@@ -594,5 +640,7 @@ __all__ = [
     "ViewpointOptions",
     "candidate_ee_poses",
     "determine_ee_poses",
+    "feature_in_view",
+    "pose_matrices",
     "visibility",
 ]
