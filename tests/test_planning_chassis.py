@@ -186,3 +186,17 @@ def test_a_ch_pose_whose_folded_arm_would_be_in_a_tall_carrier_is_not_free(reach
         counts[name] = (len(plain), len(folded))
     assert counts["table"][1] == counts["table"][0] > 0
     assert counts["cabinet"][1] == 0 < counts["cabinet"][0]
+
+
+def test_a_pose_alone_is_reachable_above_the_table_but_not_at_the_floor(kinematics, reach, table) -> None:
+    # The fast test passes both (the wrist is within reach of a shoulder); IK tells them apart.
+    from godhs_bt.planning.chassis import CHPlanner, reach_matrix
+
+    cloud, grid = table
+    planner = CHPlanner(grid, FreeSpace(polygon=ROOM), kinematics, reach, scene_points=cloud)
+    above = EEPose(1.6, 1.8, 1.1, 0.0, math.radians(-60), math.pi / 2)
+    at_floor = EEPose(1.6, 1.7, 0.2, 0.0, math.radians(-15), math.pi / 2)
+    assert planner.reachable(above)
+    assert reach_matrix([at_floor], planner.free_candidates, reach, planner.options)[0].any()
+    assert not planner.reachable(at_floor)
+    assert not planner.plan().poses  # tested alone: nothing kept in the plan

@@ -67,8 +67,10 @@ START_SIDE_M = (0.0, 0.5, -0.5)
 # A capture counts as taken at a planned EE pose when the camera is this close to it [m].
 CAPTURED_M = 0.02
 MAX_TOUR_TICKS = 20_000
-# Camera poses sampled per feature to tell its observable points (:func:`observability`).
+# Camera poses sampled per feature to tell its observable points, and how many of them IK is
+# asked about where they see what the plan does not (:func:`observability`).
 OBSERVABLE_SAMPLES = 20_000
+OBSERVABLE_IK_CHECKS = 100
 
 
 def every_feature() -> list[tuple[str, str, str]]:
@@ -260,13 +262,16 @@ def observability(
     from godhs_bt.planning.inspection import observable_points
 
     found = observable_points(
-        cloud, feature_map, FreeSpace(grid=grid), kinematics, reach, options, samples=OBSERVABLE_SAMPLES
-    )
+        cloud, feature_map, FreeSpace(grid=grid), kinematics, reach, options, samples=OBSERVABLE_SAMPLES,
+        covered=reached, ik_budget=OBSERVABLE_IK_CHECKS,
+    )  # fmt: skip
     observable = found.observable | reached
     return {
         "observable_share": round(float(observable.mean()), 4) if len(observable) else 0.0,
         "coverage_of_observable": round(float(seen[observable].mean()), 4) if observable.any() else None,
         "highest_camera_m": round(found.highest_m, 2) if found.reachable else None,
+        "observable_ik_checked": found.ik_checked,
+        "unobservable_by_ik": found.ik_refuted,
     }
 
 
@@ -437,7 +442,9 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
             "the points some reachable camera pose sees (per feature observable_share: "
             f"{OBSERVABLE_SAMPLES} camera poses sampled, aimed at its points from all directions, "
             "kept when the reach test and the hand test pass, with the points the plan's poses "
-            "and the captures see); planned_share the share of features with a plan; each "
+            f"and the captures see; up to {OBSERVABLE_IK_CHECKS} samples that see what the plan "
+            "does not asked of IK, a point only refused ones see counted unobservable, "
+            "unobservable_by_ik); planned_share the share of features with a plan; each "
             "feature without a plan is in 'failed' with its reason"
         ),
         "camera": "60 x 33.75 deg, 1 m (the GODHS code's)",

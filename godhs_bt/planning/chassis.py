@@ -508,20 +508,36 @@ class CHPlanner:
                 else:
                     self.unreached[ee] = _reach_reason(self.distances[:, ee], self.reach, self.options)
             return [ee for ee in new if ee in self.unreached]
-        if self.options.scene_collision and self.scene_points is not None:
-            known = self._verifier.obstacles
-            wanted = [int(c) for c in np.flatnonzero(reaches.any(axis=1)) if c not in known]
-            if wanted:
-                shoulders = np.array([self.reach.shoulder_in_world(self.free_candidates[c]) for c in wanted])
-                obstacles = scene_obstacles(
-                    self.scene_points, self.carrier, self.free, shoulders, self.reach, self.options
-                )
-                self._verifier.obstacles.update(dict.fromkeys(wanted, obstacles))
+        self._obstacles_for([int(c) for c in np.flatnonzero(reaches.any(axis=1))])
         failures = self._verifier.verify(
             self.ee_poses, new, chosen, self.reaches, self.distances, self.reach, self.assignments
         )
         self.unreached.update(failures)
         return sorted(failures)
+
+    def reachable(self, pose: EEPose) -> bool:
+        """Whether IK places the camera at ``pose`` from one of the first ``ik_tries`` free
+        candidates that reach it by the fast test, the solution and the move to it from home
+        free: a test of the pose alone, which the plan does not keep."""
+        reaches, _ = reach_matrix([pose], self.free_candidates, self.reach, self.options)
+        candidates = [int(c) for c in np.flatnonzero(reaches[:, 0])][: self.options.ik_tries]
+        if not candidates or self._verifier is None:
+            return bool(candidates)
+        self._obstacles_for(candidates)
+        return any(self._verifier.solve(c, pose, keep=False)[0] is not None for c in candidates)
+
+    def _obstacles_for(self, candidates: Sequence[int]) -> None:
+        """The scene round each of ``candidates`` that has none yet, for IK's collision test."""
+        assert self._verifier is not None
+        if not (self.options.scene_collision and self.scene_points is not None):
+            return
+        wanted = [c for c in candidates if c not in self._verifier.obstacles]
+        if wanted:
+            shoulders = np.array([self.reach.shoulder_in_world(self.free_candidates[c]) for c in wanted])
+            obstacles = scene_obstacles(
+                self.scene_points, self.carrier, self.free, shoulders, self.reach, self.options
+            )
+            self._verifier.obstacles.update(dict.fromkeys(wanted, obstacles))
 
     def plan(self) -> CHPlan:
         """The CH poses with at least one EE pose, in the order chosen, and what stayed unreached."""
@@ -574,7 +590,9 @@ class _Verifier:
         # there are free.
         self.found: dict[int, list[np.ndarray]] = {}
 
-    def solve(self, candidate: int, pose: EEPose) -> tuple[np.ndarray | None, str]:
+    def solve(self, candidate: int, pose: EEPose, keep: bool = True) -> tuple[np.ndarray | None, str]:
+        """IK at ``candidate`` for ``pose``; with ``keep``, the solution joins those found there
+        (the next ones seed from it and must move from it freely); without, it is tested alone."""
         if candidate not in self.solvers:
             arm = self.kinematics.with_base_locked(self.candidates[candidate].as_tuple())
             obstacles = self.obstacles.get(candidate)
@@ -585,11 +603,14 @@ class _Verifier:
             self.found[candidate] = []
         solver, earlier = self.solvers[candidate], self.found[candidate]
         began = time.perf_counter()
-        result = solver.solve(
-            pose.matrix(), seed=earlier[-1] if earlier else None, paths_from=[solver.home, *earlier]
-        )
+        if keep:
+            result = solver.solve(
+                pose.matrix(), seed=earlier[-1] if earlier else None, paths_from=[solver.home, *earlier]
+            )
+        else:
+            result = solver.solve(pose.matrix(), paths_from=[solver.home])
         self.ik_ms.append((time.perf_counter() - began) * 1e3)
-        if result.success:
+        if result.success and keep:
             earlier.append(result.q)
         return (result.q if result.success else None), result.reason
 

@@ -520,12 +520,17 @@ class Observability:
         samples: camera poses sampled.
         reachable: how many of them passed the reach test and the hand test (the poses tried).
         highest_m: the highest camera among those [m] (NaN when none).
+        ik_checked: samples asked of IK (see :func:`observable_points`'s ``ik_budget``).
+        ik_refuted: points taken out of ``observable`` because IK refused every sample that
+            was asked and sees them, and no sample not asked sees them.
     """
 
     observable: np.ndarray
     samples: int
     reachable: int
     highest_m: float
+    ik_checked: int = 0
+    ik_refuted: int = 0
 
     @property
     def share(self) -> float:
@@ -542,6 +547,8 @@ def observable_points(
     samples: int = 20_000,
     rng_seed: int = 0,
     ch_candidates: tuple[list[CHPose], int] | None = None,
+    covered: np.ndarray | None = None,
+    ik_budget: int = 0,
 ) -> Observability:
     """The points of ``feature_map`` that some reachable camera pose sees, found by sampling.
 
@@ -555,6 +562,13 @@ def observable_points(
     to the sampling's density, unobservable with this camera: under a bed beyond the depth
     range from either side, a drawer's back under the carrier's top, a shelf's top above the
     highest camera.
+
+    With ``ik_budget``, the points the samples see but ``covered`` (bool per point: what the
+    robot's own poses see) does not are checked further: the sample that sees most of them is
+    asked of IK (:meth:`~godhs_bt.planning.chassis.CHPlanner.reachable`), then the next, up to
+    ``ik_budget`` samples; a point that only refused samples see is not observable (a low
+    view under a bed whose shoulder-to-wrist distance the fast test passes, which the arm's
+    joints cannot take), one that a sample not asked sees stays observable.
     """
     rng = np.random.default_rng(rng_seed)
     points = feature_map.points
@@ -615,7 +629,40 @@ def observable_points(
         seen = occluder.unoccluded(origins, points[columns], feature_map.on_surface)
         observable[columns[seen]] = True
     highest = max((pose.z for pose in reachable), default=math.nan)
-    return Observability(observable, samples, len(reachable), highest)
+    checked = refuted = 0
+    open_ = observable & ~(covered if covered is not None else np.zeros(len(points), dtype=bool))
+    if ik_budget and open_.any() and options.chassis.verify_ik:
+        index = np.flatnonzero(open_)
+        part = FeatureMap(
+            feature_map.feature, points[index], feature_map.normals[index], feature_map.on_surface
+        )
+        sees = np.zeros((len(reachable), len(index)), dtype=bool)
+        for first in range(0, len(reachable), block):
+            chunk = reachable[first : first + block]
+            in_view = feature_in_view(part, camera, [pose.matrix() for pose in chunk])
+            rows, columns = np.nonzero(in_view)
+            origins = np.array([pose.position for pose in chunk])[rows]
+            sees[first + rows, columns] = occluder.unoccluded(origins, part.points[columns], part.on_surface)
+        planner = CHPlanner(
+            cloud.footprint, free, kinematics, reach, options.chassis, cloud.occupied_points, cloud.points,
+            (free_poses, len(free_poses)),
+        )  # fmt: skip
+        unresolved = np.ones(len(index), dtype=bool)
+        alive = np.ones(len(reachable), dtype=bool)
+        while checked < ik_budget:
+            gains = (sees & unresolved).sum(axis=1) * alive
+            best = int(np.argmax(gains)) if len(gains) else 0
+            if not len(gains) or gains[best] == 0:
+                break
+            checked += 1
+            if planner.reachable(reachable[best]):
+                unresolved &= ~sees[best]
+            else:
+                alive[best] = False
+        refuted_part = unresolved & ~(sees & alive[:, None]).any(axis=0)
+        observable[index[refuted_part]] = False
+        refuted = int(refuted_part.sum())
+    return Observability(observable, samples, len(reachable), highest, checked, refuted)
 
 
 def _polyline_m(points: np.ndarray) -> float:

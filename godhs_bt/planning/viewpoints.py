@@ -263,11 +263,14 @@ class ViewpointOptions:
             surfaces get every candidate the arm can reach: which ones it can is the chassis
             stage's reach test, applied to the candidates before the cover
             (:func:`godhs_bt.planning.inspection.plan_feature`), not a guess in this list.
-        under_heights_m: camera heights added for the bottom, to see under the carrier
-            (the floor under a bed lies below its frame 0.25 m up) [m].
+            Nothing lower than 0.4 m: IK places the camera no lower than about 0.33 m (views
+            at 0.15 and 0.25 m under a bed, taken by the cover, were refused from every CH
+            pose, and the sampled poses below 0.31 m that IK was asked about all were).
         standoffs_m: distances of the rings outside the feature's rectangle [m].
         over_top_m: distances of rings inside a top's or an inside's rectangle, at the heights
             above it [m] (see the module docstring).
+        over_yaw_offsets_deg: yaws tried over the feature beside facing straight in [deg]:
+            a bed's corner against two walls is seen only from over the bed, looking along it.
         pitches_deg: pitches theta (negative looks down) [deg].
         pitches_up_deg: pitches added where a feature in free space (an inside) rises above
             the camera: the upper levels of a shelf or a fridge are seen looking up [deg].
@@ -277,9 +280,9 @@ class ViewpointOptions:
     """
 
     heights_m: tuple[float, ...] = (0.4, 0.7, 1.0, 1.3, 1.6, 1.9)
-    under_heights_m: tuple[float, ...] = (0.25,)
     standoffs_m: tuple[float, ...] = (0.3, 0.6)
     over_top_m: tuple[float, ...] = (0.25, 0.5)
+    over_yaw_offsets_deg: tuple[float, ...] = (-50.0, 50.0)
     pitches_deg: tuple[float, ...] = (-80.0, -60.0, -40.0, -20.0, 0.0)
     pitches_up_deg: tuple[float, ...] = (20.0, 40.0)
     spacing_m: float = 0.3
@@ -403,21 +406,21 @@ def candidate_ee_poses(feature: FeatureMap, options: ViewpointOptions) -> list[E
             positions, inward = offset_ring(feature.points, edge_m, options.spacing_m)
             rings.append((positions + inward * (edge_m + inset), inward, True))
     heights = options.heights_m
-    if feature.feature == "bottom":
-        heights = tuple(sorted({*options.under_heights_m, *heights}))
     highest = float(feature.points[:, 2].max())
     for positions, inward, over in rings:
+        turns = (0.0, *options.over_yaw_offsets_deg) if over else (0.0,)
         for (x, y), (nx, ny) in zip(positions, inward, strict=True):
-            psi = math.atan2(ny, nx)
-            for z in heights:
-                # Over the feature only above it: below, the camera would be in the carrier.
-                if over and z <= highest:
-                    continue
-                pitches = options.pitches_deg
-                if not feature.on_surface and z < highest:
-                    pitches = (*pitches, *options.pitches_up_deg)
-                for pitch in pitches:
-                    poses.append(EEPose(float(x), float(y), float(z), 0.0, math.radians(pitch), psi))
+            for turn in turns:
+                psi = math.atan2(ny, nx) + math.radians(turn)
+                for z in heights:
+                    # Over the feature only above it: below, the camera would be in the carrier.
+                    if over and z <= highest:
+                        continue
+                    pitches = options.pitches_deg
+                    if not feature.on_surface and z < highest:
+                        pitches = (*pitches, *options.pitches_up_deg)
+                    for pitch in pitches:
+                        poses.append(EEPose(float(x), float(y), float(z), 0.0, math.radians(pitch), psi))
     return poses
 
 
