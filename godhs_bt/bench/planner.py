@@ -28,6 +28,15 @@ visibility test (FoV, depth range, ray casting on the carrier) gives the EE pose
 captured at in the executed ``both`` order (the paper's; captures are counted when the
 camera stood within 2 cm of the planned pose), and ``scaling_ms``: plan time against the
 cloud's size.
+
+Part of a feature map may be seen from no pose the robot can take (the floor deep under a bed
+behind its frame, a drawer's back under the carrier's top, a top above the highest camera):
+``coverage_of_observable_median`` measures the same captures against the points some reachable
+camera pose sees (:func:`observability`); the target stays on ``coverage_median``, over all
+the points.
+
+``--all-features`` (:func:`plan_only`) plans every carrier feature without executing: each
+gets a plan or the planner's reason.
 """
 
 from __future__ import annotations
@@ -64,6 +73,12 @@ FULL_SAMPLE = 8
 # far aside of the face's centre line.
 START_M = (1.2, 1.6, 2.0, 0.8, 2.5)
 START_SIDE_M = (0.0, 0.5, -0.5)
+# How far the start keeps the robot off everything, beyond its outline [m].
+START_CLEARANCE_M = 0.1
+# Before a door or drawer to open: distances from the front and offsets from its centre line
+# within the world's reach of its handle (1.2 m from the base's centre) [m].
+START_NEAR_M = (0.6, 0.7, 0.8, 0.9, 1.0)
+START_NEAR_SIDE_M = (0.0, 0.25, -0.25, 0.5, -0.5)
 # A capture counts as taken at a planned EE pose when the camera is this close to it [m].
 CAPTURED_M = 0.02
 MAX_TOUR_TICKS = 20_000
@@ -103,17 +118,24 @@ def one_core() -> Iterator[int]:
         os.sched_setaffinity(0, cores)
 
 
-def free_start(floor: Any, cloud: Any, model: Any) -> tuple[float, float, float]:
+def free_start(floor: Any, cloud: Any, model: Any, opening: bool = False) -> tuple[float, float, float]:
     """Where each order starts: in front of one of the carrier's faces, on the face's centre
     line or half a metre to either side, its arm towards it; the first place, by face (front,
     left, right, back), offset and then distance of :data:`START_M`, where the robot, so
     turned, is clear of everything (a sofa's coffee table stands at 1.2 m; a chair's front is
     its table's side).
 
+    With ``opening`` (the inside of a carrier with a door or drawer, opened from the start),
+    places before the front within the world's reach of its handle come first
+    (:data:`START_NEAR_M`, :data:`START_NEAR_SIDE_M`): from a start 2.5 m off, a nightstand
+    between a bed and a wall could not be opened.
+
     Raises:
         GodhsError: no such place, naming the distances tried.
     """
     import math
+
+    from scipy import ndimage
 
     from godhs_bt.behaviours.planning import drive_space
     from godhs_bt.errors import GodhsError
@@ -122,18 +144,26 @@ def free_start(floor: Any, cloud: Any, model: Any) -> tuple[float, float, float]
     length, width = float(model.size_m[0]), float(model.size_m[1])
     r = floor.resolution_m
     spaces: dict[float, Any] = {}
-    for turn, half in (
-        (0.0, length / 2),
-        (math.pi / 2, width / 2),
-        (-math.pi / 2, width / 2),
-        (math.pi, length / 2),
-    ):
+    faces: list[tuple[float, float, tuple[float, ...], tuple[float, ...]]] = [
+        (0.0, length / 2, START_SIDE_M, START_M),
+        (math.pi / 2, width / 2, START_SIDE_M, START_M),
+        (-math.pi / 2, width / 2, START_SIDE_M, START_M),
+        (math.pi, length / 2, START_SIDE_M, START_M),
+    ]
+    if opening:
+        faces.insert(0, (0.0, length / 2, START_NEAR_SIDE_M, START_NEAR_M))
+    for turn, half, sides, distances in faces:
         yaw = math.remainder(yaw0 + turn, math.tau)
         if yaw not in spaces:
-            spaces[yaw] = drive_space(floor, yaw, cloud)
+            # START_CLEARANCE_M round the robot's outline: a start at the very edge of a door's
+            # sampled sweep has the opening door's panel hit the base (the family house's
+            # wardrobe, 2 cm off it, could not be opened).
+            spaces[yaw] = ndimage.binary_dilation(
+                drive_space(floor, yaw, cloud), iterations=max(1, round(START_CLEARANCE_M / r))
+            )
         blocked = spaces[yaw]
-        for side in START_SIDE_M:
-            for distance in START_M:
+        for side in sides:
+            for distance in distances:
                 reach = half + distance
                 x = x0 + reach * math.cos(yaw) - side * math.sin(yaw)
                 y = y0 + reach * math.sin(yaw) + side * math.cos(yaw)
@@ -272,6 +302,9 @@ def observability(
         "highest_camera_m": round(found.highest_m, 2) if found.reachable else None,
         "observable_ik_checked": found.ik_checked,
         "unobservable_by_ik": found.ik_refuted,
+        # With the checks used up, points some unchecked sample sees stay observable: the share
+        # is then an upper bound, and the coverage of it a lower one.
+        "observable_upper_bound": found.ik_checked >= OBSERVABLE_IK_CHECKS,
     }
 
 
@@ -336,9 +369,9 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
             grid = floor_grid(floor)
             try:
                 # With the door's sweep: the robot must not stand where the door swings open.
-                start = free_start(floor, carrier_cloud(world, carrier, swept=True), model)
-                place_robot(world, start)
                 opened = feature == "inside" and bool(model.model.opening)
+                start = free_start(floor, carrier_cloud(world, carrier, swept=True), model, opened)
+                place_robot(world, start)
                 if opened:
                     open_to_plan(world, carrier)
                 cloud = carrier_cloud(world, carrier)
@@ -431,6 +464,7 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
         "coverage_of_observable_median": statistics.median(coverage_observable)
         if coverage_observable
         else None,
+        "observable_upper_bound": sum(bool(r.get("observable_upper_bound")) for r in per_feature.values()),
         "scaling_ms": scaling,
         "per_feature": per_feature,
         "clouds": "model surfaces every 1 cm (SceneGeometry), as GetCarrierCloud in the tree",
@@ -444,7 +478,8 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
             "kept when the reach test and the hand test pass, with the points the plan's poses "
             f"and the captures see; up to {OBSERVABLE_IK_CHECKS} samples that see what the plan "
             "does not asked of IK, a point only refused ones see counted unobservable, "
-            "unobservable_by_ik); planned_share the share of features with a plan; each "
+            "unobservable_by_ik; observable_upper_bound when the checks ran out, points unchecked "
+            "samples see counted observable); planned_share the share of features with a plan; each "
             "feature without a plan is in 'failed' with its reason"
         ),
         "camera": "60 x 33.75 deg, 1 m (the GODHS code's)",
@@ -497,8 +532,10 @@ def plan_only(
             row: dict[str, Any]
             opened = False
             try:
-                place_robot(world, free_start(floor, carrier_cloud(world, carrier, swept=True), model))
-                if feature == "inside" and model.model.opening:
+                opening = feature == "inside" and bool(model.model.opening)
+                swept = carrier_cloud(world, carrier, swept=True)
+                place_robot(world, free_start(floor, swept, model, opening))
+                if opening:
                     open_to_plan(world, carrier)
                     opened = True
                 cloud = carrier_cloud(world, carrier)
@@ -563,6 +600,7 @@ def plan_only(
         "coverage_at_least_0.9": sum(c >= 0.9 for c in coverage),
         "coverage_of_observable_median": statistics.median(of_observable) if of_observable else None,
         "coverage_of_observable_at_least_0.9": sum(c >= 0.9 for c in of_observable),
+        "observable_upper_bound": sum(bool(row.get("observable_upper_bound")) for row in planned),
         "observable_samples": OBSERVABLE_SAMPLES if observable else 0,
         "plan_ms_median": statistics.median(plan_ms) if plan_ms else None,
         "plan_ms_p95": _percentile(plan_ms, 0.95),
@@ -586,7 +624,8 @@ def plan_only_table(results: dict[str, Any]) -> str:
         ("coverage_of_observable_median", results["coverage_of_observable_median"],
          "of the points some reachable camera pose sees (sampled)"),
         ("coverage_of_observable >= 0.9", results["coverage_of_observable_at_least_0.9"],
-         f"of {results['planned']} planned"),
+         f"of {results['planned']} planned; for {results['observable_upper_bound']} of them the "
+         "IK checks ran out, so their observable share is an upper bound"),
         ("plan_ms_median", results["plan_ms_median"], "one core", at_most(500)),
         ("plan_ms_p95", results["plan_ms_p95"], ""),
         ("sweep_s", results["sweep_s"], "wall time of the sweep"),
@@ -633,8 +672,8 @@ def table(results: dict[str, Any]) -> tuple[str, list[Any]]:
          f"share of M_F seen from the poses captured, over the {results['executed']} features with a plan",
          at_least(0.9)),
         ("coverage_of_observable_median", results["coverage_of_observable_median"],
-         "the same share of the points some reachable camera pose sees (sampled; the target is on "
-         "coverage_median)"),
+         "the same share of the points some reachable camera pose sees (sampled; an upper bound for "
+         f"{results['observable_upper_bound']}, the IK checks run out; the target is on coverage_median)"),
         ("planned_share", results["planned_share"], f"features with a plan, of {results['features']}"),
         ("features failed", len(results["failed"]), "with a reason in the JSON: " + _stage_counts(results)),
     ]  # fmt: skip

@@ -263,9 +263,11 @@ class ViewpointOptions:
             surfaces get every candidate the arm can reach: which ones it can is the chassis
             stage's reach test, applied to the candidates before the cover
             (:func:`godhs_bt.planning.inspection.plan_feature`), not a guess in this list.
-            Nothing lower than 0.4 m: IK places the camera no lower than about 0.33 m (views
-            at 0.15 and 0.25 m under a bed, taken by the cover, were refused from every CH
-            pose, and the sampled poses below 0.31 m that IK was asked about all were).
+            Nothing lower than 0.4 m: views at 0.15 and 0.25 m facing the carrier, which the
+            cover took for the floor under a bed, were refused by IK from every CH pose; the
+            arm holds the camera that low only turned 30 to 50 deg off facing it (sampled),
+            and such views cost seconds per bottom (the flat's bed 3.7 -> 7.2 s) for a few
+            per cent more of it.
         standoffs_m: distances of the rings outside the feature's rectangle [m].
         over_top_m: distances of rings inside a top's or an inside's rectangle, at the heights
             above it [m] (see the module docstring).
