@@ -217,3 +217,14 @@ def test_bench_planner_plan_only_gives_every_feature_a_plan_or_a_reason() -> Non
     assert chair["observable_share"] == 1.0 and chair["coverage_of_observable"] == chair["coverage"]
     assert (sweep["features"], sweep["planned"], sweep["without_plan"]) == (2, 1, 1)
     assert "| flat/study_shelf_1/top | EE poses (no pose sees it) |" in plan_only_table(sweep)
+
+
+def test_bench_planner_shuts_a_door_it_opened_before_the_carriers_next_feature() -> None:
+    # Left open after its inside, the restroom cabinet's door stood over its sides (78 % seen).
+    from godhs_bt.bench.planner import plan_only
+
+    sweep = plan_only(
+        [("flat", "restroom_cabinet", "inside"), ("flat", "restroom_cabinet", "sides")], observable=False
+    )
+    inside, sides = sweep["per_feature"].values()
+    assert inside["planned"] and sides["planned"] and sides["coverage"] >= 0.95

@@ -180,6 +180,19 @@ def free_start(floor: Any, cloud: Any, model: Any, opening: bool = False) -> tup
     )
 
 
+def close_again(world: Any, carrier: str, start: tuple[float, float, float]) -> None:
+    """Close ``carrier`` after its inside was planned, the robot back at ``start`` (clear of the
+    door's sweep), advancing the world until the door or drawer is shut: a close only started
+    left it open for the carrier's next features (a counter's sides planned round its open
+    door, every view of them occluded)."""
+    place_robot(world, start)
+    motion = world.close_carrier(carrier)
+    for _ in range(600):
+        if motion.state.done:
+            break
+        world.advance()
+
+
 def place_robot(world: Any, pose: tuple[float, float, float]) -> None:
     """Put the base at ``pose`` and the arm at home at once, holding there (each order's start)."""
     config = world.config
@@ -367,12 +380,15 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
             world, scene, floor = worlds[scene_name]
             model = scene.carrier(carrier)
             grid = floor_grid(floor)
+            opened = False
             try:
                 # With the door's sweep: the robot must not stand where the door swings open.
-                opened = feature == "inside" and bool(model.model.opening)
-                start = free_start(floor, carrier_cloud(world, carrier, swept=True), model, opened)
+                opening = feature == "inside" and bool(model.model.opening)
+                start = free_start(floor, carrier_cloud(world, carrier, swept=True), model, opening)
                 place_robot(world, start)
-                if opened:
+                if opening:
+                    # Closed again afterwards even when it opened only part of the way.
+                    opened = True
                     open_to_plan(world, carrier)
                 cloud = carrier_cloud(world, carrier)
                 occluder = Occluder(cloud.points, options.voxel_m)
@@ -407,12 +423,13 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
                 row.update(
                     observability(cloud, plan.feature_map, grid, kinematics, reach, options, covered, seen)
                 )
-                if opened:
-                    world.close_carrier(carrier)
             except GodhsError as exc:
                 failures[name] = str(exc)
                 stages[name] = failed_stage(exc)
                 continue
+            finally:
+                if opened:
+                    close_again(world, carrier, start)
             coverage.append(row["coverage"])
             if row["coverage_of_observable"] is not None:
                 coverage_observable.append(row["coverage_of_observable"])
@@ -533,11 +550,12 @@ def plan_only(
             opened = False
             try:
                 opening = feature == "inside" and bool(model.model.opening)
-                swept = carrier_cloud(world, carrier, swept=True)
-                place_robot(world, free_start(floor, swept, model, opening))
+                start = free_start(floor, carrier_cloud(world, carrier, swept=True), model, opening)
+                place_robot(world, start)
                 if opening:
-                    open_to_plan(world, carrier)
+                    # Closed again afterwards even when it opened only part of the way.
                     opened = True
+                    open_to_plan(world, carrier)
                 cloud = carrier_cloud(world, carrier)
                 with one_core():
                     began = time.perf_counter()
@@ -575,7 +593,7 @@ def plan_only(
                     row.update(found)
             finally:
                 if opened:
-                    world.close_carrier(carrier)
+                    close_again(world, carrier, start)
             rows[f"{scene_name}/{carrier}/{feature}"] = row
     finally:
         if world is not None:
