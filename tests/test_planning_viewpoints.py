@@ -222,3 +222,15 @@ def test_a_top_is_not_seen_through_its_board_from_below() -> None:
     assert CAMERA.in_view(below, top.points).any()
     assert not feature_in_view(top, CAMERA, [below.matrix()]).any()
     assert feature_in_view(top, CAMERA, [above.matrix()]).any()
+
+
+def test_the_floor_beside_a_carrier_gets_views_from_over_it_looking_out() -> None:
+    from godhs_bt.planning.viewpoints import candidate_ee_poses
+
+    # A bathtub's ends run along walls, where the rings round its sides stand: seen from over it.
+    tub = CarrierBox((0.0, 0.0), 0.0, (1.7, 0.75, 0.55))
+    cloud = box_cloud((-0.85, -0.375, 0.0), (0.85, 0.375, 0.55), 0.02)
+    sides = predict_feature_map("sides", cloud, FootprintGrid.from_points(cloud, 0.05), tub)
+    over = [p for p in candidate_ee_poses(sides, ViewpointOptions()) if abs(p.x) < 0.85 and abs(p.y) < 0.375]
+    outward = [p for p in over if p.y * math.sin(p.psi) > 0]
+    assert over and outward

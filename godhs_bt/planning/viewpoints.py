@@ -269,8 +269,9 @@ class ViewpointOptions:
             and such views cost seconds per bottom (the flat's bed 3.7 -> 7.2 s) for a few
             per cent more of it.
         standoffs_m: distances of the rings outside the feature's rectangle [m].
-        over_top_m: distances of rings inside a top's or an inside's rectangle, at the heights
-            above it [m] (see the module docstring).
+        over_top_m: distances of rings inside a top's, an inside's or the sides' rectangle,
+            at the heights above it [m] (see the module docstring); over the sides (the floor
+            strips beside the carrier) they look in and out.
         over_yaw_offsets_deg: yaws tried over the feature beside facing straight in [deg]:
             a bed's corner against two walls is seen only from over the bed, looking along it.
         pitches_deg: pitches theta (negative looks down) [deg].
@@ -401,7 +402,7 @@ def candidate_ee_poses(feature: FeatureMap, options: ViewpointOptions) -> list[E
     rings = [
         (*offset_ring(feature.points, standoff, options.spacing_m), False) for standoff in options.standoffs_m
     ]
-    if feature.feature in ("top", "inside"):
+    if feature.feature in ("top", "inside", "sides"):
         # Just outside, then moved in along the inward normals: the ring over the surface.
         edge_m = 0.01
         for inset in options.over_top_m:
@@ -411,6 +412,10 @@ def candidate_ee_poses(feature: FeatureMap, options: ViewpointOptions) -> list[E
     highest = float(feature.points[:, 2].max())
     for positions, inward, over in rings:
         turns = (0.0, *options.over_yaw_offsets_deg) if over else (0.0,)
+        if over and feature.feature == "sides":
+            # Over the carrier, looking out at the floor beside it: the strips' own rings
+            # stand in the walls or the furniture they run along.
+            turns = (0.0, 180.0)
         for (x, y), (nx, ny) in zip(positions, inward, strict=True):
             for turn in turns:
                 psi = math.atan2(ny, nx) + math.radians(turn)
