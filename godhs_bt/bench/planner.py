@@ -152,25 +152,24 @@ def free_start(floor: Any, cloud: Any, model: Any, opening: bool = False) -> tup
     ]
     if opening:
         faces.insert(0, (0.0, length / 2, START_NEAR_SIDE_M, START_NEAR_M))
-    for turn, half, sides, distances in faces:
-        yaw = math.remainder(yaw0 + turn, math.tau)
-        if yaw not in spaces:
-            # START_CLEARANCE_M round the robot's outline: a start at the very edge of a door's
-            # sampled sweep has the opening door's panel hit the base (the family house's
-            # wardrobe, 2 cm off it, could not be opened).
-            spaces[yaw] = ndimage.binary_dilation(
-                drive_space(floor, yaw, cloud), iterations=max(1, round(START_CLEARANCE_M / r))
-            )
-        blocked = spaces[yaw]
-        for side in sides:
-            for distance in distances:
-                reach = half + distance
-                x = x0 + reach * math.cos(yaw) - side * math.sin(yaw)
-                y = y0 + reach * math.sin(yaw) + side * math.cos(yaw)
-                i, j = int(x // r) - floor.offset_cells[0], int(y // r) - floor.offset_cells[1]
-                inside = 0 <= i < blocked.shape[0] and 0 <= j < blocked.shape[1]
-                if inside and floor.free[i, j] and not blocked[i, j]:
-                    return (x, y, yaw)
+    # START_CLEARANCE_M round the robot's outline first: a start at the very edge of a door's
+    # sampled sweep has the opening door's panel hit the base (the family house's wardrobe, 2 cm
+    # off it, could not be opened); then none, in a kitchen too tight for it.
+    for margin in (max(1, round(START_CLEARANCE_M / r)), 0):
+        for turn, half, sides, distances in faces:
+            yaw = math.remainder(yaw0 + turn, math.tau)
+            if yaw not in spaces:
+                spaces[yaw] = drive_space(floor, yaw, cloud)
+            blocked = ndimage.binary_dilation(spaces[yaw], iterations=margin) if margin else spaces[yaw]
+            for side in sides:
+                for distance in distances:
+                    reach = half + distance
+                    x = x0 + reach * math.cos(yaw) - side * math.sin(yaw)
+                    y = y0 + reach * math.sin(yaw) + side * math.cos(yaw)
+                    i, j = int(x // r) - floor.offset_cells[0], int(y // r) - floor.offset_cells[1]
+                    inside = 0 <= i < blocked.shape[0] and 0 <= j < blocked.shape[1]
+                    if inside and floor.free[i, j] and not blocked[i, j]:
+                        return (x, y, yaw)
     raise GodhsError(
         f"no free start round {model.id}: the robot does not fit at "
         + ", ".join(f"{d:g}" for d in START_M)
