@@ -514,7 +514,8 @@ def plan_only(
     own test, and a plan below the target share says why in ``reason``. One without a plan has
     the planner's reason and the ``stage`` that gave it. With ``observable``, each feature
     whose map could be made has :func:`observability`'s figures too (a top no reachable pose
-    sees has ``observable_share`` 0).
+    sees has ``observable_share`` 0). A carrier with no free start for the executed run is
+    planned all the same where nothing must be opened (``no_start`` says why there is none).
     """
     import numpy as np
 
@@ -547,10 +548,20 @@ def plan_only(
             grid = floor_grid(floor)
             row: dict[str, Any]
             opened = False
+            no_start = ""
             try:
                 opening = feature == "inside" and bool(model.model.opening)
-                start = free_start(floor, carrier_cloud(world, carrier, swept=True), model, opening)
-                place_robot(world, start)
+                try:
+                    start = free_start(floor, carrier_cloud(world, carrier, swept=True), model, opening)
+                except GodhsError as exc:
+                    # The plan does not depend on where the robot is (the floor plan is the
+                    # scene's, the cloud the carrier's), only opening a door does; the executed
+                    # run has no start there.
+                    if opening:
+                        raise
+                    no_start = str(exc)
+                else:
+                    place_robot(world, start)
                 if opening:
                     # Closed again afterwards even when it opened only part of the way.
                     opened = True
@@ -573,6 +584,8 @@ def plan_only(
                 }
                 if plan.ee.reason:
                     row["reason"] = plan.ee.reason
+                if no_start:
+                    row["no_start"] = no_start
                 if observable:
                     covered = plan.ee.covered
                     row.update(
@@ -610,6 +623,7 @@ def plan_only(
         "planned": len(planned),
         "without_plan": len(rows) - len(planned),
         "without_plan_by_stage": dict(sorted(stages.items())),
+        "planned_without_start": sum(bool(row.get("no_start")) for row in planned),
         "without_plan_none_observable": sum(
             not row["planned"] and row.get("observable_share") == 0.0 for row in rows.values()
         ),
@@ -630,7 +644,9 @@ def plan_only_table(results: dict[str, Any]) -> str:
     """The sweep's counts, and each feature without a plan with its reason."""
     rows: list[Any] = [
         ("features", results["features"], "every carrier feature of the bundled scenes"),
-        ("planned", results["planned"], "a plan with at least one EE pose seen and reached"),
+        ("planned", results["planned"], "a plan with at least one EE pose seen and reached; "
+         f"{results['planned_without_start']} of them round a carrier with no free start for the "
+         "executed run (no_start)"),
         ("without a plan", results["without_plan"], "by stage: " + (
             ", ".join(f"{k} {v}" for k, v in results["without_plan_by_stage"].items()) or "none")),
         ("without a plan, nothing observable", results["without_plan_none_observable"],
