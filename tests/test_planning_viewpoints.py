@@ -137,3 +137,100 @@ def test_the_lazy_cover_chooses_as_a_greedy_cover_over_the_full_visibility_matri
         covered |= seen[chosen[-1]]
     assert plan.poses == [candidates[i] for i in chosen]
     assert plan.stats["ray_cast_pairs"] < stats["in_view_pairs"]
+
+
+def test_a_refused_pose_is_replaced_by_the_next_best_candidates_for_what_only_it_saw() -> None:
+    cloud = box_cloud(*TABLE, spacing_m=0.01)
+    top = predict_feature_map("top", cloud, FootprintGrid.from_points(cloud, 0.05))
+    plan = determine_ee_poses(top, CAMERA, Occluder(cloud))
+    first = list(plan.poses)
+    replaced = plan.copy()
+    added = replaced.replace([0])
+    # The original plan is left as it was.
+    assert plan.poses == first and not plan.refused
+    assert added and all(index >= len(first) for index in added)
+    assert replaced.refused == {0} and first[0] not in replaced.poses[len(first) :]
+    union = np.zeros(len(top), dtype=bool)
+    for index, seen in enumerate(replaced.seen):
+        if index != 0:
+            union[seen] = True
+    assert np.array_equal(union, replaced.covered) and replaced.share >= 0.95
+    # Marking without covering again only takes the refused pose's points away.
+    marked = plan.copy()
+    assert marked.replace([0], cover=False) == [] and marked.share < plan.share
+
+
+def test_a_deep_open_tray_is_seen_from_over_it_and_a_tall_inside_looking_up() -> None:
+    from godhs_bt.planning.features import FeatureMap
+
+    # A tray 0.7 m deep, open at the top: from beside it, its walls hide its bottom half, and
+    # from its standoff ring its bottom lies beyond the 1 m depth range.
+    low, high = (0.0, 0.0, 0.1), (0.4, 0.8, 0.8)
+    cloud = box_cloud(low, high, 0.01, faces=("-x", "+x", "-y", "+y", "-z"))
+    axes = [np.arange(a + 0.05, b, 0.1) for a, b in zip(low, high, strict=True)]
+    grid = np.stack(np.meshgrid(*axes), -1)
+    tray = FeatureMap("inside", grid.reshape(-1, 3), np.tile([0.0, 0.0, 1.0], (grid.size // 3, 1)))
+    plan = determine_ee_poses(tray, CAMERA, Occluder(cloud), ViewpointOptions(target_share=0.9))
+    assert plan.complete
+    assert any(0 < p.x < 0.4 and 0 < p.y < 0.8 and p.z > 0.8 for p in plan.poses)
+    outside = ViewpointOptions(target_share=0.9, over_top_m=())
+    assert determine_ee_poses(tray, CAMERA, Occluder(cloud), outside).share < 0.9
+    # A shelf's level 1.4..1.8 m up, above every camera but 1.6 and 1.9 m, which the arm
+    # does not reach: seen from 1.3 m looking up.
+    shelf = FeatureMap("inside", tray.points + np.array([0.0, 0.0, 1.0]), tray.normals)
+    reachable = ViewpointOptions(heights_m=(0.7, 1.0, 1.3), target_share=0.5)
+    plan = determine_ee_poses(shelf, CAMERA, None, reachable)
+    assert plan.complete and all(p.theta > 0 for p in plan.poses)
+
+
+def test_every_point_inside_an_open_cabinet_is_in_sight_straight_out_of_its_front() -> None:
+    # The inside's samples keep off the walls: none lies in the occluder's voxel cubes of a wall,
+    # where no ray from anywhere would reach it.
+    from godhs_bt.planning.features import INSIDE_CLEARANCE_M
+
+    cabinet = CarrierBox((0.0, 0.0), 0.0, (0.6, 0.8, 0.9), opening="door")
+    faces = ("-x", "+y", "-y", "+z", "-z")
+    # Both faces of its 2 cm panels, as the scenes' model surfaces.
+    outer = box_cloud((-0.3, -0.4, 0.0), (0.3, 0.4, 0.9), 0.01, faces=faces)
+    inner = box_cloud((-0.28, -0.38, 0.02), (0.3, 0.38, 0.88), 0.01, faces=faces)
+    cloud = np.concatenate([outer, inner])
+    inside = predict_feature_map("inside", cloud, FootprintGrid.from_points(cloud, 0.05), cabinet)
+    local = np.abs(inside.points - (0.0, 0.0, 0.45))
+    assert (local[:, 1] <= 0.4 - 0.02 - INSIDE_CLEARANCE_M + 1e-9).all()
+    assert (local[:, 2] <= 0.45 - 0.02 - INSIDE_CLEARANCE_M + 1e-9).all()
+    in_front = inside.points * (0.0, 1.0, 1.0) + (0.6, 0.0, 0.0)
+    assert Occluder(cloud).unoccluded(in_front, inside.points, on_surface=False).all()
+
+
+def test_pose_matrices_are_the_poses_matrices() -> None:
+    from godhs_bt.planning.viewpoints import pose_matrices
+
+    rng = np.random.default_rng(3)
+    poses = [EEPose(*rng.uniform(-2, 2, 3), *rng.uniform(-math.pi, math.pi, 3)) for _ in range(20)]
+    np.testing.assert_allclose(pose_matrices(poses), [p.matrix() for p in poses], atol=1e-12)
+
+
+def test_a_top_is_not_seen_through_its_board_from_below() -> None:
+    # A 2 cm board: a camera under it looking up would see its top within the occlusion test's
+    # surface tolerance (two voxels), but a surface is seen only from the side it faces.
+    from godhs_bt.planning.viewpoints import feature_in_view
+
+    cloud = box_cloud((0.0, 0.0, 0.98), (0.6, 0.6, 1.0), 0.01)
+    top = predict_feature_map("top", cloud, FootprintGrid.from_points(cloud, 0.05))
+    below = EEPose(0.3, -0.3, 0.5, 0.0, math.radians(40), math.pi / 2)
+    above = EEPose(0.3, -0.3, 1.5, 0.0, math.radians(-40), math.pi / 2)
+    assert CAMERA.in_view(below, top.points).any()
+    assert not feature_in_view(top, CAMERA, [below.matrix()]).any()
+    assert feature_in_view(top, CAMERA, [above.matrix()]).any()
+
+
+def test_the_floor_beside_a_carrier_gets_views_from_over_it_looking_out() -> None:
+    from godhs_bt.planning.viewpoints import candidate_ee_poses
+
+    # A bathtub's ends run along walls, where the rings round its sides stand: seen from over it.
+    tub = CarrierBox((0.0, 0.0), 0.0, (1.7, 0.75, 0.55))
+    cloud = box_cloud((-0.85, -0.375, 0.0), (0.85, 0.375, 0.55), 0.02)
+    sides = predict_feature_map("sides", cloud, FootprintGrid.from_points(cloud, 0.05), tub)
+    over = [p for p in candidate_ee_poses(sides, ViewpointOptions()) if abs(p.x) < 0.85 and abs(p.y) < 0.375]
+    outward = [p for p in over if p.y * math.sin(p.psi) > 0]
+    assert over and outward

@@ -28,6 +28,15 @@ visibility test (FoV, depth range, ray casting on the carrier) gives the EE pose
 captured at in the executed ``both`` order (the paper's; captures are counted when the
 camera stood within 2 cm of the planned pose), and ``scaling_ms``: plan time against the
 cloud's size.
+
+Part of a feature map may be seen from no pose the robot can take (the floor deep under a bed
+behind its frame, a drawer's back under the carrier's top, a top above the highest camera):
+``coverage_of_observable_median`` measures the same captures against the points some reachable
+camera pose sees (:func:`observability`); the target stays on ``coverage_median``, over all
+the points.
+
+``--all-features`` (:func:`plan_only`) plans every carrier feature without executing: each
+gets a plan or the planner's reason.
 """
 
 from __future__ import annotations
@@ -64,24 +73,37 @@ FULL_SAMPLE = 8
 # far aside of the face's centre line.
 START_M = (1.2, 1.6, 2.0, 0.8, 2.5)
 START_SIDE_M = (0.0, 0.5, -0.5)
+# How far the start keeps the robot off everything, beyond its outline [m].
+START_CLEARANCE_M = 0.1
+# Before a door or drawer to open: distances from the front and offsets from its centre line
+# within the world's reach of its handle (1.2 m from the base's centre) [m].
+START_NEAR_M = (0.6, 0.7, 0.8, 0.9, 1.0)
+START_NEAR_SIDE_M = (0.0, 0.25, -0.25, 0.5, -0.5)
 # A capture counts as taken at a planned EE pose when the camera is this close to it [m].
 CAPTURED_M = 0.02
 MAX_TOUR_TICKS = 20_000
+# Camera poses sampled per feature to tell its observable points, and how many of them IK is
+# asked about where they see what the plan does not (:func:`observability`).
+OBSERVABLE_SAMPLES = 20_000
+OBSERVABLE_IK_CHECKS = 100
 
 
-def features(quick: bool) -> list[tuple[str, str, str]]:
-    """The (scene, carrier, feature) triples benchmarked (see :data:`QUICK`, :data:`FULL_SAMPLE`)."""
+def every_feature() -> list[tuple[str, str, str]]:
+    """Every (scene, carrier, feature) of the bundled scenes, in a fixed order: scene, then the
+    scene file's carriers, then their features."""
     from godhs_bt.sim.scene import bundled_scenes, load_scene
 
-    if quick:
-        return list(QUICK)
-    every = [
+    return [
         (name, carrier.id, feature)
         for name, path in sorted(bundled_scenes().items())
         for carrier in load_scene(path).carriers
         for feature in carrier.model.features
     ]
-    return every[::FULL_SAMPLE]
+
+
+def features(quick: bool) -> list[tuple[str, str, str]]:
+    """The (scene, carrier, feature) triples benchmarked (see :data:`QUICK`, :data:`FULL_SAMPLE`)."""
+    return list(QUICK) if quick else every_feature()[::FULL_SAMPLE]
 
 
 @contextmanager
@@ -96,17 +118,24 @@ def one_core() -> Iterator[int]:
         os.sched_setaffinity(0, cores)
 
 
-def free_start(floor: Any, cloud: Any, model: Any) -> tuple[float, float, float]:
+def free_start(floor: Any, cloud: Any, model: Any, opening: bool = False) -> tuple[float, float, float]:
     """Where each order starts: in front of one of the carrier's faces, on the face's centre
     line or half a metre to either side, its arm towards it; the first place, by face (front,
     left, right, back), offset and then distance of :data:`START_M`, where the robot, so
     turned, is clear of everything (a sofa's coffee table stands at 1.2 m; a chair's front is
     its table's side).
 
+    With ``opening`` (the inside of a carrier with a door or drawer, opened from the start),
+    places before the front within the world's reach of its handle come first
+    (:data:`START_NEAR_M`, :data:`START_NEAR_SIDE_M`): from a start 2.5 m off, a nightstand
+    between a bed and a wall could not be opened.
+
     Raises:
         GodhsError: no such place, naming the distances tried.
     """
     import math
+
+    from scipy import ndimage
 
     from godhs_bt.behaviours.planning import drive_space
     from godhs_bt.errors import GodhsError
@@ -115,25 +144,32 @@ def free_start(floor: Any, cloud: Any, model: Any) -> tuple[float, float, float]
     length, width = float(model.size_m[0]), float(model.size_m[1])
     r = floor.resolution_m
     spaces: dict[float, Any] = {}
-    for turn, half in (
-        (0.0, length / 2),
-        (math.pi / 2, width / 2),
-        (-math.pi / 2, width / 2),
-        (math.pi, length / 2),
-    ):
-        yaw = math.remainder(yaw0 + turn, math.tau)
-        if yaw not in spaces:
-            spaces[yaw] = drive_space(floor, yaw, cloud)
-        blocked = spaces[yaw]
-        for side in START_SIDE_M:
-            for distance in START_M:
-                reach = half + distance
-                x = x0 + reach * math.cos(yaw) - side * math.sin(yaw)
-                y = y0 + reach * math.sin(yaw) + side * math.cos(yaw)
-                i, j = int(x // r) - floor.offset_cells[0], int(y // r) - floor.offset_cells[1]
-                inside = 0 <= i < blocked.shape[0] and 0 <= j < blocked.shape[1]
-                if inside and floor.free[i, j] and not blocked[i, j]:
-                    return (x, y, yaw)
+    faces: list[tuple[float, float, tuple[float, ...], tuple[float, ...]]] = [
+        (0.0, length / 2, START_SIDE_M, START_M),
+        (math.pi / 2, width / 2, START_SIDE_M, START_M),
+        (-math.pi / 2, width / 2, START_SIDE_M, START_M),
+        (math.pi, length / 2, START_SIDE_M, START_M),
+    ]
+    if opening:
+        faces.insert(0, (0.0, length / 2, START_NEAR_SIDE_M, START_NEAR_M))
+    # START_CLEARANCE_M round the robot's outline first: a start at the very edge of a door's
+    # sampled sweep has the opening door's panel hit the base (the family house's wardrobe, 2 cm
+    # off it, could not be opened); then none, in a kitchen too tight for it.
+    for margin in (max(1, round(START_CLEARANCE_M / r)), 0):
+        for turn, half, sides, distances in faces:
+            yaw = math.remainder(yaw0 + turn, math.tau)
+            if yaw not in spaces:
+                spaces[yaw] = drive_space(floor, yaw, cloud)
+            blocked = ndimage.binary_dilation(spaces[yaw], iterations=margin) if margin else spaces[yaw]
+            for side in sides:
+                for distance in distances:
+                    reach = half + distance
+                    x = x0 + reach * math.cos(yaw) - side * math.sin(yaw)
+                    y = y0 + reach * math.sin(yaw) + side * math.cos(yaw)
+                    i, j = int(x // r) - floor.offset_cells[0], int(y // r) - floor.offset_cells[1]
+                    inside = 0 <= i < blocked.shape[0] and 0 <= j < blocked.shape[1]
+                    if inside and floor.free[i, j] and not blocked[i, j]:
+                        return (x, y, yaw)
     raise GodhsError(
         f"no free start round {model.id}: the robot does not fit at "
         + ", ".join(f"{d:g}" for d in START_M)
@@ -141,6 +177,19 @@ def free_start(floor: Any, cloud: Any, model: Any) -> tuple[float, float, float]
         + ", ".join(f"{abs(s):g}" for s in START_SIDE_M if s > 0)
         + " m aside"
     )
+
+
+def close_again(world: Any, carrier: str, start: tuple[float, float, float]) -> None:
+    """Close ``carrier`` after its inside was planned, the robot back at ``start`` (clear of the
+    door's sweep), advancing the world until the door or drawer is shut: a close only started
+    left it open for the carrier's next features (a counter's sides planned round its open
+    door, every view of them occluded)."""
+    place_robot(world, start)
+    motion = world.close_carrier(carrier)
+    for _ in range(600):
+        if motion.state.done:
+            break
+        world.advance()
 
 
 def place_robot(world: Any, pose: tuple[float, float, float]) -> None:
@@ -234,6 +283,43 @@ def failed_stage(exc: Exception) -> str:
     return "set-up (start, door)"
 
 
+def observability(
+    cloud: Any,
+    feature_map: Any,
+    grid: Any,
+    kinematics: Any,
+    reach: Any,
+    options: Any,
+    reached: Any,
+    seen: Any,
+) -> dict[str, Any]:
+    """What of ``feature_map`` some reachable camera pose sees, and the share of it ``seen``.
+
+    Observable: what :func:`~godhs_bt.planning.inspection.observable_points` finds with
+    :data:`OBSERVABLE_SAMPLES` poses, and what poses the robot can take see (``reached``,
+    bool per point: the plan's IK-reached EE poses, the executed captures). ``seen``: bool per
+    point, the coverage measured.
+    """
+    from godhs_bt.planning.chassis import FreeSpace
+    from godhs_bt.planning.inspection import observable_points
+
+    found = observable_points(
+        cloud, feature_map, FreeSpace(grid=grid), kinematics, reach, options, samples=OBSERVABLE_SAMPLES,
+        covered=reached, ik_budget=OBSERVABLE_IK_CHECKS,
+    )  # fmt: skip
+    observable = found.observable | reached
+    return {
+        "observable_share": round(float(observable.mean()), 4) if len(observable) else 0.0,
+        "coverage_of_observable": round(float(seen[observable].mean()), 4) if observable.any() else None,
+        "highest_camera_m": round(found.highest_m, 2) if found.reachable else None,
+        "observable_ik_checked": found.ik_checked,
+        "unobservable_by_ik": found.ik_refuted,
+        # With the checks used up, points some unchecked sample sees stay observable: the share
+        # is then an upper bound, and the coverage of it a lower one.
+        "observable_upper_bound": found.ik_checked >= OBSERVABLE_IK_CHECKS,
+    }
+
+
 def _percentile(values: list[float], share: float) -> float | None:
     ordered = sorted(values)
     return ordered[min(len(ordered) - 1, int(share * len(ordered)))] if ordered else None
@@ -276,6 +362,7 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
     ik_ms: list[float] = []
     coverage: list[float] = []
     planned_coverage: list[float] = []
+    coverage_observable: list[float] = []
     per_feature: dict[str, dict[str, Any]] = {}
     failures: dict[str, str] = {}
     stages: dict[str, str] = {}
@@ -292,12 +379,15 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
             world, scene, floor = worlds[scene_name]
             model = scene.carrier(carrier)
             grid = floor_grid(floor)
+            opened = False
             try:
                 # With the door's sweep: the robot must not stand where the door swings open.
-                start = free_start(floor, carrier_cloud(world, carrier, swept=True), model)
+                opening = feature == "inside" and bool(model.model.opening)
+                start = free_start(floor, carrier_cloud(world, carrier, swept=True), model, opening)
                 place_robot(world, start)
-                opened = feature == "inside" and bool(model.model.opening)
-                if opened:
+                if opening:
+                    # Closed again afterwards even when it opened only part of the way.
+                    opened = True
                     open_to_plan(world, carrier)
                 cloud = carrier_cloud(world, carrier)
                 occluder = Occluder(cloud.points, options.voxel_m)
@@ -328,13 +418,20 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
                         seen = seen_from(plan.feature_map, done.frames, options.camera, occluder)
                         row["coverage"] = float(seen.mean()) if len(seen) else 0.0
                         row["captured_planned"] = len(done.captured)
-                if opened:
-                    world.close_carrier(carrier)
+                covered = seen | plan.ee.covered
+                row.update(
+                    observability(cloud, plan.feature_map, grid, kinematics, reach, options, covered, seen)
+                )
             except GodhsError as exc:
                 failures[name] = str(exc)
                 stages[name] = failed_stage(exc)
                 continue
+            finally:
+                if opened:
+                    close_again(world, carrier, start)
             coverage.append(row["coverage"])
+            if row["coverage_of_observable"] is not None:
+                coverage_observable.append(row["coverage_of_observable"])
             for order in ORDERS:
                 ratios[order]["ee"].append(row[order]["ee_ratio"])
                 ratios[order]["ch"].append(row[order]["ch_ratio"])
@@ -380,18 +477,199 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
         "ik_pairs": len(ik_ms),
         "coverage_median": statistics.median(coverage) if coverage else None,
         "planned_coverage_median": statistics.median(planned_coverage) if planned_coverage else None,
+        "coverage_of_observable_median": statistics.median(coverage_observable)
+        if coverage_observable
+        else None,
+        "observable_upper_bound": sum(bool(r.get("observable_upper_bound")) for r in per_feature.values()),
         "scaling_ms": scaling,
         "per_feature": per_feature,
         "clouds": "model surfaces every 1 cm (SceneGeometry), as GetCarrierCloud in the tree",
         "coverage": (
             "the planner's visibility (FoV, depth, occlusion) from the camera's frame at each "
             "capture of 'both'; "
-            "coverage_median is over the features with a plan (executed), planned_share the share "
-            "of features with one; each feature without a plan is in 'failed' with its reason"
+            "coverage_median is over the features with a plan (executed), of all the points of "
+            "their maps, and the target is on it; coverage_of_observable_median the same over "
+            "the points some reachable camera pose sees (per feature observable_share: "
+            f"{OBSERVABLE_SAMPLES} camera poses sampled, aimed at its points from all directions, "
+            "kept when the reach test and the hand test pass, with the points the plan's poses "
+            f"and the captures see; up to {OBSERVABLE_IK_CHECKS} samples that see what the plan "
+            "does not asked of IK, a point only refused ones see counted unobservable, "
+            "unobservable_by_ik; observable_upper_bound when the checks ran out, points unchecked "
+            "samples see counted observable); planned_share the share of features with a plan; each "
+            "feature without a plan is in 'failed' with its reason"
         ),
         "camera": "60 x 33.75 deg, 1 m (the GODHS code's)",
         "plan_cores": 1,
     }
+
+
+def plan_only(
+    chosen: list[tuple[str, str, str]], fidelity: str = "kinematic", observable: bool = True
+) -> dict[str, Any]:
+    """Plan each of ``chosen`` without executing it, as :func:`run` plans (the same start, door
+    opened first, the same options): per feature, planned or not and why, and the counts.
+
+    A feature is ``planned`` when the planner returns a plan (some EE pose seen and reached by
+    IK); its ``coverage`` is the share of its map the reached EE poses see by the planner's
+    own test, and a plan below the target share says why in ``reason``. One without a plan has
+    the planner's reason and the ``stage`` that gave it. With ``observable``, each feature
+    whose map could be made has :func:`observability`'s figures too (a top no reachable pose
+    sees has ``observable_share`` 0). A carrier with no free start for the executed run is
+    planned all the same where nothing must be opened (``no_start`` says why there is none).
+    """
+    import numpy as np
+
+    from godhs_bt.behaviours.planning import carrier_cloud, floor_grid, robot_model
+    from godhs_bt.errors import GodhsError
+    from godhs_bt.plan_view import open_to_plan
+    from godhs_bt.planning.chassis import FreeSpace
+    from godhs_bt.planning.errors import ChassisError, ViewpointError
+    from godhs_bt.planning.features import predict_feature_map
+    from godhs_bt.planning.inspection import InspectionOptions, plan_feature
+    from godhs_bt.planning.viewpoints import CameraModel
+    from godhs_bt.sim.scene import load_scene, resolve_scene_path
+    from godhs_bt.sim.world import DarkoWorld
+
+    kinematics, reach = robot_model()
+    options = InspectionOptions(CameraModel(60.0, 33.75, kinematics.config.camera.near_m, 1.0))
+    rows: dict[str, dict[str, Any]] = {}
+    began_sweep = time.perf_counter()
+    world: Any = None
+    current = ""
+    try:
+        for scene_name, carrier, feature in chosen:
+            if scene_name != current:
+                if world is not None:
+                    world.close()
+                scene = load_scene(resolve_scene_path(scene_name))
+                world = DarkoWorld(scene=scene, fidelity=fidelity)
+                floor, current = world.floor_map(0.05), scene_name
+            model = scene.carrier(carrier)
+            grid = floor_grid(floor)
+            row: dict[str, Any]
+            opened = False
+            no_start = ""
+            try:
+                opening = feature == "inside" and bool(model.model.opening)
+                try:
+                    start = free_start(floor, carrier_cloud(world, carrier, swept=True), model, opening)
+                except GodhsError as exc:
+                    # The plan does not depend on where the robot is (the floor plan is the
+                    # scene's, the cloud the carrier's), only opening a door does; the executed
+                    # run has no start there.
+                    if opening:
+                        raise
+                    no_start = str(exc)
+                else:
+                    place_robot(world, start)
+                if opening:
+                    # Closed again afterwards even when it opened only part of the way.
+                    opened = True
+                    open_to_plan(world, carrier)
+                cloud = carrier_cloud(world, carrier)
+                with one_core():
+                    began = time.perf_counter()
+                    plan = plan_feature(
+                        cloud, feature, FreeSpace(grid=grid), kinematics, reach, options, floor=grid
+                    )
+                    ms = (time.perf_counter() - began) * 1e3
+                row = {
+                    "planned": True,
+                    "coverage": round(plan.coverage, 4),
+                    "plan_ms": round(ms, 1),
+                    "points": len(plan.feature_map),
+                    "ee_poses": sum(len(a) for a in plan.ch.assignments),
+                    "ch_poses": len(plan.ch.poses),
+                    "refused_ee_poses": len(plan.ch.unreached),
+                }
+                if plan.ee.reason:
+                    row["reason"] = plan.ee.reason
+                if no_start:
+                    row["no_start"] = no_start
+                if observable:
+                    covered = plan.ee.covered
+                    row.update(
+                        observability(
+                            cloud, plan.feature_map, grid, kinematics, reach, options, covered, covered
+                        )
+                    )
+            except GodhsError as exc:
+                row = {"planned": False, "stage": failed_stage(exc), "reason": str(exc)}
+                if observable and isinstance(exc, (ViewpointError, ChassisError)):
+                    # Nothing seen: is there anything a reachable pose could see?
+                    feature_map = predict_feature_map(
+                        feature, cloud.points, cloud.footprint, cloud.box, floor=grid
+                    )
+                    none = np.zeros(len(feature_map), dtype=bool)
+                    found = observability(cloud, feature_map, grid, kinematics, reach, options, none, none)
+                    row.update(found)
+            finally:
+                if opened:
+                    close_again(world, carrier, start)
+            rows[f"{scene_name}/{carrier}/{feature}"] = row
+    finally:
+        if world is not None:
+            world.close()
+    planned = [row for row in rows.values() if row["planned"]]
+    stages: dict[str, int] = {}
+    for row in rows.values():
+        if not row["planned"]:
+            stages[row["stage"]] = stages.get(row["stage"], 0) + 1
+    coverage = [row["coverage"] for row in planned]
+    of_observable = [row["coverage_of_observable"] for row in planned if row.get("coverage_of_observable")]
+    plan_ms = [row["plan_ms"] for row in planned]
+    return {
+        "features": len(rows),
+        "planned": len(planned),
+        "without_plan": len(rows) - len(planned),
+        "without_plan_by_stage": dict(sorted(stages.items())),
+        "planned_without_start": sum(bool(row.get("no_start")) for row in planned),
+        "without_plan_none_observable": sum(
+            not row["planned"] and row.get("observable_share") == 0.0 for row in rows.values()
+        ),
+        "coverage_median": statistics.median(coverage) if coverage else None,
+        "coverage_at_least_0.9": sum(c >= 0.9 for c in coverage),
+        "coverage_of_observable_median": statistics.median(of_observable) if of_observable else None,
+        "coverage_of_observable_at_least_0.9": sum(c >= 0.9 for c in of_observable),
+        "observable_upper_bound": sum(bool(row.get("observable_upper_bound")) for row in planned),
+        "observable_samples": OBSERVABLE_SAMPLES if observable else 0,
+        "plan_ms_median": statistics.median(plan_ms) if plan_ms else None,
+        "plan_ms_p95": _percentile(plan_ms, 0.95),
+        "sweep_s": round(time.perf_counter() - began_sweep, 1),
+        "per_feature": rows,
+    }
+
+
+def plan_only_table(results: dict[str, Any]) -> str:
+    """The sweep's counts, and each feature without a plan with its reason."""
+    rows: list[Any] = [
+        ("features", results["features"], "every carrier feature of the bundled scenes"),
+        ("planned", results["planned"], "a plan with at least one EE pose seen and reached; "
+         f"{results['planned_without_start']} of them round a carrier with no free start for the "
+         "executed run (no_start)"),
+        ("without a plan", results["without_plan"], "by stage: " + (
+            ", ".join(f"{k} {v}" for k, v in results["without_plan_by_stage"].items()) or "none")),
+        ("without a plan, nothing observable", results["without_plan_none_observable"],
+         "no sampled reachable camera pose sees any point of them"),
+        ("coverage_median", results["coverage_median"],
+         "of the planned features' points, by the planner's test"),
+        ("coverage >= 0.9", results["coverage_at_least_0.9"], f"of {results['planned']} planned"),
+        ("coverage_of_observable_median", results["coverage_of_observable_median"],
+         "of the points some reachable camera pose sees (sampled)"),
+        ("coverage_of_observable >= 0.9", results["coverage_of_observable_at_least_0.9"],
+         f"of {results['planned']} planned; for {results['observable_upper_bound']} of them the "
+         "IK checks ran out, so their observable share is an upper bound"),
+        ("plan_ms_median", results["plan_ms_median"], "one core", at_most(500)),
+        ("plan_ms_p95", results["plan_ms_p95"], ""),
+        ("sweep_s", results["sweep_s"], "wall time of the sweep"),
+    ]  # fmt: skip
+    lines = [markdown_table(rows), "", "| feature | stage | reason |", "|---|---|---|"]
+    for name, row in results["per_feature"].items():
+        if not row["planned"]:
+            seen = row.get("observable_share")
+            note = f" (observable share {seen:.2f})" if seen is not None else ""
+            lines.append(f"| {name} | {row['stage']} | {row['reason']}{note} |")
+    return "\n".join(lines)
 
 
 def _cell(value: Any) -> str:
@@ -426,6 +704,9 @@ def table(results: dict[str, Any]) -> tuple[str, list[Any]]:
         ("coverage_median", results["coverage_median"],
          f"share of M_F seen from the poses captured, over the {results['executed']} features with a plan",
          at_least(0.9)),
+        ("coverage_of_observable_median", results["coverage_of_observable_median"],
+         "the same share of the points some reachable camera pose sees (sampled; an upper bound for "
+         f"{results['observable_upper_bound']}, the IK checks run out; the target is on coverage_median)"),
         ("planned_share", results["planned_share"], f"features with a plan, of {results['features']}"),
         ("features failed", len(results["failed"]), "with a reason in the JSON: " + _stage_counts(results)),
     ]  # fmt: skip
@@ -439,8 +720,19 @@ def _stage_counts(results: dict[str, Any]) -> str:
     return ", ".join(f"{stage} {count}" for stage, count in sorted(counts.items())) or "none"
 
 
-def main(quick: bool, out_dir: Path, fidelity: str | None = None) -> int:
-    """``godhs-bt bench planner``: plan and execute, write ``out_dir/planner.json``, print the tables."""
+def main(quick: bool, out_dir: Path, fidelity: str | None = None, all_features: bool = False) -> int:
+    """``godhs-bt bench planner``: plan and execute, write ``out_dir/planner.json``, print the tables.
+
+    With ``all_features``: plan every carrier feature of the bundled scenes without executing
+    (:func:`plan_only`), write ``out_dir/planner_all_features.json`` (``quick``: every
+    :data:`FULL_SAMPLE`-th), print the counts and every feature without a plan with its reason.
+    """
+    if all_features:
+        chosen = every_feature()
+        sweep = plan_only(chosen[::FULL_SAMPLE] if quick else chosen, fidelity or "kinematic")
+        path = write_results("planner_all_features", {"quick": quick, **sweep}, out_dir)
+        print(plan_only_table(sweep) + f"\n\nwrote {path}", flush=True)
+        return 0
     results = run(quick, fidelity or "kinematic")
     path = write_results("planner", {"quick": quick, **results}, out_dir)
     lines, rows = table(results)

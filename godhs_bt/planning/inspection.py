@@ -45,11 +45,12 @@ from godhs_bt.planning.chassis import (
     ArmReach,
     ChassisOptions,
     CHPlan,
+    CHPlanner,
     CHPose,
     FreeSpace,
-    determine_ch_poses,
     free_ch_candidates,
     reach_matrix,
+    scene_obstacles,
 )
 from godhs_bt.planning.collision import SceneCollision, SceneObstacles, collision_support
 from godhs_bt.planning.errors import ChassisError, OrderingError, ViewpointError
@@ -70,6 +71,7 @@ from godhs_bt.planning.viewpoints import (
     ViewpointOptions,
     candidate_ee_poses,
     determine_ee_poses,
+    feature_in_view,
 )
 
 ORDERS = ("unsorted", "ee", "ch", "both", "optimal")
@@ -128,6 +130,8 @@ class InspectionOptions:
         chassis: CH candidate rings, margins, IK.
         voxel_m: the occluder's voxel [m]; the cloud must be at most half of it apart.
         floor_sides: drop sides points off the free floor.
+        replace_rounds: how many times EE poses that IK refuses from every CH pose tried are
+            replaced by the cover's next best candidates (:func:`ch_stage`).
     """
 
     camera: CameraModel
@@ -135,6 +139,7 @@ class InspectionOptions:
     chassis: ChassisOptions = field(default_factory=lambda: ChassisOptions(spacing_m=0.1))
     voxel_m: float = 0.02
     floor_sides: bool = True
+    replace_rounds: int = 3
 
 
 @dataclass
@@ -222,7 +227,7 @@ def plan_feature(
         cloud.footprint, free, kinematics.config, options.chassis, reach.overhang, cloud.occupied_points
     )
     ee, counts = ee_stage(cloud, feature_map, free, kinematics, reach, options, lap, ch_candidates=candidates)
-    ch = ch_stage(cloud, ee, free, kinematics, reach, options, ch_candidates=candidates)
+    ee, ch = ch_stage(cloud, ee, free, kinematics, reach, options, ch_candidates=candidates)
     lap("ch_poses_ik")
     return InspectionPlan(cloud.carrier, feature_map, ee, ch, counts, times)
 
@@ -255,7 +260,8 @@ def ee_stage(
     reaches = np.asarray(reach_matrix(candidates, free_poses, reach, options.chassis)[0])
     kept = [pose for index, pose in enumerate(candidates) if reaches[:, index].any()]
     if kept and options.chassis.verify_ik and options.chassis.scene_collision and collision_support() == "":
-        free_hand = wrist_free(cloud, kept, kinematics, options)
+        reaching = [free_poses[c] for c in np.flatnonzero(reaches.any(axis=1))]
+        free_hand = wrist_free(cloud, kept, kinematics, options, free, reaching, reach)
         kept = [pose for pose, free in zip(kept, free_hand, strict=True) if free]
     if not kept:
         raise ViewpointError(
@@ -271,12 +277,28 @@ def ee_stage(
 
 
 def wrist_free(
-    cloud: CarrierCloud, poses: Sequence[EEPose], kinematics: Kinematics, options: InspectionOptions
+    cloud: CarrierCloud,
+    poses: Sequence[EEPose],
+    kinematics: Kinematics,
+    options: InspectionOptions,
+    free: FreeSpace | None = None,
+    ch_poses: Sequence[CHPose] = (),
+    reach: ArmReach | None = None,
 ) -> np.ndarray:
     """Which EE poses leave the hand (the shapes rigid with the camera) off the carrier and the
     floor, whatever the arm does (:meth:`~godhs_bt.planning.collision.SceneCollision.wrist_free`):
-    the greedy cover then picks among poses the arm can take, not ones IK would refuse."""
-    obstacles = SceneObstacles.from_points(cloud.points, floor_xy=tuple(cloud.centroid_xy))
+    the greedy cover then picks among poses the arm can take, not ones IK would refuse.
+
+    With ``free``, ``ch_poses`` and ``reach``, off the walls and other carriers within the
+    arm's reach of those CH poses too, as IK tests them (:func:`scene_obstacles`): rings round
+    a carrier against a wall put candidates in it, which the cover took and IK refused, pose
+    after pose at the same place (a shelf's sides two thirds covered).
+    """
+    if free is not None and ch_poses and reach is not None:
+        shoulders = np.array([reach.shoulder_in_world(pose) for pose in ch_poses])
+        obstacles = scene_obstacles(cloud.points, cloud.footprint, free, shoulders, reach, options.chassis)
+    else:
+        obstacles = SceneObstacles.from_points(cloud.points, floor_xy=tuple(cloud.centroid_xy))
     arm = kinematics.with_base_locked((0.0, 0.0, 0.0))
     scene = SceneCollision(arm, obstacles, options.chassis.scene_margin_m)
     return scene.wrist_free([pose.matrix() for pose in poses])
@@ -290,21 +312,39 @@ def ch_stage(
     reach: ArmReach,
     options: InspectionOptions,
     ch_candidates: tuple[list[CHPose], int] | None = None,
-) -> CHPlan:
+) -> tuple[EEPlan, CHPlan]:
     """DetermineCHPoses and the IK of each pair; refuses a plan in which IK failed everywhere.
+
+    An EE pose IK refuses from every CH pose tried is a candidate the greedy cover took for
+    what it sees, not for whether the arm can take it (the fast reach test passed it: the arm's
+    links in its own base, a wall beside the carrier). Its points are then covered again from
+    the cover's next best candidates (:meth:`~godhs_bt.planning.viewpoints.EEPlan.replace`),
+    and those reached in turn, up to ``options.replace_rounds`` times: without it, a plan lost
+    the views of every refused pose (the flat's bed sides 41 % covered where its EE poses saw
+    them all). Returns the EE plan with its replacements (``ee`` stays as it was) and the CH plan.
 
     ``ch_candidates``: as for :func:`ee_stage`.
 
     Raises:
         ChassisError: no free CH pose, none in reach, or IK failing for every EE pose.
     """
-    ch = determine_ch_poses(
-        ee.poses, cloud.footprint, free, kinematics, reach, options.chassis, cloud.occupied_points,
-        cloud.points, ch_candidates,
+    ee = ee.copy()
+    planner = CHPlanner(
+        cloud.footprint, free, kinematics, reach, options.chassis, cloud.occupied_points, cloud.points,
+        ch_candidates,
     )  # fmt: skip
+    refused = planner.add(ee.poses)
+    for _ in range(options.replace_rounds):
+        if not refused:
+            break
+        added = ee.replace(refused)
+        refused = planner.add([ee.poses[i] for i in added]) if added else []
+    if refused:
+        ee.replace(refused, cover=False)
+    ch = planner.plan()
     if not ch.poses:
         raise _ik_everywhere(len(ee.poses), sorted(set(ch.unreached.values())))
-    return ch
+    return ee, ch
 
 
 def _ik_everywhere(count: int, reasons: Sequence[str]) -> ChassisError:
@@ -460,7 +500,7 @@ def seen_from(
     if not len(views) or not len(feature_map):
         return seen
     frames = np.asarray(views, dtype=float).reshape(-1, 4, 4)
-    in_view = camera.in_view_of(list(frames), feature_map.points)
+    in_view = feature_in_view(feature_map, camera, list(frames))
     for frame, mask in zip(frames, in_view, strict=True):
         candidates = np.flatnonzero(mask & ~seen)
         if len(candidates) and occluder is not None:
@@ -469,6 +509,160 @@ def seen_from(
             candidates = candidates[visible]
         seen[candidates] = True
     return seen
+
+
+@dataclass(frozen=True)
+class Observability:
+    """Which points of a feature map some camera pose the robot could take sees, by dense sampling.
+
+    Attributes:
+        observable: per point, whether some sampled pose sees it.
+        samples: camera poses sampled.
+        reachable: how many of them passed the reach test and the hand test (the poses tried).
+        highest_m: the highest camera among those [m] (NaN when none).
+        ik_checked: samples asked of IK (see :func:`observable_points`'s ``ik_budget``).
+        ik_refuted: points taken out of ``observable`` because IK refused every sample that
+            was asked and sees them, and no sample not asked sees them.
+    """
+
+    observable: np.ndarray
+    samples: int
+    reachable: int
+    highest_m: float
+    ik_checked: int = 0
+    ik_refuted: int = 0
+
+    @property
+    def share(self) -> float:
+        return float(self.observable.mean()) if len(self.observable) else 0.0
+
+
+def observable_points(
+    cloud: CarrierCloud,
+    feature_map: FeatureMap,
+    free: FreeSpace,
+    kinematics: Kinematics,
+    reach: ArmReach,
+    options: InspectionOptions,
+    samples: int = 20_000,
+    rng_seed: int = 0,
+    ch_candidates: tuple[list[CHPose], int] | None = None,
+    covered: np.ndarray | None = None,
+    ik_budget: int = 0,
+) -> Observability:
+    """The points of ``feature_map`` that some reachable camera pose sees, found by sampling.
+
+    Independent of the EE stage's rings, heights and pitches: each sample aims the camera at a
+    random point of the map from a random direction (uniform on the sphere) at a random
+    distance within the depth range, with a small random tilt of the aim within the field of
+    view, roll 0. A sample counts when some free CH candidate reaches it by the fast reach
+    test and its hand stands clear of the carrier, the floor and the walls (:func:`wrist_free`);
+    IK is not asked, so the set is if anything larger than what the arm takes, and the share of
+    it a plan covers a lower bound of its share of what can be seen. What no sample sees is,
+    to the sampling's density, unobservable with this camera: under a bed beyond the depth
+    range from either side, a drawer's back under the carrier's top, a shelf's top above the
+    highest camera.
+
+    With ``ik_budget``, the points the samples see but ``covered`` (bool per point: what the
+    robot's own poses see) does not are checked further: the sample that sees most of them is
+    asked of IK (:meth:`~godhs_bt.planning.chassis.CHPlanner.reachable`), then the next, up to
+    ``ik_budget`` samples; a point that only refused samples see is not observable (a low
+    view under a bed whose shoulder-to-wrist distance the fast test passes, which the arm's
+    joints cannot take), one that a sample not asked sees stays observable.
+    """
+    rng = np.random.default_rng(rng_seed)
+    points = feature_map.points
+    camera = options.camera
+    targets = points[rng.integers(len(points), size=samples)]
+    direction = rng.normal(size=(samples, 3))
+    direction /= np.linalg.norm(direction, axis=1, keepdims=True)
+    distance = rng.uniform(max(camera.near_m, 0.05), camera.max_depth_m, size=samples)
+    positions = targets + direction * distance[:, None]
+    # The aim tilted off the target by up to a third of the field of view, so that targets
+    # need not sit at the image's centre.
+    look = -direction
+    psi = np.arctan2(look[:, 1], look[:, 0]) + rng.uniform(-1, 1, samples) * math.radians(
+        camera.horizontal_fov_deg / 3
+    )
+    theta = np.arcsin(np.clip(look[:, 2], -1, 1)) + rng.uniform(-1, 1, samples) * math.radians(
+        camera.vertical_fov_deg / 3
+    )
+    # A camera within the carrier's footprint below its top would be in the carrier (or the arm
+    # reaching into it under its top): left out, as a ray from in there hits its surfaces from
+    # behind, which the occlusion test of surface points would not tell.
+    footprint = cloud.footprint
+    top = np.full(footprint.cells.shape, -np.inf)
+    on = footprint.covers(cloud.points)
+    ij = footprint.cell_of(cloud.points[on])
+    np.maximum.at(top, (ij[:, 0], ij[:, 1]), cloud.points[on, 2])
+    under = footprint.covers(positions)
+    cells = footprint.cell_of(positions[under])
+    below = np.zeros(samples, dtype=bool)
+    below[under] = positions[under, 2] < top[cells[:, 0], cells[:, 1]]
+    keep = (positions[:, 2] > 0.02) & ~below
+    poses = [
+        EEPose(float(x), float(y), float(z), 0.0, float(t), float(p))
+        for (x, y, z), t, p, k in zip(positions, theta, psi, keep, strict=True)
+        if k
+    ]
+    free_poses, _ = ch_candidates or free_ch_candidates(
+        cloud.footprint, free, kinematics.config, options.chassis, reach.overhang, cloud.occupied_points
+    )
+    reachable: list[EEPose] = []
+    if poses and free_poses:
+        reaches = np.asarray(reach_matrix(poses, free_poses, reach, options.chassis)[0])
+        reachable = [pose for index, pose in enumerate(poses) if reaches[:, index].any()]
+        if reachable and collision_support() == "":
+            reaching = [free_poses[c] for c in np.flatnonzero(reaches.any(axis=1))]
+            hand = wrist_free(cloud, reachable, kinematics, options, free, reaching, reach)
+            reachable = [pose for pose, ok in zip(reachable, hand, strict=True) if ok]
+    observable = np.zeros(len(points), dtype=bool)
+    occluder = Occluder(cloud.points, options.voxel_m)
+    block = max(1, 200_000 // max(1, len(points)))
+    for first in range(0, len(reachable), block):
+        chunk = reachable[first : first + block]
+        in_view = feature_in_view(feature_map, camera, [pose.matrix() for pose in chunk]) & ~observable
+        rows, columns = np.nonzero(in_view)
+        if not len(rows):
+            continue
+        origins = np.array([pose.position for pose in chunk])[rows]
+        seen = occluder.unoccluded(origins, points[columns], feature_map.on_surface)
+        observable[columns[seen]] = True
+    highest = max((pose.z for pose in reachable), default=math.nan)
+    checked = refuted = 0
+    open_ = observable & ~(covered if covered is not None else np.zeros(len(points), dtype=bool))
+    if ik_budget and open_.any() and options.chassis.verify_ik:
+        index = np.flatnonzero(open_)
+        part = FeatureMap(
+            feature_map.feature, points[index], feature_map.normals[index], feature_map.on_surface
+        )
+        sees = np.zeros((len(reachable), len(index)), dtype=bool)
+        for first in range(0, len(reachable), block):
+            chunk = reachable[first : first + block]
+            in_view = feature_in_view(part, camera, [pose.matrix() for pose in chunk])
+            rows, columns = np.nonzero(in_view)
+            origins = np.array([pose.position for pose in chunk])[rows]
+            sees[first + rows, columns] = occluder.unoccluded(origins, part.points[columns], part.on_surface)
+        planner = CHPlanner(
+            cloud.footprint, free, kinematics, reach, options.chassis, cloud.occupied_points, cloud.points,
+            (free_poses, len(free_poses)),
+        )  # fmt: skip
+        unresolved = np.ones(len(index), dtype=bool)
+        alive = np.ones(len(reachable), dtype=bool)
+        while checked < ik_budget:
+            gains = (sees & unresolved).sum(axis=1) * alive
+            best = int(np.argmax(gains)) if len(gains) else 0
+            if not len(gains) or gains[best] == 0:
+                break
+            checked += 1
+            if planner.reachable(reachable[best]):
+                unresolved &= ~sees[best]
+            else:
+                alive[best] = False
+        refuted_part = unresolved & ~(sees & alive[:, None]).any(axis=0)
+        observable[index[refuted_part]] = False
+        refuted = int(refuted_part.sum())
+    return Observability(observable, samples, len(reachable), highest, checked, refuted)
 
 
 def _polyline_m(points: np.ndarray) -> float:
@@ -517,6 +711,7 @@ __all__ = [
     "CarrierCloud",
     "InspectionOptions",
     "InspectionPlan",
+    "Observability",
     "PathRatios",
     "Step",
     "Track",
@@ -525,6 +720,7 @@ __all__ = [
     "ch_stage",
     "ee_stage",
     "executed_ratios",
+    "observable_points",
     "plan_feature",
     "seen_from",
     "sort_plan",

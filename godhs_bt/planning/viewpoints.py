@@ -27,16 +27,19 @@ wall, lie beyond the 1 m the camera counts (the flat's bed top: 78 % coverage fr
 A greedy set cover then takes the candidate with the most points not yet covered until a
 share ``target_share`` (default 95 %) of the feature's points is covered, or no candidate
 adds any. It ray casts lazily: the FoV and depth test of all pairs at once bounds what each
-candidate sees, and only candidates whose bound leads are ray cast (:func:`_lazy_cover`),
-with the same choice as over the full visibility matrix (:func:`visibility`).
+candidate sees, and only candidates whose bound leads are ray cast (:class:`CoverPool`),
+with the same choice as over the full visibility matrix (:func:`visibility`). The cover keeps
+its candidates (:class:`CoverPool`), so that the poses the IK stage refuses are replaced by the
+next best ones for the points only they saw (:meth:`EEPlan.replace`).
 """
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
@@ -92,6 +95,21 @@ class EEPose:
         return pose
 
 
+def pose_matrices(poses: Sequence[EEPose]) -> np.ndarray:
+    """:meth:`EEPose.matrix` of many poses at once, N x 4 x 4 (the candidates number thousands)."""
+    table = np.array([(p.phi, p.theta, p.psi, p.x, p.y, p.z) for p in poses], dtype=float).reshape(-1, 6)
+    phi, theta, psi = table[:, 0], -table[:, 1], table[:, 2]
+    cz, sz, cy, sy, cx, sx = np.cos(psi), np.sin(psi), np.cos(theta), np.sin(theta), np.cos(phi), np.sin(phi)
+    zero, one = np.zeros(len(table)), np.ones(len(table))
+    yaw = np.stack([cz, -sz, zero, sz, cz, zero, zero, zero, one], axis=1).reshape(-1, 3, 3)
+    pitch = np.stack([cy, zero, sy, zero, one, zero, -sy, zero, cy], axis=1).reshape(-1, 3, 3)
+    roll = np.stack([one, zero, zero, zero, cx, -sx, zero, sx, cx], axis=1).reshape(-1, 3, 3)
+    matrices = np.tile(np.eye(4), (len(table), 1, 1))
+    matrices[:, :3, :3] = yaw @ pitch @ roll @ _BODY_FROM_OPTICAL
+    matrices[:, :3, 3] = table[:, 3:]
+    return matrices
+
+
 @dataclass(frozen=True)
 class CameraModel:
     """What the camera sees: field of view [deg] and depth range [m]."""
@@ -127,7 +145,7 @@ class CameraModel:
         """Which points pass the FoV angle test and the depth range from ``pose`` (bool mask)."""
         return self.in_view_of([pose.matrix()], points)[0]
 
-    def in_view_of(self, matrices: Sequence[np.ndarray], points: np.ndarray) -> np.ndarray:
+    def in_view_of(self, matrices: Sequence[np.ndarray] | np.ndarray, points: np.ndarray) -> np.ndarray:
         """:meth:`in_view` for many camera poses (4x4 optical frames) at once: poses x points bool."""
         frames = np.asarray(matrices, dtype=float).reshape(-1, 4, 4)
         # Each point in each optical frame: (p - t) R, for all poses in one batched product.
@@ -140,6 +158,21 @@ class CameraModel:
         horizontal = np.abs(x) < z * math.tan(math.radians(self.horizontal_fov_deg) / 2)
         vertical = np.abs(y) < z * math.tan(math.radians(self.vertical_fov_deg) / 2)
         return np.asarray(horizontal & vertical & (z >= self.near_m) & (z <= self.max_depth_m) & (z > 0))
+
+
+def feature_in_view(
+    feature: FeatureMap, camera: CameraModel, matrices: Sequence[np.ndarray] | np.ndarray
+) -> np.ndarray:
+    """:meth:`CameraModel.in_view_of` for the points of ``feature`` (poses x points bool), and,
+    for a feature on the carrier's surface, only from the side its normal faces: a top seen
+    from below is the underside of its board, which the occlusion test's tolerance for the
+    surface's own cubes would let through where the board is thinner than it."""
+    seen = camera.in_view_of(matrices, feature.points)
+    if feature.on_surface and len(seen):
+        positions = np.asarray(matrices, dtype=float).reshape(-1, 4, 4)[:, :3, 3]
+        facing = positions @ feature.normals.T > np.sum(feature.points * feature.normals, axis=1)
+        seen &= facing
+    return np.asarray(seen)
 
 
 class Occluder:
@@ -230,9 +263,20 @@ class ViewpointOptions:
             surfaces get every candidate the arm can reach: which ones it can is the chassis
             stage's reach test, applied to the candidates before the cover
             (:func:`godhs_bt.planning.inspection.plan_feature`), not a guess in this list.
+            Nothing lower than 0.4 m: views at 0.15 and 0.25 m facing the carrier, which the
+            cover took for the floor under a bed, were refused by IK from every CH pose; the
+            arm holds the camera that low only turned 30 to 50 deg off facing it (sampled),
+            and such views cost seconds per bottom (the flat's bed 3.7 -> 7.2 s) for a few
+            per cent more of it.
         standoffs_m: distances of the rings outside the feature's rectangle [m].
-        over_top_m: distances of rings inside a top's rectangle [m] (see the module docstring).
+        over_top_m: distances of rings inside a top's, an inside's or the sides' rectangle,
+            at the heights above it [m] (see the module docstring); over the sides (the floor
+            strips beside the carrier) they look in and out.
+        over_yaw_offsets_deg: yaws tried over the feature beside facing straight in [deg]:
+            a bed's corner against two walls is seen only from over the bed, looking along it.
         pitches_deg: pitches theta (negative looks down) [deg].
+        pitches_up_deg: pitches added where a feature in free space (an inside) rises above
+            the camera: the upper levels of a shelf or a fridge are seen looking up [deg].
         spacing_m: spacing of candidates along a ring [m].
         target_share: the share of feature points the chosen poses must cover, in (0, 1].
         max_poses: at most this many poses are chosen.
@@ -240,8 +284,10 @@ class ViewpointOptions:
 
     heights_m: tuple[float, ...] = (0.4, 0.7, 1.0, 1.3, 1.6, 1.9)
     standoffs_m: tuple[float, ...] = (0.3, 0.6)
-    over_top_m: tuple[float, ...] = (0.25,)
+    over_top_m: tuple[float, ...] = (0.25, 0.5)
+    over_yaw_offsets_deg: tuple[float, ...] = (-50.0, 50.0)
     pitches_deg: tuple[float, ...] = (-80.0, -60.0, -40.0, -20.0, 0.0)
+    pitches_up_deg: tuple[float, ...] = (20.0, 40.0)
     spacing_m: float = 0.3
     target_share: float = 0.95
     max_poses: int = 30
@@ -264,15 +310,18 @@ class EEPlan:
 
     Attributes:
         feature: the feature's name.
-        poses: the chosen poses, in the order the greedy cover took them.
+        poses: the chosen poses, in the order the greedy cover took them (replacements last).
         seen: for each chosen pose, the indices of the feature points it sees.
-        covered: for each feature point, whether some chosen pose sees it.
+        covered: for each feature point, whether some chosen pose not refused sees it.
         share: the covered share of the feature's points.
         target_share: the share asked for.
         candidates: how many candidate poses were scored.
         reason: why ``share`` is below ``target_share``; empty when reached.
         stats: pose-point pairs in view (``in_view_pairs``), ray cast, found unoccluded among
             those, and the points in no candidate's view.
+        refused: indices of ``poses`` a later stage refused (no IK solution), replaced where
+            the candidates allowed.
+        pool: the cover's candidates, for :meth:`replace`; None when it cannot go on.
     """
 
     feature: str
@@ -284,28 +333,101 @@ class EEPlan:
     candidates: int
     reason: str = ""
     stats: dict[str, int] = field(default_factory=dict)
+    refused: set[int] = field(default_factory=set)
+    pool: CoverPool | None = field(default=None, repr=False, compare=False)
 
     @property
     def complete(self) -> bool:
         return self.share >= self.target_share
 
+    def copy(self) -> EEPlan:
+        """A plan to :meth:`replace` poses in, leaving this one as it is."""
+        return dataclasses.replace(
+            self,
+            poses=list(self.poses),
+            seen=list(self.seen),
+            covered=self.covered.copy(),
+            stats=dict(self.stats),
+            refused=set(self.refused),
+            pool=self.pool.copy() if self.pool is not None else None,
+        )
+
+    def replace(self, refused: Sequence[int], cover: bool = True) -> list[int]:
+        """Mark poses ``refused`` and, with ``cover``, cover what only they saw with the next
+        best candidates.
+
+        Returns the indices in :attr:`poses` of the poses added (none without a pool, or when
+        no candidate sees more). ``covered``, ``share`` and ``reason`` follow.
+        """
+        self.refused |= {int(i) for i in refused}
+        if self.pool is not None and cover:
+            self.pool.ban_near([self.poses[int(i)] for i in refused])
+        covered = np.zeros(len(self.covered), dtype=bool)
+        for index, seen in enumerate(self.seen):
+            if index not in self.refused:
+                covered[seen] = True
+        added: list[int] = []
+        if self.pool is not None and cover:
+            limit = self.pool.options.max_poses - (len(self.poses) - len(self.refused))
+            for row in self.pool.cover(covered, max(0, limit)):
+                added.append(len(self.poses))
+                self.poses.append(self.pool.poses[row])
+                self.seen.append(np.flatnonzero(self.pool.seen[row]))
+                covered |= self.pool.seen[row]
+            self.stats.update(self.pool.stats())
+        self.covered = covered
+        self.share = float(covered.mean()) if len(covered) else 0.0
+        self.reason = _short_reason(self, self.pool.options.max_poses if self.pool else None)
+        return added
+
+
+def _short_reason(plan: EEPlan, max_poses: int | None) -> str:
+    """Why ``plan`` covers less than asked, or empty."""
+    if plan.share >= plan.target_share:
+        return ""
+    kept = len(plan.poses) - len(plan.refused)
+    limit = "max_poses" if kept == max_poses else "no candidate sees more"
+    refused = f", {len(plan.refused)} refused later" if plan.refused else ""
+    return (
+        f"the chosen {kept} EE poses cover {plan.share:.1%} of feature '{plan.feature}', "
+        f"below the {plan.target_share:.0%} asked ({limit}{refused}; "
+        f"{plan.stats.get('never_in_view', 0)} of its {len(plan.covered)} points in no candidate's "
+        "field of view and depth range)"
+    )
+
 
 def candidate_ee_poses(feature: FeatureMap, options: ViewpointOptions) -> list[EEPose]:
     """Candidate EE poses on rings around ``feature`` (see the module docstring)."""
     poses = []
-    rings = [offset_ring(feature.points, standoff, options.spacing_m) for standoff in options.standoffs_m]
-    if feature.feature == "top":
+    rings = [
+        (*offset_ring(feature.points, standoff, options.spacing_m), False) for standoff in options.standoffs_m
+    ]
+    if feature.feature in ("top", "inside", "sides"):
         # Just outside, then moved in along the inward normals: the ring over the surface.
         edge_m = 0.01
         for inset in options.over_top_m:
             positions, inward = offset_ring(feature.points, edge_m, options.spacing_m)
-            rings.append((positions + inward * (edge_m + inset), inward))
-    for positions, inward in rings:
+            rings.append((positions + inward * (edge_m + inset), inward, True))
+    heights = options.heights_m
+    highest = float(feature.points[:, 2].max())
+    for positions, inward, over in rings:
+        turns = (0.0, *options.over_yaw_offsets_deg) if over else (0.0,)
+        if over and feature.feature == "sides":
+            # Over the carrier, looking out at the floor beside it: the strips' own rings
+            # stand in the walls or the furniture they run along.
+            turns = (0.0, 180.0)
         for (x, y), (nx, ny) in zip(positions, inward, strict=True):
-            psi = math.atan2(ny, nx)
-            for z in options.heights_m:
-                for pitch in options.pitches_deg:
-                    poses.append(EEPose(float(x), float(y), float(z), 0.0, math.radians(pitch), psi))
+            for turn in turns:
+                psi = math.atan2(ny, nx) + math.radians(turn)
+                for z in heights:
+                    # Over the feature only above it: below, the camera would be in the carrier.
+                    if over and z <= highest:
+                        continue
+                    pitches = options.pitches_deg
+                    if not feature.on_surface and z < highest:
+                        pitches = (*pitches, *options.pitches_up_deg)
+                    for pitch in pitches:
+                        poses.append(EEPose(float(x), float(y), float(z), 0.0, math.radians(pitch), psi))
     return poses
 
 
@@ -321,7 +443,7 @@ def visibility(
     block = max(1, 200_000 // max(1, len(feature)))
     for first in range(0, len(poses), block):
         chunk = poses[first : first + block]
-        seen[first : first + len(chunk)] = camera.in_view_of([p.matrix() for p in chunk], feature.points)
+        seen[first : first + len(chunk)] = feature_in_view(feature, camera, pose_matrices(chunk))
     in_view_pairs = int(seen.sum())
     if occluder is not None and in_view_pairs:
         origins = np.array([p.position for p in poses])
@@ -332,64 +454,122 @@ def visibility(
     return seen, {"in_view_pairs": in_view_pairs, "unoccluded_pairs": int(seen.sum())}
 
 
-def _lazy_cover(
-    feature: FeatureMap,
-    poses: Sequence[EEPose],
-    camera: CameraModel,
-    occluder: Occluder | None,
-    options: ViewpointOptions,
-) -> tuple[np.ndarray, dict[str, Any]]:
-    """The greedy set cover, ray casting only the candidates it must (lazy greedy).
+class CoverPool:
+    """The candidates a greedy cover chooses from, with what it knows of each, kept so that the
+    cover can go on: poses a later stage refuses (IK finds no collision-free arm configuration
+    for them) are replaced by the next best candidates for the points left uncovered
+    (:meth:`EEPlan.replace`), without ray casting again what was cast.
 
     A candidate's points in view bound what it sees, and its gain only shrinks as the cover
-    grows, so a candidate is ray cast only when its bound is the largest left; the one taken
-    is the first (lowest index) of the largest exact gains, as a greedy cover over the full
-    visibility matrix would take. On the flat's carriers this casts a few per cent of the rays
-    :func:`visibility` would. Returns (poses x points: exact rows for the candidates ray
-    cast, the FoV bound for the others; stats, with ``chosen_rows``).
+    grows, so a candidate is ray cast only when its bound is the largest left (lazy greedy);
+    the one taken is the first (lowest index) of the largest exact gains, as a greedy cover
+    over the full visibility matrix would take. On the flat's carriers this casts a few per
+    cent of the rays :func:`visibility` would.
     """
-    in_view = np.zeros((len(poses), len(feature)), dtype=bool)
-    block = max(1, 200_000 // max(1, len(feature)))
-    for first in range(0, len(poses), block):
-        chunk = poses[first : first + block]
-        in_view[first : first + len(chunk)] = camera.in_view_of([p.matrix() for p in chunk], feature.points)
-    seen = in_view.copy()
-    exact = np.zeros(len(poses), dtype=bool) if occluder is not None else np.ones(len(poses), dtype=bool)
-    covered = np.zeros(len(feature), dtype=bool)
-    chosen: list[int] = []
-    needed = math.ceil(options.target_share * len(feature) - 1e-9)
-    cast = 0
-    # Upper bounds of the gains; a row is fresh when its bound is its exact gain for this cover.
-    bound = seen.sum(axis=1)
-    fresh = np.zeros(len(poses), dtype=bool)
-    while covered.sum() < needed and len(chosen) < options.max_poses:
-        best = int(np.argmax(bound))
-        if bound[best] == 0:
-            break
-        if not fresh[best]:
-            if not exact[best]:
-                assert occluder is not None
-                index = np.flatnonzero(in_view[best])
-                seen[best, index] = occluder.unoccluded(
-                    poses[best].position, feature.points[index], feature.on_surface
-                )
-                exact[best] = True
-                cast += len(index)
-            bound[best] = int((seen[best] & ~covered).sum())
-            fresh[best] = True
-            continue
-        chosen.append(best)
-        covered |= seen[best]
-        bound[best] = 0
-        fresh[:] = False
-    stats: dict[str, Any] = {
-        "in_view_pairs": int(in_view.sum()),
-        "ray_cast_pairs": cast,
-        "unoccluded_pairs": int(seen[exact].sum()),
-        "never_in_view": int((~in_view.any(axis=0)).sum()),
-        "chosen_rows": chosen,
-    }
-    return seen, stats
+
+    def __init__(
+        self,
+        feature: FeatureMap,
+        poses: Sequence[EEPose],
+        camera: CameraModel,
+        occluder: Occluder | None,
+        options: ViewpointOptions,
+    ) -> None:
+        self.feature = feature
+        self.poses = list(poses)
+        self.occluder = occluder
+        self.options = options
+        self.in_view = np.zeros((len(self.poses), len(feature)), dtype=bool)
+        block = max(1, 200_000 // max(1, len(feature)))
+        for first in range(0, len(self.poses), block):
+            chunk = self.poses[first : first + block]
+            self.in_view[first : first + len(chunk)] = feature_in_view(feature, camera, pose_matrices(chunk))
+        # Exact rows for the candidates ray cast, the FoV bound for the others.
+        self.seen = self.in_view.copy()
+        self.exact = np.full(len(self.poses), occluder is None)
+        # Candidates taken or refused, never offered again.
+        self.used = np.zeros(len(self.poses), dtype=bool)
+        self.ray_cast_pairs = 0
+        self.cast_batch = 8
+
+    def cover(self, covered: np.ndarray, limit: int) -> list[int]:
+        """Greedily take candidates until ``target_share`` of the points is covered, with
+        ``covered`` (bool per point) seen already, at most ``limit`` of them; their rows."""
+        covered = covered.copy()
+        needed = math.ceil(self.options.target_share * len(self.feature) - 1e-9)
+        bound = np.where(self.used, 0, (self.seen & ~covered).sum(axis=1))
+        fresh = np.zeros(len(self.poses), dtype=bool)
+        chosen: list[int] = []
+        while covered.sum() < needed and len(chosen) < limit:
+            best = int(np.argmax(bound))
+            if bound[best] == 0:
+                break
+            if not fresh[best]:
+                if not self.exact[best]:
+                    # The next few in line are ray cast with it, in one call: most of them are
+                    # cast a moment later anyway, and a call costs more than its rays here.
+                    waiting = np.flatnonzero(~self.exact & (bound > 0) & ~self.used)
+                    ahead = waiting[np.argsort(-bound[waiting], kind="stable")[: self.cast_batch]]
+                    self._cast([best, *(int(row) for row in ahead if row != best)][: self.cast_batch])
+                bound[best] = int((self.seen[best] & ~covered).sum())
+                fresh[best] = True
+                continue
+            chosen.append(best)
+            self.used[best] = True
+            covered |= self.seen[best]
+            bound[best] = 0
+            fresh[:] = False
+        return chosen
+
+    def _cast(self, rows: Sequence[int]) -> None:
+        """Ray cast the points in view of candidates ``rows``, making their rows exact."""
+        assert self.occluder is not None
+        columns = [np.flatnonzero(self.in_view[row]) for row in rows]
+        origins = np.concatenate(
+            [
+                np.repeat(self.poses[row].position[None], len(c), axis=0)
+                for row, c in zip(rows, columns, strict=True)
+            ]
+        )
+        points = self.feature.points[np.concatenate(columns)]
+        visible = self.occluder.unoccluded(origins, points, self.feature.on_surface)
+        start = 0
+        for row, index in zip(rows, columns, strict=True):
+            self.seen[row, index] = visible[start : start + len(index)]
+            start += len(index)
+            self.exact[row] = True
+        self.ray_cast_pairs += len(points)
+
+    def ban_near(self, poses: Sequence[EEPose], distance_m: float = 0.5) -> None:
+        """Offer no more the candidates at the height and pitch of one of ``poses`` within
+        ``distance_m`` of it: whether the arm takes a pose changes little along a ring, so the
+        neighbours of a pose IK refused from every CH pose tried are mostly refused too, and
+        the cover would take them one round after another (low views beside a desk)."""
+        if not poses or not self.poses:
+            return
+        table = np.array([(p.x, p.y, p.z, p.theta) for p in self.poses])
+        for pose in poses:
+            near = (
+                (np.hypot(table[:, 0] - pose.x, table[:, 1] - pose.y) <= distance_m)
+                & (np.abs(table[:, 2] - pose.z) < 1e-6)
+                & (np.abs(table[:, 3] - pose.theta) < 1e-6)
+            )
+            self.used |= near
+
+    def copy(self) -> CoverPool:
+        """A pool that covers on from this one's state without changing it (the occluder shared)."""
+        pool = copy.copy(self)
+        pool.poses = list(self.poses)
+        pool.seen, pool.exact, pool.used = self.seen.copy(), self.exact.copy(), self.used.copy()
+        return pool
+
+    def stats(self) -> dict[str, int]:
+        return {
+            "in_view_pairs": int(self.in_view.sum()),
+            "ray_cast_pairs": self.ray_cast_pairs,
+            "unoccluded_pairs": int(self.seen[self.exact].sum()),
+            "never_in_view": int((~self.in_view.any(axis=0)).sum()),
+        }
 
 
 def _heights_note(feature: FeatureMap, poses: Sequence[EEPose]) -> str:
@@ -429,8 +609,9 @@ def determine_ee_poses(
     poses = list(candidates) if candidates is not None else candidate_ee_poses(feature, options)
     if not poses:
         raise ViewpointError("no candidate EE pose to choose from")
-    seen, stats = _lazy_cover(feature, poses, camera, occluder, options)
-    chosen = stats.pop("chosen_rows")
+    pool = CoverPool(feature, poses, camera, occluder, options)
+    chosen = pool.cover(np.zeros(len(feature), dtype=bool), options.max_poses)
+    stats = pool.stats()
     if not chosen:
         raise ViewpointError(
             f"no EE pose sees any of the {len(feature)} points of feature '{feature.feature}': of "
@@ -444,37 +625,32 @@ def determine_ee_poses(
         )
     covered = np.zeros(len(feature), dtype=bool)
     for row in chosen:
-        covered |= seen[row]
-    share = float(covered.mean())
-    reason = ""
-    if share < options.target_share:
-        limit = "max_poses" if len(chosen) == options.max_poses else "no candidate sees more"
-        reason = (
-            f"the chosen {len(chosen)} EE poses cover {share:.1%} of feature '{feature.feature}', "
-            f"below the {options.target_share:.0%} asked ({limit}; "
-            f"{stats['never_in_view']} of its {len(feature)} points in no candidate's field of view "
-            "and depth range)"
-        )
-    return EEPlan(
+        covered |= pool.seen[row]
+    plan = EEPlan(
         feature=feature.feature,
         poses=[poses[i] for i in chosen],
-        seen=[np.flatnonzero(seen[i]) for i in chosen],
+        seen=[np.flatnonzero(pool.seen[i]) for i in chosen],
         covered=covered,
-        share=share,
+        share=float(covered.mean()),
         target_share=options.target_share,
         candidates=len(poses),
-        reason=reason,
         stats=stats,
+        pool=pool,
     )
+    plan.reason = _short_reason(plan, options.max_poses)
+    return plan
 
 
 __all__ = [
     "CameraModel",
+    "CoverPool",
     "EEPlan",
     "EEPose",
     "Occluder",
     "ViewpointOptions",
     "candidate_ee_poses",
     "determine_ee_poses",
+    "feature_in_view",
+    "pose_matrices",
     "visibility",
 ]
