@@ -33,8 +33,13 @@ class GetMappedCarrier(_Stage):
     grid (the front faces free floor; what opens it is the model's); with ``swept`` the room its
     door or drawer needs to open joins the footprint, so that CH poses leave it free. The world's
     name for opening it (``handle``) comes from the Articulation capability, asked where the
-    carrier stands. FAILURE with the reason when the carrier is not in the list, has no cloud
-    (GetCarrierPCL skipped it: the reason it gave), or its cloud holds no box.
+    carrier stands. With ``opened`` (after OpenCarrier) the closed front's points leave the
+    cloud and the door or drawer, as far open as the world's joint says, joins it (a door drawn
+    on either front corner: its hinge cannot be told from the closed cloud). ``approach`` is a
+    pose before the front, facing the carrier, where the robot fits with its folded arm
+    (:func:`approach_pose`): a goal from which the CH routes are short. FAILURE with the reason
+    when the carrier is not in the list, has no cloud (GetCarrierPCL skipped it: the reason it
+    gave), its cloud holds no box, or the world opens nothing where a door or drawer should be.
     """
 
     type_id = "GetMappedCarrier"
@@ -116,16 +121,13 @@ class GetMappedCarrier(_Stage):
         points = checked_cloud(points)
         box = estimate_box(points, model, grid, models=models)
         sweep = opening_sweep(box) if self.p.swept else None
-        occupied = points if sweep is None else np.concatenate([points, sweep])
-        footprint = FootprintGrid.from_points(occupied, MAP_RESOLUTION_M)
         if self.p.opened and box.opening and position is not None:
             # The cloud was captured closed: its front (the door or the drawer's face, a handle
             # on it) no longer hides the inside, and the door or drawer stands before it now,
             # where the IK, the CH poses and the camera must reckon with it.
             points = np.concatenate([points[~in_front_panel(points, box)], opened_front(box, position)])
-            footprint = FootprintGrid.from_points(
-                points if sweep is None else np.concatenate([points, sweep]), MAP_RESOLUTION_M
-            )
+        occupied = points if sweep is None else np.concatenate([points, sweep])
+        footprint = FootprintGrid.from_points(occupied, MAP_RESOLUTION_M)
         source = f"the {model}'s fused camera captures ({len(points)} points)"
         cloud = CarrierCloud(carrier, points, footprint, box, source, sweep)
         obstacles = grid.obstacles()

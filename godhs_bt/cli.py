@@ -454,9 +454,15 @@ def _run(args: argparse.Namespace) -> int:
 
     episode.events.listen(show_event)
     recorded: list[dict[str, Any]] = []
-    episode.events.listen(
-        lambda event: recorded.append(event) if event["event"] in ("search", "llm", "write") else None
-    )
+
+    def record(event: dict[str, Any]) -> None:
+        # What a search's summary counts: its marks, the model's answers and what it found.
+        if event["event"] in ("search", "llm") or (
+            event["event"] == "write" and event.get("key") == "/found"
+        ):
+            recorded.append(event)
+
+    episode.events.listen(record)
 
     def show_status(ep: Episode) -> None:
         if ep.ticks % args.every == 0:
@@ -505,7 +511,7 @@ def _run(args: argparse.Namespace) -> int:
     )
     if session.log is not None:
         print(f"episode log: {session.log.path}")
-    _search_summary(session, recorded, result, entries)
+    _search_summary(session, recorded, result, {**spec.blackboard, **entries})
     if result.error is not None and result.user_error:
         print(f"godhs-bt: error: {result.error.partition(': ')[2]}", file=sys.stderr)
         return EXIT_USAGE
@@ -521,7 +527,8 @@ def _run(args: argparse.Namespace) -> int:
 
 def _search_summary(session: Any, events: list[dict[str, Any]], result: Any, entries: dict[str, Any]) -> None:
     """For a search (its tree marked what it searched) in a world with a scene: print the search's
-    figures and write them as JSON beside the episode log (SPEC-TIME-ID.summary.json)."""
+    figures and write them as JSON beside the episode log (SPEC-TIME-ID.summary.json), with a
+    picture of the map. ``entries``: the run's initial blackboard (the spec's, then --set's)."""
     import json
 
     from godhs_bt.bt.params import absolute_key
@@ -531,9 +538,7 @@ def _search_summary(session: Any, events: list[dict[str, Any]], result: Any, ent
     scene_model = getattr(session.world, "scene_model", None)
     if scene_model is None or not any(e["event"] == "search" for e in events):
         return
-    import py_trees
-
-    target = entries.get(absolute_key("target"), py_trees.blackboard.Blackboard.storage.get("/target"))
+    target = entries.get(absolute_key("target"))
     summary = search_summary(events, scene_model.scene, target)
     summary.update(
         outcome=result.outcome.value,

@@ -7,6 +7,7 @@ import math
 import time
 from collections.abc import Iterator
 
+import numpy as np
 import pytest
 
 from godhs_bt.behaviours.mapping import LOOK_POSE
@@ -93,7 +94,10 @@ def test_open_the_closed_front_leaves_the_cloud_and_the_door_joins_it(kitchen: D
         math.cos(cloud.box.yaw_rad),
         math.sin(cloud.box.yaw_rad),
     ]
-    # Nothing left on the closed front across its width but the door's own hinge edge; the door out before it.
+    # The closed front's points are gone; the door stands out before it.
+    panel = closed.points[in_front_panel(closed.points, closed.box)]
+    kept = {tuple(p) for p in np.round(cloud.points, 6)}
+    assert not any(tuple(p) in kept for p in np.round(panel, 6))
     assert (ahead > front + 0.5).sum() > 100
     assert cloud.box == closed.box
 
