@@ -72,6 +72,7 @@ class SearchRates:
         regions: the scene's (carrier, feature) regions searched, in order.
         false_carriers: the robot's carriers searched that match no scene carrier.
         rooms_total, carriers_total, regions_total: what the scene holds.
+        matched: the robot's carrier ID -> the scene carrier it was matched to.
     """
 
     rooms: tuple[str, ...]
@@ -153,7 +154,7 @@ def search_rates(events: Iterable[Mapping[str, Any]], scene: Any) -> SearchRates
         rooms_total=len(scene.rooms),
         carriers_total=len(scene.carriers),
         regions_total=len(regions_in_scene),
-        matched={found: carrier for found, carrier in truth_of.items()},
+        matched=truth_of,
     )
 
 
