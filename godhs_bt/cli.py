@@ -150,13 +150,34 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument(
         "--fidelity",
         choices=("dynamic", "kinematic"),
-        help="the darko world's fidelity (bench explore, bench planner)",
+        help="the darko world's fidelity (bench explore, planner, search)",
     )
     bench.add_argument(
         "--all-features",
         action="store_true",
         help="bench planner: plan every carrier feature of the bundled scenes without executing; "
         "writes planner_all_features.json (with --quick, every 8th)",
+    )
+    search = bench.add_argument_group("bench search")
+    search.add_argument(
+        "--trees", type=_comma_list, metavar="T,...", help="the tree specs (godhs,coverage,random,nearest)"
+    )
+    search.add_argument(
+        "--scenes", type=_comma_list, metavar="S,...", help="only the searches in these scenes"
+    )
+    search.add_argument(
+        "--targets", type=Path, metavar="FILE", help="a target file (default: the bundled 81)"
+    )
+    search.add_argument(
+        "--episodes", type=int, metavar="N", help="only the first N searches of the target file"
+    )
+    search.add_argument("--workers", type=int, metavar="K", help="worker processes (1)")
+    search.add_argument(
+        "--llm", metavar="BACKEND", help="prior (the default), ollama:MODEL, faulty:RATE:BACKEND"
+    )
+    search.add_argument("--seed", type=int, metavar="N", help="the worlds' seed (0)")
+    search.add_argument(
+        "--explore-each", action="store_true", help="explore in every episode, not once per home"
     )
 
     ask = commands.add_parser(
@@ -642,14 +663,34 @@ def _bench(args: argparse.Namespace) -> int:
     if args.name not in BENCHMARKS:
         raise GodhsError(f"unknown benchmark '{args.name}'", choices=BENCHMARKS)
     module = importlib.import_module(BENCHMARKS[args.name])
-    options: dict[str, Any] = {"fidelity": args.fidelity} if args.fidelity is not None else {}
-    if options and "fidelity" not in inspect.signature(module.main).parameters:
-        raise GodhsError(f"bench {args.name} has no --fidelity (it is for bench explore and bench planner)")
-    if args.all_features:
-        if "all_features" not in inspect.signature(module.main).parameters:
-            raise GodhsError(f"bench {args.name} has no --all-features (it is for bench planner)")
-        options["all_features"] = True
+    # The options of one benchmark only: each is passed when given, and is an error for a
+    # benchmark that does not take it.
+    takes = inspect.signature(module.main).parameters
+    options: dict[str, Any] = {}
+    for option, owners in _BENCH_OPTIONS.items():
+        value = getattr(args, option)
+        if value is None or value is False:
+            continue
+        if option not in takes:
+            flag = "--" + option.replace("_", "-")
+            raise GodhsError(f"bench {args.name} has no {flag} (it is for bench {owners})")
+        options[option] = value
     return int(module.main(quick=args.quick, out_dir=args.out, **options))
+
+
+# The options of single benchmarks, and which take them (for the message when another is given one).
+_BENCH_OPTIONS = {
+    "fidelity": "explore, planner and search",
+    "all_features": "planner",
+    "trees": "search",
+    "scenes": "search",
+    "targets": "search",
+    "episodes": "search",
+    "workers": "search",
+    "llm": "search",
+    "seed": "search",
+    "explore_each": "search",
+}
 
 
 def _scene_counts(scene: Any) -> str:

@@ -26,13 +26,23 @@ trees:
         name: CoverageSearch
         memory: true
         children:
-          - subtree: {ref: "godhs.yaml#explore", name: ExploreHome}
-          - subtree:
-              ref: search
-              name: Search
-              params: {target: "{target}", order: "{order}", room_order: exploration, carrier_order: sweep, feature_order: given, seed: "{seed}"}
+          - subtree: {ref: explore, name: ExploreHome}
+          - subtree: {ref: search, name: Search}
+
+  explore:
+    description: GODHS's exploration (trees/godhs.yaml), so that every strategy searches the same map.
+    root:
+      subtree: {ref: "godhs.yaml#explore", name: ExploreHome}
 
   search:
+    description: The search in a home explored; `godhs-bt bench search` starts here.
+    root:
+      subtree:
+        ref: levels
+        name: Search
+        params: {target: "{/target}", order: "{/order}", room_order: exploration, carrier_order: sweep, feature_order: given, seed: "{/seed}"}
+
+  levels:
     description: Rooms, carriers and features in the orders given (Order's orders), each level a ranked expansion.
     params: [target, order, room_order, carrier_order, feature_order, seed]
     root:

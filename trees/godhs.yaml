@@ -34,18 +34,29 @@ trees:
         memory: true
         children:
           - subtree: {ref: explore, name: ExploreHome}
-          - SortRooms: {name: SortRooms, target: "{target}", candidates: "{room_names}", room_objects: "{named_room_objects}"}
+          - subtree: {ref: search, name: Search}
+
+  search:
+    description: >
+      Algorithm 1 from line 9, in a home explored: the model ranks the rooms, then each room is
+      searched in that order. `godhs-bt bench search` starts here from a home explored once.
+    root:
+      sequence:
+        name: RankedSearch
+        memory: true
+        children:
+          - SortRooms: {name: SortRooms, target: "{/target}", candidates: "{/room_names}", room_objects: "{/named_room_objects}", ranking: "{/room_ranking}"}
           - ranked:
               name: Rooms
-              over: "{room_ranking}"
+              over: "{/room_ranking}"
               as: room
-              reason: "{rooms_reason}"
+              reason: "{/rooms_reason}"
               child:
                 selector:
                   name: RoomOrReRank
                   memory: true
                   children:
-                    - subtree: {ref: room, name: Room, params: {room: "{room}", target: "{target}", order: "{order}"}}
+                    - subtree: {ref: room, name: Room, params: {room: "{room}", target: "{/target}", order: "{/order}"}}
                     # Searched without success: the model ranks the rooms left, told what was searched.
                     - sequence:
                         name: ReRankRooms
@@ -54,7 +65,7 @@ trees:
                           - CheckBlackboard: {name: AfterRoom, key: "{/rerank_after_room}", value: true}
                           - AppendBlackboard: {key: "{/searched_rooms}", value: "{room}"}
                           - SetBlackboard: {key: "{/rooms_reason}", value: "a room searched without finding the target"}
-                          - SortRooms: {target: "{target}", candidates: "{/room_names}", room_objects: "{/named_room_objects}", searched: "{/searched_rooms}", ranking: "{/room_ranking}"}
+                          - SortRooms: {target: "{/target}", candidates: "{/room_names}", room_objects: "{/named_room_objects}", searched: "{/searched_rooms}", ranking: "{/room_ranking}"}
                           - Failure: {name: RoomNotFound}
 
   explore:

@@ -24,18 +24,32 @@ trees:
         name: NearestSearch
         memory: true
         children:
-          - subtree: {ref: "godhs.yaml#explore", name: ExploreHome}
-          - Order: {name: Nearest, by: nearest, ranking: "{carrier_ranking}"}
+          - subtree: {ref: explore, name: ExploreHome}
+          - subtree: {ref: search, name: Search}
+
+  explore:
+    description: GODHS's exploration (trees/godhs.yaml), so that every strategy searches the same map.
+    root:
+      subtree: {ref: "godhs.yaml#explore", name: ExploreHome}
+
+  search:
+    description: The search in a home explored; `godhs-bt bench search` starts here.
+    root:
+      sequence:
+        name: Nearest
+        memory: true
+        children:
+          - Order: {name: Nearest, by: nearest, ranking: "{/carrier_ranking}"}
           - ranked:
               name: Carriers
-              over: "{carrier_ranking}"
+              over: "{/carrier_ranking}"
               as: carrier
               child:
                 selector:
                   name: CarrierThenNearest
                   memory: true
                   children:
-                    - subtree: {ref: "coverage.yaml#carrier", name: Carrier, params: {carrier: "{carrier}", target: "{target}", order: "{order}", feature_order: given, seed: 0}}
+                    - subtree: {ref: "coverage.yaml#carrier", name: Carrier, params: {carrier: "{carrier}", target: "{/target}", order: "{/order}", feature_order: given, seed: 0}}
                     # Not there: from where the robot now stands, the nearest of those left.
                     - sequence:
                         name: NextNearest

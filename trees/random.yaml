@@ -23,8 +23,18 @@ trees:
         name: RandomSearch
         memory: true
         children:
-          - subtree: {ref: "godhs.yaml#explore", name: ExploreHome}
-          - subtree:
-              ref: "coverage.yaml#search"
-              name: Search
-              params: {target: "{target}", order: "{order}", room_order: random, carrier_order: random, feature_order: random, seed: "{seed}"}
+          - subtree: {ref: explore, name: ExploreHome}
+          - subtree: {ref: search, name: Search}
+
+  explore:
+    description: GODHS's exploration (trees/godhs.yaml), so that every strategy searches the same map.
+    root:
+      subtree: {ref: "godhs.yaml#explore", name: ExploreHome}
+
+  search:
+    description: The search in a home explored; `godhs-bt bench search` starts here.
+    root:
+      subtree:
+        ref: "coverage.yaml#levels"
+        name: Search
+        params: {target: "{/target}", order: "{/order}", room_order: random, carrier_order: random, feature_order: random, seed: "{/seed}"}

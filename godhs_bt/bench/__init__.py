@@ -15,6 +15,7 @@ BENCHMARKS = {
     "reasoning": "godhs_bt.bench.reasoning",
     "planner": "godhs_bt.bench.planner",
     "explore": "godhs_bt.bench.explore",
+    "search": "godhs_bt.bench.search",
 }
 
 # One line each for `godhs-bt bench --help`, which must not import the benchmarks to show them.
@@ -26,4 +27,5 @@ SUMMARIES = {
     "reasoning": "the reasoning pipeline's overhead, the prior's speed, random replies fuzzed",
     "planner": "the pose planner's orders against the paper's Table II, plan times, coverage",
     "explore": "explore each bundled home: coverage, rooms, room types, carriers found, time",
+    "search": "the search strategies side by side on 81 searches: the paper's Table I, success, time",
 }

@@ -1,0 +1,506 @@
+"""The search benchmark: the paper's Table I, strategies side by side on the same searches.
+
+Every tree of ``--trees`` (GODHS and the baselines: coverage, random, nearest) searches for every
+target of a target file (:mod:`godhs_bt.episodes.targets`; the bundled one has 81 searches over
+the bundled scenes, most where the scene keeps the object, some misplaced). Each home is explored
+once and every search of it starts from that map (:mod:`godhs_bt.episodes.explored`;
+``--explore-each`` explores in every episode instead). Episodes run in ``--workers`` processes and
+are stored as they finish (``OUT/search_episodes/``), so a rerun skips what finished and a killed
+run loses only what was running.
+
+Written: ``OUT/search.json`` (``episodes``: one record each; ``aggregate``: per tree R_r, R_c,
+R_i and OSR in percent with their 95% confidence intervals, the success rate with its interval,
+the episode count; ``paper``: Table I's rows; the targets), a Markdown table shaped like Table I
+with the paper's rows above ours, and ``OUT/search.png``, the rates as bars with their intervals.
+With a model other than the prior the files are named after it (``search-faulty-0.2-prior.json``),
+and when the store also holds the fault-free episodes, the OSR difference is reported.
+
+Targets: GODHS's OSR <= 25% and below every baseline's; success >= 95% for every tree; the run
+(81 searches of four trees) within 30 minutes with two workers; each worker's peak memory
+<= 1.5 GB; with ``faulty:0.2:prior``, success >= 95% and OSR within 5 points of the fault-free run.
+``--quick``: two searches in the studio.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import sys
+import time
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from godhs_bt.bench.report import Row, at_least, at_most, markdown_table, missed_targets, write_results
+from godhs_bt.errors import GodhsError
+
+TREES = ("godhs", "coverage", "random", "nearest")
+RATES = ("R_r", "R_c", "R_i", "OSR")
+# The paper's Table I [%] (Sec. IV-B): its GODHS with two language models and its two baselines.
+PAPER_TABLE_I = {
+    "GODHS, GPT-4o (paper)": {"R_r": 21.43, "R_c": 20.53, "R_i": 21.17, "OSR": 21.03},
+    "GODHS, Qwen2.5 (paper)": {"R_r": 33.85, "R_c": 19.91, "R_i": 19.74, "OSR": 22.61},
+    "Coverage (paper)": {"R_r": 58.57, "R_c": 61.71, "R_i": 60.56, "OSR": 60.51},
+    "Random (paper)": {"R_r": 47.14, "R_c": 52.10, "R_i": 53.38, "OSR": 51.75},
+}
+# Which of our trees each paper row is the counterpart of (for the chart).
+PAPER_OF = {"godhs": "GODHS, Qwen2.5 (paper)", "coverage": "Coverage (paper)", "random": "Random (paper)"}
+TARGET_GODHS_OSR = 25.0
+TARGET_SUCCESS = 95.0
+TARGET_WALL_MIN = 30.0
+TARGET_PEAK_MB = 1536.0
+TARGET_FAULTY_OSR_POINTS = 5.0
+QUICK_TARGETS = 2
+# The search's budgets per episode (ticks of 0.1 s of the world, wall seconds).
+MAX_TICKS = 30_000
+MAX_WALL_S = 1200.0
+
+
+def mean_interval(values: Sequence[float], confidence: float = 0.95) -> tuple[float, float, float]:
+    """The mean of ``values`` and its confidence interval (Student's t), as (mean, low, high)."""
+    from scipy import stats
+
+    n = len(values)
+    if n == 0:
+        return (math.nan, math.nan, math.nan)
+    mean = statistics.fmean(values)
+    if n == 1:
+        return (mean, math.nan, math.nan)
+    half = float(stats.t.ppf((1 + confidence) / 2, n - 1)) * statistics.stdev(values) / math.sqrt(n)
+    return (mean, mean - half, mean + half)
+
+
+def wilson_interval(successes: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
+    """The Wilson score interval of a proportion (fractions), good also near 0 and 1 and for small n."""
+    from scipy import stats
+
+    if n == 0:
+        return (math.nan, math.nan)
+    z = float(stats.norm.ppf((1 + confidence) / 2))
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return (centre - half, centre + half)
+
+
+def aggregate(records: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    """The figures of one tree's episodes (see the module docstring).
+
+    An episode that crashed or whose exploration failed counts as a failed search; its rates are
+    those of what it searched before (none when it never started searching). Episodes whose worker
+    died are not finished and count nowhere (``unfinished``).
+    """
+    finished = [r for r in records if r.get("outcome") != "worker_died"]
+    figures: dict[str, Any] = {"episodes": len(finished), "unfinished": len(records) - len(finished)}
+    for rate in RATES:
+        mean, low, high = mean_interval([float(r.get(rate, 0.0)) for r in finished])
+        figures[rate] = _round(mean)
+        # A rate lies in [0, 100]: so does its interval (the t interval of few episodes need not).
+        figures[f"{rate}_ci95"] = [_round(max(0.0, low)), _round(min(100.0, high))]
+    found = sum(bool(r.get("found")) for r in finished)
+    low, high = wilson_interval(found, len(finished))
+    figures["success"] = _round(100.0 * found / len(finished)) if finished else math.nan
+    figures["success_ci95"] = [_round(100 * low), _round(100 * high)]
+    for outcome in ("crashed", "explore_failed"):
+        figures[outcome] = sum(r.get("outcome") == outcome for r in finished)
+    walls = [float(r["wall_time_s"]) for r in finished if "wall_time_s" in r]
+    sims = [float(r["sim_time_s"]) for r in finished if "sim_time_s" in r]
+    figures["search_wall_s_median"] = _round(statistics.median(walls)) if walls else math.nan
+    figures["search_wall_s_total"] = _round(sum(walls))
+    figures["search_sim_s_median"] = _round(statistics.median(sims)) if sims else math.nan
+    figures["llm_calls"] = sum(int(r.get("llm_calls", 0)) for r in finished)
+    figures["llm_fallbacks"] = sum(int(r.get("llm_fallbacks", 0)) for r in finished)
+    figures["llm_corrections"] = sum(int(r.get("llm_corrections", 0)) for r in finished)
+    figures["behaviour_errors"] = sum(int(r.get("errors", 0)) for r in finished)
+    for misplaced, name in ((False, "kept"), (True, "misplaced")):
+        part = [r for r in finished if bool(r.get("key", {}).get("misplaced")) == misplaced]
+        figures[f"OSR_{name}"] = (
+            _round(statistics.fmean(float(r.get("OSR", 0.0)) for r in part)) if part else None
+        )
+        figures[f"success_{name}"] = (
+            _round(100.0 * sum(bool(r.get("found")) for r in part) / len(part)) if part else None
+        )
+        figures[f"episodes_{name}"] = len(part)
+    return figures
+
+
+def _round(value: float) -> float:
+    return round(value, 2) if math.isfinite(value) else math.nan
+
+
+def table_i(aggregates: Mapping[str, Mapping[str, Any]], llm: str) -> str:
+    """Table I: the paper's rows, then ours (mean and 95% interval), with success and episodes."""
+    lines = [
+        "| method | R_r (%) | R_c (%) | R_i (%) | OSR (%) | success (%) | episodes |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for name, row in PAPER_TABLE_I.items():
+        lines.append(f"| {name} | " + " | ".join(f"{row[r]:.2f}" for r in RATES) + " | – | 81 |")
+    for tree, figures in aggregates.items():
+        cells = []
+        for rate in RATES:
+            low, high = figures[f"{rate}_ci95"]
+            interval = f" [{low:.1f}, {high:.1f}]" if math.isfinite(low) else ""
+            cells.append(f"{figures[rate]:.2f}{interval}")
+        label = f"{tree} ({llm})" if tree == "godhs" else tree
+        lines.append(
+            f"| {label} | " + " | ".join(cells) + f" | {figures['success']:.1f} | {figures['episodes']} |"
+        )
+    return "\n".join(lines)
+
+
+def chart(aggregates: Mapping[str, Mapping[str, Any]], path: Path) -> Path:
+    """Bars of each tree's rates with their 95% intervals, the paper's counterparts hatched beside."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    trees = list(aggregates)
+    fig, ax = plt.subplots(figsize=(8.0, 4.0), dpi=100)
+    width = 0.8 / (2 * len(trees))
+    for index, tree in enumerate(trees):
+        figures = aggregates[tree]
+        means = [figures[r] for r in RATES]
+        errors = [
+            [
+                max(0.0, m - figures[f"{r}_ci95"][0]) if math.isfinite(figures[f"{r}_ci95"][0]) else 0.0
+                for m, r in zip(means, RATES, strict=True)
+            ],
+            [
+                max(0.0, figures[f"{r}_ci95"][1] - m) if math.isfinite(figures[f"{r}_ci95"][1]) else 0.0
+                for m, r in zip(means, RATES, strict=True)
+            ],
+        ]
+        at = [k + (2 * index) * width - 0.4 + width / 2 for k in range(len(RATES))]
+        bars = ax.bar(at, means, width, yerr=errors, capsize=2, label=f"{tree} (ours)")
+        paper = PAPER_TABLE_I.get(PAPER_OF.get(tree, ""))
+        if paper is not None:
+            ax.bar(
+                [a + width for a in at],
+                [paper[r] for r in RATES],
+                width,
+                color=bars.patches[0].get_facecolor(),
+                alpha=0.45,
+                hatch="//",
+                label=PAPER_OF[tree],
+            )
+    ax.set_xticks(range(len(RATES)), [f"{r} (%)" for r in RATES])
+    ax.set_ylabel("searched (%), lower is better")
+    ax.set_ylim(0, 100)
+    ax.legend(fontsize=7, ncol=2)
+    ax.set_title("Search rates (Table I): ours with 95% intervals, the paper's hatched")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def _slug(llm: str) -> str:
+    return "".join(c if c.isalnum() or c in "._-" else "-" for c in llm)
+
+
+def _configs(
+    trees: Sequence[str],
+    targets: Sequence[Any],
+    llm: str,
+    fidelity: str,
+    seed: int,
+    explore_each: bool,
+    explored_dir: Path,
+) -> list[Any]:
+    from godhs_bt.episodes.run import EpisodeConfig
+
+    configs = []
+    for tree in trees:
+        seen: dict[str, int] = {}
+        for target in targets:
+            repeat = seen.get(str(target.key()), 0)
+            seen[str(target.key())] = repeat + 1
+            configs.append(
+                EpisodeConfig(
+                    tree=tree,
+                    target=target,
+                    llm=llm,
+                    fidelity=fidelity,
+                    seed=seed,
+                    repeat=repeat,
+                    max_ticks=MAX_TICKS,
+                    max_wall_s=MAX_WALL_S,
+                    explore_each=explore_each,
+                    explored_dir=explored_dir,
+                )
+            )
+    # Targets first, trees inside: a home's explorer episode is followed by the others of its home.
+    order = {id(t): i for i, t in enumerate(targets)}
+    return sorted(configs, key=lambda c: order[id(c.target)])
+
+
+def _homes(configs: Sequence[Any], explore_each: bool) -> Any:
+    """The home each episode starts from, computed once per tree and scene as placed."""
+    if explore_each:
+        return None
+    from godhs_bt.bt.spec import load_spec, resolve_spec_path
+    from godhs_bt.episodes.explored import key_id
+    from godhs_bt.episodes.run import explore_key
+
+    specs: dict[str, Any] = {}
+    homes: dict[str, str] = {}
+    for config in configs:
+        spec = specs.get(config.tree)
+        if spec is None:
+            spec = specs[config.tree] = load_spec(resolve_spec_path(config.tree))
+            if "explore" not in spec.trees or "search" not in spec.trees:
+                raise GodhsError(
+                    f"tree '{config.tree}': bench search starts each search from a home explored once, "
+                    "so the spec needs an 'explore' and a 'search' tree (or run with --explore-each)",
+                    choices=spec.trees,
+                )
+        homes[config.id] = key_id(explore_key(config, config.target.scene_with_target(), spec))
+    return lambda config: homes[config.id]
+
+
+def _progress(total: int) -> Any:
+    started = time.monotonic()
+    tty = sys.stdout.isatty()
+
+    def show(record: Mapping[str, Any], done: int, _: int) -> None:
+        key = record.get("key", {})
+        elapsed = time.monotonic() - started
+        left = (total - done) * elapsed / done if done else 0.0
+        what = f"{key.get('tree')} {key.get('scene')}/{key.get('target')}"
+        result = (
+            f"{'found' if record.get('found') else 'not found'}, OSR {record.get('OSR', 0.0):.1f}%"
+            if record.get("outcome") not in ("crashed", "worker_died", "explore_failed")
+            else f"{record.get('outcome')}: {str(record.get('reason'))[:80]}"
+        )
+        width = 30
+        filled = int(width * done / total) if total else width
+        bar = "#" * filled + "." * (width - filled)
+        line = (
+            f"[{bar}] {done}/{total} episodes, {elapsed / 60:.1f} min, ~{left / 60:.0f} min left; "
+            f"{what}: {result}"
+        )
+        print(
+            ("\r" if tty else "") + line[:160].ljust(160 if tty else 0), end="" if tty else "\n", flush=True
+        )
+
+    return show
+
+
+def run(
+    trees: Sequence[str],
+    targets: Sequence[Any],
+    out_dir: Path,
+    workers: int,
+    llm: str,
+    fidelity: str,
+    seed: int,
+    explore_each: bool,
+) -> dict[str, Any]:
+    """Run (or resume) the episodes and aggregate every one of them, old and new."""
+    from godhs_bt.episodes.pool import run_episodes
+    from godhs_bt.episodes.store import EpisodeStore
+
+    store = EpisodeStore(out_dir / "search_episodes")
+    configs = _configs(trees, targets, llm, fidelity, seed, explore_each, store.explored_dir)
+    home_of = _homes(configs, explore_each)
+    to_run = sum(not store.finished(c.id) for c in configs)
+    print(
+        f"bench search: {len(configs)} episodes ({len(trees)} trees x {len(targets)} searches), "
+        f"{len(configs) - to_run} already in {store.path}, {to_run} to run with {workers} worker(s)",
+        flush=True,
+    )
+    started = time.monotonic()
+    records = run_episodes(configs, store, workers=workers, home_of=home_of, on_record=_progress(to_run))
+    wall_s = time.monotonic() - started
+    if to_run and sys.stdout.isatty():
+        print()
+    by_tree: dict[str, list[dict[str, Any]]] = {tree: [] for tree in trees}
+    for record in records:
+        by_tree[record["key"]["tree"]].append(record)
+    aggregates = {tree: aggregate(rs) for tree, rs in by_tree.items()}
+    explorations = {}
+    for record in records:
+        if record.get("explore") and home_of is not None:
+            config = next(c for c in configs if c.id == record["id"])
+            explorations[home_of(config)] = {"scene": record["key"]["scene"], **record["explore"]}
+    peaks = [float(r["worker_peak_rss_mb"]) for r in records if "worker_peak_rss_mb" in r]
+    return {
+        "trees": list(trees),
+        "llm": llm,
+        "fidelity": fidelity,
+        "seed": seed,
+        "workers": workers,
+        "explore_each": explore_each,
+        "episodes_total": len(configs),
+        "episodes_run_now": to_run,
+        "wall_time_s": round(wall_s, 1),
+        "episode_wall_s_total": round(sum(float(r.get("episode_wall_s", 0.0)) for r in records), 1),
+        "explorations": list(explorations.values()),
+        "explore_wall_s_total": round(sum(e.get("wall_time_s", 0.0) for e in explorations.values()), 1),
+        "worker_peak_rss_mb_max": max(peaks) if peaks else math.nan,
+        "aggregate": aggregates,
+        "paper": PAPER_TABLE_I,
+        "episodes": records,
+    }
+
+
+def rows(results: Mapping[str, Any], fault_free: Mapping[str, Any] | None, full_run: bool) -> list[Row]:
+    """The figures with their targets."""
+    aggregates = results["aggregate"]
+    out: list[Row] = []
+    godhs = aggregates.get("godhs")
+    if godhs is not None:
+        out.append(
+            ("godhs OSR (%)", godhs["OSR"], "the paper's LLM runs: 21.03, 22.61", at_most(TARGET_GODHS_OSR))
+        )
+        for tree, figures in aggregates.items():
+            if tree != "godhs":
+                out.append(
+                    (
+                        f"{tree} OSR - godhs OSR (points)",
+                        _round(figures["OSR"] - godhs["OSR"]),
+                        "GODHS searches less",
+                        at_least(0.0),
+                    )
+                )
+    for tree, figures in aggregates.items():
+        out.append(
+            (
+                f"{tree} success (%)",
+                figures["success"],
+                f"{figures['episodes']} episodes",
+                at_least(TARGET_SUCCESS),
+            )
+        )
+    wall_min = results["wall_time_s"] / 60
+    if full_run:
+        out.append(
+            (
+                "wall time of the run (min)",
+                _round(wall_min),
+                f"{results['workers']} workers",
+                at_most(TARGET_WALL_MIN),
+            )
+        )
+    else:
+        out.append(("wall time of the run (min)", _round(wall_min), f"{results['workers']} workers"))
+    out.append(
+        (
+            "worker peak memory (MB)",
+            results["worker_peak_rss_mb_max"],
+            "largest of any worker",
+            at_most(TARGET_PEAK_MB),
+        )
+    )
+    out.append(
+        (
+            "explorations (wall s, total)",
+            results["explore_wall_s_total"],
+            f"{len(results['explorations'])} homes explored once",
+        )
+    )
+    if fault_free is not None:
+        for tree, figures in aggregates.items():
+            base = fault_free.get(tree)
+            if base is not None:
+                difference = _round(abs(figures["OSR"] - base["OSR"]))
+                note = f"against {base['episodes']} fault-free episodes"
+                out.append(
+                    (
+                        f"{tree} OSR - fault-free OSR (points)",
+                        difference,
+                        note,
+                        at_most(TARGET_FAULTY_OSR_POINTS),
+                    )
+                )
+    return out
+
+
+def _fault_free(out_dir: Path, results: Mapping[str, Any], targets: Sequence[Any]) -> dict[str, Any] | None:
+    """For a run with faults: the same episodes' aggregates without them, when the store has them."""
+    llm = str(results["llm"])
+    if not llm.startswith("faulty:"):
+        return None
+    inner = llm.split(":", 2)[2]
+    from godhs_bt.episodes.store import EpisodeStore
+
+    store = EpisodeStore(out_dir / "search_episodes")
+    configs = _configs(
+        results["trees"],
+        targets,
+        inner,
+        results["fidelity"],
+        results["seed"],
+        results["explore_each"],
+        store.explored_dir,
+    )
+    found = {
+        tree: [r for c in configs if c.tree == tree and (r := store.get(c.id)) is not None]
+        for tree in results["trees"]
+    }
+    if not all(len(found[tree]) == len([c for c in configs if c.tree == tree]) for tree in found):
+        print(
+            f"bench search: the fault-free ({inner}) episodes are not all in the store; run them to compare",
+            file=sys.stderr,
+        )
+        return None
+    return {tree: aggregate(rs) for tree, rs in found.items()}
+
+
+def main(
+    quick: bool,
+    out_dir: Path,
+    fidelity: str | None = None,
+    trees: Sequence[str] | None = None,
+    scenes: Sequence[str] | None = None,
+    targets: Path | None = None,
+    episodes: int | None = None,
+    workers: int | None = None,
+    llm: str | None = None,
+    seed: int | None = None,
+    explore_each: bool = False,
+) -> int:
+    """``godhs-bt bench search``: run, write ``out_dir/search.json``, the table and the chart."""
+    from godhs_bt.episodes.targets import default_targets_path, load_targets
+
+    trees = tuple(trees or TREES)
+    chosen = load_targets(targets or default_targets_path())
+    if scenes:
+        known = sorted({t.scene for t in chosen})
+        unknown = [s for s in scenes if s not in known]
+        if unknown:
+            raise GodhsError(
+                f"--scenes {', '.join(unknown)}: the target file has no search there", choices=known
+            )
+        chosen = [t for t in chosen if t.scene in scenes]
+    if quick:
+        chosen = [t for t in chosen if t.scene == "studio"][:QUICK_TARGETS] or chosen[:QUICK_TARGETS]
+    if episodes is not None:
+        if episodes < 1:
+            raise GodhsError(f"--episodes must be at least 1, got {episodes}")
+        chosen = chosen[:episodes]
+    workers = workers or 1
+    if workers < 1:
+        raise GodhsError(f"--workers must be at least 1, got {workers}")
+    llm = llm or "prior"
+    results = run(trees, chosen, out_dir, workers, llm, fidelity or "kinematic", seed or 0, explore_each)
+    results["quick"] = quick
+    full_run = not quick and targets is None and not scenes and episodes is None and set(trees) == set(TREES)
+    fault_free = _fault_free(out_dir, results, chosen)
+    table_rows = rows(results, fault_free, full_run)
+    name = "search" if llm == "prior" else f"search-{_slug(llm)}"
+    results["targets"] = {
+        row[0]: {"value": row[1], "target": str(row[3]) if len(row) == 4 else None} for row in table_rows
+    }
+    path = write_results(name, results, out_dir)
+    picture = chart(results["aggregate"], out_dir / f"{name}.png")
+    markdown = table_i(results["aggregate"], llm) + "\n\n" + markdown_table(table_rows)
+    (out_dir / f"{name}.md").write_text(markdown + "\n", encoding="utf-8")
+    print(markdown)
+    print(f"\nwrote {path}, {out_dir / f'{name}.md'} and {picture}", flush=True)
+    for line in missed_targets(table_rows):
+        print(f"godhs-bt bench search: {line}", file=sys.stderr)
+    return 0

@@ -1,0 +1,247 @@
+"""One search episode, run to a record: what a benchmark keeps of it.
+
+:func:`run_episode` never raises for what goes wrong inside the episode: a bad setting, a tree
+that fails to build, a behaviour that raises, an exploration that does not finish. Each ends as a
+record with its outcome, and a crash's record holds the traceback, so that one episode cannot stop
+a benchmark of many. The record is plain JSON.
+
+By default the search starts from the home explored once (:mod:`godhs_bt.episodes.explored`):
+the spec's ``explore`` tree runs the first time a home is needed and its result is kept in
+``explored_dir``; every episode then runs the spec's ``search`` tree from it. With
+``explore_each`` an episode runs the spec's ``main`` tree whole, exploring itself.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import platform
+import resource
+import time
+import traceback
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from godhs_bt.episodes.explored import ExploredHome, key_id, scene_fingerprint
+from godhs_bt.episodes.targets import SearchTarget
+
+# What an episode's log keeps for its record (the search's marks, the model's answers, what was
+# found, and the errors of behaviours that failed and were passed over).
+_KEPT = ("search", "llm", "error")
+# Errors kept word for word in a record; the rest are only counted.
+_ERRORS_KEPT = 20
+
+
+@dataclass(frozen=True)
+class EpisodeConfig:
+    """One search episode of a benchmark.
+
+    Attributes:
+        tree: the tree spec (a bundled spec's name, ``godhs``, or a file).
+        target: what to search for, where.
+        llm: the language model (``prior``, ``ollama:MODEL``, ``faulty:RATE:INNER``, ...).
+        fidelity: the world's fidelity (``kinematic`` or ``dynamic``).
+        seed: the world's seed (shared by every episode of a home, so that they start from one
+            exploration); a tree's own ``seed`` entry (random search's draws) is derived from it
+            and the episode (:meth:`tree_seed`).
+        repeat: the how-many-th identical entry this is (0 for the first).
+        max_ticks, max_wall_s: the search's budgets.
+        explore_each: explore in the episode itself (the spec's ``main``), not from a home explored once.
+        explored_dir: where homes explored once are kept (None: in memory only).
+    """
+
+    tree: str
+    target: SearchTarget
+    llm: str = "prior"
+    fidelity: str = "kinematic"
+    seed: int = 0
+    repeat: int = 0
+    max_ticks: int = 20_000
+    max_wall_s: float = 900.0
+    explore_each: bool = False
+    explored_dir: Path | None = None
+
+    def key(self) -> dict[str, Any]:
+        """What identifies the episode's result (budgets and folders do not)."""
+        return {
+            "tree": self.tree,
+            "llm": self.llm,
+            "fidelity": self.fidelity,
+            "seed": self.seed,
+            "explore_each": self.explore_each,
+            "repeat": self.repeat,
+            **self.target.key(),
+        }
+
+    @property
+    def id(self) -> str:
+        return key_id(self.key())
+
+    def tree_seed(self) -> int:
+        """The seed a tree's draws take (``/seed``): one per episode, the same on every rerun."""
+        text = f"{self.seed}/{self.target.key()}/{self.repeat}"
+        return int(hashlib.sha1(text.encode("utf-8")).hexdigest()[:8], 16) % 1_000_000
+
+
+# Homes explored in this process, by key ID: a worker explores or loads each at most once.
+_EXPLORED: dict[str, ExploredHome] = {}
+
+
+def explore_key(config: EpisodeConfig, scene: Any, spec: Any) -> dict[str, Any]:
+    """What the exploration of an episode's home depends on."""
+    from godhs_bt.bt.render import tree_text
+
+    root = spec.build("explore")
+    try:
+        text = tree_text(root, status=False, ascii_only=True)
+    finally:
+        from godhs_bt.bt.spec import dispose
+
+        dispose(root)
+    return {
+        "scene": scene_fingerprint(scene),
+        "fidelity": config.fidelity,
+        "llm": config.llm,
+        "seed": config.seed,
+        "explore_tree": hashlib.sha1(text.encode("utf-8")).hexdigest()[:16],
+    }
+
+
+def explored_home(config: EpisodeConfig, spec: Any, scene: Any) -> ExploredHome:
+    """The home of ``config`` explored: from this process, from ``explored_dir``, or explored now."""
+    from godhs_bt.episodes import explored
+
+    key = explore_key(config, scene, spec)
+    ident = key_id(key)
+    if ident in _EXPLORED:
+        return _EXPLORED[ident]
+    path = config.explored_dir / f"{ident}.pkl" if config.explored_dir is not None else None
+    home = explored.load(path, key) if path is not None else None
+    if home is None:
+        home = explored.explore(
+            spec,
+            _world(scene, config),
+            key,
+            llm=config.llm,
+            seed=config.seed,
+            max_ticks=config.max_ticks * 4,
+            max_wall_s=config.max_wall_s * 4,
+        )
+        if path is not None:
+            explored.save(home, path)
+    _EXPLORED[ident] = home
+    return home
+
+
+def _world(scene: Any, config: EpisodeConfig) -> Any:
+    from godhs_bt.sim.world import DarkoWorld
+
+    return DarkoWorld(scene=scene, fidelity=config.fidelity, seed=config.seed)
+
+
+def peak_rss_mb() -> float:
+    """This process's peak resident memory so far [MB]."""
+    kilobytes = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return round(kilobytes / 1024, 1)
+
+
+def run_episode(config: EpisodeConfig) -> dict[str, Any]:
+    """Run one search episode to its record (see the module docstring); never raises an Exception."""
+    started = time.time()
+    clock = time.monotonic()
+    record: dict[str, Any] = {
+        "id": config.id,
+        "key": config.key(),
+        "source": config.target.source,
+        "worker": {"host": platform.node(), "pid": os.getpid()},
+        "started": round(started, 3),
+    }
+    try:
+        record.update(_search(config))
+    except Exception as exc:
+        record.update(
+            outcome="crashed",
+            reason=f"{type(exc).__name__}: {exc}",
+            found=False,
+            traceback=traceback.format_exc(),
+        )
+    record["episode_wall_s"] = round(time.monotonic() - clock, 2)
+    record["worker_peak_rss_mb"] = peak_rss_mb()
+    return record
+
+
+def _search(config: EpisodeConfig) -> dict[str, Any]:
+    from godhs_bt.bt.params import absolute_key
+    from godhs_bt.bt.runner import tree_keys
+    from godhs_bt.bt.spec import dispose, load_spec, resolve_spec_path
+    from godhs_bt.episodes.explored import fresh_blackboard, restore_robot
+    from godhs_bt.metrics import search_summary
+    from godhs_bt.session import Session
+
+    spec = load_spec(resolve_spec_path(config.tree))
+    scene = config.target.scene_with_target()
+    entries: dict[str, Any] = {}
+    tree = "main"
+    explore_figures = None
+    if not config.explore_each:
+        if "search" not in spec.trees:
+            from godhs_bt.errors import GodhsError
+
+            raise GodhsError(
+                f"{spec.source.label}: a search started from an explored home runs the spec's 'search' "
+                "tree, and this spec has none (explore in each episode, or add 'explore' and 'search' "
+                "trees)",
+                choices=spec.trees,
+            )
+        home = explored_home(config, spec, scene)
+        explore_figures = home.summary()
+        if home.outcome != "succeeded":
+            return {
+                "outcome": "explore_failed",
+                "reason": f"the exploration did not finish: {home.reason}",
+                "found": False,
+                "explore": explore_figures,
+            }
+        entries.update(fresh_blackboard(home))
+        tree = "search"
+    entries[absolute_key("target")] = config.target.target
+    probe = spec.build(tree)
+    if absolute_key("seed") in tree_keys(probe):
+        entries[absolute_key("seed")] = config.tree_seed()
+    dispose(probe)
+    world = _world(scene, config)
+    if not config.explore_each:
+        restore_robot(world, home)
+    kept: list[dict[str, Any]] = []
+
+    def keep(event: dict[str, Any]) -> None:
+        if event["event"] in _KEPT or (event["event"] == "write" and event.get("key") == "/found"):
+            kept.append(event)
+
+    session = Session(spec, tree=tree, world=world, blackboard=entries, llm=config.llm, seed=config.seed)
+    session.events.listen(keep)
+    with session:
+        result = session.run(max_ticks=config.max_ticks, max_wall_s=config.max_wall_s)
+    summary = search_summary(kept, scene, config.target.target)
+    errors = [e for e in kept if e["event"] == "error"]
+    record: dict[str, Any] = {
+        "outcome": result.outcome.value,
+        "reason": result.reason,
+        **summary,
+        "ticks": result.ticks,
+        "sim_time_s": round(result.sim_time_s, 2),
+        "wall_time_s": round(result.wall_time_s, 2),
+        "llm_wall_s": round(result.llm_wall_s, 2),
+        "reorders": len(result.reorders),
+        "errors": len(errors),
+        "error_messages": [f"{e.get('node')}: {e.get('message')}" for e in errors[:_ERRORS_KEPT]],
+        "explore": explore_figures,
+    }
+    if result.error is not None:
+        record["error"] = result.error
+        record["traceback"] = result.traceback
+    return record
+
+
+__all__ = ["EpisodeConfig", "explored_home", "peak_rss_mb", "run_episode"]

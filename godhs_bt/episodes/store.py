@@ -1,0 +1,97 @@
+"""The episode store: finished episodes on disk, one JSON line each, so that a rerun skips them.
+
+A record is appended and flushed to ``episodes.jsonl`` the moment its episode finishes, by the one
+process that schedules the episodes (workers hand their records back, they never write). A run
+killed at any point loses only the episodes still running; a line cut short by the kill is
+skipped when the store is read again (and said so in the log). When one episode ID was recorded
+twice (two runs on one store), the last record counts.
+
+Records of episodes whose worker died (``outcome: worker_died``) are not finished: a rerun runs
+them again. A crash inside an episode (``crashed``) is finished: it is what the episode did.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+from collections.abc import Iterator, Mapping
+from pathlib import Path
+from typing import Any
+
+_log = logging.getLogger(__name__)
+
+# Outcomes of episodes that did not finish: a rerun runs them again.
+UNFINISHED = ("worker_died",)
+
+
+class EpisodeStore:
+    """The finished episodes of a benchmark, in ``folder/episodes.jsonl``.
+
+    Args:
+        folder: the store's folder (made when missing).
+    """
+
+    def __init__(self, folder: str | Path) -> None:
+        self.folder = Path(folder)
+        self.path = self.folder / "episodes.jsonl"
+        self._records: dict[str, dict[str, Any]] = {}
+        # A file a kill cut short ends inside a line: the next record starts on a line of its own.
+        self._cut = False
+        self.folder.mkdir(parents=True, exist_ok=True)
+        if self.path.exists():
+            self._read()
+
+    @property
+    def explored_dir(self) -> Path:
+        """Where the homes explored once are kept (see :mod:`godhs_bt.episodes.explored`)."""
+        return self.folder / "explored"
+
+    def _read(self) -> None:
+        with self.path.open("rb") as raw:
+            raw.seek(0, os.SEEK_END)
+            if raw.tell() > 0:
+                raw.seek(-1, os.SEEK_END)
+                self._cut = raw.read(1) != b"\n"
+        with self.path.open(encoding="utf-8") as source:
+            for number, line in enumerate(source, 1):
+                if not line.strip():
+                    continue
+                try:
+                    record = json.loads(line)
+                    ident = record["id"]
+                except (json.JSONDecodeError, KeyError, TypeError):
+                    _log.warning(
+                        "%s:%d: not a whole episode record (a run killed while writing it?); skipped",
+                        self.path,
+                        number,
+                    )
+                    continue
+                self._records[ident] = record
+
+    def finished(self, ident: str) -> bool:
+        """Whether episode ``ident`` finished in an earlier run (its record is kept)."""
+        record = self._records.get(ident)
+        return record is not None and record.get("outcome") not in UNFINISHED
+
+    def add(self, record: Mapping[str, Any]) -> None:
+        """Append ``record`` (it has an ``id``) and flush it to disk at once."""
+        line = json.dumps(record, default=str)
+        with self.path.open("a", encoding="utf-8") as out:
+            out.write(("\n" if self._cut else "") + line + "\n")
+            out.flush()
+            os.fsync(out.fileno())
+        self._cut = False
+        self._records[str(record["id"])] = dict(record)
+
+    def get(self, ident: str) -> dict[str, Any] | None:
+        return self._records.get(ident)
+
+    def __iter__(self) -> Iterator[dict[str, Any]]:
+        return iter(self._records.values())
+
+    def __len__(self) -> int:
+        return len(self._records)
+
+
+__all__ = ["UNFINISHED", "EpisodeStore"]

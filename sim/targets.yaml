@@ -1,0 +1,84 @@
+# The searches of `godhs-bt bench search`: 81 over the bundled scenes, most where the scene keeps
+# the object, 16 misplaced (moved onto a carrier's top where the placement table never puts it).
+# Made by scripts/make_targets.py (seed 0); the format is godhs_bt.episodes.targets'.
+- {scene: flat, target: orange}
+- {scene: flat, target: phone}
+- {scene: flat, target: banana}
+- {scene: flat, target: hairdryer}
+- {scene: flat, target: shampoo}
+- {scene: flat, target: remote_control}
+- {scene: flat, target: pen}
+- {scene: flat, target: laptop}
+- {scene: flat, target: pot}
+- {scene: flat, target: mug}
+- {scene: flat, target: cup}
+- {scene: flat, target: towel}
+- {scene: flat, target: bread}
+- {scene: flat, target: knife, carrier: bathtub, feature: top, misplaced: true}
+- {scene: flat, target: bread, carrier: kitchen_table, feature: top, misplaced: true}
+- {scene: flat, target: bowl, carrier: kitchen_cabinet_3, feature: top, misplaced: true}
+- {scene: flat, target: toothbrush, carrier: bathroom_toilet, feature: top, misplaced: true}
+- {scene: family_house, target: book}
+- {scene: family_house, target: medicine}
+- {scene: family_house, target: shampoo}
+- {scene: family_house, target: remote_control}
+- {scene: family_house, target: bottle}
+- {scene: family_house, target: laptop}
+- {scene: family_house, target: soap}
+- {scene: family_house, target: knife}
+- {scene: family_house, target: bowl}
+- {scene: family_house, target: milk}
+- {scene: family_house, target: cup}
+- {scene: family_house, target: spray_bottle}
+- {scene: family_house, target: plant}
+- {scene: family_house, target: book, carrier: kids_chair, feature: top, misplaced: true}
+- {scene: family_house, target: toothbrush, carrier: kitchen_cabinet_1, feature: top, misplaced: true}
+- {scene: family_house, target: orange, carrier: study_chair, feature: top, misplaced: true}
+- {scene: corridor_apartment, target: keys}
+- {scene: corridor_apartment, target: milk}
+- {scene: corridor_apartment, target: bag}
+- {scene: corridor_apartment, target: notebook}
+- {scene: corridor_apartment, target: candle}
+- {scene: corridor_apartment, target: medicine}
+- {scene: corridor_apartment, target: hairdryer}
+- {scene: corridor_apartment, target: remote_control}
+- {scene: corridor_apartment, target: box}
+- {scene: corridor_apartment, target: glasses}
+- {scene: corridor_apartment, target: laptop}
+- {scene: corridor_apartment, target: towel}
+- {scene: corridor_apartment, target: blanket}
+- {scene: corridor_apartment, target: cup, carrier: nightstand_2, feature: top, misplaced: true}
+- {scene: corridor_apartment, target: medicine, carrier: laundry_sink, feature: top, misplaced: true}
+- {scene: corridor_apartment, target: basket, carrier: bed_2, feature: top, misplaced: true}
+- {scene: many_carriers, target: blanket}
+- {scene: many_carriers, target: towel}
+- {scene: many_carriers, target: banana}
+- {scene: many_carriers, target: orange}
+- {scene: many_carriers, target: wallet}
+- {scene: many_carriers, target: plate}
+- {scene: many_carriers, target: glasses}
+- {scene: many_carriers, target: bowl}
+- {scene: many_carriers, target: bread}
+- {scene: many_carriers, target: cup}
+- {scene: many_carriers, target: knife}
+- {scene: many_carriers, target: notebook}
+- {scene: many_carriers, target: bottle}
+- {scene: many_carriers, target: hairdryer, carrier: chair_4, feature: top, misplaced: true}
+- {scene: many_carriers, target: blanket, carrier: dresser, feature: top, misplaced: true}
+- {scene: many_carriers, target: shirt, carrier: reading_chair, feature: top, misplaced: true}
+- {scene: studio, target: milk}
+- {scene: studio, target: plate}
+- {scene: studio, target: knife}
+- {scene: studio, target: remote_control}
+- {scene: studio, target: towel}
+- {scene: studio, target: plant}
+- {scene: studio, target: pot}
+- {scene: studio, target: toothbrush}
+- {scene: studio, target: bowl}
+- {scene: studio, target: toilet_paper}
+- {scene: studio, target: mug}
+- {scene: studio, target: notebook}
+- {scene: studio, target: blanket}
+- {scene: studio, target: apple, carrier: bathtub, feature: top, misplaced: true}
+- {scene: studio, target: plate, carrier: pantry_cabinet, feature: top, misplaced: true}
+- {scene: studio, target: cheese, carrier: desk_chair, feature: top, misplaced: true}

@@ -1,0 +1,76 @@
+"""Episodes in worker processes: stored as they finish, a dead worker loses only its episode, a
+rerun skips what finished, and the episodes of one home wait for the one exploring it."""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+from typing import Any
+
+from godhs_bt.episodes.pool import run_episodes
+from godhs_bt.episodes.run import EpisodeConfig, run_episode
+from godhs_bt.episodes.store import EpisodeStore
+from godhs_bt.episodes.targets import SearchTarget
+
+
+def _config(target: str, scene: str = "studio") -> EpisodeConfig:
+    return EpisodeConfig(tree="godhs", target=SearchTarget(scene, Path(f"{scene}.yaml"), target))
+
+
+# What the workers do instead of searching (module-level: they are sent to spawned processes).
+def _quick(config: EpisodeConfig) -> dict[str, Any]:
+    started = time.time()
+    if config.target.target == "die":
+        os._exit(9)  # as a kill -9 or the out-of-memory killer would end it
+    time.sleep(0.3)
+    return {"id": config.id, "key": config.key(), "outcome": "succeeded", "found": True,
+            "started": started, "ended": time.time(), "pid": os.getpid()}  # fmt: skip
+
+
+def test_a_dead_worker_loses_only_its_episode_and_a_rerun_runs_only_that_one(tmp_path: Path) -> None:
+    configs = [_config("orange"), _config("die"), _config("milk"), _config("plate")]
+    store = EpisodeStore(tmp_path)
+    seen: list[tuple[str, int, int]] = []
+    records = run_episodes(
+        configs,
+        store,
+        workers=2,
+        work=_quick,
+        on_record=lambda r, done, total: seen.append((r["id"], done, total)),
+    )
+    outcomes = {r["key"]["target"]: r["outcome"] for r in records}
+    assert outcomes["die"] == "worker_died"
+    assert [done for _, done, _ in seen] == list(range(1, len(seen) + 1)) and seen[-1][2] == 4
+    # An episode beside the dead one in the broken pool may be lost with it, never a finished one.
+    assert outcomes["orange"] in ("succeeded", "worker_died")
+    assert sum(o == "succeeded" for o in outcomes.values()) >= 2
+    finished = {c.id for c in configs if store.finished(c.id)}
+    rerun: list[str] = []
+    again = run_episodes(
+        [c for c in configs if c.target.target != "die"], EpisodeStore(tmp_path), workers=2, work=_quick,
+        on_start=lambda c: rerun.append(c.id),
+    )  # fmt: skip
+    assert not set(rerun) & finished  # what finished is never run again
+    assert all(r["outcome"] == "succeeded" for r in again) and len(again) == 3
+
+
+def test_the_episodes_of_a_home_wait_for_the_first_of_them(tmp_path: Path) -> None:
+    configs = [_config("orange", "flat"), _config("milk", "flat"), _config("plate", "studio")]
+    home = {c.id: c.target.scene for c in configs}
+    started: list[str] = []
+    records = run_episodes(
+        configs, EpisodeStore(tmp_path), workers=2, work=_quick, home_of=lambda c: home[c.id],
+        on_start=lambda c: started.append(c.target.target),
+    )  # fmt: skip
+    # The second worker takes the studio's episode, not the flat's second, while the flat is explored.
+    assert started[:2] == ["orange", "plate"]
+    by_target = {r["key"]["target"]: r for r in records}
+    assert by_target["milk"]["started"] >= by_target["orange"]["ended"]
+
+
+def test_an_episode_that_cannot_run_is_a_record_with_its_traceback_not_an_exception() -> None:
+    record = run_episode(EpisodeConfig(tree="no_such_tree", target=_config("orange").target))
+    assert record["outcome"] == "crashed" and not record["found"]
+    assert "no_such_tree" in record["reason"] and "Traceback" in record["traceback"]
+    assert record["worker"]["pid"] == os.getpid() and record["worker_peak_rss_mb"] > 0
