@@ -13,6 +13,7 @@ the spec's ``explore`` tree runs the first time a home is needed and its result 
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 import platform
@@ -101,11 +102,28 @@ def explore_key(config: EpisodeConfig, scene: Any, spec: Any) -> dict[str, Any]:
         dispose(root)
     return {
         "scene": scene_fingerprint(scene),
+        "code": code_fingerprint(),
         "fidelity": config.fidelity,
         "llm": config.llm,
         "seed": config.seed,
         "explore_tree": hashlib.sha1(text.encode("utf-8")).hexdigest()[:16],
     }
+
+
+@functools.cache
+def code_fingerprint() -> str:
+    """The package's code and data as installed: a home explored by other code is explored again."""
+    import importlib
+
+    digest = hashlib.sha1()
+    for name in ("godhs_bt", "godhs_bt.behaviours", "godhs_bt.sim", "godhs_bt.robots", "godhs_bt.trees"):
+        # Each part on its own: an editable install maps them to folders outside godhs_bt/.
+        root = Path(str(importlib.import_module(name).__file__)).parent
+        for path in sorted(root.rglob("*")):
+            if path.suffix in (".py", ".yaml", ".json", ".urdf") and "__pycache__" not in path.parts:
+                digest.update(f"{name}/{path.relative_to(root)}".encode())
+                digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
 
 
 def explored_home(config: EpisodeConfig, spec: Any, scene: Any) -> ExploredHome:
