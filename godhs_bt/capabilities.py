@@ -17,7 +17,7 @@ counter-clockwise from +x):
 
 * :class:`Clock`: the tick period and the simulated (or, on a robot, elapsed) time.
 * :class:`Base`: the base's pose, a move along a path toward (x, y, yaw), stop.
-* :class:`Arm`: the arm's joint state, a move to a joint target, stop.
+* :class:`Arm`: the arm's joint state and end effector's position, a move to a joint target, stop.
 * :class:`Lidar`: a scan (:class:`godhs_bt.sensing.LidarScan`).
 * :class:`Camera`: RGB, depth and segmentation at the camera's pose
   (:class:`godhs_bt.sensing.CameraImages`), and what a segmentation ID is.
@@ -117,6 +117,10 @@ class Arm(Protocol):
 
     def arm_joints(self) -> dict[str, float]:
         """The arm's joint positions by joint name [rad]."""
+        ...
+
+    def ee_position(self) -> tuple[float, float, float]:
+        """The end effector's (x, y, z) in the world frame [m]."""
         ...
 
     def move_arm(self, target: Mapping[str, float] | Sequence[float] | str) -> Motion:

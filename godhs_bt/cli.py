@@ -456,9 +456,11 @@ def _run(args: argparse.Namespace) -> int:
     recorded: list[dict[str, Any]] = []
 
     def record(event: dict[str, Any]) -> None:
-        # What a search's summary counts: its marks, the model's answers and what it found.
-        if event["event"] in ("search", "llm") or (
-            event["event"] == "write" and event.get("key") == "/found"
+        # What a search's summary counts: its marks, the model's answers, what it found, the
+        # robot's path and where the exploration ended (its map with the trajectory).
+        if event["event"] in ("search", "llm", "path") or (
+            (event["event"] == "write" and event.get("key") == "/found")
+            or (event["event"] == "map" and "trajectory" in event)
         ):
             recorded.append(event)
 
@@ -551,7 +553,8 @@ def _search_summary(session: Any, events: list[dict[str, Any]], result: Any, ent
     print(
         f"search: {'found' if summary['found'] else 'not found'} {target}{where}; "
         f"R_r {summary['R_r']:.1f}%, R_c {summary['R_c']:.1f}%, R_i {summary['R_i']:.1f}%, "
-        f"OSR {summary['OSR']:.1f}%; {summary['llm_calls']} LLM calls, "
+        f"OSR {summary['OSR']:.1f}%; {_paths_text(summary)}{summary['sim_time_s']:.1f} s simulated, "
+        f"{summary['wall_time_s']:.1f} s wall; {summary['llm_calls']} LLM calls, "
         f"{summary['llm_corrections']} corrected, {summary['llm_fallbacks']} fallbacks"
     )
     if session.log is not None:
@@ -566,6 +569,18 @@ def _search_summary(session: Any, events: list[dict[str, Any]], result: Any, ent
             print(f"search map: none ({exc})")
         else:
             print(f"search map: {picture}")
+
+
+def _paths_text(summary: dict[str, Any]) -> str:
+    """The path lengths of a summary for its line, e.g. "base 80.1 m (search 12.0 m), EE 9.5 m; "."""
+    parts = []
+    for name, key in (("base", "base_path_m"), ("EE", "ee_path_m")):
+        if summary[key] is None:
+            continue
+        search = summary[f"search_{key}"]
+        during = f" (search {search:.1f} m)" if search is not None else ""
+        parts.append(f"{name} {summary[key]:.1f} m{during}")
+    return ", ".join(parts) + "; " if parts else ""
 
 
 def _render(args: argparse.Namespace) -> int:

@@ -6,10 +6,11 @@ The mapping behaviours log what they made once, when it is final, as ``map`` eve
 SegmentRooms the rooms' outlines; InferRoomTypes their types; ListCarriers the carriers with their
 rooms. The latest value of each is drawn: the grid (free, occupied, unknown, and in dark grey the
 obstacles only its off-plane layer holds: low furniture the LiDAR passes over), each room's
-outline with its ID and inferred type, the robot's path from its start, and each carrier's
-footprint with its ID. A search's log adds the carriers it searched (its ``search`` events,
-outlined in blue) and where the target was seen (``{found}``, a star). matplotlib is imported
-here only, when a picture is drawn.
+outline with its ID and inferred type, the exploration's path from the robot's start, and each
+carrier's footprint with its ID. A search's log adds the base's path after the exploration (from
+the runner's ``path`` events, :func:`godhs_bt.metrics.search_path`), the carriers it searched (its
+``search`` events, outlined in blue) and where the target was seen (``{found}``, a star).
+matplotlib is imported here only, when a picture is drawn.
 """
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ from typing import Any
 from godhs_bt.errors import GodhsError
 
 FIELDS = ("grid", "rooms", "room_types", "carriers", "trajectory")
+# The search's path, apart from the exploration's (red) and the searched carriers' outlines (blue).
+SEARCH_PATH_COLOUR = "magenta"
 
 
 def map_layers(events: list[dict[str, Any]]) -> dict[str, Any]:
@@ -46,6 +49,7 @@ def draw(log: str | Path, png: str | Path) -> Path:
 
     from godhs_bt.bt.episode_log import read_log
     from godhs_bt.mapping.grid import OccupancyGrid
+    from godhs_bt.metrics import search_path
 
     try:
         events = read_log(log)
@@ -82,8 +86,12 @@ def draw(log: str | Path, png: str | Path) -> Path:
         )
     path = np.array(layers.get("trajectory", []))
     if len(path):
-        axes.plot(path[:, 0], path[:, 1], color="red", linewidth=1.5, label="robot's path")
+        axes.plot(path[:, 0], path[:, 1], color="red", linewidth=1.5, label="exploration's path")
         axes.plot(*path[0], marker="*", color="red", markersize=12, label="start")
+    searching = np.array(search_path(events))
+    if len(searching):
+        axes.plot(searching[:, 0], searching[:, 1], color=SEARCH_PATH_COLOUR, linewidth=2.0,
+                  label="search's path")  # fmt: skip
     searched = {e["carrier"] for e in events if e.get("event") == "search"}
     for carrier in layers.get("carriers", []):
         footprint = np.array(carrier["footprint"])
@@ -106,7 +114,7 @@ def draw(log: str | Path, png: str | Path) -> Path:
     axes.set_title(
         f"{Path(log).name}: {len(layers.get('rooms', []))} rooms, {len(layers.get('carriers', []))} carriers"
     )
-    if len(path) or searched:
+    if len(path) or len(searching) or searched:
         axes.legend(loc="upper right", fontsize=8)
     out = Path(png)
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -14,10 +14,15 @@ centre is nearest its own, within half the scene carrier's larger side (at least
 does not), and the carrier and region of a search's view count as searched whether or not the
 target is there. A carrier the robot searched that matches none of the scene's (a false
 carrier) counts nowhere in the rates and is reported apart.
+
+Path lengths come from the poses the runner logs as the robot moves (``path`` events, see
+:mod:`godhs_bt.bt.path_record`): the base's path in the plane and the end effector's relative to
+the base, over the episode and over the search that follows the exploration.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -174,10 +179,67 @@ def found_item(target: str, position: Sequence[float] | None, scene: Any) -> dic
     return {"type": best.type, "carrier": best.carrier, "feature": best.feature}
 
 
+def exploration_end_tick(events: Iterable[Mapping[str, Any]]) -> int | None:
+    """The tick the exploration ended: that of its ``map`` event with the base's ``trajectory``
+    (Explore logs it once, when it is done); None when no exploration ended."""
+    ends = [e["tick"] for e in events if e.get("event") == "map" and "trajectory" in e]
+    return ends[-1] if ends else None
+
+
+def path_rows(events: Iterable[Mapping[str, Any]], series: str) -> list[list[float]]:
+    """Every row of one series of the ``path`` events, in order: ``"base"`` rows are
+    ``[tick, x, y, yaw]`` in the world, ``"ee"`` rows ``[tick, x, y, z]`` relative to the base
+    (see :mod:`godhs_bt.bt.path_record`)."""
+    return [list(row) for e in events if e.get("event") == "path" for row in e.get(series, ())]
+
+
+def path_length_m(rows: Sequence[Sequence[float]], dims: int, after_tick: int | None = None) -> float:
+    """The length of the polyline through ``rows`` ([tick, coordinates...]) in its first ``dims``
+    coordinates [m]; with ``after_tick``, only the segments that end after that tick."""
+    total = 0.0
+    for previous, row in itertools.pairwise(rows):
+        if after_tick is None or row[0] > after_tick:
+            total += math.dist(previous[1 : 1 + dims], row[1 : 1 + dims])
+    return total
+
+
+def search_path(events: Sequence[Mapping[str, Any]]) -> list[list[float]]:
+    """The base's (x, y) during the search, from where the exploration ended; empty when no
+    exploration ended or the base did not move after it."""
+    rows = path_rows(events, "base")
+    end = exploration_end_tick(events) if rows else None
+    if end is None:
+        return []
+    before = [row for row in rows if row[0] <= end]
+    after = [row for row in rows if row[0] > end]
+    if not after:
+        return []
+    return [row[1:3] for row in before[-1:] + after]
+
+
+def path_lengths(events: Sequence[Mapping[str, Any]]) -> dict[str, float | None]:
+    """The base's path (in the plane) and the end effector's (relative to the base, the arm's own
+    motion) over the episode and over the search after the exploration [m], from its ``path``
+    events; None for what the log does not hold (no path recorded, no exploration ended)."""
+    base, ee = path_rows(events, "base"), path_rows(events, "ee")
+    end = exploration_end_tick(events) if base or ee else None
+
+    def length(rows: list[list[float]], dims: int, after: int | None) -> float | None:
+        return round(path_length_m(rows, dims, after), 2) if rows else None
+
+    return {
+        "base_path_m": length(base, 2, None),
+        "ee_path_m": length(ee, 3, None),
+        "search_base_path_m": length(base, 2, end) if end is not None else None,
+        "search_ee_path_m": length(ee, 3, end) if end is not None else None,
+    }
+
+
 def search_summary(events: Sequence[Mapping[str, Any]], scene: Any, target: str | None) -> dict[str, Any]:
     """What one search episode did, for its JSON summary: whether and where the target was found
-    (any item of its type counts; which one is named), the rates, and the language model's calls,
-    corrections and fallbacks."""
+    (any item of its type counts; which one is named), the rates, the paths of the base and the
+    end effector (:func:`path_lengths`), and the language model's calls, corrections and
+    fallbacks."""
     found = [e for e in events if e.get("event") == "write" and e.get("key") == "/found"]
     seen = found[-1]["value"] if found else None
     llm = [e for e in events if e.get("event") == "llm"]
@@ -187,6 +249,7 @@ def search_summary(events: Sequence[Mapping[str, Any]], scene: Any, target: str 
         "found": seen is not None,
         "found_item": where,
         **search_rates(events, scene).as_dict(),
+        **path_lengths(events),
         "llm_calls": len(llm),
         "llm_corrections": sum(bool(e.get("corrected")) for e in llm),
         "llm_fallbacks": sum(bool(e.get("fallback")) for e in llm),
@@ -197,10 +260,15 @@ __all__ = [
     "MATCH_MIN_M",
     "OSR_WEIGHTS",
     "SearchRates",
+    "exploration_end_tick",
     "found_item",
     "match_carriers",
     "osr",
+    "path_length_m",
+    "path_lengths",
+    "path_rows",
     "regions_of",
+    "search_path",
     "search_rates",
     "search_summary",
 ]

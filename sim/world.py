@@ -231,6 +231,12 @@ class DarkoWorld:
             zip(self.config.arm.joints, self.robot.joint_positions(self.config.arm.joints), strict=True)
         )
 
+    def ee_position(self) -> tuple[float, float, float]:
+        """The end effector's (x, y, z) in the world [m]: the origin of darko.yaml's end_effector_frame."""
+        self.physics.check_open()
+        x, y, z = self.robot.link_pose(self.config.arm.end_effector_frame)[:3, 3]
+        return float(x), float(y), float(z)
+
     def move_arm(self, target: Mapping[str, Any] | Sequence[Any] | str) -> ArmMotion:
         """Start moving the arm to ``target`` (see :mod:`godhs_bt.sim.arm`).
 

@@ -142,3 +142,52 @@ def test_random_room_orders_search_as_many_rooms_as_expected() -> None:
     expected = 100 * (len(rooms) + 1) / 2 / len(rooms)
     half_width = 2.576 * statistics.stdev(rates) / len(rates) ** 0.5
     assert abs(statistics.mean(rates) - expected) <= half_width
+
+
+# -- path lengths from the runner's path events -----------------------------------------------------
+
+
+def path(base: list[list[float]], ee: list[list[float]]) -> dict[str, object]:
+    return {"event": "path", "base": base, "ee": ee}
+
+
+def test_path_lengths_sum_the_logged_poses_over_the_episode_and_the_search_after_exploring() -> None:
+    from godhs_bt.metrics import path_lengths, search_path
+
+    events = [
+        # Exploring: 3 m east, a turn in place (no length), then the exploration ends at tick 30.
+        path([[1, 0.0, 0.0, 0.0], [10, 3.0, 0.0, 0.0], [20, 3.0, 0.0, 1.57]], [[1, 0.5, 0.0, 1.0]]),
+        {"event": "map", "tick": 30, "grid": {}, "trajectory": [[0.0, 0.0], [3.0, 0.0]]},
+        # Searching: 4 m north (the segment from the last pose of the event before counts), then
+        # the hand 0.3 m up and 0.4 m ahead.
+        path([[40, 3.0, 4.0, 1.57]], [[50, 0.5, 0.0, 1.3], [60, 0.9, 0.0, 1.3]]),
+    ]
+    assert path_lengths(events) == {
+        "base_path_m": 7.0,
+        "ee_path_m": 0.7,
+        "search_base_path_m": 4.0,
+        "search_ee_path_m": 0.7,
+    }
+    # The search's path starts where the exploration left the robot.
+    assert search_path(events) == [[3.0, 0.0], [3.0, 4.0]]
+
+
+def test_no_path_logged_is_no_path_length_and_no_exploration_no_search_phase() -> None:
+    from godhs_bt.metrics import path_lengths, search_path
+
+    assert set(path_lengths([]).values()) == {None}
+    drive = [path([[1, 0.0, 0.0, 0.0], [5, 1.0, 0.0, 0.0]], [])]
+    assert path_lengths(drive) == {
+        "base_path_m": 1.0,
+        "ee_path_m": None,
+        "search_base_path_m": None,
+        "search_ee_path_m": None,
+    }
+    assert search_path(drive) == []
+
+
+def test_a_search_s_summary_holds_its_path_lengths() -> None:
+    from godhs_bt.metrics import search_summary
+
+    events = [mark("carrier", "fridge_1", "fridge", (-5.56, -5.58)), path([[1, 0, 0, 0], [2, 0, 2, 0]], [])]
+    assert search_summary(events, FLAT, "orange")["base_path_m"] == 2.0

@@ -9,9 +9,10 @@ root succeeds (outcome ``found`` when the search wrote what it found to
 (``interrupted``: Ctrl-C, SIGTERM, :meth:`Episode.interrupt`) or a behaviour
 raises (``error``); it advances the world only between ticks, never after the
 last one, and stops a tree still running at the end, so that its behaviours
-clean up in ``terminate``. Status changes, reorders, logged writes and errors
-go to the episode's :class:`~godhs_bt.bt.events.Events`, to which the JSON-lines
-log and the live status view listen.
+clean up in ``terminate``. Status changes, reorders, logged writes, errors and
+the robot's path (:mod:`godhs_bt.bt.path_record`) go to the episode's
+:class:`~godhs_bt.bt.events.Events`, to which the JSON-lines log and the live
+status view listen.
 
 Ticks are paced, as py_trees' ``tick_tock(period_ms)`` paces them, so that a tick
 budget and a wall-clock timeout mean the same thing: without a world the runner
@@ -41,6 +42,7 @@ from typing import Any
 import py_trees
 
 from godhs_bt.bt.events import Events
+from godhs_bt.bt.path_record import PathRecorder
 from godhs_bt.errors import GodhsError
 from godhs_bt.services import Services
 from godhs_bt.world import World
@@ -174,6 +176,7 @@ class Episode:
         # expansions nested in them) are dropped and rebuilt while the tree runs.
         self._reorders: list[dict[str, Any]] = []
         self.events.listen(self._keep_reorder)
+        self._path = PathRecorder(world, self.events)
 
     def setup(self) -> None:
         """Reset the blackboard and hand the world, events and services to every node."""
@@ -196,6 +199,10 @@ class Episode:
         self.events.sim_time_s = self.world.sim_time_s if self.world is not None else 0.0
         self.tree.tick()
         self._record_status_changes()
+        self._path.sample(self.ticks)
+        if self.root.status != Status.RUNNING:
+            # The tree is done: its path is complete, also for a caller that steps it itself.
+            self._path.flush()
         self._advance_due = self.root.status == Status.RUNNING and self.world is not None
         if advance:
             self._advance_world()
@@ -362,6 +369,7 @@ class Episode:
             stop_error = self._stop_running()
             # The nodes stopped show as invalid in the log: what was still running, and ended.
             self._record_status_changes()
+            self._path.flush()
         if stop_error is not None and error is None:
             exc_stop, trace = stop_error
             outcome, reason = Outcome.ERROR, f"{type(exc_stop).__name__} while stopping the tree"
