@@ -217,6 +217,21 @@ def test_subtree_from_another_file(tmp_path: Path) -> None:
     assert type(root.children[1]).__name__ == "Success"
 
 
+def test_a_spec_of_one_s_own_builds_on_the_bundled_trees_unless_a_file_beside_it_has_the_name(
+    tmp_path: Path,
+) -> None:
+    mine = tmp_path / "mine.yaml"
+    mine.write_text("trees:\n  main:\n    root: {subtree: {ref: 'godhs.yaml#explore'}}\n")
+    root = load_spec(mine).build()
+    assert [child.name for child in root.children][:2] == ["Explore", "SegmentRooms"]
+    (tmp_path / "godhs.yaml").write_text("trees:\n  explore:\n    root: Success\n")
+    assert type(load_spec(mine).build()).__name__ == "Success"
+    mine.write_text("trees:\n  main:\n    root: {subtree: {ref: 'godhs_v2.yaml#explore'}}\n")
+    with pytest.raises(SpecError) as info:
+        load_spec(mine).build()
+    assert "no spec file 'godhs_v2.yaml' next to" in str(info.value) and "godhs.yaml" in str(info.value)
+
+
 def test_bundled_specs_load_and_resolve_by_name() -> None:
     assert "demo.yaml" in bundled_trees()
     for name in bundled_trees():

@@ -367,10 +367,22 @@ class Builder:
             raise at.error(f"cannot resolve '{relative}': {self.spec.source.label} has no folder", line)
         target = folder.joinpath(relative)
         try:
-            if not target.is_file():
-                raise at.error(f"no spec file '{relative}' next to {self.spec.source.label}", line)
+            beside = target.is_file()
         except OSError as exc:
             raise at.error(f"cannot open '{relative}': {exc}", line) from None
+        if not beside:
+            # A spec of one's own may build on the shipped trees ("godhs.yaml#explore") from any
+            # folder; a file of that name beside it comes first.
+            from godhs_bt.bt.spec.document import bundled_trees
+
+            bundled = bundled_trees()
+            if relative not in bundled:
+                raise at.error(
+                    f"no spec file '{relative}' next to {self.spec.source.label}, nor a bundled tree",
+                    line,
+                    choices=sorted(bundled),
+                )
+            target = bundled[relative]
         return self.loader.files.get(str(target)) or self.loader.load_file(target)
 
     def ranked(self, node: NodeContext) -> Node:
