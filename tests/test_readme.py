@@ -97,3 +97,19 @@ def test_the_scene_examples_load() -> None:
     scene = loads_scene(workshop, "my_workshop.yaml")
     assert scene.carrier("bench").model.name == "workbench" and scene.item_type("stapler").shape == "box"
     assert f"Item types (`godhs_bt.sim.catalogue.ITEMS`): {len(ITEMS)} common" in README.replace("\n", " ")
+
+
+def test_the_tree_variant_builds_on_the_bundled_godhs_tree_from_any_folder(tmp_path: Path) -> None:
+    from godhs_bt.bt.spec import load_spec
+
+    variant = next(b for b in blocks("yaml") if b.startswith("# my_search.yaml"))
+    (tmp_path / "my_search.yaml").write_text(variant, encoding="utf-8")
+    root = load_spec(tmp_path / "my_search.yaml").build()
+    assert [child.name for child in root.children] == ["ExploreHome", "SortRooms", "Rooms"]
+
+
+def test_the_output_tour_s_picture_is_in_the_repository_and_small() -> None:
+    # The summary line shown is checked against a real run's in tests/e2e/test_godhs.py.
+    picture = REPO / "docs" / "search_flat_orange.png"
+    assert "](docs/search_flat_orange.png)" in README
+    assert picture.read_bytes().startswith(b"\x89PNG") and picture.stat().st_size < 200_000

@@ -10,11 +10,16 @@ searched for the same way.
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import pytest
 
 from godhs_bt.cli import main
+
+from ..conftest import REPO
+
+README = (REPO / "README.md").read_text(encoding="utf-8")
 
 
 def test_godhs_finds_the_orange_in_the_flat_s_fridge_searching_the_kitchen_first(
@@ -38,6 +43,13 @@ def test_godhs_finds_the_orange_in_the_flat_s_fridge_searching_the_kitchen_first
     assert summary["regions_searched"] == [["fridge", "inside"]]
     assert summary["OSR"] == pytest.approx(0.2 * 100 / 7 + 0.3 * 100 / 38 + 0.5 * 100 / 94, abs=0.01)
     assert summary["llm_calls"] >= 5 and summary["llm_fallbacks"] == 0
+    # The robot drove through the flat and on to the fridge, and moved its arm to look inside.
+    assert summary["base_path_m"] > summary["search_base_path_m"] > 1.0
+    assert summary["ee_path_m"] >= summary["search_ee_path_m"] > 0.1
+    # The README's tour shows this line: the same but for its figures.
+    line = next(line for line in out.splitlines() if line.startswith("search: "))
+    shown = next(line for line in README.splitlines() if line.startswith("search: "))
+    assert re.sub(r"\d+(\.\d+)?", "N", line) == re.sub(r"\d+(\.\d+)?", "N", shown)
 
 
 # A study of the user's own: a workbench and a stapler the catalogue does not have, beside a desk and
