@@ -108,6 +108,9 @@ def aggregate(records: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     figures["search_wall_s_median"] = _round(statistics.median(walls)) if walls else math.nan
     figures["search_wall_s_total"] = _round(sum(walls))
     figures["search_sim_s_median"] = _round(statistics.median(sims)) if sims else math.nan
+    for path in ("search_base_path_m", "search_ee_path_m"):
+        lengths = [float(r[path]) for r in finished if r.get(path) is not None]
+        figures[f"{path}_median"] = _round(statistics.median(lengths)) if lengths else math.nan
     figures["llm_calls"] = sum(int(r.get("llm_calls", 0)) for r in finished)
     figures["llm_fallbacks"] = sum(int(r.get("llm_fallbacks", 0)) for r in finished)
     figures["llm_corrections"] = sum(int(r.get("llm_corrections", 0)) for r in finished)

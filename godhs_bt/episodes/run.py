@@ -27,9 +27,9 @@ from typing import Any
 from godhs_bt.episodes.explored import ExploredHome, key_id, scene_fingerprint
 from godhs_bt.episodes.targets import SearchTarget
 
-# What an episode's log keeps for its record (the search's marks, the model's answers, what was
-# found, and the errors of behaviours that failed and were passed over).
-_KEPT = ("search", "llm", "error")
+# What an episode's log keeps for its record (the search's marks, the model's answers, the robot's
+# path, what was found, and the errors of behaviours that failed and were passed over).
+_KEPT = ("search", "llm", "error", "path")
 # Errors kept word for word in a record; the rest are only counted.
 _ERRORS_KEPT = 20
 
@@ -242,6 +242,10 @@ def _search(config: EpisodeConfig) -> dict[str, Any]:
     with session:
         result = session.run(max_ticks=config.max_ticks, max_wall_s=config.max_wall_s)
     summary = search_summary(kept, scene, config.target.target)
+    if not config.explore_each:
+        # The episode is the search alone: its whole path is the search's.
+        summary["search_base_path_m"] = summary.get("base_path_m")
+        summary["search_ee_path_m"] = summary.get("ee_path_m")
     errors = [e for e in kept if e["event"] == "error"]
     record: dict[str, Any] = {
         "outcome": result.outcome.value,

@@ -53,6 +53,7 @@ def test_bench_search_runs_two_trees_in_two_workers_and_a_rerun_skips_what_finis
         assert record["outcome"] != "crashed", record.get("traceback")
         assert record["found"], record
         assert record["worker_peak_rss_mb"] > 0 and record["worker"]["pid"] > 0
+        assert record["search_base_path_m"] > 0 and record["search_ee_path_m"] > 0
     # One home per placement, each explored once: the stapler's as the scene has it, the moved pen's.
     assert len(results["explorations"]) == 2
     godhs = results["aggregate"]["godhs"]
