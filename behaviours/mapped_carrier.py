@@ -17,7 +17,7 @@ from godhs_bt.bt.behaviour import Status
 from godhs_bt.bt.params import Key, Param
 from godhs_bt.capabilities import Articulation
 
-from .planning import _REASON, MAP_RESOLUTION_M, _Stage
+from .planning import _REASON, MAP_RESOLUTION_M, _Stage, mark_contacts
 
 # An approach pose stands near the point this far before the carrier's front [m], at least the
 # second this far, and at most the third from the point: room to turn, the carrier in view.
@@ -55,6 +55,8 @@ class GetMappedCarrier(_Stage):
         Key("clouds", "read", "carrier ID -> {cloud, footprint} (GetCarrierPCL)", default="{carrier_clouds}"),
         Key("skipped", "read", "carrier ID -> why it has no cloud", default="{skipped_carriers}"),
         Key("grid", "read", "the occupancy grid", default="{grid}"),
+        Key("contacts", "read", "[x, y] points where the base touched what the map did not show "
+            "(NavigateToCHPose): occupied on the floor map", default="{contacts}"),
         Key("cloud", "write", "the carrier's cloud (CarrierCloud)", default="{carrier_cloud}"),
         Key("floor", "write", "the floor map (FloorMap)", default="{floor_map}"),
         Key("opening", "write", "what opens the carrier: door, drawer, or ''", default="{carrier_opening}"),
@@ -106,7 +108,8 @@ class GetMappedCarrier(_Stage):
             handle = articulation.articulated_at(float(centre[0]), float(centre[1]))
             if handle is not None:
                 position = articulation.carrier_state(handle).position
-        return carrier, instance.label, entry["cloud"], grid, position, carriers.models
+        contacts = list(self.read("contacts", None) or [])
+        return carrier, instance.label, entry["cloud"], grid, position, carriers.models, contacts
 
     def work(self) -> Any:
         import numpy as np
@@ -117,7 +120,7 @@ class GetMappedCarrier(_Stage):
         from godhs_bt.planning.inspection import CarrierCloud
 
         assert not isinstance(self._inputs, str)
-        carrier, model, points, grid, position, models = self._inputs
+        carrier, model, points, grid, position, models, contacts = self._inputs
         points = checked_cloud(points)
         box = estimate_box(points, model, grid, models=models)
         sweep = opening_sweep(box) if self.p.swept else None
@@ -132,6 +135,9 @@ class GetMappedCarrier(_Stage):
         cloud = CarrierCloud(carrier, points, footprint, box, source, sweep)
         obstacles = grid.obstacles()
         floor = FloorMap(obstacles, grid.free() & ~obstacles, grid.offset_cells, grid.resolution_m)
+        if contacts:
+            # What the base ran into since the map was made stays in the way of every plan.
+            floor = mark_contacts(floor, contacts)
         return cloud, floor, approach_pose(floor, cloud)
 
     def done(self, result: Any) -> str:

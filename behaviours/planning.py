@@ -725,7 +725,8 @@ def plan_views(carrier: str, order: str, steps: Any) -> dict[str, Any]:
 
 
 class NavigateToCHPose(Behaviour):
-    """Drive the base to a CH pose: arm folded home, a step out, then a route on the floor map.
+    """Drive the base to a CH pose: arm folded home, a back off when needed, a step out, then a
+    route on the floor map.
 
     The base first steps ``depart_m`` forward (away from the carrier its arm faced), then
     follows :func:`ch_route`: holding its heading to a place where it can turn in place, turning
@@ -735,6 +736,21 @@ class NavigateToCHPose(Behaviour):
     room for. The depart step is left out where :func:`depart_pose` finds no room for it on
     the floor map, or the world refuses it (something in front). The route's corners are
     driven one straight motion each.
+
+    Recoveries, each logged as a ``recovery`` event with why, so that one contact does not
+    fail every route planned after it:
+
+    * the arm cannot fold (it touches what it inspected): the base steps ``depart_m`` ahead,
+      away from it, where the floor map has room, and the arm folds again;
+    * the base stands where the floor map has no room for it (it stopped against something,
+      or a contact was marked there): it backs off in a straight line to the nearest pose at
+      its heading that is free (:func:`free_pose`), before it plans;
+    * a motion is blocked: the base backs off :data:`BACKOFF_STEP_M` the way it came, and the
+      cells before its leading side are marked occupied in ``{contacts}`` and the floor map
+      (:func:`mark_contacts`), so that routes planned after keep off what the map did not
+      show (a door left open, furniture the LiDAR saw only in part). The behaviour then fails
+      with the reason.
+
     RUNNING while the arm or the base moves, SUCCESS at the pose (at once when already there),
     FAILURE with the reason when no route leads there or a motion is blocked or refused.
     """
@@ -745,17 +761,28 @@ class NavigateToCHPose(Behaviour):
         Param("depart_m", float, "the straight step out of the last pose, ahead (m)", default=0.4,
               minimum=0.0),
     )  # fmt: skip
-    keys = (_FLOOR, _CLOUD, _REASON)
+    keys = (
+        Key("floor", "readwrite", "the floor map (FloorMap); written with the contacts marked",
+            default="{floor_map}"),
+        _CLOUD,
+        Key("contacts", "readwrite", "[x, y] points where the base touched what the map did not show",
+            default="{contacts}"),
+        _REASON,
+    )  # fmt: skip
     requires = (Base, Arm)
 
     def initialise(self) -> None:
         self.motion: Motion | None = None
         self.phases: list[str] = []
         self.legs: list[tuple[list[tuple[float, float]], tuple[float, float, float]]] = []
+        self._recovered: set[str] = set()
+        self._leg_from: tuple[float, float, float] | None = None
+        self._leg_to = (0.0, 0.0)
+        self._failure = ""
         x, y, yaw = self.capability(Base).base_pose()
         tx, ty, tyaw = (float(v) for v in self.p.pose)
         if math.hypot(tx - x, ty - y) > AT_POSE_M or abs(math.remainder(tyaw - yaw, math.tau)) > AT_POSE_RAD:
-            self.phases = ["arm", "depart", "route"]
+            self.phases = ["arm", "free", "depart", "route"]
             self.motion = self.capability(Arm).move_arm("home")
 
     def update(self) -> Status:
@@ -768,19 +795,58 @@ class NavigateToCHPose(Behaviour):
             if self.motion.state is MotionState.RUNNING:
                 self.feedback_message = f"{self.phases[0]}: {self.motion.feedback}"
                 return Status.RUNNING
-            optional = self.phases[0] == "depart" and self.motion.state is MotionState.REFUSED
-            if self.motion.state is not MotionState.SUCCEEDED and not optional:
-                return self._refuse(f"{self.phases[0]}: {self.motion.reason}")
+            phase = self.phases[0]
             base = self.capability(Base)
             x, y, yaw = base.base_pose()
-            if self.phases[0] == "arm":
+            state = self.motion.state
+            if phase == "back off":
+                # The step back after a blocked motion: the behaviour fails with that reason.
+                if state is not MotionState.SUCCEEDED:
+                    return self._refuse(f"{self._failure}; backing off failed too: {self.motion.reason}")
+                return self._refuse(f"{self._failure}; backed off {BACKOFF_STEP_M:g} m")
+            if phase == "arm" and state is not MotionState.SUCCEEDED and "arm" not in self._recovered:
+                self._recovered.add("arm")
+                step = depart_pose(self.read("floor"), self.read("cloud"), (x, y, yaw), self.p.depart_m)
+                if step != (x, y, yaw):
+                    self._recover(f"the arm cannot fold ({self.motion.reason}): stepping ahead, away from it")
+                    self.phases[:0] = ["unfold"]
+                    self.motion = base.move_base(step)
+                    continue
+            if phase == "unfold":
+                # Whether or not the step ahead succeeded, the arm tries to fold once more.
+                self.phases.pop(0)
+                self.motion = self.capability(Arm).move_arm("home")
+                continue
+            optional = phase in ("depart", "free") and state is MotionState.REFUSED
+            if state is not MotionState.SUCCEEDED and not optional:
+                if state is MotionState.BLOCKED and self._leg_from is not None:
+                    return self._back_off(f"{phase}: {self.motion.reason}", (x, y, yaw))
+                return self._refuse(f"{phase}: {self.motion.reason}")
+            if phase == "arm":
+                self.phases.pop(0)
+                target = free_pose(self.read("floor"), self.read("cloud"), (x, y, yaw))
+                if target is None:
+                    self._recover(
+                        f"the base at ({x:.2f}, {y:.2f}) has no room on the floor map and no free pose "
+                        f"lies within {BACKOFF_M:g} m: planning from where it stands"
+                    )
+                elif target != (x, y, yaw):
+                    self._recover(
+                        f"the base at ({x:.2f}, {y:.2f}) has no room on the floor map (it stopped against "
+                        f"something): backing off {math.dist(target[:2], (x, y)):.2f} m to "
+                        f"({target[0]:.2f}, {target[1]:.2f}) before planning"
+                    )
+                    self._move(base, target)
+                    continue
+                phase = self.phases[0]
+            if phase == "free":
                 self.phases.pop(0)
                 # Decided on the floor map as route_distances decides it, so that the tour's
                 # lengths are what the base drives.
                 step = depart_pose(self.read("floor"), self.read("cloud"), (x, y, yaw), self.p.depart_m)
-                self.motion = base.move_base(step)
+                self._move(base, step)
                 continue
-            if self.phases[0] == "depart":
+            if phase == "depart":
                 self.phases.pop(0)
                 try:
                     self.legs = ch_route(self.read("floor"), self.read("cloud"), (x, y, yaw), self.p.pose)
@@ -790,7 +856,45 @@ class NavigateToCHPose(Behaviour):
                 self.phases.pop(0)
                 continue
             waypoints, target = self.legs.pop(0)
-            self.motion = base.move_base(target, waypoints)
+            self._move(base, target, waypoints)
+
+    def _move(self, base: Any, target: Any, waypoints: Any = ()) -> None:
+        self._leg_from = base.base_pose()
+        self._leg_to = (float(target[0]), float(target[1]))
+        self.motion = base.move_base(target, waypoints)
+
+    def _back_off(self, reason: str, pose: tuple[float, float, float]) -> Status:
+        """Mark the contact, step back the way the blocked motion came, then fail with ``reason``."""
+        assert self._leg_from is not None
+        x, y, yaw = pose
+        fx, fy, _ = self._leg_from
+        travelled = math.hypot(x - fx, y - fy)
+        if travelled < 1e-3:
+            # Blocked at once: the way it was going is the motion's target.
+            tx, ty = self._leg_to
+            heading = math.atan2(ty - y, tx - x)
+        else:
+            heading = math.atan2(y - fy, x - fx)
+        points = contact_points((x, y, yaw), heading)
+        marked = [[round(float(px), 3), round(float(py), 3)] for px, py in points]
+        contacts = [*list(self.read("contacts", None) or []), *marked]
+        self.write("contacts", contacts)
+        floor = self.read("floor", None)
+        if floor is not None:
+            self.write("floor", mark_contacts(floor, points))
+        back = (x - BACKOFF_STEP_M * math.cos(heading), y - BACKOFF_STEP_M * math.sin(heading), yaw)
+        self._recover(
+            f"{reason}: marked the contact on the floor map, backing off {BACKOFF_STEP_M:g} m to "
+            f"({back[0]:.2f}, {back[1]:.2f})"
+        )
+        self._failure = reason
+        self.phases = ["back off"]
+        self._leg_from = None
+        self.motion = self.capability(Base).move_base(back)
+        return self.update()
+
+    def _recover(self, message: str) -> None:
+        self.events.emit("recovery", node=self.name, message=message)
 
     def _refuse(self, reason: str) -> Status:
         self.feedback_message = reason
@@ -803,6 +907,77 @@ class NavigateToCHPose(Behaviour):
         if new_status == Status.INVALID and motion is not None and not motion.state.done:
             self.capability(Base).stop_base()
             self.capability(Arm).stop_arm()
+
+
+# How far a start the floor map has no room for may back off to a free pose [m]: as far as the
+# path planner's start tolerance, so that what it would have escaped is now a checked motion.
+BACKOFF_M = 0.6
+# The step back after a blocked motion [m]: off the contact, two cells of the floor map.
+BACKOFF_STEP_M = 0.1
+# How far before the base's leading side a contact is marked [m]: one floor-map cell.
+CONTACT_DEPTH_M = 0.05
+
+
+def free_pose(
+    floor: Any, cloud: Any, pose: Any, within_m: float = BACKOFF_M
+) -> tuple[float, float, float] | None:
+    """The pose at ``pose``'s heading nearest it where the robot has room on the floor map (its
+    :func:`drive_space` with :data:`DRIVE_MARGIN_M`): ``pose`` itself when it has, None when no
+    such pose lies within ``within_m``."""
+    import numpy as np
+
+    x, y, yaw = (float(v) for v in pose)
+    planner = drive_planner(floor, yaw, cloud)
+    grid = planner.grid
+    cell = grid.cell_of(x, y)
+    if grid.in_grid(*cell) and planner.traversable[cell]:
+        return (x, y, yaw)
+    cells = np.argwhere(planner.traversable)
+    if not len(cells):
+        return None
+    centres = grid.centres_of(cells)
+    distance = np.hypot(centres[:, 0] - x, centres[:, 1] - y)
+    best = int(np.argmin(distance))
+    if distance[best] > within_m:
+        return None
+    return (float(centres[best, 0]), float(centres[best, 1]), yaw)
+
+
+def contact_points(pose: Any, heading_rad: float, depth_m: float = CONTACT_DEPTH_M) -> Any:
+    """Where a base at ``pose`` (x, y, yaw) driving at ``heading_rad`` touched something: points
+    of its outline's leading part, ``depth_m`` before it, every half cell (N x 2 [m])."""
+    import numpy as np
+
+    from godhs_bt.planning.chassis import CHPose, base_footprint_points
+
+    x, y, yaw = (float(v) for v in pose)
+    kinematics, _ = robot_model()
+    points = base_footprint_points(
+        CHPose(x, y, yaw), kinematics.config.base.footprint_m, 0.0, MAP_RESOLUTION_M / 2
+    )
+    direction = np.array([math.cos(heading_rad), math.sin(heading_rad)])
+    ahead = (points - (x, y)) @ direction
+    # The outline's part that leads (a side, or a corner for a diagonal motion), pushed forward.
+    leading = points[ahead >= ahead.max() - MAP_RESOLUTION_M]
+    return np.asarray(leading + direction * depth_m)
+
+
+def mark_contacts(floor: Any, points: Any) -> Any:
+    """``floor`` with the cells of ``points`` (N x 2 [m]) occupied and not free (a new FloorMap)."""
+    import dataclasses
+
+    import numpy as np
+
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    r = floor.resolution_m
+    ij = np.floor(points / r).astype(int) - np.asarray(floor.offset_cells)
+    shape = np.asarray(floor.occupied).shape
+    inside = (ij[:, 0] >= 0) & (ij[:, 0] < shape[0]) & (ij[:, 1] >= 0) & (ij[:, 1] < shape[1])
+    occupied = np.array(floor.occupied, dtype=bool)
+    free = np.array(floor.free, dtype=bool)
+    occupied[ij[inside, 0], ij[inside, 1]] = True
+    free[ij[inside, 0], ij[inside, 1]] = False
+    return dataclasses.replace(floor, occupied=occupied, free=free)
 
 
 class NavigateToEEPose(FollowMotion):

@@ -78,3 +78,83 @@ def test_a_fallback_path_is_driven_lengthwise_turning_at_each_corner() -> None:
         (2.0, 0.0, pytest.approx(-math.pi / 2)),
         (2.0, -3.0, pytest.approx(-math.pi / 2)),
     ]
+
+
+def _drive(harness: object, seconds: float = 60.0) -> str:
+    import time
+
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline and harness.tick().final == "running":  # type: ignore[attr-defined]
+        time.sleep(0.002)
+    return str(harness.result.final)  # type: ignore[attr-defined]
+
+
+def test_a_blocked_route_backs_off_marks_the_contact_and_the_next_route_goes_round() -> None:
+    # A box in the corridor that the floor map does not show (a door left open, furniture the
+    # map missed): the first route runs into it. The base backs off the contact, the contact is
+    # marked, and the next route from there, on the marked map, goes round the box.
+    import dataclasses
+
+    import numpy as np
+
+    from godhs_bt.behaviours.planning import carrier_cloud
+    from godhs_bt.testing import Harness
+
+    scene = dataclasses.replace(load_scene(resolve_scene_path("flat")), start=(1.5, -1.5, 0.0))
+    goal = [4.8, -1.5, 0.0]
+    with DarkoWorld(scene=scene, fidelity="kinematic") as w:
+        w.add_box("unmapped_box", (3.2, -1.5, 0.4), (0.1, 0.25, 0.4))
+        blackboard = {"floor_map": w.floor_map(0.05), "carrier_cloud": carrier_cloud(w, "shoe_shelf")}
+        first = Harness.behaviour("NavigateToCHPose", {"pose": goal}, world=w, blackboard=blackboard)
+        assert _drive(first) == "failure"
+        assert "blocked by unmapped_box" in first.result.feedback[-1]
+        assert "backed off" in first.result.feedback[-1]
+        (recovery,) = first.result.of_kind("recovery")
+        assert "blocked by unmapped_box" in recovery["message"]
+        # Off the box: driving on towards it is no longer blocked at once.
+        assert w.base.driven_into(np.array([1.0, 0.0, 0.0])) is None
+        writes = dict(first.result.writes)
+        contacts, floor = writes["/contacts"], writes["/floor_map"]
+        assert contacts and all(2.9 < x < 3.3 and -1.9 < y < -1.1 for x, y in contacts)
+        second = Harness.behaviour(
+            "NavigateToCHPose",
+            {"pose": goal},
+            world=w,
+            blackboard={
+                "floor_map": floor,
+                "carrier_cloud": blackboard["carrier_cloud"],
+                "contacts": contacts,
+            },
+        )
+        assert _drive(second) == "success", second.result.feedback[-1]
+        assert math.dist(w.base_pose()[:2], goal[:2]) < 0.05
+
+
+def test_a_base_standing_against_a_carrier_backs_off_to_a_free_pose_before_it_plans() -> None:
+    # Stopped against counter_west (its front at x = -5.35, the base 0.76 m long facing +x): on
+    # the floor map the base has no room there, so it backs off to the nearest free pose, logs
+    # why, and then drives its route.
+    import dataclasses
+
+    from godhs_bt.behaviours.planning import carrier_cloud, free_pose
+    from godhs_bt.testing import Harness
+
+    start = (-4.95, -3.0, 0.0)
+    scene = dataclasses.replace(load_scene(resolve_scene_path("flat")), start=start)
+    goal = [-4.2, -4.3, 0.0]
+    with DarkoWorld(scene=scene, fidelity="kinematic") as w:
+        floor, cloud = w.floor_map(0.05), carrier_cloud(w, "counter_west")
+        backed = free_pose(floor, cloud, start)
+        assert backed is not None and backed != start
+        assert backed[0] > start[0] and math.dist(backed[:2], start[:2]) < 0.3
+        assert free_pose(floor, cloud, backed) == backed
+        harness = Harness.behaviour(
+            "NavigateToCHPose",
+            {"pose": goal},
+            world=w,
+            blackboard={"floor_map": floor, "carrier_cloud": cloud},
+        )
+        assert _drive(harness) == "success", harness.result.feedback[-1]
+        (recovery,) = harness.result.of_kind("recovery")
+        assert "no room on the floor map" in recovery["message"]
+        assert not harness.result.of_kind("error")
