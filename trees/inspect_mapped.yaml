@@ -55,57 +55,90 @@ trees:
         memory: true
         children:
           - SetBlackboard: {name: ThisFeature, key: "{/feature}", value: "{feature}"}
+          - SetBlackboard: {name: NothingOpened, key: "{/opened_handle}", value: ""}
           # What the metrics count: the carrier once its first feature inspection starts.
           - MarkSearched: {name: SearchingCarrier, level: carrier, carrier: "{carrier}"}
           - GetMappedCarrier: {name: LookUp, carrier: "{carrier}"}
           # Near the carrier on the explored map first: the CH poses' routes are short ones.
           - NavigateToCHPose: {name: ToCarrier, pose: "{/carrier_approach}"}
-          # Three ways to plan, each behind its own guard, so that a plan failing in one does not
-          # fall through to another: one plan with sight lines; for an inside behind a door or
-          # drawer (closed, its inside is hidden) a plan of where to stand, the door opened
-          # from there, and a plan with it open.
+          # A door or drawer opened for an inside is closed again when its views did not show the
+          # target (or its plan failed): left open, it stands where the map shows free floor, and
+          # the routes to the next carriers run into it.
           - selector:
-              name: PlanFeature
+              name: InspectThenClose
               memory: true
               children:
                 - sequence:
-                    name: InView
+                    name: Inspect
                     memory: true
                     children:
+                      # Three ways to plan, each behind its own guard, so that a plan failing in one does not
+                      # fall through to another: one plan with sight lines; for an inside behind a door or
+                      # drawer (closed, its inside is hidden) a plan of where to stand, the door opened
+                      # from there, and a plan with it open.
                       - selector:
-                          name: NotBehindDoor
+                          name: PlanFeature
                           memory: true
                           children:
-                            - inverter: {child: {CheckBlackboard: {name: IsInside, key: "{/feature}", value: inside}}}
-                            - CheckBlackboard: {name: NoOpening, key: "{/carrier_opening}", value: ""}
-                      - subtree: {ref: plan, name: PlanInView, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}"}}
+                            - sequence:
+                                name: InView
+                                memory: true
+                                children:
+                                  - selector:
+                                      name: NotBehindDoor
+                                      memory: true
+                                      children:
+                                        - inverter: {child: {CheckBlackboard: {name: IsInside, key: "{/feature}", value: inside}}}
+                                        - CheckBlackboard: {name: NoOpening, key: "{/carrier_opening}", value: ""}
+                                  - subtree: {ref: plan, name: PlanInView, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}"}}
+                            - sequence:
+                                name: BehindDoor
+                                memory: true
+                                children:
+                                  - CheckBlackboard: {name: IsInside, key: "{/feature}", value: inside}
+                                  - CheckBlackboard: {name: HasOpening, key: "{/carrier_opening}", op: ne, value: ""}
+                                  - subtree:
+                                      ref: plan
+                                      name: PlanClosed
+                                      params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", occlusion: false}
+                                  - NavigateToCHPose: {name: ToDoor, pose: "{/pose_plan.views.0.ch}"}
+                                  - SetBlackboard: {name: DoorPose, key: "{/door_pose}", value: "{/pose_plan.views.0.ch}"}
+                                  - OpenCarrier: {carrier: "{/carrier_handle}"}
+                                  - SetBlackboard: {name: Opened, key: "{/opened_handle}", value: "{/carrier_handle}"}
+                                  # Open: the closed front no longer hides the inside, and the door stands before it.
+                                  - subtree: {ref: plan, name: PlanOpen, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", opened: true, swept: false}}
+                      - ranked:
+                          name: Views
+                          over: "{/pose_plan.views}"
+                          as: view
+                          child:
+                            sequence:
+                              name: View
+                              memory: true
+                              children:
+                                # ... and the region once its first view pose is executed.
+                                - MarkSearched: {name: SearchingRegion, level: region, carrier: "{carrier}", feature: "{feature}"}
+                                - subtree: {ref: visit, params: {ch: "{view.ch}", joints: "{view.joints}"}}
+                                - TargetVisible: {target: "{target}"}
                 - sequence:
-                    name: BehindDoor
+                    name: CloseBehind
                     memory: true
                     children:
-                      - CheckBlackboard: {name: IsInside, key: "{/feature}", value: inside}
-                      - CheckBlackboard: {name: HasOpening, key: "{/carrier_opening}", op: ne, value: ""}
-                      - subtree:
-                          ref: plan
-                          name: PlanClosed
-                          params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", occlusion: false}
-                      - NavigateToCHPose: {name: ToDoor, pose: "{/pose_plan.views.0.ch}"}
-                      - OpenCarrier: {carrier: "{/carrier_handle}"}
-                      # Open: the closed front no longer hides the inside, and the door stands before it.
-                      - subtree: {ref: plan, name: PlanOpen, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", opened: true, swept: false}}
-          - ranked:
-              name: Views
-              over: "{/pose_plan.views}"
-              as: view
-              child:
-                sequence:
-                  name: View
-                  memory: true
-                  children:
-                    # ... and the region once its first view pose is executed.
-                    - MarkSearched: {name: SearchingRegion, level: region, carrier: "{carrier}", feature: "{feature}"}
-                    - subtree: {ref: visit, params: {ch: "{view.ch}", joints: "{view.joints}"}}
-                    - TargetVisible: {target: "{target}"}
+                      - CheckBlackboard: {name: Opened, key: "{/opened_handle}", op: ne, value: ""}
+                      # From where the last view left the robot, or else from where it opened it.
+                      - selector:
+                          name: Close
+                          memory: true
+                          children:
+                            - CloseCarrier: {name: CloseFromHere, carrier: "{/opened_handle}"}
+                            - sequence:
+                                name: CloseFromDoor
+                                memory: true
+                                children:
+                                  - NavigateToCHPose: {name: BackToDoor, pose: "{/door_pose}"}
+                                  - CloseCarrier: {name: CloseAtDoor, carrier: "{/opened_handle}"}
+                      - SetBlackboard: {name: Closed, key: "{/opened_handle}", value: ""}
+                      - Failure: {name: NotInView}
 
   plan:
     description: The five planning stages, writing {pose_plan}.

@@ -194,8 +194,13 @@ class Episode:
         self.ticks += 1
         self.events.tick = self.ticks
         self.events.sim_time_s = self.world.sim_time_s if self.world is not None else 0.0
-        self.tree.tick()
-        self._record_status_changes()
+        # The root's tick, not py_trees' BehaviourTree.tick: that walks the whole tree once more
+        # after every tick for visitors, and no visitor is used here; as the ranked expansions
+        # grow the tree with every room, carrier, feature and view searched, that walk was most
+        # of a long search's wall time. The nodes the tick yields are those it ticked.
+        ticked = set(self.root.tick())
+        self.tree.count += 1
+        self._record_status_changes(ticked)
         self._advance_due = self.root.status == Status.RUNNING and self.world is not None
         if advance:
             self._advance_world()
@@ -258,25 +263,32 @@ class Episode:
             self._advance_due = False
             self.world.advance()
 
-    def _record_status_changes(self) -> None:
-        # This walks every node after every tick, depth first in child order: a node's path is
+    def _record_status_changes(self, ticked: set[py_trees.behaviour.Behaviour] | None = None) -> None:
+        # This walks the nodes after every tick, depth first in child order: a node's path is
         # kept from the last tick and formatted again only when the node is new, renamed or moved.
         # Nodes are the keys (a node has one parent, so one path) since UUIDs hash in Python.
-        previous = self._statuses
-        seen: dict[py_trees.behaviour.Behaviour, tuple[Status, str | None, str, str]] = {}
+        # A node changes only when it is ticked or stopped, each through its parent's tick or
+        # stop, so a subtree whose root this tick did not tick (``ticked``; None walks every
+        # node) and whose root's status is unchanged is not walked: its records stand. The
+        # search's finished rooms, carriers, features and views are then not walked again at
+        # every tick. The records are kept across ticks for that; a node that left the tree
+        # keeps its record.
+        records = self._statuses
         emit = self.events.emit
         stack: list[tuple[str | None, py_trees.behaviour.Behaviour]] = [(None, self.root)]
         while stack:
             parent, node = stack.pop()
             name, status = node.name, node.status
-            last = previous.get(node)
+            last = records.get(node)
             if last is None:
                 old, path = Status.INVALID, name if parent is None else f"{parent}/{name}"
             elif last[1] == parent and last[2] == name:
                 old, path = last[0], last[3]
+                if ticked is not None and old == status and node not in ticked:
+                    continue
             else:
                 old, path = last[0], name if parent is None else f"{parent}/{name}"
-            seen[node] = (status, parent, name, path)
+            records[node] = (status, parent, name, path)
             if status != old:
                 emit(
                     "status",
@@ -287,7 +299,6 @@ class Episode:
                 )
             if node.children:
                 stack.extend([(path, child) for child in reversed(node.children)])
-        self._statuses = seen
 
     def run(
         self,

@@ -456,3 +456,31 @@ def test_status_events_name_every_node_by_its_path() -> None:
     ep.run(max_ticks=5)
     paths = sorted({e["node"] for e in recorder.of_kind("status")})
     assert paths == ["Seq", "Seq/Not", "Seq/Not/Failure", "Seq/Success"]
+
+
+def test_the_status_events_are_those_of_a_walk_of_every_node_at_every_tick(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # After a tick only the subtrees it ticked or stopped are walked for status changes; the
+    # events must be those of walking the whole tree: a preempting ranked expansion whose
+    # children are reordered, stopped, sent back and started again, inside a retrying selector.
+    from godhs_bt.testing import Harness
+
+    from .test_ranked_expansion import VISIT, ranked_spec
+
+    def events(full: bool) -> list[tuple[int, str, str, str]]:
+        if full:
+            walk = Episode._record_status_changes
+            monkeypatch.setattr(Episode, "_record_status_changes", lambda self, ticked=None: walk(self, None))
+        harness = Harness.from_yaml(ranked_spec(VISIT % 2, rooms="[a, b, c, d]", preempt=True))
+        harness.tick()
+        py_trees.blackboard.Blackboard.set("/rooms", ["c", "a", "b", "d"])
+        harness.tick(3)
+        py_trees.blackboard.Blackboard.set("/rooms", ["d", "b", "c", "a"])
+        result = harness.run(max_ticks=60)
+        monkeypatch.undo()
+        return [(e["tick"], e["node"], e["old"], e["new"]) for e in result.of_kind("status")]
+
+    pruned, full = events(full=False), events(full=True)
+    assert len(pruned) > 20
+    assert pruned == full

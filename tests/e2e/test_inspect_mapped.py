@@ -31,3 +31,49 @@ def test_the_robot_finds_the_orange_in_the_fridge_it_mapped_itself() -> None:
     assert cloud.carrier == "fridge_1" and "fused camera captures" in cloud.source
     fridge = scene.scene.carrier("fridge")
     assert np.hypot(*(np.asarray(cloud.box.center_xy) - fridge.pose[:2])) < 0.05
+
+
+ONE_CABINET = """\
+version: 1
+name: one_cabinet
+description: One kitchen with one cabinet, a cup inside it.
+start: [2, 1.5, 1.5708]
+rooms:
+  - {id: kitchen, type: kitchen, x: [0, 4], y: [0, 4]}
+carriers:
+  - {id: cabinet, model: kitchen_cabinet, room: kitchen, pose: [2, 3.65, -1.5708], size_m: [0.6, 0.8, 0.9]}
+items:
+  - {type: cup, carrier: cabinet, feature: inside}
+"""
+
+
+def test_a_door_opened_for_an_inside_without_the_target_is_closed_again(tmp_path: object) -> None:
+    # Left open, the door stands where the map shows free floor and the routes to the next
+    # carriers run into it: the feature closes what it opened once its views did not show the target.
+    from pathlib import Path
+
+    from godhs_bt.bt.episode_log import read_log
+
+    scene = Path(str(tmp_path)) / "one_cabinet.yaml"
+    scene.write_text(ONE_CABINET)
+    log = Path(str(tmp_path)) / "episode.jsonl"
+    spec = load_spec(resolve_spec_path("inspect_mapped"))
+    overrides = {"/carrier": "kitchen_cabinet_1", "/feature": "inside", "/target": "orange"}
+    with Session(spec, log=log, world_settings={"scene": str(scene)}, blackboard=overrides) as session:
+        result = session.run(max_ticks=8000, max_wall_s=300)
+        world = session.world
+        assert world is not None
+        handle = world.articulated_at(2.0, 3.65)  # type: ignore[attr-defined]
+        assert handle is not None
+        position = world.carrier_state(handle).position  # type: ignore[attr-defined]
+    assert result.outcome is Outcome.EXHAUSTED, result.reason
+    events = read_log(log)
+    assert any(e["event"] == "search" and e.get("level") == "region" for e in events)
+    done = {
+        e["node"].rsplit("/", 1)[-1]: e["new"]
+        for e in events
+        if e["event"] == "status" and e["new"] != "running"
+    }
+    assert done.get("OpenCarrier") == "success"
+    assert "success" in (done.get("CloseFromHere"), done.get("CloseAtDoor"))
+    assert abs(position) < 0.05
