@@ -123,7 +123,7 @@ def path_planner(floor: Any, radius_m: float | None = None, margin_m: float = 0.
     return PathPlanner(grid, radius_m=radius_m, margin_m=margin_m)
 
 
-def drive_space(floor: Any, heading_rad: float, cloud: Any = None) -> Any:
+def drive_space(floor: Any, heading_rad: float, cloud: Any = None, obstacles: Any = None) -> Any:
     """The floor map's cells where the robot, driving at ``heading_rad`` with its arm folded, would
     touch something: its configuration space at that heading, as a bool grid of the floor's shape.
 
@@ -131,7 +131,8 @@ def drive_space(floor: Any, heading_rad: float, cloud: Any = None) -> Any:
     every occupied cell (the carrier as it is now among them: an open door), and the folded
     arm's overhang past the rear (:class:`~godhs_bt.planning.chassis.ArmOverhang`), 1 m up,
     which must keep off what stands at its height. Each occupied grid is dilated by its box
-    turned to the heading, which is exact for a base that holds its heading.
+    turned to the heading, which is exact for a base that holds its heading. ``obstacles``:
+    :func:`drive_obstacles` of this floor and cloud, when the caller has them already.
     """
     from scipy import ndimage
 
@@ -139,7 +140,7 @@ def drive_space(floor: Any, heading_rad: float, cloud: Any = None) -> Any:
     length, width = kinematics.config.base.footprint_m
     r = floor.resolution_m
     base_box = ((-length / 2, length / 2), (-width / 2, width / 2))
-    occupied, tall = drive_obstacles(floor, cloud, reach.overhang)
+    occupied, tall = drive_obstacles(floor, cloud, reach.overhang) if obstacles is None else obstacles
     space = ndimage.binary_dilation(occupied, _box_kernel(base_box, heading_rad, r))
     if reach.overhang is not None and tall.any():
         arm_box = (reach.overhang.x_m, reach.overhang.y_m)
@@ -191,7 +192,9 @@ def _box_kernel(box: tuple[tuple[float, float], tuple[float, float]], heading_ra
     return kernel
 
 
-def drive_planner(floor: Any, heading_rad: float, cloud: Any = None, margin_m: float = DRIVE_MARGIN_M) -> Any:
+def drive_planner(
+    floor: Any, heading_rad: float, cloud: Any = None, margin_m: float = DRIVE_MARGIN_M, obstacles: Any = None
+) -> Any:
     """A grid path planner for the robot holding ``heading_rad`` (its :func:`drive_space`), with
     ``margin_m`` to spare.
 
@@ -201,7 +204,7 @@ def drive_planner(floor: Any, heading_rad: float, cloud: Any = None, margin_m: f
     from godhs_bt.mapping.grid import OccupancyGrid
     from godhs_bt.mapping.paths import PathPlanner
 
-    space = drive_space(floor, heading_rad, cloud)
+    space = drive_space(floor, heading_rad, cloud, obstacles)
     grid = OccupancyGrid.from_masks(space, ~space & floor.free, floor.offset_cells, floor.resolution_m)
     return PathPlanner(grid, radius_m=0.0, margin_m=margin_m, start_tolerance_m=0.6)
 
@@ -227,8 +230,9 @@ def ch_route(
     wall) is left or entered along a path without the margin, not in a straight line to the
     nearest cell with it, which may cut through the carrier.
 
-    ``planners``: a cache of :func:`drive_planner` by heading and margin, for many routes on one
-    floor and cloud (:func:`route_distances`).
+    ``planners``: a cache of :func:`drive_planner` by heading and margin (and of what every
+    heading shares: the obstacles, where the robot turns), for many routes on one floor and
+    cloud (:func:`route_distances`, :func:`route_cache`).
 
     Raises:
         PathError: no path at all.
@@ -245,7 +249,7 @@ def ch_route(
 
     def planner(heading: float, margin_m: float = DRIVE_MARGIN_M) -> Any:
         if (heading, margin_m) not in cache:
-            cache[heading, margin_m] = drive_planner(floor, heading, cloud, margin_m)
+            cache[heading, margin_m] = drive_planner(floor, heading, cloud, margin_m, obstacles())
         return cache[heading, margin_m]
 
     def plan(heading: float, a: tuple[float, float], b: tuple[float, float]) -> list[tuple[float, float]]:
@@ -257,23 +261,27 @@ def ch_route(
             tail = _escape(planner(heading, 0.0), points[-1], b)
         return [*lead[:-1], *points, *tail[1:]]
 
-    clear_cache: list[Any] = []
+    def obstacles() -> Any:
+        # The same for every heading and every route on this floor and cloud.
+        if "obstacles" not in cache:
+            cache["obstacles"] = drive_obstacles(floor, cloud, robot_model()[1].overhang)
+        return cache["obstacles"]
 
     def turnable() -> Any:
         """The cells where the robot can turn in place: its half-diagonal clear of every obstacle,
         its folded arm's reach clear of what stands at the arm's height."""
-        if not clear_cache:
+        if "turnable" not in cache:
             kinematics, reach = robot_model()
             length, width = kinematics.config.base.footprint_m
-            occupied, tall = drive_obstacles(floor, cloud, reach.overhang)
+            occupied, tall = obstacles()
             r = floor.resolution_m
             clear = ndimage.distance_transform_edt(~occupied) * r >= math.hypot(length, width) / 2 + 0.05
             if reach.overhang is not None and tall.any():
                 (x0, x1), (y0, y1) = reach.overhang.x_m, reach.overhang.y_m
                 arm = max(math.hypot(x, y) for x in (x0, x1) for y in (y0, y1))
                 clear &= ndimage.distance_transform_edt(~tall) * r >= arm + 0.05
-            clear_cache.append(clear)
-        return clear_cache[0]
+            cache["turnable"] = clear
+        return cache["turnable"]
 
     def place(costs: Any, what: str) -> tuple[float, float]:
         costs = np.where(turnable(), costs, np.inf)
@@ -806,12 +814,19 @@ class NavigateToCHPose(Behaviour):
                 return self._refuse(f"{self._failure}; backed off {BACKOFF_STEP_M:g} m")
             if phase == "arm" and state is not MotionState.SUCCEEDED and "arm" not in self._recovered:
                 self._recovered.add("arm")
-                step = depart_pose(self.read("floor"), self.read("cloud"), (x, y, yaw), self.p.depart_m)
-                if step != (x, y, yaw):
-                    self._recover(f"the arm cannot fold ({self.motion.reason}): stepping ahead, away from it")
-                    self.phases[:0] = ["unfold"]
-                    self.motion = base.move_base(step)
-                    continue
+                floor, cloud = self.read("floor"), self.read("cloud")
+                steps = (depart_pose(floor, cloud, (x, y, yaw), d) for d in (self.p.depart_m, BACKOFF_STEP_M))
+                # Where the floor map has no room ahead (the carrier it inspected is not the one
+                # the map holds now), the short step all the same: the world stops it on contact.
+                ahead = (x + BACKOFF_STEP_M * math.cos(yaw), y + BACKOFF_STEP_M * math.sin(yaw), yaw)
+                step = next((s for s in steps if s != (x, y, yaw)), ahead)
+                self._recover(
+                    f"the arm cannot fold ({self.motion.reason}): stepping the base "
+                    f"{math.dist(step[:2], (x, y)):.2f} m ahead, away from it, to fold again"
+                )
+                self.phases[:0] = ["unfold"]
+                self.motion = base.move_base(step)
+                continue
             if phase == "unfold":
                 # Whether or not the step ahead succeeded, the arm tries to fold once more.
                 self.phases.pop(0)
@@ -824,7 +839,8 @@ class NavigateToCHPose(Behaviour):
                 return self._refuse(f"{phase}: {self.motion.reason}")
             if phase == "arm":
                 self.phases.pop(0)
-                target = free_pose(self.read("floor"), self.read("cloud"), (x, y, yaw))
+                floor, cloud = self.read("floor"), self.read("cloud")
+                target = free_pose(floor, cloud, (x, y, yaw), planners=route_cache(floor, cloud))
                 if target is None:
                     self._recover(
                         f"the base at ({x:.2f}, {y:.2f}) has no room on the floor map and no free pose "
@@ -849,7 +865,8 @@ class NavigateToCHPose(Behaviour):
             if phase == "depart":
                 self.phases.pop(0)
                 try:
-                    self.legs = ch_route(self.read("floor"), self.read("cloud"), (x, y, yaw), self.p.pose)
+                    floor, cloud = self.read("floor"), self.read("cloud")
+                    self.legs = ch_route(floor, cloud, (x, y, yaw), self.p.pose, route_cache(floor, cloud))
                 except GodhsError as exc:
                     return self._refuse(f"no route to the CH pose: {exc}")
             if not self.legs:
@@ -918,16 +935,33 @@ BACKOFF_STEP_M = 0.1
 CONTACT_DEPTH_M = 0.05
 
 
+_ROUTE_CACHE: list[tuple[Any, Any, dict[Any, Any]]] = []
+
+
+def route_cache(floor: Any, cloud: Any) -> dict[Any, Any]:
+    """The :func:`ch_route` cache of the last floor and cloud NavigateToCHPose drove on (the same
+    objects), so that the views of one feature plan their routes on planners built once. The
+    floor map and the cloud are never changed in place (a contact marked is a new floor map)."""
+    if not (_ROUTE_CACHE and _ROUTE_CACHE[0][0] is floor and _ROUTE_CACHE[0][1] is cloud):
+        _ROUTE_CACHE[:] = [(floor, cloud, {})]
+    return _ROUTE_CACHE[0][2]
+
+
 def free_pose(
-    floor: Any, cloud: Any, pose: Any, within_m: float = BACKOFF_M
+    floor: Any, cloud: Any, pose: Any, within_m: float = BACKOFF_M, planners: dict[Any, Any] | None = None
 ) -> tuple[float, float, float] | None:
     """The pose at ``pose``'s heading nearest it where the robot has room on the floor map (its
     :func:`drive_space` with :data:`DRIVE_MARGIN_M`): ``pose`` itself when it has, None when no
-    such pose lies within ``within_m``."""
+    such pose lies within ``within_m``. ``planners``: a :func:`ch_route` cache to share."""
     import numpy as np
 
     x, y, yaw = (float(v) for v in pose)
-    planner = drive_planner(floor, yaw, cloud)
+    cache: dict[Any, Any] = {} if planners is None else planners
+    if (yaw, DRIVE_MARGIN_M) not in cache:
+        if "obstacles" not in cache:
+            cache["obstacles"] = drive_obstacles(floor, cloud, robot_model()[1].overhang)
+        cache[yaw, DRIVE_MARGIN_M] = drive_planner(floor, yaw, cloud, DRIVE_MARGIN_M, cache["obstacles"])
+    planner = cache[yaw, DRIVE_MARGIN_M]
     grid = planner.grid
     cell = grid.cell_of(x, y)
     if grid.in_grid(*cell) and planner.traversable[cell]:

@@ -440,12 +440,19 @@ def _run(args: argparse.Namespace) -> int:
     episode = session.episode
 
     def show_event(event: dict[str, Any]) -> None:
-        # Errors always (a model that cannot be reached, a refused motion), on stderr after what
-        # stdout printed before them; reorders with the live status.
+        # Errors and recoveries always (a model that cannot be reached, a refused motion, a base
+        # backing off a contact), on stderr after what stdout printed before them; reorders with
+        # the live status.
         if event["event"] == "error" and event.get("node") is not None:
             sys.stdout.flush()
             print(
                 f"godhs-bt: tick {event['tick']}: error in {event['node']}: {event['message']}",
+                file=sys.stderr,
+            )
+        elif event["event"] == "recovery":
+            sys.stdout.flush()
+            print(
+                f"godhs-bt: tick {event['tick']}: recovery in {event['node']}: {event['message']}",
                 file=sys.stderr,
             )
         elif event["event"] == "reorder" and args.status:

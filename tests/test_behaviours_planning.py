@@ -131,6 +131,23 @@ def test_a_route_out_of_a_slot_between_a_cabinet_and_a_wall_follows_the_slot(wor
     assert priced == pytest.approx(driven, abs=1e-6)
 
 
+def test_routes_planned_on_a_shared_cache_are_those_planned_each_on_its_own(world: DarkoWorld) -> None:
+    # route_distances and NavigateToCHPose plan many routes on one floor and cloud with the
+    # planners, the obstacles and the turning places built once: the same legs as fresh ones.
+    from godhs_bt.behaviours.planning import carrier_cloud, ch_route, free_pose
+
+    floor = world.floor_map(0.05)
+    cloud = carrier_cloud(world, "kitchen_cabinet_2")
+    poses = [(-0.47, -5.33, 0.03), (-0.97, -4.85, 1.6), (-2.0, -4.2, -1.57), (-1.2, -3.6, 3.1)]
+    shared: dict[object, object] = {}
+    for start in poses:
+        assert free_pose(floor, cloud, start, planners=shared) == free_pose(floor, cloud, start)
+        for goal in poses:
+            if goal != start:
+                assert ch_route(floor, cloud, start, goal, shared) == ch_route(floor, cloud, start, goal)
+    assert "turnable" in shared and "obstacles" in shared
+
+
 def test_the_optimal_ch_tour_is_never_longer_than_the_polar_order_in_driven_lengths(
     world: DarkoWorld,
 ) -> None:

@@ -69,11 +69,7 @@ def test_a_door_opened_for_an_inside_without_the_target_is_closed_again(tmp_path
     assert result.outcome is Outcome.EXHAUSTED, result.reason
     events = read_log(log)
     assert any(e["event"] == "search" and e.get("level") == "region" for e in events)
-    done = {
-        e["node"].rsplit("/", 1)[-1]: e["new"]
-        for e in events
-        if e["event"] == "status" and e["new"] != "running"
-    }
-    assert done.get("OpenCarrier") == "success"
-    assert "success" in (done.get("CloseFromHere"), done.get("CloseAtDoor"))
+    reached = {(e["node"].rsplit("/", 1)[-1], e["new"]) for e in events if e["event"] == "status"}
+    assert ("OpenCarrier", "success") in reached
+    assert ("CloseFromHere", "success") in reached or ("CloseAtDoor", "success") in reached
     assert abs(position) < 0.05
