@@ -171,6 +171,9 @@ def _parser() -> argparse.ArgumentParser:
     search.add_argument(
         "--episodes", type=int, metavar="N", help="only the first N searches of the target file"
     )
+    search.add_argument(
+        "--stride", type=int, metavar="K", help="every K-th search of the target file, from the first"
+    )
     search.add_argument("--workers", type=int, metavar="K", help="worker processes (1)")
     search.add_argument(
         "--llm", metavar="BACKEND", help="prior (the default), ollama:MODEL, faulty:RATE:BACKEND"
@@ -708,6 +711,7 @@ _BENCH_OPTIONS = {
     "scenes": "search",
     "targets": "search",
     "episodes": "search",
+    "stride": "search",
     "workers": "search",
     "llm": "search",
     "seed": "search",

@@ -18,7 +18,8 @@ and when the store also holds the fault-free episodes, the OSR difference is rep
 Targets: GODHS's OSR <= 25% and below every baseline's; success >= 95% for every tree; the run
 (81 searches of four trees) within 30 minutes with two workers; each worker's peak memory
 <= 1.5 GB; with ``faulty:0.2:prior``, success >= 95% and OSR within 5 points of the fault-free run.
-``--quick``: two searches in the studio.
+``--quick``: two searches in the studio; ``--stride K`` every K-th search of the target file and
+``--episodes N`` the first N, for a smaller run over the same homes.
 """
 
 from __future__ import annotations
@@ -461,6 +462,7 @@ def main(
     scenes: Sequence[str] | None = None,
     targets: Path | None = None,
     episodes: int | None = None,
+    stride: int | None = None,
     workers: int | None = None,
     llm: str | None = None,
     seed: int | None = None,
@@ -481,6 +483,10 @@ def main(
         chosen = [t for t in chosen if t.scene in scenes]
     if quick:
         chosen = [t for t in chosen if t.scene == "studio"][:QUICK_TARGETS] or chosen[:QUICK_TARGETS]
+    if stride is not None:
+        if stride < 1:
+            raise GodhsError(f"--stride must be at least 1, got {stride}")
+        chosen = chosen[::stride]
     if episodes is not None:
         if episodes < 1:
             raise GodhsError(f"--episodes must be at least 1, got {episodes}")
@@ -491,7 +497,14 @@ def main(
     llm = llm or "prior"
     results = run(trees, chosen, out_dir, workers, llm, fidelity or "kinematic", seed or 0, explore_each)
     results["quick"] = quick
-    full_run = not quick and targets is None and not scenes and episodes is None and set(trees) == set(TREES)
+    full_run = (
+        not quick
+        and targets is None
+        and not scenes
+        and episodes is None
+        and stride is None
+        and set(trees) == set(TREES)
+    )
     fault_free = _fault_free(out_dir, results, chosen)
     table_rows = rows(results, fault_free, full_run)
     name = "search" if llm == "prior" else f"search-{_slug(llm)}"
