@@ -128,3 +128,27 @@ def test_a_sweep_lies_before_the_front_within_a_door_s_width_of_a_corner() -> No
     near = np.min(np.hypot(*(sweep[:, None, :2] - corners[None]).transpose(2, 0, 1)), axis=1)
     assert (near <= 0.8 + 1e-9).all()
     assert opening_sweep(CarrierBox((0.0, 0.0), 0.0, (1, 1, 1))) is None
+
+
+def test_the_floor_of_the_next_room_behind_a_wall_is_not_before_the_carrier() -> None:
+    # A fridge (front -x) with its back 5 cm from a 10 cm wall, the next room's free floor beyond
+    # it, and free floor on its front and both sides. Its cloud is a little deeper than wide, yet
+    # its model is square: the open floor of its own room, round its front, decides, not the
+    # longer measured side.
+    truth = CarrierBox((0.0, 0.0), math.pi, (0.74, 0.7, 1.8), opening="door")
+    resolution, cells = 0.05, 120
+    centres = (np.indices((cells, cells)).reshape(2, -1).T + 0.5) * resolution - 3.0
+    wall = ((centres[:, 0] > 0.42) & (centres[:, 0] < 0.52)).reshape(cells, cells)
+    carrier = ((np.abs(centres[:, 0]) < 0.37) & (np.abs(centres[:, 1]) < 0.35)).reshape(cells, cells)
+    grid = OccupancyGrid.from_masks(
+        wall | carrier, ~(wall | carrier), offset_cells=(-cells // 2, -cells // 2), resolution_m=resolution
+    )
+    found = estimate_box(cloud_of(truth), "fridge", grid)
+    assert_same_box(found, truth)
+
+
+def test_a_bed_s_foot_is_its_front_a_short_side_as_its_model_has_it() -> None:
+    # Head to the wall, free floor round the rest: the long sides are as free as the foot.
+    truth = CarrierBox((0.5, 0.2), 0.3, (2.0, 1.6, 0.5))
+    found = estimate_box(cloud_of(truth), "bed", room_with_wall_behind(truth))
+    assert_same_box(found, truth)

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from godhs_bt.planning.errors import OrderingError
@@ -81,6 +81,8 @@ def test_optimal_order_takes_a_distance_matrix() -> None:
     st.lists(st.tuples(st.floats(-5, 5), st.floats(-5, 5), st.floats(0, 2)), min_size=2, max_size=16),
     st.booleans(),
 )
+# More poses than the exact search takes, from a start: the paper's orders must keep the start first.
+@example(points=[(0.0, 0.0, 0.0)] * 10 + [(-1.0, 0.0, 0.0)], with_start=True)
 def test_the_optimal_order_is_never_longer_than_the_papers(points, with_start) -> None:
     positions = np.array(points)
     start = (0.0, 0.0, 1.0) if with_start else None

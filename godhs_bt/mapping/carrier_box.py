@@ -10,8 +10,11 @@ the scene file:
   rectangle of least area has a side along one of the convex hull's edges);
 * the front is the side that faces the room: furniture stands with its back to a wall or to
   other furniture, so of the four sides the one with the most free floor in front of it on the
-  map is the front; a tie goes to a long side (shelves and counters open on a long side), so a
-  square carrier free on two sides (a fridge at the end of a row) may be given the wrong front;
+  map is the front. Floor counts only up to the first obstacle out from the side, so the floor
+  of the next room behind a wall the carrier stands against does not. A tie goes to a side
+  the model's proportions prefer (the catalogue's default size: a counter opens on a long side, a
+  bed's foot is a short side); for a square model (a fridge at the end of a row, free on two
+  sides) to the side facing most of the open floor around it that those sides reach;
 * the height is the cloud's highest point;
 * what opens it comes from the model's entry in the catalogue (a fridge has a door on its front),
   as a recogniser's class knowledge would; and
@@ -38,8 +41,14 @@ if TYPE_CHECKING:
 NEAR_MINIMAL = 1.15
 # How far in front of a side the free floor is counted [m]: the strip the robot would stand in.
 FRONT_STRIP_M = (0.1, 0.6)
-# Free shares closer than this count as a tie (the long side wins).
+# Free shares closer than this count as a tie (see _front).
 FRONT_TIE = 0.1
+# An obstacle this close beyond a side backs it [m]: the floor beyond does not count as before it.
+BACKED_M = 0.15
+# A model whose default sizes differ by less than this factor is square: no side to prefer.
+SQUARISH = 1.1
+# How far round a squarish carrier the open floor is looked for [m].
+OPEN_FLOOR_M = 1.5
 # A board: a horizontal layer (BOARD_BIN_M thick) holding at least this share of the footprint's
 # cells, merged with layers within BOARD_MERGE_M (a board's top and its underside).
 BOARD_BIN_M = 0.01
@@ -85,10 +94,10 @@ def estimate_box(
         raise CarrierBoxError(
             f"the carrier's cloud lies at or below the floor (highest point {height:.3f} m)"
         )
-    front = _front(centre, axes, half, grid)
+    entry = _entry(model, models)
+    front = _front(centre, axes, half, grid, entry)
     normal = axes[front // 2] * (1 if front % 2 == 0 else -1)
     depth, width = 2 * half[front // 2], 2 * half[1 - front // 2]
-    entry = _entry(model, models)
     opening = entry.opening if entry is not None else ""
     levels: tuple[float, ...] = ()
     if not opening and entry is not None and "inside" in entry.features:
@@ -144,28 +153,54 @@ def min_area_rectangle(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarr
     return centre, axes, (high - low) / 2
 
 
-def _front(centre: np.ndarray, axes: np.ndarray, half: np.ndarray, grid: OccupancyGrid | None) -> int:
+def _front(
+    centre: np.ndarray,
+    axes: np.ndarray,
+    half: np.ndarray,
+    grid: OccupancyGrid | None,
+    entry: CarrierModel | None = None,
+) -> int:
     """Which side is the front: 0 and 1 are +axes[0] and -axes[0], 2 and 3 +axes[1] and -axes[1]."""
     long_sides = (2, 3) if half[0] > half[1] else (0, 1)
+    short_sides = (0, 1) if long_sides == (2, 3) else (2, 3)
+    # Which sides a front is on, from the model's proportions: a counter opens on a long side, a
+    # bed's foot is a short one, a fridge is square (no side preferred).
+    preferred: tuple[int, ...] = long_sides
+    if entry is not None:
+        depth, width = entry.size_m[0], entry.size_m[1]
+        if depth > SQUARISH * width:
+            preferred = short_sides
+        elif width <= SQUARISH * depth:
+            preferred = ()
     if grid is None:
-        return long_sides[0]
-    shares = [_free_share(grid, centre, axes, half, side) for side in range(4)]
+        return (preferred or long_sides)[0]
+    strips = [_strip(grid, centre, axes, half, side) for side in range(4)]
+    shares = [float(reached.mean()) for _, reached in strips]
     best = max(shares)
     ties = [side for side in range(4) if shares[side] >= best - FRONT_TIE]
-    long_ties = [side for side in ties if side in long_sides]
-    if long_ties:
-        return max(long_ties, key=lambda side: shares[side])
-    return max(ties, key=lambda side: shares[side])
+    if len(ties) == 1:
+        return ties[0]
+    preferred_ties = [side for side in ties if side in preferred]
+    if preferred_ties:
+        return max(preferred_ties, key=lambda side: shares[side])
+    toward = _open_floor(grid, centre, [strips[side] for side in ties])
+    if toward is None:
+        return max(ties, key=lambda side: shares[side])
+    normals = {0: axes[0], 1: -axes[0], 2: axes[1], 3: -axes[1]}
+    return max(ties, key=lambda side: float(normals[side] @ toward))
 
 
-def _free_share(
+def _strip(
     grid: OccupancyGrid, centre: np.ndarray, axes: np.ndarray, half: np.ndarray, side: int
-) -> float:
-    """The share of free cells in the strip ``FRONT_STRIP_M`` beyond one side, across its span."""
+) -> tuple[np.ndarray, np.ndarray]:
+    """The strip ``FRONT_STRIP_M`` beyond one side, across its span: its points (world, N x 2) and
+    whether each is free floor reached from the side (no obstacle between the side and it)."""
     along = side // 2
     sign = 1.0 if side % 2 == 0 else -1.0
     step = grid.resolution_m / 2
-    out = np.arange(FRONT_STRIP_M[0], FRONT_STRIP_M[1], step)
+    # Out from one cell beyond the side (clear of the carrier's own cells), so that a wall it
+    # stands against is met.
+    out = np.arange(grid.resolution_m + 0.01, FRONT_STRIP_M[1], step)
     across = np.arange(-half[1 - along], half[1 - along] + 1e-9, step)
     d, s = np.meshgrid(out, across, indexing="ij")
     local = np.zeros((d.size, 2))
@@ -174,10 +209,54 @@ def _free_share(
     world = centre + local @ axes
     # Floor to stand on: free in the LiDAR's plane and not under anything the camera saw.
     free = grid.free() & ~grid.obstacles()
+    blocked = grid.occupied() | grid.obstacles()
     cells = grid.cells_of(world)
     inside = (cells >= 0).all(axis=1) & (cells[:, 0] < free.shape[0]) & (cells[:, 1] < free.shape[1])
-    hits = free[cells[inside, 0], cells[inside, 1]]
-    return float(hits.sum()) / len(cells)
+    is_free = np.zeros(len(cells), dtype=bool)
+    is_blocked = np.zeros(len(cells), dtype=bool)
+    is_free[inside] = free[cells[inside, 0], cells[inside, 1]]
+    is_blocked[inside] = blocked[cells[inside, 0], cells[inside, 1]]
+    # Per lane (one across position), nothing standing right behind the side: what a carrier's
+    # back stands against (a wall, the next cabinet) hides whatever floor lies beyond it. What
+    # stands further out (a chair before a desk) leaves the floor round it counted.
+    near = (d <= BACKED_M).ravel()
+    backed = (is_blocked & near).reshape(d.shape).any(axis=0)
+    clear = ~np.broadcast_to(backed, d.shape).ravel()
+    counted = d.ravel() >= FRONT_STRIP_M[0]
+    reached = (is_free & clear)[counted]
+    return world[counted][reached], reached
+
+
+def _open_floor(
+    grid: OccupancyGrid, centre: np.ndarray, strips: list[tuple[np.ndarray, np.ndarray]]
+) -> np.ndarray | None:
+    """The unit direction from the carrier to the free floor around it (within ``OPEN_FLOOR_M``)
+    that the given sides' strips reach, connected on the map; None when there is none."""
+    from scipy import ndimage
+
+    reached = [points for points, _ in strips if len(points)]
+    if not reached:
+        return None
+    free = grid.free() & ~grid.obstacles()
+    low = grid.cells_of(centre - OPEN_FLOOR_M)
+    high = grid.cells_of(centre + OPEN_FLOOR_M) + 1
+    low = np.maximum(low, 0)
+    high = np.minimum(high, free.shape)
+    window = free[low[0] : high[0], low[1] : high[1]]
+    labels, _ = ndimage.label(window)
+    seeds = grid.cells_of(np.concatenate(reached)) - low
+    keep = (seeds >= 0).all(axis=1) & (seeds[:, 0] < window.shape[0]) & (seeds[:, 1] < window.shape[1])
+    wanted = set(labels[seeds[keep, 0], seeds[keep, 1]].tolist()) - {0}
+    if not wanted:
+        return None
+    cells = np.argwhere(np.isin(labels, list(wanted))) + low
+    points = grid.centres_of(cells)
+    near = np.hypot(*(points - centre).T) <= OPEN_FLOOR_M
+    if not near.any():
+        return None
+    direction = points[near].mean(axis=0) - centre
+    norm = float(np.hypot(*direction))
+    return direction / norm if norm > 1e-6 else None
 
 
 def board_levels(

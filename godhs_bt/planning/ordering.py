@@ -148,7 +148,10 @@ def optimal_order(
     if count <= exact_limit:
         nodes = _held_karp(matrix, fixed_start=fixed)
     else:
-        tours = [[i + offset for i in order] for order in initial_orders]
+        # With a fixed start every tour begins at it (node 0), as the two-opt and the length
+        # comparison assume; an initial order names the poses only.
+        head = [0] if fixed else []
+        tours = [head + [i + offset for i in order] for order in initial_orders]
         tours.append(_nearest_neighbour(matrix))
         improved = [_two_opt(matrix, tour, fixed_start=fixed) for tour in tours]
         nodes = min(improved, key=lambda tour: _length(matrix, tour))
