@@ -9,6 +9,7 @@ out of memory, a crash of the simulator) loses only its running episode, recorde
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import multiprocessing
 from collections.abc import Callable, Sequence
@@ -65,6 +66,38 @@ def run_episodes(
         home = home_of(config) if home_of is not None else None
         return home is None or home in ready or home not in claimed
 
+    def finish(config: EpisodeConfig, record: dict[str, Any]) -> None:
+        nonlocal done
+        store.add(record)
+        done += 1
+        if on_record is not None:
+            on_record(record, done, total)
+
+    def lost(config: EpisodeConfig, reason: str) -> None:
+        if home_of is not None:
+            claimed.discard(home_of(config))
+        finish(config, _died(config, reason))
+
+    def renew() -> ProcessPoolExecutor:
+        # Every episode of a broken pool is lost with it, but for those that finished before it
+        # broke: record them, start a new pool.
+        for future, config in list(running.items()):
+            record = None
+            if future.done():
+                with contextlib.suppress(Exception):
+                    record = future.result()
+            if record is None:
+                lost(config, "its worker pool broke when another worker died")
+            else:
+                if home_of is not None:
+                    ready.add(home_of(config))
+                finish(config, record)
+        running.clear()
+        assert executor is not None
+        executor.shutdown(wait=False, cancel_futures=True)
+        _log.warning("a worker process died; starting new workers for the episodes left")
+        return _executor(workers)
+
     try:
         while todo or running:
             assert executor is not None
@@ -75,9 +108,18 @@ def run_episodes(
                 todo.remove(chosen)
                 if home_of is not None:
                     claimed.add(home_of(chosen))
+                try:
+                    future = executor.submit(work, chosen)
+                except BrokenProcessPool:
+                    # A worker died after the last wait: this episode never started.
+                    todo.insert(0, chosen)
+                    if home_of is not None:
+                        claimed.discard(home_of(chosen))
+                    executor = renew()
+                    continue
                 if on_start is not None:
                     on_start(chosen)
-                running[executor.submit(work, chosen)] = chosen
+                running[future] = chosen
             finished, _ = wait(running, return_when=FIRST_COMPLETED)
             broken = False
             for future in finished:
@@ -86,32 +128,16 @@ def run_episodes(
                     record = future.result()
                 except BrokenProcessPool:
                     broken = True
-                    record = _died(config, "its worker process died (killed, or out of memory)")
-                    if home_of is not None:
-                        claimed.discard(home_of(config))
+                    lost(config, "its worker process died (killed, or out of memory)")
+                    continue
                 except Exception as exc:  # the record could not come back (it would not pickle)
-                    record = _died(config, f"its record could not be returned: {type(exc).__name__}: {exc}")
-                else:
-                    if home_of is not None:
-                        ready.add(home_of(config))
-                store.add(record)
-                done += 1
-                if on_record is not None:
-                    on_record(record, done, total)
+                    lost(config, f"its record could not be returned: {type(exc).__name__}: {exc}")
+                    continue
+                if home_of is not None:
+                    ready.add(home_of(config))
+                finish(config, record)
             if broken:
-                # Every episode of a broken pool is lost with it: record them, start a new pool.
-                for config in list(running.values()):
-                    record = _died(config, "its worker pool broke when another worker died")
-                    if home_of is not None:
-                        claimed.discard(home_of(config))
-                    store.add(record)
-                    done += 1
-                    if on_record is not None:
-                        on_record(record, done, total)
-                running.clear()
-                executor.shutdown(wait=False, cancel_futures=True)
-                _log.warning("a worker process died; starting new workers for the episodes left")
-                executor = _executor(workers)
+                executor = renew()
     finally:
         if executor is not None:
             _stop(executor)
