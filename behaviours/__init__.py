@@ -39,6 +39,8 @@ TYPES = {
     "Explore": "godhs_bt.behaviours.mapping:Explore",
     "GetCarrierPCL": "godhs_bt.behaviours.mapping:GetCarrierPCL",
     "GetMappedCarrier": "godhs_bt.behaviours.mapped_carrier:GetMappedCarrier",
+    "DetectNewCarriers": "godhs_bt.behaviours.new_carriers:DetectNewCarriers",
+    "WatchRoomCarriers": "godhs_bt.behaviours.new_carriers:WatchRoomCarriers",
     "NameRooms": "godhs_bt.behaviours.search:NameRooms",
     "RoomCarriers": "godhs_bt.behaviours.search:RoomCarriers",
     "CarrierFeatures": "godhs_bt.behaviours.search:CarrierFeatures",

@@ -16,10 +16,14 @@ blackboard:
   # finding the target, the model ranks those left again, told what was searched.
   rerank_after_room: true
   rerank_after_carrier: true
+  # ... and when a capture of the search shows a carrier of the room being searched that the
+  # carrier list lacked: the model classifies and ranks the room's carriers again with it.
+  rerank_on_new_carriers: true
   searched_rooms: []
   searched_carriers: []
   rooms_reason: ""
   carriers_reason: ""
+  new_carriers_reason: ""
 
 world:
   type: darko
@@ -98,26 +102,60 @@ trees:
           # arm against the furniture in the middle, a kitchen table).
           - ClassifyCarrier: {target: "{target}", candidates: "{/room_carriers}", room: "{/room_type}", carriers: "{/room_candidates}"}
           - SortCarriers: {target: "{target}", candidates: "{/room_candidates}", room: "{/room_type}", ranking: "{/carrier_ranking}"}
-          - ranked:
-              name: Carriers
-              over: "{/carrier_ranking}"
-              as: carrier
-              reason: "{/carriers_reason}"
-              child:
-                selector:
-                  name: CarrierOrReRank
-                  memory: true
-                  children:
-                    - subtree: {ref: carrier, name: Carrier, params: {carrier: "{carrier}", target: "{target}", order: "{order}"}}
-                    - sequence:
-                        name: ReRankCarriers
+          # The room's ranked carriers, and beside them a watch for carriers of the room that the
+          # search's captures show and the list lacked (DetectNewCarriers in the views): ranked
+          # again with them, so the expansion adds them and reorders those not started.
+          - parallel:
+              name: SearchRoom
+              policy: success_on_selected
+              selected: [Carriers]
+              children:
+                - ranked:
+                    name: Carriers
+                    over: "{/carrier_ranking}"
+                    as: carrier
+                    reason: "{/carriers_reason}"
+                    child:
+                      selector:
+                        name: CarrierOrReRank
                         memory: true
                         children:
-                          - CheckBlackboard: {name: AfterCarrier, key: "{/rerank_after_carrier}", value: true}
-                          - AppendBlackboard: {key: "{/searched_carriers}", value: "{carrier}"}
-                          - SetBlackboard: {key: "{/carriers_reason}", value: "a carrier searched without finding the target"}
-                          - SortCarriers: {target: "{target}", candidates: "{/room_candidates}", room: "{/room_type}", searched: "{/searched_carriers}", ranking: "{/carrier_ranking}"}
-                          - Failure: {name: CarrierNotFound}
+                          - subtree: {ref: carrier, name: Carrier, params: {carrier: "{carrier}", target: "{target}", order: "{order}"}}
+                          - sequence:
+                              name: ReRankCarriers
+                              memory: true
+                              children:
+                                - CheckBlackboard: {name: AfterCarrier, key: "{/rerank_after_carrier}", value: true}
+                                - AppendBlackboard: {key: "{/searched_carriers}", value: "{carrier}"}
+                                - SortCarriers: {target: "{target}", candidates: "{/room_candidates}", room: "{/room_type}", searched: "{/searched_carriers}", ranking: "{/carrier_ranking}"}
+                                # The reason in the tick the ranking changes: the watch beside
+                                # may have set its own meanwhile.
+                                - SetBlackboard: {key: "{/carriers_reason}", value: "a carrier searched without finding the target"}
+                                - Failure: {name: CarrierNotFound}
+                - selector:
+                    name: OnNewCarriers
+                    memory: true
+                    children:
+                      - sequence:
+                          name: WatchNewCarriers
+                          memory: true
+                          children:
+                            - CheckBlackboard: {name: RerankOnNew, key: "{/rerank_on_new_carriers}", value: true}
+                            - repeat:
+                                times: forever
+                                child:
+                                  # A model that fails to answer leaves the ranking as it was.
+                                  failure_is_success:
+                                    child:
+                                      sequence:
+                                        name: ReRankNewCarriers
+                                        memory: true
+                                        children:
+                                          - WatchRoomCarriers: {room: "{room}"}
+                                          - ClassifyCarrier: {target: "{target}", candidates: "{/room_carriers}", room: "{/room_type}", carriers: "{/room_candidates}"}
+                                          - SortCarriers: {target: "{target}", candidates: "{/room_candidates}", room: "{/room_type}", searched: "{/searched_carriers}", ranking: "{/carrier_ranking}"}
+                                          - SetBlackboard: {key: "{/carriers_reason}", value: "{/new_carriers_reason}"}
+                      - Running: {name: NotWatching}
 
   carrier:
     description: The Carrier level - ask which of the carrier's features to search and in which order, search each.

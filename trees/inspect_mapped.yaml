@@ -132,4 +132,6 @@ trees:
           - NavigateToCHPose: {pose: "{ch}"}
           - NavigateToEEPose: {joints: "{joints}"}
           - Capture: {with_cloud: false}
+          # A carrier the carrier list lacks joins it (with its room and cloud) as it is seen.
+          - DetectNewCarriers: {}
 

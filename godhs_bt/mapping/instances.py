@@ -157,6 +157,47 @@ class CarrierMap:
             self.assign_rooms(room_of, touched)
         return list(touched)
 
+    def add_unseen(
+        self,
+        detections: Iterable[Detection],
+        near_m: float,
+        room_of: RoomOf | None = None,
+        growing: Iterable[str] = (),
+    ) -> list[str]:
+        """Add the carriers of ``detections`` that are none of the instances; returns the IDs of
+        the instances started or grown.
+
+        A detection whose box comes within ``near_m`` of an instance of its class is that instance
+        seen again and is left out, so that the instances a search is ranking keep their IDs,
+        points and boxes (folding it in could merge two of them). The margin is wider than
+        ``merge_margin_m``: a part of a known piece the exploration did not see (a table's far
+        end) is that piece, not a new one. Only the instances of ``growing`` (those this added
+        before) gather the detections near them, as :meth:`update` folds them: one capture
+        rarely shows all of a piece. The others start instances (two of one capture stay two),
+        given their room by ``room_of``.
+        """
+        if near_m < 0:
+            raise PerceptionError(f"add_unseen needs near_m >= 0, got {near_m}")
+        grow = set(growing)
+        kept = []
+        for d in detections:
+            if d.label not in self.carrier_models or not len(d.points):
+                continue
+            near = [c.id for c in self.instances.values() if c.label == d.label and _within(c, d, near_m)]
+            if all(i in grow for i in near):
+                kept.append(d)
+        if not kept:
+            return []
+        before = {i: c.detections for i, c in self.instances.items()}
+        # Folded as update folds, but within near_m: a kept detection lies that near none but
+        # instances it may grow.
+        margin, self.merge_margin_m = self.merge_margin_m, near_m
+        try:
+            self.update(kept, room_of)
+        finally:
+            self.merge_margin_m = margin
+        return [i for i, c in self.instances.items() if before.get(i) != c.detections]
+
     def join_unseparated(self, grid: OccupancyGrid) -> list[tuple[str, str]]:
         """Join instances of one model that nothing on ``grid`` tells apart (see the module docstring).
 
@@ -382,6 +423,14 @@ def _separated(
         return True
     components, _ = label(union & ~(gap & walls))
     return not (set(np.unique(components[own_a])) & set(np.unique(components[own_b]))) - {0}
+
+
+def _within(instance: CarrierInstance, detection: Detection, margin_m: float) -> bool:
+    """Whether the boxes of an instance and a detection come within ``margin_m`` of each other."""
+    return bool(
+        np.all(detection.box_min <= instance.box_max + margin_m)
+        and np.all(instance.box_min <= detection.box_max + margin_m)
+    )
 
 
 def _overlap(instance: CarrierInstance, detection: Detection) -> float:

@@ -249,6 +249,8 @@ VALID_BODIES: dict[str, dict[str, Any]] = {
     "NavigateTo": {"goal": [1.0, 2.0], "max_replans": 2},
     "Explore": {"max_goals": 5, "scan_every": 3},
     "GetCarrierPCL": {"ring_views": 2, "min_points": 100},
+    "DetectNewCarriers": {"known_margin_m": 0.2, "min_points": 100},
+    "WatchRoomCarriers": {"room": "kitchen_1"},
 }
 
 
