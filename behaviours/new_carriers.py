@@ -51,19 +51,14 @@ class DetectNewCarriers(Behaviour):
     type_id = "DetectNewCarriers"
     params = (
         Param("min_pixels", int, "SemSeg: smaller segments are not reported", default=200, minimum=1),
-        Param(
-            "max_depth_m", float, "SemSeg: surfaces farther than this are not detected [m]", default=4.0,
-            minimum=0.2,
-        ),
-        Param(
-            "known_margin_m", float, "a detection this near a listed carrier of its class is that carrier [m]",
-            default=0.3, minimum=0.0,
-        ),
-        Param(
-            "carrier_room_m", float, "a carrier's centre lies at most this far from its room's floor [m]",
-            default=1.0, minimum=0.0,
-        ),
-        Param("min_points", int, "a carrier cloud needs this many points after fusion", default=200, minimum=1),
+        Param("max_depth_m", float, "SemSeg: farther surfaces are not detected [m]", default=4.0,
+              minimum=0.2),
+        Param("known_margin_m", float, "this near a listed carrier of its class, it is that carrier [m]",
+              default=0.3, minimum=0.0),
+        Param("carrier_room_m", float, "a carrier's centre lies at most this far from its room's floor [m]",
+              default=1.0, minimum=0.0),
+        Param("min_points", int, "a carrier cloud needs this many points after fusion", default=200,
+              minimum=1),
         Param("voxel_m", float, "the voxel side the cloud is thinned to [m]", default=0.01, minimum=0.001),
         Param("footprint_resolution_m", float, "the footprint grid's cell [m]", default=0.05, minimum=0.005),
     )  # fmt: skip
@@ -198,9 +193,7 @@ class WatchRoomCarriers(Behaviour):
         candidates = set(self.read("candidates", None) or [])
         accounted = set(self.read("ranking", None) or []) | set(self.read("searched", None) or [])
         accounted |= {i for i in ids if i not in candidates}
-        new = [
-            i for i in room if i not in accounted and self._taken.get(i, 0) < MAX_RERANKS_PER_CARRIER
-        ]
+        new = [i for i in room if i not in accounted and self._taken.get(i, 0) < MAX_RERANKS_PER_CARRIER]
         if not new:
             self.feedback_message = f"watching {self.p.room} for carriers not seen before ({len(room)} known)"
             return Status.RUNNING

@@ -163,6 +163,27 @@ def test_rooms_are_assigned_by_position() -> None:
     assert [c.id for c in carriers.in_room("bedroom")] == ["bed_1"]
 
 
+def test_only_carriers_the_list_lacks_are_added_and_only_those_grow() -> None:
+    carriers = CarrierMap(voxel_m=0.05)
+    carriers.update([_detection("table", (0, 0, 0), (1.2, 0.8, 0.75))])
+    known = carriers.instances["table_1"]
+    box = known.box_max.copy()
+    # The table's far end, unseen before (within the margin, so the table), and a chair the list lacks.
+    seen = [
+        _detection("table", (1.3, 0, 0), (1.6, 0.8, 0.75)),
+        _detection("chair", (3, 0, 0), (3.5, 0.5, 0.9)),
+    ]
+    added = carriers.add_unseen(seen, near_m=0.3, room_of=lambda x, y: "kitchen")
+    assert added == ["chair_1"] and carriers.instances["chair_1"].room == "kitchen"
+    assert known.detections == 1 and np.array_equal(known.box_max, box)
+    # Seen again, a carrier found so grows when it is among those growing, and nothing is new.
+    again = [_detection("chair", (3.4, 0, 0), (3.7, 0.5, 0.9), t=1.0)]
+    assert carriers.add_unseen(again, near_m=0.3) == []
+    assert carriers.add_unseen(again, near_m=0.3, growing=["chair_1"]) == ["chair_1"]
+    assert list(carriers.instances) == ["table_1", "chair_1"]
+    assert carriers.instances["chair_1"].box_max[0] == pytest.approx(3.7, abs=0.01)
+
+
 def test_two_carriers_side_by_side_detected_apart_stay_two() -> None:
     # Two counters in a run, their boxes touching: one capture shows both, as two detections.
     carriers = CarrierMap()
