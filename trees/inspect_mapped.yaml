@@ -130,7 +130,14 @@ trees:
                           name: Close
                           memory: true
                           children:
-                            - CloseCarrier: {name: CloseFromHere, carrier: "{/opened_handle}"}
+                            # The arm out of the door's way first: a door closed on the arm
+                            # holds it fast, and every later motion touches the carrier.
+                            - sequence:
+                                name: CloseFromHere
+                                memory: true
+                                children:
+                                  - MoveArm: {name: FoldFirst, target: home}
+                                  - CloseCarrier: {name: CloseHere, carrier: "{/opened_handle}"}
                             - sequence:
                                 name: CloseFromDoor
                                 memory: true

@@ -116,7 +116,8 @@ def code_fingerprint() -> str:
     import importlib
 
     digest = hashlib.sha1()
-    for name in ("godhs_bt", "godhs_bt.behaviours", "godhs_bt.sim", "godhs_bt.robots", "godhs_bt.trees"):
+    # Not the tree specs: the explore tree's own text is in the key (explore_tree).
+    for name in ("godhs_bt", "godhs_bt.behaviours", "godhs_bt.sim", "godhs_bt.robots"):
         # Each part on its own: an editable install maps them to folders outside godhs_bt/.
         root = Path(str(importlib.import_module(name).__file__)).parent
         for path in sorted(root.rglob("*")):
