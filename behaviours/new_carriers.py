@@ -26,6 +26,7 @@ from godhs_bt.bt.params import Key, Param
 from godhs_bt.capabilities import Camera
 
 from .mapping import room_id
+from .search import named_room_carriers
 
 # A re-ranking running beside another (the one after a carrier searched in vain, which may have
 # started on the candidates from before the new carrier) can drop the new carrier from the
@@ -180,15 +181,9 @@ class WatchRoomCarriers(Behaviour):
             self._taken: dict[str, int] = {}
 
     def update(self) -> Status:
-        index = self.read("index", None) or {}
-        entry = index.get(self.p.room)
+        entry, room = named_room_carriers(self, self.p.room)
         if entry is None:
-            self.feedback_message = (
-                f"no room {self.p.room} named (NameRooms first); named: {', '.join(index) or 'none'}"
-            )
             return Status.FAILURE
-        carriers = self.read("carriers", None)
-        room = [c.id for c in carriers.in_room(entry["id"])] if carriers is not None else []
         ids = list(self.read("ids", None) or [])
         candidates = set(self.read("candidates", None) or [])
         accounted = set(self.read("ranking", None) or []) | set(self.read("searched", None) or [])

@@ -81,6 +81,19 @@ class NameRooms(Behaviour):
         return Status.SUCCESS
 
 
+def named_room_carriers(node: Behaviour, room: str) -> tuple[dict[str, Any] | None, list[str]]:
+    """The entry of the room named ``room`` in ``node``'s ``index`` key (NameRooms') and the IDs of
+    the carriers in it of its ``carriers`` key; (None, []) with the reason in ``node``'s feedback
+    when no room has that name."""
+    index = node.read("index", None) or {}
+    entry = index.get(room)
+    if entry is None:
+        node.feedback_message = f"no room {room} named (NameRooms first); named: {', '.join(index) or 'none'}"
+        return None, []
+    carriers = node.read("carriers", None)
+    return entry, [c.id for c in carriers.in_room(entry["id"])] if carriers is not None else []
+
+
 class RoomCarriers(Behaviour):
     """The carriers of one named room, from the carrier list: SUCCESS with their IDs in the order
     found, the room's type and its goal; FAILURE when the room is not named (NameRooms first) or
@@ -97,15 +110,9 @@ class RoomCarriers(Behaviour):
     )
 
     def update(self) -> Status:
-        index = self.read("index", None) or {}
-        entry = index.get(self.p.room)
+        entry, ids = named_room_carriers(self, self.p.room)
         if entry is None:
-            self.feedback_message = (
-                f"no room {self.p.room} named (NameRooms first); named: {', '.join(index) or 'none'}"
-            )
             return Status.FAILURE
-        carriers = self.read("carriers", None)
-        ids = [c.id for c in carriers.in_room(entry["id"])] if carriers is not None else []
         self.write("room_type", entry["type"] if entry["type"] != "unknown" else "")
         self.write("goal", list(entry["goal"]))
         self.write("ids", ids)
