@@ -85,7 +85,9 @@ class EpisodeConfig:
         return int(hashlib.sha1(text.encode("utf-8")).hexdigest()[:8], 16) % 1_000_000
 
 
-# Homes explored in this process, by key ID: a worker explores or loads each at most once.
+# The home this process explored or loaded last, by key ID: a benchmark hands a worker the
+# episodes of one home after another, and a home's map and clouds take tens of MB, so only the
+# last one is kept.
 _EXPLORED: dict[str, ExploredHome] = {}
 
 
@@ -149,6 +151,7 @@ def explored_home(config: EpisodeConfig, spec: Any, scene: Any) -> ExploredHome:
         )
         if path is not None:
             explored.save(home, path)
+    _EXPLORED.clear()
     _EXPLORED[ident] = home
     return home
 
