@@ -380,17 +380,15 @@ def rows(results: Mapping[str, Any], fault_free: Mapping[str, Any] | None, full_
             )
         )
     wall_min = results["wall_time_s"] / 60
-    if full_run:
-        out.append(
-            (
-                "wall time of the run (min)",
-                _round(wall_min),
-                f"{results['workers']} workers",
-                at_most(TARGET_WALL_MIN),
-            )
-        )
+    now, total, workers = results["episodes_run_now"], results["episodes_total"], results["workers"]
+    ran = f"{now} of {total} episodes run now, {workers} workers"
+    if full_run and now == total:
+        out.append(("wall time of the run (min)", _round(wall_min), ran, at_most(TARGET_WALL_MIN)))
     else:
-        out.append(("wall time of the run (min)", _round(wall_min), f"{results['workers']} workers"))
+        out.append(("wall time of the run (min)", _round(wall_min), ran))
+    summed = _round(results["episode_wall_s_total"] / 60)
+    note = "each episode's own, summed over the workers and the runs that made them"
+    out.append(("episodes' wall time (min)", summed, note))
     out.append(
         (
             "worker peak memory (MB)",
