@@ -145,7 +145,9 @@ def _parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     bench.add_argument("name", metavar="NAME")
-    bench.add_argument("--quick", action="store_true", help="a short run (under a minute)")
+    bench.add_argument(
+        "--quick", action="store_true", help="a short run (under a minute; bench search: a few)"
+    )
     bench.add_argument("--out", type=Path, default=Path("results"), metavar="DIR", help="results folder")
     bench.add_argument(
         "--fidelity",

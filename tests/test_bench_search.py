@@ -44,6 +44,8 @@ def test_a_crash_is_a_failed_search_and_a_dead_worker_counts_nowhere() -> None:
     assert figures["OSR_kept"] == 5.0 and figures["OSR_misplaced"] == 30.0
     low, high = figures["OSR_ci95"]
     assert low == 0.0 and high <= 100.0  # clipped to what a rate can be
+    # One episode has no interval, not one from 0 to 100.
+    assert all(math.isnan(bound) for bound in aggregate([_record(10.0, True)])["OSR_ci95"])
 
 
 def test_table_i_has_the_paper_s_rows_above_ours_and_the_chart_is_a_png(tmp_path: Path) -> None:

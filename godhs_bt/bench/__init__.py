@@ -2,7 +2,8 @@
 
 Each benchmark compares alternatives side by side in one run, reports ratios,
 writes ``results/NAME.json`` and prints a Markdown table; ``--quick`` finishes
-in under a minute. Timings live here, never in tests.
+in under a minute (``bench search``'s in a few: one search per strategy). Timings live
+here, never in tests.
 """
 
 from __future__ import annotations

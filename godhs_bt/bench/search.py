@@ -18,8 +18,9 @@ and when the store also holds the fault-free episodes, the OSR difference is rep
 Targets: GODHS's OSR <= 25% and below every baseline's; success >= 95% for every tree; the run
 (81 searches of four trees) within 30 minutes with two workers; each worker's peak memory
 <= 1.5 GB; with ``faulty:0.2:prior``, success >= 95% and OSR within 5 points of the fault-free run.
-``--quick``: two searches in the studio; ``--stride K`` every K-th search of the target file and
-``--episodes N`` the first N, for a smaller run over the same homes.
+``--quick``: one search in the studio (a few minutes: the baselines search most of it);
+``--stride K`` every K-th search of the target file and ``--episodes N`` the first N, for a
+smaller run over the same homes.
 """
 
 from __future__ import annotations
@@ -51,7 +52,7 @@ TARGET_SUCCESS = 95.0
 TARGET_WALL_MIN = 30.0
 TARGET_PEAK_MB = 1536.0
 TARGET_FAULTY_OSR_POINTS = 5.0
-QUICK_TARGETS = 2
+QUICK_TARGETS = 1
 # The search's budgets per episode (ticks of 0.1 s of the world, wall seconds).
 MAX_TICKS = 30_000
 MAX_WALL_S = 1200.0
@@ -97,7 +98,10 @@ def aggregate(records: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
         mean, low, high = mean_interval([float(r.get(rate, 0.0)) for r in finished])
         figures[rate] = _round(mean)
         # A rate lies in [0, 100]: so does its interval (the t interval of few episodes need not).
-        figures[f"{rate}_ci95"] = [_round(max(0.0, low)), _round(min(100.0, high))]
+        figures[f"{rate}_ci95"] = [
+            _round(max(0.0, low) if math.isfinite(low) else low),
+            _round(min(100.0, high) if math.isfinite(high) else high),
+        ]
     found = sum(bool(r.get("found")) for r in finished)
     low, high = wilson_interval(found, len(finished))
     figures["success"] = _round(100.0 * found / len(finished)) if finished else math.nan
