@@ -58,7 +58,7 @@ def test_table_i_has_the_paper_s_rows_above_ours_and_the_chart_is_a_png(tmp_path
         "godhs (prior)",
         "coverage",
     ]
-    assert "| 60.51 |" in lines[4 + 0] or "60.51" in text
+    assert lines[4] == "| Coverage (paper) | 58.57 | 61.71 | 60.56 | 60.51 | – | 81 |"
     assert "22.00 [" in text and "| 50.0 | 2 |" in text
     picture = chart(aggregates, tmp_path / "search.png")
     assert picture.read_bytes().startswith(b"\x89PNG")
@@ -71,6 +71,8 @@ def test_bad_options_are_usage_errors_naming_the_option(
 
     assert main(["bench", "search", "--stride", "0", "--out", str(tmp_path)]) == 2
     assert "--stride must be at least 1" in capsys.readouterr().err
+    assert main(["bench", "search", "--workers", "0", "--out", str(tmp_path)]) == 2
+    assert "--workers must be at least 1, got 0" in capsys.readouterr().err
     assert main(["bench", "search", "--scenes", "moon", "--out", str(tmp_path)]) == 2
     assert "--scenes moon: the target file has no search there" in capsys.readouterr().err
     # Another benchmark's option is refused with the benchmark that takes it.

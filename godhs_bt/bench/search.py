@@ -300,18 +300,16 @@ def _progress(total: int) -> Any:
 def run(
     trees: Sequence[str],
     targets: Sequence[Any],
-    out_dir: Path,
+    store: Any,
     workers: int,
     llm: str,
     fidelity: str,
     seed: int,
     explore_each: bool,
 ) -> dict[str, Any]:
-    """Run (or resume) the episodes and aggregate every one of them, old and new."""
+    """Run (or resume) the episodes not yet in ``store`` and aggregate every one of them."""
     from godhs_bt.episodes.pool import run_episodes
-    from godhs_bt.episodes.store import EpisodeStore
 
-    store = EpisodeStore(out_dir / "search_episodes")
     configs = _configs(trees, targets, llm, fidelity, seed, explore_each, store.explored_dir)
     home_of = _homes(configs, explore_each)
     to_run = sum(not store.finished(c.id) for c in configs)
@@ -330,10 +328,12 @@ def run(
         by_tree[record["key"]["tree"]].append(record)
     aggregates = {tree: aggregate(rs) for tree, rs in by_tree.items()}
     explorations = {}
-    for record in records:
-        if record.get("explore") and home_of is not None:
-            config = next(c for c in configs if c.id == record["id"])
-            explorations[home_of(config)] = {"scene": record["key"]["scene"], **record["explore"]}
+    if home_of is not None:
+        config_of = {c.id: c for c in configs}
+        for record in records:
+            if record.get("explore"):
+                home = home_of(config_of[record["id"]])
+                explorations[home] = {"scene": record["key"]["scene"], **record["explore"]}
     peaks = [float(r["worker_peak_rss_mb"]) for r in records if "worker_peak_rss_mb" in r]
     return {
         "trees": list(trees),
@@ -425,15 +425,12 @@ def rows(results: Mapping[str, Any], fault_free: Mapping[str, Any] | None, full_
     return out
 
 
-def _fault_free(out_dir: Path, results: Mapping[str, Any], targets: Sequence[Any]) -> dict[str, Any] | None:
+def _fault_free(store: Any, results: Mapping[str, Any], targets: Sequence[Any]) -> dict[str, Any] | None:
     """For a run with faults: the same episodes' aggregates without them, when the store has them."""
     llm = str(results["llm"])
     if not llm.startswith("faulty:"):
         return None
     inner = llm.split(":", 2)[2]
-    from godhs_bt.episodes.store import EpisodeStore
-
-    store = EpisodeStore(out_dir / "search_episodes")
     configs = _configs(
         results["trees"],
         targets,
@@ -493,11 +490,15 @@ def main(
         if episodes < 1:
             raise GodhsError(f"--episodes must be at least 1, got {episodes}")
         chosen = chosen[:episodes]
-    workers = workers or 1
+    if workers is None:
+        workers = 1
     if workers < 1:
         raise GodhsError(f"--workers must be at least 1, got {workers}")
     llm = llm or "prior"
-    results = run(trees, chosen, out_dir, workers, llm, fidelity or "kinematic", seed or 0, explore_each)
+    from godhs_bt.episodes.store import EpisodeStore
+
+    store = EpisodeStore(out_dir / "search_episodes")
+    results = run(trees, chosen, store, workers, llm, fidelity or "kinematic", seed or 0, explore_each)
     results["quick"] = quick
     full_run = (
         not quick
@@ -507,7 +508,7 @@ def main(
         and stride is None
         and set(trees) == set(TREES)
     )
-    fault_free = _fault_free(out_dir, results, chosen)
+    fault_free = _fault_free(store, results, chosen)
     table_rows = rows(results, fault_free, full_run)
     name = "search" if llm == "prior" else f"search-{_slug(llm)}"
     results["targets"] = {

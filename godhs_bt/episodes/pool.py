@@ -66,7 +66,7 @@ def run_episodes(
         home = home_of(config) if home_of is not None else None
         return home is None or home in ready or home not in claimed
 
-    def finish(config: EpisodeConfig, record: dict[str, Any]) -> None:
+    def finish(record: dict[str, Any]) -> None:
         nonlocal done
         store.add(record)
         done += 1
@@ -76,7 +76,7 @@ def run_episodes(
     def lost(config: EpisodeConfig, reason: str) -> None:
         if home_of is not None:
             claimed.discard(home_of(config))
-        finish(config, _died(config, reason))
+        finish(_died(config, reason))
 
     def renew() -> ProcessPoolExecutor:
         # Every episode of a broken pool is lost with it, but for those that finished before it
@@ -91,7 +91,7 @@ def run_episodes(
             else:
                 if home_of is not None:
                     ready.add(home_of(config))
-                finish(config, record)
+                finish(record)
         running.clear()
         assert executor is not None
         executor.shutdown(wait=False, cancel_futures=True)
@@ -135,7 +135,7 @@ def run_episodes(
                     continue
                 if home_of is not None:
                     ready.add(home_of(config))
-                finish(config, record)
+                finish(record)
             if broken:
                 executor = renew()
     finally:

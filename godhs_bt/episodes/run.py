@@ -195,8 +195,7 @@ def run_episode(config: EpisodeConfig) -> dict[str, Any]:
 
 def _search(config: EpisodeConfig) -> dict[str, Any]:
     from godhs_bt.bt.params import absolute_key
-    from godhs_bt.bt.runner import tree_keys
-    from godhs_bt.bt.spec import dispose, load_spec, resolve_spec_path
+    from godhs_bt.bt.spec import load_spec, resolve_spec_path
     from godhs_bt.episodes.explored import fresh_blackboard, restore_robot
     from godhs_bt.metrics import search_summary
     from godhs_bt.session import Session
@@ -228,10 +227,8 @@ def _search(config: EpisodeConfig) -> dict[str, Any]:
         entries.update(fresh_blackboard(home))
         tree = "search"
     entries[absolute_key("target")] = config.target.target
-    probe = spec.build(tree)
-    if absolute_key("seed") in tree_keys(probe):
-        entries[absolute_key("seed")] = config.tree_seed()
-    dispose(probe)
+    # A tree's own draws (random search's orders) take it; a tree that draws nothing ignores it.
+    entries[absolute_key("seed")] = config.tree_seed()
     world = _world(scene, config)
     if not config.explore_each:
         restore_robot(world, home)
