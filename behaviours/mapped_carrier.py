@@ -109,7 +109,7 @@ class GetMappedCarrier(_Stage):
             if handle is not None:
                 position = articulation.carrier_state(handle).position
         contacts = list(self.read("contacts", None) or [])
-        return carrier, instance.label, entry["cloud"], grid, position, carriers.models, contacts
+        return carrier, instance.label, entry["cloud"], grid, position, carriers, contacts
 
     def work(self) -> Any:
         import numpy as np
@@ -120,9 +120,9 @@ class GetMappedCarrier(_Stage):
         from godhs_bt.planning.inspection import CarrierCloud
 
         assert not isinstance(self._inputs, str)
-        carrier, model, points, grid, position, models, contacts = self._inputs
+        carrier, model, points, grid, position, carriers, contacts = self._inputs
         points = checked_cloud(points)
-        box = estimate_box(points, model, grid, models=models)
+        box = estimate_box(points, model, grid, models=carriers.models)
         sweep = opening_sweep(box) if self.p.swept else None
         if self.p.opened and box.opening and position is not None:
             # The cloud was captured closed: its front (the door or the drawer's face, a handle
@@ -134,7 +134,8 @@ class GetMappedCarrier(_Stage):
         source = f"the {model}'s fused camera captures ({len(points)} points)"
         cloud = CarrierCloud(carrier, points, footprint, box, source, sweep)
         obstacles = grid.obstacles()
-        floor = FloorMap(obstacles, grid.free() & ~obstacles, grid.offset_cells, grid.resolution_m)
+        top = carrier_tops(carriers, obstacles.shape, grid.offset_cells, grid.resolution_m)
+        floor = FloorMap(obstacles, grid.free() & ~obstacles, grid.offset_cells, grid.resolution_m, top)
         if contacts:
             # What the base ran into since the map was made stays in the way of every plan.
             floor = mark_contacts(floor, contacts)
@@ -157,6 +158,26 @@ class GetMappedCarrier(_Stage):
         self.write("handle", handle)
         self.write("approach", approach)
         return f"{len(cloud.points)} points, {cloud.box.opening or 'nothing'} to open, from {cloud.source}"
+
+
+def carrier_tops(carriers: Any, shape: tuple[int, ...], offset_cells: Any, resolution_m: float) -> Any:
+    """The :attr:`~godhs_bt.capabilities.FloorMap.top_m` grid of a carrier list: in the cells of
+    each carrier's footprint (the cells whose centre lies in the hull of the points seen on it),
+    the top of its box [m]; NaN in every other cell. Where two overlap, the higher one."""
+    import numpy as np
+    from skimage.draw import polygon
+
+    top = np.full(shape, np.nan)
+    for instance in carriers.instances.values():
+        hull = np.asarray(instance.footprint(), dtype=float).reshape(-1, 2)
+        if len(hull) < 3:
+            continue
+        # Continuous cell coordinates in which cell i's centre is i (skimage fills by centres).
+        cells = hull / resolution_m - np.asarray(offset_cells, dtype=float) - 0.5
+        mask = np.zeros(shape, dtype=bool)
+        mask[polygon(cells[:, 0], cells[:, 1], shape)] = True
+        top[mask] = np.fmax(top[mask], float(instance.box_max[2]))
+    return top
 
 
 def approach_pose(floor: Any, cloud: Any) -> list[float]:

@@ -57,6 +57,8 @@ DRIVE_MARGIN_M = 0.05
 # The margin of the base's rectangle in the step out's test [m]: a floor-map cell is free when its
 # centre is, so a rectangle on free cells may still reach half a cell into a carrier.
 DEPART_MARGIN_M = 0.05
+# How far below the folded arm's overhang the top of what it passes over must be [m].
+ARM_CLEARANCE_M = 0.1
 
 _POOL = concurrent.futures.ThreadPoolExecutor(max_workers=2, thread_name_prefix="godhs-plan")
 
@@ -153,20 +155,27 @@ def drive_obstacles(floor: Any, cloud: Any, overhang: Any) -> tuple[Any, Any]:
 
     The base keeps off the floor's occupied cells and ``cloud``'s footprint (the carrier as it
     is now, with its door's sweep). The arm, 1 m up, passes over a low carrier: it keeps off
-    the occupied cells but those of the carrier, and the cells where the carrier's cloud has
-    points at the arm's height. Other carriers' heights are unknown here; they count as tall.
+    the occupied cells but those of the carrier, those where the floor map knows the top
+    (:attr:`~godhs_bt.capabilities.FloorMap.top_m`) lies :data:`ARM_CLEARANCE_M` below the
+    overhang, and it keeps off the cells where the carrier's cloud has points at the arm's
+    height. What the map knows no height of counts as tall.
     """
     import numpy as np
 
     occupied = np.asarray(floor.occupied, dtype=bool).copy()
+    low = np.zeros_like(occupied)
+    top = getattr(floor, "top_m", None)
+    if top is not None and overhang is not None:
+        with np.errstate(invalid="ignore"):
+            low = np.asarray(top) < overhang.z_m[0] - ARM_CLEARANCE_M
     if cloud is None:
-        return occupied, occupied
+        return occupied, occupied & ~low
     r = floor.resolution_m
     i, j = np.meshgrid(np.arange(occupied.shape[0]), np.arange(occupied.shape[1]), indexing="ij")
     centres = np.stack([(floor.offset_cells[0] + i + 0.5) * r, (floor.offset_cells[1] + j + 0.5) * r], -1)
     centres = centres.reshape(-1, 2)
     carrier = cloud.footprint.covers(centres).reshape(occupied.shape)
-    tall = occupied & ~carrier
+    tall = occupied & ~carrier & ~low
     band = overhang.band(cloud.occupied_points, r) if overhang is not None else None
     if band is not None:
         tall |= band.covers(centres).reshape(occupied.shape)
@@ -331,8 +340,48 @@ def ch_route(
     try:
         return via()
     except PathError:
-        path = path_planner(floor).plan((sx, sy), (gx, gy))
-        return [*_legs_along([(float(x), float(y)) for x, y in path.waypoints_m], syaw), final]
+        pass
+    # No single place on the way to turn in: turn a little and move a little (a tight kitchen),
+    # on the lattice of headings; without the margin where the margin leaves no way.
+    failure: PathError | None = None
+    for margin_m in (DRIVE_MARGIN_M, 0.0):
+        if ("lattice", margin_m) not in cache:
+            cache["lattice", margin_m] = lattice_planner(floor, cloud, margin_m, obstacles())
+        try:
+            route = cache["lattice", margin_m].plan((sx, sy, syaw), (gx, gy, gyaw))
+        except PathError as exc:
+            failure = failure or exc
+            continue
+        return [([], pose) for pose in route.poses[1:]]
+    assert failure is not None
+    raise failure
+
+
+def lattice_planner(floor: Any, cloud: Any, margin_m: float = DRIVE_MARGIN_M, obstacles: Any = None) -> Any:
+    """A :class:`~godhs_bt.mapping.lattice.LatticePlanner` over the floor map for the robot with its
+    arm folded: at each heading, its :func:`drive_space` grown by ``margin_m``, and what the
+    floor map does not know to be free."""
+    import numpy as np
+    from scipy import ndimage
+
+    from godhs_bt.mapping.lattice import LatticePlanner
+
+    kinematics, _ = robot_model()
+    length, width = kinematics.config.base.footprint_m
+    r = floor.resolution_m
+    unknown = ~np.asarray(floor.free, dtype=bool)
+    shared = drive_obstacles(floor, cloud, robot_model()[1].overhang) if obstacles is None else obstacles
+    grow = round(margin_m / r)
+    disc = np.hypot(*np.mgrid[-grow : grow + 1, -grow : grow + 1]) <= grow + 1e-9
+
+    def blocked(heading_rad: float) -> Any:
+        space = drive_space(floor, heading_rad, cloud, shared)
+        if grow > 0:
+            space = ndimage.binary_dilation(space, disc)
+        return space | unknown
+
+    origin = (floor.offset_cells[0] * r, floor.offset_cells[1] * r)
+    return LatticePlanner(blocked, origin, r, math.hypot(length, width) / 2)
 
 
 def _escape(planner: Any, a: tuple[float, float], b: tuple[float, float]) -> list[tuple[float, float]]:
@@ -356,25 +405,6 @@ def _legs(points: list[tuple[float, float]], heading_rad: float) -> list[Leg]:
     says.
     """
     return [([], (x, y, heading_rad)) for x, y in points[1:]]
-
-
-def _legs_along(points: list[tuple[float, float]], heading_rad: float) -> list[Leg]:
-    """A path's points as base motions, each segment driven lengthwise: turned in place at its
-    start to its direction (or the opposite one, whichever is nearer the heading held), so the
-    base's narrow side leads through the half-width gap the path keeps clear (a doorway)."""
-    legs: list[Leg] = []
-    heading = heading_rad
-    for (ax, ay), (bx, by) in itertools.pairwise(points):
-        if math.dist((ax, ay), (bx, by)) < 1e-9:
-            continue
-        along = math.atan2(by - ay, bx - ax)
-        reverse = math.remainder(along + math.pi, math.tau)
-        turned = min((along, reverse), key=lambda h: abs(math.remainder(h - heading, math.tau)))
-        if abs(math.remainder(turned - heading, math.tau)) > AT_POSE_RAD:
-            legs.append(([], (ax, ay, turned)))
-            heading = turned
-        legs.append(([], (bx, by, heading)))
-    return legs
 
 
 def depart_pose(floor: Any, cloud: Any, pose: Any, depart_m: float) -> tuple[float, float, float]:

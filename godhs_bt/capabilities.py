@@ -248,12 +248,16 @@ class FloorMap:
         offset_cells: the lattice index of cell (0, 0) (cell (i, j) spans
             ``[(offset + i) * resolution, (offset + i + 1) * resolution)``).
         resolution_m: the side of a cell [m].
+        top_m: float grid of the same shape: the height of the top of what occupies each cell,
+            where the robot knows it (the carriers it mapped), NaN elsewhere; None: known nowhere.
+            What reaches the folded arm's height blocks it, what is lower it passes over [m].
     """
 
     occupied: Any
     free: Any
     offset_cells: tuple[int, int]
     resolution_m: float
+    top_m: Any = None
 
 
 @runtime_checkable

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Iterator
 
@@ -66,18 +67,31 @@ def test_the_robot_drives_out_of_the_restroom_through_its_1_m_door(goal: tuple[f
         assert math.dist(w.base_pose()[:2], goal[:2]) < 0.05
 
 
-def test_a_fallback_path_is_driven_lengthwise_turning_at_each_corner() -> None:
-    from godhs_bt.behaviours.planning import _legs_along
+def test_a_corner_too_tight_to_turn_in_is_rounded_turning_a_little_and_moving_a_little() -> None:
+    # An L of two 1 m corridors: DARKO (0.76 m x 0.665 m, 0.5 m half-diagonal, its arm past the
+    # rear) turns in place nowhere, so neither one turn nor two fit; the lattice of headings does.
+    import numpy as np
 
-    legs = _legs_along([(0.0, 0.0), (2.0, 0.0), (2.0, -3.0)], heading_rad=3.0)
-    targets = [target for _, target in legs]
-    # Along +x: turned to pi, the nearer of 0 and pi to 3.0; then along -y: turned to -pi/2.
-    assert targets == [
-        (0.0, 0.0, pytest.approx(math.pi)),
-        (2.0, 0.0, pytest.approx(math.pi)),
-        (2.0, 0.0, pytest.approx(-math.pi / 2)),
-        (2.0, -3.0, pytest.approx(-math.pi / 2)),
-    ]
+    from godhs_bt.behaviours.planning import ch_route, drive_space
+    from godhs_bt.capabilities import FloorMap
+
+    r = 0.05
+    x, y = np.meshgrid((np.arange(100) + 0.5) * r, (np.arange(80) + 0.5) * r, indexing="ij")
+    free = ((x > 0.2) & (x < 4.0) & (y > 0.2) & (y < 1.2)) | ((x > 3.0) & (x < 4.0) & (y > 0.2) & (y < 3.8))
+    floor = FloorMap(~free, free, (0, 0), r)
+    start, goal = (1.0, 0.7, 0.0), (3.5, 3.0, math.pi / 2)
+    legs = ch_route(floor, None, start, goal)
+    poses = [start, *(target for _, target in legs)]
+    assert poses[-1] == goal
+    for a, b in itertools.pairwise(poses):
+        moved = math.dist(a[:2], b[:2]) > 1e-6
+        turned = abs(math.remainder(b[2] - a[2], math.tau)) > 1e-6
+        assert not (moved and turned), (a, b)
+        # Each motion's end leaves the robot clear of the walls at its heading.
+        i, j = int(b[0] / r), int(b[1] / r)
+        assert not drive_space(floor, b[2], None)[i, j], b
+    turns = [b[2] for a, b in itertools.pairwise(poses) if math.dist(a[:2], b[:2]) < 1e-6]
+    assert len(turns) >= 3  # a little at a time round the corner
 
 
 def _drive(harness: object, seconds: float = 60.0) -> str:
