@@ -57,6 +57,9 @@ DRIVE_MARGIN_M = 0.05
 # The margin of the base's rectangle in the step out's test [m]: a floor-map cell is free when its
 # centre is, so a rectangle on free cells may still reach half a cell into a carrier.
 DEPART_MARGIN_M = 0.05
+# How far round a carrier's footprint the floor map's cells are its own, not what hides it [m]:
+# two cells, the map's rounding of its faces and the cloud's.
+OWN_CELLS_M = 0.1
 # How far below the folded arm's overhang the top of what it passes over must be [m].
 ARM_CLEARANCE_M = 0.1
 
@@ -180,6 +183,29 @@ def drive_obstacles(floor: Any, cloud: Any, overhang: Any) -> tuple[Any, Any]:
     if band is not None:
         tall |= band.covers(centres).reshape(occupied.shape)
     return occupied | carrier, tall
+
+
+def sight_columns(floor: Any, cloud: Any, points: Any, within_m: float) -> Any:
+    """What else on the floor map hides the carrier from a camera, as
+    :class:`~godhs_bt.planning.viewpoints.Occluder` columns: the occupied cells within
+    ``within_m`` of the feature's ``points`` but the carrier's own (its footprint, grown by
+    :data:`OWN_CELLS_M` for the map's cells on its faces), each as high as the floor map knows
+    it (:attr:`~godhs_bt.capabilities.FloorMap.top_m`), or a wall."""
+    import numpy as np
+    from scipy import ndimage
+
+    from godhs_bt.planning.viewpoints import map_columns
+
+    occupied = np.asarray(floor.occupied, dtype=bool)
+    r = floor.resolution_m
+    i, j = np.meshgrid(np.arange(occupied.shape[0]), np.arange(occupied.shape[1]), indexing="ij")
+    centres = np.stack([(floor.offset_cells[0] + i + 0.5) * r, (floor.offset_cells[1] + j + 0.5) * r], -1)
+    own = cloud.footprint.covers(centres.reshape(-1, 2)).reshape(occupied.shape)
+    own = ndimage.binary_dilation(own, iterations=max(1, round(OWN_CELLS_M / r)))
+    around = np.asarray(points, dtype=float).reshape(-1, 3)[:, :2]
+    return map_columns(
+        occupied & ~own, floor.offset_cells, r, around, within_m, getattr(floor, "top_m", None)
+    )
 
 
 def _box_kernel(box: tuple[tuple[float, float], tuple[float, float]], heading_rad: float, r: float) -> Any:
@@ -639,7 +665,14 @@ class DetermineEEPoses(_Stage):
         cloud, feature, floor, options = self._args
         kinematics, reach = robot_model()
         free = FreeSpace(grid=floor_grid(floor))
-        return ee_stage(cloud, feature, free, kinematics, reach, options, occlusion=self.p.occlusion)[0]
+        columns = (
+            sight_columns(floor, cloud, feature.points, options.camera.max_depth_m)
+            if self.p.occlusion
+            else None
+        )
+        return ee_stage(
+            cloud, feature, free, kinematics, reach, options, occlusion=self.p.occlusion, columns=columns
+        )[0]
 
     def done(self, result: Any) -> str:
         self.write("ee_plan", result)

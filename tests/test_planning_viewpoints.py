@@ -15,6 +15,7 @@ from godhs_bt.planning.viewpoints import (
     Occluder,
     ViewpointOptions,
     determine_ee_poses,
+    map_columns,
 )
 from godhs_bt.robots.config import load_robot_config
 
@@ -71,6 +72,30 @@ def test_a_panel_on_the_table_hides_what_is_behind_it() -> None:
     for pose, seen in zip(plan.poses, plan.seen, strict=True):
         for index in seen:
             assert _independently_seen(pose, top.points[index], [TABLE, panel]), (pose, top.points[index])
+
+
+def test_a_wall_of_the_map_hides_the_carrier_from_the_room_behind_it() -> None:
+    # A cabinet's cloud seen from the front only (no points on its back), a wall 5 cm behind
+    # it: from behind the wall, its open inside is not in sight; from the front it is.
+    cloud = box_cloud((1.0, 1.0, 0.0), (1.6, 1.8, 0.9), spacing_m=0.01)
+    cloud = cloud[cloud[:, 0] < 1.59]  # the back face, never seen
+    occupied = np.zeros((60, 60), dtype=bool)
+    occupied[33, :] = True  # the wall at x = 1.65 to 1.70 m
+    inside = np.array([[1.3, 1.4, 0.5]])
+    around = inside[:, :2]
+    columns = map_columns(occupied, (0, 0), 0.05, around, within_m=2.0)
+    assert np.all(columns[2] == 2.5)  # no known height: as high as a wall
+    occluder = Occluder(cloud, columns=columns)
+    front, behind = np.array([0.3, 1.4, 0.5]), np.array([2.3, 1.4, 0.5])
+    assert not occluder.unoccluded(behind, inside, on_surface=False)[0]
+    assert Occluder(cloud).unoccluded(behind, inside, on_surface=False)[0]  # the cloud alone lets it through
+    # A low carrier of known height hides nothing above it.
+    tops = np.full(occupied.shape, np.nan)
+    tops[33, :] = 0.3
+    low = Occluder(cloud, columns=map_columns(occupied, (0, 0), 0.05, around, 2.0, tops))
+    assert low.unoccluded(behind, inside, on_surface=False)[0]
+    # Opened at its back and looked at from the front: the wall does not stand in the way.
+    assert occluder.unoccluded(front, np.array([[0.9, 1.4, 0.5]]), on_surface=False)[0]
 
 
 def test_the_ee_pose_looks_along_the_papers_view_direction() -> None:

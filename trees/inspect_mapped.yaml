@@ -59,8 +59,14 @@ trees:
           # What the metrics count: the carrier once its first feature inspection starts.
           - MarkSearched: {name: SearchingCarrier, level: carrier, carrier: "{carrier}"}
           - GetMappedCarrier: {name: LookUp, carrier: "{carrier}"}
-          # Near the carrier on the explored map first: the CH poses' routes are short ones.
-          - NavigateToCHPose: {name: ToCarrier, pose: "{/carrier_approach}"}
+          # Near the carrier on the explored map first: the CH poses' routes are short ones. Where
+          # the map has no room before its front, or no way there, the views' own routes go on.
+          - selector:
+              name: ApproachIfPossible
+              memory: true
+              children:
+                - NavigateToCHPose: {name: ToCarrier, pose: "{/carrier_approach}"}
+                - Success: {name: FromHere}
           # A door or drawer opened for an inside is closed again when its views did not show the
           # target (or its plan failed): left open, it stands where the map shows free floor, and
           # the routes to the next carriers run into it.

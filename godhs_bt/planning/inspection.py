@@ -242,16 +242,18 @@ def ee_stage(
     lap: Callable[[str], None] = lambda stage: None,
     occlusion: bool = True,
     ch_candidates: tuple[list[CHPose], int] | None = None,
+    columns: tuple[np.ndarray, float, np.ndarray] | None = None,
 ) -> tuple[EEPlan, tuple[int, int]]:
     """DetermineEEPoses on the candidates some free CH candidate reaches; (plan, (candidates, kept)).
 
     ``ch_candidates``: :func:`~godhs_bt.planning.chassis.free_ch_candidates` of the cloud and
-    options, when the caller has them.
+    options, when the caller has them. ``columns``: the walls and furniture round the carrier
+    that hide it too (:class:`~godhs_bt.planning.viewpoints.Occluder`), with ``occlusion``.
 
     Raises:
         ViewpointError: no candidate within reach, or none sees the feature.
     """
-    occluder = Occluder(cloud.points, options.voxel_m) if occlusion else None
+    occluder = Occluder(cloud.points, options.voxel_m, columns=columns) if occlusion else None
     lap("occluder")
     candidates = candidate_ee_poses(feature_map, options.viewpoints)
     free_poses, _ = ch_candidates or free_ch_candidates(

@@ -189,13 +189,26 @@ class Occluder:
     asin(voxel / tolerance) (30 deg with the default of 2 voxels) hits those cubes earlier,
     so such grazing views count as occluded: the test errs towards "not seen".
 
+    ``columns``: what else stands in the way, as boxes from the floor up, for the walls and
+    furniture of the robot's map round the carrier (:func:`map_columns`): a view from the room
+    behind a wall sees the back of a fridge, not its inside, and its cloud, captured from the
+    front, has no points on the back to say so.
+
     Args:
         cloud: the carrier cloud M_C, N x 3 [m].
         voxel_m: the cube side [m].
         surface_tolerance_m: see above (default 2 voxels) [m].
+        columns: (lower corners N x 2 [m], side [m], tops N [m]) of square columns standing on
+            the floor; None: the carrier alone.
     """
 
-    def __init__(self, cloud: np.ndarray, voxel_m: float = 0.02, surface_tolerance_m: float | None = None):
+    def __init__(
+        self,
+        cloud: np.ndarray,
+        voxel_m: float = 0.02,
+        surface_tolerance_m: float | None = None,
+        columns: tuple[np.ndarray, float, np.ndarray] | None = None,
+    ):
         if not (math.isfinite(voxel_m) and voxel_m > 0):
             raise ViewpointError(f"an occluder's voxel size must be positive, got {voxel_m}")
         cloud = checked_cloud(cloud)
@@ -216,6 +229,15 @@ class Occluder:
         corners = np.array([[i, j, k] for i in (0, 1) for j in (0, 1) for k in (0, 1)])
         # Shared corners are computed alike for neighbouring cubes, so they coincide exactly.
         vertices = ((keys[:, None, :] + corners[None]) * voxel_m).reshape(-1, 3)
+        boxes = len(keys)
+        if columns is not None and len(columns[0]):
+            low_xy, side_m, tops = columns
+            low = np.column_stack([np.asarray(low_xy, dtype=float), np.zeros(len(low_xy))])
+            size = np.column_stack([np.full((len(low), 2), float(side_m)), np.asarray(tops, dtype=float)])
+            vertices = np.concatenate(
+                [vertices, (low[:, None, :] + corners[None] * size[:, None, :]).reshape(-1, 3)]
+            )
+            boxes += len(low)
         # Twelve triangles of a cube on the corner numbering 4 i + 2 j + k above.
         faces = np.array(
             [
@@ -223,7 +245,7 @@ class Occluder:
                 [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3],
             ]
         )  # fmt: skip
-        triangles = (faces[None] + 8 * np.arange(len(keys))[:, None, None]).reshape(-1, 3)
+        triangles = (faces[None] + 8 * np.arange(boxes)[:, None, None]).reshape(-1, 3)
         self.scene = self.o3d.t.geometry.RaycastingScene()
         self.scene.add_triangles(
             self.o3d.core.Tensor(vertices.astype(np.float32)),
@@ -251,6 +273,35 @@ class Occluder:
         hits = self.scene.cast_rays(self.o3d.core.Tensor(rays))["t_hit"].numpy()
         tolerance = self.surface_tolerance_m if on_surface else 0.0
         return np.asarray(hits >= distances - tolerance)
+
+
+def map_columns(
+    occupied: np.ndarray,
+    offset_cells: Sequence[int],
+    resolution_m: float,
+    around: np.ndarray,
+    within_m: float,
+    tops_m: np.ndarray | None = None,
+    wall_m: float = 2.5,
+) -> tuple[np.ndarray, float, np.ndarray]:
+    """The occupied cells of a floor map within ``within_m`` of the points ``around`` (N x 2 [m]),
+    as :class:`Occluder` columns: each cell's top from ``tops_m`` where known (a carrier the
+    robot mapped), ``wall_m`` elsewhere (walls, and what the robot knows no height of)."""
+    occupied = np.asarray(occupied, dtype=bool)
+    cells = np.argwhere(occupied)
+    if not len(cells):
+        return np.zeros((0, 2)), resolution_m, np.zeros(0)
+    low = (cells + np.asarray(offset_cells)) * resolution_m
+    centres = low + resolution_m / 2
+    around = np.asarray(around, dtype=float).reshape(-1, 2)
+    lo, hi = around.min(axis=0) - within_m, around.max(axis=0) + within_m
+    near = np.all((centres >= lo) & (centres <= hi), axis=1)
+    cells, low = cells[near], low[near]
+    tops = np.full(len(cells), float(wall_m))
+    if tops_m is not None:
+        known = np.asarray(tops_m, dtype=float)[cells[:, 0], cells[:, 1]]
+        tops = np.where(np.isfinite(known), known, tops)
+    return low, float(resolution_m), tops
 
 
 @dataclass(frozen=True)
