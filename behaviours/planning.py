@@ -189,8 +189,8 @@ def sight_columns(floor: Any, cloud: Any, points: Any, within_m: float) -> Any:
     """What else on the floor map hides the carrier from a camera, as
     :class:`~godhs_bt.planning.viewpoints.Occluder` columns: the occupied cells within
     ``within_m`` of the feature's ``points`` but the carrier's own (its footprint, grown by
-    :data:`OWN_CELLS_M` for the map's cells on its faces), each as high as the floor map knows
-    it (:attr:`~godhs_bt.capabilities.FloorMap.top_m`), or a wall."""
+    :data:`OWN_CELLS_M` for the map's cells on its faces, but not past its back face), each as
+    high as the floor map knows it (:attr:`~godhs_bt.capabilities.FloorMap.top_m`), or a wall."""
     import numpy as np
     from scipy import ndimage
 
@@ -202,6 +202,13 @@ def sight_columns(floor: Any, cloud: Any, points: Any, within_m: float) -> Any:
     centres = np.stack([(floor.offset_cells[0] + i + 0.5) * r, (floor.offset_cells[1] + j + 0.5) * r], -1)
     own = cloud.footprint.covers(centres.reshape(-1, 2)).reshape(occupied.shape)
     own = ndimage.binary_dilation(own, iterations=max(1, round(OWN_CELLS_M / r)))
+    # ... but for what stands behind its back face: the wall a cabinet stands against, which
+    # hides it from the room beyond.
+    box = cloud.box
+    ahead = (centres[..., 0] - box.center_xy[0]) * math.cos(box.yaw_rad) + (
+        centres[..., 1] - box.center_xy[1]
+    ) * math.sin(box.yaw_rad)
+    own &= ahead >= -box.size_m[0] / 2
     around = np.asarray(points, dtype=float).reshape(-1, 3)[:, :2]
     return map_columns(
         occupied & ~own, floor.offset_cells, r, around, within_m, getattr(floor, "top_m", None)

@@ -19,8 +19,12 @@ blackboard:
   # ... and when a capture of the search shows a carrier of the room being searched that the
   # carrier list lacked: the model classifies and ranks the room's carriers again with it.
   rerank_on_new_carriers: true
+  # ... and when every room is searched in vain, the carriers its classification left out.
+  search_left_out: true
+  second_pass: false
   searched_rooms: []
   searched_carriers: []
+  tried_carriers: []
   rooms_reason: ""
   carriers_reason: ""
   new_carriers_reason: ""
@@ -43,10 +47,31 @@ trees:
   search:
     description: >
       Algorithm 1 from line 9, in a home explored: the model ranks the rooms, then each room is
-      searched in that order. `godhs-bt bench search` starts here from a home explored once.
+      searched in that order. When every room is searched and the target not found, the carriers
+      the model's classification left out are searched too, room by room in the model's order:
+      the classification saves time, it does not make a target unfindable (a bottle kept in a
+      kitchen cabinet). `godhs-bt bench search` starts here from a home explored once.
+    root:
+      selector:
+        name: Search
+        memory: true
+        children:
+          - subtree: {ref: rooms, name: RankedSearch}
+          - sequence:
+              name: LeftOut
+              memory: true
+              children:
+                - CheckBlackboard: {name: SearchLeftOut, key: "{/search_left_out}", value: true}
+                - SetBlackboard: {name: SecondPass, key: "{/second_pass}", value: true}
+                - SetBlackboard: {key: "{/searched_rooms}", value: []}
+                - SetBlackboard: {key: "{/rooms_reason}", value: "every room searched: now the carriers the model left out"}
+                - subtree: {ref: rooms, name: LeftOutSearch}
+
+  rooms:
+    description: The model ranks the rooms, then each room is searched in that order, ranked again after each.
     root:
       sequence:
-        name: RankedSearch
+        name: Rooms
         memory: true
         children:
           - SortRooms: {name: SortRooms, target: "{/target}", candidates: "{/room_names}", room_objects: "{/named_room_objects}", ranking: "{/room_ranking}"}
@@ -100,7 +125,26 @@ trees:
           # No separate drive into the room: each carrier's approach pose is driven to with the
           # folded arm's reach in mind, which a drive to the room's centre is not (it can put the
           # arm against the furniture in the middle, a kitchen table).
-          - ClassifyCarrier: {target: "{target}", candidates: "{/room_carriers}", room: "{/room_type}", carriers: "{/room_candidates}"}
+          # The model keeps the carriers that could hold the target; in the pass over what it
+          # left out, the room's carriers not tried yet are the candidates instead.
+          - selector:
+              name: Candidates
+              memory: true
+              children:
+                - sequence:
+                    name: NotTriedYet
+                    memory: true
+                    children:
+                      - CheckBlackboard: {name: IsSecondPass, key: "{/second_pass}", value: true}
+                      - CheckBlackboard: {name: HasCarriers, key: "{/room_carriers}", op: ne, value: []}
+                      - Order: {by: given, items: "{/room_carriers}", exclude: "{/tried_carriers}", ranking: "{/room_candidates}"}
+                      - CheckBlackboard: {name: AnyLeft, key: "{/room_candidates}", op: ne, value: []}
+                - sequence:
+                    name: FirstPass
+                    memory: true
+                    children:
+                      - CheckBlackboard: {name: IsFirstPass, key: "{/second_pass}", value: false}
+                      - ClassifyCarrier: {target: "{target}", candidates: "{/room_carriers}", room: "{/room_type}", carriers: "{/room_candidates}"}
           - SortCarriers: {target: "{target}", candidates: "{/room_candidates}", room: "{/room_type}", ranking: "{/carrier_ranking}"}
           # The room's ranked carriers, and beside them a watch for carriers of the room that the
           # search's captures show and the list lacked (DetectNewCarriers in the views): ranked
@@ -125,6 +169,7 @@ trees:
                               name: ReRankCarriers
                               memory: true
                               children:
+                                - AppendBlackboard: {name: Tried, key: "{/tried_carriers}", value: "{carrier}"}
                                 - CheckBlackboard: {name: AfterCarrier, key: "{/rerank_after_carrier}", value: true}
                                 - AppendBlackboard: {key: "{/searched_carriers}", value: "{carrier}"}
                                 - SortCarriers: {target: "{target}", candidates: "{/room_candidates}", room: "{/room_type}", searched: "{/searched_carriers}", ranking: "{/carrier_ranking}"}

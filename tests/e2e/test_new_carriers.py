@@ -69,9 +69,12 @@ def test_a_carrier_seen_on_the_way_is_ranked_with_its_room_and_searched() -> Non
 
 
 def test_without_rerank_on_new_carriers_the_room_s_ranking_keeps_to_its_carriers() -> None:
-    result, events, carriers = search_without_the_desk(rerank=False)
+    _, events, carriers = search_without_the_desk(rerank=False)
     (seen,) = [e for e in events if e["event"] == "new_carrier"]
     assert seen["carrier"] in carriers.instances
     assert not any(e["event"] == "reorder" and seen["carrier"] in e["added"] for e in events)
-    searched = {e["carrier"] for e in events if e["event"] == "search" and e["level"] == "carrier"}
-    assert searched == {"table_1"} and result.outcome.value != "found"
+    searched = [e["carrier"] for e in events if e["event"] == "search" and e["level"] == "carrier"]
+    # The room's ranking never takes it: it is searched only in the last pass, over the carriers
+    # the first left out, after every one of the first.
+    first = searched.index(seen["carrier"]) if seen["carrier"] in searched else len(searched)
+    assert set(searched[:first]) == {"table_1"}
