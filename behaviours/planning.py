@@ -827,7 +827,10 @@ class NavigateToCHPose(Behaviour):
       cells before its leading side are marked occupied in ``{contacts}`` and the floor map
       (:func:`mark_contacts`), so that routes planned after keep off what the map did not
       show (a door left open, furniture the LiDAR saw only in part). The behaviour then fails
-      with the reason.
+      with the reason;
+    * a leg of the route is refused (its end would put the base into something the map does not
+      show): the leading side of the base's outline there is marked the same way and the route
+      planned again from where the base stands, up to :data:`MAX_REPLANS` times.
 
     RUNNING while the arm or the base moves, SUCCESS at the pose (at once when already there),
     FAILURE with the reason when no route leads there or a motion is blocked or refused.
@@ -856,6 +859,8 @@ class NavigateToCHPose(Behaviour):
         self._recovered: set[str] = set()
         self._leg_from: tuple[float, float, float] | None = None
         self._leg_to = (0.0, 0.0)
+        self._leg_target = (0.0, 0.0, 0.0)
+        self._replans = 0
         self._failure = ""
         x, y, yaw = self.capability(Base).base_pose()
         tx, ty, tyaw = (float(v) for v in self.p.pose)
@@ -903,6 +908,10 @@ class NavigateToCHPose(Behaviour):
                 self.motion = self.capability(Arm).move_arm("home")
                 continue
             optional = phase in ("depart", "free") and state is MotionState.REFUSED
+            if state is MotionState.REFUSED and phase == "route" and self._replans < MAX_REPLANS:
+                self._replans += 1
+                self._mark_refused((x, y))
+                continue
             if state is not MotionState.SUCCEEDED and not optional:
                 if state is MotionState.BLOCKED and self._leg_from is not None:
                     return self._back_off(f"{phase}: {self.motion.reason}", (x, y, yaw))
@@ -948,7 +957,28 @@ class NavigateToCHPose(Behaviour):
     def _move(self, base: Any, target: Any, waypoints: Any = ()) -> None:
         self._leg_from = base.base_pose()
         self._leg_to = (float(target[0]), float(target[1]))
+        self._leg_target = (float(target[0]), float(target[1]), float(target[2]))
         self.motion = base.move_base(target, waypoints)
+
+    def _mark_refused(self, here: tuple[float, float]) -> None:
+        """A leg the world refused (its end puts the base into something the map does not show,
+        low furniture the LiDAR passes over): the leading side of the base's outline there is
+        marked like a contact, and the route is planned again from here on the marked map."""
+        assert self.motion is not None
+        tx, ty, tyaw = self._leg_target
+        heading = math.atan2(ty - here[1], tx - here[0]) if math.dist((tx, ty), here) > 1e-6 else tyaw
+        points = contact_points((tx, ty, tyaw), heading, depth_m=0.0)
+        marked = [[round(float(px), 3), round(float(py), 3)] for px, py in points]
+        self.write("contacts", [*list(self.read("contacts", None) or []), *marked])
+        floor = self.read("floor", None)
+        if floor is not None:
+            self.write("floor", mark_contacts(floor, points))
+        self._recover(
+            f"route: {self.motion.reason}: marked the refused leg's leading side on the floor map, "
+            f"planning again ({self._replans} of {MAX_REPLANS})"
+        )
+        self.phases = ["depart", "route"]
+        self.legs = []
 
     def _back_off(self, reason: str, pose: tuple[float, float, float]) -> Status:
         """Mark the contact, step back the way the blocked motion came, then fail with ``reason``."""
@@ -999,6 +1029,8 @@ class NavigateToCHPose(Behaviour):
 # How far a start the floor map has no room for may back off to a free pose [m]: as far as the
 # path planner's start tolerance, so that what it would have escaped is now a checked motion.
 BACKOFF_M = 0.6
+# How often a route a leg of which the world refused is planned again, the leg marked [count].
+MAX_REPLANS = 2
 # The step back after a blocked motion [m]: off the contact, two cells of the floor map.
 BACKOFF_STEP_M = 0.1
 # How far before the base's leading side a contact is marked [m]: one floor-map cell.

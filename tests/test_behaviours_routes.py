@@ -144,6 +144,32 @@ def test_a_blocked_route_backs_off_marks_the_contact_and_the_next_route_goes_rou
         assert math.dist(w.base_pose()[:2], goal[:2]) < 0.05
 
 
+def test_a_refused_leg_is_marked_and_the_route_planned_again_a_bounded_number_of_times() -> None:
+    # A low box the floor map does not show, where the CH pose is: the world refuses the leg
+    # that ends there. The leg's leading side is marked and the route planned again, at most
+    # MAX_REPLANS times, each logged; then the behaviour fails with the world's reason.
+    import dataclasses
+
+    from godhs_bt.behaviours.planning import MAX_REPLANS, carrier_cloud
+    from godhs_bt.testing import Harness
+
+    scene = dataclasses.replace(load_scene(resolve_scene_path("flat")), start=(1.5, -1.5, 0.0))
+    goal = [4.0, -1.5, 0.0]
+    with DarkoWorld(scene=scene, fidelity="kinematic") as w:
+        w.add_box("low_box", (4.3, -1.5, 0.1), (0.1, 0.2, 0.1))
+        blackboard = {"floor_map": w.floor_map(0.05), "carrier_cloud": carrier_cloud(w, "shoe_shelf")}
+        harness = Harness.behaviour("NavigateToCHPose", {"pose": goal}, world=w, blackboard=blackboard)
+        assert _drive(harness) == "failure"
+        assert "lies in low_box" in harness.result.feedback[-1]
+        recoveries = [
+            r["message"] for r in harness.result.of_kind("recovery") if "planning again" in r["message"]
+        ]
+        assert len(recoveries) == MAX_REPLANS
+        assert all("lies in low_box" in m for m in recoveries)
+        contacts = dict(harness.result.writes)["/contacts"]
+        assert contacts and all(3.5 < x < 4.5 and -1.9 < y < -1.1 for x, y in contacts)
+
+
 def test_a_base_standing_against_a_carrier_backs_off_to_a_free_pose_before_it_plans() -> None:
     # Stopped against counter_west (its front at x = -5.35, the base 0.76 m long facing +x): on
     # the floor map the base has no room there, so it backs off to the nearest free pose, logs
