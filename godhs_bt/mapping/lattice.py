@@ -140,30 +140,15 @@ class LatticePlanner:
             GoalBlockedError: the goal has no room and no cell with room lies within the tolerance.
             NoPathError: nothing on the lattice connects them.
         """
-        sx, sy, syaw = (float(v) for v in start)
-        gx, gy, gyaw = (float(v) for v in goal)
-        tail: list[Pose] = []
-        if not self.is_free(goal):
-            # The map's cells are coarser than a CH pose's 5 cm from its carrier: the last straight
-            # step in from the nearest cell with room.
-            moved = self._nearest_free(goal, goal_tolerance_m)
-            if moved is None:
-                raise GoalBlockedError(
-                    f"the goal ({gx:.2f}, {gy:.2f}) at {math.degrees(gyaw):.0f} deg has no room for the base "
-                    f"on the map, nor has any place within {goal_tolerance_m:g} m at that heading"
-                )
-            tail, (gx, gy) = [(gx, gy, gyaw)], moved
-        lead: list[Pose] = []
-        if not self.is_free(start):
-            # A base that stopped against something stands where the map has no room for it:
-            # it leaves in a straight line to the nearest cell that has, at its heading.
-            moved = self._nearest_free(start, start_tolerance_m)
-            if moved is None:
-                raise StartBlockedError(
-                    f"the start ({sx:.2f}, {sy:.2f}) at {math.degrees(syaw):.0f} deg has no room for the "
-                    f"base on the map, nor has any place within {start_tolerance_m:g} m at that heading"
-                )
-            lead, (sx, sy) = [(sx, sy, syaw)], moved
+        syaw, gyaw = float(start[2]), float(goal[2])
+        # The map's cells are coarser than a CH pose's 5 cm from its carrier: a goal without room
+        # is entered with a straight last step from the nearest cell with room. A base that
+        # stopped against something stands where the map has no room for it: it leaves in a
+        # straight line to the nearest cell that has, at its heading.
+        gx, gy = self._with_room(goal, goal_tolerance_m, "goal", GoalBlockedError)
+        sx, sy = self._with_room(start, start_tolerance_m, "start", StartBlockedError)
+        tail = [] if (gx, gy) == (goal[0], goal[1]) else [(float(goal[0]), float(goal[1]), gyaw)]
+        lead = [] if (sx, sy) == (start[0], start[1]) else [(float(start[0]), float(start[1]), syaw)]
         layers = sorted(
             {_heading_key(k * math.tau / self.headings) for k in range(self.headings)}
             | {_heading_key(syaw), _heading_key(gyaw)}
@@ -187,6 +172,21 @@ class LatticePlanner:
         poses = (*lead, *route.poses, *tail)
         length = sum(math.dist(a[:2], b[:2]) for a, b in itertools.pairwise(poses))
         return LatticeRoute(poses, length, route.turn_rad)
+
+    def _with_room(
+        self, pose: Sequence[float], within_m: float, what: str, error: type[Exception]
+    ) -> tuple[float, float]:
+        """``pose``'s (x, y) when the base has room there, else the nearest cell's with room."""
+        x, y, yaw = (float(v) for v in pose)
+        if self.is_free(pose):
+            return x, y
+        moved = self._nearest_free(pose, within_m)
+        if moved is None:
+            raise error(
+                f"the {what} ({x:.2f}, {y:.2f}) at {math.degrees(yaw):.0f} deg has no room for the base "
+                f"on the map, nor has any place within {within_m:g} m at that heading"
+            )
+        return moved
 
     def _nearest_free(self, pose: Sequence[float], within_m: float) -> tuple[float, float] | None:
         """The centre of the free cell nearest ``pose`` at its heading, None beyond ``within_m`` [m]."""

@@ -13,11 +13,9 @@ from typing import Any
 
 import pytest
 
-from godhs_bt.bt.spec import load_spec, resolve_spec_path
 from godhs_bt.episodes import explored
-from godhs_bt.session import Session
-from godhs_bt.sim.scene import loads_scene
-from godhs_bt.sim.world import DarkoWorld
+
+from .homes import explore_home, search_from
 
 KITCHENETTE = """\
 version: 1
@@ -35,27 +33,14 @@ items:
 
 @pytest.fixture(scope="module")
 def home() -> Any:
-    scene = loads_scene(KITCHENETTE, source="kitchenette.yaml")
-    spec = load_spec(resolve_spec_path("godhs"))
-    home = explored.explore(
-        spec, DarkoWorld(scene=scene, fidelity="kinematic"), {}, "prior", 0, max_ticks=20_000, max_wall_s=120
-    )
-    assert home.outcome == "succeeded", home.reason
-    return scene, spec, home
+    return explore_home(KITCHENETTE, "kitchenette.yaml")
 
 
 def _search(home: Any, left_out: bool) -> tuple[Any, list[dict[str, Any]]]:
     scene, spec, explored_home = home
     entries = explored.fresh_blackboard(explored_home)
     entries.update({"/target": "bottle", "/search_left_out": left_out})
-    world = DarkoWorld(scene=scene, fidelity="kinematic")
-    explored.restore_robot(world, explored_home)
-    events: list[dict[str, Any]] = []
-    session = Session(spec, tree="search", world=world, blackboard=entries, llm="prior", seed=0)
-    session.events.listen(events.append)
-    with session:
-        result = session.run(max_ticks=6000, max_wall_s=180)
-    return result, events
+    return search_from(scene, spec, explored_home, entries, max_ticks=6000, max_wall_s=180)
 
 
 def _searched(events: list[dict[str, Any]]) -> list[str]:

@@ -11,11 +11,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from godhs_bt.bt.spec import load_spec, resolve_spec_path
 from godhs_bt.episodes import explored
-from godhs_bt.session import Session
-from godhs_bt.sim.scene import loads_scene
-from godhs_bt.sim.world import DarkoWorld
+
+from .homes import explore_home, search_from
 
 KITCHENETTE = """\
 version: 1
@@ -32,25 +30,14 @@ items:
 
 
 def search_without_the_desk(rerank: bool) -> tuple[Any, list[dict[str, Any]], Any]:
-    scene = loads_scene(KITCHENETTE, source="kitchenette.yaml")
-    spec = load_spec(resolve_spec_path("godhs"))
-    home = explored.explore(
-        spec, DarkoWorld(scene=scene, fidelity="kinematic"), {}, "prior", 0, max_ticks=20_000, max_wall_s=120
-    )
-    assert home.outcome == "succeeded", home.reason
+    scene, spec, home = explore_home(KITCHENETTE, "kitchenette.yaml")
     entries = explored.fresh_blackboard(home)
     carriers = entries["/carrier_map"]
     (desk,) = [i for i, c in carriers.instances.items() if c.label == "desk"]
     del carriers.instances[desk]
     del entries["/carrier_clouds"][desk]
     entries.update({"/target": "orange", "/rerank_on_new_carriers": rerank})
-    world = DarkoWorld(scene=scene, fidelity="kinematic")
-    explored.restore_robot(world, home)
-    events: list[dict[str, Any]] = []
-    session = Session(spec, tree="search", world=world, blackboard=entries, llm="prior", seed=0)
-    session.events.listen(events.append)
-    with session:
-        result = session.run(max_ticks=3000, max_wall_s=120)
+    result, events = search_from(scene, spec, home, entries, max_ticks=3000, max_wall_s=120)
     return result, events, carriers
 
 
