@@ -982,6 +982,8 @@ class NavigateToCHPose(Behaviour):
 
     def _back_off(self, reason: str, pose: tuple[float, float, float]) -> Status:
         """Mark the contact, step back the way the blocked motion came, then fail with ``reason``."""
+        import numpy as np
+
         assert self._leg_from is not None
         x, y, yaw = pose
         fx, fy, _ = self._leg_from
@@ -993,6 +995,13 @@ class NavigateToCHPose(Behaviour):
         else:
             heading = math.atan2(y - fy, x - fx)
         points = contact_points((x, y, yaw), heading)
+        touched = np.asarray(getattr(self.motion, "contacts_m", ()), dtype=float).reshape(-1, 2)
+        if len(touched):
+            # The world says where the base touched: only the leading side there is marked, so a
+            # corner that touched a door's jamb does not close the doorway on the map.
+            gaps = np.linalg.norm(points[:, None, :] - touched[None, :, :], axis=2).min(axis=1)
+            near = gaps <= CONTACT_SPAN_M
+            points = points[near] if near.any() else points
         marked = [[round(float(px), 3), round(float(py), 3)] for px, py in points]
         contacts = [*list(self.read("contacts", None) or []), *marked]
         self.write("contacts", contacts)
@@ -1029,6 +1038,9 @@ class NavigateToCHPose(Behaviour):
 # How far a start the floor map has no room for may back off to a free pose [m]: as far as the
 # path planner's start tolerance, so that what it would have escaped is now a checked motion.
 BACKOFF_M = 0.6
+# How far along the base's leading side from where the world says it touched a contact is
+# marked [m].
+CONTACT_SPAN_M = 0.15
 # How often a route a leg of which the world refused is planned again, the leg marked [count].
 MAX_REPLANS = 2
 # The step back after a blocked motion [m]: off the contact, two cells of the floor map.

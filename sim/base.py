@@ -41,6 +41,7 @@ class BaseMotion:
         reason: why it ended, when it did not succeed.
         feedback: the distance left to the target while it runs.
         velocity: the commanded (vx [m/s], vy [m/s], yaw rate [rad/s]).
+        contacts_m: where on the base it touched what blocked it, (x, y) points [m]; none otherwise.
     """
 
     waypoints: list[tuple[float, float]]
@@ -49,6 +50,7 @@ class BaseMotion:
     reason: str = ""
     feedback: str = ""
     velocity: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    contacts_m: tuple[tuple[float, float], ...] = ()
 
     @property
     def done(self) -> bool:
@@ -78,6 +80,7 @@ class Base:
         self.limits = robot.config.base
         self.motion: BaseMotion | None = None
         self._probe_body: int | None = None
+        self._contacts_m: tuple[tuple[float, float], ...] = ()
         self._drive(np.zeros(3))
 
     def pose(self) -> tuple[float, float, float]:
@@ -228,6 +231,13 @@ class Base:
             # that stopped against a wall can back away from it.
             into = velocity[0] * normal_on_obstacle[0] + velocity[1] * normal_on_obstacle[1]
             if other in obstacles and into < 0:
+                # Every point of the touch with that obstacle: a side pressed flat on it touches
+                # along its length, a corner at one point.
+                self._contacts_m = tuple(
+                    (float(point[5][0]), float(point[5][1]))
+                    for point in p.getContactPoints(bodyA=self.robot.body, bodyB=other, physicsClientId=c)
+                    or []
+                )
                 return obstacles[other]
         return None
 
@@ -236,6 +246,7 @@ class Base:
         x, y, _ = self.pose()
         motion.state = MotionState.BLOCKED
         motion.reason = f"blocked by {obstacle} at ({x:.2f}, {y:.2f})"
+        motion.contacts_m = self._contacts_m
         motion.velocity = np.zeros(3)
         self._drive(motion.velocity)
 

@@ -144,6 +144,28 @@ def test_a_blocked_route_backs_off_marks_the_contact_and_the_next_route_goes_rou
         assert math.dist(w.base_pose()[:2], goal[:2]) < 0.05
 
 
+def test_a_corner_that_touches_a_post_marks_the_post_not_the_base_s_whole_side() -> None:
+    # A post (a door's jamb, a table leg) the map does not show, in the way of the base's front
+    # left corner: the world says where the base touched, and only its leading side there is
+    # marked, so the floor beside the post (a doorway's opening) stays free on the map.
+    import dataclasses
+
+    from godhs_bt.behaviours.planning import carrier_cloud
+    from godhs_bt.testing import Harness
+
+    scene = dataclasses.replace(load_scene(resolve_scene_path("flat")), start=(1.5, -1.5, 0.0))
+    with DarkoWorld(scene=scene, fidelity="kinematic") as w:
+        w.add_box("post", (3.2, -1.22, 0.4), (0.05, 0.05, 0.4))
+        blackboard = {"floor_map": w.floor_map(0.05), "carrier_cloud": carrier_cloud(w, "shoe_shelf")}
+        harness = Harness.behaviour(
+            "NavigateToCHPose", {"pose": [4.8, -1.5, 0.0]}, world=w, blackboard=blackboard
+        )
+        assert _drive(harness) == "failure"
+        assert "blocked by post" in harness.result.feedback[-1]
+        contacts = dict(harness.result.writes)["/contacts"]
+        assert contacts and all(math.dist(point, (3.2, -1.22)) < 0.3 for point in contacts)
+
+
 def test_a_refused_leg_is_marked_and_the_route_planned_again_a_bounded_number_of_times() -> None:
     # A low box the floor map does not show, where the CH pose is: the world refuses the leg
     # that ends there. The leg's leading side is marked and the route planned again, at most
