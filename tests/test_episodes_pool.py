@@ -55,6 +55,53 @@ def test_a_dead_worker_loses_only_its_episode_and_a_rerun_runs_only_that_one(tmp
     assert all(r["outcome"] == "succeeded" for r in again) and len(again) == 3
 
 
+def _slow(config: EpisodeConfig) -> dict[str, Any]:
+    # The worker says who it is in the folder the scene path names, then works for a minute.
+    (config.target.scene_path / f"{os.getpid()}.pid").write_text("")
+    time.sleep(60)
+    return {"id": config.id, "key": config.key(), "outcome": "succeeded", "found": True}
+
+
+def test_a_benchmark_stopped_with_sigterm_stops_its_workers_too(tmp_path: Path) -> None:
+    import signal
+    import threading
+
+    import pytest
+
+    configs = [
+        EpisodeConfig(tree="godhs", target=SearchTarget("studio", tmp_path, target))
+        for target in ("orange", "milk")
+    ]
+    timer = threading.Timer(5.0, os.kill, (os.getpid(), signal.SIGTERM))
+    timer.start()
+    started = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        run_episodes(configs, EpisodeStore(tmp_path / "store"), workers=2, work=_slow)
+    timer.cancel()
+    assert time.monotonic() - started < 30  # not the minute the episodes would have taken
+    pids = [int(p.stem) for p in tmp_path.glob("*.pid")]
+    assert pids
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and any(_alive(pid) for pid in pids):
+        time.sleep(0.1)
+    assert not any(_alive(pid) for pid in pids)
+    # The handler it replaced is back.
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    # A zombie (ended, not yet reaped) counts as ended.
+    try:
+        with open(f"/proc/{pid}/stat") as stat:
+            return stat.read().split()[2] != "Z"
+    except FileNotFoundError:
+        return False
+
+
 def test_the_episodes_of_a_home_wait_for_the_first_of_them(tmp_path: Path) -> None:
     configs = [_config("orange", "flat"), _config("milk", "flat"), _config("plate", "studio")]
     home = {c.id: c.target.scene for c in configs}

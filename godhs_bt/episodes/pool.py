@@ -12,6 +12,8 @@ from __future__ import annotations
 import contextlib
 import logging
 import multiprocessing
+import signal
+import threading
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -98,6 +100,7 @@ def run_episodes(
         _log.warning("a worker process died; starting new workers for the episodes left")
         return _executor(workers)
 
+    previous = _interrupt_on_terminate()
     try:
         while todo or running:
             assert executor is not None
@@ -141,6 +144,8 @@ def run_episodes(
     finally:
         if executor is not None:
             _stop(executor)
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
     kept = (store.get(config.id) for config in configs)
     return [found for found in kept if found is not None]
 
@@ -154,6 +159,19 @@ def _died(config: EpisodeConfig, reason: str) -> dict[str, Any]:
         "reason": f"the episode did not finish: {reason}",
         "found": False,
     }
+
+
+def _interrupt_on_terminate() -> Any:
+    """Make SIGTERM (``kill``, a job scheduler's stop) an interrupt while the pool runs, so that its
+    workers are stopped with it rather than left running on their own; the handler it replaced,
+    None off the main thread (where no handler can be set)."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def interrupt(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt(f"stopped by signal {signum}")
+
+    return signal.signal(signal.SIGTERM, interrupt)
 
 
 def _stop(executor: ProcessPoolExecutor) -> None:
