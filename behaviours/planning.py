@@ -115,19 +115,6 @@ def floor_grid(floor: Any) -> Any:
     return FootprintGrid(floor.free, (floor.offset_cells[0] * r, floor.offset_cells[1] * r), r)
 
 
-def path_planner(floor: Any, radius_m: float | None = None, margin_m: float = 0.05) -> Any:
-    """A grid path planner (:class:`godhs_bt.mapping.paths.PathPlanner`) on the floor map.
-
-    ``radius_m`` None is half the base's width; CH poses, 5 cm from their carrier, lie in the
-    inflated band, so the last leg goes straight from the nearest free cell.
-    """
-    from godhs_bt.mapping.grid import OccupancyGrid
-    from godhs_bt.mapping.paths import PathPlanner
-
-    grid = OccupancyGrid.from_masks(floor.occupied, floor.free, floor.offset_cells, floor.resolution_m)
-    return PathPlanner(grid, radius_m=radius_m, margin_m=margin_m)
-
-
 def drive_space(floor: Any, heading_rad: float, cloud: Any = None, obstacles: Any = None) -> Any:
     """The floor map's cells where the robot, driving at ``heading_rad`` with its arm folded, would
     touch something: its configuration space at that heading, as a bool grid of the floor's shape.
@@ -174,15 +161,23 @@ def drive_obstacles(floor: Any, cloud: Any, overhang: Any) -> tuple[Any, Any]:
     if cloud is None:
         return occupied, occupied & ~low
     r = floor.resolution_m
-    i, j = np.meshgrid(np.arange(occupied.shape[0]), np.arange(occupied.shape[1]), indexing="ij")
-    centres = np.stack([(floor.offset_cells[0] + i + 0.5) * r, (floor.offset_cells[1] + j + 0.5) * r], -1)
-    centres = centres.reshape(-1, 2)
+    centres = cell_centres(floor).reshape(-1, 2)
     carrier = cloud.footprint.covers(centres).reshape(occupied.shape)
     tall = occupied & ~carrier & ~low
     band = overhang.band(cloud.occupied_points, r) if overhang is not None else None
     if band is not None:
         tall |= band.covers(centres).reshape(occupied.shape)
     return occupied | carrier, tall
+
+
+def cell_centres(floor: Any) -> Any:
+    """The (x, y) of every cell's centre of a floor map, (nx, ny, 2) [m]."""
+    import numpy as np
+
+    r = floor.resolution_m
+    shape = np.asarray(floor.occupied).shape
+    i, j = np.meshgrid(np.arange(shape[0]), np.arange(shape[1]), indexing="ij")
+    return np.stack([(floor.offset_cells[0] + i + 0.5) * r, (floor.offset_cells[1] + j + 0.5) * r], -1)
 
 
 def sight_columns(floor: Any, cloud: Any, points: Any, within_m: float) -> Any:
@@ -198,8 +193,7 @@ def sight_columns(floor: Any, cloud: Any, points: Any, within_m: float) -> Any:
 
     occupied = np.asarray(floor.occupied, dtype=bool)
     r = floor.resolution_m
-    i, j = np.meshgrid(np.arange(occupied.shape[0]), np.arange(occupied.shape[1]), indexing="ij")
-    centres = np.stack([(floor.offset_cells[0] + i + 0.5) * r, (floor.offset_cells[1] + j + 0.5) * r], -1)
+    centres = cell_centres(floor)
     own = cloud.footprint.covers(centres.reshape(-1, 2)).reshape(occupied.shape)
     own = ndimage.binary_dilation(own, iterations=max(1, round(OWN_CELLS_M / r)))
     # ... but for what stands behind its back face: the wall a cabinet stands against, which
@@ -858,7 +852,6 @@ class NavigateToCHPose(Behaviour):
         self.legs: list[tuple[list[tuple[float, float]], tuple[float, float, float]]] = []
         self._recovered: set[str] = set()
         self._leg_from: tuple[float, float, float] | None = None
-        self._leg_to = (0.0, 0.0)
         self._leg_target = (0.0, 0.0, 0.0)
         self._replans = 0
         self._failure = ""
@@ -956,7 +949,6 @@ class NavigateToCHPose(Behaviour):
 
     def _move(self, base: Any, target: Any, waypoints: Any = ()) -> None:
         self._leg_from = base.base_pose()
-        self._leg_to = (float(target[0]), float(target[1]))
         self._leg_target = (float(target[0]), float(target[1]), float(target[2]))
         self.motion = base.move_base(target, waypoints)
 
@@ -967,18 +959,21 @@ class NavigateToCHPose(Behaviour):
         assert self.motion is not None
         tx, ty, tyaw = self._leg_target
         heading = math.atan2(ty - here[1], tx - here[0]) if math.dist((tx, ty), here) > 1e-6 else tyaw
-        points = contact_points((tx, ty, tyaw), heading, depth_m=0.0)
-        marked = [[round(float(px), 3), round(float(py), 3)] for px, py in points]
-        self.write("contacts", [*list(self.read("contacts", None) or []), *marked])
-        floor = self.read("floor", None)
-        if floor is not None:
-            self.write("floor", mark_contacts(floor, points))
+        self._mark(contact_points((tx, ty, tyaw), heading, depth_m=0.0))
         self._recover(
             f"route: {self.motion.reason}: marked the refused leg's leading side on the floor map, "
             f"planning again ({self._replans} of {MAX_REPLANS})"
         )
         self.phases = ["depart", "route"]
         self.legs = []
+
+    def _mark(self, points: Any) -> None:
+        """Add ``points`` (N x 2 [m]) to ``{contacts}`` and mark them occupied on the floor map."""
+        marked = [[round(float(px), 3), round(float(py), 3)] for px, py in points]
+        self.write("contacts", [*list(self.read("contacts", None) or []), *marked])
+        floor = self.read("floor", None)
+        if floor is not None:
+            self.write("floor", mark_contacts(floor, points))
 
     def _back_off(self, reason: str, pose: tuple[float, float, float]) -> Status:
         """Mark the contact, step back the way the blocked motion came, then fail with ``reason``."""
@@ -990,7 +985,7 @@ class NavigateToCHPose(Behaviour):
         travelled = math.hypot(x - fx, y - fy)
         if travelled < 1e-3:
             # Blocked at once: the way it was going is the motion's target.
-            tx, ty = self._leg_to
+            tx, ty, _ = self._leg_target
             heading = math.atan2(ty - y, tx - x)
         else:
             heading = math.atan2(y - fy, x - fx)
@@ -1002,12 +997,7 @@ class NavigateToCHPose(Behaviour):
             gaps = np.linalg.norm(points[:, None, :] - touched[None, :, :], axis=2).min(axis=1)
             near = gaps <= CONTACT_SPAN_M
             points = points[near] if near.any() else points
-        marked = [[round(float(px), 3), round(float(py), 3)] for px, py in points]
-        contacts = [*list(self.read("contacts", None) or []), *marked]
-        self.write("contacts", contacts)
-        floor = self.read("floor", None)
-        if floor is not None:
-            self.write("floor", mark_contacts(floor, points))
+        self._mark(points)
         back = (x - BACKOFF_STEP_M * math.cos(heading), y - BACKOFF_STEP_M * math.sin(heading), yaw)
         self._recover(
             f"{reason}: marked the contact on the floor map, backing off {BACKOFF_STEP_M:g} m to "

@@ -94,7 +94,7 @@ def test_a_wall_of_the_map_hides_the_carrier_from_the_room_behind_it() -> None:
     tops[33, :] = 0.3
     low = Occluder(cloud, columns=map_columns(occupied, (0, 0), 0.05, around, 2.0, tops))
     assert low.unoccluded(behind, inside, on_surface=False)[0]
-    # Opened at its back and looked at from the front: the wall does not stand in the way.
+    # From this side of the wall, a point before the cabinet's front is in sight.
     assert occluder.unoccluded(front, np.array([[0.9, 1.4, 0.5]]), on_surface=False)[0]
 
 
