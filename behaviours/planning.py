@@ -115,7 +115,9 @@ def floor_grid(floor: Any) -> Any:
     return FootprintGrid(floor.free, (floor.offset_cells[0] * r, floor.offset_cells[1] * r), r)
 
 
-def drive_space(floor: Any, heading_rad: float, cloud: Any = None, obstacles: Any = None) -> Any:
+def drive_space(
+    floor: Any, heading_rad: float, cloud: Any = None, obstacles: Any = None, margin_m: float = 0.0
+) -> Any:
     """The floor map's cells where the robot, driving at ``heading_rad`` with its arm folded, would
     touch something: its configuration space at that heading, as a bool grid of the floor's shape.
 
@@ -125,18 +127,20 @@ def drive_space(floor: Any, heading_rad: float, cloud: Any = None, obstacles: An
     which must keep off what stands at its height. Each occupied grid is dilated by its box
     turned to the heading, which is exact for a base that holds its heading. ``obstacles``:
     :func:`drive_obstacles` of this floor and cloud, when the caller has them already.
+    ``margin_m``: the space grown by this much more, for a robot that keeps it to spare.
     """
-    from scipy import ndimage
+    from godhs_bt.mapping.dilation import dilate, grown
 
     kinematics, reach = robot_model()
     length, width = kinematics.config.base.footprint_m
     r = floor.resolution_m
+    grow = round(margin_m / r)
     base_box = ((-length / 2, length / 2), (-width / 2, width / 2))
     occupied, tall = drive_obstacles(floor, cloud, reach.overhang) if obstacles is None else obstacles
-    space = ndimage.binary_dilation(occupied, _box_kernel(base_box, heading_rad, r))
+    space = dilate(occupied, grown(_box_kernel(base_box, heading_rad, r), grow))
     if reach.overhang is not None and tall.any():
         arm_box = (reach.overhang.x_m, reach.overhang.y_m)
-        space |= ndimage.binary_dilation(tall, _box_kernel(arm_box, heading_rad, r))
+        space |= dilate(tall, grown(_box_kernel(arm_box, heading_rad, r), grow))
     return space
 
 
@@ -389,7 +393,6 @@ def lattice_planner(floor: Any, cloud: Any, margin_m: float = DRIVE_MARGIN_M, ob
     arm folded: at each heading, its :func:`drive_space` grown by ``margin_m``, and what the
     floor map does not know to be free."""
     import numpy as np
-    from scipy import ndimage
 
     from godhs_bt.mapping.lattice import LatticePlanner
 
@@ -398,14 +401,9 @@ def lattice_planner(floor: Any, cloud: Any, margin_m: float = DRIVE_MARGIN_M, ob
     r = floor.resolution_m
     unknown = ~np.asarray(floor.free, dtype=bool)
     shared = drive_obstacles(floor, cloud, robot_model()[1].overhang) if obstacles is None else obstacles
-    grow = round(margin_m / r)
-    disc = np.hypot(*np.mgrid[-grow : grow + 1, -grow : grow + 1]) <= grow + 1e-9
 
     def blocked(heading_rad: float) -> Any:
-        space = drive_space(floor, heading_rad, cloud, shared)
-        if grow > 0:
-            space = ndimage.binary_dilation(space, disc)
-        return space | unknown
+        return drive_space(floor, heading_rad, cloud, shared, margin_m) | unknown
 
     origin = (floor.offset_cells[0] * r, floor.offset_cells[1] * r)
     return LatticePlanner(blocked, origin, r, math.hypot(length, width) / 2)

@@ -9,6 +9,7 @@ hand (or lets :class:`~godhs_bt.testing.Harness` do it).
 
 from __future__ import annotations
 
+from concurrent import futures
 from concurrent.futures import Future
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -44,6 +45,12 @@ class Services:
     def waiting_for_llm(self) -> bool:
         """Whether a query asked by a behaviour is still being answered."""
         return any(not query.done() for query in list(self.pending_queries))
+
+    def wait_for_llm(self, timeout_s: float) -> None:
+        """Wait until a pending query is answered or ``timeout_s`` has passed, whichever is first."""
+        pending = [query for query in list(self.pending_queries) if not query.done()]
+        if pending:
+            futures.wait(pending, timeout=timeout_s, return_when=futures.FIRST_COMPLETED)
 
     def close(self) -> None:
         """Close the reply cache and the language model's connection (safe to call twice)."""

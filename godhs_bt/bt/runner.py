@@ -24,6 +24,9 @@ run as fast as the world computes it. While a language-model query is pending,
   per tick period of real time, as on a robot that stands still while the model
   thinks (a 2 s answer costs 2 s of sim time, however fast the simulation runs);
 * ``paused``: it stands still (the ticks go on at the world's tick period in real time);
+
+in both, the tick after an answer comes as soon as the answer does (a planner done in
+10 ms costs one tick period of sim time and 10 ms of wall time, not a period of each);
 * ``free``: it runs at simulation speed.
 
 Behaviours must not block a tick: budgets and interrupts are checked between
@@ -415,7 +418,7 @@ class _Pacer:
     """Paces the ticks of :meth:`Episode.run` and counts the time spent waiting for the model.
 
     Called around each step: :meth:`wait` before it (sleeping to the tick rate, or to the
-    wall clock while a query is pending in ``llm_time: wall``), :meth:`after_tick` after it
+    wall clock while a query is pending, until it is answered), :meth:`after_tick` after it
     (holding the world's time while a query is pending in ``llm_time: paused``).
     """
 
@@ -432,7 +435,11 @@ class _Pacer:
         period = self._period()
         if period is not None and self._last is not None:
             remaining = self._last + period - time.monotonic()
-            if remaining > 0:
+            if remaining > 0 and self._waiting:
+                # The next tick comes when the answer does, not a full period later: a world
+                # waiting for a quick planner or model loses no more than the wait.
+                episode.services.wait_for_llm(remaining)
+            elif remaining > 0:
                 time.sleep(remaining)
         now = time.monotonic()
         if self._waiting and self._last is not None:

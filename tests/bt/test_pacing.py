@@ -58,6 +58,14 @@ def test_wall_llm_time_advances_the_world_with_the_wall_clock() -> None:
     assert result.sim_time_s == pytest.approx(result.llm_sim_s, abs=0.2)
 
 
+@pytest.mark.parametrize("llm_time", ["wall", "paused"])
+def test_an_answer_within_a_tick_ends_the_wait_at_once(llm_time: str) -> None:
+    # Ticks of 5 s: an answer in 10 ms must not hold the run for the rest of the period.
+    result = run(llm_time, FakeWorld(tick_period_s=5.0), delay_s=0.01)
+    assert result.outcome.value == "succeeded"
+    assert result.wall_time_s < 2.5
+
+
 def test_paused_llm_time_freezes_the_world() -> None:
     result = run("paused", FakeWorld(tick_period_s=0.1))
     assert result.outcome.value == "succeeded"
