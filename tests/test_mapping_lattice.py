@@ -93,6 +93,21 @@ def test_a_goal_nothing_leads_to_is_no_path_and_a_goal_in_a_wall_is_blocked() ->
         planner.plan((1.0, 1.5, 0.0), (2.0, 1.5, 0.0))
 
 
+def test_parts_of_the_map_no_heading_joins_are_refused_without_a_search(monkeypatch) -> None:
+    occupied = _room((4.0, 3.0))
+    wall = round(2.0 / R)
+    occupied[wall - 1 : wall + 1, :] = True
+    occupied[wall - 1 : wall + 1, round(1.3 / R) : round(1.6 / R)] = False  # a gap narrower than the base
+    planner = _planner(occupied)
+
+    def search(*args: object) -> None:
+        raise AssertionError("searched the lattice between parts nothing joins")
+
+    monkeypatch.setattr(planner, "_search", search)
+    with pytest.raises(NoPathError, match="no heading of the base connects"):
+        planner.plan((1.0, 1.5, 0.0), (3.0, 1.5, math.pi / 2))
+
+
 def test_a_start_just_in_the_band_leaves_straight_to_the_nearest_free_cell_and_one_deep_in_fails() -> None:
     planner = _planner(_room((4.0, 3.0)))
     # 0.4 m wide at heading 0: centres within 0.2 m (plus the wall's cell) of y = 0 touch the wall.

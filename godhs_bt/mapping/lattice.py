@@ -155,6 +155,12 @@ class LatticePlanner:
         )
         layers = _merged(layers)
         shape = self.free(layers[0]).shape
+        if not self._joined(layers, (sx, sy), (gx, gy)):
+            # Every lattice move keeps to cells free at some heading: no search can join them.
+            raise NoPathError(
+                f"no way on the lattice leads from ({sx:.2f}, {sy:.2f}) to ({gx:.2f}, {gy:.2f}): "
+                "they lie in parts of the map that no heading of the base connects"
+            )
         lo, hi = _window(shape, [self.cell(sx, sy), self.cell(gx, gy)], window_m, self.resolution_m)
         free = np.stack([self.free(h)[lo[0] : hi[0], lo[1] : hi[1]] for h in layers])
         route = self._search(free, layers, lo, (sx, sy, syaw), (gx, gy, gyaw))
@@ -172,6 +178,17 @@ class LatticePlanner:
         poses = (*lead, *route.poses, *tail)
         length = sum(math.dist(a[:2], b[:2]) for a, b in itertools.pairwise(poses))
         return LatticeRoute(poses, length, route.turn_rad)
+
+    def _joined(self, layers: list[float], a: tuple[float, float], b: tuple[float, float]) -> bool:
+        """Whether ``a`` and ``b`` [m] lie in one connected part of the cells free at any heading."""
+        from scipy import ndimage
+
+        anywhere = np.zeros(self.free(layers[0]).shape, dtype=bool)
+        for heading in layers:
+            anywhere |= self.free(heading)
+        parts, _ = ndimage.label(anywhere, structure=np.ones((3, 3), dtype=bool))
+        (ai, aj), (bi, bj) = self.cell(*a), self.cell(*b)
+        return bool(parts[ai, aj]) and parts[ai, aj] == parts[bi, bj]
 
     def _with_room(
         self, pose: Sequence[float], within_m: float, what: str, error: type[Exception]
