@@ -98,6 +98,24 @@ def test_a_sample_of_failures_within_the_bound_also_fails_with_ten_times_the_eff
     assert confirmed >= 5
 
 
+def test_seeds_that_stall_are_given_up_early_and_reach_what_patient_seeds_reach(arm) -> None:
+    stalling = IKSolver(arm)
+    patient = IKSolver(arm, options=IKOptions(stall_iterations=0))
+    rng = np.random.default_rng(17)
+    shoulder = stalling.shoulder_position()
+    solved = {"stalling": 0, "patient": 0}
+    iterations = {"stalling": 0, "patient": 0}
+    for _ in range(40):
+        # Half of these are poses the arm reaches, half lie within its bound but out of reach.
+        target = _random_target(rng, shoulder, stalling.reach_m * rng.uniform(0.3, 1.0))
+        for name, solver in (("stalling", stalling), ("patient", patient)):
+            result = solver.solve(target)
+            solved[name] += result.success
+            iterations[name] += result.iterations
+    assert solved["stalling"] >= solved["patient"] - 1
+    assert iterations["stalling"] < 0.8 * iterations["patient"]
+
+
 def test_joint_limits_hold_when_the_target_pulls_the_arm_against_them(arm) -> None:
     solver = IKSolver(arm, options=IKOptions(random_seeds=2))
     shoulder = solver.shoulder_position()
@@ -133,6 +151,10 @@ def test_bad_requests_name_what_is_wrong(arm) -> None:
         IKOptions(max_iterations=0)
     with pytest.raises(IKError, match="position_tolerance_m must be a positive number"):
         IKOptions(position_tolerance_m=-1.0)
+    with pytest.raises(IKError, match="stall_ratio must lie between 0 and 1"):
+        IKOptions(stall_ratio=1.5)
+    with pytest.raises(IKError, match="stall_iterations must be a whole number >= 0"):
+        IKOptions(stall_iterations=-2)
 
 
 def test_a_target_inside_the_base_is_refused_for_self_collision_not_reported_reached(arm, checker) -> None:

@@ -25,6 +25,7 @@ geometrically, best first, within a budget. What stays unreached is reported wit
 from __future__ import annotations
 
 import math
+import threading
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -564,6 +565,21 @@ def _greedy_cover(reaches: np.ndarray) -> list[int]:
         covered |= reaches[best]
 
 
+# The self-collision checkers built in each thread, by robot model (see _self_collision).
+_CHECKERS = threading.local()
+
+
+def _self_collision(kinematics: Kinematics) -> SelfCollision:
+    """The self-collision checker of ``kinematics``' arm, built once per model and thread:
+    building one reads the URDF's collision shapes (some 30 ms, for every carrier feature
+    planned), and its data, written by each test, is not to be shared between threads."""
+    key = (str(kinematics.config.urdf_path), tuple(kinematics.joint_names))
+    checkers: dict[tuple[str, tuple[str, ...]], SelfCollision] = _CHECKERS.__dict__.setdefault("by_model", {})
+    if key not in checkers:
+        checkers[key] = SelfCollision(kinematics.with_base_locked((0.0, 0.0, 0.0)))
+    return checkers[key]
+
+
 class _Verifier:
     """IK for (CH, EE) pairs, one solver per CH candidate kept across rounds (each pair's time
     appended to ``ik_ms``); ``obstacles``: candidate -> the scene round it, when tested."""
@@ -577,9 +593,7 @@ class _Verifier:
     ) -> None:
         self.kinematics, self.candidates, self.options, self.ik_ms = kinematics, candidates, options, ik_ms
         # Self-collision depends on the arm's joints only, so one checker serves every base pose.
-        self.checker = (
-            SelfCollision(kinematics.with_base_locked((0.0, 0.0, 0.0))) if options.self_collision else None
-        )
+        self.checker = _self_collision(kinematics) if options.self_collision else None
         self.obstacles: dict[int, SceneObstacles] = {}
         self.solvers: dict[int, IKSolver] = {}
         # The solutions found at each CH pose. The last seeds the next pair there, so that they

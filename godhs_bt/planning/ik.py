@@ -51,6 +51,10 @@ class IKOptions:
         rng_seed: seed of the generator of the random seeds.
         initial_damping: lambda at the start of each seed.
         max_damping: above this lambda the seed is stuck (a local minimum or the limits).
+        stall_iterations: a seed whose squared error has not fallen by ``stall_ratio`` over
+            this many iterations is stuck too (0: never given up so): pressed against a joint
+            limit, LM creeps on for dozens of iterations it cannot converge in.
+        stall_ratio: the fall a descent must make over ``stall_iterations``.
     """
 
     position_tolerance_m: float = 1e-3
@@ -60,16 +64,21 @@ class IKOptions:
     rng_seed: int = 0
     initial_damping: float = 1e-3
     max_damping: float = 1e6
+    stall_iterations: int = 10
+    stall_ratio: float = 0.9
 
     def __post_init__(self) -> None:
         for name in ("position_tolerance_m", "orientation_tolerance_rad", "initial_damping", "max_damping"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and value > 0 and math.isfinite(value)):
                 raise IKError(f"IK option {name} must be a positive number, got {value!r}")
-        for name in ("max_iterations", "random_seeds"):
+        for name in ("max_iterations", "random_seeds", "stall_iterations"):
             value = getattr(self, name)
-            if not isinstance(value, int) or value < (1 if name == "max_iterations" else 0):
-                raise IKError(f"IK option {name} must be a whole number >= 1, got {value!r}")
+            least = 1 if name == "max_iterations" else 0
+            if not isinstance(value, int) or value < least:
+                raise IKError(f"IK option {name} must be a whole number >= {least}, got {value!r}")
+        if not 0 < self.stall_ratio < 1:
+            raise IKError(f"IK option stall_ratio must lie between 0 and 1, got {self.stall_ratio!r}")
 
 
 @dataclass
@@ -316,10 +325,14 @@ class IKSolver:
         damping = options.initial_damping
         error, frame_to_target = self._error(q, target)
         cost = float(error @ error)
+        costs = [cost]
         iteration = 0
         for iteration in range(1, options.max_iterations + 1):
             position, orientation = _log_errors(frame_to_target)
             if self._within_tolerance(position, orientation):
+                return q, iteration - 1
+            stall = options.stall_iterations
+            if stall and len(costs) > stall and costs[-1] > options.stall_ratio * costs[-1 - stall]:
                 return q, iteration - 1
             jacobian = self.kinematics.frame_jacobian(q, self.frame)[:, self._active]
             jacobian = -np.array(self.pin.Jlog6(frame_to_target.inverse())) @ jacobian
@@ -335,6 +348,7 @@ class IKSolver:
                     q, error, cost = candidate, candidate_error, candidate_cost
                     frame_to_target = candidate_transform
                     damping = max(damping / 3.0, 1e-9)
+                    costs.append(cost)
                     break
                 damping *= 4.0
                 if damping > options.max_damping:
