@@ -53,8 +53,11 @@ TARGET_WALL_MIN = 30.0
 TARGET_PEAK_MB = 1536.0
 TARGET_FAULTY_OSR_POINTS = 5.0
 QUICK_TARGETS = 1
-# The search's budgets per episode (ticks of 0.1 s of the world, wall seconds).
-MAX_TICKS = 30_000
+# The search's budgets per episode (ticks of 0.1 s of the world, wall seconds): `godhs-bt
+# run`'s tick budget, under three simulated hours. A budget guards against a search that never
+# ends; it must not end the exhaustive baselines before they have searched a large home to its
+# end (50 simulated minutes ended a fifth of theirs), or their success rate measures the budget.
+MAX_TICKS = 100_000
 MAX_WALL_S = 1200.0
 
 

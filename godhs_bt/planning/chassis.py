@@ -108,14 +108,16 @@ class ArmOverhang:
 
     def points(self, pose: CHPose, step_m: float, margin_m: float = 0.0) -> np.ndarray:
         """Points every ``step_m`` over the box (plus margin) with the base at ``pose``, N x 2 [m]."""
+        return _placed(self.local_points(step_m, margin_m), [pose])[0]
+
+    def local_points(self, step_m: float, margin_m: float = 0.0) -> np.ndarray:
+        """The points of :meth:`points` in the base's frame, N x 2 [m]."""
         (x0, x1), (y0, y1) = self.x_m, self.y_m
         xs = np.linspace(x0 - margin_m, x1, max(2, math.ceil((x1 - x0 + margin_m) / step_m) + 1))
         ys = np.linspace(
             y0 - margin_m, y1 + margin_m, max(2, math.ceil((y1 - y0 + 2 * margin_m) / step_m) + 1)
         )
-        local = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
-        cos, sin = math.cos(pose.theta), math.sin(pose.theta)
-        return np.asarray(local @ np.array([[cos, sin], [-sin, cos]]) + (pose.x, pose.y))
+        return np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
 
     def band(self, points: np.ndarray, resolution_m: float, margin_m: float = 0.05) -> FootprintGrid | None:
         """The footprint of the ``points`` (N x 3) at the box's height (plus margin): what the
@@ -305,12 +307,25 @@ def base_footprint_points(
     pose: CHPose, size_m: Sequence[float], margin_m: float, step_m: float
 ) -> np.ndarray:
     """Points every ``step_m`` over the base's rectangle (plus margin) at ``pose``, N x 2 [m]."""
+    return _placed(_base_local_points(size_m, margin_m, step_m), [pose])[0]
+
+
+def _base_local_points(size_m: Sequence[float], margin_m: float, step_m: float) -> np.ndarray:
+    """The points of :func:`base_footprint_points` in the base's frame, N x 2 [m]."""
     half_x, half_y = size_m[0] / 2 + margin_m, size_m[1] / 2 + margin_m
     xs = np.linspace(-half_x, half_x, max(2, math.ceil(2 * half_x / step_m) + 1))
     ys = np.linspace(-half_y, half_y, max(2, math.ceil(2 * half_y / step_m) + 1))
-    local = np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
-    cos, sin = math.cos(pose.theta), math.sin(pose.theta)
-    return np.asarray(local @ np.array([[cos, sin], [-sin, cos]]) + (pose.x, pose.y))
+    return np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
+
+
+def _placed(local: np.ndarray, poses: Sequence[CHPose]) -> np.ndarray:
+    """Points in the base's frame (N x 2) placed at each of ``poses``: poses x N x 2 [m]."""
+    theta = np.array([pose.theta for pose in poses], dtype=float)[:, None]
+    x0 = np.array([pose.x for pose in poses], dtype=float)[:, None]
+    y0 = np.array([pose.y for pose in poses], dtype=float)[:, None]
+    cos, sin = np.cos(theta), np.sin(theta)
+    lx, ly = local[None, :, 0], local[None, :, 1]
+    return np.stack([lx * cos - ly * sin + x0, lx * sin + ly * cos + y0], axis=-1)
 
 
 def candidate_ch_poses(carrier: FootprintGrid, base_length_m: float, options: ChassisOptions) -> list[CHPose]:
@@ -357,13 +372,11 @@ def free_ch_candidates(
     if not candidates:
         return [], 0
     # All candidates' sample points in one array (candidate x point), tested at once.
-    base = np.stack(
-        [base_footprint_points(p, config.base.footprint_m, options.margin_m, step) for p in candidates]
-    )
+    base = _placed(_base_local_points(config.base.footprint_m, options.margin_m, step), candidates)
     flat = base.reshape(-1, 2)
     ok = (free.is_free(flat) & ~carrier.covers(flat)).reshape(base.shape[:2]).all(axis=1)
     if overhang is not None:
-        arm = np.stack([overhang.points(p, step, options.margin_m) for p in candidates])
+        arm = _placed(overhang.local_points(step, options.margin_m), candidates)
         flat = arm.reshape(-1, 2)
         clear = free.is_free(flat) | carrier.covers(flat)
         if band is not None:

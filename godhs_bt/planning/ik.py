@@ -336,8 +336,10 @@ class IKSolver:
                 return q, iteration - 1
             jacobian = self.kinematics.frame_jacobian(q, self.frame)[:, self._active]
             jacobian = -np.array(self.pin.Jlog6(frame_to_target.inverse())) @ jacobian
+            # J J^T once per iteration: a refused step only changes the damping.
+            normal = jacobian @ jacobian.T
             while True:
-                step = -jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + damping * np.eye(6), error)
+                step = -jacobian.T @ np.linalg.solve(normal + damping * _EYE6, error)
                 candidate = q.copy()
                 candidate[self._active] = np.clip(
                     q[self._active] + step, self._lower[self._active], self._upper[self._active]
@@ -354,6 +356,9 @@ class IKSolver:
                 if damping > options.max_damping:
                     return q, iteration
         return q, iteration
+
+
+_EYE6 = np.eye(6)
 
 
 def _log_errors(frame_to_target: Any) -> tuple[float, float]:
