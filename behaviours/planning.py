@@ -1051,6 +1051,12 @@ def route_cache(floor: Any, cloud: Any) -> dict[Any, Any]:
     return _ROUTE_CACHE[0][2]
 
 
+def forget_routes() -> None:
+    """Drop the :func:`route_cache`: its floor map, cloud and planners belong to the episode that
+    drove on them, and would stay in memory into the next episode (and the next home's exploration)."""
+    _ROUTE_CACHE.clear()
+
+
 def free_pose(
     floor: Any, cloud: Any, pose: Any, within_m: float = BACKOFF_M, planners: dict[Any, Any] | None = None
 ) -> tuple[float, float, float] | None:

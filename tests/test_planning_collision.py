@@ -167,3 +167,17 @@ def test_the_hand_test_of_an_ee_pose_culls_as_coal_finds(placed) -> None:
     assert scene.wrist_pairs(inside) and not scene.wrist_pairs(beside)
     assert any(obstacle == "floor" for _, obstacle in scene.wrist_pairs(low))
     assert scene.wrist_free([inside, beside, low]).tolist() == [False, True, False]
+
+
+def test_a_self_collision_checker_dropped_frees_its_geometry(arm) -> None:
+    import gc
+
+    def geometry_models() -> int:
+        gc.collect()
+        return sum(type(o).__name__ == "GeometryModel" for o in gc.get_objects())
+
+    SelfCollision(arm)
+    before = geometry_models()
+    for _ in range(3):
+        SelfCollision(arm)
+    assert geometry_models() == before

@@ -168,3 +168,38 @@ def test_the_default_cache_is_opened_only_for_a_model_that_is_not_the_prior(
         assert (tmp_path / "godhs-bt" / "replies.sqlite").exists() is cached
     finally:
         services.close()
+
+
+class Payload:
+    """A value of an episode's blackboard (a floor map, a cloud), which the worker must let go."""
+
+
+def test_an_episode_released_leaves_nothing_of_it_in_the_process() -> None:
+    import gc
+    import weakref
+
+    import py_trees
+
+    from godhs_bt.behaviours import planning
+    from godhs_bt.episodes.run import release_episode
+
+    payload = Payload()
+    kept = weakref.ref(payload)
+    root = "sequence: {name: Steps, memory: true, children: [{SetBlackboard: {key: '{flag}', value: 1}}]}"
+    session = Session(spec(root), llm=ScriptedLLM([]), blackboard={"payload": payload})
+    with session:
+        assert session.run(max_ticks=10).outcome.value == "succeeded"
+    planning.route_cache(Payload(), Payload())["planner"] = Payload()
+    tree = session.root
+    clients = {c.id() for node in tree.iterate() for c in getattr(node, "blackboards", [])}
+    assert clients and clients <= set(py_trees.blackboard.Blackboard.clients)
+    release_episode(tree)
+    # What is left holding the episode's values once the episode is dropped is the process's
+    # global state.
+    del payload, session, tree
+    gc.collect()
+
+    assert kept() is None
+    assert py_trees.blackboard.Blackboard.storage == {}
+    assert not clients & set(py_trees.blackboard.Blackboard.clients)
+    assert planning.route_cache(Payload(), Payload()) == {}

@@ -193,6 +193,20 @@ def run_episode(config: EpisodeConfig) -> dict[str, Any]:
     return record
 
 
+def release_episode(root: Any) -> None:
+    """Let go of what an episode left in the process's global state, so that a worker running
+    episode after episode holds none of them: py_trees' blackboard (its values, the floor map
+    and clouds among them, and the registrations of the tree's nodes) and the route planners
+    kept for the episode's floor map."""
+    from godhs_bt.behaviours.planning import forget_routes
+    from godhs_bt.bt.runner import reset_blackboard
+    from godhs_bt.bt.spec import dispose
+
+    dispose(root)
+    reset_blackboard()
+    forget_routes()
+
+
 def _search(config: EpisodeConfig) -> dict[str, Any]:
     from godhs_bt.bt.params import absolute_key
     from godhs_bt.bt.spec import load_spec, resolve_spec_path
@@ -240,8 +254,11 @@ def _search(config: EpisodeConfig) -> dict[str, Any]:
 
     session = Session(spec, tree=tree, world=world, blackboard=entries, llm=config.llm, seed=config.seed)
     session.events.listen(keep)
-    with session:
-        result = session.run(max_ticks=config.max_ticks, max_wall_s=config.max_wall_s)
+    try:
+        with session:
+            result = session.run(max_ticks=config.max_ticks, max_wall_s=config.max_wall_s)
+    finally:
+        release_episode(session.root)
     summary = search_summary(kept, scene, config.target.target)
     if not config.explore_each:
         # The episode is the search alone: its whole path is the search's.
@@ -267,4 +284,4 @@ def _search(config: EpisodeConfig) -> dict[str, Any]:
     return record
 
 
-__all__ = ["EpisodeConfig", "explored_home", "peak_rss_mb", "run_episode"]
+__all__ = ["EpisodeConfig", "explored_home", "peak_rss_mb", "release_episode", "run_episode"]

@@ -209,7 +209,12 @@ class LatticePlanner:
         from scipy.sparse.csgraph import dijkstra
 
         n_layers, _nx, _ny = free.shape
-        ids = np.arange(free.size).reshape(free.shape)
+        # Nodes are the free cells alone, numbered in the order of the cells (so that Dijkstra
+        # breaks ties as it would over every cell), with 32-bit indices: a whole home's lattice
+        # has millions of cells, and the graph's arrays, not the search, set a worker's peak memory.
+        count = int(free.sum())
+        ids = np.full(free.shape, -1, dtype=np.int32)
+        ids[free] = np.arange(count, dtype=np.int32)
         rows: list[np.ndarray] = []
         cols: list[np.ndarray] = []
         weights: list[np.ndarray] = []
@@ -227,6 +232,7 @@ class LatticePlanner:
         corner = free[:, :-1, :-1] & free[:, 1:, 1:] & free[:, 1:, :-1] & free[:, :-1, 1:]
         link(ids[:, :-1, :-1], ids[:, 1:, 1:], corner, r * math.sqrt(2))
         link(ids[:, 1:, :-1], ids[:, :-1, 1:], corner, r * math.sqrt(2))
+        del corner
         # Rotations between neighbouring headings, round the circle.
         for k in range(n_layers):
             nxt = (k + 1) % n_layers
@@ -235,13 +241,24 @@ class LatticePlanner:
             angle = abs(math.remainder(layers[nxt] - layers[k], math.tau))
             link(ids[k], ids[nxt], free[k] & free[nxt], max(angle * self.half_diagonal_m, 1e-6))
         row, col, weight = np.concatenate(rows), np.concatenate(cols), np.concatenate(weights)
-        graph = coo_matrix((weight, (row, col)), shape=(free.size, free.size)).tocsr()
+        # The pieces and the COO form are dropped as soon as they are copied on, so that no two
+        # copies of the edges outlive the step that made the next.
+        rows.clear()
+        cols.clear()
+        weights.clear()
+        edges = coo_matrix((weight, (row, col)), shape=(count, count))
+        del row, col, weight
+        graph = edges.tocsr()
+        del edges
 
         def node(pose: Pose) -> int:
             i, j = self.cell(pose[0], pose[1])
             return int(ids[_layer_of(layers, pose[2]), i - lo[0], j - lo[1]])
 
         source, target = node(start), node(goal)
+        if source < 0 or target < 0:
+            return None
+        cells = np.argwhere(free)
         distances, predecessors = dijkstra(
             graph, directed=False, indices=source, return_predecessors=True, min_only=False
         )
@@ -251,8 +268,8 @@ class LatticePlanner:
         while chain[-1] != source:
             chain.append(int(predecessors[chain[-1]]))
         chain.reverse()
-        nodes = [np.unravel_index(n, free.shape) for n in chain]
-        return self._motions(free, layers, lo, [(int(k), int(i), int(j)) for k, i, j in nodes], start, goal)
+        nodes = [(int(k), int(i), int(j)) for k, i, j in cells[chain]]
+        return self._motions(free, layers, lo, nodes, start, goal)
 
     def _motions(
         self,

@@ -66,9 +66,12 @@ class CollisionCheck(Protocol):
 
 def _urdf_geometry(kinematics: Kinematics) -> Any:
     pin = require("pinocchio")
-    return pin.buildGeomFromUrdf(
-        kinematics.model, str(kinematics.config.urdf_path), pin.COLLISION, package_dirs=package_dirs()
-    )
+    # Filled in, not returned new: the model pinocchio returns when given none is never freed
+    # (pinocchio issue #2077), one URDF's meshes lost with every checker built.
+    geometry = pin.GeometryModel()
+    urdf = str(kinematics.config.urdf_path)
+    pin.buildGeomFromUrdf(kinematics.model, urdf, pin.COLLISION, geometry, package_dirs=package_dirs())
+    return geometry
 
 
 class SelfCollision:

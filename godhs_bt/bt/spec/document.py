@@ -371,10 +371,11 @@ def _parent_of(item: Traversable) -> Traversable | None:
 
 
 def dispose(root: py_trees.behaviour.Behaviour) -> None:
-    """Release the blackboard clients of a tree that will not run (py_trees keeps them globally)."""
+    """Release the blackboard clients of a tree that will not run again (py_trees keeps them globally)."""
     for node in root.iterate():
         for client in getattr(node, "blackboards", []):
             # py_trees' own unregister() trips over a key registered for both read and write.
             keys = set(client.read) | set(client.write) | set(client.exclusive)
             for key in keys:
                 client.unregister_key(key, clear=False, update_namespace_cache=False)
+            py_trees.blackboard.Blackboard.clients.pop(client.id(), None)
