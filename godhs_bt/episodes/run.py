@@ -13,8 +13,11 @@ the spec's ``explore`` tree runs the first time a home is needed and its result 
 
 from __future__ import annotations
 
+import ctypes
 import functools
+import gc
 import hashlib
+import logging
 import os
 import platform
 import resource
@@ -26,6 +29,8 @@ from typing import Any
 
 from godhs_bt.episodes.explored import ExploredHome, key_id, scene_fingerprint
 from godhs_bt.episodes.targets import SearchTarget
+
+logger = logging.getLogger(__name__)
 
 # What an episode's log keeps for its record (the search's marks, the model's answers, the robot's
 # path, what was found, and the errors of behaviours that failed and were passed over).
@@ -205,6 +210,23 @@ def release_episode(root: Any) -> None:
     dispose(root)
     reset_blackboard()
     forget_routes()
+    gc.collect()
+    _trim_heap()
+
+
+def _trim_heap() -> None:
+    """Hand the heap's free pages back to the system (glibc's ``malloc_trim``): the large arrays
+    of a search (a whole home's route lattice, a camera's images) are freed when it ends, but
+    the allocator keeps their pages, and a worker's resident memory ratchets up search by search."""
+    if platform.system() != "Linux":
+        return
+    try:
+        trim = ctypes.CDLL(None).malloc_trim
+    except (OSError, AttributeError):
+        # Not glibc (musl, say): nothing to trim with; memory is only not handed back early.
+        logger.debug("no malloc_trim in this C library; the heap is not trimmed after a search")
+        return
+    trim(0)
 
 
 def _search(config: EpisodeConfig) -> dict[str, Any]:
