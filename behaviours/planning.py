@@ -822,7 +822,10 @@ class NavigateToCHPose(Behaviour):
       with the reason;
     * a leg of the route is refused (its end would put the base into something the map does not
       show): the leading side of the base's outline there is marked the same way and the route
-      planned again from where the base stands, up to :data:`MAX_REPLANS` times.
+      planned again from where the base stands, up to :data:`MAX_REPLANS` times;
+    * no route leads there on the map with the contacts marked, but one does without them (a
+      contact at a doorway's jamb closed the doorway on the map): the contacts are forgotten,
+      logged as a recovery, and the base drives that route.
 
     RUNNING while the arm or the base moves, SUCCESS at the pose (at once when already there),
     FAILURE with the reason when no route leads there or a motion is blocked or refused.
@@ -938,7 +941,14 @@ class NavigateToCHPose(Behaviour):
                     floor, cloud = self.read("floor"), self.read("cloud")
                     self.legs = ch_route(floor, cloud, (x, y, yaw), self.p.pose, route_cache(floor, cloud))
                 except GodhsError as exc:
-                    return self._refuse(f"no route to the CH pose: {exc}")
+                    legs = self._route_unmarked(floor, cloud, (x, y, yaw))
+                    if legs is None:
+                        return self._refuse(f"no route to the CH pose: {exc}")
+                    self.legs = legs
+                    self._recover(
+                        f"no route on the floor map with the contacts marked so far ({exc}): they close "
+                        "the way, so they are forgotten and the route is planned on the map without them"
+                    )
             if not self.legs:
                 self.phases.pop(0)
                 continue
@@ -949,6 +959,22 @@ class NavigateToCHPose(Behaviour):
         self._leg_from = base.base_pose()
         self._leg_target = (float(target[0]), float(target[1]), float(target[2]))
         self.motion = base.move_base(target, waypoints)
+
+    def _route_unmarked(self, floor: Any, cloud: Any, start: tuple[float, float, float]) -> list[Leg] | None:
+        """The route on the floor map without the contacts marked on it, which then replaces the
+        map and the contacts (they are forgotten); None when there were none or it has no route
+        either. A contact at a doorway's jamb, marked a cell or two into the opening, can close
+        the doorway on the map for good, and with it every room behind."""
+        unmarked = getattr(floor, "unmarked", None)
+        if unmarked is None:
+            return None
+        try:
+            legs = ch_route(unmarked, cloud, start, self.p.pose, route_cache(unmarked, cloud))
+        except GodhsError:
+            return None
+        self.write("floor", unmarked)
+        self.write("contacts", [])
+        return legs
 
     def _mark_refused(self, here: tuple[float, float]) -> None:
         """A leg the world refused (its end puts the base into something the map does not show,
@@ -1119,7 +1145,8 @@ def mark_contacts(floor: Any, points: Any) -> Any:
     free = np.array(floor.free, dtype=bool)
     occupied[ij[inside, 0], ij[inside, 1]] = True
     free[ij[inside, 0], ij[inside, 1]] = False
-    return dataclasses.replace(floor, occupied=occupied, free=free)
+    unmarked = getattr(floor, "unmarked", None) or floor
+    return dataclasses.replace(floor, occupied=occupied, free=free, unmarked=unmarked)
 
 
 class NavigateToEEPose(FollowMotion):

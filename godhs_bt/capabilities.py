@@ -251,6 +251,8 @@ class FloorMap:
         top_m: float grid of the same shape: the height of the top of what occupies each cell,
             where the robot knows it (the carriers it mapped), NaN elsewhere; None: known nowhere.
             What reaches the folded arm's height blocks it, what is lower it passes over [m].
+        unmarked: the map before the robot's contacts were marked on it, None when none were:
+            the marks are short-lived evidence, given up when they close the only way.
     """
 
     occupied: Any
@@ -258,6 +260,7 @@ class FloorMap:
     offset_cells: tuple[int, int]
     resolution_m: float
     top_m: Any = None
+    unmarked: Any = None
 
 
 @runtime_checkable

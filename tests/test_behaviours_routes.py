@@ -220,3 +220,34 @@ def test_a_base_standing_against_a_carrier_backs_off_to_a_free_pose_before_it_pl
         (recovery,) = harness.result.of_kind("recovery")
         assert "no room on the floor map" in recovery["message"]
         assert not harness.result.of_kind("error")
+
+
+def test_contacts_that_close_the_only_way_are_forgotten_and_the_base_drives_through() -> None:
+    # Contacts marked across the bedroom's doorway (1 m wide at x = 4.5 in the wall y = 0), as a
+    # base that touched its jamb leaves them: on the marked map no route leaves the bedroom. The
+    # route is planned on the map without them, they are forgotten (logged), and the base drives.
+    import dataclasses
+
+    import numpy as np
+
+    from godhs_bt.behaviours.planning import carrier_cloud, ch_route, mark_contacts
+    from godhs_bt.mapping.paths import PathError
+    from godhs_bt.testing import Harness
+
+    scene = dataclasses.replace(load_scene(resolve_scene_path("flat")), start=(6.0, 2.0, 0.0))
+    goal = [4.5, -1.5, 0.0]
+    with DarkoWorld(scene=scene, fidelity="kinematic") as w:
+        clean, cloud = w.floor_map(0.05), carrier_cloud(w, "shoe_shelf")
+        jamb = [[x, y] for x in np.arange(4.0, 4.65, 0.025) for y in (-0.05, 0.0, 0.05)]
+        marked = mark_contacts(clean, jamb)
+        assert marked.unmarked is clean
+        with pytest.raises(PathError):
+            ch_route(marked, cloud, (6.0, 2.0, 0.0), tuple(goal))
+        blackboard = {"floor_map": marked, "carrier_cloud": cloud, "contacts": jamb}
+        harness = Harness.behaviour("NavigateToCHPose", {"pose": goal}, world=w, blackboard=blackboard)
+        assert _drive(harness, 120.0) == "success", harness.result.feedback[-1]
+        assert math.dist(w.base_pose()[:2], goal[:2]) < 0.05
+        (recovery,) = [r for r in harness.result.of_kind("recovery") if "forgotten" in r["message"]]
+        assert "they close the way" in recovery["message"]
+        writes = dict(harness.result.writes)
+        assert writes["/contacts"] == [] and writes["/floor_map"] is clean
