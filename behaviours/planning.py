@@ -515,8 +515,18 @@ class _Stage(Behaviour):
             result = future.result()
         except GodhsError as exc:
             return self.refuse(str(exc))
+        finally:
+            self._release()
         self.feedback_message = self.done(result)
         return Status.SUCCESS
+
+    def _release(self) -> None:
+        """Let go of the inputs the work was given: the behaviour stays in the tree for the rest of
+        the episode, one per carrier feature, and would hold every feature's cloud, floor map and
+        plans (some megabytes each) to its end."""
+        for name in ("_args", "_inputs"):
+            if name in self.__dict__:
+                setattr(self, name, None)
 
     def refuse(self, reason: str) -> Status:
         """FAILURE with ``reason`` as the feedback, on the blackboard and as an error event."""

@@ -56,6 +56,12 @@ def test_the_stages_plan_the_kitchen_table_top_into_ordered_views(world: DarkoWo
     assert plan["views"] and all(len(v["ch"]) == 3 and len(v["joints"]) == 7 for v in plan["views"])
     cloud = harness.get("carrier_cloud")
     assert "model surfaces" in cloud.source and len(cloud.points) > 10_000
+    # Done, the stages hold none of their inputs (clouds, floor maps, plans): they stay in the
+    # tree, one per carrier feature, for the rest of an episode.
+    stages = [
+        node for node in harness.root.iterate() if type(node).__name__.startswith(("Determine", "Sort"))
+    ]
+    assert len(stages) == 3 and all(getattr(node, "_args", None) is None for node in stages)
 
 
 def test_an_unknown_carrier_fails_with_the_reason_on_the_blackboard(world: DarkoWorld) -> None:
