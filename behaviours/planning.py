@@ -129,7 +129,7 @@ def drive_space(
     :func:`drive_obstacles` of this floor and cloud, when the caller has them already.
     ``margin_m``: the space grown by this much more, for a robot that keeps it to spare.
     """
-    from godhs_bt.mapping.dilation import dilate, grown
+    from godhs_bt.mapping.dilation import dilate
 
     kinematics, reach = robot_model()
     length, width = kinematics.config.base.footprint_m
@@ -137,10 +137,10 @@ def drive_space(
     grow = round(margin_m / r)
     base_box = ((-length / 2, length / 2), (-width / 2, width / 2))
     occupied, tall = drive_obstacles(floor, cloud, reach.overhang) if obstacles is None else obstacles
-    space = dilate(occupied, grown(_box_kernel(base_box, heading_rad, r), grow))
+    space = dilate(occupied, _drive_kernel(base_box, heading_rad, r, grow))
     if reach.overhang is not None and tall.any():
         arm_box = (reach.overhang.x_m, reach.overhang.y_m)
-        space |= dilate(tall, grown(_box_kernel(arm_box, heading_rad, r), grow))
+        space |= dilate(tall, _drive_kernel(arm_box, heading_rad, r, grow))
     return space
 
 
@@ -211,6 +211,19 @@ def sight_columns(floor: Any, cloud: Any, points: Any, within_m: float) -> Any:
     return map_columns(
         occupied & ~own, floor.offset_cells, r, around, within_m, getattr(floor, "top_m", None)
     )
+
+
+@functools.lru_cache(maxsize=512)
+def _drive_kernel(
+    box: tuple[tuple[float, float], tuple[float, float]], heading_rad: float, r: float, grow: int
+) -> Any:
+    """:func:`_box_kernel` grown by ``grow`` cells, built once per box, heading and margin: the
+    route planners ask for the same few headings on every floor map. Read only."""
+    from godhs_bt.mapping.dilation import grown
+
+    kernel = grown(_box_kernel(box, heading_rad, r), grow)
+    kernel.flags.writeable = False
+    return kernel
 
 
 def _box_kernel(box: tuple[tuple[float, float], tuple[float, float]], heading_rad: float, r: float) -> Any:
