@@ -30,8 +30,10 @@ runs, never when the registry or the CLI imports this module.
 
 from __future__ import annotations
 
+import collections
 import concurrent.futures
 import functools
+import hashlib
 import itertools
 import math
 from collections.abc import Callable
@@ -1086,22 +1088,60 @@ BACKOFF_STEP_M = 0.1
 CONTACT_DEPTH_M = 0.05
 
 
-_ROUTE_CACHE: list[tuple[Any, Any, dict[Any, Any]]] = []
+# How many floor maps and clouds keep their route caches: the carrier being inspected, and the
+# one before (a route back to it after a step out).
+ROUTE_CACHES = 2
+_ROUTE_CACHES: collections.OrderedDict[tuple[str, str], dict[Any, Any]] = collections.OrderedDict()
+_LAST_ROUTED: list[Any] = []
 
 
 def route_cache(floor: Any, cloud: Any) -> dict[Any, Any]:
-    """The :func:`ch_route` cache of the last floor and cloud NavigateToCHPose drove on (the same
-    objects), so that the views of one feature plan their routes on planners built once. The
-    floor map and the cloud are never changed in place (a contact marked is a new floor map)."""
-    if not (_ROUTE_CACHE and _ROUTE_CACHE[0][0] is floor and _ROUTE_CACHE[0][1] is cloud):
-        _ROUTE_CACHE[:] = [(floor, cloud, {})]
-    return _ROUTE_CACHE[0][2]
+    """The :func:`ch_route` cache of this floor map and cloud, so that the routes round a carrier
+    plan on planners built once. Kept by content: each feature's GetCarrierCloud reads a new floor
+    map and cloud from the world, equal to the last ones while nothing moved, and the features of
+    one carrier (its top, its inside, its sides) then share their planners (in a random search of
+    the studio, 200 of 322 planners built were ones built before). The last :data:`ROUTE_CACHES`
+    are kept. The floor map and the cloud are never changed in place (a contact marked is a new
+    floor map)."""
+    last = _LAST_ROUTED
+    if last and last[0] is floor and last[1] is cloud and last[2] in _ROUTE_CACHES:
+        return _ROUTE_CACHES[last[2]]
+    key = (
+        _content_key(floor, ("occupied", "free", "top_m", "offset_cells", "resolution_m")),
+        _content_key(cloud, ("carrier", "points", "sweep", "box"))
+        + _content_key(getattr(cloud, "footprint", None), ("cells", "origin_xy", "resolution_m")),
+    )
+    _LAST_ROUTED[:] = [floor, cloud, key]
+    if key in _ROUTE_CACHES:
+        _ROUTE_CACHES.move_to_end(key)
+    else:
+        _ROUTE_CACHES[key] = {}
+        while len(_ROUTE_CACHES) > ROUTE_CACHES:
+            _ROUTE_CACHES.popitem(last=False)
+    return _ROUTE_CACHES[key]
+
+
+def _content_key(thing: Any, fields: tuple[str, ...]) -> str:
+    """A digest of ``thing``'s ``fields``: arrays by dtype, shape and bytes, the rest by repr."""
+    import numpy as np
+
+    digest = hashlib.blake2b(digest_size=16)
+    for name in fields:
+        value = getattr(thing, name, None)
+        digest.update(name.encode())
+        if isinstance(value, np.ndarray):
+            digest.update(f"{value.dtype}{value.shape}".encode())
+            digest.update(np.ascontiguousarray(value).data)
+        else:
+            digest.update(repr(value).encode())
+    return digest.hexdigest()
 
 
 def forget_routes() -> None:
-    """Drop the :func:`route_cache`: its floor map, cloud and planners belong to the episode that
+    """Drop the :func:`route_cache`: its floor maps, clouds and planners belong to the episode that
     drove on them, and would stay in memory into the next episode (and the next home's exploration)."""
-    _ROUTE_CACHE.clear()
+    _ROUTE_CACHES.clear()
+    _LAST_ROUTED.clear()
 
 
 def free_pose(

@@ -174,6 +174,7 @@ class Arm:
         # The links the arm's joints move: the first arm joint's link and everything below it.
         self.arm_links = {index for index in parents if self._indices[0] in _ancestry(index, parents)}
         self.self_pairs = self._self_collision_pairs(parents)
+        self._self_links = sorted({link for pair in self.self_pairs for link in pair})
         self.motion: ArmMotion | None = None
         self.hold(arm.home)
 
@@ -394,7 +395,13 @@ class Arm:
                 key = (link, body, other_link)
                 deepest_m, total_n = found.get(key, (distance_m, 0.0))
                 found[key] = (min(deepest_m, distance_m), total_n + force_n)
+        # Only pairs whose bounding boxes (which pybullet grows by the collision margin) overlap
+        # can touch: a few of the fifty or so, each measured at every check of every motion.
+        boxes = {link: p.getAABB(robot, link, physicsClientId=c) for link in self._self_links}
         for a, b in self.self_pairs:
+            (a_low, a_high), (b_low, b_high) = boxes[a], boxes[b]
+            if any(a_low[k] > b_high[k] or b_low[k] > a_high[k] for k in range(3)):
+                continue
             points = p.getClosestPoints(robot, robot, 0.0, a, b, physicsClientId=c)
             if points:
                 # The arm's link first, as in a contact with the scene.

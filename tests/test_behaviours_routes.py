@@ -251,3 +251,27 @@ def test_contacts_that_close_the_only_way_are_forgotten_and_the_base_drives_thro
         assert "they close the way" in recovery["message"]
         writes = dict(harness.result.writes)
         assert writes["/contacts"] == [] and writes["/floor_map"] is clean
+
+
+def test_the_route_cache_is_shared_by_equal_floor_maps_and_clouds(world: DarkoWorld) -> None:
+    # Each feature's GetCarrierCloud reads a new floor map and cloud from the world: equal ones
+    # share the planners built for the last, a changed map (a contact marked) gets its own, and
+    # only the last ROUTE_CACHES are kept.
+    import dataclasses
+
+    from godhs_bt.behaviours import planning
+
+    planning.forget_routes()
+    floor, cloud = world.floor_map(0.05), planning.carrier_cloud(world, "shoe_shelf")
+    cache = planning.route_cache(floor, cloud)
+    cache["planner"] = "built"
+    again = planning.route_cache(world.floor_map(0.05), planning.carrier_cloud(world, "shoe_shelf"))
+    assert again is cache
+    occupied = floor.occupied.copy()
+    occupied[10, 10] = not occupied[10, 10]
+    marked = dataclasses.replace(floor, occupied=occupied)
+    assert planning.route_cache(marked, cloud) == {}
+    assert planning.route_cache(floor, planning.carrier_cloud(world, "bed")) == {}
+    assert planning.ROUTE_CACHES == 2
+    assert planning.route_cache(floor, cloud) == {}  # the oldest of three was dropped
+    planning.forget_routes()

@@ -197,6 +197,27 @@ def test_the_home_pose_has_no_self_contacts_and_neighbours_are_not_checked(world
     assert ("panda_leftfinger", "panda_rightfinger") not in names  # touching by design
 
 
+def test_self_contacts_are_those_of_every_pair_measured(world: DarkoWorld) -> None:
+    # contacts() measures only the pairs whose bounding boxes overlap; over random configurations
+    # (many of them folding the arm into itself) it finds every self-contact measuring all finds.
+    p, c, robot = world.physics.p, world.physics.client, world.robot.body
+    arm = world.arm
+    low, high = np.array([arm.limits_rad[n] for n in arm.joints]).T
+    rng = np.random.default_rng(7)
+    touching = 0
+    for _ in range(60):
+        world.robot.reset_joints(arm.joints, rng.uniform(low, high).tolist())
+        world.physics.step()
+        found = {key for key in arm.contacts() if key[1] == robot}
+        every = set()
+        for a, b in arm.self_pairs:
+            if p.getClosestPoints(robot, robot, 0.0, a, b, physicsClientId=c):
+                every.add((a, robot, b) if a in arm.arm_links else (b, robot, a))
+        assert found == every
+        touching += bool(every)
+    assert touching >= 5  # the check saw self-contacts, not only free configurations
+
+
 def test_stop_arm_holds_it_where_it_is(world: DarkoWorld) -> None:
     motion = world.move_arm({"panda_joint1": 2.0})
     for _ in range(10):
