@@ -438,7 +438,7 @@ def _run(args: argparse.Namespace) -> int:
     if args.target is not None:
         entries[absolute_key("target")] = args.target
     probe = spec.build(args.tree)
-    used = set(spec.blackboard) | tree_keys(probe)
+    used = set(spec.initial_blackboard(args.tree)) | tree_keys(probe)
     dispose(probe)
     unknown = sorted(key for key in entries if key not in used)
     if unknown:
@@ -546,7 +546,7 @@ def _run(args: argparse.Namespace) -> int:
     )
     if session.log is not None:
         print(f"episode log: {session.log.path}")
-    _search_summary(session, recorded, result, {**spec.blackboard, **entries})
+    _search_summary(session, recorded, result, {**spec.initial_blackboard(args.tree), **entries})
     if result.error is not None and result.user_error:
         print(f"godhs-bt: error: {result.error.partition(': ')[2]}", file=sys.stderr)
         return EXIT_USAGE

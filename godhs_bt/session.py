@@ -137,7 +137,7 @@ class Session:
             self.services = open_services(
                 llm, llm_host, llm_timeout_s, prompts, cache, clock=self.world, extra=services, seed=seed
             )
-            initial = dict(spec.blackboard) if spec is not None else {}
+            initial = spec.initial_blackboard(tree) if spec is not None else {}
             initial.update({_absolute(k): v for k, v in (blackboard or {}).items()})
             self.episode = Episode(
                 root, self.world, initial, self.services, self.events, rate_hz=rate_hz, llm_time=llm_time

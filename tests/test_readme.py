@@ -100,12 +100,19 @@ def test_the_scene_examples_load() -> None:
 
 
 def test_the_tree_variant_builds_on_the_bundled_godhs_tree_from_any_folder(tmp_path: Path) -> None:
-    from godhs_bt.bt.spec import load_spec
+    from godhs_bt.bt.spec import bundled_trees, load_spec
 
     variant = next(b for b in blocks("yaml") if b.startswith("# my_search.yaml"))
     (tmp_path / "my_search.yaml").write_text(variant, encoding="utf-8")
-    root = load_spec(tmp_path / "my_search.yaml").build()
+    spec = load_spec(tmp_path / "my_search.yaml")
+    root = spec.build()
     assert [child.name for child in root.children] == ["ExploreHome", "SortRooms", "Rooms"]
+    # It runs with every entry godhs.yaml's rooms read (its flags, its empty lists), which it
+    # does not copy: without them, each room's search failed at its first tick.
+    godhs = load_spec(bundled_trees()["godhs.yaml"]).blackboard
+    initial = spec.initial_blackboard()
+    for key in ("/second_pass", "/tried_carriers", "/rerank_after_carrier", "/searched_carriers"):
+        assert initial[key] == godhs[key], key
 
 
 def test_the_output_tour_s_picture_is_in_the_repository_and_small() -> None:

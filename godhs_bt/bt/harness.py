@@ -124,17 +124,17 @@ class Harness:
     ) -> Harness:
         """A harness around a tree of a spec given as YAML text (its main tree by default).
 
-        The spec's ``blackboard`` section is used unless ``blackboard`` is given.
+        The spec's initial blackboard (:meth:`~godhs_bt.bt.spec.Spec.initial_blackboard`) is used unless
+        ``blackboard`` is given.
         """
         world = kwargs["world"] = _world_or_fake(kwargs.get("world"))
         # The world's own behaviours (the fake world's GoToPlace, ...) are known to its specs.
         kind = world_type_of(world)
         registry = (registry or default_registry()).with_modules(kind.behaviours if kind else ())
         spec = loads_spec(text, label="<harness>", registry=registry)
-        kwargs.setdefault("blackboard", spec.blackboard)
-        return cls(
-            spec.build(tree, provided_by(world), f"this run's world ({type(world).__name__})"), **kwargs
-        )
+        root = spec.build(tree, provided_by(world), f"this run's world ({type(world).__name__})")
+        kwargs.setdefault("blackboard", spec.initial_blackboard(tree))
+        return cls(root, **kwargs)
 
     def tick(self, count: int = 1) -> HarnessResult:
         """Tick ``count`` times (the world advances after each tick), whatever the status."""

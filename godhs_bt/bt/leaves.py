@@ -128,7 +128,12 @@ class CheckBlackboard(Behaviour):
     keys = (Key("key", "read", "the entry to check"),)
 
     def update(self) -> Status:
-        value = self.read("key", default=None)
+        unset = object()
+        value = self.read("key", default=unset)
+        # An entry nothing wrote and no blackboard section set compares as None, and says so: a
+        # spec that forgot an initial entry fails here, not silently.
+        note = " (not set: no node wrote it and no blackboard section sets it)" if value is unset else ""
+        value = None if value is unset else value
         if self.p.op == "exists":
             ok = value is not None
         else:
@@ -137,7 +142,7 @@ class CheckBlackboard(Behaviour):
             except TypeError as exc:
                 self.feedback_message = f"cannot compare {value!r} {self.p.op} {self.p.value!r}: {exc}"
                 return Status.FAILURE
-        self.feedback_message = f"{self.key_name('key')} = {value!r}"
+        self.feedback_message = f"{self.key_name('key')} = {value!r}{note}"
         return Status.SUCCESS if ok else Status.FAILURE
 
 

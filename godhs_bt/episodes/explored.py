@@ -107,7 +107,10 @@ def explore(
             choices=spec.trees,
         )
     session = Session(spec, tree="explore", world=world, blackboard=blackboard, llm=llm, seed=seed)
-    given = {**spec.blackboard, **{absolute_key(k): v for k, v in (blackboard or {}).items()}}
+    given = {
+        **spec.initial_blackboard("explore"),
+        **{absolute_key(k): v for k, v in (blackboard or {}).items()},
+    }
     with session:
         result = session.run(max_ticks=max_ticks, max_wall_s=max_wall_s)
         storage = py_trees.blackboard.Blackboard.storage

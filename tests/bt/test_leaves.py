@@ -271,7 +271,9 @@ def test_check_blackboard_of_a_missing_key_compares_none() -> None:
     harness = Harness.behaviour("CheckBlackboard", {"key": "{x}", "value": 3})
     result = harness.run(max_ticks=5)
     assert result.statuses == ["failure"]
-    assert result.feedback == ["/x = None"]
+    assert result.feedback == ["/x = None (not set: no node wrote it and no blackboard section sets it)"]
+    harness = Harness.behaviour("CheckBlackboard", {"key": "{x}", "op": "exists"}, blackboard={"x": None})
+    assert harness.run(max_ticks=5).feedback == ["/x = None"]  # set, to None
 
 
 @pytest.mark.parametrize(

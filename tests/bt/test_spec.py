@@ -217,6 +217,61 @@ def test_subtree_from_another_file(tmp_path: Path) -> None:
     assert type(root.children[1]).__name__ == "Success"
 
 
+def test_a_subtree_from_another_file_brings_that_file_s_blackboard_as_defaults(tmp_path: Path) -> None:
+    # lib.yaml's tree reads global keys its own blackboard sets; a spec taking that tree need not
+    # copy them, sets over them what it sets itself, and the file used first wins over one used
+    # later (base.yaml, taken by lib.yaml's tree). What a file sets for keys its trees taken do
+    # not refer to (a demo's settings) stays out.
+    (tmp_path / "base.yaml").write_text(
+        "blackboard: {flag: false, depth: 3, deep: 1, unused: 0}\ntrees:\n  main:\n    root:\n"
+        "      sequence:\n        memory: true\n        children:\n"
+        "          - CheckBlackboard: {key: '{/deep}', value: 1}\n"
+        "          - CheckBlackboard: {key: '{/depth}', op: exists}\n"
+    )
+    (tmp_path / "lib.yaml").write_text(
+        "blackboard: {flag: true, depth: 2, demo: x}\n"
+        "trees:\n  check:\n    root:\n      sequence:\n        memory: true\n        children:\n"
+        "          - CheckBlackboard: {key: '{/flag}', value: true}\n"
+        "          - CheckBlackboard: {key: '{/depth}', value: 2}\n"
+        "          - subtree: {ref: 'base.yaml'}\n"
+        "  main:\n    root: Success\n"
+    )
+    (tmp_path / "top.yaml").write_text(
+        "blackboard: {goal: x}\ntrees:\n  main:\n    root: {subtree: {ref: 'lib.yaml#check'}}\n"
+    )
+    (tmp_path / "own.yaml").write_text(
+        "blackboard: {flag: false}\ntrees:\n  main:\n    root: {subtree: {ref: 'lib.yaml#check'}}\n"
+    )
+    top = load_spec(tmp_path / "top.yaml", registry=REGISTRY)
+    assert top.initial_blackboard() == {"/goal": "x", "/flag": True, "/depth": 2, "/deep": 1}
+    assert load_spec(tmp_path / "own.yaml", registry=REGISTRY).initial_blackboard()["/flag"] is False
+    # A spec's own trees bring nothing of another file's but what they refer to.
+    assert load_spec(tmp_path / "lib.yaml", registry=REGISTRY).initial_blackboard("check") == {
+        "/flag": True, "/depth": 2, "/demo": "x", "/deep": 1,
+    }  # fmt: skip
+    from godhs_bt.bt.harness import Harness
+
+    # A run starts with them: the check of the flag lib.yaml sets passes.
+    text = (tmp_path / "top.yaml").read_text().replace("lib.yaml", str(tmp_path / "lib.yaml"))
+    harness = Harness.from_yaml(text, registry=REGISTRY)
+    try:
+        assert harness.run(max_ticks=5).final == "success"
+        assert harness.get("deep") == 1
+    finally:
+        harness.close()
+    # So does one whose subtrees of another file are built as the tree runs, one per element of
+    # a ranked list.
+    ranked = (
+        "blackboard: {rooms: [a, b]}\ntrees:\n  main:\n    root:\n      ranked:\n        over: '{rooms}'\n"
+        f"        as: room\n        child: {{subtree: {{ref: '{tmp_path / 'lib.yaml'}#check'}}}}\n"
+    )
+    harness = Harness.from_yaml(ranked, registry=REGISTRY)
+    try:
+        assert harness.run(max_ticks=5).final == "success"
+    finally:
+        harness.close()
+
+
 def test_a_spec_of_one_s_own_builds_on_the_bundled_trees_unless_a_file_beside_it_has_the_name(
     tmp_path: Path,
 ) -> None:

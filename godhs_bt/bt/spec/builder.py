@@ -187,6 +187,12 @@ class Builder:
         self.count = 0
         self.stack: list[tuple[str, str]] = []
         self.namespaces: set[str] = set()
+        # The other spec files the tree's subtrees came from, in the order first used, and the
+        # global keys ({/key}) their nodes refer to, shared by every builder of the tree: what
+        # their blackboards give those keys is the run's default (Spec.initial_blackboard).
+        self.included: dict[str, Spec] = {}
+        self.referenced: dict[str, set[str]] = {}
+        self.root_label = spec.source.label
 
     def tree(self, definition: TreeDef) -> Node:
         at = At(self.spec, definition.line, (f"tree '{definition.name}'",))
@@ -340,9 +346,13 @@ class Builder:
         segments = self._namespace((*scope.segments, segment(name)))
         inner = Scope(bindings, segments, "/" + "/".join(segments))
         inner_at = At(spec, definition.line, (*at.path, f"tree '{tree_name}'"))
+        if spec.source.label != self.root_label:
+            self.included.setdefault(spec.source.label, spec)
         builder = self if spec is self.spec else Builder(self.loader, spec, self.provides, self.world_name)
         if builder is not self:
             builder.count, builder.stack, builder.namespaces = self.count, self.stack, self.namespaces
+            builder.included, builder.referenced = self.included, self.referenced
+            builder.root_label = self.root_label
         self.stack.append(frame)
         try:
             built = builder.node(definition.root, inner_at, inner, definition.line, depth + 1)
@@ -413,6 +423,8 @@ class Builder:
             # The template was checked against the world's capabilities when the tree was built.
             fresh = Builder(builder.loader, builder.spec)
             fresh.stack = list(builder.stack)
+            fresh.included, fresh.referenced = builder.included, builder.referenced
+            fresh.root_label = builder.root_label
             child_scope = Scope(
                 {**scope.bindings, var: element},
                 (*scope.segments, segment(f"{name}_{element_id(element)}")),
@@ -438,6 +450,8 @@ class Builder:
             return yaml_lines.plain(raw)
         key, path = parsed
         if key.startswith("/"):
+            if at.spec.source.label != self.root_label:
+                self.referenced.setdefault(at.spec.source.label, set()).add(key)
             return Ref(key, path)
         if key in scope.bindings:
             bound = scope.bindings[key]

@@ -109,6 +109,11 @@ class Spec:
     trees: dict[str, TreeDef]
     registry: Registry = field(repr=False, default_factory=default_registry)
     _loader: Loader | None = field(default=None, repr=False)
+    # Per tree, the other spec files its last build took subtrees from, and the global keys
+    # their nodes refer to (Builder.included, Builder.referenced).
+    _included: dict[str, tuple[dict[str, Spec], dict[str, set[str]]]] = field(
+        default_factory=dict, repr=False
+    )
 
     @property
     def world_type_name(self) -> str | None:
@@ -155,7 +160,32 @@ class Spec:
         loader = self._loader or Loader(self.registry)
         if provides is None:
             provides = self.provides
-        return Builder(loader, self, provides, world_name).tree(definition)
+        builder = Builder(loader, self, provides, world_name)
+        root = builder.tree(definition)
+        self._included[name] = (builder.included, builder.referenced)
+        return root
+
+    def initial_blackboard(self, tree: str | None = None) -> dict[str, Any]:
+        """The blackboard a run of ``tree`` (the main one by default) starts with: this spec's
+        ``blackboard`` over what the other spec files its subtrees come from give the global keys
+        (``{/key}``) their own nodes refer to, the file used first winning among those. A
+        variant that takes ``godhs.yaml#room`` runs with the entries godhs.yaml gives that tree
+        (its re-ranking flags, its empty lists), unless it sets them itself; what a file gives
+        keys only its other trees use (a demo's carrier) stays out.
+
+        Raises:
+            SpecError: as :meth:`build`, for a tree not built yet.
+        """
+        name = tree or self.main
+        if name not in self._included:
+            dispose(self.build(name))
+        included, referenced = self._included[name]
+        entries: dict[str, Any] = {}
+        for label, other in reversed(list(included.items())):
+            keys = referenced.get(label, set())
+            entries.update({key: value for key, value in other.blackboard.items() if key in keys})
+        entries.update(self.blackboard)
+        return entries
 
 
 def load_spec(spec: str | Path | Traversable, registry: Registry | None = None) -> Spec:
