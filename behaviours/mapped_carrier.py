@@ -182,7 +182,8 @@ def carrier_tops(carriers: Any, shape: tuple[int, ...], offset_cells: Any, resol
 
 def approach_pose(floor: Any, cloud: Any) -> list[float]:
     """A pose facing the carrier before its front where the robot fits holding that heading with
-    its folded arm (:func:`~godhs_bt.behaviours.planning.drive_planner`): of the cells at least
+    its folded arm, off the sweep of its door (:func:`~godhs_bt.behaviours.planning.drive_planner`
+    with ``sweep``): of the cells at least
     ``APPROACH_MIN_M`` before the front and within ``APPROACH_SEARCH_M`` of the point
     ``APPROACH_M`` before it, the nearest to that point; the point itself when none fits, which
     a drive to it then refuses with the reason."""
@@ -197,7 +198,8 @@ def approach_pose(floor: Any, cloud: Any) -> list[float]:
     nominal = np.array(
         [box.center_xy[0] + (front + APPROACH_M) * cos, box.center_xy[1] + (front + APPROACH_M) * sin]
     )
-    planner = drive_planner(floor, facing, cloud)
+    # A place to stand while the door opens: off its sweep.
+    planner = drive_planner(floor, facing, cloud, sweep=True)
     cells = np.argwhere(planner.traversable)
     if len(cells):
         centres = planner.grid.centres_of(cells)

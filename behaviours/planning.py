@@ -118,7 +118,12 @@ def floor_grid(floor: Any) -> Any:
 
 
 def drive_space(
-    floor: Any, heading_rad: float, cloud: Any = None, obstacles: Any = None, margin_m: float = 0.0
+    floor: Any,
+    heading_rad: float,
+    cloud: Any = None,
+    obstacles: Any = None,
+    margin_m: float = 0.0,
+    sweep: bool = False,
 ) -> Any:
     """The floor map's cells where the robot, driving at ``heading_rad`` with its arm folded, would
     touch something: its configuration space at that heading, as a bool grid of the floor's shape.
@@ -130,6 +135,7 @@ def drive_space(
     turned to the heading, which is exact for a base that holds its heading. ``obstacles``:
     :func:`drive_obstacles` of this floor and cloud, when the caller has them already.
     ``margin_m``: the space grown by this much more, for a robot that keeps it to spare.
+    ``sweep``: keep off the carrier's door's sweep too (see :func:`drive_obstacles`).
     """
     from godhs_bt.mapping.dilation import dilate
 
@@ -138,7 +144,7 @@ def drive_space(
     r = floor.resolution_m
     grow = round(margin_m / r)
     base_box = ((-length / 2, length / 2), (-width / 2, width / 2))
-    occupied, tall = drive_obstacles(floor, cloud, reach.overhang) if obstacles is None else obstacles
+    occupied, tall = drive_obstacles(floor, cloud, reach.overhang, sweep) if obstacles is None else obstacles
     space = dilate(occupied, _drive_kernel(base_box, heading_rad, r, grow))
     if reach.overhang is not None and tall.any():
         arm_box = (reach.overhang.x_m, reach.overhang.y_m)
@@ -146,11 +152,16 @@ def drive_space(
     return space
 
 
-def drive_obstacles(floor: Any, cloud: Any, overhang: Any) -> tuple[Any, Any]:
+def drive_obstacles(floor: Any, cloud: Any, overhang: Any, sweep: bool = False) -> tuple[Any, Any]:
     """(what the base keeps off, what the folded arm keeps off) on the floor's grid.
 
-    The base keeps off the floor's occupied cells and ``cloud``'s footprint (the carrier as it
-    is now, with its door's sweep). The arm, 1 m up, passes over a low carrier: it keeps off
+    The base keeps off the floor's occupied cells and ``cloud``'s footprint: the carrier as it
+    is now, an open door among its points. With ``sweep``, also where its door or drawer passes
+    as it opens (:attr:`~godhs_bt.planning.inspection.CarrierCloud.sweep`): that is no place to
+    stand while it opens (the approach to a door), but a route may cross it while the door is
+    shut, as it is whenever the cloud has a sweep (a cloud of the carrier opened has its door
+    among its points instead). A bathroom cabinet's sweep across the one passage between the
+    sink and the cabinet cut the room in two. The arm, 1 m up, passes over a low carrier: it keeps off
     the occupied cells but those of the carrier, those where the floor map knows the top
     (:attr:`~godhs_bt.capabilities.FloorMap.top_m`) lies :data:`ARM_CLEARANCE_M` below the
     overhang, and it keeps off the cells where the carrier's cloud has points at the arm's
@@ -166,11 +177,17 @@ def drive_obstacles(floor: Any, cloud: Any, overhang: Any) -> tuple[Any, Any]:
             low = np.asarray(top) < overhang.z_m[0] - ARM_CLEARANCE_M
     if cloud is None:
         return occupied, occupied & ~low
+    from godhs_bt.planning.features import FootprintGrid
+
     r = floor.resolution_m
     centres = cell_centres(floor).reshape(-1, 2)
-    carrier = cloud.footprint.covers(centres).reshape(occupied.shape)
+    footprint, points = cloud.footprint, cloud.occupied_points
+    if not sweep and getattr(cloud, "sweep", None) is not None:
+        points = cloud.points
+        footprint = FootprintGrid.from_points(points, cloud.footprint.resolution_m)
+    carrier = footprint.covers(centres).reshape(occupied.shape)
     tall = occupied & ~carrier & ~low
-    band = overhang.band(cloud.occupied_points, r) if overhang is not None else None
+    band = overhang.band(points, r) if overhang is not None else None
     if band is not None:
         tall |= band.covers(centres).reshape(occupied.shape)
     return occupied | carrier, tall
@@ -248,10 +265,15 @@ def _box_kernel(box: tuple[tuple[float, float], tuple[float, float]], heading_ra
 
 
 def drive_planner(
-    floor: Any, heading_rad: float, cloud: Any = None, margin_m: float = DRIVE_MARGIN_M, obstacles: Any = None
+    floor: Any,
+    heading_rad: float,
+    cloud: Any = None,
+    margin_m: float = DRIVE_MARGIN_M,
+    obstacles: Any = None,
+    sweep: bool = False,
 ) -> Any:
     """A grid path planner for the robot holding ``heading_rad`` (its :func:`drive_space`), with
-    ``margin_m`` to spare.
+    ``margin_m`` to spare; with ``sweep``, off the carrier's door's sweep too (:func:`drive_obstacles`).
 
     Its start may lie in the dilated band: the robot stands where its arm overhangs the
     carrier it has just inspected, and leaves it straight ahead.
@@ -259,7 +281,7 @@ def drive_planner(
     from godhs_bt.mapping.grid import OccupancyGrid
     from godhs_bt.mapping.paths import PathPlanner
 
-    space = drive_space(floor, heading_rad, cloud, obstacles)
+    space = drive_space(floor, heading_rad, cloud, obstacles, sweep=sweep)
     grid = OccupancyGrid.from_masks(space, ~space & floor.free, floor.offset_cells, floor.resolution_m)
     return PathPlanner(grid, radius_m=0.0, margin_m=margin_m, start_tolerance_m=0.6)
 

@@ -275,3 +275,29 @@ def test_the_route_cache_is_shared_by_equal_floor_maps_and_clouds(world: DarkoWo
     assert planning.ROUTE_CACHES == 2
     assert planning.route_cache(floor, cloud) == {}  # the oldest of three was dropped
     planning.forget_routes()
+
+
+def test_a_route_crosses_a_shut_door_s_sweep_but_the_pose_to_open_it_keeps_off_it() -> None:
+    # The family house's bathroom has one passage between its sink and its cabinet, and the
+    # cabinet's door, opened, would fill it. Kept off as if open, the sweep cut the bathroom in
+    # two: every route from the bathtub's end to the door failed. A route crosses it (the door is
+    # shut: a cloud with a sweep is one of the carrier closed); where the robot stands to open
+    # the door keeps off it.
+    from godhs_bt.behaviours.mapped_carrier import approach_pose
+    from godhs_bt.behaviours.planning import carrier_cloud, ch_route, drive_planner, drive_space
+    from godhs_bt.mapping.paths import PathError
+
+    with DarkoWorld(scene=load_scene(resolve_scene_path("family_house")), fidelity="kinematic") as house:
+        floor = house.floor_map(0.05)
+        cloud = carrier_cloud(house, "bathroom_cabinet", 0.01, True)  # as GetCarrierCloud reads it
+    assert cloud.sweep is not None
+    start, goal = (6.2, 2.5, math.pi / 2), (5.83, 4.42, math.pi / 2)
+    with pytest.raises(PathError):
+        drive_planner(floor, math.pi / 2, cloud, sweep=True).plan(start[:2], goal[:2])
+    legs = ch_route(floor, cloud, start, goal)
+    assert legs[-1][1] == goal
+    x, y, yaw = approach_pose(floor, cloud)
+    space = drive_space(floor, yaw, cloud, sweep=True)
+    r = floor.resolution_m
+    i, j = math.floor(x / r) - floor.offset_cells[0], math.floor(y / r) - floor.offset_cells[1]
+    assert not space[i, j]
