@@ -159,7 +159,8 @@ def free_start(floor: Any, cloud: Any, model: Any, opening: bool = False) -> tup
         for turn, half, sides, distances in faces:
             yaw = math.remainder(yaw0 + turn, math.tau)
             if yaw not in spaces:
-                spaces[yaw] = drive_space(floor, yaw, cloud)
+                # A place to stand while the door opens: off its sweep.
+                spaces[yaw] = drive_space(floor, yaw, cloud, sweep=True)
             blocked = ndimage.binary_dilation(spaces[yaw], iterations=margin) if margin else spaces[yaw]
             for side in sides:
                 for distance in distances:
