@@ -152,6 +152,34 @@ def drive_space(
     return space
 
 
+def reachable_grid(floor: Any, cloud: Any, start: Any) -> Any:
+    """The cells a route of NavigateToCHPose from ``start`` (x, y, yaw) can end in, as a
+    FootprintGrid (:meth:`~godhs_bt.mapping.lattice.LatticePlanner.reach_from` on the lattice
+    without a margin, and on the map without the contacts marked on it, which a route gives up
+    when they close the way); None when the start has no room on either (the base backs off
+    before it plans)."""
+    import numpy as np
+
+    from godhs_bt.mapping.paths import PathError
+    from godhs_bt.planning.features import FootprintGrid
+
+    cells = None
+    for each in (floor, getattr(floor, "unmarked", None)):
+        if each is None:
+            continue
+        try:
+            reach = lattice_planner(each, cloud, 0.0).reach_from(start)
+        except PathError:
+            continue
+        cells = reach if cells is None else cells | reach
+    if cells is None:
+        return None
+    r = floor.resolution_m
+    return FootprintGrid(
+        np.asarray(cells, dtype=bool), (floor.offset_cells[0] * r, floor.offset_cells[1] * r), r
+    )
+
+
 def drive_obstacles(floor: Any, cloud: Any, overhang: Any, sweep: bool = False) -> tuple[Any, Any]:
     """(what the base keeps off, what the folded arm keeps off) on the floor's grid.
 
@@ -748,7 +776,8 @@ class DetermineCHPoses(_Stage):
     )
 
     def initialise(self) -> None:
-        self._args = (self.read("cloud"), self.read("ee_plan"), self.read("floor"))
+        start = self.world.base_pose() if isinstance(self.world, Base) else None
+        self._args = (self.read("cloud"), self.read("ee_plan"), self.read("floor"), start)
         super().initialise()
 
     def work(self) -> Any:
@@ -756,10 +785,14 @@ class DetermineCHPoses(_Stage):
         from godhs_bt.planning.inspection import InspectionOptions, ch_stage
         from godhs_bt.planning.viewpoints import CameraModel
 
-        cloud, ee, floor = self._args
+        cloud, ee, floor, start = self._args
         kinematics, reach = robot_model()
         options = InspectionOptions(CameraModel.from_config(kinematics.config))
-        return ch_stage(cloud, ee, FreeSpace(grid=floor_grid(floor)), kinematics, reach, options)
+        # Only where a route from here can end: a CH pose beyond an opened door that closes the
+        # way to it was planned, and no route reached it.
+        reachable = reachable_grid(floor, cloud, start) if start is not None else None
+        free = FreeSpace(grid=floor_grid(floor), reachable=reachable)
+        return ch_stage(cloud, ee, free, kinematics, reach, options)
 
     def done(self, result: Any) -> str:
         ee, ch = result

@@ -119,3 +119,20 @@ def test_a_start_just_in_the_band_leaves_straight_to_the_nearest_free_cell_and_o
     _assert_drivable(planner, route.poses[1:])
     with pytest.raises(StartBlockedError, match=r"nor has any place within 0\.01 m"):
         planner.plan(start, (2.0, 1.5, 0.0), start_tolerance_m=0.01)
+
+
+def test_reach_from_is_the_part_of_the_map_a_route_from_the_start_can_end_in() -> None:
+    # A wall across a 4 m x 2 m room with a 0.3 m gap no heading of the 0.4 m wide base fits
+    # through: the far side is out of reach, the near side in it, and so is a cell just past the
+    # near side's edge, where a route ends with its straight step in.
+    occupied = _room((4.0, 2.0))
+    occupied[40, :] = True
+    occupied[40, 18:24] = False
+    planner = _planner(occupied)
+    reach = planner.reach_from((1.0, 1.0, 0.0))
+    assert reach[planner.cell(1.5, 1.0)] and not reach[planner.cell(3.0, 1.0)]
+    assert reach.sum() > (~planner.free(0.0) & reach).sum() > 0  # the goal tolerance's rim
+    with pytest.raises(NoPathError):
+        planner.plan((1.0, 1.0, 0.0), (3.0, 1.0, 0.0))
+    with pytest.raises(StartBlockedError):
+        planner.reach_from((2.0, 1.0, 0.0), start_tolerance_m=0.1)

@@ -200,3 +200,21 @@ def test_a_pose_alone_is_reachable_above_the_table_but_not_at_the_floor(kinemati
     assert reach_matrix([at_floor], planner.free_candidates, reach, planner.options)[0].any()
     assert not planner.reachable(at_floor)
     assert not planner.plan().poses  # tested alone: nothing kept in the plan
+
+
+def test_a_ch_pose_outside_the_reach_of_a_route_from_the_robot_is_not_free(table) -> None:
+    # An opened door across the one passage to the far side of a carrier: the CH poses there
+    # could be stood in, but no route from where the robot stands ends there.
+    _, grid = table
+    free_all = FreeSpace(grid=_free_grid((-2.0, -2.0), (6.0, 6.0)))
+    options = ChassisOptions(clearances_m=(0.05,))
+    everywhere, _ = free_ch_candidates(grid, free_all, CONFIG, options)
+    cells = np.zeros((160, 160), dtype=bool)
+    cells[:, :80] = True  # y below 2 m, the table's near side
+    near = FreeSpace(
+        grid=_free_grid((-2.0, -2.0), (6.0, 6.0)), reachable=FootprintGrid(cells, (-2.0, -2.0), 0.05)
+    )
+    reachable, _ = free_ch_candidates(grid, near, CONFIG, options)
+    assert any(pose.y > 2.0 for pose in everywhere)
+    assert reachable and all(pose.y < 2.0 for pose in reachable)
+    assert {pose.as_tuple() for pose in reachable} == {p.as_tuple() for p in everywhere if p.y < 2.0}

@@ -179,6 +179,36 @@ class LatticePlanner:
         length = sum(math.dist(a[:2], b[:2]) for a, b in itertools.pairwise(poses))
         return LatticeRoute(poses, length, route.turn_rad)
 
+    def reach_from(
+        self, start: Sequence[float], start_tolerance_m: float = START_TOLERANCE_M,
+        goal_tolerance_m: float = GOAL_TOLERANCE_M,
+    ) -> np.ndarray:  # fmt: skip
+        """The cells a route from ``start`` (x, y, heading) may end in (bool [i, j]): those of the
+        part of the map the cells free at some heading join to the start's (the start moved as
+        :meth:`plan` moves it), and those within ``goal_tolerance_m`` of it, where a route ends
+        with its straight step in. Every other cell is out of reach whatever the heading.
+
+        Raises:
+            StartBlockedError: as :meth:`plan`.
+        """
+        from scipy import ndimage
+
+        sx, sy = self._with_room(start, start_tolerance_m, "start", StartBlockedError)
+        layers = _merged(
+            sorted(
+                {_heading_key(k * math.tau / self.headings) for k in range(self.headings)}
+                | {_heading_key(float(start[2]))}
+            )
+        )
+        anywhere = np.zeros(self.free(layers[0]).shape, dtype=bool)
+        for heading in layers:
+            anywhere |= self.free(heading)
+        parts, _ = ndimage.label(anywhere, structure=np.ones((3, 3), dtype=bool))
+        i, j = self.cell(sx, sy)
+        part = parts == parts[i, j]
+        grow = round(goal_tolerance_m / self.resolution_m)
+        return ndimage.binary_dilation(part, iterations=grow) if grow else part
+
     def _joined(self, layers: list[float], a: tuple[float, float], b: tuple[float, float]) -> bool:
         """Whether ``a`` and ``b`` [m] lie in one connected part of the cells free at any heading."""
         from scipy import ndimage

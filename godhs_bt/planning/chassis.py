@@ -213,9 +213,17 @@ class FreeSpace:
         grid: cells True where the floor is free (e.g. an inflated occupancy map, inverted);
             outside the grid counts as not free.
         polygon: the floor's outline, N x 2 vertices [m] (used when there is no map).
+        reachable: the cells a route from where the robot stands can end in; a CH pose whose
+            centre lies outside them is not free (an opened door across the one passage to the
+            far side of the carrier); None: every free cell.
     """
 
-    def __init__(self, grid: FootprintGrid | None = None, polygon: np.ndarray | None = None) -> None:
+    def __init__(
+        self,
+        grid: FootprintGrid | None = None,
+        polygon: np.ndarray | None = None,
+        reachable: FootprintGrid | None = None,
+    ) -> None:
         if (grid is None) == (polygon is None):
             raise ChassisError("free space is a grid of free cells or a floor polygon: give exactly one")
         if polygon is not None:
@@ -226,6 +234,7 @@ class FreeSpace:
                 )
         self.grid = grid
         self.polygon = polygon
+        self.reachable = reachable
 
     def is_free(self, points_xy: np.ndarray) -> np.ndarray:
         """Which points (N x 2) lie on free floor (bool mask)."""
@@ -375,6 +384,8 @@ def free_ch_candidates(
     base = _placed(_base_local_points(config.base.footprint_m, options.margin_m, step), candidates)
     flat = base.reshape(-1, 2)
     ok = (free.is_free(flat) & ~carrier.covers(flat)).reshape(base.shape[:2]).all(axis=1)
+    if free.reachable is not None:
+        ok &= free.reachable.covers(np.array([(pose.x, pose.y) for pose in candidates]))
     if overhang is not None:
         arm = _placed(overhang.local_points(step, options.margin_m), candidates)
         flat = arm.reshape(-1, 2)
