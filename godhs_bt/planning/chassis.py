@@ -482,11 +482,17 @@ class CHPlanner:
             carrier, free, config, options, reach.overhang, carrier_points
         )
         if not self.free_candidates:
+            beyond = (
+                ", or stand where no route from where the robot stands ends (beyond an opened door, "
+                "in a part of the map no heading of the base joins to its own)"
+                if free.reachable is not None
+                else ""
+            )
             raise ChassisError(
                 f"no free chassis pose around the carrier: all {self.candidates} candidates on rings "
                 f"{', '.join(f'{c:g}' for c in options.clearances_m)} m from it put the base "
                 f"({config.base.footprint_m[0]:g} x {config.base.footprint_m[1]:g} m) on occupied or "
-                "unknown floor (a carrier against walls, or in a niche narrower than the base)"
+                f"unknown floor (a carrier against walls, or in a niche narrower than the base){beyond}"
             )
         self.ee_poses: list[EEPose] = []
         self.reaches = np.zeros((len(self.free_candidates), 0), dtype=bool)
