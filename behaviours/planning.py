@@ -729,16 +729,20 @@ class DetermineEEPoses(_Stage):
     )
 
     def initialise(self) -> None:
-        self._args = (self.read("cloud"), self.read("feature_map"), self.read("floor"), self.options())
+        start = self.world.base_pose() if isinstance(self.world, Base) else None
+        self._args = (self.read("cloud"), self.read("feature_map"), self.read("floor"), self.options(), start)
         super().initialise()
 
     def work(self) -> Any:
         from godhs_bt.planning.chassis import FreeSpace
         from godhs_bt.planning.inspection import ee_stage
 
-        cloud, feature, floor, options = self._args
+        cloud, feature, floor, options, start = self._args
         kinematics, reach = robot_model()
-        free = FreeSpace(grid=floor_grid(floor))
+        # The EE poses kept are those a CH candidate reaches, and DetermineCHPoses keeps to the
+        # candidates a route from here can end at: so does this stage.
+        reachable = reachable_grid(floor, cloud, start) if start is not None else None
+        free = FreeSpace(grid=floor_grid(floor), reachable=reachable)
         columns = (
             sight_columns(floor, cloud, feature.points, options.camera.max_depth_m)
             if self.p.occlusion
