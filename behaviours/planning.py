@@ -36,6 +36,7 @@ import functools
 import hashlib
 import itertools
 import math
+import threading
 from collections.abc import Callable
 from typing import Any
 
@@ -152,12 +153,29 @@ def drive_space(
     return space
 
 
+# The last reachable_grid: DetermineEEPoses and DetermineCHPoses ask it of the same floor map,
+# cloud and robot pose, one after the other.
+_LAST_REACH: list[Any] = []
+_REACH_LOCK = threading.Lock()
+
+
 def reachable_grid(floor: Any, cloud: Any, start: Any) -> Any:
     """The cells a route of NavigateToCHPose from ``start`` (x, y, yaw) can end in, as a
     FootprintGrid (:meth:`~godhs_bt.mapping.lattice.LatticePlanner.reach_from` on the lattice
     without a margin, and on the map without the contacts marked on it, which a route gives up
     when they close the way); None when the start has no room on either (the base backs off
-    before it plans)."""
+    before it plans). The last one is kept for the same floor map, cloud and start."""
+    start = tuple(float(v) for v in start)
+    with _REACH_LOCK:
+        if _LAST_REACH and _LAST_REACH[0] is floor and _LAST_REACH[1] is cloud and _LAST_REACH[2] == start:
+            return _LAST_REACH[3]
+    grid = _reachable_grid(floor, cloud, start)
+    with _REACH_LOCK:
+        _LAST_REACH[:] = [floor, cloud, start, grid]
+    return grid
+
+
+def _reachable_grid(floor: Any, cloud: Any, start: tuple[float, ...]) -> Any:
     import numpy as np
 
     from godhs_bt.mapping.paths import PathError
@@ -1197,10 +1215,13 @@ def _content_key(thing: Any, fields: tuple[str, ...]) -> str:
 
 
 def forget_routes() -> None:
-    """Drop the :func:`route_cache`: its floor maps, clouds and planners belong to the episode that
-    drove on them, and would stay in memory into the next episode (and the next home's exploration)."""
+    """Drop the :func:`route_cache` and the last :func:`reachable_grid`: their floor maps, clouds
+    and planners belong to the episode that drove on them, and would stay in memory into the next
+    episode (and the next home's exploration)."""
     _ROUTE_CACHES.clear()
     _LAST_ROUTED.clear()
+    with _REACH_LOCK:
+        _LAST_REACH.clear()
 
 
 def free_pose(

@@ -6,6 +6,7 @@ import itertools
 import math
 from collections.abc import Iterator
 
+import numpy as np
 import pytest
 
 from godhs_bt.sim.scene import load_scene, resolve_scene_path
@@ -274,6 +275,14 @@ def test_the_route_cache_is_shared_by_equal_floor_maps_and_clouds(world: DarkoWo
     assert planning.route_cache(floor, planning.carrier_cloud(world, "bed")) == {}
     assert planning.ROUTE_CACHES == 2
     assert planning.route_cache(floor, cloud) == {}  # the oldest of three was dropped
+    # The reachable cells DetermineEEPoses and then DetermineCHPoses ask of one floor, cloud and
+    # robot pose are worked out once.
+    reach = planning.reachable_grid(floor, cloud, (6.0, 2.0, 0.0))
+    assert reach is not None and reach.covers(np.array([[6.0, 2.0]]))[0]
+    assert planning.reachable_grid(floor, cloud, (6.0, 2.0, 0.0)) is reach
+    assert planning.reachable_grid(floor, cloud, (6.1, 2.0, 0.0)) is not reach
+    planning.forget_routes()
+    assert planning.reachable_grid(floor, cloud, (6.1, 2.0, 0.0)) is not reach
     planning.forget_routes()
 
 

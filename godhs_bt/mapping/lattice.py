@@ -149,11 +149,7 @@ class LatticePlanner:
         sx, sy = self._with_room(start, start_tolerance_m, "start", StartBlockedError)
         tail = [] if (gx, gy) == (goal[0], goal[1]) else [(float(goal[0]), float(goal[1]), gyaw)]
         lead = [] if (sx, sy) == (start[0], start[1]) else [(float(start[0]), float(start[1]), syaw)]
-        layers = sorted(
-            {_heading_key(k * math.tau / self.headings) for k in range(self.headings)}
-            | {_heading_key(syaw), _heading_key(gyaw)}
-        )
-        layers = _merged(layers)
+        layers = self._layers(syaw, gyaw)
         shape = self.free(layers[0]).shape
         if not self._joined(layers, (sx, sy), (gx, gy)):
             # Every lattice move keeps to cells free at some heading: no search can join them.
@@ -194,29 +190,30 @@ class LatticePlanner:
         from scipy import ndimage
 
         sx, sy = self._with_room(start, start_tolerance_m, "start", StartBlockedError)
-        layers = _merged(
-            sorted(
-                {_heading_key(k * math.tau / self.headings) for k in range(self.headings)}
-                | {_heading_key(float(start[2]))}
-            )
-        )
-        anywhere = np.zeros(self.free(layers[0]).shape, dtype=bool)
-        for heading in layers:
-            anywhere |= self.free(heading)
-        parts, _ = ndimage.label(anywhere, structure=np.ones((3, 3), dtype=bool))
+        parts = self._parts(self._layers(float(start[2])))
         i, j = self.cell(sx, sy)
         part = parts == parts[i, j]
         grow = round(goal_tolerance_m / self.resolution_m)
         return ndimage.binary_dilation(part, iterations=grow) if grow else part
 
-    def _joined(self, layers: list[float], a: tuple[float, float], b: tuple[float, float]) -> bool:
-        """Whether ``a`` and ``b`` [m] lie in one connected part of the cells free at any heading."""
+    def _layers(self, *yaws: float) -> list[float]:
+        """The lattice's headings and ``yaws``, those closer than a layer's width merged."""
+        headings = {_heading_key(k * math.tau / self.headings) for k in range(self.headings)}
+        return _merged(sorted(headings | {_heading_key(yaw) for yaw in yaws}))
+
+    def _parts(self, layers: list[float]) -> np.ndarray:
+        """The connected parts (labels, 0 for none) of the cells free at any of ``layers``."""
         from scipy import ndimage
 
         anywhere = np.zeros(self.free(layers[0]).shape, dtype=bool)
         for heading in layers:
             anywhere |= self.free(heading)
         parts, _ = ndimage.label(anywhere, structure=np.ones((3, 3), dtype=bool))
+        return np.asarray(parts)
+
+    def _joined(self, layers: list[float], a: tuple[float, float], b: tuple[float, float]) -> bool:
+        """Whether ``a`` and ``b`` [m] lie in one connected part of the cells free at any heading."""
+        parts = self._parts(layers)
         (ai, aj), (bi, bj) = self.cell(*a), self.cell(*b)
         return bool(parts[ai, aj]) and parts[ai, aj] == parts[bi, bj]
 
