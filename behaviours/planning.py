@@ -232,11 +232,31 @@ def drive_obstacles(floor: Any, cloud: Any, overhang: Any, sweep: bool = False) 
         points = cloud.points
         footprint = FootprintGrid.from_points(points, cloud.footprint.resolution_m)
     carrier = footprint.covers(centres).reshape(occupied.shape)
-    tall = occupied & ~carrier & ~low
+    tall = occupied & ~_own_cells(floor, cloud, carrier) & ~low
     band = overhang.band(points, r) if overhang is not None else None
     if band is not None:
         tall |= band.covers(centres).reshape(occupied.shape)
     return occupied | carrier, tall
+
+
+def _own_cells(floor: Any, cloud: Any, carrier: Any) -> Any:
+    """The floor map's cells that are the carrier's: its footprint's (``carrier``), grown by
+    :data:`OWN_CELLS_M` for the map's cells on its faces, but not past its back face (the wall
+    it stands against). The map rounds a face out by a cell where the cloud's footprint does
+    not: those cells, of no known height, stood for something tall at the arm's height, and a
+    CH pose the folded arm reaches over the carrier's edge (a bathroom cabinet's side, between
+    it and the toilet) had no room on the map."""
+    from scipy import ndimage
+
+    own = ndimage.binary_dilation(carrier, iterations=max(1, round(OWN_CELLS_M / floor.resolution_m)))
+    box = getattr(cloud, "box", None)
+    if box is not None:
+        centres = cell_centres(floor)
+        ahead = (centres[..., 0] - box.center_xy[0]) * math.cos(box.yaw_rad) + (
+            centres[..., 1] - box.center_xy[1]
+        ) * math.sin(box.yaw_rad)
+        own &= carrier | (ahead >= -box.size_m[0] / 2)
+    return own
 
 
 def cell_centres(floor: Any) -> Any:
