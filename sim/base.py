@@ -225,11 +225,16 @@ class Base:
         """The name of an obstacle the robot touches and ``velocity`` drives into, or None."""
         p, c = self.physics.p, self.physics.client
         obstacles = self.physics.obstacles
+        cx, cy, _ = self.pose()
         for contact in p.getContactPoints(bodyA=self.robot.body, physicsClientId=c) or []:
-            other, normal_on_obstacle = contact[2], contact[7]
+            other, on_robot, normal_on_obstacle = contact[2], contact[5], contact[7]
             # Touching is blocked only when the base drives into the obstacle, so that a base
-            # that stopped against a wall can back away from it.
-            into = velocity[0] * normal_on_obstacle[0] + velocity[1] * normal_on_obstacle[1]
+            # that stopped against a wall can back away from it. The velocity is the touching
+            # point's: turning on the spot sweeps the corners and the folded arm round, and
+            # into an open door as surely as driving does.
+            vx = velocity[0] - velocity[2] * (on_robot[1] - cy)
+            vy = velocity[1] + velocity[2] * (on_robot[0] - cx)
+            into = vx * normal_on_obstacle[0] + vy * normal_on_obstacle[1]
             if other in obstacles and into < 0:
                 # Every point of the touch with that obstacle: a side pressed flat on it touches
                 # along its length, a corner at one point.

@@ -57,6 +57,29 @@ def test_a_wall_blocks_the_base_and_it_never_passes_through(world: DarkoWorld) -
     assert motion.state == "succeeded"
 
 
+def test_turning_on_the_spot_is_blocked_where_a_corner_sweeps_into_an_obstacle(world: DarkoWorld) -> None:
+    length, width = world.config.base.footprint_m
+    corner_m = math.hypot(length, width) / 2
+    # A cabinet clear of the footprint at headings 0 and 90 deg, inside the circle its corners sweep.
+    face = length / 2 + (corner_m - length / 2) / 2
+    world.add_box("a cabinet", (face + 0.1, 0.0, 0.5), (0.1, 0.3, 0.5))
+    motion, _ = drive(world, (0.0, 0.0, math.pi / 2))
+    assert motion.state == "blocked"
+    assert "blocked by a cabinet" in motion.reason
+    assert 0.0 < world.base_pose()[2] < math.pi / 2
+    # The footprint never swept through the cabinet: its corner stopped at the face.
+    yaw = world.base_pose()[2]
+    corners = [
+        (sx * length / 2 * math.cos(yaw) - sy * width / 2 * math.sin(yaw),
+         sx * length / 2 * math.sin(yaw) + sy * width / 2 * math.cos(yaw))
+        for sx in (-1, 1) for sy in (-1, 1)
+    ]  # fmt: skip
+    assert max(x for x, y in corners if abs(y) < 0.3) <= face + 0.02
+    # Turning back, away from it, is free.
+    motion, _ = drive(world, (0.0, 0.0, 0.0))
+    assert motion.state == "succeeded"
+
+
 def test_a_target_in_an_obstacle_or_off_the_floor_is_refused(world: DarkoWorld) -> None:
     world.add_box("a cabinet", (4.0, 0.0, 0.5), (0.3, 0.6, 0.5))
     motion = world.move_base((4.0, 0.3, 0.0))
