@@ -905,13 +905,18 @@ class Explore(Behaviour):
     when blocked or when a scan shows the path blocked), scanning every ``scan_every`` ticks and
     capturing every ``capture_every`` ticks on the way, the camera turned to where the base drives.
     A frontier explored meanwhile (no frontier cell left near its goal) ends that drive early.
+    When no frontier is left, the floor no look-around had in sight within ``look_range_m``
+    (:mod:`~godhs_bt.mapping.lookouts`: a room the LiDAR mapped through its doorway, never
+    entered) is visited, nearest part first, and looked around from, so that the camera names
+    its carriers.
 
-    SUCCESS when no reachable frontier is left, or when the map covers ``coverage_target`` of
-    ``free_area_m2`` (when given); then the carriers seen only in parts that the finished map does
-    not tell apart are joined (:meth:`~godhs_bt.mapping.instances.CarrierMap.join_unseparated`).
-    FAILURE with the reason after ``max_goals`` frontiers, or when the base cannot plan from where
-    it stands. Interrupted, it stops the base and the arm. The grid, the robot's path and the
-    carriers are logged once, in a ``map`` event, when it ends.
+    SUCCESS when no reachable frontier nor unlooked floor is left, or when the map covers
+    ``coverage_target`` of ``free_area_m2`` (when given); then the carriers seen only in parts
+    that the finished map does not tell apart are joined
+    (:meth:`~godhs_bt.mapping.instances.CarrierMap.join_unseparated`).
+    FAILURE with the reason after ``max_goals`` goals (frontiers and lookouts), or when the base
+    cannot plan from where it stands. Interrupted, it stops the base and the arm. The grid, the
+    robot's path and the carriers are logged once, in a ``map`` event, when it ends.
     """
 
     type_id = "Explore"
@@ -954,6 +959,20 @@ class Explore(Behaviour):
             float,
             "no look-around within this of an earlier one [m]",
             default=1.5,
+            minimum=0.0,
+        ),
+        Param(
+            "look_range_m",
+            float,
+            "a look-around has the floor this far in sight; farther floor is visited (0: not)",
+            default=3.5,
+            minimum=0.0,
+        ),
+        Param(
+            "min_unlooked_m2",
+            float,
+            "smaller parts of the floor out of every look-around's sight are left [m²]",
+            default=1.0,
             minimum=0.0,
         ),
         Param("fuse_camera", bool, "fuse the captures' depth points into the grid", default=True),
@@ -1001,6 +1020,9 @@ class Explore(Behaviour):
         self.route: Route | None = None
         self.goal: tuple[float, float] | None = None
         self.target: tuple[float, float] = (0.0, 0.0)
+        # The goal is a lookout: look around on arrival, however near an earlier look-around.
+        self.lookout = False
+        self.lookouts = 0
         self.arm_motion: Motion | None = None
         self.trajectory: list[list[float]] = []
         self.path_m = 0.0
@@ -1058,7 +1080,8 @@ class Explore(Behaviour):
     def _scan(self) -> Status:
         self._update_map()
         x, y, _ = self.capability(Base).base_pose()
-        if all(math.dist((x, y), p) > self.p.look_spacing_m for p in self.looks):
+        lookout, self.lookout = self.lookout, False
+        if lookout or all(math.dist((x, y), p) > self.p.look_spacing_m for p in self.looks):
             self.looks.append((x, y))
             # Sweep from the end of the turns nearest where the camera points now.
             joint1 = self.capability(Arm).arm_joints().get("panda_joint1", 0.0)
@@ -1127,7 +1150,7 @@ class Explore(Behaviour):
             return Status.FAILURE
         self.timings["plan_ms"].append((time.perf_counter() - started) * 1e3)
         if not ranked:
-            return self._done("no reachable frontier is left")
+            return self._to_lookout(planner, (x, y))
         if self.goals >= self.p.max_goals:
             self.feedback_message = (
                 f"gave up after {self.goals} frontiers (max_goals) with {len(ranked)} reachable one(s) left"
@@ -1146,9 +1169,60 @@ class Explore(Behaviour):
             return Status.RUNNING
         self._face_route()
         self.phase = "drive"
+        self.lookout = False
         self.feedback_message = (
             f"frontier {self.goals} ({best.size_m:.1f} m) at ({best.goal_m[0]:.1f}, {best.goal_m[1]:.1f}), "
             f"{best.cost_m:.1f} m away; {len(ranked) - 1} more"
+        )
+        return Status.RUNNING
+
+    def _to_lookout(self, planner: Any, robot_m: tuple[float, float]) -> Status:
+        """No frontier is left: drive to the nearest unlooked floor, or end the exploration."""
+        from godhs_bt.mapping.lookouts import rank_lookouts
+        from godhs_bt.mapping.paths import PathError
+
+        assert self.grid is not None
+        if not self.p.look_range_m > 0.0:
+            return self._done("no reachable frontier is left")
+        lookouts = rank_lookouts(
+            self.grid,
+            robot_m,
+            self.looks,
+            self.p.look_range_m,
+            planner,
+            self.p.min_unlooked_m2,
+            stand_clearance_m=GOAL_CLEARANCE_M,
+            avoid_m=self.failed_goals,
+            avoid_radius_m=FAILED_GOAL_M,
+        )
+        if not lookouts:
+            return self._done("no reachable frontier nor unlooked floor is left")
+        if self.goals >= self.p.max_goals:
+            self.feedback_message = (
+                f"gave up after {self.goals} goals (max_goals) with {len(lookouts)} unlooked part(s) "
+                "of the floor left"
+            )
+            return Status.FAILURE
+        best = lookouts[0]
+        self.goals += 1
+        self.lookouts += 1
+        self.goal = self.target = best.goal_m
+        base = self.capability(Base)
+        self.route = Route(base, (*best.goal_m, None), self.p.max_replans, 1.0, GOAL_CLEARANCE_M)
+        try:
+            self.route.start(self.grid)
+        except PathError as exc:
+            self.failed_goals.append(best.goal_m)
+            gx, gy = best.goal_m
+            self.feedback_message = f"unlooked floor at ({gx:.1f}, {gy:.1f}) unreachable: {exc}"
+            return Status.RUNNING
+        self._face_route()
+        self.phase = "drive"
+        self.lookout = True
+        self.feedback_message = (
+            f"no frontier left; {best.area_m2:.1f} m² out of sight, to look around from "
+            f"({best.goal_m[0]:.1f}, {best.goal_m[1]:.1f}), {best.cost_m:.1f} m away; "
+            f"{len(lookouts) - 1} more"
         )
         return Status.RUNNING
 
@@ -1157,7 +1231,7 @@ class Explore(Behaviour):
         seen = ""
         if self.ticks % self.p.scan_every == 0:
             self._update_map()
-            if self._explored(self.target):
+            if not self.lookout and self._explored(self.target):
                 self.route.stop()
                 self.phase = "scan"
                 self.feedback_message = f"frontier {self.goals} explored on the way"
@@ -1175,13 +1249,14 @@ class Explore(Behaviour):
         if status == Status.FAILURE:
             self.failed_goals.append(self.goal)
             self.phase = "scan"
-            self.feedback_message = f"frontier {self.goals} given up here: {message}"
+            self.lookout = False
+            self.feedback_message = f"goal {self.goals} given up here: {message}"
             return Status.RUNNING
         if status == Status.SUCCESS:
             self.phase = "scan"
             message = "arrived"
             self._update_map()
-            if not self._explored(self.target):
+            if not self.lookout and not self._explored(self.target):
                 # Seen from here and still a frontier: what stays is not seen from anywhere near.
                 self.failed_goals += [self.goal, self.target]
         self.feedback_message = f"to frontier {self.goals}: {message}{seen}"
@@ -1270,6 +1345,7 @@ class Explore(Behaviour):
             "goals": self.goals,
             "failed_goals": len(self.failed_goals),
             "look_arounds": len(self.looks),
+            "lookouts": self.lookouts,
             "base_path_m": round(self.path_m, 3),
             "sim_s": round(self.events.sim_time_s - self.started_s, 3),
             "wall_s": round(time.monotonic() - self.wall_started, 3),

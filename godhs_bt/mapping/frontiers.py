@@ -146,7 +146,7 @@ def rank_frontiers(
     costs = planner.costs_from(robot_m)
     avoided = np.zeros(grid.shape, dtype=bool)
     for x, y in avoid_m:
-        avoided |= _disc(grid, (float(x), float(y)), avoid_radius_m)
+        avoided |= disc(grid, (float(x), float(y)), avoid_radius_m)
     reachable = np.isfinite(costs) & ~avoided
     standing = reachable
     if stand_clearance_m > 0.0:
@@ -245,7 +245,7 @@ def _view_pose(
     return None
 
 
-def _disc(grid: OccupancyGrid, centre: tuple[float, float], radius_m: float) -> np.ndarray:
+def disc(grid: OccupancyGrid, centre: tuple[float, float], radius_m: float) -> np.ndarray:
     """The cells whose centres lie within ``radius_m`` of ``centre`` (bool, indexed [i, j])."""
     mask = np.zeros(grid.shape, dtype=bool)
     i, j = grid.cell_of(*centre)
