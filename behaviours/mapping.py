@@ -1331,7 +1331,8 @@ class Explore(Behaviour):
         self.write("trajectory", self.trajectory)
         self.write("report", self.report(why))
         self.feedback_message = (
-            f"explored: {why}; {self.goals} frontiers, {self.path_m:.1f} m driven, "
+            f"explored: {why}; {self.goals - self.lookouts} frontiers, {self.lookouts} lookouts, "
+            f"{self.path_m:.1f} m driven, "
             f"{len(self.perception.carriers.instances)} carriers"
         )
         return Status.SUCCESS
