@@ -1122,21 +1122,28 @@ class NavigateToCHPose(Behaviour):
             self.write("floor", mark_contacts(floor, points))
 
     def _back_off(self, reason: str, pose: tuple[float, float, float]) -> Status:
-        """Mark the contact, step back the way the blocked motion came, then fail with ``reason``."""
+        """Mark the contact, step back away from it (the way the blocked motion came when the
+        world does not say where it touched), then fail with ``reason``."""
         import numpy as np
 
         assert self._leg_from is not None
         x, y, yaw = pose
         fx, fy, _ = self._leg_from
+        tx, ty, _ = self._leg_target
         travelled = math.hypot(x - fx, y - fy)
-        if travelled < 1e-3:
+        touched = np.asarray(getattr(self.motion, "contacts_m", ()), dtype=float).reshape(-1, 2)
+        if len(touched):
+            # The world says where the base touched: it backs away from there. The way it came
+            # would be wrong for a corner that a turn swept into an open door, and a turn moves
+            # the base's centre a little too.
+            cx, cy = touched.mean(axis=0)
+            heading = math.atan2(float(cy) - y, float(cx) - x)
+        elif travelled < 1e-3:
             # Blocked at once: the way it was going is the motion's target.
-            tx, ty, _ = self._leg_target
             heading = math.atan2(ty - y, tx - x)
         else:
             heading = math.atan2(y - fy, x - fx)
         points = contact_points((x, y, yaw), heading)
-        touched = np.asarray(getattr(self.motion, "contacts_m", ()), dtype=float).reshape(-1, 2)
         if len(touched):
             # The world says where the base touched: only the leading side there is marked, so a
             # corner that touched a door's jamb does not close the doorway on the map.

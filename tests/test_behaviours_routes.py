@@ -145,6 +145,34 @@ def test_a_blocked_route_backs_off_marks_the_contact_and_the_next_route_goes_rou
         assert math.dist(w.base_pose()[:2], goal[:2]) < 0.05
 
 
+def test_a_turn_on_the_spot_blocked_by_a_corner_backs_off_away_from_the_touch() -> None:
+    # An open door the floor map does not show, clear of the base at both headings but inside
+    # the circle its corners sweep: the turn is blocked where the corner touches, and the base
+    # steps back away from the touch (not along its heading, into the door), the touch marked.
+    import dataclasses
+
+    from godhs_bt.behaviours.planning import BACKOFF_STEP_M, carrier_cloud
+    from godhs_bt.testing import Harness
+
+    start = (1.5, -1.5, 0.0)
+    scene = dataclasses.replace(load_scene(resolve_scene_path("flat")), start=start)
+    with DarkoWorld(scene=scene, fidelity="kinematic") as w:
+        length, width = w.config.base.footprint_m
+        face = start[0] + length / 2 + (math.hypot(length, width) / 2 - length / 2) / 2
+        w.add_box("open_door", (face + 0.02, -1.5, 0.4), (0.02, 0.3, 0.4))
+        blackboard = {"floor_map": w.floor_map(0.05), "carrier_cloud": carrier_cloud(w, "shoe_shelf")}
+        harness = Harness.behaviour(
+            "NavigateToCHPose", {"pose": [*start[:2], math.pi / 2]}, world=w, blackboard=blackboard
+        )
+        assert _drive(harness) == "failure"
+        assert "blocked by open_door" in harness.result.feedback[-1]
+        assert "backed off" in harness.result.feedback[-1]
+        x, _, _ = w.base_pose()
+        assert x < start[0] - BACKOFF_STEP_M / 2  # away from the door, to the west
+        contacts = dict(harness.result.writes)["/contacts"]
+        assert contacts and all(px > start[0] for px, _ in contacts)
+
+
 def test_a_corner_that_touches_a_post_marks_the_post_not_the_base_s_whole_side() -> None:
     # A post (a door's jamb, a table leg) the map does not show, in the way of the base's front
     # left corner: the world says where the base touched, and only its leading side there is
