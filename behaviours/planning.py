@@ -57,6 +57,10 @@ AT_POSE_M, AT_POSE_RAD = 0.03, 0.05
 # grid's cells; wider, it shut the CH poses in a corner between a cabinet and a wall (0.95 m for
 # the 0.76 m base) and the gaps between a sofa and its coffee table.
 DRIVE_MARGIN_M = 0.05
+# The clearance a turn on the spot keeps round the robot's outline on the lattice [m]: between two
+# of its headings the corners bulge past both rectangles, and a route without the margin turned
+# a corner into the leaf of the fridge's open door.
+TURN_MARGIN_M = 0.05
 # The margin of the base's rectangle in the step out's test [m]: a floor-map cell is free when its
 # centre is, so a rectangle on free cells may still reach half a cell into a carrier.
 DEPART_MARGIN_M = 0.05
@@ -494,7 +498,7 @@ def ch_route(
 def lattice_planner(floor: Any, cloud: Any, margin_m: float = DRIVE_MARGIN_M, obstacles: Any = None) -> Any:
     """A :class:`~godhs_bt.mapping.lattice.LatticePlanner` over the floor map for the robot with its
     arm folded: at each heading, its :func:`drive_space` grown by ``margin_m``, and what the
-    floor map does not know to be free."""
+    floor map does not know to be free; it turns only where :data:`TURN_MARGIN_M` is to spare."""
     import numpy as np
 
     from godhs_bt.mapping.lattice import LatticePlanner
@@ -505,11 +509,15 @@ def lattice_planner(floor: Any, cloud: Any, margin_m: float = DRIVE_MARGIN_M, ob
     unknown = ~np.asarray(floor.free, dtype=bool)
     shared = drive_obstacles(floor, cloud, robot_model()[1].overhang) if obstacles is None else obstacles
 
-    def blocked(heading_rad: float) -> Any:
-        return drive_space(floor, heading_rad, cloud, shared, margin_m) | unknown
+    def blocked(heading_rad: float, margin: float = margin_m) -> Any:
+        return drive_space(floor, heading_rad, cloud, shared, margin) | unknown
+
+    def turn_blocked(heading_rad: float) -> Any:
+        return blocked(heading_rad, TURN_MARGIN_M)
 
     origin = (floor.offset_cells[0] * r, floor.offset_cells[1] * r)
-    return LatticePlanner(blocked, origin, r, math.hypot(length, width) / 2)
+    turns = turn_blocked if margin_m < TURN_MARGIN_M else None
+    return LatticePlanner(blocked, origin, r, math.hypot(length, width) / 2, turn_blocked=turns)
 
 
 def _escape(planner: Any, a: tuple[float, float], b: tuple[float, float]) -> list[tuple[float, float]]:

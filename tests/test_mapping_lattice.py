@@ -136,3 +136,29 @@ def test_reach_from_is_the_part_of_the_map_a_route_from_the_start_can_end_in() -
         planner.plan((1.0, 1.0, 0.0), (3.0, 1.0, 0.0))
     with pytest.raises(StartBlockedError):
         planner.reach_from((2.0, 1.0, 0.0), start_tolerance_m=0.1)
+
+
+def test_the_base_turns_only_where_the_cells_given_for_turning_allow() -> None:
+    # Free floor, but the west half has no room to turn (a thin door leaf the map shows only as a
+    # line of cells): the route drives east to turn, then comes back.
+    occupied = _room((4.0, 3.0))
+    padded = occupied.copy()
+    padded[0, :] = padded[-1, :] = padded[:, 0] = padded[:, -1] = True
+    no_turn = np.zeros_like(padded)
+    no_turn[: round(2.5 / R), :] = True
+    planner = LatticePlanner(
+        lambda h: _rectangle_space(padded, h),
+        (0.0, 0.0),
+        R,
+        math.hypot(LENGTH, WIDTH) / 2,
+        turn_blocked=lambda h: no_turn,
+    )
+    route = planner.plan((1.0, 1.5, 0.0), (1.0, 1.5, math.pi / 2))
+    _assert_drivable(planner, route.poses)
+    turns = [
+        a for a, b in itertools.pairwise(route.poses) if math.dist(a[:2], b[:2]) <= 1e-9 and a[2] != b[2]
+    ]
+    assert turns and all(x >= 2.5 for x, _, _ in turns)
+    assert route.poses[-1] == (1.0, 1.5, math.pi / 2)
+    # Without it, the base turns where it stands.
+    assert len(_planner(occupied).plan((1.0, 1.5, 0.0), (1.0, 1.5, math.pi / 2)).poses) == 2

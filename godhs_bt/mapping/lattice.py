@@ -14,7 +14,10 @@ heading, with a margin). Nodes are the free cells of every layer; a translation 
 8-neighbour in the same layer (a diagonal only when both cells beside it are free, so that no
 corner is cut), a rotation moves to the next heading in the same cell. Between two headings
 22.5 degrees apart the rectangle's corners bulge past the union of the two rectangles by
-r (1 - cos 11.25 deg), 1 cm for DARKO's 0.5 m half-diagonal, which the caller's margin covers.
+r (1 - cos 11.25 deg), 1 cm for DARKO's 0.5 m half-diagonal, which the caller's margin covers;
+a caller that plans without a margin (the last resort in a tight kitchen) gives the cells where a
+turn may start or end apart (``turn_blocked``), with one: a corner that touches an open door's
+leaf while the base turns on the spot stops the base there.
 A rotation costs its angle times the half-diagonal (the way a corner travels), so that the
 route turns only where turning buys a shorter way.
 
@@ -75,6 +78,8 @@ class LatticePlanner:
         resolution_m: the cells' size [m].
         half_diagonal_m: the base's half-diagonal, the cost of a rotation per radian [m].
         headings: the lattice's headings in a full turn.
+        turn_blocked: like ``blocked``, the cells where the base may not turn from or to that
+            heading (None: those of ``blocked``).
     """
 
     def __init__(
@@ -84,8 +89,11 @@ class LatticePlanner:
         resolution_m: float,
         half_diagonal_m: float,
         headings: int = HEADINGS,
+        turn_blocked: Callable[[float], np.ndarray] | None = None,
     ) -> None:
         self._blocked = blocked
+        self._turn_blocked = turn_blocked
+        self._turn_free: dict[float, np.ndarray] = {}
         self.origin_m = (float(origin_m[0]), float(origin_m[1]))
         self.resolution_m = float(resolution_m)
         self.half_diagonal_m = float(half_diagonal_m)
@@ -98,6 +106,15 @@ class LatticePlanner:
         if key not in self._free:
             self._free[key] = ~np.asarray(self._blocked(key), dtype=bool)
         return self._free[key]
+
+    def turn_free(self, heading_rad: float) -> np.ndarray:
+        """The cells where the base may turn from or to ``heading_rad`` (bool [i, j]), computed once."""
+        if self._turn_blocked is None:
+            return self.free(heading_rad)
+        key = _heading_key(heading_rad)
+        if key not in self._turn_free:
+            self._turn_free[key] = self.free(key) & ~np.asarray(self._turn_blocked(key), dtype=bool)
+        return self._turn_free[key]
 
     def cell(self, x: float, y: float) -> tuple[int, int]:
         """The cell (i, j) of the point (x, y) [m]."""
@@ -159,7 +176,12 @@ class LatticePlanner:
             )
         lo, hi = _window(shape, [self.cell(sx, sy), self.cell(gx, gy)], window_m, self.resolution_m)
         free = np.stack([self.free(h)[lo[0] : hi[0], lo[1] : hi[1]] for h in layers])
-        route = self._search(free, layers, lo, (sx, sy, syaw), (gx, gy, gyaw))
+        turn = (
+            free
+            if self._turn_blocked is None
+            else np.stack([self.turn_free(h)[lo[0] : hi[0], lo[1] : hi[1]] for h in layers])
+        )
+        route = self._search(free, turn, layers, lo, (sx, sy, syaw), (gx, gy, gyaw))
         if route is None and window_m is not None and (lo, hi) != ((0, 0), shape):
             # The way round may leave the window: the whole grid.
             return self.plan(start, goal, None, start_tolerance_m, goal_tolerance_m)
@@ -247,7 +269,13 @@ class LatticePlanner:
         return float(centres[best, 0]), float(centres[best, 1])
 
     def _search(
-        self, free: np.ndarray, layers: list[float], lo: tuple[int, int], start: Pose, goal: Pose
+        self,
+        free: np.ndarray,
+        turn: np.ndarray,
+        layers: list[float],
+        lo: tuple[int, int],
+        start: Pose,
+        goal: Pose,
     ) -> LatticeRoute | None:
         from scipy.sparse import coo_matrix
         from scipy.sparse.csgraph import dijkstra
@@ -283,7 +311,7 @@ class LatticePlanner:
             if nxt == k:
                 continue
             angle = abs(math.remainder(layers[nxt] - layers[k], math.tau))
-            link(ids[k], ids[nxt], free[k] & free[nxt], max(angle * self.half_diagonal_m, 1e-6))
+            link(ids[k], ids[nxt], turn[k] & turn[nxt], max(angle * self.half_diagonal_m, 1e-6))
         row, col, weight = np.concatenate(rows), np.concatenate(cols), np.concatenate(weights)
         # The pieces and the COO form are dropped as soon as they are copied on, so that no two
         # copies of the edges outlive the step that made the next.
