@@ -115,7 +115,7 @@ class GetMappedCarrier(_Stage):
         import numpy as np
 
         from godhs_bt.capabilities import FloorMap
-        from godhs_bt.mapping.carrier_box import estimate_box, opened_front, opening_sweep
+        from godhs_bt.mapping.carrier_box import estimate_box, opened_points, opening_sweep
         from godhs_bt.planning.features import FootprintGrid, checked_cloud
         from godhs_bt.planning.inspection import CarrierCloud
 
@@ -128,7 +128,7 @@ class GetMappedCarrier(_Stage):
             # The cloud was captured closed: its front (the door or the drawer's face, a handle
             # on it) no longer hides the inside, and the door or drawer stands before it now,
             # where the IK, the CH poses and the camera must reckon with it.
-            points = np.concatenate([points[~in_front_panel(points, box)], opened_front(box, position)])
+            points = opened_points(points, box, position)
         occupied = points if sweep is None else np.concatenate([points, sweep])
         footprint = FootprintGrid.from_points(occupied, MAP_RESOLUTION_M)
         source = f"the {model}'s fused camera captures ({len(points)} points)"
@@ -210,17 +210,3 @@ def approach_pose(floor: Any, cloud: Any) -> list[float]:
             x, y = centres[np.flatnonzero(fits)[np.argmin(distance[fits])]]
             return [float(x), float(y), facing]
     return [float(nominal[0]), float(nominal[1]), facing]
-
-
-def in_front_panel(points: Any, box: Any, margin_m: float = 0.01) -> Any:
-    """Which points lie on the carrier's front panel: within its thickness of the front, or
-    beyond it (a handle), across its width (bool per point)."""
-    import numpy as np
-
-    cos, sin = math.cos(box.yaw_rad), math.sin(box.yaw_rad)
-    dx, dy = points[:, 0] - box.center_xy[0], points[:, 1] - box.center_xy[1]
-    ahead, aside = dx * cos + dy * sin, -dx * sin + dy * cos
-    front = box.size_m[0] / 2
-    return np.asarray(
-        (ahead >= front - box.panel_m - margin_m) & (np.abs(aside) <= box.size_m[1] / 2 + margin_m)
-    )

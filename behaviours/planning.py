@@ -42,7 +42,7 @@ from typing import Any
 
 from godhs_bt.bt.behaviour import Behaviour, Status
 from godhs_bt.bt.params import Key, Param
-from godhs_bt.capabilities import Arm, Base, Camera, Motion, MotionState, SceneGeometry
+from godhs_bt.capabilities import Arm, Articulation, Base, Camera, Motion, MotionState, SceneGeometry
 from godhs_bt.errors import GodhsError
 
 from .motion import FollowMotion
@@ -67,6 +67,8 @@ DEPART_MARGIN_M = 0.05
 # How far round a carrier's footprint the floor map's cells are its own, not what hides it [m]:
 # two cells, the map's rounding of its faces and the cloud's.
 OWN_CELLS_M = 0.1
+# A door or drawer opened less than this is shut [rad or m].
+SHUT_POSITION = 0.02
 # How far below the folded arm's overhang the top of what it passes over must be [m].
 ARM_CLEARANCE_M = 0.1
 
@@ -80,6 +82,18 @@ _FLOOR = Key("floor", "read", "the floor map (FloorMap)", default="{floor_map}")
 
 
 # -- shared pieces --------------------------------------------------------------------------
+
+
+def opened_cloud(cloud: Any, position: float) -> Any:
+    """``cloud``, captured with its carrier shut, as the carrier stands opened to ``position``
+    (:func:`~godhs_bt.mapping.carrier_box.opened_points`): the door where it is, no sweep."""
+    from godhs_bt.mapping.carrier_box import opened_points
+    from godhs_bt.planning.features import FootprintGrid
+    from godhs_bt.planning.inspection import CarrierCloud
+
+    points = opened_points(cloud.points, cloud.box, position)
+    footprint = FootprintGrid.from_points(points, cloud.footprint.resolution_m)
+    return CarrierCloud(cloud.carrier, points, footprint, cloud.box, f"{cloud.source}, opened", None)
 
 
 @functools.lru_cache(maxsize=2)
@@ -986,6 +1000,7 @@ class NavigateToCHPose(Behaviour):
         self._leg_target = (0.0, 0.0, 0.0)
         self._replans = 0
         self._failure = ""
+        self._opened_cloud: tuple[Any, Any] = (None, None)
         x, y, yaw = self.capability(Base).base_pose()
         tx, ty, tyaw = (float(v) for v in self.p.pose)
         if math.hypot(tx - x, ty - y) > AT_POSE_M or abs(math.remainder(tyaw - yaw, math.tau)) > AT_POSE_RAD:
@@ -1013,7 +1028,7 @@ class NavigateToCHPose(Behaviour):
                 return self._refuse(f"{self._failure}; backed off {BACKOFF_STEP_M:g} m")
             if phase == "arm" and state is not MotionState.SUCCEEDED and "arm" not in self._recovered:
                 self._recovered.add("arm")
-                floor, cloud = self.read("floor"), self.read("cloud")
+                floor, cloud = self.read("floor"), self._cloud()
                 steps = (depart_pose(floor, cloud, (x, y, yaw), d) for d in (self.p.depart_m, BACKOFF_STEP_M))
                 # Where the floor map has no room ahead (the carrier it inspected is not the one
                 # the map holds now), the short step all the same: the world stops it on contact.
@@ -1042,7 +1057,7 @@ class NavigateToCHPose(Behaviour):
                 return self._refuse(f"{phase}: {self.motion.reason}")
             if phase == "arm":
                 self.phases.pop(0)
-                floor, cloud = self.read("floor"), self.read("cloud")
+                floor, cloud = self.read("floor"), self._cloud()
                 target = free_pose(floor, cloud, (x, y, yaw), planners=route_cache(floor, cloud))
                 if target is None:
                     self._recover(
@@ -1062,13 +1077,13 @@ class NavigateToCHPose(Behaviour):
                 self.phases.pop(0)
                 # Decided on the floor map as route_distances decides it, so that the tour's
                 # lengths are what the base drives.
-                step = depart_pose(self.read("floor"), self.read("cloud"), (x, y, yaw), self.p.depart_m)
+                step = depart_pose(self.read("floor"), self._cloud(), (x, y, yaw), self.p.depart_m)
                 self._move(base, step)
                 continue
             if phase == "depart":
                 self.phases.pop(0)
                 try:
-                    floor, cloud = self.read("floor"), self.read("cloud")
+                    floor, cloud = self.read("floor"), self._cloud()
                     self.legs = ch_route(floor, cloud, (x, y, yaw), self.p.pose, route_cache(floor, cloud))
                 except GodhsError as exc:
                     legs = self._route_unmarked(floor, cloud, (x, y, yaw))
@@ -1084,6 +1099,28 @@ class NavigateToCHPose(Behaviour):
                 continue
             waypoints, target = self.legs.pop(0)
             self._move(base, target, waypoints)
+
+    def _cloud(self) -> Any:
+        """The carrier's cloud as the world stands now. A cloud planned with the carrier shut
+        (it has a sweep, which routes may cross) while its door or drawer stands open, left so
+        by a plan that failed after it opened it, gets the door where it stands: else the
+        routes cross the open door and the base runs into it."""
+        cloud = self.read("cloud")
+        box = getattr(cloud, "box", None)
+        if getattr(cloud, "sweep", None) is None or box is None or not box.opening:
+            return cloud
+        if not isinstance(self.world, Articulation):
+            return cloud
+        handle = self.world.articulated_at(float(box.center_xy[0]), float(box.center_xy[1]))
+        if handle is None:
+            return cloud
+        position = float(self.world.carrier_state(handle).position)
+        if abs(position) < SHUT_POSITION:
+            return cloud
+        key = (id(cloud), round(position, 3))
+        if self._opened_cloud[0] != key:
+            self._opened_cloud = (key, opened_cloud(cloud, position))
+        return self._opened_cloud[1]
 
     def _move(self, base: Any, target: Any, waypoints: Any = ()) -> None:
         self._leg_from = base.base_pose()

@@ -73,7 +73,7 @@ def test_a_carrier_not_in_the_list_or_without_a_cloud_is_refused_saying_why(kitc
 
 
 def test_open_the_closed_front_leaves_the_cloud_and_the_door_joins_it(kitchen: DarkoWorld) -> None:
-    from godhs_bt.behaviours.mapped_carrier import in_front_panel
+    from godhs_bt.mapping.carrier_box import in_front_panel
 
     harness = Harness.from_yaml(LOOK.replace("CARRIER", "fridge_1"), world=kitchen)
     assert run_until_done(harness) == "success"

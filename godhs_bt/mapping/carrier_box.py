@@ -369,3 +369,22 @@ __all__ = [
     "opened_front",
     "opening_sweep",
 ]
+
+
+def in_front_panel(points: np.ndarray, box: CarrierBox, margin_m: float = 0.01) -> np.ndarray:
+    """Which points lie on the carrier's front panel: within its thickness of the front, or
+    beyond it (a handle), across its width (bool per point)."""
+    cos, sin = math.cos(box.yaw_rad), math.sin(box.yaw_rad)
+    dx, dy = points[:, 0] - box.center_xy[0], points[:, 1] - box.center_xy[1]
+    ahead, aside = dx * cos + dy * sin, -dx * sin + dy * cos
+    front = box.size_m[0] / 2
+    return np.asarray(
+        (ahead >= front - box.panel_m - margin_m) & (np.abs(aside) <= box.size_m[1] / 2 + margin_m)
+    )
+
+
+def opened_points(points: np.ndarray, box: CarrierBox, position: float) -> np.ndarray:
+    """A cloud captured with the carrier shut, as it stands opened to ``position``: the front
+    panel's points (the door or the drawer's face, a handle on it) left out, the door or drawer
+    where it stands now (:func:`opened_front`) put in."""
+    return np.concatenate([points[~in_front_panel(points, box)], opened_front(box, position)])
