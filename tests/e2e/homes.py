@@ -26,8 +26,9 @@ items:
 """
 
 
-def explore_home(text: str, source: str) -> tuple[Any, Any, Any]:
-    """(scene, the godhs spec, the home explored by its ``explore`` tree) of a scene's YAML text."""
+def explore_home(text: str, source: str, explorer: Any = None) -> tuple[Any, Any, Any]:
+    """(scene, the godhs spec, the home explored by the ``explore`` tree of ``explorer``, a spec,
+    or else of the godhs spec) of a scene's YAML text."""
     from godhs_bt.bt.spec import load_spec, resolve_spec_path
     from godhs_bt.episodes import explored
     from godhs_bt.sim.scene import loads_scene
@@ -36,7 +37,13 @@ def explore_home(text: str, source: str) -> tuple[Any, Any, Any]:
     scene = loads_scene(text, source=source)
     spec = load_spec(resolve_spec_path("godhs"))
     home = explored.explore(
-        spec, DarkoWorld(scene=scene, fidelity="kinematic"), {}, "prior", 0, max_ticks=20_000, max_wall_s=120
+        explorer or spec,
+        DarkoWorld(scene=scene, fidelity="kinematic"),
+        {},
+        "prior",
+        0,
+        max_ticks=20_000,
+        max_wall_s=120,
     )
     assert home.outcome == "succeeded", home.reason
     return scene, spec, home

@@ -1,8 +1,9 @@
 """trees/godhs.yaml re-ranks a room's carriers when the search sees one the exploration missed.
 
-A kitchenette with a table and a desk, the orange on the desk. The home is explored, then the desk
-is taken out of the carrier list (as if the exploration had not seen it), and the search starts:
-the table is the only carrier left to rank. Its views show the desk, which joins the list, is
+A kitchenette with a table and a desk, the orange on the desk. The home is explored from the
+start, looking around there only (no lookouts), then the desk is taken out of the carrier list (as
+if the exploration had not seen it), and the search starts: the table is the only carrier left to
+rank. Its views show the desk, which joins the list, is
 ranked with the table's room and searched, and the orange is found on it. With
 ``rerank_on_new_carriers`` off, the desk joins the list but not the room's ranking.
 """
@@ -29,8 +30,31 @@ items:
 """
 
 
+# The exploration of trees/godhs.yaml without its lookouts: the search starts where the home
+# starts, west of the table, from where the table's views show the desk behind it.
+EXPLORE_FROM_THE_START = """\
+version: 1
+trees:
+  explore:
+    root:
+      sequence:
+        name: ExploreHome
+        memory: true
+        children:
+          - Explore: {name: Explore, look_range_m: 0}
+          - SegmentRooms: {name: SegmentRooms}
+          - InferRoomTypes: {name: InferRoomTypes}
+          - ListCarriers: {name: ListCarriers}
+          - GetCarrierPCL: {name: GetCarrierPCL}
+          - NameRooms: {name: NameRooms}
+"""
+
+
 def search_without_the_desk(rerank: bool) -> tuple[Any, list[dict[str, Any]], Any]:
-    scene, spec, home = explore_home(KITCHENETTE, "kitchenette.yaml")
+    from godhs_bt.bt.spec import loads_spec
+
+    explorer = loads_spec(EXPLORE_FROM_THE_START, "explore_from_the_start.yaml")
+    scene, spec, home = explore_home(KITCHENETTE, "kitchenette.yaml", explorer)
     entries = explored.fresh_blackboard(home)
     carriers = entries["/carrier_map"]
     (desk,) = [i for i, c in carriers.instances.items() if c.label == "desk"]
