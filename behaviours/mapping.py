@@ -1158,18 +1158,10 @@ class Explore(Behaviour):
             return Status.FAILURE
         best = ranked[0]
         assert best.goal_m is not None and best.target_m is not None
-        self.goals += 1
-        self.goal, self.target = best.goal_m, best.target_m
-        self.route = Route(base, (*best.goal_m, None), self.p.max_replans, 1.0, GOAL_CLEARANCE_M)
-        try:
-            self.route.start(self.grid)
-        except PathError as exc:
-            self.failed_goals.append(best.goal_m)
-            self.feedback_message = f"frontier {self.goals} unreachable: {exc}"
+        error = self._start_drive(best.goal_m, best.target_m, lookout=False)
+        if error is not None:
+            self.feedback_message = f"frontier {self.goals} unreachable: {error}"
             return Status.RUNNING
-        self._face_route()
-        self.phase = "drive"
-        self.lookout = False
         self.feedback_message = (
             f"frontier {self.goals} ({best.size_m:.1f} m) at ({best.goal_m[0]:.1f}, {best.goal_m[1]:.1f}), "
             f"{best.cost_m:.1f} m away; {len(ranked) - 1} more"
@@ -1179,7 +1171,6 @@ class Explore(Behaviour):
     def _to_lookout(self, planner: Any, robot_m: tuple[float, float]) -> Status:
         """No frontier is left: drive to the nearest unlooked floor, or end the exploration."""
         from godhs_bt.mapping.lookouts import rank_lookouts
-        from godhs_bt.mapping.paths import PathError
 
         assert self.grid is not None
         if not self.p.look_range_m > 0.0:
@@ -1204,27 +1195,39 @@ class Explore(Behaviour):
             )
             return Status.FAILURE
         best = lookouts[0]
-        self.goals += 1
         self.lookouts += 1
-        self.goal = self.target = best.goal_m
-        base = self.capability(Base)
-        self.route = Route(base, (*best.goal_m, None), self.p.max_replans, 1.0, GOAL_CLEARANCE_M)
-        try:
-            self.route.start(self.grid)
-        except PathError as exc:
-            self.failed_goals.append(best.goal_m)
+        error = self._start_drive(best.goal_m, best.goal_m, lookout=True)
+        if error is not None:
             gx, gy = best.goal_m
-            self.feedback_message = f"unlooked floor at ({gx:.1f}, {gy:.1f}) unreachable: {exc}"
+            self.feedback_message = f"unlooked floor at ({gx:.1f}, {gy:.1f}) unreachable: {error}"
             return Status.RUNNING
-        self._face_route()
-        self.phase = "drive"
-        self.lookout = True
         self.feedback_message = (
             f"no frontier left; {best.area_m2:.1f} m² out of sight, to look around from "
             f"({best.goal_m[0]:.1f}, {best.goal_m[1]:.1f}), {best.cost_m:.1f} m away; "
             f"{len(lookouts) - 1} more"
         )
         return Status.RUNNING
+
+    def _start_drive(
+        self, goal_m: tuple[float, float], target_m: tuple[float, float], lookout: bool
+    ) -> str | None:
+        """Start the route to the next goal (a frontier's, or a lookout's); None, or why no route
+        leads there (the goal is then given up)."""
+        from godhs_bt.mapping.paths import PathError
+
+        assert self.grid is not None
+        self.goals += 1
+        self.goal, self.target = goal_m, target_m
+        self.route = Route(self.capability(Base), (*goal_m, None), self.p.max_replans, 1.0, GOAL_CLEARANCE_M)
+        try:
+            self.route.start(self.grid)
+        except PathError as exc:
+            self.failed_goals.append(goal_m)
+            return str(exc)
+        self._face_route()
+        self.phase = "drive"
+        self.lookout = lookout
+        return None
 
     def _drive(self) -> Status:
         assert self.route is not None and self.goal is not None and self.grid is not None
