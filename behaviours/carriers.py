@@ -13,8 +13,9 @@ from __future__ import annotations
 
 from typing import ClassVar, Literal
 
+from godhs_bt.bt.behaviour import Status
 from godhs_bt.bt.params import Key, Param
-from godhs_bt.capabilities import Articulation, Motion
+from godhs_bt.capabilities import Articulation, Motion, MotionState
 
 from .motion import FollowMotion
 
@@ -50,13 +51,43 @@ class _MoveCarrier(FollowMotion):
 class OpenCarrier(_MoveCarrier):
     """Open a carrier's door or drawer: RUNNING while it moves, SUCCESS when open.
 
-    FAILURE with the reason when the base is out of reach of the handle, something blocks the
-    door or drawer, or the world has no such carrier. Interrupted, it stops the joint where it is.
+    A door or drawer stopped short of open, but past ``enough`` of the way (a fridge door that
+    swung against the robot at 87 of its 92 degrees), is open enough to look inside: SUCCESS,
+    saying where it stopped and why, with a ``recovery`` event; the plans after it read where the
+    joint stands. FAILURE with the reason when the base is out of reach of the handle, something
+    blocks the door or drawer before that, or the world has no such carrier. Interrupted, it
+    stops the joint where it is.
     """
 
     type_id = "OpenCarrier"
     goal = "open"
-    params = (Param("carrier", str, "the carrier to open (its name in the world)"),)
+    params = (
+        Param("carrier", str, "the carrier to open (its name in the world)"),
+        Param(
+            "enough",
+            float,
+            "the share of the way to open past which a door or drawer stopped short counts as open",
+            default=0.75,
+            minimum=0.0,
+            maximum=1.0,
+        ),
+    )
+
+    def update(self) -> Status:
+        status = super().update()
+        if status != Status.FAILURE or self.motion.state is MotionState.REFUSED:
+            return status
+        joint = self.capability(Articulation).carrier_state(self.p.carrier)
+        if not (joint.open_position > 0 and joint.position >= self.p.enough * joint.open_position):
+            return status
+        why = self.feedback_message
+        self.write("state", {"carrier": joint.carrier, "open": True})
+        self.feedback_message = (
+            f"{joint.carrier} {joint.part} open at {joint.position:.2f} of {joint.open_position:.2f} "
+            f"{joint.unit}, enough to look inside ({why})"
+        )
+        self.events.emit("recovery", node=self.name, message=self.feedback_message)
+        return Status.SUCCESS
 
 
 class CloseCarrier(_MoveCarrier):

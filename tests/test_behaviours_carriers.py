@@ -81,6 +81,25 @@ def test_a_blocked_door_fails_with_the_reason(world: DarkoWorld) -> None:
     assert result.writes == []
 
 
+def test_a_door_stopped_late_is_open_enough_to_look_inside(world: DarkoWorld) -> None:
+    # A post near the end of the door's swing (hinged at the cabinet's +y front corner): the door
+    # stops past `enough` of the way, which counts as open, saying so.
+    world.add_box("a post", (1.2, 0.25, 0.3), (0.01, 0.01, 0.3))
+    result = Harness.behaviour("OpenCarrier", {"carrier": "cabinet"}, world=world).run(max_ticks=100)
+    assert result.final == "success"
+    assert "enough to look inside" in result.feedback[-1] and "blocked by a post" in result.feedback[-1]
+    assert 0.75 * 1.6 <= world.carrier_state("cabinet").position < 1.6
+    assert result.writes == [("/carrier_state", {"carrier": "cabinet", "open": True})]
+    (recovery,) = result.of_kind("recovery")
+    assert "enough to look inside" in recovery["message"]
+    # Asked for the whole way, it fails as before.
+    world.close_carrier("cabinet")
+    for _ in range(60):
+        world.advance()
+    strict = Harness.behaviour("OpenCarrier", {"carrier": "cabinet", "enough": 1.0}, world=world)
+    assert strict.run(max_ticks=100).final == "failure"
+
+
 def test_an_unknown_carrier_fails_listing_the_known_ones(world: DarkoWorld) -> None:
     result = Harness.behaviour("OpenCarrier", {"carrier": "fridge"}, world=world).run()
     assert result.statuses == ["failure"]

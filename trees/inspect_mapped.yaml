@@ -109,8 +109,11 @@ trees:
                                       params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", occlusion: false}
                                   - NavigateToCHPose: {name: ToDoor, pose: "{/pose_plan.views.0.ch}"}
                                   - SetBlackboard: {name: DoorPose, key: "{/door_pose}", value: "{/pose_plan.views.0.ch}"}
-                                  - OpenCarrier: {carrier: "{/carrier_handle}"}
+                                  # Marked before it opens: a door stopped half open (against a wall or the
+                                  # robot) is closed again behind the failed inside, not left across the
+                                  # floor the map shows free.
                                   - SetBlackboard: {name: Opened, key: "{/opened_handle}", value: "{/carrier_handle}"}
+                                  - OpenCarrier: {carrier: "{/carrier_handle}"}
                                   # Open: the closed front no longer hides the inside, and the door stands before it.
                                   - subtree: {ref: plan, name: PlanOpen, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", opened: true, swept: false}}
                       - ranked:
