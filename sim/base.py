@@ -13,6 +13,7 @@ against a wall touches it only now and then.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -24,8 +25,13 @@ from godhs_bt.capabilities import MotionState
 from .physics import Physics, Ranges
 from .robot import Robot
 
-# Intermediate waypoints are passed within this distance; only the last needs the tolerance.
+# Intermediate waypoints are passed within this distance at most (and within a tick's travel
+# when slower); only the last needs the tolerance.
 WAYPOINT_PASS_M = 0.15
+# Ticks of full acceleration in which the base turns its course at a waypoint: the speed it
+# takes a corner at. Taken at speed, a corner swings the base wide by what it travels while its
+# velocity turns, and a path through a doorway leaves a few centimetres to either side.
+CORNER_TICKS = 2
 # The velocity motors' force limit [N]: enough for the chassis never to lag its commanded speed.
 MOTOR_FORCE_N = 5000.0
 
@@ -172,8 +178,11 @@ class Base:
         base = self.limits
         dt = self.tick_period_s
         x, y, yaw = self.pose()
-        # Waypoints already within reach are passed.
-        while len(motion.waypoints) > 1 and math.dist((x, y), motion.waypoints[0]) < WAYPOINT_PASS_M:
+        # Waypoints already within reach are passed: within a tick's travel, so that a corner
+        # taken slowly is taken where the path turns.
+        travel = float(np.linalg.norm(motion.velocity[:2])) * dt
+        passing = min(WAYPOINT_PASS_M, max(base.position_tolerance_m, travel))
+        while len(motion.waypoints) > 1 and math.dist((x, y), motion.waypoints[0]) < passing:
             motion.waypoints.pop(0)
         gx, gy = motion.waypoints[0]
         distance = math.dist((x, y), (gx, gy))
@@ -195,7 +204,12 @@ class Base:
             return
         # The fastest speed from which braking one step of acceleration per tick still stops
         # within what is left of the path, within the speed limit.
-        speed = min(base.max_speed_mps, _braking_speed(remaining, base.max_accel_mps2, dt), remaining / dt)
+        speed = min(
+            base.max_speed_mps,
+            _braking_speed(remaining, base.max_accel_mps2, dt),
+            remaining / dt,
+            _cornering_speed((x, y), motion.waypoints, base.max_accel_mps2, dt, passing),
+        )
         direction = np.array([gx - x, gy - y]) / distance if distance > 1e-9 else np.zeros(2)
         turn = abs(yaw_error)
         yaw_speed = min(
@@ -205,9 +219,7 @@ class Base:
         wanted = np.array([*(direction * speed), yaw_rate])
         change = wanted - motion.velocity
         limits = np.array([base.max_accel_mps2 * dt] * 2 + [base.max_yaw_accel_radps2 * dt])
-        linear = np.linalg.norm(change[:2])
-        if linear > limits[0]:
-            change[:2] *= limits[0] / linear
+        change[:2] = _steered(motion.velocity[:2], direction, speed, limits[0])
         change[2] = max(-limits[2], min(limits[2], change[2]))
         motion.velocity = motion.velocity + change
         self._drive(motion.velocity)
@@ -273,7 +285,51 @@ class Base:
             )  # fmt: skip
 
 
-def _braking_speed(distance: float, accel: float, dt: float) -> float:
-    """The largest speed v with v*dt + (v - a*dt)*dt + ... <= distance (discrete braking)."""
-    half_step = accel * dt / 2
-    return -half_step + math.sqrt(half_step**2 + 2 * accel * distance)
+def _steered(velocity: np.ndarray, direction: np.ndarray, speed: float, budget: float) -> np.ndarray:
+    """This tick's change of the (x, y) velocity, at most ``budget`` long, toward ``speed`` along
+    ``direction``: the part across the direction is taken out first, so that after a corner the
+    base stops drifting out before it speeds up along the new course."""
+    if not direction.any():
+        change = -velocity
+    else:
+        along = float(velocity @ direction)
+        across = velocity - along * direction
+        size = float(np.linalg.norm(across))
+        fix = -across if size <= budget else -across * (budget / size)
+        left = math.sqrt(max(budget**2 - float(fix @ fix), 0.0))
+        return np.asarray(fix + max(-left, min(left, speed - along)) * direction)
+    size = float(np.linalg.norm(change))
+    return np.asarray(change if size <= budget else change * (budget / size))
+
+
+def _cornering_speed(
+    position: tuple[float, float],
+    waypoints: Sequence[tuple[float, float]],
+    accel: float,
+    dt: float,
+    passing_m: float,
+) -> float:
+    """The fastest speed from which the base still slows, in time, to the speed it may turn its
+    course at each waypoint ahead, by the time it passes it (``passing_m`` before it): at a turn
+    of angle a, a velocity of speed v changes by 2 v sin(a / 2), which :data:`CORNER_TICKS` ticks
+    of acceleration allow."""
+    limit = math.inf
+    travelled = -passing_m
+    previous = position
+    for here, after in itertools.pairwise(waypoints):
+        travelled += math.dist(previous, here)
+        incoming = math.atan2(here[1] - previous[1], here[0] - previous[0])
+        outgoing = math.atan2(after[1] - here[1], after[0] - here[0])
+        turn = abs(wrap_angle(outgoing - incoming))
+        if turn > 1e-6:
+            corner = CORNER_TICKS * accel * dt / (2 * math.sin(turn / 2))
+            limit = min(limit, _braking_speed(max(travelled, 0.0), accel, dt, corner))
+        previous = here
+    return limit
+
+
+def _braking_speed(distance: float, accel: float, dt: float, end_speed: float = 0.0) -> float:
+    """The largest speed v with v*dt + (v - a*dt)*dt + ... <= distance while slowing to
+    ``end_speed`` (discrete braking)."""
+    half_step = accel * dt / 2 + end_speed
+    return end_speed - half_step + math.sqrt(half_step**2 + 2 * accel * distance)
