@@ -30,7 +30,6 @@ def test_the_base_arrives_within_tolerance_through_waypoints(world: DarkoWorld) 
     assert ticks * world.tick_period_s >= 4.2
 
 
-
 def test_a_corner_of_the_path_is_taken_where_the_path_turns(world: DarkoWorld) -> None:
     # A right angle at (2, 0): a base that took it at full speed would swing out by decimetres
     # (into the jamb of the doorway such a path leads through).
@@ -46,6 +45,7 @@ def test_a_corner_of_the_path_is_taken_where_the_path_turns(world: DarkoWorld) -
         farthest = max(farthest, off)
     assert motion.state == "succeeded", motion.reason
     assert farthest <= 0.03
+
 
 def test_speed_and_acceleration_stay_within_the_limits(world: DarkoWorld) -> None:
     motion = world.move_base((5.0, 0.0, 0.0))
