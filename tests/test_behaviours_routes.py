@@ -338,3 +338,22 @@ def test_a_route_crosses_a_shut_door_s_sweep_but_the_pose_to_open_it_keeps_off_i
     r = floor.resolution_m
     i, j = math.floor(x / r) - floor.offset_cells[0], math.floor(y / r) - floor.offset_cells[1]
     assert not space[i, j]
+
+
+def test_a_cloud_planned_shut_is_drawn_with_its_door_where_the_world_has_it_open() -> None:
+    # The flat's fridge (front to +y at y = -5.25): shut, the cloud has the sweep a route may
+    # cross; opened, the door stands out before the front, on either front corner (which one it
+    # hangs on the cloud does not tell), and a route keeps off it.
+    from godhs_bt.behaviours.planning import carrier_cloud, opened_cloud
+
+    with DarkoWorld(scene=load_scene(resolve_scene_path("flat")), fidelity="kinematic") as w:
+        shut = carrier_cloud(w, "fridge", swept=True)
+    assert shut.sweep is not None and shut.box is not None and shut.box.opening == "door"
+    opened = opened_cloud(shut, math.pi / 2)
+    assert opened.sweep is None and "opened" in opened.source
+    leaf = np.array([[-5.9, -4.8], [-5.2, -4.8]])  # on the two front corners, 0.45 m out
+    assert opened.footprint.covers(leaf).all()
+    assert not opened.footprint.covers(np.array([[-5.55, -4.8]])).any()  # between the two
+    # The shut door's panel is gone from the points; the body stays.
+    front = opened.points[(opened.points[:, 1] > -5.27) & (opened.points[:, 1] < -5.23)]
+    assert len(front) < len(shut.points[(shut.points[:, 1] > -5.27) & (shut.points[:, 1] < -5.23)])
