@@ -237,8 +237,11 @@ class Base:
         """The name of an obstacle the robot touches and ``velocity`` drives into, or None."""
         p, c = self.physics.p, self.physics.client
         obstacles = self.physics.obstacles
+        contacts = p.getContactPoints(bodyA=self.robot.body, physicsClientId=c) or []
+        if not contacts:
+            return None
         cx, cy, _ = self.pose()
-        for contact in p.getContactPoints(bodyA=self.robot.body, physicsClientId=c) or []:
+        for contact in contacts:
             other, on_robot, normal_on_obstacle = contact[2], contact[5], contact[7]
             # Touching is blocked only when the base drives into the obstacle, so that a base
             # that stopped against a wall can back away from it. The velocity is the touching
@@ -288,18 +291,16 @@ class Base:
 def _steered(velocity: np.ndarray, direction: np.ndarray, speed: float, budget: float) -> np.ndarray:
     """This tick's change of the (x, y) velocity, at most ``budget`` long, toward ``speed`` along
     ``direction``: the part across the direction is taken out first, so that after a corner the
-    base stops drifting out before it speeds up along the new course."""
+    base stops drifting out before it speeds up along the new course. No direction: a stop."""
     if not direction.any():
-        change = -velocity
-    else:
-        along = float(velocity @ direction)
-        across = velocity - along * direction
-        size = float(np.linalg.norm(across))
-        fix = -across if size <= budget else -across * (budget / size)
-        left = math.sqrt(max(budget**2 - float(fix @ fix), 0.0))
-        return np.asarray(fix + max(-left, min(left, speed - along)) * direction)
-    size = float(np.linalg.norm(change))
-    return np.asarray(change if size <= budget else change * (budget / size))
+        size = float(np.linalg.norm(velocity))
+        return np.asarray(-velocity if size <= budget else -velocity * (budget / size))
+    along = float(velocity @ direction)
+    across = velocity - along * direction
+    size = float(np.linalg.norm(across))
+    fix = -across if size <= budget else -across * (budget / size)
+    left = math.sqrt(max(budget**2 - float(fix @ fix), 0.0))
+    return np.asarray(fix + max(-left, min(left, speed - along)) * direction)
 
 
 def _cornering_speed(
