@@ -357,3 +357,32 @@ def test_a_cloud_planned_shut_is_drawn_with_its_door_where_the_world_has_it_open
     # The shut door's panel is gone from the points; the body stays.
     front = opened.points[(opened.points[:, 1] > -5.27) & (opened.points[:, 1] < -5.23)]
     assert len(front) < len(shut.points[(shut.points[:, 1] > -5.27) & (shut.points[:, 1] < -5.23)])
+
+
+def test_the_map_s_cells_on_a_carrier_s_faces_are_the_carrier_s_for_the_folded_arm() -> None:
+    # The floor map rounds the flat's bathroom cabinet (front to +x, its back at x = 3.05 on the
+    # wall) out by a cell where its cloud's footprint does not, and knows no height there. Those
+    # cells are the cabinet's, which the folded arm passes over, not something tall; behind its
+    # back face they are the wall's.
+    from scipy import ndimage
+
+    from godhs_bt.behaviours.planning import carrier_cloud, cell_centres, drive_obstacles, robot_model
+    from godhs_bt.capabilities import FloorMap
+
+    with DarkoWorld(scene=load_scene(resolve_scene_path("flat")), fidelity="kinematic") as w:
+        cloud = carrier_cloud(w, "bathroom_cabinet")
+    r = 0.05
+    offset = (40, -100)  # cells: x from 2 m, y from -5 m
+    probe = FloorMap(np.zeros((60, 50), dtype=bool), np.ones((60, 50), dtype=bool), offset, r)
+    centres = cell_centres(probe)
+    carrier = cloud.footprint.covers(centres.reshape(-1, 2)).reshape(60, 50)
+    occupied = ndimage.binary_dilation(carrier)
+    floor = FloorMap(occupied, ~occupied, offset, r)
+    _, tall = drive_obstacles(floor, cloud, robot_model()[1].overhang)
+
+    ring = occupied & ~carrier
+    assert cloud.box is not None and cloud.box.yaw_rad == pytest.approx(0.0)
+    back = centres[..., 0] < cloud.box.center_xy[0] - cloud.box.size_m[0] / 2
+    assert (ring & ~back).any() and (ring & back).any()
+    assert not tall[ring & ~back].any()
+    assert tall[ring & back].all()
