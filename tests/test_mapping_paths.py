@@ -242,3 +242,40 @@ def test_the_path_keeps_off_a_coffee_table_only_the_camera_saw_though_the_lidar_
     assert len(path.waypoints_m) >= 3 and plan.is_clear(path)
     with pytest.raises(GoalBlockedError, match="in an obstacle"):
         PathPlanner(grid, radius_m=0.3, goal_tolerance_m=0.1).plan((1.0, 2.0), (3.0, 2.0))
+
+
+def test_a_search_stopped_at_its_goal_gives_the_path_and_cost_a_search_of_every_cell_gives() -> None:
+    # Scattered boxes and a wall with two gaps, in an 8 m x 6 m room.
+    rng = np.random.default_rng(3)
+    occupied, free = box(8.0, 6.0)
+    for x, y in rng.uniform((0.5, 0.5), (7.5, 5.5), size=(10, 2)):
+        occupied[cells(x, x + 0.3, y, y + 0.3)] = True
+    occupied[cells(3.95, 4.05, 0.0, 6.0)] = True
+    occupied[cells(3.95, 4.05, 1.0, 2.0)] = False
+    occupied[cells(3.95, 4.05, 4.0, 5.0)] = False
+    stopped = planner(occupied, free)
+    points = [tuple(p) for p in rng.uniform((0.5, 0.5), (7.5, 5.5), size=(12, 2))]
+    for start, goal in itertools.pairwise(points):
+        whole = planner(occupied, free)
+        try:
+            whole.costs_from(start)  # the path below is traced from this search of every cell
+            expected = whole.plan(start, goal)
+        except (NoPathError, GoalBlockedError, StartBlockedError) as exc:
+            with pytest.raises(type(exc)):
+                stopped.plan(start, goal)
+            continue
+        path = stopped.plan(start, goal)
+        assert np.array_equal(path.cells, expected.cells)
+        assert path.waypoints_m == expected.waypoints_m and path.cost_m == expected.cost_m
+    # After a search stopped at a goal nearby, the costs from the same start are those of every
+    # cell, not of the part searched.
+    start, near = next(
+        ((x, y), (x + 0.5, y))
+        for x, y in itertools.product((1.0, 1.5, 2.0), (1.0, 2.0, 3.0, 4.0, 5.0))
+        if stopped.traversable[stopped.grid.cell_of(x, y)]
+        and stopped.traversable[stopped.grid.cell_of(x + 0.5, y)]
+    )
+    expected = planner(occupied, free).costs_from(start)
+    assert np.isfinite(expected[stopped.grid.cell_of(7.0, 3.0)])  # beyond the wall, far from the goal
+    stopped.plan(start, near)
+    assert np.array_equal(stopped.costs_from(start), expected)

@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -195,6 +196,12 @@ class PathPlanner:
             self.tight = clearance < float(tight_m)
             penalty = float(tight_cost) * np.clip((float(tight_m) - clearance) / float(tight_m), 0.0, 1.0)
             self.costs = np.where(self.traversable, self.costs + penalty, np.inf)
+        # One search over the costs, reused (see _mcp), and the last search's costs: ch_route asks
+        # for the costs from a start and then for a path from it. The lock keeps a search and its
+        # traceback together when threads share the planner (the route caches).
+        self._graph: Any = None
+        self._last: tuple[tuple[int, int], tuple[int, int] | None, np.ndarray] | None = None
+        self._lock = threading.Lock()
 
     # -- planning ----------------------------------------------------------------------------
 
@@ -209,16 +216,20 @@ class PathPlanner:
             NoPathError: the goal is traversable but not connected to the start.
         """
         start, goal = _point(start_m, "start"), _point(goal_m, "goal")
-        cumulative, start_cell, mcp = self._search(start)
         goal_cell = self.grid.cell_of(*goal)
-        if not self.grid.in_grid(*goal_cell):
-            raise GoalBlockedError(
-                f"the goal ({goal[0]:.2f}, {goal[1]:.2f}) is outside the map {self._extent()}"
-            )
-        reachable = np.isfinite(cumulative)
-        if not reachable[goal_cell]:
-            goal_cell = self._nearest_reachable(reachable, start, goal, goal_cell)
-        cells = np.asarray(mcp.traceback(goal_cell), dtype=np.int64)
+        aim = goal_cell if self.grid.in_grid(*goal_cell) and self.traversable[goal_cell] else None
+        with self._lock:
+            cumulative, start_cell = self._search(start, aim)
+            if not self.grid.in_grid(*goal_cell):
+                raise GoalBlockedError(
+                    f"the goal ({goal[0]:.2f}, {goal[1]:.2f}) is outside the map {self._extent()}"
+                )
+            reachable = np.isfinite(cumulative)
+            if not reachable[goal_cell]:
+                # Not reached: the search went on to every cell reachable (a goal it can reach
+                # stops it), which the nearest reachable cell is chosen from.
+                goal_cell = self._nearest_reachable(reachable, start, goal, goal_cell)
+            cells = np.asarray(self._mcp().traceback(goal_cell), dtype=np.int64)
         goal_point = goal if self.grid.cell_of(*goal) == goal_cell else self.grid.centre_of(*goal_cell)
         start_point = start if self.grid.cell_of(*start) == start_cell else self.grid.centre_of(*start_cell)
         waypoints = self._smooth(cells, start_point, goal_point)
@@ -239,7 +250,8 @@ class PathPlanner:
         Raises:
             StartBlockedError: as for :meth:`plan`.
         """
-        cumulative, _, _ = self._search(_point(start_m, "start"))
+        with self._lock:
+            cumulative, _ = self._search(_point(start_m, "start"))
         return cumulative * self.grid.resolution_m
 
     def is_clear(self, path: Path) -> bool:
@@ -259,9 +271,18 @@ class PathPlanner:
 
     # -- the parts -----------------------------------------------------------------------------
 
-    def _search(self, start: Point) -> tuple[np.ndarray, tuple[int, int], Any]:
-        """Costs (in cells) from the start's (moved) cell to every cell, that cell, and the search."""
-        graph = require("skimage.graph")
+    def _search(
+        self, start: Point, goal: tuple[int, int] | None = None
+    ) -> tuple[np.ndarray, tuple[int, int]]:
+        """Costs (in cells) from the start's (moved) cell, and that cell; the search's traceback
+        stays in :meth:`_mcp` until the next search. Called with the lock held.
+
+        With ``goal`` (a traversable cell), the search stops once the goal's cost is final, which
+        for a goal a few metres away is a small part of the map; cells it did not reach cost
+        ``inf``. The goal's path is the one a search of every cell finds: Dijkstra fixes a cell's
+        cost and predecessor when it takes the cell, and it takes every cell of the goal's path
+        before the goal. A goal it cannot reach leaves it searching every cell it can.
+        """
         cell = self.grid.cell_of(*start)
         if not self.grid.in_grid(*cell):
             raise StartBlockedError(
@@ -269,9 +290,39 @@ class PathPlanner:
             )
         if not self.traversable[cell]:
             cell = self._nearest_traversable(start, cell)
-        mcp = graph.MCP_Geometric(self.costs, fully_connected=True)
-        cumulative, _ = mcp.find_costs([cell])
-        return np.asarray(cumulative, dtype=float), cell, mcp
+        # The last search from here searched every cell, or stopped at this goal.
+        if self._last is not None and self._last[0] == cell and self._last[1] in (None, goal):
+            return self._last[2], cell
+        # A search that stopped at its goal leaves its unfinished front in skimage's MCP, and a
+        # later search on the same MCP then misses cells: a new one after such a search.
+        mcp = self._mcp(fresh=self._last is not None and self._last[1] is not None)
+        if goal is None:
+            cumulative, _ = mcp.find_costs([cell])
+        else:
+            cumulative, _ = mcp.find_costs([cell], ends=[goal])
+        # A copy: the search's own array is refilled by its next search.
+        cumulative = np.array(cumulative, dtype=float)
+        complete = goal is None or not np.isfinite(cumulative[goal])
+        self._last = (cell, None if complete else goal, cumulative)
+        return cumulative, cell
+
+    def _mcp(self, fresh: bool = False) -> Any:
+        """The minimum-cost-path search over :attr:`costs`, reused (building it is a pass over the
+        whole map, longer than a search for a goal nearby); ``fresh``: a new one."""
+        if self._graph is None or fresh:
+            graph = require("skimage.graph")
+            self._graph = graph.MCP_Geometric(self.costs, fully_connected=True)
+        return self._graph
+
+    def __getstate__(self) -> dict[str, Any]:
+        # The search and its lock are rebuilt where the planner is unpickled.
+        state = dict(self.__dict__)
+        state.update(_graph=None, _last=None, _lock=None)
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._lock = threading.Lock()
 
     def _nearest_traversable(self, start: Point, cell: tuple[int, int]) -> tuple[int, int]:
         if not self.traversable.any():
