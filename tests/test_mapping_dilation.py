@@ -37,3 +37,20 @@ def test_growing_a_structure_is_dilating_by_it_then_by_a_disc() -> None:
 def test_an_even_sided_structure_is_refused_naming_the_shapes() -> None:
     with pytest.raises(ValueError, match=r"odd sides.*\(4, 3\)"):
         dilate(np.zeros((5, 5), bool), np.ones((4, 3), bool))
+
+
+def test_a_dilation_seen_before_gives_the_same_cells_and_a_changed_mask_new_ones() -> None:
+    # The spectra are kept by content: the same mask and structure again, and the same mask
+    # changed in place, each give scipy's cells.
+    from godhs_bt.mapping.dilation import forget_spectra
+
+    forget_spectra()
+    rng = np.random.default_rng(0)
+    mask = rng.random((120, 90)) < 0.02
+    structures = [rng.random((2 * h + 1, 2 * h + 3)) < 0.5 for h in range(3, 9)]
+    for _ in range(2):
+        for structure in structures:
+            assert np.array_equal(dilate(mask, structure), ndimage.binary_dilation(mask, structure))
+    mask[60, 45] = not mask[60, 45]
+    assert np.array_equal(dilate(mask, structures[0]), ndimage.binary_dilation(mask, structures[0]))
+    forget_spectra()

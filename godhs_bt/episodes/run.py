@@ -201,15 +201,17 @@ def run_episode(config: EpisodeConfig) -> dict[str, Any]:
 def release_episode(root: Any) -> None:
     """Let go of what an episode left in the process's global state, so that a worker running
     episode after episode holds none of them: py_trees' blackboard (its values, the floor map
-    and clouds among them, and the registrations of the tree's nodes) and the route planners
-    kept for the episode's floor map."""
+    and clouds among them, and the registrations of the tree's nodes), the route planners kept
+    for the episode's floor map and the dilations' spectra of its maps."""
     from godhs_bt.behaviours.planning import forget_routes
     from godhs_bt.bt.runner import reset_blackboard
     from godhs_bt.bt.spec import dispose
+    from godhs_bt.mapping.dilation import forget_spectra
 
     dispose(root)
     reset_blackboard()
     forget_routes()
+    forget_spectra()
     gc.collect()
     _trim_heap()
 

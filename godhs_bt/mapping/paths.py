@@ -427,14 +427,11 @@ def _rectangle_dilation(
     cos, sin = math.cos(heading_rad), math.sin(heading_rad)
     ahead, aside = di * cos + dj * sin, -di * sin + dj * cos
     footprint = (np.abs(ahead) <= half[0]) & (np.abs(aside) <= half[1])
-    # A dilation by a point-symmetric element is where its convolution with the obstacles is
-    # positive; through the FFT that costs a few milliseconds, where binary_dilation's cost grows
-    # with the element's area (hundreds of cells for the base). The sums are whole numbers, so
-    # the threshold at one half is exact. Padded, so that the grid's edge is not an obstacle.
-    signal = require("scipy.signal")
-    padded = np.pad(occupied, reach).astype(np.float32)
-    overlap = signal.fftconvolve(padded, footprint.astype(np.float32), mode="same")
-    return np.asarray(overlap[reach:-reach, reach:-reach] > 0.5)
+    # Through the FFT (see godhs_bt.mapping.dilation): binary_dilation's cost grows with the
+    # element's area, hundreds of cells for the base.
+    from .dilation import dilate
+
+    return dilate(occupied, footprint)
 
 
 def _point(xy: Sequence[float], what: str) -> Point:
