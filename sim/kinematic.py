@@ -19,11 +19,12 @@ step) says what they touch there.
   contact there at the start of a motion is tolerated by its depth alone.
 * A carrier's door or drawer: at most ``speed * tick_period_s`` towards its goal, stopping where
   the moving link would press deeper into the robot or an obstacle; the dynamic controller's
-  stall rule then ends the motion as blocked, naming what the link touches.
+  stall rule then ends the motion as blocked, naming what the link touches. The items lying in
+  a drawer move with it, as friction carries them in the dynamic world.
 
 Sensors, the clock (one tick period per advance) and the scene are those of the dynamic
 world; the scene's items settle with the engine as there, then stay where they settled:
-nothing pushes them (the base, for which items are no obstacles, passes them).
+nothing else moves them (the base, for which items are no obstacles, passes them).
 """
 
 from __future__ import annotations
@@ -45,6 +46,9 @@ from .physics import Physics
 BISECTIONS = 7
 # The largest joint step between two collision checks of the arm [rad]: about 4 cm at the hand.
 ARM_CHECK_RAD = 0.05
+# An item within this of a drawer's moving link lies in it, and moves with it [m]: items settle
+# onto the drawer's floor with the engine, to within a millimetre.
+RIDING_M = 0.005
 
 
 class KinematicPhysics(Physics):
@@ -151,6 +155,9 @@ class KinematicCarriers(Carriers):
         # A contact there already (an open door against a wall) may stay, but not get deeper.
         allowed = min(0.0, self._clearance(carrier)) - DEEPER_SLACK_M
 
+        riders = self._riders(carrier) if carrier.part == "drawer" else []
+        before = p.getLinkState(carrier.body, JOINT, physicsClientId=c)[4]
+
         def touches(fraction: float) -> bool:
             p.resetJointState(carrier.body, JOINT, now + step * fraction, physicsClientId=c)
             self.physics.step()
@@ -158,6 +165,23 @@ class KinematicCarriers(Carriers):
 
         if touches(1.0):
             touches(_bisect(touches, 0.0, 1.0))
+        if riders:
+            moved = np.subtract(p.getLinkState(carrier.body, JOINT, physicsClientId=c)[4], before)
+            for body in riders:
+                position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=c)
+                p.resetBasePositionAndOrientation(
+                    body, np.add(position, moved), orientation, physicsClientId=c
+                )
+            self.physics.step()
+
+    def _riders(self, carrier: Carrier) -> list[int]:
+        """The items lying in the carrier's drawer: those its moving link touches (see RIDING_M)."""
+        p, c = self.physics.p, self.physics.client
+        return [
+            body
+            for body in self.physics.labels
+            if p.getClosestPoints(carrier.body, body, RIDING_M, linkIndexA=JOINT, physicsClientId=c)
+        ]
 
     def _clearance(self, carrier: Carrier) -> float:
         """The smallest distance of the moving link to the robot or an obstacle [m], inf if none near."""

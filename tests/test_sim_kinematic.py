@@ -150,3 +150,43 @@ def test_the_fidelity_setting_builds_a_kinematic_world() -> None:
         assert isinstance(world, DarkoWorld) and world.fidelity == "kinematic"
     finally:
         world.close()
+
+
+# A room with a dresser: a cup in its drawer, a candle on its top; the robot before its drawer.
+DRESSER_HOME = """
+version: 1
+name: dresser
+start: [2.0, 1.5, 1.5708]
+rooms:
+  - {id: room, type: bedroom, x: [0, 4], y: [0, 3]}
+carriers:
+  - {id: dresser, model: dresser, room: room, pose: [2.0, 2.7, -1.5708], size_m: [0.5, 1.0, 0.9]}
+items:
+  - {type: cup, carrier: dresser, feature: inside}
+  - {type: candle, carrier: dresser, feature: top}
+"""
+
+
+@pytest.mark.parametrize("fidelity", ["dynamic", "kinematic"])
+def test_what_lies_in_a_drawer_comes_out_with_it_and_goes_back_in(fidelity: str) -> None:
+    from godhs_bt.sim.scene import loads_scene
+
+    with DarkoWorld(scene=loads_scene(DRESSER_HOME, "dresser.yaml"), fidelity=fidelity) as world:
+        p, c = world.physics.p, world.physics.client
+        items = {kind: body for body, kind in world.scene_model.item_types.items()}
+
+        def where(kind: str) -> np.ndarray:
+            return np.array(p.getBasePositionAndOrientation(items[kind], physicsClientId=c)[0])
+
+        cup, candle = where("cup"), where("candle")
+        for goal, travel in (
+            (world.open_carrier, world.carriers.carrier("dresser").open_position),
+            (world.close_carrier, 0.0),
+        ):
+            motion = goal("dresser")
+            while not motion.done:
+                world.advance()
+            assert motion.state == "succeeded", motion.reason
+            # The drawer pulls out towards -y, the way the dresser faces.
+            assert where("cup") == pytest.approx(cup - [0.0, travel, 0.0], abs=0.02)
+            assert where("candle") == pytest.approx(candle, abs=0.005)
