@@ -114,7 +114,16 @@ def test_an_opened_door_is_drawn_on_both_possible_hinges_swung_outward() -> None
     half = opened_front(box, math.pi / 4)
     assert half[:, 0].max() == pytest.approx(0.35 + 0.7 * math.cos(math.pi / 4), abs=1e-6)
     drawer = CarrierBox((0.0, 0.0), 0.0, (0.4, 0.45, 0.55), opening="drawer")
-    assert np.allclose(opened_front(drawer, 0.3)[:, 0], 0.5)
+    pulled = opened_front(drawer, 0.3)
+    # Its face 0.3 m out, and its sides from the carcass out to the face, face-high.
+    face = np.isclose(pulled[:, 0], 0.5)
+    assert pulled[face, 1].min() == pytest.approx(-0.225) and pulled[face, 1].max() == pytest.approx(
+        0.225, abs=0.02
+    )
+    sides = pulled[~face]
+    assert set(np.round(np.abs(sides[:, 1]), 3)) == {0.225}
+    assert sides[:, 0].min() == pytest.approx(0.2) and sides[:, 0].max() <= 0.5 + 1e-9
+    assert sides[:, 2].max() == pytest.approx(pulled[face, 2].max())
     assert len(opened_front(CarrierBox((0.0, 0.0), 0.0, (1, 1, 1)), 1.0)) == 0
 
 

@@ -322,7 +322,8 @@ def opened_front(box: CarrierBox, position: float, spacing_m: float = 0.02) -> n
     [rad], a drawer's travel [m]), N x 3 world points [m] on it; empty when nothing opens it.
 
     A door is drawn hung on either front corner (which one cannot be told from the closed
-    cloud), each swung outward by the angle: the robot keeps off both.
+    cloud), each swung outward by the angle: the robot keeps off both. A drawer is its face
+    and its two sides.
     """
     depth, width, height = box.size_m
     front = depth / 2
@@ -349,7 +350,15 @@ def opened_front(box: CarrierBox, position: float, spacing_m: float = 0.02) -> n
         aside = np.arange(-width / 2, width / 2 + 1e-9, step)
         a, z = np.meshgrid(aside, heights, indexing="ij")
         face = np.column_stack([np.full(a.size, front + travel), a.ravel(), z.ravel()])
-        return box.to_world(face)
+        # And its sides, as high as its face (the closed cloud shows no other height), from the
+        # carcass out: they hide the drawer's floor from a camera beside it, which must look in
+        # from above.
+        out = np.arange(front, front + travel + 1e-9, step)
+        o, z = np.meshgrid(out, heights, indexing="ij")
+        sides = [
+            np.column_stack([o.ravel(), np.full(o.size, side * width / 2), z.ravel()]) for side in (1, -1)
+        ]
+        return box.to_world(np.concatenate([face, *sides]))
     return np.zeros((0, 3))
 
 
