@@ -130,3 +130,24 @@ def test_degenerate_input_is_refused_with_what_is_wrong(table) -> None:
     with pytest.raises(FeatureMapError, match="unknown carrier opening"):
         CarrierBox((0, 0), 0, (1, 1, 1), opening="lid")
     assert issubclass(FeatureMapError, GodhsError)
+
+
+def test_a_carcass_lets_the_camera_see_a_cabinets_inside_through_its_front_only() -> None:
+    # A cabinet facing +x; its cloud, as captured from the front, has no points on its sides.
+    from godhs_bt.planning.viewpoints import Occluder
+
+    box = CarrierBox((0.0, 0.0), 0.0, (0.6, 0.8, 0.9), opening="door")
+    front = box.to_world(np.array([[0.3, y, z] for y in (-0.4, 0.4) for z in np.arange(0.0, 0.91, 0.01)]))
+    inside = np.array([[0.0, 0.0, 0.1]])
+    beside, ahead = np.array([0.0, 1.2, 0.6]), np.array([1.0, 0.0, 0.6])
+    captured = Occluder(front, 0.02)
+    assert captured.unoccluded(beside, inside, on_surface=False).all()  # through a side never seen
+    closed = Occluder(np.concatenate([front, box.carcass(0.01)]), 0.02)
+    assert not closed.unoccluded(beside, inside, on_surface=False).any()
+    assert not closed.unoccluded(np.array([0.0, 0.0, 1.5]), inside, on_surface=False).any()  # the top
+    assert closed.unoccluded(ahead, inside, on_surface=False).all()
+    # Its faces: back, sides and top, within the box, none on the front; nothing for a table.
+    points = box.carcass(0.05)
+    assert points[:, 0].max() == pytest.approx(0.3) and points[:, 2].max() == pytest.approx(0.9)
+    assert not np.any(np.isclose(points[:, 0], 0.3) & (np.abs(points[:, 1]) < 0.39) & (points[:, 2] < 0.89))
+    assert len(CarrierBox((0.0, 0.0), 0.0, (1.2, 0.8, 0.75)).carcass(0.05)) == 0

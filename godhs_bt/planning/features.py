@@ -182,6 +182,32 @@ class CarrierBox:
         rotation = np.array([[cos, -sin, 0.0], [sin, cos, 0.0], [0.0, 0.0, 1.0]])
         return np.asarray(local) @ rotation.T + np.array([*self.center_xy, 0.0])
 
+    def carcass(self, spacing_m: float) -> np.ndarray:
+        """Points ``spacing_m`` apart on the closed faces of a carrier with a door or a drawer (its
+        back, its sides and its top: all but the front it opens at, and the floor it stands on),
+        N x 3 in the world [m]; empty for open furniture.
+
+        The camera sees into such a carrier only through its front, whatever its cloud shows: a
+        cloud fused from captures has no points on the faces no capture saw (a bathroom cabinet's
+        side beside the bathtub), and the planner would look in through them.
+        """
+        if not self.opening:
+            return np.zeros((0, 3))
+        lx, ly, h = self.size_m[0] / 2, self.size_m[1] / 2, self.size_m[2]
+        step = max(float(spacing_m), 0.002)
+
+        def grid(a: tuple[float, float], b: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
+            u, v = np.meshgrid(np.arange(a[0], a[1] + 1e-9, step), np.arange(b[0], b[1] + 1e-9, step))
+            return u.ravel(), v.ravel()
+
+        y, z = grid((-ly, ly), (0.0, h))
+        back = np.column_stack([np.full(y.size, -lx), y, z])
+        x, z = grid((-lx, lx), (0.0, h))
+        sides = [np.column_stack([x, np.full(x.size, side * ly), z]) for side in (1.0, -1.0)]
+        x, y = grid((-lx, lx), (-ly, ly))
+        top = np.column_stack([x, y, np.full(x.size, h)])
+        return self.to_world(np.concatenate([back, *sides, top]))
+
     def interiors(self) -> list[tuple[np.ndarray, np.ndarray]]:
         """The inside volumes as (low, high) corners in the carrier's frame [m].
 

@@ -253,7 +253,11 @@ def ee_stage(
     Raises:
         ViewpointError: no candidate within reach, or none sees the feature.
     """
-    occluder = Occluder(cloud.points, options.voxel_m, columns=columns) if occlusion else None
+    sight = cloud.points
+    if occlusion and feature_map.feature == "inside" and cloud.box is not None:
+        # The inside is seen through the front only, also where no capture saw the carcass.
+        sight = np.concatenate([sight, cloud.box.carcass(options.voxel_m / 2)])
+    occluder = Occluder(sight, options.voxel_m, columns=columns) if occlusion else None
     lap("occluder")
     candidates = candidate_ee_poses(feature_map, options.viewpoints)
     free_poses, _ = ch_candidates or free_ch_candidates(
