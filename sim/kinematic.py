@@ -156,7 +156,7 @@ class KinematicCarriers(Carriers):
         allowed = min(0.0, self._clearance(carrier)) - DEEPER_SLACK_M
 
         riders = self._riders(carrier) if carrier.part == "drawer" else []
-        before = p.getLinkState(carrier.body, JOINT, physicsClientId=c)[4]
+        before = p.getLinkState(carrier.body, JOINT, physicsClientId=c)[4] if riders else None
 
         def touches(fraction: float) -> bool:
             p.resetJointState(carrier.body, JOINT, now + step * fraction, physicsClientId=c)
@@ -165,7 +165,7 @@ class KinematicCarriers(Carriers):
 
         if touches(1.0):
             touches(_bisect(touches, 0.0, 1.0))
-        if riders:
+        if before is not None:
             moved = np.subtract(p.getLinkState(carrier.body, JOINT, physicsClientId=c)[4], before)
             for body in riders:
                 position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=c)

@@ -141,6 +141,13 @@ def test_a_carcass_lets_the_camera_see_a_cabinets_inside_through_its_front_only(
     inside = np.array([[0.0, 0.0, 0.1]])
     beside, ahead = np.array([0.0, 1.2, 0.6]), np.array([1.0, 0.0, 0.6])
     captured = Occluder(front, 0.02)
+    # feature_occluder adds the carcass for an inside, as every visibility test of it takes it.
+    from godhs_bt.planning.features import FootprintGrid
+    from godhs_bt.planning.inspection import CarrierCloud, feature_occluder
+
+    cloud = CarrierCloud("cabinet", front, FootprintGrid.from_points(front, 0.05), box, "test")
+    assert not feature_occluder(cloud, "inside", 0.02).unoccluded(beside, inside, on_surface=False).any()
+    assert feature_occluder(cloud, "top", 0.02).unoccluded(beside, inside, on_surface=False).all()
     assert captured.unoccluded(beside, inside, on_surface=False).all()  # through a side never seen
     closed = Occluder(np.concatenate([front, box.carcass(0.01)]), 0.02)
     assert not closed.unoccluded(beside, inside, on_surface=False).any()

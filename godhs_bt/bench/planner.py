@@ -346,11 +346,12 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
         InspectionOptions,
         camera_distances,
         executed_ratios,
+        feature_occluder,
         plan_feature,
         seen_from,
         sort_plan,
     )
-    from godhs_bt.planning.viewpoints import CameraModel, Occluder
+    from godhs_bt.planning.viewpoints import CameraModel
     from godhs_bt.sim.scene import load_scene, resolve_scene_path
     from godhs_bt.sim.world import DarkoWorld
 
@@ -391,7 +392,7 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
                     opened = True
                     open_to_plan(world, carrier)
                 cloud = carrier_cloud(world, carrier)
-                occluder = Occluder(cloud.points, options.voxel_m)
+                occluder = feature_occluder(cloud, feature, options.voxel_m)
                 with one_core():
                     began = time.perf_counter()
                     plan = plan_feature(

@@ -253,11 +253,7 @@ def ee_stage(
     Raises:
         ViewpointError: no candidate within reach, or none sees the feature.
     """
-    sight = cloud.points
-    if occlusion and feature_map.feature == "inside" and cloud.box is not None:
-        # The inside is seen through the front only, also where no capture saw the carcass.
-        sight = np.concatenate([sight, cloud.box.carcass(options.voxel_m / 2)])
-    occluder = Occluder(sight, options.voxel_m, columns=columns) if occlusion else None
+    occluder = feature_occluder(cloud, feature_map.feature, options.voxel_m, columns) if occlusion else None
     lap("occluder")
     candidates = candidate_ee_poses(feature_map, options.viewpoints)
     free_poses, _ = ch_candidates or free_ch_candidates(
@@ -280,6 +276,23 @@ def ee_stage(
     ee = determine_ee_poses(feature_map, options.camera, occluder, options.viewpoints, candidates=kept)
     lap("ee_poses")
     return ee, (len(candidates), len(kept))
+
+
+def feature_occluder(
+    cloud: CarrierCloud,
+    feature: str,
+    voxel_m: float,
+    columns: tuple[np.ndarray, float, np.ndarray] | None = None,
+) -> Occluder:
+    """What hides ``feature`` of the carrier from the camera: its cloud, and ``columns`` (see
+    :class:`~godhs_bt.planning.viewpoints.Occluder`). For the inside of a carrier with a door or a
+    drawer, its carcass too (:meth:`~godhs_bt.planning.features.CarrierBox.carcass`): the inside
+    is seen through the front only, also where no capture saw the carcass. Every test of what
+    a camera sees of a feature (the plan's, the observable points') takes it from here."""
+    points = cloud.points
+    if feature == "inside" and cloud.box is not None:
+        points = np.concatenate([points, cloud.box.carcass(voxel_m / 2)])
+    return Occluder(points, voxel_m, columns=columns)
 
 
 def wrist_free(
@@ -623,7 +636,7 @@ def observable_points(
             hand = wrist_free(cloud, reachable, kinematics, options, free, reaching, reach)
             reachable = [pose for pose, ok in zip(reachable, hand, strict=True) if ok]
     observable = np.zeros(len(points), dtype=bool)
-    occluder = Occluder(cloud.points, options.voxel_m)
+    occluder = feature_occluder(cloud, feature_map.feature, options.voxel_m)
     block = max(1, 200_000 // max(1, len(points)))
     for first in range(0, len(reachable), block):
         chunk = reachable[first : first + block]
@@ -726,6 +739,7 @@ __all__ = [
     "ch_stage",
     "ee_stage",
     "executed_ratios",
+    "feature_occluder",
     "observable_points",
     "plan_feature",
     "seen_from",
