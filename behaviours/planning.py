@@ -30,10 +30,8 @@ runs, never when the registry or the CLI imports this module.
 
 from __future__ import annotations
 
-import collections
 import concurrent.futures
 import functools
-import hashlib
 import itertools
 import math
 import threading
@@ -171,10 +169,21 @@ def drive_space(
     return space
 
 
-# The last reachable_grid: DetermineEEPoses and DetermineCHPoses ask it of the same floor map,
-# cloud and robot pose, one after the other.
-_LAST_REACH: list[Any] = []
-_REACH_LOCK = threading.Lock()
+# The route planners' lattices by the content of the floor map and cloud they were made for, and
+# the last reachable grids by that and the start: every feature of a carrier gets a floor map
+# object of its own (GetMappedCarrier makes one each time), of the same content while no contact
+# was marked, and DetermineEEPoses and DetermineCHPoses ask for the same grid one after the other.
+_LATTICES: Any = None
+_REACHABLE: Any = None
+
+
+def _memos() -> tuple[Any, Any]:
+    global _LATTICES, _REACHABLE
+    if _LATTICES is None:
+        from godhs_bt.planning.memo import Memo
+
+        _LATTICES, _REACHABLE = Memo(4), Memo(8)
+    return _LATTICES, _REACHABLE
 
 
 def reachable_grid(floor: Any, cloud: Any, start: Any) -> Any:
@@ -182,29 +191,37 @@ def reachable_grid(floor: Any, cloud: Any, start: Any) -> Any:
     FootprintGrid (:meth:`~godhs_bt.mapping.lattice.LatticePlanner.reach_from` on the lattice
     without a margin, and on the map without the contacts marked on it, which a route gives up
     when they close the way); None when the start has no room on either (the base backs off
-    before it plans). The last one is kept for the same floor map, cloud and start."""
+    before it plans). Remembered by the content of the floor map and cloud
+    (:mod:`godhs_bt.planning.memo`): the lattices for later starts, the grid for this one."""
     start = tuple(float(v) for v in start)
-    with _REACH_LOCK:
-        if _LAST_REACH and _LAST_REACH[0] is floor and _LAST_REACH[1] is cloud and _LAST_REACH[2] == start:
-            return _LAST_REACH[3]
-    grid = _reachable_grid(floor, cloud, start)
-    with _REACH_LOCK:
-        _LAST_REACH[:] = [floor, cloud, start, grid]
-    return grid
+    lattices, reachable = _memos()
+    content = content_of(floor, cloud)
+    key = (content, start)
+    grid = reachable.get(key)
+    if grid is None:
+        maps = lattices.get_or_make(content, lambda: _lattices(floor, cloud))
+        grid = _reachable_grid(floor, maps, start)
+        reachable.put(key, (grid,))
+        return grid
+    return grid[0]
 
 
-def _reachable_grid(floor: Any, cloud: Any, start: tuple[float, ...]) -> Any:
+def _lattices(floor: Any, cloud: Any) -> list[Any]:
+    """The margin-free lattice planners of the floor map and of the map without its contacts."""
+    maps = [floor] + ([floor.unmarked] if getattr(floor, "unmarked", None) is not None else [])
+    return [lattice_planner(each, cloud, 0.0) for each in maps]
+
+
+def _reachable_grid(floor: Any, planners: list[Any], start: tuple[float, ...]) -> Any:
     import numpy as np
 
     from godhs_bt.mapping.paths import PathError
     from godhs_bt.planning.features import FootprintGrid
 
     cells = None
-    for each in (floor, getattr(floor, "unmarked", None)):
-        if each is None:
-            continue
+    for planner in planners:
         try:
-            reach = lattice_planner(each, cloud, 0.0).reach_from(start)
+            reach = planner.reach_from(start)
         except PathError:
             continue
         cells = reach if cells is None else cells | reach
@@ -797,20 +814,26 @@ class DetermineEEPoses(_Stage):
         from godhs_bt.planning.chassis import FreeSpace
         from godhs_bt.planning.inspection import ee_stage
 
+        from .plan_memo import PLAN_MEMO, inputs_digest
+
         cloud, feature, floor, options, start = self._args
         kinematics, reach = robot_model()
+        occlusion = self.p.occlusion
         # The EE poses kept are those a CH candidate reaches, and DetermineCHPoses keeps to the
         # candidates a route from here can end at: so does this stage.
         reachable = reachable_grid(floor, cloud, start) if start is not None else None
-        free = FreeSpace(grid=floor_grid(floor), reachable=reachable)
-        columns = (
-            sight_columns(floor, cloud, feature.points, options.camera.max_depth_m)
-            if self.p.occlusion
-            else None
-        )
-        return ee_stage(
-            cloud, feature, free, kinematics, reach, options, occlusion=self.p.occlusion, columns=columns
-        )[0]
+
+        def make() -> Any:
+            free = FreeSpace(grid=floor_grid(floor), reachable=reachable)
+            depth = options.camera.max_depth_m
+            columns = sight_columns(floor, cloud, feature.points, depth) if occlusion else None
+            plan = ee_stage(
+                cloud, feature, free, kinematics, reach, options, occlusion=occlusion, columns=columns
+            )
+            return plan[0]
+
+        key = inputs_digest("ee", cloud, feature, floor, reachable, options, occlusion)
+        return PLAN_MEMO.ee_plan(key, make)
 
     def done(self, result: Any) -> str:
         self.write("ee_plan", result)
@@ -849,6 +872,8 @@ class DetermineCHPoses(_Stage):
         from godhs_bt.planning.inspection import InspectionOptions, ch_stage
         from godhs_bt.planning.viewpoints import CameraModel
 
+        from .plan_memo import PLAN_MEMO, inputs_digest
+
         cloud, ee, floor, start = self._args
         kinematics, reach = robot_model()
         options = InspectionOptions(CameraModel.from_config(kinematics.config))
@@ -856,7 +881,10 @@ class DetermineCHPoses(_Stage):
         # way to it was planned, and no route reached it.
         reachable = reachable_grid(floor, cloud, start) if start is not None else None
         free = FreeSpace(grid=floor_grid(floor), reachable=reachable)
-        return ch_stage(cloud, ee, free, kinematics, reach, options)
+        inputs = inputs_digest("ch", cloud, floor, reachable, options)
+        return PLAN_MEMO.ch_plan(
+            ee, inputs, lambda plan: ch_stage(cloud, plan, free, kinematics, reach, options)
+        )
 
     def done(self, result: Any) -> str:
         ee, ch = result
@@ -1240,60 +1268,53 @@ CONTACT_DEPTH_M = 0.05
 # How many floor maps and clouds keep their route caches: the carrier being inspected, and the
 # one before (a route back to it after a step out).
 ROUTE_CACHES = 2
-_ROUTE_CACHES: collections.OrderedDict[tuple[str, str], dict[Any, Any]] = collections.OrderedDict()
-_LAST_ROUTED: list[Any] = []
+_ROUTE_CACHES: Any = None
+# The last floor map and cloud digested, by identity, with their digest: a behaviour asks for its
+# routes' cache at each of its phases, with the same objects.
+_LAST_DIGESTED: list[Any] = []
+_DIGEST_LOCK = threading.Lock()
+
+
+def content_of(floor: Any, cloud: Any) -> str:
+    """The :func:`~godhs_bt.planning.memo.digest` of a floor map and cloud, the last one by identity.
+    Floor maps and clouds are never changed in place (a contact marked is a new floor map)."""
+    from godhs_bt.planning.memo import digest
+
+    with _DIGEST_LOCK:
+        last = list(_LAST_DIGESTED)
+    if last and last[0] is floor and last[1] is cloud:
+        return str(last[2])
+    content = digest(floor, cloud)
+    with _DIGEST_LOCK:
+        _LAST_DIGESTED[:] = [floor, cloud, content]
+    return content
 
 
 def route_cache(floor: Any, cloud: Any) -> dict[Any, Any]:
     """The :func:`ch_route` cache of this floor map and cloud, so that the routes round a carrier
-    plan on planners built once. Kept by content: each feature's GetCarrierCloud reads a new floor
-    map and cloud from the world, equal to the last ones while nothing moved, and the features of
-    one carrier (its top, its inside, its sides) then share their planners (in a random search of
-    the studio, 200 of 322 planners built were ones built before). The last :data:`ROUTE_CACHES`
-    are kept. The floor map and the cloud are never changed in place (a contact marked is a new
-    floor map)."""
-    last = _LAST_ROUTED
-    if last and last[0] is floor and last[1] is cloud and last[2] in _ROUTE_CACHES:
-        return _ROUTE_CACHES[last[2]]
-    key = (
-        _content_key(floor, ("occupied", "free", "top_m", "offset_cells", "resolution_m")),
-        _content_key(cloud, ("carrier", "points", "sweep", "box"))
-        + _content_key(getattr(cloud, "footprint", None), ("cells", "origin_xy", "resolution_m")),
-    )
-    _LAST_ROUTED[:] = [floor, cloud, key]
-    if key in _ROUTE_CACHES:
-        _ROUTE_CACHES.move_to_end(key)
-    else:
-        _ROUTE_CACHES[key] = {}
-        while len(_ROUTE_CACHES) > ROUTE_CACHES:
-            _ROUTE_CACHES.popitem(last=False)
-    return _ROUTE_CACHES[key]
+    plan on planners built once. Kept by content (:func:`content_of`): each feature's
+    GetCarrierCloud reads a new floor map and cloud from the world, equal to the last ones while
+    nothing moved, and the features of one carrier (its top, its inside, its sides) then share
+    their planners (in a random search of the studio, 200 of 322 planners built were ones built
+    before). The last :data:`ROUTE_CACHES` are kept."""
+    global _ROUTE_CACHES
+    if _ROUTE_CACHES is None:
+        from godhs_bt.planning.memo import Memo
 
-
-def _content_key(thing: Any, fields: tuple[str, ...]) -> str:
-    """A digest of ``thing``'s ``fields``: arrays by dtype, shape and bytes, the rest by repr."""
-    import numpy as np
-
-    digest = hashlib.blake2b(digest_size=16)
-    for name in fields:
-        value = getattr(thing, name, None)
-        digest.update(name.encode())
-        if isinstance(value, np.ndarray):
-            digest.update(f"{value.dtype}{value.shape}".encode())
-            digest.update(np.ascontiguousarray(value).data)
-        else:
-            digest.update(repr(value).encode())
-    return digest.hexdigest()
+        _ROUTE_CACHES = Memo(ROUTE_CACHES)
+    cache: dict[Any, Any] = _ROUTE_CACHES.get_or_make(content_of(floor, cloud), dict)
+    return cache
 
 
 def forget_routes() -> None:
-    """Drop the :func:`route_cache` and the last :func:`reachable_grid`: their floor maps, clouds
-    and planners belong to the episode that drove on them, and would stay in memory into the next
-    episode (and the next home's exploration)."""
-    _ROUTE_CACHES.clear()
-    _LAST_ROUTED.clear()
-    with _REACH_LOCK:
-        _LAST_REACH.clear()
+    """Drop the :func:`route_cache`, the lattices and the grids of :func:`reachable_grid`: their
+    floor maps, clouds and planners belong to the episode that drove on them, and would stay in
+    memory into the next episode (and the next home's exploration)."""
+    with _DIGEST_LOCK:
+        _LAST_DIGESTED.clear()
+    for memo in (_ROUTE_CACHES, _LATTICES, _REACHABLE):
+        if memo is not None:
+            memo.clear()
 
 
 def free_pose(

@@ -13,7 +13,7 @@ u = cx + fx x / z, v = cy + fy y / z.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -90,10 +90,26 @@ class CameraImages:
     near_m: float
     far_m: float
     sim_time_s: float
+    # The clouds back-projected so far, by stride, each with its pixels' depths: a capture is
+    # read by several behaviours in one tick (new carriers, the target's check), each at its
+    # own depth limit, and a cloud of every pixel takes longer than the rest of a detection.
+    _clouds: dict[int, tuple[PointCloud, np.ndarray]] = field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
 
     def point_cloud(self, stride: int = 1, max_depth_m: float | None = None) -> PointCloud:
-        """The capture's point cloud in the world frame (see :func:`point_cloud`)."""
-        return point_cloud(self, stride, max_depth_m)
+        """The capture's point cloud in the world frame (see :func:`point_cloud`), back-projected
+        once per stride: the images are not to be changed after a cloud is taken, and the
+        cloud's arrays are read-only."""
+        if stride < 1:
+            raise ValueError(f"point_cloud: stride must be at least 1, got {stride}")
+        if stride not in self._clouds:
+            self._clouds[stride] = _back_projected(self, stride)
+        cloud, depth = self._clouds[stride]
+        if max_depth_m is None:
+            return cloud
+        near = depth <= max_depth_m
+        return PointCloud(points=cloud.points[near], labels=cloud.labels[near])
 
 
 @dataclass
@@ -122,20 +138,24 @@ def point_cloud(images: CameraImages, stride: int = 1, max_depth_m: float | None
     Raises:
         ValueError: ``stride`` is less than 1.
     """
-    if stride < 1:
-        raise ValueError(f"point_cloud: stride must be at least 1, got {stride}")
+    return images.point_cloud(stride, max_depth_m)
+
+
+def _back_projected(images: CameraImages, stride: int) -> tuple[PointCloud, np.ndarray]:
+    """Every ``stride``-th pixel's point that sees something, and the depth of each [m]."""
     fx, fy, cx, cy = images.intrinsics
     depth = images.depth_m[::stride, ::stride].astype(np.float64)
     labels = images.segmentation[::stride, ::stride]
     height, width = images.depth_m.shape
     v, u = np.mgrid[0:height:stride, 0:width:stride]
     keep = (labels >= 0) & (depth < images.far_m * _FAR_FRACTION)
-    if max_depth_m is not None:
-        keep &= depth <= max_depth_m
     z = depth[keep]
     optical = np.stack([(u[keep] - cx) / fx * z, (v[keep] - cy) / fy * z, z], axis=1)
     rotation, origin = images.world_from_optical[:3, :3], images.world_from_optical[:3, 3]
-    return PointCloud(points=optical @ rotation.T + origin, labels=labels[keep].astype(np.int32))
+    points, labels = optical @ rotation.T + origin, labels[keep].astype(np.int32)
+    for array in (points, labels, z):
+        array.flags.writeable = False
+    return PointCloud(points=points, labels=labels), z
 
 
 __all__ = ["CameraImages", "LidarScan", "PointCloud", "point_cloud"]

@@ -314,6 +314,41 @@ def test_the_route_cache_is_shared_by_equal_floor_maps_and_clouds(world: DarkoWo
     planning.forget_routes()
 
 
+def test_the_lattices_of_equal_floor_maps_and_clouds_are_built_once_for_every_start(
+    world: DarkoWorld, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # Every feature of a carrier plans on a floor map and cloud of its own, equal to the last:
+    # the lattices (16 headings dilated over the whole home) serve every start on them, and a
+    # contact marked (a changed map) gets lattices of its own.
+    import dataclasses
+
+    from godhs_bt.behaviours import planning
+
+    planning.forget_routes()
+    built: list[object] = []
+    making = planning.lattice_planner
+
+    def counted(*args: object, **kwargs: object) -> object:
+        built.append(args[0])
+        return making(*args, **kwargs)
+
+    monkeypatch.setattr(planning, "lattice_planner", counted)
+    floor, cloud = world.floor_map(0.05), planning.carrier_cloud(world, "shoe_shelf")
+    first = planning.reachable_grid(floor, cloud, (6.0, 2.0, 0.0))
+    assert len(built) == 1
+    other = planning.reachable_grid(
+        world.floor_map(0.05), planning.carrier_cloud(world, "shoe_shelf"), (6.3, 2.1, 0.5)
+    )
+    assert len(built) == 1 and other is not first
+    fresh = planning._reachable_grid(floor, planning._lattices(floor, cloud), (6.3, 2.1, 0.5))
+    assert np.array_equal(other.cells, fresh.cells) and other.origin_xy == fresh.origin_xy
+    occupied = floor.occupied.copy()
+    occupied[10, 10] = not occupied[10, 10]
+    planning.reachable_grid(dataclasses.replace(floor, occupied=occupied), cloud, (6.0, 2.0, 0.0))
+    assert len(built) == 3  # the two above, and this one's
+    planning.forget_routes()
+
+
 def test_a_route_crosses_a_shut_door_s_sweep_but_the_pose_to_open_it_keeps_off_it() -> None:
     # The family house's bathroom has one passage between its sink and its cabinet, and the
     # cabinet's door, opened, would fill it. Kept off as if open, the sweep cut the bathroom in

@@ -161,3 +161,48 @@ def test_a_bed_s_foot_is_its_front_a_short_side_as_its_model_has_it() -> None:
     truth = CarrierBox((0.5, 0.2), 0.3, (2.0, 1.6, 0.5))
     found = estimate_box(cloud_of(truth), "bed", room_with_wall_behind(truth))
     assert_same_box(found, truth)
+
+
+def _every_edge_rectangle(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """min_area_rectangle's definition, measured on every point for every hull edge."""
+    from scipy.spatial import ConvexHull
+
+    from godhs_bt.mapping.carrier_box import NEAR_MINIMAL
+
+    hull = xy[ConvexHull(xy).vertices]
+    candidates = []
+    for a, b in zip(hull, np.roll(hull, -1, axis=0), strict=True):
+        u = (b - a) / float(np.hypot(*(b - a)))
+        axes = np.array([u, [-u[1], u[0]]])
+        local = xy @ axes.T
+        low, high = local.min(axis=0), local.max(axis=0)
+        to_side = np.minimum(local - low, high - local).min(axis=1)
+        candidates.append((float(np.prod(high - low)), float(to_side.mean()), axes, low, high))
+    smallest = min(c[0] for c in candidates)
+    _, _, axes, low, high = min(
+        (c for c in candidates if c[0] <= NEAR_MINIMAL * smallest), key=lambda c: c[1]
+    )
+    return ((low + high) / 2) @ axes, axes, (high - low) / 2
+
+
+@pytest.mark.parametrize("kind", ["blob", "two faces", "lattice"])
+def test_the_rectangle_measured_on_the_hull_is_the_one_measured_on_every_point(kind: str) -> None:
+    # Points on a hull edge between two vertices project a rounding apart from them: a lattice's
+    # rectangles tie but for such roundings, and the same one must win.
+    from godhs_bt.mapping.carrier_box import min_area_rectangle
+
+    rng = np.random.default_rng(7)
+    for k in range(60):
+        n = int(rng.integers(3, 3000))
+        if kind == "blob":
+            xy = rng.normal(size=(n, 2)) * rng.uniform(0.1, 2, 2)
+        elif kind == "two faces":
+            t, side = rng.uniform(0, 1, n), rng.random(n) < 0.5
+            xy = np.where(side[:, None], np.c_[t * 1.2, np.zeros(n)], np.c_[np.zeros(n), t * 0.6])
+            xy = xy + rng.normal(0, 0.005, (n, 2))
+        else:
+            xy = np.mgrid[0 : rng.uniform(0.2, 2) : 0.01, 0 : rng.uniform(0.2, 1) : 0.01].reshape(2, -1).T
+        c, s = math.cos(k), math.sin(k)
+        xy = xy @ np.array([[c, -s], [s, c]]) + rng.uniform(-5, 5, 2)
+        for got, want in zip(min_area_rectangle(xy), _every_edge_rectangle(xy), strict=True):
+            assert np.array_equal(got, want), (kind, k)

@@ -60,3 +60,16 @@ def test_the_depth_image_back_projects_through_the_intrinsics() -> None:
     assert len(point_cloud(images(depth, segmentation), max_depth_m=1.0).points) == 0
     with pytest.raises(ValueError, match="stride"):
         point_cloud(images(depth, segmentation), stride=0)
+
+
+def test_a_capture_read_at_several_depth_limits_gives_each_its_own_cloud() -> None:
+    # Behaviours read one capture in one tick at their own limits (new carriers at their range,
+    # the target's check at none): the back-projection is kept, the limit is not.
+    depth = np.array([[0.5, 1.5], [2.5, 3.5]])
+    capture = images(depth, np.array([[1, 2], [3, 4]]))
+    for limit, labels in ((2.0, {1, 2}), (None, {1, 2, 3, 4}), (1.0, {1}), (3.0, {1, 2, 3}), (1.0, {1})):
+        assert set(capture.point_cloud(max_depth_m=limit).labels) == labels
+    assert set(capture.point_cloud(stride=2).labels) == {1}
+    # The kept cloud is shared, so no reader may change it.
+    with pytest.raises(ValueError, match="read-only"):
+        capture.point_cloud().points[0, 0] = 1.0

@@ -39,6 +39,8 @@ if TYPE_CHECKING:
 
 # Rectangles within this factor of the smallest area round a cloud are told apart by fit.
 NEAR_MINIMAL = 1.15
+# The relative error of a hull's rectangle area against the whole cloud's: far above rounding.
+_ROUNDING = 1e-9
 # How far in front of a side the free floor is counted [m]: the strip the robot would stand in.
 FRONT_STRIP_M = (0.1, 0.6)
 # Free shares closer than this count as a tie (see _front).
@@ -133,7 +135,11 @@ def min_area_rectangle(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarr
         raise CarrierBoxError(
             "the carrier's cloud seen from above is a line or a point: no footprint"
         ) from exc
-    candidates: list[tuple[float, float, np.ndarray, np.ndarray, np.ndarray]] = []
+    # The extremes along any axis lie on the hull, so its few points give each edge's area to
+    # within rounding (points on an edge between two vertices project a bit apart): the edges
+    # near the smallest by that are then measured on every point (a cloud has thousands), as
+    # every edge once was, so that the choice is the same to the last bit.
+    edges: list[tuple[float, np.ndarray]] = []
     for a, b in zip(hull, np.roll(hull, -1, axis=0), strict=True):
         edge = b - a
         length = float(np.hypot(*edge))
@@ -141,6 +147,13 @@ def min_area_rectangle(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarr
             continue
         u = edge / length
         axes = np.array([u, [-u[1], u[0]]])
+        local = hull @ axes.T
+        edges.append((float(np.prod(local.max(axis=0) - local.min(axis=0))), axes))
+    least = min(area for area, _ in edges)
+    candidates: list[tuple[float, float, np.ndarray, np.ndarray, np.ndarray]] = []
+    for area, axes in edges:
+        if area > NEAR_MINIMAL * least * (1 + _ROUNDING):
+            continue
         local = xy @ axes.T
         low, high = local.min(axis=0), local.max(axis=0)
         to_side = np.minimum(local - low, high - local).min(axis=1)

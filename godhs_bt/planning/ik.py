@@ -166,6 +166,8 @@ class IKSolver:
         self._active = np.array([kinematics.q_index(name) for name in self.joints])
         self._lower = np.array(kinematics.model.lowerPositionLimit, dtype=float)
         self._upper = np.array(kinematics.model.upperPositionLimit, dtype=float)
+        self._active_lower, self._active_upper = self._lower[self._active], self._upper[self._active]
+        self._local = self.pin.ReferenceFrame.LOCAL
         shoulder = shoulder_joint or self.joints[0]
         self.reach_m = kinematics.reach_bound(shoulder, self.frame)
         self._shoulder_id = kinematics.model.getJointId(shoulder)
@@ -320,8 +322,16 @@ class IKSolver:
         return np.array(self.pin.log6(frame_to_target).vector), frame_to_target
 
     def _descend(self, q: np.ndarray, target: Any) -> tuple[np.ndarray, int]:
-        """Levenberg-Marquardt from ``q``; returns the last accepted configuration and iterations."""
+        """Levenberg-Marquardt from ``q``; returns the last accepted configuration and iterations.
+
+        The loop calls pinocchio and numpy's ufuncs directly (not :meth:`Kinematics.frame_jacobian`
+        nor ``np.clip``): a plan runs tens of thousands of iterations, and their checks and
+        wrappers took a third of its time. The arithmetic is theirs, to the last bit.
+        """
         options = self.options
+        pin, model, data = self.pin, self.kinematics.model, self.kinematics.data
+        active, lower, upper = self._active, self._active_lower, self._active_upper
+        stall, stall_ratio = options.stall_iterations, options.stall_ratio
         damping = options.initial_damping
         error, frame_to_target = self._error(q, target)
         cost = float(error @ error)
@@ -331,19 +341,16 @@ class IKSolver:
             position, orientation = _log_errors(frame_to_target)
             if self._within_tolerance(position, orientation):
                 return q, iteration - 1
-            stall = options.stall_iterations
-            if stall and len(costs) > stall and costs[-1] > options.stall_ratio * costs[-1 - stall]:
+            if stall and len(costs) > stall and costs[-1] > stall_ratio * costs[-1 - stall]:
                 return q, iteration - 1
-            jacobian = self.kinematics.frame_jacobian(q, self.frame)[:, self._active]
-            jacobian = -np.array(self.pin.Jlog6(frame_to_target.inverse())) @ jacobian
+            local = np.array(pin.computeFrameJacobian(model, data, q, self._frame_id, self._local))
+            jacobian = -np.array(pin.Jlog6(frame_to_target.inverse())) @ local[:, active]
             # J J^T once per iteration: a refused step only changes the damping.
             normal = jacobian @ jacobian.T
             while True:
                 step = -jacobian.T @ np.linalg.solve(normal + damping * _EYE6, error)
                 candidate = q.copy()
-                candidate[self._active] = np.clip(
-                    q[self._active] + step, self._lower[self._active], self._upper[self._active]
-                )
+                candidate[active] = np.minimum(np.maximum(q[active] + step, lower), upper)
                 candidate_error, candidate_transform = self._error(candidate, target)
                 candidate_cost = float(candidate_error @ candidate_error)
                 if candidate_cost < cost:
@@ -363,10 +370,11 @@ _EYE6 = np.eye(6)
 
 def _log_errors(frame_to_target: Any) -> tuple[float, float]:
     """(position error [m], rotation angle [rad]) of a frame-to-target transform (a pinocchio SE3)."""
-    translation = np.asarray(frame_to_target.translation)
-    rotation = np.asarray(frame_to_target.rotation)
-    cos = (float(np.trace(rotation)) - 1.0) / 2.0
-    return float(np.linalg.norm(translation)), math.acos(max(-1.0, min(1.0, cos)))
+    # Plain floats: a call per iteration, where numpy's norm and trace cost more than the sums.
+    x, y, z = frame_to_target.translation.tolist()
+    rotation = frame_to_target.rotation
+    cos = (float(rotation[0, 0] + rotation[1, 1] + rotation[2, 2]) - 1.0) / 2.0
+    return math.sqrt(x * x + y * y + z * z), math.acos(max(-1.0, min(1.0, cos)))
 
 
 def _cost(result: IKResult) -> float:
