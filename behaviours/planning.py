@@ -31,6 +31,7 @@ runs, never when the registry or the CLI imports this module.
 from __future__ import annotations
 
 import concurrent.futures
+import copy
 import functools
 import itertools
 import math
@@ -390,7 +391,37 @@ def drive_planner(
 Leg = tuple[list[tuple[float, float]], tuple[float, float, float]]
 
 
+# How many routes a process remembers by the content of their floor map and cloud and their two
+# ends (:func:`content_of`): a search of an explored home for another target drives the routes
+# the last one drove, and each one planned takes tens of milliseconds of the tick.
+ROUTES = 4096
+_ROUTES: Any = None
+
+
 def ch_route(
+    floor: Any, cloud: Any, start: Any, goal: Any, planners: dict[float, Any] | None = None
+) -> list[Leg]:
+    """The base's motions from ``start`` to ``goal`` (x, y, yaw): (waypoints, target) legs; a
+    route planned before on a floor map and cloud of the same content is remembered (a copy).
+    See :func:`plan_route` for how it is planned.
+
+    Raises:
+        PathError: no path at all.
+    """
+    global _ROUTES
+    if _ROUTES is None:
+        from godhs_bt.planning.memo import Memo
+
+        _ROUTES = Memo(ROUTES)
+    key = (content_of(floor, cloud), tuple(float(v) for v in start), tuple(float(v) for v in goal))
+    legs = _ROUTES.get(key)
+    if legs is None:
+        legs = plan_route(floor, cloud, start, goal, planners)
+        _ROUTES.put(key, legs)
+    return copy.deepcopy(legs)
+
+
+def plan_route(
     floor: Any, cloud: Any, start: Any, goal: Any, planners: dict[float, Any] | None = None
 ) -> list[Leg]:
     """The base's motions from ``start`` to ``goal`` (x, y, yaw): (waypoints, target) legs.
@@ -1269,24 +1300,23 @@ CONTACT_DEPTH_M = 0.05
 # one before (a route back to it after a step out).
 ROUTE_CACHES = 2
 _ROUTE_CACHES: Any = None
-# The last floor map and cloud digested, by identity, with their digest: a behaviour asks for its
-# routes' cache at each of its phases, with the same objects.
-_LAST_DIGESTED: list[Any] = []
-_DIGEST_LOCK = threading.Lock()
+# The last floor map and cloud each thread digested, by identity, with their digest: a behaviour
+# asks for its routes at each of its phases, and SortPoses for every pair of its CH poses, with
+# the same objects (the planner's thread and the tick's each with their own).
+_LAST_DIGESTED = threading.local()
 
 
 def content_of(floor: Any, cloud: Any) -> str:
-    """The :func:`~godhs_bt.planning.memo.digest` of a floor map and cloud, the last one by identity.
-    Floor maps and clouds are never changed in place (a contact marked is a new floor map)."""
+    """The :func:`~godhs_bt.planning.memo.digest` of a floor map and cloud, the last one of this
+    thread by identity. Floor maps and clouds are never changed in place (a contact marked is a
+    new floor map)."""
     from godhs_bt.planning.memo import digest
 
-    with _DIGEST_LOCK:
-        last = list(_LAST_DIGESTED)
-    if last and last[0] is floor and last[1] is cloud:
+    last = getattr(_LAST_DIGESTED, "pair", None)
+    if last is not None and last[0] is floor and last[1] is cloud:
         return str(last[2])
     content = digest(floor, cloud)
-    with _DIGEST_LOCK:
-        _LAST_DIGESTED[:] = [floor, cloud, content]
+    _LAST_DIGESTED.pair = (floor, cloud, content)
     return content
 
 
@@ -1310,8 +1340,7 @@ def forget_routes() -> None:
     """Drop the :func:`route_cache`, the lattices and the grids of :func:`reachable_grid`: their
     floor maps, clouds and planners belong to the episode that drove on them, and would stay in
     memory into the next episode (and the next home's exploration)."""
-    with _DIGEST_LOCK:
-        _LAST_DIGESTED.clear()
+    _LAST_DIGESTED.pair = None
     for memo in (_ROUTE_CACHES, _LATTICES, _REACHABLE):
         if memo is not None:
             memo.clear()

@@ -321,6 +321,9 @@ def _show_command(
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``godhs-bt``; returns the exit code."""
+    from godhs_bt.deps import one_blas_thread
+
+    one_blas_thread()
     args = _parser().parse_args(argv)
     from godhs_bt.errors import GodhsError
 

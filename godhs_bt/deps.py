@@ -10,6 +10,7 @@ installs it.
 from __future__ import annotations
 
 import importlib
+import os
 from collections.abc import Callable, Mapping
 from types import ModuleType
 from typing import Any
@@ -24,6 +25,18 @@ _PACKAGES: dict[str, tuple[str, dict[str, str]]] = {
     "pinocchio": ("pin", {}),
     "ollama": ("ollama", {}),
 }
+
+
+def one_blas_thread() -> None:
+    """Have numpy's and scipy's OpenBLAS run on one thread, in this process if neither is imported
+    yet and in the processes it spawns, unless ``OPENBLAS_NUM_THREADS`` says otherwise.
+
+    The planner's and the sensors' matrices are small (a cloud times a 3 x 3 rotation, 6 x 6 IK
+    steps), and OpenBLAS's threads cost more than they share: back-projecting a 320 x 240 capture
+    took 23 ms with its threads beside a second worker, 3 ms on one. A search runs its planner on a
+    thread of its own, and a benchmark a process per core, which keep the cores busy.
+    """
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 
 def require(module: str) -> ModuleType:

@@ -13,6 +13,7 @@ u = cx + fx x / z, v = cy + fy y / z.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -143,19 +144,31 @@ def point_cloud(images: CameraImages, stride: int = 1, max_depth_m: float | None
 
 def _back_projected(images: CameraImages, stride: int) -> tuple[PointCloud, np.ndarray]:
     """Every ``stride``-th pixel's point that sees something, and the depth of each [m]."""
-    fx, fy, cx, cy = images.intrinsics
     depth = images.depth_m[::stride, ::stride].astype(np.float64)
     labels = images.segmentation[::stride, ::stride]
-    height, width = images.depth_m.shape
-    v, u = np.mgrid[0:height:stride, 0:width:stride]
+    across, down = _rays(images.depth_m.shape, stride, tuple(float(v) for v in images.intrinsics))
     keep = (labels >= 0) & (depth < images.far_m * _FAR_FRACTION)
     z = depth[keep]
-    optical = np.stack([(u[keep] - cx) / fx * z, (v[keep] - cy) / fy * z, z], axis=1)
+    optical = np.stack([across[keep] * z, down[keep] * z, z], axis=1)
     rotation, origin = images.world_from_optical[:3, :3], images.world_from_optical[:3, 3]
     points, labels = optical @ rotation.T + origin, labels[keep].astype(np.int32)
     for array in (points, labels, z):
         array.flags.writeable = False
     return PointCloud(points=points, labels=labels), z
+
+
+@functools.lru_cache(maxsize=8)
+def _rays(
+    shape: tuple[int, ...], stride: int, intrinsics: tuple[float, ...]
+) -> tuple[np.ndarray, np.ndarray]:
+    """((u - cx) / fx, (v - cy) / fy) of every ``stride``-th pixel: x / z and y / z of its ray,
+    the same for every capture of a camera (read-only)."""
+    fx, fy, cx, cy = intrinsics
+    v, u = np.mgrid[0 : shape[0] : stride, 0 : shape[1] : stride]
+    across, down = (u - cx) / fx, (v - cy) / fy
+    for array in (across, down):
+        array.flags.writeable = False
+    return across, down
 
 
 __all__ = ["CameraImages", "LidarScan", "PointCloud", "point_cloud"]

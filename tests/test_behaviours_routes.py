@@ -349,6 +349,33 @@ def test_the_lattices_of_equal_floor_maps_and_clouds_are_built_once_for_every_st
     planning.forget_routes()
 
 
+def test_a_route_planned_on_an_equal_floor_map_and_cloud_is_remembered(
+    world: DarkoWorld, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # A search for another target drives the routes the last one drove, on maps of the same content.
+    from godhs_bt.behaviours import planning
+
+    planned: list[object] = []
+    planning_route = planning.plan_route
+
+    def counted(*args: object, **kwargs: object) -> object:
+        planned.append(args[2])
+        return planning_route(*args, **kwargs)
+
+    monkeypatch.setattr(planning, "plan_route", counted)
+    start, goal = (6.0, 2.0, 0.0), (5.2, 3.1, 1.5)
+    first = planning.ch_route(world.floor_map(0.05), planning.carrier_cloud(world, "shoe_shelf"), start, goal)
+    first[0][0].append((0.0, 0.0))  # a copy: what a caller does with it stays its own
+    again = planning.ch_route(world.floor_map(0.05), planning.carrier_cloud(world, "shoe_shelf"), start, goal)
+    assert len(planned) == 1 and again == planning_route(
+        world.floor_map(0.05), planning.carrier_cloud(world, "shoe_shelf"), start, goal
+    )
+    planning.ch_route(
+        world.floor_map(0.05), planning.carrier_cloud(world, "shoe_shelf"), start, (5.2, 3.0, 1.5)
+    )
+    assert len(planned) == 2
+
+
 def test_a_route_crosses_a_shut_door_s_sweep_but_the_pose_to_open_it_keeps_off_it() -> None:
     # The family house's bathroom has one passage between its sink and its cabinet, and the
     # cabinet's door, opened, would fill it. Kept off as if open, the sweep cut the bathroom in

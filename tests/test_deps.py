@@ -45,3 +45,24 @@ def test_the_heavy_libraries_import_on_this_machine() -> None:
     # The set-up installs them; this fails loudly when a system library is missing.
     for module in ("open3d", "pybullet", "pinocchio"):
         assert deps.require(module) is not None
+
+
+def test_blas_runs_on_one_thread_unless_the_user_says_otherwise(monkeypatch: pytest.MonkeyPatch) -> None:
+    import os
+
+    from godhs_bt.deps import one_blas_thread
+
+    monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
+    one_blas_thread()
+    assert os.environ["OPENBLAS_NUM_THREADS"] == "1"
+    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "4")
+    one_blas_thread()
+    assert os.environ["OPENBLAS_NUM_THREADS"] == "4"
+    # The command line sets it before numpy loads, so that its own OpenBLAS runs on one thread.
+    monkeypatch.delenv("OPENBLAS_NUM_THREADS")
+    probe = (
+        "import os\nfrom godhs_bt import cli\ntry:\n    cli.main(['--version'])\nexcept SystemExit:\n    pass\n"
+        "print(os.environ.get('OPENBLAS_NUM_THREADS'))"
+    )
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout
+    assert out.strip().splitlines()[-1] == "1"

@@ -40,15 +40,46 @@ def test_equal_content_in_other_objects_has_one_digest() -> None:
         lambda m: dataclasses.replace(m, note="y"),
         lambda m: dataclasses.replace(m, inner=a_map()),
     ],
-    ids=["a value", "the dtype", "the shape", "the order", "a float", "a list for a tuple", "a string", "a field"],
+    ids=[
+        "a value",
+        "the dtype",
+        "the shape",
+        "the order",
+        "a float",
+        "a list for a tuple",
+        "a string",
+        "a field",
+    ],
 )
 def test_any_difference_changes_the_digest(changed: object) -> None:
     assert digest(changed(a_map())) != digest(a_map())  # type: ignore[operator]
 
 
+class Grid:
+    """A plain object, as an occupancy grid is."""
+
+    def __init__(self, cells: np.ndarray) -> None:
+        self.cells = cells
+        self.resolution_m = 0.05
+
+
+def test_a_plain_object_is_read_by_its_attributes() -> None:
+    assert digest(Grid(np.zeros(3))) == digest(Grid(np.zeros(3)))
+    assert digest(Grid(np.zeros(3))) != digest(Grid(np.ones(3)))
+    changed = Grid(np.zeros(3))
+    changed.resolution_m = 0.1
+    assert digest(changed) != digest(Grid(np.zeros(3)))
+
+
 def test_what_it_cannot_read_is_refused_not_taken_for_something_else() -> None:
-    with pytest.raises(DigestError, match="cannot digest a builtins.object"):
+    import threading
+
+    with pytest.raises(DigestError, match=r"cannot digest a builtins\.object"):
         digest(object())
+    with pytest.raises(DigestError, match="lock"):
+        digest(Grid(threading.Lock()))  # type: ignore[arg-type]
+    with pytest.raises(DigestError, match="module"):
+        digest(np)
     with pytest.raises(DigestError, match="Python objects"):
         digest(np.array([object()]))
     with pytest.raises(DigestError, match="function"):

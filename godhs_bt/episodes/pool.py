@@ -26,6 +26,10 @@ _log = logging.getLogger(__name__)
 
 
 def _executor(workers: int) -> ProcessPoolExecutor:
+    from godhs_bt.deps import one_blas_thread
+
+    # A worker per core: their BLAS threads would only take turns with the other workers.
+    one_blas_thread()
     # Spawned, not forked: a fork would copy whatever the scheduling process has loaded and opened.
     return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
 

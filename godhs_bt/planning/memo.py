@@ -11,8 +11,10 @@ of its own). :func:`digest` names such inputs by their content and :class:`Memo`
 results under that name, so that a plan made once is not made again.
 
 A digest covers numpy arrays (dtype, shape and bytes), dataclasses (their class and every
-field), sequences, mappings, sets, and plain values; anything else raises
-:class:`DigestError`, so that an input the digest cannot see into is never taken for another.
+field), other objects by their class and every attribute they hold, sequences, mappings, sets,
+and plain values; anything else (a function, a module, an extension's object such as an open3d
+scene) raises :class:`DigestError`, so that an input the digest cannot see into is never taken
+for another.
 """
 
 from __future__ import annotations
@@ -83,6 +85,13 @@ def _feed(sha: Any, value: Any) -> None:
         for item in sorted(value, key=repr):
             _feed(sha, item)
         sha.update(b")")
+    elif hasattr(value, "__dict__") and not callable(value) and not isinstance(value, type(enum)):
+        # A plain object (an occupancy grid): its class and every attribute it holds.
+        sha.update(f"{type(value).__module__}.{type(value).__qualname__}{{".encode())
+        for name, item in sorted(vars(value).items()):
+            sha.update(f"{name}=".encode())
+            _feed(sha, item)
+        sha.update(b"}")
     else:
         raise DigestError(f"cannot digest a {type(value).__module__}.{type(value).__qualname__}")
 
