@@ -170,10 +170,13 @@ def drive_space(
     return space
 
 
-# The route planners' lattices by the content of the floor map and cloud they were made for, and
-# the last reachable grids by that and the start: every feature of a carrier gets a floor map
-# object of its own (GetMappedCarrier makes one each time), of the same content while no contact
-# was marked, and DetermineEEPoses and DetermineCHPoses ask for the same grid one after the other.
+# The route planners' lattices by the content of the floor map and cloud they were made for (a
+# few, some megabytes each), and the reachable grids by that and the start (tens of kilobytes
+# each): every feature of a carrier gets a floor map object of its own (GetMappedCarrier makes
+# one each time), of the same content while no contact was marked; DetermineEEPoses and
+# DetermineCHPoses ask for the same grid one after the other; and a search of an explored home
+# for another target asks for the grids the last one asked for, from the same poses.
+LATTICES, REACHABLE = 4, 512
 _LATTICES: Any = None
 _REACHABLE: Any = None
 
@@ -183,7 +186,7 @@ def _memos() -> tuple[Any, Any]:
     if _LATTICES is None:
         from godhs_bt.planning.memo import Memo
 
-        _LATTICES, _REACHABLE = Memo(4), Memo(8)
+        _LATTICES, _REACHABLE = Memo(LATTICES), Memo(REACHABLE)
     return _LATTICES, _REACHABLE
 
 
@@ -1337,11 +1340,12 @@ def route_cache(floor: Any, cloud: Any) -> dict[Any, Any]:
 
 
 def forget_routes() -> None:
-    """Drop the :func:`route_cache`, the lattices and the grids of :func:`reachable_grid`: their
-    floor maps, clouds and planners belong to the episode that drove on them, and would stay in
-    memory into the next episode (and the next home's exploration)."""
+    """Drop the :func:`route_cache` and the lattices of :func:`reachable_grid`: their floor maps,
+    clouds and planners belong to the episode that drove on them, and would stay in memory into
+    the next episode (and the next home's exploration). The grids and the routes remembered, a
+    few kilobytes each, stay for the next search."""
     _LAST_DIGESTED.pair = None
-    for memo in (_ROUTE_CACHES, _LATTICES, _REACHABLE):
+    for memo in (_ROUTE_CACHES, _LATTICES):
         if memo is not None:
             memo.clear()
 

@@ -175,6 +175,11 @@ class Arm:
         self.arm_links = {index for index in parents if self._indices[0] in _ancestry(index, parents)}
         self.self_pairs = self._self_collision_pairs(parents)
         self._self_links = sorted({link for pair in self.self_pairs for link in pair})
+        # Each pair's two links as rows of the links' boxes, to test every pair's boxes at once.
+        row = {link: i for i, link in enumerate(self._self_links)}
+        self._pair_rows = np.array(
+            [[row[a] for a, _ in self.self_pairs], [row[b] for _, b in self.self_pairs]], dtype=int
+        ).reshape(2, -1)
         self.motion: ArmMotion | None = None
         self.hold(arm.home)
 
@@ -397,11 +402,13 @@ class Arm:
                 found[key] = (min(deepest_m, distance_m), total_n + force_n)
         # Only pairs whose bounding boxes (which pybullet grows by the collision margin) overlap
         # can touch: a few of the fifty or so, each measured at every check of every motion.
-        boxes = {link: p.getAABB(robot, link, physicsClientId=c) for link in self._self_links}
-        for a, b in self.self_pairs:
-            (a_low, a_high), (b_low, b_high) = boxes[a], boxes[b]
-            if any(a_low[k] > b_high[k] or b_low[k] > a_high[k] for k in range(3)):
-                continue
+        if not self.self_pairs:
+            return found
+        boxes = np.array([p.getAABB(robot, link, physicsClientId=c) for link in self._self_links])
+        first, second = boxes[self._pair_rows[0]], boxes[self._pair_rows[1]]
+        apart = ((first[:, 0] > second[:, 1]) | (second[:, 0] > first[:, 1])).any(axis=1)
+        for index in np.flatnonzero(~apart):
+            a, b = self.self_pairs[index]
             points = p.getClosestPoints(robot, robot, 0.0, a, b, physicsClientId=c)
             if points:
                 # The arm's link first, as in a contact with the scene.

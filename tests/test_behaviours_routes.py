@@ -334,17 +334,18 @@ def test_the_lattices_of_equal_floor_maps_and_clouds_are_built_once_for_every_st
 
     monkeypatch.setattr(planning, "lattice_planner", counted)
     floor, cloud = world.floor_map(0.05), planning.carrier_cloud(world, "shoe_shelf")
-    first = planning.reachable_grid(floor, cloud, (6.0, 2.0, 0.0))
+    # Starts of this test alone: the grids of every start are remembered across episodes.
+    first = planning.reachable_grid(floor, cloud, (6.02, 2.01, 0.0))
     assert len(built) == 1
     other = planning.reachable_grid(
-        world.floor_map(0.05), planning.carrier_cloud(world, "shoe_shelf"), (6.3, 2.1, 0.5)
+        world.floor_map(0.05), planning.carrier_cloud(world, "shoe_shelf"), (6.32, 2.11, 0.5)
     )
     assert len(built) == 1 and other is not first
-    fresh = planning._reachable_grid(floor, planning._lattices(floor, cloud), (6.3, 2.1, 0.5))
+    fresh = planning._reachable_grid(floor, planning._lattices(floor, cloud), (6.32, 2.11, 0.5))
     assert np.array_equal(other.cells, fresh.cells) and other.origin_xy == fresh.origin_xy
     occupied = floor.occupied.copy()
     occupied[10, 10] = not occupied[10, 10]
-    planning.reachable_grid(dataclasses.replace(floor, occupied=occupied), cloud, (6.0, 2.0, 0.0))
+    planning.reachable_grid(dataclasses.replace(floor, occupied=occupied), cloud, (6.02, 2.01, 0.0))
     assert len(built) == 3  # the two above, and this one's
     planning.forget_routes()
 
