@@ -314,6 +314,19 @@ def test_the_route_cache_is_shared_by_equal_floor_maps_and_clouds(world: DarkoWo
     planning.forget_routes()
 
 
+def _calls_of(monkeypatch: pytest.MonkeyPatch, module: object, name: str) -> list[object]:
+    """The calls of ``module.name`` from now on (their first arguments), the function still run."""
+    calls: list[object] = []
+    function = getattr(module, name)
+
+    def counted(*args: object, **kwargs: object) -> object:
+        calls.append(args[0])
+        return function(*args, **kwargs)
+
+    monkeypatch.setattr(module, name, counted)
+    return calls
+
+
 def test_the_lattices_of_equal_floor_maps_and_clouds_are_built_once_for_every_start(
     world: DarkoWorld, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -325,14 +338,7 @@ def test_the_lattices_of_equal_floor_maps_and_clouds_are_built_once_for_every_st
     from godhs_bt.behaviours import planning
 
     planning.forget_routes()
-    built: list[object] = []
-    making = planning.lattice_planner
-
-    def counted(*args: object, **kwargs: object) -> object:
-        built.append(args[0])
-        return making(*args, **kwargs)
-
-    monkeypatch.setattr(planning, "lattice_planner", counted)
+    built = _calls_of(monkeypatch, planning, "lattice_planner")
     floor, cloud = world.floor_map(0.05), planning.carrier_cloud(world, "shoe_shelf")
     # Starts of this test alone: the grids of every start are remembered across episodes.
     first = planning.reachable_grid(floor, cloud, (6.02, 2.01, 0.0))
@@ -356,14 +362,8 @@ def test_a_route_planned_on_an_equal_floor_map_and_cloud_is_remembered(
     # A search for another target drives the routes the last one drove, on maps of the same content.
     from godhs_bt.behaviours import planning
 
-    planned: list[object] = []
     planning_route = planning.plan_route
-
-    def counted(*args: object, **kwargs: object) -> object:
-        planned.append(args[2])
-        return planning_route(*args, **kwargs)
-
-    monkeypatch.setattr(planning, "plan_route", counted)
+    planned = _calls_of(monkeypatch, planning, "plan_route")
     start, goal = (6.0, 2.0, 0.0), (5.2, 3.1, 1.5)
     first = planning.ch_route(world.floor_map(0.05), planning.carrier_cloud(world, "shoe_shelf"), start, goal)
     first[0][0].append((0.0, 0.0))  # a copy: what a caller does with it stays its own
