@@ -1305,7 +1305,8 @@ ROUTE_CACHES = 2
 _ROUTE_CACHES: Any = None
 # The last floor map and cloud each thread digested, by identity, with their digest: a behaviour
 # asks for its routes at each of its phases, and SortPoses for every pair of its CH poses, with
-# the same objects (the planner's thread and the tick's each with their own).
+# the same objects (the planner's thread and the tick's each with their own). Weak references:
+# the planner's threads outlive the episode, whose maps are not to be kept past its end.
 _LAST_DIGESTED = threading.local()
 
 
@@ -1313,13 +1314,18 @@ def content_of(floor: Any, cloud: Any) -> str:
     """The :func:`~godhs_bt.planning.memo.digest` of a floor map and cloud, the last one of this
     thread by identity. Floor maps and clouds are never changed in place (a contact marked is a
     new floor map)."""
+    import weakref
+
     from godhs_bt.planning.memo import digest
 
     last = getattr(_LAST_DIGESTED, "pair", None)
-    if last is not None and last[0] is floor and last[1] is cloud:
+    if last is not None and last[0]() is floor and last[1]() is cloud:
         return str(last[2])
     content = digest(floor, cloud)
-    _LAST_DIGESTED.pair = (floor, cloud, content)
+    try:
+        _LAST_DIGESTED.pair = (weakref.ref(floor), weakref.ref(cloud), content)
+    except TypeError:  # an object without weak references (None for no cloud) is digested each time
+        _LAST_DIGESTED.pair = None
     return content
 
 

@@ -356,6 +356,23 @@ def test_the_lattices_of_equal_floor_maps_and_clouds_are_built_once_for_every_st
     planning.forget_routes()
 
 
+def test_the_digest_of_the_last_floor_map_keeps_no_map_alive(world: DarkoWorld) -> None:
+    # The planner's threads outlive an episode: what they digested last must not outlive it.
+    import gc
+    import weakref
+
+    from godhs_bt.behaviours import planning
+
+    floor, cloud = world.floor_map(0.05), planning.carrier_cloud(world, "shoe_shelf")
+    content = planning.content_of(floor, cloud)
+    assert planning.content_of(floor, cloud) == content == planning.content_of(world.floor_map(0.05), cloud)
+    gone = weakref.ref(floor)
+    planning.content_of(floor, cloud)
+    del floor
+    gc.collect()
+    assert gone() is None
+
+
 def test_a_route_planned_on_an_equal_floor_map_and_cloud_is_remembered(
     world: DarkoWorld, monkeypatch: pytest.MonkeyPatch
 ) -> None:
