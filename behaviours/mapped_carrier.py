@@ -16,6 +16,7 @@ from typing import Any
 from godhs_bt.bt.behaviour import Status
 from godhs_bt.bt.params import Key, Param
 from godhs_bt.capabilities import Articulation
+from godhs_bt.planning.memo import Memo
 
 from .plan_memo import inputs_digest
 from .planning import _REASON, MAP_RESOLUTION_M, _Stage, content_of, mark_contacts
@@ -29,16 +30,8 @@ APPROACH_SEARCH_M = 2.0
 # (:mod:`godhs_bt.planning.memo`): a search of an explored home for another target asks for the
 # same carriers' boxes on the same map (some 30 ms each) and their approaches (20 ms).
 REMEMBERED = 1024
-_MEMOS: list[Any] = []
-
-
-def _remembered() -> tuple[Any, Any]:
-    """The memos of boxes and of approach poses."""
-    if not _MEMOS:
-        from godhs_bt.planning.memo import Memo
-
-        _MEMOS.extend([Memo(REMEMBERED), Memo(REMEMBERED)])
-    return _MEMOS[0], _MEMOS[1]
+_BOXES: Memo[Any] = Memo(REMEMBERED)
+_APPROACHES: Memo[Any] = Memo(REMEMBERED)
 
 
 class GetMappedCarrier(_Stage):
@@ -137,13 +130,12 @@ class GetMappedCarrier(_Stage):
         assert not isinstance(self._inputs, str)
         carrier, model, points, grid, position, carriers, contacts = self._inputs
         points = checked_cloud(points)
-        boxes, approaches = _remembered()
 
         def box_of() -> Any:
             return estimate_box(points, model, grid, models=carriers.models)
 
         key = inputs_digest("box", points, model, grid, carriers.models)
-        box = box_of() if key is None else boxes.get_or_make(key, box_of)
+        box = box_of() if key is None else _BOXES.get_or_make(key, box_of)
         sweep = opening_sweep(box) if self.p.swept else None
         if self.p.opened and box.opening and position is not None:
             # The cloud was captured closed: its front (the door or the drawer's face, a handle
@@ -160,7 +152,7 @@ class GetMappedCarrier(_Stage):
         if contacts:
             # What the base ran into since the map was made stays in the way of every plan.
             floor = mark_contacts(floor, contacts)
-        approach = approaches.get_or_make(content_of(floor, cloud), lambda: approach_pose(floor, cloud))
+        approach = _APPROACHES.get_or_make(content_of(floor, cloud), lambda: approach_pose(floor, cloud))
         return cloud, floor, list(approach)
 
     def done(self, result: Any) -> str:

@@ -30,12 +30,10 @@ import logging
 import threading
 import weakref
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from godhs_bt.errors import GodhsError
-
-if TYPE_CHECKING:
-    from godhs_bt.planning.memo import Memo
+from godhs_bt.planning.memo import Memo
 
 logger = logging.getLogger(__name__)
 
@@ -70,20 +68,9 @@ class PlanMemo:
     """The pairs of plans by key, and what each EE plan handed out came from (module docstring)."""
 
     def __init__(self, capacity: int = PLANS) -> None:
-        self.capacity = capacity
-        self._pairs: Memo[_Pair] | None = None
+        self.pairs: Memo[_Pair] = Memo(capacity)
         self._handed: dict[int, tuple[weakref.ref[Any], _Handed]] = {}
         self._lock = threading.Lock()
-
-    @property
-    def pairs(self) -> Memo[_Pair]:
-        """The pairs by key (made on first use: the registry imports this module, and numpy
-        is not to be imported then)."""
-        if self._pairs is None:
-            from godhs_bt.planning.memo import Memo
-
-            self._pairs = Memo(self.capacity)
-        return self._pairs
 
     def ee_plan(self, key: str | None, make: Callable[[], Any]) -> Any:
         """The EE plan of ``key``: remembered (a copy, without its pool) when its pair is, else

@@ -43,6 +43,7 @@ from godhs_bt.bt.behaviour import Behaviour, Status
 from godhs_bt.bt.params import Key, Param
 from godhs_bt.capabilities import Arm, Articulation, Base, Camera, Motion, MotionState, SceneGeometry
 from godhs_bt.errors import GodhsError
+from godhs_bt.planning.memo import Memo
 
 from .motion import FollowMotion
 
@@ -177,17 +178,8 @@ def drive_space(
 # DetermineCHPoses ask for the same grid one after the other; and a search of an explored home
 # for another target asks for the grids the last one asked for, from the same poses.
 LATTICES, REACHABLE = 4, 512
-_LATTICES: Any = None
-_REACHABLE: Any = None
-
-
-def _memos() -> tuple[Any, Any]:
-    global _LATTICES, _REACHABLE
-    if _LATTICES is None:
-        from godhs_bt.planning.memo import Memo
-
-        _LATTICES, _REACHABLE = Memo(LATTICES), Memo(REACHABLE)
-    return _LATTICES, _REACHABLE
+_LATTICES: Memo[list[Any]] = Memo(LATTICES)
+_REACHABLE: Memo[tuple[Any]] = Memo(REACHABLE)
 
 
 def reachable_grid(floor: Any, cloud: Any, start: Any) -> Any:
@@ -198,14 +190,13 @@ def reachable_grid(floor: Any, cloud: Any, start: Any) -> Any:
     before it plans). Remembered by the content of the floor map and cloud
     (:mod:`godhs_bt.planning.memo`): the lattices for later starts, the grid for this one."""
     start = tuple(float(v) for v in start)
-    lattices, reachable = _memos()
     content = content_of(floor, cloud)
     key = (content, start)
-    grid = reachable.get(key)
+    grid = _REACHABLE.get(key)
     if grid is None:
-        maps = lattices.get_or_make(content, lambda: _lattices(floor, cloud))
+        maps = _LATTICES.get_or_make(content, lambda: _lattices(floor, cloud))
         grid = _reachable_grid(floor, maps, start)
-        reachable.put(key, (grid,))
+        _REACHABLE.put(key, (grid,))
         return grid
     return grid[0]
 
@@ -398,7 +389,7 @@ Leg = tuple[list[tuple[float, float]], tuple[float, float, float]]
 # ends (:func:`content_of`): a search of an explored home for another target drives the routes
 # the last one drove, and each one planned takes tens of milliseconds of the tick.
 ROUTES = 4096
-_ROUTES: Any = None
+_ROUTES: Memo[list[Leg]] = Memo(ROUTES)
 
 
 def ch_route(
@@ -411,11 +402,6 @@ def ch_route(
     Raises:
         PathError: no path at all.
     """
-    global _ROUTES
-    if _ROUTES is None:
-        from godhs_bt.planning.memo import Memo
-
-        _ROUTES = Memo(ROUTES)
     key = (content_of(floor, cloud), tuple(float(v) for v in start), tuple(float(v) for v in goal))
     legs = _ROUTES.get(key)
     if legs is None:
@@ -1302,7 +1288,7 @@ CONTACT_DEPTH_M = 0.05
 # How many floor maps and clouds keep their route caches: the carrier being inspected, and the
 # one before (a route back to it after a step out).
 ROUTE_CACHES = 2
-_ROUTE_CACHES: Any = None
+_ROUTE_CACHES: Memo[dict[Any, Any]] = Memo(ROUTE_CACHES)
 # The last floor map and cloud each thread digested, by identity, with their digest: a behaviour
 # asks for its routes at each of its phases, and SortPoses for every pair of its CH poses, with
 # the same objects (the planner's thread and the tick's each with their own). Weak references:
@@ -1336,11 +1322,6 @@ def route_cache(floor: Any, cloud: Any) -> dict[Any, Any]:
     nothing moved, and the features of one carrier (its top, its inside, its sides) then share
     their planners (in a random search of the studio, 200 of 322 planners built were ones built
     before). The last :data:`ROUTE_CACHES` are kept."""
-    global _ROUTE_CACHES
-    if _ROUTE_CACHES is None:
-        from godhs_bt.planning.memo import Memo
-
-        _ROUTE_CACHES = Memo(ROUTE_CACHES)
     cache: dict[Any, Any] = _ROUTE_CACHES.get_or_make(content_of(floor, cloud), dict)
     return cache
 
@@ -1352,8 +1333,7 @@ def forget_routes() -> None:
     few kilobytes each, stay for the next search."""
     _LAST_DIGESTED.pair = None
     for memo in (_ROUTE_CACHES, _LATTICES):
-        if memo is not None:
-            memo.clear()
+        memo.clear()
 
 
 def free_pose(

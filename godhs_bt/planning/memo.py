@@ -27,8 +27,6 @@ import threading
 from collections.abc import Callable, Hashable, Mapping
 from typing import Any, Generic, TypeVar
 
-import numpy as np
-
 T = TypeVar("T")
 
 
@@ -43,13 +41,15 @@ def digest(*values: Any) -> str:
     Raises:
         DigestError: a value of a type it cannot read (an open3d scene, a callable).
     """
+    import numpy as np  # here: the registry makes memos at import, before numpy is needed
+
     sha = hashlib.sha1()
     for value in values:
-        _feed(sha, value)
+        _feed(sha, value, np)
     return sha.hexdigest()
 
 
-def _feed(sha: Any, value: Any) -> None:
+def _feed(sha: Any, value: Any, np: Any) -> None:
     # Every value starts with a tag naming its kind, so that [1, 2] and (1, 2), or the bytes of
     # a float and of an int array, do not feed the same stream. A numpy scalar is its Python value
     # (np.float64 is a float, but names itself otherwise).
@@ -67,30 +67,30 @@ def _feed(sha: Any, value: Any) -> None:
         sha.update(f"{type(value).__module__}.{type(value).__qualname__}(".encode())
         for field in dataclasses.fields(value):
             sha.update(f"{field.name}=".encode())
-            _feed(sha, getattr(value, field.name))
+            _feed(sha, getattr(value, field.name), np)
         sha.update(b")")
     elif isinstance(value, (list, tuple)):
         sha.update(f"{type(value).__qualname__}[{len(value)}](".encode())
         for item in value:
-            _feed(sha, item)
+            _feed(sha, item, np)
         sha.update(b")")
     elif isinstance(value, Mapping):
         sha.update(f"mapping[{len(value)}](".encode())
         for key in sorted(value, key=repr):
-            _feed(sha, key)
-            _feed(sha, value[key])
+            _feed(sha, key, np)
+            _feed(sha, value[key], np)
         sha.update(b")")
     elif isinstance(value, (set, frozenset)):
         sha.update(f"set[{len(value)}](".encode())
         for item in sorted(value, key=repr):
-            _feed(sha, item)
+            _feed(sha, item, np)
         sha.update(b")")
     elif hasattr(value, "__dict__") and not callable(value) and not isinstance(value, type(enum)):
         # A plain object (an occupancy grid): its class and every attribute it holds.
         sha.update(f"{type(value).__module__}.{type(value).__qualname__}{{".encode())
         for name, item in sorted(vars(value).items()):
             sha.update(f"{name}=".encode())
-            _feed(sha, item)
+            _feed(sha, item, np)
         sha.update(b"}")
     else:
         raise DigestError(f"cannot digest a {type(value).__module__}.{type(value).__qualname__}")
