@@ -16,9 +16,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from godhs_bt.bt.params import Key, Param
 from godhs_bt.capabilities import Arm, Motion
 from godhs_bt.errors import ParameterError
+from godhs_bt.params import Key, Param
 
 from .motion import FollowMotion
 

@@ -13,9 +13,9 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from godhs_bt.bt.params import Key, Param
 from godhs_bt.capabilities import Base, Motion
 from godhs_bt.errors import ParameterError
+from godhs_bt.params import Key, Param
 
 from .motion import FollowMotion
 

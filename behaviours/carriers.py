@@ -14,8 +14,8 @@ from __future__ import annotations
 from typing import ClassVar, Literal
 
 from godhs_bt.bt.behaviour import Status
-from godhs_bt.bt.params import Key, Param
 from godhs_bt.capabilities import Articulation, Motion, MotionState
+from godhs_bt.params import Key, Param
 
 from .motion import FollowMotion
 

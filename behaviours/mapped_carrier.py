@@ -14,8 +14,8 @@ import math
 from typing import Any
 
 from godhs_bt.bt.behaviour import Status
-from godhs_bt.bt.params import Key, Param
 from godhs_bt.capabilities import Articulation
+from godhs_bt.params import Key, Param
 from godhs_bt.planning.memo import Memo
 
 from .plan_memo import inputs_digest

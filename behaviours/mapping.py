@@ -43,9 +43,9 @@ import time
 from typing import TYPE_CHECKING, Any
 
 from godhs_bt.bt.behaviour import Behaviour, Status
-from godhs_bt.bt.params import Key, Param
 from godhs_bt.capabilities import Arm, Base, Camera, Lidar, Motion, MotionState
 from godhs_bt.errors import GodhsError, ParameterError
+from godhs_bt.params import Key, Param
 
 from .motion import follow
 from .reasoning import _POOL, emit_answer

@@ -22,8 +22,8 @@ from __future__ import annotations
 from typing import Any
 
 from godhs_bt.bt.behaviour import Behaviour, Status
-from godhs_bt.bt.params import Key, Param
 from godhs_bt.capabilities import Camera
+from godhs_bt.params import Key, Param
 
 from .mapping import room_id
 from .search import named_room_carriers

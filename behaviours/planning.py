@@ -40,9 +40,9 @@ from collections.abc import Callable
 from typing import Any
 
 from godhs_bt.bt.behaviour import Behaviour, Status
-from godhs_bt.bt.params import Key, Param
 from godhs_bt.capabilities import Arm, Articulation, Base, Camera, Motion, MotionState, SceneGeometry
 from godhs_bt.errors import GodhsError
+from godhs_bt.params import Key, Param
 from godhs_bt.planning.memo import Memo
 
 from .motion import FollowMotion

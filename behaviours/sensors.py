@@ -17,8 +17,8 @@ here (the registry, and the CLI, load this module): the scan's own counts do.
 from __future__ import annotations
 
 from godhs_bt.bt.behaviour import Behaviour, Status
-from godhs_bt.bt.params import Key, Param
 from godhs_bt.capabilities import Camera, Lidar
+from godhs_bt.params import Key, Param
 
 
 class Scan(Behaviour):

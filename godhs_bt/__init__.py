@@ -16,9 +16,9 @@ __version__ = "0.2.0"
 _EXPORTS = {
     "Behaviour": "godhs_bt.bt.behaviour",
     "Status": "godhs_bt.bt.behaviour",
-    "Param": "godhs_bt.bt.params",
-    "Key": "godhs_bt.bt.params",
-    "Ref": "godhs_bt.bt.params",
+    "Param": "godhs_bt.params",
+    "Key": "godhs_bt.params",
+    "Ref": "godhs_bt.params",
     "BehaviourType": "godhs_bt.bt.registry",
     "Registry": "godhs_bt.bt.registry",
     "default_registry": "godhs_bt.bt.registry",
@@ -37,7 +37,7 @@ _EXPORTS = {
     "Session": "godhs_bt.session",
     "Services": "godhs_bt.services",
     "MotionState": "godhs_bt.capabilities",
-    "Harness": "godhs_bt.bt.harness",
+    "Harness": "godhs_bt.testing.harness",
     "create_world": "godhs_bt.world",
     "FakeWorld": "godhs_bt.testing.fake_world",
     "GodhsError": "godhs_bt.errors",
@@ -58,8 +58,6 @@ if TYPE_CHECKING:
     from godhs_bt.bt.behaviour import Behaviour, Status
     from godhs_bt.bt.episode_log import EpisodeLog
     from godhs_bt.bt.events import Events
-    from godhs_bt.bt.harness import Harness
-    from godhs_bt.bt.params import Key, Param, Ref
     from godhs_bt.bt.ranked_expansion import RankedExpansion, Reorder
     from godhs_bt.bt.registry import BehaviourType, Registry, default_registry
     from godhs_bt.bt.runner import Episode, EpisodeResult, Outcome
@@ -73,7 +71,9 @@ if TYPE_CHECKING:
         SpecError,
         WorldError,
     )
+    from godhs_bt.params import Key, Param, Ref
     from godhs_bt.services import Services
     from godhs_bt.session import Session
     from godhs_bt.testing.fake_world import FakeWorld
+    from godhs_bt.testing.harness import Harness
     from godhs_bt.world import World, WorldType, create_world

@@ -475,9 +475,9 @@ def _new_log_path(spec_label: str) -> Path:
 
 
 def _parse_sets(items: list[str], option: str) -> dict[str, Any]:
-    from godhs_bt.bt import yaml_lines
-    from godhs_bt.bt.params import absolute_key
+    from godhs_bt import yaml_lines
     from godhs_bt.errors import GodhsError
+    from godhs_bt.params import absolute_key
 
     entries = {}
     for item in items:
@@ -492,11 +492,11 @@ def _parse_sets(items: list[str], option: str) -> dict[str, Any]:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from godhs_bt.bt.params import absolute_key
     from godhs_bt.bt.render import tree_text
     from godhs_bt.bt.runner import Episode, tree_keys
     from godhs_bt.bt.spec import dispose
     from godhs_bt.errors import GodhsError
+    from godhs_bt.params import absolute_key
     from godhs_bt.session import Session
 
     if args.every < 1 or args.max_ticks < 1:
@@ -647,9 +647,9 @@ def _search_summary(session: Any, events: list[dict[str, Any]], result: Any, ent
     picture of the map. ``entries``: the run's initial blackboard (the spec's, then --set's)."""
     import json
 
-    from godhs_bt.bt.params import absolute_key
     from godhs_bt.errors import GodhsError
     from godhs_bt.metrics import search_summary
+    from godhs_bt.params import absolute_key
 
     scene_model = getattr(session.world, "scene_model", None)
     if scene_model is None or not any(e["event"] == "search" for e in events):

@@ -7,7 +7,7 @@ moves. What else a world offers is a set of capabilities
 
 A world type is declared by a :class:`WorldType`: its name in specs
 (``world: {type: darko}``), the class that builds it, the capabilities it
-provides and its settings (:class:`~godhs_bt.bt.params.Param` declarations, like a
+provides and its settings (:class:`~godhs_bt.params.Param` declarations, like a
 behaviour's parameters). The declaration is light to import, so a spec's world
 section is checked at load (unknown setting, wrong type, a scene that does not
 exist, a behaviour needing a capability the world lacks) without loading the
@@ -28,10 +28,10 @@ from dataclasses import dataclass
 from importlib import metadata
 from typing import Any, Protocol, runtime_checkable
 
-from godhs_bt.bt.params import Param
 from godhs_bt.capabilities import CAPABILITIES, Clock
 from godhs_bt.deps import import_target
 from godhs_bt.errors import SettingError, WorldError
+from godhs_bt.params import Param
 
 log = logging.getLogger(__name__)
 

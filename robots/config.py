@@ -25,7 +25,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from godhs_bt.bt import yaml_lines
+from godhs_bt import yaml_lines
 from godhs_bt.deps import require
 from godhs_bt.errors import GodhsError
 

@@ -53,7 +53,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Protocol
 
-from godhs_bt.bt import yaml_lines
+from godhs_bt import yaml_lines
 from godhs_bt.errors import GodhsError
 
 from .catalogue import (

@@ -13,8 +13,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from godhs_bt.bt.params import Param
 from godhs_bt.capabilities import Arm, Articulation, Base, Camera, Clock, Lidar, SceneGeometry
+from godhs_bt.params import Param
 from godhs_bt.world import WorldType
 
 # The flat of the GODHS paper spans x -6..12 m and y -6..6 m (18 m x 12 m).

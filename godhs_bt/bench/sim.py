@@ -97,8 +97,9 @@ def _drives(sizes: Sizes) -> dict[str, tuple[Any, list[tuple[float, float, float
     bundled = bundled_scenes()
     for name in sizes.scenes if sizes.scenes is not None else sorted(bundled):
         scene = load_scene(bundled[name])
-        # route() raises for a scene without a start, before the start is read.
+        # route() raises for a scene without a start, so the start is there below.
         stops = route(scene, sizes.carriers, footprint)
+        assert scene.start is not None
         x, y, yaw = (float(v) for v in scene.start)
         drives[name] = (scene, [(x, y, yaw), *stops])
     return drives

@@ -4,11 +4,12 @@ Nothing here knows of a robot or a simulator: behaviours reach the world only
 through the capabilities of :mod:`godhs_bt.capabilities`.
 
 * :mod:`~godhs_bt.bt.spec`: loading and checking YAML tree specs into py_trees trees;
-* :mod:`~godhs_bt.bt.registry`, :mod:`~godhs_bt.bt.behaviour`, :mod:`~godhs_bt.bt.params`:
-  behaviour types, their declared parameters, keys and capabilities;
+* :mod:`~godhs_bt.bt.registry`, :mod:`~godhs_bt.bt.behaviour`: behaviour types, their declared
+  parameters, keys and capabilities (declared with :mod:`godhs_bt.params`);
 * :mod:`~godhs_bt.bt.ranked_expansion`, :mod:`~godhs_bt.bt.decorators`: the composites and
   decorators godhs-bt adds to py_trees' own; :mod:`~godhs_bt.bt.leaves`: built-in leaves;
 * :mod:`~godhs_bt.bt.runner`, :mod:`~godhs_bt.bt.events`, :mod:`~godhs_bt.bt.episode_log`:
-  ticking an episode and recording what happened; :mod:`~godhs_bt.bt.render`: the tree as text;
-* :mod:`~godhs_bt.bt.harness`: ticking one node in a test.
+  ticking an episode and recording what happened; :mod:`~godhs_bt.bt.render`: the tree as text.
+
+Ticking one node in a test is :mod:`godhs_bt.testing`'s harness.
 """

@@ -3,8 +3,8 @@
 A behaviour type is a py_trees behaviour that declares, as class attributes,
 
 * ``type_id``: the ID that tree specs use (``GoToPlace``);
-* ``params``: the :class:`~godhs_bt.bt.params.Param` values it takes;
-* ``keys``: the :class:`~godhs_bt.bt.params.Key` blackboard entries it reads or writes.
+* ``params``: the :class:`~godhs_bt.params.Param` values it takes;
+* ``keys``: the :class:`~godhs_bt.params.Key` blackboard entries it reads or writes.
 
 The spec loader checks every node against these declarations before anything
 runs. Parameters given as ``{key}`` references are resolved from the blackboard
@@ -28,8 +28,8 @@ from typing import Any, ClassVar, TypeVar
 import py_trees
 
 from godhs_bt.bt.events import Events
-from godhs_bt.bt.params import Key, Param, Ref, bind, walk_path
 from godhs_bt.errors import GodhsError, ParameterError, WorldError
+from godhs_bt.params import Key, Param, Ref, bind, walk_path
 from godhs_bt.services import Services
 
 Status = py_trees.common.Status

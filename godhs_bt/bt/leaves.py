@@ -13,9 +13,9 @@ from typing import Any
 import py_trees
 
 from godhs_bt.bt.behaviour import Behaviour, Status
-from godhs_bt.bt.params import Key, Param, bind
 from godhs_bt.bt.registry import BehaviourType
 from godhs_bt.capabilities import Clock
+from godhs_bt.params import Key, Param, bind
 
 _STATUS_NAMES = ("success", "failure", "running")
 

@@ -37,8 +37,8 @@ from typing import Any
 import py_trees
 
 from godhs_bt.bt.events import Events
-from godhs_bt.bt.params import Ref, walk_path
 from godhs_bt.errors import GodhsError
+from godhs_bt.params import Ref, walk_path
 
 Status = py_trees.common.Status
 

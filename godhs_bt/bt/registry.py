@@ -30,9 +30,9 @@ from types import ModuleType
 import py_trees
 
 from godhs_bt.bt.behaviour import Behaviour
-from godhs_bt.bt.params import Key, Param
 from godhs_bt.deps import import_target
 from godhs_bt.errors import RegistryError
+from godhs_bt.params import Key, Param
 
 log = logging.getLogger(__name__)
 
@@ -49,7 +49,7 @@ class BehaviourType:
     Attributes:
         type_id: the ID used in specs.
         factory: builds a behaviour from ``(name, **values)``; values are checked literals,
-            :class:`~godhs_bt.bt.params.Ref` or :class:`~godhs_bt.bt.params.Deferred`.
+            :class:`~godhs_bt.params.Ref` or :class:`~godhs_bt.params.Deferred`.
         params: the parameters it takes.
         keys: the blackboard keys it reads and writes.
         doc: its one-line description.

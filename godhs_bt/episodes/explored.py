@@ -98,7 +98,7 @@ def explore(
     """Run ``spec``'s ``explore`` tree in ``world`` (new; the session closes it), keep what it left."""
     import py_trees
 
-    from godhs_bt.bt.params import absolute_key
+    from godhs_bt.params import absolute_key
     from godhs_bt.session import Session
 
     if "explore" not in spec.trees:

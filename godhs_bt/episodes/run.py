@@ -243,10 +243,10 @@ def _trim_heap() -> None:
 
 
 def _search(config: EpisodeConfig) -> dict[str, Any]:
-    from godhs_bt.bt.params import absolute_key
     from godhs_bt.bt.spec import load_spec, resolve_spec_path
     from godhs_bt.episodes.explored import fresh_blackboard, restore_robot
     from godhs_bt.metrics import search_summary
+    from godhs_bt.params import absolute_key
     from godhs_bt.session import Session
 
     spec = load_spec(resolve_spec_path(config.tree))

@@ -278,7 +278,7 @@ def load_sweep(path: str | Path, folder: str | Path) -> Sweep:
     Raises:
         SweepError: with the file, the line, what is wrong and what is valid.
     """
-    from godhs_bt.bt import yaml_lines
+    from godhs_bt import yaml_lines
 
     path = Path(path)
     folder = Path(folder)

@@ -108,7 +108,7 @@ def load_targets(path: str | Path) -> list[SearchTarget]:
     Raises:
         TargetFileError: with the file, the line, what is wrong and what is valid.
     """
-    from godhs_bt.bt import yaml_lines
+    from godhs_bt import yaml_lines
     from godhs_bt.sim.scene import SceneError, find_scene_beside
 
     path = Path(path)

@@ -21,7 +21,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from godhs_bt.bt import yaml_lines
+from godhs_bt import yaml_lines
 from godhs_bt.errors import PromptError
 from godhs_bt.reasoning.query import QUERY_KINDS, Query, QueryKind
 

@@ -1,7 +1,7 @@
 """Testing a behaviour or a subtree: the harness and the test doubles at its boundaries.
 
 * :class:`Harness` ticks one node with a given blackboard, world and language model
-  and records every status and blackboard write (:mod:`godhs_bt.bt.harness`);
+  and records every status and blackboard write (:mod:`godhs_bt.testing.harness`);
 * :class:`FakeWorld` is a world of named places with hidden items, and
   :class:`Place` one of them (:mod:`godhs_bt.testing.fake_world`, world type ``fake``);
 * :class:`ScriptedLLM` answers queries from a list of replies and records them;
@@ -18,8 +18,8 @@ from typing import TYPE_CHECKING
 from godhs_bt.deps import lazy_exports
 
 _EXPORTS = {
-    "Harness": "godhs_bt.bt.harness",
-    "HarnessResult": "godhs_bt.bt.harness",
+    "Harness": "godhs_bt.testing.harness",
+    "HarnessResult": "godhs_bt.testing.harness",
     "FakeWorld": "godhs_bt.testing.fake_world",
     "Place": "godhs_bt.testing.fake_world",
     "fake_registry": "godhs_bt.testing.fake_world",
@@ -33,6 +33,6 @@ __getattr__ = lazy_exports(globals(), _EXPORTS)
 
 
 if TYPE_CHECKING:
-    from godhs_bt.bt.harness import Harness, HarnessResult
     from godhs_bt.testing.fake_world import FakeWorld, Place, fake_registry
+    from godhs_bt.testing.harness import Harness, HarnessResult
     from godhs_bt.testing.scripted_llm import ScriptedLLM

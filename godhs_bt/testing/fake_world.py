@@ -26,10 +26,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from godhs_bt.bt.behaviour import Behaviour, Status
-from godhs_bt.bt.params import Key, Param
 from godhs_bt.bt.registry import Registry, default_registry
 from godhs_bt.capabilities import Clock
 from godhs_bt.errors import WorldError
+from godhs_bt.params import Key, Param
 from godhs_bt.world import WorldType
 
 

@@ -7,9 +7,9 @@ import pytest
 
 from godhs_bt.bt.behaviour import Behaviour, Status
 from godhs_bt.bt.events import Events, Recorder
-from godhs_bt.bt.params import Key, Param
 from godhs_bt.capabilities import Base
 from godhs_bt.errors import ParameterError, WorldError
+from godhs_bt.params import Key, Param
 
 
 class Echo(Behaviour):

@@ -12,9 +12,9 @@ from pathlib import Path
 import pytest
 
 from godhs_bt.bt.behaviour import Behaviour, Status
-from godhs_bt.bt.params import Key, Param
 from godhs_bt.bt.registry import BUILTIN_TABLES, BehaviourType, Registry, default_registry
 from godhs_bt.errors import RegistryError
+from godhs_bt.params import Key, Param
 from godhs_bt.testing import fake_registry
 
 

@@ -10,10 +10,10 @@ import py_trees
 import pytest
 
 from godhs_bt.bt.decorators import Guard
-from godhs_bt.bt.params import Ref
 from godhs_bt.bt.ranked_expansion import RankedExpansion
 from godhs_bt.bt.spec import bundled_trees, load_spec, loads_spec, resolve_spec_path
 from godhs_bt.errors import SpecError
+from godhs_bt.params import Ref
 from godhs_bt.testing import fake_registry
 
 # The fake world's behaviours are used in specs without a world section here.
@@ -249,7 +249,7 @@ def test_a_subtree_from_another_file_brings_that_file_s_blackboard_as_defaults(t
     assert load_spec(tmp_path / "lib.yaml", registry=REGISTRY).initial_blackboard("check") == {
         "/flag": True, "/depth": 2, "/demo": "x", "/deep": 1,
     }  # fmt: skip
-    from godhs_bt.bt.harness import Harness
+    from godhs_bt.testing.harness import Harness
 
     # A run starts with them: the check of the flag lib.yaml sets passes.
     text = (tmp_path / "top.yaml").read_text().replace("lib.yaml", str(tmp_path / "lib.yaml"))

@@ -20,12 +20,12 @@ from typing import TYPE_CHECKING, Any
 
 import py_trees
 
-from godhs_bt.bt import yaml_lines
-from godhs_bt.bt.params import Deferred, Ref, absolute_key, parse_ref, walk_path
+from godhs_bt import yaml_lines
 from godhs_bt.bt.ranked_expansion import RankedExpansion, element_id
 from godhs_bt.bt.spec.kinds import KINDS, NODE_KINDS
 from godhs_bt.bt.spec.reading import IDENT, REQUIRED, kind_of, line_of
 from godhs_bt.errors import ParameterError, SpecError, SpecLocation
+from godhs_bt.params import Deferred, Ref, absolute_key, parse_ref, walk_path
 
 if TYPE_CHECKING:
     from godhs_bt.bt.spec.document import Loader, Spec, TreeDef

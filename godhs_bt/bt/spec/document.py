@@ -16,13 +16,13 @@ from typing import Any
 
 import py_trees
 
-from godhs_bt.bt import yaml_lines
-from godhs_bt.bt.params import absolute_key
+from godhs_bt import yaml_lines
 from godhs_bt.bt.registry import Registry, default_registry
 from godhs_bt.bt.spec.builder import Builder
 from godhs_bt.bt.spec.kinds import NODE_KINDS
 from godhs_bt.bt.spec.reading import IDENT, REQUIRED, kind_of, line_of
 from godhs_bt.errors import SettingError, SpecError, SpecLocation
+from godhs_bt.params import absolute_key
 
 if sys.version_info >= (3, 11):
     from importlib.resources.abc import Traversable

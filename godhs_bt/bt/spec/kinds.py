@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 import py_trees
 
 from godhs_bt.bt.decorators import Guard, SimTimeout
-from godhs_bt.bt.params import Ref
+from godhs_bt.params import Ref
 
 if TYPE_CHECKING:
     from godhs_bt.bt.spec.builder import NodeContext

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from godhs_bt.bt import yaml_lines
+from godhs_bt import yaml_lines
 
 
 def test_lines_of_mappings_keys_and_items() -> None:

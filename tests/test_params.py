@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from godhs_bt.bt.params import Deferred, Key, Param, Ref, absolute_key, bind, parse_ref, walk_path
 from godhs_bt.errors import ParameterError
+from godhs_bt.params import Deferred, Key, Param, Ref, absolute_key, bind, parse_ref, walk_path
 
 
 @pytest.mark.parametrize(
