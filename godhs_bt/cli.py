@@ -754,9 +754,10 @@ def describe_type(btype: Any, full: bool = False) -> str:
         refs = "" if param.ref_ok else ", literal only"
         lines.append(f"  param {param.name}: {param.type_name} ({default}{refs}) - {param.doc}")
     for key in btype.keys:
-        default = f"default {key.default}" if key.default else "required"
+        default = f"default {key.default}" if key.default else "remapping required"
         logged = ", logged" if key.log else ""
-        lines.append(f"  key   {key.name}: {key.access} ({default}{logged}) - {key.doc}")
+        writer = f", needs a value: {key.written_by} first" if key.written_by else ""
+        lines.append(f"  key   {key.name}: {key.access} ({default}{logged}{writer}) - {key.doc}")
     if not btype.params and not btype.keys:
         lines.append("  (no parameters)")
     if btype.requires:

@@ -195,6 +195,10 @@ class Key:
         default: the blackboard key used when the spec does not remap it, as ``"{key}"``;
             None makes the remapping required.
         log: whether writes are worth a line in the episode log.
+        written_by: for a key the behaviour cannot run without, what writes it
+            (``"Explore or UpdateMap"``): the node then fails before it starts, with one
+            message made from the declaration, when the blackboard has no value there.
+            Empty: the key may be missing (the behaviour reads it with a default).
     """
 
     name: str
@@ -202,6 +206,16 @@ class Key:
     doc: str
     default: str | None = None
     log: bool = False
+    written_by: str = ""
+
+    def __post_init__(self) -> None:
+        if self.written_by and not self.reads:
+            raise ValueError(f"key '{self.name}' is written by the behaviour; only a read key needs a writer")
+
+    @property
+    def required(self) -> bool:
+        """Whether the behaviour fails without a value at this key (see ``written_by``)."""
+        return bool(self.written_by)
 
     @property
     def reads(self) -> bool:

@@ -34,6 +34,15 @@ from godhs_bt.services import Services
 
 Status = py_trees.common.Status
 
+
+def _bare(doc: str) -> str:
+    """A key's doc line without its leading article: "the floor map (FloorMap)" -> "floor map (FloorMap)"."""
+    for article in ("the ", "a ", "an "):
+        if doc.startswith(article):
+            return doc[len(article) :]
+    return doc
+
+
 _MISSING: Any = object()
 C = TypeVar("C")
 
@@ -90,6 +99,8 @@ class Behaviour(py_trees.behaviour.Behaviour):
         any other exception is a bug and propagates to the runner.
         """
         try:
+            if self.status != Status.RUNNING:
+                self._check_required()
             if self._refs:
                 self._resolve_refs()
             yield from super().tick()
@@ -143,6 +154,14 @@ class Behaviour(py_trees.behaviour.Behaviour):
         self.feedback_message = message
         self.events.emit("error", node=self.name, message=message)
         self.stop(Status.FAILURE)
+
+    def _check_required(self) -> None:
+        """Raise ParameterError, before the node starts, for a required key with no value."""
+        for key in self.keys:
+            if key.required and not self.bb.exists(self._key_names[key.name]):
+                raise ParameterError(
+                    f"no {_bare(key.doc)} at {self._key_names[key.name]} ({key.written_by} first)"
+                )
 
     def _resolve_refs(self) -> None:
         for name, ref in self._refs.items():

@@ -98,3 +98,39 @@ def test_world_errors_fail_the_node_with_the_missing_capability() -> None:
 def test_capability_raises_world_error() -> None:
     with pytest.raises(WorldError):
         NeedsWorld().capability(Base)
+
+
+class Doubles(Behaviour):
+    """Doubles the number a Count node left on the blackboard."""
+
+    type_id = "Doubles"
+    keys = (
+        Key("count", "read", "the number counted (int)", default="{count}", written_by="Count"),
+        Key("out", "write", "twice the count", default="{out}"),
+    )
+
+    def update(self) -> Status:
+        self.write("out", 2 * self.read("count"))
+        return Status.SUCCESS
+
+
+def test_a_required_key_fails_the_node_before_it_starts_with_one_made_message() -> None:
+    started = []
+    node = Doubles(name="doubles", count="{/tally}")
+    node.initialise = lambda: started.append(True)  # type: ignore[method-assign]
+    events = Events()
+    recorder = Recorder()
+    events.listen(recorder)
+    node.setup(events=events)
+    node.tick_once()
+    assert node.status == Status.FAILURE and not started
+    assert node.feedback_message == "no number counted (int) at /tally (Count first)"
+    assert [e["message"] for e in recorder.of_kind("error")] == [node.feedback_message]
+    py_trees.blackboard.Blackboard.set("/tally", 4)
+    node.tick_once()
+    assert node.status == Status.SUCCESS and py_trees.blackboard.Blackboard.get("/out") == 8
+
+
+def test_only_a_read_key_names_its_writer() -> None:
+    with pytest.raises(ValueError, match="only a read key"):
+        Key("out", "write", "a result", written_by="Count")
