@@ -44,10 +44,10 @@ from godhs_bt.capabilities import Arm, Articulation, Base, Camera, Motion, Motio
 from godhs_bt.errors import GodhsError
 from godhs_bt.params import Key, Param
 from godhs_bt.planning.memo import Memo
+from godhs_bt.vocabulary import FEATURES
 
 from .motion import FollowMotion
 
-FEATURES = ("top", "bottom", "sides", "inside")
 ORDERS = ("unsorted", "ee", "ch", "both", "optimal")
 MAP_RESOLUTION_M = 0.05
 # How close the base must be to a CH pose to count as there (it is then not driven again).

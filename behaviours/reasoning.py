@@ -40,8 +40,7 @@ from godhs_bt.bt.events import Events
 from godhs_bt.params import Key, Param
 from godhs_bt.reasoning.pipeline import Answer, ask, clean_query, fallback
 from godhs_bt.reasoning.query import ModelUnreachable, Query, QueryKind
-
-FEATURES = ["top", "bottom", "sides", "inside"]
+from godhs_bt.vocabulary import FEATURES
 
 # One pool for every query of the process: queries are I/O bound (HTTP) or quick (the prior).
 _POOL = concurrent.futures.ThreadPoolExecutor(max_workers=4, thread_name_prefix="godhs-llm")
@@ -259,7 +258,7 @@ class ReasonFeatures(_Ask):
     params = (
         _TARGET,
         Param("carrier", str, "the carrier (its label)"),
-        Param("candidates", list, "the carrier's features to choose from", default=FEATURES),
+        Param("candidates", list, "the carrier's features to choose from", default=list(FEATURES)),
         _ROOM,
         _TIMEOUT,
     )

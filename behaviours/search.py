@@ -21,10 +21,9 @@ from typing import Any
 
 from godhs_bt.bt.behaviour import Behaviour, Status
 from godhs_bt.params import Key, Param
+from godhs_bt.vocabulary import FEATURES
 
 from .mapping import room_id
-
-FEATURES = ("top", "bottom", "sides", "inside")
 
 
 class NameRooms(Behaviour):

@@ -24,6 +24,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from godhs_bt.vocabulary import FOUND_KEY
+
 EXIT_FOUND, EXIT_NOT_FOUND, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
 # 128 + SIGINT, as a shell reports a program that Ctrl-C ended.
 EXIT_INTERRUPTED = 130
@@ -573,7 +575,7 @@ def _run(args: argparse.Namespace) -> int:
         # What a search's summary counts: its marks, the model's answers, what it found, the
         # robot's path and where the exploration ended (its map with the trajectory).
         if event["event"] in ("search", "llm", "path") or (
-            (event["event"] == "write" and event.get("key") == "/found")
+            (event["event"] == "write" and event.get("key") == FOUND_KEY)
             or (event["event"] == "map" and "trajectory" in event)
         ):
             recorded.append(event)

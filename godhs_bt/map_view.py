@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from godhs_bt.errors import GodhsError
+from godhs_bt.vocabulary import FOUND_KEY
 
 FIELDS = ("grid", "rooms", "room_types", "carriers", "trajectory")
 # The search's path, apart from the exploration's (red) and the searched carriers' outlines (blue).
@@ -103,7 +104,7 @@ def draw(log: str | Path, png: str | Path) -> Path:
         axes.annotate(carrier["id"], carrier["xy"], fontsize=6, ha="center", va="bottom", color="darkblue")
     if searched:
         axes.plot([], [], color="tab:blue", linewidth=2.0, label=f"searched ({len(searched)} carriers)")
-    found = [e["value"] for e in events if e.get("event") == "write" and e.get("key") == "/found"]
+    found = [e["value"] for e in events if e.get("event") == "write" and e.get("key") == FOUND_KEY]
     if found and found[-1].get("position") is not None:
         x, y = found[-1]["position"][:2]
         axes.plot(x, y, marker="*", color="lime", markeredgecolor="black", markersize=16, linestyle="",

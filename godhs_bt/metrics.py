@@ -28,6 +28,8 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from godhs_bt.vocabulary import FOUND_KEY
+
 # OSR's weights of R_r, R_c and R_i.
 OSR_WEIGHTS = (0.2, 0.3, 0.5)
 # A detected carrier matches a scene carrier of its model within this distance at least [m].
@@ -240,7 +242,7 @@ def search_summary(events: Sequence[Mapping[str, Any]], scene: Any, target: str 
     (any item of its type counts; which one is named), the rates, the paths of the base and the
     end effector (:func:`path_lengths`), and the language model's calls, corrections and
     fallbacks."""
-    found = [e for e in events if e.get("event") == "write" and e.get("key") == "/found"]
+    found = [e for e in events if e.get("event") == "write" and e.get("key") == FOUND_KEY]
     seen = found[-1]["value"] if found else None
     llm = [e for e in events if e.get("event") == "llm"]
     where = found_item(target, seen.get("position"), scene) if (seen and target) else None

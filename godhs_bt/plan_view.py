@@ -16,8 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from godhs_bt.errors import GodhsError
-
-FEATURES = ("top", "bottom", "sides", "inside")
+from godhs_bt.vocabulary import FEATURES
 
 
 def open_to_plan(world: Any, carrier: str) -> None:

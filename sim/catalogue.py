@@ -17,8 +17,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-FEATURES = ("top", "bottom", "sides", "inside")
-
 ROOM_TYPES = (
     "corridor",
     "hall",

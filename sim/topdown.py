@@ -28,7 +28,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .catalogue import FEATURES
+from godhs_bt.vocabulary import FEATURES
+
 from .scene import EPS_M, Carrier, Door, Scene
 
 if TYPE_CHECKING:

@@ -48,6 +48,7 @@ from godhs_bt.bt.events import Events
 from godhs_bt.bt.path_record import PathRecorder
 from godhs_bt.errors import GodhsError
 from godhs_bt.services import Services
+from godhs_bt.vocabulary import FOUND_KEY
 from godhs_bt.world import World
 
 Status = py_trees.common.Status
@@ -59,7 +60,6 @@ _STATUS_TEXT = {status: status.name.lower() for status in Status}
 # What the world's time does while a language-model query is pending (see the module docstring).
 LLM_TIMES = ("wall", "paused", "free")
 # The blackboard entry a search writes what it found to; a tree that succeeds with it set found it.
-FOUND_KEY = "/found"
 
 
 class Outcome(str, enum.Enum):

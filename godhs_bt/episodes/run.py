@@ -29,6 +29,7 @@ from typing import Any
 
 from godhs_bt.episodes.explored import ExploredHome, key_id, scene_fingerprint
 from godhs_bt.episodes.targets import SearchTarget
+from godhs_bt.vocabulary import FOUND_KEY
 
 logger = logging.getLogger(__name__)
 
@@ -284,7 +285,7 @@ def _search(config: EpisodeConfig) -> dict[str, Any]:
     kept: list[dict[str, Any]] = []
 
     def keep(event: dict[str, Any]) -> None:
-        if event["event"] in _KEPT or (event["event"] == "write" and event.get("key") == "/found"):
+        if event["event"] in _KEPT or (event["event"] == "write" and event.get("key") == FOUND_KEY):
             kept.append(event)
 
     session = Session(

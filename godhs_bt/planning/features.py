@@ -41,8 +41,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from godhs_bt.planning.errors import FeatureMapError
+from godhs_bt.vocabulary import FEATURES
 
-FEATURES = ("top", "sides", "bottom", "inside")
 OPENINGS = ("", "door", "drawer")
 
 # Four neighbours of a cell as (di, dj): +x, -x, +y, -y.

@@ -1,0 +1,29 @@
+"""The words of a search that every layer shares, defined once.
+
+A feature is a region of a carrier the robot inspects (the paper's Sec. III-C: a carrier's top,
+bottom, sides and inside). The scene format, the carrier catalogue, the planner, the reasoning
+layer and the behaviours all speak of them; each imports them from here, so that a new feature,
+or a typo in one, is a change in one place that the type checker follows everywhere.
+"""
+
+from __future__ import annotations
+
+from typing import Literal, get_args
+
+Feature = Literal["top", "bottom", "sides", "inside"]
+"""One feature region of a carrier."""
+
+FEATURES: tuple[Feature, ...] = get_args(Feature)
+"""Every feature, in the paper's order: top, bottom, sides, inside."""
+
+FOUND_KEY = "/found"
+"""The blackboard key a search writes what it found to (``{item, carrier, feature, ...}``): the
+runner's outcome is ``found`` when the tree succeeded with a value there."""
+
+
+def is_feature(name: object) -> bool:
+    """Whether ``name`` is one of :data:`FEATURES`."""
+    return name in FEATURES
+
+
+__all__ = ["FEATURES", "FOUND_KEY", "Feature", "is_feature"]
