@@ -36,7 +36,7 @@ import time
 from typing import Any, ClassVar
 
 from godhs_bt.bt.behaviour import Behaviour, Status
-from godhs_bt.bt.events import Events
+from godhs_bt.events import Events
 from godhs_bt.params import Key, Param
 from godhs_bt.reasoning.pipeline import Answer, ask, clean_query, fallback
 from godhs_bt.reasoning.query import ModelUnreachable, Query, QueryKind

@@ -31,7 +31,7 @@ _EXPORTS = {
     "EpisodeResult": "godhs_bt.bt.runner",
     "Outcome": "godhs_bt.bt.runner",
     "EpisodeLog": "godhs_bt.bt.episode_log",
-    "Events": "godhs_bt.bt.events",
+    "Events": "godhs_bt.events",
     "World": "godhs_bt.world",
     "WorldType": "godhs_bt.world",
     "Session": "godhs_bt.session",
@@ -57,7 +57,6 @@ __getattr__ = lazy_exports(globals(), _EXPORTS)
 if TYPE_CHECKING:
     from godhs_bt.bt.behaviour import Behaviour, Status
     from godhs_bt.bt.episode_log import EpisodeLog
-    from godhs_bt.bt.events import Events
     from godhs_bt.bt.ranked_expansion import RankedExpansion, Reorder
     from godhs_bt.bt.registry import BehaviourType, Registry, default_registry
     from godhs_bt.bt.runner import Episode, EpisodeResult, Outcome
@@ -71,6 +70,7 @@ if TYPE_CHECKING:
         SpecError,
         WorldError,
     )
+    from godhs_bt.events import Events
     from godhs_bt.params import Key, Param, Ref
     from godhs_bt.services import Services
     from godhs_bt.session import Session

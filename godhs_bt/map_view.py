@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from godhs_bt.errors import GodhsError
+from godhs_bt.events import Map, Search, Write
 from godhs_bt.vocabulary import FOUND_KEY
 
 FIELDS = ("grid", "rooms", "room_types", "carriers", "trajectory")
@@ -30,7 +31,7 @@ def map_layers(events: list[dict[str, Any]]) -> dict[str, Any]:
     """The latest value of each of :data:`FIELDS` among the log's ``map`` events."""
     layers: dict[str, Any] = {}
     for event in events:
-        if event.get("event") != "map":
+        if event.get("event") != Map.kind:
             continue
         layers.update({name: event[name] for name in FIELDS if name in event})
     return layers
@@ -93,7 +94,7 @@ def draw(log: str | Path, png: str | Path) -> Path:
     if len(searching):
         axes.plot(searching[:, 0], searching[:, 1], color=SEARCH_PATH_COLOUR, linewidth=2.0,
                   label="search's path")  # fmt: skip
-    searched = {e["carrier"] for e in events if e.get("event") == "search"}
+    searched = {e["carrier"] for e in events if e.get("event") == Search.kind}
     for carrier in layers.get("carriers", []):
         footprint = np.array(carrier["footprint"])
         if len(footprint) >= 3:
@@ -104,7 +105,7 @@ def draw(log: str | Path, png: str | Path) -> Path:
         axes.annotate(carrier["id"], carrier["xy"], fontsize=6, ha="center", va="bottom", color="darkblue")
     if searched:
         axes.plot([], [], color="tab:blue", linewidth=2.0, label=f"searched ({len(searched)} carriers)")
-    found = [e["value"] for e in events if e.get("event") == "write" and e.get("key") == FOUND_KEY]
+    found = [e["value"] for e in events if e.get("event") == Write.kind and e.get("key") == FOUND_KEY]
     if found and found[-1].get("position") is not None:
         x, y = found[-1]["position"][:2]
         axes.plot(x, y, marker="*", color="lime", markeredgecolor="black", markersize=16, linestyle="",

@@ -28,6 +28,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from godhs_bt.events import Llm, Map, Path, Search, Write
 from godhs_bt.vocabulary import FOUND_KEY
 
 # OSR's weights of R_r, R_c and R_i.
@@ -131,7 +132,7 @@ def regions_of(scene: Any) -> list[tuple[str, str]]:
 
 def search_rates(events: Iterable[Mapping[str, Any]], scene: Any) -> SearchRates:
     """R_r, R_c and R_i of an episode from its ``search`` events (see the module docstring)."""
-    marks = [e for e in events if e.get("event") == "search"]
+    marks = [e for e in events if e.get("event") == Search.kind]
     detected: dict[str, dict[str, Any]] = {}
     for mark in marks:
         found = {"id": mark["carrier"], "model": mark["model"], "xy": mark["xy"]}
@@ -184,7 +185,7 @@ def found_item(target: str, position: Sequence[float] | None, scene: Any) -> dic
 def exploration_end_tick(events: Iterable[Mapping[str, Any]]) -> int | None:
     """The tick the exploration ended: that of its ``map`` event with the base's ``trajectory``
     (Explore logs it once, when it is done); None when no exploration ended."""
-    ends = [e["tick"] for e in events if e.get("event") == "map" and "trajectory" in e]
+    ends = [e["tick"] for e in events if e.get("event") == Map.kind and "trajectory" in e]
     return ends[-1] if ends else None
 
 
@@ -192,7 +193,7 @@ def path_rows(events: Iterable[Mapping[str, Any]], series: str) -> list[list[flo
     """Every row of one series of the ``path`` events, in order: ``"base"`` rows are
     ``[tick, x, y, yaw]`` in the world, ``"ee"`` rows ``[tick, x, y, z]`` relative to the base
     (see :mod:`godhs_bt.bt.path_record`)."""
-    return [list(row) for e in events if e.get("event") == "path" for row in e.get(series, ())]
+    return [list(row) for e in events if e.get("event") == Path.kind for row in e.get(series, ())]
 
 
 def path_length_m(rows: Sequence[Sequence[float]], dims: int, after_tick: int | None = None) -> float:
@@ -242,9 +243,9 @@ def search_summary(events: Sequence[Mapping[str, Any]], scene: Any, target: str 
     (any item of its type counts; which one is named), the rates, the paths of the base and the
     end effector (:func:`path_lengths`), and the language model's calls, corrections and
     fallbacks."""
-    found = [e for e in events if e.get("event") == "write" and e.get("key") == FOUND_KEY]
+    found = [e for e in events if e.get("event") == Write.kind and e.get("key") == FOUND_KEY]
     seen = found[-1]["value"] if found else None
-    llm = [e for e in events if e.get("event") == "llm"]
+    llm = [e for e in events if e.get("event") == Llm.kind]
     where = found_item(target, seen.get("position"), scene) if (seen and target) else None
     return {
         "target": target,

@@ -28,10 +28,10 @@ from typing import TYPE_CHECKING, Any
 import py_trees
 
 from godhs_bt.bt.episode_log import EpisodeLog
-from godhs_bt.bt.events import Events
 from godhs_bt.bt.runner import Episode, EpisodeResult
 from godhs_bt.capabilities import Clock
 from godhs_bt.errors import GodhsError
+from godhs_bt.events import Events
 from godhs_bt.services import Services
 from godhs_bt.world import World, create_world, provided_by
 

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from godhs_bt.bt.events import Recorder
 from godhs_bt.bt.runner import Episode, Outcome
 from godhs_bt.bt.spec import bundled_trees, load_spec
+from godhs_bt.events import Recorder
 from godhs_bt.world import create_world
 
 

@@ -8,8 +8,9 @@ through the capabilities of :mod:`godhs_bt.capabilities`.
   parameters, keys and capabilities (declared with :mod:`godhs_bt.params`);
 * :mod:`~godhs_bt.bt.ranked_expansion`, :mod:`~godhs_bt.bt.decorators`: the composites and
   decorators godhs-bt adds to py_trees' own; :mod:`~godhs_bt.bt.leaves`: built-in leaves;
-* :mod:`~godhs_bt.bt.runner`, :mod:`~godhs_bt.bt.events`, :mod:`~godhs_bt.bt.episode_log`:
-  ticking an episode and recording what happened; :mod:`~godhs_bt.bt.render`: the tree as text.
+* :mod:`~godhs_bt.bt.runner`, :mod:`~godhs_bt.bt.episode_log`: ticking an episode and recording
+  what happened (the kinds of events are :mod:`godhs_bt.events`);
+* :mod:`~godhs_bt.bt.render`: the tree as text.
 
 Ticking one node in a test is :mod:`godhs_bt.testing`'s harness.
 """

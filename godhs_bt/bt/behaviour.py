@@ -27,8 +27,8 @@ from typing import Any, ClassVar, TypeVar
 
 import py_trees
 
-from godhs_bt.bt.events import Events
 from godhs_bt.errors import GodhsError, ParameterError, WorldError
+from godhs_bt.events import Error, Events, Write
 from godhs_bt.params import Key, Param, Ref, bind, walk_path
 from godhs_bt.services import Services
 
@@ -125,7 +125,7 @@ class Behaviour(py_trees.behaviour.Behaviour):
         absolute = self._key_names[key]
         self.bb.set(absolute, value, overwrite=True)
         if key in self._logged_keys:
-            self.events.emit("write", node=self.name, key=absolute, value=value)
+            self.events.emit(Write(node=self.name, key=absolute, value=value))
 
     def key_name(self, key: str) -> str:
         """The absolute blackboard key that the declared key ``key`` is mapped to."""
@@ -152,7 +152,7 @@ class Behaviour(py_trees.behaviour.Behaviour):
     def fail(self, message: str) -> None:
         """End this node with FAILURE now, log ``message`` as an error event and show it as feedback."""
         self.feedback_message = message
-        self.events.emit("error", node=self.name, message=message)
+        self.events.emit(Error(node=self.name, message=message))
         self.stop(Status.FAILURE)
 
     def _check_required(self) -> None:

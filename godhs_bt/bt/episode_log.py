@@ -60,7 +60,7 @@ def _key(key: Any) -> Any:
 
 
 class EpisodeLog:
-    """Writes episode events to a JSON-lines file (a listener for :class:`~godhs_bt.bt.events.Events`).
+    """Writes episode events to a JSON-lines file (a listener for :class:`~godhs_bt.events.Events`).
 
     Args:
         path: the file; its folder is created.

@@ -15,6 +15,7 @@ import py_trees
 from godhs_bt.bt.behaviour import Behaviour, Status
 from godhs_bt.bt.registry import BehaviourType
 from godhs_bt.capabilities import Clock
+from godhs_bt.events import Message
 from godhs_bt.params import Key, Param, bind
 
 _STATUS_NAMES = ("success", "failure", "running")
@@ -171,7 +172,7 @@ class Log(Behaviour):
     params = (Param("message", str, "the text to log (literal or {key})"),)
 
     def update(self) -> Status:
-        self.events.emit("message", node=self.name, message=self.p.message)
+        self.events.emit(Message(node=self.name, message=self.p.message))
         self.feedback_message = self.p.message
         return Status.SUCCESS
 

@@ -36,8 +36,8 @@ from typing import Any
 
 import py_trees
 
-from godhs_bt.bt.events import Events
 from godhs_bt.errors import GodhsError
+from godhs_bt.events import Error, Events, Reordering
 from godhs_bt.params import Ref, walk_path
 
 Status = py_trees.common.Status
@@ -252,7 +252,7 @@ class RankedExpansion(py_trees.composites.Selector):
             elements = self._read_ranking()
         except _RankingError as exc:
             if not self._ranking_broken:
-                self.events.emit("error", node=self.name, message=f"{exc}; keeping the last order")
+                self.events.emit(Error(node=self.name, message=f"{exc}; keeping the last order"))
             self._ranking_broken = True
         else:
             self._ranking_broken = False
@@ -280,7 +280,7 @@ class RankedExpansion(py_trees.composites.Selector):
             child = self.build_child(element)
         except GodhsError as exc:
             self.events.emit(
-                "error", node=self.name, message=f"cannot build the child for {element_key}: {exc}"
+                Error(node=self.name, message=f"cannot build the child for {element_key}: {exc}")
             )
             self._unbuildable.add(element_key)
             return False
@@ -324,7 +324,7 @@ class RankedExpansion(py_trees.composites.Selector):
             reason=self._explain(old_pending, self.pending, added, removed, preempted),
         )
         self.reorders.append(reorder)
-        self.events.emit("reorder", **{k: v for k, v in reorder.as_dict().items() if k != "tick"})
+        self.events.emit(Reordering(**{k: v for k, v in reorder.as_dict().items() if k != "tick"}))
 
     def _maybe_preempt(self, new_ids: list[str]) -> str | None:
         running = self._running
@@ -387,6 +387,6 @@ class RankedExpansion(py_trees.composites.Selector):
     def _fail(self, message: str) -> None:
         self.remove_all_children()
         self._reset()
-        self.events.emit("error", node=self.name, message=message)
+        self.events.emit(Error(node=self.name, message=message))
         self.stop(Status.FAILURE)
         self.feedback_message = message

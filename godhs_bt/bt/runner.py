@@ -11,7 +11,7 @@ raises (``error``); it advances the world only between ticks, never after the
 last one, and stops a tree still running at the end, so that its behaviours
 clean up in ``terminate``. Status changes, reorders, logged writes, errors and
 the robot's path (:mod:`godhs_bt.bt.path_record`) go to the episode's
-:class:`~godhs_bt.bt.events.Events`, to which the JSON-lines log and the live
+:class:`~godhs_bt.events.Events`, to which the JSON-lines log and the live
 status view listen.
 
 Ticks are paced, as py_trees' ``tick_tock(period_ms)`` paces them, so that a tick
@@ -44,9 +44,9 @@ from typing import Any
 
 import py_trees
 
-from godhs_bt.bt.events import Events
 from godhs_bt.bt.path_record import PathRecorder
 from godhs_bt.errors import GodhsError
+from godhs_bt.events import EpisodeEnd, EpisodeStart, Error, Events, Reordering, StatusChange
 from godhs_bt.services import Services
 from godhs_bt.vocabulary import FOUND_KEY
 from godhs_bt.world import World
@@ -238,7 +238,7 @@ class Episode:
         self._interrupted = reason
 
     def _keep_reorder(self, event: dict[str, Any]) -> None:
-        if event["event"] == "reorder":
+        if event["event"] == Reordering.kind:
             self._reorders.append({k: v for k, v in event.items() if k not in ("event", "sim_time_s")})
 
     def stop(self) -> None:
@@ -264,7 +264,7 @@ class Episode:
         except Exception as exc:
             trace = traceback.format_exc()
             message = f"while stopping the tree: {type(exc).__name__}: {exc}"
-            self.events.emit("error", node=None, message=message, traceback=trace)
+            self.events.emit(Error(node=None, message=message, traceback=trace))
             return exc, trace
         return None
 
@@ -301,11 +301,12 @@ class Episode:
             records[node] = (status, parent, name, path)
             if status != old:
                 emit(
-                    "status",
-                    node=path,
-                    old=_STATUS_TEXT[old],
-                    new=_STATUS_TEXT[status],
-                    feedback=node.feedback_message,
+                    StatusChange(
+                        node=path,
+                        old=_STATUS_TEXT[old],
+                        new=_STATUS_TEXT[status],
+                        feedback=node.feedback_message,
+                    )
                 )
             if node.children:
                 stack.extend([(path, child) for child in reversed(node.children)])
@@ -329,13 +330,14 @@ class Episode:
         start = time.monotonic()
         first_reorder = len(self._reorders)
         self.events.emit(
-            "episode_start",
-            root=self.root.name,
-            world=type(self.world).__name__ if self.world is not None else None,
-            max_ticks=max_ticks,
-            max_wall_s=max_wall_s,
-            rate_hz=self.rate_hz,
-            llm_time=self.llm_time,
+            EpisodeStart(
+                root=self.root.name,
+                world=type(self.world).__name__ if self.world is not None else None,
+                max_ticks=max_ticks,
+                max_wall_s=max_wall_s,
+                rate_hz=self.rate_hz,
+                llm_time=self.llm_time,
+            )
         )
         outcome, reason, error, trace = (
             Outcome.BUDGET,
@@ -376,7 +378,7 @@ class Episode:
             outcome, reason = Outcome.ERROR, f"{type(exc).__name__} during {during}"
             error, trace = f"{type(exc).__name__}: {exc}", traceback.format_exc()
             user_error = isinstance(exc, GodhsError)
-            self.events.emit("error", node=None, message=error, traceback=trace)
+            self.events.emit(Error(node=None, message=error, traceback=trace))
         finally:
             if on_end is not None:
                 on_end(self)
@@ -402,14 +404,15 @@ class Episode:
             llm_sim_s=pacer.llm_sim_s,
         )
         self.events.emit(
-            "episode_end",
-            outcome=outcome.value,
-            reason=reason,
-            ticks=result.ticks,
-            sim_time_s=result.sim_time_s,
-            wall_time_s=round(result.wall_time_s, 6),
-            llm_wall_s=round(result.llm_wall_s, 6),
-            llm_sim_s=round(result.llm_sim_s, 6),
+            EpisodeEnd(
+                outcome=outcome.value,
+                reason=reason,
+                ticks=result.ticks,
+                sim_time_s=result.sim_time_s,
+                wall_time_s=round(result.wall_time_s, 6),
+                llm_wall_s=round(result.llm_wall_s, 6),
+                llm_sim_s=round(result.llm_sim_s, 6),
+            )
         )
         return result
 

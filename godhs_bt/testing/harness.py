@@ -27,9 +27,9 @@ from typing import Any
 import py_trees
 import yaml
 
-from godhs_bt.bt.events import Recorder
 from godhs_bt.bt.registry import Registry, default_registry
 from godhs_bt.bt.spec import loads_spec
+from godhs_bt.events import Recorder
 from godhs_bt.params import absolute_key
 from godhs_bt.session import Session
 from godhs_bt.world import provided_by, world_type_of

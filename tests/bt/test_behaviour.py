@@ -6,9 +6,9 @@ import py_trees
 import pytest
 
 from godhs_bt.bt.behaviour import Behaviour, Status
-from godhs_bt.bt.events import Events, Recorder
 from godhs_bt.capabilities import Base
 from godhs_bt.errors import ParameterError, WorldError
+from godhs_bt.events import Events, Recorder
 from godhs_bt.params import Key, Param
 
 

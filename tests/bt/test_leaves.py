@@ -6,10 +6,10 @@ from typing import Any
 
 import pytest
 
-from godhs_bt.bt.events import Recorder
 from godhs_bt.bt.runner import Episode, Outcome
 from godhs_bt.bt.spec import loads_spec
 from godhs_bt.errors import SpecError
+from godhs_bt.events import Recorder
 from godhs_bt.testing import Harness
 from godhs_bt.testing.fake_world import FakeWorld
 

@@ -7,8 +7,8 @@ from collections.abc import Iterator
 
 import pytest
 
-from godhs_bt.bt.events import Events, Recorder
 from godhs_bt.bt.path_record import BATCH, PathRecorder
+from godhs_bt.events import Events, Recorder
 from godhs_bt.metrics import path_length_m, path_rows
 from godhs_bt.sim.world import DarkoWorld
 from godhs_bt.testing import Harness

@@ -9,11 +9,11 @@ import py_trees
 import pytest
 
 from godhs_bt.bt.behaviour import Behaviour, Status
-from godhs_bt.bt.events import Recorder
 from godhs_bt.bt.registry import Registry
 from godhs_bt.bt.runner import Episode, EpisodeResult, Outcome, reset_blackboard
 from godhs_bt.bt.spec import loads_spec
 from godhs_bt.errors import WorldError
+from godhs_bt.events import Recorder
 from godhs_bt.services import Services
 from godhs_bt.testing import fake_registry
 from godhs_bt.testing.fake_world import FakeWorld, Place
