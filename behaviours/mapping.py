@@ -707,7 +707,7 @@ class InferRoomTypes(Behaviour):
             return
         candidates = tuple(str(c) for c in self.p.candidates)
         if not candidates:
-            from godhs_bt.sim.catalogue import ROOM_TYPES
+            from godhs_bt.catalogue import ROOM_TYPES
 
             candidates = ROOM_TYPES
         self._model = f"{getattr(backend, 'name', '?')}:{getattr(backend, 'model', '?')}"

@@ -34,9 +34,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 if TYPE_CHECKING:
-    from godhs_bt.planning.features import CarrierBox
+    from godhs_bt.catalogue import CarrierBox, CarrierModel
     from godhs_bt.sensing import CameraImages, LidarScan
-    from godhs_bt.sim.catalogue import CarrierModel
 
 
 class MotionState(str, enum.Enum):

@@ -53,6 +53,11 @@ class SpecLocation:
         return where
 
 
+class CatalogueError(GodhsError):
+    """A carrier's box that no carrier model can have (an unknown opening, a panel thicker than its
+    sides), or a feature the box has not got (an inside without an opening or shelf levels)."""
+
+
 class SpecError(GodhsError):
     """A tree spec (or a value in it) is invalid; raised at load, before anything runs.
 

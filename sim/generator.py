@@ -24,7 +24,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from .catalogue import ITEMS, MODELS, ROOM_TYPES
+from godhs_bt.catalogue import ITEMS, MODELS, ROOM_TYPES
+
 from .scene import SceneError, loads_scene, parse_yaml, read_text
 
 MIN_ROOMS, MAX_ROOMS = 2, 30

@@ -102,7 +102,7 @@ def carrier_surface(
         levels = tuple(_shelf_levels(carrier.size_m[2]))
     elif carrier.model.body == "tv_stand":
         levels = (PANEL_THICKNESS_M, carrier.size_m[2])
-    from godhs_bt.planning.features import CarrierBox
+    from godhs_bt.catalogue import CarrierBox
 
     box = CarrierBox(
         center_xy=(carrier.pose[0], carrier.pose[1]),

@@ -31,10 +31,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from godhs_bt.catalogue import ItemType
 from godhs_bt.errors import WorldError
 
 from . import carriers as articulated
-from .catalogue import ItemType
 from .physics import Physics, Ranges
 from .scene import EPS_M, Carrier, Scene, SceneError, footprints_overlap
 

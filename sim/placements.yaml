@@ -1,6 +1,6 @@
 # Where the scene generator (godhs_bt.sim.generator) puts items: the default placement table.
 #
-# Each key is an item type of the catalogue (godhs_bt.sim.catalogue.ITEMS); its value is a list of
+# Each key is an item type of the catalogue (godhs_bt.catalogue.ITEMS); its value is a list of
 # entries, each naming a room type, a carrier model and one of that model's features, with a
 # positive weight:
 #

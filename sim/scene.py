@@ -54,9 +54,7 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from godhs_bt import yaml_lines
-from godhs_bt.errors import GodhsError
-
-from .catalogue import (
+from godhs_bt.catalogue import (
     ITEM_CATEGORIES,
     ITEM_SHAPES,
     ITEMS,
@@ -66,6 +64,7 @@ from .catalogue import (
     ItemType,
     declared_model,
 )
+from godhs_bt.errors import GodhsError
 
 # Two lengths closer than this are the same (walls that meet, a door on a wall).
 EPS_M = 1e-6

@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from godhs_bt.capabilities import CarrierJoint, CarrierSurface, FloorMap
+from godhs_bt.catalogue import MODELS, CarrierModel
 from godhs_bt.errors import WorldError
 from godhs_bt.robots.config import RobotConfig, load_robot_config
 from godhs_bt.sensing import CameraImages, LidarScan
@@ -45,7 +46,6 @@ from . import geometry, models, sensors
 from .arm import Arm, ArmMotion
 from .base import Base, BaseMotion
 from .carriers import Carrier, CarrierMotion, Carriers
-from .catalogue import MODELS, CarrierModel
 from .kinematic import KinematicArm, KinematicBase, KinematicCarriers, KinematicPhysics
 from .physics import Physics, Ranges
 from .robot import Robot

@@ -97,7 +97,7 @@ def test_a_carrier_s_features_are_its_model_s() -> None:
 
 
 def test_a_scene_s_own_carrier_model_has_its_declared_features() -> None:
-    from godhs_bt.sim.catalogue import MODELS, declared_model
+    from godhs_bt.catalogue import MODELS, declared_model
 
     workbench = declared_model("workbench", ("top", "bottom"), (0.8, 1.6, 0.9), "")
     carriers = CarrierMap(models={**MODELS, "workbench": workbench})

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from godhs_bt.sim.catalogue import ITEMS
+from godhs_bt.catalogue import ITEMS
 from godhs_bt.sim.generator import (
     default_placements,
     generate,

@@ -7,9 +7,10 @@ import math
 import numpy as np
 import pytest
 
+from godhs_bt.catalogue import CarrierBox
 from godhs_bt.mapping.carrier_box import CarrierBoxError, estimate_box, opened_front, opening_sweep
 from godhs_bt.mapping.grid import OccupancyGrid
-from godhs_bt.planning.features import CarrierBox, box_cloud
+from godhs_bt.planning.features import box_cloud
 
 
 def cloud_of(

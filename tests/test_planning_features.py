@@ -7,9 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from godhs_bt.errors import GodhsError
+from godhs_bt.catalogue import CarrierBox
+from godhs_bt.errors import CatalogueError, GodhsError
 from godhs_bt.planning.errors import FeatureMapError
-from godhs_bt.planning.features import CarrierBox, FootprintGrid, box_cloud, predict_feature_map
+from godhs_bt.planning.features import FootprintGrid, box_cloud, predict_feature_map
 
 TABLE = ((1.0, 2.0, 0.0), (2.2, 2.8, 0.75))  # a 1.2 x 0.8 x 0.75 m box
 
@@ -123,11 +124,11 @@ def test_degenerate_input_is_refused_with_what_is_wrong(table) -> None:
     assert info.value.choices == ["bottom", "inside", "sides", "top"]
     with pytest.raises(FeatureMapError, match="needs the carrier's box"):
         predict_feature_map("inside", cloud, grid)
-    with pytest.raises(FeatureMapError, match="has no inside"):
+    with pytest.raises(CatalogueError, match="has no inside"):
         predict_feature_map("inside", cloud, grid, CarrierBox((0, 0), 0, (1, 1, 1)))
     with pytest.raises(FeatureMapError, match="2D boolean"):
         FootprintGrid(np.zeros((3, 3)), (0.0, 0.0), 0.05)
-    with pytest.raises(FeatureMapError, match="unknown carrier opening"):
+    with pytest.raises(CatalogueError, match="unknown carrier opening"):
         CarrierBox((0, 0), 0, (1, 1, 1), opening="lid")
     assert issubclass(FeatureMapError, GodhsError)
 

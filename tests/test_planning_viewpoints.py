@@ -7,8 +7,9 @@ import math
 import numpy as np
 import pytest
 
+from godhs_bt.catalogue import CarrierBox
 from godhs_bt.planning.errors import ViewpointError
-from godhs_bt.planning.features import CarrierBox, FootprintGrid, box_cloud, predict_feature_map
+from godhs_bt.planning.features import FootprintGrid, box_cloud, predict_feature_map
 from godhs_bt.planning.viewpoints import (
     CameraModel,
     EEPose,

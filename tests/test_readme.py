@@ -99,7 +99,7 @@ def test_the_two_commands_are_there_and_ci_runs_both() -> None:
 
 
 def test_the_scene_examples_load() -> None:
-    from godhs_bt.sim.catalogue import ITEMS
+    from godhs_bt.catalogue import ITEMS
     from godhs_bt.sim.scene import loads_scene
 
     home = next(b for b in blocks("yaml") if b.startswith("# my_home.yaml"))
@@ -107,7 +107,7 @@ def test_the_scene_examples_load() -> None:
     workshop = next(b for b in blocks("yaml") if b.startswith("# my_workshop.yaml"))
     scene = loads_scene(workshop, "my_workshop.yaml")
     assert scene.carrier("bench").model.name == "workbench" and scene.item_type("stapler").shape == "box"
-    assert f"Item types (`godhs_bt.sim.catalogue.ITEMS`): {len(ITEMS)} common" in README.replace("\n", " ")
+    assert f"Item types (`godhs_bt.catalogue.ITEMS`): {len(ITEMS)} common" in README.replace("\n", " ")
 
 
 def test_the_tree_variant_builds_on_the_bundled_godhs_tree_from_any_folder(tmp_path: Path) -> None:

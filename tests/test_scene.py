@@ -9,12 +9,13 @@ import numpy as np
 import pybullet
 import pytest
 
+from godhs_bt.catalogue import ITEM_CATEGORIES, ITEM_SHAPES, ITEMS, MODELS
 from godhs_bt.mapping.carrier_box import estimate_box
 from godhs_bt.mapping.instances import CarrierMap, ItemMap
 from godhs_bt.mapping.perception import SemSeg
-from godhs_bt.sim.catalogue import FEATURES, ITEM_CATEGORIES, ITEM_SHAPES, ITEMS, MODELS
 from godhs_bt.sim.scene import SceneError, load_scene, loads_scene, schema
 from godhs_bt.sim.world import DarkoWorld
+from godhs_bt.vocabulary import FEATURES
 
 GOOD = """\
 version: 1

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 import pytest
 
-from godhs_bt.sim.catalogue import MODELS
+from godhs_bt.catalogue import MODELS
 from godhs_bt.sim.generator import generate
 from godhs_bt.sim.scene import (
     Carrier,

@@ -173,7 +173,7 @@ def load_targets(path: str | Path) -> list[SearchTarget]:
 
 def _checked(scene: Any, entry: dict[str, Any], where: str) -> str | None:
     """Check an entry against its scene; the feature the target is put on (None: the scene's own)."""
-    from godhs_bt.sim.catalogue import ITEMS
+    from godhs_bt.catalogue import ITEMS
 
     target = entry["target"]
     types = [*ITEMS, *scene.item_types]

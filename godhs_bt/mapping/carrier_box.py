@@ -30,12 +30,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from godhs_bt.catalogue import CarrierBox
 from godhs_bt.errors import GodhsError
 from godhs_bt.mapping.grid import OccupancyGrid
-from godhs_bt.planning.features import CarrierBox
 
 if TYPE_CHECKING:
-    from godhs_bt.sim.catalogue import CarrierModel
+    from godhs_bt.catalogue import CarrierModel
 
 # Rectangles within this factor of the smallest area round a cloud are told apart by fit.
 NEAR_MINIMAL = 1.15
@@ -377,7 +377,7 @@ def opened_front(box: CarrierBox, position: float, spacing_m: float = 0.02) -> n
 
 def _entry(model: str, models: Mapping[str, CarrierModel] | None) -> CarrierModel | None:
     if models is None:
-        from godhs_bt.sim.catalogue import MODELS
+        from godhs_bt.catalogue import MODELS
 
         models = MODELS
     return models.get(model)

@@ -42,7 +42,7 @@ from godhs_bt.mapping.perception import Detection, PerceptionError
 
 if TYPE_CHECKING:
     from godhs_bt.mapping.grid import OccupancyGrid
-    from godhs_bt.sim.catalogue import CarrierModel
+    from godhs_bt.catalogue import CarrierModel
 
 RoomOf = Callable[[float, float], "str | None"]
 
@@ -115,7 +115,7 @@ class CarrierMap:
         models: Mapping[str, CarrierModel] | None = None,
     ) -> None:
         if models is None:
-            from godhs_bt.sim.catalogue import MODELS
+            from godhs_bt.catalogue import MODELS
 
             models = MODELS
         self.models: dict[str, CarrierModel] = dict(models)
@@ -352,7 +352,7 @@ class ItemMap:
 
     def __init__(self, carrier_models: Iterable[str] | None = None, merge_distance_m: float = 0.5) -> None:
         if carrier_models is None:
-            from godhs_bt.sim.catalogue import MODELS
+            from godhs_bt.catalogue import MODELS
 
             carrier_models = MODELS
         if merge_distance_m < 0:

@@ -104,7 +104,7 @@ class SemSeg:
         self.class_of = class_of
         self.config = config or SemSegConfig()
         if vocabulary is None:
-            from godhs_bt.sim.catalogue import ITEMS, MODELS
+            from godhs_bt.catalogue import ITEMS, MODELS
 
             vocabulary = [*MODELS, *ITEMS]
         self.vocabulary = tuple(sorted(set(vocabulary)))

@@ -27,7 +27,7 @@ _EXPORTS = {
     "IKResult": "godhs_bt.planning.ik",
     "IKSolver": "godhs_bt.planning.ik",
     "SelfCollision": "godhs_bt.planning.collision",
-    "CarrierBox": "godhs_bt.planning.features",
+    "CarrierBox": "godhs_bt.catalogue",
     "FeatureMap": "godhs_bt.planning.features",
     "FootprintGrid": "godhs_bt.planning.features",
     "predict_feature_map": "godhs_bt.planning.features",
@@ -88,6 +88,7 @@ __getattr__ = lazy_exports(globals(), _EXPORTS)
 
 
 if TYPE_CHECKING:
+    from godhs_bt.catalogue import CarrierBox
     from godhs_bt.planning.chassis import (
         ArmReach,
         ChassisOptions,
@@ -105,7 +106,7 @@ if TYPE_CHECKING:
         PlanningError,
         ViewpointError,
     )
-    from godhs_bt.planning.features import CarrierBox, FeatureMap, FootprintGrid, predict_feature_map
+    from godhs_bt.planning.features import FeatureMap, FootprintGrid, predict_feature_map
     from godhs_bt.planning.ik import IKOptions, IKResult, IKSolver
     from godhs_bt.planning.kinematics import Kinematics, KinematicsError
     from godhs_bt.planning.ordering import lexicographic_order, optimal_order, path_length, polar_order

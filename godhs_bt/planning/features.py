@@ -10,7 +10,7 @@ the camera has to see:
   a grid at ``bottom_z_m``: with the carrier's box, the strips along its left and right (the
   model's +-y faces); without one, the ring of cells round the footprint. The paper's eq. 2
   takes the carrier's vertical boundary surfaces instead, the points from z = 0 up to the
-  top over the footprint's boundary dM_C*. The scenes here (``godhs_bt.sim.catalogue``, the
+  top over the footprint's boundary dM_C*. The scenes here (``godhs_bt.catalogue``, the
   regions of ``godhs_bt.sim.models``) put an item on ``sides`` on the floor within 0.3 m
   beside the carrier, which is where people leave a bag by a sofa or a towel by a bathtub,
   and an item lies on a surface rather than stands on a vertical face: a plan that covers
@@ -40,10 +40,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from godhs_bt.catalogue import CarrierBox
 from godhs_bt.planning.errors import FeatureMapError
 from godhs_bt.vocabulary import FEATURES
-
-OPENINGS = ("", "door", "drawer")
 
 # Four neighbours of a cell as (di, dj): +x, -x, +y, -y.
 _NEIGHBOURS = ((1, 0), (-1, 0), (0, 1), (0, -1))
@@ -135,106 +134,6 @@ class FootprintGrid:
             sides[free] += (di, dj)
         sides[~sides.any(axis=1)] = (1.0, 0.0)
         return sides
-
-
-@dataclass(frozen=True)
-class CarrierBox:
-    """A carrier's box and what is inside it, in the carrier's frame (origin at its footprint
-    centre on the floor, +x its front), as the scene's carrier models build them.
-
-    Attributes:
-        center_xy: the footprint centre in the world [m].
-        yaw_rad: the carrier's heading (its +x axis) [rad].
-        size_m: (length along x, width along y, height) [m].
-        opening: ``door`` (hinged on the front), ``drawer`` (pulls out of the front) or empty.
-        panel_m: the thickness of its walls and boards [m].
-        levels_m: a shelf's board tops, lowest first, the last the top board [m]; empty if none.
-        drawer_travel_m: how far an open drawer is pulled out of the front [m].
-    """
-
-    center_xy: tuple[float, float]
-    yaw_rad: float
-    size_m: tuple[float, float, float]
-    opening: str = ""
-    panel_m: float = 0.02
-    levels_m: tuple[float, ...] = ()
-    drawer_travel_m: float = 0.0
-
-    def __post_init__(self) -> None:
-        if self.opening not in OPENINGS:
-            raise FeatureMapError(f"unknown carrier opening '{self.opening}'", choices=OPENINGS)
-        if len(self.size_m) != 3 or not all(math.isfinite(v) and v > 0 for v in self.size_m):
-            raise FeatureMapError(f"a carrier's size must be three positive lengths, got {self.size_m}")
-        if not (0 <= self.panel_m < min(self.size_m) / 2):
-            raise FeatureMapError(
-                f"a carrier's panel must be thinner than half its smallest side, got {self.panel_m} m"
-            )
-        if list(self.levels_m) != sorted(self.levels_m) or any(
-            not (0 <= z <= self.size_m[2]) for z in self.levels_m
-        ):
-            raise FeatureMapError(
-                f"shelf levels must rise from 0 to the height {self.size_m[2]} m, got {self.levels_m}"
-            )
-
-    def to_world(self, local: np.ndarray) -> np.ndarray:
-        """Points of the carrier's frame (N x 3) in the world."""
-        cos, sin = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
-        rotation = np.array([[cos, -sin, 0.0], [sin, cos, 0.0], [0.0, 0.0, 1.0]])
-        return np.asarray(local) @ rotation.T + np.array([*self.center_xy, 0.0])
-
-    def carcass(self, spacing_m: float) -> np.ndarray:
-        """Points ``spacing_m`` apart on the closed faces of a carrier with a door or a drawer (its
-        back, its sides and its top: all but the front it opens at, and the floor it stands on),
-        N x 3 in the world [m]; empty for open furniture.
-
-        The camera sees into such a carrier only through its front, whatever its cloud shows: a
-        cloud fused from captures has no points on the faces no capture saw (a bathroom cabinet's
-        side beside the bathtub), and the planner would look in through them.
-        """
-        if not self.opening:
-            return np.zeros((0, 3))
-        lx, ly, h = self.size_m[0] / 2, self.size_m[1] / 2, self.size_m[2]
-        step = max(float(spacing_m), 0.002)
-
-        def grid(a: tuple[float, float], b: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
-            u, v = np.meshgrid(np.arange(a[0], a[1] + 1e-9, step), np.arange(b[0], b[1] + 1e-9, step))
-            return u.ravel(), v.ravel()
-
-        y, z = grid((-ly, ly), (0.0, h))
-        back = np.column_stack([np.full(y.size, -lx), y, z])
-        x, z = grid((-lx, lx), (0.0, h))
-        sides = [np.column_stack([x, np.full(x.size, side * ly), z]) for side in (1.0, -1.0)]
-        x, y = grid((-lx, lx), (-ly, ly))
-        top = np.column_stack([x, y, np.full(x.size, h)])
-        return self.to_world(np.concatenate([back, *sides, top]))
-
-    def interiors(self) -> list[tuple[np.ndarray, np.ndarray]]:
-        """The inside volumes as (low, high) corners in the carrier's frame [m].
-
-        Raises:
-            FeatureMapError: the carrier has neither an opening nor shelf levels.
-        """
-        half_x, half_y, height = self.size_m[0] / 2, self.size_m[1] / 2, self.size_m[2]
-        t = self.panel_m
-        if len(self.levels_m) >= 2:
-            return [
-                (np.array([-half_x + t, -half_y + t, low]), np.array([half_x, half_y - t, high - t]))
-                for low, high in zip(self.levels_m[:-1], self.levels_m[1:], strict=True)
-                if high - t > low
-            ]
-        if self.opening == "door":
-            return [(np.array([-half_x + t, -half_y + t, t]), np.array([half_x - t, half_y - t, height - t]))]
-        if self.opening == "drawer":
-            travel = self.drawer_travel_m
-            return [
-                (
-                    np.array([-half_x + t + travel, -half_y + 2 * t, 2 * t]),
-                    np.array([half_x - t + travel, half_y - 2 * t, height - 2 * t]),
-                )
-            ]
-        raise FeatureMapError(
-            "this carrier has no inside: give it an opening ('door' or 'drawer') or shelf levels"
-        )
 
 
 @dataclass(frozen=True)
@@ -444,7 +343,6 @@ def box_cloud(
 __all__ = [
     "FEATURES",
     "INSIDE_CLEARANCE_M",
-    "CarrierBox",
     "FeatureMap",
     "FootprintGrid",
     "box_cloud",

@@ -68,7 +68,7 @@ from typing import Any
 from godhs_bt.reasoning.labels import normalise
 
 # The room types a home can have: the catalogue's, which every scene is checked against.
-from godhs_bt.sim.catalogue import ROOM_TYPES
+from godhs_bt.catalogue import ROOM_TYPES
 
 MAX_STRENGTH = 1000.0
 ALFRED_BONUS = 0.02
@@ -343,7 +343,7 @@ def derive(
     features_file: dict[str, Any] = {
         "sources": [
             "hand-written after the GODHS paper's examples (fridge: inside, top; table: top, bottom; "
-            "bathtub: top) and the features of each model in godhs_bt.sim.catalogue; MIT, part of godhs-bt"
+            "bathtub: top) and the features of each model in godhs_bt.catalogue; MIT, part of godhs-bt"
         ],
         "threshold": FEATURE_THRESHOLD,
         "generic": GENERIC_FEATURES,
@@ -677,7 +677,7 @@ def _defining(rooms: Table) -> dict[str, list[str]]:
     ``infer_room`` reads a room in which none of its type's defining furniture was seen as unlikely
     of that type: a room with a desk and no bed is a study before it is a bedroom.
     """
-    from godhs_bt.sim.catalogue import MODELS
+    from godhs_bt.catalogue import MODELS
 
     defining: dict[str, list[str]] = {}
     for model in sorted({normalise(m, "carrier") for m in MODELS}):

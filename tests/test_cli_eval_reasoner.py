@@ -1,5 +1,5 @@
-"""godhs-bt ask and eval-reasoner, with the offline prior, a model that cannot be reached and one
-that never gives a valid answer."""
+"""godhs-bt eval-reasoner, with the offline prior, a model that cannot be reached and one that
+never gives a valid answer: against human placements, by folds, and by searches in scenes."""
 
 from __future__ import annotations
 
@@ -23,73 +23,6 @@ def run_cli(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, s
     return code, out, err
 
 
-def test_ask_sort_carriers_gives_a_sensible_order(capsys: pytest.CaptureFixture[str]) -> None:
-    code, out, _ = run_cli(
-        capsys, "ask", "sort_carriers", "--target", "orange", "--candidates", "fridge,oven,sink,table"
-    )
-    assert code == 0
-    answer = out.strip().splitlines()[-1]
-    assert answer.startswith("answer: ")
-    order = answer.removeprefix("answer: ").split(", ")
-    assert sorted(order) == ["fridge", "oven", "sink", "table"] and order[0] in ("fridge", "table")
-    assert "--- reply 1" in out
-
-
-def test_ask_json_and_prompt(capsys: pytest.CaptureFixture[str]) -> None:
-    code, out, _ = run_cli(
-        capsys, "ask", "reason_features", "--target", "orange", "--candidates", "top,bottom,sides,inside",
-        "--objects", "fridge", "--json",
-    )  # fmt: skip
-    assert code == 0
-    record = json.loads(out)
-    assert record["answer"][0] == "inside" and record["fallback"] is False
-    assert record["attempts"][0]["messages"]
-    code, out, _ = run_cli(
-        capsys, "ask", "sort_rooms", "--target", "orange", "--candidates", "bedroom,kitchen", "--show-prompt"
-    )
-    assert code == 0 and "--- prompt 1 (system)" in out and "orange" in out
-
-
-def test_ask_json_names_the_normalised_and_the_unknown_labels(capsys: pytest.CaptureFixture[str]) -> None:
-    code, out, _ = run_cli(
-        capsys, "ask", "sort_carriers", "--target", "Oranges", "--candidates", "counter_stove,pantry_shelf,zorblax",
-        "--json",
-    )  # fmt: skip
-    assert code == 0
-    record = json.loads(out)
-    assert record["labels"] == {"orange": "orange", "counter_stove": "counter", "pantry_shelf": "shelf"}
-    assert record["unknown"] == ["zorblax"] and record["answer"][-1] == "zorblax"
-
-
-def test_ask_errors_are_usage_errors(capsys: pytest.CaptureFixture[str]) -> None:
-    code, _, err = run_cli(capsys, "ask", "guess", "--candidates", "a,b")
-    assert code == 2 and "sort_carriers" in err
-    code, _, err = run_cli(capsys, "ask", "sort_rooms", "--candidates", "a,b")
-    assert code == 2 and "--target" in err
-    code, _, err = run_cli(
-        capsys, "ask", "sort_rooms", "--target", "x", "--candidates", "a,b", "--llm", "gpt"
-    )
-    assert code == 2 and "ollama:MODEL" in err
-
-
-@pytest.mark.skipif(not HOUSEKEEP.is_file(), reason="the Housekeep annotations are not beside the repo")
-def test_eval_reasoner_reports_the_figures(capsys: pytest.CaptureFixture[str]) -> None:
-    code, out, _ = run_cli(capsys, "eval-reasoner", "--annotations", str(HOUSEKEEP), "--limit", "40")
-    assert code == 0
-    results = json.loads(out)
-    assert results["pairs"] == 40
-    assert 0.0 <= results["top1"] <= results["mrr"] <= 1.0 and -1.0 <= results["kendall_tau"] <= 1.0
-    code, out, _ = run_cli(capsys, "eval-reasoner", "--annotations", str(HOUSEKEEP), "--limit", "5", "--md")
-    assert code == 0 and "| prior | 5 |" in out
-
-
-def test_eval_reasoner_rejects_a_bad_file(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
-    bad = tmp_path / "a.json"
-    bad.write_text('{"objects": []}')
-    code, _, err = run_cli(capsys, "eval-reasoner", "--annotations", str(bad))
-    assert code == 2 and "room_receptacles" in err
-
-
 def placements(tmp_path: Path) -> Path:
     """Three scorable (room, object) pairs in Housekeep's format, two annotators each."""
     path = tmp_path / "placements.json"
@@ -110,15 +43,31 @@ def closed_host() -> str:
         return f"http://127.0.0.1:{sock.getsockname()[1]}"
 
 
-def test_ask_on_an_unknown_host_exits_2_with_one_message(capsys: pytest.CaptureFixture[str]) -> None:
-    host = "http://ollama.godhs-bt.invalid:11434"
-    code, out, err = run_cli(
-        capsys, "ask", "sort_rooms", "--target", "orange", "--candidates", "bedroom,kitchen",
-        "--llm", "ollama:qwen2.5:7b", "--llm-host", host, "--no-cache",
-    )  # fmt: skip
-    assert code == 2 and out == ""
-    (line,) = err.splitlines()
-    assert line.startswith(f"godhs-bt: error: no Ollama server at {host}: the host name is unknown")
+class Babbling:
+    """A model whose replies never hold an answer: every query ends in the fallback."""
+
+    name, model = "babbling", "babbling-1"
+
+    def complete(self, request: Request) -> Reply:
+        return Reply("I would look in the kitchen.", self.model)
+
+
+@pytest.mark.skipif(not HOUSEKEEP.is_file(), reason="the Housekeep annotations are not beside the repo")
+def test_eval_reasoner_reports_the_figures(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run_cli(capsys, "eval-reasoner", "--annotations", str(HOUSEKEEP), "--limit", "40")
+    assert code == 0
+    results = json.loads(out)
+    assert results["pairs"] == 40
+    assert 0.0 <= results["top1"] <= results["mrr"] <= 1.0 and -1.0 <= results["kendall_tau"] <= 1.0
+    code, out, _ = run_cli(capsys, "eval-reasoner", "--annotations", str(HOUSEKEEP), "--limit", "5", "--md")
+    assert code == 0 and "| prior | 5 |" in out
+
+
+def test_eval_reasoner_rejects_a_bad_file(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    bad = tmp_path / "a.json"
+    bad.write_text('{"objects": []}')
+    code, _, err = run_cli(capsys, "eval-reasoner", "--annotations", str(bad))
+    assert code == 2 and "room_receptacles" in err
 
 
 def test_eval_reasoner_stops_at_an_unreachable_model(
@@ -145,15 +94,6 @@ def test_eval_reasoner_stops_at_an_unreachable_model(
     assert len(connections) == 1  # the first pair's; the other two were not asked
 
 
-class Babbling:
-    """A model whose replies never hold an answer: every query ends in the fallback."""
-
-    name, model = "babbling", "babbling-1"
-
-    def complete(self, request: Request) -> Reply:
-        return Reply("I would look in the kitchen.", self.model)
-
-
 def test_eval_reasoner_counts_fallbacks_and_exits_1_when_all_are(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -171,39 +111,6 @@ def test_eval_reasoner_counts_fallbacks_and_exits_1_when_all_are(
     code, out, _ = run_cli(capsys, "eval-reasoner", *babbling, "--md")
     assert code == 1
     assert "| backend | pairs | fallbacks |" in out and "| ollama:babbling-1 | 3 | 3 |" in out
-
-
-def test_ask_takes_the_context_options(
-    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
-) -> None:
-    from godhs_bt.testing import ScriptedLLM
-
-    llm = ScriptedLLM(['{"answer": ["bathroom", "kitchen"]}'])
-    monkeypatch.setattr(backends, "make_backend", lambda *args, **kwargs: llm)
-    code, out, _ = run_cli(
-        capsys, "ask", "sort_rooms", "--target", "toothbrush", "--candidates", "kitchen,bathroom",
-        "--room-objects", "kitchen=fridge,oven; bathroom=sink", "--searched", "hall", "--room", "flat",
-        "--llm", "ollama:scripted", "--no-cache", "--json",
-    )  # fmt: skip
-    assert code == 0
-    query = llm.requests[0].query
-    assert query.room_objects == (("kitchen", ("fridge", "oven")), ("bathroom", ("sink",)))
-    assert (query.searched, query.room) == (("hall",), "flat")
-    assert json.loads(out)["query"]["room_objects"] == [
-        ["kitchen", ["fridge", "oven"]],
-        ["bathroom", ["sink"]],
-    ]
-
-
-@pytest.mark.parametrize(
-    ("value", "words"),
-    [("kitchen:fridge", "takes ROOM=LABEL,LABEL;ROOM=LABEL"), ("a=x;a=y", "names the room 'a' twice")],
-)
-def test_ask_refuses_a_bad_room_objects(capsys: pytest.CaptureFixture[str], value: str, words: str) -> None:
-    code, _, err = run_cli(
-        capsys, "ask", "sort_rooms", "--target", "orange", "--candidates", "a,b", "--room-objects", value
-    )
-    assert code == 2 and words in err
 
 
 def test_eval_reasoner_scores_scenes_with_baselines(capsys: pytest.CaptureFixture[str]) -> None:

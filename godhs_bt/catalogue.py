@@ -11,11 +11,23 @@ Sizes are defaults in metres, (length along the model's x axis, width along its
 y axis, height); the front of a model faces its +x axis. Item sizes are the
 size of the primitive that stands for the item (a sphere's diameter, a box's
 edges, a cylinder's diameter and height).
+
+:class:`CarrierBox` is the box of one carrier as its model builds it (its walls, boards and
+opening), in the world: what the scene's ground truth, the pose planner and the map's box
+estimates all describe a carrier with.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from godhs_bt.errors import CatalogueError
+
+if TYPE_CHECKING:
+    import numpy as np
+    from numpy.typing import NDArray
 
 ROOM_TYPES = (
     "corridor",
@@ -343,3 +355,111 @@ _ITEMS = (
 )
 
 ITEMS: dict[str, ItemType] = {item.name: item for item in _ITEMS}
+
+
+@dataclass(frozen=True)
+class CarrierBox:
+    """A carrier's box and what is inside it, in the carrier's frame (origin at its footprint
+    centre on the floor, +x its front), as the scene's carrier models build them.
+
+    Attributes:
+        center_xy: the footprint centre in the world [m].
+        yaw_rad: the carrier's heading (its +x axis) [rad].
+        size_m: (length along x, width along y, height) [m].
+        opening: ``door`` (hinged on the front), ``drawer`` (pulls out of the front) or empty.
+        panel_m: the thickness of its walls and boards [m].
+        levels_m: a shelf's board tops, lowest first, the last the top board [m]; empty if none.
+        drawer_travel_m: how far an open drawer is pulled out of the front [m].
+    """
+
+    center_xy: tuple[float, float]
+    yaw_rad: float
+    size_m: tuple[float, float, float]
+    opening: str = ""
+    panel_m: float = 0.02
+    levels_m: tuple[float, ...] = ()
+    drawer_travel_m: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.opening not in OPENINGS:
+            raise CatalogueError(f"unknown carrier opening '{self.opening}'", choices=OPENINGS)
+        if len(self.size_m) != 3 or not all(math.isfinite(v) and v > 0 for v in self.size_m):
+            raise CatalogueError(f"a carrier's size must be three positive lengths, got {self.size_m}")
+        if not (0 <= self.panel_m < min(self.size_m) / 2):
+            raise CatalogueError(
+                f"a carrier's panel must be thinner than half its smallest side, got {self.panel_m} m"
+            )
+        if list(self.levels_m) != sorted(self.levels_m) or any(
+            not (0 <= z <= self.size_m[2]) for z in self.levels_m
+        ):
+            raise CatalogueError(
+                f"shelf levels must rise from 0 to the height {self.size_m[2]} m, got {self.levels_m}"
+            )
+
+    def to_world(self, local: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Points of the carrier's frame (N x 3) in the world."""
+        import numpy as np
+
+        cos, sin = math.cos(self.yaw_rad), math.sin(self.yaw_rad)
+        rotation = np.array([[cos, -sin, 0.0], [sin, cos, 0.0], [0.0, 0.0, 1.0]])
+        return np.asarray(local) @ rotation.T + np.array([*self.center_xy, 0.0])
+
+    def carcass(self, spacing_m: float) -> NDArray[np.float64]:
+        """Points ``spacing_m`` apart on the closed faces of a carrier with a door or a drawer (its
+        back, its sides and its top: all but the front it opens at, and the floor it stands on),
+        N x 3 in the world [m]; empty for open furniture.
+
+        The camera sees into such a carrier only through its front, whatever its cloud shows: a
+        cloud fused from captures has no points on the faces no capture saw (a bathroom cabinet's
+        side beside the bathtub), and the planner would look in through them.
+        """
+        import numpy as np
+
+        if not self.opening:
+            return np.zeros((0, 3))
+        lx, ly, h = self.size_m[0] / 2, self.size_m[1] / 2, self.size_m[2]
+        step = max(float(spacing_m), 0.002)
+
+        def grid(
+            a: tuple[float, float], b: tuple[float, float]
+        ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+            u, v = np.meshgrid(np.arange(a[0], a[1] + 1e-9, step), np.arange(b[0], b[1] + 1e-9, step))
+            return u.ravel(), v.ravel()
+
+        y, z = grid((-ly, ly), (0.0, h))
+        back = np.column_stack([np.full(y.size, -lx), y, z])
+        x, z = grid((-lx, lx), (0.0, h))
+        sides = [np.column_stack([x, np.full(x.size, side * ly), z]) for side in (1.0, -1.0)]
+        x, y = grid((-lx, lx), (-ly, ly))
+        top = np.column_stack([x, y, np.full(x.size, h)])
+        return self.to_world(np.concatenate([back, *sides, top]))
+
+    def interiors(self) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
+        """The inside volumes as (low, high) corners in the carrier's frame [m].
+
+        Raises:
+            CatalogueError: the carrier has neither an opening nor shelf levels.
+        """
+        import numpy as np
+
+        half_x, half_y, height = self.size_m[0] / 2, self.size_m[1] / 2, self.size_m[2]
+        t = self.panel_m
+        if len(self.levels_m) >= 2:
+            return [
+                (np.array([-half_x + t, -half_y + t, low]), np.array([half_x, half_y - t, high - t]))
+                for low, high in zip(self.levels_m[:-1], self.levels_m[1:], strict=True)
+                if high - t > low
+            ]
+        if self.opening == "door":
+            return [(np.array([-half_x + t, -half_y + t, t]), np.array([half_x - t, half_y - t, height - t]))]
+        if self.opening == "drawer":
+            travel = self.drawer_travel_m
+            return [
+                (
+                    np.array([-half_x + t + travel, -half_y + 2 * t, 2 * t]),
+                    np.array([half_x - t + travel, half_y - 2 * t, height - 2 * t]),
+                )
+            ]
+        raise CatalogueError(
+            "this carrier has no inside: give it an opening ('door' or 'drawer') or shelf levels"
+        )
