@@ -107,7 +107,7 @@ def resolves(name: str) -> bool:
 
 
 def test_every_module_and_name_the_pages_mention_is_there() -> None:
-    texts = pages()
+    texts = {**pages(), "README": (REPO / "README.md").read_text(encoding="utf-8")}
     # What moved where names the old places on purpose.
     texts["layout"] = texts["layout"].split("\n## Where things moved", 1)[0]
     mentioned = {

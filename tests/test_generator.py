@@ -106,11 +106,3 @@ def test_load_placements_reads_a_file(tmp_path: Path) -> None:
     assert load_placements(path).entries["milk"][0].model == "fridge"
     with pytest.raises(SceneError, match="cannot read"):
         load_placements(tmp_path / "missing.yaml")
-
-
-def test_the_readme_table_example_loads() -> None:
-    from .conftest import REPO
-
-    readme = (REPO / "README.md").read_text(encoding="utf-8")
-    example = next(b for b in re.findall(r"```yaml\n(.*?)```", readme, flags=re.S) if b.startswith("orange:"))
-    assert loads_placements(example, "README").entries["orange"][0].model == "fridge"

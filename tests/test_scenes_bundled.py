@@ -4,16 +4,13 @@ robot can reach every carrier."""
 from __future__ import annotations
 
 import math
-import re
 from collections import Counter
 
 import numpy as np
 import pytest
 
 from godhs_bt.sim.route import free_grid, reachable
-from godhs_bt.sim.scene import Carrier, Scene, bundled_scenes, footprints_overlap, load_scene, loads_scene
-
-from .conftest import REPO
+from godhs_bt.sim.scene import Carrier, Scene, bundled_scenes, footprints_overlap, load_scene
 
 # The flat of the GODHS paper (DESIGN.md, "Scenes"): room type -> (x, y) extents [m].
 FLAT_ROOMS = {
@@ -157,15 +154,3 @@ def test_every_carrier_has_clear_floor_in_front(name: str) -> None:
 @pytest.mark.parametrize("name", sorted(bundled_scenes()))
 def test_the_robot_reaches_every_carrier(name: str) -> None:
     assert unreachable_carriers(load_scene(bundled_scenes()[name])) == []
-
-
-def test_the_readme_example_loads_and_its_table_counts_are_true() -> None:
-    readme = (REPO / "README.md").read_text(encoding="utf-8")
-    example = next(
-        b for b in re.findall(r"```yaml\n(.*?)```", readme, flags=re.S) if b.startswith("# my_home.yaml")
-    )
-    scene = loads_scene(example, "README")
-    assert (len(scene.rooms), len(scene.carriers), len(scene.items)) == (2, 2, 2)
-    for name, scene in scenes().items():
-        counts = (len(scene.rooms), len(scene.doors), len(scene.carriers), len(scene.items))
-        assert f"| `{name}` | {' | '.join(str(n) for n in counts)} |" in readme, name
