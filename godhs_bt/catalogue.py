@@ -160,7 +160,7 @@ def _group(
 
 # Names follow the data sets the offline prior is derived from (Housekeep's object names, AI2-THOR's
 # object types) wherever they name the thing, so that the prior has evidence of its own for it; the
-# others take proxies in godhs_bt.reasoning.derivation (ITEM_PROXIES, THOR_PROXIES).
+# others take proxies in godhs_bt.reasoning.prior_tables (ITEM_PROXIES, THOR_PROXIES).
 _ITEMS = (
     *_group(
         "food",
