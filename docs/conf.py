@@ -28,6 +28,8 @@ extensions = [
 
 source_suffix = {".md": "markdown"}
 root_doc = "index"
+# A code block without a language is shown as it is written: commands, trees, outputs.
+highlight_language = "text"
 exclude_patterns = ["_scripts"]
 
 # Markdown: ```{directive} fences, :::{note} blocks, headings as link targets (page.md#heading).

@@ -6,6 +6,7 @@ commands are tested in tests/test_readme.py)."""
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import re
 import sys
 from pathlib import Path
@@ -244,3 +245,21 @@ def test_the_sweep_example_loads(tmp_path: Path) -> None:
     assert {c.tree for c in sweep.configs} == {"godhs", "nearest"}
     assert {c.llm for c in sweep.configs} == {"prior", "faulty:0.2:prior"}
     assert len({c.target.scene for c in sweep.configs}) == 21
+
+
+def test_the_layers_picture_is_drawn_from_the_layers_the_tests_hold() -> None:
+    script = DOCS / "_scripts" / "layers.py"
+    spec = importlib.util.spec_from_file_location("docs_layers", script)
+    assert spec is not None and spec.loader is not None
+    layers = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(layers)
+    rules, allowed = layers.read_rules()
+    from .test_layers import ALLOWED, LAYERS
+
+    assert rules == LAYERS and allowed == ALLOWED
+    stale = "docs/layers.dot is not what docs/_scripts/layers.py draws: rerun it, commit both files"
+    assert (DOCS / "layers.dot").read_text(encoding="utf-8") == layers.dot_source(rules, allowed), stale
+    svg = (DOCS / "layers.svg").read_text(encoding="utf-8")
+    for name, _ in LAYERS:
+        assert f">{name}<" in svg, f"docs/layers.svg lacks the layer {name!r}: rerun docs/_scripts/layers.py"
+    assert "```{image} layers.svg" in page("layout")
