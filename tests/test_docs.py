@@ -263,3 +263,31 @@ def test_the_layers_picture_is_drawn_from_the_layers_the_tests_hold() -> None:
     for name, _ in LAYERS:
         assert f">{name}<" in svg, f"docs/layers.svg lacks the layer {name!r}: rerun docs/_scripts/layers.py"
     assert "```{image} layers.svg" in page("layout")
+
+
+# The packages and modules whose API pages are made, every module of them on a page.
+API = ("godhs_bt.bt", "godhs_bt.reasoning", "godhs_bt.testing")
+API_MODULES = (
+    "godhs_bt",
+    "godhs_bt.params",
+    "godhs_bt.yaml_lines",
+    "godhs_bt.vocabulary",
+    "godhs_bt.events",
+    "godhs_bt.catalogue",
+    "godhs_bt.errors",
+    "godhs_bt.capabilities",
+    "godhs_bt.world",
+    "godhs_bt.sensing",
+    "godhs_bt.metrics",
+)
+
+
+def test_every_module_of_the_documented_packages_has_its_api_section() -> None:
+    documented = set(re.findall(r"^\.\. automodule:: (\S+)$", "\n".join(pages().values()), flags=re.M))
+    expected = set(API_MODULES)
+    for package in API:
+        folder = REPO / package.replace(".", "/")
+        for path in folder.rglob("*.py"):
+            parts = path.relative_to(REPO).with_suffix("").parts
+            expected.add(".".join(parts[:-1] if parts[-1] == "__init__" else parts))
+    assert sorted(expected - documented) == [], "modules without an API section in docs/api/"
