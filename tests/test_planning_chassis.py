@@ -7,19 +7,15 @@ import math
 import numpy as np
 import pytest
 
-from godhs_bt.planning.chassis import (
-    ArmReach,
-    ChassisOptions,
-    FreeSpace,
-    base_footprint_points,
-    determine_ch_poses,
-    free_ch_candidates,
-)
+from godhs_bt.planning.chassis import ArmReach, ChassisOptions, FreeSpace, base_footprint_points
+from godhs_bt.planning.chassis_candidates import free_ch_candidates
+from godhs_bt.planning.chassis_plan import determine_ch_poses
 from godhs_bt.planning.errors import ChassisError
 from godhs_bt.planning.features import FootprintGrid, box_cloud, predict_feature_map
 from godhs_bt.planning.ik import pose_error
 from godhs_bt.planning.kinematics import Kinematics
-from godhs_bt.planning.viewpoints import CameraModel, EEPose, Occluder, ViewpointOptions, determine_ee_poses
+from godhs_bt.planning.viewpoint_cover import ViewpointOptions, determine_ee_poses
+from godhs_bt.planning.viewpoints import CameraModel, EEPose, Occluder
 from godhs_bt.robots.config import load_robot_config
 
 CONFIG = load_robot_config()
@@ -190,7 +186,8 @@ def test_a_ch_pose_whose_folded_arm_would_be_in_a_tall_carrier_is_not_free(reach
 
 def test_a_pose_alone_is_reachable_above_the_table_but_not_at_the_floor(kinematics, reach, table) -> None:
     # The fast test passes both (the wrist is within reach of a shoulder); IK tells them apart.
-    from godhs_bt.planning.chassis import CHPlanner, reach_matrix
+    from godhs_bt.planning.chassis_candidates import reach_matrix
+    from godhs_bt.planning.chassis_plan import CHPlanner
 
     cloud, grid = table
     planner = CHPlanner(grid, FreeSpace(polygon=ROOM), kinematics, reach, scene_points=cloud)

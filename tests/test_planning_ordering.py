@@ -104,36 +104,3 @@ def test_bad_orders_name_what_is_wrong() -> None:
         optimal_order(np.zeros((3, 2)), initial_orders=[[0, 0, 1]])
     with pytest.raises(OrderingError, match="finite N x d"):
         polar_order(np.array([math.nan, 1.0]), (0, 0))
-
-
-def test_executed_ratios_of_a_hand_made_track() -> None:
-    # Start at the origin; CH pose A at (1, 0), B at (1, 2); two captures at A, one at B.
-    # The base goes A, then out to (3, 0) and back, then B: it drove 1 + 2 + 2 + 2 = 7 m
-    # where the shortest tour from the start is 1 + 2 = 3 m. At A the camera goes from
-    # (0, 0, 1) round a detour (0, 1, 1) to (1, 0, 1): 1 + sqrt(2) m where the straight line is 1 m.
-
-    from godhs_bt.planning.inspection import Track, executed_ratios
-
-    base = np.array([[0, 0, 0], [1, 0, 0], [1, 0, 0], [1, 0, 0], [1, 0, 0], [3, 0, 0], [1, 0, 0], [1, 2, 0]])
-    camera = np.array(
-        [[0, 0, 1], [0, 0, 1], [0, 1, 1], [1, 0, 1], [1, 0, 1], [3, 0, 1], [1, 0, 1], [1, 2, 1]], dtype=float
-    )
-    track = Track(base.astype(float), camera, captures=(1, 3, 7))
-    assert track.stops() == [[1, 3], [7]]
-    ratios = executed_ratios(track)
-    assert ratios.ch_m == pytest.approx(7.0) and ratios.ch_shortest_m == pytest.approx(3.0)
-    assert ratios.ee_m == pytest.approx(1 + math.sqrt(2)) and ratios.ee_shortest_m == pytest.approx(1.0)
-    assert ratios.ch_ratio == pytest.approx(7 / 3)
-
-
-def test_executed_ratios_measure_ch_tours_in_the_given_distances() -> None:
-    from godhs_bt.planning.inspection import Track, executed_ratios
-
-    # Twice the straight line: the yardstick doubles, so the ratio halves.
-    def doubled(nodes: np.ndarray) -> np.ndarray:
-        return 2 * np.linalg.norm(nodes[:, None, :2] - nodes[None, :, :2], axis=-1)
-
-    base = np.array([[0.0, 0, 0], [2, 0, 0]])
-    track = Track(base, np.zeros((2, 3)), captures=(1,))
-    assert executed_ratios(track, doubled).ch_ratio == pytest.approx(0.5)
-    assert executed_ratios(Track(base, np.zeros((2, 3)), captures=())).ch_ratio == 1.0

@@ -10,14 +10,8 @@ import pytest
 from godhs_bt.catalogue import CarrierBox
 from godhs_bt.planning.errors import ViewpointError
 from godhs_bt.planning.features import FootprintGrid, box_cloud, predict_feature_map
-from godhs_bt.planning.viewpoints import (
-    CameraModel,
-    EEPose,
-    Occluder,
-    ViewpointOptions,
-    determine_ee_poses,
-    map_columns,
-)
+from godhs_bt.planning.viewpoint_cover import ViewpointOptions, determine_ee_poses
+from godhs_bt.planning.viewpoints import CameraModel, EEPose, Occluder, map_columns
 from godhs_bt.robots.config import load_robot_config
 
 CONFIG = load_robot_config()
@@ -146,7 +140,7 @@ def test_bad_options_name_what_is_wrong() -> None:
 
 
 def test_the_lazy_cover_chooses_as_a_greedy_cover_over_the_full_visibility_matrix() -> None:
-    from godhs_bt.planning.viewpoints import candidate_ee_poses, visibility
+    from godhs_bt.planning.viewpoint_cover import candidate_ee_poses, visibility
 
     panel = ((1.55, 2.0, 0.75), (1.65, 2.8, 1.5))
     cloud = np.concatenate([box_cloud(*TABLE, spacing_m=0.01), box_cloud(*panel, spacing_m=0.01)])
@@ -251,7 +245,7 @@ def test_a_top_is_not_seen_through_its_board_from_below() -> None:
 
 
 def test_the_floor_beside_a_carrier_gets_views_from_over_it_looking_out() -> None:
-    from godhs_bt.planning.viewpoints import candidate_ee_poses
+    from godhs_bt.planning.viewpoint_cover import candidate_ee_poses
 
     # A bathtub's ends run along walls, where the rings round its sides stand: seen from over it.
     tub = CarrierBox((0.0, 0.0), 0.0, (1.7, 0.75, 0.55))

@@ -117,12 +117,12 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
         ORDERS,
         InspectionOptions,
         camera_distances,
-        executed_ratios,
         feature_occluder,
         plan_feature,
         seen_from,
         sort_plan,
     )
+    from godhs_bt.planning.path_ratios import executed_ratios
     from godhs_bt.planning.viewpoints import CameraModel
     from godhs_bt.sim.scene import load_scene, resolve_scene_path
     from godhs_bt.sim.world import DarkoWorld

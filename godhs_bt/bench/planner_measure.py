@@ -154,7 +154,7 @@ def execute(
 
     from godhs_bt.behaviours.planning import robot_model
     from godhs_bt.bt.runner import Episode
-    from godhs_bt.planning.inspection import Track
+    from godhs_bt.planning.path_ratios import Track
     from godhs_bt.world import provided_by
 
     camera = world.config.camera.frame
@@ -224,13 +224,13 @@ def observability(
 ) -> dict[str, Any]:
     """What of ``feature_map`` some reachable camera pose sees, and the share of it ``seen``.
 
-    Observable: what :func:`~godhs_bt.planning.inspection.observable_points` finds with
+    Observable: what :func:`~godhs_bt.planning.observability.observable_points` finds with
     :data:`OBSERVABLE_SAMPLES` poses, and what poses the robot can take see (``reached``,
     bool per point: the plan's IK-reached EE poses, the executed captures). ``seen``: bool per
     point, the coverage measured.
     """
     from godhs_bt.planning.chassis import FreeSpace
-    from godhs_bt.planning.inspection import observable_points
+    from godhs_bt.planning.observability import observable_points
 
     found = observable_points(
         cloud, feature_map, FreeSpace(grid=grid), kinematics, reach, options, samples=OBSERVABLE_SAMPLES,

@@ -1,11 +1,14 @@
 """Pose planning for GODHS: kinematics, feature maps, EE viewpoints, chassis poses, IK and ordering.
 
 Pure numerical code on numpy, open3d and pinocchio; nothing here knows of trees or pybullet.
-The stages of the paper's Sec. III-B, one module each: :mod:`.features` (PredictFeatureMap),
-:mod:`.viewpoints` (DetermineEEPoses), :mod:`.chassis` (DetermineCHPoses and the IK check of
-each CH-EE pair), :mod:`.ik` and :mod:`.collision` (Levenberg-Marquardt IK, self-collision),
-:mod:`.ordering` (PosesSorting). The names are imported on first use, so that importing the
-package (and the CLI) does not load pinocchio or open3d.
+The stages of the paper's Sec. III-B: :mod:`.features` (PredictFeatureMap), :mod:`.viewpoints`
+and :mod:`.viewpoint_cover` (DetermineEEPoses: the camera model and the greedy cover),
+:mod:`.chassis`, :mod:`.chassis_candidates` and :mod:`.chassis_plan` (DetermineCHPoses: the
+shared types and the IK check of each CH-EE pair, the candidates and the fast reach test, the
+greedy choice), :mod:`.ik` and :mod:`.collision` (Levenberg-Marquardt IK, self-collision),
+:mod:`.ordering` (PosesSorting); :mod:`.inspection` runs them for one feature and orders the
+plan, :mod:`.path_ratios` and :mod:`.observability` measure it. The names are imported on
+first use, so that importing the package (and the CLI) does not load pinocchio or open3d.
 """
 
 from __future__ import annotations
@@ -35,14 +38,14 @@ _EXPORTS = {
     "EEPlan": "godhs_bt.planning.viewpoints",
     "EEPose": "godhs_bt.planning.viewpoints",
     "Occluder": "godhs_bt.planning.viewpoints",
-    "ViewpointOptions": "godhs_bt.planning.viewpoints",
-    "determine_ee_poses": "godhs_bt.planning.viewpoints",
+    "ViewpointOptions": "godhs_bt.planning.viewpoint_cover",
+    "determine_ee_poses": "godhs_bt.planning.viewpoint_cover",
     "ArmReach": "godhs_bt.planning.chassis",
     "CHPlan": "godhs_bt.planning.chassis",
     "CHPose": "godhs_bt.planning.chassis",
     "ChassisOptions": "godhs_bt.planning.chassis",
     "FreeSpace": "godhs_bt.planning.chassis",
-    "determine_ch_poses": "godhs_bt.planning.chassis",
+    "determine_ch_poses": "godhs_bt.planning.chassis_plan",
     "lexicographic_order": "godhs_bt.planning.ordering",
     "optimal_order": "godhs_bt.planning.ordering",
     "path_length": "godhs_bt.planning.ordering",
@@ -95,8 +98,8 @@ if TYPE_CHECKING:
         CHPlan,
         CHPose,
         FreeSpace,
-        determine_ch_poses,
     )
+    from godhs_bt.planning.chassis_plan import determine_ch_poses
     from godhs_bt.planning.collision import SelfCollision
     from godhs_bt.planning.errors import (
         ChassisError,
@@ -110,11 +113,5 @@ if TYPE_CHECKING:
     from godhs_bt.planning.ik import IKOptions, IKResult, IKSolver
     from godhs_bt.planning.kinematics import Kinematics, KinematicsError
     from godhs_bt.planning.ordering import lexicographic_order, optimal_order, path_length, polar_order
-    from godhs_bt.planning.viewpoints import (
-        CameraModel,
-        EEPlan,
-        EEPose,
-        Occluder,
-        ViewpointOptions,
-        determine_ee_poses,
-    )
+    from godhs_bt.planning.viewpoint_cover import ViewpointOptions, determine_ee_poses
+    from godhs_bt.planning.viewpoints import CameraModel, EEPlan, EEPose, Occluder

@@ -20,6 +20,12 @@ the arm's moves to it tested against the robot itself and against the scene roun
 poses as columns up to a wall's height, the floor); an EE pose that
 fails at every chosen CH pose is tried from further free candidates that reach it
 geometrically, best first, within a budget. What stays unreached is reported with a reason.
+
+The stage is in three modules, one a step: this one holds what the others share, the CH pose,
+the arm's reach and overhang, the free space, the options and the plan, and the IK check of
+the pairs (:class:`IKVerifier`); the candidates and the fast test are
+:mod:`godhs_bt.planning.chassis_candidates`, the greedy choice and its rounds
+:mod:`godhs_bt.planning.chassis_plan` (:func:`~godhs_bt.planning.chassis_plan.determine_ch_poses`).
 """
 
 from __future__ import annotations
@@ -37,9 +43,7 @@ from godhs_bt.planning.errors import ChassisError
 from godhs_bt.planning.features import FootprintGrid
 from godhs_bt.planning.ik import IKOptions, IKSolver
 from godhs_bt.planning.kinematics import Kinematics
-from godhs_bt.planning.rings import offset_ring
-from godhs_bt.planning.viewpoints import EEPose, pose_matrices
-from godhs_bt.robots.config import RobotConfig
+from godhs_bt.planning.viewpoints import EEPose
 
 
 @dataclass(frozen=True)
@@ -108,7 +112,7 @@ class ArmOverhang:
 
     def points(self, pose: CHPose, step_m: float, margin_m: float = 0.0) -> np.ndarray:
         """Points every ``step_m`` over the box (plus margin) with the base at ``pose``, N x 2 [m]."""
-        return _placed(self.local_points(step_m, margin_m), [pose])[0]
+        return placed(self.local_points(step_m, margin_m), [pose])[0]
 
     def local_points(self, step_m: float, margin_m: float = 0.0) -> np.ndarray:
         """The points of :meth:`points` in the base's frame, N x 2 [m]."""
@@ -316,10 +320,10 @@ def base_footprint_points(
     pose: CHPose, size_m: Sequence[float], margin_m: float, step_m: float
 ) -> np.ndarray:
     """Points every ``step_m`` over the base's rectangle (plus margin) at ``pose``, N x 2 [m]."""
-    return _placed(_base_local_points(size_m, margin_m, step_m), [pose])[0]
+    return placed(base_local_points(size_m, margin_m, step_m), [pose])[0]
 
 
-def _base_local_points(size_m: Sequence[float], margin_m: float, step_m: float) -> np.ndarray:
+def base_local_points(size_m: Sequence[float], margin_m: float, step_m: float) -> np.ndarray:
     """The points of :func:`base_footprint_points` in the base's frame, N x 2 [m]."""
     half_x, half_y = size_m[0] / 2 + margin_m, size_m[1] / 2 + margin_m
     xs = np.linspace(-half_x, half_x, max(2, math.ceil(2 * half_x / step_m) + 1))
@@ -327,7 +331,7 @@ def _base_local_points(size_m: Sequence[float], margin_m: float, step_m: float) 
     return np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
 
 
-def _placed(local: np.ndarray, poses: Sequence[CHPose]) -> np.ndarray:
+def placed(local: np.ndarray, poses: Sequence[CHPose]) -> np.ndarray:
     """Points in the base's frame (N x 2) placed at each of ``poses``: poses x N x 2 [m]."""
     theta = np.array([pose.theta for pose in poses], dtype=float)[:, None]
     x0 = np.array([pose.x for pose in poses], dtype=float)[:, None]
@@ -335,264 +339,6 @@ def _placed(local: np.ndarray, poses: Sequence[CHPose]) -> np.ndarray:
     cos, sin = np.cos(theta), np.sin(theta)
     lx, ly = local[None, :, 0], local[None, :, 1]
     return np.stack([lx * cos - ly * sin + x0, lx * sin + ly * cos + y0], axis=-1)
-
-
-def candidate_ch_poses(carrier: FootprintGrid, base_length_m: float, options: ChassisOptions) -> list[CHPose]:
-    """Candidate CH poses on rings round the carrier's footprint, the arm's side towards it."""
-    cells = carrier.occupied()
-    # The footprint's cell corners, so the ring clears the cells, not their centres.
-    corners = np.concatenate(
-        [
-            carrier.center_of(cells) + np.array([dx, dy]) * carrier.resolution_m / 2
-            for dx in (-1, 1)
-            for dy in (-1, 1)
-        ]
-    )
-    poses = []
-    for clearance in options.clearances_m:
-        positions, inward = offset_ring(corners, clearance + base_length_m / 2, options.spacing_m)
-        for (x, y), (nx, ny) in zip(positions, inward, strict=True):
-            for offset in options.yaw_offsets_rad:
-                theta = math.atan2(ny, nx) + math.pi + offset
-                poses.append(CHPose(float(x), float(y), math.atan2(math.sin(theta), math.cos(theta))))
-    return poses
-
-
-def free_ch_candidates(
-    carrier: FootprintGrid,
-    free: FreeSpace,
-    config: RobotConfig,
-    options: ChassisOptions,
-    overhang: ArmOverhang | None = None,
-    carrier_points: np.ndarray | None = None,
-) -> tuple[list[CHPose], int]:
-    """The candidate CH poses whose base, with its margin, stands on free floor off the carrier,
-    and how many candidates there were.
-
-    With ``overhang``, the folded arm past the base's rear must be free too: over free floor,
-    or over the carrier where ``carrier_points`` (its cloud and its door's sweep, N x 3) has
-    nothing at the arm's height (a table top below the hand, not a fridge's front).
-    """
-    candidates = candidate_ch_poses(carrier, config.base.footprint_m[0], options)
-    step = min(0.05, carrier.resolution_m)
-    band = None
-    if overhang is not None and carrier_points is not None and len(carrier_points):
-        band = overhang.band(carrier_points, carrier.resolution_m)
-    if not candidates:
-        return [], 0
-    # All candidates' sample points in one array (candidate x point), tested at once.
-    base = _placed(_base_local_points(config.base.footprint_m, options.margin_m, step), candidates)
-    flat = base.reshape(-1, 2)
-    ok = (free.is_free(flat) & ~carrier.covers(flat)).reshape(base.shape[:2]).all(axis=1)
-    if free.reachable is not None:
-        ok &= free.reachable.covers(np.array([(pose.x, pose.y) for pose in candidates]))
-    if overhang is not None:
-        arm = _placed(overhang.local_points(step, options.margin_m), candidates)
-        flat = arm.reshape(-1, 2)
-        clear = free.is_free(flat) | carrier.covers(flat)
-        if band is not None:
-            clear &= ~band.covers(flat)
-        ok &= clear.reshape(arm.shape[:2]).all(axis=1)
-    return [pose for pose, good in zip(candidates, ok, strict=True) if good], len(candidates)
-
-
-def reach_matrix(
-    ee_poses: Sequence[EEPose], ch_poses: Sequence[CHPose], reach: ArmReach, options: ChassisOptions
-) -> tuple[np.ndarray, np.ndarray]:
-    """The fast geometric test: (CH x EE reaches, CH x EE shoulder-to-wrist distances [m])."""
-    matrices = pose_matrices(ee_poses)
-    wrists = (matrices[:, :3, :3] @ np.array(reach.wrist_in_camera) + matrices[:, :3, 3]).reshape(-1, 3)
-    shoulders = np.array([reach.shoulder_in_world(pose) for pose in ch_poses]).reshape(-1, 3)
-    distances = np.linalg.norm(shoulders[:, None, :] - wrists[None, :, :], axis=-1)
-    reaches = (distances >= reach.min_reach_m) & (distances <= options.reach_scale * reach.max_reach_m)
-    return reaches, distances
-
-
-def determine_ch_poses(
-    ee_poses: Sequence[EEPose],
-    carrier: FootprintGrid,
-    free: FreeSpace,
-    kinematics: Kinematics,
-    reach: ArmReach | None = None,
-    options: ChassisOptions | None = None,
-    carrier_points: np.ndarray | None = None,
-    scene_points: np.ndarray | None = None,
-    known_candidates: tuple[list[CHPose], int] | None = None,
-) -> CHPlan:
-    """DetermineCHPoses and CHToEEPoses: CH poses reaching ``ee_poses``, verified by IK.
-
-    Args:
-        ee_poses: the EE (camera) poses to reach.
-        carrier: the carrier's footprint M_C* (never stood on).
-        free: where the base may stand.
-        kinematics: DARKO's full model.
-        reach: the arm's reach (default: sampled from ``kinematics``).
-        options: rings, yaws, margins and verification.
-        carrier_points: the carrier's cloud and its door's sweep (N x 3), which the reach's
-            folded-arm overhang keeps off (see :func:`free_ch_candidates`); None: not tested.
-        scene_points: the carrier's cloud as it stands now (M_C, its door where it is, no
-            sweep), which IK solutions and the arm's moves must keep off with the walls and
-            the floor (:func:`scene_obstacles`); None: the scene is not tested.
-        known_candidates: :func:`free_ch_candidates` of these arguments, when the caller has
-            them already (the EE stage's reach test asks for them too).
-
-    Raises:
-        ChassisError: no EE pose, no free candidate, or no free candidate reaching any EE pose.
-    """
-    planner = CHPlanner(
-        carrier, free, kinematics, reach, options, carrier_points, scene_points, known_candidates
-    )
-    planner.add(ee_poses)
-    return planner.plan()
-
-
-class CHPlanner:
-    """DetermineCHPoses over EE poses given in rounds: :meth:`add` the first ones, then more (the
-    replacements of those IK refused), and :meth:`plan` the result.
-
-    Each round chooses greedily among the free candidates for its EE poses, after the CH poses
-    chosen so far (a replacement is tried first where the robot stops anyway), and the IK at
-    each CH pose goes on from the solutions found there in earlier rounds, so every move
-    between two of them is tested, whatever round they came from. The arguments are those of
-    :func:`determine_ch_poses`.
-
-    Raises:
-        ChassisError: no free candidate round the carrier (at construction).
-    """
-
-    def __init__(
-        self,
-        carrier: FootprintGrid,
-        free: FreeSpace,
-        kinematics: Kinematics,
-        reach: ArmReach | None = None,
-        options: ChassisOptions | None = None,
-        carrier_points: np.ndarray | None = None,
-        scene_points: np.ndarray | None = None,
-        known_candidates: tuple[list[CHPose], int] | None = None,
-    ) -> None:
-        self.options = options = options or ChassisOptions()
-        if not carrier.cells.any():
-            raise ChassisError("the carrier's footprint grid has no occupied cell")
-        config = kinematics.config
-        self.reach = reach = reach or ArmReach.from_kinematics(kinematics)
-        self.carrier, self.free, self.kinematics = carrier, free, kinematics
-        self.scene_points = scene_points
-        self.free_candidates, self.candidates = known_candidates or free_ch_candidates(
-            carrier, free, config, options, reach.overhang, carrier_points
-        )
-        if not self.free_candidates:
-            beyond = (
-                ", or stand where no route from where the robot stands ends (beyond an opened door, "
-                "in a part of the map no heading of the base joins to its own)"
-                if free.reachable is not None
-                else ""
-            )
-            raise ChassisError(
-                f"no free chassis pose around the carrier: all {self.candidates} candidates on rings "
-                f"{', '.join(f'{c:g}' for c in options.clearances_m)} m from it put the base "
-                f"({config.base.footprint_m[0]:g} x {config.base.footprint_m[1]:g} m) on occupied or "
-                f"unknown floor (a carrier against walls, or in a niche narrower than the base){beyond}"
-            )
-        self.ee_poses: list[EEPose] = []
-        self.reaches = np.zeros((len(self.free_candidates), 0), dtype=bool)
-        self.distances = np.zeros((len(self.free_candidates), 0))
-        # Candidate -> its (EE index, configuration) pairs, in the order chosen.
-        self.assignments: dict[int, list[tuple[int, np.ndarray | None]]] = {}
-        self.unreached: dict[int, str] = {}
-        self.ik_ms: list[float] = []
-        self._verifier = (
-            _Verifier(kinematics, self.free_candidates, options, self.ik_ms) if options.verify_ik else None
-        )
-
-    def add(self, ee_poses: Sequence[EEPose]) -> list[int]:
-        """Reach ``ee_poses`` (appended to those added before); the indices of those that stay unreached.
-
-        Raises:
-            ChassisError: no EE pose was ever added, or no free candidate reaches any EE pose
-                of the first round.
-        """
-        first = len(self.ee_poses)
-        if not ee_poses and not first:
-            raise ChassisError("no EE pose to reach: plan the EE poses first")
-        reaches, distances = reach_matrix(ee_poses, self.free_candidates, self.reach, self.options)
-        if not first and not reaches.any():
-            raise ChassisError(
-                f"no free chassis pose reaches any of the {len(ee_poses)} EE poses: the nearest is "
-                f"{distances.min():.2f} m from a shoulder to the wrist they need, the arm reaches "
-                f"{self.options.reach_scale * self.reach.max_reach_m:.2f} m"
-            )
-        self.ee_poses += list(ee_poses)
-        self.reaches = np.hstack([self.reaches, reaches])
-        self.distances = np.hstack([self.distances, distances])
-        new = list(range(first, len(self.ee_poses)))
-        # The CH poses chosen so far first, then the greedy choice for this round's EE poses.
-        chosen = list(self.assignments)
-        chosen += [c for c in _greedy_cover(reaches) if c not in self.assignments]
-        if self._verifier is None:
-            for candidate in chosen:
-                self.assignments.setdefault(candidate, [])
-            for ee in new:
-                reaching = [c for c in chosen if self.reaches[c, ee]]
-                if reaching:
-                    self.assignments[reaching[0]].append((ee, None))
-                else:
-                    self.unreached[ee] = _reach_reason(self.distances[:, ee], self.reach, self.options)
-            return [ee for ee in new if ee in self.unreached]
-        self._obstacles_for([int(c) for c in np.flatnonzero(reaches.any(axis=1))])
-        failures = self._verifier.verify(
-            self.ee_poses, new, chosen, self.reaches, self.distances, self.reach, self.assignments
-        )
-        self.unreached.update(failures)
-        return sorted(failures)
-
-    def reachable(self, pose: EEPose) -> bool:
-        """Whether IK places the camera at ``pose`` from one of the first ``ik_tries`` free
-        candidates that reach it by the fast test, the solution and the move to it from home
-        free: a test of the pose alone, which the plan does not keep."""
-        reaches, _ = reach_matrix([pose], self.free_candidates, self.reach, self.options)
-        candidates = [int(c) for c in np.flatnonzero(reaches[:, 0])][: self.options.ik_tries]
-        if not candidates or self._verifier is None:
-            return bool(candidates)
-        self._obstacles_for(candidates)
-        return any(self._verifier.solve(c, pose, keep=False)[0] is not None for c in candidates)
-
-    def _obstacles_for(self, candidates: Sequence[int]) -> None:
-        """The scene round each of ``candidates`` that has none yet, for IK's collision test."""
-        assert self._verifier is not None
-        if not (self.options.scene_collision and self.scene_points is not None):
-            return
-        wanted = [c for c in candidates if c not in self._verifier.obstacles]
-        if wanted:
-            shoulders = np.array([self.reach.shoulder_in_world(self.free_candidates[c]) for c in wanted])
-            obstacles = scene_obstacles(
-                self.scene_points, self.carrier, self.free, shoulders, self.reach, self.options
-            )
-            self._verifier.obstacles.update(dict.fromkeys(wanted, obstacles))
-
-    def plan(self) -> CHPlan:
-        """The CH poses with at least one EE pose, in the order chosen, and what stayed unreached."""
-        order = [c for c in self.assignments if self.assignments[c]]
-        return CHPlan(
-            poses=[self.free_candidates[c] for c in order],
-            assignments=[self.assignments[c] for c in order],
-            unreached=dict(sorted(self.unreached.items())),
-            candidates=self.candidates,
-            free_candidates=len(self.free_candidates),
-            ik_ms=self.ik_ms,
-        )
-
-
-def _greedy_cover(reaches: np.ndarray) -> list[int]:
-    covered = np.zeros(reaches.shape[1], dtype=bool)
-    chosen: list[int] = []
-    while True:
-        gains = (reaches & ~covered).sum(axis=1)
-        best = int(np.argmax(gains))
-        if gains[best] == 0:
-            return chosen
-        chosen.append(best)
-        covered |= reaches[best]
 
 
 # The self-collision checkers built in each thread, by robot model (see _self_collision).
@@ -610,7 +356,7 @@ def _self_collision(kinematics: Kinematics) -> SelfCollision:
     return checkers[key]
 
 
-class _Verifier:
+class IKVerifier:
     """IK for (CH, EE) pairs, one solver per CH candidate kept across rounds (each pair's time
     appended to ``ik_ms``); ``obstacles``: candidate -> the scene round it, when tested."""
 
@@ -676,7 +422,7 @@ class _Verifier:
         failures: dict[int, str] = {}
         for ee in new:
             if not reaches[:, ee].any():
-                failures[ee] = _reach_reason(distances[:, ee], reach, self.options)
+                failures[ee] = reach_reason(distances[:, ee], reach, self.options)
                 continue
             for candidate in [c for c in chosen if reaches[c, ee]][: self.options.ik_tries]:
                 q, reason = self.solve(candidate, ee_poses[ee])
@@ -746,7 +492,9 @@ def scene_obstacles(
     )
 
 
-def _reach_reason(distances: np.ndarray, reach: ArmReach, options: ChassisOptions) -> str:
+def reach_reason(distances: np.ndarray, reach: ArmReach, options: ChassisOptions) -> str:
+    """Why the fast test finds no free CH pose reaching an EE pose (``distances``: from each
+    free candidate's shoulder to the wrist it needs [m])."""
     limit = options.reach_scale * reach.max_reach_m
     return (
         f"out of reach: no free CH pose has it {reach.min_reach_m:.2f}..{limit:.2f} m from the arm's "
@@ -770,14 +518,10 @@ __all__ = [
     "ArmOverhang",
     "ArmReach",
     "CHPlan",
-    "CHPlanner",
     "CHPose",
     "ChassisOptions",
     "FreeSpace",
+    "IKVerifier",
     "base_footprint_points",
-    "candidate_ch_poses",
-    "determine_ch_poses",
-    "free_ch_candidates",
-    "reach_matrix",
     "scene_obstacles",
 ]

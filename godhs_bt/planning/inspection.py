@@ -12,7 +12,7 @@ and the benchmark plan alike.
 Two choices made here, beyond the paper:
 
 * EE candidates are kept only when some free CH candidate reaches them by the fast reach test
-  (:func:`~godhs_bt.planning.chassis.reach_matrix`), before the greedy cover: the cover then
+  (:func:`~godhs_bt.planning.chassis_candidates.reach_matrix`), before the greedy cover: the cover then
   picks among poses the robot can take, at any height, instead of among a fixed list of
   heights guessed to be reachable.
 * CH distances: a straight line between two chassis poses may cut through the carrier, and
@@ -22,13 +22,9 @@ Two choices made here, beyond the paper:
   drives, :func:`godhs_bt.behaviours.planning.route_distances`); without it, distances are
   Euclidean.
 
-Table II's figures of an executed plan (:func:`executed_ratios`) come from a :class:`Track`,
-the base's and the camera's positions sampled while the robot took the views: the EE path
-at each CH pose, from its first capture to its last, and the CH path from the start to the
-last capture, each over the shortest path through the same poses (exact by Held-Karp for up
-to 10, :func:`~godhs_bt.planning.ordering.optimal_order`): the camera positions of the
-captures at that CH pose (straight lines), and the CH poses the base stopped at from the
-start (``ch_distances``).
+How a plan is measured is apart: Table II's ratios of a plan the robot executed in
+:mod:`godhs_bt.planning.path_ratios`, what of a feature any reachable camera pose could see in
+:mod:`godhs_bt.planning.observability`.
 """
 
 from __future__ import annotations
@@ -45,13 +41,12 @@ from godhs_bt.planning.chassis import (
     ArmReach,
     ChassisOptions,
     CHPlan,
-    CHPlanner,
     CHPose,
     FreeSpace,
-    free_ch_candidates,
-    reach_matrix,
     scene_obstacles,
 )
+from godhs_bt.planning.chassis_candidates import free_ch_candidates, reach_matrix
+from godhs_bt.planning.chassis_plan import CHPlanner
 from godhs_bt.planning.collision import SceneCollision, SceneObstacles, collision_support
 from godhs_bt.planning.errors import ChassisError, OrderingError, ViewpointError
 from godhs_bt.planning.features import (
@@ -62,20 +57,11 @@ from godhs_bt.planning.features import (
     predict_feature_map,
 )
 from godhs_bt.planning.kinematics import Kinematics
-from godhs_bt.planning.ordering import lexicographic_order, optimal_order, path_length, polar_order
-from godhs_bt.planning.viewpoints import (
-    CameraModel,
-    EEPlan,
-    EEPose,
-    Occluder,
-    ViewpointOptions,
-    candidate_ee_poses,
-    determine_ee_poses,
-    feature_in_view,
-)
+from godhs_bt.planning.ordering import lexicographic_order, optimal_order, polar_order
+from godhs_bt.planning.viewpoint_cover import ViewpointOptions, candidate_ee_poses, determine_ee_poses
+from godhs_bt.planning.viewpoints import CameraModel, EEPlan, EEPose, Occluder, feature_in_view
 
 ORDERS = ("unsorted", "ee", "ch", "both", "optimal")
-
 Distances = Callable[[np.ndarray], np.ndarray]
 
 
@@ -440,51 +426,6 @@ def ch_matrix(poses: np.ndarray, start: Sequence[float], ch_distances: Distances
     return matrix
 
 
-@dataclass(frozen=True)
-class Track:
-    """What the robot did while it took a plan's views, sampled once per tick.
-
-    Attributes:
-        base: T x 3 base poses (x, y, yaw) [m, m, rad]; row 0 is the start.
-        camera: T x 3 positions of the camera's optical frame [m].
-        captures: the rows at which a view was captured, in time order.
-        arm: T x J arm configurations (what ``ee_distances`` takes); None when not recorded.
-    """
-
-    base: np.ndarray
-    camera: np.ndarray
-    captures: tuple[int, ...]
-    arm: np.ndarray | None = None
-
-    def stops(self, at_pose_m: float = 0.03) -> list[list[int]]:
-        """The captures grouped by CH pose: consecutive captures with the base within ``at_pose_m``."""
-        groups: list[list[int]] = []
-        for row in self.captures:
-            if groups and np.linalg.norm(self.base[row, :2] - self.base[groups[-1][-1], :2]) <= at_pose_m:
-                groups[-1].append(row)
-            else:
-                groups.append([row])
-        return groups
-
-
-@dataclass(frozen=True)
-class PathRatios:
-    """Table II's figures of one executed plan: executed over shortest path lengths [m]."""
-
-    ee_m: float
-    ee_shortest_m: float
-    ch_m: float
-    ch_shortest_m: float
-
-    @property
-    def ee_ratio(self) -> float:
-        return self.ee_m / self.ee_shortest_m if self.ee_shortest_m > 0 else 1.0
-
-    @property
-    def ch_ratio(self) -> float:
-        return self.ch_m / self.ch_shortest_m if self.ch_shortest_m > 0 else 1.0
-
-
 def camera_distances(kinematics: Kinematics, step_rad: float = 0.05) -> Distances:
     """N arm configurations (the arm-only model's order) -> N x N lengths of the camera's path [m]
     as the arm moves from each to each in a straight line in joint space, as the world's arm
@@ -504,7 +445,7 @@ def camera_distances(kinematics: Kinematics, step_rad: float = 0.05) -> Distance
             steps = max(1, math.ceil(float(np.max(np.abs(qs[b] - qs[a]))) / step_rad))
             fractions = np.linspace(0.0, 1.0, steps + 1)
             points = np.array([arm.frame_pose(qs[a] + f * (qs[b] - qs[a]), frame)[:3, 3] for f in fractions])
-            matrix[a, b] = matrix[b, a] = _polyline_m(points)
+            matrix[a, b] = matrix[b, a] = polyline_m(points)
         return matrix
 
     return distances
@@ -530,199 +471,9 @@ def seen_from(
     return seen
 
 
-@dataclass(frozen=True)
-class Observability:
-    """Which points of a feature map some camera pose the robot could take sees, by dense sampling.
-
-    Attributes:
-        observable: per point, whether some sampled pose sees it.
-        samples: camera poses sampled.
-        reachable: how many of them passed the reach test and the hand test (the poses tried).
-        highest_m: the highest camera among those [m] (NaN when none).
-        ik_checked: samples asked of IK (see :func:`observable_points`'s ``ik_budget``).
-        ik_refuted: points taken out of ``observable`` because IK refused every sample that
-            was asked and sees them, and no sample not asked sees them.
-    """
-
-    observable: np.ndarray
-    samples: int
-    reachable: int
-    highest_m: float
-    ik_checked: int = 0
-    ik_refuted: int = 0
-
-    @property
-    def share(self) -> float:
-        return float(self.observable.mean()) if len(self.observable) else 0.0
-
-
-def observable_points(
-    cloud: CarrierCloud,
-    feature_map: FeatureMap,
-    free: FreeSpace,
-    kinematics: Kinematics,
-    reach: ArmReach,
-    options: InspectionOptions,
-    samples: int = 20_000,
-    rng_seed: int = 0,
-    ch_candidates: tuple[list[CHPose], int] | None = None,
-    covered: np.ndarray | None = None,
-    ik_budget: int = 0,
-) -> Observability:
-    """The points of ``feature_map`` that some reachable camera pose sees, found by sampling.
-
-    Independent of the EE stage's rings, heights and pitches: each sample aims the camera at a
-    random point of the map from a random direction (uniform on the sphere) at a random
-    distance within the depth range, with a small random tilt of the aim within the field of
-    view, roll 0. A sample counts when some free CH candidate reaches it by the fast reach
-    test and its hand stands clear of the carrier, the floor and the walls (:func:`wrist_free`);
-    IK is not asked, so the set is if anything larger than what the arm takes, and the share of
-    it a plan covers a lower bound of its share of what can be seen. What no sample sees is,
-    to the sampling's density, unobservable with this camera: under a bed beyond the depth
-    range from either side, a drawer's back under the carrier's top, a shelf's top above the
-    highest camera.
-
-    With ``ik_budget``, the points the samples see but ``covered`` (bool per point: what the
-    robot's own poses see) does not are checked further: the sample that sees most of them is
-    asked of IK (:meth:`~godhs_bt.planning.chassis.CHPlanner.reachable`), then the next, up to
-    ``ik_budget`` samples; a point that only refused samples see is not observable (a low
-    view under a bed whose shoulder-to-wrist distance the fast test passes, which the arm's
-    joints cannot take), one that a sample not asked sees stays observable.
-    """
-    rng = np.random.default_rng(rng_seed)
-    points = feature_map.points
-    camera = options.camera
-    targets = points[rng.integers(len(points), size=samples)]
-    direction = rng.normal(size=(samples, 3))
-    direction /= np.linalg.norm(direction, axis=1, keepdims=True)
-    distance = rng.uniform(max(camera.near_m, 0.05), camera.max_depth_m, size=samples)
-    positions = targets + direction * distance[:, None]
-    # The aim tilted off the target by up to a third of the field of view, so that targets
-    # need not sit at the image's centre.
-    look = -direction
-    psi = np.arctan2(look[:, 1], look[:, 0]) + rng.uniform(-1, 1, samples) * math.radians(
-        camera.horizontal_fov_deg / 3
-    )
-    theta = np.arcsin(np.clip(look[:, 2], -1, 1)) + rng.uniform(-1, 1, samples) * math.radians(
-        camera.vertical_fov_deg / 3
-    )
-    # A camera within the carrier's footprint below its top would be in the carrier (or the arm
-    # reaching into it under its top): left out, as a ray from in there hits its surfaces from
-    # behind, which the occlusion test of surface points would not tell.
-    footprint = cloud.footprint
-    top = np.full(footprint.cells.shape, -np.inf)
-    on = footprint.covers(cloud.points)
-    ij = footprint.cell_of(cloud.points[on])
-    np.maximum.at(top, (ij[:, 0], ij[:, 1]), cloud.points[on, 2])
-    under = footprint.covers(positions)
-    cells = footprint.cell_of(positions[under])
-    below = np.zeros(samples, dtype=bool)
-    below[under] = positions[under, 2] < top[cells[:, 0], cells[:, 1]]
-    keep = (positions[:, 2] > 0.02) & ~below
-    poses = [
-        EEPose(float(x), float(y), float(z), 0.0, float(t), float(p))
-        for (x, y, z), t, p, k in zip(positions, theta, psi, keep, strict=True)
-        if k
-    ]
-    free_poses, _ = ch_candidates or free_ch_candidates(
-        cloud.footprint, free, kinematics.config, options.chassis, reach.overhang, cloud.occupied_points
-    )
-    reachable: list[EEPose] = []
-    if poses and free_poses:
-        reaches = np.asarray(reach_matrix(poses, free_poses, reach, options.chassis)[0])
-        reachable = [pose for index, pose in enumerate(poses) if reaches[:, index].any()]
-        if reachable and collision_support() == "":
-            reaching = [free_poses[c] for c in np.flatnonzero(reaches.any(axis=1))]
-            hand = wrist_free(cloud, reachable, kinematics, options, free, reaching, reach)
-            reachable = [pose for pose, ok in zip(reachable, hand, strict=True) if ok]
-    observable = np.zeros(len(points), dtype=bool)
-    occluder = feature_occluder(cloud, feature_map.feature, options.voxel_m)
-    block = max(1, 200_000 // max(1, len(points)))
-    for first in range(0, len(reachable), block):
-        chunk = reachable[first : first + block]
-        in_view = feature_in_view(feature_map, camera, [pose.matrix() for pose in chunk]) & ~observable
-        rows, columns = np.nonzero(in_view)
-        if not len(rows):
-            continue
-        origins = np.array([pose.position for pose in chunk])[rows]
-        seen = occluder.unoccluded(origins, points[columns], feature_map.on_surface)
-        observable[columns[seen]] = True
-    highest = max((pose.z for pose in reachable), default=math.nan)
-    checked = refuted = 0
-    open_ = observable & ~(covered if covered is not None else np.zeros(len(points), dtype=bool))
-    if ik_budget and open_.any() and options.chassis.verify_ik:
-        index = np.flatnonzero(open_)
-        part = FeatureMap(
-            feature_map.feature, points[index], feature_map.normals[index], feature_map.on_surface
-        )
-        sees = np.zeros((len(reachable), len(index)), dtype=bool)
-        for first in range(0, len(reachable), block):
-            chunk = reachable[first : first + block]
-            in_view = feature_in_view(part, camera, [pose.matrix() for pose in chunk])
-            rows, columns = np.nonzero(in_view)
-            origins = np.array([pose.position for pose in chunk])[rows]
-            sees[first + rows, columns] = occluder.unoccluded(origins, part.points[columns], part.on_surface)
-        planner = CHPlanner(
-            cloud.footprint, free, kinematics, reach, options.chassis, cloud.occupied_points, cloud.points,
-            (free_poses, len(free_poses)),
-        )  # fmt: skip
-        unresolved = np.ones(len(index), dtype=bool)
-        alive = np.ones(len(reachable), dtype=bool)
-        while checked < ik_budget:
-            gains = (sees & unresolved).sum(axis=1) * alive
-            best = int(np.argmax(gains)) if len(gains) else 0
-            if not len(gains) or gains[best] == 0:
-                break
-            checked += 1
-            if planner.reachable(reachable[best]):
-                unresolved &= ~sees[best]
-            else:
-                alive[best] = False
-        refuted_part = unresolved & ~(sees & alive[:, None]).any(axis=0)
-        observable[index[refuted_part]] = False
-        refuted = int(refuted_part.sum())
-    return Observability(observable, samples, len(reachable), highest, checked, refuted)
-
-
-def _polyline_m(points: np.ndarray) -> float:
+def polyline_m(points: np.ndarray) -> float:
+    """The length of the polyline through ``points`` (N x D) in their order [m]."""
     return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum()) if len(points) > 1 else 0.0
-
-
-def executed_ratios(
-    track: Track,
-    ch_distances: Distances | None = None,
-    ee_distances: Distances | None = None,
-    at_pose_m: float = 0.03,
-) -> PathRatios:
-    """The EE and CH paths the robot took (``track``) against the shortest through the same poses.
-
-    See the module docstring. Without captures, every length is 0 (and both ratios 1).
-
-    Args:
-        track: the executed plan.
-        ch_distances: N x 3 poses -> N x N lengths driven (default: straight lines).
-        ee_distances: N arm configurations -> N x N lengths of the camera's path between them
-            (with ``track.arm``; default: straight lines between the camera's positions).
-        at_pose_m: captures with the base this close are at one CH pose [m].
-    """
-    stops = track.stops(at_pose_m)
-    if not stops:
-        return PathRatios(0.0, 0.0, 0.0, 0.0)
-    ee_m = ee_best = 0.0
-    for rows in stops:
-        ee_m += _polyline_m(track.camera[rows[0] : rows[-1] + 1])
-        if ee_distances is not None and track.arm is not None:
-            matrix = np.asarray(ee_distances(track.arm[rows]), dtype=float)
-            best = optimal_order(distances=matrix)
-            ee_best += float(sum(matrix[a, b] for a, b in itertools.pairwise(best)))
-        else:
-            points = track.camera[rows]
-            ee_best += path_length(points, optimal_order(points=points))
-    ch_m = _polyline_m(track.base[: stops[-1][-1] + 1, :2])
-    matrix = ch_matrix(track.base[[rows[0] for rows in stops]], track.base[0], ch_distances)
-    tour = [0, *(k + 1 for k in optimal_order(distances=matrix, first_fixed=True))]
-    ch_best = float(sum(matrix[a, b] for a, b in itertools.pairwise(tour)))
-    return PathRatios(ee_m, ee_best, ch_m, ch_best)
 
 
 __all__ = [
@@ -730,18 +481,14 @@ __all__ = [
     "CarrierCloud",
     "InspectionOptions",
     "InspectionPlan",
-    "Observability",
-    "PathRatios",
     "Step",
-    "Track",
     "camera_distances",
     "ch_matrix",
     "ch_stage",
     "ee_stage",
-    "executed_ratios",
     "feature_occluder",
-    "observable_points",
     "plan_feature",
+    "polyline_m",
     "seen_from",
     "sort_plan",
 ]
