@@ -138,7 +138,7 @@ def test_nan_zero_and_out_of_range_beams_are_dropped_and_counted(caplog: pytest.
     assert (report.dropped_nan, report.dropped_zero, report.dropped_out_of_range) == (1, 1, 4)
     assert (report.obstacles, report.cleared, report.dropped) == (1, 1, 6)
     assert np.count_nonzero(grid.occupied()) == 1
-    with caplog.at_level(logging.WARNING, logger="godhs_bt.mapping.grid"):
+    with caplog.at_level(logging.WARNING, logger="godhs_bt.mapping.ray_tracing"):
         broken = grid.integrate(scan([math.nan, 0.0]))
     assert broken.dropped == broken.rays == 2
     assert "every one of its 2 rays was dropped" in caplog.text

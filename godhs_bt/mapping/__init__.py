@@ -4,7 +4,7 @@ paths and frontiers.
 The exploration phase of the paper's Algorithm 1 (lines 2-8) as pure algorithms on numpy,
 scipy and scikit-image: the perception adapter SemSeg (:mod:`~godhs_bt.mapping.perception`), the
 carrier instances built from its detections (:mod:`~godhs_bt.mapping.instances`), LidarToMap
-(:mod:`~godhs_bt.mapping.grid`), UpdateSceneMap
+(:mod:`~godhs_bt.mapping.grid`, :mod:`~godhs_bt.mapping.ray_tracing`), UpdateSceneMap
 (:mod:`~godhs_bt.mapping.scene_map`), the rooms of a map (:mod:`~godhs_bt.mapping.rooms`), the
 base's paths on it (:mod:`~godhs_bt.mapping.paths`) and where to explore next
 (:mod:`~godhs_bt.mapping.frontiers`). Nothing here knows of trees or of pybullet; the
@@ -29,8 +29,8 @@ _EXPORTS = {
     "ItemSighting": "godhs_bt.mapping.instances",
     "OccupancyGrid": "godhs_bt.mapping.grid",
     "LogOddsModel": "godhs_bt.mapping.grid",
-    "IntegrationReport": "godhs_bt.mapping.grid",
-    "MappingError": "godhs_bt.mapping.grid",
+    "IntegrationReport": "godhs_bt.mapping.ray_tracing",
+    "MappingError": "godhs_bt.mapping.errors",
     "update_scene_map": "godhs_bt.mapping.scene_map",
     "added_cells": "godhs_bt.mapping.scene_map",
     "ResolutionMismatchError": "godhs_bt.mapping.scene_map",
@@ -94,6 +94,7 @@ __getattr__ = lazy_exports(globals(), _EXPORTS)
 
 if TYPE_CHECKING:
     from godhs_bt.mapping.carrier_cloud import SparseCloudError, fuse_carrier_cloud
+    from godhs_bt.mapping.errors import MappingError
     from godhs_bt.mapping.frontiers import (
         Frontier,
         coverage,
@@ -101,7 +102,7 @@ if TYPE_CHECKING:
         frontier_cells,
         rank_frontiers,
     )
-    from godhs_bt.mapping.grid import IntegrationReport, LogOddsModel, MappingError, OccupancyGrid
+    from godhs_bt.mapping.grid import LogOddsModel, OccupancyGrid
     from godhs_bt.mapping.instances import CarrierInstance, CarrierMap, ItemMap, ItemSighting
     from godhs_bt.mapping.paths import (
         GoalBlockedError,
@@ -113,5 +114,6 @@ if TYPE_CHECKING:
         footprint_radius_m,
     )
     from godhs_bt.mapping.perception import Detection, PerceptionError, SemSeg, SemSegConfig
+    from godhs_bt.mapping.ray_tracing import IntegrationReport
     from godhs_bt.mapping.rooms import RoomRegion, RoomSegmentation, iou, segment_rooms
     from godhs_bt.mapping.scene_map import ResolutionMismatchError, added_cells, update_scene_map
