@@ -31,14 +31,13 @@ the pairs (:class:`IKVerifier`); the candidates and the fast test are
 from __future__ import annotations
 
 import math
-import threading
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from godhs_bt.planning.collision import SceneCollision, SceneObstacles, SelfCollision
+from godhs_bt.planning.collision import CollisionShapes, SceneCollision, SceneObstacles
 from godhs_bt.planning.errors import ChassisError
 from godhs_bt.planning.features import FootprintGrid
 from godhs_bt.planning.ik import IKOptions, IKSolver
@@ -149,6 +148,8 @@ class ArmReach:
         min_reach_m: the smallest shoulder-to-wrist distance over the samples [m].
         max_reach_m: the largest [m] (a sampled maximum, below the kinematic bound).
         overhang: the folded arm past the base's rear (None: none, or not known).
+        shapes: the model's collision shapes and self-collision checkers, made once for every
+            IK test with this reach (:class:`~godhs_bt.planning.collision.CollisionShapes`).
     """
 
     shoulder_in_base: tuple[float, float, float]
@@ -156,6 +157,7 @@ class ArmReach:
     min_reach_m: float
     max_reach_m: float
     overhang: ArmOverhang | None = None
+    shapes: CollisionShapes = field(default_factory=CollisionShapes, compare=False, repr=False)
 
     @classmethod
     def from_kinematics(
@@ -341,24 +343,10 @@ def placed(local: np.ndarray, poses: Sequence[CHPose]) -> np.ndarray:
     return np.stack([lx * cos - ly * sin + x0, lx * sin + ly * cos + y0], axis=-1)
 
 
-# The self-collision checkers built in each thread, by robot model (see _self_collision).
-_CHECKERS = threading.local()
-
-
-def _self_collision(kinematics: Kinematics) -> SelfCollision:
-    """The self-collision checker of ``kinematics``' arm, built once per model and thread:
-    building one reads the URDF's collision shapes (some 30 ms, for every carrier feature
-    planned), and its data, written by each test, is not to be shared between threads."""
-    key = (str(kinematics.config.urdf_path), tuple(kinematics.joint_names))
-    checkers: dict[tuple[str, tuple[str, ...]], SelfCollision] = _CHECKERS.__dict__.setdefault("by_model", {})
-    if key not in checkers:
-        checkers[key] = SelfCollision(kinematics.with_base_locked((0.0, 0.0, 0.0)))
-    return checkers[key]
-
-
 class IKVerifier:
     """IK for (CH, EE) pairs, one solver per CH candidate kept across rounds (each pair's time
-    appended to ``ik_ms``); ``obstacles``: candidate -> the scene round it, when tested."""
+    appended to ``ik_ms``); ``obstacles``: candidate -> the scene round it, when tested;
+    ``shapes``: the model's collision shapes and checkers to share (None: made for this one)."""
 
     def __init__(
         self,
@@ -366,10 +354,12 @@ class IKVerifier:
         candidates: Sequence[CHPose],
         options: ChassisOptions,
         ik_ms: list[float],
+        shapes: CollisionShapes | None = None,
     ) -> None:
         self.kinematics, self.candidates, self.options, self.ik_ms = kinematics, candidates, options, ik_ms
+        self.shapes = shapes if shapes is not None else CollisionShapes()
         # Self-collision depends on the arm's joints only, so one checker serves every base pose.
-        self.checker = _self_collision(kinematics) if options.self_collision else None
+        self.checker = self.shapes.self_collision(kinematics) if options.self_collision else None
         self.obstacles: dict[int, SceneObstacles] = {}
         self.solvers: dict[int, IKSolver] = {}
         # The solutions found at each CH pose. The last seeds the next pair there, so that they
@@ -386,7 +376,11 @@ class IKVerifier:
         if candidate not in self.solvers:
             arm = self.kinematics.with_base_locked(self.candidates[candidate].as_tuple())
             obstacles = self.obstacles.get(candidate)
-            scene = SceneCollision(arm, obstacles, self.options.scene_margin_m) if obstacles else None
+            scene = (
+                SceneCollision(arm, obstacles, self.options.scene_margin_m, self.shapes)
+                if obstacles
+                else None
+            )
             self.solvers[candidate] = IKSolver(
                 arm, options=self.options.ik, self_collision=self.checker, scene_collision=scene
             )

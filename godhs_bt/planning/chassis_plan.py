@@ -128,7 +128,9 @@ class CHPlanner:
         self.unreached: dict[int, str] = {}
         self.ik_ms: list[float] = []
         self._verifier = (
-            IKVerifier(kinematics, self.free_candidates, options, self.ik_ms) if options.verify_ik else None
+            IKVerifier(kinematics, self.free_candidates, options, self.ik_ms, reach.shapes)
+            if options.verify_ik
+            else None
         )
 
     def add(self, ee_poses: Sequence[EEPose]) -> list[int]:

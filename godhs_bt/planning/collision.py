@@ -36,6 +36,7 @@ pose that puts the hand in a board is refused without a descent.
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol
@@ -247,13 +248,19 @@ class SceneCollision:
         IKError: pinocchio has no collision support (see :func:`collision_support`).
     """
 
-    def __init__(self, kinematics: Kinematics, obstacles: SceneObstacles, margin_m: float = 0.01) -> None:
+    def __init__(
+        self,
+        kinematics: Kinematics,
+        obstacles: SceneObstacles,
+        margin_m: float = 0.01,
+        shapes: CollisionShapes | None = None,
+    ) -> None:
         problem = collision_support()
         if problem:
             raise IKError(f"cannot test scene collision: {problem}")
         self.pin = require("pinocchio")
         self.kinematics = kinematics
-        geometry = _cached_geometry(kinematics).copy()
+        geometry = shapes.geometry(kinematics) if shapes is not None else _urdf_geometry(kinematics)
         objects = geometry.geometryObjects
         moving = [index for index, shape in enumerate(objects) if int(shape.parentJoint) != 0]
         for name, shape, translation in obstacles.shapes:
@@ -377,20 +384,52 @@ def _box_corners(shape: Any, placement: np.ndarray) -> np.ndarray:
     return np.asarray(corners @ placement[:3, :3].T + placement[:3, 3])
 
 
-_GEOMETRY: dict[tuple[str, int], Any] = {}
+class CollisionShapes:
+    """A robot model's collision shapes and self-collision checkers, made once and kept by whoever
+    keeps the model (its :class:`~godhs_bt.planning.chassis.ArmReach`, a session's caches').
 
+    Reading the URDF's collision shapes takes some 30 ms, and IK tests the arm-only model of every
+    CH pose of every carrier feature planned: every CH pose's model has the same joints (only the
+    locked base's placement differs), so one load serves all (:meth:`geometry`, a copy each). A
+    self-collision checker depends on the arm's joints only, and its data, written by each test,
+    is not to be shared between threads: one per model and thread (:meth:`self_collision`).
+    Pickled, it is an empty one.
+    """
 
-def _cached_geometry(kinematics: Kinematics) -> Any:
-    """The URDF's collision shapes for an arm-only model, loaded once: every CH pose's arm-only
-    model has the same joints (only the locked base's placement differs), so one serves all."""
-    key = (str(kinematics.config.urdf_path), int(kinematics.nq))
-    if key not in _GEOMETRY:
-        _GEOMETRY[key] = _urdf_geometry(kinematics)
-    return _GEOMETRY[key]
+    def __init__(self) -> None:
+        self._geometry: dict[tuple[str, int], Any] = {}
+        self._lock = threading.Lock()
+        self._checkers = threading.local()
+
+    def geometry(self, kinematics: Kinematics) -> Any:
+        """A copy of the URDF's collision shapes for ``kinematics``' model (a pinocchio GeometryModel)."""
+        key = (str(kinematics.config.urdf_path), int(kinematics.nq))
+        with self._lock:
+            loaded = self._geometry.get(key)
+        if loaded is None:
+            loaded = _urdf_geometry(kinematics)
+            with self._lock:
+                loaded = self._geometry.setdefault(key, loaded)
+        return loaded.copy()
+
+    def self_collision(self, kinematics: Kinematics) -> SelfCollision:
+        """The self-collision checker of ``kinematics``' arm (the full model's, base locked at the
+        origin), this thread's."""
+        key = (str(kinematics.config.urdf_path), tuple(kinematics.joint_names))
+        checkers: dict[tuple[str, tuple[str, ...]], SelfCollision] = self._checkers.__dict__.setdefault(
+            "by_model", {}
+        )
+        if key not in checkers:
+            checkers[key] = SelfCollision(kinematics.with_base_locked((0.0, 0.0, 0.0)))
+        return checkers[key]
+
+    def __reduce__(self) -> tuple[type[CollisionShapes], tuple[()]]:
+        return (CollisionShapes, ())
 
 
 __all__ = [
     "CollisionCheck",
+    "CollisionShapes",
     "SceneCollision",
     "SceneObstacles",
     "SelfCollision",

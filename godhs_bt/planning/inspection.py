@@ -19,7 +19,7 @@ Two choices made here, beyond the paper:
   a base that holds its heading on the way and turns only where it can drives further still,
   so the caller may pass ``ch_distances``, which maps N x 3 poses (x, y, yaw) to an N x N
   matrix of what the base drives from each to each (the tree's: the routes NavigateToCHPose
-  drives, :func:`godhs_bt.behaviours.planning.route_distances`); without it, distances are
+  drives, :func:`godhs_bt.navigation.routes.route_distances`); without it, distances are
   Euclidean.
 
 How a plan is measured is apart: Table II's ratios of a plan the robot executed in
@@ -305,7 +305,9 @@ def wrist_free(
     else:
         obstacles = SceneObstacles.from_points(cloud.points, floor_xy=tuple(cloud.centroid_xy))
     arm = kinematics.with_base_locked((0.0, 0.0, 0.0))
-    scene = SceneCollision(arm, obstacles, options.chassis.scene_margin_m)
+    scene = SceneCollision(
+        arm, obstacles, options.chassis.scene_margin_m, reach.shapes if reach is not None else None
+    )
     return scene.wrist_free([pose.matrix() for pose in poses])
 
 
