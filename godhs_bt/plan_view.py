@@ -45,15 +45,18 @@ def plan(scene: str, carrier: str, feature: str, order: str = "both") -> dict[st
     """
     if feature not in FEATURES:
         raise GodhsError(f"unknown feature '{feature}'", choices=FEATURES)
-    from godhs_bt.behaviours.planning import (
-        ORDERS,
-        carrier_cloud,
-        floor_grid,
-        robot_model,
-        route_distances,
-    )
+    from godhs_bt.caches import Caches
+    from godhs_bt.mapping.floor import floor_grid
+    from godhs_bt.navigation.routes import route_distances
     from godhs_bt.planning.chassis import FreeSpace
-    from godhs_bt.planning.inspection import InspectionOptions, camera_distances, plan_feature, sort_plan
+    from godhs_bt.planning.clouds import carrier_cloud
+    from godhs_bt.planning.inspection import (
+        ORDERS,
+        InspectionOptions,
+        camera_distances,
+        plan_feature,
+        sort_plan,
+    )
     from godhs_bt.planning.viewpoints import CameraModel
     from godhs_bt.sim.route import approach
     from godhs_bt.sim.scene import load_scene, resolve_scene_path
@@ -62,7 +65,8 @@ def plan(scene: str, carrier: str, feature: str, order: str = "both") -> dict[st
     if order not in ORDERS:
         raise GodhsError(f"unknown pose order '{order}'", choices=ORDERS)
     loaded = load_scene(resolve_scene_path(scene))
-    kinematics, reach = robot_model()
+    caches = Caches()
+    kinematics, reach = caches.robot_model()
     options = InspectionOptions(CameraModel.from_config(kinematics.config))
     with DarkoWorld(scene=loaded, fidelity="kinematic") as world:
         cloud = carrier_cloud(world, carrier)
@@ -75,9 +79,9 @@ def plan(scene: str, carrier: str, feature: str, order: str = "both") -> dict[st
         floor = world.floor_map(0.05)
         grid = floor_grid(floor)
         result = plan_feature(cloud, feature, FreeSpace(grid=grid), kinematics, reach, options, floor=grid)
-        distances = route_distances(floor, cloud)
+        distances = route_distances(floor, cloud, caches=caches)
         steps = sort_plan(
-            result, order, (*start, 0.0), cloud.centroid_xy, distances, camera_distances(kinematics)
+            result, order, (*start, 0.0), tuple(cloud.centroid_xy), distances, camera_distances(kinematics)
         )
     return {
         "cloud": cloud,
@@ -99,10 +103,9 @@ def draw(scene: str, carrier: str, feature: str, png: str | Path, order: str = "
 
     planned = plan(scene, carrier, feature, order)
     cloud, result, steps, camera = planned["cloud"], planned["plan"], planned["steps"], planned["camera"]
-    from godhs_bt.behaviours.planning import robot_model
+    from godhs_bt.robots.config import load_robot_config
 
-    kinematics, _ = robot_model()
-    length, width = kinematics.config.base.footprint_m
+    length, width = load_robot_config().base.footprint_m
     figure, (top, side) = plt.subplots(1, 2, figsize=(14, 6))
     points = cloud.points[:: max(1, len(cloud.points) // 20000)]
     top.scatter(points[:, 0], points[:, 1], s=0.2, c="0.6", label="carrier cloud M_C")

@@ -1,4 +1,5 @@
-"""What a tree runs with besides its world: the language model, prompts, reply cache, clock.
+"""What a tree runs with besides its world: the language model, prompts, reply cache, clock, and the
+planners' caches.
 
 One :class:`Services` object is handed to every node in ``setup(services=...)``
 (the py_trees idiom), so a behaviour reads ``self.services.llm`` instead of
@@ -13,6 +14,8 @@ from concurrent import futures
 from concurrent.futures import Future
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
+
+from godhs_bt.caches import Caches
 
 if TYPE_CHECKING:
     from godhs_bt.capabilities import Clock
@@ -33,6 +36,8 @@ class Services:
         extra: services of a user's own behaviours, by name.
         pending_queries: the queries (futures) asked and not yet answered; the runner paces
             the world's time by them (``llm_time``).
+        caches: what the planners remember and the threads they plan on
+            (:class:`~godhs_bt.caches.Caches`; a new one by default).
     """
 
     llm: Backend | None = None
@@ -41,6 +46,7 @@ class Services:
     clock: Clock | None = None
     extra: dict[str, Any] = field(default_factory=dict)
     pending_queries: set[Future[Any]] = field(default_factory=set)
+    caches: Caches = field(default_factory=Caches)
 
     def waiting_for_llm(self) -> bool:
         """Whether a query asked by a behaviour is still being answered."""
@@ -53,8 +59,9 @@ class Services:
             futures.wait(pending, timeout=timeout_s, return_when=futures.FIRST_COMPLETED)
 
     def close(self) -> None:
-        """Close the reply cache and the language model's connection (safe to call twice)."""
-        for part in (self.cache, self.llm):
+        """Close the reply cache and the language model's connection, and shut the planner's
+        threads down (safe to call twice)."""
+        for part in (self.cache, self.llm, self.caches):
             close = getattr(part, "close", None)
             if callable(close):
                 close()

@@ -29,6 +29,7 @@ import py_trees
 
 from godhs_bt.bt.episode_log import EpisodeLog
 from godhs_bt.bt.runner import Episode, EpisodeResult
+from godhs_bt.caches import Caches
 from godhs_bt.capabilities import Clock
 from godhs_bt.errors import GodhsError
 from godhs_bt.events import Events
@@ -78,6 +79,11 @@ class Session:
         rate_hz: the tick rate without a world (see :class:`~godhs_bt.bt.runner.Episode`).
         llm_time: what the world's time does while a query is pending: wall, paused or free.
         services: further services of a user's own behaviours, by name.
+        caches: the planners' caches and threads (:class:`~godhs_bt.caches.Caches`): what this
+            session remembers of its plans and routes. None: a new one, this session's own.
+            Handed in, it is shared with the sessions it is handed to (the episode runner's
+            searches of one explored home); closing the session shuts its threads down, and
+            what it remembers stays.
         events: the event stream (a new one by default); add listeners before running.
 
     Raises:
@@ -105,6 +111,7 @@ class Session:
         rate_hz: float | None = None,
         llm_time: str = "wall",
         services: Mapping[str, Any] | None = None,
+        caches: Caches | None = None,
         events: Events | None = None,
     ) -> None:
         if (spec is None) == (root is None):
@@ -135,7 +142,15 @@ class Session:
                 )
             self.root = root
             self.services = open_services(
-                llm, llm_host, llm_timeout_s, prompts, cache, clock=self.world, extra=services, seed=seed
+                llm,
+                llm_host,
+                llm_timeout_s,
+                prompts,
+                cache,
+                clock=self.world,
+                extra=services,
+                seed=seed,
+                caches=caches,
             )
             initial = spec.initial_blackboard(tree) if spec is not None else {}
             initial.update({_absolute(k): v for k, v in (blackboard or {}).items()})
@@ -256,12 +271,13 @@ def open_services(
     clock: Any = None,
     extra: Mapping[str, Any] | None = None,
     seed: int = 0,
+    caches: Caches | None = None,
 ) -> Services:
     """The services of an episode (or of one query) from the options of :class:`Session`.
 
     The caller closes them (:meth:`Services.close`); a session does so itself.
     """
-    services = Services(extra=dict(extra or {}))
+    services = Services(extra=dict(extra or {}), caches=caches if caches is not None else Caches())
     # Objects handed in are the services' from the start, so that a failure below closes them too.
     if not isinstance(cache, (str, Path)) and cache is not DEFAULT_CACHE:
         services.cache = cache

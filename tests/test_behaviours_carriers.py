@@ -7,7 +7,7 @@ from collections.abc import Iterator
 
 import pytest
 
-from godhs_bt.behaviours.carriers import OpenCarrier
+from godhs_bt.behaviours.motion.carriers import OpenCarrier
 from godhs_bt.errors import SpecError
 from godhs_bt.sim.world import DarkoWorld
 from godhs_bt.testing import Harness

@@ -103,13 +103,14 @@ def test_open_the_closed_front_leaves_the_cloud_and_the_door_joins_it(kitchen: D
 
 
 def test_the_approach_pose_stands_before_the_front_where_the_robot_fits(kitchen: DarkoWorld) -> None:
-    from godhs_bt.behaviours.planning import drive_planner
+    from godhs_bt.caches import Caches
+    from godhs_bt.navigation.space import drive_planner
 
     harness = Harness.from_yaml(LOOK.replace("CARRIER", "fridge_1"), world=kitchen)
     assert run_until_done(harness) == "success"
     cloud, floor = harness.get("carrier_cloud"), harness.get("floor_map")
     x, y, yaw = harness.get("carrier_approach")
-    planner = drive_planner(floor, yaw, cloud)
+    planner = drive_planner(floor, yaw, cloud, caches=Caches())
     assert planner.traversable[planner.grid.cell_of(x, y)]
     ahead = (x - cloud.box.center_xy[0]) * math.cos(cloud.box.yaw_rad) + (
         y - cloud.box.center_xy[1]

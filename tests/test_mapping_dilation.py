@@ -40,17 +40,19 @@ def test_an_even_sided_structure_is_refused_naming_the_shapes() -> None:
 
 
 def test_a_dilation_seen_before_gives_the_same_cells_and_a_changed_mask_new_ones() -> None:
-    # The spectra are kept by content: the same mask and structure again, and the same mask
-    # changed in place, each give scipy's cells.
-    from godhs_bt.mapping.dilation import forget_spectra
+    # The spectra are kept by content in the memo the caller hands in: the same mask and
+    # structure again, and the same mask changed in place, each give scipy's cells.
+    from godhs_bt.planning.memo import Memo
 
-    forget_spectra()
+    spectra: Memo[np.ndarray] = Memo(96)
     rng = np.random.default_rng(0)
     mask = rng.random((120, 90)) < 0.02
     structures = [rng.random((2 * h + 1, 2 * h + 3)) < 0.5 for h in range(3, 9)]
     for _ in range(2):
         for structure in structures:
-            assert np.array_equal(dilate(mask, structure), ndimage.binary_dilation(mask, structure))
+            cells = dilate(mask, structure, spectra)
+            assert np.array_equal(cells, ndimage.binary_dilation(mask, structure))
+            assert np.array_equal(cells, dilate(mask, structure))
+    assert spectra.hits >= len(structures) + 1
     mask[60, 45] = not mask[60, 45]
-    assert np.array_equal(dilate(mask, structures[0]), ndimage.binary_dilation(mask, structures[0]))
-    forget_spectra()
+    assert np.array_equal(dilate(mask, structures[0], spectra), ndimage.binary_dilation(mask, structures[0]))

@@ -180,7 +180,6 @@ def test_an_episode_released_leaves_nothing_of_it_in_the_process() -> None:
 
     import py_trees
 
-    from godhs_bt.behaviours import planning
     from godhs_bt.episodes.run import release_episode
 
     payload = Payload()
@@ -189,7 +188,11 @@ def test_an_episode_released_leaves_nothing_of_it_in_the_process() -> None:
     session = Session(spec(root), llm=ScriptedLLM([]), blackboard={"payload": payload})
     with session:
         assert session.run(max_ticks=10).outcome.value == "succeeded"
-    planning.route_cache(Payload(), Payload())["planner"] = Payload()
+    # What the episode's planners remember is its session's caches', not the process's.
+    remembered = Payload()
+    session.services.caches.approaches.put("a carrier", remembered)
+    held = weakref.ref(remembered)
+    del remembered
     tree = session.root
     clients = {c.id() for node in tree.iterate() for c in getattr(node, "blackboards", [])}
     assert clients and clients <= set(py_trees.blackboard.Blackboard.clients)
@@ -199,7 +202,23 @@ def test_an_episode_released_leaves_nothing_of_it_in_the_process() -> None:
     del payload, session, tree
     gc.collect()
 
-    assert kept() is None
+    assert kept() is None and held() is None
     assert py_trees.blackboard.Blackboard.storage == {}
     assert not clients & set(py_trees.blackboard.Blackboard.clients)
-    assert planning.route_cache(Payload(), Payload()) == {}
+
+
+def test_a_session_has_caches_of_its_own_unless_it_is_handed_some() -> None:
+    from godhs_bt.caches import Caches
+
+    shared = Caches()
+    root = "sequence: {name: Steps, memory: true, children: [{SetBlackboard: {key: '{flag}', value: 1}}]}"
+    with Session(spec(root), llm=None) as one, Session(spec(root), llm=None) as other:
+        assert one.services.caches is not other.services.caches
+    with Session(spec(root), llm=None, caches=shared) as first:
+        assert first.services.caches is shared
+        first.services.caches.pool().submit(int).result()
+    # Closed, the session shut the threads down and kept what they remember for the next.
+    shared.routes.put("a route", [])
+    with Session(spec(root), llm=None, caches=shared) as second:
+        assert second.services.caches.routes.get("a route") == []
+        assert second.services.caches.pool().submit(int).result() == 0

@@ -18,7 +18,7 @@ Figures, per configuration (means over the features executed):
   the shortest path through the same camera positions (straight lines, exact by Held-Karp);
 * ``ch_ratio``: the base's path from the start to its last capture, over the shortest tour
   from the start through the same CH poses, measured in routes NavigateToCHPose drives
-  (:func:`~godhs_bt.behaviours.planning.route_distances`: its step out, then a path that
+  (:func:`~godhs_bt.navigation.routes.route_distances`: its step out, then a path that
   holds a heading and turns where the robot can), exact by Held-Karp;
 * ``time_ratio``: the execution's sim time over the ``unsorted`` one's, feature by feature.
 
@@ -102,17 +102,14 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
     """Plan and execute every benchmarked feature in every order; the figures of ``planner.json``."""
     import numpy as np
 
-    from godhs_bt.behaviours.planning import (
-        carrier_cloud,
-        floor_grid,
-        plan_views,
-        robot_model,
-        route_distances,
-    )
     from godhs_bt.bt.spec import load_spec, resolve_spec_path
+    from godhs_bt.caches import Caches
     from godhs_bt.errors import GodhsError
+    from godhs_bt.mapping.floor import floor_grid
+    from godhs_bt.navigation.routes import route_distances
     from godhs_bt.plan_view import open_to_plan
     from godhs_bt.planning.chassis import FreeSpace
+    from godhs_bt.planning.clouds import carrier_cloud
     from godhs_bt.planning.inspection import (
         ORDERS,
         InspectionOptions,
@@ -124,10 +121,12 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
     )
     from godhs_bt.planning.path_ratios import executed_ratios
     from godhs_bt.planning.viewpoints import CameraModel
+    from godhs_bt.planning.views import plan_views
     from godhs_bt.sim.scene import load_scene, resolve_scene_path
     from godhs_bt.sim.world import DarkoWorld
 
-    kinematics, reach = robot_model()
+    caches = Caches()
+    kinematics, reach = caches.robot_model()
     options = InspectionOptions(CameraModel(60.0, 33.75, kinematics.config.camera.near_m, 1.0))
     tour = load_spec(resolve_spec_path("inspect"))
     arc = camera_distances(kinematics)
@@ -157,7 +156,9 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
             try:
                 # With the door's sweep: the robot must not stand where the door swings open.
                 opening = feature == "inside" and bool(model.model.opening)
-                start = free_start(floor, carrier_cloud(world, carrier, swept=True), model, opening)
+                start = free_start(
+                    floor, carrier_cloud(world, carrier, swept=True), model, opening, caches=caches
+                )
                 place_robot(world, start)
                 if opening:
                     # Closed again afterwards even when it opened only part of the way.
@@ -173,13 +174,21 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
                     plan_ms.append((time.perf_counter() - began) * 1e3)
                 ik_ms += plan.ch.ik_ms
                 planned_coverage.append(plan.coverage)
-                distances = route_distances(floor, cloud)
+                distances = route_distances(floor, cloud, caches=caches)
                 positions = np.array([p.position for p in plan.ee.poses]).reshape(-1, 3)
                 row: dict[str, Any] = {"plan_ms": round(plan_ms[-1], 1), "planned_coverage": plan.coverage}
                 for order in ORDERS:
-                    steps = sort_plan(plan, order, start, cloud.centroid_xy, distances, arc)
+                    steps = sort_plan(plan, order, start, tuple(cloud.centroid_xy), distances, arc)
                     place_robot(world, start)
-                    done = execute(world, tour, plan_views(carrier, order, steps), floor, cloud, positions)
+                    done = execute(
+                        world,
+                        tour,
+                        plan_views(carrier, order, steps, kinematics),
+                        floor,
+                        cloud,
+                        positions,
+                        caches,
+                    )
                     r = executed_ratios(done.track, distances, arc)
                     row[order] = {
                         "ee_ratio": r.ee_ratio, "ch_ratio": r.ch_ratio, "ee_m": r.ee_m, "ch_m": r.ch_m,

@@ -43,10 +43,12 @@ def plan_only(
     """
     import numpy as np
 
-    from godhs_bt.behaviours.planning import carrier_cloud, floor_grid, robot_model
+    from godhs_bt.caches import Caches
     from godhs_bt.errors import GodhsError
+    from godhs_bt.mapping.floor import floor_grid
     from godhs_bt.plan_view import open_to_plan
     from godhs_bt.planning.chassis import FreeSpace
+    from godhs_bt.planning.clouds import carrier_cloud
     from godhs_bt.planning.errors import ChassisError, ViewpointError
     from godhs_bt.planning.features import predict_feature_map
     from godhs_bt.planning.inspection import InspectionOptions, plan_feature
@@ -54,7 +56,8 @@ def plan_only(
     from godhs_bt.sim.scene import load_scene, resolve_scene_path
     from godhs_bt.sim.world import DarkoWorld
 
-    kinematics, reach = robot_model()
+    caches = Caches()
+    kinematics, reach = caches.robot_model()
     options = InspectionOptions(CameraModel(60.0, 33.75, kinematics.config.camera.near_m, 1.0))
     rows: dict[str, dict[str, Any]] = {}
     began_sweep = time.perf_counter()
@@ -76,7 +79,9 @@ def plan_only(
             try:
                 opening = feature == "inside" and bool(model.model.opening)
                 try:
-                    start = free_start(floor, carrier_cloud(world, carrier, swept=True), model, opening)
+                    start = free_start(
+                        floor, carrier_cloud(world, carrier, swept=True), model, opening, caches=caches
+                    )
                 except GodhsError as exc:
                     # The plan does not depend on where the robot is (the floor plan is the
                     # scene's, the cloud the carrier's), only opening a door does; the executed

@@ -13,7 +13,10 @@ import os
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from godhs_bt.caches import Caches
 
 # How far in front of a face of the carrier the robot may begin, the first free one [m], and how
 # far aside of the face's centre line.
@@ -46,7 +49,9 @@ def one_core() -> Iterator[int]:
         os.sched_setaffinity(0, cores)
 
 
-def free_start(floor: Any, cloud: Any, model: Any, opening: bool = False) -> tuple[float, float, float]:
+def free_start(
+    floor: Any, cloud: Any, model: Any, opening: bool = False, *, caches: Caches
+) -> tuple[float, float, float]:
     """Where each order starts: in front of one of the carrier's faces, on the face's centre
     line or half a metre to either side, its arm towards it; the first place, by face (front,
     left, right, back), offset and then distance of :data:`START_M`, where the robot, so
@@ -65,8 +70,8 @@ def free_start(floor: Any, cloud: Any, model: Any, opening: bool = False) -> tup
 
     from scipy import ndimage
 
-    from godhs_bt.behaviours.planning import drive_space
     from godhs_bt.errors import GodhsError
+    from godhs_bt.navigation.space import drive_space
 
     x0, y0, yaw0 = (float(v) for v in model.pose)
     length, width = float(model.size_m[0]), float(model.size_m[1])
@@ -88,7 +93,7 @@ def free_start(floor: Any, cloud: Any, model: Any, opening: bool = False) -> tup
             yaw = math.remainder(yaw0 + turn, math.tau)
             if yaw not in spaces:
                 # A place to stand while the door opens: off its sweep.
-                spaces[yaw] = drive_space(floor, yaw, cloud, sweep=True)
+                spaces[yaw] = drive_space(floor, yaw, cloud, sweep=True, caches=caches)
             blocked = ndimage.binary_dilation(spaces[yaw], iterations=margin) if margin else spaces[yaw]
             for side in sides:
                 for distance in distances:
@@ -143,22 +148,23 @@ class Execution:
 
 
 def execute(
-    world: Any, tour: Any, views: dict[str, Any], floor: Any, cloud: Any, ee_positions: Any
+    world: Any, tour: Any, views: dict[str, Any], floor: Any, cloud: Any, ee_positions: Any, caches: Caches
 ) -> Execution:
     """Run trees/inspect.yaml's ``tour`` on ``views`` (plan_views) from where the robot is.
 
     ``ee_positions``: the plan's EE positions by EE index (N x 3), to tell which were captured.
+    ``caches``: the run's caches, which the tour's routes are remembered in.
     """
     import numpy as np
     import py_trees
 
-    from godhs_bt.behaviours.planning import robot_model
     from godhs_bt.bt.runner import Episode
     from godhs_bt.planning.path_ratios import Track
+    from godhs_bt.services import Services
     from godhs_bt.world import provided_by
 
     camera = world.config.camera.frame
-    arm = robot_model()[0].with_base_locked((0.0, 0.0, 0.0))
+    arm = caches.robot_model().kinematics.with_base_locked((0.0, 0.0, 0.0))
     base = [world.base_pose()]
     cameras = [world.robot.link_pose(camera)[:3, 3].copy()]
     joints = [arm.q(world.arm_joints())]
@@ -177,7 +183,8 @@ def execute(
             frames.append(world.robot.link_pose(camera).copy())
 
     root = tour.build("tour", provided_by(world), type(world).__name__)
-    episode = Episode(root, world, {"/pose_plan": views, "/floor_map": floor, "/carrier_cloud": cloud})
+    initial = {"/pose_plan": views, "/floor_map": floor, "/carrier_cloud": cloud}
+    episode = Episode(root, world, initial, Services(caches=caches))
     failed: dict[str, str] = {}
 
     def keep(event: dict[str, Any]) -> None:

@@ -9,6 +9,11 @@ By default the search starts from the home explored once (:mod:`godhs_bt.episode
 the spec's ``explore`` tree runs the first time a home is needed and its result is kept in
 ``explored_dir``; every episode then runs the spec's ``search`` tree from it. With
 ``explore_each`` an episode runs the spec's ``main`` tree whole, exploring itself.
+
+Every episode a worker runs gets the same :class:`~godhs_bt.caches.Caches`
+(:func:`worker_caches`): the plans and routes of one search are there for the next, as a search
+of the same home for another target asks for many of them again; the caches' bounds keep a
+worker from growing episode after episode.
 """
 
 from __future__ import annotations
@@ -27,6 +32,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from godhs_bt.caches import Caches
 from godhs_bt.episodes.explored import ExploredHome, key_id, scene_fingerprint
 from godhs_bt.episodes.targets import SearchTarget
 from godhs_bt.vocabulary import FOUND_KEY
@@ -104,6 +110,9 @@ class EpisodeConfig:
 # episodes of one home after another, and a home's map and clouds take tens of MB, so only the
 # last one is kept.
 _EXPLORED: dict[str, ExploredHome] = {}
+# The caches of the worker, by its process ID: a process forked from one that had some makes its
+# own (the planner's threads of the parent do not run in the child).
+_WORKER_CACHES: dict[int, Caches] = {}
 
 
 def explore_key(config: EpisodeConfig, scene: Any, spec: Any) -> dict[str, Any]:
@@ -173,6 +182,15 @@ def explored_home(config: EpisodeConfig, spec: Any, scene: Any) -> ExploredHome:
     return home
 
 
+def worker_caches() -> Caches:
+    """The caches every episode this process runs shares, made for its first."""
+    pid = os.getpid()
+    if pid not in _WORKER_CACHES:
+        _WORKER_CACHES.clear()
+        _WORKER_CACHES[pid] = Caches()
+    return _WORKER_CACHES[pid]
+
+
 def _world(scene: Any, config: EpisodeConfig) -> Any:
     from godhs_bt.sim.world import DarkoWorld
 
@@ -213,17 +231,13 @@ def run_episode(config: EpisodeConfig) -> dict[str, Any]:
 def release_episode(root: Any) -> None:
     """Let go of what an episode left in the process's global state, so that a worker running
     episode after episode holds none of them: py_trees' blackboard (its values, the floor map
-    and clouds among them, and the registrations of the tree's nodes), the route planners kept
-    for the episode's floor map and the dilations' spectra of its maps."""
-    from godhs_bt.behaviours.planning import forget_routes
+    and clouds among them, and the registrations of the tree's nodes). What its planners
+    remember belongs to the caches it was handed (:func:`worker_caches`), bounded."""
     from godhs_bt.bt.runner import reset_blackboard
     from godhs_bt.bt.spec import dispose
-    from godhs_bt.mapping.dilation import forget_spectra
 
     dispose(root)
     reset_blackboard()
-    forget_routes()
-    forget_spectra()
     gc.collect()
     _trim_heap()
 
@@ -296,6 +310,7 @@ def _search(config: EpisodeConfig) -> dict[str, Any]:
         llm=config.llm,
         seed=config.seed,
         prompts=config.prompts,
+        caches=worker_caches(),
     )
     session.events.listen(keep)
     try:
@@ -328,4 +343,11 @@ def _search(config: EpisodeConfig) -> dict[str, Any]:
     return record
 
 
-__all__ = ["EpisodeConfig", "explored_home", "peak_rss_mb", "release_episode", "run_episode"]
+__all__ = [
+    "EpisodeConfig",
+    "explored_home",
+    "peak_rss_mb",
+    "release_episode",
+    "run_episode",
+    "worker_caches",
+]

@@ -9,34 +9,35 @@ the FFT its cost no longer grows with the structure: the same cells, several tim
 
 The planners dilate the same few masks (a floor map's obstacles) by the same few structures (the
 base and the folded arm at each heading) over and over: the lattice its 16 headings of one map,
-every route round a carrier the headings it tries. So the spectra of both are kept (the last
-:data:`SPECTRA` of them, by content), and a dilation whose mask and structure were seen before
-is one inverse transform.
+every route round a carrier the headings it tries. So a caller may keep the spectra of both, by
+content, in a :class:`~godhs_bt.planning.memo.Memo` it hands to :func:`dilate` (a session's
+``Caches.spectra``), and a dilation whose mask and structure were seen before is one inverse
+transform.
 """
 
 from __future__ import annotations
 
 import hashlib
-import threading
-from collections import OrderedDict
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+if TYPE_CHECKING:
+    from godhs_bt.planning.memo import Memo
+
 # An FFT's convolution of 0/1 values is exact to well below this; a reached cell counts >= 1.
 _THRESHOLD = 0.5
-# Spectra kept: a 20 m x 15 m floor of 5 cm cells has spectra of about half a megabyte.
-SPECTRA = 96
 # Structure sides are padded up to a multiple of this, so that structures of a little different
 # size (the base turned to different headings) share the transform's size and the mask's spectrum.
 _SIDE_STEP = 32
 
-_spectra: OrderedDict[tuple[str, tuple[int, int]], np.ndarray] = OrderedDict()
-_spectra_lock = threading.Lock()
 
-
-def dilate(mask: np.ndarray, structure: np.ndarray) -> np.ndarray:
+def dilate(mask: np.ndarray, structure: np.ndarray, spectra: Memo[np.ndarray] | None = None) -> np.ndarray:
     """The cells of ``mask`` dilated by ``structure`` (bool, odd sides, centred), as
     ``scipy.ndimage.binary_dilation(mask, structure)`` gives them: the border counts as free.
+
+    ``spectra``: where the transforms of masks and structures are kept by their content, for a
+    caller that dilates the same ones again (see the module docstring); None: none is kept.
 
     Raises:
         ValueError: a structure that is not 2-D with odd sides, or a mask that is not 2-D.
@@ -58,7 +59,7 @@ def dilate(mask: np.ndarray, structure: np.ndarray) -> np.ndarray:
         fft.next_fast_len(m + _padded(a) - 1, real=True),
         fft.next_fast_len(n + _padded(b) - 1, real=True),
     )
-    full = fft.irfft2(_spectrum(mask, shape) * _spectrum(structure, shape), s=shape)
+    full = fft.irfft2(_spectrum(mask, shape, spectra) * _spectrum(structure, shape, spectra), s=shape)
     # The middle of the convolution, as scipy.signal.fftconvolve's mode "same" takes it.
     top, left = (a - 1) // 2, (b - 1) // 2
     return np.asarray(full[top : top + m, left : left + n] > _THRESHOLD)
@@ -68,30 +69,20 @@ def _padded(side: int) -> int:
     return -(-side // _SIDE_STEP) * _SIDE_STEP + 1
 
 
-def _spectrum(array: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
-    """The real FFT of the 0/1 ``array`` zero-padded to ``shape``; from the cache for a content seen."""
+def _spectrum(array: np.ndarray, shape: tuple[int, int], spectra: Memo[np.ndarray] | None) -> np.ndarray:
+    """The real FFT of the 0/1 ``array`` zero-padded to ``shape``; from ``spectra`` for a content seen."""
     from scipy import fft
 
+    def make() -> np.ndarray:
+        spectrum: np.ndarray = fft.rfft2(array.astype(np.float32), s=shape)
+        spectrum.flags.writeable = False
+        return spectrum
+
+    if spectra is None:
+        return make()
     digest = hashlib.blake2b(np.packbits(array).tobytes(), digest_size=16)
     digest.update(repr(array.shape).encode())
-    key = (digest.hexdigest(), shape)
-    with _spectra_lock:
-        if key in _spectra:
-            _spectra.move_to_end(key)
-            return _spectra[key]
-    spectrum = fft.rfft2(array.astype(np.float32), s=shape)
-    spectrum.flags.writeable = False
-    with _spectra_lock:
-        _spectra[key] = spectrum
-        while len(_spectra) > SPECTRA:
-            _spectra.popitem(last=False)
-    return spectrum
-
-
-def forget_spectra() -> None:
-    """Drop the kept spectra (an episode's floor maps, of no use to the next)."""
-    with _spectra_lock:
-        _spectra.clear()
+    return spectra.get_or_make((digest.hexdigest(), shape), make)
 
 
 def grown(structure: np.ndarray, cells: int) -> np.ndarray:

@@ -6,18 +6,16 @@ behaviours talk to the world only through the :class:`~godhs_bt.capabilities.Art
 capability, as MoveBase does through Base, so that a real robot's world can offer the same.
 """
 
-# mypy flags a protocol passed where type[C] is expected (python/mypy#4717), which is what
-# Behaviour.capability(Base) takes by design.
-
 from __future__ import annotations
 
 from typing import ClassVar, Literal
 
 from godhs_bt.bt.behaviour import Status
 from godhs_bt.capabilities import Articulation, Motion, MotionState
+from godhs_bt.events import Recovery
 from godhs_bt.params import Key, Param
 
-from .motion import FollowMotion
+from .follow import FollowMotion
 
 _STATE = Key("state", "write", "{carrier, open} once it is done", default="{carrier_state}", log=True)
 
@@ -75,6 +73,7 @@ class OpenCarrier(_MoveCarrier):
 
     def update(self) -> Status:
         status = super().update()
+        assert self.motion is not None
         if status != Status.FAILURE or self.motion.state is MotionState.REFUSED:
             return status
         joint = self.capability(Articulation).carrier_state(self.p.carrier)
@@ -86,7 +85,7 @@ class OpenCarrier(_MoveCarrier):
             f"{joint.carrier} {joint.part} open at {joint.position:.2f} of {joint.open_position:.2f} "
             f"{joint.unit}, enough to look inside ({why})"
         )
-        self.events.emit("recovery", node=self.name, message=self.feedback_message)
+        self.events.emit(Recovery(node=self.name, message=self.feedback_message))
         return Status.SUCCESS
 
 

@@ -11,9 +11,6 @@ scan or an image is too big for a line of the episode log. numpy is not imported
 here (the registry, and the CLI, load this module): the scan's own counts do.
 """
 
-# mypy flags a protocol passed where type[C] is expected (python/mypy#4717), which is what
-# Behaviour.capability(Base) takes by design.
-
 from __future__ import annotations
 
 from godhs_bt.bt.behaviour import Behaviour, Status

@@ -5,9 +5,6 @@ capability (the pybullet world has it; a real robot's world would too), so the
 same tree drives the simulated and the real base.
 """
 
-# mypy flags a protocol passed where type[C] is expected (python/mypy#4717), which is what
-# Behaviour.capability(Base) takes by design.
-
 from __future__ import annotations
 
 import math
@@ -17,9 +14,10 @@ from godhs_bt.capabilities import Base, Motion
 from godhs_bt.errors import ParameterError
 from godhs_bt.params import Key, Param
 
-from .motion import FollowMotion
+from .follow import FollowMotion
 
 
+# The two checks below take a parameter's value as the spec gave it (any YAML value), hence Any.
 def _pose(value: Any, what: str) -> tuple[float, float, float]:
     if (
         isinstance(value, (list, tuple))

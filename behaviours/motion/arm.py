@@ -8,9 +8,6 @@ only checks that the target has one of the accepted shapes, so that a spec
 error reads as one.
 """
 
-# mypy flags a protocol passed where type[C] is expected (python/mypy#4717), which is what
-# Behaviour.capability(Base) takes by design.
-
 from __future__ import annotations
 
 from collections.abc import Mapping
@@ -20,9 +17,10 @@ from godhs_bt.capabilities import Arm, Motion
 from godhs_bt.errors import ParameterError
 from godhs_bt.params import Key, Param
 
-from .motion import FollowMotion
+from .follow import FollowMotion
 
 
+# The target as the spec gave it (any YAML value), handed on to the world, which checks its values.
 def _target(value: Any) -> Mapping[str, Any] | list[Any] | str:
     if isinstance(value, (Mapping, str)):
         return value

@@ -8,8 +8,8 @@ from typing import Any
 
 import pytest
 
-from godhs_bt.behaviours.plan_memo import PlanMemo
 from godhs_bt.errors import GodhsError
+from godhs_bt.planning.plan_memo import PlanMemo
 
 
 @dataclasses.dataclass

@@ -1,4 +1,4 @@
-"""Following a motion the world carries out: the shared body of MoveBase, MoveArm and the carrier behaviours.
+"""Following a motion the world carries out: the shared body of the motion behaviours.
 
 The world starts a motion (base, arm, door) and advances it between ticks; the
 motion (:class:`godhs_bt.capabilities.Motion`) reports one
@@ -33,7 +33,7 @@ def follow(motion: Motion) -> tuple[Status, str]:
 class FollowMotion(Behaviour):
     """Start a motion in ``initialise`` and follow it; subclasses say how (not registered itself)."""
 
-    motion: Motion
+    motion: Motion | None = None
 
     def start_motion(self) -> Motion:
         """Ask the world to start the motion; returns the world's motion object."""
@@ -51,11 +51,14 @@ class FollowMotion(Behaviour):
         self.motion = self.start_motion()
 
     def update(self) -> Status:
+        assert self.motion is not None
         status, message = follow(self.motion)
         self.feedback_message = self.finish() if status == Status.SUCCESS else message
         return status
 
     def terminate(self, new_status: Status) -> None:
-        motion = getattr(self, "motion", None)
-        if new_status == Status.INVALID and motion is not None and not motion.state.done:
+        if new_status == Status.INVALID and self.motion is not None and not self.motion.state.done:
             self.stop_motion()
+
+
+__all__ = ["FollowMotion", "follow"]

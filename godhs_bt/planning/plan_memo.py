@@ -18,8 +18,9 @@ CH stage plans. Failures (a feature no pose sees, IK failing everywhere) are rem
 their reasons.
 
 A plan handed out carries what its first making measured (the IK times of
-:attr:`~godhs_bt.planning.chassis.CHPlan.ik_ms`). The memo keeps the last :data:`PLANS` pairs
-of a worker process, across episodes.
+:attr:`~godhs_bt.planning.chassis.CHPlan.ik_ms`). The memo keeps the last :data:`PLANS` pairs;
+a session's :class:`~godhs_bt.caches.Caches` holds one, which the episode runner hands to every
+search of one explored home.
 """
 
 from __future__ import annotations
@@ -71,6 +72,21 @@ class PlanMemo:
         self.pairs: Memo[_Pair] = Memo(capacity)
         self._handed: dict[int, tuple[weakref.ref[Any], _Handed]] = {}
         self._lock = threading.Lock()
+        # What the digest could not read, logged once each.
+        self._unreadable: set[str] = set()
+
+    def key(self, *values: Any) -> str | None:
+        """The digest of a stage's inputs (:func:`~godhs_bt.planning.memo.digest`), the key its
+        result is remembered under; None, and nothing remembered, for inputs it cannot read."""
+        from godhs_bt.planning.memo import DigestError, digest
+
+        try:
+            return digest(*values)
+        except DigestError as exc:
+            if str(exc) not in self._unreadable:
+                self._unreadable.add(str(exc))
+                logger.info("plans are not remembered for inputs the digest cannot read: %s", exc)
+            return None
 
     def ee_plan(self, key: str | None, make: Callable[[], Any]) -> Any:
         """The EE plan of ``key``: remembered (a copy, without its pool) when its pair is, else
@@ -148,21 +164,4 @@ class PlanMemo:
         return entry[1]
 
 
-def inputs_digest(*values: Any) -> str | None:
-    """The digest of a stage's inputs, None (and nothing remembered) for inputs it cannot read."""
-    from godhs_bt.planning.memo import DigestError, digest
-
-    try:
-        return digest(*values)
-    except DigestError as exc:
-        if str(exc) not in _UNREADABLE:
-            _UNREADABLE.add(str(exc))
-            logger.info("plans are not remembered for inputs the digest cannot read: %s", exc)
-        return None
-
-
-# What the digest could not read, logged once each.
-_UNREADABLE: set[str] = set()
-
-
-PLAN_MEMO = PlanMemo()
+__all__ = ["PLANS", "PlanMemo"]

@@ -1,0 +1,157 @@
+"""The planner's view of a carrier the robot found itself: the GetMappedCarrier behaviour.
+
+The pose planner takes a carrier as a :class:`~godhs_bt.planning.inspection.CarrierCloud` (M_C,
+M_C* and the carrier's box) and the floor as a :class:`~godhs_bt.capabilities.FloorMap`.
+GetCarrierCloud reads both from the world's model of the scene; this behaviour makes them from
+what the robot mapped: the carrier list (DetectCarriers), the fused clouds (GetCarrierPCL) and
+the occupancy grid, with the box estimated by :func:`~godhs_bt.mapping.carrier_box.estimate_box`
+(:func:`~godhs_bt.planning.clouds.mapped_cloud`, :func:`~godhs_bt.mapping.floor.mapped_floor`).
+It writes the same keys as GetCarrierCloud, so the planning stages after it run unchanged. A
+carrier's box and its approach pose are remembered by the session's caches, by the content of
+what they were made from.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+from godhs_bt.capabilities import Articulation
+from godhs_bt.errors import GodhsError
+from godhs_bt.params import Key, Param
+
+from .stage import REASON, PlanningStage
+
+if TYPE_CHECKING:
+    import numpy as np
+    from numpy.typing import NDArray
+
+    from godhs_bt.capabilities import FloorMap
+    from godhs_bt.catalogue import CarrierBox
+    from godhs_bt.mapping.grid import OccupancyGrid
+    from godhs_bt.mapping.instances import CarrierMap
+    from godhs_bt.planning.inspection import CarrierCloud
+
+    # (carrier ID, model, its fused points, the grid, how far the world has it open, the carrier
+    # list, the contacts so far)
+    MappedInputs = tuple[
+        str, str, NDArray[np.float64], OccupancyGrid, float | None, CarrierMap, list[Sequence[float]]
+    ]
+    Mapped = tuple[CarrierCloud, FloorMap, list[float]]
+
+# What writes the robot's carrier list and grid: its exploration (DetectCarriers, UpdateMap).
+_EXPLORE = "explore"
+
+
+class GetMappedCarrier(PlanningStage["MappedInputs", "Mapped"]):
+    """M_C, M_C* and the box of a carrier of the robot's carrier list, and the map as the floor.
+
+    The cloud is GetCarrierPCL's fusion of the captures; the box is estimated from it and the
+    grid (the front faces free floor; what opens it is the model's); with ``swept`` the room its
+    door or drawer needs to open joins the footprint, so that CH poses leave it free. The world's
+    name for opening it (``handle``) comes from the Articulation capability, asked where the
+    carrier stands. With ``opened`` (after OpenCarrier) the closed front's points leave the
+    cloud and the door or drawer, as far open as the world's joint says, joins it (a door drawn
+    on either front corner: its hinge cannot be told from the closed cloud). ``approach`` is a
+    pose before the front, facing the carrier, where the robot fits with its folded arm
+    (:func:`~godhs_bt.navigation.poses.approach_pose`): a goal from which the CH routes are short.
+    FAILURE with the reason when the carrier is not in the list, has no cloud (GetCarrierPCL
+    skipped it: the reason it gave), its cloud holds no box, or the world opens nothing where a
+    door or drawer should be.
+    """
+
+    type_id = "GetMappedCarrier"
+    params = (
+        Param("carrier", str, "the carrier's ID in the robot's carrier list (fridge_1)"),
+        Param("swept", bool, "add the door's or drawer's sweep to the footprint, so that CH poses "
+              "leave it room to open (or, open, keep off it)", default=True),
+        Param("opened", bool, "the door or drawer is open now (as far as the world's joint says): its "
+              "closed front leaves the cloud, the door or drawer where it stands joins it", default=False),
+    )  # fmt: skip
+    keys = (
+        Key("carriers", "read", "the carrier list", default="{carrier_map}", written_by=_EXPLORE),
+        Key("clouds", "read", "carrier ID -> {cloud, footprint} (GetCarrierPCL)", default="{carrier_clouds}"),
+        Key("skipped", "read", "carrier ID -> why it has no cloud", default="{skipped_carriers}"),
+        Key("grid", "read", "the occupancy grid", default="{grid}", written_by=_EXPLORE),
+        Key("contacts", "read", "[x, y] points where the base touched what the map did not show "
+            "(NavigateToCHPose): occupied on the floor map", default="{contacts}"),
+        Key("cloud", "write", "the carrier's cloud (CarrierCloud)", default="{carrier_cloud}"),
+        Key("floor", "write", "the floor map (FloorMap)", default="{floor_map}"),
+        Key("opening", "write", "what opens the carrier: door, drawer, or ''", default="{carrier_opening}"),
+        Key("approach", "write", "[x, y, yaw]: before the carrier's front, facing it, where the robot fits",
+            default="{carrier_approach}"),
+        Key("handle", "write", "the world's name for opening it ('' when nothing opens it)",
+            default="{carrier_handle}", log=True),
+        REASON,
+    )  # fmt: skip
+    requires = (Articulation,)
+
+    def gather(self) -> MappedInputs:
+        carriers = self.read("carriers")
+        carrier = self.p.carrier
+        instance = carriers.instances.get(carrier)
+        if instance is None:
+            known = ", ".join(sorted(carriers.instances)) or "none"
+            raise GodhsError(f"no carrier {carrier} in the carrier list; it holds {known}")
+        entry = (self.read("clouds", None) or {}).get(carrier)
+        if entry is None:
+            why = (self.read("skipped", None) or {}).get(carrier, "GetCarrierPCL did not fuse it")
+            raise GodhsError(f"{carrier} has no cloud: {why}")
+        position = None
+        if self.p.opened:
+            # How far the robot opened it: the world's joint, found where the carrier stands.
+            centre = (instance.box_min[:2] + instance.box_max[:2]) / 2
+            articulation = self.capability(Articulation)
+            handle = articulation.articulated_at(float(centre[0]), float(centre[1]))
+            if handle is not None:
+                position = articulation.carrier_state(handle).position
+        contacts = list(self.read("contacts", None) or [])
+        return carrier, instance.label, entry["cloud"], self.read("grid"), position, carriers, contacts
+
+    def work(self, inputs: MappedInputs) -> Mapped:
+        from godhs_bt.mapping.carrier_box import estimate_box
+        from godhs_bt.mapping.floor import mapped_floor
+        from godhs_bt.navigation.contacts import mark_contacts
+        from godhs_bt.navigation.poses import approach_pose
+        from godhs_bt.navigation.routes import content_of
+        from godhs_bt.planning.clouds import mapped_cloud
+        from godhs_bt.planning.features import checked_cloud
+
+        caches = self.services.caches
+        carrier, model, points, grid, position, carriers, contacts = inputs
+        points = checked_cloud(points)
+
+        def box_of() -> CarrierBox:
+            return estimate_box(points, model, grid, models=carriers.models)
+
+        key = caches.plans.key("box", points, model, grid, carriers.models)
+        box = box_of() if key is None else caches.boxes.get_or_make(key, box_of)
+        cloud = mapped_cloud(carrier, model, points, box, self.p.swept, position if self.p.opened else None)
+        floor = mapped_floor(grid, carriers)
+        if contacts:
+            # What the base ran into since the map was made stays in the way of every plan.
+            floor = mark_contacts(floor, contacts)
+        approach = caches.approaches.get_or_make(
+            content_of(floor, cloud, caches), lambda: approach_pose(floor, cloud, caches=caches)
+        )
+        return cloud, floor, list(approach)
+
+    def done(self, result: Mapped) -> str:
+        cloud, floor, approach = result
+        box = cloud.box
+        assert box is not None
+        handle = ""
+        if box.opening:
+            x, y = box.center_xy
+            handle = self.capability(Articulation).articulated_at(x, y) or ""
+        self.write("cloud", cloud)
+        self.write("floor", floor)
+        self.write("opening", box.opening)
+        self.write("handle", handle)
+        self.write("approach", approach)
+        if box.opening and not handle:
+            raise GodhsError(f"the world opens no {box.opening} at {cloud.carrier} ({x:.2f}, {y:.2f})")
+        return f"{len(cloud.points)} points, {box.opening or 'nothing'} to open, from {cloud.source}"
+
+
+__all__ = ["GetMappedCarrier"]
