@@ -59,7 +59,7 @@ def test_known_categories() -> None:
 
 def test_every_catalogue_item_has_evidence_of_its_own() -> None:
     # Each item's rooms are ranked by its own row, not by the generic order an unknown label gets;
-    # its carriers by its own rates. Items the data sets do not name take proxies (derivation.py).
+    # its carriers by its own rates. Items the data sets do not name take proxies (prior_tables.py).
     knowledge = shipped()
     generic = ask(Query("sort_rooms", ROOM_TYPES, target="zorblax"))
     assert generic[: len(knowledge.rooms["generic"])] == list(knowledge.rooms["generic"])

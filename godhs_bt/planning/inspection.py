@@ -232,8 +232,8 @@ def ee_stage(
 ) -> tuple[EEPlan, tuple[int, int]]:
     """DetermineEEPoses on the candidates some free CH candidate reaches; (plan, (candidates, kept)).
 
-    ``ch_candidates``: :func:`~godhs_bt.planning.chassis.free_ch_candidates` of the cloud and
-    options, when the caller has them. ``columns``: the walls and furniture round the carrier
+    ``ch_candidates``: :func:`~godhs_bt.planning.chassis_candidates.free_ch_candidates` of the
+    cloud and options, when the caller has them. ``columns``: the walls and furniture round the carrier
     that hide it too (:class:`~godhs_bt.planning.viewpoints.Occluder`), with ``occlusion``.
 
     Raises:
