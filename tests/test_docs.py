@@ -291,3 +291,19 @@ def test_every_module_of_the_documented_packages_has_its_api_section() -> None:
             parts = path.relative_to(REPO).with_suffix("").parts
             expected.add(".".join(parts[:-1] if parts[-1] == "__init__" else parts))
     assert sorted(expected - documented) == [], "modules without an API section in docs/api/"
+
+
+def test_every_file_the_pages_name_is_in_the_repository() -> None:
+    texts = {**pages(), "README": (REPO / "README.md").read_text(encoding="utf-8")}
+    texts["layout"] = texts["layout"].split("\n## Where things moved", 1)[0]
+    folders = "godhs_bt|behaviours|sim|robots|prompts|trees|scripts|tests|docs"
+    named = {
+        (path.rstrip("."), where)
+        for where, text in texts.items()
+        for span in re.findall(r"`([^`\n]+)`", text)
+        # A pattern (`prompts/KIND.yaml`, `tests/test_<module>.py`) names no one file.
+        if "<" not in span and not re.search(r"/[A-Z]+\.", span)
+        for path in re.findall(rf"(?<![\w./])((?:{folders})/[\w./-]*)", span)
+    }
+    assert named
+    assert sorted((path, where) for path, where in named if not (REPO / path).exists()) == []
