@@ -24,6 +24,10 @@ if TYPE_CHECKING:
     from godhs_bt.reasoning.query import Backend, QueryKind
 
 
+# The language-model queries' threads of one session.
+LLM_THREADS = 4
+
+
 @dataclass
 class Services:
     """The services of one episode.
@@ -46,7 +50,18 @@ class Services:
     clock: Clock | None = None
     extra: dict[str, Any] = field(default_factory=dict)
     pending_queries: set[Future[Any]] = field(default_factory=set)
+    _llm_pool: futures.ThreadPoolExecutor | None = field(default=None, init=False, repr=False, compare=False)
     caches: Caches = field(default_factory=Caches)
+
+    def llm_pool(self) -> futures.ThreadPoolExecutor:
+        """The threads the language-model queries run on, started on first use (a tree built
+        offline starts none) and shut down by :meth:`close`: queries are I/O bound (HTTP) or
+        quick (the prior), so a few threads serve a whole tree."""
+        if self._llm_pool is None:
+            self._llm_pool = futures.ThreadPoolExecutor(
+                max_workers=LLM_THREADS, thread_name_prefix="godhs-llm"
+            )
+        return self._llm_pool
 
     def waiting_for_llm(self) -> bool:
         """Whether a query asked by a behaviour is still being answered."""
@@ -59,9 +74,13 @@ class Services:
             futures.wait(pending, timeout=timeout_s, return_when=futures.FIRST_COMPLETED)
 
     def close(self) -> None:
-        """Close the reply cache and the language model's connection, and shut the planner's
-        threads down (safe to call twice)."""
+        """Close the reply cache and the language model's connection, and shut the planner's and
+        the queries' threads down (safe to call twice)."""
         for part in (self.cache, self.llm, self.caches):
             close = getattr(part, "close", None)
             if callable(close):
                 close()
+        # Queries not started are dropped; one under way finishes on its thread, unwaited for.
+        pool, self._llm_pool = self._llm_pool, None
+        if pool is not None:
+            pool.shutdown(wait=False, cancel_futures=True)
