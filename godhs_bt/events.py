@@ -140,7 +140,7 @@ class Message(Event):
 
 
 @dataclass(frozen=True)
-class Path(Event):
+class PathPoses(Event):
     """Poses of the base (x, y, yaw) and the end effector (in the base's frame) since the last
     ``path`` event, as rows of the tick and the pose."""
 
@@ -236,7 +236,7 @@ KINDS: tuple[type[Event], ...] = (
     Write,
     Reordering,
     Message,
-    Path,
+    PathPoses,
     Search,
     Llm,
     Map,

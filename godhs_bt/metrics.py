@@ -6,7 +6,7 @@ carrier). The overall search rate weighs them as the paper does.
 
 They are counted from an episode's log and the scene's ground truth, the only place besides
 the perception adapter that reads it. The search tree marks what it starts (``search`` events,
-see :class:`~godhs_bt.behaviours.search.MarkSearched`): a carrier when its first feature
+see :class:`~godhs_bt.behaviours.search.carriers.MarkSearched`): a carrier when its first feature
 inspection starts, a region when its first view pose is executed. The robot names carriers as
 it found them (``fridge_1``); each is matched to the scene's carrier of the same model whose
 centre is nearest its own, within half the scene carrier's larger side (at least
@@ -28,7 +28,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from godhs_bt.events import Llm, Map, Path, Search, Write
+from godhs_bt.events import Llm, Map, PathPoses, Search, Write
 from godhs_bt.vocabulary import FOUND_KEY
 
 # OSR's weights of R_r, R_c and R_i.
@@ -193,7 +193,7 @@ def path_rows(events: Iterable[Mapping[str, Any]], series: str) -> list[list[flo
     """Every row of one series of the ``path`` events, in order: ``"base"`` rows are
     ``[tick, x, y, yaw]`` in the world, ``"ee"`` rows ``[tick, x, y, z]`` relative to the base
     (see :mod:`godhs_bt.bt.path_record`)."""
-    return [list(row) for e in events if e.get("event") == Path.kind for row in e.get(series, ())]
+    return [list(row) for e in events if e.get("event") == PathPoses.kind for row in e.get(series, ())]
 
 
 def path_length_m(rows: Sequence[Sequence[float]], dims: int, after_tick: int | None = None) -> float:

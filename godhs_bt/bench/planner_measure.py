@@ -15,6 +15,8 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from godhs_bt.events import Error, StatusChange
+
 if TYPE_CHECKING:
     from godhs_bt.caches import Caches
 
@@ -189,9 +191,11 @@ def execute(
 
     def keep(event: dict[str, Any]) -> None:
         # NavigateToCHPose reports an error event, NavigateToEEPose only its failure's feedback.
-        if event["event"] == "error" and event["node"]:
+        if event["event"] == Error.kind and event["node"]:
             failed.setdefault(event["node"], event["message"])
-        elif event["event"] == "status" and event["new"] == "failure" and "Navigate" in event["node"]:
+        elif (
+            event["event"] == StatusChange.kind and event["new"] == "failure" and "Navigate" in event["node"]
+        ):
             failed.setdefault(event["node"], event["feedback"])
 
     episode.events.listen(keep)

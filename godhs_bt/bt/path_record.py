@@ -26,7 +26,7 @@ import math
 from typing import Any
 
 from godhs_bt.capabilities import Arm, Base
-from godhs_bt.events import Events, Path
+from godhs_bt.events import Events, PathPoses
 
 # A pose is kept when it is this far from the last one kept [m], or the base turned this far [rad].
 STEP_M = 0.05
@@ -111,6 +111,6 @@ class PathRecorder:
         """Emit the rows kept since the last ``path`` event, if any."""
         if not (self._base.rows or self._ee.rows):
             return
-        self.events.emit(Path(base=self._base.rows, ee=self._ee.rows if self.arm is not None else None))
+        self.events.emit(PathPoses(base=self._base.rows, ee=self._ee.rows if self.arm is not None else None))
         self._base.rows, self._ee.rows = [], []
         self._flushed_s = self.events.sim_time_s

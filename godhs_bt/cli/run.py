@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 from godhs_bt.cli.exits import EXIT_USAGE
 from godhs_bt.cli.options import add_llm_options, llm_options, load_spec_arg
+from godhs_bt.events import Error, Llm, Map, PathPoses, Recovery, Reordering, Search, Write
 from godhs_bt.vocabulary import FOUND_KEY
 
 if TYPE_CHECKING:
@@ -166,19 +167,19 @@ def handle(args: argparse.Namespace) -> int:
         # Errors and recoveries always (a model that cannot be reached, a refused motion, a base
         # backing off a contact), on stderr after what stdout printed before them; reorders with
         # the live status.
-        if event["event"] == "error" and event.get("node") is not None:
+        if event["event"] == Error.kind and event.get("node") is not None:
             sys.stdout.flush()
             print(
                 f"godhs-bt: tick {event['tick']}: error in {event['node']}: {event['message']}",
                 file=sys.stderr,
             )
-        elif event["event"] == "recovery":
+        elif event["event"] == Recovery.kind:
             sys.stdout.flush()
             print(
                 f"godhs-bt: tick {event['tick']}: recovery in {event['node']}: {event['message']}",
                 file=sys.stderr,
             )
-        elif event["event"] == "reorder" and args.status:
+        elif event["event"] == Reordering.kind and args.status:
             print(f"tick {event['tick']}: {event['node']} reordered: {event['reason']}")
             print(f"    {' > '.join(event['old'])}  ->  {' > '.join(event['new'])}")
 
@@ -188,9 +189,9 @@ def handle(args: argparse.Namespace) -> int:
     def record(event: dict[str, Any]) -> None:
         # What a search's summary counts: its marks, the model's answers, what it found, the
         # robot's path and where the exploration ended (its map with the trajectory).
-        if event["event"] in ("search", "llm", "path") or (
-            (event["event"] == "write" and event.get("key") == FOUND_KEY)
-            or (event["event"] == "map" and "trajectory" in event)
+        if event["event"] in (Search.kind, Llm.kind, PathPoses.kind) or (
+            (event["event"] == Write.kind and event.get("key") == FOUND_KEY)
+            or (event["event"] == Map.kind and "trajectory" in event)
         ):
             recorded.append(event)
 
@@ -268,7 +269,7 @@ def _search_summary(session: Any, events: list[dict[str, Any]], result: Any, ent
     from godhs_bt.params import absolute_key
 
     scene_model = getattr(session.world, "scene_model", None)
-    if scene_model is None or not any(e["event"] == "search" for e in events):
+    if scene_model is None or not any(e["event"] == Search.kind for e in events):
         return
     target = entries.get(absolute_key("target"))
     summary = search_summary(events, scene_model.scene, target)

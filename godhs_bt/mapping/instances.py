@@ -41,8 +41,8 @@ import numpy as np
 from godhs_bt.mapping.perception import Detection, PerceptionError
 
 if TYPE_CHECKING:
-    from godhs_bt.mapping.grid import OccupancyGrid
     from godhs_bt.catalogue import CarrierModel
+    from godhs_bt.mapping.grid import OccupancyGrid
 
 RoomOf = Callable[[float, float], "str | None"]
 

@@ -29,7 +29,7 @@ import yaml
 
 from godhs_bt.bt.registry import Registry, default_registry
 from godhs_bt.bt.spec import loads_spec
-from godhs_bt.events import Recorder
+from godhs_bt.events import Event, Recorder
 from godhs_bt.params import absolute_key
 from godhs_bt.session import Session
 from godhs_bt.world import provided_by, world_type_of
@@ -63,9 +63,10 @@ class HarnessResult:
         """The status after the last tick."""
         return self.statuses[-1] if self.statuses else "invalid"
 
-    def of_kind(self, kind: str) -> list[dict[str, Any]]:
-        """The events of one kind ("reorder", "error", "write", ...)."""
-        return [e for e in self.events if e["event"] == kind]
+    def of_kind(self, kind: str | type[Event]) -> list[dict[str, Any]]:
+        """The events of one kind (``Error`` or ``"error"``, see :mod:`godhs_bt.events`), in order."""
+        name = kind if isinstance(kind, str) else kind.kind
+        return [e for e in self.events if e["event"] == name]
 
 
 class Harness:
