@@ -266,7 +266,7 @@ def test_the_layers_picture_is_drawn_from_the_layers_the_tests_hold() -> None:
 
 
 # The packages and modules whose API pages are made, every module of them on a page.
-API = ("godhs_bt.bt", "godhs_bt.reasoning", "godhs_bt.testing")
+API = ("godhs_bt.bt", "godhs_bt.reasoning", "godhs_bt.testing", "godhs_bt.planning", "godhs_bt.navigation")
 API_MODULES = (
     "godhs_bt",
     "godhs_bt.params",
