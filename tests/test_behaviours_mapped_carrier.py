@@ -10,7 +10,7 @@ from collections.abc import Iterator
 import numpy as np
 import pytest
 
-from godhs_bt.behaviours.mapping import LOOK_POSE
+from godhs_bt.mapping.looking import LOOK_POSE
 from godhs_bt.planning.inspection import CarrierCloud
 from godhs_bt.sim.scene import bundled_scenes, load_scene
 from godhs_bt.sim.world import DarkoWorld

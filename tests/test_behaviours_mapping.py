@@ -11,11 +11,12 @@ import numpy as np
 import py_trees
 import pytest
 
-from godhs_bt.behaviours.mapping import LOOK_POSE, room_id
 from godhs_bt.bench.explore import explore, truth_grid
 from godhs_bt.mapping.grid import OccupancyGrid
 from godhs_bt.mapping.instances import CarrierMap, ItemMap
+from godhs_bt.mapping.looking import LOOK_POSE
 from godhs_bt.mapping.perception import Detection
+from godhs_bt.mapping.records import room_id
 from godhs_bt.reasoning.prior import PriorBackend
 from godhs_bt.sim.scene import bundled_scenes, load_scene
 from godhs_bt.sim.world import DarkoWorld
@@ -133,7 +134,7 @@ def test_detect_carriers_misses_everything_with_a_miss_rate_of_one(flat: DarkoWo
 
 def test_detect_carriers_without_a_capture_fails_and_bad_rates_are_refused(flat: DarkoWorld) -> None:
     result = Harness.behaviour("DetectCarriers", {}, world=flat).run()
-    assert result.feedback[-1] == "no capture at /images (take a Capture first)"
+    assert result.feedback[-1] == "no capture (CameraImages) at /images (Capture first)"
     with pytest.raises(Exception, match="miss_rate"):
         Harness.behaviour("DetectCarriers", {"miss_rate": 1.5}, world=flat)
 
@@ -184,7 +185,7 @@ def test_segment_rooms_cuts_the_map_and_gives_carriers_their_rooms(world: DarkoW
 
 def test_segment_rooms_without_a_map_fails(world: DarkoWorld) -> None:
     result = Harness.behaviour("SegmentRooms", {}, world=world).run()
-    assert result.feedback[-1] == "no occupancy grid at /grid (explore or UpdateMap first)"
+    assert result.feedback[-1] == "no occupancy grid (OccupancyGrid) at /grid (Explore or UpdateMap first)"
     empty = OccupancyGrid(bounds_m=((0.0, 1.0), (0.0, 1.0)))
     result = Harness.behaviour("SegmentRooms", {}, world=world, blackboard={"grid": empty}).run()
     assert result.final == "failure" and "holds no room" in result.feedback[-1]
@@ -218,7 +219,7 @@ def test_infer_room_types_asks_about_each_room_with_what_was_seen_in_it(world: D
 
 def test_infer_room_types_needs_rooms_and_a_model(world: DarkoWorld) -> None:
     result = Harness.behaviour("InferRoomTypes", {}, world=world, llm=PriorBackend()).run()
-    assert result.feedback[-1] == "no rooms at /rooms (SegmentRooms first)"
+    assert result.feedback[-1] == "no rooms (RoomSegmentation) at /rooms (SegmentRooms first)"
     grid, _ = truth_grid(FLAT)
     harness = Harness.from_yaml(INFER, world=world, blackboard={"grid": grid})
     assert harness.run().final == "failure"
@@ -292,7 +293,9 @@ def test_navigate_to_replans_when_the_map_blocks_its_path(world: DarkoWorld) -> 
 
 def test_navigate_to_without_a_map_or_with_a_bad_goal_fails(world: DarkoWorld) -> None:
     result = Harness.behaviour("NavigateTo", {"goal": [1.0, 0.0]}, world=world).run()
-    assert result.feedback[-1] == "no occupancy grid at /grid to plan on (UpdateMap first)"
+    assert result.feedback[-1] == (
+        "no occupancy grid to plan on (OccupancyGrid) at /grid (Explore or UpdateMap first)"
+    )
     grid = scanned_grid(world)
     result = Harness.behaviour("NavigateTo", {"goal": [1.0]}, world=world, blackboard={"grid": grid}).run()
     assert "NavigateTo goal must be [x, y] or [x, y, yaw]" in result.feedback[-1]
@@ -469,7 +472,7 @@ def test_get_carrier_pcl_looks_again_at_a_sparse_carrier_from_a_ring_of_views(fl
 
 def test_get_carrier_pcl_names_an_unknown_carrier_and_needs_a_list(flat: DarkoWorld) -> None:
     result = Harness.behaviour("GetCarrierPCL", {}, world=flat).run()
-    assert result.feedback[-1] == "no carrier list at /carrier_map (Explore first)"
+    assert result.feedback[-1] == "no carrier list (CarrierMap) at /carrier_map (Explore first)"
     result = Harness.behaviour(
         "GetCarrierPCL", {"carrier_ids": ["sofa_9"]}, world=flat, blackboard={"carrier_map": CarrierMap()}
     ).run()

@@ -9,8 +9,8 @@ import numpy as np
 import py_trees
 import pytest
 
-from godhs_bt.behaviours.mapping import LOOK_POSE
 from godhs_bt.mapping.instances import CarrierMap
+from godhs_bt.mapping.looking import LOOK_POSE
 from godhs_bt.mapping.perception import Detection
 from godhs_bt.sim.scene import bundled_scenes, load_scene
 from godhs_bt.sim.world import DarkoWorld
@@ -91,7 +91,13 @@ def test_a_carrier_seen_too_little_for_a_cloud_is_skipped_with_the_reason(flat: 
 
 def test_detecting_needs_a_capture_and_a_carrier_list(flat: DarkoWorld) -> None:
     result = Harness.behaviour("DetectNewCarriers", {}, world=flat).run()
-    assert result.final == "failure" and "no capture at /images" in result.feedback[-1]
+    assert result.final == "failure"
+    assert result.feedback[-1] == "no capture (CameraImages) at /images (Capture first)"
+    result = Harness.behaviour(
+        "DetectNewCarriers", {}, world=flat, blackboard={"images": flat.capture()}
+    ).run()
+    assert result.final == "failure"
+    assert result.feedback[-1] == "no carrier list (CarrierMap) at /carrier_map (Explore first)"
 
 
 # -- WatchRoomCarriers ----------------------------------------------------------------------------
@@ -136,7 +142,7 @@ def test_the_watch_waits_until_the_room_holds_a_carrier_its_ranking_lacks() -> N
 
 
 def test_a_new_carrier_the_ranking_lost_again_is_taken_in_again_a_bounded_number_of_times() -> None:
-    from godhs_bt.behaviours.new_carriers import MAX_RERANKS_PER_CARRIER
+    from godhs_bt.behaviours.search.new_carriers import MAX_RERANKS_PER_CARRIER
 
     carriers, blackboard = kitchen()
     carriers.add_unseen([detection("chair", 2.0, 3.0)], 0.3, lambda x, y: "room_1")

@@ -79,7 +79,8 @@ def test_a_room_without_carriers_has_nothing_to_search() -> None:
 
 def test_naming_needs_rooms_and_their_types() -> None:
     result = Harness.behaviour("NameRooms", {}).run()
-    assert result.final == "failure" and "SegmentRooms and InferRoomTypes first" in result.feedback[-1]
+    assert result.final == "failure"
+    assert result.feedback[-1] == "no rooms (RoomSegmentation) at /rooms (SegmentRooms first)"
 
 
 def test_a_carrier_s_features_are_its_model_s() -> None:

@@ -19,14 +19,21 @@ nightstand only the LiDAR passed over. Two behaviours turn that into a re-rankin
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 from godhs_bt.bt.behaviour import Behaviour, Status
 from godhs_bt.capabilities import Camera
+from godhs_bt.events import NewCarrier
+from godhs_bt.mapping.records import room_id
 from godhs_bt.params import Key, Param
 
-from .mapping import room_id
-from .search import named_room_carriers
+from .rooms import named_room_carriers
+
+if TYPE_CHECKING:
+    from godhs_bt.mapping.carrier_clouds import CloudEntry
+    from godhs_bt.mapping.instances import CarrierInstance, CarrierMap
+    from godhs_bt.mapping.rooms import RoomSegmentation
+    from godhs_bt.sensing import CameraImages
 
 # A re-ranking running beside another (the one after a carrier searched in vain, which may have
 # started on the candidates from before the new carrier) can drop the new carrier from the
@@ -46,7 +53,7 @@ class DetectNewCarriers(Behaviour):
     ``skipped`` (GetMappedCarrier then fails on it with that reason, and the search moves on).
     Each new carrier is logged as a ``new_carrier`` event (ID, model, room, centre) and in
     ``found`` (every carrier found on the way so far). SUCCESS, whether or not one was new;
-    FAILURE when there is no capture or no carrier list.
+    FAILURE before it starts when there is no capture or no carrier list.
     """
 
     type_id = "DetectNewCarriers"
@@ -64,8 +71,14 @@ class DetectNewCarriers(Behaviour):
         Param("footprint_resolution_m", float, "the footprint grid's cell [m]", default=0.05, minimum=0.005),
     )  # fmt: skip
     keys = (
-        Key("images", "read", "the capture (CameraImages)", default="{images}"),
-        Key("carriers", "readwrite", "the carrier list (CarrierMap)", default="{carrier_map}"),
+        Key("images", "read", "the capture (CameraImages)", default="{images}", written_by="Capture"),
+        Key(
+            "carriers",
+            "readwrite",
+            "the carrier list (CarrierMap)",
+            default="{carrier_map}",
+            written_by="Explore",
+        ),
         Key("rooms", "read", "the rooms (RoomSegmentation)", default="{rooms}"),
         Key("clouds", "readwrite", "carrier ID -> {cloud, footprint}", default="{carrier_clouds}"),
         Key("skipped", "readwrite", "carrier ID -> why it has no cloud", default="{skipped_carriers}"),
@@ -76,18 +89,12 @@ class DetectNewCarriers(Behaviour):
     def update(self) -> Status:
         from godhs_bt.mapping.perception import SemSeg, SemSegConfig
 
-        images = self.read("images", None)
-        carriers = self.read("carriers", None)
-        if images is None or carriers is None:
-            self.feedback_message = (
-                f"no capture at {self.key_name('images')} or no carrier list at "
-                f"{self.key_name('carriers')} (Capture, and explore, first)"
-            )
-            return Status.FAILURE
+        images: CameraImages = self.read("images")
+        carriers: CarrierMap = self.read("carriers")
         camera = self.capability(Camera)
         seg = SemSeg(camera.class_of, SemSegConfig(min_pixels=self.p.min_pixels))
         detections = seg.detect(images, max_depth_m=self.p.max_depth_m)
-        rooms = self.read("rooms", None)
+        rooms: RoomSegmentation | None = self.read("rooms", None)
 
         def room_of(x: float, y: float) -> str | None:
             region = rooms.nearest_room(x, y, self.p.carrier_room_m) if rooms is not None else None
@@ -98,8 +105,8 @@ class DetectNewCarriers(Behaviour):
         if not touched:
             self.feedback_message = f"no new carrier among {len(detections)} detections"
             return Status.SUCCESS
-        clouds = dict(self.read("clouds", None) or {})
-        skipped = dict(self.read("skipped", None) or {})
+        clouds: dict[str, CloudEntry] = dict(self.read("clouds", None) or {})
+        skipped: dict[str, str] = dict(self.read("skipped", None) or {})
         new = [i for i in touched if i not in found]
         shown = []
         for carrier_id in touched:
@@ -119,13 +126,14 @@ class DetectNewCarriers(Behaviour):
             if carrier_id not in new:
                 continue
             self.events.emit(
-                "new_carrier",
-                node=self.name,
-                carrier=carrier_id,
-                model=instance.label,
-                room=instance.room,
-                xy=[round(float(v), 3) for v in instance.center[:2]],
-                cloud=not why,
+                NewCarrier(
+                    node=self.name,
+                    carrier=carrier_id,
+                    model=instance.label,
+                    room=instance.room,
+                    xy=[round(float(v), 3) for v in instance.center[:2]],
+                    cloud=not why,
+                )
             )
         self.write("carriers", carriers)
         self.write("clouds", clouds)
@@ -135,21 +143,17 @@ class DetectNewCarriers(Behaviour):
         self.feedback_message = "carriers found on the way: " + ", ".join(shown)
         return Status.SUCCESS
 
-    def _fuse(self, instance: Any, clouds: dict[str, Any]) -> str:
+    def _fuse(self, instance: CarrierInstance, clouds: dict[str, CloudEntry]) -> str:
         """Fuse the new carrier's cloud into ``clouds``; the reason when it was seen too little."""
-        from godhs_bt.mapping.carrier_cloud import SparseCloudError, fuse_carrier_cloud
-        from godhs_bt.planning.features import FootprintGrid
+        from godhs_bt.mapping.carrier_cloud import SparseCloudError
+        from godhs_bt.mapping.carrier_clouds import cloud_entry
 
         try:
-            cloud = fuse_carrier_cloud(
-                instance.points, voxel_m=self.p.voxel_m, min_points=self.p.min_points, what=instance.id
+            clouds[instance.id] = cloud_entry(
+                instance, self.p.voxel_m, self.p.min_points, self.p.footprint_resolution_m
             )
         except SparseCloudError as exc:
             return str(exc)
-        clouds[instance.id] = {
-            "cloud": cloud,
-            "footprint": FootprintGrid.from_points(cloud, self.p.footprint_resolution_m),
-        }
         return ""
 
 
@@ -175,10 +179,13 @@ class WatchRoomCarriers(Behaviour):
         Key("reason", "write", "why the room's carriers are ranked again", default="{new_carriers_reason}"),
     )  # fmt: skip
 
+    # Carrier ID -> how many times a re-ranking took it in.
+    _taken: dict[str, int] | None = None
+
     def initialise(self) -> None:
         # Kept from one watch to the next: the node is built once per room.
-        if not hasattr(self, "_taken"):
-            self._taken: dict[str, int] = {}
+        if self._taken is None:
+            self._taken = {}
 
     def update(self) -> Status:
         entry, room = named_room_carriers(self, self.p.room)
@@ -188,12 +195,14 @@ class WatchRoomCarriers(Behaviour):
         candidates = set(self.read("candidates", None) or [])
         accounted = set(self.read("ranking", None) or []) | set(self.read("searched", None) or [])
         accounted |= {i for i in ids if i not in candidates}
-        new = [i for i in room if i not in accounted and self._taken.get(i, 0) < MAX_RERANKS_PER_CARRIER]
+        taken = self._taken
+        assert taken is not None
+        new = [i for i in room if i not in accounted and taken.get(i, 0) < MAX_RERANKS_PER_CARRIER]
         if not new:
             self.feedback_message = f"watching {self.p.room} for carriers not seen before ({len(room)} known)"
             return Status.RUNNING
         for carrier_id in new:
-            self._taken[carrier_id] = self._taken.get(carrier_id, 0) + 1
+            taken[carrier_id] = taken.get(carrier_id, 0) + 1
         self.write("ids", [*ids, *(i for i in room if i not in ids)])
         self.write("reason", "new carrier seen: " + ", ".join(new))
         self.feedback_message = f"{self.p.room}: new carrier seen: {', '.join(new)}"
