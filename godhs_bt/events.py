@@ -268,16 +268,9 @@ class Events:
         """Call ``listener(record)`` for every event emitted from now on."""
         self._listeners.append(listener)
 
-    def emit(self, event: Event | str, **fields: Any) -> None:
-        """Send the record of ``event`` at the tick in progress to every listener.
-
-        A kind's name and its fields (``emit("error", node=..., message=...)``) are taken too,
-        for behaviours written before the kinds were classes; the type checker cannot check those.
-        """
-        if isinstance(event, str):
-            entry = {"event": event, "tick": self.tick, "sim_time_s": self.sim_time_s, **fields}
-        else:
-            entry = record(event, self.tick, self.sim_time_s)
+    def emit(self, event: Event) -> None:
+        """Send the record of ``event`` at the tick in progress to every listener."""
+        entry = record(event, self.tick, self.sim_time_s)
         for listener in self._listeners:
             listener(entry)
 
