@@ -3,13 +3,19 @@ module, so that two sessions in one process share nothing."""
 
 from __future__ import annotations
 
+import concurrent.futures
 import dataclasses
+import importlib
+import pkgutil
+import threading
+from types import ModuleType
 
 import numpy as np
 import pytest
 
 from godhs_bt.caches import Caches
 from godhs_bt.capabilities import FloorMap
+from godhs_bt.planning.memo import Memo
 from godhs_bt.session import Session
 from godhs_bt.testing import ScriptedLLM
 
@@ -67,6 +73,39 @@ class _Plan:
 
     def copy(self) -> _Plan:
         return dataclasses.replace(self)
+
+
+def _modules() -> list[ModuleType]:
+    """Every module of godhs_bt, godhs_bt.behaviours and godhs_bt.sim that imports here: those that
+    need an optional dependency this machine lacks are left out."""
+    import godhs_bt
+
+    found: list[ModuleType] = []
+    for package in ("godhs_bt", "godhs_bt.behaviours", "godhs_bt.sim"):
+        root = importlib.import_module(package)
+        found.append(root)
+        for info in pkgutil.walk_packages(root.__path__, prefix=f"{package}."):
+            if info.name.endswith("__main__"):
+                continue
+            try:
+                found.append(importlib.import_module(info.name))
+            except ModuleNotFoundError as exc:
+                if exc.name is None or exc.name.split(".")[0] == godhs_bt.__name__:
+                    raise
+    return found
+
+
+def test_no_module_holds_a_memo_a_thread_pool_or_thread_local_state() -> None:
+    # A module-level cache is shared by every session of a process, and lives as long as the
+    # process: each cache belongs to a Caches (or a session's services) instead.
+    local = type(threading.local())
+    held = [
+        f"{module.__name__}.{name}"
+        for module in _modules()
+        for name, value in vars(module).items()
+        if isinstance(value, (Memo, concurrent.futures.ThreadPoolExecutor, local))
+    ]
+    assert held == []
 
 
 def test_caches_are_built_light_and_start_their_threads_on_first_use() -> None:
