@@ -8,6 +8,9 @@ by napoleon). Nothing is fetched while building: no intersphinx, so the build ru
 
 from __future__ import annotations
 
+import functools
+import re
+from pathlib import Path
 from typing import Any
 
 import godhs_bt
@@ -36,20 +39,19 @@ exclude_patterns = ["_scripts"]
 myst_enable_extensions = ["colon_fence", "deflist"]
 myst_heading_anchors = 3
 
-# API pages: members in the order of the source, type hints in the description, not the signature.
+# API pages: members in the order of the source, type hints in the signature, a class's
+# constructor apart from its name; the summary tables of a package's exports (the exports
+# directive below) generate no pages of their own.
 autodoc_default_options = {"members": True, "member-order": "bysource", "show-inheritance": True}
 autodoc_typehints = "signature"
 autodoc_class_signature = "separated"
-# Names a module imports only for the type checker stay text in its signatures, and a text name
-# that two modules define is ambiguous: "Spec" in a signature is the tree spec, not the event.
-autodoc_type_aliases = {
-    "Spec": "godhs_bt.bt.spec.document.Spec",
-    "Loader": "godhs_bt.bt.spec.document.Loader",
-}
 autosummary_generate = False
 napoleon_google_docstring = True
 napoleon_numpy_docstring = False
 napoleon_attr_annotations = True
+
+# A type in a signature is linked to its class and shown by its name alone.
+python_use_unqualified_type_names = True
 
 html_theme = "furo"
 html_title = f"godhs-bt {release}"
@@ -80,6 +82,63 @@ def _is_documented_kind(package: str, name: str) -> bool:
 
     obj = getattr(importlib.import_module(package), name)
     return inspect.isclass(obj) or inspect.isroutine(obj)
+
+
+@functools.cache
+def _imported_names(module_name: str) -> dict[str, str]:
+    """The project's names a module can use in its annotations, each with its full dotted name:
+    the classes it defines and what it imports, under ``TYPE_CHECKING`` too."""
+    import ast
+    import importlib
+
+    module = importlib.import_module(module_name)
+    path = getattr(module, "__file__", None)
+    if not path or not path.endswith(".py"):
+        return {}
+    tree = ast.parse(Path(path).read_text(encoding="utf-8"))
+    package = module_name if path.endswith("__init__.py") else module_name.rpartition(".")[0]
+    names = {}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                parts = package.split(".")[: len(package.split(".")) - node.level + 1]
+                base = ".".join([*parts, *([node.module] if node.module else [])])
+            for alias in node.names:
+                names[alias.asname or alias.name] = f"{base}.{alias.name}"
+    for node in tree.body:
+        if isinstance(node, ast.ClassDef):
+            names[node.name] = f"{module_name}.{node.name}"
+    return {name: full for name, full in names.items() if full.startswith("godhs_bt.")}
+
+
+def _qualify(text: str | None, module_name: str) -> str | None:
+    """Bare names of a signature written in full, so that a name two modules define (the
+    capability ``Base`` and the simulator's ``Base``) links to the one this module means."""
+    if not text:
+        return text
+    names = _imported_names(module_name)
+    if not names:
+        return text
+    alternatives = "|".join(map(re.escape, sorted(names, key=len, reverse=True)))
+    pattern = re.compile(rf"(?<![\w.])({alternatives})\b")
+    return pattern.sub(lambda m: names[m[1]], text)
+
+
+def _qualify_signature(
+    app: Any,
+    what: str,
+    name: str,
+    obj: Any,
+    options: Any,
+    signature: str | None,
+    return_annotation: str | None,
+) -> tuple[str | None, str | None]:
+    """Sphinx's ``autodoc-process-signature``: the signature with the project's names in full."""
+    module_name = getattr(obj, "__module__", None)
+    if not isinstance(module_name, str) or not module_name.startswith("godhs_bt"):
+        return signature, return_annotation
+    return _qualify(signature, module_name), _qualify(return_annotation, module_name)
 
 
 def setup(app: Any) -> dict[str, Any]:
@@ -120,4 +179,5 @@ def setup(app: Any) -> dict[str, Any]:
             return [*table, paragraph]
 
     app.add_directive("exports", Exports)
+    app.connect("autodoc-process-signature", _qualify_signature)
     return {"parallel_read_safe": True}

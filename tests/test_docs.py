@@ -265,8 +265,19 @@ def test_the_layers_picture_is_drawn_from_the_layers_the_tests_hold() -> None:
     assert "```{image} layers.svg" in page("layout")
 
 
-# The packages and modules whose API pages are made, every module of them on a page.
-API = ("godhs_bt.bt", "godhs_bt.reasoning", "godhs_bt.testing", "godhs_bt.planning", "godhs_bt.navigation")
+# The packages whose API pages are made, each with its folder (pyproject's package-dir), and the
+# modules of the top level that have theirs; every module of them has a section on a page.
+API = {
+    "godhs_bt.bt": "godhs_bt/bt",
+    "godhs_bt.reasoning": "godhs_bt/reasoning",
+    "godhs_bt.testing": "godhs_bt/testing",
+    "godhs_bt.planning": "godhs_bt/planning",
+    "godhs_bt.navigation": "godhs_bt/navigation",
+    "godhs_bt.mapping": "godhs_bt/mapping",
+    "godhs_bt.behaviours": "behaviours",
+    "godhs_bt.sim": "sim",
+    "godhs_bt.episodes": "godhs_bt/episodes",
+}
 API_MODULES = (
     "godhs_bt",
     "godhs_bt.params",
@@ -279,17 +290,20 @@ API_MODULES = (
     "godhs_bt.world",
     "godhs_bt.sensing",
     "godhs_bt.metrics",
+    "godhs_bt.robots.config",
+    "godhs_bt.session",
+    "godhs_bt.services",
+    "godhs_bt.caches",
 )
 
 
 def test_every_module_of_the_documented_packages_has_its_api_section() -> None:
     documented = set(re.findall(r"^\.\. automodule:: (\S+)$", "\n".join(pages().values()), flags=re.M))
     expected = set(API_MODULES)
-    for package in API:
-        folder = REPO / package.replace(".", "/")
-        for path in folder.rglob("*.py"):
-            parts = path.relative_to(REPO).with_suffix("").parts
-            expected.add(".".join(parts[:-1] if parts[-1] == "__init__" else parts))
+    for package, folder in API.items():
+        for path in (REPO / folder).rglob("*.py"):
+            parts = path.relative_to(REPO / folder).with_suffix("").parts
+            expected.add(".".join([package, *(parts[:-1] if parts[-1] == "__init__" else parts)]))
     assert sorted(expected - documented) == [], "modules without an API section in docs/api/"
 
 
