@@ -45,7 +45,7 @@ class Event:
 
 
 @dataclass(frozen=True)
-class Spec(Event):
+class EpisodeSpec(Event):
     """The spec an episode runs: the first line of an episode log."""
 
     kind: ClassVar[str] = "spec"
@@ -228,7 +228,7 @@ class NewCarrier(Event):
 
 
 KINDS: tuple[type[Event], ...] = (
-    Spec,
+    EpisodeSpec,
     EpisodeStart,
     EpisodeEnd,
     StatusChange,

@@ -32,7 +32,7 @@ from godhs_bt.bt.runner import Episode, EpisodeResult
 from godhs_bt.caches import Caches
 from godhs_bt.capabilities import Clock
 from godhs_bt.errors import GodhsError
-from godhs_bt.events import Events
+from godhs_bt.events import EpisodeSpec, Events
 from godhs_bt.services import Services
 from godhs_bt.world import World, create_world, provided_by
 
@@ -166,16 +166,17 @@ class Session:
             raise
 
     def _spec_record(self, tree: str | None, llm: Any) -> dict[str, Any]:
+        # The log's first line, written before the first tick: a record without tick or time.
         spec = self.spec
         backend = self.services.llm
-        return {
-            "event": "spec",
-            "spec": spec.source.label if spec is not None else None,
-            "tree": tree or (spec.main if spec is not None else self.root.name),
-            "seed": self.seed,
-            "world": type(self.world).__name__ if self.world is not None else None,
-            "llm": f"{backend.name}:{backend.model}" if backend is not None else None,
-        }
+        event = EpisodeSpec(
+            spec=spec.source.label if spec is not None else None,
+            tree=tree or (spec.main if spec is not None else self.root.name),
+            seed=self.seed,
+            world=type(self.world).__name__ if self.world is not None else None,
+            llm=f"{backend.name}:{backend.model}" if backend is not None else None,
+        )
+        return {"event": event.kind, **event.fields()}
 
     # -- running -----------------------------------------------------------------------------------
 
