@@ -321,3 +321,24 @@ def test_every_file_the_pages_name_is_in_the_repository() -> None:
     }
     assert named
     assert sorted((path, where) for path, where in named if not (REPO / path).exists()) == []
+
+
+def test_every_place_the_layout_names_is_there() -> None:
+    layout = page("layout").split("\n## Where each concept lives\n", 1)[1]
+    tree = re.search(r"```\n(.*?)```", layout, flags=re.S)
+    assert tree is not None
+    places, folder = [], ""
+    for line in tree[1].splitlines():
+        match = re.match(r"^( {0,2})([\w.]+/?)\s", line)
+        if match is None:
+            continue  # a description carried on to the next line
+        indent, name = match.groups()
+        if not indent:
+            folder = name
+        places.append(name if not indent else folder + name)
+    assert len(places) > 30
+    assert [place for place in places if not (REPO / place).exists()] == []
+    # Every folder and module of the package is named.
+    package = {p.name + ("/" if p.is_dir() else "") for p in (REPO / "godhs_bt").iterdir()}
+    package -= {"__pycache__/", "__init__.py", "py.typed"}
+    assert sorted(package - {place.removeprefix("godhs_bt/") for place in places}) == []
