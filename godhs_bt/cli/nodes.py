@@ -53,7 +53,7 @@ def handle(args: argparse.Namespace) -> int:
     print("world types:")
     for kind in kinds.values():
         print(f"  {kind.name}: {kind.doc}; provides {', '.join(c.__name__ for c in kind.provides)}")
-    print("node kinds: " + ", ".join(NODE_KINDS) + " (see the README's tree spec reference)")
+    print("node kinds: " + ", ".join(NODE_KINDS) + " (see docs/trees.md)")
     return EXIT_FOUND
 
 
