@@ -5,7 +5,7 @@ object handed to them in ``setup(events=...)``. The runner attaches the
 episode log and the live status printer as listeners; the test harness keeps
 the events in memory. Events carry the tree tick they happened in.
 
-Each kind of event is one frozen dataclass below (:class:`Error`, :class:`Search`, ...), so that
+Each kind of event is one dataclass below (:class:`Error`, :class:`Search`, ...), so that
 an emitter's fields are checked by the type checker and a reader finds every field a kind has in
 one place. On the stream and in the episode log an event is a plain record (what JSON keeps):
 ``{"event": KIND, "tick": ..., "sim_time_s": ..., **fields}``; a reader of records matches
@@ -16,7 +16,6 @@ string. A user's own behaviour reports events of its own the same way: a subclas
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -24,7 +23,7 @@ from typing import Any, ClassVar
 Listener = Callable[[dict[str, Any]], None]
 
 
-@dataclass(frozen=True)
+@dataclass
 class Event:
     """One kind of event (see the module docstring); subclasses set :attr:`kind` and the fields.
 
@@ -37,14 +36,17 @@ class Event:
 
     def fields(self) -> dict[str, Any]:
         """The event's fields as a record's entries, in their declared order."""
-        return {
-            field.name: getattr(self, field.name)
-            for field in dataclasses.fields(self)
-            if not (field.name in self.omitted_when_none and getattr(self, field.name) is None)
-        }
+        # An instance's dict holds its fields in the order its __init__ set them, the declared
+        # one: the runner makes an event for every status change, and dataclasses.fields() would
+        # cost it more than the rest of the record.
+        fields = dict(self.__dict__)
+        for name in self.omitted_when_none:
+            if fields.get(name, False) is None:
+                del fields[name]
+        return fields
 
 
-@dataclass(frozen=True)
+@dataclass
 class EpisodeSpec(Event):
     """The spec an episode runs: the first line of an episode log."""
 
@@ -56,7 +58,7 @@ class EpisodeSpec(Event):
     llm: str | None
 
 
-@dataclass(frozen=True)
+@dataclass
 class EpisodeStart(Event):
     """The runner starts a run: its budgets and pacing."""
 
@@ -69,7 +71,7 @@ class EpisodeStart(Event):
     llm_time: str
 
 
-@dataclass(frozen=True)
+@dataclass
 class EpisodeEnd(Event):
     """The run is over: its outcome and times [s]."""
 
@@ -83,7 +85,7 @@ class EpisodeEnd(Event):
     llm_sim_s: float
 
 
-@dataclass(frozen=True)
+@dataclass
 class StatusChange(Event):
     """A node's status changed (``node`` is its path in the tree)."""
 
@@ -94,7 +96,7 @@ class StatusChange(Event):
     feedback: str
 
 
-@dataclass(frozen=True)
+@dataclass
 class Error(Event):
     """Something failed: a node (None: the runner itself) says what; ``traceback`` for a bug."""
 
@@ -105,7 +107,7 @@ class Error(Event):
     traceback: str | None = None
 
 
-@dataclass(frozen=True)
+@dataclass
 class Write(Event):
     """A behaviour wrote a key declared ``log=True``."""
 
@@ -115,7 +117,7 @@ class Write(Event):
     value: Any  # whatever the behaviour wrote: a ranking, a pose, what was found
 
 
-@dataclass(frozen=True)
+@dataclass
 class Reordering(Event):
     """A ranked expansion reordered its children (:class:`~godhs_bt.bt.ranked_expansion.Reorder`
     is the same change with its tick, as the episode's result lists it)."""
@@ -130,7 +132,7 @@ class Reordering(Event):
     reason: str
 
 
-@dataclass(frozen=True)
+@dataclass
 class Message(Event):
     """A line a tree's author asked for (the ``Log`` leaf)."""
 
@@ -139,7 +141,7 @@ class Message(Event):
     message: str
 
 
-@dataclass(frozen=True)
+@dataclass
 class PathPoses(Event):
     """Poses of the base (x, y, yaw) and the end effector (in the base's frame) since the last
     ``path`` event, as rows of the tick and the pose."""
@@ -150,7 +152,7 @@ class PathPoses(Event):
     ee: list[Any] | None = None
 
 
-@dataclass(frozen=True)
+@dataclass
 class Search(Event):
     """A search starts on a room, a carrier or a feature region (the metrics count these):
     ``what`` holds ``room``, ``carrier`` and ``feature`` as far as they are known, ``xy`` where."""
@@ -164,7 +166,7 @@ class Search(Event):
         return {"node": self.node, **self.what, "xy": self.xy}
 
 
-@dataclass(frozen=True)
+@dataclass
 class Llm(Event):
     """A query answered: the wall time waited for it [s], the answer, whether it is the fallback
     or was corrected, every attempt; ``room`` when the question was about one room."""
@@ -188,7 +190,7 @@ class Llm(Event):
         return {**head, **room, **fields}
 
 
-@dataclass(frozen=True)
+@dataclass
 class Map(Event):
     """What the robot mapped: any of the rooms segmented, the room types inferred, the carrier
     list, and, once an exploration ends, its grid and the trajectory it drove."""
@@ -205,7 +207,7 @@ class Map(Event):
     carriers: list[dict[str, Any]] | None = None
 
 
-@dataclass(frozen=True)
+@dataclass
 class Recovery(Event):
     """A behaviour recovered from something that would have failed it, and how."""
 
@@ -214,7 +216,7 @@ class Recovery(Event):
     message: str
 
 
-@dataclass(frozen=True)
+@dataclass
 class NewCarrier(Event):
     """A carrier seen for the first time during the search, joined to the carrier list."""
 

@@ -2,10 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
-
-import pytest
-
 from godhs_bt.events import KINDS, Error, Events, Llm, Map, PathPoses, Recorder, Search
 
 
@@ -36,11 +32,9 @@ def test_fields_left_out_while_none_and_the_asker_s_context_before_the_answer() 
     assert emitted(Search(node="s", what={"carrier": "fridge_1"}, xy=[1.0, 2.0]))["carrier"] == "fridge_1"
 
 
-def test_every_kind_is_named_once_and_events_are_frozen() -> None:
+def test_every_kind_is_named_once() -> None:
     names = [kind.kind for kind in KINDS]
     assert len(names) == len(set(names)) and all(names)
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        Error(node="n", message="m").message = "other"  # type: ignore[misc]
 
 
 def test_the_recorder_finds_a_kind_by_its_class_or_its_name() -> None:

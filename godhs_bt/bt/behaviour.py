@@ -65,6 +65,7 @@ class Behaviour(py_trees.behaviour.Behaviour):
         self._key_names: dict[str, str] = bound.keys
         self._declared = {p.name: p for p in self.params}
         self._logged_keys = {k.name for k in self.keys if k.log}
+        self._required = [(k, self._key_names[k.name]) for k in self.keys if k.required]
         self.world: Any = None
         self.events = Events()
         self.services = Services()
@@ -99,7 +100,7 @@ class Behaviour(py_trees.behaviour.Behaviour):
         any other exception is a bug and propagates to the runner.
         """
         try:
-            if self.status != Status.RUNNING:
+            if self._required and self.status != Status.RUNNING:
                 self._check_required()
             if self._refs:
                 self._resolve_refs()
@@ -157,11 +158,9 @@ class Behaviour(py_trees.behaviour.Behaviour):
 
     def _check_required(self) -> None:
         """Raise ParameterError, before the node starts, for a required key with no value."""
-        for key in self.keys:
-            if key.required and not self.bb.exists(self._key_names[key.name]):
-                raise ParameterError(
-                    f"no {_bare(key.doc)} at {self._key_names[key.name]} ({key.written_by} first)"
-                )
+        for key, absolute in self._required:
+            if not self.bb.exists(absolute):
+                raise ParameterError(f"no {_bare(key.doc)} at {absolute} ({key.written_by} first)")
 
     def _resolve_refs(self) -> None:
         for name, ref in self._refs.items():

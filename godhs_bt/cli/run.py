@@ -16,7 +16,6 @@ from typing import TYPE_CHECKING, Any
 
 from godhs_bt.cli.exits import EXIT_USAGE
 from godhs_bt.cli.options import add_llm_options, llm_options, load_spec_arg
-from godhs_bt.events import Error, Llm, Map, PathPoses, Recovery, Reordering, Search, Write
 from godhs_bt.vocabulary import FOUND_KEY
 
 if TYPE_CHECKING:
@@ -113,6 +112,7 @@ def handle(args: argparse.Namespace) -> int:
     from godhs_bt.bt.runner import Episode, tree_keys
     from godhs_bt.bt.spec import dispose
     from godhs_bt.errors import GodhsError
+    from godhs_bt.events import Error, Llm, Map, PathPoses, Recovery, Reordering, Search, Write
     from godhs_bt.params import absolute_key
     from godhs_bt.session import Session
 
@@ -265,6 +265,7 @@ def _search_summary(session: Any, events: list[dict[str, Any]], result: Any, ent
     import json
 
     from godhs_bt.errors import GodhsError
+    from godhs_bt.events import Search
     from godhs_bt.metrics import search_summary
     from godhs_bt.params import absolute_key
 
