@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from godhs_bt.errors import GodhsError
-from godhs_bt.vocabulary import FEATURES
+from godhs_bt.vocabulary import FEATURES, POSE_ORDERS
 
 
 def open_to_plan(world: Any, carrier: str) -> None:
@@ -51,7 +51,6 @@ def plan(scene: str, carrier: str, feature: str, order: str = "both") -> dict[st
     from godhs_bt.planning.chassis import FreeSpace
     from godhs_bt.planning.clouds import carrier_cloud
     from godhs_bt.planning.inspection import (
-        ORDERS,
         InspectionOptions,
         camera_distances,
         plan_feature,
@@ -62,8 +61,8 @@ def plan(scene: str, carrier: str, feature: str, order: str = "both") -> dict[st
     from godhs_bt.sim.scene import load_scene, resolve_scene_path
     from godhs_bt.sim.world import DarkoWorld
 
-    if order not in ORDERS:
-        raise GodhsError(f"unknown pose order '{order}'", choices=ORDERS)
+    if order not in POSE_ORDERS:
+        raise GodhsError(f"unknown pose order '{order}'", choices=POSE_ORDERS)
     loaded = load_scene(resolve_scene_path(scene))
     caches = Caches()
     kinematics, reach = caches.robot_model()

@@ -16,6 +16,13 @@ Feature = Literal["top", "bottom", "sides", "inside"]
 FEATURES: tuple[Feature, ...] = get_args(Feature)
 """Every feature, in the paper's order: top, bottom, sides, inside."""
 
+PoseOrder = Literal["unsorted", "ee", "ch", "both", "optimal"]
+"""An order of a feature's view poses (PosesSorting): the paper's four configurations of its
+Table II (none, the EE poses sorted, the CH poses sorted, both) and the shortest tour."""
+
+POSE_ORDERS: tuple[PoseOrder, ...] = get_args(PoseOrder)
+"""Every pose order, as the paper's Table II lists them, then ``optimal``."""
+
 FOUND_KEY = "/found"
 """The blackboard key a search writes what it found to (``{item, carrier, feature, ...}``): the
 runner's outcome is ``found`` when the tree succeeded with a value there."""
@@ -26,4 +33,4 @@ def is_feature(name: object) -> bool:
     return name in FEATURES
 
 
-__all__ = ["FEATURES", "FOUND_KEY", "Feature", "is_feature"]
+__all__ = ["FEATURES", "FOUND_KEY", "POSE_ORDERS", "Feature", "PoseOrder", "is_feature"]

@@ -9,10 +9,10 @@ import pybullet
 import pytest
 
 from godhs_bt.capabilities import Camera
+from godhs_bt.catalogue import ITEMS, MODELS
 from godhs_bt.mapping.grid import LogOddsModel, OccupancyGrid
 from godhs_bt.mapping.instances import CarrierMap
 from godhs_bt.mapping.perception import Detection, PerceptionError, SemSeg, SemSegConfig
-from godhs_bt.catalogue import ITEMS, MODELS
 from godhs_bt.sim.scene import Scene, loads_scene
 from godhs_bt.sim.world import DarkoWorld
 

@@ -10,10 +10,10 @@ from pathlib import Path
 
 import pytest
 
+from godhs_bt.catalogue import ITEMS, MODELS, ROOM_TYPES
 from godhs_bt.reasoning.derivation import derive
 from godhs_bt.reasoning.prior import Knowledge, PriorBackend, shipped
 from godhs_bt.reasoning.query import ANSWER_FORM, Query, Request
-from godhs_bt.catalogue import ITEMS, MODELS, ROOM_TYPES
 from godhs_bt.vocabulary import FEATURES
 
 REPO = Path(__file__).resolve().parent.parent

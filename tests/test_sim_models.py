@@ -14,8 +14,8 @@ import numpy as np
 import pybullet
 import pytest
 
-from godhs_bt.errors import SettingError
 from godhs_bt.catalogue import MODELS
+from godhs_bt.errors import SettingError
 from godhs_bt.sim.models import CLEARANCE_M, PANEL_M, SIDES_DEPTH_M, feature_regions
 from godhs_bt.sim.scene import Scene, SceneError, bundled_scenes, load_scene, loads_scene
 from godhs_bt.sim.settings import WORLD

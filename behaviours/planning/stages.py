@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING, Any
 from godhs_bt.bt.behaviour import Behaviour
 from godhs_bt.capabilities import Base, SceneGeometry
 from godhs_bt.params import Key, Param
-from godhs_bt.vocabulary import FEATURES
+from godhs_bt.vocabulary import FEATURES, POSE_ORDERS
 
 from .stage import CAMERA_PARAMS, CLOUD, FLOOR, REASON, PlanningStage
 
@@ -41,7 +41,6 @@ if TYPE_CHECKING:
     CHInputs = tuple[CarrierCloud, EEPlan, FloorMap, Pose | None]
     SortInputs = tuple[CarrierCloud, EEPlan, CHPlan, FloorMap, Pose]
 
-ORDERS = ("unsorted", "ee", "ch", "both", "optimal")
 # The ordered plan as plain data, as the blackboard, the log and a spec's paths read it
 # (godhs_bt.planning.views): JSON values, whose type is their own.
 PlanViews = dict[str, Any]
@@ -271,7 +270,7 @@ class SortPoses(PlanningStage["SortInputs", "PlanViews"]):
     """
 
     type_id = "SortPoses"
-    params = (Param("order", str, "the order", default="both", choices=ORDERS),)
+    params = (Param("order", str, "the order", default="both", choices=POSE_ORDERS),)
     keys = (
         CLOUD,
         FLOOR,
@@ -308,7 +307,6 @@ class SortPoses(PlanningStage["SortInputs", "PlanViews"]):
 
 
 __all__ = [
-    "ORDERS",
     "DetermineCHPoses",
     "DetermineEEPoses",
     "GetCarrierCloud",

@@ -86,8 +86,8 @@ def score(
     scene: Any, grid: Any, rooms: Any, room_types: dict[str, str], carriers: list[dict[str, Any]]
 ) -> dict[str, Any]:
     """The exploration's figures against the scene's ground truth (see the module docstring)."""
-    from godhs_bt.mapping.records import room_id
     from godhs_bt.mapping.frontiers import coverage
+    from godhs_bt.mapping.records import room_id
     from godhs_bt.mapping.rooms import iou
     from godhs_bt.reasoning.prior import shipped
 

@@ -61,6 +61,7 @@ from godhs_bt.bench.planner_measure import (
     place_robot,
 )
 from godhs_bt.bench.report import at_least, at_most, markdown_table, missed_targets, write_results
+from godhs_bt.vocabulary import POSE_ORDERS
 
 PAPER = {
     "unsorted": {"ee_ratio": 2.81, "ch_ratio": 2.37, "time_ratio": 1.00},
@@ -111,7 +112,6 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
     from godhs_bt.planning.chassis import FreeSpace
     from godhs_bt.planning.clouds import carrier_cloud
     from godhs_bt.planning.inspection import (
-        ORDERS,
         InspectionOptions,
         camera_distances,
         feature_occluder,
@@ -130,7 +130,7 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
     options = InspectionOptions(CameraModel(60.0, 33.75, kinematics.config.camera.near_m, 1.0))
     tour = load_spec(resolve_spec_path("inspect"))
     arc = camera_distances(kinematics)
-    ratios: dict[str, dict[str, list[float]]] = {o: {"ee": [], "ch": [], "time": []} for o in ORDERS}
+    ratios: dict[str, dict[str, list[float]]] = {o: {"ee": [], "ch": [], "time": []} for o in POSE_ORDERS}
     plan_ms: list[float] = []
     ik_ms: list[float] = []
     coverage: list[float] = []
@@ -177,7 +177,7 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
                 distances = route_distances(floor, cloud, caches=caches)
                 positions = np.array([p.position for p in plan.ee.poses]).reshape(-1, 3)
                 row: dict[str, Any] = {"plan_ms": round(plan_ms[-1], 1), "planned_coverage": plan.coverage}
-                for order in ORDERS:
+                for order in POSE_ORDERS:
                     steps = sort_plan(plan, order, start, tuple(cloud.centroid_xy), distances, arc)
                     place_robot(world, start)
                     done = execute(
@@ -215,7 +215,7 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
             coverage.append(row["coverage"])
             if row["coverage_of_observable"] is not None:
                 coverage_observable.append(row["coverage_of_observable"])
-            for order in ORDERS:
+            for order in POSE_ORDERS:
                 ratios[order]["ee"].append(row[order]["ee_ratio"])
                 ratios[order]["ch"].append(row[order]["ch_ratio"])
                 unsorted = row["unsorted"]["sim_s"]
@@ -242,7 +242,7 @@ def run(quick: bool, fidelity: str = "kinematic") -> dict[str, Any]:
                 ("time_ratio", ratios[order]["time"]),
             )
         }
-        for order in ORDERS
+        for order in POSE_ORDERS
     }
     return {
         "configs": configs,

@@ -60,8 +60,8 @@ from godhs_bt.planning.kinematics import Kinematics
 from godhs_bt.planning.ordering import lexicographic_order, optimal_order, polar_order
 from godhs_bt.planning.viewpoint_cover import ViewpointOptions, candidate_ee_poses, determine_ee_poses
 from godhs_bt.planning.viewpoints import CameraModel, EEPlan, EEPose, Occluder, feature_in_view
+from godhs_bt.vocabulary import POSE_ORDERS
 
-ORDERS = ("unsorted", "ee", "ch", "both", "optimal")
 Distances = Callable[[np.ndarray], np.ndarray]
 
 
@@ -368,7 +368,7 @@ def sort_plan(
     ch_distances: Distances | None = None,
     ee_distances: Distances | None = None,
 ) -> list[Step]:
-    """The plan's CH poses, each with its EE poses, in one of :data:`ORDERS` (see the module docstring).
+    """The plan's CH poses, each with its EE poses, in one of :data:`POSE_ORDERS` (see the module docstring).
 
     Args:
         plan: the unordered plan.
@@ -384,8 +384,8 @@ def sort_plan(
     Raises:
         OrderingError: an unknown order.
     """
-    if order not in ORDERS:
-        raise OrderingError(f"unknown pose order '{order}'", choices=ORDERS)
+    if order not in POSE_ORDERS:
+        raise OrderingError(f"unknown pose order '{order}'", choices=POSE_ORDERS)
     ch_poses = plan.ch.poses
     ch_array = np.array([p.as_tuple() for p in ch_poses]).reshape(-1, 3)
     if order in ("ch", "both"):
@@ -479,7 +479,6 @@ def polyline_m(points: np.ndarray) -> float:
 
 
 __all__ = [
-    "ORDERS",
     "CarrierCloud",
     "InspectionOptions",
     "InspectionPlan",
