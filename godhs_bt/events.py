@@ -37,8 +37,7 @@ class Event:
     def fields(self) -> dict[str, Any]:
         """The event's fields as a record's entries, in their declared order."""
         # An instance's dict holds its fields in the order its __init__ set them, the declared
-        # one: the runner makes an event for every status change, and dataclasses.fields() would
-        # cost it more than the rest of the record.
+        # one; dataclasses.fields() would cost more than the rest of the record.
         fields = dict(self.__dict__)
         for name in self.omitted_when_none:
             if fields.get(name, False) is None:
@@ -273,6 +272,25 @@ class Events:
     def emit(self, event: Event) -> None:
         """Send the record of ``event`` at the tick in progress to every listener."""
         entry = record(event, self.tick, self.sim_time_s)
+        for listener in self._listeners:
+            listener(entry)
+
+    def emit_status(self, node: str, old: str, new: str, feedback: str) -> None:
+        """Send the record of ``StatusChange(node, old, new, feedback)``: the same record as
+        :meth:`emit` sends for it, built without the instance.
+
+        The runner records some thirty status changes a tick; making an object for each and
+        reading it back cost the tick a twentieth of its time.
+        """
+        entry = {
+            "event": StatusChange.kind,
+            "tick": self.tick,
+            "sim_time_s": self.sim_time_s,
+            "node": node,
+            "old": old,
+            "new": new,
+            "feedback": feedback,
+        }
         for listener in self._listeners:
             listener(entry)
 

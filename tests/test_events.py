@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from godhs_bt.events import KINDS, Error, Events, Llm, Map, PathPoses, Recorder, Search
+from godhs_bt.events import KINDS, Error, Events, Llm, Map, PathPoses, Recorder, Search, StatusChange
 
 
 def emitted(event: object) -> dict[str, object]:
@@ -30,6 +30,18 @@ def test_fields_left_out_while_none_and_the_asker_s_context_before_the_answer() 
     assert list(emitted(answer))[3:] == ["node", "query", "wall_s", "room", "answer", "fallback", "corrected",
                                          "attempts"]  # fmt: skip
     assert emitted(Search(node="s", what={"carrier": "fridge_1"}, xy=[1.0, 2.0]))["carrier"] == "fridge_1"
+
+
+def test_the_runner_s_status_records_are_those_of_the_status_change_kind() -> None:
+    events = Events()
+    events.tick, events.sim_time_s = 7, 0.7
+    recorder = Recorder()
+    events.listen(recorder)
+    events.emit_status("root/a", "invalid", "running", "waiting")
+    assert recorder.events == [
+        emitted(StatusChange(node="root/a", old="invalid", new="running", feedback="waiting"))
+    ]
+    assert list(recorder.events[0]) == list(emitted(StatusChange(node="", old="", new="", feedback="")))
 
 
 def test_every_kind_is_named_once() -> None:

@@ -46,7 +46,7 @@ import py_trees
 
 from godhs_bt.bt.path_record import PathRecorder
 from godhs_bt.errors import GodhsError
-from godhs_bt.events import EpisodeEnd, EpisodeStart, Error, Events, Reordering, StatusChange
+from godhs_bt.events import EpisodeEnd, EpisodeStart, Error, Events, Reordering
 from godhs_bt.services import Services
 from godhs_bt.vocabulary import FOUND_KEY
 from godhs_bt.world import World
@@ -284,7 +284,7 @@ class Episode:
         # every tick. The records are kept across ticks for that; a node that left the tree
         # keeps its record.
         records = self._statuses
-        emit = self.events.emit
+        emit = self.events.emit_status
         stack: list[tuple[str | None, py_trees.behaviour.Behaviour]] = [(None, self.root)]
         while stack:
             parent, node = stack.pop()
@@ -300,14 +300,7 @@ class Episode:
                 old, path = last[0], name if parent is None else f"{parent}/{name}"
             records[node] = (status, parent, name, path)
             if status != old:
-                emit(
-                    StatusChange(
-                        node=path,
-                        old=_STATUS_TEXT[old],
-                        new=_STATUS_TEXT[status],
-                        feedback=node.feedback_message,
-                    )
-                )
+                emit(path, _STATUS_TEXT[old], _STATUS_TEXT[status], node.feedback_message)
             if node.children:
                 stack.extend([(path, child) for child in reversed(node.children)])
 
