@@ -9,6 +9,9 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import ClassVar
+
+from godhs_bt.vocabulary import FailureCause
 
 
 def _choices(items: list[str]) -> str:
@@ -25,7 +28,13 @@ class GodhsError(Exception):
     Args:
         problem: what is wrong, in one sentence.
         choices: the valid alternatives, when there is a closed set of them.
+
+    Attributes:
+        cause: what a search that fails on this error failed of (a route, a pose, a door), for
+            the failure tables of the benchmarks; None for errors that no search meets.
     """
+
+    cause: ClassVar[FailureCause | None] = None
 
     def __init__(self, problem: str, choices: Iterable[str] | None = None) -> None:
         self.problem = problem
@@ -88,6 +97,12 @@ class ParameterError(GodhsError):
 
 class WorldError(GodhsError):
     """A world could not be created or refused a request."""
+
+
+class DoorError(WorldError):
+    """The world opens no door or drawer where the robot asked for one."""
+
+    cause = "door_not_opened"
 
 
 class SettingError(WorldError):

@@ -20,6 +20,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
+from godhs_bt.vocabulary import FailureCause
+
 Listener = Callable[[dict[str, Any]], None]
 
 
@@ -97,13 +99,16 @@ class StatusChange(Event):
 
 @dataclass
 class Error(Event):
-    """Something failed: a node (None: the runner itself) says what; ``traceback`` for a bug."""
+    """Something failed: a node (None: the runner itself) says what; ``traceback`` for a bug;
+    ``cause`` the kind of failure when the error knows it (a route, a pose, a door: the
+    :data:`~godhs_bt.vocabulary.FailureCause` of the error raised)."""
 
     kind: ClassVar[str] = "error"
-    omitted_when_none: ClassVar[frozenset[str]] = frozenset({"traceback"})
+    omitted_when_none: ClassVar[frozenset[str]] = frozenset({"traceback", "cause"})
     node: str | None
     message: str
     traceback: str | None = None
+    cause: FailureCause | None = None
 
 
 @dataclass

@@ -23,6 +23,35 @@ Table II (none, the EE poses sorted, the CH poses sorted, both) and the shortest
 POSE_ORDERS: tuple[PoseOrder, ...] = get_args(PoseOrder)
 """Every pose order, as the paper's Table II lists them, then ``optimal``."""
 
+FailureCause = Literal[
+    "explore_failed",
+    "crashed",
+    "not_in_map",
+    "no_cloud",
+    "door_not_opened",
+    "no_route",
+    "trapped",
+    "no_chassis_pose",
+    "out_of_reach",
+    "not_tried",
+    "inspected_not_seen",
+    "budget",
+    "other",
+]
+"""Why a search did not find its target, by the first thing that stood in its way (see
+:mod:`godhs_bt.episodes.causes`); the errors a library raises carry the cause of their kind
+(:attr:`godhs_bt.errors.GodhsError.cause`), so that an error event says it without its text
+being read."""
+
+FAILURE_CAUSES: tuple[FailureCause, ...] = get_args(FailureCause)
+"""Every failure cause, from the search's start to its end: the exploration, the carrier list,
+the carrier's cloud, its door, the route to it, the poses round it, then the search's own choice
+and budget."""
+
+CARRIER_MAP_KEY = "/carrier_map"
+"""The blackboard key of the robot's carrier list (a CarrierMap), where the exploration writes
+it and the search reads and extends it."""
+
 FOUND_KEY = "/found"
 """The blackboard key a search writes what it found to (``{item, carrier, feature, ...}``): the
 runner's outcome is ``found`` when the tree succeeded with a value there."""
@@ -33,4 +62,14 @@ def is_feature(name: object) -> bool:
     return name in FEATURES
 
 
-__all__ = ["FEATURES", "FOUND_KEY", "POSE_ORDERS", "Feature", "PoseOrder", "is_feature"]
+__all__ = [
+    "CARRIER_MAP_KEY",
+    "FAILURE_CAUSES",
+    "FEATURES",
+    "FOUND_KEY",
+    "POSE_ORDERS",
+    "FailureCause",
+    "Feature",
+    "PoseOrder",
+    "is_feature",
+]

@@ -85,7 +85,7 @@ class NavigateToCHPose(Behaviour):
         self.feedback_message = drive.feedback
         if state is DriveState.FAILED:
             self.write("reason", f"{self.name}: {drive.reason}")
-            self.events.emit(Error(node=self.name, message=drive.reason))
+            self.events.emit(Error(node=self.name, message=drive.reason, cause=drive.cause))
             return Status.FAILURE
         return Status.SUCCESS if state is DriveState.SUCCEEDED else Status.RUNNING
 

@@ -17,7 +17,8 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 from godhs_bt.capabilities import Articulation
-from godhs_bt.errors import GodhsError
+from godhs_bt.errors import DoorError, GodhsError
+from godhs_bt.mapping.errors import NoCloudError
 from godhs_bt.params import Key, Param
 
 from .stage import REASON, PlanningStage
@@ -96,7 +97,7 @@ class GetMappedCarrier(PlanningStage["MappedInputs", "Mapped"]):
         entry = (self.read("clouds", None) or {}).get(carrier)
         if entry is None:
             why = (self.read("skipped", None) or {}).get(carrier, "GetCarrierPCL did not fuse it")
-            raise GodhsError(f"{carrier} has no cloud: {why}")
+            raise NoCloudError(f"{carrier} has no cloud: {why}")
         position = None
         if self.p.opened:
             # How far the robot opened it: the world's joint, found where the carrier stands.
@@ -150,7 +151,7 @@ class GetMappedCarrier(PlanningStage["MappedInputs", "Mapped"]):
         self.write("handle", handle)
         self.write("approach", approach)
         if box.opening and not handle:
-            raise GodhsError(f"the world opens no {box.opening} at {cloud.carrier} ({x:.2f}, {y:.2f})")
+            raise DoorError(f"the world opens no {box.opening} at {cloud.carrier} ({x:.2f}, {y:.2f})")
         return f"{len(cloud.points)} points, {box.opening or 'nothing'} to open, from {cloud.source}"
 
 

@@ -21,6 +21,7 @@ from godhs_bt.bt.behaviour import Behaviour, Status
 from godhs_bt.errors import GodhsError
 from godhs_bt.events import Error
 from godhs_bt.params import Key, Param
+from godhs_bt.vocabulary import FailureCause
 
 Inputs = TypeVar("Inputs")
 Result = TypeVar("Result")
@@ -62,7 +63,7 @@ class PlanningStage(Behaviour, Generic[Inputs, Result]):
     background: ClassVar[bool] = True
     _future: Future[Result] | None = None
     _inputs: tuple[Inputs] | None = None
-    _refusal: str | None = None
+    _refusal: GodhsError | None = None
 
     def gather(self) -> Inputs:
         """The work's inputs, read in the tick when the stage starts.
@@ -93,7 +94,7 @@ class PlanningStage(Behaviour, Generic[Inputs, Result]):
         try:
             inputs = self.gather()
         except GodhsError as exc:
-            self._refusal = str(exc)
+            self._refusal = exc
             return
         self._inputs = (inputs,)
         if self.background:
@@ -104,7 +105,7 @@ class PlanningStage(Behaviour, Generic[Inputs, Result]):
 
     def update(self) -> Status:
         if self._refusal is not None:
-            return self.refuse(self._refusal)
+            return self.refuse(str(self._refusal), self._refusal.cause)
         future = self._future
         if self.background and (future is None or not future.done()):
             self.feedback_message = "planning"
@@ -119,7 +120,7 @@ class PlanningStage(Behaviour, Generic[Inputs, Result]):
                 result = self.work(self._inputs[0])
             self.feedback_message = self.done(result)
         except GodhsError as exc:
-            return self.refuse(str(exc))
+            return self.refuse(str(exc), exc.cause)
         finally:
             self._release()
         return Status.SUCCESS
@@ -130,11 +131,12 @@ class PlanningStage(Behaviour, Generic[Inputs, Result]):
         plans (some megabytes each) to its end."""
         self._inputs = None
 
-    def refuse(self, reason: str) -> Status:
-        """FAILURE with ``reason`` as the feedback, on the blackboard and as an error event."""
+    def refuse(self, reason: str, cause: FailureCause | None = None) -> Status:
+        """FAILURE with ``reason`` as the feedback, on the blackboard and as an error event (of
+        ``cause``, when known)."""
         self.feedback_message = reason
         self.write("reason", f"{self.name}: {reason}")
-        self.events.emit(Error(node=self.name, message=reason))
+        self.events.emit(Error(node=self.name, message=reason, cause=cause))
         return Status.FAILURE
 
     def terminate(self, new_status: Status) -> None:

@@ -368,7 +368,12 @@ def main(
     }
     path = write_results(name, results, out_dir)
     picture = chart(results["aggregate"], out_dir / f"{name}.png")
+    from godhs_bt.episodes.causes import causes_markdown
+
     markdown = table_i(results["aggregate"], llm) + "\n\n" + markdown_table(table_rows)
+    failures = causes_markdown(results["episodes"])
+    if failures:
+        markdown += "\n\nWhy the searches that failed failed (their first cause):\n\n" + failures
     (out_dir / f"{name}.md").write_text(markdown + "\n", encoding="utf-8")
     print(markdown)
     print(f"\nwrote {path}, {out_dir / f'{name}.md'} and {picture}", flush=True)

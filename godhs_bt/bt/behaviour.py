@@ -31,6 +31,7 @@ from godhs_bt.errors import GodhsError, ParameterError, WorldError
 from godhs_bt.events import Error, Events, Write
 from godhs_bt.params import Key, Param, Ref, bind, walk_path
 from godhs_bt.services import Services
+from godhs_bt.vocabulary import FailureCause
 
 Status = py_trees.common.Status
 
@@ -106,7 +107,7 @@ class Behaviour(py_trees.behaviour.Behaviour):
                 self._resolve_refs()
             yield from super().tick()
         except GodhsError as exc:
-            self.fail(str(exc))
+            self.fail(str(exc), exc.cause)
             yield self
 
     # -- for subclasses ------------------------------------------------------------------------
@@ -150,10 +151,11 @@ class Behaviour(py_trees.behaviour.Behaviour):
             )
         return self.world
 
-    def fail(self, message: str) -> None:
-        """End this node with FAILURE now, log ``message`` as an error event and show it as feedback."""
+    def fail(self, message: str, cause: FailureCause | None = None) -> None:
+        """End this node with FAILURE now, log ``message`` as an error event (of ``cause``, when
+        known) and show it as feedback."""
         self.feedback_message = message
-        self.events.emit(Error(node=self.name, message=message))
+        self.events.emit(Error(node=self.name, message=message, cause=cause))
         self.stop(Status.FAILURE)
 
     def _check_required(self) -> None:

@@ -25,12 +25,13 @@ import json
 import os
 import pickle
 import tempfile
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from godhs_bt.errors import GodhsError
+from godhs_bt.events import Error
 
 # Bumped when what an ExploredHome holds changes, so that older files are explored again.
 FORMAT = 1
@@ -114,6 +115,13 @@ def explore(
         **spec.initial_blackboard("explore"),
         **{absolute_key(k): v for k, v in (blackboard or {}).items()},
     }
+    errors: list[Mapping[str, Any]] = []
+
+    def keep_error(event: Mapping[str, Any]) -> None:
+        if event["event"] == Error.kind:
+            errors.append(event)
+
+    session.events.listen(keep_error)
     with session:
         result = session.run(max_ticks=max_ticks, max_wall_s=max_wall_s)
         storage = py_trees.blackboard.Blackboard.storage
@@ -127,11 +135,21 @@ def explore(
         blackboard=written,
         joints=joints,
         outcome=result.outcome.value,
-        reason=result.reason,
+        reason=_with_first_error(result.reason, result.outcome.value, errors),
         sim_time_s=result.sim_time_s,
         wall_time_s=result.wall_time_s,
         ticks=result.ticks,
     )
+
+
+def _with_first_error(reason: str, outcome: str, errors: Sequence[Mapping[str, Any]]) -> str:
+    """Why an exploration that did not succeed ended, with the first error it met: the tree's
+    own reason names only the node that failed last ("ExploreHome failed"), not what failed it."""
+    if outcome == "succeeded" or not errors:
+        return reason
+    first = errors[0]
+    where = f"{first['node']}: " if first.get("node") else ""
+    return f"{reason}; first error: {where}{first.get('message')}"
 
 
 def _same(value: Any, given: Any) -> bool:

@@ -530,11 +530,16 @@ def main(
         if note:
             _log.warning(note)
     else:
+        from godhs_bt.episodes.causes import causes_markdown
+
         parts = [groups_markdown(rows, axes)]
         if note:
             parts.append(note)
         if comparison is not None:
             parts.append(paired_markdown(comparison, tree_a, tree_b, axes))
+        failures = causes_markdown(finished(records))
+        if failures:
+            parts.append("Why the searches that failed failed (their first cause):\n\n" + failures)
         text = "\n\n".join(parts) + "\n"
     if out is None:
         print(text, end="")

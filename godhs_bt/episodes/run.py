@@ -28,6 +28,7 @@ import platform
 import resource
 import time
 import traceback
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -35,7 +36,7 @@ from typing import Any
 from godhs_bt.caches import Caches
 from godhs_bt.episodes.explored import ExploredHome, key_id, scene_fingerprint
 from godhs_bt.episodes.targets import SearchTarget
-from godhs_bt.vocabulary import FOUND_KEY
+from godhs_bt.vocabulary import CARRIER_MAP_KEY, FOUND_KEY
 
 logger = logging.getLogger(__name__)
 
@@ -217,11 +218,14 @@ def run_episode(config: EpisodeConfig) -> dict[str, Any]:
     try:
         record.update(_search(config))
     except Exception as exc:
+        reason = f"{type(exc).__name__}: {exc}"
         record.update(
             outcome="crashed",
-            reason=f"{type(exc).__name__}: {exc}",
+            reason=reason,
             found=False,
             traceback=traceback.format_exc(),
+            cause="crashed",
+            cause_message=reason,
         )
     record["episode_wall_s"] = round(time.monotonic() - clock, 2)
     record["worker_peak_rss_mb"] = peak_rss_mb()
@@ -282,11 +286,14 @@ def _search(config: EpisodeConfig) -> dict[str, Any]:
         home = explored_home(config, spec, scene)
         explore_figures = home.summary()
         if home.outcome != "succeeded":
+            reason = f"the exploration did not finish: {home.reason}"
             return {
                 "outcome": "explore_failed",
-                "reason": f"the exploration did not finish: {home.reason}",
+                "reason": reason,
                 "found": False,
                 "explore": explore_figures,
+                "cause": "explore_failed",
+                "cause_message": reason,
             }
         entries.update(fresh_blackboard(home))
         tree = "search"
@@ -316,6 +323,7 @@ def _search(config: EpisodeConfig) -> dict[str, Any]:
     try:
         with session:
             result = session.run(max_ticks=config.max_ticks, max_wall_s=config.max_wall_s)
+        mapped = _mapped_carriers()
     finally:
         release_episode(session.root)
     summary = search_summary(kept, scene, config.target.target)
@@ -340,7 +348,27 @@ def _search(config: EpisodeConfig) -> dict[str, Any]:
     if result.error is not None:
         record["error"] = result.error
         record["traceback"] = result.traceback
+    if not summary["found"]:
+        from godhs_bt.episodes.causes import first_cause
+
+        why = first_cause(result.outcome.value, result.reason, kept, scene, config.target.target, mapped)
+        record.update(cause=why.cause, cause_message=why.message)
     return record
+
+
+def _mapped_carriers() -> list[dict[str, Any]] | None:
+    """The robot's carrier list as the search left it on the blackboard ({id, model, xy} each);
+    None for a tree that keeps none there."""
+    import py_trees
+
+    carriers = py_trees.blackboard.Blackboard.storage.get(CARRIER_MAP_KEY)
+    instances = getattr(carriers, "instances", None)
+    if not isinstance(instances, Mapping):
+        return None
+    return [
+        {"id": ident, "model": instance.label, "xy": [float(v) for v in instance.center[:2]]}
+        for ident, instance in instances.items()
+    ]
 
 
 __all__ = [

@@ -20,7 +20,7 @@ import numpy as np
 
 from godhs_bt.deps import require
 
-from .grid import MappingError
+from .errors import MappingError, NoCloudError
 
 # One point per voxel of this side [m]: finer than the 5 cm map, coarse enough for the planner.
 VOXEL_M = 0.01
@@ -32,7 +32,7 @@ OUTLIER_STD_RATIO = 2.0
 MIN_CLOUD_POINTS = 200
 
 
-class SparseCloudError(MappingError):
+class SparseCloudError(NoCloudError):
     """A carrier was not seen in enough points for a cloud."""
 
 

@@ -13,4 +13,10 @@ class MappingError(GodhsError):
     """A mapping input cannot be used: a bad pose, a bad parameter, grids that do not fit."""
 
 
-__all__ = ["MappingError"]
+class NoCloudError(MappingError):
+    """A carrier has no point cloud to plan on: it was not fused, or seen in too few points."""
+
+    cause = "no_cloud"
+
+
+__all__ = ["MappingError", "NoCloudError"]

@@ -63,6 +63,8 @@ Point = tuple[float, float]
 class PathError(MappingError):
     """No path as asked: its start, its goal or the way between them is blocked."""
 
+    cause = "no_route"
+
 
 class StartBlockedError(PathError):
     """The start is outside the map or too deep in an obstacle."""

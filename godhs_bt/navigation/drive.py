@@ -45,6 +45,7 @@ import numpy as np
 from godhs_bt.capabilities import MotionState
 from godhs_bt.errors import GodhsError
 from godhs_bt.planning.clouds import opened_cloud
+from godhs_bt.vocabulary import FailureCause
 
 from .contacts import CONTACT_SPAN_M, contact_points, mark_contacts
 from .poses import BACKOFF_M, depart_pose, free_pose
@@ -115,6 +116,7 @@ class CHDrive:
         state: running, succeeded or failed.
         feedback: what the drive is doing, or where it ended.
         reason: why it failed ("" otherwise).
+        cause: the kind of that failure (a route not planned, a motion the world refused).
         floor: the floor map, with the contacts marked since.
         contacts: the contacts, with those marked since.
         motion: the motion under way (None: none was needed).
@@ -142,6 +144,7 @@ class CHDrive:
         self.state = DriveState.RUNNING
         self.feedback = ""
         self.reason = ""
+        self.cause: FailureCause = "no_route"
         self.motion: Motion | None = None
         self._recoveries: list[str] = []
         self._map_changed = False

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from godhs_bt.planning.errors import ViewpointError
+from godhs_bt.planning.errors import OutOfReachError, ViewpointError
 from godhs_bt.planning.features import FeatureMap
 from godhs_bt.planning.rings import offset_ring
 from godhs_bt.planning.viewpoints import (
@@ -309,7 +309,7 @@ def determine_ee_poses(
     chosen = pool.cover(np.zeros(len(feature), dtype=bool), options.max_poses)
     stats = pool.stats()
     if not chosen:
-        raise ViewpointError(
+        raise OutOfReachError(
             f"no EE pose sees any of the {len(feature)} points of feature '{feature.feature}': of "
             f"{len(poses)} candidates (heights {min(options.heights_m):g}..{max(options.heights_m):g} m, "
             f"standoffs {', '.join(f'{s:g}' for s in options.standoffs_m)} m), "

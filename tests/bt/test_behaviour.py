@@ -7,7 +7,7 @@ import pytest
 
 from godhs_bt.bt.behaviour import Behaviour, Status
 from godhs_bt.capabilities import Base
-from godhs_bt.errors import ParameterError, WorldError
+from godhs_bt.errors import DoorError, ParameterError, WorldError
 from godhs_bt.events import Events, Recorder
 from godhs_bt.params import Key, Param
 
@@ -134,3 +134,26 @@ def test_a_required_key_fails_the_node_before_it_starts_with_one_made_message() 
 def test_only_a_read_key_names_its_writer() -> None:
     with pytest.raises(ValueError, match="only a read key"):
         Key("out", "write", "a result", written_by="Count")
+
+
+class OpensNothing(Behaviour):
+    """Fails as a door look-up that finds no door does."""
+
+    type_id = "OpensNothing"
+
+    def update(self) -> Status:
+        raise DoorError("the world opens no door at fridge_1 (1.00, 2.00)")
+
+
+def test_an_error_s_event_carries_the_failure_cause_of_its_kind() -> None:
+    events = Events()
+    recorder = Recorder()
+    events.listen(recorder)
+    node, plain = OpensNothing(name="look"), Echo(name="echo", value="{no_such_key}")
+    for behaviour in (node, plain):
+        behaviour.setup(events=events)
+        behaviour.tick_once()
+    door, other = recorder.of_kind("error")
+    assert (door["node"], door["cause"]) == ("look", "door_not_opened")
+    # An error of no cause a search meets has none in its record.
+    assert other["node"] == "echo" and "cause" not in other
