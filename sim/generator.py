@@ -37,6 +37,11 @@ FRONT_CLEARANCE_M = 0.7
 TABLE_CLEARANCE_M = 0.6
 # Free floor on both sides of a doorway, so that no carrier blocks it.
 DOOR_CLEARANCE_M = 1.0
+# A doorway's width, the bundled homes' 1 m. DARKO's base is 0.665 m wide and its own planner
+# keeps a disc of half that and 5 cm round it clear (0.77 m) on a map of 5 cm cells whose walls
+# the LiDAR draws up to a cell off: the 0.8 and 0.9 m of many real doors left it no way through on
+# its map, and the exploration of a generated home ended in its hall.
+DOOR_WIDTH_M = 1.0
 
 # What a room of each type holds: (model, least, most). "free" models stand in the room, away from
 # the walls; the others stand with their back to a wall. Required pieces (least >= 1) come first.
@@ -253,7 +258,7 @@ def _layout(
             )
             room = _Room(room_id, room_type, (round(x, 2), round(x + width, 2)), y)
             rooms.append(room)
-            door_width = 0.8 if room_type in ("bathroom", "restroom", "storage_room") else 0.9
+            door_width = DOOR_WIDTH_M
             margin = 0.2 + door_width / 2
             at_x = round(round(rng.uniform(room.x[0] + margin, room.x[1] - margin) / 0.05) * 0.05, 2)
             wall_y = hub_y[0] if side == "south" else hub_y[1]

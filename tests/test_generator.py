@@ -31,6 +31,24 @@ def test_generated_scenes_load_and_follow_the_placement_table(seed: int, rooms: 
         assert table.allows(item.type, room_types[carrier.room], carrier.model.name, item.feature), item
 
 
+@pytest.mark.parametrize(("seed", "rooms"), CASES[::5])
+def test_the_robot_s_own_planner_can_enter_every_room_of_a_generated_home(seed: int, rooms: int) -> None:
+    # The disc the robot's map is inflated by (half the base's width and the planner's margin),
+    # with a cell to spare: a wall the LiDAR maps lies up to a cell off the true one.
+    from godhs_bt.mapping.paths import MARGIN_M, footprint_radius_m
+    from godhs_bt.sim.route import GRID_M, free_grid, reachable
+
+    scene = loads_scene(generate(seed, rooms))
+    grid = free_grid(scene, clearance_m=footprint_radius_m() + MARGIN_M + GRID_M)
+    x0, y0 = grid[1]
+    reached = reachable(grid, scene.start[:2])
+    for room in scene.rooms:
+        (ax, bx), (ay, by) = room.x, room.y
+        i0, i1 = int((ax - x0) / GRID_M), int((bx - x0) / GRID_M)
+        j0, j1 = int((ay - y0) / GRID_M), int((by - y0) / GRID_M)
+        assert reached[i0:i1, j0:j1].any(), f"seed {seed}: no way into {room.id}"
+
+
 def test_the_same_seed_gives_the_same_text_and_others_differ() -> None:
     assert generate(12, 6) == generate(12, 6)
     texts = {generate(seed, 6) for seed in range(10)}
