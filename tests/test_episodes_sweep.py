@@ -180,3 +180,15 @@ def test_sweep_check_counts_the_episodes_and_runs_nothing(
     bad = _sweep(tmp_path, "trees: [godhs]\nscenes: [studio]\nseeds: -1\n")
     assert main(["sweep", str(bad), "--check", "--out", str(tmp_path / "out")]) == 2
     assert "sweep.yaml:3: 'seeds' -1 is not at least 0" in capsys.readouterr().err
+
+
+def test_the_shipped_generated_sweep_runs_the_four_strategies_over_the_generated_set(tmp_path: Path) -> None:
+    from godhs_bt.episodes.sweep import resolve_sweep_path
+
+    sweep = load_sweep(resolve_sweep_path("generated"), tmp_path)
+    configs = list(sweep.configs)
+    assert len(configs) == 800
+    assert {c.tree for c in configs} == {"godhs", "coverage", "random", "nearest"}
+    assert len({c.target.scene for c in configs}) == 50
+    with pytest.raises(SweepError, match=r"not a shipped sweep.*generated"):
+        resolve_sweep_path(tmp_path / "no_such.yaml")

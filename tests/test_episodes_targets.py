@@ -134,3 +134,32 @@ def test_misplaced_targets_lie_where_the_placement_table_never_puts_them_on_tops
         room_type = scene.room(carrier.room).type
         assert not table.allows(target.target, room_type, carrier.model.name, "top")
         assert target.feature == "top" and carrier.size_m[2] <= 1.1
+
+
+def test_the_generated_set_has_200_searches_over_50_homes_of_3_to_9_rooms() -> None:
+    from godhs_bt.episodes.targets import generated_targets_path
+
+    targets = load_targets(generated_targets_path())
+    homes = {t.scene: load_scene(t.scene_path) for t in targets}
+    assert len(targets) == 200 and len(homes) == 50
+    assert {len(scene.rooms) for scene in homes.values()} == set(range(3, 10))
+    misplaced = [t for t in targets if t.misplaced]
+    assert len(misplaced) == 50 and all(t.carrier is not None for t in misplaced)
+    # None of the homes is a bundled one.
+    assert not set(homes) & set(bundled_scenes())
+
+
+def test_the_generated_set_is_what_its_script_makes() -> None:
+    import importlib.util
+
+    from godhs_bt.episodes.targets import generated_targets_path
+
+    script = Path(__file__).parent.parent / "scripts" / "make_generated_set.py"
+    spec = importlib.util.spec_from_file_location("make_generated_set", script)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    folder = generated_targets_path().parent
+    for name, text in module.homes().items():
+        assert (folder / name).read_text(encoding="utf-8") == text, name
+    assert module.targets(folder) == generated_targets_path().read_text(encoding="utf-8")

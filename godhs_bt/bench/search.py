@@ -18,6 +18,9 @@ and when the store also holds the fault-free episodes, the OSR difference is rep
 Targets: GODHS's OSR <= 25% and below every baseline's; success >= 95% for every tree; the run
 (81 searches of four trees) within 30 minutes with two workers; each worker's peak memory
 <= 1.5 GB; with ``faulty:0.2:prior``, success >= 95% and OSR within 5 points of the fault-free run.
+``--set generated`` runs the shipped searches of homes the search was not built on instead: 200
+over 50 generated homes of 3 to 9 rooms, 3 kept and 1 misplaced target each (``sim/generated/``);
+every failed search is counted by its first cause (:mod:`godhs_bt.episodes.causes`).
 ``--quick``: one search in the studio (a few minutes: the baselines search most of it);
 ``--stride K`` every K-th search of the target file and ``--episodes N`` the first N, for a
 smaller run over the same homes.
@@ -318,12 +321,22 @@ def main(
     llm: str | None = None,
     seed: int | None = None,
     explore_each: bool = False,
+    target_set: str | None = None,
 ) -> int:
-    """``godhs-bt bench search``: run, write ``out_dir/search.json``, the table and the chart."""
-    from godhs_bt.episodes.targets import default_targets_path, load_targets
+    """``godhs-bt bench search``: run, write ``out_dir/search.json``, the table and the chart.
+
+    ``target_set``: the shipped searches to run, ``bundled`` (the default) or ``generated``
+    (:func:`~godhs_bt.episodes.targets.generated_targets_path`); ``targets``, a file of one's own.
+    """
+    from godhs_bt.episodes.targets import default_targets_path, generated_targets_path, load_targets
 
     trees = tuple(trees or TREES)
-    chosen = load_targets(targets or default_targets_path())
+    if target_set is not None and targets is not None:
+        raise GodhsError("give --set or --targets, not both: --set names a shipped target file")
+    if target_set not in (None, "bundled", "generated"):
+        raise GodhsError(f"unknown target set '{target_set}'", choices=("bundled", "generated"))
+    shipped = generated_targets_path() if target_set == "generated" else default_targets_path()
+    chosen = load_targets(targets or shipped)
     if scenes:
         known = sorted({t.scene for t in chosen})
         unknown = [s for s in scenes if s not in known]
@@ -352,9 +365,12 @@ def main(
     store = EpisodeStore(out_dir / "search_episodes")
     results = run(trees, chosen, store, workers, llm, fidelity or "kinematic", seed or 0, explore_each)
     results["quick"] = quick
+    results["set"] = "file" if targets is not None else (target_set or "bundled")
+    # The wall-time target is that of the bundled 81.
     full_run = (
         not quick
         and targets is None
+        and target_set in (None, "bundled")
         and not scenes
         and episodes is None
         and stride is None

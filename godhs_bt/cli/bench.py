@@ -56,6 +56,13 @@ def add_parser(commands: Commands) -> None:
         "--scenes", type=comma_list, metavar="S,...", help="only the searches in these scenes"
     )
     search.add_argument(
+        "--set",
+        dest="target_set",
+        choices=("bundled", "generated"),
+        help="the shipped searches: bundled (the 81 in the bundled homes, the default) or generated "
+        "(200 in 50 generated homes)",
+    )
+    search.add_argument(
         "--targets", type=Path, metavar="FILE", help="a target file (default: the bundled 81)"
     )
     search.add_argument(
@@ -92,18 +99,21 @@ def handle(args: argparse.Namespace) -> int:
         if value is None or value is False:
             continue
         if option not in takes:
-            flag = "--" + option.replace("_", "-")
+            flag = _FLAGS.get(option, "--" + option.replace("_", "-"))
             raise GodhsError(f"bench {args.name} has no {flag} (it is for bench {owners})")
         options[option] = value
     return int(module.main(quick=args.quick, out_dir=args.out, **options))
 
 
+# Options whose flag is not their name.
+_FLAGS = {"target_set": "--set"}
 # The options of single benchmarks, and which take them (for the message when another is given one).
 _BENCH_OPTIONS = {
     "fidelity": "explore, planner and search",
     "all_features": "planner",
     "trees": "search",
     "scenes": "search",
+    "target_set": "search",
     "targets": "search",
     "episodes": "search",
     "stride": "search",

@@ -22,7 +22,9 @@ def add_parser(commands: Commands) -> None:
         "x prompts x seeds), locally or on Ray. The sweep is checked whole first; episodes are stored "
         "as they finish (OUT/episodes.jsonl), so a rerun, here or on a cluster, runs only the rest.",
     )
-    sweep.add_argument("config", type=Path, metavar="CONFIG.yaml", help="the sweep file")
+    sweep.add_argument(
+        "config", metavar="CONFIG.yaml", help="the sweep file, or a shipped sweep's name (generated)"
+    )
     sweep.add_argument(
         "--ray",
         nargs="?",
@@ -50,13 +52,16 @@ def handle(args: argparse.Namespace) -> int:
     """Check the sweep file, run the episodes not yet stored, print the table."""
     from godhs_bt.episodes.report import axis_value, groups, groups_markdown
     from godhs_bt.episodes.store import EpisodeStore
-    from godhs_bt.episodes.sweep import load_sweep, run_sweep
+    from godhs_bt.episodes.sweep import load_sweep, resolve_sweep_path, run_sweep
     from godhs_bt.errors import GodhsError
 
     if args.workers is not None and args.workers < 1:
         raise GodhsError(f"--workers must be at least 1, got {args.workers}")
-    folder = args.out if args.out is not None else Path("results") / "sweeps" / args.config.stem
-    sweep = load_sweep(args.config, folder)
+    config = resolve_sweep_path(args.config)
+    # A shipped sweep's folder is named after it, not after its file.
+    name = Path(args.config).stem if Path(args.config).is_file() else args.config
+    folder = args.out if args.out is not None else Path("results") / "sweeps" / name
+    sweep = load_sweep(config, folder)
     configs = list(sweep.configs)
     if args.quick:
         first = configs[0].target.key()

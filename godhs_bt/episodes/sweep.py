@@ -271,6 +271,25 @@ def run_sweep(
 # --- the sweep file ---------------------------------------------------------------------------
 
 
+def shipped_sweeps() -> dict[str, Path]:
+    """The sweep files shipped with the package, by name: ``generated`` (the generated set)."""
+    from importlib import resources
+
+    generated = resources.files("godhs_bt.sim").joinpath("generated").joinpath("sweep.yaml")
+    return {"generated": Path(str(generated))}
+
+
+def resolve_sweep_path(config: str | Path) -> Path:
+    """A sweep file given on the command line: a file, or the name of a shipped sweep."""
+    path = Path(config)
+    if path.is_file():
+        return path
+    shipped = shipped_sweeps()
+    if str(config) in shipped:
+        return shipped[str(config)]
+    raise SweepError(f"no sweep file '{config}' (not a file, not a shipped sweep)", choices=shipped)
+
+
 def load_sweep(path: str | Path, folder: str | Path) -> Sweep:
     """Load and check a sweep file (see the module docstring); generated homes are written into
     ``folder/scenes``, and the homes explored once are kept in ``folder/explored``.
@@ -658,4 +677,15 @@ def _target(name: str, file: Path, entry: Mapping[str, Any], where: str) -> Sear
     )
 
 
-__all__ = ["AXES", "Sweep", "SweepError", "episodes", "home_of", "load_sweep", "progress", "run_sweep"]
+__all__ = [
+    "AXES",
+    "Sweep",
+    "SweepError",
+    "episodes",
+    "home_of",
+    "load_sweep",
+    "progress",
+    "resolve_sweep_path",
+    "run_sweep",
+    "shipped_sweeps",
+]

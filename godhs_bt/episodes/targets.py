@@ -102,6 +102,15 @@ def default_targets_path() -> Path:
     return Path(str(resources.files("godhs_bt.sim").joinpath("targets.yaml")))
 
 
+def generated_targets_path() -> Path:
+    """The generated target file of ``bench search --set generated``: 200 searches over 50
+    generated homes, whose scene files stand beside it (``sim/generated/``; made by
+    ``scripts/make_generated_set.py``)."""
+    from importlib import resources
+
+    return Path(str(resources.files("godhs_bt.sim").joinpath("generated").joinpath("targets.yaml")))
+
+
 def load_targets(path: str | Path) -> list[SearchTarget]:
     """Load and check a target file (see the module docstring).
 
@@ -262,6 +271,7 @@ __all__ = [
     "TargetFileError",
     "default_targets_path",
     "draw_targets",
+    "generated_targets_path",
     "load_targets",
     "place_target",
 ]
