@@ -30,10 +30,12 @@ from .scene import SceneError, loads_scene, parse_yaml, read_text
 
 MIN_ROOMS, MAX_ROOMS = 2, 30
 
-# Gap between a carrier's back and its wall, so that rounding never puts it through the wall.
-WALL_GAP_M = 0.03
-# Free floor in front of a carrier (to open it and for the robot to stand) and around a table.
-FRONT_CLEARANCE_M = 0.7
+# Gap between a carrier's back and its wall, so that rounding never puts it through the wall
+# (the bundled homes' 5 cm).
+WALL_GAP_M = 0.05
+# Free floor in front of a carrier (to open it and for the robot to stand: the bundled homes'
+# 0.9 m) and around a table.
+FRONT_CLEARANCE_M = 0.9
 TABLE_CLEARANCE_M = 0.6
 # Free floor on both sides of a doorway, so that no carrier blocks it.
 DOOR_CLEARANCE_M = 1.0
@@ -216,10 +218,30 @@ def generate(seed: int, rooms: int, placements: PlacementTable | None = None) ->
     rng = random.Random(seed)
     layout, doors, start = _layout(rng, rooms)
     carriers = _furnish(rng, layout, doors, start)
+    carriers = _reachable_only(seed, rooms, layout, doors, carriers, start)
     items = _items(rng, layout, carriers, table)
     text = _yaml(seed, rooms, layout, doors, carriers, items, start)
     loads_scene(text, f"<generated seed {seed}>")  # a generator bug must not reach a benchmark
     return text
+
+
+def _reachable_only(
+    seed: int,
+    rooms: int,
+    layout: Sequence[_Room],
+    doors: Sequence[tuple[str, str, float, float, float]],
+    carriers: Sequence[_Carrier],
+    start: tuple[float, float, float],
+) -> list[_Carrier]:
+    """The carriers whose front the robot can reach from the start by paths of the bundled homes'
+    width: the clear floor before each is reserved, but furniture placed round it, or round the
+    way to it, can still close it in. The others are left out, as a smaller flat has less
+    furniture; leaving one out can only open ways, so one pass suffices."""
+    from .route import front_reachable
+
+    scene = loads_scene(_yaml(seed, rooms, layout, doors, carriers, [], start), f"<generated seed {seed}>")
+    kept = front_reachable(scene)
+    return [carrier for carrier in carriers if carrier.id in kept]
 
 
 def _draw(rng: random.Random, low: float, high: float, step: float = 0.1) -> float:

@@ -124,6 +124,38 @@ def approach(carrier: Carrier, distance_m: float = APPROACH_M) -> tuple[float, f
     return x + reach * math.cos(yaw), y + reach * math.sin(yaw)
 
 
+# The floor before a carrier the robot may stand on to see it: this far from its front face [m].
+FRONT_BAND_M = (0.3, 0.9)
+
+
+def front_reachable(scene: Scene, clearance_m: float = CLEARANCE_M, grid_m: float = GRID_M) -> set[str]:
+    """The carriers with a cell of the floor in front of them (within :data:`FRONT_BAND_M` of the
+    front face, across its width) that the robot's centre reaches from the scene's start with
+    ``clearance_m`` to every obstacle: 0.45 m, paths at least 0.9 m wide."""
+    if scene.start is None:
+        raise ValueError(f"{scene.source}: the carriers are reached from the scene's start, and it has none")
+    grid = free_grid(scene, clearance_m, grid_m)
+    reached = reachable(grid, scene.start[:2], grid_m)
+    near, far = FRONT_BAND_M
+    steps = np.arange(near, far + grid_m / 2, grid_m)
+    kept = set()
+    for carrier in scene.carriers:
+        x, y, yaw = carrier.pose
+        ahead = np.array([math.cos(yaw), math.sin(yaw)])
+        across = np.array([-math.sin(yaw), math.cos(yaw)])
+        half = carrier.size_m[1] / 2
+        for depth in steps:
+            for offset in np.arange(-half, half + grid_m / 2, grid_m):
+                point = np.array([x, y]) + (carrier.size_m[0] / 2 + depth) * ahead + offset * across
+                i, j = cell(grid, point, grid_m)
+                if _inside(reached, i, j) and reached[i, j]:
+                    kept.add(carrier.id)
+                    break
+            if carrier.id in kept:
+                break
+    return kept
+
+
 def route(
     scene: Scene,
     carriers: int,

@@ -49,6 +49,36 @@ def test_the_robot_s_own_planner_can_enter_every_room_of_a_generated_home(seed: 
         assert reached[i0:i1, j0:j1].any(), f"seed {seed}: no way into {room.id}"
 
 
+@pytest.mark.parametrize(("seed", "rooms"), CASES[::5])
+def test_every_carrier_of_a_generated_home_has_floor_in_front_reached_by_0_9_m_paths(
+    seed: int, rooms: int
+) -> None:
+    from godhs_bt.sim.route import front_reachable
+
+    scene = loads_scene(generate(seed, rooms))
+    assert front_reachable(scene) == {carrier.id for carrier in scene.carriers}
+
+
+def test_a_carrier_whose_front_another_closes_is_not_reachable() -> None:
+    from godhs_bt.sim.route import front_reachable
+
+    # A sofa stands 0.8 m before the shelf's front: no 0.9 m path reaches the floor between.
+    scene = loads_scene(
+        """
+version: 1
+name: boxed
+start: [1.0, 4.0, 0.0]
+rooms:
+  - {id: den, type: living_room, x: [0, 8], y: [0, 5]}
+carriers:
+  - {id: shelf_1, model: shelf, room: den, pose: [4.0, 0.22, 1.5708]}
+  - {id: desk_1, model: desk, room: den, pose: [7.5, 2.5, 3.1416]}
+  - {id: sofa_1, model: sofa, room: den, pose: [4.0, 1.45, 1.5708]}
+"""
+    )
+    assert front_reachable(scene) == {"desk_1", "sofa_1"}
+
+
 def test_the_same_seed_gives_the_same_text_and_others_differ() -> None:
     assert generate(12, 6) == generate(12, 6)
     texts = {generate(seed, 6) for seed in range(10)}

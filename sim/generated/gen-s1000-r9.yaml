@@ -23,48 +23,49 @@ doors:
   - {rooms: [corridor, bedroom], at: [7.45, 5.4], width_m: 1, open: true}
   - {rooms: [corridor, living_room], at: [10.85, 5.4], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: corridor, pose: [13.695, 4.25, 3.1416]}
-  - {id: dresser_1, model: dresser, room: corridor, pose: [8.9, 5.12, -1.5708]}
-  - {id: desk_1, model: desk, room: study, pose: [3.42, 1.35, 3.1416]}
-  - {id: chair_1, model: chair, room: study, pose: [0.7, 0.28, 1.5708]}
-  - {id: shelf_2, model: shelf, room: study, pose: [0.205, 1.95, 0]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [4.205, 2.2, 0]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [6.52, 1.55, 3.1416]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [7.18, 2.8, 0]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [7.13, 0.8, 0]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [10.25, 0.43, 1.5708]}
-  - {id: chair_2, model: chair, room: kitchen, pose: [8.85, 3.32, -1.5708]}
-  - {id: chair_3, model: chair, room: kitchen, pose: [7.08, 2, 0]}
-  - {id: shelf_3, model: shelf, room: storage_room, pose: [11.105, 2, 0]}
-  - {id: shelf_4, model: shelf, room: storage_room, pose: [13.095, 2.1, 3.1416]}
-  - {id: shelf_5, model: shelf, room: storage_room_2, pose: [2.2, 7.795, -1.5708]}
-  - {id: shelf_6, model: shelf, room: storage_room_2, pose: [0.205, 7, 0]}
-  - {id: shelf_7, model: shelf, room: storage_room_2, pose: [0.55, 5.605, 1.5708]}
-  - {id: shelf_8, model: shelf, room: laundry_room, pose: [5.65, 5.605, 1.5708]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [8.95, 8.67, -1.5708]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [6.8, 9.47, -1.5708]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [9.1, 5.63, 1.5708]}
-  - {id: wardrobe_1, model: wardrobe, room: bedroom, pose: [6.73, 7.15, 0]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [12.4, 9.72, -1.5708]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [12.7, 6.55, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [10.155, 8.75, 0]}
-  - {id: shelf_9, model: shelf, room: living_room, pose: [10.105, 6.9, 0]}
+  - {id: shelf_1, model: shelf, room: corridor, pose: [13.675, 4.25, 3.1416]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [8.9, 5.1, -1.5708]}
+  - {id: desk_1, model: desk, room: study, pose: [3.4, 1.35, 3.1416]}
+  - {id: chair_1, model: chair, room: study, pose: [0.7, 0.3, 1.5708]}
+  - {id: shelf_2, model: shelf, room: study, pose: [0.225, 1.95, 0]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [4.95, 1.225, 1.5708]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [4.1, 3, 0]}
+  - {id: toilet_1, model: toilet, room: bathroom, pose: [6.4, 1.2, 1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [10.5, 1.35, 3.1416]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [7.15, 2, 0]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [8.9, 3.25, -1.5708]}
+  - {id: shelf_3, model: shelf, room: storage_room, pose: [11.125, 2, 0]}
+  - {id: shelf_4, model: shelf, room: storage_room_2, pose: [2.575, 7.45, 3.1416]}
+  - {id: shelf_5, model: shelf, room: storage_room_2, pose: [0.225, 7.3, 0]}
+  - {id: shelf_6, model: shelf, room: laundry_room, pose: [6.175, 8.05, 3.1416]}
+  - {id: shelf_7, model: shelf, room: laundry_room, pose: [3.025, 8.45, 0]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [7.45, 8.65, -1.5708]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [9.65, 6.4, 3.1416]}
+  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [9.65, 8.05, 3.1416]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [10.4, 8.9, 0]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [12.65, 7.85, 1.5708]}
+  - {id: shelf_8, model: shelf, room: living_room, pose: [10.125, 7.15, 0]}
+  - {id: chair_2, model: chair, room: living_room, pose: [13.6, 6, 3.1416]}
 items:
-  - {type: lunch_box, carrier: counter_1, feature: top}
-  - {type: sock, carrier: bed_1, feature: bottom}
-  - {type: credit_card, carrier: nightstand_1, feature: inside}
-  - {type: handbag, carrier: wardrobe_1, feature: inside}
-  - {type: mug, carrier: desk_1, feature: top}
-  - {type: bowl, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: desk_lamp, carrier: desk_1, feature: top}
-  - {type: hair_conditioner, carrier: bathtub_1, feature: top}
-  - {type: shoe, carrier: shelf_1, feature: inside}
-  - {type: scarf, carrier: wardrobe_1, feature: inside}
-  - {type: cheese, carrier: fridge_1, feature: inside}
-  - {type: hat, carrier: wardrobe_1, feature: top}
-  - {type: clock, carrier: shelf_9, feature: top}
-  - {type: wine_bottle, carrier: counter_1, feature: top}
-  - {type: basket, carrier: shelf_8, feature: sides}
-  - {type: dress, carrier: wardrobe_1, feature: inside}
-  - {type: book, carrier: shelf_2, feature: inside}
+  - {type: board_game, carrier: shelf_8, feature: inside}
+  - {type: soap_dispenser, carrier: sink_1, feature: top}
+  - {type: tomato_soup_can, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: keyboard, carrier: desk_1, feature: top}
   - {type: toy_vehicle, carrier: sofa_1, feature: bottom}
+  - {type: master_chef_can, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: boot, carrier: shelf_1, feature: sides}
+  - {type: glasses, carrier: nightstand_2, feature: top}
+  - {type: book, carrier: coffee_table_1, feature: top}
+  - {type: remote_control, carrier: sofa_1, feature: top}
+  - {type: desk_lamp, carrier: desk_1, feature: top}
+  - {type: stuffed_toy, carrier: sofa_1, feature: top}
+  - {type: sweater, carrier: sofa_1, feature: top}
+  - {type: toy, carrier: sofa_1, feature: bottom}
+  - {type: credit_card, carrier: desk_1, feature: top}
+  - {type: light_bulb, carrier: shelf_5, feature: inside}
+  - {type: lettuce, carrier: fridge_1, feature: inside}
+  - {type: cheese, carrier: fridge_1, feature: inside}
+  - {type: toaster, carrier: counter_1, feature: top}
+  - {type: lunch_box, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: razor, carrier: sink_1, feature: top}
+  - {type: potato, carrier: counter_1, feature: top}

@@ -23,51 +23,50 @@ doors:
   - {rooms: [corridor, garage], at: [12.6, 6.1], width_m: 1, open: true}
   - {rooms: [corridor, study], at: [14.8, 6.1], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: corridor, pose: [17.395, 5, 3.1416]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [1.1, 0.98, 1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [0.33, 2.75, 0]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.87, 2.4, 3.1416]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [3.5, 0.88, 1.5708]}
-  - {id: chair_2, model: chair, room: kitchen, pose: [2, 0.88, 1.5708]}
-  - {id: table_1, model: table, room: dining_room, pose: [7.1, 2.85, 1.5708]}
-  - {id: chair_3, model: chair, room: dining_room, pose: [4.48, 1.45, 0]}
-  - {id: chair_4, model: chair, room: dining_room, pose: [4.48, 2.6, 0]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [9.33, 1.45, 0]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [12.17, 0.65, 3.1416]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [10, 3.87, -1.5708]}
-  - {id: wardrobe_1, model: wardrobe, room: bedroom, pose: [12.07, 2.25, 3.1416]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [13.8, 1.305, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [14.85, 3.82, -1.5708]}
-  - {id: bed_2, model: bed, room: bedroom_2, pose: [1.75, 9.37, -1.5708]}
-  - {id: nightstand_3, model: nightstand, room: bedroom_2, pose: [1.15, 6.33, 1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [7.15, 10.32, -1.5708]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [8.25, 8.2, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [3.955, 8.6, 0]}
-  - {id: shelf_2, model: shelf, room: living_room, pose: [5.45, 10.595, -1.5708]}
-  - {id: shelf_3, model: shelf, room: garage, pose: [10.55, 6.305, 1.5708]}
-  - {id: shelf_4, model: shelf, room: garage, pose: [9.705, 7.8, 0]}
-  - {id: shelf_5, model: shelf, room: garage, pose: [12.35, 10.495, -1.5708]}
-  - {id: desk_1, model: desk, room: study, pose: [16.25, 9.02, -1.5708]}
-  - {id: chair_5, model: chair, room: study, pose: [14.18, 7.85, 0]}
-  - {id: shelf_6, model: shelf, room: study, pose: [14.105, 8.75, 0]}
+  - {id: shelf_1, model: shelf, room: corridor, pose: [17.375, 5, 3.1416]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [1.1, 1, 1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [3.85, 1.35, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.65, 3.75, -1.5708]}
+  - {id: chair_1, model: chair, room: dining_room, pose: [4.5, 1.8, 0]}
+  - {id: chair_2, model: chair, room: dining_room, pose: [4.5, 2.65, 0]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [9.35, 1.7, 0]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [12.05, 0.25, 1.5708]}
+  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [9.25, 3.85, -1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [14.975, 2.15, 3.1416]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [12.9, 1.2, 1.5708]}
+  - {id: bed_2, model: bed, room: bedroom_2, pose: [2.65, 8.85, 3.1416]}
+  - {id: nightstand_3, model: nightstand, room: bedroom_2, pose: [0.4, 6.35, 1.5708]}
+  - {id: nightstand_4, model: nightstand, room: bedroom_2, pose: [1.65, 6.35, 1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [7, 10.3, -1.5708]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [4.8, 8.3, 0]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [9.225, 9.75, 3.1416]}
+  - {id: shelf_2, model: shelf, room: living_room, pose: [4.65, 10.575, -1.5708]}
+  - {id: chair_3, model: chair, room: living_room, pose: [9.2, 6.8, 3.1416]}
+  - {id: shelf_3, model: shelf, room: garage, pose: [9.725, 7.3, 0]}
+  - {id: desk_1, model: desk, room: study, pose: [16.5, 9, -1.5708]}
+  - {id: chair_4, model: chair, room: study, pose: [14.2, 8.7, 0]}
+  - {id: shelf_4, model: shelf, room: study, pose: [17.375, 6.7, 3.1416]}
 items:
-  - {type: soap_bottle, carrier: sink_1, feature: top}
-  - {type: egg, carrier: fridge_1, feature: inside}
-  - {type: lemon, carrier: counter_1, feature: top}
-  - {type: padlock, carrier: shelf_4, feature: inside}
-  - {type: bowl, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: pear, carrier: fridge_1, feature: inside}
-  - {type: tablet, carrier: nightstand_1, feature: top}
-  - {type: camera, carrier: shelf_2, feature: inside}
-  - {type: washcloth, carrier: bathtub_1, feature: sides}
-  - {type: mustard_bottle, carrier: table_1, feature: top}
-  - {type: desk_lamp, carrier: desk_1, feature: top}
-  - {type: plate, carrier: table_1, feature: top}
-  - {type: tennis_ball, carrier: shelf_3, feature: inside}
-  - {type: candle, carrier: table_1, feature: top}
+  - {type: scrub_brush, carrier: counter_1, feature: inside}
   - {type: toothbrush, carrier: sink_1, feature: top}
-  - {type: flashlight, carrier: shelf_3, feature: top}
-  - {type: remote_control, carrier: tv_stand_1, feature: top}
-  - {type: game_console, carrier: tv_stand_1, feature: top}
-  - {type: apple, carrier: counter_1, feature: top}
-  - {type: helmet, carrier: shelf_5, feature: top}
+  - {type: tomato_soup_can, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: sponge, carrier: bathtub_1, feature: top}
+  - {type: soap_dispenser, carrier: sink_1, feature: top}
+  - {type: camera, carrier: shelf_2, feature: inside}
+  - {type: clamp, carrier: shelf_3, feature: inside}
+  - {type: desk_lamp, carrier: desk_1, feature: top}
+  - {type: blanket, carrier: sofa_1, feature: top}
+  - {type: plate, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: banana, carrier: counter_1, feature: top}
+  - {type: puzzle_game, carrier: shelf_2, feature: inside}
+  - {type: lettuce, carrier: fridge_1, feature: inside}
+  - {type: credit_card, carrier: desk_1, feature: top}
+  - {type: phone, carrier: sofa_1, feature: top}
+  - {type: cup, carrier: coffee_table_1, feature: top}
+  - {type: boot, carrier: shelf_1, feature: sides}
+  - {type: gelatin_box, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: pillow, carrier: bed_1, feature: top}
+  - {type: pen, carrier: desk_1, feature: top}
+  - {type: jenga, carrier: shelf_2, feature: inside}
+  - {type: video_game, carrier: tv_stand_1, feature: inside}
+  - {type: bowl, carrier: kitchen_cabinet_1, feature: inside}

@@ -19,36 +19,34 @@ doors:
   - {rooms: [corridor, storage_room], at: [6.2, 5.7], width_m: 1, open: true}
   - {rooms: [corridor, living_room], at: [10.1, 5.7], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: corridor, pose: [3.7, 5.495, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.38, 3.45, 0]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [0.33, 0.9, 0]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [2.05, 0.33, 1.5708]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [0.33, 2.3, 0]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [4.8, 1.005, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [3.85, 3.72, -1.5708]}
-  - {id: toilet_1, model: toilet, room: bathroom, pose: [5.72, 2.6, 3.1416]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [7.13, 1.75, 0]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [7.2, 3.77, -1.5708]}
-  - {id: shelf_2, model: shelf, room: garage, pose: [4.15, 9.995, -1.5708]}
-  - {id: shelf_3, model: shelf, room: garage, pose: [3.95, 5.905, 1.5708]}
-  - {id: table_1, model: table, room: garage, pose: [2.6, 8.05, 0]}
-  - {id: shelf_4, model: shelf, room: storage_room, pose: [6.3, 8.095, -1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [10.82, 8.05, 3.1416]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [7.95, 7.45, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [8.55, 9.945, -1.5708]}
-  - {id: chair_1, model: chair, room: living_room, pose: [11.02, 9.75, 3.1416]}
+  - {id: shelf_1, model: shelf, room: corridor, pose: [3.7, 5.475, -1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.4, 2.1, 0]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [0.35, 0.8, 0]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [2.05, 0.35, 1.5708]}
+  - {id: chair_1, model: chair, room: kitchen, pose: [0.3, 3.45, 0]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [5.05, 1.025, 1.5708]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [3.8, 3.7, -1.5708]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [7.15, 1.9, 0]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [6.35, 3.2, 0]}
+  - {id: shelf_2, model: shelf, room: garage, pose: [3.3, 9.975, -1.5708]}
+  - {id: shelf_3, model: shelf, room: garage, pose: [1.55, 9.975, -1.5708]}
+  - {id: shelf_4, model: shelf, room: garage, pose: [4.1, 5.925, 1.5708]}
+  - {id: table_1, model: table, room: garage, pose: [2.3, 7.75, 0]}
+  - {id: shelf_5, model: shelf, room: storage_room, pose: [6.775, 7.8, 3.1416]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [9.65, 9.7, -1.5708]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [8.2, 7.25, 1.5708]}
 items:
-  - {type: lunch_box, carrier: counter_1, feature: top}
-  - {type: toothpaste, carrier: sink_1, feature: top}
-  - {type: padlock, carrier: shelf_3, feature: inside}
-  - {type: teapot, carrier: counter_1, feature: top}
-  - {type: sparkling_water, carrier: shelf_4, feature: inside}
-  - {type: kettle, carrier: counter_1, feature: top}
-  - {type: potted_meat_can, carrier: shelf_4, feature: inside}
-  - {type: sponge, carrier: bathtub_1, feature: top}
+  - {type: coffee_pod, carrier: counter_1, feature: top}
+  - {type: tomato_soup_can, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: egg, carrier: fridge_1, feature: inside}
   - {type: spray_bottle, carrier: sink_1, feature: top}
-  - {type: phillips_screwdriver, carrier: shelf_3, feature: inside}
-  - {type: plate, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: baseball, carrier: shelf_2, feature: inside}
-  - {type: soap_dispenser, carrier: counter_1, feature: top}
-  - {type: pot, carrier: counter_1, feature: inside}
+  - {type: hand_towel, carrier: counter_1, feature: top}
+  - {type: bottle, carrier: fridge_1, feature: inside}
+  - {type: tablet, carrier: sofa_1, feature: top}
+  - {type: phillips_screwdriver, carrier: shelf_2, feature: inside}
+  - {type: toothbrush, carrier: sink_1, feature: top}
+  - {type: light_bulb, carrier: shelf_5, feature: inside}
+  - {type: stuffed_toy, carrier: sofa_1, feature: top}
+  - {type: toy_basketball, carrier: shelf_4, feature: sides}
+  - {type: phone, carrier: nightstand_1, feature: top}
+  - {type: kettle, carrier: counter_1, feature: top}

@@ -17,34 +17,35 @@ doors:
   - {rooms: [corridor, bathroom], at: [1.4, 6.1], width_m: 1, open: true}
   - {rooms: [corridor, kids_room], at: [3.5, 6.1], width_m: 1, open: true}
 carriers:
-  - {id: bed_1, model: bed, room: bedroom, pose: [0.95, 3.17, -1.5708]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [3.27, 1.4, 3.1416]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [3.27, 2.5, 3.1416]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [5.9, 0.48, 1.5708]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [0.95, 3.15, -1.5708]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [3.25, 1.4, 3.1416]}
+  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [3.25, 2.5, 3.1416]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [5.9, 0.5, 1.5708]}
   - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [6.1, 3.25, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [3.755, 1.2, 0]}
-  - {id: chair_1, model: chair, room: living_room, pose: [3.78, 2.85, 0]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [10.7, 3.82, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [7.93, 1.5, 0]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [9.7, 0.73, 1.5708]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [10.7, 0.73, 1.5708]}
-  - {id: chair_2, model: chair, room: kitchen, pose: [11.12, 2.35, 3.1416]}
-  - {id: chair_3, model: chair, room: kitchen, pose: [7.88, 2.75, 0]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.05, 8.495, -1.5708]}
-  - {id: bed_2, model: bed, room: kids_room, pose: [5.2, 9.37, -1.5708]}
-  - {id: shelf_1, model: shelf, room: kids_room, pose: [4.9, 6.305, 1.5708]}
-  - {id: desk_1, model: desk, room: kids_room, pose: [3.08, 9.6, 0]}
-  - {id: chair_4, model: chair, room: kids_room, pose: [2.98, 7.45, 0]}
+  - {id: shelf_1, model: shelf, room: living_room, pose: [3.725, 2.1, 0]}
+  - {id: shelf_2, model: shelf, room: living_room, pose: [3.725, 0.7, 0]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [8, 2.35, 0]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [11.05, 1.85, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [11.05, 3.5, 3.1416]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.2, 8.475, -1.5708]}
+  - {id: bed_2, model: bed, room: kids_room, pose: [4.4, 9.35, -1.5708]}
+  - {id: shelf_3, model: shelf, room: kids_room, pose: [5.2, 6.325, 1.5708]}
 items:
-  - {type: tomato, carrier: fridge_1, feature: inside}
-  - {type: spatula, carrier: counter_1, feature: inside}
-  - {type: action_figure, carrier: shelf_1, feature: inside}
-  - {type: knife, carrier: counter_1, feature: inside}
-  - {type: bowl, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: coffee_pod, carrier: counter_1, feature: top}
-  - {type: laptop, carrier: bed_1, feature: top}
-  - {type: toy_instrument, carrier: shelf_1, feature: inside}
-  - {type: cup, carrier: kitchen_cabinet_2, feature: inside}
-  - {type: soap_bottle, carrier: bathtub_1, feature: top}
+  - {type: candy_bar, carrier: kitchen_cabinet_1, feature: inside}
   - {type: shoe, carrier: bed_1, feature: bottom}
-  - {type: hair_conditioner, carrier: bathtub_1, feature: top}
+  - {type: sponge, carrier: counter_1, feature: top}
+  - {type: sugar_box, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: newspaper, carrier: sofa_1, feature: top}
+  - {type: crayon, carrier: shelf_3, feature: inside}
+  - {type: cracker_box, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: apple, carrier: fridge_1, feature: inside}
+  - {type: teapot, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: chopping_board, carrier: counter_1, feature: top}
+  - {type: egg, carrier: fridge_1, feature: inside}
+  - {type: backpack, carrier: bed_1, feature: sides}
+  - {type: portable_speaker, carrier: shelf_1, feature: top}
+  - {type: hand_towel, carrier: counter_1, feature: top}
+  - {type: knife, carrier: counter_1, feature: top}
+  - {type: butter, carrier: fridge_1, feature: inside}
+  - {type: toy_airplane, carrier: shelf_3, feature: inside}
+  - {type: wallet, carrier: nightstand_2, feature: inside}

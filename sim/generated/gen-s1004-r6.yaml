@@ -17,38 +17,31 @@ doors:
   - {rooms: [corridor, living_room], at: [1.1, 5.9], width_m: 1, open: true}
   - {rooms: [corridor, kitchen], at: [5.95, 5.9], width_m: 1, open: true}
 carriers:
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [2.695, 2.2, 3.1416]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [0.28, 3.45, 0]}
-  - {id: toilet_1, model: toilet, room: bathroom, pose: [0.4, 1.38, 1.5708]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [5.97, 1.85, 3.1416]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [3.33, 1, 0]}
-  - {id: wardrobe_1, model: wardrobe, room: bedroom, pose: [6.15, 3.87, -1.5708]}
-  - {id: shelf_1, model: shelf, room: storage_room, pose: [9.495, 2.6, 3.1416]}
-  - {id: shelf_2, model: shelf, room: storage_room, pose: [8.05, 1.905, 1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [3.4, 10.12, -1.5708]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [3.55, 6.9, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [0.255, 9.15, 0]}
-  - {id: shelf_3, model: shelf, room: living_room, pose: [0.205, 7.55, 0]}
-  - {id: shelf_4, model: shelf, room: living_room, pose: [4.795, 8.35, 3.1416]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [5.75, 8.72, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [7.6, 8.77, -1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [8.07, 7, 3.1416]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [5.28, 7.3, 0]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [2.675, 2.2, 3.1416]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [0.4, 1.3, 1.5708]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [5.45, 1.05, 1.5708]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [6.75, 3.75, 3.1416]}
+  - {id: dresser_1, model: dresser, room: bedroom, pose: [3.7, 0.3, 1.5708]}
+  - {id: shelf_1, model: shelf, room: storage_room, pose: [7.225, 2.45, 0]}
+  - {id: shelf_2, model: shelf, room: storage_room, pose: [9.475, 2.65, 3.1416]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [4.5, 9.3, 3.1416]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [1.05, 8.55, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [2.7, 6.175, 1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [8, 8.4, 3.1416]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [8.05, 6.95, 3.1416]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [5.35, 7.95, 0]}
 items:
-  - {type: salt_shaker, carrier: counter_1, feature: top}
-  - {type: candy_bar, carrier: coffee_table_1, feature: top}
-  - {type: electronic_cable, carrier: nightstand_1, feature: inside}
-  - {type: tomato, carrier: fridge_1, feature: inside}
-  - {type: scissors, carrier: counter_1, feature: inside}
-  - {type: egg, carrier: fridge_1, feature: inside}
-  - {type: bottle, carrier: counter_1, feature: top}
-  - {type: clock, carrier: shelf_4, feature: top}
-  - {type: spray_bottle, carrier: sink_1, feature: top}
-  - {type: soap, carrier: sink_1, feature: top}
-  - {type: measuring_tape, carrier: shelf_2, feature: inside}
-  - {type: soap_dispenser, carrier: counter_1, feature: top}
-  - {type: card_game, carrier: coffee_table_1, feature: top}
-  - {type: light_bulb, carrier: shelf_1, feature: inside}
-  - {type: candle, carrier: coffee_table_1, feature: top}
-  - {type: desk_lamp, carrier: nightstand_1, feature: top}
-  - {type: jacket, carrier: wardrobe_1, feature: inside}
+  - {type: remote_control, carrier: coffee_table_1, feature: top}
+  - {type: coffee_machine, carrier: counter_2, feature: top}
+  - {type: potato, carrier: counter_1, feature: top}
+  - {type: tomato_soup_can, carrier: shelf_2, feature: inside}
+  - {type: electric_toothbrush, carrier: sink_1, feature: top}
+  - {type: mascara, carrier: dresser_1, feature: top}
+  - {type: lemon, carrier: counter_1, feature: top}
+  - {type: comb, carrier: sink_1, feature: top}
+  - {type: clock, carrier: nightstand_1, feature: top}
+  - {type: strawberry, carrier: fridge_1, feature: inside}
+  - {type: toy_vehicle, carrier: sofa_1, feature: bottom}
+  - {type: lipstick, carrier: sink_1, feature: top}
+  - {type: kettle, carrier: counter_2, feature: top}
+  - {type: spatula, carrier: counter_2, feature: top}

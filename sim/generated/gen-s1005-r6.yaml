@@ -17,40 +17,32 @@ doors:
   - {rooms: [corridor, kids_room], at: [1.45, 6.4], width_m: 1, open: true}
   - {rooms: [corridor, bedroom], at: [5, 6.4], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: corridor, pose: [11.395, 5.8, 3.1416]}
-  - {id: dresser_1, model: dresser, room: corridor, pose: [7.3, 4.78, 1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [1.8, 0.78, 1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [3.37, 1.25, 3.1416]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.37, 3, 3.1416]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [0.33, 2.75, 0]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [0.55, 0.68, 1.5708]}
-  - {id: chair_2, model: chair, room: kitchen, pose: [3.42, 4.05, 3.1416]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [8.22, 1.95, 3.1416]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [5.75, 1.7, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [7.05, 4.245, -1.5708]}
-  - {id: chair_3, model: chair, room: living_room, pose: [4.2, 0.28, 1.5708]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [10.3, 1.705, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [11.15, 4.22, -1.5708]}
-  - {id: toilet_1, model: toilet, room: bathroom, pose: [9.08, 3.2, 0]}
-  - {id: bed_1, model: bed, room: kids_room, pose: [2.1, 9.37, -1.5708]}
-  - {id: shelf_2, model: shelf, room: kids_room, pose: [0.205, 8.1, 0]}
-  - {id: dresser_2, model: dresser, room: kids_room, pose: [3.4, 6.68, 1.5708]}
-  - {id: chair_4, model: chair, room: kids_room, pose: [0.45, 10.12, -1.5708]}
-  - {id: bed_2, model: bed, room: bedroom, pose: [6.67, 8.75, 3.1416]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [7.47, 6.8, 3.1416]}
+  - {id: shelf_1, model: shelf, room: corridor, pose: [10.9, 6.175, -1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [2.85, 0.8, 1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [0.35, 2.1, 0]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [3.35, 2.75, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.35, 3.95, 3.1416]}
+  - {id: chair_1, model: chair, room: kitchen, pose: [0.3, 3.15, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [6.65, 0.5, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [3.975, 2.25, 0]}
+  - {id: shelf_2, model: shelf, room: living_room, pose: [3.925, 0.55, 0]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [9.125, 2.45, 0]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [10.85, 4.2, -1.5708]}
+  - {id: toilet_1, model: toilet, room: bathroom, pose: [10.75, 1.7, 1.5708]}
+  - {id: bed_1, model: bed, room: kids_room, pose: [2.95, 8.65, 3.1416]}
+  - {id: shelf_3, model: shelf, room: kids_room, pose: [3.05, 6.625, 1.5708]}
+  - {id: bed_2, model: bed, room: bedroom, pose: [6.65, 8.5, 3.1416]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [4.35, 9.45, -1.5708]}
 items:
-  - {type: toy, carrier: shelf_2, feature: inside}
-  - {type: sparkling_water, carrier: fridge_1, feature: inside}
-  - {type: plate, carrier: kitchen_cabinet_2, feature: inside}
-  - {type: chocolate_box, carrier: coffee_table_1, feature: top}
-  - {type: lunch_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: bowl, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: credit_card, carrier: nightstand_1, feature: inside}
-  - {type: cracker_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: egg_carton, carrier: fridge_1, feature: inside}
-  - {type: battery, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: picture_frame, carrier: nightstand_1, feature: top}
-  - {type: pear, carrier: counter_1, feature: top}
-  - {type: soap_dispenser, carrier: sink_1, feature: top}
-  - {type: blanket, carrier: sofa_1, feature: top}
-  - {type: remote_control, carrier: coffee_table_1, feature: top}
+  - {type: potted_meat_can, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: salt_shaker, carrier: counter_1, feature: top}
+  - {type: bottle, carrier: counter_1, feature: top}
+  - {type: electronic_cable, carrier: nightstand_1, feature: inside}
+  - {type: portable_speaker, carrier: counter_1, feature: top}
+  - {type: banana, carrier: counter_1, feature: top}
+  - {type: tomato, carrier: counter_2, feature: top}
+  - {type: tomato_soup_can, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: apple, carrier: fridge_1, feature: inside}
+  - {type: gelatin_box, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: comb, carrier: sink_1, feature: top}
+  - {type: sponge, carrier: bathtub_1, feature: top}

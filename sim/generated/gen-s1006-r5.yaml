@@ -15,36 +15,27 @@ doors:
   - {rooms: [corridor, kitchen], at: [0.8, 5.9], width_m: 1, open: true}
   - {rooms: [corridor, bathroom], at: [4.9, 5.9], width_m: 1, open: true}
 carriers:
-  - {id: dresser_1, model: dresser, room: corridor, pose: [7.95, 4.28, 1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [0.48, 2.2, 0]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [7.95, 4.3, 1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [0.5, 2.2, 0]}
   - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [3.05, 1.9, 0]}
-  - {id: shelf_1, model: shelf, room: living_room, pose: [4.3, 3.795, -1.5708]}
-  - {id: chair_1, model: chair, room: living_room, pose: [0.28, 0.6, 0]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [7.57, 1.7, 3.1416]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [8.37, 3.6, 3.1416]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [5.5, 3.77, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [1.55, 9.92, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [3.87, 8.2, 3.1416]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [3.1, 9.97, -1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [2.05, 6.23, 1.5708]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [3.87, 6.8, 3.1416]}
-  - {id: chair_2, model: chair, room: kitchen, pose: [0.45, 10.02, -1.5708]}
-  - {id: chair_3, model: chair, room: kitchen, pose: [0.28, 8.15, 0]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [4.605, 7.85, 0]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [7.22, 6.5, 3.1416]}
-  - {id: shelf_2, model: shelf, room: bathroom, pose: [7.295, 8, 3.1416]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [5.9, 1.05, 1.5708]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [7.85, 3.75, -1.5708]}
+  - {id: wardrobe_1, model: wardrobe, room: bedroom, pose: [7.65, 0.35, 1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [3.8, 7.95, 3.1416]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [0.8, 9.95, -1.5708]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.3, 6.25, 1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [5.65, 8.875, -1.5708]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [7.05, 9, -1.5708]}
+  - {id: toilet_1, model: toilet, room: bathroom, pose: [6.35, 6.3, 1.5708]}
 items:
-  - {type: remote_control, carrier: coffee_table_1, feature: top}
-  - {type: tissue_box, carrier: nightstand_2, feature: top}
-  - {type: shampoo, carrier: shelf_2, feature: inside}
-  - {type: laptop, carrier: sofa_1, feature: top}
-  - {type: candy_bar, carrier: coffee_table_1, feature: top}
-  - {type: water_bottle, carrier: nightstand_1, feature: top}
-  - {type: tomato, carrier: counter_2, feature: top}
-  - {type: butter, carrier: fridge_1, feature: inside}
-  - {type: spatula, carrier: counter_2, feature: inside}
-  - {type: jenga, carrier: shelf_1, feature: inside}
-  - {type: milk, carrier: fridge_1, feature: inside}
+  - {type: book, carrier: coffee_table_1, feature: top}
+  - {type: cup, carrier: counter_1, feature: top}
+  - {type: candy_bar, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: battery, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: picture_frame, carrier: nightstand_1, feature: top}
+  - {type: headphones, carrier: nightstand_1, feature: top}
+  - {type: cereal, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: plunger, carrier: toilet_1, feature: sides}
+  - {type: potato, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: sparkling_water, carrier: fridge_1, feature: inside}
   - {type: candle, carrier: coffee_table_1, feature: top}
-  - {type: face_moisturizer, carrier: sink_1, feature: top}
-  - {type: egg_carton, carrier: fridge_1, feature: inside}

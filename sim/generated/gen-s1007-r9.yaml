@@ -23,57 +23,56 @@ doors:
   - {rooms: [corridor, bedroom], at: [10.9, 5.7], width_m: 1, open: true}
   - {rooms: [corridor, bedroom_2], at: [15.55, 5.7], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: corridor, pose: [14.05, 4.205, 1.5708]}
-  - {id: dresser_1, model: dresser, room: corridor, pose: [12.15, 4.28, 1.5708]}
-  - {id: desk_1, model: desk, room: office, pose: [3.52, 1.15, 3.1416]}
-  - {id: desk_2, model: desk, room: office, pose: [0.9, 0.48, 1.5708]}
-  - {id: chair_1, model: chair, room: office, pose: [0.28, 2.25, 0]}
-  - {id: chair_2, model: chair, room: office, pose: [3.15, 3.72, -1.5708]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [5.1, 1.105, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [5.85, 3.72, -1.5708]}
-  - {id: toilet_1, model: toilet, room: bathroom, pose: [4.28, 2.65, 0]}
-  - {id: toilet_2, model: toilet, room: restroom, pose: [8.02, 2.5, 3.1416]}
-  - {id: sink_2, model: sink, room: restroom, pose: [8.12, 1.8, 3.1416]}
-  - {id: desk_3, model: desk, room: office_2, pose: [9.95, 0.38, 1.5708]}
-  - {id: chair_3, model: chair, room: office_2, pose: [11.22, 2.05, 3.1416]}
-  - {id: chair_4, model: chair, room: office_2, pose: [11.15, 0.28, 1.5708]}
-  - {id: shelf_2, model: shelf, room: office_2, pose: [8.605, 2.5, 0]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [0.48, 7.65, 0]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [4.35, 7.25, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [3.4, 9.345, -1.5708]}
-  - {id: shelf_3, model: shelf, room: living_room, pose: [5.495, 8.9, 3.1416]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [8.92, 7, 3.1416]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [6.03, 8.75, 0]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [6.03, 7.55, 0]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [10.33, 7.65, 0]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [12.45, 8.97, -1.5708]}
-  - {id: bed_2, model: bed, room: bedroom_2, pose: [13.75, 6.73, 1.5708]}
-  - {id: nightstand_2, model: nightstand, room: bedroom_2, pose: [13.03, 8.9, 0]}
-  - {id: nightstand_3, model: nightstand, room: bedroom_2, pose: [16.37, 7.75, 3.1416]}
+  - {id: shelf_1, model: shelf, room: corridor, pose: [14.05, 4.225, 1.5708]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [12.15, 4.3, 1.5708]}
+  - {id: desk_1, model: desk, room: office, pose: [3.5, 1.15, 3.1416]}
+  - {id: desk_2, model: desk, room: office, pose: [0.9, 0.5, 1.5708]}
+  - {id: chair_1, model: chair, room: office, pose: [0.3, 2.25, 0]}
+  - {id: chair_2, model: chair, room: office, pose: [3.15, 3.7, -1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [5.1, 1.125, 1.5708]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [5.85, 3.7, -1.5708]}
+  - {id: toilet_1, model: toilet, room: restroom, pose: [6.9, 2.2, 0]}
+  - {id: desk_3, model: desk, room: office_2, pose: [9.8, 0.4, 1.5708]}
+  - {id: chair_3, model: chair, room: office_2, pose: [8.7, 2.15, 0]}
+  - {id: shelf_2, model: shelf, room: office_2, pose: [11.275, 2.15, 3.1416]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [0.5, 6.8, 0]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [4.7, 5.975, 1.5708]}
+  - {id: shelf_3, model: shelf, room: living_room, pose: [0.225, 9, 0]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [8.9, 8.1, 3.1416]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [6.7, 9.45, -1.5708]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [8.5, 6.05, 1.5708]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [8.95, 9.05, 3.1416]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [11.75, 7.95, 3.1416]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [9.65, 5.95, 1.5708]}
+  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [12.45, 5.95, 1.5708]}
+  - {id: bed_2, model: bed, room: bedroom_2, pose: [13.9, 6.75, 1.5708]}
+  - {id: nightstand_3, model: nightstand, room: bedroom_2, pose: [16.35, 7.6, 3.1416]}
+  - {id: nightstand_4, model: nightstand, room: bedroom_2, pose: [15.4, 9.05, -1.5708]}
 items:
-  - {type: handbag, carrier: bed_2, feature: top}
+  - {type: teapot, carrier: counter_1, feature: top}
+  - {type: sock, carrier: bed_1, feature: bottom}
+  - {type: portable_speaker, carrier: shelf_3, feature: top}
+  - {type: washcloth, carrier: bathtub_1, feature: sides}
+  - {type: usb_drive, carrier: desk_2, feature: top}
+  - {type: sweater, carrier: sofa_1, feature: top}
   - {type: scrub_brush, carrier: counter_1, feature: inside}
-  - {type: master_chef_can, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: knife, carrier: counter_1, feature: top}
-  - {type: egg_carton, carrier: fridge_1, feature: inside}
-  - {type: board_game, carrier: shelf_3, feature: inside}
-  - {type: jenga, carrier: shelf_3, feature: inside}
-  - {type: face_moisturizer, carrier: sink_1, feature: top}
-  - {type: router, carrier: tv_stand_1, feature: top}
-  - {type: phone, carrier: desk_2, feature: top}
-  - {type: coffee_pod, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: portable_speaker, carrier: nightstand_2, feature: top}
-  - {type: egg, carrier: fridge_1, feature: inside}
-  - {type: pear, carrier: counter_1, feature: top}
-  - {type: butter, carrier: fridge_1, feature: inside}
-  - {type: tomato, carrier: counter_1, feature: top}
-  - {type: mustard_bottle, carrier: fridge_1, feature: inside}
-  - {type: pillow, carrier: bed_2, feature: top}
-  - {type: kettle, carrier: counter_1, feature: top}
-  - {type: soap, carrier: sink_1, feature: top}
-  - {type: shampoo, carrier: bathtub_1, feature: top}
-  - {type: spoon, carrier: counter_1, feature: inside}
-  - {type: chocolate_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: blanket, carrier: sofa_1, feature: top}
-  - {type: bottle, carrier: counter_1, feature: top}
-  - {type: bread, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: pan, carrier: counter_1, feature: inside}
+  - {type: handbag, carrier: bed_2, feature: top}
+  - {type: wallet, carrier: nightstand_2, feature: inside}
+  - {type: sponge, carrier: counter_2, feature: top}
+  - {type: folder, carrier: desk_2, feature: top}
+  - {type: tomato, carrier: fridge_1, feature: inside}
+  - {type: shoe, carrier: shelf_1, feature: inside}
+  - {type: plate, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: lipstick, carrier: sink_1, feature: top}
+  - {type: lunch_box, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: chopping_board, carrier: counter_1, feature: inside}
+  - {type: plunger, carrier: toilet_1, feature: sides}
+  - {type: pen, carrier: desk_1, feature: top}
+  - {type: spatula, carrier: counter_1, feature: inside}
+  - {type: keys, carrier: dresser_1, feature: top}
+  - {type: plant, carrier: shelf_3, feature: top}
+  - {type: remote_control, carrier: sofa_1, feature: top}
+  - {type: strawberry, carrier: fridge_1, feature: inside}
+  - {type: watch, carrier: nightstand_2, feature: top}
+  - {type: pear, carrier: fridge_1, feature: inside}

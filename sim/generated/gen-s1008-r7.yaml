@@ -19,38 +19,38 @@ doors:
   - {rooms: [corridor, kitchen], at: [5.2, 6.2], width_m: 1, open: true}
   - {rooms: [corridor, bathroom], at: [8.4, 6.2], width_m: 1, open: true}
 carriers:
-  - {id: dresser_1, model: dresser, room: corridor, pose: [3.75, 5.92, -1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [3.45, 0.48, 1.5708]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [3.75, 5.9, -1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [3.45, 0.5, 1.5708]}
   - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [4.2, 2.85, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [0.255, 1.25, 0]}
-  - {id: shelf_1, model: shelf, room: living_room, pose: [5.495, 1.05, 3.1416]}
-  - {id: shelf_2, model: shelf, room: living_room, pose: [0.205, 3.85, 0]}
-  - {id: chair_1, model: chair, room: living_room, pose: [0.28, 2.7, 0]}
-  - {id: bed_1, model: bed, room: kids_room, pose: [7.77, 1.85, 3.1416]}
-  - {id: shelf_3, model: shelf, room: kids_room, pose: [6.45, 4.295, -1.5708]}
-  - {id: bed_2, model: bed, room: bedroom, pose: [9.83, 2.6, 0]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [9.8, 0.63, 1.5708]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [11.57, 0.85, 3.1416]}
-  - {id: shelf_4, model: shelf, room: garage, pose: [0.75, 10.695, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [7.02, 7.85, 3.1416]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [4.33, 8.45, 0]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [7.07, 8.9, 3.1416]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [7.07, 6.85, 3.1416]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [8.35, 8.495, -1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [9.7, 8.62, -1.5708]}
-  - {id: toilet_1, model: toilet, room: bathroom, pose: [9.7, 6.58, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [0.275, 1.25, 0]}
+  - {id: shelf_1, model: shelf, room: living_room, pose: [5.05, 0.225, 1.5708]}
+  - {id: shelf_2, model: shelf, room: living_room, pose: [0.225, 3.85, 0]}
+  - {id: chair_1, model: chair, room: living_room, pose: [0.3, 2.7, 0]}
+  - {id: bed_1, model: bed, room: kids_room, pose: [7.75, 1.85, 3.1416]}
+  - {id: shelf_3, model: shelf, room: kids_room, pose: [6.45, 4.275, -1.5708]}
+  - {id: bed_2, model: bed, room: bedroom, pose: [9.85, 2.6, 0]}
+  - {id: shelf_4, model: shelf, room: garage, pose: [2.65, 6.425, 1.5708]}
+  - {id: shelf_5, model: shelf, room: garage, pose: [3.1, 10.675, -1.5708]}
+  - {id: shelf_6, model: shelf, room: garage, pose: [0.225, 9.75, 0]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [7, 7.85, 3.1416]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [4.35, 8.5, 0]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [7.05, 8.9, 3.1416]}
+  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [7.05, 6.7, 3.1416]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [8.8, 8.475, -1.5708]}
 items:
-  - {type: coffee_machine, carrier: counter_1, feature: top}
-  - {type: scrub_brush, carrier: toilet_1, feature: sides}
-  - {type: jar, carrier: fridge_1, feature: inside}
-  - {type: camera, carrier: shelf_2, feature: inside}
+  - {type: mustard_bottle, carrier: fridge_1, feature: inside}
+  - {type: chopping_board, carrier: counter_1, feature: top}
   - {type: router, carrier: tv_stand_1, feature: top}
-  - {type: measuring_tape, carrier: shelf_4, feature: inside}
+  - {type: cracker_box, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: toy_instrument, carrier: shelf_3, feature: inside}
+  - {type: salt_shaker, carrier: counter_1, feature: top}
+  - {type: toy, carrier: bed_1, feature: bottom}
+  - {type: newspaper, carrier: coffee_table_1, feature: top}
   - {type: gelatin_box, carrier: kitchen_cabinet_2, feature: inside}
-  - {type: plunger, carrier: toilet_1, feature: sides}
-  - {type: game_console, carrier: tv_stand_1, feature: inside}
-  - {type: milk, carrier: fridge_1, feature: inside}
-  - {type: hair_conditioner, carrier: bathtub_1, feature: top}
-  - {type: water_bottle, carrier: fridge_1, feature: inside}
-  - {type: comb, carrier: sink_1, feature: top}
-  - {type: egg_carton, carrier: fridge_1, feature: inside}
+  - {type: backpack, carrier: bed_2, feature: sides}
+  - {type: coffee_pod, carrier: kitchen_cabinet_2, feature: inside}
+  - {type: soap_bottle, carrier: bathtub_1, feature: top}
+  - {type: lemon, carrier: fridge_1, feature: inside}
+  - {type: blanket, carrier: sofa_1, feature: top}
+  - {type: toy_animal, carrier: shelf_3, feature: inside}
+  - {type: cup, carrier: kitchen_cabinet_1, feature: inside}

@@ -13,20 +13,20 @@ doors:
   - {rooms: [hall, bathroom], at: [6.05, 3.9], width_m: 1, open: true}
   - {rooms: [hall, kitchen], at: [0.95, 7], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: hall, pose: [7.795, 5.65, 3.1416]}
-  - {id: dresser_1, model: dresser, room: hall, pose: [1.85, 4.18, 1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [3.05, 0.48, 1.5708]}
+  - {id: shelf_1, model: shelf, room: hall, pose: [7.775, 5.65, 3.1416]}
+  - {id: dresser_1, model: dresser, room: hall, pose: [1.85, 4.2, 1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [3.05, 0.5, 1.5708]}
   - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [0.95, 1.3, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [1.05, 3.645, -1.5708]}
-  - {id: chair_1, model: chair, room: living_room, pose: [4.55, 0.28, 1.5708]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [6.75, 1.005, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [5.4, 0.88, 1.5708]}
-  - {id: shelf_2, model: shelf, room: bathroom, pose: [7.795, 3.05, 3.1416]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [2.75, 10.52, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [3.97, 8.5, 3.1416]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [1, 10.57, -1.5708]}
-  - {id: chair_2, model: chair, room: kitchen, pose: [0.28, 8.9, 0]}
-  - {id: chair_3, model: chair, room: kitchen, pose: [3.8, 10.62, -1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [1.05, 3.625, -1.5708]}
+  - {id: chair_1, model: chair, room: living_room, pose: [4.55, 0.3, 1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [6.75, 1.025, 1.5708]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [5.4, 0.9, 1.5708]}
+  - {id: shelf_2, model: shelf, room: bathroom, pose: [7.775, 3.05, 3.1416]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [2.75, 10.5, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [3.95, 8.5, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [1, 10.55, -1.5708]}
+  - {id: chair_2, model: chair, room: kitchen, pose: [0.3, 8.9, 0]}
+  - {id: chair_3, model: chair, room: kitchen, pose: [3.8, 10.6, -1.5708]}
 items:
   - {type: portable_speaker, carrier: counter_1, feature: top}
   - {type: padlock, carrier: dresser_1, feature: inside}

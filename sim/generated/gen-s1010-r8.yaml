@@ -21,50 +21,40 @@ doors:
   - {rooms: [corridor, study], at: [7.25, 6.5], width_m: 1, open: true}
   - {rooms: [corridor, bedroom], at: [10.05, 6.5], width_m: 1, open: true}
 carriers:
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [0.405, 2.3, 0]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [3.02, 2.25, 3.1416]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [0.425, 2.3, 0]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [3, 2.25, 3.1416]}
   - {id: table_1, model: table, room: dining_room, pose: [4.75, 2.15, 0]}
-  - {id: chair_1, model: chair, room: dining_room, pose: [3.58, 4.2, 0]}
-  - {id: chair_2, model: chair, room: dining_room, pose: [3.58, 3.5, 0]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [10.02, 3.8, 3.1416]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [8.7, 1.23, 1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [6.73, 1.85, 0]}
-  - {id: chair_3, model: chair, room: kitchen, pose: [6.68, 2.7, 0]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [14.42, 1.85, 3.1416]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [12.2, 1.6, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [12.45, 4.345, -1.5708]}
-  - {id: shelf_1, model: shelf, room: living_room, pose: [10.605, 3.65, 0]}
-  - {id: chair_4, model: chair, room: living_room, pose: [14.62, 0.4, 3.1416]}
-  - {id: shelf_2, model: shelf, room: garage, pose: [3.895, 10.05, 3.1416]}
-  - {id: table_2, model: table, room: garage, pose: [1.75, 10.55, 0]}
-  - {id: desk_1, model: desk, room: study, pose: [6.75, 9.92, -1.5708]}
-  - {id: chair_5, model: chair, room: study, pose: [5.55, 6.78, 1.5708]}
-  - {id: shelf_3, model: shelf, room: study, pose: [4.305, 9.8, 0]}
-  - {id: shelf_4, model: shelf, room: study, pose: [4.305, 7, 0]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [9.75, 9.27, -1.5708]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [8.23, 6.85, 0]}
+  - {id: chair_1, model: chair, room: dining_room, pose: [3.6, 4.2, 0]}
+  - {id: chair_2, model: chair, room: dining_room, pose: [3.6, 3.5, 0]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [10, 3.8, 3.1416]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [8.7, 1.25, 1.5708]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [6.75, 1.85, 0]}
+  - {id: chair_3, model: chair, room: kitchen, pose: [6.7, 2.7, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [14.4, 1.85, 3.1416]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [11.8, 2.8, 0]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [11.6, 0.275, 1.5708]}
+  - {id: chair_4, model: chair, room: living_room, pose: [14.6, 0.4, 3.1416]}
+  - {id: shelf_1, model: shelf, room: garage, pose: [3.875, 10.05, 3.1416]}
+  - {id: table_2, model: table, room: garage, pose: [1.55, 9.75, 0]}
+  - {id: desk_1, model: desk, room: study, pose: [7.15, 9.9, -1.5708]}
+  - {id: chair_5, model: chair, room: study, pose: [5.7, 10, -1.5708]}
+  - {id: shelf_2, model: shelf, room: study, pose: [6, 6.725, 1.5708]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [9.05, 9.4, 0]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [8.8, 6.75, 1.5708]}
 items:
-  - {type: hammer, carrier: shelf_2, feature: inside}
-  - {type: tomato_soup_can, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: measuring_tape, carrier: shelf_2, feature: inside}
-  - {type: notebook, carrier: shelf_4, feature: inside}
-  - {type: watering_can, carrier: shelf_2, feature: sides}
-  - {type: backpack, carrier: bed_1, feature: sides}
-  - {type: toy_vehicle, carrier: sofa_1, feature: bottom}
-  - {type: sparkling_water, carrier: fridge_1, feature: inside}
-  - {type: pencil, carrier: desk_1, feature: top}
-  - {type: sock, carrier: bed_1, feature: bottom}
-  - {type: blanket, carrier: sofa_1, feature: top}
-  - {type: shoe, carrier: bed_1, feature: bottom}
-  - {type: candy_bar, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: remote_control, carrier: coffee_table_1, feature: top}
-  - {type: washcloth, carrier: bathtub_1, feature: sides}
-  - {type: lipstick, carrier: sink_1, feature: top}
-  - {type: pillow, carrier: sofa_1, feature: top}
+  - {type: kettle, carrier: counter_1, feature: top}
+  - {type: light_bulb, carrier: shelf_1, feature: inside}
+  - {type: salt_shaker, carrier: table_1, feature: top}
+  - {type: bowl, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: measuring_tape, carrier: shelf_1, feature: inside}
+  - {type: bottle, carrier: counter_1, feature: top}
+  - {type: clock, carrier: nightstand_1, feature: top}
+  - {type: padlock, carrier: shelf_1, feature: inside}
+  - {type: toy, carrier: sofa_1, feature: bottom}
+  - {type: tomato, carrier: fridge_1, feature: inside}
+  - {type: book, carrier: nightstand_1, feature: top}
+  - {type: orange, carrier: fridge_1, feature: inside}
+  - {type: chocolate_box, carrier: coffee_table_1, feature: top}
+  - {type: jar, carrier: fridge_1, feature: inside}
   - {type: toothbrush, carrier: sink_1, feature: top}
-  - {type: glasses, carrier: nightstand_1, feature: top}
-  - {type: egg_carton, carrier: fridge_1, feature: inside}
-  - {type: board_game, carrier: shelf_1, feature: inside}
-  - {type: light_bulb, carrier: shelf_2, feature: inside}
-  - {type: power_drill, carrier: shelf_2, feature: inside}
-  - {type: scissors, carrier: desk_1, feature: top}
+  - {type: keyboard, carrier: desk_1, feature: top}

@@ -15,34 +15,31 @@ doors:
   - {rooms: [corridor, living_room], at: [5.2, 6], width_m: 1, open: true}
   - {rooms: [corridor, bathroom], at: [7.05, 6], width_m: 1, open: true}
 carriers:
-  - {id: dresser_1, model: dresser, room: corridor, pose: [0.28, 5.05, 0]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [1.03, 1.55, 0]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [0.23, 3, 0]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [0.23, 3.75, 0]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [4.15, 3.72, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [6.87, 2.15, 3.1416]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [5.2, 0.33, 1.5708]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [6.5, 0.28, 1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [1.95, 9.62, -1.5708]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [0.3, 5.05, 0]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [1.05, 1.55, 0]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [0.25, 3, 0]}
+  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [0.25, 3.75, 0]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [4.15, 3.7, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [6.85, 2.15, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.85, 1.65, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [5.4, 8.5, 3.1416]}
   - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [2.85, 7.25, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [5.645, 9, 3.1416]}
-  - {id: shelf_1, model: shelf, room: living_room, pose: [0.205, 7.8, 0]}
-  - {id: chair_2, model: chair, room: living_room, pose: [5.62, 7.4, 3.1416]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [8.195, 8.1, 3.1416]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [6.7, 8.82, -1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [2.9, 9.825, -1.5708]}
+  - {id: shelf_1, model: shelf, room: living_room, pose: [0.225, 7.8, 0]}
+  - {id: chair_1, model: chair, room: living_room, pose: [0.3, 9.5, 0]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [7, 8.675, -1.5708]}
+  - {id: toilet_1, model: toilet, room: bathroom, pose: [8.3, 6.4, 1.5708]}
 items:
-  - {type: cheese, carrier: fridge_1, feature: inside}
-  - {type: cup, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: picture_frame, carrier: nightstand_1, feature: top}
-  - {type: mug, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: pear, carrier: fridge_1, feature: inside}
   - {type: coffee_pod, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: watch, carrier: nightstand_1, feature: top}
-  - {type: wine_bottle, carrier: fridge_1, feature: inside}
-  - {type: sugar_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: battery, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: soap_dispenser, carrier: sink_1, feature: top}
-  - {type: washcloth, carrier: bathtub_1, feature: sides}
-  - {type: fork, carrier: counter_1, feature: inside}
-  - {type: cake_mix, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: lipstick, carrier: sink_1, feature: top}
+  - {type: cheese, carrier: fridge_1, feature: inside}
+  - {type: teapot, carrier: counter_1, feature: top}
+  - {type: desk_lamp, carrier: nightstand_2, feature: top}
+  - {type: cup, carrier: counter_1, feature: top}
+  - {type: shoe, carrier: bed_1, feature: bottom}
+  - {type: sponge, carrier: counter_1, feature: top}
+  - {type: lemon, carrier: fridge_1, feature: inside}
+  - {type: mustard_bottle, carrier: fridge_1, feature: inside}
+  - {type: spatula, carrier: counter_1, feature: inside}
   - {type: tomato_soup_can, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: egg, carrier: fridge_1, feature: inside}

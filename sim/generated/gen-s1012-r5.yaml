@@ -15,29 +15,34 @@ doors:
   - {rooms: [corridor, kitchen], at: [2.15, 6.1], width_m: 1, open: true}
   - {rooms: [corridor, bathroom], at: [4.9, 6.1], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: corridor, pose: [7.995, 5.1, 3.1416]}
-  - {id: dresser_1, model: dresser, room: corridor, pose: [0.28, 5.3, 0]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [4.32, 1.95, 3.1416]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [2.05, 1.05, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [0.255, 3.2, 0]}
-  - {id: chair_1, model: chair, room: living_room, pose: [4.52, 3.75, 3.1416]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [5.83, 2.4, 0]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [7.97, 3.8, 3.1416]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.38, 8.9, 0]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [3.47, 8.6, 3.1416]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.33, 7.3, 0]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [5.8, 8.695, -1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [6.25, 6.38, 1.5708]}
+  - {id: shelf_1, model: shelf, room: corridor, pose: [7.975, 5.1, 3.1416]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [0.3, 5.3, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [4.3, 1.95, 3.1416]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [1.8, 1.65, 0]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [0.275, 3.55, 0]}
+  - {id: shelf_2, model: shelf, room: living_room, pose: [4.575, 3.65, 3.1416]}
+  - {id: chair_1, model: chair, room: living_room, pose: [4.5, 0.5, 3.1416]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [7.25, 3.45, -1.5708]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [5.05, 3.1, 0]}
+  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [5.05, 1.6, 0]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.4, 8.85, 0]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [3.45, 7.8, 3.1416]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [3, 9.75, -1.5708]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.35, 7.75, 0]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [5.4, 8.675, -1.5708]}
+  - {id: shelf_3, model: shelf, room: bathroom, pose: [6.675, 6.75, 3.1416]}
 items:
-  - {type: book, carrier: nightstand_1, feature: top}
+  - {type: tomato_soup_can, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: apple, carrier: counter_1, feature: top}
+  - {type: headphones, carrier: nightstand_2, feature: top}
+  - {type: mascara, carrier: shelf_3, feature: inside}
+  - {type: scrub_brush, carrier: counter_2, feature: inside}
+  - {type: soap, carrier: bathtub_1, feature: top}
+  - {type: remote_control, carrier: sofa_1, feature: top}
+  - {type: board_game, carrier: shelf_2, feature: inside}
+  - {type: candle, carrier: coffee_table_1, feature: top}
+  - {type: pillow, carrier: bed_1, feature: top}
   - {type: battery, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: hair_conditioner, carrier: bathtub_1, feature: top}
-  - {type: soap_bottle, carrier: sink_1, feature: top}
-  - {type: wallet, carrier: nightstand_1, feature: inside}
-  - {type: tablet, carrier: sofa_1, feature: top}
-  - {type: cereal, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: pan, carrier: counter_1, feature: inside}
-  - {type: hand_towel, carrier: counter_1, feature: top}
-  - {type: shampoo, carrier: bathtub_1, feature: top}
-  - {type: butter, carrier: fridge_1, feature: inside}
-  - {type: spray_bottle, carrier: sink_1, feature: top}
+  - {type: soap_dispenser, carrier: counter_1, feature: top}
+  - {type: stuffed_toy, carrier: sofa_1, feature: top}
+  - {type: newspaper, carrier: coffee_table_1, feature: top}

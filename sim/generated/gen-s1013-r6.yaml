@@ -17,31 +17,33 @@ doors:
   - {rooms: [corridor, living_room], at: [3.1, 6.3], width_m: 1, open: true}
   - {rooms: [corridor, bathroom], at: [6.8, 6.3], width_m: 1, open: true}
 carriers:
-  - {id: bed_1, model: bed, room: bedroom, pose: [2.47, 1.15, 3.1416]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [0.35, 0.33, 1.5708]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [0.65, 4.17, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [6.82, 3.8, 3.1416]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [6.87, 2.6, 3.1416]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [6.15, 0.33, 1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [4.75, 0.33, 1.5708]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [3.83, 1.85, 0]}
-  - {id: bed_2, model: bed, room: kids_room, pose: [8.23, 2.15, 0]}
-  - {id: shelf_1, model: shelf, room: kids_room, pose: [9.65, 4.195, -1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [0.48, 8.95, 0]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [3.35, 9.8, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [1.15, 6.555, 1.5708]}
-  - {id: chair_1, model: chair, room: living_room, pose: [4.35, 6.58, 1.5708]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [6.35, 8.695, -1.5708]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [2.45, 1.15, 3.1416]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [0.65, 4.15, -1.5708]}
+  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [3.25, 3.05, 3.1416]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [6.8, 1.9, 3.1416]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [4.7, 0.35, 1.5708]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [6.45, 4.05, -1.5708]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.85, 2.75, 0]}
+  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [6.85, 0.8, 3.1416]}
+  - {id: bed_2, model: bed, room: kids_room, pose: [8.25, 2.3, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [1.3, 6.8, 1.5708]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [4.25, 8.95, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [2.45, 10.625, -1.5708]}
+  - {id: shelf_1, model: shelf, room: living_room, pose: [0.225, 10.3, 0]}
+  - {id: chair_1, model: chair, room: living_room, pose: [0.3, 8.7, 0]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [6.35, 8.675, -1.5708]}
 items:
-  - {type: sweater, carrier: sofa_1, feature: top}
-  - {type: pan, carrier: counter_2, feature: inside}
-  - {type: lettuce, carrier: fridge_1, feature: inside}
-  - {type: vase, carrier: tv_stand_1, feature: top}
-  - {type: game_console, carrier: tv_stand_1, feature: inside}
-  - {type: lego_duplo, carrier: shelf_1, feature: inside}
-  - {type: strawberry, carrier: fridge_1, feature: inside}
-  - {type: crayon, carrier: shelf_1, feature: inside}
-  - {type: battery, carrier: kitchen_cabinet_2, feature: inside}
-  - {type: washcloth, carrier: bathtub_1, feature: sides}
-  - {type: apple, carrier: fridge_1, feature: inside}
-  - {type: sparkling_water, carrier: fridge_1, feature: inside}
+  - {type: jar, carrier: fridge_1, feature: inside}
+  - {type: flashlight, carrier: nightstand_2, feature: inside}
+  - {type: water_bottle, carrier: fridge_1, feature: inside}
+  - {type: lego_duplo, carrier: bed_2, feature: bottom}
+  - {type: toy_animal, carrier: bed_2, feature: top}
+  - {type: newspaper, carrier: sofa_1, feature: top}
+  - {type: lemon, carrier: fridge_1, feature: inside}
+  - {type: electronic_cable, carrier: nightstand_1, feature: inside}
+  - {type: stuffed_toy, carrier: bed_2, feature: top}
+  - {type: toy_vehicle, carrier: bed_2, feature: bottom}
+  - {type: cup, carrier: coffee_table_1, feature: top}
+  - {type: credit_card, carrier: nightstand_1, feature: inside}
+  - {type: tablet, carrier: nightstand_2, feature: top}
+  - {type: watch, carrier: nightstand_2, feature: top}

@@ -19,39 +19,33 @@ doors:
   - {rooms: [corridor, bathroom], at: [4.6, 7.2], width_m: 1, open: true}
   - {rooms: [corridor, living_room], at: [7.9, 7.2], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: corridor, pose: [11.195, 6.7, 3.1416]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [2.77, 2.5, 3.1416]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [3.1, 5.17, -1.5708]}
-  - {id: shelf_2, model: shelf, room: garage, pose: [7.05, 0.205, 1.5708]}
-  - {id: bed_2, model: bed, room: bedroom_2, pose: [9.85, 2.23, 1.5708]}
-  - {id: nightstand_2, model: nightstand, room: bedroom_2, pose: [7.83, 1.65, 0]}
-  - {id: wardrobe_1, model: wardrobe, room: bedroom_2, pose: [7.93, 2.7, 0]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [1.05, 10.62, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [3.37, 10.3, 3.1416]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.33, 8.85, 0]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [4.95, 9.595, -1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [5.9, 7.48, 1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [8.3, 10.72, -1.5708]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [10.3, 9.25, 1.5708]}
-  - {id: shelf_3, model: shelf, room: living_room, pose: [6.505, 8.8, 0]}
+  - {id: shelf_1, model: shelf, room: corridor, pose: [11.175, 6.7, 3.1416]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [2.75, 2.5, 3.1416]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [3.1, 5.15, -1.5708]}
+  - {id: shelf_2, model: shelf, room: garage, pose: [7.05, 0.225, 1.5708]}
+  - {id: bed_2, model: bed, room: bedroom_2, pose: [9.85, 2.25, 1.5708]}
+  - {id: nightstand_2, model: nightstand, room: bedroom_2, pose: [7.85, 1.65, 0]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [3.15, 7.6, 1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [2.3, 10.65, -1.5708]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.35, 8.7, 0]}
+  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [0.75, 10.65, -1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [5.3, 9.575, -1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [10, 10.7, -1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [10.5, 7.475, 1.5708]}
+  - {id: chair_1, model: chair, room: living_room, pose: [9.25, 7.5, 1.5708]}
 items:
-  - {type: card_game, carrier: shelf_3, feature: inside}
-  - {type: egg_carton, carrier: fridge_1, feature: inside}
-  - {type: cup, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: toothpaste, carrier: sink_1, feature: top}
-  - {type: watch, carrier: nightstand_2, feature: top}
-  - {type: hammer, carrier: shelf_2, feature: inside}
-  - {type: lemon, carrier: fridge_1, feature: inside}
-  - {type: wallet, carrier: nightstand_1, feature: inside}
-  - {type: book, carrier: shelf_3, feature: inside}
-  - {type: light_bulb, carrier: shelf_2, feature: inside}
-  - {type: plant, carrier: shelf_3, feature: top}
-  - {type: jar, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: soap_dispenser, carrier: counter_1, feature: top}
+  - {type: handbag, carrier: bed_1, feature: top}
+  - {type: spoon, carrier: counter_1, feature: inside}
+  - {type: chocolate_box, carrier: kitchen_cabinet_2, feature: inside}
   - {type: umbrella, carrier: shelf_1, feature: sides}
-  - {type: bread, carrier: counter_1, feature: top}
-  - {type: mustard_bottle, carrier: fridge_1, feature: inside}
-  - {type: trousers, carrier: wardrobe_1, feature: inside}
-  - {type: banana, carrier: counter_1, feature: top}
-  - {type: medicine, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: pot, carrier: counter_1, feature: inside}
-  - {type: box, carrier: shelf_2, feature: inside}
+  - {type: tomato, carrier: counter_1, feature: top}
+  - {type: gelatin_box, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: lettuce, carrier: fridge_1, feature: inside}
+  - {type: game_console, carrier: tv_stand_1, feature: inside}
+  - {type: tablet, carrier: nightstand_2, feature: top}
+  - {type: coffee_pod, carrier: counter_1, feature: top}
+  - {type: toy, carrier: sofa_1, feature: bottom}
+  - {type: hammer, carrier: shelf_2, feature: inside}
+  - {type: shampoo, carrier: bathtub_1, feature: top}
+  - {type: cracker_box, carrier: kitchen_cabinet_2, feature: inside}

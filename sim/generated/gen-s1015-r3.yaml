@@ -11,21 +11,20 @@ doors:
   - {rooms: [hall, living_room], at: [3.45, 4.9], width_m: 1, open: true}
   - {rooms: [hall, kitchen], at: [1.55, 7.9], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: hall, pose: [3.85, 7.695, -1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [3.2, 0.48, 1.5708]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [1.35, 3.5, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [0.255, 1.4, 0]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.45, 8.28, 1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [4.17, 10.8, 3.1416]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [3.25, 8.23, 1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.55, 11.47, -1.5708]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [1.7, 11.47, -1.5708]}
+  - {id: shelf_1, model: shelf, room: hall, pose: [3.85, 7.675, -1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [3.2, 0.5, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [0.275, 1.4, 0]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.45, 8.3, 1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [4.15, 10.8, 3.1416]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [3.25, 8.25, 1.5708]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.55, 11.45, -1.5708]}
+  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [1.7, 11.45, -1.5708]}
 items:
-  - {type: egg, carrier: fridge_1, feature: inside}
-  - {type: cereal, carrier: kitchen_cabinet_2, feature: inside}
-  - {type: toy, carrier: sofa_1, feature: bottom}
-  - {type: salt_shaker, carrier: counter_2, feature: top}
-  - {type: helmet, carrier: shelf_1, feature: top}
-  - {type: scrub_brush, carrier: counter_2, feature: inside}
-  - {type: toaster, carrier: counter_1, feature: top}
-  - {type: sponge, carrier: counter_1, feature: top}
+  - {type: game_console, carrier: tv_stand_1, feature: inside}
+  - {type: chopping_board, carrier: counter_1, feature: top}
+  - {type: video_game, carrier: tv_stand_1, feature: inside}
+  - {type: shoe, carrier: shelf_1, feature: inside}
+  - {type: keys, carrier: shelf_1, feature: top}
+  - {type: soap_dispenser, carrier: counter_2, feature: top}
+  - {type: stuffed_toy, carrier: sofa_1, feature: top}
+  - {type: picture_frame, carrier: tv_stand_1, feature: top}

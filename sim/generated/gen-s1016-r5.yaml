@@ -15,29 +15,31 @@ doors:
   - {rooms: [corridor, bedroom], at: [1, 6.5], width_m: 1, open: true}
   - {rooms: [corridor, bathroom], at: [4.4, 6.5], width_m: 1, open: true}
 carriers:
-  - {id: dresser_1, model: dresser, room: corridor, pose: [7.92, 5.65, 3.1416]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.38, 3, 0]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [3.57, 1.75, 3.1416]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [1.55, 0.73, 1.5708]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [3.3, 4.27, -1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [7.72, 1.95, 3.1416]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [7.9, 5.65, 3.1416]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.4, 3, 0]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [3.55, 1.75, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [1.55, 0.75, 1.5708]}
+  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [3.3, 4.25, -1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [7.7, 1.95, 3.1416]}
   - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [5.35, 2.35, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [5.4, 0.255, 1.5708]}
-  - {id: shelf_1, model: shelf, room: living_room, pose: [7.995, 3.6, 3.1416]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [1.03, 8.8, 0]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [2.87, 7.15, 3.1416]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [0.23, 10.2, 0]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [4.7, 9.095, -1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [7.3, 4.325, -1.5708]}
+  - {id: shelf_1, model: shelf, room: living_room, pose: [4.125, 0.6, 0]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [2.05, 9.35, 3.1416]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [2.85, 6.95, 3.1416]}
+  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [2.85, 7.9, 3.1416]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [4.65, 9.075, -1.5708]}
 items:
-  - {type: towel, carrier: bathtub_1, feature: sides}
-  - {type: backpack, carrier: bed_1, feature: sides}
-  - {type: milk, carrier: fridge_1, feature: inside}
-  - {type: teapot, carrier: kitchen_cabinet_2, feature: inside}
-  - {type: lettuce, carrier: fridge_1, feature: inside}
-  - {type: potted_meat_can, carrier: kitchen_cabinet_2, feature: inside}
-  - {type: video_game, carrier: tv_stand_1, feature: inside}
-  - {type: keys, carrier: dresser_1, feature: top}
-  - {type: router, carrier: tv_stand_1, feature: top}
-  - {type: banana, carrier: counter_1, feature: top}
-  - {type: butter, carrier: fridge_1, feature: inside}
-  - {type: apple, carrier: counter_1, feature: top}
+  - {type: soap_bottle, carrier: counter_1, feature: top}
+  - {type: wine_bottle, carrier: counter_1, feature: top}
+  - {type: water_bottle, carrier: fridge_1, feature: inside}
+  - {type: mustard_bottle, carrier: fridge_1, feature: inside}
+  - {type: teapot, carrier: counter_1, feature: top}
+  - {type: puzzle_game, carrier: shelf_1, feature: inside}
+  - {type: game_console, carrier: tv_stand_1, feature: top}
+  - {type: pan, carrier: counter_1, feature: inside}
+  - {type: electronic_cable, carrier: nightstand_2, feature: inside}
+  - {type: bottle, carrier: counter_1, feature: top}
+  - {type: battery, carrier: kitchen_cabinet_2, feature: inside}
+  - {type: clock, carrier: shelf_1, feature: top}
+  - {type: credit_card, carrier: nightstand_2, feature: inside}
+  - {type: hand_towel, carrier: counter_1, feature: top}

@@ -17,42 +17,32 @@ doors:
   - {rooms: [corridor, living_room], at: [0.95, 6.2], width_m: 1, open: true}
   - {rooms: [corridor, bedroom], at: [8.05, 6.2], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: corridor, pose: [3.25, 5.995, -1.5708]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.3, 2.005, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [2.4, 4.12, -1.5708]}
-  - {id: bed_1, model: bed, room: kids_room, pose: [4.35, 1.03, 1.5708]}
-  - {id: shelf_2, model: shelf, room: kids_room, pose: [6.495, 2.65, 3.1416]}
-  - {id: desk_1, model: desk, room: kids_room, pose: [3.8, 4.02, -1.5708]}
-  - {id: dresser_1, model: dresser, room: kids_room, pose: [6.42, 0.65, 3.1416]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [7.08, 2.65, 0]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [7.5, 1.13, 1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [9.57, 1.5, 3.1416]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [9.57, 2.8, 3.1416]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [0.48, 8.95, 0]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [3.3, 9.85, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [4, 6.455, 1.5708]}
-  - {id: shelf_3, model: shelf, room: living_room, pose: [4.795, 8.05, 3.1416]}
-  - {id: chair_1, model: chair, room: living_room, pose: [2.15, 6.48, 1.5708]}
-  - {id: bed_2, model: bed, room: bedroom, pose: [6, 9.07, -1.5708]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [6.5, 6.43, 1.5708]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [8.57, 8.3, 3.1416]}
-  - {id: wardrobe_1, model: wardrobe, room: bedroom, pose: [8.47, 9.35, 3.1416]}
+  - {id: shelf_1, model: shelf, room: corridor, pose: [3.25, 5.975, -1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.3, 2.025, 1.5708]}
+  - {id: bed_1, model: bed, room: kids_room, pose: [5.65, 1.65, 3.1416]}
+  - {id: shelf_2, model: shelf, room: kids_room, pose: [3.025, 3.8, 0]}
+  - {id: chair_1, model: chair, room: kids_room, pose: [6.4, 2.9, 3.1416]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [7.45, 1.2, 1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [9.15, 1.15, 1.5708]}
+  - {id: chair_2, model: chair, room: kitchen, pose: [9.45, 4.1, -1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [2.9, 10.5, -1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [0.275, 9.85, 0]}
+  - {id: shelf_3, model: shelf, room: living_room, pose: [0.225, 7.7, 0]}
+  - {id: shelf_4, model: shelf, room: living_room, pose: [2.1, 6.425, 1.5708]}
+  - {id: bed_2, model: bed, room: bedroom, pose: [7.75, 8.25, 3.1416]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [5.25, 9.6, 0]}
 items:
-  - {type: jacket, carrier: wardrobe_1, feature: inside}
-  - {type: spoon, carrier: counter_1, feature: inside}
-  - {type: picture_frame, carrier: shelf_3, feature: top}
-  - {type: mug, carrier: kitchen_cabinet_2, feature: inside}
-  - {type: desk_lamp, carrier: nightstand_1, feature: top}
-  - {type: toothpaste, carrier: sink_1, feature: top}
-  - {type: bread, carrier: counter_1, feature: top}
-  - {type: headphones, carrier: nightstand_1, feature: top}
-  - {type: butter, carrier: fridge_1, feature: inside}
-  - {type: kettle, carrier: counter_1, feature: top}
-  - {type: sweater, carrier: wardrobe_1, feature: inside}
-  - {type: board_game, carrier: shelf_3, feature: inside}
-  - {type: salt_shaker, carrier: counter_1, feature: top}
-  - {type: pot, carrier: counter_1, feature: inside}
-  - {type: newspaper, carrier: coffee_table_1, feature: top}
-  - {type: lettuce, carrier: fridge_1, feature: inside}
-  - {type: cracker_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: watering_can, carrier: shelf_3, feature: sides}
+  - {type: plant, carrier: shelf_3, feature: top}
+  - {type: knife, carrier: counter_1, feature: inside}
+  - {type: backpack, carrier: bed_2, feature: sides}
+  - {type: router, carrier: tv_stand_1, feature: top}
+  - {type: toy, carrier: bed_1, feature: bottom}
+  - {type: cup, carrier: counter_1, feature: top}
+  - {type: sock, carrier: bed_2, feature: bottom}
+  - {type: lunch_box, carrier: counter_1, feature: top}
+  - {type: electronic_cable, carrier: nightstand_1, feature: inside}
+  - {type: watch, carrier: nightstand_1, feature: top}
+  - {type: crayon, carrier: shelf_2, feature: inside}
+  - {type: chopping_board, carrier: counter_1, feature: top}
+  - {type: mustard_bottle, carrier: fridge_1, feature: inside}
+  - {type: soap_dispenser, carrier: counter_1, feature: top}

@@ -17,36 +17,32 @@ doors:
   - {rooms: [corridor, kitchen], at: [1.5, 6.1], width_m: 1, open: true}
   - {rooms: [corridor, bedroom], at: [5.2, 6.1], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: corridor, pose: [10.995, 5.25, 3.1416]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [2.55, 0.48, 1.5708]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [2.1, 3, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [5.345, 1.15, 3.1416]}
-  - {id: shelf_2, model: shelf, room: storage_room, pose: [5.805, 2.5, 0]}
-  - {id: shelf_3, model: shelf, room: storage_room, pose: [7.6, 2.105, 1.5708]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [9.7, 1.405, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [10.92, 3.5, 3.1416]}
-  - {id: toilet_1, model: toilet, room: bathroom, pose: [10.82, 2.8, 3.1416]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [3.12, 9.5, 3.1416]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [1.05, 9.97, -1.5708]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [0.33, 7.95, 0]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.17, 7.15, 3.1416]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [5.57, 8.15, 3.1416]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [6.2, 6.33, 1.5708]}
+  - {id: shelf_1, model: shelf, room: corridor, pose: [10.975, 5.25, 3.1416]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [2.55, 0.5, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [5.325, 1.15, 3.1416]}
+  - {id: shelf_2, model: shelf, room: storage_room, pose: [5.825, 2.5, 0]}
+  - {id: shelf_3, model: shelf, room: storage_room, pose: [7.6, 2.125, 1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [9.7, 1.425, 1.5708]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [10.55, 3.9, -1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.85, 9.9, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [3.15, 9, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.35, 8, 0]}
+  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [3, 6.45, 1.5708]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [5.55, 9.15, -1.5708]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [3.95, 6.35, 1.5708]}
 items:
-  - {type: picture_frame, carrier: nightstand_1, feature: top}
-  - {type: headphones, carrier: sofa_1, feature: top}
-  - {type: face_moisturizer, carrier: sink_1, feature: top}
-  - {type: newspaper, carrier: coffee_table_1, feature: top}
-  - {type: cake_mix, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: handbag, carrier: bed_1, feature: top}
-  - {type: chopping_board, carrier: counter_2, feature: top}
-  - {type: bowl, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: potted_meat_can, carrier: shelf_2, feature: inside}
-  - {type: plate, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: umbrella, carrier: shelf_1, feature: sides}
-  - {type: spatula, carrier: counter_2, feature: top}
-  - {type: credit_card, carrier: nightstand_1, feature: inside}
-  - {type: knife, carrier: counter_2, feature: top}
-  - {type: vase, carrier: tv_stand_1, feature: top}
-  - {type: comb, carrier: sink_1, feature: top}
-  - {type: scissors, carrier: counter_2, feature: inside}
+  - {type: master_chef_can, carrier: kitchen_cabinet_2, feature: inside}
+  - {type: measuring_tape, carrier: shelf_3, feature: inside}
+  - {type: desk_lamp, carrier: nightstand_1, feature: top}
+  - {type: portable_speaker, carrier: counter_1, feature: top}
+  - {type: backpack, carrier: bed_1, feature: sides}
+  - {type: scrub_brush, carrier: counter_1, feature: inside}
+  - {type: orange, carrier: fridge_1, feature: inside}
+  - {type: toilet_paper, carrier: shelf_2, feature: inside}
+  - {type: pillow, carrier: sofa_1, feature: top}
+  - {type: bottle, carrier: fridge_1, feature: inside}
+  - {type: coffee_pod, carrier: counter_1, feature: top}
+  - {type: phone, carrier: sofa_1, feature: top}
+  - {type: mustard_bottle, carrier: fridge_1, feature: inside}
+  - {type: sweater, carrier: sofa_1, feature: top}
+  - {type: tissue_box, carrier: nightstand_1, feature: top}

@@ -11,21 +11,19 @@ doors:
   - {rooms: [hall, living_room], at: [2.95, 3.9], width_m: 1, open: true}
   - {rooms: [hall, kitchen], at: [2.5, 6.7], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: hall, pose: [0.205, 5.8, 0]}
-  - {id: dresser_1, model: dresser, room: hall, pose: [4.42, 5.8, 3.1416]}
-  - {id: chair_1, model: chair, room: hall, pose: [0.28, 4.4, 0]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [0.48, 1.85, 0]}
+  - {id: shelf_1, model: shelf, room: hall, pose: [0.225, 5.8, 0]}
+  - {id: dresser_1, model: dresser, room: hall, pose: [4.4, 5.8, 3.1416]}
+  - {id: chair_1, model: chair, room: hall, pose: [0.3, 4.4, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [0.5, 1.85, 0]}
   - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [2.75, 1.45, 1.5708]}
-  - {id: shelf_2, model: shelf, room: living_room, pose: [4.495, 3.35, 3.1416]}
-  - {id: chair_2, model: chair, room: living_room, pose: [0.28, 0.4, 0]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [1.85, 10.32, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [0.33, 7.45, 0]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [3.17, 8.4, 3.1416]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.7, 10.37, -1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.6, 10.3, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [3.15, 9.65, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.35, 7.4, 0]}
 items:
-  - {type: remote_control, carrier: coffee_table_1, feature: top}
-  - {type: wine_bottle, carrier: counter_2, feature: top}
   - {type: apple, carrier: fridge_1, feature: inside}
-  - {type: toy, carrier: sofa_1, feature: bottom}
-  - {type: scissors, carrier: counter_2, feature: inside}
-  - {type: bread, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: banana, carrier: counter_1, feature: top}
+  - {type: backpack, carrier: shelf_1, feature: sides}
+  - {type: scissors, carrier: counter_1, feature: inside}
+  - {type: toy_vehicle, carrier: sofa_1, feature: bottom}
+  - {type: jar, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: soap_dispenser, carrier: counter_1, feature: top}

@@ -11,19 +11,22 @@ doors:
   - {rooms: [hall, living_room], at: [1.4, 4.7], width_m: 1, open: true}
   - {rooms: [hall, kitchen], at: [1.8, 7.2], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: hall, pose: [3.795, 5.45, 3.1416]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [1.5, 0.48, 1.5708]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [1.85, 2.65, 0]}
-  - {id: shelf_2, model: shelf, room: living_room, pose: [3.795, 1.2, 3.1416]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [1.45, 10.42, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [2.9, 10.47, -1.5708]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [3.67, 8.65, 3.1416]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.65, 7.53, 1.5708]}
+  - {id: shelf_1, model: shelf, room: hall, pose: [3.775, 5.45, 3.1416]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [1.5, 0.5, 1.5708]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [1.5, 2.8, 0]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [3.725, 2.8, 3.1416]}
+  - {id: shelf_2, model: shelf, room: living_room, pose: [3.775, 0.85, 3.1416]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.4, 10, 0]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [3.65, 9.25, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.65, 7.55, 1.5708]}
+  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [3.65, 7.7, 3.1416]}
+  - {id: chair_1, model: chair, room: kitchen, pose: [2.1, 10.5, -1.5708]}
+  - {id: chair_2, model: chair, room: kitchen, pose: [3.7, 10.35, 3.1416]}
 items:
-  - {type: teapot, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: tomato, carrier: counter_1, feature: top}
-  - {type: hat, carrier: shelf_1, feature: top}
-  - {type: pillow, carrier: sofa_1, feature: top}
-  - {type: clock, carrier: shelf_2, feature: top}
-  - {type: phone, carrier: sofa_1, feature: top}
-  - {type: portable_speaker, carrier: shelf_2, feature: top}
+  - {type: spatula, carrier: counter_1, feature: inside}
+  - {type: blanket, carrier: sofa_1, feature: top}
+  - {type: apple, carrier: fridge_1, feature: inside}
+  - {type: plant, carrier: shelf_2, feature: top}
+  - {type: board_game, carrier: shelf_2, feature: inside}
+  - {type: pan, carrier: counter_1, feature: inside}
+  - {type: orange, carrier: fridge_1, feature: inside}

@@ -19,39 +19,35 @@ doors:
   - {rooms: [corridor, garage_2], at: [6.85, 5.9], width_m: 1, open: true}
   - {rooms: [corridor, living_room], at: [10, 5.9], width_m: 1, open: true}
 carriers:
-  - {id: dresser_1, model: dresser, room: corridor, pose: [0.28, 4.7, 0]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [3.1, 0.38, 1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [3.67, 2.95, 3.1416]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [0.33, 1.95, 0]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.33, 0.65, 0]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [0.28, 3.25, 0]}
-  - {id: chair_2, model: chair, room: kitchen, pose: [2.1, 0.28, 1.5708]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [5.85, 1.805, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [4.45, 1.68, 1.5708]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [7.93, 2.1, 0]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [10.17, 3.5, 3.1416]}
-  - {id: shelf_1, model: shelf, room: garage, pose: [1.4, 10.895, -1.5708]}
-  - {id: table_1, model: table, room: garage, pose: [3.6, 8.2, 1.5708]}
-  - {id: shelf_2, model: shelf, room: garage_2, pose: [5.005, 7.25, 0]}
-  - {id: shelf_3, model: shelf, room: garage_2, pose: [8.995, 8.1, 3.1416]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [12.72, 9, 3.1416]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [10.55, 8.2, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [12.25, 6.155, 1.5708]}
-  - {id: shelf_4, model: shelf, room: living_room, pose: [10.15, 10.695, -1.5708]}
-  - {id: chair_3, model: chair, room: living_room, pose: [11.1, 10.62, -1.5708]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [12.9, 5.3, 3.1416]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.45, 3.7, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [2.45, 0.35, 1.5708]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [0.35, 0.85, 0]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.65, 2.2, 3.1416]}
+  - {id: chair_1, model: chair, room: kitchen, pose: [0.3, 2.1, 0]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [4.95, 1.825, 1.5708]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [6.45, 1.7, 1.5708]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [7.95, 1.95, 0]}
+  - {id: shelf_1, model: shelf, room: garage, pose: [4.575, 10.05, 3.1416]}
+  - {id: shelf_2, model: shelf, room: garage, pose: [0.85, 6.125, 1.5708]}
+  - {id: shelf_3, model: shelf, room: garage, pose: [0.225, 9.05, 0]}
+  - {id: shelf_4, model: shelf, room: garage_2, pose: [5.025, 7.6, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [11.2, 10.4, -1.5708]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [11.6, 8, 0]}
+  - {id: shelf_5, model: shelf, room: living_room, pose: [9.425, 7.75, 0]}
+  - {id: chair_2, model: chair, room: living_room, pose: [12.85, 10.6, -1.5708]}
 items:
-  - {type: chopping_board, carrier: counter_2, feature: inside}
-  - {type: laptop, carrier: bed_1, feature: top}
-  - {type: clock, carrier: nightstand_1, feature: top}
-  - {type: credit_card, carrier: nightstand_1, feature: inside}
-  - {type: padlock, carrier: shelf_3, feature: inside}
-  - {type: sponge, carrier: counter_2, feature: top}
-  - {type: tomato_soup_can, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: jar, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: toothbrush, carrier: sink_1, feature: top}
-  - {type: portable_speaker, carrier: shelf_4, feature: top}
-  - {type: baseball, carrier: shelf_3, feature: inside}
-  - {type: wallet, carrier: nightstand_1, feature: inside}
-  - {type: egg_carton, carrier: fridge_1, feature: inside}
+  - {type: soap, carrier: sink_1, feature: top}
+  - {type: lettuce, carrier: fridge_1, feature: inside}
+  - {type: phone, carrier: sofa_1, feature: top}
+  - {type: chocolate_box, carrier: coffee_table_1, feature: top}
+  - {type: newspaper, carrier: sofa_1, feature: top}
+  - {type: shampoo, carrier: bathtub_1, feature: top}
   - {type: blanket, carrier: sofa_1, feature: top}
-  - {type: puzzle_game, carrier: shelf_4, feature: inside}
+  - {type: face_moisturizer, carrier: sink_1, feature: top}
+  - {type: sparkling_water, carrier: fridge_1, feature: inside}
+  - {type: mustard_bottle, carrier: fridge_1, feature: inside}
+  - {type: razor, carrier: sink_1, feature: top}
+  - {type: towel, carrier: bathtub_1, feature: sides}
+  - {type: bottle, carrier: fridge_1, feature: inside}
+  - {type: potato, carrier: kitchen_cabinet_1, feature: inside}

@@ -13,29 +13,25 @@ doors:
   - {rooms: [hall, living_room], at: [4.25, 4.5], width_m: 1, open: true}
   - {rooms: [hall, kitchen], at: [1.45, 7.6], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: hall, pose: [3, 7.395, -1.5708]}
-  - {id: chair_1, model: chair, room: hall, pose: [7.65, 7.32, -1.5708]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [2.3, 2.005, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [0.28, 2.15, 0]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [8.42, 2.1, 3.1416]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [5.6, 1.85, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [3.555, 1.8, 0]}
-  - {id: shelf_2, model: shelf, room: living_room, pose: [6.95, 4.295, -1.5708]}
-  - {id: shelf_3, model: shelf, room: living_room, pose: [8.35, 4.295, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [3.72, 8.85, 3.1416]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [0.33, 10.35, 0]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [3.77, 10.1, 3.1416]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [2.1, 11.37, -1.5708]}
-  - {id: chair_2, model: chair, room: kitchen, pose: [3.82, 8, 3.1416]}
+  - {id: shelf_1, model: shelf, room: hall, pose: [3, 7.375, -1.5708]}
+  - {id: chair_1, model: chair, room: hall, pose: [7.65, 7.3, -1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [2.3, 2.025, 1.5708]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [0.9, 1.9, 1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [3.8, 1.35, 0]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [7.8, 0.275, 1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [2.8, 8, 1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [0.35, 9.35, 0]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [2.25, 11.35, -1.5708]}
+  - {id: chair_2, model: chair, room: kitchen, pose: [3.6, 11.4, -1.5708]}
 items:
+  - {type: pillow, carrier: sofa_1, feature: top}
+  - {type: lunch_box, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: spray_bottle, carrier: sink_1, feature: top}
   - {type: jar, carrier: fridge_1, feature: inside}
-  - {type: toy, carrier: sofa_1, feature: bottom}
-  - {type: toaster, carrier: counter_1, feature: top}
-  - {type: kettle, carrier: counter_2, feature: top}
-  - {type: apple, carrier: fridge_1, feature: inside}
-  - {type: egg_carton, carrier: fridge_1, feature: inside}
-  - {type: tablet, carrier: sofa_1, feature: top}
-  - {type: scissors, carrier: counter_1, feature: inside}
-  - {type: hand_towel, carrier: counter_1, feature: top}
-  - {type: pan, carrier: counter_1, feature: inside}
+  - {type: spoon, carrier: counter_1, feature: inside}
+  - {type: salt_shaker, carrier: counter_1, feature: top}
   - {type: tomato, carrier: fridge_1, feature: inside}
+  - {type: potato, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: toothpaste, carrier: sink_1, feature: top}
+  - {type: soap, carrier: bathtub_1, feature: top}
+  - {type: sponge, carrier: counter_1, feature: top}

@@ -17,40 +17,32 @@ doors:
   - {rooms: [corridor, kids_room], at: [1.1, 5.8], width_m: 1, open: true}
   - {rooms: [corridor, bedroom], at: [4.8, 5.8], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: corridor, pose: [11.995, 4.95, 3.1416]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.5, 1.505, 1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [3.28, 1.25, 0]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [5.6, 2.1, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [6.25, 3.945, -1.5708]}
-  - {id: shelf_2, model: shelf, room: living_room, pose: [7.85, 0.205, 1.5708]}
-  - {id: shelf_3, model: shelf, room: living_room, pose: [8.295, 3.1, 3.1416]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [11.82, 2.4, 3.1416]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [9.9, 0.83, 1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [11.87, 1.4, 3.1416]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [8.78, 2.2, 0]}
-  - {id: bed_1, model: bed, room: kids_room, pose: [0.95, 9.07, -1.5708]}
-  - {id: shelf_4, model: shelf, room: kids_room, pose: [3.095, 7.6, 3.1416]}
-  - {id: desk_1, model: desk, room: kids_room, pose: [2.92, 9.1, 3.1416]}
-  - {id: chair_2, model: chair, room: kids_room, pose: [3.02, 6.7, 3.1416]}
-  - {id: bed_2, model: bed, room: bedroom, pose: [4.8, 8.57, -1.5708]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [6.25, 6.03, 1.5708]}
-  - {id: dresser_1, model: dresser, room: bedroom, pose: [6.72, 7.75, 3.1416]}
+  - {id: shelf_1, model: shelf, room: corridor, pose: [2.6, 5.575, -1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.6, 1.525, 1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [4.3, 0.5, 1.5708]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [6.7, 1.8, 0]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [6.05, 3.925, -1.5708]}
+  - {id: shelf_2, model: shelf, room: living_room, pose: [3.025, 2.45, 0]}
+  - {id: shelf_3, model: shelf, room: living_room, pose: [8, 3.975, -1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [10.15, 0.9, 1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [11.85, 1.45, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [11.6, 3.85, -1.5708]}
+  - {id: bed_1, model: bed, room: kids_room, pose: [1.05, 8.85, 0]}
+  - {id: shelf_4, model: shelf, room: kids_room, pose: [2.25, 6.025, 1.5708]}
+  - {id: chair_1, model: chair, room: kids_room, pose: [0.3, 7.2, 0]}
+  - {id: bed_2, model: bed, room: bedroom, pose: [5.95, 8.2, 3.1416]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [6.75, 6.5, 3.1416]}
+  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [3.65, 6.05, 1.5708]}
 items:
-  - {type: desk_lamp, carrier: nightstand_1, feature: top}
-  - {type: tomato_soup_can, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: water_bottle, carrier: nightstand_1, feature: top}
-  - {type: washcloth, carrier: bathtub_1, feature: sides}
-  - {type: book, carrier: coffee_table_1, feature: top}
-  - {type: plate, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: hand_towel, carrier: counter_1, feature: top}
+  - {type: mustard_bottle, carrier: fridge_1, feature: inside}
+  - {type: apple, carrier: counter_1, feature: top}
+  - {type: toaster, carrier: counter_1, feature: top}
+  - {type: scissors, carrier: counter_1, feature: inside}
+  - {type: pot, carrier: counter_1, feature: top}
+  - {type: portable_speaker, carrier: shelf_3, feature: top}
+  - {type: watering_can, carrier: shelf_2, feature: sides}
   - {type: newspaper, carrier: coffee_table_1, feature: top}
-  - {type: chopping_board, carrier: counter_1, feature: inside}
-  - {type: face_moisturizer, carrier: dresser_1, feature: top}
-  - {type: candy_bar, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: flashlight, carrier: nightstand_1, feature: inside}
-  - {type: pencil, carrier: desk_1, feature: top}
-  - {type: bottle, carrier: fridge_1, feature: inside}
-  - {type: cracker_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: belt, carrier: dresser_1, feature: inside}
-  - {type: tomato, carrier: fridge_1, feature: inside}
-  - {type: soap_dispenser, carrier: counter_1, feature: top}
-  - {type: tissue_box, carrier: coffee_table_1, feature: top}
+  - {type: sweater, carrier: sofa_1, feature: top}
+  - {type: wine_bottle, carrier: counter_1, feature: top}
+  - {type: strawberry, carrier: fridge_1, feature: inside}

@@ -23,51 +23,53 @@ doors:
   - {rooms: [corridor, bedroom_2], at: [8.75, 5.9], width_m: 1, open: true}
   - {rooms: [corridor, living_room], at: [10.65, 5.9], width_m: 1, open: true}
 carriers:
-  - {id: dresser_1, model: dresser, room: corridor, pose: [13.62, 5.2, 3.1416]}
-  - {id: shelf_1, model: shelf, room: storage_room, pose: [1.05, 1.505, 1.5708]}
-  - {id: shelf_2, model: shelf, room: storage_room, pose: [0.55, 3.995, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [5.95, 3.82, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [2.93, 1.9, 0]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [6.47, 1.8, 3.1416]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [4.45, 1.23, 1.5708]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [3.15, 3.87, -1.5708]}
-  - {id: shelf_3, model: shelf, room: laundry_room, pose: [7.005, 2.7, 0]}
-  - {id: counter_3, model: counter, room: laundry_room, pose: [9.1, 0.73, 1.5708]}
-  - {id: kitchen_cabinet_3, model: kitchen_cabinet, room: laundry_room, pose: [9.67, 2.6, 3.1416]}
-  - {id: bed_1, model: bed, room: kids_room, pose: [12.7, 3.17, -1.5708]}
-  - {id: shelf_4, model: shelf, room: kids_room, pose: [10.205, 1.4, 0]}
-  - {id: desk_1, model: desk, room: kids_room, pose: [13.1, 0.38, 1.5708]}
-  - {id: dresser_2, model: dresser, room: kids_room, pose: [11.7, 0.28, 1.5708]}
-  - {id: chair_1, model: chair, room: kids_room, pose: [10.28, 2.45, 0]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [0.405, 8.15, 0]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [2.62, 8.15, 3.1416]}
-  - {id: shelf_5, model: shelf, room: bathroom, pose: [0.205, 6.45, 0]}
-  - {id: bed_2, model: bed, room: bedroom, pose: [3.93, 7.85, 0]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [6.05, 6.13, 1.5708]}
-  - {id: bed_3, model: bed, room: bedroom_2, pose: [7.65, 8.97, -1.5708]}
-  - {id: nightstand_2, model: nightstand, room: bedroom_2, pose: [7.2, 6.13, 1.5708]}
-  - {id: nightstand_3, model: nightstand, room: bedroom_2, pose: [9.47, 7.45, 3.1416]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [13.42, 8.25, 3.1416]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [11.3, 8.9, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [12.35, 6.155, 1.5708]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [13.6, 5.2, 3.1416]}
+  - {id: shelf_1, model: shelf, room: storage_room, pose: [1.05, 1.525, 1.5708]}
+  - {id: shelf_2, model: shelf, room: storage_room, pose: [0.55, 3.975, -1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [5.95, 3.8, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [2.95, 1.9, 0]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [6.45, 1.8, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.15, 3.85, -1.5708]}
+  - {id: chair_1, model: chair, room: kitchen, pose: [4.8, 1.2, 1.5708]}
+  - {id: shelf_3, model: shelf, room: laundry_room, pose: [7.025, 1.45, 0]}
+  - {id: shelf_4, model: shelf, room: laundry_room, pose: [9.775, 3.15, 3.1416]}
+  - {id: counter_3, model: counter, room: laundry_room, pose: [9.65, 1.65, 3.1416]}
+  - {id: bed_1, model: bed, room: kids_room, pose: [11.05, 1.45, 0]}
+  - {id: shelf_5, model: shelf, room: kids_room, pose: [13.675, 3.45, 3.1416]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [0.425, 8.35, 0]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [2.5, 9, -1.5708]}
+  - {id: bed_2, model: bed, room: bedroom, pose: [5.55, 7.85, 3.1416]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [6.35, 6.4, 3.1416]}
+  - {id: bed_3, model: bed, room: bedroom_2, pose: [7.55, 8.95, -1.5708]}
+  - {id: nightstand_2, model: nightstand, room: bedroom_2, pose: [8.9, 9.75, -1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [12.55, 9.6, -1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [9.975, 9.1, 0]}
+  - {id: shelf_6, model: shelf, room: living_room, pose: [9.925, 7.55, 0]}
 items:
-  - {type: wallet, carrier: nightstand_2, feature: inside}
-  - {type: medicine, carrier: shelf_5, feature: inside}
-  - {type: cereal, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: chocolate_box, carrier: coffee_table_1, feature: top}
-  - {type: candle, carrier: coffee_table_1, feature: top}
-  - {type: egg, carrier: fridge_1, feature: inside}
-  - {type: vase, carrier: tv_stand_1, feature: top}
-  - {type: mascara, carrier: shelf_5, feature: inside}
-  - {type: backpack, carrier: desk_1, feature: bottom}
-  - {type: laptop, carrier: bed_3, feature: top}
-  - {type: bread, carrier: counter_2, feature: top}
-  - {type: lego_duplo, carrier: bed_1, feature: bottom}
-  - {type: stuffed_toy, carrier: bed_1, feature: top}
-  - {type: handbag, carrier: bed_3, feature: top}
-  - {type: pencil, carrier: desk_1, feature: top}
-  - {type: pan, carrier: counter_2, feature: inside}
+  - {type: master_chef_can, carrier: counter_2, feature: top}
+  - {type: lemon, carrier: fridge_1, feature: inside}
+  - {type: knife, carrier: counter_1, feature: inside}
+  - {type: router, carrier: tv_stand_1, feature: top}
   - {type: keys, carrier: dresser_1, feature: top}
+  - {type: crayon, carrier: shelf_5, feature: inside}
+  - {type: milk, carrier: counter_2, feature: top}
+  - {type: tissue_box, carrier: nightstand_2, feature: top}
+  - {type: remote_control, carrier: tv_stand_1, feature: top}
+  - {type: coffee_pod, carrier: counter_1, feature: top}
+  - {type: sweater, carrier: sofa_1, feature: top}
+  - {type: bread, carrier: counter_1, feature: top}
+  - {type: scrub_brush, carrier: shelf_4, feature: inside}
+  - {type: rubiks_cube, carrier: shelf_5, feature: inside}
+  - {type: potato, carrier: counter_1, feature: top}
+  - {type: toilet_paper, carrier: shelf_1, feature: inside}
+  - {type: jenga, carrier: shelf_6, feature: inside}
+  - {type: backpack, carrier: bed_3, feature: sides}
+  - {type: tablet, carrier: nightstand_2, feature: top}
   - {type: lipstick, carrier: sink_1, feature: top}
-  - {type: duct_tape, carrier: shelf_1, feature: inside}
-  - {type: battery, carrier: kitchen_cabinet_2, feature: inside}
+  - {type: phone, carrier: sofa_1, feature: top}
+  - {type: toy_basketball, carrier: bed_1, feature: sides}
+  - {type: shoe, carrier: bed_2, feature: bottom}
+  - {type: book, carrier: shelf_6, feature: inside}
+  - {type: kettle, carrier: counter_2, feature: top}
+  - {type: spatula, carrier: counter_1, feature: inside}
+  - {type: plate, carrier: kitchen_cabinet_1, feature: inside}

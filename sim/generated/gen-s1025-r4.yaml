@@ -13,24 +13,22 @@ doors:
   - {rooms: [hall, bathroom], at: [5.2, 4.2], width_m: 1, open: true}
   - {rooms: [hall, kitchen], at: [0.85, 7.3], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: hall, pose: [6.695, 6.65, 3.1416]}
-  - {id: dresser_1, model: dresser, room: hall, pose: [4.7, 7.02, -1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [1.35, 0.48, 1.5708]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [2.65, 2.95, 1.5708]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [5.45, 1.505, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [6.25, 3.92, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [3.32, 9.35, 3.1416]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [1.15, 10.57, -1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.37, 7.9, 3.1416]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [3.42, 10.35, 3.1416]}
-  - {id: chair_2, model: chair, room: kitchen, pose: [0.28, 8.9, 0]}
+  - {id: shelf_1, model: shelf, room: hall, pose: [6.675, 6.65, 3.1416]}
+  - {id: dresser_1, model: dresser, room: hall, pose: [4.7, 7, -1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [1.35, 0.5, 1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [5.45, 1.525, 1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [3.3, 9.55, 3.1416]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [3.35, 8.4, 3.1416]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [0.35, 9.7, 0]}
+  - {id: chair_1, model: chair, room: kitchen, pose: [3.4, 10.35, 3.1416]}
 items:
-  - {type: credit_card, carrier: dresser_1, feature: top}
-  - {type: jar, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: backpack, carrier: shelf_1, feature: sides}
-  - {type: salt_shaker, carrier: counter_1, feature: top}
-  - {type: strawberry, carrier: fridge_1, feature: inside}
-  - {type: washcloth, carrier: bathtub_1, feature: sides}
-  - {type: coffee_machine, carrier: counter_1, feature: top}
-  - {type: kettle, carrier: counter_1, feature: top}
-  - {type: apple, carrier: counter_1, feature: top}
+  - {type: egg, carrier: fridge_1, feature: inside}
+  - {type: bread, carrier: counter_1, feature: top}
+  - {type: sponge, carrier: bathtub_1, feature: top}
+  - {type: remote_control, carrier: sofa_1, feature: top}
+  - {type: spoon, carrier: counter_2, feature: inside}
+  - {type: tomato, carrier: fridge_1, feature: inside}
+  - {type: lettuce, carrier: fridge_1, feature: inside}
+  - {type: lemon, carrier: counter_1, feature: top}
+  - {type: wine_bottle, carrier: fridge_1, feature: inside}
+  - {type: laptop, carrier: sofa_1, feature: top}

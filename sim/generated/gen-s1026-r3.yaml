@@ -11,22 +11,22 @@ doors:
   - {rooms: [hall, living_room], at: [2.75, 4.1], width_m: 1, open: true}
   - {rooms: [hall, kitchen], at: [2.15, 7.2], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: hall, pose: [0.205, 5.55, 0]}
-  - {id: dresser_1, model: dresser, room: hall, pose: [5.62, 6.05, 3.1416]}
-  - {id: chair_1, model: chair, room: hall, pose: [0.28, 6.7, 0]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [4.4, 0.48, 1.5708]}
+  - {id: shelf_1, model: shelf, room: hall, pose: [0.225, 5.55, 0]}
+  - {id: dresser_1, model: dresser, room: hall, pose: [5.6, 6.05, 3.1416]}
+  - {id: chair_1, model: chair, room: hall, pose: [0.3, 6.7, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [4.4, 0.5, 1.5708]}
   - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [1.5, 1.5, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [1.1, 3.845, -1.5708]}
-  - {id: chair_2, model: chair, room: living_room, pose: [5.05, 3.82, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.6, 10.32, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [1.75, 10.37, -1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.33, 8.6, 0]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [1.1, 3.825, -1.5708]}
+  - {id: chair_2, model: chair, room: living_room, pose: [5.05, 3.8, -1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.6, 10.3, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [1.75, 10.35, -1.5708]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.3, 7.55, 1.5708]}
 items:
-  - {type: medicine, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: wine_bottle, carrier: counter_1, feature: top}
-  - {type: bottle, carrier: fridge_1, feature: inside}
-  - {type: pan, carrier: counter_1, feature: inside}
-  - {type: stuffed_toy, carrier: sofa_1, feature: top}
-  - {type: plate, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: bag, carrier: chair_1, feature: top}
-  - {type: scrub_brush, carrier: counter_1, feature: inside}
+  - {type: scarf, carrier: dresser_1, feature: inside}
+  - {type: cake_mix, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: wallet, carrier: dresser_1, feature: top}
+  - {type: milk, carrier: fridge_1, feature: inside}
+  - {type: apple, carrier: counter_1, feature: top}
+  - {type: sponge, carrier: counter_1, feature: top}
+  - {type: cheese, carrier: fridge_1, feature: inside}
+  - {type: lunch_box, carrier: kitchen_cabinet_1, feature: inside}

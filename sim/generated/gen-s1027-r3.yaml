@@ -11,22 +11,21 @@ doors:
   - {rooms: [hall, living_room], at: [1.3, 3.9], width_m: 1, open: true}
   - {rooms: [hall, kitchen], at: [3.4, 7.1], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: hall, pose: [0.205, 5.55, 0]}
-  - {id: chair_1, model: chair, room: hall, pose: [0.28, 6.75, 0]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [2.3, 0.48, 1.5708]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [3.2, 2.75, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [0.255, 1.4, 0]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [3, 11.22, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [0.33, 9.75, 0]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.33, 8.3, 0]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [4.07, 9.45, 3.1416]}
-  - {id: chair_2, model: chair, room: kitchen, pose: [0.28, 11, 0]}
-  - {id: chair_3, model: chair, room: kitchen, pose: [2.3, 7.38, 1.5708]}
+  - {id: shelf_1, model: shelf, room: hall, pose: [0.225, 5.55, 0]}
+  - {id: chair_1, model: chair, room: hall, pose: [0.3, 6.75, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [2.3, 0.5, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [3.15, 3.625, -1.5708]}
+  - {id: chair_2, model: chair, room: living_room, pose: [0.3, 2.55, 0]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [2.3, 7.5, 1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [3.25, 11.25, -1.5708]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [0.8, 7.45, 1.5708]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [1.5, 11.25, -1.5708]}
+  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [4.05, 9.2, 3.1416]}
+  - {id: chair_3, model: chair, room: kitchen, pose: [0.5, 11.3, -1.5708]}
 items:
-  - {type: salt_shaker, carrier: counter_1, feature: top}
-  - {type: cracker_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: router, carrier: tv_stand_1, feature: top}
+  - {type: helmet, carrier: shelf_1, feature: top}
+  - {type: pot, carrier: counter_2, feature: inside}
+  - {type: picture_frame, carrier: tv_stand_1, feature: top}
+  - {type: sparkling_water, carrier: fridge_1, feature: inside}
   - {type: battery, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: gelatin_box, carrier: kitchen_cabinet_2, feature: inside}
-  - {type: book, carrier: coffee_table_1, feature: top}
-  - {type: soap_bottle, carrier: counter_1, feature: top}
+  - {type: butter, carrier: fridge_1, feature: inside}

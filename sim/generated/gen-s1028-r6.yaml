@@ -17,36 +17,30 @@ doors:
   - {rooms: [corridor, bedroom], at: [3, 6.3], width_m: 1, open: true}
   - {rooms: [corridor, kids_room], at: [6.85, 6.3], width_m: 1, open: true}
 carriers:
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [3.82, 3.15, 3.1416]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [0.33, 2.2, 0]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [2.1, 1.13, 1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.87, 1.45, 3.1416]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [3.92, 2.35, 3.1416]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [7.5, 3.82, -1.5708]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [6.25, 1.2, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [8.645, 1.1, 3.1416]}
-  - {id: chair_2, model: chair, room: living_room, pose: [4.48, 2.95, 0]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [10.4, 2.105, 1.5708]}
-  - {id: shelf_1, model: shelf, room: bathroom, pose: [9.4, 4.095, -1.5708]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [1.03, 8.65, 0]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [1.1, 6.53, 1.5708]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [0.23, 9.95, 0]}
-  - {id: bed_2, model: bed, room: kids_room, pose: [5.25, 8.57, -1.5708]}
-  - {id: shelf_2, model: shelf, room: kids_room, pose: [7.395, 8.15, 3.1416]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [3.8, 3.15, 3.1416]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [0.35, 2.2, 0]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [3.85, 1.6, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [2.15, 1.15, 1.5708]}
+  - {id: chair_1, model: chair, room: kitchen, pose: [3.9, 3.95, 3.1416]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [8.4, 3.1, 3.1416]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [6.85, 1, 0]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [4.475, 1.05, 0]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [9.2, 2.4, 0]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [2.75, 8.85, 3.1416]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [1.6, 6.55, 1.5708]}
+  - {id: bed_2, model: bed, room: kids_room, pose: [4.85, 8.25, 0]}
 items:
-  - {type: deodorant, carrier: shelf_1, feature: inside}
-  - {type: cup, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: wallet, carrier: nightstand_2, feature: inside}
-  - {type: toaster, carrier: counter_2, feature: top}
-  - {type: glasses, carrier: nightstand_1, feature: top}
-  - {type: bowl, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: coffee_machine, carrier: counter_2, feature: top}
-  - {type: hairdryer, carrier: shelf_1, feature: inside}
-  - {type: medicine, carrier: shelf_1, feature: inside}
-  - {type: washcloth, carrier: bathtub_1, feature: sides}
-  - {type: toy_instrument, carrier: bed_2, feature: bottom}
-  - {type: fork, carrier: counter_2, feature: inside}
-  - {type: soap_bottle, carrier: bathtub_1, feature: top}
+  - {type: credit_card, carrier: nightstand_1, feature: inside}
+  - {type: toothpaste, carrier: sink_1, feature: top}
+  - {type: router, carrier: tv_stand_1, feature: top}
   - {type: potted_meat_can, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: apple, carrier: fridge_1, feature: inside}
-  - {type: strawberry, carrier: fridge_1, feature: inside}
+  - {type: toy_animal, carrier: bed_2, feature: top}
+  - {type: chocolate_box, carrier: coffee_table_1, feature: top}
+  - {type: comb, carrier: sink_1, feature: top}
+  - {type: handbag, carrier: bed_1, feature: top}
+  - {type: tablet, carrier: sofa_1, feature: top}
+  - {type: hand_towel, carrier: counter_1, feature: top}
+  - {type: sponge, carrier: counter_1, feature: top}
+  - {type: soap_bottle, carrier: sink_1, feature: top}
+  - {type: tissue_box, carrier: nightstand_1, feature: top}
+  - {type: sweater, carrier: sofa_1, feature: top}

@@ -19,38 +19,41 @@ doors:
   - {rooms: [corridor, restroom], at: [4.2, 6.7], width_m: 1, open: true}
   - {rooms: [corridor, living_room], at: [9.6, 6.7], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: corridor, pose: [2.55, 5.205, 1.5708]}
-  - {id: dresser_1, model: dresser, room: corridor, pose: [6.65, 5.28, 1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [2.65, 4.62, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [3.37, 2.35, 3.1416]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.33, 3.5, 0]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [1.85, 0.78, 1.5708]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [5.45, 2.505, 1.5708]}
-  - {id: toilet_1, model: toilet, room: bathroom, pose: [4.2, 2.48, 1.5708]}
-  - {id: shelf_2, model: shelf, room: garage, pose: [6.605, 3.45, 0]}
-  - {id: shelf_3, model: shelf, room: garage, pose: [9.85, 0.205, 1.5708]}
-  - {id: shelf_4, model: shelf, room: garage, pose: [9.35, 4.795, -1.5708]}
-  - {id: table_1, model: table, room: garage, pose: [7.65, 1.3, 1.5708]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [2.37, 9.5, 3.1416]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [2.8, 6.93, 1.5708]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [3.17, 8.25, 3.1416]}
-  - {id: toilet_2, model: toilet, room: restroom, pose: [3.78, 8.35, 0]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [6.08, 8.35, 0]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [8.75, 9.3, 1.5708]}
+  - {id: shelf_1, model: shelf, room: corridor, pose: [2.55, 5.225, 1.5708]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [6.65, 5.3, 1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [2.65, 4.6, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [3.35, 2.35, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.35, 3.5, 0]}
+  - {id: chair_1, model: chair, room: kitchen, pose: [3.4, 1, 3.1416]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [4.75, 2.525, 1.5708]}
+  - {id: toilet_1, model: toilet, room: bathroom, pose: [6.1, 2.5, 1.5708]}
+  - {id: shelf_2, model: shelf, room: garage, pose: [9.4, 4.775, -1.5708]}
+  - {id: shelf_3, model: shelf, room: garage, pose: [8.75, 0.225, 1.5708]}
+  - {id: shelf_4, model: shelf, room: garage, pose: [7.65, 0.225, 1.5708]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [2.3, 9.35, -1.5708]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [0.9, 10.15, -1.5708]}
+  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [0.25, 8.15, 0]}
+  - {id: toilet_2, model: toilet, room: restroom, pose: [3.8, 8.35, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [7.3, 10, -1.5708]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [7.6, 7.75, 0]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [10.325, 8.8, 3.1416]}
+  - {id: chair_2, model: chair, room: living_room, pose: [6, 7, 1.5708]}
 items:
-  - {type: fork, carrier: counter_1, feature: inside}
-  - {type: sparkling_water, carrier: fridge_1, feature: inside}
-  - {type: flashlight, carrier: shelf_2, feature: top}
-  - {type: pudding_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: portable_speaker, carrier: counter_1, feature: top}
-  - {type: salt_shaker, carrier: counter_1, feature: top}
-  - {type: phone, carrier: nightstand_2, feature: top}
-  - {type: wine_bottle, carrier: counter_1, feature: top}
-  - {type: water_bottle, carrier: nightstand_1, feature: top}
-  - {type: watering_can, carrier: shelf_3, feature: sides}
-  - {type: credit_card, carrier: nightstand_2, feature: inside}
-  - {type: padlock, carrier: shelf_3, feature: inside}
-  - {type: umbrella, carrier: shelf_1, feature: sides}
+  - {type: bottle, carrier: fridge_1, feature: inside}
+  - {type: baseball, carrier: shelf_4, feature: inside}
+  - {type: picture_frame, carrier: nightstand_1, feature: top}
+  - {type: glasses, carrier: nightstand_2, feature: top}
+  - {type: phillips_screwdriver, carrier: shelf_3, feature: inside}
+  - {type: hammer, carrier: shelf_4, feature: inside}
+  - {type: cracker_box, carrier: kitchen_cabinet_1, feature: inside}
   - {type: mustard_bottle, carrier: fridge_1, feature: inside}
-  - {type: potted_meat_can, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: lettuce, carrier: fridge_1, feature: inside}
+  - {type: watch, carrier: nightstand_2, feature: top}
+  - {type: sweater, carrier: sofa_1, feature: top}
+  - {type: egg_carton, carrier: fridge_1, feature: inside}
+  - {type: plunger, carrier: toilet_2, feature: sides}
+  - {type: scrub_brush, carrier: toilet_1, feature: sides}
+  - {type: bowl, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: laptop, carrier: bed_1, feature: top}
+  - {type: headphones, carrier: sofa_1, feature: top}
+  - {type: chocolate_box, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: hand_towel, carrier: counter_1, feature: top}

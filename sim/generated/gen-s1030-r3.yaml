@@ -11,20 +11,18 @@ doors:
   - {rooms: [hall, living_room], at: [4, 4.5], width_m: 1, open: true}
   - {rooms: [hall, kitchen], at: [2.1, 7.7], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: hall, pose: [0.205, 6, 0]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [4.42, 1.45, 3.1416]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [2.2, 1.75, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [2, 4.245, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [1.2, 10.72, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [3.77, 10, 3.1416]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [0.33, 8.7, 0]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.5, 8.03, 1.5708]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [2.35, 10.82, -1.5708]}
+  - {id: shelf_1, model: shelf, room: hall, pose: [0.225, 6, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [4.4, 1.45, 3.1416]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [1.2, 1.25, 0]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [2, 4.225, -1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [1.2, 10.7, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [3.75, 10, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.5, 8.05, 1.5708]}
+  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [0.55, 8.05, 1.5708]}
 items:
-  - {type: lemon, carrier: counter_1, feature: top}
-  - {type: tomato, carrier: fridge_1, feature: inside}
-  - {type: mustard_bottle, carrier: fridge_1, feature: inside}
-  - {type: butter, carrier: fridge_1, feature: inside}
-  - {type: cereal, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: potato, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: cracker_box, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: phone, carrier: sofa_1, feature: top}
+  - {type: apple, carrier: counter_1, feature: top}
+  - {type: keys, carrier: shelf_1, feature: top}
+  - {type: boot, carrier: shelf_1, feature: sides}
+  - {type: spatula, carrier: counter_1, feature: inside}
+  - {type: bowl, carrier: kitchen_cabinet_2, feature: inside}

@@ -21,51 +21,48 @@ doors:
   - {rooms: [corridor, bathroom], at: [5.6, 7.1], width_m: 1, open: true}
   - {rooms: [corridor, bedroom_3], at: [9.35, 7.1], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: corridor, pose: [3.25, 5.605, 1.5708]}
-  - {id: dresser_1, model: dresser, room: corridor, pose: [11.3, 6.82, -1.5708]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [2.57, 3.05, 3.1416]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [3.37, 5, 3.1416]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [3.37, 4.3, 3.1416]}
-  - {id: shelf_2, model: shelf, room: garage, pose: [7.395, 3.3, 3.1416]}
-  - {id: shelf_3, model: shelf, room: garage, pose: [3.805, 0.8, 0]}
-  - {id: shelf_4, model: shelf, room: garage, pose: [3.805, 3.1, 0]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [10.65, 0.98, 1.5708]}
+  - {id: shelf_1, model: shelf, room: corridor, pose: [3.25, 5.625, 1.5708]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [11.3, 6.8, -1.5708]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [2.55, 3.05, 3.1416]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [3.35, 5, 3.1416]}
+  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [3.35, 4.3, 3.1416]}
+  - {id: shelf_2, model: shelf, room: garage, pose: [7.375, 3.3, 3.1416]}
+  - {id: shelf_3, model: shelf, room: garage, pose: [3.825, 0.8, 0]}
+  - {id: shelf_4, model: shelf, room: garage, pose: [3.825, 3.1, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [10.65, 1, 1.5708]}
   - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [9.7, 3.35, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [12.345, 3.4, 3.1416]}
-  - {id: shelf_5, model: shelf, room: living_room, pose: [11.55, 5.195, -1.5708]}
-  - {id: chair_1, model: chair, room: living_room, pose: [7.88, 2, 0]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [12.98, 3.65, 0]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [13.65, 1.43, 1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [15.47, 3.55, 3.1416]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [15.47, 1.65, 3.1416]}
-  - {id: chair_2, model: chair, room: kitchen, pose: [12.95, 5.12, -1.5708]}
-  - {id: bed_2, model: bed, room: bedroom_2, pose: [2.2, 10.27, -1.5708]}
-  - {id: nightstand_3, model: nightstand, room: bedroom_2, pose: [0.23, 7.5, 0]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [3.605, 8.75, 0]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [6.02, 9.65, 3.1416]}
-  - {id: shelf_6, model: shelf, room: bathroom, pose: [6.095, 8.6, 3.1416]}
-  - {id: bed_3, model: bed, room: bedroom_3, pose: [7.3, 8.13, 1.5708]}
-  - {id: nightstand_4, model: nightstand, room: bedroom_3, pose: [6.53, 10.5, 0]}
-  - {id: nightstand_5, model: nightstand, room: bedroom_3, pose: [10.07, 9, 3.1416]}
-  - {id: wardrobe_1, model: wardrobe, room: bedroom_3, pose: [8.9, 10.87, -1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [12.325, 3.4, 3.1416]}
+  - {id: shelf_5, model: shelf, room: living_room, pose: [8.85, 0.725, 1.5708]}
+  - {id: chair_1, model: chair, room: living_room, pose: [7.9, 4.9, 0]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [15.35, 5, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [15.45, 2, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [12.95, 1.6, 0]}
+  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [12.95, 3.8, 0]}
+  - {id: chair_2, model: chair, room: kitchen, pose: [15.5, 3.25, 3.1416]}
+  - {id: bed_2, model: bed, room: bedroom_2, pose: [1.05, 10.15, 0]}
+  - {id: nightstand_3, model: nightstand, room: bedroom_2, pose: [0.25, 8.85, 0]}
+  - {id: nightstand_4, model: nightstand, room: bedroom_2, pose: [0.65, 7.35, 1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [4.95, 9.775, -1.5708]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [3.5, 7.55, 0]}
+  - {id: bed_3, model: bed, room: bedroom_3, pose: [7.35, 9.3, 0]}
+  - {id: nightstand_5, model: nightstand, room: bedroom_3, pose: [6.55, 7.7, 0]}
 items:
-  - {type: scrub_brush, carrier: counter_1, feature: inside}
-  - {type: knife, carrier: counter_1, feature: top}
-  - {type: soap_dispenser, carrier: sink_1, feature: top}
-  - {type: kettle, carrier: counter_1, feature: top}
-  - {type: sock, carrier: bed_1, feature: bottom}
-  - {type: game_console, carrier: tv_stand_1, feature: inside}
-  - {type: phone, carrier: nightstand_3, feature: top}
+  - {type: jar, carrier: kitchen_cabinet_2, feature: inside}
+  - {type: toothbrush, carrier: sink_1, feature: top}
+  - {type: coffee_machine, carrier: counter_1, feature: top}
+  - {type: pan, carrier: counter_1, feature: inside}
+  - {type: soap_dispenser, carrier: counter_1, feature: top}
+  - {type: light_bulb, carrier: shelf_2, feature: inside}
+  - {type: egg, carrier: fridge_1, feature: inside}
+  - {type: flashlight, carrier: nightstand_1, feature: inside}
+  - {type: wallet, carrier: nightstand_1, feature: inside}
+  - {type: duct_tape, carrier: shelf_2, feature: inside}
+  - {type: puzzle_game, carrier: shelf_5, feature: inside}
+  - {type: tennis_ball, carrier: shelf_4, feature: inside}
   - {type: boot, carrier: shelf_1, feature: sides}
-  - {type: board_game, carrier: shelf_5, feature: inside}
-  - {type: candy_bar, carrier: kitchen_cabinet_2, feature: inside}
-  - {type: toy_basketball, carrier: shelf_2, feature: sides}
-  - {type: bread, carrier: counter_1, feature: top}
-  - {type: stuffed_toy, carrier: sofa_1, feature: top}
-  - {type: wine_bottle, carrier: counter_1, feature: top}
-  - {type: electronic_cable, carrier: nightstand_5, feature: inside}
-  - {type: spoon, carrier: counter_1, feature: inside}
-  - {type: candle, carrier: coffee_table_1, feature: top}
-  - {type: apple, carrier: counter_1, feature: top}
-  - {type: orange, carrier: fridge_1, feature: inside}
-  - {type: umbrella, carrier: shelf_1, feature: sides}
+  - {type: clock, carrier: nightstand_3, feature: top}
+  - {type: flat_screwdriver, carrier: shelf_2, feature: inside}
+  - {type: helmet, carrier: shelf_2, feature: top}
+  - {type: hair_conditioner, carrier: bathtub_1, feature: top}
+  - {type: lettuce, carrier: fridge_1, feature: inside}
+  - {type: cereal, carrier: kitchen_cabinet_2, feature: inside}

@@ -17,35 +17,31 @@ doors:
   - {rooms: [corridor, bedroom], at: [2, 6.8], width_m: 1, open: true}
   - {rooms: [corridor, storage_room], at: [4.25, 6.8], width_m: 1, open: true}
 carriers:
-  - {id: dresser_1, model: dresser, room: corridor, pose: [10.12, 6.2, 3.1416]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.5, 2.505, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [2.52, 4.25, 3.1416]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [5.75, 0.48, 1.5708]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [4.05, 2.8, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [3.7, 4.645, -1.5708]}
-  - {id: chair_1, model: chair, room: living_room, pose: [6.92, 3.4, 3.1416]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [7.58, 2.5, 0]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [10.07, 3.7, 3.1416]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [10.07, 2.2, 3.1416]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [1.03, 9.35, 0]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [0.23, 7.15, 0]}
-  - {id: shelf_1, model: shelf, room: storage_room, pose: [4.6, 9.195, -1.5708]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [6.9, 6.5, -1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.2, 2.525, 1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [6.7, 1.9, 3.1416]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [4.1, 1.95, 0]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [3.075, 3.9, 0]}
+  - {id: chair_1, model: chair, room: living_room, pose: [4.6, 4.6, -1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [9.9, 4.5, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [7.9, 1.65, 1.5708]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [9.45, 1.65, 1.5708]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [7.55, 3.35, 0]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [1.05, 9.6, 0]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [0.25, 8.3, 0]}
+  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [0.25, 7.15, 0]}
+  - {id: shelf_1, model: shelf, room: storage_room, pose: [4.5, 9.175, -1.5708]}
 items:
-  - {type: razor, carrier: sink_1, feature: top}
-  - {type: tomato, carrier: fridge_1, feature: inside}
-  - {type: strawberry, carrier: fridge_1, feature: inside}
-  - {type: remote_control, carrier: sofa_1, feature: top}
-  - {type: water_bottle, carrier: nightstand_1, feature: top}
-  - {type: comb, carrier: sink_1, feature: top}
-  - {type: hand_towel, carrier: counter_1, feature: top}
+  - {type: measuring_tape, carrier: shelf_1, feature: inside}
   - {type: sugar_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: candle, carrier: coffee_table_1, feature: top}
-  - {type: pudding_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: pear, carrier: counter_1, feature: top}
-  - {type: stuffed_toy, carrier: sofa_1, feature: top}
-  - {type: mustard_bottle, carrier: fridge_1, feature: inside}
-  - {type: shoe, carrier: bed_1, feature: bottom}
-  - {type: desk_lamp, carrier: nightstand_1, feature: top}
-  - {type: clock, carrier: nightstand_1, feature: top}
-  - {type: gelatin_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: apple, carrier: fridge_1, feature: inside}
+  - {type: bread, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: cheese, carrier: fridge_1, feature: inside}
+  - {type: water_bottle, carrier: nightstand_1, feature: top}
+  - {type: glasses, carrier: nightstand_1, feature: top}
+  - {type: toy, carrier: sofa_1, feature: bottom}
+  - {type: clock, carrier: nightstand_2, feature: top}
+  - {type: lettuce, carrier: fridge_1, feature: inside}
+  - {type: tomato, carrier: fridge_1, feature: inside}
+  - {type: remote_control, carrier: sofa_1, feature: top}
+  - {type: bottle, carrier: counter_2, feature: top}
+  - {type: plate, carrier: kitchen_cabinet_1, feature: inside}

@@ -21,47 +21,41 @@ doors:
   - {rooms: [corridor, restroom], at: [4.55, 5.9], width_m: 1, open: true}
   - {rooms: [corridor, kitchen], at: [6.85, 5.9], width_m: 1, open: true}
 carriers:
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.5, 2.005, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [0.28, 3.65, 0]}
-  - {id: toilet_1, model: toilet, room: bathroom, pose: [2.95, 3.92, -1.5708]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [4.33, 1.95, 0]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [6.45, 4.07, -1.5708]}
-  - {id: dresser_1, model: dresser, room: bedroom, pose: [6.65, 1.28, 1.5708]}
-  - {id: table_1, model: table, room: dining_room, pose: [9.2, 2, 0]}
-  - {id: chair_1, model: chair, room: dining_room, pose: [10.15, 4.02, -1.5708]}
-  - {id: chair_2, model: chair, room: dining_room, pose: [7.65, 0.88, 1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [14.32, 1.9, 3.1416]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [11.65, 1.5, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [11.55, 4.045, -1.5708]}
-  - {id: bed_2, model: bed, room: kids_room, pose: [2.77, 8.4, 3.1416]}
-  - {id: shelf_1, model: shelf, room: kids_room, pose: [1.7, 6.105, 1.5708]}
-  - {id: chair_3, model: chair, room: kids_room, pose: [0.6, 6.18, 1.5708]}
-  - {id: toilet_2, model: toilet, room: restroom, pose: [4.55, 8.22, -1.5708]}
-  - {id: sink_2, model: sink, room: restroom, pose: [5.45, 8.32, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [9.35, 9.22, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [6.33, 7.7, 0]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [8.5, 6.23, 1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [8.1, 9.27, -1.5708]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [6.33, 9.05, 0]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.5, 2.025, 1.5708]}
+  - {id: shelf_1, model: shelf, room: bathroom, pose: [0.225, 3.8, 0]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [6.3, 3.25, -1.5708]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [3.55, 1.85, 0]}
+  - {id: table_1, model: table, room: dining_room, pose: [8.9, 2.2, 0]}
+  - {id: chair_1, model: chair, room: dining_room, pose: [10.2, 3.8, 3.1416]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [11.6, 0.5, 1.5708]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [13.75, 1.25, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [10.775, 2.75, 0]}
+  - {id: bed_2, model: bed, room: kids_room, pose: [2.75, 8.75, 3.1416]}
+  - {id: shelf_2, model: shelf, room: kids_room, pose: [1, 6.125, 1.5708]}
+  - {id: toilet_1, model: toilet, room: restroom, pose: [5.6, 8.05, 3.1416]}
+  - {id: sink_1, model: sink, room: restroom, pose: [5.6, 6.2, 1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [9.6, 7.5, 3.1416]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [6.35, 8.1, 0]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [9.65, 8.85, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [9.65, 6.4, 3.1416]}
+  - {id: chair_2, model: chair, room: kitchen, pose: [8, 9.3, -1.5708]}
 items:
-  - {type: remote_control, carrier: coffee_table_1, feature: top}
-  - {type: jenga, carrier: shelf_1, feature: inside}
-  - {type: egg_carton, carrier: fridge_1, feature: inside}
-  - {type: toy, carrier: shelf_1, feature: inside}
-  - {type: laptop, carrier: bed_1, feature: top}
-  - {type: glasses, carrier: nightstand_1, feature: top}
-  - {type: butter, carrier: fridge_1, feature: inside}
-  - {type: toaster, carrier: counter_1, feature: top}
-  - {type: shirt, carrier: dresser_1, feature: inside}
-  - {type: hairdryer, carrier: dresser_1, feature: inside}
-  - {type: sweater, carrier: dresser_1, feature: inside}
-  - {type: spoon, carrier: counter_2, feature: inside}
-  - {type: board_game, carrier: shelf_1, feature: inside}
-  - {type: plate, carrier: table_1, feature: top}
-  - {type: toy_airplane, carrier: shelf_1, feature: top}
-  - {type: stuffed_toy, carrier: bed_2, feature: top}
+  - {type: toy_instrument, carrier: bed_2, feature: bottom}
+  - {type: electronic_cable, carrier: nightstand_1, feature: inside}
+  - {type: cake_mix, carrier: kitchen_cabinet_1, feature: inside}
   - {type: lunch_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: knife, carrier: counter_1, feature: top}
-  - {type: potato, carrier: counter_2, feature: top}
-  - {type: newspaper, carrier: coffee_table_1, feature: top}
-  - {type: toy_animal, carrier: shelf_1, feature: inside}
+  - {type: toy_animal, carrier: bed_2, feature: top}
+  - {type: toy_airplane, carrier: shelf_2, feature: inside}
+  - {type: towel, carrier: shelf_1, feature: inside}
+  - {type: tissue_box, carrier: coffee_table_1, feature: top}
+  - {type: salt_shaker, carrier: counter_1, feature: top}
+  - {type: pillow, carrier: bed_1, feature: top}
+  - {type: kettle, carrier: counter_1, feature: top}
+  - {type: butter, carrier: fridge_1, feature: inside}
+  - {type: picture_frame, carrier: nightstand_1, feature: top}
+  - {type: potato, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: soap, carrier: sink_1, feature: top}
+  - {type: lemon, carrier: counter_1, feature: top}
+  - {type: teapot, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: razor, carrier: shelf_1, feature: inside}
+  - {type: pudding_box, carrier: kitchen_cabinet_1, feature: inside}

@@ -23,56 +23,52 @@ doors:
   - {rooms: [corridor, kitchen], at: [11.2, 5.7], width_m: 1, open: true}
   - {rooms: [corridor, study_3], at: [15, 5.7], width_m: 1, open: true}
 carriers:
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [0.405, 2.6, 0]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [2.62, 1.9, 3.1416]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [5.17, 1.15, 3.1416]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [3.4, 3.57, -1.5708]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [4.1, 3.57, -1.5708]}
-  - {id: desk_1, model: desk, room: study, pose: [7.3, 0.38, 1.5708]}
-  - {id: chair_1, model: chair, room: study, pose: [9.22, 0.85, 3.1416]}
-  - {id: shelf_1, model: shelf, room: study, pose: [6.405, 2.15, 0]}
-  - {id: desk_2, model: desk, room: study_2, pose: [10.6, 0.88, 1.5708]}
-  - {id: chair_2, model: chair, room: study_2, pose: [12.42, 3.15, 3.1416]}
-  - {id: shelf_2, model: shelf, room: study_2, pose: [12.05, 0.705, 1.5708]}
-  - {id: bed_2, model: bed, room: bedroom_2, pose: [2.27, 7.8, 3.1416]}
-  - {id: nightstand_3, model: nightstand, room: bedroom_2, pose: [0.23, 6.5, 0]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [7.4, 9.72, -1.5708]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [4.6, 7.4, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [8.845, 6.7, 3.1416]}
-  - {id: shelf_3, model: shelf, room: living_room, pose: [4.4, 9.995, -1.5708]}
-  - {id: chair_3, model: chair, room: living_room, pose: [5.75, 9.92, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [12.42, 7.35, 3.1416]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [10.2, 9.67, -1.5708]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [12, 9.67, -1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [9.43, 7.7, 0]}
-  - {id: desk_3, model: desk, room: study_3, pose: [13.18, 6.65, 0]}
-  - {id: chair_4, model: chair, room: study_3, pose: [15.92, 8.4, 3.1416]}
-  - {id: shelf_4, model: shelf, room: study_3, pose: [13.005, 8.1, 0]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.1, 1.525, 1.5708]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [0.3, 3.4, 0]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [3.95, 1.2, 0]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [3.15, 2.65, 0]}
+  - {id: desk_1, model: desk, room: study, pose: [9.1, 1.3, 3.1416]}
+  - {id: chair_1, model: chair, room: study, pose: [6.6, 0.3, 1.5708]}
+  - {id: shelf_1, model: shelf, room: study, pose: [6.425, 1.95, 0]}
+  - {id: shelf_2, model: shelf, room: study, pose: [9.275, 2.9, 3.1416]}
+  - {id: desk_2, model: desk, room: study_2, pose: [12.3, 2.75, 3.1416]}
+  - {id: chair_2, model: chair, room: study_2, pose: [10.5, 0.8, 1.5708]}
+  - {id: shelf_3, model: shelf, room: study_2, pose: [12.475, 1.35, 3.1416]}
+  - {id: bed_2, model: bed, room: bedroom_2, pose: [2.25, 7.8, 3.1416]}
+  - {id: nightstand_2, model: nightstand, room: bedroom_2, pose: [0.25, 6.35, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [7.6, 9.7, -1.5708]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [4.4, 6.9, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [5.15, 9.925, -1.5708]}
+  - {id: shelf_4, model: shelf, room: living_room, pose: [8.875, 7, 3.1416]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [11.85, 9.6, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [9.45, 7.5, 0]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [10.65, 9.65, -1.5708]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [12.45, 7.55, 3.1416]}
+  - {id: chair_3, model: chair, room: kitchen, pose: [9.5, 9.7, -1.5708]}
+  - {id: chair_4, model: chair, room: kitchen, pose: [9.4, 6.05, 0]}
+  - {id: desk_3, model: desk, room: study_3, pose: [15.15, 8.5, -1.5708]}
+  - {id: chair_5, model: chair, room: study_3, pose: [13.1, 7.1, 0]}
+  - {id: shelf_5, model: shelf, room: study_3, pose: [13.55, 8.675, -1.5708]}
 items:
-  - {type: portable_speaker, carrier: nightstand_1, feature: top}
-  - {type: mouse, carrier: desk_2, feature: top}
-  - {type: hand_towel, carrier: counter_2, feature: top}
-  - {type: shoe, carrier: bed_2, feature: bottom}
-  - {type: salt_shaker, carrier: counter_2, feature: top}
-  - {type: chopping_board, carrier: counter_2, feature: top}
+  - {type: sugar_box, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: scrub_brush, carrier: counter_2, feature: inside}
+  - {type: lemon, carrier: fridge_1, feature: inside}
+  - {type: coffee_pod, carrier: counter_1, feature: top}
   - {type: razor, carrier: sink_1, feature: top}
   - {type: toaster, carrier: counter_2, feature: top}
-  - {type: wine_bottle, carrier: fridge_1, feature: inside}
-  - {type: phone, carrier: nightstand_1, feature: top}
-  - {type: candle, carrier: coffee_table_1, feature: top}
-  - {type: flashlight, carrier: nightstand_1, feature: inside}
-  - {type: tablet, carrier: sofa_1, feature: top}
-  - {type: cracker_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: mug, carrier: desk_2, feature: top}
-  - {type: tomato, carrier: counter_1, feature: top}
-  - {type: electric_toothbrush, carrier: sink_1, feature: top}
-  - {type: sponge, carrier: bathtub_1, feature: top}
-  - {type: hair_conditioner, carrier: bathtub_1, feature: top}
-  - {type: wallet, carrier: nightstand_1, feature: inside}
-  - {type: potted_meat_can, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: lipstick, carrier: sink_1, feature: top}
+  - {type: pear, carrier: fridge_1, feature: inside}
+  - {type: blanket, carrier: sofa_1, feature: top}
+  - {type: spray_bottle, carrier: sink_1, feature: top}
+  - {type: chopping_board, carrier: counter_1, feature: top}
+  - {type: teapot, carrier: counter_1, feature: top}
+  - {type: soap_dispenser, carrier: sink_1, feature: top}
+  - {type: electronic_cable, carrier: nightstand_1, feature: inside}
+  - {type: spatula, carrier: counter_2, feature: inside}
+  - {type: keyboard, carrier: desk_2, feature: top}
+  - {type: candy_bar, carrier: coffee_table_1, feature: top}
   - {type: sweater, carrier: sofa_1, feature: top}
-  - {type: banana, carrier: counter_1, feature: top}
-  - {type: master_chef_can, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: pen, carrier: desk_3, feature: top}
-  - {type: fork, carrier: counter_2, feature: inside}
-  - {type: shampoo, carrier: bathtub_1, feature: top}
+  - {type: coffee_machine, carrier: counter_2, feature: top}
+  - {type: lunch_box, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: tissue_box, carrier: coffee_table_1, feature: top}
+  - {type: watch, carrier: nightstand_2, feature: top}

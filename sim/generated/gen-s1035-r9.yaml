@@ -23,51 +23,46 @@ doors:
   - {rooms: [corridor, kitchen], at: [6.55, 5.7], width_m: 1, open: true}
   - {rooms: [corridor, living_room], at: [10.85, 5.7], width_m: 1, open: true}
 carriers:
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.35, 1.305, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [0.5, 3.52, -1.5708]}
-  - {id: bed_1, model: bed, room: kids_room, pose: [5.47, 1.65, 3.1416]}
-  - {id: shelf_1, model: shelf, room: kids_room, pose: [2.805, 1.45, 0]}
-  - {id: dresser_1, model: dresser, room: kids_room, pose: [5.45, 3.52, -1.5708]}
-  - {id: desk_1, model: desk, room: office, pose: [9.92, 1.9, 3.1416]}
-  - {id: chair_1, model: chair, room: office, pose: [10.02, 0.45, 3.1416]}
-  - {id: desk_2, model: desk, room: office_2, pose: [11.4, 0.38, 1.5708]}
-  - {id: chair_2, model: chair, room: office_2, pose: [13.92, 3.3, 3.1416]}
-  - {id: shelf_2, model: shelf, room: office_2, pose: [13.995, 1.25, 3.1416]}
-  - {id: toilet_1, model: toilet, room: restroom, pose: [0.38, 7.75, 0]}
-  - {id: bed_2, model: bed, room: bedroom, pose: [4.47, 7.7, 3.1416]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [2.35, 8.67, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [8.62, 7.6, 3.1416]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [5.83, 8.35, 0]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [8.67, 8.55, 3.1416]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [8.15, 6.03, 1.5708]}
-  - {id: chair_3, model: chair, room: kitchen, pose: [5.78, 7.15, 0]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [12.72, 7.2, 3.1416]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [9.95, 8, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [11.8, 9.945, -1.5708]}
-  - {id: shelf_3, model: shelf, room: living_room, pose: [10.3, 9.995, -1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.35, 1.325, 1.5708]}
+  - {id: bed_1, model: bed, room: kids_room, pose: [3.65, 1.65, 0]}
+  - {id: shelf_1, model: shelf, room: kids_room, pose: [6.275, 3.1, 3.1416]}
+  - {id: desk_1, model: desk, room: office, pose: [6.9, 1.5, 0]}
+  - {id: desk_2, model: desk, room: office, pose: [9.9, 1.55, 3.1416]}
+  - {id: chair_1, model: chair, room: office, pose: [7.05, 3.5, -1.5708]}
+  - {id: chair_2, model: chair, room: office, pose: [9.75, 3.5, -1.5708]}
+  - {id: desk_3, model: desk, room: office_2, pose: [11.75, 0.4, 1.5708]}
+  - {id: chair_3, model: chair, room: office_2, pose: [10.6, 2.1, 0]}
+  - {id: chair_4, model: chair, room: office_2, pose: [12.9, 3.5, -1.5708]}
+  - {id: shelf_2, model: shelf, room: office_2, pose: [13.975, 0.55, 3.1416]}
+  - {id: shelf_3, model: shelf, room: office_2, pose: [13.975, 1.8, 3.1416]}
+  - {id: toilet_1, model: toilet, room: restroom, pose: [1.4, 7.9, 3.1416]}
+  - {id: sink_1, model: sink, room: restroom, pose: [1.5, 7.15, 3.1416]}
+  - {id: bed_2, model: bed, room: bedroom, pose: [4.45, 7.85, 3.1416]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [2.2, 8.65, -1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [7.5, 8.7, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [5.85, 7.85, 0]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [8.65, 6.95, 3.1416]}
+  - {id: chair_5, model: chair, room: kitchen, pose: [8.3, 8.8, -1.5708]}
+  - {id: chair_6, model: chair, room: kitchen, pose: [8.7, 6.1, 3.1416]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [9.5, 8.6, 0]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [11.85, 8.35, 1.5708]}
 items:
-  - {type: toy_airplane, carrier: shelf_1, feature: top}
-  - {type: tomato, carrier: fridge_1, feature: inside}
-  - {type: kettle, carrier: counter_1, feature: top}
-  - {type: toaster, carrier: counter_1, feature: top}
-  - {type: toy_animal, carrier: shelf_1, feature: inside}
-  - {type: spoon, carrier: counter_1, feature: inside}
-  - {type: hand_towel, carrier: counter_1, feature: top}
-  - {type: toothbrush, carrier: sink_1, feature: top}
-  - {type: chocolate_box, carrier: coffee_table_1, feature: top}
-  - {type: game_console, carrier: tv_stand_1, feature: top}
-  - {type: spatula, carrier: counter_1, feature: top}
-  - {type: pudding_box, carrier: kitchen_cabinet_2, feature: inside}
-  - {type: watering_can, carrier: shelf_3, feature: sides}
-  - {type: bowl, carrier: kitchen_cabinet_2, feature: inside}
   - {type: electric_toothbrush, carrier: sink_1, feature: top}
-  - {type: rubiks_cube, carrier: shelf_1, feature: inside}
-  - {type: lettuce, carrier: fridge_1, feature: inside}
-  - {type: headphones, carrier: nightstand_1, feature: top}
-  - {type: sweater, carrier: sofa_1, feature: top}
-  - {type: gelatin_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: bottle, carrier: counter_1, feature: top}
-  - {type: jar, carrier: fridge_1, feature: inside}
-  - {type: card_game, carrier: shelf_3, feature: inside}
-  - {type: glasses, carrier: nightstand_1, feature: top}
+  - {type: sugar_box, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: soap_bottle, carrier: bathtub_1, feature: top}
+  - {type: water_bottle, carrier: desk_2, feature: top}
+  - {type: shoe, carrier: bed_2, feature: bottom}
+  - {type: toaster, carrier: counter_1, feature: top}
+  - {type: scissors, carrier: desk_3, feature: top}
+  - {type: handbag, carrier: bed_2, feature: top}
+  - {type: book, carrier: coffee_table_1, feature: top}
   - {type: strawberry, carrier: fridge_1, feature: inside}
+  - {type: butter, carrier: fridge_1, feature: inside}
+  - {type: lego_duplo, carrier: shelf_1, feature: inside}
+  - {type: knife, carrier: counter_1, feature: inside}
+  - {type: candy_bar, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: keyboard, carrier: desk_1, feature: top}
+  - {type: chopping_board, carrier: counter_1, feature: inside}
+  - {type: action_figure, carrier: shelf_1, feature: inside}
+  - {type: hard_drive, carrier: desk_2, feature: top}
+  - {type: lettuce, carrier: fridge_1, feature: inside}

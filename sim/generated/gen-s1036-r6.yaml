@@ -17,37 +17,30 @@ doors:
   - {rooms: [corridor, storage_room], at: [1.05, 6], width_m: 1, open: true}
   - {rooms: [corridor, kitchen], at: [4.4, 6], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: corridor, pose: [10.495, 5.5, 3.1416]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [2.6, 0.48, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [0.255, 2.1, 0]}
-  - {id: shelf_2, model: shelf, room: living_room, pose: [3.9, 3.795, -1.5708]}
-  - {id: shelf_3, model: shelf, room: living_room, pose: [4.495, 2.2, 3.1416]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [6.35, 1.305, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [4.98, 3.4, 0]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [9.67, 1.1, 3.1416]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [9.8, 3.77, -1.5708]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [7.83, 2.6, 0]}
-  - {id: shelf_4, model: shelf, room: storage_room, pose: [0.205, 7.9, 0]}
-  - {id: shelf_5, model: shelf, room: storage_room, pose: [1.75, 8.195, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [6.62, 7.8, 3.1416]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [4.3, 9.87, -1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [5.95, 9.87, -1.5708]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [3.15, 9.92, -1.5708]}
-  - {id: chair_2, model: chair, room: kitchen, pose: [6.45, 6.28, 1.5708]}
+  - {id: shelf_1, model: shelf, room: corridor, pose: [10.475, 5.5, 3.1416]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [2.6, 0.5, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [0.275, 2.1, 0]}
+  - {id: shelf_2, model: shelf, room: living_room, pose: [3.9, 3.775, -1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [6.1, 1.325, 1.5708]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [10.45, 3.3, 3.1416]}
+  - {id: shelf_3, model: shelf, room: storage_room, pose: [0.225, 7.7, 0]}
+  - {id: shelf_4, model: shelf, room: storage_room, pose: [2, 8.175, -1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [3.7, 9.8, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [6.65, 9.5, 3.1416]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [2.95, 7.75, 0]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [5.85, 6.35, 1.5708]}
+  - {id: chair_1, model: chair, room: kitchen, pose: [6.7, 8.4, 3.1416]}
 items:
-  - {type: chocolate_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: tomato_soup_can, carrier: shelf_5, feature: inside}
-  - {type: box, carrier: shelf_4, feature: sides}
-  - {type: cereal, carrier: counter_1, feature: top}
-  - {type: stuffed_toy, carrier: sofa_1, feature: top}
-  - {type: light_bulb, carrier: shelf_5, feature: inside}
-  - {type: phone, carrier: sofa_1, feature: top}
-  - {type: toilet_paper, carrier: shelf_4, feature: inside}
-  - {type: electric_toothbrush, carrier: sink_1, feature: top}
-  - {type: bread, carrier: counter_1, feature: top}
-  - {type: blanket, carrier: sofa_1, feature: top}
-  - {type: credit_card, carrier: nightstand_2, feature: inside}
-  - {type: orange, carrier: fridge_1, feature: inside}
-  - {type: cracker_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: comb, carrier: sink_1, feature: top}
-  - {type: tablet, carrier: nightstand_1, feature: top}
+  - {type: lettuce, carrier: fridge_1, feature: inside}
+  - {type: chopping_board, carrier: counter_1, feature: inside}
+  - {type: light_bulb, carrier: shelf_4, feature: inside}
+  - {type: spoon, carrier: counter_1, feature: inside}
+  - {type: toilet_paper, carrier: shelf_3, feature: inside}
+  - {type: hand_towel, carrier: counter_2, feature: top}
+  - {type: measuring_tape, carrier: shelf_4, feature: inside}
+  - {type: wine_bottle, carrier: counter_2, feature: top}
+  - {type: laptop, carrier: sofa_1, feature: top}
+  - {type: spatula, carrier: counter_2, feature: inside}
+  - {type: washcloth, carrier: bathtub_1, feature: sides}
+  - {type: salt_shaker, carrier: counter_1, feature: top}
+  - {type: vase, carrier: tv_stand_1, feature: top}

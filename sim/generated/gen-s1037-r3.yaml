@@ -11,19 +11,18 @@ doors:
   - {rooms: [hall, living_room], at: [2.75, 4.4], width_m: 1, open: true}
   - {rooms: [hall, kitchen], at: [1.9, 7.3], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: hall, pose: [4.695, 6.15, 3.1416]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [1.9, 0.48, 1.5708]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [0.9, 3.2, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [4.645, 2.6, 3.1416]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [1.25, 10.12, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [2.97, 9.5, 3.1416]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.6, 7.63, 1.5708]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [2.9, 7.58, 1.5708]}
+  - {id: shelf_1, model: shelf, room: hall, pose: [4.675, 6.15, 3.1416]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [1.9, 0.5, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [4.625, 2.6, 3.1416]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [1.25, 10.1, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [2.95, 9.5, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.6, 7.65, 1.5708]}
+  - {id: chair_1, model: chair, room: kitchen, pose: [2.9, 7.6, 1.5708]}
 items:
-  - {type: bowl, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: bread, carrier: kitchen_cabinet_1, feature: inside}
   - {type: blanket, carrier: sofa_1, feature: top}
-  - {type: toy_vehicle, carrier: sofa_1, feature: bottom}
-  - {type: scissors, carrier: counter_1, feature: inside}
-  - {type: spatula, carrier: counter_1, feature: inside}
-  - {type: salt_shaker, carrier: counter_1, feature: top}
-  - {type: lettuce, carrier: fridge_1, feature: inside}
+  - {type: soap_bottle, carrier: counter_1, feature: top}
+  - {type: strawberry, carrier: fridge_1, feature: inside}
+  - {type: shoe, carrier: shelf_1, feature: inside}
+  - {type: medicine, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: egg, carrier: fridge_1, feature: inside}

@@ -11,21 +11,19 @@ doors:
   - {rooms: [hall, living_room], at: [2.75, 4], width_m: 1, open: true}
   - {rooms: [hall, kitchen], at: [0.8, 7], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: hall, pose: [0.205, 5.3, 0]}
-  - {id: dresser_1, model: dresser, room: hall, pose: [3.82, 6.2, 3.1416]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [0.48, 2.55, 0]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [2.75, 0.9, 0]}
-  - {id: shelf_2, model: shelf, room: living_room, pose: [0.55, 0.205, 1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.38, 8.95, 0]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [3.37, 8.3, 3.1416]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.37, 9.55, 3.1416]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [1.85, 10.02, -1.5708]}
-  - {id: chair_2, model: chair, room: kitchen, pose: [0.28, 9.8, 0]}
+  - {id: shelf_1, model: shelf, room: hall, pose: [0.225, 5.3, 0]}
+  - {id: dresser_1, model: dresser, room: hall, pose: [3.8, 6.2, 3.1416]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [0.5, 2.55, 0]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [2.9, 1.15, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [0.95, 0.275, 1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.4, 8.95, 0]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [2.95, 9.95, -1.5708]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.05, 7.35, 1.5708]}
+  - {id: chair_1, model: chair, room: kitchen, pose: [0.3, 9.95, 0]}
 items:
-  - {type: mustard_bottle, carrier: fridge_1, feature: inside}
-  - {type: sponge, carrier: counter_1, feature: top}
-  - {type: strawberry, carrier: fridge_1, feature: inside}
-  - {type: laptop, carrier: sofa_1, feature: top}
-  - {type: fork, carrier: counter_1, feature: inside}
-  - {type: candy_bar, carrier: coffee_table_1, feature: top}
-  - {type: knife, carrier: counter_1, feature: top}
+  - {type: vase, carrier: tv_stand_1, feature: top}
+  - {type: phone, carrier: sofa_1, feature: top}
+  - {type: flashlight, carrier: dresser_1, feature: inside}
+  - {type: soap_dispenser, carrier: counter_1, feature: top}
+  - {type: spoon, carrier: counter_1, feature: inside}
+  - {type: mug, carrier: kitchen_cabinet_1, feature: inside}

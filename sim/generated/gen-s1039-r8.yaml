@@ -21,44 +21,38 @@ doors:
   - {rooms: [corridor, living_room], at: [7.05, 5.7], width_m: 1, open: true}
   - {rooms: [corridor, kitchen], at: [9.9, 5.7], width_m: 1, open: true}
 carriers:
-  - {id: table_1, model: table, room: dining_room, pose: [1.45, 1.95, 0]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [5.995, 2.3, 3.1416]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [3.28, 1.3, 0]}
-  - {id: shelf_1, model: shelf, room: bathroom, pose: [3.205, 2.45, 0]}
-  - {id: desk_1, model: desk, room: office, pose: [9.72, 3.15, 3.1416]}
-  - {id: desk_2, model: desk, room: office, pose: [7.35, 0.78, 1.5708]}
-  - {id: chair_1, model: chair, room: office, pose: [9.82, 1.85, 3.1416]}
-  - {id: desk_3, model: desk, room: study, pose: [13.42, 2.85, 3.1416]}
-  - {id: chair_2, model: chair, room: study, pose: [10.38, 1.05, 0]}
-  - {id: shelf_2, model: shelf, room: study, pose: [13.595, 1.25, 3.1416]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [1.03, 7.65, 0]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [3.67, 7.45, 3.1416]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [4.38, 7.1, 0]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [7.55, 8.2, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [5.6, 9.345, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [9.08, 7.65, 0]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [12.17, 8.2, 3.1416]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [11.45, 6.03, 1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [10.65, 8.67, -1.5708]}
-  - {id: chair_3, model: chair, room: kitchen, pose: [8.98, 8.65, 0]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [5.975, 2.3, 3.1416]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [3.3, 1.3, 0]}
+  - {id: shelf_1, model: shelf, room: bathroom, pose: [3.225, 2.45, 0]}
+  - {id: desk_1, model: desk, room: office, pose: [9.7, 3.15, 3.1416]}
+  - {id: desk_2, model: desk, room: office, pose: [7.35, 0.8, 1.5708]}
+  - {id: chair_1, model: chair, room: office, pose: [9.8, 1.85, 3.1416]}
+  - {id: desk_3, model: desk, room: study, pose: [13.4, 2.85, 3.1416]}
+  - {id: chair_2, model: chair, room: study, pose: [10.4, 1.05, 0]}
+  - {id: shelf_2, model: shelf, room: study, pose: [13.575, 1.25, 3.1416]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [1.05, 7.65, 0]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [0.25, 6.3, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [6.25, 9.1, -1.5708]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [5.1, 6.85, 0]}
+  - {id: shelf_3, model: shelf, room: living_room, pose: [8.475, 7.35, 3.1416]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [12, 6.1, 1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [9.05, 7.95, 0]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [11.05, 8.65, -1.5708]}
 items:
-  - {type: egg_carton, carrier: fridge_1, feature: inside}
-  - {type: sweater, carrier: sofa_1, feature: top}
-  - {type: camera, carrier: shelf_2, feature: inside}
+  - {type: banana, carrier: counter_2, feature: top}
   - {type: newspaper, carrier: coffee_table_1, feature: top}
-  - {type: clock, carrier: nightstand_1, feature: top}
-  - {type: milk, carrier: fridge_1, feature: inside}
-  - {type: pen, carrier: desk_2, feature: top}
-  - {type: book, carrier: shelf_2, feature: inside}
-  - {type: fork, carrier: table_1, feature: top}
-  - {type: sock, carrier: bed_1, feature: bottom}
-  - {type: gelatin_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: strawberry, carrier: fridge_1, feature: inside}
-  - {type: cake_mix, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: hard_drive, carrier: desk_3, feature: top}
+  - {type: wine_bottle, carrier: counter_2, feature: top}
+  - {type: book, carrier: shelf_3, feature: inside}
+  - {type: water_bottle, carrier: fridge_1, feature: inside}
   - {type: electric_toothbrush, carrier: sink_1, feature: top}
-  - {type: banana, carrier: counter_1, feature: top}
-  - {type: sparkling_water, carrier: fridge_1, feature: inside}
-  - {type: medicine, carrier: shelf_1, feature: inside}
-  - {type: portable_speaker, carrier: counter_2, feature: top}
-  - {type: wallet, carrier: nightstand_1, feature: inside}
-  - {type: soap, carrier: bathtub_1, feature: top}
+  - {type: hair_conditioner, carrier: bathtub_1, feature: top}
+  - {type: laptop, carrier: sofa_1, feature: top}
+  - {type: teapot, carrier: counter_2, feature: top}
+  - {type: lunch_box, carrier: counter_1, feature: top}
+  - {type: battery, carrier: desk_3, feature: top}
+  - {type: router, carrier: shelf_2, feature: top}
+  - {type: pillow, carrier: bed_1, feature: top}
+  - {type: scrub_brush, carrier: counter_2, feature: inside}
+  - {type: strawberry, carrier: fridge_1, feature: inside}
+  - {type: mascara, carrier: shelf_1, feature: inside}

@@ -15,27 +15,33 @@ doors:
   - {rooms: [corridor, kitchen], at: [2.25, 6.7], width_m: 1, open: true}
   - {rooms: [corridor, bathroom], at: [4.6, 6.7], width_m: 1, open: true}
 carriers:
-  - {id: dresser_1, model: dresser, room: corridor, pose: [0.28, 6.1, 0]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [2.5, 0.48, 1.5708]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [4.25, 2.55, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [1.9, 4.745, -1.5708]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [6.6, 3.97, -1.5708]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [8.05, 2.03, 1.5708]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [9.17, 3.4, 3.1416]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [1.1, 9.92, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [0.33, 7.7, 0]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.17, 8.85, 3.1416]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [3.905, 8.95, 0]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [6.32, 9.15, 3.1416]}
-  - {id: shelf_1, model: shelf, room: bathroom, pose: [6.395, 7.95, 3.1416]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [0.3, 6.1, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [2.5, 0.5, 1.5708]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [1.95, 3.25, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [5.125, 1.9, 3.1416]}
+  - {id: shelf_1, model: shelf, room: living_room, pose: [0.225, 1.25, 0]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [8.35, 3, 3.1416]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [5.65, 4.3, 0]}
+  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [5.9, 2.05, 1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [2, 9.9, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [0.35, 8.8, 0]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.35, 7.3, 0]}
+  - {id: chair_1, model: chair, room: kitchen, pose: [3.2, 8.15, 3.1416]}
+  - {id: chair_2, model: chair, room: kitchen, pose: [2.85, 10, -1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [5.1, 9.475, -1.5708]}
+  - {id: shelf_2, model: shelf, room: bathroom, pose: [5.95, 6.925, 1.5708]}
 items:
-  - {type: chocolate_box, carrier: coffee_table_1, feature: top}
-  - {type: milk, carrier: fridge_1, feature: inside}
-  - {type: lunch_box, carrier: counter_1, feature: top}
-  - {type: mustard_bottle, carrier: fridge_1, feature: inside}
-  - {type: fork, carrier: counter_1, feature: inside}
-  - {type: headphones, carrier: nightstand_1, feature: top}
-  - {type: gelatin_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: blanket, carrier: sofa_1, feature: top}
-  - {type: laptop, carrier: sofa_1, feature: top}
-  - {type: hand_towel, carrier: shelf_1, feature: inside}
+  - {type: hairdryer, carrier: shelf_2, feature: inside}
+  - {type: board_game, carrier: shelf_1, feature: inside}
+  - {type: potted_meat_can, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: vase, carrier: tv_stand_1, feature: top}
+  - {type: tomato_soup_can, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: pot, carrier: counter_1, feature: top}
+  - {type: card_game, carrier: shelf_1, feature: inside}
+  - {type: cheese, carrier: fridge_1, feature: inside}
+  - {type: router, carrier: tv_stand_1, feature: top}
+  - {type: apple, carrier: counter_1, feature: top}
+  - {type: soap_bottle, carrier: bathtub_1, feature: top}
+  - {type: deodorant, carrier: shelf_2, feature: inside}
+  - {type: hand_towel, carrier: shelf_2, feature: inside}
+  - {type: picture_frame, carrier: shelf_1, feature: top}

@@ -17,37 +17,35 @@ doors:
   - {rooms: [corridor, bedroom], at: [1.85, 6], width_m: 1, open: true}
   - {rooms: [corridor, living_room], at: [6.45, 6], width_m: 1, open: true}
 carriers:
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.6, 1.905, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [2.52, 3.6, 3.1416]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [4, 0.38, 1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [6.57, 2.3, 3.1416]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [3.55, 3.87, -1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [4.95, 0.33, 1.5708]}
-  - {id: bed_1, model: bed, room: kids_room, pose: [7.93, 1.3, 0]}
-  - {id: shelf_1, model: shelf, room: kids_room, pose: [7.45, 3.995, -1.5708]}
-  - {id: bed_2, model: bed, room: bedroom, pose: [2.3, 9.17, -1.5708]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [0.23, 8.55, 0]}
-  - {id: wardrobe_1, model: wardrobe, room: bedroom, pose: [3.25, 6.33, 1.5708]}
-  - {id: dresser_1, model: dresser, room: bedroom, pose: [0.8, 9.92, -1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [4.68, 8.9, 0]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [7.65, 8.3, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [4.455, 6.9, 0]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.6, 1.925, 1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [6.1, 0.4, 1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [3.8, 3.85, -1.5708]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.15, 1.05, 0]}
+  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [5.1, 0.35, 1.5708]}
+  - {id: chair_1, model: chair, room: kitchen, pose: [6.6, 2.75, 3.1416]}
+  - {id: chair_2, model: chair, room: kitchen, pose: [6.6, 2.05, 3.1416]}
+  - {id: bed_1, model: bed, room: kids_room, pose: [7.95, 2.05, 0]}
+  - {id: shelf_1, model: shelf, room: kids_room, pose: [7.125, 3.45, 0]}
+  - {id: chair_3, model: chair, room: kids_room, pose: [10.2, 3.9, -1.5708]}
+  - {id: bed_2, model: bed, room: bedroom, pose: [2.95, 9.15, -1.5708]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [0.7, 9.95, -1.5708]}
+  - {id: wardrobe_1, model: wardrobe, room: bedroom, pose: [0.35, 7.75, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [5.9, 9.5, -1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [4.475, 7.05, 0]}
+  - {id: chair_4, model: chair, room: living_room, pose: [7.75, 6.3, 1.5708]}
 items:
-  - {type: picture_frame, carrier: tv_stand_1, feature: top}
-  - {type: spatula, carrier: counter_1, feature: inside}
-  - {type: candy_bar, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: headphones, carrier: nightstand_1, feature: top}
-  - {type: potted_meat_can, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: tennis_ball, carrier: bed_1, feature: bottom}
-  - {type: sweater, carrier: sofa_1, feature: top}
+  - {type: washcloth, carrier: bathtub_1, feature: sides}
+  - {type: teapot, carrier: counter_1, feature: top}
+  - {type: spoon, carrier: counter_1, feature: inside}
+  - {type: shirt, carrier: wardrobe_1, feature: inside}
   - {type: pudding_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: coffee_machine, carrier: counter_1, feature: top}
-  - {type: card_game, carrier: coffee_table_1, feature: top}
-  - {type: board_game, carrier: shelf_1, feature: inside}
-  - {type: newspaper, carrier: sofa_1, feature: top}
-  - {type: tissue_box, carrier: nightstand_1, feature: top}
-  - {type: book, carrier: nightstand_1, feature: top}
-  - {type: orange, carrier: fridge_1, feature: inside}
-  - {type: router, carrier: tv_stand_1, feature: top}
-  - {type: wine_bottle, carrier: counter_1, feature: top}
+  - {type: salt_shaker, carrier: counter_1, feature: top}
+  - {type: flashlight, carrier: nightstand_1, feature: inside}
+  - {type: wallet, carrier: nightstand_1, feature: inside}
+  - {type: tomato, carrier: fridge_1, feature: inside}
+  - {type: spatula, carrier: counter_1, feature: top}
+  - {type: desk_lamp, carrier: nightstand_1, feature: top}
+  - {type: shoe, carrier: bed_2, feature: bottom}
+  - {type: scrub_brush, carrier: counter_1, feature: inside}
   - {type: electronic_cable, carrier: nightstand_1, feature: inside}
+  - {type: toy_vehicle, carrier: sofa_1, feature: bottom}

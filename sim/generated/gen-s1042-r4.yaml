@@ -13,29 +13,26 @@ doors:
   - {rooms: [hall, bathroom], at: [6.6, 4.9], width_m: 1, open: true}
   - {rooms: [hall, kitchen], at: [3, 7.7], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: hall, pose: [6.5, 7.495, -1.5708]}
-  - {id: dresser_1, model: dresser, room: hall, pose: [0.28, 7.05, 0]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [3.1, 4.42, -1.5708]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [2.45, 2.25, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [1.65, 0.255, 1.5708]}
-  - {id: shelf_2, model: shelf, room: living_room, pose: [4.495, 2.7, 3.1416]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [6.95, 2.305, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [5.35, 2.18, 1.5708]}
-  - {id: toilet_1, model: toilet, room: bathroom, pose: [7.7, 4.52, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.38, 10.1, 0]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [2.8, 11.57, -1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [1.2, 8.03, 1.5708]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [0.28, 11.5, 0]}
+  - {id: shelf_1, model: shelf, room: hall, pose: [6.5, 7.475, -1.5708]}
+  - {id: dresser_1, model: dresser, room: hall, pose: [0.3, 7.05, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [3.1, 4.4, -1.5708]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [3.55, 1.25, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [1.55, 0.275, 1.5708]}
+  - {id: shelf_2, model: shelf, room: living_room, pose: [0.225, 2.35, 0]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [5.95, 2.325, 1.5708]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [7.3, 2.2, 1.5708]}
+  - {id: shelf_3, model: shelf, room: bathroom, pose: [5.25, 4.675, -1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.4, 10.95, 0]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [1.6, 8.05, 1.5708]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [3.5, 11.55, -1.5708]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [2.25, 11.55, -1.5708]}
+  - {id: chair_1, model: chair, room: kitchen, pose: [0.3, 10.05, 0]}
 items:
-  - {type: lemon, carrier: counter_1, feature: top}
-  - {type: clock, carrier: shelf_2, feature: top}
-  - {type: bread, carrier: counter_1, feature: top}
-  - {type: bowl, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: plunger, carrier: toilet_1, feature: sides}
-  - {type: egg, carrier: fridge_1, feature: inside}
-  - {type: toaster, carrier: counter_1, feature: top}
-  - {type: pear, carrier: counter_1, feature: top}
-  - {type: laptop, carrier: sofa_1, feature: top}
-  - {type: master_chef_can, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: sponge, carrier: counter_1, feature: top}
-  - {type: boot, carrier: shelf_1, feature: sides}
+  - {type: deodorant, carrier: shelf_3, feature: inside}
+  - {type: mug, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: puzzle_game, carrier: shelf_2, feature: inside}
+  - {type: newspaper, carrier: coffee_table_1, feature: top}
+  - {type: router, carrier: tv_stand_1, feature: top}
+  - {type: knife, carrier: counter_2, feature: top}
+  - {type: cereal, carrier: counter_1, feature: top}
+  - {type: sparkling_water, carrier: fridge_1, feature: inside}

@@ -19,44 +19,40 @@ doors:
   - {rooms: [corridor, living_room], at: [4.75, 5.9], width_m: 1, open: true}
   - {rooms: [corridor, bedroom], at: [10.4, 5.9], width_m: 1, open: true}
 carriers:
-  - {id: dresser_1, model: dresser, room: corridor, pose: [13.12, 5.2, 3.1416]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.3, 1.605, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [2.3, 3.72, -1.5708]}
-  - {id: toilet_1, model: toilet, room: bathroom, pose: [2.7, 1.58, 1.5708]}
-  - {id: shelf_1, model: shelf, room: laundry_room, pose: [5, 0.205, 1.5708]}
-  - {id: shelf_2, model: shelf, room: laundry_room, pose: [3.305, 2.5, 0]}
-  - {id: counter_1, model: counter, room: laundry_room, pose: [3.43, 0.75, 0]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: laundry_room, pose: [5.97, 2.1, 3.1416]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [9.05, 0.88, 1.5708]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [6.63, 2.25, 0]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [9.77, 2.45, 3.1416]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [8.2, 0.78, 1.5708]}
-  - {id: shelf_3, model: shelf, room: laundry_room_2, pose: [0.205, 7, 0]}
-  - {id: counter_3, model: counter, room: laundry_room_2, pose: [3.57, 8.15, 3.1416]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [9.12, 7.55, 3.1416]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [5.65, 9, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [6.55, 6.155, 1.5708]}
-  - {id: shelf_4, model: shelf, room: living_room, pose: [7.35, 10.295, -1.5708]}
-  - {id: shelf_5, model: shelf, room: living_room, pose: [4.105, 7.55, 0]}
-  - {id: chair_2, model: chair, room: living_room, pose: [9.32, 9.75, 3.1416]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [12.37, 9.25, 3.1416]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [12.95, 6.13, 1.5708]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [13.17, 8, 3.1416]}
-  - {id: wardrobe_1, model: wardrobe, room: bedroom, pose: [9.93, 7.65, 0]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [13.1, 5.2, 3.1416]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.3, 1.625, 1.5708]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [2.7, 3.7, -1.5708]}
+  - {id: shelf_1, model: shelf, room: laundry_room, pose: [5.55, 0.225, 1.5708]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: laundry_room, pose: [4.1, 0.35, 1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [9.05, 0.9, 1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [6.65, 3.1, 0]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [7.85, 0.85, 1.5708]}
+  - {id: chair_1, model: chair, room: kitchen, pose: [9.8, 2.5, 3.1416]}
+  - {id: shelf_2, model: shelf, room: laundry_room_2, pose: [0.225, 6.85, 0]}
+  - {id: shelf_3, model: shelf, room: laundry_room_2, pose: [0.225, 8.65, 0]}
+  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: laundry_room_2, pose: [3.55, 7.85, 3.1416]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [9.1, 8.6, 3.1416]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [5.15, 8.4, 0]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [8.2, 6.175, 1.5708]}
+  - {id: shelf_4, model: shelf, room: living_room, pose: [5.95, 6.125, 1.5708]}
+  - {id: shelf_5, model: shelf, room: living_room, pose: [6.85, 10.275, -1.5708]}
+  - {id: chair_2, model: chair, room: living_room, pose: [6.85, 6.2, 1.5708]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [10.65, 9.15, -1.5708]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [12.7, 9.95, -1.5708]}
+  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [13.15, 7.35, 3.1416]}
 items:
   - {type: sparkling_water, carrier: fridge_1, feature: inside}
-  - {type: medicine, carrier: kitchen_cabinet_2, feature: inside}
-  - {type: belt, carrier: wardrobe_1, feature: inside}
-  - {type: lunch_box, carrier: counter_2, feature: top}
-  - {type: pear, carrier: counter_2, feature: top}
-  - {type: shoe, carrier: bed_1, feature: bottom}
-  - {type: watering_can, carrier: shelf_5, feature: sides}
-  - {type: dress, carrier: wardrobe_1, feature: inside}
-  - {type: cereal, carrier: counter_2, feature: top}
-  - {type: pudding_box, carrier: kitchen_cabinet_2, feature: inside}
-  - {type: candy_bar, carrier: coffee_table_1, feature: top}
-  - {type: backpack, carrier: bed_1, feature: sides}
-  - {type: book, carrier: shelf_4, feature: inside}
-  - {type: box, carrier: wardrobe_1, feature: top}
-  - {type: plunger, carrier: toilet_1, feature: sides}
-  - {type: jar, carrier: fridge_1, feature: inside}
+  - {type: apple, carrier: fridge_1, feature: inside}
+  - {type: salt_shaker, carrier: counter_1, feature: top}
+  - {type: laptop, carrier: bed_1, feature: top}
+  - {type: board_game, carrier: shelf_4, feature: inside}
+  - {type: hand_towel, carrier: counter_2, feature: top}
+  - {type: card_game, carrier: shelf_4, feature: inside}
+  - {type: master_chef_can, carrier: counter_1, feature: top}
+  - {type: cereal, carrier: counter_1, feature: top}
+  - {type: kettle, carrier: counter_2, feature: top}
+  - {type: vase, carrier: tv_stand_1, feature: top}
+  - {type: basket, carrier: shelf_1, feature: sides}
+  - {type: camera, carrier: shelf_4, feature: inside}
+  - {type: wine_bottle, carrier: counter_1, feature: top}
+  - {type: watch, carrier: nightstand_2, feature: top}

@@ -23,51 +23,50 @@ doors:
   - {rooms: [corridor, kids_room_2], at: [11.8, 5.3], width_m: 1, open: true}
   - {rooms: [corridor, kitchen], at: [15.2, 5.3], width_m: 1, open: true}
 carriers:
-  - {id: dresser_1, model: dresser, room: corridor, pose: [10.15, 5.02, -1.5708]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [1.03, 1.6, 0]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [3.1, 0.63, 1.5708]}
-  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [0.23, 3.15, 0]}
-  - {id: bed_2, model: bed, room: kids_room, pose: [6.7, 2.57, -1.5708]}
-  - {id: shelf_1, model: shelf, room: kids_room, pose: [4.35, 0.205, 1.5708]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [8.9, 1.305, 1.5708]}
-  - {id: table_1, model: table, room: dining_room, pose: [11.9, 1.5, 0]}
-  - {id: chair_1, model: chair, room: dining_room, pose: [13.52, 3, 3.1416]}
-  - {id: chair_2, model: chair, room: dining_room, pose: [13.45, 0.38, 1.5708]}
-  - {id: shelf_2, model: shelf, room: laundry_room, pose: [2.7, 8.595, -1.5708]}
-  - {id: shelf_3, model: shelf, room: laundry_room, pose: [1.7, 8.595, -1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [4.28, 7.1, 0]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [6.9, 8, 1.5708]}
-  - {id: shelf_4, model: shelf, room: living_room, pose: [8.1, 5.505, 1.5708]}
-  - {id: chair_3, model: chair, room: living_room, pose: [8.15, 9.02, -1.5708]}
-  - {id: bed_3, model: bed, room: kids_room_2, pose: [11.25, 8.47, -1.5708]}
-  - {id: shelf_5, model: shelf, room: kids_room_2, pose: [8.905, 7.6, 0]}
-  - {id: desk_1, model: desk, room: kids_room_2, pose: [10.25, 5.68, 1.5708]}
-  - {id: chair_4, model: chair, room: kids_room_2, pose: [9.8, 9.22, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [13.18, 6.8, 0]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [16.57, 7.35, 3.1416]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [13.8, 8.47, -1.5708]}
-  - {id: chair_5, model: chair, room: kitchen, pose: [13.08, 5.7, 0]}
-  - {id: chair_6, model: chair, room: kitchen, pose: [16.2, 5.58, 1.5708]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [10.15, 5, -1.5708]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [1.05, 1.6, 0]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [0.25, 3.15, 0]}
+  - {id: bed_2, model: bed, room: kids_room, pose: [6.65, 1.15, 3.1416]}
+  - {id: shelf_1, model: shelf, room: kids_room, pose: [7.475, 2.9, 3.1416]}
+  - {id: chair_1, model: chair, room: kids_room, pose: [4.1, 0.3, 1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [8.7, 1.325, 1.5708]}
+  - {id: chair_2, model: chair, room: dining_room, pose: [10.85, 0.4, 1.5708]}
+  - {id: shelf_2, model: shelf, room: laundry_room, pose: [3.575, 6.9, 3.1416]}
+  - {id: shelf_3, model: shelf, room: laundry_room, pose: [2.95, 8.575, -1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [6.3, 8.8, -1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [4.075, 6.9, 0]}
+  - {id: shelf_4, model: shelf, room: living_room, pose: [8.475, 8.25, 3.1416]}
+  - {id: chair_3, model: chair, room: living_room, pose: [8.4, 5.7, 3.1416]}
+  - {id: bed_3, model: bed, room: kids_room_2, pose: [11.05, 8.45, -1.5708]}
+  - {id: shelf_5, model: shelf, room: kids_room_2, pose: [8.925, 8.85, 0]}
+  - {id: dresser_2, model: dresser, room: kids_room_2, pose: [9, 6.15, 0]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [16.4, 8.4, -1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [14.05, 8.45, -1.5708]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [13.15, 6.75, 0]}
+  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [15.4, 8.45, -1.5708]}
+  - {id: chair_5, model: chair, room: kitchen, pose: [13.1, 5.7, 0]}
 items:
-  - {type: cheese, carrier: fridge_1, feature: inside}
-  - {type: butter, carrier: fridge_1, feature: inside}
-  - {type: rubiks_cube, carrier: desk_1, feature: top}
-  - {type: pear, carrier: fridge_1, feature: inside}
-  - {type: desk_lamp, carrier: nightstand_1, feature: top}
-  - {type: plate, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: medicine, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: toy_basketball, carrier: bed_2, feature: sides}
+  - {type: scrub_brush, carrier: counter_1, feature: inside}
+  - {type: toy_vehicle, carrier: sofa_1, feature: bottom}
   - {type: potted_meat_can, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: blanket, carrier: sofa_1, feature: top}
-  - {type: toy_vehicle, carrier: shelf_1, feature: inside}
-  - {type: crayon, carrier: desk_1, feature: top}
-  - {type: picture_frame, carrier: shelf_4, feature: top}
-  - {type: washcloth, carrier: bathtub_1, feature: sides}
-  - {type: orange, carrier: fridge_1, feature: inside}
-  - {type: electronic_cable, carrier: nightstand_2, feature: inside}
-  - {type: tennis_ball, carrier: bed_3, feature: bottom}
-  - {type: video_game, carrier: shelf_1, feature: inside}
-  - {type: tissue_box, carrier: nightstand_2, feature: top}
-  - {type: wallet, carrier: nightstand_2, feature: inside}
-  - {type: toy_animal, carrier: bed_3, feature: top}
-  - {type: sock, carrier: bed_1, feature: bottom}
-  - {type: strawberry, carrier: fridge_1, feature: inside}
+  - {type: electronic_cable, carrier: nightstand_1, feature: inside}
+  - {type: candy_bar, carrier: kitchen_cabinet_2, feature: inside}
+  - {type: mug, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: salt_shaker, carrier: counter_1, feature: top}
+  - {type: towel, carrier: shelf_3, feature: inside}
+  - {type: desk_lamp, carrier: nightstand_1, feature: top}
+  - {type: water_bottle, carrier: fridge_1, feature: inside}
+  - {type: apple, carrier: counter_1, feature: top}
+  - {type: shoe, carrier: bed_1, feature: bottom}
+  - {type: picture_frame, carrier: nightstand_1, feature: top}
+  - {type: watering_can, carrier: shelf_4, feature: sides}
+  - {type: lego_duplo, carrier: shelf_1, feature: inside}
+  - {type: spoon, carrier: counter_1, feature: inside}
+  - {type: newspaper, carrier: sofa_1, feature: top}
+  - {type: action_figure, carrier: shelf_5, feature: inside}
+  - {type: pan, carrier: counter_1, feature: top}
+  - {type: basket, carrier: shelf_3, feature: sides}
+  - {type: sparkling_water, carrier: fridge_1, feature: inside}
+  - {type: toy, carrier: bed_3, feature: bottom}
+  - {type: banana, carrier: counter_1, feature: top}

@@ -21,46 +21,42 @@ doors:
   - {rooms: [corridor, kitchen], at: [3.85, 6], width_m: 1, open: true}
   - {rooms: [corridor, bedroom_2], at: [8.6, 6], width_m: 1, open: true}
 carriers:
-  - {id: dresser_1, model: dresser, room: corridor, pose: [14.12, 5.25, 3.1416]}
-  - {id: shelf_1, model: shelf, room: storage_room, pose: [2.495, 3.65, 3.1416]}
-  - {id: shelf_2, model: shelf, room: storage_room, pose: [1.3, 1.705, 1.5708]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [3.105, 2.1, 0]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [4.7, 1.38, 1.5708]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [8.27, 1.9, 3.1416]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [8.8, 3.97, -1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [13.92, 1.65, 3.1416]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [11.35, 1.3, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [12.5, 3.945, -1.5708]}
-  - {id: shelf_3, model: shelf, room: living_room, pose: [9.505, 2.55, 0]}
-  - {id: bed_2, model: bed, room: kids_room, pose: [2.07, 8.15, 3.1416]}
-  - {id: shelf_4, model: shelf, room: kids_room, pose: [2.15, 6.205, 1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [6.72, 8.95, 3.1416]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [5.25, 6.33, 1.5708]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [3.43, 8.35, 0]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [6.6, 6.33, 1.5708]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [6.77, 8, 3.1416]}
-  - {id: bed_3, model: bed, room: bedroom_2, pose: [8.13, 8.05, 0]}
-  - {id: nightstand_2, model: nightstand, room: bedroom_2, pose: [8.1, 9.97, -1.5708]}
-  - {id: nightstand_3, model: nightstand, room: bedroom_2, pose: [9.97, 9.4, 3.1416]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [14.1, 5.25, 3.1416]}
+  - {id: shelf_1, model: shelf, room: storage_room, pose: [1.3, 1.725, 1.5708]}
+  - {id: shelf_2, model: shelf, room: storage_room, pose: [2.2, 3.975, -1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [4.55, 1.525, 1.5708]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [3.2, 3.9, -1.5708]}
+  - {id: toilet_1, model: toilet, room: bathroom, pose: [3.2, 1.5, 1.5708]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [6.75, 1.75, 0]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [6.65, 3.95, -1.5708]}
+  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [8.7, 3.95, -1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [12.8, 3.7, -1.5708]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [11.2, 1.45, 0]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [14.125, 1.15, 3.1416]}
+  - {id: chair_1, model: chair, room: living_room, pose: [9.75, 0.3, 1.5708]}
+  - {id: bed_2, model: bed, room: kids_room, pose: [2.05, 8.15, 3.1416]}
+  - {id: dresser_2, model: dresser, room: kids_room, pose: [2.8, 6.65, 3.1416]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [6.7, 8.75, 3.1416]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [6.75, 7, 3.1416]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [3.85, 9.15, -1.5708]}
+  - {id: chair_2, model: chair, room: kitchen, pose: [5, 9.2, -1.5708]}
+  - {id: chair_3, model: chair, room: kitchen, pose: [5, 6.3, 1.5708]}
+  - {id: bed_3, model: bed, room: bedroom_2, pose: [9.15, 8.2, 3.1416]}
 items:
-  - {type: mug, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: towel, carrier: bathtub_1, feature: sides}
-  - {type: game_console, carrier: tv_stand_1, feature: inside}
-  - {type: master_chef_can, carrier: kitchen_cabinet_2, feature: inside}
-  - {type: blanket, carrier: sofa_1, feature: top}
-  - {type: stuffed_toy, carrier: bed_2, feature: top}
-  - {type: baseball, carrier: shelf_4, feature: inside}
-  - {type: razor, carrier: sink_1, feature: top}
-  - {type: picture_frame, carrier: shelf_3, feature: top}
-  - {type: router, carrier: tv_stand_1, feature: top}
-  - {type: pudding_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: clock, carrier: nightstand_2, feature: top}
-  - {type: scrub_brush, carrier: counter_2, feature: inside}
-  - {type: toilet_paper, carrier: shelf_2, feature: inside}
-  - {type: salt_shaker, carrier: counter_1, feature: top}
-  - {type: bread, carrier: counter_2, feature: top}
-  - {type: cake_mix, carrier: kitchen_cabinet_2, feature: inside}
-  - {type: coffee_pod, carrier: counter_1, feature: top}
-  - {type: lettuce, carrier: fridge_1, feature: inside}
   - {type: cup, carrier: coffee_table_1, feature: top}
+  - {type: toy_vehicle, carrier: sofa_1, feature: bottom}
+  - {type: sweater, carrier: sofa_1, feature: top}
+  - {type: duct_tape, carrier: shelf_2, feature: inside}
+  - {type: lego_duplo, carrier: bed_2, feature: bottom}
+  - {type: backpack, carrier: bed_1, feature: sides}
+  - {type: battery, carrier: shelf_2, feature: inside}
+  - {type: comb, carrier: sink_1, feature: top}
+  - {type: salt_shaker, carrier: counter_2, feature: top}
+  - {type: strawberry, carrier: fridge_1, feature: inside}
+  - {type: toothpaste, carrier: sink_1, feature: top}
+  - {type: book, carrier: coffee_table_1, feature: top}
+  - {type: glasses, carrier: nightstand_1, feature: top}
+  - {type: teapot, carrier: counter_2, feature: top}
+  - {type: toy_basketball, carrier: bed_2, feature: sides}
   - {type: light_bulb, carrier: shelf_2, feature: inside}
+  - {type: mustard_bottle, carrier: fridge_1, feature: inside}

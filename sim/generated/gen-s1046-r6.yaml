@@ -17,40 +17,35 @@ doors:
   - {rooms: [corridor, bedroom], at: [1.1, 6.6], width_m: 1, open: true}
   - {rooms: [corridor, kids_room], at: [5.3, 6.6], width_m: 1, open: true}
 carriers:
-  - {id: dresser_1, model: dresser, room: corridor, pose: [12.62, 5.55, 3.1416]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.8, 2.405, 1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [0.5, 4.52, -1.5708]}
-  - {id: toilet_1, model: toilet, room: bathroom, pose: [0.45, 2.38, 1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [8.12, 1.85, 3.1416]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [5.1, 2.15, 0]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [4.55, 0.255, 1.5708]}
-  - {id: shelf_1, model: shelf, room: living_room, pose: [4.1, 4.595, -1.5708]}
-  - {id: chair_1, model: chair, room: living_room, pose: [7.85, 4.52, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [11.2, 1.18, 1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [9.55, 1.13, 1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [12.57, 3.7, 3.1416]}
-  - {id: chair_2, model: chair, room: kitchen, pose: [12.62, 1.35, 3.1416]}
-  - {id: chair_3, model: chair, room: kitchen, pose: [12.62, 2.6, 3.1416]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [1.03, 8.95, 0]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [2.55, 6.83, 1.5708]}
-  - {id: bed_2, model: bed, room: kids_room, pose: [4.23, 9.3, 0]}
-  - {id: shelf_2, model: shelf, room: kids_room, pose: [3.8, 6.805, 1.5708]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [12.6, 5.55, 3.1416]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [1.8, 2.425, 1.5708]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [0.4, 2.3, 1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [8.1, 1.95, 3.1416]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [4.45, 2, 0]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [7.4, 4.525, -1.5708]}
+  - {id: shelf_1, model: shelf, room: living_room, pose: [3.8, 4.575, -1.5708]}
+  - {id: chair_1, model: chair, room: living_room, pose: [3.2, 0.6, 0]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [12.5, 1.7, 3.1416]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [9.5, 1.15, 1.5708]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [12.55, 4, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [12.55, 2.8, 3.1416]}
+  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [8.95, 3.05, 0]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [2.95, 7.25, 3.1416]}
+  - {id: bed_2, model: bed, room: kids_room, pose: [5.45, 9.1, 3.1416]}
+  - {id: shelf_2, model: shelf, room: kids_room, pose: [3.425, 7.2, 0]}
 items:
-  - {type: bread, carrier: counter_1, feature: top}
-  - {type: jar, carrier: fridge_1, feature: inside}
-  - {type: watering_can, carrier: shelf_1, feature: sides}
-  - {type: coffee_machine, carrier: counter_1, feature: top}
-  - {type: tomato, carrier: fridge_1, feature: inside}
-  - {type: sugar_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: router, carrier: tv_stand_1, feature: top}
-  - {type: credit_card, carrier: nightstand_1, feature: inside}
-  - {type: butter, carrier: fridge_1, feature: inside}
-  - {type: action_figure, carrier: shelf_2, feature: inside}
-  - {type: banana, carrier: counter_1, feature: top}
-  - {type: chopping_board, carrier: counter_1, feature: inside}
+  - {type: potted_meat_can, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: mug, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: puzzle_game, carrier: shelf_1, feature: inside}
+  - {type: washcloth, carrier: bathtub_1, feature: sides}
   - {type: crayon, carrier: shelf_2, feature: inside}
-  - {type: toy_airplane, carrier: shelf_2, feature: top}
-  - {type: candle, carrier: coffee_table_1, feature: top}
+  - {type: tennis_ball, carrier: bed_2, feature: bottom}
+  - {type: face_moisturizer, carrier: sink_1, feature: top}
+  - {type: battery, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: teapot, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: shampoo, carrier: bathtub_1, feature: top}
+  - {type: chopping_board, carrier: counter_1, feature: top}
+  - {type: coffee_pod, carrier: kitchen_cabinet_2, feature: inside}
   - {type: sponge, carrier: counter_1, feature: top}
-  - {type: toy_instrument, carrier: bed_2, feature: bottom}
-  - {type: coffee_pod, carrier: counter_1, feature: top}
+  - {type: clock, carrier: nightstand_1, feature: top}
+  - {type: cake_mix, carrier: kitchen_cabinet_1, feature: inside}

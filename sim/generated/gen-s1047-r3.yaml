@@ -11,20 +11,20 @@ doors:
   - {rooms: [hall, living_room], at: [1.15, 4.1], width_m: 1, open: true}
   - {rooms: [hall, kitchen], at: [0.95, 6.9], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: hall, pose: [3.85, 4.305, 1.5708]}
-  - {id: dresser_1, model: dresser, room: hall, pose: [3.85, 6.62, -1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [4.02, 2.8, 3.1416]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [1.75, 1.7, 0]}
-  - {id: chair_1, model: chair, room: living_room, pose: [3.9, 0.28, 1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [1.15, 9.92, -1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [2.6, 7.23, 1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [2.7, 9.97, -1.5708]}
+  - {id: shelf_1, model: shelf, room: hall, pose: [3.85, 4.325, 1.5708]}
+  - {id: dresser_1, model: dresser, room: hall, pose: [3.85, 6.6, -1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [4, 2.8, 3.1416]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [1.1, 1.4, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [3.1, 0.275, 1.5708]}
+  - {id: chair_1, model: chair, room: living_room, pose: [2.15, 3.8, -1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [0.4, 9.8, 0]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [2.8, 7.25, 1.5708]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [3.35, 9.55, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [0.35, 8.85, 0]}
 items:
-  - {type: bottle, carrier: fridge_1, feature: inside}
-  - {type: hand_towel, carrier: counter_1, feature: top}
-  - {type: scarf, carrier: dresser_1, feature: inside}
-  - {type: sponge, carrier: counter_1, feature: top}
-  - {type: book, carrier: coffee_table_1, feature: top}
-  - {type: bread, carrier: counter_1, feature: top}
-  - {type: fork, carrier: counter_1, feature: inside}
-  - {type: toy, carrier: sofa_1, feature: bottom}
+  - {type: chopping_board, carrier: counter_1, feature: top}
+  - {type: salt_shaker, carrier: counter_1, feature: top}
+  - {type: orange, carrier: coffee_table_1, feature: top}
+  - {type: pot, carrier: counter_1, feature: top}
+  - {type: knife, carrier: counter_2, feature: inside}
+  - {type: soap_bottle, carrier: counter_1, feature: top}

@@ -15,29 +15,31 @@ doors:
   - {rooms: [corridor, living_room], at: [2.65, 5.3], width_m: 1, open: true}
   - {rooms: [corridor, bathroom], at: [7.55, 5.3], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: corridor, pose: [0.205, 4.05, 0]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [1.03, 1.6, 0]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [0.23, 2.9, 0]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [3.68, 1.85, 0]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [5.8, 0.33, 1.5708]}
-  - {id: counter_2, model: counter, room: kitchen, pose: [4, 0.33, 1.5708]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [5.55, 3.17, -1.5708]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [6.32, 1.7, 3.1416]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [5.32, 7.2, 3.1416]}
-  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [2.45, 7.55, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [0.255, 8, 0]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [7.25, 7.795, -1.5708]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [6.45, 5.58, 1.5708]}
+  - {id: shelf_1, model: shelf, room: corridor, pose: [0.225, 4.05, 0]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [1.05, 1.6, 0]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [0.25, 2.9, 0]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [3.7, 1.85, 0]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [5.8, 0.35, 1.5708]}
+  - {id: counter_2, model: counter, room: kitchen, pose: [6.25, 2.6, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [3.65, 0.8, 0]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [5.3, 7.65, 3.1416]}
+  - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [2.95, 7.9, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [0.275, 8.15, 0]}
+  - {id: shelf_2, model: shelf, room: living_room, pose: [0.225, 6.3, 0]}
+  - {id: shelf_3, model: shelf, room: living_room, pose: [5.575, 5.9, 3.1416]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [6.9, 7.775, -1.5708]}
 items:
-  - {type: spray_bottle, carrier: sink_1, feature: top}
-  - {type: mug, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: scissors, carrier: counter_1, feature: inside}
-  - {type: sparkling_water, carrier: fridge_1, feature: inside}
-  - {type: bottle, carrier: counter_2, feature: top}
-  - {type: sponge, carrier: counter_2, feature: top}
-  - {type: chopping_board, carrier: counter_2, feature: top}
-  - {type: gelatin_box, carrier: kitchen_cabinet_1, feature: inside}
-  - {type: egg_carton, carrier: fridge_1, feature: inside}
-  - {type: candle, carrier: coffee_table_1, feature: top}
-  - {type: wine_bottle, carrier: counter_1, feature: top}
+  - {type: lettuce, carrier: fridge_1, feature: inside}
+  - {type: sponge, carrier: counter_1, feature: top}
+  - {type: toaster, carrier: counter_1, feature: top}
+  - {type: battery, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: sweater, carrier: sofa_1, feature: top}
+  - {type: shampoo, carrier: bathtub_1, feature: top}
+  - {type: hair_conditioner, carrier: bathtub_1, feature: top}
+  - {type: soap_bottle, carrier: counter_2, feature: top}
+  - {type: egg, carrier: fridge_1, feature: inside}
+  - {type: watering_can, carrier: shelf_3, feature: sides}
+  - {type: cereal, carrier: counter_2, feature: top}
   - {type: vase, carrier: tv_stand_1, feature: top}
+  - {type: mug, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: egg_carton, carrier: fridge_1, feature: inside}

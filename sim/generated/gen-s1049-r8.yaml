@@ -21,48 +21,51 @@ doors:
   - {rooms: [corridor, bathroom], at: [6.35, 6.1], width_m: 1, open: true}
   - {rooms: [corridor, bedroom_2], at: [8.7, 6.1], width_m: 1, open: true}
 carriers:
-  - {id: shelf_1, model: shelf, room: corridor, pose: [4.05, 4.605, 1.5708]}
-  - {id: dresser_1, model: dresser, room: corridor, pose: [11.25, 4.68, 1.5708]}
-  - {id: sofa_1, model: sofa, room: living_room, pose: [1.2, 0.98, 1.5708]}
+  - {id: shelf_1, model: shelf, room: corridor, pose: [4.05, 4.625, 1.5708]}
+  - {id: dresser_1, model: dresser, room: corridor, pose: [11.25, 4.7, 1.5708]}
+  - {id: sofa_1, model: sofa, room: living_room, pose: [1.2, 1, 1.5708]}
   - {id: coffee_table_1, model: coffee_table, room: living_room, pose: [3.2, 1.65, 1.5708]}
-  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [0.255, 3.5, 0]}
-  - {id: shelf_2, model: shelf, room: living_room, pose: [3.4, 4.195, -1.5708]}
-  - {id: fridge_1, model: fridge, room: kitchen, pose: [5.9, 1.38, 1.5708]}
-  - {id: counter_1, model: counter, room: kitchen, pose: [8.17, 2.7, 3.1416]}
-  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [5.05, 4.07, -1.5708]}
-  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [4.43, 2.35, 0]}
-  - {id: chair_1, model: chair, room: kitchen, pose: [6.7, 1.28, 1.5708]}
-  - {id: table_1, model: table, room: dining_room, pose: [11.45, 2.75, 1.5708]}
-  - {id: chair_2, model: chair, room: dining_room, pose: [8.95, 1.48, 1.5708]}
-  - {id: chair_3, model: chair, room: dining_room, pose: [8.78, 2.9, 0]}
-  - {id: chair_4, model: chair, room: dining_room, pose: [10.05, 1.48, 1.5708]}
-  - {id: bed_1, model: bed, room: bedroom, pose: [13.9, 1.03, 1.5708]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [16.17, 0.85, 3.1416]}
-  - {id: wardrobe_1, model: wardrobe, room: bedroom, pose: [16.07, 2.55, 3.1416]}
-  - {id: bed_2, model: bed, room: kids_room, pose: [1.03, 8.35, 0]}
-  - {id: shelf_3, model: shelf, room: kids_room, pose: [3.795, 9.15, 3.1416]}
-  - {id: dresser_2, model: dresser, room: kids_room, pose: [3.72, 7.7, 3.1416]}
-  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [4.405, 7.25, 0]}
-  - {id: sink_1, model: sink, room: bathroom, pose: [4.28, 8.7, 0]}
-  - {id: toilet_1, model: toilet, room: bathroom, pose: [6.72, 8.05, 3.1416]}
-  - {id: bed_3, model: bed, room: bedroom_2, pose: [8.13, 8.4, 0]}
-  - {id: nightstand_2, model: nightstand, room: bedroom_2, pose: [10.87, 7.95, 3.1416]}
-  - {id: nightstand_3, model: nightstand, room: bedroom_2, pose: [7.65, 6.33, 1.5708]}
-  - {id: wardrobe_2, model: wardrobe, room: bedroom_2, pose: [10.1, 6.43, 1.5708]}
+  - {id: tv_stand_1, model: tv_stand, room: living_room, pose: [0.275, 3.5, 0]}
+  - {id: shelf_2, model: shelf, room: living_room, pose: [3.4, 4.175, -1.5708]}
+  - {id: fridge_1, model: fridge, room: kitchen, pose: [5.9, 1.4, 1.5708]}
+  - {id: counter_1, model: counter, room: kitchen, pose: [8.15, 2.7, 3.1416]}
+  - {id: kitchen_cabinet_1, model: kitchen_cabinet, room: kitchen, pose: [5.05, 4.05, -1.5708]}
+  - {id: kitchen_cabinet_2, model: kitchen_cabinet, room: kitchen, pose: [4.7, 1.35, 1.5708]}
+  - {id: chair_1, model: chair, room: kitchen, pose: [8.2, 1.65, 3.1416]}
+  - {id: table_1, model: table, room: dining_room, pose: [10.75, 2.25, 0]}
+  - {id: chair_2, model: chair, room: dining_room, pose: [12.3, 3.8, 3.1416]}
+  - {id: chair_3, model: chair, room: dining_room, pose: [9.1, 1.5, 1.5708]}
+  - {id: bed_1, model: bed, room: bedroom, pose: [15.35, 1.9, 3.1416]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [12.85, 0.6, 0]}
+  - {id: nightstand_2, model: nightstand, room: bedroom, pose: [13.65, 4.15, -1.5708]}
+  - {id: bed_2, model: bed, room: kids_room, pose: [2.15, 9.05, -1.5708]}
+  - {id: shelf_3, model: shelf, room: kids_room, pose: [0.75, 9.875, -1.5708]}
+  - {id: bathtub_1, model: bathtub, room: bathroom, pose: [5.35, 8.775, -1.5708]}
+  - {id: sink_1, model: sink, room: bathroom, pose: [4.3, 7, 0]}
+  - {id: toilet_1, model: toilet, room: bathroom, pose: [6.7, 8.8, -1.5708]}
+  - {id: bed_3, model: bed, room: bedroom_2, pose: [10.05, 8.25, 3.1416]}
+  - {id: nightstand_3, model: nightstand, room: bedroom_2, pose: [10.85, 6.55, 3.1416]}
 items:
-  - {type: video_game, carrier: tv_stand_1, feature: inside}
-  - {type: strawberry, carrier: fridge_1, feature: inside}
-  - {type: mustard_bottle, carrier: fridge_1, feature: inside}
-  - {type: picture_frame, carrier: tv_stand_1, feature: top}
-  - {type: book, carrier: shelf_2, feature: inside}
-  - {type: salt_shaker, carrier: counter_1, feature: top}
-  - {type: toy_airplane, carrier: shelf_3, feature: top}
-  - {type: sponge, carrier: counter_1, feature: top}
-  - {type: wine_bottle, carrier: table_1, feature: top}
-  - {type: electronic_cable, carrier: nightstand_3, feature: inside}
-  - {type: orange, carrier: counter_1, feature: top}
-  - {type: face_moisturizer, carrier: sink_1, feature: top}
-  - {type: butter, carrier: fridge_1, feature: inside}
-  - {type: headphones, carrier: sofa_1, feature: top}
-  - {type: towel, carrier: bathtub_1, feature: sides}
+  - {type: lunch_box, carrier: kitchen_cabinet_2, feature: inside}
+  - {type: toilet_paper, carrier: toilet_1, feature: sides}
+  - {type: spoon, carrier: counter_1, feature: inside}
+  - {type: plate, carrier: kitchen_cabinet_1, feature: inside}
+  - {type: desk_lamp, carrier: nightstand_3, feature: top}
+  - {type: pot, carrier: counter_1, feature: inside}
+  - {type: jar, carrier: fridge_1, feature: inside}
+  - {type: board_game, carrier: shelf_2, feature: inside}
+  - {type: razor, carrier: sink_1, feature: top}
   - {type: toy_basketball, carrier: bed_2, feature: sides}
+  - {type: toothbrush, carrier: sink_1, feature: top}
+  - {type: lego_duplo, carrier: bed_2, feature: bottom}
+  - {type: video_game, carrier: shelf_3, feature: inside}
+  - {type: rubiks_cube, carrier: shelf_3, feature: inside}
+  - {type: lipstick, carrier: sink_1, feature: top}
+  - {type: puzzle_game, carrier: shelf_2, feature: inside}
+  - {type: camera, carrier: shelf_2, feature: inside}
+  - {type: cake_mix, carrier: kitchen_cabinet_2, feature: inside}
+  - {type: kettle, carrier: counter_1, feature: top}
+  - {type: scissors, carrier: counter_1, feature: inside}
+  - {type: face_moisturizer, carrier: sink_1, feature: top}
+  - {type: pear, carrier: counter_1, feature: top}
+  - {type: master_chef_can, carrier: kitchen_cabinet_2, feature: inside}

@@ -1,203 +1,203 @@
 # The searches of `godhs-bt bench search --set generated`: 200 over 50 generated homes (the
 # scene files beside this one), 3 kept and 1 misplaced per home. Made by
 # scripts/make_generated_set.py; the format is godhs_bt.episodes.targets'.
-- {scene: gen-s1000-r9.yaml, target: mug}
-- {scene: gen-s1000-r9.yaml, target: scarf}
+- {scene: gen-s1000-r9.yaml, target: potato}
+- {scene: gen-s1000-r9.yaml, target: razor}
 - {scene: gen-s1000-r9.yaml, target: book}
-- {scene: gen-s1000-r9.yaml, target: hair_conditioner, carrier: chair_1, feature: top, misplaced: true}
-- {scene: gen-s1001-r9.yaml, target: camera}
-- {scene: gen-s1001-r9.yaml, target: mustard_bottle}
-- {scene: gen-s1001-r9.yaml, target: soap_bottle}
-- {scene: gen-s1001-r9.yaml, target: tennis_ball, carrier: sink_1, feature: top, misplaced: true}
-- {scene: gen-s1002-r7.yaml, target: toothpaste}
-- {scene: gen-s1002-r7.yaml, target: plate}
-- {scene: gen-s1002-r7.yaml, target: padlock}
-- {scene: gen-s1002-r7.yaml, target: spray_bottle, carrier: sofa_1, feature: top, misplaced: true}
-- {scene: gen-s1003-r6.yaml, target: shoe}
-- {scene: gen-s1003-r6.yaml, target: bowl}
-- {scene: gen-s1003-r6.yaml, target: hair_conditioner}
-- {scene: gen-s1003-r6.yaml, target: soap_bottle, carrier: chair_4, feature: top, misplaced: true}
-- {scene: gen-s1004-r6.yaml, target: electronic_cable}
-- {scene: gen-s1004-r6.yaml, target: light_bulb}
-- {scene: gen-s1004-r6.yaml, target: candy_bar}
-- {scene: gen-s1004-r6.yaml, target: egg, carrier: coffee_table_1, feature: top, misplaced: true}
-- {scene: gen-s1005-r6.yaml, target: toy}
-- {scene: gen-s1005-r6.yaml, target: plate}
-- {scene: gen-s1005-r6.yaml, target: picture_frame}
-- {scene: gen-s1005-r6.yaml, target: sparkling_water, carrier: coffee_table_1, feature: top, misplaced: true}
-- {scene: gen-s1006-r5.yaml, target: butter}
-- {scene: gen-s1006-r5.yaml, target: tissue_box}
-- {scene: gen-s1006-r5.yaml, target: face_moisturizer}
-- {scene: gen-s1006-r5.yaml, target: candle, carrier: sofa_1, feature: top, misplaced: true}
-- {scene: gen-s1007-r9.yaml, target: pillow}
-- {scene: gen-s1007-r9.yaml, target: router}
-- {scene: gen-s1007-r9.yaml, target: phone}
-- {scene: gen-s1007-r9.yaml, target: portable_speaker, carrier: toilet_2, feature: top, misplaced: true}
-- {scene: gen-s1008-r7.yaml, target: hair_conditioner}
-- {scene: gen-s1008-r7.yaml, target: milk}
-- {scene: gen-s1008-r7.yaml, target: coffee_machine}
-- {scene: gen-s1008-r7.yaml, target: water_bottle, carrier: chair_1, feature: top, misplaced: true}
-- {scene: gen-s1009-r4.yaml, target: portable_speaker}
+- {scene: gen-s1000-r9.yaml, target: lettuce, carrier: toilet_1, feature: top, misplaced: true}
+- {scene: gen-s1001-r9.yaml, target: toothbrush}
+- {scene: gen-s1001-r9.yaml, target: jenga}
+- {scene: gen-s1001-r9.yaml, target: plate}
+- {scene: gen-s1001-r9.yaml, target: scrub_brush, carrier: bed_2, feature: top, misplaced: true}
+- {scene: gen-s1002-r7.yaml, target: hand_towel}
+- {scene: gen-s1002-r7.yaml, target: stuffed_toy}
+- {scene: gen-s1002-r7.yaml, target: toy_basketball}
+- {scene: gen-s1002-r7.yaml, target: hand_towel, carrier: table_1, feature: top, misplaced: true}
+- {scene: gen-s1003-r6.yaml, target: newspaper}
+- {scene: gen-s1003-r6.yaml, target: crayon}
+- {scene: gen-s1003-r6.yaml, target: knife}
+- {scene: gen-s1003-r6.yaml, target: sugar_box, carrier: bed_2, feature: top, misplaced: true}
+- {scene: gen-s1004-r6.yaml, target: clock}
+- {scene: gen-s1004-r6.yaml, target: coffee_machine}
+- {scene: gen-s1004-r6.yaml, target: strawberry}
+- {scene: gen-s1004-r6.yaml, target: toy_vehicle, carrier: sink_1, feature: top, misplaced: true}
+- {scene: gen-s1005-r6.yaml, target: tomato}
+- {scene: gen-s1005-r6.yaml, target: tomato_soup_can}
+- {scene: gen-s1005-r6.yaml, target: gelatin_box}
+- {scene: gen-s1005-r6.yaml, target: banana, carrier: bed_1, feature: top, misplaced: true}
+- {scene: gen-s1006-r5.yaml, target: candy_bar}
+- {scene: gen-s1006-r5.yaml, target: cup}
+- {scene: gen-s1006-r5.yaml, target: candle}
+- {scene: gen-s1006-r5.yaml, target: cup, carrier: bed_1, feature: top, misplaced: true}
+- {scene: gen-s1007-r9.yaml, target: sweater}
+- {scene: gen-s1007-r9.yaml, target: pan}
+- {scene: gen-s1007-r9.yaml, target: strawberry}
+- {scene: gen-s1007-r9.yaml, target: watch, carrier: dresser_1, feature: top, misplaced: true}
+- {scene: gen-s1008-r7.yaml, target: toy}
+- {scene: gen-s1008-r7.yaml, target: chopping_board}
+- {scene: gen-s1008-r7.yaml, target: backpack}
+- {scene: gen-s1008-r7.yaml, target: toy_animal, carrier: chair_1, feature: top, misplaced: true}
+- {scene: gen-s1009-r4.yaml, target: jar}
 - {scene: gen-s1009-r4.yaml, target: scarf}
-- {scene: gen-s1009-r4.yaml, target: umbrella}
-- {scene: gen-s1009-r4.yaml, target: wine_bottle, carrier: tv_stand_1, feature: top, misplaced: true}
-- {scene: gen-s1010-r8.yaml, target: remote_control}
-- {scene: gen-s1010-r8.yaml, target: toy_vehicle}
-- {scene: gen-s1010-r8.yaml, target: glasses}
-- {scene: gen-s1010-r8.yaml, target: backpack, carrier: sink_1, feature: top, misplaced: true}
-- {scene: gen-s1011-r5.yaml, target: soap_dispenser}
-- {scene: gen-s1011-r5.yaml, target: cup}
-- {scene: gen-s1011-r5.yaml, target: sugar_box}
-- {scene: gen-s1011-r5.yaml, target: fork, carrier: chair_1, feature: top, misplaced: true}
-- {scene: gen-s1012-r5.yaml, target: cereal}
-- {scene: gen-s1012-r5.yaml, target: wallet}
-- {scene: gen-s1012-r5.yaml, target: shampoo}
-- {scene: gen-s1012-r5.yaml, target: pan, carrier: sink_1, feature: top, misplaced: true}
-- {scene: gen-s1013-r6.yaml, target: battery}
+- {scene: gen-s1009-r4.yaml, target: portable_speaker}
+- {scene: gen-s1009-r4.yaml, target: coffee_machine, carrier: coffee_table_1, feature: top, misplaced: true}
+- {scene: gen-s1010-r8.yaml, target: clock}
+- {scene: gen-s1010-r8.yaml, target: light_bulb}
+- {scene: gen-s1010-r8.yaml, target: padlock}
+- {scene: gen-s1010-r8.yaml, target: book, carrier: sofa_1, feature: top, misplaced: true}
+- {scene: gen-s1011-r5.yaml, target: egg}
+- {scene: gen-s1011-r5.yaml, target: mustard_bottle}
+- {scene: gen-s1011-r5.yaml, target: teapot}
+- {scene: gen-s1011-r5.yaml, target: sponge, carrier: nightstand_2, feature: top, misplaced: true}
+- {scene: gen-s1012-r5.yaml, target: tomato_soup_can}
+- {scene: gen-s1012-r5.yaml, target: soap_dispenser}
+- {scene: gen-s1012-r5.yaml, target: scrub_brush}
+- {scene: gen-s1012-r5.yaml, target: newspaper, carrier: bathtub_1, feature: top, misplaced: true}
+- {scene: gen-s1013-r6.yaml, target: newspaper}
 - {scene: gen-s1013-r6.yaml, target: lego_duplo}
-- {scene: gen-s1013-r6.yaml, target: crayon}
-- {scene: gen-s1013-r6.yaml, target: sparkling_water, carrier: chair_1, feature: top, misplaced: true}
-- {scene: gen-s1014-r7.yaml, target: umbrella}
-- {scene: gen-s1014-r7.yaml, target: box}
-- {scene: gen-s1014-r7.yaml, target: card_game}
-- {scene: gen-s1014-r7.yaml, target: banana, carrier: sink_1, feature: top, misplaced: true}
-- {scene: gen-s1015-r3.yaml, target: toaster}
-- {scene: gen-s1015-r3.yaml, target: sponge}
-- {scene: gen-s1015-r3.yaml, target: cereal}
-- {scene: gen-s1015-r3.yaml, target: cereal, carrier: kitchen_cabinet_1, feature: top, misplaced: true}
-- {scene: gen-s1016-r5.yaml, target: keys}
-- {scene: gen-s1016-r5.yaml, target: apple}
-- {scene: gen-s1016-r5.yaml, target: towel}
-- {scene: gen-s1016-r5.yaml, target: apple, carrier: kitchen_cabinet_2, feature: top, misplaced: true}
-- {scene: gen-s1017-r6.yaml, target: watering_can}
-- {scene: gen-s1017-r6.yaml, target: headphones}
-- {scene: gen-s1017-r6.yaml, target: jacket}
-- {scene: gen-s1017-r6.yaml, target: pot, carrier: nightstand_1, feature: top, misplaced: true}
-- {scene: gen-s1018-r6.yaml, target: newspaper}
-- {scene: gen-s1018-r6.yaml, target: plate}
-- {scene: gen-s1018-r6.yaml, target: handbag}
-- {scene: gen-s1018-r6.yaml, target: credit_card, carrier: toilet_1, feature: top, misplaced: true}
-- {scene: gen-s1019-r3.yaml, target: scissors}
-- {scene: gen-s1019-r3.yaml, target: wine_bottle}
-- {scene: gen-s1019-r3.yaml, target: remote_control}
-- {scene: gen-s1019-r3.yaml, target: remote_control, carrier: chair_1, feature: top, misplaced: true}
-- {scene: gen-s1020-r3.yaml, target: phone}
-- {scene: gen-s1020-r3.yaml, target: tomato}
-- {scene: gen-s1020-r3.yaml, target: hat}
-- {scene: gen-s1020-r3.yaml, target: hat, carrier: coffee_table_1, feature: top, misplaced: true}
-- {scene: gen-s1021-r7.yaml, target: clock}
-- {scene: gen-s1021-r7.yaml, target: sponge}
-- {scene: gen-s1021-r7.yaml, target: wallet}
-- {scene: gen-s1021-r7.yaml, target: baseball, carrier: chair_2, feature: top, misplaced: true}
-- {scene: gen-s1022-r4.yaml, target: kettle}
-- {scene: gen-s1022-r4.yaml, target: tomato}
-- {scene: gen-s1022-r4.yaml, target: hand_towel}
-- {scene: gen-s1022-r4.yaml, target: scissors, carrier: sofa_1, feature: top, misplaced: true}
-- {scene: gen-s1023-r6.yaml, target: soap_dispenser}
-- {scene: gen-s1023-r6.yaml, target: flashlight}
-- {scene: gen-s1023-r6.yaml, target: desk_lamp}
-- {scene: gen-s1023-r6.yaml, target: book, carrier: tv_stand_1, feature: top, misplaced: true}
-- {scene: gen-s1024-r9.yaml, target: laptop}
-- {scene: gen-s1024-r9.yaml, target: pan}
-- {scene: gen-s1024-r9.yaml, target: vase}
-- {scene: gen-s1024-r9.yaml, target: duct_tape, carrier: bed_2, feature: top, misplaced: true}
-- {scene: gen-s1025-r4.yaml, target: washcloth}
-- {scene: gen-s1025-r4.yaml, target: apple}
-- {scene: gen-s1025-r4.yaml, target: strawberry}
-- {scene: gen-s1025-r4.yaml, target: credit_card, carrier: sofa_1, feature: top, misplaced: true}
-- {scene: gen-s1026-r3.yaml, target: scrub_brush}
-- {scene: gen-s1026-r3.yaml, target: plate}
-- {scene: gen-s1026-r3.yaml, target: pan}
-- {scene: gen-s1026-r3.yaml, target: bag, carrier: counter_1, feature: top, misplaced: true}
-- {scene: gen-s1027-r3.yaml, target: router}
-- {scene: gen-s1027-r3.yaml, target: soap_bottle}
-- {scene: gen-s1027-r3.yaml, target: gelatin_box}
-- {scene: gen-s1027-r3.yaml, target: soap_bottle, carrier: kitchen_cabinet_1, feature: top, misplaced: true}
-- {scene: gen-s1028-r6.yaml, target: medicine}
-- {scene: gen-s1028-r6.yaml, target: fork}
-- {scene: gen-s1028-r6.yaml, target: bowl}
-- {scene: gen-s1028-r6.yaml, target: washcloth, carrier: bed_1, feature: top, misplaced: true}
-- {scene: gen-s1029-r7.yaml, target: wine_bottle}
-- {scene: gen-s1029-r7.yaml, target: phone}
-- {scene: gen-s1029-r7.yaml, target: fork}
-- {scene: gen-s1029-r7.yaml, target: wine_bottle, carrier: nightstand_2, feature: top, misplaced: true}
-- {scene: gen-s1030-r3.yaml, target: tomato}
-- {scene: gen-s1030-r3.yaml, target: cereal}
-- {scene: gen-s1030-r3.yaml, target: butter}
-- {scene: gen-s1030-r3.yaml, target: butter, carrier: sofa_1, feature: top, misplaced: true}
-- {scene: gen-s1031-r8.yaml, target: toy_basketball}
-- {scene: gen-s1031-r8.yaml, target: phone}
-- {scene: gen-s1031-r8.yaml, target: electronic_cable}
-- {scene: gen-s1031-r8.yaml, target: scrub_brush, carrier: nightstand_2, feature: top, misplaced: true}
-- {scene: gen-s1032-r6.yaml, target: hand_towel}
-- {scene: gen-s1032-r6.yaml, target: stuffed_toy}
+- {scene: gen-s1013-r6.yaml, target: jar}
+- {scene: gen-s1013-r6.yaml, target: water_bottle, carrier: bathtub_1, feature: top, misplaced: true}
+- {scene: gen-s1014-r7.yaml, target: game_console}
+- {scene: gen-s1014-r7.yaml, target: chocolate_box}
+- {scene: gen-s1014-r7.yaml, target: tablet}
+- {scene: gen-s1014-r7.yaml, target: tomato, carrier: nightstand_2, feature: top, misplaced: true}
+- {scene: gen-s1015-r3.yaml, target: stuffed_toy}
+- {scene: gen-s1015-r3.yaml, target: soap_dispenser}
+- {scene: gen-s1015-r3.yaml, target: chopping_board}
+- {scene: gen-s1015-r3.yaml, target: chopping_board, carrier: kitchen_cabinet_2, feature: top, misplaced: true}
+- {scene: gen-s1016-r5.yaml, target: electronic_cable}
+- {scene: gen-s1016-r5.yaml, target: battery}
+- {scene: gen-s1016-r5.yaml, target: water_bottle}
+- {scene: gen-s1016-r5.yaml, target: battery, carrier: kitchen_cabinet_1, feature: top, misplaced: true}
+- {scene: gen-s1017-r6.yaml, target: watch}
+- {scene: gen-s1017-r6.yaml, target: plant}
+- {scene: gen-s1017-r6.yaml, target: crayon}
+- {scene: gen-s1017-r6.yaml, target: cup, carrier: bathtub_1, feature: top, misplaced: true}
+- {scene: gen-s1018-r6.yaml, target: backpack}
+- {scene: gen-s1018-r6.yaml, target: master_chef_can}
+- {scene: gen-s1018-r6.yaml, target: coffee_pod}
+- {scene: gen-s1018-r6.yaml, target: coffee_pod, carrier: nightstand_1, feature: top, misplaced: true}
+- {scene: gen-s1019-r3.yaml, target: jar}
+- {scene: gen-s1019-r3.yaml, target: banana}
+- {scene: gen-s1019-r3.yaml, target: soap_dispenser}
+- {scene: gen-s1019-r3.yaml, target: jar, carrier: chair_1, feature: top, misplaced: true}
+- {scene: gen-s1020-r3.yaml, target: orange}
+- {scene: gen-s1020-r3.yaml, target: apple}
+- {scene: gen-s1020-r3.yaml, target: spatula}
+- {scene: gen-s1020-r3.yaml, target: orange, carrier: tv_stand_1, feature: top, misplaced: true}
+- {scene: gen-s1021-r7.yaml, target: razor}
+- {scene: gen-s1021-r7.yaml, target: newspaper}
+- {scene: gen-s1021-r7.yaml, target: shampoo}
+- {scene: gen-s1021-r7.yaml, target: bottle, carrier: kitchen_cabinet_1, feature: top, misplaced: true}
+- {scene: gen-s1022-r4.yaml, target: lunch_box}
+- {scene: gen-s1022-r4.yaml, target: soap}
+- {scene: gen-s1022-r4.yaml, target: potato}
+- {scene: gen-s1022-r4.yaml, target: salt_shaker, carrier: tv_stand_1, feature: top, misplaced: true}
+- {scene: gen-s1023-r6.yaml, target: watering_can}
+- {scene: gen-s1023-r6.yaml, target: newspaper}
+- {scene: gen-s1023-r6.yaml, target: hand_towel}
+- {scene: gen-s1023-r6.yaml, target: strawberry, carrier: kitchen_cabinet_1, feature: top, misplaced: true}
+- {scene: gen-s1024-r9.yaml, target: master_chef_can}
+- {scene: gen-s1024-r9.yaml, target: router}
+- {scene: gen-s1024-r9.yaml, target: toy_basketball}
+- {scene: gen-s1024-r9.yaml, target: crayon, carrier: kitchen_cabinet_1, feature: top, misplaced: true}
+- {scene: gen-s1025-r4.yaml, target: laptop}
+- {scene: gen-s1025-r4.yaml, target: sponge}
+- {scene: gen-s1025-r4.yaml, target: lettuce}
+- {scene: gen-s1025-r4.yaml, target: spoon, carrier: bathtub_1, feature: top, misplaced: true}
+- {scene: gen-s1026-r3.yaml, target: wallet}
+- {scene: gen-s1026-r3.yaml, target: cheese}
+- {scene: gen-s1026-r3.yaml, target: cake_mix}
+- {scene: gen-s1026-r3.yaml, target: cheese, carrier: chair_2, feature: top, misplaced: true}
+- {scene: gen-s1027-r3.yaml, target: sparkling_water}
+- {scene: gen-s1027-r3.yaml, target: pot}
+- {scene: gen-s1027-r3.yaml, target: battery}
+- {scene: gen-s1027-r3.yaml, target: sparkling_water, carrier: kitchen_cabinet_2, feature: top, misplaced: true}
+- {scene: gen-s1028-r6.yaml, target: sweater}
+- {scene: gen-s1028-r6.yaml, target: toy_animal}
+- {scene: gen-s1028-r6.yaml, target: hand_towel}
+- {scene: gen-s1028-r6.yaml, target: toy_animal, carrier: counter_2, feature: top, misplaced: true}
+- {scene: gen-s1029-r7.yaml, target: picture_frame}
+- {scene: gen-s1029-r7.yaml, target: phillips_screwdriver}
+- {scene: gen-s1029-r7.yaml, target: sweater}
+- {scene: gen-s1029-r7.yaml, target: bottle, carrier: kitchen_cabinet_1, feature: top, misplaced: true}
+- {scene: gen-s1030-r3.yaml, target: apple}
+- {scene: gen-s1030-r3.yaml, target: phone}
+- {scene: gen-s1030-r3.yaml, target: keys}
+- {scene: gen-s1030-r3.yaml, target: keys, carrier: coffee_table_1, feature: top, misplaced: true}
+- {scene: gen-s1031-r8.yaml, target: cereal}
+- {scene: gen-s1031-r8.yaml, target: duct_tape}
+- {scene: gen-s1031-r8.yaml, target: jar}
+- {scene: gen-s1031-r8.yaml, target: coffee_machine, carrier: bed_3, feature: top, misplaced: true}
 - {scene: gen-s1032-r6.yaml, target: remote_control}
-- {scene: gen-s1032-r6.yaml, target: clock, carrier: chair_1, feature: top, misplaced: true}
-- {scene: gen-s1033-r8.yaml, target: shirt}
-- {scene: gen-s1033-r8.yaml, target: toy}
-- {scene: gen-s1033-r8.yaml, target: toy_animal}
-- {scene: gen-s1033-r8.yaml, target: egg_carton, carrier: kitchen_cabinet_2, feature: top, misplaced: true}
-- {scene: gen-s1034-r9.yaml, target: tablet}
-- {scene: gen-s1034-r9.yaml, target: banana}
-- {scene: gen-s1034-r9.yaml, target: mug}
-- {scene: gen-s1034-r9.yaml, target: mug, carrier: bathtub_1, feature: top, misplaced: true}
-- {scene: gen-s1035-r9.yaml, target: gelatin_box}
-- {scene: gen-s1035-r9.yaml, target: kettle}
-- {scene: gen-s1035-r9.yaml, target: jar}
-- {scene: gen-s1035-r9.yaml, target: spatula, carrier: bathtub_1, feature: top, misplaced: true}
-- {scene: gen-s1036-r6.yaml, target: stuffed_toy}
-- {scene: gen-s1036-r6.yaml, target: box}
-- {scene: gen-s1036-r6.yaml, target: phone}
-- {scene: gen-s1036-r6.yaml, target: bread, carrier: nightstand_2, feature: top, misplaced: true}
-- {scene: gen-s1037-r3.yaml, target: salt_shaker}
-- {scene: gen-s1037-r3.yaml, target: blanket}
-- {scene: gen-s1037-r3.yaml, target: toy_vehicle}
-- {scene: gen-s1037-r3.yaml, target: spatula, carrier: chair_1, feature: top, misplaced: true}
-- {scene: gen-s1038-r3.yaml, target: fork}
-- {scene: gen-s1038-r3.yaml, target: candy_bar}
-- {scene: gen-s1038-r3.yaml, target: knife}
-- {scene: gen-s1038-r3.yaml, target: candy_bar, carrier: chair_2, feature: top, misplaced: true}
-- {scene: gen-s1039-r8.yaml, target: portable_speaker}
-- {scene: gen-s1039-r8.yaml, target: wallet}
-- {scene: gen-s1039-r8.yaml, target: egg_carton}
-- {scene: gen-s1039-r8.yaml, target: fork, carrier: chair_2, feature: top, misplaced: true}
-- {scene: gen-s1040-r5.yaml, target: hand_towel}
-- {scene: gen-s1040-r5.yaml, target: milk}
-- {scene: gen-s1040-r5.yaml, target: fork}
-- {scene: gen-s1040-r5.yaml, target: laptop, carrier: kitchen_cabinet_1, feature: top, misplaced: true}
-- {scene: gen-s1041-r6.yaml, target: book}
-- {scene: gen-s1041-r6.yaml, target: board_game}
-- {scene: gen-s1041-r6.yaml, target: orange}
-- {scene: gen-s1041-r6.yaml, target: router, carrier: nightstand_1, feature: top, misplaced: true}
-- {scene: gen-s1042-r4.yaml, target: clock}
-- {scene: gen-s1042-r4.yaml, target: bread}
-- {scene: gen-s1042-r4.yaml, target: bowl}
-- {scene: gen-s1042-r4.yaml, target: lemon, carrier: kitchen_cabinet_1, feature: top, misplaced: true}
-- {scene: gen-s1043-r7.yaml, target: sparkling_water}
-- {scene: gen-s1043-r7.yaml, target: cereal}
-- {scene: gen-s1043-r7.yaml, target: medicine}
-- {scene: gen-s1043-r7.yaml, target: candy_bar, carrier: counter_3, feature: top, misplaced: true}
-- {scene: gen-s1044-r9.yaml, target: tennis_ball}
-- {scene: gen-s1044-r9.yaml, target: tissue_box}
-- {scene: gen-s1044-r9.yaml, target: plate}
-- {scene: gen-s1044-r9.yaml, target: tennis_ball, carrier: desk_1, feature: top, misplaced: true}
-- {scene: gen-s1045-r8.yaml, target: blanket}
-- {scene: gen-s1045-r8.yaml, target: cake_mix}
-- {scene: gen-s1045-r8.yaml, target: baseball}
-- {scene: gen-s1045-r8.yaml, target: lettuce, carrier: coffee_table_1, feature: top, misplaced: true}
-- {scene: gen-s1046-r6.yaml, target: coffee_machine}
-- {scene: gen-s1046-r6.yaml, target: chopping_board}
-- {scene: gen-s1046-r6.yaml, target: tomato}
-- {scene: gen-s1046-r6.yaml, target: router, carrier: toilet_1, feature: top, misplaced: true}
-- {scene: gen-s1047-r3.yaml, target: bread}
-- {scene: gen-s1047-r3.yaml, target: toy}
-- {scene: gen-s1047-r3.yaml, target: book}
-- {scene: gen-s1047-r3.yaml, target: bread, carrier: kitchen_cabinet_1, feature: top, misplaced: true}
-- {scene: gen-s1048-r5.yaml, target: sparkling_water}
-- {scene: gen-s1048-r5.yaml, target: bottle}
+- {scene: gen-s1032-r6.yaml, target: clock}
+- {scene: gen-s1032-r6.yaml, target: bottle}
+- {scene: gen-s1032-r6.yaml, target: water_bottle, carrier: bathtub_1, feature: top, misplaced: true}
+- {scene: gen-s1033-r8.yaml, target: toy_airplane}
+- {scene: gen-s1033-r8.yaml, target: picture_frame}
+- {scene: gen-s1033-r8.yaml, target: pillow}
+- {scene: gen-s1033-r8.yaml, target: electronic_cable, carrier: toilet_1, feature: top, misplaced: true}
+- {scene: gen-s1034-r9.yaml, target: spatula}
+- {scene: gen-s1034-r9.yaml, target: soap_dispenser}
+- {scene: gen-s1034-r9.yaml, target: watch}
+- {scene: gen-s1034-r9.yaml, target: soap_dispenser, carrier: bathtub_1, feature: top, misplaced: true}
+- {scene: gen-s1035-r9.yaml, target: handbag}
+- {scene: gen-s1035-r9.yaml, target: candy_bar}
+- {scene: gen-s1035-r9.yaml, target: action_figure}
+- {scene: gen-s1035-r9.yaml, target: knife, carrier: coffee_table_1, feature: top, misplaced: true}
+- {scene: gen-s1036-r6.yaml, target: spoon}
+- {scene: gen-s1036-r6.yaml, target: vase}
+- {scene: gen-s1036-r6.yaml, target: measuring_tape}
+- {scene: gen-s1036-r6.yaml, target: laptop, carrier: chair_1, feature: top, misplaced: true}
+- {scene: gen-s1037-r3.yaml, target: strawberry}
+- {scene: gen-s1037-r3.yaml, target: bread}
+- {scene: gen-s1037-r3.yaml, target: egg}
+- {scene: gen-s1037-r3.yaml, target: egg, carrier: chair_1, feature: top, misplaced: true}
+- {scene: gen-s1038-r3.yaml, target: vase}
+- {scene: gen-s1038-r3.yaml, target: flashlight}
+- {scene: gen-s1038-r3.yaml, target: mug}
+- {scene: gen-s1038-r3.yaml, target: soap_dispenser, carrier: dresser_1, feature: top, misplaced: true}
+- {scene: gen-s1039-r8.yaml, target: router}
+- {scene: gen-s1039-r8.yaml, target: book}
+- {scene: gen-s1039-r8.yaml, target: electric_toothbrush}
+- {scene: gen-s1039-r8.yaml, target: teapot, carrier: bed_1, feature: top, misplaced: true}
+- {scene: gen-s1040-r5.yaml, target: deodorant}
+- {scene: gen-s1040-r5.yaml, target: board_game}
+- {scene: gen-s1040-r5.yaml, target: pot}
+- {scene: gen-s1040-r5.yaml, target: potted_meat_can, carrier: nightstand_1, feature: top, misplaced: true}
+- {scene: gen-s1041-r6.yaml, target: teapot}
+- {scene: gen-s1041-r6.yaml, target: washcloth}
+- {scene: gen-s1041-r6.yaml, target: electronic_cable}
+- {scene: gen-s1041-r6.yaml, target: shoe, carrier: tv_stand_1, feature: top, misplaced: true}
+- {scene: gen-s1042-r4.yaml, target: sparkling_water}
+- {scene: gen-s1042-r4.yaml, target: cereal}
+- {scene: gen-s1042-r4.yaml, target: puzzle_game}
+- {scene: gen-s1042-r4.yaml, target: sparkling_water, carrier: counter_2, feature: top, misplaced: true}
+- {scene: gen-s1043-r7.yaml, target: wine_bottle}
+- {scene: gen-s1043-r7.yaml, target: salt_shaker}
+- {scene: gen-s1043-r7.yaml, target: apple}
+- {scene: gen-s1043-r7.yaml, target: apple, carrier: bathtub_1, feature: top, misplaced: true}
+- {scene: gen-s1044-r9.yaml, target: banana}
+- {scene: gen-s1044-r9.yaml, target: mug}
+- {scene: gen-s1044-r9.yaml, target: newspaper}
+- {scene: gen-s1044-r9.yaml, target: spoon, carrier: chair_5, feature: top, misplaced: true}
+- {scene: gen-s1045-r8.yaml, target: strawberry}
+- {scene: gen-s1045-r8.yaml, target: cup}
+- {scene: gen-s1045-r8.yaml, target: book}
+- {scene: gen-s1045-r8.yaml, target: comb, carrier: toilet_1, feature: top, misplaced: true}
+- {scene: gen-s1046-r6.yaml, target: shampoo}
+- {scene: gen-s1046-r6.yaml, target: battery}
+- {scene: gen-s1046-r6.yaml, target: mug}
+- {scene: gen-s1046-r6.yaml, target: coffee_pod, carrier: nightstand_1, feature: top, misplaced: true}
+- {scene: gen-s1047-r3.yaml, target: chopping_board}
+- {scene: gen-s1047-r3.yaml, target: orange}
+- {scene: gen-s1047-r3.yaml, target: soap_bottle}
+- {scene: gen-s1047-r3.yaml, target: chopping_board, carrier: coffee_table_1, feature: top, misplaced: true}
+- {scene: gen-s1048-r5.yaml, target: vase}
 - {scene: gen-s1048-r5.yaml, target: sponge}
-- {scene: gen-s1048-r5.yaml, target: vase, carrier: bathtub_1, feature: top, misplaced: true}
-- {scene: gen-s1049-r8.yaml, target: butter}
-- {scene: gen-s1049-r8.yaml, target: electronic_cable}
-- {scene: gen-s1049-r8.yaml, target: mustard_bottle}
-- {scene: gen-s1049-r8.yaml, target: book, carrier: dresser_2, feature: top, misplaced: true}
+- {scene: gen-s1048-r5.yaml, target: hair_conditioner}
+- {scene: gen-s1048-r5.yaml, target: egg_carton, carrier: coffee_table_1, feature: top, misplaced: true}
+- {scene: gen-s1049-r8.yaml, target: kettle}
+- {scene: gen-s1049-r8.yaml, target: jar}
+- {scene: gen-s1049-r8.yaml, target: puzzle_game}
+- {scene: gen-s1049-r8.yaml, target: pear, carrier: kitchen_cabinet_1, feature: top, misplaced: true}
