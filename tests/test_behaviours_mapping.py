@@ -351,6 +351,17 @@ def test_the_explore_tree_maps_the_flat_finds_its_rooms_and_carriers() -> None:
     assert figures["false_carriers"] <= 1
 
 
+def test_a_home_entered_by_doors_across_the_base_s_length_is_explored_whole() -> None:
+    # A generated home whose rooms open off its corridor's long walls: the base starts facing
+    # along the corridor, and with its 0.76 m length across their 1 m doorways its planner finds
+    # no way in until it turns a quarter.
+    from godhs_bt.episodes.targets import generated_targets_path
+
+    figures = explore(str(generated_targets_path().parent / "gen-s1006-r5.yaml"), "kinematic")
+    assert figures["outcome"] == "succeeded", figures["reason"]
+    assert figures["carriers_found"] == 1.0, f"missed: {figures['missed_carriers']}"
+
+
 # -- the log and godhs-bt map show ----------------------------------------------------------------
 
 

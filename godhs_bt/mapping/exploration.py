@@ -54,6 +54,8 @@ if TYPE_CHECKING:
 GOAL_EXPLORED_M = 0.5
 # No goal lies this near one the base failed to reach, or reached and saw nothing new from [m].
 FAILED_GOAL_M = 0.5
+# Quarter turns of the base in place an exploration may make to open ways (see _quarter_turn).
+MAX_QUARTER_TURNS = 8
 
 
 class Phase(enum.Enum):
@@ -69,6 +71,9 @@ class Phase(enum.Enum):
     PLAN = "plan"
     # The base drives to the goal.
     DRIVE = "drive"
+    # The base turns a quarter where it stands: at its heading no goal is reachable (its length
+    # lies across the doorways), turned one is.
+    TURN = "turn"
     # Succeeded or failed: nothing more to do.
     ENDED = "ended"
 
@@ -188,6 +193,8 @@ class Exploration:
         # The goal is a lookout: look around on arrival, however near an earlier look-around.
         self.lookout = False
         self.arm_motion: Motion | None = None
+        self.turn_motion: Motion | None = None
+        self.quarter_turns = 0
         self.trajectory: list[list[float]] = []
         self.path_m = 0.0
         self.joined: list[tuple[str, str]] = []
@@ -309,7 +316,7 @@ class Exploration:
         return Progress.RUNNING
 
     def _plan(self) -> Progress:
-        from godhs_bt.mapping.frontiers import coverage, rank_frontiers
+        from godhs_bt.mapping.frontiers import coverage
         from godhs_bt.mapping.paths import PathError
 
         assert self.grid is not None
@@ -324,16 +331,7 @@ class Exploration:
                 )
         planner = base_planner(self.grid, self.base, None)
         try:
-            ranked = rank_frontiers(
-                self.grid,
-                (x, y),
-                planner,
-                settings.min_frontier_m,
-                stand_clearance_m=GOAL_CLEARANCE_M,
-                view_range_m=settings.view_range_m,
-                avoid_m=self.failed_goals,
-                avoid_radius_m=FAILED_GOAL_M,
-            )
+            ranked = self._frontiers(planner, (x, y))
         except PathError as exc:
             self.message = f"cannot plan from where the base stands: {exc}"
             return Progress.FAILED
@@ -357,26 +355,84 @@ class Exploration:
         )
         return Progress.RUNNING
 
-    def _to_lookout(self, planner: PathPlanner, robot_m: tuple[float, float]) -> Progress:
-        """No frontier is left: drive to the nearest unlooked floor, or end the exploration."""
+    def _frontiers(self, planner: PathPlanner, robot_m: tuple[float, float]) -> list[Any]:
+        """The frontiers ``planner`` reaches from ``robot_m``, the best first."""
+        from godhs_bt.mapping.frontiers import rank_frontiers
+
+        assert self.grid is not None
+        return rank_frontiers(
+            self.grid,
+            robot_m,
+            planner,
+            self.settings.min_frontier_m,
+            stand_clearance_m=GOAL_CLEARANCE_M,
+            view_range_m=self.settings.view_range_m,
+            avoid_m=self.failed_goals,
+            avoid_radius_m=FAILED_GOAL_M,
+        )
+
+    def _lookouts(self, planner: PathPlanner, robot_m: tuple[float, float]) -> list[Any]:
+        """The lookouts ``planner`` reaches from ``robot_m``, the nearest first; none without a
+        look range."""
         from godhs_bt.mapping.lookouts import rank_lookouts
 
         assert self.grid is not None
-        settings = self.settings
-        if not settings.look_range_m > 0.0:
-            return self._done("no reachable frontier is left")
-        lookouts = rank_lookouts(
+        if not self.settings.look_range_m > 0.0:
+            return []
+        return rank_lookouts(
             self.grid,
             robot_m,
             self.looks,
-            settings.look_range_m,
+            self.settings.look_range_m,
             planner,
-            settings.min_unlooked_m2,
+            self.settings.min_unlooked_m2,
             stand_clearance_m=GOAL_CLEARANCE_M,
             avoid_m=self.failed_goals,
             avoid_radius_m=FAILED_GOAL_M,
         )
+
+    def _quarter_turn(self, robot_m: tuple[float, float]) -> bool:
+        """Turn the base a quarter where it stands when, turned, it reaches a frontier or a lookout
+        that it does not at its heading; whether it turns. The base keeps its heading on a drive
+        (its sides along the walls), and a 1 m doorway across its 0.76 m length leaves its planner
+        no way through: a home entered by the doors of one wall would otherwise end its exploration
+        in the hall."""
+        if self.quarter_turns >= MAX_QUARTER_TURNS:
+            return False
+        assert self.grid is not None
+        turned = base_planner(self.grid, self.base, None, turned_rad=math.pi / 2)
+        if not (self._frontiers(turned, robot_m) or self._lookouts(turned, robot_m)):
+            return False
+        x, y, yaw = self.base.base_pose()
+        self.quarter_turns += 1
+        self.turn_motion = self.base.move_base((x, y, yaw + math.pi / 2))
+        self.phase = Phase.TURN
+        self.message = "no goal reachable at this heading: the base turns a quarter, which opens a way"
+        return True
+
+    def _turn(self) -> Progress:
+        assert self.turn_motion is not None
+        progress, message = motion_progress(self.turn_motion)
+        if progress is Progress.RUNNING:
+            self.message = f"turning a quarter: {message}"
+            return Progress.RUNNING
+        if progress is Progress.FAILED:
+            # Where it cannot turn it will not turn again: the exploration ends at the next plan.
+            self.quarter_turns = MAX_QUARTER_TURNS
+            self.message = f"the quarter turn failed: {message}"
+        self.phase = Phase.PLAN
+        return Progress.RUNNING
+
+    def _to_lookout(self, planner: PathPlanner, robot_m: tuple[float, float]) -> Progress:
+        """No frontier is left: drive to the nearest unlooked floor, turn the base where that opens
+        a way, or end the exploration."""
+        settings = self.settings
+        lookouts = self._lookouts(planner, robot_m)
         if not lookouts:
+            if self._quarter_turn(robot_m):
+                return Progress.RUNNING
+            if not settings.look_range_m > 0.0:
+                return self._done("no reachable frontier is left")
             return self._done("no reachable frontier nor unlooked floor is left")
         if self.goals >= settings.max_goals:
             self.message = (
@@ -461,6 +517,7 @@ class Exploration:
         Phase.LOOKING: _looking,
         Phase.PLAN: _plan,
         Phase.DRIVE: _drive,
+        Phase.TURN: _turn,
     }
 
     # -- the parts -----------------------------------------------------------------------------

@@ -59,14 +59,20 @@ def motion_progress(motion: Motion) -> tuple[Progress, str]:
 
 
 def base_planner(
-    grid: OccupancyGrid, base: Base, goal_yaw: float | None, goal_tolerance_m: float = 1.0
+    grid: OccupancyGrid,
+    base: Base,
+    goal_yaw: float | None,
+    goal_tolerance_m: float = 1.0,
+    turned_rad: float = 0.0,
 ) -> PathPlanner:
     """The planner for a drive of ``base`` on ``grid``: with the base's rectangle at its heading
     when it keeps its heading (``goal_yaw`` None), so that its corners clear every door jamb; with
-    the disc of half its width when it turns on the way (see :class:`~godhs_bt.mapping.paths.PathPlanner`)."""
+    the disc of half its width when it turns on the way (see :class:`~godhs_bt.mapping.paths.PathPlanner`).
+    ``turned_rad``: the rectangle at the base's heading turned by that much, as it will stand
+    after a turn in place."""
     from godhs_bt.mapping.paths import PathPlanner
 
-    heading = base.base_pose()[2] if goal_yaw is None else None
+    heading = base.base_pose()[2] + turned_rad if goal_yaw is None else None
     return PathPlanner(grid, goal_tolerance_m=goal_tolerance_m, tight_m=TIGHT_M, heading_rad=heading)
 
 
