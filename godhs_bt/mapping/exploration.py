@@ -10,6 +10,9 @@ drives. A frontier explored meanwhile (no frontier cell left near its goal) ends
 When no frontier is left, the floor no look-around had in sight within ``look_range_m``
 (:mod:`~godhs_bt.mapping.lookouts`: a room the LiDAR mapped through its doorway, never entered)
 is visited, nearest part first, and looked around from, so that the camera names its carriers.
+The base keeps its heading on a drive (its sides along the walls); where nothing is reachable at
+that heading and something is at the heading turned a quarter (a doorway across the base's
+length), it turns in place first.
 
 It ends when no reachable frontier nor unlooked floor is left, or when the map covers
 ``coverage_target`` of ``free_area_m2`` (when given); then the carriers seen only in parts that the
