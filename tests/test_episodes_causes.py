@@ -172,3 +172,8 @@ trees:
     assert home.outcome == "exhausted"
     assert home.reason.startswith("ExploreHome failed")
     assert "first error: Drive: no occupancy grid to plan on" in home.reason
+
+
+def test_a_carrier_the_robot_numbers_its_own_way_is_named_both_ways() -> None:
+    why = first_cause("exhausted", "", [mark(FRIDGE), mark(FRIDGE, "inside")], FLAT, "orange", [FRIDGE])
+    assert "fridge_1 (the scene's fridge)" in why.message

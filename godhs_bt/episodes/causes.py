@@ -110,10 +110,12 @@ def _cause_of(
             "not_in_map", f"{carrier_id}, which held the {target}, is not in the carrier list"
         )
     mapped_id = matched[carrier_id][0]
+    # The robot numbers its carriers its own way: the scene's name beside its where they differ.
+    named = mapped_id if mapped_id == carrier_id else f"{mapped_id} (the scene's {carrier_id})"
     done = carriers.get(mapped_id)
     if done is not None and feature in done.regions:
         return 3, FirstCause(
-            "inspected_not_seen", f"the {feature} of {mapped_id} was inspected; no view showed the {target}"
+            "inspected_not_seen", f"the {feature} of {named} was inspected; no view showed the {target}"
         )
     if done is not None:
         for error in done.errors:
@@ -123,13 +125,13 @@ def _cause_of(
             error = done.errors[0]
             return 2, FirstCause("other", f"{error.get('node')}: {error.get('message')}")
         return 2, FirstCause(
-            "not_tried", f"{mapped_id} was searched, but not its {feature}, which held the {target}"
+            "not_tried", f"{named} was searched, but not its {feature}, which held the {target}"
         )
     if outcome == "budget":
-        return 1, FirstCause("budget", f"{reason}, before the search came to {mapped_id}")
+        return 1, FirstCause("budget", f"{reason}, before the search came to {named}")
     if trapped is not None:
         return 1, trapped
-    return 1, FirstCause("not_tried", f"the search never came to {mapped_id}, which held the {target}")
+    return 1, FirstCause("not_tried", f"the search never came to {named}, which held the {target}")
 
 
 def _what_was_done(events: Sequence[Mapping[str, Any]]) -> dict[str, _Carrier]:
