@@ -28,7 +28,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from godhs_bt.events import Llm, Map, PathPoses, Search, Write
+from godhs_bt.events import Error, Llm, Map, PathPoses, Search, Write
 from godhs_bt.vocabulary import FOUND_KEY
 
 # OSR's weights of R_r, R_c and R_i.
@@ -238,11 +238,28 @@ def path_lengths(events: Sequence[Mapping[str, Any]]) -> dict[str, float | None]
     }
 
 
+def out_of_reach(events: Sequence[Mapping[str, Any]]) -> list[str]:
+    """The features the robot wanted to inspect and no camera pose of it sees (errors of cause
+    ``out_of_reach``), each once, named by the carrier whose inspection met it: the robot's own
+    account of what it could not have found, from nothing but its own planning."""
+    carrier = None
+    named: dict[str, None] = {}
+    for event in events:
+        kind = event.get("event")
+        if kind == Search.kind and event.get("carrier") is not None:
+            carrier = event["carrier"]
+        elif kind == Error.kind and event.get("cause") == "out_of_reach":
+            named.setdefault(
+                f"{carrier}: {event.get('message')}" if carrier else str(event.get("message")), None
+            )
+    return list(named)
+
+
 def search_summary(events: Sequence[Mapping[str, Any]], scene: Any, target: str | None) -> dict[str, Any]:
     """What one search episode did, for its JSON summary: whether and where the target was found
     (any item of its type counts; which one is named), the rates, the paths of the base and the
-    end effector (:func:`path_lengths`), and the language model's calls, corrections and
-    fallbacks."""
+    end effector (:func:`path_lengths`), the language model's calls, corrections and fallbacks,
+    and the features out of the robot's reach (:func:`out_of_reach`)."""
     found = [e for e in events if e.get("event") == Write.kind and e.get("key") == FOUND_KEY]
     seen = found[-1]["value"] if found else None
     llm = [e for e in events if e.get("event") == Llm.kind]
@@ -256,6 +273,7 @@ def search_summary(events: Sequence[Mapping[str, Any]], scene: Any, target: str 
         "llm_calls": len(llm),
         "llm_corrections": sum(bool(e.get("corrected")) for e in llm),
         "llm_fallbacks": sum(bool(e.get("fallback")) for e in llm),
+        "out_of_reach": out_of_reach(events),
     }
 
 
@@ -267,6 +285,7 @@ __all__ = [
     "found_item",
     "match_carriers",
     "osr",
+    "out_of_reach",
     "path_length_m",
     "path_lengths",
     "path_rows",

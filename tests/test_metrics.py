@@ -191,3 +191,16 @@ def test_a_search_s_summary_holds_its_path_lengths() -> None:
 
     events = [mark("carrier", "fridge_1", "fridge", (-5.56, -5.58)), path([[1, 0, 0, 0], [2, 0, 2, 0]], [])]
     assert search_summary(events, FLAT, "orange")["base_path_m"] == 2.0
+
+
+def test_the_summary_names_the_features_out_of_the_robot_s_reach_once_each() -> None:
+    from godhs_bt.metrics import search_summary
+
+    high = "no EE pose sees any of the 5 points of feature 'top' (the feature is 1.75..1.80 m up)"
+    events = [
+        mark("carrier", "shelf_3", "shelf", (8.02, -5.76)),
+        {"event": "error", "node": "DetermineEEPoses", "message": high, "cause": "out_of_reach"},
+        {"event": "error", "node": "DetermineEEPoses", "message": high, "cause": "out_of_reach"},
+        {"event": "error", "node": "ToCarrier", "message": "no route", "cause": "no_route"},
+    ]
+    assert search_summary(events, FLAT, "orange")["out_of_reach"] == [f"shelf_3: {high}"]

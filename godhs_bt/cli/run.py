@@ -289,6 +289,8 @@ def _search_summary(session: Any, events: list[dict[str, Any]], result: Any, ent
         f"{summary['wall_time_s']:.1f} s wall; {summary['llm_calls']} LLM calls, "
         f"{summary['llm_corrections']} corrected, {summary['llm_fallbacks']} fallbacks"
     )
+    for feature in summary["out_of_reach"]:
+        print(f"search: out of the robot's reach, {feature}")
     if session.log is not None:
         from godhs_bt.map_view import draw
 
