@@ -118,3 +118,27 @@ def test_the_approach_pose_stands_before_the_front_where_the_robot_fits(kitchen:
     assert ahead >= cloud.box.size_m[0] / 2 + 0.6
     # Facing the carrier.
     assert abs(math.remainder(yaw - cloud.box.yaw_rad - math.pi, math.tau)) < 1e-6
+
+
+class _Doors:
+    """A world whose fridge's carcass spans x 1.0 .. 1.7 m and whose cabinet's ends at x 0.64 m."""
+
+    def articulated_at(self, x: float, y: float) -> str | None:
+        if 1.0 <= x <= 1.7 and 0.0 <= y <= 0.7:
+            return "fridge_1"
+        if x <= 0.64 and 0.0 <= y <= 0.7:
+            return "cabinet_1"
+        return None
+
+
+def test_a_door_is_found_under_a_mapped_box_whose_centre_misses_the_carcass() -> None:
+    from godhs_bt.behaviours.planning.mapped_carrier import articulated_under
+    from godhs_bt.catalogue import CarrierBox
+
+    # The box the map drew lies 0.4 m in front of the fridge (its centre at x 0.95, outside),
+    # reaching back into it and, at its front edge, just into the cabinet beside.
+    box = CarrierBox(center_xy=(0.95, 0.35), yaw_rad=0.0, size_m=(0.7, 0.7, 1.8), opening="door")
+    assert _Doors().articulated_at(*box.center_xy) is None
+    assert articulated_under(_Doors(), box) == "fridge_1"
+    # Off every carcass: none.
+    assert articulated_under(_Doors(), CarrierBox((5.0, 5.0), 0.0, (0.7, 0.7, 1.8), "door")) == ""

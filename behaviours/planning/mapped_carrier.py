@@ -144,7 +144,7 @@ class GetMappedCarrier(PlanningStage["MappedInputs", "Mapped"]):
         handle = ""
         if box.opening:
             x, y = box.center_xy
-            handle = self.capability(Articulation).articulated_at(x, y) or ""
+            handle = articulated_under(self.capability(Articulation), box)
         self.write("cloud", cloud)
         self.write("floor", floor)
         self.write("opening", box.opening)
@@ -155,4 +155,29 @@ class GetMappedCarrier(PlanningStage["MappedInputs", "Mapped"]):
         return f"{len(cloud.points)} points, {box.opening or 'nothing'} to open, from {cloud.source}"
 
 
-__all__ = ["GetMappedCarrier"]
+# Points of the mapped box's footprint a door is looked up at, per side.
+DOOR_LOOKUP_GRID = 5
+
+
+def articulated_under(world: Articulation, box: CarrierBox) -> str:
+    """The world's articulated carrier under most of the mapped box's footprint ("" for none).
+
+    The box is estimated from the points seen, and its centre can lie a few centimetres outside
+    the real carcass (a wardrobe seen from one side, a fridge whose front the map drew thick):
+    a look-up at the centre alone then finds no door. The footprint is sampled on a grid instead,
+    and of the carriers found under it, the one under the most points is taken (a neighbour
+    touched at the box's edge is not)."""
+    import numpy as np
+
+    half_x, half_y = box.size_m[0] / 2, box.size_m[1] / 2
+    steps = np.linspace(-1.0, 1.0, DOOR_LOOKUP_GRID) * 0.9
+    local = [[0.0, 0.0, 0.0]] + [[sx * half_x, sy * half_y, 0.0] for sx in steps for sy in steps]
+    counts: dict[str, int] = {}
+    for x, y, _ in box.to_world(np.array(local)):
+        name = world.articulated_at(float(x), float(y))
+        if name:
+            counts[name] = counts.get(name, 0) + 1
+    return max(counts, key=lambda name: counts[name]) if counts else ""
+
+
+__all__ = ["GetMappedCarrier", "articulated_under"]
