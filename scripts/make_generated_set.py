@@ -41,19 +41,12 @@ def homes() -> dict[str, str]:
 
 def targets(folder: Path) -> str:
     """The target file's text for the homes written in ``folder``."""
-    from godhs_bt.episodes.targets import draw_targets
+    from godhs_bt.episodes.targets import draw_targets, target_lines
 
     names = sorted(homes(), key=lambda name: int(name.split("-")[1][1:]))
     entries = draw_targets([str(folder / name) for name in names], KEPT, MISPLACED, SEED)
-    lines = [HEADER]
-    for entry in entries:
-        entry["scene"] = Path(entry["scene"]).name
-        fields = ", ".join(
-            f"{key}: {str(value).lower() if isinstance(value, bool) else value}"
-            for key, value in entry.items()
-        )
-        lines.append(f"- {{{fields}}}\n")
-    return "".join(lines)
+    # The scenes by their file names: the target file stands beside them.
+    return HEADER + target_lines([{**entry, "scene": Path(entry["scene"]).name} for entry in entries])
 
 
 def main() -> None:

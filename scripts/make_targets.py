@@ -27,16 +27,9 @@ HEADER = """\
 
 
 def text() -> str:
-    from godhs_bt.episodes.targets import draw_targets
+    from godhs_bt.episodes.targets import draw_targets, target_lines
 
-    lines = [HEADER]
-    for entry in draw_targets(SCENES, KEPT, MISPLACED, SEED):
-        fields = ", ".join(
-            f"{key}: {str(value).lower() if isinstance(value, bool) else value}"
-            for key, value in entry.items()
-        )
-        lines.append(f"- {{{fields}}}\n")
-    return "".join(lines)
+    return HEADER + target_lines(draw_targets(SCENES, KEPT, MISPLACED, SEED))
 
 
 def main() -> None:

@@ -20,7 +20,7 @@ error naming the file, the line and what is valid.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
@@ -266,6 +266,18 @@ def draw_targets(
     return entries
 
 
+def target_lines(entries: Sequence[Mapping[str, Any]]) -> str:
+    """The entries of :func:`draw_targets` as the lines of a target file, one flow mapping each."""
+    lines = []
+    for entry in entries:
+        fields = ", ".join(
+            f"{key}: {str(value).lower() if isinstance(value, bool) else value}"
+            for key, value in entry.items()
+        )
+        lines.append(f"- {{{fields}}}\n")
+    return "".join(lines)
+
+
 __all__ = [
     "SearchTarget",
     "TargetFileError",
@@ -274,4 +286,5 @@ __all__ = [
     "generated_targets_path",
     "load_targets",
     "place_target",
+    "target_lines",
 ]
