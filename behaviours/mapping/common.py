@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 from types import SimpleNamespace
-from typing import TYPE_CHECKING, TypeVar
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol, TypeVar
 
 from godhs_bt.bt.behaviour import Status
 from godhs_bt.capabilities import Camera
@@ -19,8 +19,6 @@ from godhs_bt.navigation.following import Progress
 from godhs_bt.params import Key, Param
 
 if TYPE_CHECKING:
-    from _typeshed import DataclassInstance
-
     from godhs_bt.mapping.fusion import Perception
     from godhs_bt.mapping.instances import CarrierMap, ItemMap
 
@@ -62,7 +60,14 @@ SCENE_MAP = Key("scene_map", "readwrite", "the scene map M_S (OccupancyGrid)", d
 CARRIERS = Key("carriers", "readwrite", "the carrier list (CarrierMap)", default="{carrier_map}")
 ITEMS = Key("items", "readwrite", "the item sightings (ItemMap)", default="{items_seen}")
 
-Settings = TypeVar("Settings", bound="DataclassInstance")
+
+class _Dataclass(Protocol):
+    """Any dataclass (what dataclasses.fields takes), said without the type checker's private stubs."""
+
+    __dataclass_fields__: ClassVar[dict[str, Any]]
+
+
+Settings = TypeVar("Settings", bound=_Dataclass)
 
 
 def settings(kind: type[Settings], params: SimpleNamespace) -> Settings:
