@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -238,17 +238,24 @@ def path_lengths(events: Sequence[Mapping[str, Any]]) -> dict[str, float | None]
     }
 
 
+def by_carrier(events: Iterable[Mapping[str, Any]]) -> Iterator[tuple[str | None, Mapping[str, Any]]]:
+    """Each event with the carrier the search was on when it came: the carrier of the last
+    ``search`` mark before it (its own, for a mark), None before the first. Each carrier's
+    features start with a mark (MarkSearched), so an error belongs to the carrier so named."""
+    carrier: str | None = None
+    for event in events:
+        if event.get("event") == Search.kind and event.get("carrier") is not None:
+            carrier = str(event["carrier"])
+        yield carrier, event
+
+
 def out_of_reach(events: Sequence[Mapping[str, Any]]) -> list[str]:
     """The features the robot wanted to inspect and no camera pose of it sees (errors of cause
     ``out_of_reach``), each once, named by the carrier whose inspection met it: the robot's own
     account of what it could not have found, from nothing but its own planning."""
-    carrier = None
     named: dict[str, None] = {}
-    for event in events:
-        kind = event.get("event")
-        if kind == Search.kind and event.get("carrier") is not None:
-            carrier = event["carrier"]
-        elif kind == Error.kind and event.get("cause") == "out_of_reach":
+    for carrier, event in by_carrier(events):
+        if event.get("event") == Error.kind and event.get("cause") == "out_of_reach":
             named.setdefault(
                 f"{carrier}: {event.get('message')}" if carrier else str(event.get("message")), None
             )
@@ -281,6 +288,7 @@ __all__ = [
     "MATCH_MIN_M",
     "OSR_WEIGHTS",
     "SearchRates",
+    "by_carrier",
     "exploration_end_tick",
     "found_item",
     "match_carriers",

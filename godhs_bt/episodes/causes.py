@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from godhs_bt.events import Error, Search
-from godhs_bt.metrics import match_carriers, path_rows
+from godhs_bt.metrics import by_carrier, match_carriers, path_rows
 from godhs_bt.vocabulary import FAILURE_CAUSES, FailureCause
 
 # Route errors in a row from one spot, over this many carriers at least, to the episode's end:
@@ -137,15 +137,14 @@ def _cause_of(
 def _what_was_done(events: Sequence[Mapping[str, Any]]) -> dict[str, _Carrier]:
     """Each mapped carrier the search started on, with the errors met on it and the regions inspected."""
     carriers: dict[str, _Carrier] = {}
-    current: _Carrier | None = None
-    for event in events:
-        kind = event.get("event")
-        if kind == Search.kind and event.get("carrier") is not None:
-            current = carriers.setdefault(str(event["carrier"]), _Carrier())
-            if event.get("level") == "region":
-                current.regions.add(str(event.get("feature")))
-        elif kind == Error.kind and current is not None:
-            current.errors.append(event)
+    for carrier, event in by_carrier(events):
+        if carrier is None:
+            continue
+        done = carriers.setdefault(carrier, _Carrier())
+        if event.get("event") == Search.kind and event.get("level") == "region":
+            done.regions.add(str(event.get("feature")))
+        elif event.get("event") == Error.kind:
+            done.errors.append(event)
     return carriers
 
 
@@ -166,18 +165,15 @@ def _trapped(events: Sequence[Mapping[str, Any]]) -> FirstCause | None:
     left it."""
     run: list[Mapping[str, Any]] = []
     carriers: set[str] = set()
-    current = None
-    for event in events:
+    for carrier, event in by_carrier(events):
         kind = event.get("event")
-        if kind == Search.kind and event.get("carrier") is not None:
-            current = str(event["carrier"])
-            if event.get("level") == "region":
-                # A feature inspected: the base reached it, so it was not trapped before.
-                run, carriers = [], set()
+        if kind == Search.kind and event.get("level") == "region":
+            # A feature inspected: the base reached it, so it was not trapped before.
+            run, carriers = [], set()
         elif kind == Error.kind:
             if event.get("cause") == "no_route":
                 run.append(event)
-                carriers.add(current or "")
+                carriers.add(carrier or "")
             else:
                 run, carriers = [], set()
     if len(carriers) < TRAPPED_CARRIERS:
