@@ -130,14 +130,22 @@ def regions_of(scene: Any) -> list[tuple[str, str]]:
     return [(carrier.id, feature) for carrier in scene.carriers for feature in carrier.model.features]
 
 
+def marked_carriers(events: Iterable[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """The robot's carriers its ``search`` marks name ({id, model, xy} each, as
+    :func:`match_carriers` takes them), each once, from its first mark."""
+    detected: dict[str, dict[str, Any]] = {}
+    for mark in events:
+        if mark.get("event") == Search.kind and mark.get("carrier") is not None:
+            detected.setdefault(
+                mark["carrier"], {"id": mark["carrier"], "model": mark["model"], "xy": mark["xy"]}
+            )
+    return list(detected.values())
+
+
 def search_rates(events: Iterable[Mapping[str, Any]], scene: Any) -> SearchRates:
     """R_r, R_c and R_i of an episode from its ``search`` events (see the module docstring)."""
     marks = [e for e in events if e.get("event") == Search.kind]
-    detected: dict[str, dict[str, Any]] = {}
-    for mark in marks:
-        found = {"id": mark["carrier"], "model": mark["model"], "xy": mark["xy"]}
-        detected.setdefault(mark["carrier"], found)
-    matched, false = match_carriers(scene, list(detected.values()))
+    matched, false = match_carriers(scene, marked_carriers(marks))
     truth_of = {found: carrier for carrier, (found, _) in matched.items()}
     regions_in_scene = set(regions_of(scene))
     rooms: dict[str, None] = {}
@@ -291,6 +299,7 @@ __all__ = [
     "by_carrier",
     "exploration_end_tick",
     "found_item",
+    "marked_carriers",
     "match_carriers",
     "osr",
     "out_of_reach",

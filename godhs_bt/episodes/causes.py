@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from godhs_bt.events import Error, Search
-from godhs_bt.metrics import by_carrier, match_carriers, path_rows
+from godhs_bt.metrics import by_carrier, marked_carriers, match_carriers, path_rows
 from godhs_bt.vocabulary import FAILURE_CAUSES, FailureCause
 
 # Route errors in a row from one spot, over this many carriers at least, to the episode's end:
@@ -82,7 +82,7 @@ def first_cause(
     if not holders:
         return FirstCause("other", f"the scene holds no {target}")
     carriers = _what_was_done(events)
-    listed = list(mapped) if mapped is not None else _marked_carriers(events)
+    listed = list(mapped) if mapped is not None else marked_carriers(events)
     matched, _ = match_carriers(scene, listed)
     trapped = _trapped(events)
     best: tuple[int, FirstCause] | None = None
@@ -146,17 +146,6 @@ def _what_was_done(events: Sequence[Mapping[str, Any]]) -> dict[str, _Carrier]:
         elif event.get("event") == Error.kind:
             done.errors.append(event)
     return carriers
-
-
-def _marked_carriers(events: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
-    listed: dict[str, dict[str, Any]] = {}
-    for event in events:
-        if event.get("event") == Search.kind and event.get("carrier") is not None:
-            listed.setdefault(
-                str(event["carrier"]),
-                {"id": event["carrier"], "model": event.get("model"), "xy": event["xy"]},
-            )
-    return list(listed.values())
 
 
 def _trapped(events: Sequence[Mapping[str, Any]]) -> FirstCause | None:
