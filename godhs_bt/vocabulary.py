@@ -24,6 +24,7 @@ POSE_ORDERS: tuple[PoseOrder, ...] = get_args(PoseOrder)
 """Every pose order, as the paper's Table II lists them, then ``optimal``."""
 
 FailureCause = Literal[
+    "infeasible",
     "explore_failed",
     "crashed",
     "not_in_map",
@@ -41,12 +42,13 @@ FailureCause = Literal[
 """Why a search did not find its target, by the first thing that stood in its way (see
 :mod:`godhs_bt.episodes.causes`); the errors a library raises carry the cause of their kind
 (:attr:`godhs_bt.errors.GodhsError.cause`), so that an error event says it without its text
-being read."""
+being read. ``infeasible`` is no error's: it is the benchmark's truth that no camera pose sees
+the target (:mod:`godhs_bt.episodes.feasibility`), which the robot never knows."""
 
 FAILURE_CAUSES: tuple[FailureCause, ...] = get_args(FailureCause)
-"""Every failure cause, from the search's start to its end: the exploration, the carrier list,
-the carrier's cloud, its door, the route to it, the poses round it, then the search's own choice
-and budget."""
+"""Every failure cause: first the target no camera pose sees, then from the search's start to
+its end: the exploration, the carrier list, the carrier's cloud, its door, the route to it, the
+poses round it, then the search's own choice and budget."""
 
 CARRIER_MAP_KEY = "/carrier_map"
 """The blackboard key of the robot's carrier list (a CarrierMap), where the exploration writes

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from godhs_bt.episodes.causes import cause_table, first_cause
+from godhs_bt.episodes.causes import cause_table, causes_markdown, first_cause, infeasible_first
 from godhs_bt.errors import DoorError, GodhsError
 from godhs_bt.mapping.carrier_cloud import SparseCloudError
 from godhs_bt.mapping.paths import NoPathError, StartBlockedError
@@ -145,6 +145,34 @@ def test_the_table_counts_failed_searches_per_tree_by_cause() -> None:
         {"key": {"tree": "nearest"}, "found": False, "cause": "trapped"},
     ]
     assert cause_table(records) == {"godhs": {"no_route": 2}, "nearest": {"trapped": 1}}
+
+
+def test_a_target_no_camera_pose_sees_is_infeasible_before_any_other_cause_but_a_crash() -> None:
+    reason = "top of shelf_2 at 1.80 m: no camera pose sees it"
+    failed = {"found": False, "outcome": "exhausted", "cause": "inspected_not_seen", "feasible": False,
+              "infeasible_reason": reason}  # fmt: skip
+    found = infeasible_first(failed)
+    assert found is not None and (found.cause, found.message) == ("infeasible", reason)
+    assert infeasible_first({**failed, "outcome": "explore_failed"}) is not None
+    # A crash is a bug whatever the target; a search that found it, or may have, has no such cause.
+    assert infeasible_first({**failed, "outcome": "crashed"}) is None
+    assert infeasible_first({**failed, "found": True}) is None
+    assert infeasible_first({**failed, "feasible": True}) is None
+    assert infeasible_first({**failed, "feasible": None}) is None
+    assert FAILURE_CAUSES[0] == "infeasible"
+
+
+def test_the_cause_table_shows_infeasible_searches_first_with_their_reason() -> None:
+    reason = "top of shelf_2 at 1.80 m: no camera pose sees it"
+    records = [
+        {"key": {"tree": "godhs"}, "found": False, "cause": "no_route", "cause_message": "MoveBase: no way"},
+        {"key": {"tree": "godhs"}, "found": False, "cause": "infeasible", "cause_message": reason},
+        {"key": {"tree": "nearest"}, "found": False, "cause": "infeasible", "cause_message": reason},
+    ]
+    lines = causes_markdown(records).splitlines()
+    assert lines[0] == "| tree | failed | infeasible | no_route |"
+    assert lines[2:4] == ["| godhs | 2 | 1 | 1 |", "| nearest | 1 | 1 | 0 |"]
+    assert f"- 2 x infeasible: {reason}" in lines
 
 
 def test_an_exploration_that_fails_says_what_failed_it_not_only_which_node() -> None:

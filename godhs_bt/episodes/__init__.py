@@ -3,6 +3,8 @@
 * :mod:`~godhs_bt.episodes.targets`: target files (which object, which home, put where);
 * :mod:`~godhs_bt.episodes.explored`: a home explored once, from which many searches start;
 * :mod:`~godhs_bt.episodes.run`: one search episode, run to a record that never raises;
+* :mod:`~godhs_bt.episodes.feasibility`: whether a search's target can be seen at all, the world's truth;
+* :mod:`~godhs_bt.episodes.causes`: why a search that failed failed, its first cause;
 * :mod:`~godhs_bt.episodes.store`: the finished records on disk, so that a rerun skips them;
 * :mod:`~godhs_bt.episodes.pool`: the scheduler, and many episodes in local worker processes;
 * :mod:`~godhs_bt.episodes.ray_pool`: the same on a Ray cluster;

@@ -17,6 +17,12 @@ error raised) say how far it came with each carrier that held an item of the tar
 An error belongs to the carrier whose ``carrier`` mark (MarkSearched) came last before it: each
 carrier's features start with one. With several carriers holding the target's type (any item of
 the type counts), the one the search came furthest with names the cause.
+
+Before all of these comes ``infeasible``: no camera pose the robot can take sees the target
+(the record's ``feasible`` false, :mod:`godhs_bt.episodes.feasibility`), the benchmark's truth,
+never the robot's. Nothing could have found the target, so whatever the events say stood in the
+search's way, the cause is that (:func:`infeasible_first`); only a crash keeps its own, a bug to
+fix whatever the target.
 """
 
 from __future__ import annotations
@@ -92,6 +98,15 @@ def first_cause(
             best = found
     assert best is not None
     return best[1]
+
+
+def infeasible_first(record: Mapping[str, Any]) -> FirstCause | None:
+    """``infeasible`` with the record's ``infeasible_reason``, for a search that did not find its
+    target and whose target no camera pose sees (``feasible`` false); None for any other record,
+    and for a crash, whose cause stays ``crashed``."""
+    if record.get("found") or record.get("feasible") is not False or record.get("outcome") == "crashed":
+        return None
+    return FirstCause("infeasible", str(record.get("infeasible_reason") or "no camera pose sees the target"))
 
 
 def _cause_of(
@@ -242,4 +257,5 @@ __all__ = [
     "causes_markdown",
     "common_messages",
     "first_cause",
+    "infeasible_first",
 ]

@@ -10,6 +10,12 @@ the spec's ``explore`` tree runs the first time a home is needed and its result 
 ``explored_dir``; every episode then runs the spec's ``search`` tree from it. With
 ``explore_each`` an episode runs the spec's ``main`` tree whole, exploring itself.
 
+Each record also says whether its target could be seen at all (``feasible``, and
+``infeasible_reason`` when not; :mod:`godhs_bt.episodes.feasibility`): the benchmark's truth,
+asked after the search, outside its tree, and answered once per (scene as placed, target) for
+every tree and seed. A failed search whose target could not be seen has the cause
+``infeasible`` (:func:`~godhs_bt.episodes.causes.infeasible_first`).
+
 Every episode a worker runs gets the same :class:`~godhs_bt.caches.Caches`
 (:func:`worker_caches`): the plans and routes of one search are there for the next, as a search
 of the same home for another target asks for many of them again; the caches' bounds keep a
@@ -34,6 +40,7 @@ from pathlib import Path
 from typing import Any
 
 from godhs_bt.caches import Caches
+from godhs_bt.episodes.causes import infeasible_first
 from godhs_bt.episodes.explored import ExploredHome, key_id, scene_fingerprint
 from godhs_bt.episodes.targets import SearchTarget
 from godhs_bt.vocabulary import CARRIER_MAP_KEY, FOUND_KEY
@@ -62,7 +69,8 @@ class EpisodeConfig:
         repeat: the how-many-th identical entry this is (0 for the first).
         max_ticks, max_wall_s: the search's budgets.
         explore_each: explore in the episode itself (the spec's ``main``), not from a home explored once.
-        explored_dir: where homes explored once are kept (None: in memory only).
+        explored_dir: where homes explored once are kept, and in its ``feasibility/`` the
+            answers of :func:`feasibility_of` (None: in memory only).
         prompts: a folder of prompt files replacing the shipped ones (None: the shipped prompts).
         prompts_name: the folder as the sweep names it, which the key holds (None: its path), so
             that the episode's ID is the same on every machine the sweep runs on.
@@ -228,8 +236,44 @@ def run_episode(config: EpisodeConfig) -> dict[str, Any]:
             cause_message=reason,
         )
     record["episode_wall_s"] = round(time.monotonic() - clock, 2)
+    record.update(feasibility_of(config))
+    infeasible = infeasible_first(record)
+    if infeasible is not None:
+        record.update(cause=infeasible.cause, cause_message=infeasible.message)
     record["worker_peak_rss_mb"] = peak_rss_mb()
     return record
+
+
+def feasibility_of(config: EpisodeConfig) -> dict[str, Any]:
+    """Whether the episode's target can be seen at all, as its record holds it (``feasible``,
+    ``infeasible_reason``, ``feasibility``, ``feasibility_wall_s``: this episode's time on it).
+
+    The answer depends on the scene as the episode places the target, the target and the code,
+    not on the tree or the seed: it is found once and kept, in this process and in
+    ``explored_dir/feasibility/`` for the other workers and reruns. Never raises: an answer that
+    cannot be found is ``feasible: None`` with ``feasibility_error``.
+    """
+    from godhs_bt.episodes import feasibility
+
+    clock = time.monotonic()
+    target = config.target
+    try:
+        scene = target.scene_with_target()
+        key = {
+            "scene": scene_fingerprint(scene),
+            "target": target.target,
+            "code": code_fingerprint(),
+            **feasibility.SETTINGS,
+        }
+        folder = config.explored_dir / "feasibility" if config.explored_dir is not None else None
+        found = feasibility.remembered(
+            key, folder, lambda: feasibility.target_feasibility(scene, target.target, worker_caches())
+        )
+        out = found.record()
+    except Exception as exc:
+        out = {"feasible": None, "feasibility_error": f"{type(exc).__name__}: {exc}"}
+    out["feasibility_wall_s"] = round(time.monotonic() - clock, 2)
+    return out
 
 
 def release_episode(root: Any) -> None:
@@ -374,6 +418,7 @@ def _mapped_carriers() -> list[dict[str, Any]] | None:
 __all__ = [
     "EpisodeConfig",
     "explored_home",
+    "feasibility_of",
     "peak_rss_mb",
     "release_episode",
     "run_episode",

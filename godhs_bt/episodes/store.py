@@ -32,6 +32,7 @@ RUN_FIELDS = (
     "attempt",
     "started",
     "episode_wall_s",
+    "feasibility_wall_s",
     "worker_peak_rss_mb",
     "wall_time_s",
     "llm_wall_s",

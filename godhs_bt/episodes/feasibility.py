@@ -1,0 +1,351 @@
+"""Whether a search's target can be seen at all: the benchmark's truth, never the robot's.
+
+A search may fail because nothing could have found its target: an item on a top above the
+highest camera the arm lifts (a shelf's top at 1.8 m, which the wrist camera would have to look
+down onto), or behind a carrier's back where no base pose fits. Counted with the others, such a
+search lowers every tree's success alike and says nothing of the search; so a benchmark counts
+it apart, from the world's truth: :func:`target_feasibility` asks, for each item of the
+target's type where the world put it, whether some collision-free pose of the base and arm has
+the wrist camera see it, the carrier's door or drawer open where it has one.
+
+How: the planner's observability sampling
+(:func:`~godhs_bt.planning.observability.observable_points`) on the true carrier, as ``godhs-bt
+bench planner`` measures ``coverage_of_observable``: the carrier's model surfaces every 1 cm
+(the world's SceneGeometry), its feature map as PredictFeatureMap makes it, the scene's floor
+plan for where the base may stand, and the camera the tree plans with (darko.yaml's, to 1.5 m).
+Only the feature map's points where the item lies are asked about (within :data:`NEAR_M` of its
+box in the plane and :data:`NEAR_Z_M` in height): camera poses aimed at them from every
+direction, kept where a free CH pose reaches them and the hand stands clear, and the ones that
+see them asked of IK (:data:`IK_CHECKS`). The item counts as seen when some point of its place is
+seen from a pose IK took, or, with the checks used up, from a pose not yet asked
+(``ik_upper_bound``). Whether the base can drive to that pose from its start, and whether the
+robot opens the door itself, are the search's business (``no_route``, ``door_not_opened``), not
+this one's.
+
+The truth is the world's: the scene with the target placed, built as an episode builds it but
+with a fixed seed (:data:`WORLD_SEED`; another seed moves an item within its cell of the
+feature's grid by a quarter of the cell's slack at most), and the sampling's seed is fixed too,
+so that one (scene file, target) has one answer for every tree and seed, and a record is
+reproducible. A door or drawer is opened by the world with the robot out of its way: the robot
+stands before the carrier's front for the world to accept the motion and is then put off the
+home while the door swings, so the door opens as far as the walls and the furniture let it.
+
+Nothing here is on the blackboard or in a tree: the episode runner (:mod:`godhs_bt.episodes.run`)
+asks it after the search, and keeps the answer once per (scene, target) in the benchmark's folder
+(:func:`remembered`), so that the trees of a benchmark share it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+import tempfile
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from godhs_bt.caches import Caches
+
+# Camera poses sampled per item, and how many of those that see it IK is asked about. A few
+# thousand aimed at an item's few points leave no height or side of it unsampled; a pose IK
+# takes settles the question, and a second or third try is rarely needed.
+SAMPLES = 5000
+IK_CHECKS = 20
+# The sampling's seed and the world's: fixed, so that an answer is the same on every rerun.
+RNG_SEED = 0
+WORLD_SEED = 0
+# The feature map's points within this of the item's box count as where it lies [m]: the map's
+# cells are 5 cm, and a thin item on a top lies between its points.
+NEAR_M = 0.05
+NEAR_Z_M = 0.1
+# How long the world is advanced at most while a door or drawer opens [ticks].
+OPEN_TICKS = 600
+# How far beyond the home's bounds the robot stands while a door opens [m].
+OFF_HOME_M = 20.0
+# What an answer depends on besides the scene and the target: a change of any is a new answer.
+SETTINGS = {
+    "samples": SAMPLES,
+    "ik_checks": IK_CHECKS,
+    "rng_seed": RNG_SEED,
+    "world_seed": WORLD_SEED,
+    "near_m": NEAR_M,
+    "near_z_m": NEAR_Z_M,
+}
+
+
+@dataclass(frozen=True)
+class ItemView:
+    """What the sampling found for one item of the target's type.
+
+    Attributes:
+        carrier: the scene's carrier it is on or in.
+        feature: the carrier's feature.
+        height_m: the height it rests at (its box's bottom) [m].
+        points: the feature map's points where it lies (those asked about).
+        observable: how many of them some pose sees.
+        camera_poses: sampled camera poses a free CH pose reaches with the hand clear.
+        highest_camera_m: the highest of them [m] (None when none).
+        ik_checked: poses asked of IK; ``ik_refuted``: points taken out because IK refused
+            every pose asked that sees them.
+        ik_upper_bound: the IK checks ran out: a point seen only by poses not asked counts as
+            seen.
+        opened: how far its door or drawer opened ("" when it has none or the feature is not
+            its inside).
+    """
+
+    carrier: str
+    feature: str
+    height_m: float
+    points: int
+    observable: int
+    camera_poses: int
+    highest_camera_m: float | None
+    ik_checked: int
+    ik_refuted: int
+    ik_upper_bound: bool
+    opened: str = ""
+
+    @property
+    def seen(self) -> bool:
+        return self.observable > 0
+
+    def reason(self) -> str:
+        """Why no camera pose sees it, in one clause naming the feature, the carrier and the height."""
+        where = f"{self.feature} of {self.carrier} at {self.height_m:.2f} m"
+        if self.points == 0:
+            return f"{where}: its feature map has no point where it lies"
+        if self.camera_poses == 0:
+            why = "no camera pose aimed at it is reached by a free chassis pose with the hand clear"
+        elif self.ik_refuted:
+            why = f"IK refused every one of the {self.ik_checked} poses asked that see it"
+        else:
+            why = (
+                f"the highest of the {self.camera_poses} camera poses the arm reaches is at "
+                f"{self.highest_camera_m:.2f} m, and none sees it"
+            )
+        opened = f", {self.opened}" if self.opened else ""
+        return f"{where}: no camera pose sees it ({why}{opened})"
+
+
+@dataclass(frozen=True)
+class Feasibility:
+    """Whether a search's target can be seen at all (see the module docstring).
+
+    Attributes:
+        feasible: some item of the target's type is seen from some pose the robot can take.
+        reason: why not, one clause per item ("" when feasible).
+        items: the items asked about, in the scene's order; the first seen ends the list.
+        wall_s: how long the answer took [s].
+    """
+
+    feasible: bool
+    reason: str
+    items: tuple[ItemView, ...] = field(default_factory=tuple)
+    wall_s: float = 0.0
+
+    def record(self) -> dict[str, Any]:
+        """The answer as an episode record holds it: ``feasible``, ``infeasible_reason`` when
+        not, and ``feasibility``, each item's figures."""
+        out: dict[str, Any] = {"feasible": self.feasible}
+        if not self.feasible:
+            out["infeasible_reason"] = self.reason
+        out["feasibility"] = [asdict(item) for item in self.items]
+        return out
+
+    @classmethod
+    def from_record(cls, saved: Mapping[str, Any], wall_s: float = 0.0) -> Feasibility:
+        """The answer :meth:`record` wrote."""
+        items = tuple(ItemView(**item) for item in saved.get("feasibility", ()))
+        return cls(bool(saved["feasible"]), str(saved.get("infeasible_reason", "")), items, wall_s)
+
+
+def target_feasibility(scene: Any, target: str, caches: Caches | None = None) -> Feasibility:
+    """Whether ``target`` can be seen in ``scene`` (the scene with the target placed): each
+    item of its type in the world's truth, until one is seen (see the module docstring).
+
+    Args:
+        scene: the episode's scene (:meth:`~godhs_bt.episodes.targets.SearchTarget.scene_with_target`).
+        target: the item type searched for.
+        caches: where the robot's model is kept (a new one when None).
+
+    Raises:
+        GodhsError: a carrier whose cloud or feature map cannot be made, or a world that cannot
+            be built, with why.
+    """
+    from godhs_bt.caches import Caches
+    from godhs_bt.mapping.floor import floor_grid
+    from godhs_bt.planning.chassis import FreeSpace
+    from godhs_bt.planning.inspection import InspectionOptions
+    from godhs_bt.planning.viewpoints import CameraModel
+    from godhs_bt.sim.world import DarkoWorld
+
+    began = time.perf_counter()
+    caches = caches if caches is not None else Caches()
+    kinematics, reach = caches.robot_model()
+    # The camera the tree plans its views with (DetermineEEPoses' default depth).
+    options = InspectionOptions(CameraModel.from_config(kinematics.config))
+    world = DarkoWorld(scene=scene, fidelity="kinematic", seed=WORLD_SEED)
+    try:
+        built = world.scene_model
+        assert built is not None, "a world built from a scene has its scene model"
+        bodies = [body for body, kind in built.item_types.items() if kind == target]
+        if not bodies:
+            return Feasibility(False, f"the scene holds no {target}", (), time.perf_counter() - began)
+        free = FreeSpace(grid=floor_grid(world.floor_map(0.05)))
+        # A carrier's other features before its inside, whose door stays open once opened.
+        bodies.sort(key=lambda body: built.item_places[body][1] == "inside")
+        views: list[ItemView] = []
+        opened: dict[str, str] = {}
+        for body in bodies:
+            carrier, feature = built.item_places[body]
+            if feature == "inside" and carrier not in opened:
+                opened[carrier] = _open(world, scene, carrier)
+            view = _item_view(world, body, carrier, feature, free, kinematics, reach, options)
+            if feature == "inside":
+                view = dataclasses.replace(view, opened=opened[carrier])
+            views.append(view)
+            if view.seen:
+                return Feasibility(True, "", tuple(views), time.perf_counter() - began)
+        reason = "; ".join(view.reason() for view in views)
+        return Feasibility(False, reason, tuple(views), time.perf_counter() - began)
+    finally:
+        world.close()
+
+
+def _item_view(
+    world: Any,
+    body: int,
+    carrier: str,
+    feature: str,
+    free: Any,
+    kinematics: Any,
+    reach: Any,
+    options: Any,
+) -> ItemView:
+    """The sampling of the item ``body`` on ``feature`` of ``carrier``, as the world has it now."""
+    import numpy as np
+
+    from godhs_bt.planning.clouds import carrier_cloud
+    from godhs_bt.planning.features import FeatureMap, predict_feature_map
+    from godhs_bt.planning.observability import observable_points
+
+    p, client = world.physics.p, world.physics.client
+    low, high = (np.asarray(corner, dtype=float) for corner in p.getAABB(body, physicsClientId=client))
+    cloud = carrier_cloud(world, carrier)
+    whole = predict_feature_map(feature, cloud.points, cloud.footprint, cloud.box, floor=free.grid)
+    points = whole.points
+    near = (
+        np.all(points[:, :2] >= low[:2] - NEAR_M, axis=1)
+        & np.all(points[:, :2] <= high[:2] + NEAR_M, axis=1)
+        & (points[:, 2] >= low[2] - NEAR_Z_M)
+        & (points[:, 2] <= high[2] + NEAR_Z_M)
+    )
+    height = round(float(low[2]), 3)
+    if not near.any():
+        return ItemView(carrier, feature, height, 0, 0, 0, None, 0, 0, False)
+    part = FeatureMap(feature, points[near], whole.normals[near], whole.on_surface)
+    found = observable_points(
+        cloud, part, free, kinematics, reach, options, samples=SAMPLES, rng_seed=RNG_SEED, ik_budget=IK_CHECKS
+    )  # fmt: skip
+    highest = round(found.highest_m, 3) if math.isfinite(found.highest_m) else None
+    return ItemView(
+        carrier,
+        feature,
+        height,
+        len(part),
+        int(found.observable.sum()),
+        found.reachable,
+        highest,
+        found.ik_checked,
+        found.ik_refuted,
+        found.ik_checked >= IK_CHECKS,
+    )
+
+
+def _open(world: Any, scene: Any, carrier: str) -> str:
+    """Open ``carrier``'s door or drawer as far as it goes; how far, in words ("" without one).
+
+    The world opens a door only for a robot within reach of its handles: the robot is put at
+    the middle of the carrier's front, where they are, for the world to accept the motion, then
+    off the home, so that it stands in no door's way.
+    """
+    from godhs_bt.capabilities import MotionState
+
+    model = scene.carrier(carrier)
+    if not model.model.opening:
+        return ""
+    config = world.config
+    x, y, yaw = (float(v) for v in model.pose)
+    front = float(model.size_m[0]) / 2
+    world.robot.reset_joints(config.base.joints, [x + front * math.cos(yaw), y + front * math.sin(yaw), yaw])
+    motion = world.open_carrier(carrier)
+    (_, x1), (_, y1) = scene.bounds_m
+    world.robot.reset_joints(config.base.joints, [x1 + OFF_HOME_M, y1 + OFF_HOME_M, 0.0])
+    for _ in range(OPEN_TICKS):
+        if motion.state.done:
+            break
+        world.advance()
+    state = world.carrier_state(carrier)
+    if motion.state is MotionState.SUCCEEDED:
+        return ""
+    short = f"its {state.part} opened to {state.position:.2f} of {state.open_position:.2f} {state.unit}"
+    return f"{short}: {motion.reason}" if motion.reason else short
+
+
+# -- the answers kept -------------------------------------------------------------------------
+
+# The answers this process found or read, by their key's ID: a worker runs the trees of one
+# search one after another.
+_KNOWN: dict[str, Feasibility] = {}
+
+
+def remembered(key: Mapping[str, Any], folder: Path | None, find: Callable[[], Feasibility]) -> Feasibility:
+    """The answer of ``key`` (what it depends on: the scene as placed, the target, the code,
+    :data:`SETTINGS`): this process's, or the one kept in ``folder`` (``ID.json``), or ``find()``'s,
+    then kept in both. Written atomically, so that two workers finding the same answer at once
+    leave one whole file."""
+    from godhs_bt.episodes.explored import key_id
+
+    ident = key_id(key)
+    if ident in _KNOWN:
+        return _KNOWN[ident]
+    path = folder / f"{ident}.json" if folder is not None else None
+    found = _read(path, key) if path is not None else None
+    if found is None:
+        found = find()
+        if path is not None:
+            _write(path, key, found)
+    _KNOWN[ident] = found
+    return found
+
+
+def _read(path: Path, key: Mapping[str, Any]) -> Feasibility | None:
+    try:
+        saved = json.loads(path.read_text(encoding="utf-8"))
+        if saved.get("key") != json.loads(json.dumps(key, default=str)):
+            return None
+        return Feasibility.from_record(saved["answer"], float(saved.get("wall_s", 0.0)))
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return None
+
+
+def _write(path: Path, key: Mapping[str, Any], found: Feasibility) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".part")
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8") as out:
+            json.dump(
+                {"key": key, "answer": found.record(), "wall_s": round(found.wall_s, 2)}, out, default=str
+            )
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+
+
+__all__ = ["SETTINGS", "Feasibility", "ItemView", "remembered", "target_feasibility"]
