@@ -21,10 +21,32 @@ def test_table_i_has_the_paper_s_rows_above_ours_and_the_chart_is_a_png(tmp_path
         "godhs (prior)",
         "coverage",
     ]
-    assert lines[4] == "| Coverage (paper) | 58.57 | 61.71 | 60.56 | 60.51 | – | 81 |"
-    assert "22.00 [" in text and "| 50.0 | 2 |" in text
+    assert lines[4] == "| Coverage (paper) | 58.57 | 61.71 | 60.56 | 60.51 | – | – | 81 | – |"
+    # Success over all, over the feasible searches (records that do not say count feasible),
+    # the episodes and the infeasible ones.
+    assert "22.00 [" in text and "| 50.0 | 50.0 | 2 | 0 |" in text
     picture = chart(aggregates, tmp_path / "search.png")
     assert picture.read_bytes().startswith(b"\x89PNG")
+
+
+def test_success_over_the_feasible_searches_has_its_row_and_a_target_found_infeasible_is_flagged() -> None:
+    from godhs_bt.bench.search import rows
+
+    found, missed, infeasible = rates_record(20.0, True), rates_record(30.0, False), rates_record(40.0, False)
+    found["feasible"], missed["feasible"], infeasible["feasible"] = True, True, False
+    aggregates = {"godhs": aggregate([found, missed, infeasible])}
+    assert "| 33.3 | 50.0 | 3 | 1 |" in table_i(aggregates, "prior")
+    results = {"aggregate": aggregates, "wall_time_s": 60.0, "episodes_run_now": 3, "episodes_total": 3,
+               "workers": 1, "episode_wall_s_total": 60.0, "worker_peak_rss_mb_max": 900.0,
+               "explore_wall_s_total": 10.0, "explorations": []}  # fmt: skip
+    named = {row[0]: row for row in rows(results, None, False)}
+    value, note = named["godhs success of feasible (%)"][1:3]
+    assert value == 50.0 and note == "2 feasible, 1 infeasible"
+    assert "godhs found although infeasible" not in named
+    infeasible["found"] = True
+    named = {row[0]: row for row in rows({**results, "aggregate": {"godhs": aggregate([found, infeasible])}},
+                                         None, False)}  # fmt: skip
+    assert named["godhs found although infeasible"][1] == 1
 
 
 def test_bad_options_are_usage_errors_naming_the_option(

@@ -46,3 +46,32 @@ def test_a_crash_is_a_failed_search_and_a_dead_worker_counts_nowhere() -> None:
     assert low == 0.0 and high <= 100.0  # clipped to what a rate can be
     # One episode has no interval, not one from 0 to 100.
     assert all(math.isnan(bound) for bound in aggregate([rates_record(10.0, True)])["OSR_ci95"])
+
+
+def test_success_is_given_over_all_and_over_the_feasible_searches_the_infeasible_apart() -> None:
+    def record(found: bool, feasible: bool | None) -> dict:
+        out = rates_record(20.0, found)
+        if feasible is not None:
+            out["feasible"] = feasible
+        return out
+
+    records = [
+        record(True, True),
+        record(True, True),
+        record(False, True),
+        record(False, False),
+        record(False, False),
+        record(True, None),  # not known: counted feasible
+        record(False, None),
+        {"outcome": "worker_died", "found": False, "feasible": False, "key": {}},
+    ]
+    figures = aggregate(records)
+    assert figures["episodes"] == 7 and figures["success"] == pytest.approx(300 / 7, abs=0.01)
+    assert figures["episodes_feasible"] == 5 and figures["infeasible"] == 2
+    assert figures["success_feasible"] == 60.0 and figures["feasibility_unknown"] == 2
+    low, high = figures["success_feasible_ci95"]
+    assert 0.0 < low < 60.0 < high < 100.0
+    assert figures["found_infeasible"] == 0
+    # Found although judged infeasible: the sampling missed a pose; counted, not hidden.
+    assert aggregate([record(True, False)])["found_infeasible"] == 1
+    assert math.isnan(aggregate([record(False, False)])["success_feasible"])

@@ -89,6 +89,31 @@ def test_a_faulty_model_is_its_inner_backend_at_its_fault_rate() -> None:
     assert _by_values(groups(records, ["llm"]))[("prior",)]["episodes"] == 3
 
 
+def test_the_report_gives_success_over_the_feasible_searches_and_counts_the_infeasible(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    records = _sweep()[:6]
+    for record in records:
+        record["feasible"] = True
+    records[0].update(found=False, cause="budget", cause_message="the tick budget ran out")
+    reason = "top of shelf_2 at 1.80 m: no camera pose sees it"
+    records[1].update(found=False, feasible=False, cause="infeasible", cause_message=reason)
+    results = _write(tmp_path / "search.json", json.dumps({"episodes": records}))
+    assert cli.main(["report", str(results)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    header = lines[0].split(" | ")
+    godhs = next(line for line in lines if line.startswith("| godhs |")).split(" | ")
+    # 4 of 6 found; of the 5 feasible, 4; one infeasible, which the cause table names.
+    assert godhs[header.index("success (%)")].startswith("66.7 [")
+    assert godhs[header.index("success, feasible (%)")].startswith("80.0 [")
+    assert godhs[header.index("infeasible")] == "1"
+    assert "| tree | failed | infeasible | budget |" in lines and "| godhs | 2 | 1 | 1 |" in lines
+    assert cli.main(["report", str(results), "--csv"]) == 0
+    (row,) = csv.DictReader(io.StringIO(capsys.readouterr().out))
+    assert float(row["success_feasible"]) == 80.0 and row["infeasible"] == "1"
+    assert float(row["success_feasible_low"]) < 80.0 < float(row["success_feasible_high"])
+
+
 def test_episodes_whose_worker_died_count_nowhere() -> None:
     records = [*_sweep(), _record("godhs", 0.0, target="blanket", outcome="worker_died")]
     records.append(_record("nearest", 0.0, outcome="worker_died"))

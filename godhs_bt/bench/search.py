@@ -8,14 +8,22 @@ once and every search of it starts from that map (:mod:`godhs_bt.episodes.explor
 are stored as they finish (``OUT/search_episodes/``), so a rerun skips what finished and a killed
 run loses only what was running.
 
+Each episode's record says whether its target could be seen at all (``feasible``, with
+``infeasible_reason`` when not: :mod:`godhs_bt.episodes.feasibility`, the world's truth, found
+once per search for all the trees); success is given over all the searches and over the
+feasible ones, the infeasible ones counted apart, and a failed search whose target no camera
+pose sees has the first cause ``infeasible``.
+
 Written: ``OUT/search.json`` (``episodes``: one record each; ``aggregate``: per tree R_r, R_c,
-R_i and OSR in percent with their 95% confidence intervals, the success rate with its interval,
-the episode count; ``paper``: Table I's rows; the targets), a Markdown table shaped like Table I
-with the paper's rows above ours, and ``OUT/search.png``, the rates as bars with their intervals.
+R_i and OSR in percent with their 95% confidence intervals, the success rate with its interval
+over all and over the feasible searches, the episode count and the infeasible ones; ``paper``:
+Table I's rows; the targets), a Markdown table shaped like Table I with the paper's rows above
+ours, and ``OUT/search.png``, the rates as bars with their intervals.
 With a model other than the prior the files are named after it (``search-faulty-0.2-prior.json``),
 and when the store also holds the fault-free episodes, the OSR difference is reported.
 
-Targets: GODHS's OSR <= 25% and below every baseline's; success >= 95% for every tree; the run
+Targets: GODHS's OSR <= 25% and below every baseline's; success >= 95% for every tree, over all
+the searches and over the feasible ones, and no target found that was judged infeasible; the run
 (81 searches of four trees) within 30 minutes with two workers; each worker's peak memory
 <= 1.5 GB; with ``faulty:0.2:prior``, success >= 95% and OSR within 5 points of the fault-free run.
 ``--set generated`` runs the shipped searches of homes the search was not built on instead: 200
@@ -58,13 +66,15 @@ QUICK_TARGETS = 1
 
 
 def table_i(aggregates: Mapping[str, Mapping[str, Any]], llm: str) -> str:
-    """Table I: the paper's rows, then ours (mean and 95% interval), with success and episodes."""
+    """Table I: the paper's rows, then ours (mean and 95% interval), with success over all the
+    searches and over the feasible ones, the episodes and the infeasible ones among them."""
     lines = [
-        "| method | R_r (%) | R_c (%) | R_i (%) | OSR (%) | success (%) | episodes |",
-        "|---|---|---|---|---|---|---|",
+        "| method | R_r (%) | R_c (%) | R_i (%) | OSR (%) | success (%) | success, feasible (%) | episodes "
+        "| infeasible |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for name, row in PAPER_TABLE_I.items():
-        lines.append(f"| {name} | " + " | ".join(f"{row[r]:.2f}" for r in RATES) + " | – | 81 |")
+        lines.append(f"| {name} | " + " | ".join(f"{row[r]:.2f}" for r in RATES) + " | – | – | 81 | – |")
     for tree, figures in aggregates.items():
         cells = []
         for rate in RATES:
@@ -72,9 +82,11 @@ def table_i(aggregates: Mapping[str, Mapping[str, Any]], llm: str) -> str:
             interval = f" [{low:.1f}, {high:.1f}]" if math.isfinite(low) else ""
             cells.append(f"{figures[rate]:.2f}{interval}")
         label = f"{tree} ({llm})" if tree == "godhs" else tree
-        lines.append(
-            f"| {label} | " + " | ".join(cells) + f" | {figures['success']:.1f} | {figures['episodes']} |"
+        counts = (
+            f" | {figures['success']:.1f} | {figures['success_feasible']:.1f} | {figures['episodes']} "
+            f"| {figures['infeasible']} |"
         )
+        lines.append(f"| {label} | " + " | ".join(cells) + counts)
     return "\n".join(lines)
 
 
@@ -238,6 +250,25 @@ def rows(results: Mapping[str, Any], fault_free: Mapping[str, Any] | None, full_
                 at_least(TARGET_SUCCESS),
             )
         )
+        unknown = figures["feasibility_unknown"]
+        out.append(
+            (
+                f"{tree} success of feasible (%)",
+                figures["success_feasible"],
+                f"{figures['episodes_feasible']} feasible, {figures['infeasible']} infeasible"
+                + (f", {unknown} not known (counted feasible)" if unknown else ""),
+                at_least(TARGET_SUCCESS),
+            )
+        )
+        if figures["found_infeasible"]:
+            out.append(
+                (
+                    f"{tree} found although infeasible",
+                    figures["found_infeasible"],
+                    "the feasibility sampling missed the pose the robot took",
+                    at_most(0),
+                )
+            )
     wall_min = results["wall_time_s"] / 60
     now, total, workers = results["episodes_run_now"], results["episodes_total"], results["workers"]
     ran = f"{now} of {total} episodes run now, {workers} workers"

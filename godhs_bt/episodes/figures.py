@@ -1,6 +1,12 @@
 """The figures of a set of search episodes: their rates with 95% confidence intervals, success with
 its interval, times, path lengths and the language model's calls.
 
+Success is given twice: over all the episodes, and over those whose target some camera pose sees
+(``success_feasible``: the records' ``feasible``, :mod:`godhs_bt.episodes.feasibility`), the
+infeasible ones counted apart. A record that does not say (``feasible`` None or missing: an answer
+that could not be found, a record from before it was asked) counts as feasible, so that the
+feasible success is never flattered by what is not known.
+
 ``bench search`` makes Table I with them and ``godhs-bt report`` each row of a sweep's report, so
 the two agree to the digit. A rate's interval is Student's t on the episodes' rates, clipped to
 [0, 100]; success, a proportion near 1, takes Wilson's score interval, which stays within [0, 1]
@@ -65,6 +71,16 @@ def aggregate(records: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     low, high = wilson_interval(found, len(finished))
     figures["success"] = rounded(100.0 * found / len(finished)) if finished else math.nan
     figures["success_ci95"] = [rounded(100 * low), rounded(100 * high)]
+    feasible = [r for r in finished if r.get("feasible") is not False]
+    found_feasible = sum(bool(r.get("found")) for r in feasible)
+    low, high = wilson_interval(found_feasible, len(feasible))
+    figures["success_feasible"] = rounded(100.0 * found_feasible / len(feasible)) if feasible else math.nan
+    figures["success_feasible_ci95"] = [rounded(100 * low), rounded(100 * high)]
+    figures["episodes_feasible"] = len(feasible)
+    figures["infeasible"] = len(finished) - len(feasible)
+    figures["feasibility_unknown"] = sum(r.get("feasible") is None for r in finished)
+    # Seen although judged unseeable: the sampling missed the pose the robot took.
+    figures["found_infeasible"] = sum(bool(r.get("found")) and r.get("feasible") is False for r in finished)
     for outcome in ("crashed", "explore_failed"):
         figures[outcome] = sum(r.get("outcome") == outcome for r in finished)
     walls = [float(r["wall_time_s"]) for r in finished if "wall_time_s" in r]

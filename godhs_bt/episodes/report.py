@@ -308,6 +308,8 @@ _GROUP_COLUMNS = (
     "episodes",
     *(f"{rate} (%)" for rate in RATES),
     "success (%)",
+    "success, feasible (%)",
+    "infeasible",
     "search wall (s, median)",
     "search sim (s, median)",
     "episodes' wall (min, total)",
@@ -315,7 +317,9 @@ _GROUP_COLUMNS = (
 
 
 def groups_markdown(rows: Sequence[Group], axes: Sequence[str]) -> str:
-    """The groups as a Markdown table: rates and success with their 95% intervals in brackets."""
+    """The groups as a Markdown table: rates and success (over all the episodes and over those
+    whose target some camera pose sees) with their 95% intervals in brackets, and the episodes
+    whose target none sees."""
     header = [*axes, *_GROUP_COLUMNS]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for row in rows:
@@ -325,6 +329,8 @@ def groups_markdown(rows: Sequence[Group], axes: Sequence[str]) -> str:
             str(f["episodes"]),
             *(_with_interval(f[rate], f[f"{rate}_ci95"]) for rate in RATES),
             _with_interval(f["success"], f["success_ci95"], 1),
+            _with_interval(f["success_feasible"], f["success_feasible_ci95"], 1),
+            str(f["infeasible"]),
             _number(f["search_wall_s_median"], 1),
             _number(f["search_sim_s_median"], 1),
             _number(f["episode_wall_min_total"], 1),
@@ -379,12 +385,14 @@ def groups_csv(rows: Sequence[Group], axes: Sequence[str]) -> str:
     """The groups as CSV, one column per figure (means, interval bounds apart, no units in cells)."""
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
-    rate_columns = [c for rate in (*RATES, "success") for c in (rate, f"{rate}_low", f"{rate}_high")]
+    shares = (*RATES, "success", "success_feasible")
+    rate_columns = [c for rate in shares for c in (rate, f"{rate}_low", f"{rate}_high")]
     writer.writerow(
         [
             *axes,
             "episodes",
             *rate_columns,
+            "infeasible",
             "search_wall_s_median",
             "search_sim_s_median",
             "episode_wall_min_total",
@@ -392,12 +400,13 @@ def groups_csv(rows: Sequence[Group], axes: Sequence[str]) -> str:
     )
     for row in rows:
         f = row.figures
-        rates = [_csv_number(v) for rate in (*RATES, "success") for v in (f[rate], *f[f"{rate}_ci95"])]
+        rates = [_csv_number(v) for rate in shares for v in (f[rate], *f[f"{rate}_ci95"])]
         writer.writerow(
             [
                 *("" if v is None else v for v in row.values),
                 f["episodes"],
                 *rates,
+                f["infeasible"],
                 *(_csv_number(f[k]) for k in ("search_wall_s_median", "search_sim_s_median")),
                 f["episode_wall_min_total"],
             ]

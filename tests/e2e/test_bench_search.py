@@ -36,12 +36,16 @@ def test_bench_search_runs_two_trees_in_two_workers_and_a_rerun_skips_what_finis
     for record in results["episodes"]:
         assert record["outcome"] != "crashed", record.get("traceback")
         assert record["found"], record
+        # Each search's target could be seen, found once for both trees and kept in the store.
+        assert record["feasible"] is True, record.get("feasibility_error")
         assert record["worker_peak_rss_mb"] > 0 and record["worker"]["pid"] > 0
         assert record["search_base_path_m"] > 0 and record["search_ee_path_m"] > 0
     # One home per placement, each explored once: the stapler's as the scene has it, the moved pen's.
     assert len(results["explorations"]) == 2
     godhs = results["aggregate"]["godhs"]
     assert godhs["episodes"] == 2 and godhs["success"] == 100.0 and godhs["episodes_misplaced"] == 1
+    assert godhs["success_feasible"] == 100.0 and godhs["infeasible"] == 0
+    assert len(list((out / "search_episodes" / "explored" / "feasibility").glob("*.json"))) == 2
     assert set(results["paper"]) >= {"Coverage (paper)", "Random (paper)"}
     markdown = (out / "search.md").read_text()
     assert "| Coverage (paper) | 58.57 | 61.71 | 60.56 | 60.51 |" in markdown and "godhs (prior)" in markdown
