@@ -65,7 +65,7 @@ trees:
               name: ApproachIfPossible
               memory: true
               children:
-                - NavigateToCHPose: {name: ToCarrier, pose: "{/carrier_approach}"}
+                - subtree: {ref: drive, name: ToCarrier, params: {pose: "{/carrier_approach}"}}
                 - Success: {name: FromHere}
           # A door or drawer opened for an inside is closed again when its views did not show the
           # target (or its plan failed): left open, it stands where the map shows free floor, and
@@ -178,9 +178,29 @@ trees:
         name: Visit
         memory: true
         children:
-          - NavigateToCHPose: {pose: "{ch}"}
+          - subtree: {ref: drive, name: ToCHPose, params: {pose: "{ch}"}}
           - NavigateToEEPose: {joints: "{joints}"}
           - Capture: {with_cloud: false}
           # A carrier the carrier list lacks joins it (with its room and cloud) as it is seen.
           - DetectNewCarriers: {}
 
+  drive:
+    description: >
+      The base to a CH pose, and when the drive fails where the base stands (no route from
+      there, a motion blocked; not a pose with no room for the base) the recoveries in turn, each
+      followed by the drive again, as Nav2's RecoveryNode does: the contacts marked on the map
+      forgotten, the way the base came retraced (it drove in, so that way was free), a step
+      aside. Bounded in tries and simulated time; each step is a recovery event. The search's
+      trees (godhs and the baselines) drive to every CH pose through it.
+    params: [pose]
+    root:
+      recovery:
+        name: DriveOrRecover
+        retries: 3
+        seconds: 90
+        condition: {CheckBlackboard: {name: StuckHere, key: "{/base_stuck}", value: true}}
+        child: {NavigateToCHPose: {name: Drive, pose: "{pose}"}}
+        recoveries:
+          - ClearContacts: {name: ClearContacts}
+          - Retrace: {name: Retrace, distance_m: 1.0}
+          - MoveSideways: {name: MoveSideways, distance_m: 0.3}

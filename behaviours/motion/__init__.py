@@ -9,7 +9,9 @@ simulated and the real robot:
 * :mod:`.base`: MoveBase; :mod:`.arm`: MoveArm; :mod:`.carriers`: OpenCarrier and CloseCarrier;
 * :mod:`.sensors`: Scan and Capture, the LiDAR and the camera into the blackboard;
 * :mod:`.navigate`: NavigateToCHPose (the drive of :mod:`godhs_bt.navigation.drive`) and
-  NavigateToEEPose, the motions of an inspection plan.
+  NavigateToEEPose, the motions of an inspection plan;
+* :mod:`.recovery`: Retrace, MoveSideways and ClearContacts, what a ``recovery`` node tries when
+  a drive failed.
 """
 
 from __future__ import annotations

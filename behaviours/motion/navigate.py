@@ -16,10 +16,12 @@ from godhs_bt.bt.behaviour import Behaviour, Status
 from godhs_bt.capabilities import Arm, Articulation, Base, Motion
 from godhs_bt.errors import GodhsError
 from godhs_bt.events import Error, Recovery
+from godhs_bt.navigation.trail import Trail
 from godhs_bt.params import Key, Param
 
 from ..planning.stage import CLOUD, REASON
 from .follow import FollowMotion
+from .recovery import TRAIL
 
 if TYPE_CHECKING:
     from godhs_bt.navigation.drive import CHDrive
@@ -48,6 +50,9 @@ class NavigateToCHPose(Behaviour):
         CLOUD,
         Key("contacts", "readwrite", "[x, y] points where the base touched what the map did not show",
             default="{contacts}"),
+        TRAIL,
+        Key("stuck", "write", "whether the drive failed where the base stands (not at its goal): "
+            "what a recovery node's condition reads", default="{base_stuck}"),
         REASON,
     )  # fmt: skip
     requires = (Base, Arm)
@@ -67,6 +72,7 @@ class NavigateToCHPose(Behaviour):
             depart_m=self.p.depart_m,
             caches=self.services.caches,
             articulation=articulation,
+            trail=Trail.of(self.read("trail", None)),
         )
 
     def update(self) -> Status:
@@ -74,7 +80,10 @@ class NavigateToCHPose(Behaviour):
 
         drive = self.drive
         assert drive is not None
+        trail = drive.trail
         state = drive.step()
+        if drive.trail is not trail:
+            self.write("trail", drive.trail)
         for message in drive.take_recoveries():
             self.events.emit(Recovery(node=self.name, message=message))
         marked = drive.take_map()
@@ -83,6 +92,8 @@ class NavigateToCHPose(Behaviour):
             self.write("contacts", contacts)
             self.write("floor", floor)
         self.feedback_message = drive.feedback
+        if state is not DriveState.RUNNING:
+            self.write("stuck", drive.stuck)
         if state is DriveState.FAILED:
             self.write("reason", f"{self.name}: {drive.reason}")
             self.events.emit(Error(node=self.name, message=drive.reason, cause=drive.cause))

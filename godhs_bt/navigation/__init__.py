@@ -15,7 +15,9 @@ One concept per module:
   folded), and the grid and lattice planners over it;
 * :mod:`.routes`: a route from pose to pose, the routes remembered, what a tour of them costs;
 * :mod:`.reach`: the cells a route from where the robot stands can end in;
-* :mod:`.poses`: the step out of a CH pose, the nearest pose with room, the pose to open a carrier from;
+* :mod:`.poses`: the step out of a CH pose, the nearest pose with room, the steps aside, the pose
+  to open a carrier from;
+* :mod:`.trail`: the poses the base drove through, which a recovery retraces;
 * :mod:`.contacts`: where the base touched what the map did not show, marked on the map;
 * :mod:`.drive`: the drive to a CH pose (:class:`~godhs_bt.navigation.drive.CHDrive`), which
   NavigateToCHPose starts, steps and reports.
@@ -47,6 +49,9 @@ _EXPORTS = {
     "approach_pose": "godhs_bt.navigation.poses",
     "depart_pose": "godhs_bt.navigation.poses",
     "free_pose": "godhs_bt.navigation.poses",
+    "sideways_poses": "godhs_bt.navigation.poses",
+    "Trail": "godhs_bt.navigation.trail",
+    "retrace_poses": "godhs_bt.navigation.trail",
     "contact_points": "godhs_bt.navigation.contacts",
     "mark_contacts": "godhs_bt.navigation.contacts",
     "CHDrive": "godhs_bt.navigation.drive",
@@ -62,6 +67,7 @@ __all__ = [
     "Leg",
     "Phase",
     "RoutePlanners",
+    "Trail",
     "approach_pose",
     "ch_route",
     "contact_points",
@@ -75,8 +81,10 @@ __all__ = [
     "mark_contacts",
     "plan_route",
     "reachable_grid",
+    "retrace_poses",
     "route_distances",
     "route_planners",
+    "sideways_poses",
 ]
 
 __getattr__ = lazy_exports(globals(), _EXPORTS)
@@ -85,7 +93,7 @@ __getattr__ = lazy_exports(globals(), _EXPORTS)
 if TYPE_CHECKING:
     from godhs_bt.navigation.contacts import contact_points, mark_contacts
     from godhs_bt.navigation.drive import CHDrive, DriveState, Phase
-    from godhs_bt.navigation.poses import approach_pose, depart_pose, free_pose
+    from godhs_bt.navigation.poses import approach_pose, depart_pose, free_pose, sideways_poses
     from godhs_bt.navigation.reach import reachable_grid
     from godhs_bt.navigation.routes import (
         Leg,
@@ -104,3 +112,4 @@ if TYPE_CHECKING:
         drive_space,
         lattice_planner,
     )
+    from godhs_bt.navigation.trail import Trail, retrace_poses

@@ -31,6 +31,11 @@ fail every route planned after it:
 * no route leads there on the map with the contacts marked, but one does without them (a contact
   at a doorway's jamb closed the doorway on the map): the contacts are forgotten, reported as a
   recovery, and the base drives that route.
+
+What the drive cannot mend itself, a tree's ``recovery`` node may (:mod:`godhs_bt.bt.recovery`):
+the drive says whether its failure lies where the base stands (:attr:`CHDrive.stuck`), and keeps
+the base's trail (:mod:`~godhs_bt.navigation.trail`), every motion it drove, which a recovery
+retraces.
 """
 
 from __future__ import annotations
@@ -44,6 +49,7 @@ import numpy as np
 
 from godhs_bt.capabilities import MotionState
 from godhs_bt.errors import GodhsError
+from godhs_bt.mapping.paths import GoalBlockedError
 from godhs_bt.planning.clouds import opened_cloud
 from godhs_bt.vocabulary import FailureCause
 
@@ -51,6 +57,7 @@ from .contacts import CONTACT_SPAN_M, contact_points, mark_contacts
 from .poses import BACKOFF_M, depart_pose, free_pose
 from .routes import AT_POSE_M, AT_POSE_RAD, Leg, ch_route, route_planners
 from .space import Point, Pose, PoseLike
+from .trail import Trail
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
@@ -111,14 +118,20 @@ class CHDrive:
         caches: the session's caches (routes, planners, the robot model).
         articulation: the world's doors and drawers, when it has them: a cloud planned shut whose
             door the world has open is drawn open (:func:`~godhs_bt.planning.clouds.opened_cloud`).
+        trail: the base's trail so far (:mod:`~godhs_bt.navigation.trail`), extended by every
+            motion of the base the drive makes.
 
     Attributes:
         state: running, succeeded or failed.
         feedback: what the drive is doing, or where it ended.
         reason: why it failed ("" otherwise).
+        stuck: whether the failure may lie where the base stands (a start without room, no way
+            from it, a motion blocked or refused), which moving the base may mend; False when it
+            lies at the goal (a CH pose the map has no room for) or the drive did not fail.
         cause: the kind of that failure (a route not planned, a motion the world refused).
         floor: the floor map, with the contacts marked since.
         contacts: the contacts, with those marked since.
+        trail: the base's trail, with the motions driven since.
         motion: the motion under way (None: none was needed).
     """
 
@@ -134,8 +147,11 @@ class CHDrive:
         depart_m: float,
         caches: Caches,
         articulation: Articulation | None = None,
+        trail: Trail | None = None,
     ) -> None:
         self.base, self.arm, self.articulation, self.caches = base, arm, articulation, caches
+        self.trail = trail or Trail()
+        self._motion_from: Pose | None = None
         tx, ty, tyaw = (float(v) for v in goal)
         self.goal: Pose = (tx, ty, tyaw)
         self.floor, self.cloud = floor, cloud
@@ -145,6 +161,7 @@ class CHDrive:
         self.feedback = ""
         self.reason = ""
         self.cause: FailureCause = "no_route"
+        self.stuck = False
         self.motion: Motion | None = None
         self._recoveries: list[str] = []
         self._map_changed = False
@@ -205,6 +222,10 @@ class CHDrive:
             self.feedback = f"{phase.value}: {motion.feedback}"
             return False
         x, y, yaw = self.base.base_pose()
+        if phase is not Phase.ARM and self._motion_from is not None:
+            # Ended where it ended (arrived, stopped, blocked): the straight way there was swept.
+            self.trail = self.trail.moved(self._motion_from, (x, y, yaw))
+            self._motion_from = None
         state = motion.state
         if phase is Phase.BACK_OFF:
             # The step back after a blocked motion: the drive fails with that reason.
@@ -269,6 +290,7 @@ class CHDrive:
             f"{math.dist(step[:2], (x, y)):.2f} m ahead, away from it, to fold again"
         )
         self._phases[:0] = [Phase.UNFOLD]
+        self._motion_from = here
         self.motion = self.base.move_base(step)
 
     def _back_off_to_room(self, here: Pose) -> bool:
@@ -308,7 +330,9 @@ class CHDrive:
         except GodhsError as exc:
             legs = self._route_unmarked(cloud, here)
             if legs is None:
-                self._fail(f"no route to the CH pose: {exc}")
+                # A CH pose with no room for the base is the goal's fault: moving the base does
+                # not give it room. Any other failure may lie where the base stands.
+                self._fail(f"no route to the CH pose: {exc}", stuck=not isinstance(exc, GoalBlockedError))
                 return False
             self._legs = legs
             self._recover(
@@ -337,7 +361,7 @@ class CHDrive:
         return self._opened[1]
 
     def _move(self, target: Pose, waypoints: Sequence[Point] = ()) -> None:
-        self._leg_from = self.base.base_pose()
+        self._leg_from = self._motion_from = self.base.base_pose()
         self._leg_target = (float(target[0]), float(target[1]), float(target[2]))
         self.motion = self.base.move_base(target, waypoints)
 
@@ -421,14 +445,16 @@ class CHDrive:
         self._failure = reason
         self._phases = [Phase.BACK_OFF]
         self._leg_from = None
+        self._motion_from = pose
         self.motion = self.base.move_base(back)
 
     def _recover(self, message: str) -> None:
         self._recoveries.append(message)
 
-    def _fail(self, reason: str) -> bool:
+    def _fail(self, reason: str, stuck: bool = True) -> bool:
         self.state = DriveState.FAILED
         self.reason = self.feedback = reason
+        self.stuck = stuck
         return False
 
 

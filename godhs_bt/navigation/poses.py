@@ -1,5 +1,5 @@
 """Poses where the base has room on the floor map: the step out of a CH pose, the nearest free pose,
-the pose before a carrier to open it from.
+the steps aside, the pose before a carrier to open it from.
 
 Each is decided on the floor map as the routes are planned on it (:mod:`.space`), so that a drive
 to it is one the world carries out and a tour's lengths are what the base drives.
@@ -81,6 +81,35 @@ def free_pose(
     return (float(centres[best, 0]), float(centres[best, 1]), yaw)
 
 
+def sideways_poses(
+    floor: FloorMap,
+    cloud: CarrierCloud | None,
+    pose: PoseLike,
+    distance_m: float,
+    planners: RoutePlanners | None = None,
+    *,
+    caches: Caches,
+) -> list[Pose]:
+    """Poses ``distance_m`` (or half of it) to the left and to the right of ``pose``, at its
+    heading, where the robot has room on the floor map, the farther first and then the left: the
+    omnidirectional base's step aside out of a spot its routes cannot leave (a pose turned
+    across a strip too narrow to hold that heading, a contact marked before it). Empty when no
+    such pose has room."""
+    x, y, yaw = (float(v) for v in pose)
+    planner = (RoutePlanners() if planners is None else planners).path(
+        floor, cloud, yaw, DRIVE_MARGIN_M, caches
+    )
+    grid = planner.grid
+    poses: list[Pose] = []
+    for d in (distance_m, distance_m / 2):
+        for side in (1.0, -1.0):
+            px, py = x - side * d * math.sin(yaw), y + side * d * math.cos(yaw)
+            cell = grid.cell_of(px, py)
+            if grid.in_grid(*cell) and planner.traversable[cell]:
+                poses.append((px, py, yaw))
+    return poses
+
+
 def approach_pose(floor: FloorMap, cloud: CarrierCloud, *, caches: Caches) -> list[float]:
     """A pose facing the carrier before its front where the robot fits holding that heading with
     its folded arm, off the sweep of its door (:func:`~godhs_bt.navigation.space.drive_planner`
@@ -118,4 +147,5 @@ __all__ = [
     "approach_pose",
     "depart_pose",
     "free_pose",
+    "sideways_poses",
 ]

@@ -130,14 +130,15 @@ class NodeContext:
         child_at = At(self.at.spec, self.at.line, (*self.at.path, key))
         return self.builder.node(raw, child_at, self.scope, line_of(self.body, key), self.depth + 1)
 
-    def children(self) -> list[Node]:
-        children_raw = self.require("children", "a list of nodes")
+    def children(self, key: str = "children") -> list[Node]:
+        children_raw = self.require(key, "a list of nodes")
         if not isinstance(children_raw, list) or not children_raw:
-            raise self.error(f"{self.what}: 'children' must be a non-empty list of nodes", "children")
+            raise self.error(f"{self.what}: '{key}' must be a non-empty list of nodes", key)
+        prefix = () if key == "children" else (key,)
         return [
             self.builder.node(
                 raw,
-                At(self.at.spec, self.at.line, (*self.at.path, f"[{index}]")),
+                At(self.at.spec, self.at.line, (*self.at.path, *prefix, f"[{index}]")),
                 self.scope,
                 line_of(children_raw, index),
                 self.depth + 1,

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 import py_trees
 
 from godhs_bt.bt.decorators import Guard, SimTimeout
+from godhs_bt.bt.recovery import RecoveryNode
 from godhs_bt.params import Ref
 
 if TYPE_CHECKING:
@@ -158,6 +159,22 @@ def _conversion(decorator: type[py_trees.decorators.Decorator]) -> Callable[[Nod
     return build
 
 
+def _recovery(node: NodeContext) -> Node:
+    retries = node.number("retries", integer=True, minimum=0)
+    seconds = None
+    if "seconds" in node.body:
+        seconds = float(node.number("seconds", integer=False, minimum=0))
+        if seconds <= 0:
+            raise node.error(f"{node.what}: 'seconds' must be more than 0", "seconds")
+    clock = node.choice("clock", CLOCKS) if "clock" in node.body else "sim"
+    condition = node.child("condition") if "condition" in node.body else None
+    action = node.child()
+    recoveries = node.children("recoveries")
+    return RecoveryNode(
+        node.name, action, recoveries, retries=retries, seconds=seconds, clock=clock, condition=condition
+    )
+
+
 def _subtree(node: NodeContext) -> Node:
     return node.builder.subtree(node)
 
@@ -172,6 +189,9 @@ KINDS: dict[str, NodeKind] = {
         NodeKind("sequence", ("memory", "children"), _sequence, "composite"),
         NodeKind("selector", ("memory", "children"), _selector, "composite"),
         NodeKind("parallel", ("policy", "synchronise", "selected", "children"), _parallel, "composite"),
+        NodeKind(
+            "recovery", ("retries", "seconds", "clock", "condition", "child", "recoveries"), _recovery, "composite"
+        ),
         NodeKind("retry", ("attempts", "child"), _retry, "decorator"),
         NodeKind("timeout", ("seconds", "clock", "child"), _timeout, "decorator"),
         NodeKind("repeat", ("times", "child"), _repeat, "decorator"),
