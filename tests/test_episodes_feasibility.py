@@ -1,5 +1,6 @@
-"""Whether a search's target can be seen at all, from the world's truth: a top above the camera is
-not, a table's top and a fridge's inside (its door opened) are; the answer is found once."""
+"""Whether a search's target can be seen at all, from the world's truth: keys on a top above the
+camera are not, a plant standing on that top is, and so are a table's top and a fridge's inside
+(its door opened); the answer is found once."""
 
 from __future__ import annotations
 
@@ -11,11 +12,12 @@ import pytest
 
 from godhs_bt.caches import Caches
 from godhs_bt.episodes import feasibility
-from godhs_bt.episodes.feasibility import Feasibility, ItemView, remembered, target_feasibility
+from godhs_bt.episodes.feasibility import Feasibility, ItemView, Look, remembered, target_feasibility
 from godhs_bt.sim.scene import loads_scene
 
-# A kitchen with keys on a 1.8 m shelf's top (the wrist camera's highest pose is below it), a
-# banana on a table's top and an orange inside a fridge, against the walls as homes have them.
+# A kitchen with keys and a plant 0.3 m tall on a 1.8 m shelf's top (the wrist camera's highest
+# pose is below it), a banana on a table's top and an orange inside a fridge, against the walls
+# as homes have them.
 KITCHEN = """\
 version: 1
 name: feasibility_kitchen
@@ -28,6 +30,7 @@ carriers:
   - {id: fridge_1, model: fridge, room: kitchen, pose: [5.6, 4.0, 3.1416]}
 items:
   - {type: keys, carrier: shelf_1, feature: top}
+  - {type: plant, carrier: shelf_1, feature: top}
   - {type: banana, carrier: table_1, feature: top}
   - {type: orange, carrier: fridge_1, feature: inside}
 """
@@ -50,20 +53,31 @@ def test_keys_on_a_top_at_1_8_m_are_infeasible_and_the_reason_names_carrier_feat
     assert not found.feasible
     assert re.match(r"top of shelf_1 at 1\.8\d m: no camera pose sees it \(", found.reason), found.reason
     (view,) = found.items
-    assert (view.carrier, view.feature, view.observable) == ("shelf_1", "top", 0)
-    assert view.points > 0 and view.camera_poses > 0
-    # The arm lifts the camera high, but not above the top it would have to look down onto.
-    assert view.highest_camera_m is not None and view.highest_camera_m < view.height_m
+    assert (view.carrier, view.feature, view.seen) == ("shelf_1", "top", False)
+    assert view.place is not None and view.place.points > 0 and view.place.camera_poses > 0
+    # The arm lifts the camera high, but not above the top it would have to look down onto; the
+    # keys, 1.5 cm thin, do not stand out of the top's surface.
+    assert view.place.highest_camera_m is not None and view.place.highest_camera_m < view.height_m
+    assert view.body is None
     record = found.record()
     assert record["feasible"] is False and record["infeasible_reason"] == found.reason
+
+
+def test_a_plant_standing_on_that_top_shows_above_its_edge(kitchen: Any, caches: Caches) -> None:
+    found = target_feasibility(kitchen, "plant", caches)
+    assert found.feasible, found.reason
+    (view,) = found.items
+    assert view.place is not None and view.place.observable == 0
+    assert view.body is not None and view.body.observable > 0 and view.body.ik_checked >= 1
 
 
 def test_a_banana_on_a_table_top_is_feasible(kitchen: Any, caches: Caches) -> None:
     found = target_feasibility(kitchen, "banana", caches)
     assert found.feasible and found.reason == ""
     (view,) = found.items
-    assert (view.carrier, view.feature) == ("table_1", "top") and view.observable > 0
-    assert view.ik_checked >= 1 and not view.ik_upper_bound
+    assert (view.carrier, view.feature) == ("table_1", "top") and view.body is None
+    assert view.place is not None and view.place.observable > 0
+    assert view.place.ik_checked >= 1 and not view.place.ik_upper_bound
     assert "infeasible_reason" not in found.record()
 
 
@@ -89,7 +103,8 @@ def test_an_orange_inside_a_fridge_is_feasible_with_its_door_open_and_not_with_i
         (orange,) = [body for body, kind in built.item_types.items() if kind == "orange"]
         free = FreeSpace(grid=floor_grid(world.floor_map(0.05)))
         shut = feasibility._item_view(world, orange, "fridge_1", "inside", free, kinematics, reach, options)
-    assert shut.points == view.points and shut.observable == 0
+    assert shut.place is not None and view.place is not None and shut.place.points == view.place.points
+    assert not shut.seen
 
 
 def test_a_target_the_scene_does_not_hold_is_infeasible_saying_so(kitchen: Any, caches: Caches) -> None:
@@ -101,7 +116,7 @@ def test_the_answer_is_found_once_and_read_back_from_its_folder(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.setattr(feasibility, "_KNOWN", {})
-    view = ItemView("shelf_2", "top", 1.8, 12, 0, 40, 1.31, 0, 0, False)
+    view = ItemView("shelf_2", "top", 1.8, Look(12, 0, 40, 1.31, 0, 0, False))
     answer = Feasibility(False, view.reason(), (view,), wall_s=2.5)
     calls: list[int] = []
 

@@ -13,14 +13,18 @@ How: the planner's observability sampling
 bench planner`` measures ``coverage_of_observable``: the carrier's model surfaces every 1 cm
 (the world's SceneGeometry), its feature map as PredictFeatureMap makes it, the scene's floor
 plan for where the base may stand, and the camera the tree plans with (darko.yaml's, to 1.5 m).
-Only the feature map's points where the item lies are asked about (within :data:`NEAR_M` of its
+First the feature map's points where the item lies are asked about (within :data:`NEAR_M` of its
 box in the plane and :data:`NEAR_Z_M` in height): camera poses aimed at them from every
 direction, kept where a free CH pose reaches them and the hand stands clear, and the ones that
-see them asked of IK (:data:`IK_CHECKS`). The item counts as seen when some point of its place is
-seen from a pose IK took, or, with the checks used up, from a pose not yet asked
-(``ik_upper_bound``). Whether the base can drive to that pose from its start, and whether the
-robot opens the door itself, are the search's business (``no_route``, ``door_not_opened``), not
-this one's.
+see them asked of IK (:data:`IK_CHECKS`). Unseen there, the item's own box is, where it stands
+out of the surface: a plant 0.3 m tall on a top at 1.8 m shows above the top's edge, from a
+camera below it that sees nothing of the top. The item counts as seen when some point of
+either is seen from a pose IK took, or, with the checks used up, from a pose not yet asked
+(``ik_upper_bound``). Only the carrier hides it (for an inside, its carcass too), not the walls
+or other furniture, and the detector's least segment is not asked for: the answer errs towards
+seeable, so that a search called infeasible is one no camera pose sees, to the sampling's
+density. Whether the base can drive to that pose from its start, and whether the robot opens
+the door itself, are the search's business (``no_route``, ``door_not_opened``), not this one's.
 
 The truth is the world's: the scene with the target placed, built as an episode builds it but
 with a fixed seed (:data:`WORLD_SEED`; another seed moves an item within its cell of the
@@ -53,9 +57,10 @@ if TYPE_CHECKING:
 
 # Camera poses sampled per item, and how many of those that see it IK is asked about. A few
 # thousand aimed at an item's few points leave no height or side of it unsampled; a pose IK
-# takes settles the question, and a second or third try is rarely needed.
+# takes settles the question, and one try mostly does, but under a bed, where only low views
+# see in and IK refuses most of them, it took 34 tries to find one and 50 to refute them all.
 SAMPLES = 5000
-IK_CHECKS = 20
+IK_CHECKS = 100
 # The sampling's seed and the world's: fixed, so that an answer is the same on every rerun.
 RNG_SEED = 0
 WORLD_SEED = 0
@@ -63,6 +68,18 @@ WORLD_SEED = 0
 # cells are 5 cm, and a thin item on a top lies between its points.
 NEAR_M = 0.05
 NEAR_Z_M = 0.1
+# The item's own faces are sampled this far apart [m], above this many of the occluder's voxels
+# over the surface it rests on.
+BODY_SPACING_M = 0.02
+BODY_LIFT_VOXELS = 1.5
+# The faces of the item's box sampled, with their outward normals: all but the bottom.
+_FACES = (
+    ("+x", (1.0, 0.0, 0.0)),
+    ("-x", (-1.0, 0.0, 0.0)),
+    ("+y", (0.0, 1.0, 0.0)),
+    ("-y", (0.0, -1.0, 0.0)),
+    ("+z", (0.0, 0.0, 1.0)),
+)
 # How long the world is advanced at most while a door or drawer opens [ticks].
 OPEN_TICKS = 600
 # How far beyond the home's bounds the robot stands while a door opens [m].
@@ -75,18 +92,17 @@ SETTINGS = {
     "world_seed": WORLD_SEED,
     "near_m": NEAR_M,
     "near_z_m": NEAR_Z_M,
+    "body_spacing_m": BODY_SPACING_M,
+    "body_lift_voxels": BODY_LIFT_VOXELS,
 }
 
 
 @dataclass(frozen=True)
-class ItemView:
-    """What the sampling found for one item of the target's type.
+class Look:
+    """One sampling of an item: the points asked about and what the sampled poses made of them.
 
     Attributes:
-        carrier: the scene's carrier it is on or in.
-        feature: the carrier's feature.
-        height_m: the height it rests at (its box's bottom) [m].
-        points: the feature map's points where it lies (those asked about).
+        points: the points asked about.
         observable: how many of them some pose sees.
         camera_poses: sampled camera poses a free CH pose reaches with the hand clear.
         highest_camera_m: the highest of them [m] (None when none).
@@ -94,13 +110,8 @@ class ItemView:
             every pose asked that sees them.
         ik_upper_bound: the IK checks ran out: a point seen only by poses not asked counts as
             seen.
-        opened: how far its door or drawer opened ("" when it has none or the feature is not
-            its inside).
     """
 
-    carrier: str
-    feature: str
-    height_m: float
     points: int
     observable: int
     camera_poses: int
@@ -108,28 +119,73 @@ class ItemView:
     ik_checked: int
     ik_refuted: int
     ik_upper_bound: bool
+
+
+@dataclass(frozen=True)
+class ItemView:
+    """What the sampling found for one item of the target's type: where it lies on the
+    feature (``place``: the feature map's points under and round it) and, for an item that
+    stands higher than the carrier's surface hides, its own box (``body``: a plant on a high
+    top shows above its edge though the top does not).
+
+    Attributes:
+        carrier: the scene's carrier it is on or in.
+        feature: the carrier's feature.
+        height_m: the height it rests at (its box's bottom) [m].
+        place: the sampling of the feature's points where it lies (None when there are none).
+        body: the sampling of its box's faces (None when the place was seen, or the item is
+            too thin to stand out of the surface).
+        opened: how far its door or drawer opened, when not all the way ("" when it did, when
+            it has none, or when the feature is not its inside).
+    """
+
+    carrier: str
+    feature: str
+    height_m: float
+    place: Look | None
+    body: Look | None = None
     opened: str = ""
 
     @property
+    def looks(self) -> tuple[Look, ...]:
+        return tuple(look for look in (self.place, self.body) if look is not None)
+
+    @property
     def seen(self) -> bool:
-        return self.observable > 0
+        return any(look.observable for look in self.looks)
 
     def reason(self) -> str:
         """Why no camera pose sees it, in one clause naming the feature, the carrier and the height."""
         where = f"{self.feature} of {self.carrier} at {self.height_m:.2f} m"
-        if self.points == 0:
-            return f"{where}: its feature map has no point where it lies"
-        if self.camera_poses == 0:
+        looks = self.looks
+        if not looks:
+            return f"{where}: no point of its feature's map lies where it is"
+        poses = max(look.camera_poses for look in looks)
+        if poses == 0:
             why = "no camera pose aimed at it is reached by a free chassis pose with the hand clear"
-        elif self.ik_refuted:
-            why = f"IK refused every one of the {self.ik_checked} poses asked that see it"
+        elif any(look.ik_refuted for look in looks):
+            asked = sum(look.ik_checked for look in looks)
+            why = f"IK refused every pose that sees it, {asked} asked"
         else:
+            highest = max(look.highest_camera_m or 0.0 for look in looks)
             why = (
-                f"the highest of the {self.camera_poses} camera poses the arm reaches is at "
-                f"{self.highest_camera_m:.2f} m, and none sees it"
+                f"the highest of the {poses} camera poses the arm reaches is at {highest:.2f} m; none sees it"
             )
         opened = f", {self.opened}" if self.opened else ""
         return f"{where}: no camera pose sees it ({why}{opened})"
+
+    @classmethod
+    def from_dict(cls, saved: Mapping[str, Any]) -> ItemView:
+        """The view ``dataclasses.asdict`` made of one."""
+        looks = {name: Look(**saved[name]) if saved.get(name) else None for name in ("place", "body")}
+        return cls(
+            saved["carrier"],
+            saved["feature"],
+            saved["height_m"],
+            looks["place"],
+            looks["body"],
+            saved["opened"],
+        )
 
 
 @dataclass(frozen=True)
@@ -160,7 +216,7 @@ class Feasibility:
     @classmethod
     def from_record(cls, saved: Mapping[str, Any], wall_s: float = 0.0) -> Feasibility:
         """The answer :meth:`record` wrote."""
-        items = tuple(ItemView(**item) for item in saved.get("feasibility", ()))
+        items = tuple(ItemView.from_dict(item) for item in saved.get("feasibility", ()))
         return cls(bool(saved["feasible"]), str(saved.get("infeasible_reason", "")), items, wall_s)
 
 
@@ -227,12 +283,12 @@ def _item_view(
     reach: Any,
     options: Any,
 ) -> ItemView:
-    """The sampling of the item ``body`` on ``feature`` of ``carrier``, as the world has it now."""
+    """The sampling of the item ``body`` on ``feature`` of ``carrier``, as the world has it now:
+    its place first, then, unseen there, its own box."""
     import numpy as np
 
     from godhs_bt.planning.clouds import carrier_cloud
-    from godhs_bt.planning.features import FeatureMap, predict_feature_map
-    from godhs_bt.planning.observability import observable_points
+    from godhs_bt.planning.features import FeatureMap, box_cloud, predict_feature_map
 
     p, client = world.physics.p, world.physics.client
     low, high = (np.asarray(corner, dtype=float) for corner in p.getAABB(body, physicsClientId=client))
@@ -246,21 +302,40 @@ def _item_view(
         & (points[:, 2] <= high[2] + NEAR_Z_M)
     )
     height = round(float(low[2]), 3)
-    if not near.any():
-        return ItemView(carrier, feature, height, 0, 0, 0, None, 0, 0, False)
-    part = FeatureMap(feature, points[near], whole.normals[near], whole.on_surface)
+    place = None
+    if near.any():
+        part = FeatureMap(feature, points[near], whole.normals[near], whole.on_surface)
+        place = _look(cloud, part, free, kinematics, reach, options)
+        if place.observable:
+            return ItemView(carrier, feature, height, place)
+    # The surface's own cubes of the occluder stand up to a voxel proud of it, and hide what is
+    # lower; above them the item's faces are free space to a ray. Not its bottom face, which
+    # lies on the surface.
+    sides = [box_cloud(low.tolist(), high.tolist(), BODY_SPACING_M, (face,)) for face, _ in _FACES]
+    normals = np.concatenate(
+        [np.tile(normal, (len(side), 1)) for side, (_, normal) in zip(sides, _FACES, strict=True)]
+    )
+    faces = np.concatenate(sides)
+    above = faces[:, 2] > low[2] + BODY_LIFT_VOXELS * options.voxel_m
+    if not above.any():
+        return ItemView(carrier, feature, height, place)
+    own = FeatureMap(feature, faces[above], normals[above], on_surface=False)
+    return ItemView(carrier, feature, height, place, _look(cloud, own, free, kinematics, reach, options))
+
+
+def _look(cloud: Any, feature_map: Any, free: Any, kinematics: Any, reach: Any, options: Any) -> Look:
+    """:func:`~godhs_bt.planning.observability.observable_points` of ``feature_map``, in figures."""
+    from godhs_bt.planning.observability import observable_points
+
     found = observable_points(
-        cloud, part, free, kinematics, reach, options, samples=SAMPLES, rng_seed=RNG_SEED, ik_budget=IK_CHECKS
+        cloud, feature_map, free, kinematics, reach, options, samples=SAMPLES, rng_seed=RNG_SEED,
+        ik_budget=IK_CHECKS,
     )  # fmt: skip
-    highest = round(found.highest_m, 3) if math.isfinite(found.highest_m) else None
-    return ItemView(
-        carrier,
-        feature,
-        height,
-        len(part),
+    return Look(
+        len(feature_map),
         int(found.observable.sum()),
         found.reachable,
-        highest,
+        round(found.highest_m, 3) if math.isfinite(found.highest_m) else None,
         found.ik_checked,
         found.ik_refuted,
         found.ik_checked >= IK_CHECKS,
@@ -348,4 +423,4 @@ def _write(path: Path, key: Mapping[str, Any], found: Feasibility) -> None:
         raise
 
 
-__all__ = ["SETTINGS", "Feasibility", "ItemView", "remembered", "target_feasibility"]
+__all__ = ["SETTINGS", "Feasibility", "ItemView", "Look", "remembered", "target_feasibility"]
