@@ -137,6 +137,33 @@ def test_the_answer_is_found_once_and_read_back_from_its_folder(
     assert answer.reason.startswith("top of shelf_2 at 1.80 m: no camera pose sees it (the highest")
 
 
+def test_two_workers_asking_at_once_find_the_answer_once(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import threading
+
+    monkeypatch.setattr(feasibility, "_KNOWN", {})
+    answer = Feasibility(True, "", (), wall_s=1.0)
+    finding, second_asks = threading.Event(), threading.Event()
+    calls: list[int] = []
+
+    def find() -> Feasibility:
+        calls.append(1)
+        finding.set()
+        # The other worker asks while this one is still finding the answer.
+        second_asks.wait(timeout=30)
+        return answer
+
+    key = {"scene": "abc", "target": "keys", **feasibility.SETTINGS}
+    first = threading.Thread(target=remembered, args=(key, tmp_path, find))
+    first.start()
+    finding.wait(timeout=30)
+    second_asks.set()
+    assert remembered(key, tmp_path, find) == answer
+    first.join()
+    assert len(calls) == 1
+
+
 def test_an_episode_record_says_whether_its_target_can_be_seen_and_keeps_a_crash_its_cause(
     tmp_path: Path,
 ) -> None:

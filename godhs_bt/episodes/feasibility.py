@@ -41,13 +41,14 @@ asks it after the search, and keeps the answer once per (scene, target) in the b
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
 import os
 import tempfile
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -382,21 +383,46 @@ _KNOWN: dict[str, Feasibility] = {}
 def remembered(key: Mapping[str, Any], folder: Path | None, find: Callable[[], Feasibility]) -> Feasibility:
     """The answer of ``key`` (what it depends on: the scene as placed, the target, the code,
     :data:`SETTINGS`): this process's, or the one kept in ``folder`` (``ID.json``), or ``find()``'s,
-    then kept in both. Written atomically, so that two workers finding the same answer at once
-    leave one whole file."""
+    then kept in both. Two workers asking at once (the trees of one search) take turns on the
+    folder's lock of the answer, so that the second reads what the first found; the file is
+    written atomically, so that no reader sees half of it."""
     from godhs_bt.episodes.explored import key_id
 
     ident = key_id(key)
     if ident in _KNOWN:
         return _KNOWN[ident]
-    path = folder / f"{ident}.json" if folder is not None else None
-    found = _read(path, key) if path is not None else None
-    if found is None:
+    found: Feasibility | None = None
+    if folder is None:
         found = find()
-        if path is not None:
-            _write(path, key, found)
+    else:
+        path = folder / f"{ident}.json"
+        with _locked(folder / f"{ident}.lock"):
+            found = _read(path, key)
+            if found is None:
+                found = find()
+                _write(path, key, found)
     _KNOWN[ident] = found
     return found
+
+
+@contextlib.contextmanager
+def _locked(path: Path) -> Iterator[None]:
+    """Hold an exclusive lock on ``path`` (made when missing) while the block runs: ``flock``,
+    which the system lets go of when its process ends, so that a killed worker leaves no lock
+    held. Where there is no ``fcntl`` (Windows), no lock: two workers may then both find an
+    answer, the same one."""
+    try:
+        import fcntl
+    except ImportError:
+        yield
+        return
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("a") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 def _read(path: Path, key: Mapping[str, Any]) -> Feasibility | None:
