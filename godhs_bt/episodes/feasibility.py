@@ -20,11 +20,15 @@ see them asked of IK (:data:`IK_CHECKS`). Unseen there, the item's own box is, w
 out of the surface: a plant 0.3 m tall on a top at 1.8 m shows above the top's edge, from a
 camera below it that sees nothing of the top. The item counts as seen when some point of
 either is seen from a pose IK took, or, with the checks used up, from a pose not yet asked
-(``ik_upper_bound``). Only the carrier hides it (for an inside, its carcass too), not the walls
-or other furniture, and the detector's least segment is not asked for: the answer errs towards
-seeable, so that a search called infeasible is one no camera pose sees, to the sampling's
-density. Whether the base can drive to that pose from its start, and whether the robot opens
-the door itself, are the search's business (``no_route``, ``door_not_opened``), not this one's.
+(``ik_upper_bound``). Unseen by both, the planner itself is asked last: the feature planned on
+the true carrier (:func:`~godhs_bt.planning.inspection.plan_feature`), whose IK-reached views
+may find the narrow way in that random aims miss (under a bed's frame, from 1.4 m off).
+
+Only the carrier hides the item (for an inside, its carcass too), not the walls or other
+furniture, and the detector's least segment is not asked for: the answer errs towards seeable, so
+that a search called infeasible is one no camera pose sees, to the sampling's density. Whether the
+base can drive to that pose from its start, and whether the robot opens the door itself, are the
+search's business (``no_route``, ``door_not_opened``), not this one's.
 
 The truth is the world's: the scene with the target placed, built as an episode builds it but
 with a fixed seed (:data:`WORLD_SEED`; another seed moves an item within its cell of the
@@ -136,6 +140,10 @@ class ItemView:
         place: the sampling of the feature's points where it lies (None when there are none).
         body: the sampling of its box's faces (None when the place was seen, or the item is
             too thin to stand out of the surface).
+        planned: how many of the poses the planner itself plans for the feature on the true
+            carrier (IK-reached EE poses of :func:`~godhs_bt.planning.inspection.plan_feature`)
+            see its place or its body; None when the sampling saw it first.
+        plan_error: why the planner planned no pose for the feature ("" when it did).
         opened: how far its door or drawer opened, when not all the way ("" when it did, when
             it has none, or when the feature is not its inside).
     """
@@ -145,6 +153,8 @@ class ItemView:
     height_m: float
     place: Look | None
     body: Look | None = None
+    planned: int | None = None
+    plan_error: str = ""
     opened: str = ""
 
     @property
@@ -153,7 +163,7 @@ class ItemView:
 
     @property
     def seen(self) -> bool:
-        return any(look.observable for look in self.looks)
+        return any(look.observable for look in self.looks) or bool(self.planned)
 
     def reason(self) -> str:
         """Why no camera pose sees it, in one clause naming the feature, the carrier and the height."""
@@ -172,7 +182,11 @@ class ItemView:
             why = (
                 f"the highest of the {poses} camera poses the arm reaches is at {highest:.2f} m; none sees it"
             )
-        opened = f", {self.opened}" if self.opened else ""
+        if self.plan_error:
+            why += f"; the planner plans no pose for it: {self.plan_error}"
+        elif self.planned == 0:
+            why += "; nor does any of the planner's own poses for it"
+        opened = f"; {self.opened}" if self.opened else ""
         return f"{where}: no camera pose sees it ({why}{opened})"
 
     @classmethod
@@ -185,7 +199,9 @@ class ItemView:
             saved["height_m"],
             looks["place"],
             looks["body"],
-            saved["opened"],
+            saved.get("planned"),
+            saved.get("plan_error", ""),
+            saved.get("opened", ""),
         )
 
 
@@ -318,10 +334,44 @@ def _item_view(
     )
     faces = np.concatenate(sides)
     above = faces[:, 2] > low[2] + BODY_LIFT_VOXELS * options.voxel_m
-    if not above.any():
-        return ItemView(carrier, feature, height, place)
-    own = FeatureMap(feature, faces[above], normals[above], on_surface=False)
-    return ItemView(carrier, feature, height, place, _look(cloud, own, free, kinematics, reach, options))
+    maps = [part] if place is not None else []
+    body_look = None
+    if above.any():
+        own = FeatureMap(feature, faces[above], normals[above], on_surface=False)
+        body_look = _look(cloud, own, free, kinematics, reach, options)
+        if body_look.observable:
+            return ItemView(carrier, feature, height, place, body_look)
+        maps.append(own)
+    planned, error = _planned(cloud, feature, maps, free, kinematics, reach, options)
+    return ItemView(carrier, feature, height, place, body_look, planned, error)
+
+
+def _planned(
+    cloud: Any, feature: str, maps: list[Any], free: Any, kinematics: Any, reach: Any, options: Any
+) -> tuple[int, str]:
+    """How many of the EE poses the planner plans for ``feature`` and IK reaches see a point of
+    ``maps``, and why it planned none ("" when it did). A second witness where the sampling saw
+    nothing: the planner's rings of views stand where the arm reaches, and a view through the
+    narrow gap under a bed's frame, 1.4 m off, is one of them that random aims rarely hit."""
+    from godhs_bt.errors import GodhsError
+    from godhs_bt.planning.inspection import feature_occluder, plan_feature
+    from godhs_bt.planning.viewpoints import feature_in_view
+
+    try:
+        plan = plan_feature(cloud, feature, free, kinematics, reach, options, floor=free.grid)
+    except GodhsError as exc:
+        return 0, str(exc)
+    reached = sorted({index for pairs in plan.ch.assignments for index, _ in pairs})
+    occluder = feature_occluder(cloud, feature, options.voxel_m)
+    seeing = 0
+    for pose in (plan.ee.poses[index] for index in reached):
+        for feature_map in maps:
+            in_view = feature_in_view(feature_map, options.camera, [pose.matrix()])[0]
+            visible = occluder.unoccluded(pose.position, feature_map.points[in_view], feature_map.on_surface)
+            if visible.any():
+                seeing += 1
+                break
+    return seeing, ""
 
 
 def _look(cloud: Any, feature_map: Any, free: Any, kinematics: Any, reach: Any, options: Any) -> Look:
