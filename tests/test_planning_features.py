@@ -51,6 +51,35 @@ def test_top_of_a_box_on_a_box_is_the_highest_surface_per_cell() -> None:
     np.testing.assert_allclose(top.points[x > 0.45, 2], 0.5)
 
 
+def _ring(height_m: float) -> np.ndarray:
+    """A basin's cloud as a search fuses it: the four walls of a 1.7 x 0.75 m tub, no floor."""
+    walls = [
+        ((0.0, 0.0, 0.0), (1.7, 0.06, height_m)),
+        ((0.0, 0.69, 0.0), (1.7, 0.75, height_m)),
+        ((0.0, 0.0, 0.0), (0.06, 0.75, height_m)),
+        ((1.64, 0.0, 0.0), (1.7, 0.75, height_m)),
+    ]
+    return np.concatenate([box_cloud(lo, hi, 0.02) for lo, hi in walls])
+
+
+def test_the_top_of_a_basin_whose_floor_no_view_reached_includes_that_floor() -> None:
+    cloud = _ring(0.55)
+    grid = FootprintGrid.from_points(cloud, 0.05)
+    top = predict_feature_map("top", cloud, grid, bottom_z_m=0.05)
+    floor = top.points[top.points[:, 2] < 0.1]
+    # The cells ringed by the walls, at the deepest the floor could be: an item in the tub lies there.
+    assert len(floor) >= 0.9 * (1.5 * 0.55 / 0.05**2)  # the cells clear of the walls' cells
+    assert floor[:, 0].min() > 0.05 and floor[:, 0].max() < 1.65
+    np.testing.assert_allclose(top.points[top.points[:, 2] >= 0.1, 2], 0.55, atol=0.02)
+
+
+def test_a_ring_too_high_to_look_over_is_not_a_basin() -> None:
+    cloud = _ring(1.8)  # a top no camera reached, not a floor
+    grid = FootprintGrid.from_points(cloud, 0.05)
+    top = predict_feature_map("top", cloud, grid)
+    assert (top.points[:, 2] > 1.7).all()
+
+
 def test_sides_are_the_floor_beside_the_carrier_as_the_scenes_place_items(table) -> None:
     cloud, grid = table
     sides = predict_feature_map("sides", cloud, grid, step_m=0.05)

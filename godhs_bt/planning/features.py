@@ -5,7 +5,10 @@ From the carrier's point cloud M_C (N x 3, world frame) and its occupied footpri
 the camera has to see:
 
 * ``top`` (eq. 1): for each occupied footprint cell, the highest point of M_C in it. The point
-  is put at the cell's centre at that height, so the map is a regular grid on the surface.
+  is put at the cell's centre at that height, so the map is a regular grid on the surface. Cells
+  ringed by the carrier's cloud that it does not reach, under a rim one can look over (the
+  floor of a bathtub's or a sink's basin, which its walls hid from the views the cloud was fused
+  from), get a point at ``bottom_z_m``: where an item in the basin may lie, at the deepest.
 * ``sides``: the floor beside the carrier, within ``sides_depth_m`` (0.3 m) of it, sampled on
   a grid at ``bottom_z_m``: with the carrier's box, the strips along its left and right (the
   model's +-y faces); without one, the ring of cells round the footprint. The paper's eq. 2
@@ -46,6 +49,9 @@ from godhs_bt.vocabulary import FEATURES
 
 # Four neighbours of a cell as (di, dj): +x, -x, +y, -y.
 _NEIGHBOURS = ((1, 0), (-1, 0), (0, 1), (0, -1))
+# The highest rim of a basin whose unseen floor the top includes [m]: a kitchen sink's counter
+# (0.9) with room; above it a ring of unseen cells is a top no view reached, not a basin.
+BASIN_RIM_MAX_M = 1.1
 
 
 @dataclass(frozen=True)
@@ -228,9 +234,31 @@ def predict_feature_map(
             footprint, carrier, floor, step_m or footprint.resolution_m, bottom_z_m, sides_depth_m
         )
     top_z = _highest_per_cell(cloud, footprint)
-    ij = np.argwhere(np.isfinite(top_z) & footprint.cells)
+    seen = np.isfinite(top_z) & footprint.cells
+    ij = np.argwhere(seen)
     points = np.column_stack([footprint.center_of(ij), top_z[ij[:, 0], ij[:, 1]]])
+    basin = _basin_cells(seen, top_z)
+    if len(basin):
+        # Below the rim, where no view reached: the basin's floor, at the deepest it could be.
+        low = np.column_stack([footprint.center_of(basin), np.full(len(basin), bottom_z_m)])
+        points = np.vstack([points, low])
     return FeatureMap("top", points, np.tile([0.0, 0.0, 1.0], (len(points), 1)), on_surface=True)
+
+
+def _basin_cells(seen: np.ndarray, top_z: np.ndarray) -> np.ndarray:
+    """The cells of an open basin's floor that the cloud does not reach (ij rows): those ringed by
+    cells of the carrier that it does, under a rim low enough to look over.
+
+    A bathtub's or a sink's walls hide its floor from every view but one from above and close
+    by, so the cloud a search fused has the rim and no floor; the highest point per cell would
+    make the top a ring, and an item in the basin would lie in no feature point. A carrier whose
+    top is seen has no such ring of unseen cells; one seen only from some sides (a shelf against
+    a wall) has no closed ring; one taller than :data:`BASIN_RIM_MAX_M` is not looked into."""
+    if not seen.any() or float(np.nanmax(np.where(seen, top_z, np.nan))) > BASIN_RIM_MAX_M:
+        return np.zeros((0, 2), dtype=int)
+    from scipy import ndimage
+
+    return np.argwhere(ndimage.binary_fill_holes(seen) & ~seen)
 
 
 def _highest_per_cell(cloud: np.ndarray, footprint: FootprintGrid) -> np.ndarray:
