@@ -51,6 +51,11 @@ def test_a_carrier_missing_from_the_list_is_the_first_cause() -> None:
 def test_the_target_s_feature_inspected_in_vain_is_inspected_not_seen() -> None:
     events = [mark(FRIDGE), error("no route", "no_route"), mark(FRIDGE, "inside")]
     assert cause_of(events) == "inspected_not_seen"
+    # The errors met on the carrier (views not taken) are named with it.
+    why = first_cause("exhausted", "", events, FLAT, "orange", [FRIDGE, SHELF])
+    assert why.message.endswith("no view showed the orange (1 error(s) on it, the first Node: no route)")
+    why = first_cause("exhausted", "", [mark(FRIDGE), mark(FRIDGE, "inside")], FLAT, "orange", [FRIDGE])
+    assert why.message.endswith("no view showed the orange")
 
 
 def test_the_first_error_met_on_the_carrier_names_the_cause() -> None:
