@@ -45,7 +45,10 @@ class _BaseRecovery(Behaviour):
     _poses: list[tuple[float, float, float]]
     _motion: Motion | None = None
     _start: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    _folded = False
+    # What the motion under way is: "fold" (the arm home first), "base", or "refold" (the arm
+    # home again after the base moved, when it could not fold first).
+    _phase = "fold"
+    _unfolded = ""
 
     def plan(self) -> list[tuple[float, float, float]] | str:
         """The poses to drive to, or why there are none."""
@@ -56,7 +59,7 @@ class _BaseRecovery(Behaviour):
         raise NotImplementedError
 
     def initialise(self) -> None:
-        self._motion, self._poses, self._folded = None, [], False
+        self._motion, self._poses, self._phase, self._unfolded = None, [], "fold", ""
         planned = self.plan()
         if isinstance(planned, str):
             self.feedback_message = planned
@@ -73,21 +76,32 @@ class _BaseRecovery(Behaviour):
             return Status.RUNNING
         base = self.capability(Base)
         here = base.base_pose()
-        if state is not MotionState.SUCCEEDED:
-            what = "the base" if self._folded else "the arm"
-            self.feedback_message = f"{what} could not move: {self._motion.reason}"
-            if self._folded:
-                self.moved(here)
-            return Status.FAILURE
-        if self._folded:
+        if self._phase == "base":
             self.moved(here)
-        self._folded = True
-        if not self._poses:
-            self.feedback_message = self.arrived()
-            return Status.SUCCESS
-        self._start = here
-        self._motion = base.move_base(self._poses.pop(0))
-        return Status.RUNNING
+            if state is not MotionState.SUCCEEDED:
+                self.feedback_message = f"the base could not move: {self._motion.reason}"
+                return Status.FAILURE
+        elif self._phase == "fold" and state is not MotionState.SUCCEEDED:
+            # The arm touches what it inspected (the drive failed so): the base moves all the
+            # same, which may take the arm off it, and the arm folds after.
+            self._unfolded = self._motion.reason
+        elif self._phase == "refold":
+            if state is not MotionState.SUCCEEDED:
+                self.feedback_message = (
+                    f"the base moved, and the arm still cannot fold: {self._motion.reason}"
+                )
+                return Status.FAILURE
+            self._unfolded = ""
+        if self._poses:
+            self._phase, self._start = "base", here
+            self._motion = base.move_base(self._poses.pop(0))
+            return Status.RUNNING
+        if self._unfolded:
+            self._phase = "refold"
+            self._motion = self.capability(Arm).move_arm("home")
+            return Status.RUNNING
+        self.feedback_message = self.arrived()
+        return Status.SUCCESS
 
     def moved(self, here: tuple[float, float, float]) -> None:
         """Record the base motion that just ended (from ``self._start`` to ``here``)."""
