@@ -77,7 +77,10 @@ def plan(scene: str, carrier: str, feature: str, order: str = "both") -> dict[st
             cloud = carrier_cloud(world, carrier)
         floor = world.floor_map(0.05)
         grid = floor_grid(floor)
-        result = plan_feature(cloud, feature, FreeSpace(grid=grid), kinematics, reach, options, floor=grid)
+        # The scene's other carriers by name: a feature with no free CH pose says which take its floor.
+        others = {other.id: other.footprint() for other in loaded.carriers if other.id != carrier}
+        free = FreeSpace(grid=grid, occupants=others)
+        result = plan_feature(cloud, feature, free, kinematics, reach, options, floor=grid)
         distances = route_distances(floor, cloud, caches=caches)
         steps = sort_plan(
             result, order, (*start, 0.0), tuple(cloud.centroid_xy), distances, camera_distances(kinematics)

@@ -172,7 +172,8 @@ def test_a_ch_pose_whose_folded_arm_would_be_in_a_tall_carrier_is_not_free(reach
     # over the table's top but not into the cabinet's front.
     low, high = (1.0, 2.0, 0.0), (2.2, 2.8, 0.0)
     free = FreeSpace(polygon=ROOM)
-    options = ChassisOptions(clearances_m=(0.05,))
+    # The base with its arm towards the carrier only (not turned along it where that is blocked).
+    options = ChassisOptions(clearances_m=(0.05,), blocked_turns_rad=())
     counts = {}
     for name, height in (("table", 0.75), ("cabinet", 1.8)):
         cloud = box_cloud(low, (high[0], high[1], height), spacing_m=0.02)
@@ -215,3 +216,47 @@ def test_a_ch_pose_outside_the_reach_of_a_route_from_the_robot_is_not_free(table
     assert any(pose.y > 2.0 for pose in everywhere)
     assert reachable and all(pose.y < 2.0 for pose in reachable)
     assert {pose.as_tuple() for pose in reachable} == {p.as_tuple() for p in everywhere if p.y < 2.0}
+
+
+def test_where_the_floor_before_a_tall_carrier_is_too_shallow_the_base_stands_along_it(reach) -> None:
+    # A fridge-high cabinet with 1.0 m of floor before its front (a galley): the base, 0.76 m
+    # long with the folded hand 0.29 m past its rear at the cabinet's height, does not fit with
+    # its arm towards the cabinet; turned along it, it does.
+    cloud = box_cloud((1.0, 0.05, 0.0), (1.8, 0.75, 1.8), spacing_m=0.02)
+    grid = FootprintGrid.from_points(cloud, 0.05)
+    galley = FreeSpace(polygon=np.array([[-1.0, 0.0], [4.0, 0.0], [4.0, 1.75], [-1.0, 1.75]]))
+
+    def before_the_front(options: ChassisOptions) -> list:
+        poses, _ = free_ch_candidates(grid, galley, CONFIG, options, reach.overhang, cloud)
+        return [pose for pose in poses if 1.0 < pose.x < 1.8]
+
+    assert not before_the_front(ChassisOptions(blocked_turns_rad=()))
+    turned = before_the_front(ChassisOptions())
+    assert turned
+    # Along the front (heading +-x), not facing away from it (+y).
+    assert all(abs(math.sin(pose.theta)) < 0.1 for pose in turned)
+
+
+def test_an_opened_door_leaves_candidates_before_the_front_between_its_leaves() -> None:
+    # A wardrobe's carcass and two leaves swung out 1.2 m at its front corners: the ring round
+    # the footprint's rectangle runs past the leaves' edges, out of the arm's reach of the
+    # inside; the recess between the leaves has candidates facing the front.
+    from godhs_bt.planning.chassis_candidates import candidate_ch_poses, recess_positions
+
+    carcass = box_cloud((0.0, 0.0, 0.0), (1.2, 0.6, 2.0), spacing_m=0.02)
+    leaves = [box_cloud((x0, 0.6, 0.0), (x0 + 0.02, 1.8, 2.0), spacing_m=0.02) for x0 in (0.0, 1.18)]
+    opened = FootprintGrid.from_points(np.concatenate([carcass, *leaves]), 0.05)
+    offset = 0.05 + CONFIG.base.footprint_m[0] / 2
+    positions, inward = recess_positions(opened, offset, 0.1)
+    # Between the leaves, the base's rear the ring's clearance before the front, facing it.
+    front = (np.abs(positions[:, 0] - 0.6) < 0.2) & (np.abs(positions[:, 1] - (0.6 + offset)) < 0.1)
+    assert front.any() and np.allclose(inward[front], [0.0, -1.0], atol=0.2)
+    # Every one stands the ring's distance off the footprint.
+    centres = opened.center_of(opened.occupied())
+    gaps = np.linalg.norm(positions[:, None] - centres[None], axis=-1).min(axis=1)
+    assert np.all(np.abs(gaps - offset) < 0.1)
+    closed = FootprintGrid.from_points(carcass, 0.05)
+    assert not len(recess_positions(closed, offset, 0.1)[0])
+    options = ChassisOptions(spacing_m=0.1)
+    ring = len(candidate_ch_poses(closed, CONFIG.base.footprint_m[0], options))
+    assert len(candidate_ch_poses(opened, CONFIG.base.footprint_m[0], options)) > ring

@@ -3,12 +3,13 @@
 Pure numerical code on numpy, open3d and pinocchio; nothing here knows of trees or pybullet.
 The stages of the paper's Sec. III-B: :mod:`.features` (PredictFeatureMap), :mod:`.viewpoints`
 and :mod:`.viewpoint_cover` (DetermineEEPoses: the camera model and the greedy cover),
-:mod:`.chassis`, :mod:`.chassis_candidates` and :mod:`.chassis_plan` (DetermineCHPoses: the
-shared types and the IK check of each CH-EE pair, the candidates and the fast reach test, the
-greedy choice), :mod:`.ik` and :mod:`.collision` (Levenberg-Marquardt IK, self-collision),
-:mod:`.ordering` (PosesSorting); :mod:`.inspection` runs them for one feature and orders the
-plan, :mod:`.path_ratios` and :mod:`.observability` measure it. The names are imported on
-first use, so that importing the package (and the CLI) does not load pinocchio or open3d.
+:mod:`.chassis`, :mod:`.chassis_candidates`, :mod:`.chassis_plan` and :mod:`.chassis_blockers`
+(DetermineCHPoses: the shared types and the IK check of each CH-EE pair, the candidates and the
+fast reach test, the greedy choice, what takes the floor where no pose is free), :mod:`.ik` and
+:mod:`.collision` (Levenberg-Marquardt IK, self-collision), :mod:`.ordering` (PosesSorting);
+:mod:`.inspection` runs them for one feature and orders the plan, :mod:`.path_ratios` and
+:mod:`.observability` measure it. The names are imported on first use, so that importing the
+package (and the CLI) does not load pinocchio or open3d.
 """
 
 from __future__ import annotations

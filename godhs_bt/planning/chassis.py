@@ -1,9 +1,11 @@
 """DetermineCHPoses: chassis poses from which the arm reaches the EE poses (paper Sec. III-B, stages 3-4).
 
 A CH pose is ``p_CH = (x, y, theta)``. Candidates stand on rings around the carrier's
-footprint (:func:`godhs_bt.planning.rings.offset_ring`) at a few clearances, with the arm's
-side towards the carrier: DARKO's Panda is mounted at the rear of the base facing backwards
-(darko.urdf, ``arm_mount``), so the base's yaw is the ring's inward normal plus pi. A candidate
+footprint (:func:`godhs_bt.planning.rings.offset_ring`) at a few clearances, and in its
+recesses (before the front between an opened door's leaves), with the arm's side towards the
+carrier: DARKO's Panda is mounted at the rear of the base facing backwards (darko.urdf,
+``arm_mount``), so the base's yaw is the ring's inward normal plus pi; where that pose is not
+free, turned along the carrier too (a shallow strip of floor before a tall one). A candidate
 is free when the base's rectangle (``base.footprint_m`` of darko.yaml plus a margin), sampled
 every few centimetres, lies on free floor (:class:`FreeSpace`: a boolean grid, e.g. the
 inflated occupancy map inverted, or the floor polygon of the scene when there is no map) and
@@ -21,21 +23,24 @@ poses as columns up to a wall's height, the floor); an EE pose that
 fails at every chosen CH pose is tried from further free candidates that reach it
 geometrically, best first, within a budget. What stays unreached is reported with a reason.
 
-The stage is in three modules, one a step: this one holds what the others share, the CH pose,
+The stage is in four modules, one a step: this one holds what the others share, the CH pose,
 the arm's reach and overhang, the free space, the options and the plan, and the IK check of
 the pairs (:class:`IKVerifier`); the candidates and the fast test are
 :mod:`godhs_bt.planning.chassis_candidates`, the greedy choice and its rounds
-:mod:`godhs_bt.planning.chassis_plan` (:func:`~godhs_bt.planning.chassis_plan.determine_ch_poses`).
+:mod:`godhs_bt.planning.chassis_plan` (:func:`~godhs_bt.planning.chassis_plan.determine_ch_poses`),
+and what takes the floor where no candidate is free, in a failure's words,
+:mod:`godhs_bt.planning.chassis_blockers`.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from godhs_bt.planning.collision import CollisionShapes, SceneCollision, SceneObstacles
 from godhs_bt.planning.errors import ChassisError
@@ -222,6 +227,10 @@ class FreeSpace:
         reachable: the cells a route from where the robot stands can end in; a CH pose whose
             centre lies outside them is not free (an opened door across the one passage to the
             far side of the carrier); None: every free cell.
+        occupants: what stands on the floor, by name: each carrier's footprint outline (M x 2
+            vertices [m]), so that a planner that finds no free CH pose names what takes the
+            floor (:mod:`godhs_bt.planning.chassis_blockers`); what no outline holds is named
+            by where it is (the wall at y = 0.00). Messages only: the free test is the grid's.
     """
 
     def __init__(
@@ -229,6 +238,7 @@ class FreeSpace:
         grid: FootprintGrid | None = None,
         polygon: np.ndarray | None = None,
         reachable: FootprintGrid | None = None,
+        occupants: Mapping[str, ArrayLike] | None = None,
     ) -> None:
         if (grid is None) == (polygon is None):
             raise ChassisError("free space is a grid of free cells or a floor polygon: give exactly one")
@@ -241,6 +251,10 @@ class FreeSpace:
         self.grid = grid
         self.polygon = polygon
         self.reachable = reachable
+        self.occupants = {
+            name: np.asarray(outline, dtype=float).reshape(-1, 2)
+            for name, outline in (occupants or {}).items()
+        }
 
     def is_free(self, points_xy: np.ndarray) -> np.ndarray:
         """Which points (N x 2) lie on free floor (bool mask)."""
@@ -248,7 +262,7 @@ class FreeSpace:
         if self.grid is not None:
             return self.grid.covers(points_xy)
         assert self.polygon is not None
-        return _in_polygon(self.polygon, points_xy)
+        return in_polygon(self.polygon, points_xy)
 
 
 @dataclass(frozen=True)
@@ -259,6 +273,10 @@ class ChassisOptions:
         clearances_m: gaps between the base's rear edge and the carrier's rectangle [m].
         spacing_m: spacing of candidates along a ring [m].
         yaw_offsets_rad: yaws tried at each position, relative to "arm towards the carrier".
+        blocked_turns_rad: turns tried of a candidate on the nearest ring that is not free, at
+            its position: the base along the carrier. Before a carrier whose top
+            stands at the folded arm's height (1.04 to 1.34 m up), the base's length, the arm's
+            overhang and the margins need 1.1 m of floor; a hall or a galley leaves 1.0 m.
         margin_m: margin added round the base's footprint for the free test [m].
         reach_scale: share of the sampled max reach the fast test allows (the edge of the
             workspace is reachable only in few orientations).
@@ -278,6 +296,7 @@ class ChassisOptions:
     clearances_m: tuple[float, ...] = (0.05, 0.2, 0.35)
     spacing_m: float = 0.25
     yaw_offsets_rad: tuple[float, ...] = (0.0,)
+    blocked_turns_rad: tuple[float, ...] = (math.pi / 2, -math.pi / 2)
     margin_m: float = 0.03
     reach_scale: float = 0.9
     verify_ik: bool = True
@@ -496,8 +515,9 @@ def reach_reason(distances: np.ndarray, reach: ArmReach, options: ChassisOptions
     )
 
 
-def _in_polygon(polygon: np.ndarray, points_xy: np.ndarray) -> np.ndarray:
-    """Even-odd rule: a point is inside when a ray to +x crosses the outline an odd number of times."""
+def in_polygon(polygon: np.ndarray, points_xy: np.ndarray) -> np.ndarray:
+    """Which points (N x 2) lie inside ``polygon`` (M x 2 vertices), by the even-odd rule: a point
+    is inside when a ray to +x crosses the outline an odd number of times."""
     x, y = points_xy[:, 0][:, None], points_xy[:, 1][:, None]
     x0, y0 = polygon[:, 0][None], polygon[:, 1][None]
     x1, y1 = np.roll(polygon[:, 0], -1)[None], np.roll(polygon[:, 1], -1)[None]
@@ -517,5 +537,6 @@ __all__ = [
     "FreeSpace",
     "IKVerifier",
     "base_footprint_points",
+    "in_polygon",
     "scene_obstacles",
 ]

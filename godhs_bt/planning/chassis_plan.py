@@ -11,6 +11,7 @@ the robot stops anyway; :func:`determine_ch_poses` is one round.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,11 +25,15 @@ from godhs_bt.planning.chassis import (
     reach_reason,
     scene_obstacles,
 )
+from godhs_bt.planning.chassis_blockers import no_pose_reason
 from godhs_bt.planning.chassis_candidates import free_ch_candidates, reach_matrix
 from godhs_bt.planning.errors import ChassisError
 from godhs_bt.planning.features import FootprintGrid
 from godhs_bt.planning.kinematics import Kinematics
 from godhs_bt.planning.viewpoints import EEPose
+
+if TYPE_CHECKING:
+    from godhs_bt.catalogue import CarrierBox
 
 
 def determine_ch_poses(
@@ -41,6 +46,8 @@ def determine_ch_poses(
     carrier_points: np.ndarray | None = None,
     scene_points: np.ndarray | None = None,
     known_candidates: tuple[list[CHPose], int] | None = None,
+    name: str = "the carrier",
+    box: CarrierBox | None = None,
 ) -> CHPlan:
     """DetermineCHPoses and CHToEEPoses: CH poses reaching ``ee_poses``, verified by IK.
 
@@ -61,12 +68,15 @@ def determine_ch_poses(
         known_candidates: :func:`~godhs_bt.planning.chassis_candidates.free_ch_candidates` of
             these arguments, when the caller has them already (the EE stage's reach test asks
             for them too).
+        name: the carrier's name, and ``box`` its box, for the messages: a failure names the
+            side of the carrier where the base would stand and what takes the floor there
+            (:func:`~godhs_bt.planning.chassis_blockers.no_pose_reason`).
 
     Raises:
         ChassisError: no EE pose, no free candidate, or no free candidate reaching any EE pose.
     """
     planner = CHPlanner(
-        carrier, free, kinematics, reach, options, carrier_points, scene_points, known_candidates
+        carrier, free, kinematics, reach, options, carrier_points, scene_points, known_candidates, name, box
     )
     planner.add(ee_poses)
     return planner.plan()
@@ -96,6 +106,8 @@ class CHPlanner:
         carrier_points: np.ndarray | None = None,
         scene_points: np.ndarray | None = None,
         known_candidates: tuple[list[CHPose], int] | None = None,
+        name: str = "the carrier",
+        box: CarrierBox | None = None,
     ) -> None:
         self.options = options = options or ChassisOptions()
         if not carrier.cells.any():
@@ -103,22 +115,15 @@ class CHPlanner:
         config = kinematics.config
         self.reach = reach = reach or ArmReach.from_kinematics(kinematics)
         self.carrier, self.free, self.kinematics = carrier, free, kinematics
-        self.scene_points = scene_points
+        self.scene_points, self.carrier_points, self.name, self.box = scene_points, carrier_points, name, box
         self.free_candidates, self.candidates = known_candidates or free_ch_candidates(
             carrier, free, config, options, reach.overhang, carrier_points
         )
         if not self.free_candidates:
-            beyond = (
-                ", or stand where no route from where the robot stands ends (beyond an opened door, "
-                "in a part of the map no heading of the base joins to its own)"
-                if free.reachable is not None
-                else ""
-            )
+            why = no_pose_reason([], carrier, free, config, reach, options, carrier_points, name, box)
             raise ChassisError(
-                f"no free chassis pose around the carrier: all {self.candidates} candidates on rings "
-                f"{', '.join(f'{c:g}' for c in options.clearances_m)} m from it put the base "
-                f"({config.base.footprint_m[0]:g} x {config.base.footprint_m[1]:g} m) on occupied or "
-                f"unknown floor (a carrier against walls, or in a niche narrower than the base){beyond}"
+                f"no free chassis pose around {name}: all {self.candidates} candidates on rings "
+                f"{', '.join(f'{c:g}' for c in options.clearances_m)} m from it are blocked: {why}"
             )
         self.ee_poses: list[EEPose] = []
         self.reaches = np.zeros((len(self.free_candidates), 0), dtype=bool)
@@ -145,10 +150,17 @@ class CHPlanner:
             raise ChassisError("no EE pose to reach: plan the EE poses first")
         reaches, distances = reach_matrix(ee_poses, self.free_candidates, self.reach, self.options)
         if not first and not reaches.any():
+            why = no_pose_reason(
+                ee_poses, self.carrier, self.free, self.kinematics.config, self.reach, self.options,
+                self.carrier_points, self.name, self.box,
+            )  # fmt: skip
             raise ChassisError(
-                f"no free chassis pose reaches any of the {len(ee_poses)} EE poses: the nearest is "
-                f"{distances.min():.2f} m from a shoulder to the wrist they need, the arm reaches "
-                f"{self.options.reach_scale * self.reach.max_reach_m:.2f} m"
+                f"no free chassis pose reaches any of the {len(ee_poses)} EE poses: "
+                + (
+                    why
+                    or f"the nearest is {distances.min():.2f} m from a shoulder to the wrist they need, "
+                    f"the arm reaches {self.options.reach_scale * self.reach.max_reach_m:.2f} m"
+                )
             )
         self.ee_poses += list(ee_poses)
         self.reaches = np.hstack([self.reaches, reaches])

@@ -45,6 +45,7 @@ from godhs_bt.planning.chassis import (
     FreeSpace,
     scene_obstacles,
 )
+from godhs_bt.planning.chassis_blockers import no_pose_reason
 from godhs_bt.planning.chassis_candidates import free_ch_candidates, reach_matrix
 from godhs_bt.planning.chassis_plan import CHPlanner
 from godhs_bt.planning.collision import SceneCollision, SceneObstacles, collision_support
@@ -247,16 +248,30 @@ def ee_stage(
     )
     reaches = np.asarray(reach_matrix(candidates, free_poses, reach, options.chassis)[0])
     kept = [pose for index, pose in enumerate(candidates) if reaches[:, index].any()]
+    in_reach = len(kept)
     if kept and options.chassis.verify_ik and options.chassis.scene_collision and collision_support() == "":
         reaching = [free_poses[c] for c in np.flatnonzero(reaches.any(axis=1))]
         free_hand = wrist_free(cloud, kept, kinematics, options, free, reaching, reach)
         kept = [pose for pose, free in zip(kept, free_hand, strict=True) if free]
     if not kept:
+        feature = f"feature '{feature_map.feature}' of {cloud.carrier}"
+        if in_reach:
+            raise ViewpointError(
+                f"no EE candidate of {feature} leaves the hand free: each of the {in_reach} the arm "
+                f"reaches from a free chassis pose puts it in the carrier, the floor or a wall"
+            )
+        # Where the base would have to stand for the arm to reach, and what takes that floor.
+        why = no_pose_reason(
+            candidates, cloud.footprint, free, kinematics.config, reach, options.chassis,
+            cloud.occupied_points, cloud.carrier, cloud.box,
+        )  # fmt: skip
         raise ViewpointError(
-            f"no EE candidate of feature '{feature_map.feature}' of {cloud.carrier} is within the arm's "
-            f"reach from any of the {len(free_poses)} free chassis poses around it ({len(candidates)} "
-            f"candidates at heights {min(options.viewpoints.heights_m):g}.."
-            f"{max(options.viewpoints.heights_m):g} m)"
+            f"no EE candidate of {feature} is within the arm's reach from a free chassis pose: "
+            + (
+                why
+                or f"none of {len(candidates)} at heights {min(options.viewpoints.heights_m):g}.."
+                f"{max(options.viewpoints.heights_m):g} m from the {len(free_poses)} free ones"
+            )
         )
     lap("ee_candidates")
     ee = determine_ee_poses(feature_map, options.camera, occluder, options.viewpoints, candidates=kept)
@@ -338,7 +353,7 @@ def ch_stage(
     ee = ee.copy()
     planner = CHPlanner(
         cloud.footprint, free, kinematics, reach, options.chassis, cloud.occupied_points, cloud.points,
-        ch_candidates,
+        ch_candidates, cloud.carrier, cloud.box,
     )  # fmt: skip
     refused = planner.add(ee.poses)
     for _ in range(options.replace_rounds):
