@@ -177,8 +177,10 @@ class CarrierJoint:
 
     Attributes:
         carrier: the carrier's name.
-        part: "door" (revolute) or "drawer" (prismatic).
-        position: the joint's position now; 0 is closed [rad for a door, m for a drawer].
+        part: "door" (revolute), "double_door" (two revolute leaves, opening together) or
+            "drawer" (prismatic).
+        position: the joint's position now; 0 is closed [rad for a door, m for a drawer]; a
+            double door's is its less open leaf's.
         open_position: the position at which it counts as open.
         unit: "rad" or "m".
     """

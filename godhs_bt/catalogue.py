@@ -55,7 +55,9 @@ class CarrierModel:
         name: the model's name in scene files.
         features: the features items can be on or in.
         size_m: default (length, width, height) [m].
-        opening: "door" (a hinged door on the front), "drawer" (a drawer in the front) or "" (open).
+        opening: what closes its front (one of :data:`OPENINGS`): "door" (one door hinged at a
+            front corner), "double_door" (two doors, each half the width, hinged at the two front
+            corners), "drawer" (a drawer in the front) or "" (open).
         built_as: the catalogue model whose body it is built with; empty for the catalogue's own
             (a scene's declared models borrow one, see :func:`declared_model`).
     """
@@ -73,17 +75,26 @@ class CarrierModel:
 
 
 # The openings a carrier model may have; "" is an open model (no door, no drawer).
-OPENINGS = ("door", "drawer", "")
+OPENINGS = ("door", "double_door", "drawer", "")
+# How many hinged leaves close the front of each opening with doors. A leaf sweeps a quarter disc
+# as wide as itself before the front: a single 1.2 m leaf sweeps 1.2 m out, further than DARKO can
+# stand and still look in, so wide carriers have two leaves, as real counters and wardrobes do.
+_DOOR_LEAVES = {"door": 1, "double_door": 2}
+
+
+def door_leaves(opening: str) -> int:
+    """How many hinged leaves an opening has: 1 for a door, 2 for a double door, 0 otherwise."""
+    return _DOOR_LEAVES.get(opening, 0)
 
 
 _MODELS = (
     CarrierModel("table", ("top", "bottom"), (1.2, 0.8, 0.75)),
     CarrierModel("coffee_table", ("top", "bottom"), (1.0, 0.6, 0.45)),
-    CarrierModel("counter", ("top", "inside", "sides"), (0.6, 1.2, 0.9), "door"),
+    CarrierModel("counter", ("top", "inside", "sides"), (0.6, 1.2, 0.9), "double_door"),
     CarrierModel("kitchen_cabinet", ("top", "inside", "sides"), (0.6, 0.8, 0.9), "door"),
     CarrierModel("fridge", ("top", "inside", "sides"), (0.7, 0.7, 1.8), "door"),
     CarrierModel("shelf", ("top", "inside", "sides"), (0.35, 0.8, 1.8)),
-    CarrierModel("wardrobe", ("top", "inside"), (0.6, 1.2, 2.0), "door"),
+    CarrierModel("wardrobe", ("top", "inside"), (0.6, 1.2, 2.0), "double_door"),
     CarrierModel("bed", ("top", "bottom", "sides"), (2.0, 1.6, 0.5)),
     CarrierModel("sofa", ("top", "bottom", "sides"), (0.9, 2.0, 0.85)),
     CarrierModel("desk", ("top", "bottom"), (0.7, 1.4, 0.75)),
@@ -104,12 +115,13 @@ def declared_model(
 ) -> CarrierModel:
     """A carrier model a scene declares, built with the body of the catalogue model it is most like.
 
-    A model with a door or a drawer is a cabinet of its own size either way (the body follows the
-    opening); an open model with an inside is built as a shelf (boards about 0.4 m apart, open at the
-    front), any other open model as a table (a top on four legs, free underneath).
+    A model with a door, a double door or a drawer is a cabinet of its own size either way (the
+    body follows the opening: a kitchen cabinet's, a counter's, a dresser's); an open model with an
+    inside is built as a shelf (boards about 0.4 m apart, open at the front), any other open model
+    as a table (a top on four legs, free underneath).
     """
     if opening:
-        built_as = "kitchen_cabinet" if opening == "door" else "dresser"
+        built_as = {"door": "kitchen_cabinet", "double_door": "counter"}.get(opening, "dresser")
     else:
         built_as = "shelf" if "inside" in features else "table"
     return CarrierModel(name, features, size_m, opening, built_as)
@@ -366,7 +378,8 @@ class CarrierBox:
         center_xy: the footprint centre in the world [m].
         yaw_rad: the carrier's heading (its +x axis) [rad].
         size_m: (length along x, width along y, height) [m].
-        opening: ``door`` (hinged on the front), ``drawer`` (pulls out of the front) or empty.
+        opening: ``door`` (one leaf hinged at a front corner), ``double_door`` (two leaves, hinged
+            at the two front corners), ``drawer`` (pulls out of the front) or empty.
         panel_m: the thickness of its walls and boards [m].
         levels_m: a shelf's board tops, lowest first, the last the top board [m]; empty if none.
         drawer_travel_m: how far an open drawer is pulled out of the front [m].
@@ -395,6 +408,11 @@ class CarrierBox:
             raise CatalogueError(
                 f"shelf levels must rise from 0 to the height {self.size_m[2]} m, got {self.levels_m}"
             )
+
+    @property
+    def leaves(self) -> int:
+        """How many hinged leaves close its front (0 for a drawer or an open carrier)."""
+        return door_leaves(self.opening)
 
     def to_world(self, local: NDArray[np.float64]) -> NDArray[np.float64]:
         """Points of the carrier's frame (N x 3) in the world."""
@@ -450,7 +468,7 @@ class CarrierBox:
                 for low, high in zip(self.levels_m[:-1], self.levels_m[1:], strict=True)
                 if high - t > low
             ]
-        if self.opening == "door":
+        if self.leaves:
             return [(np.array([-half_x + t, -half_y + t, t]), np.array([half_x - t, half_y - t, height - t]))]
         if self.opening == "drawer":
             travel = self.drawer_travel_m
@@ -461,5 +479,6 @@ class CarrierBox:
                 )
             ]
         raise CatalogueError(
-            "this carrier has no inside: give it an opening ('door' or 'drawer') or shelf levels"
+            "this carrier has no inside: give it an opening ('door', 'double_door' or 'drawer') or "
+            "shelf levels"
         )

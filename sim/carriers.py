@@ -1,29 +1,31 @@
-"""Articulated carriers in the pybullet world: cabinets with a hinged door or a drawer.
+"""Articulated carriers in the pybullet world: cabinets with a hinged door, a double door or a drawer.
 
 GODHS searches inside carriers, and a closed door or drawer hides what is in there: the robot
 has to open it first, and a search tree has to know when that failed and why. A carrier here
 is one static multibody: a hollow shell (floor, top, back and two sides as separate collision
-shapes, so that the inside can hold items) and one moving link, a door on a revolute hinge or a
-drawer on a prismatic joint. Closed is joint position 0; open is a positive angle [rad] or
-travel [m].
+shapes, so that the inside can hold items) and its moving links: a door on a revolute hinge, a
+double door's two leaves on hinges at the two edges of the face (each half the face wide, so
+that each sweeps half as far before it), or a drawer on a prismatic joint. Closed is joint
+position 0; open is a positive angle [rad] or travel [m]. The leaves of a double door open and
+close together, as one motion; the carrier's position is its less open leaf's.
 
-The joint is driven by a position motor whose commanded velocity pybullet clamps to the
+Each joint is driven by a position motor whose commanded velocity pybullet clamps to the
 carrier's speed, so it moves at a steady, known rate, at most ``speed * tick_period_s`` per
 tick, and a force limit lets anything in its way stop it. A per-tick controller
-(:meth:`Carriers.control`) ends the motion when the joint is within tolerance of the goal, or
-as blocked when it has stopped short of it for :data:`STALL_TICKS` ticks, naming what it touches.
+(:meth:`Carriers.control`) ends the motion when every joint is within tolerance of the goal, or
+as blocked when one has stopped short of it for :data:`STALL_TICKS` ticks, naming what it touches.
 
 Reach stands in for the arm until grasping a handle exists: a carrier opens or closes only when
-the base (x, y) is within ``reach_m`` of the handle, checked when the motion starts; farther,
-the motion is refused. The carrier is also an obstacle of the physics handle, so the base stops
-against its shell and its open door.
+the base (x, y) is within ``reach_m`` of its handles (a double door has one on each leaf),
+checked when the motion starts; farther, the motion is refused. The carrier is also an obstacle
+of the physics handle, so the base stops against its shell and its open door.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Collection, Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal
 
 from godhs_bt.capabilities import CarrierJoint, MotionState
@@ -33,6 +35,7 @@ from .physics import BoxPart, Physics
 from .robot import Robot
 
 Goal = Literal["open", "closed"]
+Part = Literal["door", "double_door", "drawer"]
 
 PANEL_THICKNESS_M = 0.02
 # The door's bottom edge clears the floor, so floor friction never holds it.
@@ -51,7 +54,7 @@ DRAWER_TOLERANCE_M = 0.003
 # the last millimetres of the approach, which the tolerance covers) makes it that slow.
 STALL_FRACTION = 0.1
 STALL_TICKS = 3
-# The moving link is the multibody's only link, so its joint index is 0.
+# The first moving link's joint index: a door's or a drawer's only one, a double door's left leaf.
 JOINT = 0
 
 # The yaw of each face's outward normal in the box's frame (+x is the front).
@@ -63,36 +66,49 @@ _MOVING_RGBA = (0.72, 0.56, 0.38, 1.0)
 
 @dataclass
 class Carrier:
-    """An articulated carrier: a cabinet with one door or one drawer.
+    """An articulated carrier: a cabinet with one door, a double door or one drawer.
 
     Attributes:
         name: its name, also its name among the obstacles.
-        part: "door" (revolute joint) or "drawer" (prismatic joint).
+        part: "door" (a revolute joint), "double_door" (two revolute joints, the leaves hinged
+            on the left and on the right) or "drawer" (a prismatic joint).
         body: the pybullet body ID.
         open_position: the joint position when open [rad for a door, m for a drawer]; closed is 0.
         speed: the joint speed [rad/s for a door, m/s for a drawer].
         tolerance: how close to the goal counts as there [rad or m].
         effort: the motor's force limit [N·m for a door, N for a drawer].
-        reach_m: how far from the handle the base may be to open or close it.
-        handle_in_link: the handle's position in the moving link's frame [m].
-        motion: the current or last motion of the joint.
+        reach_m: how far from the handles the base may be to open or close it.
+        handles_in_link: each moving link's handle in that link's frame [m], in joint order.
+        leaves: the name of each moving link in messages, in joint order ("" for a lone one).
+        motion: the current or last motion of the joints.
     """
 
     name: str
-    part: Literal["door", "drawer"]
+    part: Part
     body: int
     open_position: float
     speed: float
     tolerance: float
     effort: float
     reach_m: float
-    handle_in_link: tuple[float, float, float]
+    handles_in_link: tuple[tuple[float, float, float], ...]
+    leaves: tuple[str, ...] = ("",)
     motion: CarrierMotion | None = None
+
+    @property
+    def joints(self) -> range:
+        """The joint indices of its moving links (a double door's left leaf first)."""
+        return range(len(self.handles_in_link))
 
     @property
     def unit(self) -> str:
         """The unit of the joint position: "rad" for a door, "m" for a drawer."""
-        return "rad" if self.part == "door" else "m"
+        return "m" if self.part == "drawer" else "rad"
+
+    @property
+    def what(self) -> str:
+        """The part as a message names it: "door", "double door" or "drawer"."""
+        return self.part.replace("_", " ")
 
     def position_of(self, goal: Goal) -> float:
         """The joint position of ``goal``."""
@@ -109,8 +125,8 @@ class CarrierMotion:
         state: where the motion stands.
         reason: why it ended, when it did not get there.
         feedback: where the joint is while it runs.
-        last_position: the joint position at the previous tick, once the motion has run a tick.
-        stalled_ticks: consecutive ticks in which the joint barely moved.
+        last_positions: each joint's position at the previous tick, once the motion has run a tick.
+        stalled_ticks: per joint, consecutive ticks in which it barely moved short of the goal.
     """
 
     carrier: Carrier
@@ -118,8 +134,8 @@ class CarrierMotion:
     state: MotionState = MotionState.RUNNING
     reason: str = ""
     feedback: str = ""
-    last_position: float | None = None
-    stalled_ticks: int = 0
+    last_positions: tuple[float, ...] | None = None
+    stalled_ticks: list[int] = field(default_factory=list)
 
     @property
     def target(self) -> float:
@@ -129,6 +145,18 @@ class CarrierMotion:
     @property
     def done(self) -> bool:
         return self.state.done
+
+
+@dataclass(frozen=True)
+class _Link:
+    """A moving link of a carrier as pybullet builds it: its (collision, visual) shapes, its
+    joint's place relative to the shell's centre [m], the joint's type and axis, its mass [kg]."""
+
+    shapes: tuple[int, int]
+    position: tuple[float, float, float]
+    joint_type: int
+    axis: tuple[float, float, float]
+    mass_kg: float
 
 
 # -- the carriers of a world --------------------------------------------------------------------
@@ -189,45 +217,102 @@ class Carriers(Mapping[str, Carrier]):
         Raises:
             WorldError: naming a bad name, size, face, hinge or joint setting.
         """
+        _check_choice("hinge", hinge, HINGES)
+        return self._add_doors(
+            name, center, size_m, yaw, door, (hinge,), open_angle_rad, speed_radps, reach_m
+        )
+
+    def add_double_door_box(
+        self,
+        name: str,
+        center: Sequence[float],
+        size_m: Sequence[float],
+        yaw: float = 0.0,
+        door: str = "front",
+        open_angle_rad: float = 1.6,
+        speed_radps: float = 0.8,
+        reach_m: float = DEFAULT_REACH_M,
+    ) -> Carrier:
+        """Add a cabinet standing on the floor with a double door: two leaves, each half the face
+        wide, hinged at its left and right edges, opening together; returns the carrier.
+
+        Each leaf sweeps a quarter disc of half the face's width before it, where a single door
+        sweeps one of the whole width: a base can stand before a wide cabinet and open it.
+
+        Args:
+            name: the carrier's name (unique among the carriers).
+            center: (x, y) of the box's footprint centre [m].
+            size_m: (length along the box's x, width along its y, height) [m].
+            yaw: the box's heading; its front faces +x rotated by ``yaw`` [rad].
+            door: the face the leaves cover: front, back, left or right.
+            open_angle_rad: how far each leaf swings out when open.
+            speed_radps: how fast the leaves swing.
+            reach_m: how far from the handles the base may be to open or close the doors.
+
+        Raises:
+            WorldError: naming a bad name, size, face or joint setting.
+        """
+        return self._add_doors(name, center, size_m, yaw, door, HINGES, open_angle_rad, speed_radps, reach_m)
+
+    def _add_doors(
+        self,
+        name: str,
+        center: Sequence[float],
+        size_m: Sequence[float],
+        yaw: float,
+        door: str,
+        hinges: Sequence[str],
+        open_angle_rad: float,
+        speed_radps: float,
+        reach_m: float,
+    ) -> Carrier:
+        """A cabinet whose face is covered by one leaf per hinge, side by side, each as wide as
+        the face shared among them."""
         self._check_new(name, center)
         _check_choice("door", door, FACES)
-        _check_choice("hinge", hinge, HINGES)
         _check_range(f"{name}: open_angle_rad", open_angle_rad, 0.0, math.pi)
         _check_range(f"{name}: speed_radps", speed_radps, 0.0, math.inf)
         _check_range(f"{name}: reach_m", reach_m, 0.0, math.inf)
         depth, width, height = _box_size(name, size_m, door)
         p, c, t = self.physics.p, self.physics.client, PANEL_THICKNESS_M
-        # Seen facing the door, the left edge is at -y in the face's frame (+x out of the face); the
-        # door lies along +y from a left hinge and opens outward, which is a turn about -z.
-        side = 1.0 if hinge == "left" else -1.0
-        half = [t / 2, width / 2, height / 2 - FLOOR_GAP_M / 2]
-        offset = [t / 2, side * width / 2, 0.0]
-        collision = p.createCollisionShape(
-            p.GEOM_BOX, halfExtents=half, collisionFramePosition=offset, physicsClientId=c
-        )
-        visual = p.createVisualShape(
-            p.GEOM_BOX,
-            halfExtents=half,
-            visualFramePosition=offset,
-            rgbaColor=list(_MOVING_RGBA),
-            physicsClientId=c,
-        )
-        body = self._multibody(
-            center, yaw + FACES[door], (depth, width, height),
-            link_shapes=(collision, visual),
-            link_position=(depth / 2, -side * width / 2, FLOOR_GAP_M / 2),
-            joint_type=p.JOINT_REVOLUTE, axis=(0.0, 0.0, -side), mass_kg=DOOR_MASS_KG,
-        )  # fmt: skip
+        leaf = width / len(hinges)
+        links: list[_Link] = []
+        handles: list[tuple[float, float, float]] = []
+        for hinge in hinges:
+            # Seen facing the door, the left edge is at -y in the face's frame (+x out of the face);
+            # a leaf lies along +y from a left hinge and opens outward, which is a turn about -z.
+            side = 1.0 if hinge == "left" else -1.0
+            half = [t / 2, leaf / 2, height / 2 - FLOOR_GAP_M / 2]
+            offset = [t / 2, side * leaf / 2, 0.0]
+            collision = p.createCollisionShape(
+                p.GEOM_BOX, halfExtents=half, collisionFramePosition=offset, physicsClientId=c
+            )
+            visual = p.createVisualShape(
+                p.GEOM_BOX,
+                halfExtents=half,
+                visualFramePosition=offset,
+                rgbaColor=list(_MOVING_RGBA),
+                physicsClientId=c,
+            )
+            links.append(
+                _Link(
+                    (collision, visual), (depth / 2, -side * width / 2, FLOOR_GAP_M / 2),
+                    p.JOINT_REVOLUTE, (0.0, 0.0, -side), DOOR_MASS_KG,
+                )
+            )  # fmt: skip
+            handles.append((t, side * (leaf - HANDLE_INSET_M), 0.0))
+        body = self._multibody(center, yaw + FACES[door], (depth, width, height), links)
         carrier = Carrier(
             name=name,
-            part="door",
+            part="door" if len(hinges) == 1 else "double_door",
             body=body,
             open_position=float(open_angle_rad),
             speed=float(speed_radps),
             tolerance=DOOR_TOLERANCE_RAD,
             effort=DOOR_TORQUE_NM,
             reach_m=float(reach_m),
-            handle_in_link=(t, side * (width - HANDLE_INSET_M), 0.0),
+            handles_in_link=tuple(handles),
+            leaves=("",) if len(hinges) == 1 else tuple(f"{hinge} leaf" for hinge in hinges),
         )
         return self._register(carrier)
 
@@ -276,12 +361,11 @@ class Carriers(Mapping[str, Carrier]):
             ((tray_depth / 2, t / 2, tray_height / 2), (-tray_depth / 2, -tray_width / 2 + t / 2, 0.0)),
             ((tray_depth / 2, t / 2, tray_height / 2), (-tray_depth / 2, tray_width / 2 - t / 2, 0.0)),
         ]
-        body = self._multibody(
-            center, yaw + FACES[drawer], (depth, width, height),
-            link_shapes=self.physics.shape_array(parts, _MOVING_RGBA),
-            link_position=(depth / 2, 0.0, 0.0),
-            joint_type=p.JOINT_PRISMATIC, axis=(1.0, 0.0, 0.0), mass_kg=DRAWER_MASS_KG,
+        tray = _Link(
+            self.physics.shape_array(parts, _MOVING_RGBA), (depth / 2, 0.0, 0.0),
+            p.JOINT_PRISMATIC, (1.0, 0.0, 0.0), DRAWER_MASS_KG,
         )  # fmt: skip
+        body = self._multibody(center, yaw + FACES[drawer], (depth, width, height), [tray])
         carrier = Carrier(
             name=name,
             part="drawer",
@@ -291,7 +375,7 @@ class Carriers(Mapping[str, Carrier]):
             tolerance=DRAWER_TOLERANCE_M,
             effort=DRAWER_FORCE_N,
             reach_m=float(reach_m),
-            handle_in_link=(t, 0.0, 0.0),
+            handles_in_link=((t, 0.0, 0.0),),
         )
         return self._register(carrier)
 
@@ -315,15 +399,12 @@ class Carriers(Mapping[str, Carrier]):
         center: Sequence[float],
         face_yaw: float,
         size: tuple[float, float, float],
-        link_shapes: tuple[int, int],
-        link_position: tuple[float, float, float],
-        joint_type: int,
-        axis: tuple[float, float, float],
-        mass_kg: float,
+        links: Sequence[_Link],
     ) -> int:
-        """The static shell, open at the face towards +x of its frame (heading ``face_yaw``), and its link.
+        """The static shell, open at the face towards +x of its frame (heading ``face_yaw``), and its
+        moving links, each jointed to the shell.
 
-        ``size`` is (depth, width, height) in that frame; ``link_position`` is the joint's place
+        ``size`` is (depth, width, height) in that frame; a link's position is its joint's place
         relative to the shell's centre.
         """
         p, c, t = self.physics.p, self.physics.client, PANEL_THICKNESS_M
@@ -338,16 +419,20 @@ class Carriers(Mapping[str, Carrier]):
             ],
             _SHELL_RGBA,
         )
+        count = len(links)
         return int(
             p.createMultiBody(
                 0, shell[0], shell[1],
                 basePosition=[float(center[0]), float(center[1]), hz],
                 baseOrientation=p.getQuaternionFromEuler([0.0, 0.0, face_yaw]),
-                linkMasses=[mass_kg], linkCollisionShapeIndices=[link_shapes[0]],
-                linkVisualShapeIndices=[link_shapes[1]], linkPositions=[list(link_position)],
-                linkOrientations=[[0, 0, 0, 1]], linkInertialFramePositions=[[0, 0, 0]],
-                linkInertialFrameOrientations=[[0, 0, 0, 1]], linkParentIndices=[0],
-                linkJointTypes=[joint_type], linkJointAxis=[list(axis)], physicsClientId=c,
+                linkMasses=[link.mass_kg for link in links],
+                linkCollisionShapeIndices=[link.shapes[0] for link in links],
+                linkVisualShapeIndices=[link.shapes[1] for link in links],
+                linkPositions=[list(link.position) for link in links],
+                linkOrientations=[[0, 0, 0, 1]] * count, linkInertialFramePositions=[[0, 0, 0]] * count,
+                linkInertialFrameOrientations=[[0, 0, 0, 1]] * count, linkParentIndices=[0] * count,
+                linkJointTypes=[link.joint_type for link in links],
+                linkJointAxis=[list(link.axis) for link in links], physicsClientId=c,
             )
         )  # fmt: skip
 
@@ -369,10 +454,14 @@ class Carriers(Mapping[str, Carrier]):
             raise WorldError(f"the world has no carrier {name!r}", choices=self._carriers) from None
 
     def position(self, name: str) -> float:
-        """The joint position of the carrier ``name``: 0 closed [rad for a door, m for a drawer]."""
-        carrier = self.carrier(name)
+        """The joint position of the carrier ``name``: 0 closed [rad for a door, m for a drawer]; a
+        double door's is its less open leaf's, so that open means both leaves are."""
+        return min(self.positions(self.carrier(name)))
+
+    def positions(self, carrier: Carrier) -> list[float]:
+        """Each moving link's joint position, in joint order [rad or m]."""
         p, c = self.physics.p, self.physics.client
-        return float(p.getJointState(carrier.body, JOINT, physicsClientId=c)[0])
+        return [float(p.getJointState(carrier.body, joint, physicsClientId=c)[0]) for joint in carrier.joints]
 
     def state(self, name: str) -> CarrierJoint:
         """The state of the carrier ``name``'s door or drawer."""
@@ -385,34 +474,38 @@ class Carriers(Mapping[str, Carrier]):
             unit=carrier.unit,
         )
 
-    def handle_xy(self, carrier: Carrier) -> tuple[float, float]:
-        """Where the handle is now, (x, y) in the world [m]; it moves with the door or drawer."""
+    def handles_xy(self, carrier: Carrier) -> list[tuple[float, float]]:
+        """Where the handles are now, (x, y) in the world [m], in joint order; they move with the
+        door's leaves or the drawer."""
         p, c = self.physics.p, self.physics.client
-        state = p.getLinkState(carrier.body, JOINT, computeForwardKinematics=True, physicsClientId=c)
-        handle, _ = p.multiplyTransforms(state[4], state[5], list(carrier.handle_in_link), [0, 0, 0, 1])
-        return float(handle[0]), float(handle[1])
+        handles = []
+        for joint, in_link in zip(carrier.joints, carrier.handles_in_link, strict=True):
+            state = p.getLinkState(carrier.body, joint, computeForwardKinematics=True, physicsClientId=c)
+            handle, _ = p.multiplyTransforms(state[4], state[5], list(in_link), [0, 0, 0, 1])
+            handles.append((float(handle[0]), float(handle[1])))
+        return handles
 
     def start(self, name: str, goal: Goal) -> CarrierMotion:
         """Start moving the carrier ``name`` towards ``goal``; :meth:`control` advances it every tick.
 
         A carrier already at the goal has succeeded at once, wherever the base is: there is
-        nothing to do. Otherwise the base must be within reach of the handle, or the motion is
-        refused with the distance and the reach. A motion still running on the carrier is
-        stopped first.
+        nothing to do. Otherwise the base must be within reach of every handle (both leaves of a
+        double door), or the motion is refused with the distance and the reach. A motion still
+        running on the carrier is stopped first.
         """
         carrier = self.carrier(name)
         self.stop(name, reason=f"superseded by a motion to {goal}")
         motion = CarrierMotion(carrier, goal)
         carrier.motion = motion
-        if abs(self.position(name) - motion.target) <= carrier.tolerance:
+        if self._there(carrier, self.positions(carrier), motion.target):
             motion.state = MotionState.SUCCEEDED
             return motion
         base_xy = self.robot.joint_positions(self.robot.config.base.joints[:2])
-        distance = math.dist(base_xy, self.handle_xy(carrier))
+        distance = max(math.dist(base_xy, handle) for handle in self.handles_xy(carrier))
         if distance > carrier.reach_m:
             motion.state = MotionState.REFUSED
             motion.reason = (
-                f"the {name} {carrier.part} is {distance:.2f} m from the base; reach is {carrier.reach_m:g} m"
+                f"the {name} {carrier.what} is {distance:.2f} m from the base; reach is {carrier.reach_m:g} m"
             )
         self._report(carrier)
         return motion
@@ -423,7 +516,7 @@ class Carriers(Mapping[str, Carrier]):
         motion = carrier.motion
         if motion is not None and not motion.done:
             motion.state, motion.reason = MotionState.STOPPED, reason
-            self._command(carrier, self.position(name))
+            self._hold(carrier)
 
     def moving_bodies(self) -> list[int]:
         """The bodies of the carriers whose door or drawer is moving."""
@@ -432,32 +525,36 @@ class Carriers(Mapping[str, Carrier]):
     # -- the world's extension points ----------------------------------------------------------
 
     def control(self) -> None:
-        """The per-tick controller: advance each running carrier motion; end it when there or blocked."""
+        """The per-tick controller: advance each running carrier motion; end it when every joint is
+        there, or as blocked when one has stalled short of it."""
         dt = self.tick_period_s
         for carrier in self._carriers.values():
             motion = carrier.motion
             if motion is None or motion.done:
                 continue
-            now = self.position(carrier.name)
-            if abs(now - motion.target) <= carrier.tolerance:
+            now = self.positions(carrier)
+            if self._there(carrier, now, motion.target):
                 motion.state = MotionState.SUCCEEDED
                 self._command(carrier, motion.target)
                 continue
-            if motion.last_position is not None:
-                moved = abs(now - motion.last_position)
-                motion.stalled_ticks = (
-                    motion.stalled_ticks + 1 if moved < STALL_FRACTION * carrier.speed * dt else 0
-                )
-                if motion.stalled_ticks >= STALL_TICKS:
+            if motion.last_positions is not None:
+                stalled = motion.stalled_ticks or [0] * len(now)
+                for k, (position, last) in enumerate(zip(now, motion.last_positions, strict=True)):
+                    # A leaf that got there waits for the other; only one short of the goal stalls.
+                    slow = abs(position - last) < STALL_FRACTION * carrier.speed * dt
+                    short = abs(position - motion.target) > carrier.tolerance
+                    stalled[k] = stalled[k] + 1 if slow and short else 0
+                motion.stalled_ticks = stalled
+                blocked = [k for k, ticks in enumerate(stalled) if ticks >= STALL_TICKS]
+                if blocked:
                     motion.state = MotionState.BLOCKED
-                    motion.reason = (
-                        f"the {carrier.name} {carrier.part} stopped at {now:.2f} {carrier.unit}, short of "
-                        f"{motion.goal} at {motion.target:.2f} {carrier.unit}{self._blocker(carrier)}"
+                    motion.reason = "; ".join(
+                        self._stopped_short(carrier, k, now[k], motion) for k in blocked
                     )
                     # Held where it stopped, so it does not keep pushing against what is in the way.
-                    self._command(carrier, now)
+                    self._hold(carrier)
                     continue
-            motion.last_position = now
+            motion.last_positions = tuple(now)
             self._command(carrier, motion.target)
 
     def report(self) -> None:
@@ -465,17 +562,30 @@ class Carriers(Mapping[str, Carrier]):
         for carrier in self._carriers.values():
             self._report(carrier)
 
+    def _there(self, carrier: Carrier, positions: Sequence[float], target: float) -> bool:
+        return all(abs(position - target) <= carrier.tolerance for position in positions)
+
+    def _stopped_short(self, carrier: Carrier, joint: int, position: float, motion: CarrierMotion) -> str:
+        """Why a motion ended blocked at ``joint``: where it stopped, short of what, and what it touches."""
+        leaf = carrier.leaves[joint]
+        what = f"{carrier.what}'s {leaf}" if leaf else carrier.what
+        return (
+            f"the {carrier.name} {what} stopped at {position:.2f} {carrier.unit}, short of "
+            f"{motion.goal} at {motion.target:.2f} {carrier.unit}{self._blocker(carrier, joint)}"
+        )
+
     def _report(self, carrier: Carrier) -> None:
         motion = carrier.motion
         if motion is None or motion.done:
             return
         now = self.position(carrier.name)
-        motion.feedback = f"{carrier.name} {carrier.part} at {now:.2f} of {motion.target:.2f} {carrier.unit}"
+        motion.feedback = f"{carrier.name} {carrier.what} at {now:.2f} of {motion.target:.2f} {carrier.unit}"
 
-    def _blocker(self, carrier: Carrier) -> str:
-        """The names of what the moving link touches, as ": blocked by ...", or "" if nothing named."""
+    def _blocker(self, carrier: Carrier, joint: int) -> str:
+        """The names of what the moving link of ``joint`` touches, as ": blocked by ...", or "" if
+        nothing named."""
         p, c = self.physics.p, self.physics.client
-        touching = p.getContactPoints(bodyA=carrier.body, linkIndexA=JOINT, physicsClientId=c)
+        touching = p.getContactPoints(bodyA=carrier.body, linkIndexA=joint, physicsClientId=c)
         names: list[str] = []
         for contact in touching or []:
             other = contact[2]
@@ -484,11 +594,21 @@ class Carriers(Mapping[str, Carrier]):
                 names.append(name)
         return f": blocked by {', '.join(names)}" if names else ""
 
+    def _hold(self, carrier: Carrier) -> None:
+        """Hold every joint where it is now."""
+        for joint, position in zip(carrier.joints, self.positions(carrier), strict=True):
+            self._command_joint(carrier, joint, position)
+
     def _command(self, carrier: Carrier, target: float) -> None:
-        """Drive the joint towards ``target`` at no more than the carrier's speed."""
+        """Drive every joint towards ``target`` at no more than the carrier's speed."""
+        for joint in carrier.joints:
+            self._command_joint(carrier, joint, target)
+
+    def _command_joint(self, carrier: Carrier, joint: int, target: float) -> None:
+        """Drive one joint towards ``target`` at no more than the carrier's speed."""
         p = self.physics.p
         p.setJointMotorControl2(
-            carrier.body, JOINT, p.POSITION_CONTROL, targetPosition=target, maxVelocity=carrier.speed,
+            carrier.body, joint, p.POSITION_CONTROL, targetPosition=target, maxVelocity=carrier.speed,
             force=carrier.effort, physicsClientId=self.physics.client,
         )  # fmt: skip
 

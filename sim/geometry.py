@@ -20,6 +20,7 @@ mapping lattice: what the exploration would map, without its noise.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -62,19 +63,27 @@ def surface_points(
 
 
 def swept_points(
-    physics: Physics, body: int, open_position: float, spacing_m: float, steps: int = 5
+    physics: Physics,
+    body: int,
+    open_position: float,
+    spacing_m: float,
+    steps: int = 5,
+    joints: Sequence[int] = (0,),
 ) -> np.ndarray:
-    """The moving link's surfaces at ``steps`` positions from closed to ``open_position``, the joint
-    put back where it was: where the door or drawer goes while it opens."""
+    """The moving links' surfaces (those of ``joints``: a door's, a drawer's, both leaves of a double
+    door) at ``steps`` positions from closed to ``open_position``, the joints put back where they
+    were: where the door or drawer goes while it opens."""
     p, c = physics.p, physics.client
-    now = p.getJointState(body, 0, physicsClientId=c)[0]
+    now = [p.getJointState(body, joint, physicsClientId=c)[0] for joint in joints]
     clouds = []
     try:
         for position in np.linspace(0.0, open_position, steps):
-            p.resetJointState(body, 0, float(position), physicsClientId=c)
-            clouds.append(surface_points(physics, body, spacing_m, links=(0,)))
+            for joint in joints:
+                p.resetJointState(body, joint, float(position), physicsClientId=c)
+            clouds.append(surface_points(physics, body, spacing_m, links=tuple(joints)))
     finally:
-        p.resetJointState(body, 0, now, physicsClientId=c)
+        for joint, position in zip(joints, now, strict=True):
+            p.resetJointState(body, joint, position, physicsClientId=c)
     return np.concatenate(clouds)
 
 

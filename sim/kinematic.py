@@ -17,10 +17,11 @@ step) says what they touch there.
   at the first new contact (scene or self, as in the dynamic arm) the way is bisected and the
   arm stops touching, collided with the same description. Contact forces are zero here, so a
   contact there at the start of a motion is tolerated by its depth alone.
-* A carrier's door or drawer: at most ``speed * tick_period_s`` towards its goal, stopping where
-  the moving link would press deeper into the robot or an obstacle; the dynamic controller's
-  stall rule then ends the motion as blocked, naming what the link touches. The items lying in
-  a drawer move with it, as friction carries them in the dynamic world.
+* A carrier's door (each leaf of a double door) or drawer: at most ``speed * tick_period_s``
+  towards its goal, stopping where the moving link would press deeper into the robot or an
+  obstacle; the dynamic controller's stall rule then ends the motion as blocked, naming what the
+  link touches. The items lying in a drawer move with it, as friction carries them in the
+  dynamic world.
 
 Sensors, the clock (one tick period per advance) and the scene are those of the dynamic
 world; the scene's items settle with the engine as there, then stay where they settled:
@@ -142,31 +143,31 @@ class KinematicArm(Arm):
 
 
 class KinematicCarriers(Carriers):
-    """The carriers of the kinematic fidelity: a door or drawer is set, not motored, each tick."""
+    """The carriers of the kinematic fidelity: a door's leaves or a drawer are set, not motored, each tick."""
 
-    def _command(self, carrier: Carrier, target: float) -> None:
+    def _command_joint(self, carrier: Carrier, joint: int, target: float) -> None:
         """Move the joint towards ``target`` by one tick at the carrier's speed, stopping where it presses."""
         p, c = self.physics.p, self.physics.client
-        now = self.position(carrier.name)
+        now = float(p.getJointState(carrier.body, joint, physicsClientId=c)[0])
         limit = carrier.speed * self.tick_period_s
         step = max(-limit, min(limit, target - now))
         if step == 0.0:
             return
         # A contact there already (an open door against a wall) may stay, but not get deeper.
-        allowed = min(0.0, self._clearance(carrier)) - DEEPER_SLACK_M
+        allowed = min(0.0, self._clearance(carrier, joint)) - DEEPER_SLACK_M
 
         riders = self._riders(carrier) if carrier.part == "drawer" else []
-        before = p.getLinkState(carrier.body, JOINT, physicsClientId=c)[4] if riders else None
+        before = p.getLinkState(carrier.body, joint, physicsClientId=c)[4] if riders else None
 
         def touches(fraction: float) -> bool:
-            p.resetJointState(carrier.body, JOINT, now + step * fraction, physicsClientId=c)
+            p.resetJointState(carrier.body, joint, now + step * fraction, physicsClientId=c)
             self.physics.step()
-            return self._clearance(carrier) < allowed
+            return self._clearance(carrier, joint) < allowed
 
         if touches(1.0):
             touches(_bisect(touches, 0.0, 1.0))
         if before is not None:
-            moved = np.subtract(p.getLinkState(carrier.body, JOINT, physicsClientId=c)[4], before)
+            moved = np.subtract(p.getLinkState(carrier.body, joint, physicsClientId=c)[4], before)
             for body in riders:
                 position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=c)
                 p.resetBasePositionAndOrientation(
@@ -183,10 +184,11 @@ class KinematicCarriers(Carriers):
             if p.getClosestPoints(carrier.body, body, RIDING_M, linkIndexA=JOINT, physicsClientId=c)
         ]
 
-    def _clearance(self, carrier: Carrier) -> float:
-        """The smallest distance of the moving link to the robot or an obstacle [m], inf if none near."""
+    def _clearance(self, carrier: Carrier, joint: int) -> float:
+        """The smallest distance of the joint's moving link to the robot or an obstacle [m], inf if
+        none near."""
         p, c = self.physics.p, self.physics.client
-        points = p.getContactPoints(bodyA=carrier.body, linkIndexA=JOINT, physicsClientId=c) or ()
+        points = p.getContactPoints(bodyA=carrier.body, linkIndexA=joint, physicsClientId=c) or ()
         distances = [
             point[8]
             for point in points

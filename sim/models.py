@@ -9,10 +9,10 @@ ground truth of where each item is, so that a run can be scored. :func:`build_sc
   be able to drive through every door. The floor under them (:func:`floor_bounds`) is built
   by the world before anything else, once; a world without a scene has four outer walls
   around its floor instead (:func:`build_outer_walls`).
-* each carrier as static boxes, one builder per model family; a cabinet with a door or a
-  drawer is an articulated carrier of :mod:`godhs_bt.sim.carriers`, so it can be opened. Every
-  carrier is an obstacle named by its id, so the world's ``label_of`` names it and the base
-  stops at it.
+* each carrier as static boxes, one builder per model family; a cabinet with a door, a double
+  door or a drawer is an articulated carrier of :mod:`godhs_bt.sim.carriers`, so it can be
+  opened. Every carrier is an obstacle named by its id, so the world's ``label_of`` names it and
+  the base stops at it.
 * each item as a small dynamic primitive resting in the region of its carrier's feature
   (:func:`feature_regions`), after which the physics settles and each item rests as a static
   body where it lies (:meth:`~godhs_bt.sim.physics.Physics.rest`), dynamic again only while
@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from godhs_bt.catalogue import ItemType
+from godhs_bt.catalogue import ItemType, door_leaves
 from godhs_bt.errors import WorldError
 
 from . import carriers as articulated
@@ -506,11 +506,13 @@ def _build_walls(physics: Physics, scene: Scene) -> list[int]:
 def _build_carrier(physics: Physics, carriers: articulated.Carriers, carrier: Carrier) -> int:
     x, y, yaw = carrier.pose
     opening = carrier.model.opening
-    if opening == "door":
+    if opening in ("door", "double_door"):
         # The reach stand-in is from the base's centre: a base clear of the door's swing stands
-        # at least the door's width from its hinge, so the width is added to the arm's reach.
-        reach_m = articulated.DEFAULT_REACH_M + carrier.size_m[1]
-        return carriers.add_hinged_box(carrier.id, (x, y), carrier.size_m, yaw=yaw, reach_m=reach_m).body
+        # at least a leaf's width from its hinge, so that width is added to the arm's reach.
+        leaf_m = carrier.size_m[1] / door_leaves(opening)
+        reach_m = articulated.DEFAULT_REACH_M + leaf_m
+        add = carriers.add_hinged_box if opening == "door" else carriers.add_double_door_box
+        return add(carrier.id, (x, y), carrier.size_m, yaw=yaw, reach_m=reach_m).body
     if opening == "drawer":
         # A drawer pulls out at most of its depth, so that it stays in its shell.
         tray_depth_m = carrier.size_m[0] - 4 * PANEL_M

@@ -33,7 +33,10 @@ for a stapler on a workbench without editing the catalogue::
 
 An item type has a shape (sphere, box, cylinder), its sizes (a sphere's diameter; a box's x, y, z;
 a cylinder's diameter and height) and a colour (rgb or rgba, 0 to 1), and optionally a category;
-a carrier model has its features, its default size and its opening (door, drawer or none). A
+a carrier model has its features, its default size and its opening: ``door`` (one leaf, hinged at
+a front corner), ``double_door`` (two leaves, each half the width, hinged at the two front
+corners: what a wide cabinet needs, whose single leaf would sweep further out than the robot can
+stand and still look in), ``drawer`` or ``none``. A
 declared name may not be one of the catalogue's, nor name both an item type and a carrier model:
 segmentation labels must tell them apart.
 
@@ -289,7 +292,14 @@ def _check_schema(document: Any, source: str) -> None:
     if errors:
         error = errors[0]
         where = "/".join(str(p) for p in error.absolute_path) or "the document"
-        raise SceneError(f"{source}:{_line(document, list(error.absolute_path))}: {where}: {error.message}")
+        message = error.message
+        if error.validator == "enum":
+            # A name off the list, which the message lists (an opening written 'double door'): the
+            # closest valid names too.
+            valid = [str(v) for v in error.validator_value]
+            close = difflib.get_close_matches(str(error.instance), valid, n=2, cutoff=0.6)
+            message += f" (did you mean {', '.join(close)}?)" if close else ""
+        raise SceneError(f"{source}:{_line(document, list(error.absolute_path))}: {where}: {message}")
 
 
 def _build(document: Mapping[str, Any], source: str) -> Scene:
@@ -432,7 +442,10 @@ def _declared_models(document: Mapping[str, Any], fail: _Fail) -> dict[str, Carr
         opening = "" if raw["opening"] == "none" else str(raw["opening"])
         features = tuple(str(f) for f in raw["features"])
         if opening and "inside" not in features:
-            rule = f"carrier model '{name}' has a {opening}, which opens onto an inside: add 'inside'"
+            rule = (
+                f"carrier model '{name}' has a {opening.replace('_', ' ')}, which opens onto an inside: "
+                "add 'inside'"
+            )
             raise fail([*where, "features"], rule)
         size = tuple(float(v) for v in raw["size_m"])
         if min(size) < MIN_CARRIER_SIDE_M:

@@ -350,7 +350,9 @@ class DarkoWorld:
             self.physics, built.scene, built.carrier_bodies, name, spacing_m, drawer_travel_m=travel
         )
         if swept and carrier is not None:
-            sweep = geometry.swept_points(self.physics, carrier.body, carrier.open_position, spacing_m)
+            sweep = geometry.swept_points(
+                self.physics, carrier.body, carrier.open_position, spacing_m, joints=carrier.joints
+            )
             surface = dataclasses.replace(surface, sweep=sweep)
         return surface
 
@@ -375,6 +377,12 @@ class DarkoWorld:
     ) -> Carrier:
         """Add a cabinet with a hinged door (options: see :meth:`.carriers.Carriers.add_hinged_box`)."""
         return self.carriers.add_hinged_box(name, center, size_m, **options)
+
+    def add_double_door_box(
+        self, name: str, center: Sequence[float], size_m: Sequence[float], **options: Any
+    ) -> Carrier:
+        """Add a cabinet with a double door (options: see :meth:`.carriers.Carriers.add_double_door_box`)."""
+        return self.carriers.add_double_door_box(name, center, size_m, **options)
 
     def add_drawer_box(
         self, name: str, center: Sequence[float], size_m: Sequence[float], **options: Any

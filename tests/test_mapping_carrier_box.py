@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -138,6 +139,45 @@ def test_a_sweep_lies_before_the_front_within_a_door_s_width_of_a_corner() -> No
     near = np.min(np.hypot(*(sweep[:, None, :2] - corners[None]).transpose(2, 0, 1)), axis=1)
     assert (near <= 0.8 + 1e-9).all()
     assert opening_sweep(CarrierBox((0.0, 0.0), 0.0, (1, 1, 1))) is None
+
+
+def test_a_double_door_sweeps_and_stands_half_as_far_out_a_leaf_on_each_corner() -> None:
+    box = CarrierBox((0.0, 0.0), 0.0, (0.6, 1.2, 0.9), opening="double_door")
+    assert box.leaves == 2
+    sweep, single = opening_sweep(box), opening_sweep(dataclasses.replace(box, opening="door"))
+    assert sweep is not None and single is not None
+    # Each 0.6 m leaf sweeps a quarter disc of 0.6 m from its corner; one 1.2 m leaf would sweep 1.2 m.
+    assert sweep[:, 0].max() <= 0.3 + 0.6 and single[:, 0].max() > 0.3 + 1.1
+    corners = np.array([[0.3, 0.6], [0.3, -0.6]])
+    near = np.min(np.hypot(*(sweep[:, None, :2] - corners[None]).transpose(2, 0, 1)), axis=1)
+    assert (near <= 0.6 + 1e-9).all()
+    # Open square, each leaf stands out 0.6 m from its own corner.
+    wide = opened_front(box, math.pi / 2)
+    assert wide[:, 0].min() == pytest.approx(0.3) and wide[:, 0].max() == pytest.approx(0.9, abs=0.02)
+    assert set(np.round(np.abs(wide[:, 1]), 3)) == {0.6}
+
+
+def test_a_cloud_of_its_front_only_is_as_deep_as_its_model_behind_the_front() -> None:
+    # A wardrobe taller than the camera, seen head-on: the cloud is its doors, a few millimetres
+    # deep. Its carcass stands behind them, as deep as the model's, for the planner's inside.
+    truth = CarrierBox((1.0, 2.0), -math.pi / 2, (0.6, 1.2, 2.0), opening="double_door")
+    rng = np.random.default_rng(0)
+    front = cloud_of(truth, ("+x",))
+    front += rng.normal(0.0, 0.002, front.shape)
+    # On the map, the LiDAR saw the doors and the floor before them; behind them it saw nothing.
+    room = room_with_wall_behind(truth)
+    shape = room.log_odds.shape
+    centres = (np.indices(shape).reshape(2, -1).T + room.offset_cells + 0.5) * room.resolution_m
+    ahead = (centres - truth.center_xy) @ np.array([math.cos(truth.yaw_rad), math.sin(truth.yaw_rad)])
+    aside = (centres - truth.center_xy) @ np.array([-math.sin(truth.yaw_rad), math.cos(truth.yaw_rad)])
+    behind = ((ahead < truth.size_m[0] / 2) & (np.abs(aside) < truth.size_m[1] / 2)).reshape(shape)
+    grid = OccupancyGrid.from_masks(
+        room.occupied(), room.free() & ~behind, room.offset_cells, room.resolution_m
+    )
+    found = estimate_box(front, "wardrobe", grid)
+    assert found.opening == "double_door"
+    assert math.dist(found.center_xy, truth.center_xy) < 0.02
+    assert found.size_m[0] == pytest.approx(0.6, abs=0.01) and found.size_m[1] == pytest.approx(1.2, abs=0.02)
 
 
 def test_the_floor_of_the_next_room_behind_a_wall_is_not_before_the_carrier() -> None:

@@ -9,7 +9,7 @@ import numpy as np
 import pybullet
 import pytest
 
-from godhs_bt.catalogue import ITEM_CATEGORIES, ITEM_SHAPES, ITEMS, MODELS
+from godhs_bt.catalogue import ITEM_CATEGORIES, ITEM_SHAPES, ITEMS, MODELS, door_leaves
 from godhs_bt.mapping.carrier_box import estimate_box
 from godhs_bt.mapping.instances import CarrierMap, ItemMap
 from godhs_bt.mapping.perception import SemSeg
@@ -133,6 +133,35 @@ def test_the_catalogue_is_consistent() -> None:
     assert {"inside", "top"} <= set(MODELS["fridge"].features)
     assert {"top", "bottom"} <= set(MODELS["table"].features)
     assert "top" in MODELS["bathtub"].features and "inside" not in MODELS["bathtub"].features
+
+
+# The widest leaf DARKO opened from before it in every try (a kitchen cabinet's); a 1.2 m leaf
+# sweeps further out than the base can stand and still reach the handle.
+WIDEST_LEAF_M = 0.8
+
+
+def test_every_catalogue_door_leaf_is_narrow_enough_to_open_before_the_robot() -> None:
+    wide = {
+        name
+        for name, model in MODELS.items()
+        if door_leaves(model.opening) and model.size_m[1] > WIDEST_LEAF_M
+    }
+    assert wide == {"counter", "wardrobe"}
+    for name in wide:
+        assert MODELS[name].opening == "double_door"
+    for model in MODELS.values():
+        if door_leaves(model.opening):
+            assert model.size_m[1] / door_leaves(model.opening) <= WIDEST_LEAF_M, model.name
+
+
+def test_a_declared_double_door_builds_two_leaves() -> None:
+    text = DECLARED.replace("opening: door}", "opening: double_door}")
+    scene = loads_scene(text, "workshop.yaml")
+    model = scene.carrier("cabinet").model
+    assert (model.opening, model.body) == ("double_door", "counter")
+    with DarkoWorld(scene=scene, fidelity="kinematic") as world:
+        assert world.carrier_state("cabinet").part == "double_door"
+        assert list(world.carriers.carrier("cabinet").joints) == [0, 1]
 
 
 def test_doors_on_horizontal_walls() -> None:
@@ -270,7 +299,10 @@ def declared(old: str, new: str) -> str:
         (declared("rgba: [0.8, 0.1, 0.1]", "rgba: [200, 10, 10]"), 7, ["item_types/stapler/rgba/0"]),
         (declared("rgba: [0.8, 0.1, 0.1], ", ""), 7, ["item_types/stapler", "'rgba' is a required property"]),
         (declared("opening: none}\n  tool", "opening: hatch}\n  tool"), 10,
-         ["carrier_models/workbench/opening", "'hatch' is not one of", "'door', 'drawer', 'none'"]),
+         ["carrier_models/workbench/opening", "'hatch' is not one of",
+                                                            "'door', 'double_door', 'drawer', 'none'"]),
+        (declared("opening: none}\n  tool", "opening: double door}\n  tool"), 10,
+         ["'double door' is not one of", "(did you mean double_door?)"]),
         (declared("features: [top, bottom]", "features: [top, under]"), 10,
          ["carrier_models/workbench/features/1", "'under' is not one of"]),
         (declared(", opening: none}\n  tool", "}\n  tool"), 10, ["'opening' is a required property"]),

@@ -53,6 +53,59 @@ def test_a_door_opens_tick_by_tick_at_its_speed_and_closes_again(fidelity: str) 
         assert world.carrier_state("cabinet").position == pytest.approx(0.0, abs=carrier.tolerance)
 
 
+# A wide cabinet at x = 2 facing -x with a double door: two 0.6 m leaves, hinged at y = -0.6 and
+# y = 0.6, each sweeping 0.6 m out (to x = 1.15), where a single 1.2 m door would sweep to 0.55
+# and meet the base at x = 0.7 (front edge 1.08). Its handles, near the middle, are 1.03 m away.
+WIDE = {"name": "counter", "center": (2.0, 0.0), "size_m": (0.5, 1.2, 0.9), "yaw": math.pi}
+
+
+def test_a_double_door_opens_both_leaves_from_where_a_single_one_would_hit_the_base(fidelity: str) -> None:
+    with DarkoWorld(start=IN_REACH, fidelity=fidelity) as world:
+        carrier = world.add_double_door_box(**WIDE)
+        assert carrier.part == "double_door" and carrier.unit == "rad" and list(carrier.joints) == [0, 1]
+        motion = world.open_carrier("counter")
+        angles = run(world, motion, "counter")
+        assert motion.state == "succeeded", motion.reason
+        assert len(angles) >= 10 and all(b >= a - 1e-6 for a, b in pairwise(angles))
+        assert world.carrier_state("counter").position == pytest.approx(1.6, abs=carrier.tolerance)
+        # Each leaf stands out square from its own corner, half the width deep: the left one (seen
+        # facing the door, from -x) at y = 0.6, the right one at y = -0.6.
+        p, client = world.physics.p, world.physics.client
+        for joint, side in ((0, 1.0), (1, -1.0)):
+            (x0, y0, _), (x1, y1, _) = p.getAABB(carrier.body, joint, physicsClientId=client)
+            assert (x0, x1) == pytest.approx((1.75 - 0.6, 1.75), abs=0.01)
+            assert sorted((side * y0, side * y1)) == pytest.approx([0.6, 0.6 + 0.04], abs=0.01)
+        motion = world.close_carrier("counter")
+        run(world, motion, "counter")
+        assert motion.state == "succeeded", motion.reason
+        assert max(world.carriers.positions(carrier)) == pytest.approx(0.0, abs=carrier.tolerance)
+
+
+def test_a_double_door_leaf_blocked_names_the_leaf_and_what_blocks_it(fidelity: str) -> None:
+    with DarkoWorld(start=IN_REACH, fidelity=fidelity) as world:
+        carrier = world.add_double_door_box(**WIDE)
+        world.add_box("a box", (1.45, 0.35, 0.3), (0.05, 0.05, 0.3))
+        motion = world.open_carrier("counter")
+        run(world, motion, "counter")
+        assert motion.state == "blocked"
+        (leaf,) = [name for name in ("left leaf", "right leaf") if name in motion.reason]
+        assert motion.reason.startswith(f"the counter double door's {leaf} stopped at ")
+        assert motion.reason.endswith("short of open at 1.60 rad: blocked by a box")
+        # The carrier is as open as its less open leaf: the blocked one.
+        left, right = world.carriers.positions(carrier)
+        assert world.carrier_state("counter").position == pytest.approx(min(left, right))
+        assert min(left, right) < 1.2
+
+
+def test_a_double_door_is_refused_beyond_reach_of_its_handles(fidelity: str) -> None:
+    with DarkoWorld(fidelity=fidelity) as world:
+        world.add_double_door_box(**WIDE)
+        motion = world.open_carrier("counter")
+        assert motion.state == "refused"
+        assert motion.reason.startswith("the counter double door is 1.7")
+        assert motion.reason.endswith("m from the base; reach is 1.2 m")
+
+
 def test_a_drawer_slides_out_and_back_in(fidelity: str) -> None:
     with DarkoWorld(start=IN_REACH, fidelity=fidelity) as world:
         carrier = world.add_drawer_box("drawers", (2.0, 0.0), (0.5, 0.6, 0.8), yaw=math.pi)

@@ -52,8 +52,9 @@ class GetMappedCarrier(PlanningStage["MappedInputs", "Mapped"]):
     door or drawer needs to open joins the footprint, so that CH poses leave it free. The world's
     name for opening it (``handle``) comes from the Articulation capability, asked where the
     carrier stands. With ``opened`` (after OpenCarrier) the closed front's points leave the
-    cloud and the door or drawer, as far open as the world's joint says, joins it (a door drawn
-    on either front corner: its hinge cannot be told from the closed cloud). ``approach`` is a
+    cloud and the door or drawer, as far open as the world's joint says, joins it (a single door
+    drawn on either front corner: its hinge cannot be told from the closed cloud; a double door's
+    leaves one on each). ``approach`` is a
     pose before the front, facing the carrier, where the robot fits with its folded arm
     (:func:`~godhs_bt.navigation.poses.approach_pose`): a goal from which the CH routes are short.
     FAILURE with the reason when the carrier is not in the list, has no cloud (GetCarrierPCL
@@ -78,7 +79,8 @@ class GetMappedCarrier(PlanningStage["MappedInputs", "Mapped"]):
             "(NavigateToCHPose): occupied on the floor map", default="{contacts}"),
         Key("cloud", "write", "the carrier's cloud (CarrierCloud)", default="{carrier_cloud}"),
         Key("floor", "write", "the floor map (FloorMap)", default="{floor_map}"),
-        Key("opening", "write", "what opens the carrier: door, drawer, or ''", default="{carrier_opening}"),
+        Key("opening", "write", "what opens the carrier: door, double_door, drawer, or ''",
+            default="{carrier_opening}"),
         Key("approach", "write", "[x, y, yaw]: before the carrier's front, facing it, where the robot fits",
             default="{carrier_approach}"),
         Key("handle", "write", "the world's name for opening it ('' when nothing opens it)",
@@ -100,17 +102,34 @@ class GetMappedCarrier(PlanningStage["MappedInputs", "Mapped"]):
             raise NoCloudError(f"{carrier} has no cloud: {why}")
         position = None
         if self.p.opened:
-            # How far the robot opened it: the world's joint, found where the carrier stands.
-            centre = (instance.box_min[:2] + instance.box_max[:2]) / 2
+            # How far the robot opened it: the world's joint, found under the carrier's box as
+            # the plan of it closed estimated it (remembered: the same points, map and model), not
+            # under the points alone, which can be its front only (a wardrobe seen head-on).
             articulation = self.capability(Articulation)
-            handle = articulation.articulated_at(float(centre[0]), float(centre[1]))
-            if handle is not None:
+            box = self._box(entry["cloud"], instance.label, self.read("grid"), carriers)
+            handle = articulated_under(articulation, box)
+            if handle:
                 position = articulation.carrier_state(handle).position
         contacts = list(self.read("contacts", None) or [])
         return carrier, instance.label, entry["cloud"], self.read("grid"), position, carriers, contacts
 
-    def work(self, inputs: MappedInputs) -> Mapped:
+    def _box(
+        self, points: NDArray[np.float64], model: str, grid: OccupancyGrid, carriers: CarrierMap
+    ) -> CarrierBox:
+        """The carrier's box estimated from its points and the map, remembered by the session's caches."""
         from godhs_bt.mapping.carrier_box import estimate_box
+        from godhs_bt.planning.features import checked_cloud
+
+        caches = self.services.caches
+        points = checked_cloud(points)
+
+        def box_of() -> CarrierBox:
+            return estimate_box(points, model, grid, models=carriers.models)
+
+        key = caches.plans.key("box", points, model, grid, carriers.models)
+        return box_of() if key is None else caches.boxes.get_or_make(key, box_of)
+
+    def work(self, inputs: MappedInputs) -> Mapped:
         from godhs_bt.mapping.floor import mapped_floor
         from godhs_bt.navigation.contacts import mark_contacts
         from godhs_bt.navigation.poses import approach_pose
@@ -120,13 +139,8 @@ class GetMappedCarrier(PlanningStage["MappedInputs", "Mapped"]):
 
         caches = self.services.caches
         carrier, model, points, grid, position, carriers, contacts = inputs
+        box = self._box(points, model, grid, carriers)
         points = checked_cloud(points)
-
-        def box_of() -> CarrierBox:
-            return estimate_box(points, model, grid, models=carriers.models)
-
-        key = caches.plans.key("box", points, model, grid, carriers.models)
-        box = box_of() if key is None else caches.boxes.get_or_make(key, box_of)
         cloud = mapped_cloud(carrier, model, points, box, self.p.swept, position if self.p.opened else None)
         floor = mapped_floor(grid, carriers)
         if contacts:

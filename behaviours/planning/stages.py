@@ -65,7 +65,7 @@ class GetCarrierCloud(PlanningStage["SceneGeometry", "tuple[CarrierCloud, FloorM
     keys = (
         Key("cloud", "write", "the carrier's cloud (CarrierCloud)", default="{carrier_cloud}"),
         Key("floor", "write", "the floor map (FloorMap)", default="{floor_map}"),
-        Key("opening", "write", "what opens the carrier: door, drawer, or '' for nothing (a shelf, a table)",
+        Key("opening", "write", "what opens the carrier: door, double_door, drawer, or '' (a shelf)",
             default="{carrier_opening}"),
         REASON,
     )  # fmt: skip

@@ -15,6 +15,9 @@ the scene file:
   the model's proportions prefer (the catalogue's default size: a counter opens on a long side, a
   bed's foot is a short side); for a square model (a fridge at the end of a row, free on two
   sides) to the side facing most of the open floor around it that those sides reach;
+* the depth is the cloud's, unless it is less than half the model's (only the front was seen:
+  a wardrobe taller than the camera, whose sides it sees at a grazing angle), then the model's,
+  behind the front;
 * the height is the cloud's highest point;
 * what opens it comes from the model's entry in the catalogue (a fridge has a door on its front),
   as a recogniser's class knowledge would; and
@@ -58,6 +61,9 @@ BOARD_COVER = 0.5
 BOARD_MERGE_M = 0.04
 # The thickness of boards and walls assumed for the inside [m]: the catalogue's panels.
 PANEL_M = 0.02
+# A cloud less deep than this share of its model's depth was seen from the front only (see
+# estimate_box): its box takes the model's depth behind the front.
+SEEN_DEPTH = 0.5
 
 
 class CarrierBoxError(GodhsError):
@@ -100,6 +106,11 @@ def estimate_box(
     front = _front(centre, axes, half, grid, entry)
     normal = axes[front // 2] * (1 if front % 2 == 0 else -1)
     depth, width = 2 * half[front // 2], 2 * half[1 - front // 2]
+    if entry is not None and depth < SEEN_DEPTH * entry.size_m[0]:
+        # Only the front was seen (a wardrobe taller than the camera, its sides at a grazing
+        # angle): the carcass stands behind it, as deep as the model's, not as thin as the points.
+        centre = centre - normal * (entry.size_m[0] - depth) / 2
+        depth = entry.size_m[0]
     opening = entry.opening if entry is not None else ""
     levels: tuple[float, ...] = ()
     if not opening and entry is not None and "inside" in entry.features:
@@ -305,25 +316,28 @@ def board_levels(
 def opening_sweep(box: CarrierBox, spacing_m: float = 0.05) -> np.ndarray | None:
     """Where the carrier's door or drawer may pass while it opens, N x 3 world points [m], or None.
 
-    Which edge a door hangs on cannot be told from a cloud of it closed, so a door sweeps both
-    quarter discs before its front (radius: its width, from either front corner); a drawer the
-    box before the front as deep as it travels. Points lie on the floor, at mid-height and at the
-    top, where the base and the folded arm would meet them.
+    A leaf sweeps a quarter disc before the front, as wide as itself, from its hinge. Which corner a
+    single door hangs on cannot be told from a cloud of it closed, so it sweeps both quarter discs
+    (radius: its width, from either front corner); a double door's two leaves, each half the width,
+    hang on the two corners, one quarter disc of half the width each. A drawer sweeps the box
+    before the front as deep as it travels. Points lie on the floor, at mid-height and at the top,
+    where the base and the folded arm would meet them.
     """
     if not box.opening:
         return None
     depth, width, height = box.size_m
     step = max(float(spacing_m), 0.005)
-    reach = width if box.opening == "door" else box.drawer_travel_m
+    leaf = width / box.leaves if box.leaves else 0.0
+    reach = leaf if box.leaves else box.drawer_travel_m
     if reach <= 0.0:
         return None
     ahead = np.arange(step / 2, reach, step)
     aside = np.arange(-width / 2 + step / 2, width / 2, step)
     a, b = np.meshgrid(ahead, aside, indexing="ij")
     a, b = a.ravel(), b.ravel()
-    if box.opening == "door":
+    if box.leaves:
         near_hinge = np.minimum(np.hypot(a, b + width / 2), np.hypot(a, b - width / 2))
-        keep = near_hinge <= width
+        keep = near_hinge <= leaf
         a, b = a[keep], b[keep]
     levels = (0.0, height / 2, height)
     local = np.concatenate([np.stack([depth / 2 + a, b, np.full_like(a, z)], axis=1) for z in levels])
@@ -334,19 +348,20 @@ def opened_front(box: CarrierBox, position: float, spacing_m: float = 0.02) -> n
     """Where the carrier's door or drawer stands when opened to ``position`` (a door's angle
     [rad], a drawer's travel [m]), N x 3 world points [m] on it; empty when nothing opens it.
 
-    A door is drawn hung on either front corner (which one cannot be told from the closed
-    cloud), each swung outward by the angle: the robot keeps off both. A drawer is its face
-    and its two sides.
+    A single door is drawn hung on either front corner (which one cannot be told from the closed
+    cloud), each swung outward by the angle: the robot keeps off both. A double door's leaves,
+    each half the width, hang one on each corner, both drawn at the angle (the world's joint state
+    is the less open leaf's). A drawer is its face and its two sides.
     """
     depth, width, height = box.size_m
     front = depth / 2
     step = max(float(spacing_m), 0.005)
     heights = np.arange(0.0, height + 1e-9, step)
-    if box.opening == "door":
-        along = np.arange(0.0, width + 1e-9, step)
+    if box.leaves:
+        along = np.arange(0.0, width / box.leaves + 1e-9, step)
         panels = []
         for side in (1.0, -1.0):
-            # Hinged at the corner on ``side``; closed, the door runs from it across the front.
+            # Hinged at the corner on ``side``; closed, the leaf runs from it across the front.
             hinge = np.array([front, side * width / 2])
             closed = np.array([0.0, -side])
             turn = -side * float(position)

@@ -57,7 +57,7 @@ def mapped_cloud(
     """The CarrierCloud of a carrier the robot mapped: ``points`` its fused captures (checked), ``box``
     estimated from them. With ``opened_position`` (the door or drawer as far open as the world's
     joint says, after OpenCarrier), the closed front's points leave the cloud and the door or
-    drawer where it stands joins it."""
+    drawer where it stands joins it (both leaves of a double door, each on its own corner)."""
     sweep = opening_sweep(box) if swept else None
     if opened_position is not None and box.opening:
         # The cloud was captured closed: its front (the door or the drawer's face, a handle on it)
@@ -72,7 +72,8 @@ def mapped_cloud(
 
 def opened_cloud(cloud: CarrierCloud, position: float) -> CarrierCloud:
     """``cloud``, captured with its carrier shut, as the carrier stands opened to ``position``
-    (:func:`~godhs_bt.mapping.carrier_box.opened_points`): the door where it is, no sweep."""
+    (:func:`~godhs_bt.mapping.carrier_box.opened_points`): the door where it is (a double door's
+    two leaves), no sweep."""
     assert cloud.box is not None, "only a cloud with a box opens"
     points = opened_points(cloud.points, cloud.box, position)
     footprint = FootprintGrid.from_points(points, cloud.footprint.resolution_m)

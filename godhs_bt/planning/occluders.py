@@ -28,7 +28,7 @@ def sight_columns(
 ) -> tuple[NDArray[np.float64], float, NDArray[np.float64]]:
     """The occupied cells within ``within_m`` of the feature's ``points`` but the carrier's own
     (its footprint, grown by :data:`~godhs_bt.mapping.floor.OWN_CELLS_M` for the map's cells on
-    its faces, but not past its back face), as Occluder columns
+    its faces, but not past its back face, and its box's cells), as Occluder columns
     (:func:`~godhs_bt.planning.viewpoints.map_columns`)."""
     from scipy import ndimage
 
@@ -45,6 +45,13 @@ def sight_columns(
         centres[..., 1] - box.center_xy[1]
     ) * math.sin(box.yaw_rad)
     own &= ahead >= -box.size_m[0] / 2
+    # And the box's own cells, where its points do not reach: a carrier seen from its front only
+    # (a wardrobe taller than the camera) has its carcass behind them, unseen on the map, and
+    # hidden by nothing but itself.
+    aside = -(centres[..., 0] - box.center_xy[0]) * math.sin(box.yaw_rad) + (
+        centres[..., 1] - box.center_xy[1]
+    ) * math.cos(box.yaw_rad)
+    own |= (np.abs(ahead) < box.size_m[0] / 2) & (np.abs(aside) < box.size_m[1] / 2)
     around = np.asarray(points, dtype=float).reshape(-1, 3)[:, :2]
     return map_columns(occupied & ~own, floor.offset_cells, r, around, within_m, floor.top_m)
 
