@@ -67,8 +67,10 @@ def test_out_of_reach_fails_at_once_with_the_distance_and_the_reach() -> None:
         world.add_hinged_box(**CABINET)
         result = Harness.behaviour("OpenCarrier", {"carrier": "cabinet"}, world=world).run()
     assert result.statuses == ["failure"]
-    assert result.feedback[-1] == "the cabinet door is 1.75 m from the base; reach is 1.2 m"
-    assert result.writes == []
+    reason = "the cabinet door is 1.75 m from the base; reach is 1.2 m"
+    assert result.feedback[-1] == reason
+    # The try is kept for OpeningFailed: where the base stood (not given here) and why.
+    assert result.writes == [("/door_tries", [{"carrier": "cabinet", "at": None, "reason": reason}])]
 
 
 def test_a_blocked_door_fails_with_the_reason(world: DarkoWorld) -> None:
@@ -78,7 +80,7 @@ def test_a_blocked_door_fails_with_the_reason(world: DarkoWorld) -> None:
     assert result.statuses.count("running") >= 3
     assert result.feedback[-1].startswith("the cabinet door stopped at ")
     assert result.feedback[-1].endswith("short of open at 1.60 rad: blocked by a box")
-    assert result.writes == []
+    assert [key for key, _ in result.writes] == ["/door_tries"]
 
 
 def test_a_door_stopped_late_is_open_enough_to_look_inside(world: DarkoWorld) -> None:
@@ -134,3 +136,35 @@ def test_an_interrupted_open_carrier_stops_the_door_where_it_is(world: DarkoWorl
     assert 0.1 < stopped_at < 1.0
     assert world.carrier_state("cabinet").position == pytest.approx(stopped_at, abs=0.01)
     assert harness.result.writes == []
+
+
+def test_opening_failed_names_each_pose_and_what_stopped_the_door_there() -> None:
+    poses = [{"id": "ch0", "ch": [1.2, 3.4, 1.5708]}, {"id": "ch1", "ch": [0.9, 3.1, 0.0]}]
+    tries = [{"carrier": "fridge", "at": [1.2, 3.4, 1.5708], "reason": "the fridge door stopped at "
+              "0.08 rad, short of open at 1.60 rad: blocked by counter_1"}]  # fmt: skip
+    node = Harness.behaviour(
+        "OpeningFailed", {"carrier": "fridge_1", "poses": poses}, blackboard={"door_tries": tries}
+    )
+    result = node.run()
+    assert result.statuses == ["failure"]
+    (error,) = result.of_kind("error")
+    assert error["cause"] == "door_not_opened"
+    assert error["message"] == (
+        "fridge_1 did not open from any of the 2 poses tried: from (1.20, 3.40, 90 deg): the fridge door "
+        "stopped at 0.08 rad, short of open at 1.60 rad: blocked by counter_1; from (0.90, 3.10, 0 deg): "
+        "the base did not get there"
+    )
+
+
+def test_a_failed_try_is_kept_with_the_pose_it_was_made_from(world: DarkoWorld) -> None:
+    world.add_box("a box", (1.4, 0.0, 0.3), (0.05, 0.05, 0.3))
+    at = [0.7, 0.0, 0.0]
+    earlier = {"carrier": "cabinet", "at": [0.5, 0.0, 0.0], "reason": "an earlier try"}
+    node = Harness.behaviour(
+        "OpenCarrier", {"carrier": "cabinet", "at": at}, world=world, blackboard={"door_tries": [earlier]}
+    )
+    result = node.run(max_ticks=100)
+    assert result.final == "failure"
+    ((key, tries),) = result.writes
+    assert key == "/door_tries" and tries[0] == earlier
+    assert tries[1]["at"] == at and tries[1]["reason"].endswith("blocked by a box")

@@ -4,8 +4,9 @@ description: >
   carrier's cloud, its feature map, EE poses that see it, CH poses that reach them (IK for each
   pair), their order, then for each view in turn drive the base to its CH pose, move the arm to
   its EE pose, capture and look for the target. For `inside` behind a door or drawer the robot
-  first drives to the first CH pose of a plan made without sight lines, opens it and plans
-  again with it open; a shelf's inside, a top, a bottom or sides are planned once. Succeeds when an
+  first drives to the first CH pose of a plan made without sight lines and opens it (from the
+  next CH poses when it does not open, at most three), then plans again with it open; a shelf's
+  inside, a top, a bottom or sides are planned once. Succeeds when an
   item of the target's type is in view; fails, with the reason in {plan_reason}, when the
   feature cannot be planned or no view shows the target. Defaults: the orange inside the
   fridge of the paper's flat.
@@ -74,8 +75,9 @@ trees:
                           ref: plan
                           name: PlanClosed
                           params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", occlusion: false}
-                      - NavigateToCHPose: {name: ToDoor, pose: "{pose_plan.views.0.ch}"}
-                      - OpenCarrier: {carrier: "{carrier}"}
+                      # From the closed plan's CH poses in turn, until one opens it; failing all,
+                      # FAILURE naming each pose and what stopped the door there.
+                      - subtree: {ref: "inspect_mapped.yaml#open_door", name: OpenDoor, params: {carrier: "{carrier}", handle: "{carrier}", plan: "{pose_plan}"}}
                       # Open, the door stands where it is: the robot may stand in its sweep, before the opening.
                       - subtree: {ref: plan, name: PlanOpen, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", swept: false}}
           - ranked:

@@ -107,13 +107,13 @@ trees:
                                       ref: plan
                                       name: PlanClosed
                                       params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", occlusion: false}
-                                  - NavigateToCHPose: {name: ToDoor, pose: "{/pose_plan.views.0.ch}"}
-                                  - SetBlackboard: {name: DoorPose, key: "{/door_pose}", value: "{/pose_plan.views.0.ch}"}
                                   # Marked before it opens: a door stopped half open (against a wall or the
                                   # robot) is closed again behind the failed inside, not left across the
                                   # floor the map shows free.
                                   - SetBlackboard: {name: Opened, key: "{/opened_handle}", value: "{/carrier_handle}"}
-                                  - OpenCarrier: {carrier: "{/carrier_handle}"}
+                                  # From the closed plan's CH poses in turn, until one opens it; failing all,
+                                  # FAILURE naming each pose and what stopped the door there.
+                                  - subtree: {ref: open_door, name: OpenDoor, params: {carrier: "{carrier}", handle: "{/carrier_handle}", plan: "{/pose_plan}", approach: "{/carrier_approach}"}}
                                   # Open: the closed front no longer hides the inside, and the door stands before it.
                                   - subtree: {ref: plan, name: PlanOpen, params: {carrier: "{carrier}", feature: "{feature}", order: "{order}", opened: true, swept: false}}
                       - ranked:
@@ -151,7 +151,7 @@ trees:
                                 name: CloseFromDoor
                                 memory: true
                                 children:
-                                  - NavigateToCHPose: {name: BackToDoor, pose: "{/door_pose}"}
+                                  - subtree: {ref: drive, name: BackToDoor, params: {pose: "{/door_pose}"}}
                                   - CloseCarrier: {name: CloseAtDoor, carrier: "{/opened_handle}"}
                       - SetBlackboard: {name: Closed, key: "{/opened_handle}", value: ""}
                       - Failure: {name: NotInView}
@@ -169,6 +169,40 @@ trees:
           - DetermineEEPoses: {occlusion: "{occlusion}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", feature_map: "{/feature_map}", ee_plan: "{/ee_plan}", reason: "{/plan_reason}"}
           - DetermineCHPoses: {cloud: "{/carrier_cloud}", floor: "{/floor_map}", ee_plan: "{/ee_plan}", ch_plan: "{/ch_plan}", reason: "{/plan_reason}"}
           - SortPoses: {order: "{order}", cloud: "{/carrier_cloud}", floor: "{/floor_map}", ee_plan: "{/ee_plan}", ch_plan: "{/ch_plan}", plan: "{/pose_plan}", reason: "{/plan_reason}"}
+
+  open_door:
+    description: >
+      Open a carrier's door or drawer from the CH poses of its closed plan (its sweep kept free of
+      the base), in the order the plan visits them, then from its approach pose, at most `most`:
+      the base to one, the door opened from there ({/door_pose} is where it stood); when the door
+      does not open (the base in its way after all, out of reach, no way to the pose) from the
+      next. Failing all, FAILURE naming each pose and what stopped the door there (an error of
+      cause door_not_opened), so that the search goes on to its next feature.
+    params: [carrier, handle, plan, {approach: []}, {most: 3}]
+    root:
+      selector:
+        name: OpenFromSomePose
+        memory: true
+        children:
+          - sequence:
+              name: Tries
+              memory: true
+              children:
+                - SetBlackboard: {name: NoTriesYet, key: "{door_tries}", value: []}
+                - DoorPoses: {most: "{most}", approach: "{approach}", plan: "{plan}", poses: "{door_poses}"}
+                - ranked:
+                    name: Poses
+                    over: "{door_poses}"
+                    as: door
+                    child:
+                      sequence:
+                        name: OpenFromPose
+                        memory: true
+                        children:
+                          - SetBlackboard: {name: DoorPose, key: "{/door_pose}", value: "{door.ch}"}
+                          - subtree: {ref: drive, name: ToDoor, params: {pose: "{door.ch}"}}
+                          - OpenCarrier: {carrier: "{handle}", at: "{door.ch}", tries: "{door_tries}"}
+          - OpeningFailed: {carrier: "{carrier}", poses: "{door_poses}", tries: "{door_tries}"}
 
   visit:
     description: One view of {pose_plan}, as the robot takes it - the base to its CH pose, the arm to its EE pose, a capture.

@@ -6,7 +6,8 @@ simulated and the real robot:
 
 * :mod:`.follow`: :func:`~.follow.follow` and :class:`~.follow.FollowMotion`, how a behaviour
   follows a motion the world carries out between ticks;
-* :mod:`.base`: MoveBase; :mod:`.arm`: MoveArm; :mod:`.carriers`: OpenCarrier and CloseCarrier;
+* :mod:`.base`: MoveBase; :mod:`.arm`: MoveArm; :mod:`.carriers`: OpenCarrier, CloseCarrier
+  and OpeningFailed (what no pose opened, and why);
 * :mod:`.sensors`: Scan and Capture, the LiDAR and the camera into the blackboard;
 * :mod:`.navigate`: NavigateToCHPose (the drive of :mod:`godhs_bt.navigation.drive`) and
   NavigateToEEPose, the motions of an inspection plan;

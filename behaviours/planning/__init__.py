@@ -9,6 +9,7 @@ The behaviours are thin adapters round the library (:mod:`godhs_bt.planning`,
 * :mod:`.stages`: GetCarrierCloud, PredictFeatureMap, DetermineEEPoses, DetermineCHPoses and
   SortPoses;
 * :mod:`.mapped_carrier`: GetMappedCarrier, the planner's inputs from the robot's own map;
+* :mod:`.door_poses`: DoorPoses, the poses of a closed carrier's plan to open its door from;
 * :mod:`.target`: TargetVisible, a capture's detections checked for the target.
 
 The motions that inspect a feature (NavigateToCHPose, NavigateToEEPose) are in
