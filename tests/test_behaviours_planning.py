@@ -114,3 +114,37 @@ def test_ee_poses_ik_refuses_are_replaced_so_the_plan_still_sees_the_bed_sides(w
     reached = {index for pairs in plan.ch.assignments for index, _ in pairs}
     assert not reached & plan.ee.refused
     assert plan.coverage >= 0.9 and plan.coverage == pytest.approx(plan.ee.share)
+
+
+BOXED = """
+version: 1
+name: boxed
+start: [2.0, 3.0, 0.0]
+rooms:
+  - {id: bedroom, type: bedroom, x: [0, 4.0], y: [0, 4.0]}
+carriers:
+  - {id: bed_1, model: bed, room: bedroom, pose: [0.95, 1.05, 1.5708], size_m: [2.0, 0.9, 0.5]}
+  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [1.675, 0.25, 1.5708]}
+  - {id: bed_2, model: bed, room: bedroom, pose: [2.4, 1.05, 1.5708], size_m: [2.0, 0.9, 0.5]}
+"""
+
+
+def test_a_feature_with_no_chassis_pose_names_the_mapped_carriers_that_take_its_floor() -> None:
+    # The robot's carrier list names its furniture its own way (the beds here as the scene
+    # does): the pose stages hand those names to the planner's message.
+    from godhs_bt.mapping.instances import CarrierInstance, CarrierMap
+    from godhs_bt.planning.clouds import carrier_cloud
+    from godhs_bt.sim.scene import loads_scene
+
+    with DarkoWorld(scene=loads_scene(BOXED, "boxed"), fidelity="kinematic") as w:
+        carriers = CarrierMap()
+        for name in ("bed_1", "bed_2"):
+            points = carrier_cloud(w, name).points
+            carriers.instances[name] = CarrierInstance(
+                name, "bed", points, points.min(axis=0), points.max(axis=0)
+            )
+        blackboard = {"carrier": "nightstand_1", "feature": "top", "order": "both", "carrier_map": carriers}
+        harness = Harness.from_yaml(PLAN, world=w, blackboard=blackboard)
+        assert run_until_done(harness) == "failure"
+    reason = harness.get("plan_reason")
+    assert "before its front the floor is taken by" in reason and "bed_1" in reason and "bed_2" in reason

@@ -30,6 +30,8 @@ from godhs_bt.vocabulary import FEATURES, POSE_ORDERS
 from .stage import CAMERA_PARAMS, CLOUD, FLOOR, REASON, PlanningStage
 
 if TYPE_CHECKING:
+    import numpy as np
+
     from godhs_bt.capabilities import FloorMap
     from godhs_bt.navigation.space import Pose
     from godhs_bt.planning.chassis import CHPlan
@@ -37,8 +39,9 @@ if TYPE_CHECKING:
     from godhs_bt.planning.inspection import CarrierCloud, InspectionOptions
     from godhs_bt.planning.viewpoints import EEPlan
 
-    EEInputs = tuple[CarrierCloud, FeatureMap, FloorMap, InspectionOptions, Pose | None]
-    CHInputs = tuple[CarrierCloud, EEPlan, FloorMap, Pose | None]
+    Occupants = dict[str, np.ndarray]
+    EEInputs = tuple[CarrierCloud, FeatureMap, FloorMap, InspectionOptions, Pose | None, Occupants]
+    CHInputs = tuple[CarrierCloud, EEPlan, FloorMap, Pose | None, Occupants]
     SortInputs = tuple[CarrierCloud, EEPlan, CHPlan, FloorMap, Pose]
 
 # The ordered plan as plain data, as the blackboard, the log and a spec's paths read it
@@ -124,6 +127,33 @@ class PredictFeatureMap(PlanningStage["tuple[CarrierCloud, FloorMap]", "FeatureM
         return f"{len(result)} points of {self.p.feature}"
 
 
+# The carriers a feature's failure may name as taking its floor: those the robot mapped within
+# this of the carrier's cloud [m], beyond the arm's reach from any CH pose round it.
+NEIGHBOURS_M = 3.0
+
+# The robot's carrier list, read by both pose stages for the names of what stands round a carrier.
+CARRIERS = Key("carriers", "read", "the robot's carrier list (CarrierMap), for the names of its neighbours",
+               default="{carrier_map}")  # fmt: skip
+
+
+def _occupants(behaviour: Behaviour, cloud: CarrierCloud) -> Occupants:
+    """The footprints of the robot's other mapped carriers near ``cloud``'s, by name: a feature
+    with no free CH pose names what takes its floor (a bed, not "occupied floor at x, y")."""
+    import numpy as np
+
+    carriers = behaviour.read("carriers", None)
+    instances = getattr(carriers, "instances", None) or {}
+    centre = np.asarray(cloud.centroid_xy, dtype=float)
+    near: dict[str, np.ndarray] = {}
+    for name, instance in instances.items():
+        if name == cloud.carrier:
+            continue
+        outline = np.asarray(instance.footprint(), dtype=float)
+        if len(outline) and float(np.min(np.linalg.norm(outline - centre, axis=1))) <= NEIGHBOURS_M:
+            near[name] = outline
+    return near
+
+
 def _start(behaviour: Behaviour) -> Pose | None:
     """Where the robot stands, the start of the routes a CH pose must be reachable by (None in a
     world without a base: every free cell is)."""
@@ -153,12 +183,21 @@ class DetermineEEPoses(PlanningStage["EEInputs", "EEPlan"]):
             written_by="PredictFeatureMap",
         ),
         Key("ee_plan", "write", "the EE poses and what each sees (EEPlan)", default="{ee_plan}"),
+        CARRIERS,
         REASON,
     )
 
     def gather(self) -> EEInputs:
         start = _start(self)
-        return (self.read("cloud"), self.read("feature_map"), self.read("floor"), self.options(), start)
+        cloud = self.read("cloud")
+        return (
+            cloud,
+            self.read("feature_map"),
+            self.read("floor"),
+            self.options(),
+            start,
+            _occupants(self, cloud),
+        )
 
     def options(self) -> InspectionOptions:
         """The camera to plan for: the field of view asked for, or darko.yaml's."""
@@ -177,7 +216,7 @@ class DetermineEEPoses(PlanningStage["EEInputs", "EEPlan"]):
         from godhs_bt.planning.occluders import sight_columns
 
         caches = self.services.caches
-        cloud, feature, floor, options, start = inputs
+        cloud, feature, floor, options, start, occupants = inputs
         kinematics, reach = caches.robot_model()
         occlusion = self.p.occlusion
         # The EE poses kept are those a CH candidate reaches, and DetermineCHPoses keeps to the
@@ -185,7 +224,7 @@ class DetermineEEPoses(PlanningStage["EEInputs", "EEPlan"]):
         reachable = reachable_grid(floor, cloud, start, caches=caches) if start is not None else None
 
         def make() -> EEPlan:
-            free = FreeSpace(grid=floor_grid(floor), reachable=reachable)
+            free = FreeSpace(grid=floor_grid(floor), reachable=reachable, occupants=occupants)
             depth = options.camera.max_depth_m
             columns = sight_columns(floor, cloud, feature.points, depth) if occlusion else None
             plan = ee_stage(
@@ -222,12 +261,14 @@ class DetermineCHPoses(PlanningStage["CHInputs", "tuple[EEPlan, CHPlan]"]):
             written_by="DetermineEEPoses",
         ),
         Key("ch_plan", "write", "the CH poses and their EE poses with IK (CHPlan)", default="{ch_plan}"),
+        CARRIERS,
         REASON,
     )
 
     def gather(self) -> CHInputs:
         start = _start(self)
-        return (self.read("cloud"), self.read("ee_plan"), self.read("floor"), start)
+        cloud = self.read("cloud")
+        return (cloud, self.read("ee_plan"), self.read("floor"), start, _occupants(self, cloud))
 
     def work(self, inputs: CHInputs) -> tuple[EEPlan, CHPlan]:
         from godhs_bt.mapping.floor import floor_grid
@@ -237,13 +278,13 @@ class DetermineCHPoses(PlanningStage["CHInputs", "tuple[EEPlan, CHPlan]"]):
         from godhs_bt.planning.viewpoints import CameraModel
 
         caches = self.services.caches
-        cloud, ee, floor, start = inputs
+        cloud, ee, floor, start, occupants = inputs
         kinematics, reach = caches.robot_model()
         options = InspectionOptions(CameraModel.from_config(kinematics.config))
         # Only where a route from here can end: a CH pose beyond an opened door that closes the
         # way to it was planned, and no route reached it.
         reachable = reachable_grid(floor, cloud, start, caches=caches) if start is not None else None
-        free = FreeSpace(grid=floor_grid(floor), reachable=reachable)
+        free = FreeSpace(grid=floor_grid(floor), reachable=reachable, occupants=occupants)
         key = caches.plans.key("ch", cloud, floor, reachable, options)
         result: tuple[EEPlan, CHPlan] = caches.plans.ch_plan(
             ee, key, lambda plan: ch_stage(cloud, plan, free, kinematics, reach, options)
