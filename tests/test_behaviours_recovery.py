@@ -69,6 +69,8 @@ def test_clear_contacts_forgets_what_the_drives_marked_and_fails_when_none_is() 
         harness = Harness.behaviour("ClearContacts", {}, world=w, blackboard=blackboard)
         assert _run(harness) == "success"
         assert harness.get("contacts") == [] and harness.get("floor_map") is marked.unmarked
-        again = Harness.behaviour("ClearContacts", {}, world=w, blackboard={"floor_map": floor, "contacts": []})
+        again = Harness.behaviour(
+            "ClearContacts", {}, world=w, blackboard={"floor_map": floor, "contacts": []}
+        )
         assert _run(again) == "failure"
         assert "nothing to clear" in again.root.feedback_message

@@ -131,8 +131,12 @@ def _cause_of(
     if done is not None and feature in done.regions:
         # Views not taken (a drive to a CH pose that failed, an arm refused) leave parts of the
         # feature unseen: the first such error on the carrier says which.
-        met = f" ({len(done.errors)} error(s) on it, the first {done.errors[0].get('node')}: " \
-              f"{done.errors[0].get('message')})" if done.errors else ""
+        met = (
+            f" ({len(done.errors)} error(s) on it, the first {done.errors[0].get('node')}: "
+            f"{done.errors[0].get('message')})"
+            if done.errors
+            else ""
+        )
         return 3, FirstCause(
             "inspected_not_seen", f"the {feature} of {named} was inspected; no view showed the {target}{met}"
         )

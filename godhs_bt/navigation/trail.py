@@ -36,7 +36,9 @@ def _pose(value: PoseLike) -> Pose:
 
 
 def _near(a: Pose, b: Pose) -> bool:
-    return math.dist(a[:2], b[:2]) <= ON_TRAIL_M and abs(math.remainder(a[2] - b[2], math.tau)) <= ON_TRAIL_RAD
+    return (
+        math.dist(a[:2], b[:2]) <= ON_TRAIL_M and abs(math.remainder(a[2] - b[2], math.tau)) <= ON_TRAIL_RAD
+    )
 
 
 @dataclass(frozen=True)
@@ -87,7 +89,9 @@ def retrace_poses(trail: Trail, here: PoseLike, distance_m: float) -> tuple[list
     """
     at = _pose(here)
     if len(trail.poses) < 2:
-        raise ValueError("the base's trail holds no motion to retrace (none was driven since it was last moved)")
+        raise ValueError(
+            "the base's trail holds no motion to retrace (none was driven since it was last moved)"
+        )
     last = trail.poses[-1]
     back: list[Pose] = []
     if math.dist(last[:2], at[:2]) <= ON_TRAIL_M and not _near(last, at):

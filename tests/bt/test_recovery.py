@@ -29,20 +29,26 @@ def test_a_failed_action_recovers_with_the_first_recovery_that_applies_and_is_tr
     assert isinstance(harness.root, RecoveryNode)
     assert result.final == "success"
     messages = _messages(result)
-    assert messages[0].startswith("Ready failed (") and messages[0].endswith("recovering with NotThis (1 of 2)")
+    assert messages[0].startswith("Ready failed (") and messages[0].endswith(
+        "recovering with NotThis (1 of 2)"
+    )
     assert "recovering with MakeReady instead" in messages[1]
     assert messages[2].startswith("MakeReady: ") and messages[2].endswith("trying Ready again")
     assert len(messages) == 3
 
 
 def test_the_tries_are_bounded_and_the_failure_says_why() -> None:
-    body = "{name: Guarded, retries: 2, child: {Failure: {name: Never}}, recoveries: [{Success: {name: Helps}}]}"
+    body = (
+        "{name: Guarded, retries: 2, child: {Failure: {name: Never}}, recoveries: [{Success: {name: Helps}}]}"
+    )
     harness = Harness.from_yaml(_spec(body))
     result = harness.run()
     assert result.final == "failure"
     messages = _messages(result)
     assert sum("recovering with Helps" in m for m in messages) == 2
-    assert messages[-1].startswith("giving up: Never failed (") and messages[-1].endswith("2 recoveries tried")
+    assert messages[-1].startswith("giving up: Never failed (") and messages[-1].endswith(
+        "2 recoveries tried"
+    )
     assert "2 recoveries tried" in harness.root.feedback_message
 
 
@@ -70,7 +76,9 @@ def test_the_recoveries_take_turns_over_the_node_s_runs() -> None:
     harness = Harness.from_yaml(_spec(body, "n: 0"))
     result = harness.run()
     assert result.final == "success"
-    tried = [m.split("recovering with ")[1].split(" ")[0] for m in _messages(result) if "recovering with" in m]
+    tried = [
+        m.split("recovering with ")[1].split(" ")[0] for m in _messages(result) if "recovering with" in m
+    ]
     assert tried == ["First", "Second"]
 
 

@@ -69,7 +69,7 @@ def _run(tmp_path: Path, spec_text: str, blackboard: dict[str, object] | None = 
 
 
 def test_the_plain_drive_is_trapped_in_the_strip(tmp_path: Path) -> None:
-    result, events, pose = _run(tmp_path, TRAP % f"NavigateToCHPose: {{name: Out, pose: {OUT}}}")
+    result, events, _ = _run(tmp_path, TRAP % f"NavigateToCHPose: {{name: Out, pose: {OUT}}}")
     assert result.outcome is not Outcome.SUCCEEDED
     errors = [e["message"] for e in events if e["event"] == "error"]
     assert any("the start (1.20, 0.46) at 160 deg has no room" in m for m in errors), errors

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import pytest
@@ -11,7 +12,7 @@ from godhs_bt.navigation.trail import MAX_POSES, Trail, retrace_poses
 
 def _driven(*poses: tuple[float, float, float]) -> Trail:
     trail = Trail()
-    for a, b in zip(poses, poses[1:], strict=False):
+    for a, b in itertools.pairwise(poses):
         trail = trail.moved(a, b)
     return trail
 

@@ -190,7 +190,10 @@ KINDS: dict[str, NodeKind] = {
         NodeKind("selector", ("memory", "children"), _selector, "composite"),
         NodeKind("parallel", ("policy", "synchronise", "selected", "children"), _parallel, "composite"),
         NodeKind(
-            "recovery", ("retries", "seconds", "clock", "condition", "child", "recoveries"), _recovery, "composite"
+            "recovery",
+            ("retries", "seconds", "clock", "condition", "child", "recoveries"),
+            _recovery,
+            "composite",
         ),
         NodeKind("retry", ("attempts", "child"), _retry, "decorator"),
         NodeKind("timeout", ("seconds", "clock", "child"), _timeout, "decorator"),
