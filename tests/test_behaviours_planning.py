@@ -116,25 +116,14 @@ def test_ee_poses_ik_refuses_are_replaced_so_the_plan_still_sees_the_bed_sides(w
     assert plan.coverage >= 0.9 and plan.coverage == pytest.approx(plan.ee.share)
 
 
-BOXED = """
-version: 1
-name: boxed
-start: [2.0, 3.0, 0.0]
-rooms:
-  - {id: bedroom, type: bedroom, x: [0, 4.0], y: [0, 4.0]}
-carriers:
-  - {id: bed_1, model: bed, room: bedroom, pose: [0.95, 1.05, 1.5708], size_m: [2.0, 0.9, 0.5]}
-  - {id: nightstand_1, model: nightstand, room: bedroom, pose: [1.675, 0.25, 1.5708]}
-  - {id: bed_2, model: bed, room: bedroom, pose: [2.4, 1.05, 1.5708], size_m: [2.0, 0.9, 0.5]}
-"""
-
-
 def test_a_feature_with_no_chassis_pose_names_the_mapped_carriers_that_take_its_floor() -> None:
     # The robot's carrier list names its furniture its own way (the beds here as the scene
     # does): the pose stages hand those names to the planner's message.
     from godhs_bt.mapping.instances import CarrierInstance, CarrierMap
     from godhs_bt.planning.clouds import carrier_cloud
     from godhs_bt.sim.scene import loads_scene
+
+    from .test_planning_layouts import BOXED  # a nightstand between twin beds and a wall
 
     with DarkoWorld(scene=loads_scene(BOXED, "boxed"), fidelity="kinematic") as w:
         carriers = CarrierMap()
