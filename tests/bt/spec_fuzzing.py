@@ -249,6 +249,8 @@ VALID_BODIES: dict[str, dict[str, Any]] = {
     "NavigateToCHPose": {"pose": [1.0, 0.5, 0.0], "depart_m": 0.3},
     "NavigateToEEPose": {"joints": {"panda_joint4": -2.0}},
     "Retrace": {"distance_m": 0.8},
+    "DoorPoses": {"most": 2, "approach": [1.0, 0.5, 0.0]},
+    "OpeningFailed": {"carrier": "fridge_1", "poses": [[1.0, 0.5, 0.0]]},
     "MoveSideways": {"distance_m": 0.2},
     "ClearContacts": {},
     "TargetVisible": {"target": "orange", "min_pixels": 10},

@@ -11,6 +11,7 @@ are known, every leaf is checked to need only what the world provides.
 
 from __future__ import annotations
 
+import difflib
 import hashlib
 import re
 import sys
@@ -252,7 +253,10 @@ class Builder:
             return node_kind.build(NodeContext(self, kind, name, body, here, scope, depth))
         if kind in self.registry:
             return self.leaf(kind, name, body, here, scope)
-        raise at.error(f"unknown node kind or behaviour type '{kind}'", line, choices=self._kinds())
+        # The valid names are many (a long list is cut short): the nearest come first.
+        close = difflib.get_close_matches(str(kind), self._kinds(), n=3)
+        hint = f" (did you mean {', '.join(close)}?)" if close else ""
+        raise at.error(f"unknown node kind or behaviour type '{kind}'{hint}", line, choices=self._kinds())
 
     def _kinds(self) -> list[str]:
         return [*NODE_KINDS, *self.registry.type_ids]
