@@ -21,7 +21,7 @@ from godhs_bt.params import Key, Param
 
 from ..planning.stage import CLOUD, REASON
 from .follow import FollowMotion
-from .recovery import TRAIL
+from .recovery import CONTACTS, TRAIL
 
 if TYPE_CHECKING:
     from godhs_bt.navigation.drive import CHDrive
@@ -48,8 +48,7 @@ class NavigateToCHPose(Behaviour):
         Key("floor", "readwrite", "the floor map (FloorMap); written with the contacts marked",
             default="{floor_map}", written_by="GetCarrierCloud or GetMappedCarrier"),
         CLOUD,
-        Key("contacts", "readwrite", "[x, y] points where the base touched what the map did not show",
-            default="{contacts}"),
+        CONTACTS,
         TRAIL,
         Key("stuck", "write", "whether the drive failed where the base stands (not at its goal): "
             "what a recovery node's condition reads", default="{base_stuck}"),

@@ -26,8 +26,15 @@ from godhs_bt.capabilities import Arm, Base, Motion, MotionState
 from godhs_bt.navigation.trail import ON_TRAIL_M, Trail
 from godhs_bt.params import Key, Param
 
-from ..planning.stage import CLOUD
+from ..planning.stage import CLOUD, FLOOR
 
+# The contacts the drives mark, which NavigateToCHPose writes and ClearContacts forgets.
+CONTACTS = Key(
+    "contacts",
+    "readwrite",
+    "[x, y] points where the base touched what the map did not show",
+    default="{contacts}",
+)
 # Optional: a base that has driven nowhere yet has no trail (Retrace then says so).
 TRAIL = Key(
     "trail",
@@ -161,8 +168,7 @@ class MoveSideways(_BaseRecovery):
     type_id = "MoveSideways"
     params = (Param("distance_m", float, "how far aside (m)", default=0.3, minimum=0.0),)
     keys = (
-        Key("floor", "read", "the floor map (FloorMap)", default="{floor_map}",
-            written_by="GetCarrierCloud or GetMappedCarrier"),
+        FLOOR,
         CLOUD,
         TRAIL,
     )  # fmt: skip
@@ -199,8 +205,7 @@ class ClearContacts(Behaviour):
     keys = (
         Key("floor", "readwrite", "the floor map (FloorMap); written without the contacts",
             default="{floor_map}", written_by="GetCarrierCloud or GetMappedCarrier"),
-        Key("contacts", "readwrite", "[x, y] points where the base touched what the map did not show",
-            default="{contacts}"),
+        CONTACTS,
     )  # fmt: skip
 
     def update(self) -> Status:
@@ -218,4 +223,4 @@ class ClearContacts(Behaviour):
         return Status.SUCCESS
 
 
-__all__ = ["TRAIL", "ClearContacts", "MoveSideways", "Retrace"]
+__all__ = ["CONTACTS", "TRAIL", "ClearContacts", "MoveSideways", "Retrace"]
