@@ -197,6 +197,26 @@ def test_the_floor_of_the_next_room_behind_a_wall_is_not_before_the_carrier() ->
     assert_same_box(found, truth)
 
 
+def test_a_fridge_beside_a_doorway_faces_its_room_not_the_next_room_through_the_door() -> None:
+    # A fridge (front +y) with its back 5 cm from a wall, a doorway in that wall beside its +x
+    # side, a counter along the wall on its -x side. Front, +x side and -x side all have free
+    # floor before them (a tie); the hall beyond the wall is connected through the doorway but
+    # out of the fridge's sight, so it does not turn the fridge's front to the door.
+    truth = CarrierBox((0.0, 0.0), math.pi / 2, (0.7, 0.7, 1.8), opening="door")
+    resolution, cells = 0.05, 160
+    centres = (np.indices((cells, cells)).reshape(2, -1).T + 0.5) * resolution - 4.0
+    x, y = centres[:, 0], centres[:, 1]
+    wall = (y < -0.4) & (y > -0.5) & ~((x > 0.6) & (x < 1.6))
+    counter = (x < -1.0) & (x > -1.6) & (y > -0.4) & (y < 0.3)
+    carrier = (np.abs(x) < 0.35) & (np.abs(y) < 0.35)
+    blocked = (wall | counter | carrier).reshape(cells, cells)
+    grid = OccupancyGrid.from_masks(
+        blocked, ~blocked, offset_cells=(-cells // 2, -cells // 2), resolution_m=resolution
+    )
+    found = estimate_box(cloud_of(truth), "fridge", grid)
+    assert_same_box(found, truth)
+
+
 def test_a_bed_s_foot_is_its_front_a_short_side_as_its_model_has_it() -> None:
     # Head to the wall, free floor round the rest: the long sides are as free as the foot.
     truth = CarrierBox((0.5, 0.2), 0.3, (2.0, 1.6, 0.5))

@@ -14,7 +14,8 @@ the scene file:
   of the next room behind a wall the carrier stands against does not. A tie goes to a side
   the model's proportions prefer (the catalogue's default size: a counter opens on a long side, a
   bed's foot is a short side); for a square model (a fridge at the end of a row, free on two
-  sides) to the side facing most of the open floor around it that those sides reach;
+  sides) to the side facing most of the open floor around it that those sides reach and the
+  carrier has in sight (not the next room's, through a doorway beside it);
 * the depth is the cloud's, unless it is less than half the model's (only the front was seen:
   a wardrobe taller than the camera, whose sides it sees at a grazing angle), then the model's,
   behind the front;
@@ -207,7 +208,7 @@ def _front(
     preferred_ties = [side for side in ties if side in preferred]
     if preferred_ties:
         return max(preferred_ties, key=lambda side: shares[side])
-    toward = _open_floor(grid, centre, [strips[side] for side in ties])
+    toward = _open_floor(grid, centre, axes, half, [strips[side] for side in ties])
     if toward is None:
         return max(ties, key=lambda side: shares[side])
     normals = {0: axes[0], 1: -axes[0], 2: axes[1], 3: -axes[1]}
@@ -252,10 +253,21 @@ def _strip(
 
 
 def _open_floor(
-    grid: OccupancyGrid, centre: np.ndarray, strips: list[tuple[np.ndarray, np.ndarray]]
+    grid: OccupancyGrid,
+    centre: np.ndarray,
+    axes: np.ndarray,
+    half: np.ndarray,
+    strips: list[tuple[np.ndarray, np.ndarray]],
 ) -> np.ndarray | None:
     """The unit direction from the carrier to the free floor around it (within ``OPEN_FLOOR_M``)
-    that the given sides' strips reach, connected on the map; None when there is none."""
+    that the given sides' strips reach, connected on the map and in sight of the carrier; None
+    when there is none.
+
+    In sight: the straight line from the carrier's centre to the floor crosses nothing but the
+    carrier itself. Floor connected through a doorway beside the carrier is the next room's, which
+    the carrier does not face: a fridge whose side stands by the kitchen's door took the hall
+    beyond the wall for open floor, and the side by the door for its front.
+    """
     from scipy import ndimage
 
     reached = [points for points, _ in strips if len(points)]
@@ -275,12 +287,33 @@ def _open_floor(
         return None
     cells = np.argwhere(np.isin(labels, list(wanted))) + low
     points = grid.centres_of(cells)
-    near = np.hypot(*(points - centre).T) <= OPEN_FLOOR_M
-    if not near.any():
+    points = points[np.hypot(*(points - centre).T) <= OPEN_FLOOR_M]
+    points = points[_in_sight(grid, centre, axes, half, points)]
+    if not len(points):
         return None
-    direction = points[near].mean(axis=0) - centre
+    direction = points.mean(axis=0) - centre
     norm = float(np.hypot(*direction))
     return direction / norm if norm > 1e-6 else None
+
+
+def _in_sight(
+    grid: OccupancyGrid, centre: np.ndarray, axes: np.ndarray, half: np.ndarray, points: np.ndarray
+) -> np.ndarray:
+    """Whether the segment from ``centre`` to each point (N x 2) crosses no occupied or obstacle
+    cell outside the carrier's rectangle (``half`` plus a cell, its own cells)."""
+    blocked = grid.occupied() | grid.obstacles()
+    step = grid.resolution_m / 2
+    samples = max(2, math.ceil(OPEN_FLOOR_M / step))
+    # Samples along every segment, the floor cell itself excluded: N x S x 2.
+    t = np.linspace(0.0, 1.0, samples, endpoint=False)
+    along = centre + (points - centre)[:, None, :] * t[None, :, None]
+    local = np.abs((along - centre) @ axes.T)
+    own = (local <= half + grid.resolution_m).all(axis=-1)
+    cells = grid.cells_of(along.reshape(-1, 2)).reshape(*along.shape[:2], 2)
+    inside = (cells >= 0).all(axis=-1) & (cells < np.array(blocked.shape)).all(axis=-1)
+    hit = np.zeros(along.shape[:2], dtype=bool)
+    hit[inside] = blocked[cells[inside][:, 0], cells[inside][:, 1]]
+    return ~(hit & ~own).any(axis=1)
 
 
 def board_levels(
