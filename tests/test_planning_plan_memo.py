@@ -9,6 +9,7 @@ from typing import Any
 import pytest
 
 from godhs_bt.errors import GodhsError
+from godhs_bt.planning.errors import ChassisError, OutOfReachError
 from godhs_bt.planning.plan_memo import PlanMemo
 
 
@@ -92,6 +93,26 @@ def test_failures_are_remembered_as_their_reasons() -> None:
         with pytest.raises(GodhsError, match="IK failed"):
             memo.ch_plan(memo.ee_plan("far", stages.make), "inputs", unreachable)
     assert (stages.made, len(stages.planned)) == (2, 1)
+
+
+def test_a_remembered_failure_is_raised_again_of_its_class_with_its_cause() -> None:
+    # The failure tables read the cause off the error's class: a search planning a feature that
+    # another search of the process planned before must fail of the same cause, not of "other".
+    memo = PlanMemo(8)
+
+    def too_high() -> Plan:
+        raise OutOfReachError("the top stands above every camera pose the arm reaches")
+
+    def no_pose(ee: Plan) -> Any:
+        raise ChassisError("no free chassis pose reaches the feature")
+
+    for _ in range(2):
+        with pytest.raises(OutOfReachError, match="above every camera pose") as raised:
+            memo.ee_plan("high", too_high)
+        assert raised.value.cause == "out_of_reach"
+        with pytest.raises(ChassisError, match="no free chassis pose") as planned:
+            memo.ch_plan(memo.ee_plan("boxed", Stages().make), "inputs", no_pose)
+        assert planned.value.cause == ChassisError.cause
 
 
 def test_the_oldest_pairs_are_forgotten_beyond_the_capacity() -> None:

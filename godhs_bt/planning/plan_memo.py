@@ -44,15 +44,36 @@ PLANS = 600
 
 
 @dataclasses.dataclass(frozen=True)
+class _Failure:
+    """Why a stage failed: the error's class and message, not the error itself, whose traceback's
+    frames hold the stage's inputs (clouds, maps) for as long as the memo keeps it."""
+
+    kind: type[GodhsError]
+    message: str
+
+    @classmethod
+    def of(cls, error: GodhsError) -> _Failure:
+        return cls(type(error), str(error))
+
+    def error(self) -> GodhsError:
+        """The error again, of its class, so that its cause (out of reach, no chassis pose) reaches
+        the failure tables when the plan is remembered as when it was made."""
+        try:
+            return self.kind(self.message)
+        except TypeError:  # a class whose constructor takes more than a message
+            return GodhsError(self.message)
+
+
+@dataclasses.dataclass(frozen=True)
 class _Pair:
     """One feature's plans: the EE plan without its pool (or why it failed) and, planned from it,
     the CH stage's inputs' digest and its result (or why it failed)."""
 
     ee: Any = None
-    ee_failure: str | None = None
+    ee_failure: _Failure | None = None
     ch_inputs: str | None = None
     ch: Any = None
-    ch_failure: str | None = None
+    ch_failure: _Failure | None = None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -99,7 +120,7 @@ class PlanMemo:
             return make()
         pair = self.pairs.get(key)
         if pair is not None and pair.ee_failure is not None:
-            raise GodhsError(pair.ee_failure)
+            raise pair.ee_failure.error()
         if pair is not None:
             plan = pair.ee.copy()
             self._hand(plan, _Handed(key, True, make))
@@ -107,7 +128,7 @@ class PlanMemo:
         try:
             plan = make()
         except GodhsError as exc:
-            self.pairs.put(key, _Pair(ee_failure=str(exc)))
+            self.pairs.put(key, _Pair(ee_failure=_Failure.of(exc)))
             raise
         self._hand(plan, _Handed(key, False, make))
         return plan
@@ -125,7 +146,7 @@ class PlanMemo:
         pair = self.pairs.get(handed.key)
         if handed.remembered and pair is not None and pair.ch_inputs == inputs:
             if pair.ch_failure is not None:
-                raise GodhsError(pair.ch_failure)
+                raise pair.ch_failure.error()
             remembered_ee, ch = pair.ch
             return remembered_ee.copy(), copy.deepcopy(ch)
         if handed.remembered:
@@ -135,7 +156,7 @@ class PlanMemo:
         try:
             result = plan(ee)
         except GodhsError as exc:
-            self.pairs.put(handed.key, _Pair(ee=kept, ch_inputs=inputs, ch_failure=str(exc)))
+            self.pairs.put(handed.key, _Pair(ee=kept, ch_inputs=inputs, ch_failure=_Failure.of(exc)))
             raise
         replaced, ch = result
         remembered = (dataclasses.replace(replaced, pool=None).copy(), copy.deepcopy(ch))
