@@ -8,7 +8,7 @@ from typing import Any
 
 import pytest
 
-from godhs_bt.errors import GodhsError
+from godhs_bt.errors import GodhsError, MissingDependencyError
 from godhs_bt.planning.errors import ChassisError, OutOfReachError
 from godhs_bt.planning.plan_memo import PlanMemo
 
@@ -97,22 +97,34 @@ def test_failures_are_remembered_as_their_reasons() -> None:
 
 def test_a_remembered_failure_is_raised_again_of_its_class_with_its_cause() -> None:
     # The failure tables read the cause off the error's class: a search planning a feature that
-    # another search of the process planned before must fail of the same cause, not of "other".
+    # another search of the process planned before must fail of the same cause, not of "other",
+    # and with the same message, whatever the class's constructor takes.
     memo = PlanMemo(8)
+    made = {
+        "high": OutOfReachError("the top stands above every camera pose the arm reaches"),
+        "open3d": MissingDependencyError("open3d", "open3d", "libusb-1.0 is missing"),
+    }
 
-    def too_high() -> Plan:
-        raise OutOfReachError("the top stands above every camera pose the arm reaches")
+    def failing(key: str) -> Any:
+        def make() -> Plan:
+            raise made[key]
+
+        return make
 
     def no_pose(ee: Plan) -> Any:
         raise ChassisError("no free chassis pose reaches the feature")
 
     for _ in range(2):
-        with pytest.raises(OutOfReachError, match="above every camera pose") as raised:
-            memo.ee_plan("high", too_high)
-        assert raised.value.cause == "out_of_reach"
-        with pytest.raises(ChassisError, match="no free chassis pose") as planned:
+        with pytest.raises(OutOfReachError) as high:
+            memo.ee_plan("high", failing("high"))
+        assert high.value.cause == "out_of_reach" and str(high.value) == str(made["high"])
+        with pytest.raises(MissingDependencyError) as missing:
+            memo.ee_plan("open3d", failing("open3d"))
+        assert str(missing.value) == str(made["open3d"]) and missing.value.module == "open3d"
+        with pytest.raises(ChassisError) as boxed:
             memo.ch_plan(memo.ee_plan("boxed", Stages().make), "inputs", no_pose)
-        assert planned.value.cause == ChassisError.cause
+        assert boxed.value.cause == "no_chassis_pose"
+        assert str(boxed.value) == "no free chassis pose reaches the feature"
 
 
 def test_the_oldest_pairs_are_forgotten_beyond_the_capacity() -> None:

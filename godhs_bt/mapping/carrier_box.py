@@ -236,11 +236,7 @@ def _strip(
     free = grid.free() & ~grid.obstacles()
     blocked = grid.occupied() | grid.obstacles()
     cells = grid.cells_of(world)
-    inside = (cells >= 0).all(axis=1) & (cells[:, 0] < free.shape[0]) & (cells[:, 1] < free.shape[1])
-    is_free = np.zeros(len(cells), dtype=bool)
-    is_blocked = np.zeros(len(cells), dtype=bool)
-    is_free[inside] = free[cells[inside, 0], cells[inside, 1]]
-    is_blocked[inside] = blocked[cells[inside, 0], cells[inside, 1]]
+    is_free, is_blocked = _mask_at(free, cells), _mask_at(blocked, cells)
     # Per lane (one across position), nothing standing right behind the side: what a carrier's
     # back stands against (a wall, the next cabinet) hides whatever floor lies beyond it. What
     # stands further out (a chair before a desk) leaves the floor round it counted.
@@ -309,11 +305,16 @@ def _in_sight(
     along = centre + (points - centre)[:, None, :] * t[None, :, None]
     local = np.abs((along - centre) @ axes.T)
     own = (local <= half + grid.resolution_m).all(axis=-1)
-    cells = grid.cells_of(along.reshape(-1, 2)).reshape(*along.shape[:2], 2)
-    inside = (cells >= 0).all(axis=-1) & (cells < np.array(blocked.shape)).all(axis=-1)
-    hit = np.zeros(along.shape[:2], dtype=bool)
-    hit[inside] = blocked[cells[inside][:, 0], cells[inside][:, 1]]
+    hit = _mask_at(blocked, grid.cells_of(along.reshape(-1, 2))).reshape(along.shape[:2])
     return ~(hit & ~own).any(axis=1)
+
+
+def _mask_at(mask: np.ndarray, cells: np.ndarray) -> np.ndarray:
+    """``mask`` at each of ``cells`` (N x 2 grid cells), False at cells outside the grid."""
+    inside = (cells >= 0).all(axis=1) & (cells < np.array(mask.shape)).all(axis=1)
+    values = np.zeros(len(cells), dtype=bool)
+    values[inside] = mask[cells[inside, 0], cells[inside, 1]]
+    return values
 
 
 def board_levels(

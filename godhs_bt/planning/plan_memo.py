@@ -45,23 +45,25 @@ PLANS = 600
 
 @dataclasses.dataclass(frozen=True)
 class _Failure:
-    """Why a stage failed: the error's class and message, not the error itself, whose traceback's
-    frames hold the stage's inputs (clouds, maps) for as long as the memo keeps it."""
+    """Why a stage failed: the error's class, arguments and attributes, not the error itself,
+    whose traceback's frames hold the stage's inputs (clouds, maps) for as long as the memo keeps it."""
 
     kind: type[GodhsError]
-    message: str
+    args: tuple[Any, ...]
+    state: dict[str, Any]
 
     @classmethod
     def of(cls, error: GodhsError) -> _Failure:
-        return cls(type(error), str(error))
+        return cls(type(error), error.args, dict(vars(error)))
 
     def error(self) -> GodhsError:
-        """The error again, of its class, so that its cause (out of reach, no chassis pose) reaches
-        the failure tables when the plan is remembered as when it was made."""
-        try:
-            return self.kind(self.message)
-        except TypeError:  # a class whose constructor takes more than a message
-            return GodhsError(self.message)
+        """The error again, of its class and with its message and attributes, so that its cause
+        (out of reach, no chassis pose) reaches the failure tables when the plan is remembered as
+        when it was made. Not through the class's constructor, whose arguments are its own (a
+        missing module's name, a spec's location), not the message it made of them."""
+        again = self.kind.__new__(self.kind, *self.args)
+        again.__dict__.update(self.state)
+        return again
 
 
 @dataclasses.dataclass(frozen=True)
