@@ -286,6 +286,22 @@ class SceneGeometry(Protocol):
         ...
 
 
+@runtime_checkable
+class ItemClasses(Protocol):
+    """A perception that recognises a closed set of item classes (a segmentation network's list).
+
+    Not a capability a tree asks for: a session reads it to ground the target before the search
+    starts (:mod:`godhs_bt.reasoning.phrases`), so that a phrase no class matches fails at once
+    instead of after a whole search. A world without it has an open-vocabulary perception, which
+    takes any phrase.
+    """
+
+    def item_classes(self) -> Mapping[str, tuple[str, ...]]:
+        """Every item class the perception names, each with the names of things it is kept like
+        (a scene's ``like:`` hints; empty for most)."""
+        ...
+
+
 CAPABILITIES: tuple[type, ...] = (Clock, Base, Arm, Lidar, Camera, Articulation, SceneGeometry)
 
 
@@ -304,6 +320,7 @@ __all__ = [
     "CarrierSurface",
     "Clock",
     "FloorMap",
+    "ItemClasses",
     "Lidar",
     "Motion",
     "MotionState",

@@ -155,6 +155,8 @@ class ItemType:
         size_m: sphere (diameter,), box (x, y, z), cylinder (diameter, height) [m].
         rgba: its colour.
         category: its group (one of ITEM_CATEGORIES; "other" for a scene's own that names none).
+        like: names of things it is kept like, as a scene declares them (``like: [stuffed_toy]``),
+            for a reasoner that knows the name no better; empty for the catalogue's.
     """
 
     name: str
@@ -162,6 +164,7 @@ class ItemType:
     size_m: tuple[float, ...]
     rgba: tuple[float, float, float, float]
     category: str
+    like: tuple[str, ...] = ()
 
 
 def _group(

@@ -60,6 +60,21 @@ class EpisodeSpec(Event):
 
 
 @dataclass
+class Target(Event):
+    """What the target phrase resolved to before the search started
+    (:class:`godhs_bt.reasoning.phrases.Resolution`): the phrase, the class searched for, how
+    it matched, the synonym or head it went through, and the names it is like (a scene's hints)."""
+
+    kind: ClassVar[str] = "target"
+    omitted_when_none: ClassVar[frozenset[str]] = frozenset({"via"})
+    phrase: str
+    name: str
+    how: str
+    via: str | None = None
+    like: list[str] | None = None
+
+
+@dataclass
 class EpisodeStart(Event):
     """The runner starts a run: its budgets and pacing."""
 
@@ -235,6 +250,7 @@ class NewCarrier(Event):
 
 KINDS: tuple[type[Event], ...] = (
     EpisodeSpec,
+    Target,
     EpisodeStart,
     EpisodeEnd,
     StatusChange,

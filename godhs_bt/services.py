@@ -42,6 +42,9 @@ class Services:
             the world's time by them (``llm_time``).
         caches: what the planners remember and the threads they plan on
             (:class:`~godhs_bt.caches.Caches`; a new one by default).
+        likes: per item class, the names of things it is kept like (a scene's ``like:``
+            hints); a query about such a target carries them
+            (:attr:`godhs_bt.reasoning.query.Query.target_like`).
     """
 
     llm: Backend | None = None
@@ -52,6 +55,7 @@ class Services:
     pending_queries: set[Future[Any]] = field(default_factory=set)
     _llm_pool: futures.ThreadPoolExecutor | None = field(default=None, init=False, repr=False, compare=False)
     caches: Caches = field(default_factory=Caches)
+    likes: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
     def llm_pool(self) -> futures.ThreadPoolExecutor:
         """The threads the language-model queries run on, started on first use (a tree built

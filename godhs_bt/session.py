@@ -32,13 +32,15 @@ from godhs_bt.bt.runner import Episode, EpisodeResult
 from godhs_bt.caches import Caches
 from godhs_bt.capabilities import Clock
 from godhs_bt.errors import GodhsError
-from godhs_bt.events import EpisodeSpec, Events
+from godhs_bt.events import EpisodeSpec, Events, Target
 from godhs_bt.services import Services
+from godhs_bt.vocabulary import TARGET_KEY
 from godhs_bt.world import World, create_world, provided_by
 
 if TYPE_CHECKING:
     from godhs_bt.bt.spec import Spec
     from godhs_bt.reasoning.cache import ResponseCache
+    from godhs_bt.reasoning.phrases import Resolution
     from godhs_bt.reasoning.query import Backend
 
 Node = py_trees.behaviour.Behaviour
@@ -86,9 +88,19 @@ class Session:
             what it remembers stays.
         events: the event stream (a new one by default); add listeners before running.
 
+    The blackboard's ``target``, when it is a phrase, is grounded before the first tick
+    (:func:`godhs_bt.reasoning.phrases.resolve_target`): replaced by the class it names among the
+    world's item classes (:class:`~godhs_bt.capabilities.ItemClasses`), the resolution kept in
+    :attr:`target` and logged as a ``target`` event.
+
+    Attributes:
+        target: what the target phrase resolved to; None when the run has no target.
+
     Raises:
         GodhsError: a bad world setting, a tree that needs what the world lacks, an unknown
-            language model, unreadable prompts. What was opened before is closed again.
+            language model, unreadable prompts, a target no class of a closed-set perception
+            matches (:class:`~godhs_bt.reasoning.phrases.UnknownTargetError`). What was opened
+            before is closed again.
     """
 
     def __init__(
@@ -154,6 +166,11 @@ class Session:
             )
             initial = spec.initial_blackboard(tree) if spec is not None else {}
             initial.update({_absolute(k): v for k, v in (blackboard or {}).items()})
+            self.target, likes = _ground_target(initial.get(TARGET_KEY), self.world)
+            if self.target is not None:
+                initial[TARGET_KEY] = self.target.name
+                if likes:
+                    self.services.likes = dict(likes)
             self.episode = Episode(
                 root, self.world, initial, self.services, self.events, rate_hz=rate_hz, llm_time=llm_time
             )
@@ -161,6 +178,9 @@ class Session:
                 self.log = EpisodeLog(log, append=append_log)
                 self.log(self._spec_record(tree, llm))
                 self.events.listen(self.log)
+            if self.target is not None:
+                like = likes.get(self.target.name)
+                self.events.emit(Target(**self.target.record(), like=list(like) if like else None))
         except BaseException:
             self.close()
             raise
@@ -308,6 +328,28 @@ def open_services(
         services.close()
         raise
     return services
+
+
+def _ground_target(
+    phrase: Any, world: World | None
+) -> tuple[Resolution | None, Mapping[str, tuple[str, ...]]]:
+    """The target phrase resolved among the world's item classes, and the classes' hints.
+
+    A world whose perception names a closed set of classes grounds it strictly; any other (an
+    open vocabulary, or no world) resolves it to a catalogue class where one matches, else to the
+    phrase's own name.
+    """
+    from godhs_bt.capabilities import ItemClasses
+    from godhs_bt.reasoning.phrases import resolve_target
+
+    if not isinstance(phrase, str):
+        return None, {}
+    if isinstance(world, ItemClasses):
+        classes = world.item_classes()
+        return resolve_target(phrase, classes), {c: tuple(like) for c, like in classes.items() if like}
+    from godhs_bt.catalogue import ITEMS
+
+    return resolve_target(phrase, ITEMS, closed=False), {}
 
 
 def _world_name(world: World | None) -> str:

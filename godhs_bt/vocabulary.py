@@ -54,6 +54,10 @@ CARRIER_MAP_KEY = "/carrier_map"
 """The blackboard key of the robot's carrier list (a CarrierMap), where the exploration writes
 it and the search reads and extends it."""
 
+TARGET_KEY = "/target"
+"""The blackboard key of what a search looks for: a phrase as given, which a session grounds to a
+class of the robot's perception before the first tick (:mod:`godhs_bt.reasoning.phrases`)."""
+
 FOUND_KEY = "/found"
 """The blackboard key a search writes what it found to (``{item, carrier, feature, ...}``): the
 runner's outcome is ``found`` when the tree succeeded with a value there."""
@@ -70,6 +74,7 @@ __all__ = [
     "FEATURES",
     "FOUND_KEY",
     "POSE_ORDERS",
+    "TARGET_KEY",
     "FailureCause",
     "Feature",
     "PoseOrder",

@@ -1,7 +1,8 @@
 # Prompt for sort_rooms: in which order to search the rooms for the target.
 # Placeholders: {target}, {candidates} (room names), {objects} (labels seen in the scene);
 # in context lines, rendered only when the query has them, also {room_objects} (the objects
-# seen in each room, a JSON object) and {searched} (rooms searched in vain).
+# seen in each room, a JSON object), {searched} (rooms searched in vain) and {target_like}
+# (names of things the target is kept like, as its scene declares them).
 system: >-
   You are the room-planning module of a household search robot. You decide where an object
   is most likely to be found and you always reply with JSON only.
@@ -17,6 +18,7 @@ context:
     Objects seen in each room: {room_objects}. A room whose objects are where {target} is usually
     kept is more likely.
   searched: "Rooms already searched without finding {target}: {searched}. Rank them last."
+  target_like: "{target} is kept where these are kept: {target_like}."
 allowed_outputs: "Rooms: {candidates}"
 examples:
   - input: 'target "orange"; rooms ["bathroom", "living_room", "kitchen"]'

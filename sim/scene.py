@@ -31,14 +31,15 @@ for a stapler on a workbench without editing the catalogue::
     carrier_models:
       workbench: {features: [top, bottom], size_m: [0.8, 1.6, 0.9], opening: none}
 
-An item type has a shape (sphere, box, cylinder), its sizes (a sphere's diameter; a box's x, y, z;
-a cylinder's diameter and height) and a colour (rgb or rgba, 0 to 1), and optionally a category;
-a carrier model has its features, its default size and its opening: ``door`` (one leaf, hinged at
-a front corner), ``double_door`` (two leaves, each half the width, hinged at the two front
-corners: what a wide cabinet needs, whose single leaf would sweep further out than the robot can
-stand and still look in), ``drawer`` or ``none``. A
-declared name may not be one of the catalogue's, nor name both an item type and a carrier model:
-segmentation labels must tell them apart.
+An item type has a shape (sphere, box, cylinder), its sizes (a sphere's diameter; a box's x, y, z; a
+cylinder's diameter and height) and a colour (rgb or rgba, 0 to 1), and optionally a category and
+``like:``, names of things it is kept like (``teddy: {..., like: [stuffed_toy]}``), which the
+offline reasoner takes as its evidence when it knows the name itself no better; a carrier model has
+its features, its default size and its opening: ``door`` (one leaf, hinged at a front corner),
+``double_door`` (two leaves, each half the width, hinged at the two front corners: what a wide
+cabinet needs, whose single leaf would sweep further out than the robot can stand and still look
+in), ``drawer`` or ``none``. A declared name may not be one of the catalogue's, nor name both an
+item type and a carrier model: segmentation labels must tell them apart.
 
 Loading checks the structure against the JSON schema shipped beside this
 module (``scene.schema.json``), then the rules a home must follow; a bad scene
@@ -482,7 +483,8 @@ def _declared_items(
             rule = f"item type '{name}' has an unknown category {category!r}"
             raise fail([*where, "category"], rule, ITEM_CATEGORIES)
         rgba = [float(v) for v in raw["rgba"]] + [1.0] * (4 - len(raw["rgba"]))
-        items[name] = ItemType(name, shape, size, (rgba[0], rgba[1], rgba[2], rgba[3]), category)
+        like = tuple(str(v) for v in raw.get("like", ()))
+        items[name] = ItemType(name, shape, size, (rgba[0], rgba[1], rgba[2], rgba[3]), category, like)
     return items
 
 

@@ -209,3 +209,20 @@ def test_room_objects_must_map_rooms_to_lists() -> None:
         Harness.behaviour(
             "SortRooms", {"target": "orange", "candidates": ["a", "b"], "room_objects": {"a": "fridge"}}
         )
+
+
+def test_a_query_about_a_target_the_scene_gave_hints_for_carries_them() -> None:
+    from behaviours.reasoning.ask import submit
+    from godhs_bt.reasoning.query import Query
+    from godhs_bt.services import Services
+
+    llm = ScriptedLLM(['{"answer": ["desk", "fridge"]}'])
+    services = Services(llm=llm, likes={"glue_stick": ("pen", "folder")})
+    try:
+        submit(services, Query("sort_carriers", ("fridge", "desk"), target="glue_stick")).result(timeout=10)
+    finally:
+        services.close()
+    (request,) = llm.requests
+    assert request.query.target_like == ("pen", "folder")
+    # The prompt says it, so a language model can use it too.
+    assert "glue_stick is kept where these are kept" in request.messages[-1]["content"].replace('"', "")

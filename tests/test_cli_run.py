@@ -42,7 +42,7 @@ def test_run_writes_the_episode_log(capsys: pytest.CaptureFixture[str], tmp_path
     assert code == 0 and str(log) in out
     events = [json.loads(line) for line in log.read_text().splitlines()]
     kinds = [e["event"] for e in events]
-    assert kinds[0] == "spec" and kinds[1] == "episode_start" and kinds[-1] == "episode_end"
+    assert kinds[:3] == ["spec", "target", "episode_start"] and kinds[-1] == "episode_end"
     assert "reorder" in kinds and "status" in kinds and "write" in kinds
     assert events[-1]["outcome"] == "found"
 
@@ -178,3 +178,38 @@ def test_an_empty_spec_says_it_is_empty(capsys: pytest.CaptureFixture[str], tmp_
     spec.write_text("# nothing yet\n")
     code, _, err = run_cli(capsys, "run", str(spec), "--no-log")
     assert code == 2 and "the spec is empty" in err
+
+
+def test_a_target_phrase_is_grounded_before_the_search_and_logged(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    log = tmp_path / "run.jsonl"
+    argv = [
+        "run",
+        "godhs",
+        "--scene",
+        "flat",
+        "--target",
+        "my Cellphones",
+        "--max-ticks",
+        "1",
+        "--log",
+        str(log),
+    ]
+    code, out, _ = run_cli(capsys, *argv)
+    assert code == 1  # the tick budget, not the phrase
+    assert "target: 'my Cellphones' -> phone (synonym via cell_phone)" in out
+    records = [json.loads(line) for line in log.read_text().splitlines()]
+    target = next(r for r in records if r["event"] == "target")
+    assert (target["phrase"], target["name"], target["how"]) == ("my Cellphones", "phone", "synonym")
+
+
+def test_a_target_no_class_matches_fails_at_once_naming_the_closest(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    code, out, err = run_cli(capsys, "run", "godhs", "--scene", "flat", "--target", "unicorn", "--no-log")
+    assert code == 2
+    assert "no class 'unicorn' is known to the robot's perception; closest: " in err
+    assert "outcome:" not in out
+    code, _, err = run_cli(capsys, "run", "godhs", "--scene", "flat", "--target", "orange juice", "--no-log")
+    assert code == 2 and "no class 'orange juice'" in err

@@ -59,7 +59,11 @@ def test_a_placed_target_replaces_every_item_of_its_type(tmp_path: Path) -> None
     ("entry", "message", "choice"),
     [
         ("- {scene: nowhere, target: orange}", "no scene 'nowhere'", "studio"),
-        ("- {scene: homes/tiny.yaml, target: oranje}", "no item type 'oranje'", "orange"),
+        (
+            "- {scene: homes/tiny.yaml, target: oranje}",
+            "no class 'oranje' is known to the robot's perception; closest: ",
+            "orange",
+        ),
         ("- {scene: homes/tiny.yaml, target: milk}", "holds no milk", "orange"),
         ("- {scene: homes/tiny.yaml, target: milk, carrier: sofa_1}", "no carrier 'sofa_1'", "table_1"),
         (
@@ -163,3 +167,14 @@ def test_the_generated_set_is_what_its_script_makes() -> None:
     for name, text in module.homes().items():
         assert (folder / name).read_text(encoding="utf-8") == text, name
     assert module.targets(folder) == generated_targets_path().read_text(encoding="utf-8")
+
+
+def test_a_target_file_takes_phrases_as_people_write_them(tmp_path: Path) -> None:
+    path = _write(
+        tmp_path,
+        "- {scene: homes/tiny.yaml, target: the Oranges}\n- {scene: homes/tiny.yaml, target: orange}\n",
+    )
+    spoken, plain = load_targets(path)
+    assert (spoken.target, spoken.phrase) == ("orange", "the Oranges")
+    assert (plain.target, plain.phrase) == ("orange", None)
+    assert spoken.key() == plain.key()

@@ -252,7 +252,10 @@ def test_derive_script_reproduces_shipped_files(tmp_path: Path) -> None:
     script = REPO / "scripts" / "derive_prior.py"
     subprocess.run([sys.executable, str(script), "--data", str(SHARED), "--out", str(tmp_path)], check=True)
     written = sorted(p.name for p in tmp_path.iterdir())
-    assert written == sorted(p.name for p in DATA.iterdir())
+    # The lexicon and its licence come from scripts/derive_lexicon.py, out of WordNet.
+    assert written == sorted(
+        p.name for p in DATA.iterdir() if p.name not in ("lexicon.json.gz", "WORDNET_LICENSE")
+    )
     for name in written:
         assert (tmp_path / name).read_bytes() == (DATA / name).read_bytes(), name
 
@@ -288,3 +291,39 @@ def test_alike_room_types_are_those_no_observation_separates() -> None:
     assert alike["corridor"] == {"corridor", "hall"} and alike["study"] == {"study", "office"}
     assert alike["bathroom"] == {"bathroom"} and alike["bedroom"] == {"bedroom"}
     assert set(alike) == set(ROOM_TYPES)
+
+
+@pytest.mark.parametrize(
+    ("target", "proxy"),
+    [("novel", "book"), ("sneaker", "shoe"), ("yogurt", "milk"), ("screwdriver", "flat_screwdriver")],
+)
+def test_a_name_without_evidence_is_ranked_with_the_known_things_it_is_like(target: str, proxy: str) -> None:
+    backend = PriorBackend()
+    evidence = backend.knowledge.evidence(target)
+    assert evidence.how == "lexicon" and proxy in dict(evidence.names)
+    carriers = Query("sort_carriers", tuple(MODELS), target=target)
+    assert ask(carriers)[0] == ask(Query("sort_carriers", tuple(MODELS), target=proxy))[0]
+    reply = backend.complete(Request(carriers, (), {}))
+    assert reply.note is not None and reply.note.startswith(f"evidence for {target} by proxy (lexicon): ")
+    assert proxy in reply.note
+
+
+def test_a_scenes_hint_is_the_evidence_for_a_name_it_declares() -> None:
+    backend = PriorBackend()
+    hinted = Query("sort_rooms", ROOM_TYPES, target="kindle", target_like=("book",))
+    assert backend.knowledge.evidence("kindle", ("book",)).how == "like"
+    assert ask(hinted) == ask(Query("sort_rooms", ROOM_TYPES, target="book"))
+    assert "by proxy (like): book 1.00" in (backend.complete(Request(hinted, (), {})).note or "")
+
+
+def test_a_known_name_needs_no_proxy_and_a_remote_one_gets_none() -> None:
+    knowledge = shipped()
+    assert knowledge.evidence("orange").how == "known"
+    assert (
+        PriorBackend().complete(Request(Query("sort_carriers", tuple(MODELS), target="orange"), (), {})).note
+        is None
+    )
+    # Orange juice is juice: WordNet knows it and puts no known thing near enough, so no orange's rows.
+    assert knowledge.evidence("orange_juice").how == "none"
+    # A compound WordNet lacks, head and all, takes the tables' own name of its head.
+    assert knowledge.evidence("big_lego_duplo").names == (("lego_duplo", 1.0),)

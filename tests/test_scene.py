@@ -199,7 +199,7 @@ rooms:
   - {id: main, type: study, x: [0, 6], y: [0, 4]}
 item_types:
   stapler: {shape: box, size_m: [0.16, 0.05, 0.07], rgba: [0.8, 0.1, 0.1], category: stationery}
-  glue_stick: {shape: cylinder, size_m: [0.03, 0.1], rgba: [0.9, 0.9, 0.2, 1.0]}
+  glue_stick: {shape: cylinder, size_m: [0.03, 0.1], rgba: [0.9, 0.9, 0.2, 1.0], like: [pen, folder]}
 carrier_models:
   workbench: {features: [top, bottom], size_m: [0.8, 1.6, 0.9], opening: none}
   tool_cabinet: {features: [top, inside], size_m: [0.5, 0.8, 1.2], opening: door}
@@ -221,6 +221,7 @@ def test_a_scene_declares_its_own_item_types_and_carrier_models() -> None:
     assert (stapler.shape, stapler.size_m, stapler.category) == ("box", (0.16, 0.05, 0.07), "stationery")
     assert stapler.rgba == (0.8, 0.1, 0.1, 1.0)  # an rgb colour is opaque
     assert scene.item_type("glue_stick").category == "other"
+    assert scene.item_type("glue_stick").like == ("pen", "folder") and stapler.like == ()
     assert scene.item_type("pen") is ITEMS["pen"]
     bench = scene.carrier("bench").model
     assert (bench.name, bench.features, bench.opening, bench.body) == (
@@ -243,6 +244,9 @@ LOOK_POSE = [0.0, -0.26, 0.0, -0.2, 0.0, 1.2, 0.785]
 def test_declared_types_build_in_the_world_and_segment_by_their_names() -> None:
     scene = loads_scene(DECLARED, "workshop.yaml")
     with DarkoWorld(scene=scene, fidelity="kinematic") as world:
+        # The perception's closed set: the catalogue's classes and the scene's, with their hints.
+        classes = world.item_classes()
+        assert classes["glue_stick"] == ("pen", "folder") and classes["orange"] == () and "stapler" in classes
         for name, value in zip(world.config.arm.joints, LOOK_POSE, strict=True):
             index = world.robot.joint_index(name)
             pybullet.resetJointState(world.robot.body, index, value, physicsClientId=world.physics.client)

@@ -222,3 +222,16 @@ def test_a_session_has_caches_of_its_own_unless_it_is_handed_some() -> None:
     with Session(spec(root), llm=None, caches=shared) as second:
         assert second.services.caches.routes.get("a route") == []
         assert second.services.caches.pool().submit(int).result() == 0
+
+
+def test_a_session_grounds_the_target_phrase_in_the_worlds_classes(tmp_path: Path) -> None:
+    from godhs_bt.bt.spec import load_spec, resolve_spec_path
+    from godhs_bt.reasoning.phrases import UnknownTargetError
+
+    spec = load_spec(resolve_spec_path("godhs"))
+    with Session(spec, world_settings={"scene": "flat"}, blackboard={"target": "the Orange"}) as session:
+        assert session.target is not None and session.target.name == "orange"
+        # The tree's nodes read the class from the blackboard, never the phrase.
+        assert session.episode._initial["/target"] == "orange"
+    with pytest.raises(UnknownTargetError, match="closest: "):
+        Session(spec, world_settings={"scene": "flat"}, blackboard={"target": "unicorn"})

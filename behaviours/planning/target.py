@@ -21,7 +21,7 @@ class TargetVisible(Behaviour):
 
     type_id = "TargetVisible"
     params = (
-        Param("target", str, "the item type searched for"),
+        Param("target", str, "the item class searched for (a session grounds a phrase to one)"),
         Param("min_pixels", int, "the smallest segment that counts as seen", default=20, minimum=1),
     )
     keys = (

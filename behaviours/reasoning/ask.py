@@ -21,6 +21,7 @@ so the tree's following queries fall back at once instead of each trying to conn
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from concurrent.futures import Future
 from typing import ClassVar
@@ -56,8 +57,12 @@ def emit_answer(
 
 def submit(services: Services, query: Query) -> Future[Answer]:
     """Ask ``query`` of ``services.llm`` on the session's query threads, with its prompts and
-    cache; the runner paces the world's time by the answer while it is pending."""
+    cache; the runner paces the world's time by the answer while it is pending. A query about a
+    target the scene gave hints for (``services.likes``) carries them."""
     assert services.llm is not None
+    like = services.likes.get(query.target or "")
+    if like and not query.target_like:
+        query = dataclasses.replace(query, target_like=like)
     future = services.llm_pool().submit(
         ask, query, services.llm, prompts=services.prompts, cache=services.cache
     )

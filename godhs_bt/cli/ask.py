@@ -63,10 +63,17 @@ def handle(args: argparse.Namespace) -> int:
         raise GodhsError(f"{args.kind} needs --target, the object searched for")
     from godhs_bt.session import open_services
 
+    target = None
+    if args.target:
+        from godhs_bt.catalogue import ITEMS
+        from godhs_bt.reasoning.phrases import resolve_target
+
+        # A model reads any name: the phrase resolves to a catalogue class where one matches.
+        target = resolve_target(args.target, ITEMS, closed=False)
     query = Query(
         args.kind,
         candidates,
-        target=args.target,
+        target=target.name if target else None,
         objects=objects,
         room=args.room or None,
         room_objects=_room_objects(args.room_objects),
@@ -79,6 +86,7 @@ def handle(args: argparse.Namespace) -> int:
         from godhs_bt.bt.episode_log import to_jsonable
 
         record = {
+            "target": target.record() if target else None,
             "query": query,
             "answer": answer.answer,
             "fallback": answer.fallback,
@@ -89,7 +97,11 @@ def handle(args: argparse.Namespace) -> int:
         }
         print(json.dumps(record, default=to_jsonable))
         return EXIT_FOUND
+    if target is not None and target.how != "exact":
+        print(f"target: {target.text()}")
     for number, attempt in enumerate(answer.attempts, 1):
+        if attempt.note:
+            print(f"--- note {number}: {attempt.note}")
         if args.show_prompt:
             for message in attempt.messages:
                 print(f"--- prompt {number} ({message.get('role')})\n{message.get('content')}")

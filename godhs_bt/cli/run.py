@@ -162,6 +162,8 @@ def handle(args: argparse.Namespace) -> int:
         **llm_options(args),
     )
     episode = session.episode
+    if session.target is not None and session.target.how != "exact":
+        print(f"target: {session.target.text()}")
 
     def show_event(event: dict[str, Any]) -> None:
         # Errors and recoveries always (a model that cannot be reached, a refused motion, a base
@@ -272,8 +274,11 @@ def _search_summary(session: Any, events: list[dict[str, Any]], result: Any, ent
     scene_model = getattr(session.world, "scene_model", None)
     if scene_model is None or not any(e["event"] == Search.kind for e in events):
         return
-    target = entries.get(absolute_key("target"))
+    target = session.target.name if session.target is not None else entries.get(absolute_key("target"))
     summary = search_summary(events, scene_model.scene, target)
+    if session.target is not None:
+        summary["target_phrase"] = session.target.phrase
+        summary["target_resolution"] = session.target.record()
     summary.update(
         outcome=result.outcome.value,
         sim_time_s=round(result.sim_time_s, 2),

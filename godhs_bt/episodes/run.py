@@ -341,7 +341,8 @@ def _search(config: EpisodeConfig) -> dict[str, Any]:
             }
         entries.update(fresh_blackboard(home))
         tree = "search"
-    entries[absolute_key("target")] = config.target.target
+    # The phrase as the target file wrote it, which the session grounds and logs.
+    entries[absolute_key("target")] = config.target.phrase or config.target.target
     # A tree's own draws (random search's orders) take it; a tree that draws nothing ignores it.
     entries[absolute_key("seed")] = config.tree_seed()
     world = _world(scene, config)

@@ -45,11 +45,14 @@ class SearchTarget:
     Attributes:
         scene: the scene as written (a bundled scene's name or a path).
         scene_path: the scene file it names.
-        target: the item type searched for.
+        target: the item type searched for (the class the entry's phrase resolved to,
+            :func:`godhs_bt.reasoning.phrases.resolve_target`).
         carrier: the carrier the target is put on or in, or None for the scene's own placement.
         feature: the carrier's feature it is put on or in (None with ``carrier`` None).
         misplaced: whether it was put where people would not keep it.
         source: ``FILE:LINE`` of the entry.
+        phrase: the target as the entry wrote it, when that is not the class's own name
+            (``"the Orange"``); None otherwise. The episode's session grounds it again and logs it.
     """
 
     scene: str
@@ -59,6 +62,7 @@ class SearchTarget:
     feature: str | None = None
     misplaced: bool = False
     source: str = ""
+    phrase: str | None = None
 
     def key(self) -> dict[str, Any]:
         """What identifies the search (its scene by the name as written, so a moved folder keeps it)."""
@@ -165,31 +169,33 @@ def load_targets(path: str | Path) -> list[SearchTarget]:
             scene = _scene(scene_path.resolve())
         except SceneError as exc:
             raise TargetFileError(f"{where}: scene '{written}': {exc}") from None
-        target = _checked(scene, entry, where)
+        name, feature = _checked(scene, entry, where)
         targets.append(
             SearchTarget(
                 scene=written,
                 scene_path=scene_path.resolve(),
-                target=entry["target"],
+                target=name,
                 carrier=entry.get("carrier"),
-                feature=target,
+                feature=feature,
                 misplaced=bool(entry.get("misplaced", False)),
                 source=where,
+                phrase=entry["target"] if entry["target"] != name else None,
             )
         )
     return targets
 
 
-def _checked(scene: Any, entry: dict[str, Any], where: str) -> str | None:
-    """Check an entry against its scene; the feature the target is put on (None: the scene's own)."""
+def _checked(scene: Any, entry: dict[str, Any], where: str) -> tuple[str, str | None]:
+    """Check an entry against its scene: the class its target phrase names, and the feature the
+    target is put on (None: the scene's own placement)."""
     from godhs_bt.catalogue import ITEMS
+    from godhs_bt.reasoning.phrases import UnknownTargetError, resolve_target
 
-    target = entry["target"]
     types = [*ITEMS, *scene.item_types]
-    if target not in types:
-        raise TargetFileError(
-            f"{where}: no item type '{target}' in the catalogue or the scene", choices=types
-        )
+    try:
+        target = resolve_target(entry["target"], types).name
+    except UnknownTargetError as exc:
+        raise TargetFileError(f"{where}: {exc}", choices=types) from None
     carrier_id = entry.get("carrier")
     if carrier_id is None:
         if not any(item.type == target for item in scene.items):
@@ -198,7 +204,7 @@ def _checked(scene: Any, entry: dict[str, Any], where: str) -> str | None:
                 "put it on",
                 choices=sorted({item.type for item in scene.items}),
             )
-        return None
+        return target, None
     carriers = {carrier.id: carrier for carrier in scene.carriers}
     if carrier_id not in carriers:
         raise TargetFileError(
@@ -210,7 +216,7 @@ def _checked(scene: Any, entry: dict[str, Any], where: str) -> str | None:
         raise TargetFileError(
             f"{where}: a {carriers[carrier_id].model.name} has no feature '{feature}'", choices=features
         )
-    return str(feature)
+    return target, str(feature)
 
 
 def draw_targets(

@@ -34,7 +34,7 @@ NON_OBJECTS = frozenset({"wall", "floor", "ceiling", "door", "window", "doorway"
 INVARIANT_WORDS = frozenset(
     {"glasses", "scissors", "pants", "trousers", "jeans", "shorts", "clothes", "headphones", "tongs"}
     | {"pliers", "lens", "canvas", "news", "series", "species", "chess", "dominoes", "sunglasses"}
-    | {"keys"}
+    | {"keys", "eyeglasses", "spectacles", "binoculars", "goggles", "tweezers", "earphones"}
 )
 IRREGULAR_PLURALS: Mapping[str, str] = {
     "shelves": "shelf",

@@ -81,6 +81,7 @@ def clean_query(query: Query) -> Query:
         room=room or None,
         room_objects=tuple(room_objects.items()),
         searched=searched,
+        target_like=clean_labels(query.target_like),
     )
 
 
@@ -351,6 +352,8 @@ class Attempt:
         valid: this attempt gave the answer.
         fault: the fault a fault-injecting backend made of this call
             (``godhs_bt.reasoning.faulty``), or None.
+        note: the backend's note on its reply (:attr:`~godhs_bt.reasoning.query.Reply.note`),
+            or None.
     """
 
     messages: tuple[Mapping[str, str], ...]
@@ -363,6 +366,7 @@ class Attempt:
     cached: bool = False
     valid: bool = False
     fault: str | None = None
+    note: str | None = None
 
     @property
     def tokens(self) -> int:
@@ -477,6 +481,7 @@ def _complete(backend: Backend, request: Request, attempt: Attempt) -> str | Non
         return None
     attempt.latency_s = reply.latency_s or time.perf_counter() - started
     attempt.fault = reply.fault
+    attempt.note = reply.note
     attempt.prompt_tokens = reply.prompt_tokens
     attempt.completion_tokens = reply.completion_tokens
     return reply.text

@@ -15,10 +15,15 @@ beside the data):
   exceeds the file's threshold.
 
 Every label is matched to the tables' vocabulary by :func:`godhs_bt.reasoning.labels.resolve`. A
-carrier is scored by its Housekeep rate in the context of ``query.room`` (when the tables know that
-room) plus CURATED_WEIGHT times its curated evidence, the pooled rate plus the same breaking ties. A
-room of ``sort_rooms`` is scored by its type's likelihood, raised by the curated evidence for the
-target summed over the furniture ``query.room_objects`` lists there (FURNITURE_WEIGHT). Rankings put, in
+target the tables have no evidence for is ranked with the evidence of the known things it is most
+like (:meth:`Knowledge.evidence`): the names the scene says it is kept like (``query.target_like``),
+else the lexicon's nearest names (:mod:`godhs_bt.reasoning.lexicon`: synonyms, hypernyms, hyponyms
+and siblings, each weighted by its similarity), else, for a compound the lexicon lacks, its known
+head; the reply's note names the proxies. A carrier is scored by its Housekeep rate in the context
+of ``query.room`` (when the tables know that room) plus CURATED_WEIGHT times its curated evidence,
+the pooled rate plus the same breaking ties. A room of ``sort_rooms`` is scored by its type's
+likelihood, raised by the curated evidence for the target summed over the furniture
+``query.room_objects`` lists there (FURNITURE_WEIGHT). Rankings put, in
 order: known plausible candidates (by score, then the generic order, then as given), candidates that
 match nothing, known implausible ones, and last those in ``query.searched``, searched already in vain.
 ``classify_carriers`` keeps the plausible ones and those that match nothing (a carrier model only a
@@ -30,11 +35,12 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from functools import cache
 from importlib import resources
 from typing import Any
 
-from godhs_bt.reasoning.labels import LabelKind, clean_label, resolve
+from godhs_bt.reasoning.labels import LabelKind, clean_label, normalise, resolve
 from godhs_bt.reasoning.query import Query, Reply, Request
 
 # Below this a room likelihood counts as "no evidence" in infer_room's product, so one odd object
@@ -50,6 +56,41 @@ CURATED_WEIGHT = 0.5
 # How much the furniture seen in a room raises its likelihood for sort_rooms: the room type's
 # likelihood is multiplied by 1 + this times the curated evidence summed over that furniture.
 FURNITURE_WEIGHT = 1.0
+# Lexicon proxies for a target without evidence: at most this many, each at least PROXY_FLOOR
+# similar and within PROXY_SPREAD of the most similar, so that a name WordNet puts beside one known
+# thing (sneaker -> shoe) takes that thing's evidence alone, and one among several kin (yogurt ->
+# milk, cheese, butter) takes theirs together; below the floor, kinship is too remote to say where a
+# thing is kept (a charger and a comb are both "devices").
+PROXY_LIMIT = 3
+PROXY_FLOOR = 0.7
+PROXY_SPREAD = 0.1
+
+
+@dataclass(frozen=True)
+class Evidence:
+    """The known object names whose evidence a target is ranked with, and how.
+
+    Attributes:
+        names: (known name, weight) pairs; weights are relative (they are normalised when mixed).
+        how: ``known`` (the tables' own name), ``like`` (the scene's hints), ``lexicon`` (the
+            lexicon's nearest names), ``compound`` (the known head of a compound name the lexicon
+            lacks) or ``none``.
+        relations: per proxy, its relation to the target in the lexicon (``lexicon`` only).
+    """
+
+    names: tuple[tuple[str, float], ...]
+    how: str
+    relations: tuple[str, ...] = ()
+
+    def note(self, target: str) -> str | None:
+        """The reply's note: the proxies used, or None when the target is known (or nothing is)."""
+        if self.how in ("known", "none"):
+            return None if self.how == "known" else f"no evidence for {target}: generic order"
+        parts = [
+            f"{name} {weight:.2f}" + (f" ({self.relations[i]})" if self.relations else "")
+            for i, (name, weight) in enumerate(self.names)
+        ]
+        return f"evidence for {target} by proxy ({self.how}): {', '.join(parts)}"
 
 
 class Knowledge:
@@ -74,6 +115,9 @@ class Knowledge:
             "room": frozenset(self.rooms["room_types"]) | frozenset(in_room),
         }
         self._resolved: dict[tuple[str, LabelKind], str | None] = {}
+        self._evidence: dict[tuple[str, tuple[str, ...]], Evidence] = {}
+        # The object names with evidence of both kinds, carriers and rooms: what a proxy may be.
+        self.evidenced = frozenset(likelihoods) & frozenset(self.rooms["likelihoods"])
 
     def resolve(self, label: str, kind: LabelKind) -> str | None:
         """The vocabulary word ``label`` names as a ``kind``, or None."""
@@ -85,6 +129,49 @@ class Knowledge:
     def resolve_any(self, label: str) -> str | None:
         """The vocabulary word ``label`` names as an object, else as a carrier, or None."""
         return self.resolve(label, "object") or self.resolve(label, "carrier")
+
+    def evidence(self, target: str, like: tuple[str, ...] = ()) -> Evidence:
+        """The known names whose evidence ranks ``target`` (see the module docstring), memoised."""
+        key = (target, like)
+        if key not in self._evidence:
+            self._evidence[key] = self._find_evidence(target, like)
+        return self._evidence[key]
+
+    def _find_evidence(self, target: str, like: tuple[str, ...]) -> Evidence:
+        name = normalise(target, "object")
+        if name in self.evidenced:
+            return Evidence(((name, 1.0),), "known")
+        hinted = [n for n in (normalise(h, "object") for h in like) if n in self.evidenced]
+        if hinted:
+            return Evidence(tuple((n, 1.0) for n in dict.fromkeys(hinted)), "like")
+        from godhs_bt.reasoning.lexicon import shipped as lexicon
+
+        nearest = lexicon().most_like(name, sorted(self.evidenced), limit=PROXY_LIMIT, at_least=PROXY_FLOOR)
+        if nearest:
+            best = nearest[0].similarity
+            kept = [like for like in nearest if like.similarity >= best - PROXY_SPREAD]
+            return Evidence(
+                tuple((k.name, k.similarity) for k in kept), "lexicon", tuple(k.relation for k in kept)
+            )
+        if lexicon().senses(name)[0]:
+            return Evidence((), "none")
+        # A name the lexicon lacks altogether: its head, the last words the tables know (a
+        # compound is a kind of its head: "kitchen_towel" is a towel, "orange_juice" no orange).
+        words = name.split("_")
+        for start in range(1, len(words)):
+            head = normalise("_".join(words[start:]), "object")
+            if head in self.evidenced:
+                return Evidence(((head, 1.0),), "compound")
+        return Evidence((), "none")
+
+    def mixed(self, rows: Mapping[str, Mapping[str, float]], evidence: Evidence) -> dict[str, float]:
+        """The weighted mean of ``rows[name]`` over the evidence's names (missing rows count as 0)."""
+        total = sum(weight for _, weight in evidence.names)
+        mean: dict[str, float] = {}
+        for name, weight in evidence.names:
+            for key, value in rows.get(name, {}).items():
+                mean[key] = mean.get(key, 0.0) + value * weight / total
+        return mean
 
     def alike_room_types(self) -> dict[str, frozenset[str]]:
         """Per room type, the types the tables cannot tell apart from it (itself included).
@@ -200,8 +287,16 @@ class PriorBackend:
         return self._knowledge
 
     def complete(self, request: Request) -> Reply:
-        """Answer `request.query` as JSON text ``{"answer": [...]}`` over its candidates."""
-        return Reply(text=json.dumps({"answer": self.answer(request.query)}), model=self.model)
+        """Answer `request.query` as JSON text ``{"answer": [...]}`` over its candidates; the
+        reply's note names the proxies a target without evidence was ranked with."""
+        query = request.query
+        note = None
+        if query.target and query.kind in ("sort_rooms", "sort_carriers", "classify_carriers"):
+            note = self._evidence(query).note(query.target)
+        return Reply(text=json.dumps({"answer": self.answer(query)}), model=self.model, note=note)
+
+    def _evidence(self, query: Query) -> Evidence:
+        return self.knowledge.evidence(query.target or "", query.target_like)
 
     def answer(self, query: Query) -> list[str]:
         """The answer list for one query."""
@@ -246,7 +341,7 @@ class PriorBackend:
         return self._room_ranking(query, score)
 
     def _sort_rooms(self, query: Query) -> list[str]:
-        row = self._room_row(query.target or "") or {}
+        row = self.knowledge.mixed(self.knowledge.rooms["likelihoods"], self._evidence(query))
         rooms = {c: self.knowledge.resolve(c, "room") or "" for c in query.candidates}
         if not row:
             # An unknown target: every known room is as plausible, in the generic order.
@@ -267,10 +362,7 @@ class PriorBackend:
         than a bedroom the room type alone rates as high; and a room with more furniture that suits
         the target has more places it may be (each model counts once). Rooms with nothing seen get 0.
         """
-        target = self.knowledge.resolve_any(query.target or "")
-        curated: Mapping[str, float] = (
-            self.knowledge.carriers.get("curated", {}).get(target, {}) if target else {}
-        )
+        curated = self.knowledge.mixed(self.knowledge.carriers.get("curated", {}), self._evidence(query))
         if not curated:
             return {}
         seen = {clean_label(room): labels for room, labels in query.room_objects}
@@ -283,13 +375,11 @@ class PriorBackend:
     def _carrier_scores(self, query: Query) -> dict[str, tuple[float, ...] | None]:
         """Each candidate's (score in the room, pooled score); None for a candidate no carrier."""
         data = self.knowledge.carriers
-        target = self.knowledge.resolve_any(query.target or "")
-        pooled: Mapping[str, float] = data["likelihoods"].get(target, {}) if target else {}
+        evidence = self._evidence(query)
+        pooled = self.knowledge.mixed(data["likelihoods"], evidence)
         room = self.knowledge.resolve(query.room, "room") if query.room else None
-        in_room: Mapping[str, float] = (
-            data["in_room"].get(room, {}).get(target, {}) if room and target else {}
-        )
-        curated: Mapping[str, float] = data.get("curated", {}).get(target, {}) if target else {}
+        in_room = self.knowledge.mixed(data["in_room"].get(room, {}), evidence) if room else {}
+        curated = self.knowledge.mixed(data.get("curated", {}), evidence)
         scores: dict[str, tuple[float, ...] | None] = {}
         for cand in query.candidates:
             key = self.knowledge.resolve(cand, "carrier")

@@ -1,14 +1,13 @@
 """Loading the structured prompt templates (``prompts/<kind>.yaml``) and checking them.
 
-Prompts are data a user can replace without touching code (``--prompts DIR``): each
-file gives the parts of the structured prompt of the paper (Sec. III-A, Fig. 3) --
-system role, task, constraints, allowed outputs, examples, output format -- as
-templates, and optionally ``context``: one line per context field of a query
-(:data:`CONTEXT_FIELDS`: the room type of the candidates, the objects seen in each
-room, what was searched in vain), rendered under ``Context:`` only when the query
-carries that field, so a question without context reads as before. A field the
-prompt has no line for is not rendered. A broken file is reported with its name and line at load, before a
-robot moves, rather than as an odd answer during a run.
+Prompts are data a user can replace without touching code (``--prompts DIR``): each file gives the
+parts of the structured prompt of the paper (Sec. III-A, Fig. 3) -- system role, task, constraints,
+allowed outputs, examples, output format -- as templates, and optionally ``context``: one line per
+context field of a query (:data:`CONTEXT_FIELDS`: the room type of the candidates, the objects seen
+in each room, what was searched in vain, what the target is kept like), rendered under ``Context:``
+only when the query carries that field, so a question without context reads as before. A field the
+prompt has no line for is not rendered. A broken file is reported with its name and line at load,
+before a robot moves, rather than as an odd answer during a run.
 """
 
 from __future__ import annotations
@@ -31,7 +30,7 @@ OPTIONAL_KEYS = ("context",)
 PLACEHOLDERS = ("target", "candidates", "objects")
 # The Query fields a context line may render; each is also a placeholder, allowed in context
 # lines only, since elsewhere it would render as an empty value when the query lacks it.
-CONTEXT_FIELDS = ("room", "room_objects", "searched")
+CONTEXT_FIELDS = ("room", "room_objects", "searched", "target_like")
 # A placeholder is a bare word in braces; JSON in a template ({"answer": ...}) never matches.
 _PLACEHOLDER = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
 
@@ -62,6 +61,7 @@ class PromptTemplate:
             "room": query.room,
             "room_objects": {room: list(labels) for room, labels in query.room_objects},
             "searched": list(query.searched),
+            "target_like": list(query.target_like),
         }
         values = {
             "target": json.dumps(query.target or "", ensure_ascii=False),

@@ -50,6 +50,8 @@ class Query:
             (room, labels) pairs: the paper ranks rooms "based on the objects in the room".
         searched: candidates already searched without finding the target (a re-ranking
             after a failed search).
+        target_like: names of things the target is kept like, as the scene that declares the
+            target's class says (``like: [stuffed_toy]``); for a name the answerer may not know.
     """
 
     kind: QueryKind
@@ -59,6 +61,7 @@ class Query:
     room: str | None = None
     room_objects: tuple[tuple[str, tuple[str, ...]], ...] = ()
     searched: tuple[str, ...] = ()
+    target_like: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -82,6 +85,8 @@ class Reply:
         latency_s: how long the caller waited, retries included.
         fault: the fault a fault-injecting backend put in place of the model's answer
             (see ``godhs_bt.reasoning.faulty``); None for a reply the model gave.
+        note: what the answerer says of how it answered, for the log (the prior: the known names
+            whose evidence it used for a target it has none for); None for nothing.
     """
 
     text: str
@@ -90,6 +95,7 @@ class Reply:
     completion_tokens: int = 0
     latency_s: float = 0.0
     fault: str | None = None
+    note: str | None = None
 
 
 class BackendError(GodhsError):
