@@ -206,21 +206,74 @@ class _Carrier:
     footprint: Box
 
 
-def generate(seed: int, rooms: int, placements: PlacementTable | None = None) -> str:
+@dataclass(frozen=True)
+class EverydayType:
+    """A thing the catalogue does not name, as a generated home declares it (``everyday.yaml``).
+
+    Attributes:
+        name: its everyday name, the item type the scene declares.
+        declaration: its ``item_types:`` entry (shape, size_m, rgba, category).
+        placements: where it is kept, as a placement table's entries.
+    """
+
+    name: str
+    declaration: Mapping[str, Any]
+    placements: tuple[Placement, ...]
+
+
+@functools.cache
+def everyday_types() -> tuple[EverydayType, ...]:
+    """The everyday things of ``everyday.yaml`` beside this module, checked (read once)."""
+    source = "everyday.yaml"
+    document = parse_yaml(
+        resources.files("godhs_bt.sim").joinpath(source).read_text(encoding="utf-8"), source
+    )
+    types = []
+    for name, raw in document.items():
+        line = document.line_of(name)
+        if name in ITEMS or name in MODELS:
+            raise SceneError(f"{source}:{line}: '{name}' is a catalogue name; everyday names are others")
+        entries = raw.get("placements") or []
+        placements = tuple(
+            _placement(entry, f"{source}:{_entry_line(entries, i, line)}: '{name}' entry {i + 1}")
+            for i, entry in enumerate(entries)
+        )
+        if not placements:
+            raise SceneError(f"{source}:{line}: '{name}' needs a non-empty list of placements")
+        declaration = {k: v for k, v in raw.items() if k != "placements"}
+        types.append(EverydayType(str(name), declaration, placements))
+    return tuple(types)
+
+
+def generate(seed: int, rooms: int, placements: PlacementTable | None = None, everyday: int = 0) -> str:
     """The YAML text of a valid scene with ``rooms`` rooms, drawn from ``seed``.
 
+    ``everyday``: how many things of :func:`everyday_types` to add, each declared in the scene's
+    ``item_types:`` under its everyday name and put where it is kept. They are drawn from a random
+    stream of their own, so a home with them is the home without them, plus them.
+
     Raises:
-        SceneError: when ``rooms`` is out of range (MIN_ROOMS .. MAX_ROOMS).
+        SceneError: when ``rooms`` is out of range (MIN_ROOMS .. MAX_ROOMS), or ``everyday`` is
+            below 0.
     """
     if not MIN_ROOMS <= rooms <= MAX_ROOMS:
         raise SceneError(f"a generated scene has {MIN_ROOMS} to {MAX_ROOMS} rooms, not {rooms}")
+    if everyday < 0:
+        raise SceneError(f"--everyday is a count of 0 or more, not {everyday}")
     table = placements if placements is not None else default_placements()
     rng = random.Random(seed)
     layout, doors, start = _layout(rng, rooms)
     carriers = _furnish(rng, layout, doors, start)
     carriers = _reachable_only(seed, rooms, layout, doors, carriers, start)
     items = _items(rng, layout, carriers, table)
-    text = _yaml(seed, rooms, layout, doors, carriers, items, start)
+    declared: dict[str, Mapping[str, Any]] = {}
+    if everyday:
+        kinds = {kind.name: kind for kind in everyday_types()}
+        table_of = PlacementTable({name: kind.placements for name, kind in kinds.items()}, "everyday.yaml")
+        extra = _everyday(random.Random(f"everyday {seed}"), layout, carriers, table_of, everyday)
+        declared = {item_type: kinds[item_type].declaration for item_type, _, _ in extra}
+        items = [*items, *extra]
+    text = _yaml(seed, rooms, layout, doors, carriers, items, start, declared)
     loads_scene(text, f"<generated seed {seed}>")  # a generator bug must not reach a benchmark
     return text
 
@@ -433,6 +486,38 @@ def _items(
     return items
 
 
+def _everyday(
+    rng: random.Random,
+    rooms: Sequence[_Room],
+    carriers: Sequence[_Carrier],
+    table: PlacementTable,
+    count: int,
+) -> list[tuple[str, str, str]]:
+    """``count`` items of distinct everyday types (fewer when the home has room for fewer)."""
+    room_types = {room.id: room.type for room in rooms}
+    possible = sorted(
+        name
+        for name, entries in table.entries.items()
+        if any(c.model == e.model and room_types[c.room] == e.room_type for e in entries for c in carriers)
+    )
+    rng.shuffle(possible)
+    items: list[tuple[str, str, str]] = []
+    for name in possible[:count]:
+        one = PlacementTable({name: table.entries[name]}, table.source)
+        # _items draws at least one item per room; the first is the one this type gets.
+        items.append(_items(rng, rooms, carriers, one)[0])
+    return items
+
+
+def _flow(value: Any) -> str:
+    """A declaration's value in YAML flow style (numbers as _num writes them)."""
+    if isinstance(value, list):
+        return "[" + ", ".join(_flow(v) for v in value) + "]"
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return _num(float(value))
+    return str(value)
+
+
 def _num(value: float) -> str:
     text = f"{round(value, 4):.4f}".rstrip("0").rstrip(".")
     return "0" if text in ("-0", "") else text
@@ -446,6 +531,7 @@ def _yaml(
     carriers: Sequence[_Carrier],
     items: Sequence[tuple[str, str, str]],
     start: tuple[float, float, float],
+    declared: Mapping[str, Mapping[str, Any]] | None = None,
 ) -> str:
     lines = [
         f"# Generated by godhs-bt scene generate --seed {seed} --rooms {count}.",
@@ -470,6 +556,11 @@ def _yaml(
     for c in carriers:
         pose = ", ".join(_num(v) for v in c.pose)
         lines.append(f"  - {{id: {c.id}, model: {c.model}, room: {c.room}, pose: [{pose}]}}")
+    if declared:
+        lines.append("item_types:")
+        for name, entry in declared.items():
+            fields = ", ".join(f"{key}: {_flow(value)}" for key, value in entry.items())
+            lines.append(f"  {name}: {{{fields}}}")
     lines.append("items:" if items else "items: []")
     for item_type, carrier, feature in items:
         lines.append(f"  - {{type: {item_type}, carrier: {carrier}, feature: {feature}}}")

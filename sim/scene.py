@@ -50,6 +50,7 @@ from __future__ import annotations
 
 import difflib
 import json
+import logging
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -69,7 +70,9 @@ from godhs_bt.catalogue import (
     declared_model,
 )
 from godhs_bt.errors import GodhsError
+from godhs_bt.reasoning.phrases import resolve_room_type
 
+_log = logging.getLogger(__name__)
 # Two lengths closer than this are the same (walls that meet, a door on a wall).
 EPS_M = 1e-6
 # The least side of a declared carrier model's default size [m]: its panels, boards and legs must fit.
@@ -310,8 +313,11 @@ def _build(document: Mapping[str, Any], source: str) -> Scene:
     rooms: list[Room] = []
     for index, raw in enumerate(document["rooms"]):
         if raw["type"] not in ROOM_TYPES:
-            rule = f"room '{raw['id']}' has an unknown type {raw['type']!r}"
-            raise fail(["rooms", index, "type"], rule, ROOM_TYPES)
+            typo = difflib.get_close_matches(str(raw["type"]), ROOM_TYPES, n=1, cutoff=0.8)
+            if typo and resolve_room_type(str(raw["type"]), ROOM_TYPES)[0] is None:
+                rule = f"room '{raw['id']}' has an unknown type {raw['type']!r} (did you mean {typo[0]}?)"
+                raise fail(["rooms", index, "type"], rule, ROOM_TYPES)
+            raw = {**raw, "type": _room_type(raw, source, _line(document, ["rooms", index, "type"]))}
         x, y = (float(raw["x"][0]), float(raw["x"][1])), (float(raw["y"][0]), float(raw["y"][1]))
         if x[1] - x[0] <= EPS_M or y[1] - y[0] <= EPS_M:
             raise fail(["rooms", index], f"room '{raw['id']}' must have x and y as [min, max] with min < max")
@@ -419,6 +425,29 @@ class _Fail(Protocol):
     """The error for a rule broken at ``path`` of the document being checked (its file and line)."""
 
     def __call__(self, path: Sequence[Any], rule: str, choices: Any = None) -> SceneError: ...
+
+
+def _room_type(raw: Mapping[str, Any], source: str, line: int) -> str:
+    """A room type the catalogue lacks: the known type it denotes, or itself, with a log line.
+
+    A home may call a room what its people do (a pantry, a nursery, a mudroom): the type is read as
+    the known type it names (:func:`godhs_bt.reasoning.phrases.resolve_room_type`), and a type that
+    names none is kept as written, which the reasoner ranks as a room it knows nothing of.
+    """
+    written = str(raw["type"])
+    known, how = resolve_room_type(written, ROOM_TYPES)
+    where = f"{source}:{line}: room '{raw['id']}'"
+    if known is None:
+        _log.warning(
+            "%s: the room type %r is none the reasoner knows (%s); its rooms are ranked as rooms it "
+            "knows nothing of",
+            where,
+            written,
+            ", ".join(ROOM_TYPES),
+        )
+        return written
+    _log.info("%s: the room type %r is read as %s (%s)", where, written, known, how)
+    return known
 
 
 def _unknown(what: str, name: str, known: Sequence[str], section: str) -> str:

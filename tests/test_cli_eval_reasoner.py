@@ -187,3 +187,44 @@ def test_eval_reasoner_folds_need_the_prior_and_enough_annotators(
         capsys, "eval-reasoner", "--annotations", annotations, "--folds", "2", "--llm", "ollama:qwen2.5:7b"
     )
     assert code == 2 and "needs --llm prior" in err
+
+
+def test_withheld_names_scores_known_withheld_and_synonym_names_per_level(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    argv = [
+        "eval-reasoner",
+        "--withheld-names",
+        "--annotations",
+        str(placements(tmp_path)),
+        "--scene",
+        "studio",
+    ]
+    code, out, _ = run_cli(capsys, *argv)
+    assert code == 0
+    results = json.loads(out)
+    placed = results["human placements"]["levels"]
+    # Three (room, object) pairs for the carriers; one case per object for the rooms.
+    assert placed["carrier"]["known"]["cases"] == placed["carrier"]["withheld"]["cases"] == 3
+    assert placed["room"]["known"]["cases"] == 2
+    assert placed["carrier"]["known"]["mrr"] >= placed["carrier"]["withheld"]["mrr"] - 1e-9
+    assert isinstance(results["human placements"]["synonyms"], dict)
+    (scenes,) = [key for key in results if key.startswith("scenes ")]
+    assert set(results[scenes]["levels"]) == {"room", "carrier"}
+    code, out, _ = run_cli(capsys, *argv, "--md")
+    assert code == 0 and "| human placements | carrier | 3 |" in out and "mrr gap" in out
+
+
+@pytest.mark.parametrize(
+    ("extra", "words"),
+    [
+        ([], "--withheld-names scores against --annotations FILE"),
+        (["--scene", "studio", "--llm", "ollama:qwen2.5:7b"], "it needs --llm prior"),
+        (["--scene", "studio", "--folds", "2"], "--folds does not go with --withheld-names"),
+    ],
+)
+def test_withheld_names_says_what_it_needs(
+    capsys: pytest.CaptureFixture[str], extra: list[str], words: str
+) -> None:
+    code, _, err = run_cli(capsys, "eval-reasoner", "--withheld-names", *extra)
+    assert code == 2 and words in err

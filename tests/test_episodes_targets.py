@@ -164,9 +164,24 @@ def test_the_generated_set_is_what_its_script_makes() -> None:
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     folder = generated_targets_path().parent
-    for name, text in module.homes().items():
+    for name, text in {**module.homes(), **module.everyday_homes()}.items():
         assert (folder / name).read_text(encoding="utf-8") == text, name
     assert module.targets(folder) == generated_targets_path().read_text(encoding="utf-8")
+    assert module.everyday_targets() == (folder / "everyday.yaml").read_text(encoding="utf-8")
+
+
+def test_the_everyday_set_searches_declared_and_catalogue_names_in_the_same_homes() -> None:
+    from godhs_bt.catalogue import ITEMS
+    from godhs_bt.episodes.targets import everyday_targets_path
+    from godhs_bt.sim.scene import load_scene
+
+    targets = load_targets(everyday_targets_path())
+    assert len(targets) == 80 and len({t.scene for t in targets}) == 20
+    declared = [t for t in targets if t.target not in ITEMS]
+    assert len(declared) == 40
+    for target in declared:
+        # Each is a name the home declares, under which its perception knows it.
+        assert target.target in load_scene(target.scene_path).item_types
 
 
 def test_a_target_file_takes_phrases_as_people_write_them(tmp_path: Path) -> None:

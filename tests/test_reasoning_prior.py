@@ -58,12 +58,11 @@ def test_known_categories() -> None:
 
 
 def test_every_catalogue_item_has_evidence_of_its_own() -> None:
-    # Each item's rooms are ranked by its own row, not by the generic order an unknown label gets;
+    # Each item's rooms are ranked by its own row, not by the base rate an unknown label gets;
     # its carriers by its own rates. Items the data sets do not name take proxies (prior_tables.py).
     knowledge = shipped()
-    generic = ask(Query("sort_rooms", ROOM_TYPES, target="zorblax"))
-    assert generic[: len(knowledge.rooms["generic"])] == list(knowledge.rooms["generic"])
     for item in ITEMS:
+        assert knowledge.evidence(item).how == "known", item
         name = knowledge.resolve(item, "object")
         assert name is not None, item
         row = knowledge.rooms["likelihoods"][name]
@@ -72,9 +71,13 @@ def test_every_catalogue_item_has_evidence_of_its_own() -> None:
         assert knowledge.carriers["likelihoods"][name], item
 
 
-def test_a_scenes_own_item_type_takes_the_generic_order() -> None:
-    # A type only a scene declares (a stapler) is in no table: rooms and carriers come in the generic
-    # order, which the search then revises as it goes.
+def test_a_name_like_nothing_known_takes_where_things_are_kept_in_general() -> None:
+    # A type only a scene declares, which WordNet puts near nothing the tables know (a stapler is
+    # only a machine) or does not know at all, is ranked by the base rate over every known thing:
+    # where things in general are kept, which the search then revises as it goes.
+    knowledge = shipped()
+    assert knowledge.evidence("stapler").how == knowledge.evidence("zorblax").how == "base"
+    assert len(knowledge.evidence("zorblax").names) == len(knowledge.evidenced)
     assert ask(Query("sort_rooms", ROOM_TYPES, target="stapler")) == ask(
         Query("sort_rooms", ROOM_TYPES, target="zorblax")
     )
@@ -316,14 +319,16 @@ def test_a_scenes_hint_is_the_evidence_for_a_name_it_declares() -> None:
     assert "by proxy (like): book 1.00" in (backend.complete(Request(hinted, (), {})).note or "")
 
 
-def test_a_known_name_needs_no_proxy_and_a_remote_one_gets_none() -> None:
+def test_a_known_name_needs_no_proxy_and_a_remote_one_gets_none_of_its_words() -> None:
     knowledge = shipped()
     assert knowledge.evidence("orange").how == "known"
     assert (
         PriorBackend().complete(Request(Query("sort_carriers", tuple(MODELS), target="orange"), (), {})).note
         is None
     )
-    # Orange juice is juice: WordNet knows it and puts no known thing near enough, so no orange's rows.
-    assert knowledge.evidence("orange_juice").how == "none"
+    # Orange juice is juice: it never takes the orange's rows.
+    assert "orange" not in dict(knowledge.evidence("orange_juice").names) or (
+        knowledge.evidence("orange_juice").how == "base"
+    )
     # A compound WordNet lacks, head and all, takes the tables' own name of its head.
     assert knowledge.evidence("big_lego_duplo").names == (("lego_duplo", 1.0),)

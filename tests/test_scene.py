@@ -95,7 +95,7 @@ def bad(old: str, new: str) -> str:
         ),
         (bad("type: orange", "type: unicorn"), 15, ["unknown item type 'unicorn'", "item_types:"]),
         (bad("type: orange", "type: orang"), 15, ["unknown item type 'orang' (did you mean orange"]),
-        (bad("type: bathroom", "type: spa"), 7, ["unknown type 'spa'", "bathroom"]),
+        (bad("type: bathroom", "type: bathrom"), 7, ["unknown type 'bathrom' (did you mean bathroom?)"]),
         (bad("rooms: [main, bath]", "rooms: [main, attic]"), 9, ["unknown room 'attic'"]),
         (bad("start: [1.0, 1.0, 0.0]", "start: [20.0, 1.0, 0.0]"), 4, ["the start (20, 1) is in no room"]),
         (bad("id: table_1, model", "id: fridge_1, model"), 12, ["carrier id 'fridge_1' is used twice"]),
@@ -327,3 +327,13 @@ def test_bad_declarations_are_rejected_with_line_and_rule(text: str, line: int, 
     assert message.startswith(f"workshop.yaml:{line}:"), message
     for word in words:
         assert word in message, message
+
+
+def test_a_room_type_people_use_is_read_as_the_known_type_it_names(caplog: pytest.LogCaptureFixture) -> None:
+    assert loads_scene(GOOD.replace("type: bathroom", "type: washroom")).rooms[1].type == "bathroom"
+    assert loads_scene(GOOD.replace("type: living_room", "type: parlor")).rooms[0].type == "living_room"
+    # One WordNet lacks is kept as written, said once, and ranked as a room nothing is known of.
+    with caplog.at_level("WARNING", logger="godhs_bt"):
+        scene = loads_scene(GOOD.replace("type: bathroom", "type: mudroom"), "home.yaml")
+    assert scene.rooms[1].type == "mudroom"
+    assert "home.yaml:7: room 'bath': the room type 'mudroom' is none the reasoner knows" in caplog.text

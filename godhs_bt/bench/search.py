@@ -29,6 +29,10 @@ the searches and over the feasible ones, and no target found that was judged inf
 ``--set generated`` runs the shipped searches of homes the search was not built on instead: 200
 over 50 generated homes of 3 to 9 rooms, 3 kept and 1 misplaced target each (``sim/generated/``);
 every failed search is counted by its first cause (:mod:`godhs_bt.episodes.causes`).
+``--set everyday``: 80 searches over 20 more generated homes that declare everyday things the
+catalogue lacks under their own names (``sim/everyday.yaml``), two of those and two catalogue items
+kept where the home keeps them per home; target: the mean OSR of the declared names within 5 points
+of the catalogue names'.
 ``--quick``: one search in the studio (a few minutes: the baselines search most of it);
 ``--stride K`` every K-th search of the target file and ``--episodes N`` the first N, for a
 smaller run over the same homes.
@@ -62,6 +66,8 @@ TARGET_SUCCESS = 95.0
 TARGET_WALL_MIN = 30.0
 TARGET_PEAK_MB = 1536.0
 TARGET_FAULTY_OSR_POINTS = 5.0
+TARGET_NAMES_OSR_POINTS = 5.0
+TARGET_SETS = ("bundled", "generated", "everyday")
 QUICK_TARGETS = 1
 
 
@@ -311,6 +317,44 @@ def rows(results: Mapping[str, Any], fault_free: Mapping[str, Any] | None, full_
     return out
 
 
+def names_rows(results: Mapping[str, Any]) -> list[Row]:
+    """Per tree, the OSR of searches for names the catalogue lacks (a scene declares them under
+    their everyday names) beside that of catalogue names, when the run has both."""
+    from godhs_bt.catalogue import ITEMS
+
+    out: list[Row] = []
+    for tree in results["trees"]:
+        episodes = [r for r in results["episodes"] if r["key"]["tree"] == tree]
+        declared = [r for r in episodes if r["key"]["target"] not in ITEMS]
+        catalogue = [r for r in episodes if r["key"]["target"] in ITEMS]
+        if not declared or not catalogue:
+            continue
+        named, known = aggregate(declared), aggregate(catalogue)
+        out.append(
+            (
+                f"{tree} OSR, declared names (%)",
+                named["OSR"],
+                f"{named['episodes']} searches; success {named['success']}%",
+            )
+        )
+        out.append(
+            (
+                f"{tree} OSR, catalogue names (%)",
+                known["OSR"],
+                f"{known['episodes']} searches; success {known['success']}%",
+            )
+        )
+        out.append(
+            (
+                f"{tree} OSR declared - catalogue names (points)",
+                rounded(named["OSR"] - known["OSR"]),
+                "a name the tables lack costs the search",
+                at_most(TARGET_NAMES_OSR_POINTS),
+            )
+        )
+    return out
+
+
 def _fault_free(store: Any, results: Mapping[str, Any], targets: Sequence[Any]) -> dict[str, Any] | None:
     """For a run with faults: the same episodes' aggregates without them, when the store has them."""
     llm = str(results["llm"])
@@ -359,14 +403,22 @@ def main(
     ``target_set``: the shipped searches to run, ``bundled`` (the default) or ``generated``
     (:func:`~godhs_bt.episodes.targets.generated_targets_path`); ``targets``, a file of one's own.
     """
-    from godhs_bt.episodes.targets import default_targets_path, generated_targets_path, load_targets
+    from godhs_bt.episodes.targets import (
+        default_targets_path,
+        everyday_targets_path,
+        generated_targets_path,
+        load_targets,
+    )
 
     trees = tuple(trees or TREES)
     if target_set is not None and targets is not None:
         raise GodhsError("give --set or --targets, not both: --set names a shipped target file")
-    if target_set not in (None, "bundled", "generated"):
-        raise GodhsError(f"unknown target set '{target_set}'", choices=("bundled", "generated"))
-    shipped = generated_targets_path() if target_set == "generated" else default_targets_path()
+    if target_set not in (None, *TARGET_SETS):
+        raise GodhsError(f"unknown target set '{target_set}'", choices=TARGET_SETS)
+    shipped = {
+        "generated": generated_targets_path,
+        "everyday": everyday_targets_path,
+    }.get(target_set or "bundled", default_targets_path)()
     chosen = load_targets(targets or shipped)
     if scenes:
         known = sorted({t.scene for t in chosen})
@@ -408,7 +460,7 @@ def main(
         and set(trees) == set(TREES)
     )
     fault_free = _fault_free(store, results, chosen)
-    table_rows = rows(results, fault_free, full_run)
+    table_rows = rows(results, fault_free, full_run) + names_rows(results)
     name = "search" if llm == "prior" else f"search-{_slug(llm)}"
     results["targets"] = {
         row[0]: {"value": row[1], "target": str(row[3]) if len(row) == 4 else None} for row in table_rows

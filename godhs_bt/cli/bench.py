@@ -58,9 +58,10 @@ def add_parser(commands: Commands) -> None:
     search.add_argument(
         "--set",
         dest="target_set",
-        choices=("bundled", "generated"),
-        help="the shipped searches: bundled (the 81 in the bundled homes, the default) or generated "
-        "(200 in 50 generated homes)",
+        choices=("bundled", "generated", "everyday"),
+        help="the shipped searches: bundled (the 81 in the bundled homes, the default), generated "
+        "(200 in 50 generated homes) or everyday (80 in 20 generated homes that declare everyday things "
+        "the catalogue lacks)",
     )
     search.add_argument(
         "--targets", type=Path, metavar="FILE", help="a target file (default: the bundled 81)"

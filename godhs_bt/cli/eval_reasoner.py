@@ -60,6 +60,13 @@ def add_parser(commands: Commands) -> None:
         metavar="K",
         help="split the annotators into K groups; score on each the prior derived from the others",
     )
+    evaluate.add_argument(
+        "--withheld-names",
+        action="store_true",
+        help="withhold each item type's own evidence from the prior in turn and score its room and carrier "
+        "rankings under its name and a synonym beside the known names' (with --annotations, --scene or both; "
+        "--scene all for every bundled scene)",
+    )
     add_llm_options(evaluate)
     evaluate.set_defaults(handler=handle)
 
@@ -70,6 +77,8 @@ def handle(args: argparse.Namespace) -> int:
 
     from godhs_bt.errors import GodhsError
 
+    if args.withheld_names:
+        return _eval_withheld(args)
     if (args.annotations is None) == (not args.scene):
         raise GodhsError(
             "eval-reasoner takes either --annotations FILE (human placements) or --scene FILE|NAME "
@@ -106,6 +115,38 @@ def handle(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return EXIT_NOT_FOUND
+    return EXIT_FOUND
+
+
+def _eval_withheld(args: argparse.Namespace) -> int:
+    import json
+
+    from godhs_bt.errors import GodhsError
+    from godhs_bt.reasoning import withheld
+    from godhs_bt.sim.scene import bundled_scenes, load_scene, resolve_scene_path
+
+    if args.llm != "prior":
+        raise GodhsError("--withheld-names withholds evidence from the prior's tables; it needs --llm prior")
+    if args.annotations is None and not args.scene:
+        raise GodhsError(
+            "--withheld-names scores against --annotations FILE (human placements), --scene FILE|NAME "
+            "(repeatable; 'all' for every bundled scene), or both"
+        )
+    for option, value in (("--folds", args.folds), ("--limit", args.limit)):
+        if value is not None:
+            raise GodhsError(f"{option} does not go with --withheld-names")
+    if args.baseline:
+        raise GodhsError("--baseline does not go with --withheld-names")
+    results: dict[str, Any] = {}
+    if args.annotations is not None:
+        from godhs_bt.reasoning.evaluation import load_annotations
+
+        results["human placements"] = withheld.evaluate_placements(load_annotations(args.annotations))
+    if args.scene:
+        names = list(bundled_scenes()) if args.scene == ["all"] else args.scene
+        scenes = [load_scene(resolve_scene_path(name)) for name in names]
+        results["scenes " + ",".join(s.name for s in scenes)] = withheld.evaluate_scenes(scenes)
+    print(withheld.markdown(results) if args.md else json.dumps(results))
     return EXIT_FOUND
 
 

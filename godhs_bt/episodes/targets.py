@@ -115,6 +115,15 @@ def generated_targets_path() -> Path:
     return Path(str(resources.files("godhs_bt.sim").joinpath("generated").joinpath("targets.yaml")))
 
 
+def everyday_targets_path() -> Path:
+    """The target file of ``bench search --set everyday``: 80 searches over 20 generated homes that
+    declare everyday things the catalogue lacks (``sim/generated/everyday.yaml``, beside the
+    homes; made by ``scripts/make_generated_set.py``)."""
+    from importlib import resources
+
+    return Path(str(resources.files("godhs_bt.sim").joinpath("generated").joinpath("everyday.yaml")))
+
+
 def load_targets(path: str | Path) -> list[SearchTarget]:
     """Load and check a target file (see the module docstring).
 
@@ -289,6 +298,7 @@ __all__ = [
     "TargetFileError",
     "default_targets_path",
     "draw_targets",
+    "everyday_targets_path",
     "generated_targets_path",
     "load_targets",
     "place_target",

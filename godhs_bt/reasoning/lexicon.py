@@ -78,19 +78,39 @@ class Lexicon:
         return _information_content(self._parents)
 
     def __contains__(self, name: object) -> bool:
-        return name in self._senses
+        return isinstance(name, str) and self._lemma_of(name) is not None
 
     def senses(self, name: str) -> tuple[tuple[int, ...], bool]:
         """The senses of ``name`` (a :func:`~godhs_bt.reasoning.labels.clean_label` form), and
-        whether they are its head's (a compound WordNet lacks, read as a kind of its head)."""
-        if name in self._senses:
-            return tuple(self._senses[name]), False
+        whether they are its head's (a compound WordNet lacks, read as a kind of its head).
+
+        A name is looked up as written, then as WordNet's lemma of the same letters written in one
+        word or several (``hairdryer`` is ``hair_dryer``), then in the singular when it ends in an
+        ``s`` the labels keep (``keys``).
+        """
+        if (own := self._lemma_of(name)) is not None:
+            return tuple(self._senses[own]), False
         words = name.split("_")
         for start in range(1, len(words)):
-            head = "_".join(words[start:])
-            if head in self._senses:
+            if (head := self._lemma_of("_".join(words[start:]))) is not None:
                 return tuple(self._senses[head]), True
         return (), False
+
+    def _lemma_of(self, name: str) -> str | None:
+        for form in (name, name[:-1] if name.endswith("s") and not name.endswith("ss") else name):
+            if form in self._senses:
+                return form
+            if (joined := self._joined.get(form.replace("_", ""))) is not None:
+                return joined
+        return None
+
+    @cached_property
+    def _joined(self) -> dict[str, str]:
+        # Lemmas by their letters alone; the first lemma of a spelling wins (sorted, so stable).
+        joined: dict[str, str] = {}
+        for lemma in sorted(self._senses):
+            joined.setdefault(lemma.replace("_", ""), lemma)
+        return joined
 
     def synonyms(self, name: str) -> tuple[str, ...]:
         """The other lemmas of the first (commonest) sense of ``name``; none for a name WordNet lacks.

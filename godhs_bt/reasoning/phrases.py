@@ -184,3 +184,37 @@ def closest_classes(name: str, classes: list[str], limit: int = CLOSEST) -> list
         spelling = difflib.get_close_matches(name, by_name, n=3, cutoff=0.0)
     ordered = list(dict.fromkeys([*meaning, *spelling]))[:limit]
     return [by_name[c] for c in ordered]
+
+
+# A room name the tables lack is read as a known type only when WordNet puts them this close: a
+# larder is a storeroom (0.90), a boudoir a bedroom (0.87); a sunroom and a bedroom (0.57) are only
+# both rooms, and a room's type says where things are only when it says which room it is.
+ROOM_FLOOR = 0.8
+
+
+def resolve_room_type(name: str, known: Collection[str]) -> tuple[str | None, str]:
+    """The known room type that the room name ``name`` denotes, and how it matched.
+
+    The :func:`~godhs_bt.reasoning.labels.resolve` of the name among ``known`` (its documented
+    synonyms: a pantry is a kitchen, a nursery a kids' room; a compound's known words), else the
+    lexicon's nearest type at least :data:`ROOM_FLOOR` similar that the name is a kind of (a larder
+    is a storage room; a bare "room" is no type); else None, ``unknown``: the reasoner
+    ranks such a room after the rooms it knows to suit the target, as it does any room it cannot
+    tell anything of.
+    """
+    from godhs_bt.reasoning.labels import normalise, resolve
+
+    found = resolve(name, known, "room")
+    if found is not None:
+        return found, "exact" if found == name else "synonym"
+    from godhs_bt.reasoning.lexicon import shipped
+
+    # Only a type the name is a kind of (or a synonym of): a "room" is no exercise room.
+    nearest = [
+        like
+        for like in shipped().most_like(normalise(name, "room"), known, limit=5, at_least=ROOM_FLOOR)
+        if like.relation in ("synonym", "hypernym")
+    ]
+    if nearest:
+        return nearest[0].name, f"lexicon ({nearest[0].relation}, {nearest[0].similarity:.2f})"
+    return None, "unknown"

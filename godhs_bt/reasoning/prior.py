@@ -19,7 +19,8 @@ target the tables have no evidence for is ranked with the evidence of the known 
 like (:meth:`Knowledge.evidence`): the names the scene says it is kept like (``query.target_like``),
 else the lexicon's nearest names (:mod:`godhs_bt.reasoning.lexicon`: synonyms, hypernyms, hyponyms
 and siblings, each weighted by its similarity), else, for a compound the lexicon lacks, its known
-head; the reply's note names the proxies. A carrier is scored by its Housekeep rate in the context
+head, else every known thing alike (where things in general are kept); the reply's note names the
+proxies. A carrier is scored by its Housekeep rate in the context
 of ``query.room`` (when the tables know that room) plus CURATED_WEIGHT times its curated evidence,
 the pooled rate plus the same breaking ties. A room of ``sort_rooms`` is scored by its type's
 likelihood, raised by the curated evidence for the target summed over the furniture
@@ -61,9 +62,9 @@ FURNITURE_WEIGHT = 1.0
 # thing (sneaker -> shoe) takes that thing's evidence alone, and one among several kin (yogurt ->
 # milk, cheese, butter) takes theirs together; below the floor, kinship is too remote to say where a
 # thing is kept (a charger and a comb are both "devices").
-PROXY_LIMIT = 3
-PROXY_FLOOR = 0.7
-PROXY_SPREAD = 0.1
+PROXY_LIMIT = 5
+PROXY_FLOOR = 0.65
+PROXY_SPREAD = 0.15
 
 
 @dataclass(frozen=True)
@@ -74,7 +75,8 @@ class Evidence:
         names: (known name, weight) pairs; weights are relative (they are normalised when mixed).
         how: ``known`` (the tables' own name), ``like`` (the scene's hints), ``lexicon`` (the
             lexicon's nearest names), ``compound`` (the known head of a compound name the lexicon
-            lacks) or ``none``.
+            lacks) or ``base`` (nothing like it: every known name alike, where things in general
+            are kept).
         relations: per proxy, its relation to the target in the lexicon (``lexicon`` only).
     """
 
@@ -83,9 +85,12 @@ class Evidence:
     relations: tuple[str, ...] = ()
 
     def note(self, target: str) -> str | None:
-        """The reply's note: the proxies used, or None when the target is known (or nothing is)."""
-        if self.how in ("known", "none"):
-            return None if self.how == "known" else f"no evidence for {target}: generic order"
+        """The reply's note: the proxies used, or None when the target is known."""
+        if self.how == "known":
+            return None
+        if self.how == "base":
+            count = len(self.names)
+            return f"no evidence for {target} nor anything like it: where the {count} known things are kept"
         parts = [
             f"{name} {weight:.2f}" + (f" ({self.relations[i]})" if self.relations else "")
             for i, (name, weight) in enumerate(self.names)
@@ -116,14 +121,21 @@ class Knowledge:
         }
         self._resolved: dict[tuple[str, LabelKind], str | None] = {}
         self._evidence: dict[tuple[str, tuple[str, ...]], Evidence] = {}
+        self._mixed: dict[tuple[int, Evidence], dict[str, float]] = {}
         # The object names with evidence of both kinds, carriers and rooms: what a proxy may be.
         self.evidenced = frozenset(likelihoods) & frozenset(self.rooms["likelihoods"])
 
     def resolve(self, label: str, kind: LabelKind) -> str | None:
-        """The vocabulary word ``label`` names as a ``kind``, or None."""
+        """The vocabulary word ``label`` names as a ``kind``, or None; a room name also by the
+        lexicon (:func:`godhs_bt.reasoning.phrases.resolve_room_type`: a larder is a storage room)."""
         key = (label, kind)
         if key not in self._resolved:
-            self._resolved[key] = resolve(label, self.vocabulary[kind], kind)
+            if kind == "room":
+                from godhs_bt.reasoning.phrases import resolve_room_type
+
+                self._resolved[key] = resolve_room_type(label, self.vocabulary[kind])[0]
+            else:
+                self._resolved[key] = resolve(label, self.vocabulary[kind], kind)
         return self._resolved[key]
 
     def resolve_any(self, label: str) -> str | None:
@@ -153,25 +165,31 @@ class Knowledge:
             return Evidence(
                 tuple((k.name, k.similarity) for k in kept), "lexicon", tuple(k.relation for k in kept)
             )
-        if lexicon().senses(name)[0]:
-            return Evidence((), "none")
         # A name the lexicon lacks altogether: its head, the last words the tables know (a
         # compound is a kind of its head: "kitchen_towel" is a towel, "orange_juice" no orange).
-        words = name.split("_")
+        words = name.split("_") if not lexicon().senses(name)[0] else []
         for start in range(1, len(words)):
             head = normalise("_".join(words[start:]), "object")
             if head in self.evidenced:
                 return Evidence(((head, 1.0),), "compound")
-        return Evidence((), "none")
+        # Nothing like it is known: the base rate, where things in general are kept, which ranks
+        # better than any fixed order (measured by eval-reasoner --withheld-names).
+        return Evidence(tuple((n, 1.0) for n in sorted(self.evidenced)), "base")
 
-    def mixed(self, rows: Mapping[str, Mapping[str, float]], evidence: Evidence) -> dict[str, float]:
-        """The weighted mean of ``rows[name]`` over the evidence's names (missing rows count as 0)."""
-        total = sum(weight for _, weight in evidence.names)
-        mean: dict[str, float] = {}
-        for name, weight in evidence.names:
-            for key, value in rows.get(name, {}).items():
-                mean[key] = mean.get(key, 0.0) + value * weight / total
-        return mean
+    def mixed(self, rows: Mapping[str, Mapping[str, float]], evidence: Evidence) -> Mapping[str, float]:
+        """The weighted mean of ``rows[name]`` over the evidence's names (missing rows count as 0),
+        memoised per table (``rows`` is one of this knowledge's own tables)."""
+        if evidence.how == "known":
+            return rows.get(evidence.names[0][0], {})
+        key = (id(rows), evidence)
+        if key not in self._mixed:
+            total = sum(weight for _, weight in evidence.names)
+            mean: dict[str, float] = {}
+            for name, weight in evidence.names:
+                for label, value in rows.get(name, {}).items():
+                    mean[label] = mean.get(label, 0.0) + value * weight / total
+            self._mixed[key] = mean
+        return self._mixed[key]
 
     def alike_room_types(self) -> dict[str, frozenset[str]]:
         """Per room type, the types the tables cannot tell apart from it (itself included).
@@ -290,9 +308,14 @@ class PriorBackend:
         """Answer `request.query` as JSON text ``{"answer": [...]}`` over its candidates; the
         reply's note names the proxies a target without evidence was ranked with."""
         query = request.query
-        note = None
+        notes = []
         if query.target and query.kind in ("sort_rooms", "sort_carriers", "classify_carriers"):
-            note = self._evidence(query).note(query.target)
+            notes.append(self._evidence(query).note(query.target))
+        rooms = query.candidates if query.kind in ("sort_rooms", "infer_room") else (query.room,)
+        unknown = [r for r in rooms if r and self.knowledge.resolve(r, "room") is None]
+        if unknown:
+            notes.append(f"room types it knows nothing of, ranked as such: {', '.join(unknown)}")
+        note = "; ".join(n for n in notes if n) or None
         return Reply(text=json.dumps({"answer": self.answer(query)}), model=self.model, note=note)
 
     def _evidence(self, query: Query) -> Evidence:
