@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -64,3 +65,22 @@ def test_bad_options_are_usage_errors_naming_the_option(
     assert main(["bench", "ticks", "--workers", "2", "--out", str(tmp_path)]) == 2
     assert "bench ticks has no --workers (it is for bench search)" in capsys.readouterr().err
     assert not (tmp_path / "search_episodes").exists()
+
+
+def test_a_run_with_declared_and_catalogue_names_reports_their_osr_side_by_side() -> None:
+    from godhs_bt.bench.search import names_rows
+
+    def record(target: str, osr: float) -> dict[str, Any]:
+        return {"key": {"tree": "godhs", "target": target}, "outcome": "found", "found": True, "OSR": osr}
+
+    results = {
+        "trees": ["godhs"],
+        "episodes": [record("novel", 30.0), record("orange", 20.0), record("apple", 22.0)],
+    }
+    rows = {row[0]: row for row in names_rows(results)}
+    assert rows["godhs OSR, declared names (%)"][1] == 30.0
+    assert rows["godhs OSR, catalogue names (%)"][1] == 21.0
+    gap = rows["godhs OSR declared - catalogue names (points)"]
+    assert gap[1] == 9.0 and "5" in str(gap[3])
+    # A run of catalogue names only has no such rows.
+    assert names_rows({"trees": ["godhs"], "episodes": [record("orange", 20.0)]}) == []

@@ -34,6 +34,13 @@ def add_parser(commands: Commands) -> None:
         "--placements", type=Path, metavar="FILE", help="placement table of items (default: the shipped one)"
     )
     generate.add_argument(
+        "--everyday",
+        type=int,
+        default=0,
+        metavar="N",
+        help="also N everyday things the catalogue lacks, declared under their own names (0)",
+    )
+    generate.add_argument(
         "-o", "--output", type=Path, required=True, metavar="FILE", help="the scene file to write"
     )
     check = scene_commands.add_parser(
@@ -62,7 +69,7 @@ def handle(args: argparse.Namespace) -> int:
         from godhs_bt.sim.generator import generate, load_placements
 
         placements = load_placements(args.placements) if args.placements is not None else None
-        text = generate(args.seed, args.rooms, placements)
+        text = generate(args.seed, args.rooms, placements, everyday=args.everyday)
         try:
             args.output.parent.mkdir(parents=True, exist_ok=True)
             args.output.write_text(text, encoding="utf-8")
