@@ -286,6 +286,19 @@ class SceneGeometry(Protocol):
         ...
 
 
+@dataclass(frozen=True)
+class ItemClass:
+    """What a perception's class list says of one item class besides its name.
+
+    Attributes:
+        category: its group (one of :data:`godhs_bt.catalogue.ITEM_CATEGORIES`: clothes, tools, ...).
+        like: names of things it is kept like (a scene's ``like:`` hints); empty for most.
+    """
+
+    category: str = "other"
+    like: tuple[str, ...] = ()
+
+
 @runtime_checkable
 class ItemClasses(Protocol):
     """A perception that recognises a closed set of item classes (a segmentation network's list).
@@ -296,9 +309,9 @@ class ItemClasses(Protocol):
     takes any phrase.
     """
 
-    def item_classes(self) -> Mapping[str, tuple[str, ...]]:
-        """Every item class the perception names, each with the names of things it is kept like
-        (a scene's ``like:`` hints; empty for most)."""
+    def item_classes(self) -> Mapping[str, ItemClass]:
+        """Every item class the perception names, with its group and the names of things it is
+        kept like."""
         ...
 
 
@@ -320,6 +333,7 @@ __all__ = [
     "CarrierSurface",
     "Clock",
     "FloorMap",
+    "ItemClass",
     "ItemClasses",
     "Lidar",
     "Motion",

@@ -45,6 +45,8 @@ class Services:
         likes: per item class, the names of things it is kept like (a scene's ``like:``
             hints); a query about such a target carries them
             (:attr:`godhs_bt.reasoning.query.Query.target_like`).
+        categories: per item class, its group (clothes, tools, ...), which a query about it
+            carries too (:attr:`godhs_bt.reasoning.query.Query.target_category`).
     """
 
     llm: Backend | None = None
@@ -56,6 +58,7 @@ class Services:
     _llm_pool: futures.ThreadPoolExecutor | None = field(default=None, init=False, repr=False, compare=False)
     caches: Caches = field(default_factory=Caches)
     likes: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    categories: dict[str, str] = field(default_factory=dict)
 
     def llm_pool(self) -> futures.ThreadPoolExecutor:
         """The threads the language-model queries run on, started on first use (a tree built

@@ -39,6 +39,7 @@ from godhs_bt.world import World, create_world, provided_by
 
 if TYPE_CHECKING:
     from godhs_bt.bt.spec import Spec
+    from godhs_bt.capabilities import ItemClass
     from godhs_bt.reasoning.cache import ResponseCache
     from godhs_bt.reasoning.phrases import Resolution
     from godhs_bt.reasoning.query import Backend
@@ -166,11 +167,13 @@ class Session:
             )
             initial = spec.initial_blackboard(tree) if spec is not None else {}
             initial.update({_absolute(k): v for k, v in (blackboard or {}).items()})
-            self.target, likes = _ground_target(initial.get(TARGET_KEY), self.world)
+            self.target, classes = _ground_target(initial.get(TARGET_KEY), self.world)
             if self.target is not None:
                 initial[TARGET_KEY] = self.target.name
-                if likes:
-                    self.services.likes = dict(likes)
+                self.services.likes = {c: k.like for c, k in classes.items() if k.like}
+                self.services.categories = {
+                    c: k.category for c, k in classes.items() if k.category != "other"
+                }
             self.episode = Episode(
                 root, self.world, initial, self.services, self.events, rate_hz=rate_hz, llm_time=llm_time
             )
@@ -179,7 +182,7 @@ class Session:
                 self.log(self._spec_record(tree, llm))
                 self.events.listen(self.log)
             if self.target is not None:
-                like = likes.get(self.target.name)
+                like = self.services.likes.get(self.target.name)
                 self.events.emit(Target(**self.target.record(), like=list(like) if like else None))
         except BaseException:
             self.close()
@@ -330,10 +333,8 @@ def open_services(
     return services
 
 
-def _ground_target(
-    phrase: Any, world: World | None
-) -> tuple[Resolution | None, Mapping[str, tuple[str, ...]]]:
-    """The target phrase resolved among the world's item classes, and the classes' hints.
+def _ground_target(phrase: Any, world: World | None) -> tuple[Resolution | None, Mapping[str, ItemClass]]:
+    """The target phrase resolved among the world's item classes, and the classes.
 
     A world whose perception names a closed set of classes grounds it strictly; any other (an
     open vocabulary, or no world) resolves it to a catalogue class where one matches, else to the
@@ -346,7 +347,7 @@ def _ground_target(
         return None, {}
     if isinstance(world, ItemClasses):
         classes = world.item_classes()
-        return resolve_target(phrase, classes), {c: tuple(like) for c, like in classes.items() if like}
+        return resolve_target(phrase, classes), classes
     from godhs_bt.catalogue import ITEMS
 
     return resolve_target(phrase, ITEMS, closed=False), {}

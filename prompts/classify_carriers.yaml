@@ -1,7 +1,8 @@
 # Prompt for classify_carriers: which observed objects are carriers (furniture, devices)
 # that could hold the target. Placeholders: {target}, {candidates} (observed labels), {objects};
 # in context lines, rendered only when the query has them, also {room} (the room's type) and
-# {target_like} (names of things the target is kept like, as its scene declares them).
+# {target_like} (names of things the target is kept like, as its scene declares them) and
+# {target_category} (its group: clothes, tools, ...).
 system: >-
   You are the carrier-classification module of a household search robot. A carrier is a
   piece of furniture or a device on or in which small objects can be placed. You always
@@ -17,6 +18,7 @@ constraints:
 context:
   room: "The objects were seen in a room of type {room}."
   target_like: "{target} is kept where these are kept: {target_like}."
+  target_category: "{target} is of the kind {target_category}."
 allowed_outputs: "Observed objects: {candidates}"
 examples:
   - input: 'target "orange"; objects ["fridge", "cup", "table", "plant"]'

@@ -2,7 +2,7 @@
 # Placeholders: {target}, {candidates} (carriers), {objects} (other labels seen in the room);
 # in context lines, rendered only when the query has them, also {room} (the room's type) and
 # {searched} (carriers searched in vain), and {target_like} (names of things the target is kept
-# like, as its scene declares them).
+# like, as its scene declares them), and {target_category} (its group: clothes, tools, ...).
 system: >-
   You are the carrier-planning module of a household search robot. You decide where an
   object is most likely to be found and you always reply with JSON only.
@@ -17,6 +17,7 @@ context:
   room: "The carriers are in a room of type {room}."
   searched: "Carriers already searched without finding {target}: {searched}. Rank them last."
   target_like: "{target} is kept where these are kept: {target_like}."
+  target_category: "{target} is of the kind {target_category}."
 allowed_outputs: "Carriers: {candidates}"
 examples:
   - input: 'target "orange"; carriers ["sofa", "fridge", "table"]'

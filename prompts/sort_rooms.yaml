@@ -2,7 +2,8 @@
 # Placeholders: {target}, {candidates} (room names), {objects} (labels seen in the scene);
 # in context lines, rendered only when the query has them, also {room_objects} (the objects
 # seen in each room, a JSON object), {searched} (rooms searched in vain) and {target_like}
-# (names of things the target is kept like, as its scene declares them).
+# (names of things the target is kept like, as its scene declares them) and
+# {target_category} (its group: clothes, tools, ...).
 system: >-
   You are the room-planning module of a household search robot. You decide where an object
   is most likely to be found and you always reply with JSON only.
@@ -19,6 +20,7 @@ context:
     kept is more likely.
   searched: "Rooms already searched without finding {target}: {searched}. Rank them last."
   target_like: "{target} is kept where these are kept: {target_like}."
+  target_category: "{target} is of the kind {target_category}."
 allowed_outputs: "Rooms: {candidates}"
 examples:
   - input: 'target "orange"; rooms ["bathroom", "living_room", "kitchen"]'

@@ -36,7 +36,7 @@ from typing import Any
 
 import numpy as np
 
-from godhs_bt.capabilities import CarrierJoint, CarrierSurface, FloorMap
+from godhs_bt.capabilities import CarrierJoint, CarrierSurface, FloorMap, ItemClass
 from godhs_bt.catalogue import ITEMS, MODELS, CarrierModel
 from godhs_bt.errors import WorldError
 from godhs_bt.robots.config import RobotConfig, load_robot_config
@@ -297,11 +297,11 @@ class DarkoWorld:
         declared = self.scene_model.scene.carrier_models if self.scene_model is not None else {}
         return {**MODELS, **declared}
 
-    def item_classes(self) -> dict[str, tuple[str, ...]]:
-        """The catalogue's item types and the scene's, with the scene's ``like:`` hints
-        (:class:`godhs_bt.capabilities.ItemClasses`)."""
+    def item_classes(self) -> dict[str, ItemClass]:
+        """The catalogue's item types and the scene's, with their categories and the scene's
+        ``like:`` hints (:class:`godhs_bt.capabilities.ItemClasses`)."""
         declared = self.scene_model.scene.item_types if self.scene_model is not None else {}
-        return {**{name: () for name in ITEMS}, **{name: kind.like for name, kind in declared.items()}}
+        return {name: ItemClass(kind.category, kind.like) for name, kind in {**ITEMS, **declared}.items()}
 
     @functools.cached_property
     def _classes(self) -> dict[int, str]:

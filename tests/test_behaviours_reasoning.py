@@ -217,12 +217,14 @@ def test_a_query_about_a_target_the_scene_gave_hints_for_carries_them() -> None:
     from godhs_bt.services import Services
 
     llm = ScriptedLLM(['{"answer": ["desk", "fridge"]}'])
-    services = Services(llm=llm, likes={"glue_stick": ("pen", "folder")})
+    services = Services(
+        llm=llm, likes={"glue_stick": ("pen", "folder")}, categories={"glue_stick": "stationery"}
+    )
     try:
         submit(services, Query("sort_carriers", ("fridge", "desk"), target="glue_stick")).result(timeout=10)
     finally:
         services.close()
     (request,) = llm.requests
-    assert request.query.target_like == ("pen", "folder")
+    assert request.query.target_like == ("pen", "folder") and request.query.target_category == "stationery"
     # The prompt says it, so a language model can use it too.
     assert "glue_stick is kept where these are kept" in request.messages[-1]["content"].replace('"', "")

@@ -332,3 +332,16 @@ def test_a_known_name_needs_no_proxy_and_a_remote_one_gets_none_of_its_words() -
     )
     # A compound WordNet lacks, head and all, takes the tables' own name of its head.
     assert knowledge.evidence("big_lego_duplo").names == (("lego_duplo", 1.0),)
+
+
+def test_a_name_like_nothing_known_takes_the_things_of_its_group_when_the_class_list_gives_one() -> None:
+    knowledge = shipped()
+    # WordNet lacks "hoodie"; the scene declares it clothes.
+    evidence = knowledge.evidence("hoodie", (), "clothes")
+    assert evidence.how == "category" and {"sock", "shirt", "sweater"} <= dict(evidence.names).keys()
+    assert knowledge.evidence("hoodie").how == "base"
+    # A name the lexicon places takes its kin first; "other" says nothing.
+    assert knowledge.evidence("novel", (), "stationery").how == "lexicon"
+    assert knowledge.evidence("zorblax", (), "other").how == "base"
+    hooded = Query("sort_carriers", tuple(MODELS), target="hoodie", target_category="clothes")
+    assert "by proxy (category)" in (PriorBackend().complete(Request(hooded, (), {})).note or "")

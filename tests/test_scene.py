@@ -246,7 +246,8 @@ def test_declared_types_build_in_the_world_and_segment_by_their_names() -> None:
     with DarkoWorld(scene=scene, fidelity="kinematic") as world:
         # The perception's closed set: the catalogue's classes and the scene's, with their hints.
         classes = world.item_classes()
-        assert classes["glue_stick"] == ("pen", "folder") and classes["orange"] == () and "stapler" in classes
+        assert classes["glue_stick"].like == ("pen", "folder") and classes["orange"].like == ()
+        assert classes["stapler"].category == "stationery" and classes["orange"].category == "food"
         for name, value in zip(world.config.arm.joints, LOOK_POSE, strict=True):
             index = world.robot.joint_index(name)
             pybullet.resetJointState(world.robot.body, index, value, physicsClientId=world.physics.client)

@@ -58,11 +58,14 @@ def emit_answer(
 def submit(services: Services, query: Query) -> Future[Answer]:
     """Ask ``query`` of ``services.llm`` on the session's query threads, with its prompts and
     cache; the runner paces the world's time by the answer while it is pending. A query about a
-    target the scene gave hints for (``services.likes``) carries them."""
+    target the scene gave hints for (``services.likes``, ``services.categories``) carries them."""
     assert services.llm is not None
     like = services.likes.get(query.target or "")
     if like and not query.target_like:
         query = dataclasses.replace(query, target_like=like)
+    category = services.categories.get(query.target or "")
+    if category and query.target_category is None:
+        query = dataclasses.replace(query, target_category=category)
     future = services.llm_pool().submit(
         ask, query, services.llm, prompts=services.prompts, cache=services.cache
     )

@@ -19,12 +19,13 @@ target the tables have no evidence for is ranked with the evidence of the known 
 like (:meth:`Knowledge.evidence`): the names the scene says it is kept like (``query.target_like``),
 else the lexicon's nearest names (:mod:`godhs_bt.reasoning.lexicon`: synonyms, hypernyms, hyponyms
 and siblings, each weighted by its similarity), else, for a compound the lexicon lacks, its known
-head, else every known thing alike (where things in general are kept); the reply's note names the
-proxies. A carrier is scored by its Housekeep rate in the context
-of ``query.room`` (when the tables know that room) plus CURATED_WEIGHT times its curated evidence,
-the pooled rate plus the same breaking ties. A room of ``sort_rooms`` is scored by its type's
-likelihood, raised by the curated evidence for the target summed over the furniture
-``query.room_objects`` lists there (FURNITURE_WEIGHT). Rankings put, in
+head, else the catalogue's things of its group (``query.target_category``: clothes, tools), else
+every known thing alike (where things in general are kept); the reply's note names the proxies. A
+carrier is scored by its Housekeep rate in the context of ``query.room`` (when the tables know that
+room) plus CURATED_WEIGHT times its curated evidence, the pooled rate plus the same breaking ties. A
+room of ``sort_rooms`` is scored by its type's likelihood, raised by the curated evidence for the
+target summed over the furniture ``query.room_objects`` lists there (FURNITURE_WEIGHT). Rankings
+put, in
 order: known plausible candidates (by score, then the generic order, then as given), candidates that
 match nothing, known implausible ones, and last those in ``query.searched``, searched already in vain.
 ``classify_carriers`` keeps the plausible ones and those that match nothing (a carrier model only a
@@ -75,8 +76,8 @@ class Evidence:
         names: (known name, weight) pairs; weights are relative (they are normalised when mixed).
         how: ``known`` (the tables' own name), ``like`` (the scene's hints), ``lexicon`` (the
             lexicon's nearest names), ``compound`` (the known head of a compound name the lexicon
-            lacks) or ``base`` (nothing like it: every known name alike, where things in general
-            are kept).
+            lacks), ``category`` (the catalogue's things of the group the class list gives) or
+            ``base`` (nothing like it: every known name alike, where things in general are kept).
         relations: per proxy, its relation to the target in the lexicon (``lexicon`` only).
     """
 
@@ -120,7 +121,7 @@ class Knowledge:
             "room": frozenset(self.rooms["room_types"]) | frozenset(in_room),
         }
         self._resolved: dict[tuple[str, LabelKind], str | None] = {}
-        self._evidence: dict[tuple[str, tuple[str, ...]], Evidence] = {}
+        self._evidence: dict[tuple[str, tuple[str, ...], str | None], Evidence] = {}
         self._mixed: dict[tuple[int, Evidence], dict[str, float]] = {}
         # The object names with evidence of both kinds, carriers and rooms: what a proxy may be.
         self.evidenced = frozenset(likelihoods) & frozenset(self.rooms["likelihoods"])
@@ -142,14 +143,14 @@ class Knowledge:
         """The vocabulary word ``label`` names as an object, else as a carrier, or None."""
         return self.resolve(label, "object") or self.resolve(label, "carrier")
 
-    def evidence(self, target: str, like: tuple[str, ...] = ()) -> Evidence:
+    def evidence(self, target: str, like: tuple[str, ...] = (), category: str | None = None) -> Evidence:
         """The known names whose evidence ranks ``target`` (see the module docstring), memoised."""
-        key = (target, like)
+        key = (target, like, category)
         if key not in self._evidence:
-            self._evidence[key] = self._find_evidence(target, like)
+            self._evidence[key] = self._find_evidence(target, like, category)
         return self._evidence[key]
 
-    def _find_evidence(self, target: str, like: tuple[str, ...]) -> Evidence:
+    def _find_evidence(self, target: str, like: tuple[str, ...], category: str | None) -> Evidence:
         name = normalise(target, "object")
         if name in self.evidenced:
             return Evidence(((name, 1.0),), "known")
@@ -172,6 +173,11 @@ class Knowledge:
             head = normalise("_".join(words[start:]), "object")
             if head in self.evidenced:
                 return Evidence(((head, 1.0),), "compound")
+        # Nothing like it is known by name: the catalogue's things of its group, when the
+        # perception's class list gives one (a hoodie is clothes, a phone charger electronics).
+        group = _catalogue_group(category, self.evidenced)
+        if group:
+            return Evidence(tuple((n, 1.0) for n in group), "category")
         # Nothing like it is known: the base rate, where things in general are kept, which ranks
         # better than any fixed order (measured by eval-reasoner --withheld-names).
         return Evidence(tuple((n, 1.0) for n in sorted(self.evidenced)), "base")
@@ -225,6 +231,17 @@ class Knowledge:
             else:
                 known[label] = name
         return known, tuple(unknown)
+
+
+def _catalogue_group(category: str | None, evidenced: frozenset[str]) -> tuple[str, ...]:
+    """The catalogue's item types of ``category`` that have evidence (none for ``other``)."""
+    if not category or category == "other":
+        return ()
+    from godhs_bt.catalogue import ITEMS
+
+    return tuple(
+        sorted(name for name, kind in ITEMS.items() if kind.category == category and name in evidenced)
+    )
 
 
 def _label_roles(query: Query, knowledge: Knowledge) -> list[tuple[str, Callable[[str], str | None]]]:
@@ -319,7 +336,7 @@ class PriorBackend:
         return Reply(text=json.dumps({"answer": self.answer(query)}), model=self.model, note=note)
 
     def _evidence(self, query: Query) -> Evidence:
-        return self.knowledge.evidence(query.target or "", query.target_like)
+        return self.knowledge.evidence(query.target or "", query.target_like, query.target_category)
 
     def answer(self, query: Query) -> list[str]:
         """The answer list for one query."""

@@ -30,7 +30,7 @@ OPTIONAL_KEYS = ("context",)
 PLACEHOLDERS = ("target", "candidates", "objects")
 # The Query fields a context line may render; each is also a placeholder, allowed in context
 # lines only, since elsewhere it would render as an empty value when the query lacks it.
-CONTEXT_FIELDS = ("room", "room_objects", "searched", "target_like")
+CONTEXT_FIELDS = ("room", "room_objects", "searched", "target_like", "target_category")
 # A placeholder is a bare word in braces; JSON in a template ({"answer": ...}) never matches.
 _PLACEHOLDER = re.compile(r"\{([A-Za-z_][A-Za-z0-9_]*)\}")
 
@@ -62,6 +62,7 @@ class PromptTemplate:
             "room_objects": {room: list(labels) for room, labels in query.room_objects},
             "searched": list(query.searched),
             "target_like": list(query.target_like),
+            "target_category": query.target_category,
         }
         values = {
             "target": json.dumps(query.target or "", ensure_ascii=False),

@@ -52,6 +52,8 @@ class Query:
             after a failed search).
         target_like: names of things the target is kept like, as the scene that declares the
             target's class says (``like: [stuffed_toy]``); for a name the answerer may not know.
+        target_category: the group of the target's class (clothes, tools, ...: the catalogue's
+            categories), as the perception's class list gives it; None when unknown.
     """
 
     kind: QueryKind
@@ -62,6 +64,7 @@ class Query:
     room_objects: tuple[tuple[str, tuple[str, ...]], ...] = ()
     searched: tuple[str, ...] = ()
     target_like: tuple[str, ...] = ()
+    target_category: str | None = None
 
 
 @dataclass(frozen=True)
