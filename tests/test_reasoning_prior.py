@@ -345,3 +345,16 @@ def test_a_name_like_nothing_known_takes_the_things_of_its_group_when_the_class_
     assert knowledge.evidence("zorblax", (), "other").how == "base"
     hooded = Query("sort_carriers", tuple(MODELS), target="hoodie", target_category="clothes")
     assert "by proxy (category)" in (PriorBackend().complete(Request(hooded, (), {})).note or "")
+
+
+def test_a_compounds_modifier_that_names_a_room_or_carrier_says_where_it_is_kept() -> None:
+    knowledge = shipped()
+    assert knowledge.places("kitchen_towel") == (frozenset({"kitchen"}), frozenset())
+    assert knowledge.places("desk_lamp") == (frozenset(), frozenset({"desk"}))
+    assert knowledge.places("coffee_mug") == (frozenset(), frozenset())
+    # The kitchen towel is ranked in the kitchen, where a towel alone is not.
+    rooms = ("bathroom", "kitchen", "bedroom")
+    assert ask(Query("sort_rooms", rooms, target="towel"))[0] != "kitchen"
+    assert ask(Query("sort_rooms", rooms, target="kitchen_towel"))[0] == "kitchen"
+    # A name with evidence of its own keeps it: the tables know where a desk lamp is.
+    assert knowledge.evidence("desk_lamp").how == "known"

@@ -63,6 +63,12 @@ FURNITURE_WEIGHT = 1.0
 # thing (sneaker -> shoe) takes that thing's evidence alone, and one among several kin (yogurt ->
 # milk, cheese, butter) takes theirs together; below the floor, kinship is too remote to say where a
 # thing is kept (a charger and a comb are both "devices").
+# A compound whose modifier names a room or a piece of furniture says where it is kept (a kitchen
+# towel, a bath sheet, a desk lamp, toilet paper): a named room's likelihood is raised by
+# PLACE_WEIGHT times the likeliest candidate room's, and a named carrier counts PLACE_WEIGHT times
+# as the curated sources' best receptacle does. Only for a name without evidence of its own, whose
+# own rows would say it already.
+PLACE_WEIGHT = 1.0
 PROXY_LIMIT = 5
 PROXY_FLOOR = 0.65
 PROXY_SPREAD = 0.15
@@ -181,6 +187,30 @@ class Knowledge:
         # Nothing like it is known: the base rate, where things in general are kept, which ranks
         # better than any fixed order (measured by eval-reasoner --withheld-names).
         return Evidence(tuple((n, 1.0) for n in sorted(self.evidenced)), "base")
+
+    def places(self, target: str) -> tuple[frozenset[str], frozenset[str]]:
+        """The room types and carrier models the modifiers of the compound ``target`` name.
+
+        A modifier is any run of words before the head (the last word): ``kitchen_towel`` names the
+        kitchen, ``bath_sheet`` the bathroom (by the room resolver), ``desk_lamp`` the desk. Only
+        runs the vocabulary holds by name or synonym (documented, or WordNet's) count, not kin.
+        """
+        from godhs_bt.reasoning.phrases import resolve_room_type
+
+        words = normalise(target, "object").split("_")
+        rooms: set[str] = set()
+        carriers: set[str] = set()
+        for start in range(len(words) - 1):
+            for end in range(start + 1, len(words)):
+                run = "_".join(words[start:end])
+                room, how = resolve_room_type(run, self.vocabulary["room"])
+                # A room's own name or synonym ("bath"), not a room the word is a kind of.
+                if room is not None and (how in ("exact", "synonym") or how.startswith("lexicon (synonym")):
+                    rooms.add(room)
+                carrier = normalise(run, "carrier")
+                if carrier in self.vocabulary["carrier"]:
+                    carriers.add(carrier)
+        return frozenset(rooms), frozenset(carriers)
 
     def mixed(self, rows: Mapping[str, Mapping[str, float]], evidence: Evidence) -> Mapping[str, float]:
         """The weighted mean of ``rows[name]`` over the evidence's names (missing rows count as 0),
@@ -387,13 +417,23 @@ class PriorBackend:
             # An unknown target: every known room is as plausible, in the generic order.
             return self._room_ranking(query, dict.fromkeys(query.candidates, 1.0))
         furniture = self._furniture_evidence(query)
+        named = self._places(query)[0]
+        # A room the name itself names (a kitchen towel's) is raised above the likeliest of the rest.
+        lift = PLACE_WEIGHT * max((row.get(r, 0.0) for r in rooms.values()), default=0.0)
         return self._room_ranking(
             query,
             {
-                c: row.get(rooms[c], 0.0) * (1.0 + FURNITURE_WEIGHT * furniture.get(c, 0.0))
+                c: (row.get(rooms[c], 0.0) + lift * (rooms[c] in named))
+                * (1.0 + FURNITURE_WEIGHT * furniture.get(c, 0.0))
                 for c in query.candidates
             },
         )
+
+    def _places(self, query: Query) -> tuple[frozenset[str], frozenset[str]]:
+        # The rooms and carriers the target's modifiers name, for a target without its own evidence.
+        if not query.target or self._evidence(query).how == "known":
+            return frozenset(), frozenset()
+        return self.knowledge.places(query.target)
 
     def _furniture_evidence(self, query: Query) -> dict[str, float]:
         """Per candidate room, the curated evidence for the target summed over the furniture seen there.
@@ -420,6 +460,7 @@ class PriorBackend:
         room = self.knowledge.resolve(query.room, "room") if query.room else None
         in_room = self.knowledge.mixed(data["in_room"].get(room, {}), evidence) if room else {}
         curated = self.knowledge.mixed(data.get("curated", {}), evidence)
+        named = self._places(query)[1]
         scores: dict[str, tuple[float, ...] | None] = {}
         for cand in query.candidates:
             key = self.knowledge.resolve(cand, "carrier")
@@ -429,7 +470,7 @@ class PriorBackend:
                 # An unknown target ranks carriers by the generic order alone (see _rank's tie-break).
                 scores[cand] = (1.0,)
             else:
-                own = CURATED_WEIGHT * curated.get(key, 0.0)
+                own = CURATED_WEIGHT * (curated.get(key, 0.0) + PLACE_WEIGHT * (key in named))
                 scores[cand] = (own + in_room.get(key, 0.0), own + pooled.get(key, 0.0))
         return scores
 
