@@ -52,8 +52,8 @@ LAYERS: list[tuple[str, tuple[str, ...]]] = [
     ("tree framework", ("godhs_bt.bt",)),
     ("behaviours", ("godhs_bt.behaviours",)),
     ("simulator", ("godhs_bt.sim",)),
-    # The reasoner's searches of the bundled homes read scene files, which are the simulator's.
-    ("evaluation", ("godhs_bt.reasoning.search_eval",)),
+    # The reasoner's scores in scenes (its searches, withheld names) read scene files, the simulator's.
+    ("evaluation", ("godhs_bt.reasoning.search_eval", "godhs_bt.reasoning.withheld")),
     ("session", ("godhs_bt.session", "godhs_bt.map_view", "godhs_bt.plan_view")),
     ("episodes", ("godhs_bt.episodes",)),
     ("testing", ("godhs_bt.testing",)),

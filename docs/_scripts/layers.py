@@ -31,7 +31,7 @@ WHAT = {
     "tree framework": "specs, registry, ranked expansion, runner, log",
     "behaviours": "thin adapters: start work in a library, poll it, report",
     "simulator": "the pybullet world: implements the capabilities",
-    "evaluation": "the reasoner's searches of the bundled homes",
+    "evaluation": "the reasoner scored in scenes",
     "session": "one episode assembled and closed",
     "episodes": "episodes in numbers: runs, sweeps, store, reports",
     "testing": "the harness and the test doubles",
