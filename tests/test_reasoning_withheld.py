@@ -25,3 +25,20 @@ def test_a_synonym_is_one_the_tables_lack() -> None:
     knowledge = shipped()
     assert synonym_of("backpack", knowledge) == "knapsack"
     assert synonym_of("zorblax", knowledge) is None
+
+
+def test_the_scene_queries_carry_the_item_types_category() -> None:
+    from godhs_bt.reasoning.query import Query
+    from godhs_bt.reasoning.search_eval import search_order
+    from godhs_bt.sim.scene import load_scene, resolve_scene_path
+
+    scene = load_scene(resolve_scene_path("studio"))
+    asked: list[Query] = []
+
+    def asker(query: Query) -> list[str]:
+        asked.append(query)
+        return list(query.candidates)
+
+    search_order(scene, "volume", asker, item_type="book")
+    ranking = [q for q in asked if q.kind in ("sort_rooms", "sort_carriers")]
+    assert ranking and all(q.target == "volume" and q.target_category == "stationery" for q in ranking)

@@ -12,6 +12,9 @@ rooms and carriers would ask it:
 * ``reason_features`` for each carrier, with its model's features (from the
   catalogue) as candidates, the model as the one object and ``room`` the room's type.
 
+The room and carrier queries carry the item type's category (``target_category``), as a
+run's queries carry their class's (a reasoner uses it for a name it knows nothing else of).
+
 Rooms of one type, and carriers of one model in a room, are told apart by keeping
 the scene's order among them: a ranking of types (models) is expanded into one of
 room (carrier) ids, the ids of each type (model) in the order the scene lists them.
@@ -140,10 +143,14 @@ def _unique(labels: Sequence[str]) -> tuple[str, ...]:
     return tuple(dict.fromkeys(labels))
 
 
-def search_order(scene: Scene, target: str, asker: Callable[[Query], list[str]]) -> SearchOrder:
+def search_order(
+    scene: Scene, target: str, asker: Callable[[Query], list[str]], item_type: str | None = None
+) -> SearchOrder:
     """The order in which the answers of ``asker`` search ``scene`` for ``target``.
 
-    ``asker`` answers one query (see the module docstring for the queries asked).
+    ``asker`` answers one query (see the module docstring for the queries asked). The queries carry
+    the group of the scene's item type ``item_type`` (default: ``target``; another when the target
+    is asked for under another name), as a session's queries carry their class's.
     """
     room_types = _unique([room.type for room in scene.rooms])
     described = {
@@ -153,14 +160,19 @@ def search_order(scene: Scene, target: str, asker: Callable[[Query], list[str]])
         for room_type in room_types
     }
     room_objects = tuple((room_type, labels) for room_type, labels in described.items() if labels)
-    ranked_types = asker(Query("sort_rooms", room_types, target=target, room_objects=room_objects))
+    # The target's group, as a robot's perception lists its class (a session's queries carry it).
+    category = _category(scene, item_type or target)
+    ranked_types = asker(
+        Query("sort_rooms", room_types, target=target, room_objects=room_objects, target_category=category)
+    )
     rooms = expand(ranked_types, [(room.id, room.type) for room in scene.rooms])
     carriers: dict[str, tuple[str, ...]] = {}
     features: dict[str, tuple[str, ...]] = {}
     for room in scene.rooms:
         members = [(c.id, c.model.name) for c in _in(scene, room.id)]
         models = _unique([model for _, model in members])
-        ranked = asker(Query("sort_carriers", models, target=target, room=room.type)) if models else []
+        query = Query("sort_carriers", models, target=target, room=room.type, target_category=category)
+        ranked = asker(query) if models else []
         carriers[room.id] = expand(ranked, members)
         for carrier in _in(scene, room.id):
             model = carrier.model
@@ -169,6 +181,15 @@ def search_order(scene: Scene, target: str, asker: Callable[[Query], list[str]])
             )
             features[carrier.id] = tuple(asker(query))
     return SearchOrder(rooms, carriers, features)
+
+
+def _category(scene: Scene, target: str) -> str | None:
+    """The group of the item type ``target`` in ``scene`` (None for ``other`` or a type it lacks)."""
+    try:
+        category = scene.item_type(target).category
+    except GodhsError:
+        return None
+    return None if category == "other" else category
 
 
 def _in(scene: Scene, room_id: str) -> list[Carrier]:

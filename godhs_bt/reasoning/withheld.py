@@ -15,7 +15,8 @@ Two references, each giving two levels:
   per (room, object); ``room``, the file's rooms ranked for the object against the room where most
   annotators placed it, one case per object.
 - scenes (:mod:`godhs_bt.reasoning.search_eval`): for each item, the rank of its room among the
-  scene's rooms and of its carrier among its room's.
+  scene's rooms and of its carrier among its room's; the queries carry the item type's category,
+  as a run's do (a scene declares it for its own types).
 
 The known names' placement figures are scored on the judgements the shipped tables were derived from
 (their own data), so the gap to the withheld figures is an upper bound of what withholding costs.
@@ -178,7 +179,8 @@ def evaluate_scenes(scenes: Sequence[Any], knowledge: Knowledge | None = None) -
             for way, asked, withheld in askers.ways(name):
                 if way == "synonym":
                     synonyms[name] = asked
-                order = search_order(scene, asked, functools.partial(askers.answer, withheld=withheld))
+                answer = functools.partial(askers.answer, withheld=withheld)
+                order = search_order(scene, asked, answer, item_type=item_type)
                 for item in (i for i in scene.items if i.type == item_type):
                     room = scene.carrier(item.carrier).room
                     tallies["room"][way].add(order.rooms, room)
