@@ -259,7 +259,7 @@ def generate(seed: int, rooms: int, placements: PlacementTable | None = None, ev
     if not MIN_ROOMS <= rooms <= MAX_ROOMS:
         raise SceneError(f"a generated scene has {MIN_ROOMS} to {MAX_ROOMS} rooms, not {rooms}")
     if everyday < 0:
-        raise SceneError(f"--everyday is a count of 0 or more, not {everyday}")
+        raise SceneError(f"the everyday count is 0 or more, not {everyday}")
     table = placements if placements is not None else default_placements()
     rng = random.Random(seed)
     layout, doors, start = _layout(rng, rooms)

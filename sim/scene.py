@@ -313,11 +313,7 @@ def _build(document: Mapping[str, Any], source: str) -> Scene:
     rooms: list[Room] = []
     for index, raw in enumerate(document["rooms"]):
         if raw["type"] not in ROOM_TYPES:
-            typo = difflib.get_close_matches(str(raw["type"]), ROOM_TYPES, n=1, cutoff=0.8)
-            if typo and resolve_room_type(str(raw["type"]), ROOM_TYPES)[0] is None:
-                rule = f"room '{raw['id']}' has an unknown type {raw['type']!r} (did you mean {typo[0]}?)"
-                raise fail(["rooms", index, "type"], rule, ROOM_TYPES)
-            raw = {**raw, "type": _room_type(raw, source, _line(document, ["rooms", index, "type"]))}
+            raw = {**raw, "type": _room_type(raw, source, ["rooms", index, "type"], document, fail)}
         x, y = (float(raw["x"][0]), float(raw["x"][1])), (float(raw["y"][0]), float(raw["y"][1]))
         if x[1] - x[0] <= EPS_M or y[1] - y[0] <= EPS_M:
             raise fail(["rooms", index], f"room '{raw['id']}' must have x and y as [min, max] with min < max")
@@ -427,16 +423,24 @@ class _Fail(Protocol):
     def __call__(self, path: Sequence[Any], rule: str, choices: Any = None) -> SceneError: ...
 
 
-def _room_type(raw: Mapping[str, Any], source: str, line: int) -> str:
+def _room_type(
+    raw: Mapping[str, Any], source: str, path: Sequence[Any], document: Mapping[str, Any], fail: _Fail
+) -> str:
     """A room type the catalogue lacks: the known type it denotes, or itself, with a log line.
 
     A home may call a room what its people do (a pantry, a nursery, a mudroom): the type is read as
     the known type it names (:func:`godhs_bt.reasoning.phrases.resolve_room_type`), and a type that
-    names none is kept as written, which the reasoner ranks as a room it knows nothing of.
+    names none is kept as written, which the reasoner ranks as a room it knows nothing of. One
+    that names none and is a near miss of a known type (``bathrom``) is an error.
     """
     written = str(raw["type"])
     known, how = resolve_room_type(written, ROOM_TYPES)
-    where = f"{source}:{line}: room '{raw['id']}'"
+    where = f"{source}:{_line(document, path)}: room '{raw['id']}'"
+    typo = difflib.get_close_matches(written, ROOM_TYPES, n=1, cutoff=0.8) if known is None else []
+    if typo:
+        raise fail(
+            path, f"room '{raw['id']}' has an unknown type {written!r} (did you mean {typo[0]}?)", ROOM_TYPES
+        )
     if known is None:
         _log.warning(
             "%s: the room type %r is none the reasoner knows (%s); its rooms are ranked as rooms it "

@@ -60,12 +60,12 @@ def submit(services: Services, query: Query) -> Future[Answer]:
     cache; the runner paces the world's time by the answer while it is pending. A query about a
     target the scene gave hints for (``services.likes``, ``services.categories``) carries them."""
     assert services.llm is not None
-    like = services.likes.get(query.target or "")
-    if like and not query.target_like:
-        query = dataclasses.replace(query, target_like=like)
-    category = services.categories.get(query.target or "")
-    if category and query.target_category is None:
-        query = dataclasses.replace(query, target_category=category)
+    target = query.target or ""
+    query = dataclasses.replace(
+        query,
+        target_like=query.target_like or services.likes.get(target, ()),
+        target_category=query.target_category or services.categories.get(target),
+    )
     future = services.llm_pool().submit(
         ask, query, services.llm, prompts=services.prompts, cache=services.cache
     )

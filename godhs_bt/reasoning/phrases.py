@@ -192,7 +192,10 @@ def closest_classes(name: str, classes: list[str], limit: int = CLOSEST) -> list
 ROOM_FLOOR = 0.8
 
 
-def resolve_room_type(name: str, known: Collection[str]) -> tuple[str | None, str]:
+RoomMatch = Literal["exact", "synonym", "lexicon synonym", "lexicon hypernym", "unknown"]
+
+
+def resolve_room_type(name: str, known: Collection[str]) -> tuple[str | None, RoomMatch]:
     """The known room type that the room name ``name`` denotes, and how it matched.
 
     The :func:`~godhs_bt.reasoning.labels.resolve` of the name among ``known`` (its documented
@@ -216,5 +219,5 @@ def resolve_room_type(name: str, known: Collection[str]) -> tuple[str | None, st
         if like.relation in ("synonym", "hypernym")
     ]
     if nearest:
-        return nearest[0].name, f"lexicon ({nearest[0].relation}, {nearest[0].similarity:.2f})"
+        return nearest[0].name, "lexicon synonym" if nearest[0].relation == "synonym" else "lexicon hypernym"
     return None, "unknown"

@@ -25,9 +25,9 @@ carrier is scored by its Housekeep rate in the context of ``query.room`` (when t
 room) plus CURATED_WEIGHT times its curated evidence, the pooled rate plus the same breaking ties. A
 room of ``sort_rooms`` is scored by its type's likelihood, raised by the curated evidence for the
 target summed over the furniture ``query.room_objects`` lists there (FURNITURE_WEIGHT). Rankings
-put, in
-order: known plausible candidates (by score, then the generic order, then as given), candidates that
-match nothing, known implausible ones, and last those in ``query.searched``, searched already in vain.
+put, in order: known plausible candidates (by score, then the generic order, then as given),
+candidates that match nothing, known implausible ones, and last those in ``query.searched``,
+searched already in vain.
 ``classify_carriers`` keeps the plausible ones and those that match nothing (a carrier model only a
 scene declares), and drops the rest.
 """
@@ -63,15 +63,15 @@ FURNITURE_WEIGHT = 1.0
 # thing (sneaker -> shoe) takes that thing's evidence alone, and one among several kin (yogurt ->
 # milk, cheese, butter) takes theirs together; below the floor, kinship is too remote to say where a
 # thing is kept (a charger and a comb are both "devices").
+PROXY_LIMIT = 5
+PROXY_FLOOR = 0.65
+PROXY_SPREAD = 0.15
 # A compound whose modifier names a room or a piece of furniture says where it is kept (a kitchen
 # towel, a bath sheet, a desk lamp, toilet paper): a named room's likelihood is raised by
 # PLACE_WEIGHT times the likeliest candidate room's, and a named carrier counts PLACE_WEIGHT times
 # as the curated sources' best receptacle does. Only for a name without evidence of its own, whose
 # own rows would say it already.
 PLACE_WEIGHT = 1.0
-PROXY_LIMIT = 5
-PROXY_FLOOR = 0.65
-PROXY_SPREAD = 0.15
 
 
 @dataclass(frozen=True)
@@ -129,6 +129,7 @@ class Knowledge:
         self._resolved: dict[tuple[str, LabelKind], str | None] = {}
         self._evidence: dict[tuple[str, tuple[str, ...], str | None], Evidence] = {}
         self._mixed: dict[tuple[int, Evidence], dict[str, float]] = {}
+        self._places: dict[str, tuple[frozenset[str], frozenset[str]]] = {}
         # The object names with evidence of both kinds, carriers and rooms: what a proxy may be.
         self.evidenced = frozenset(likelihoods) & frozenset(self.rooms["likelihoods"])
 
@@ -194,23 +195,26 @@ class Knowledge:
         A modifier is any run of words before the head (the last word): ``kitchen_towel`` names the
         kitchen, ``bath_sheet`` the bathroom (by the room resolver), ``desk_lamp`` the desk. Only
         runs the vocabulary holds by name or synonym (documented, or WordNet's) count, not kin.
+        Memoised: a search asks about one target many times.
         """
-        from godhs_bt.reasoning.phrases import resolve_room_type
+        if target not in self._places:
+            from godhs_bt.reasoning.phrases import resolve_room_type
 
-        words = normalise(target, "object").split("_")
-        rooms: set[str] = set()
-        carriers: set[str] = set()
-        for start in range(len(words) - 1):
-            for end in range(start + 1, len(words)):
-                run = "_".join(words[start:end])
-                room, how = resolve_room_type(run, self.vocabulary["room"])
-                # A room's own name or synonym ("bath"), not a room the word is a kind of.
-                if room is not None and (how in ("exact", "synonym") or how.startswith("lexicon (synonym")):
-                    rooms.add(room)
-                carrier = normalise(run, "carrier")
-                if carrier in self.vocabulary["carrier"]:
-                    carriers.add(carrier)
-        return frozenset(rooms), frozenset(carriers)
+            words = normalise(target, "object").split("_")
+            rooms: set[str] = set()
+            carriers: set[str] = set()
+            for start in range(len(words) - 1):
+                for end in range(start + 1, len(words)):
+                    run = "_".join(words[start:end])
+                    room, how = resolve_room_type(run, self.vocabulary["room"])
+                    # A room's own name or synonym ("bath"), not a room the word is a kind of.
+                    if room is not None and how != "lexicon hypernym":
+                        rooms.add(room)
+                    carrier = normalise(run, "carrier")
+                    if carrier in self.vocabulary["carrier"]:
+                        carriers.add(carrier)
+            self._places[target] = (frozenset(rooms), frozenset(carriers))
+        return self._places[target]
 
     def mixed(self, rows: Mapping[str, Mapping[str, float]], evidence: Evidence) -> Mapping[str, float]:
         """The weighted mean of ``rows[name]`` over the evidence's names (missing rows count as 0),
@@ -414,7 +418,7 @@ class PriorBackend:
         row = self.knowledge.mixed(self.knowledge.rooms["likelihoods"], self._evidence(query))
         rooms = {c: self.knowledge.resolve(c, "room") or "" for c in query.candidates}
         if not row:
-            # An unknown target: every known room is as plausible, in the generic order.
+            # Tables without any object evidence: every known room is as plausible, in the generic order.
             return self._room_ranking(query, dict.fromkeys(query.candidates, 1.0))
         furniture = self._furniture_evidence(query)
         named = self._places(query)[0]
@@ -467,7 +471,7 @@ class PriorBackend:
             if key is None:
                 scores[cand] = None
             elif not pooled and not curated:
-                # An unknown target ranks carriers by the generic order alone (see _rank's tie-break).
+                # Tables without any object evidence: the generic order alone (see _rank's tie-break).
                 scores[cand] = (1.0,)
             else:
                 own = CURATED_WEIGHT * (curated.get(key, 0.0) + PLACE_WEIGHT * (key in named))

@@ -74,33 +74,29 @@ def withheld_knowledge(knowledge: Knowledge, name: str) -> Knowledge:
 
 
 def synonym_of(name: str, knowledge: Knowledge) -> str | None:
-    """A synonym of ``name`` in the lexicon's commonest sense that the tables do not know, or None."""
+    """A synonym of ``name`` in the lexicon's commonest sense that the tables do not know, one word
+    before several, or None."""
     from godhs_bt.reasoning.lexicon import shipped as lexicon
 
-    for synonym in lexicon().synonyms(name):
-        if normalise(synonym, "object") not in knowledge.evidenced and "_" not in synonym.strip("_"):
-            return synonym
-    for synonym in lexicon().synonyms(name):
-        if normalise(synonym, "object") not in knowledge.evidenced:
-            return synonym
-    return None
+    unknown = [s for s in lexicon().synonyms(name) if normalise(s, "object") not in knowledge.evidenced]
+    return min(unknown, key=lambda synonym: "_" in synonym, default=None)
 
 
 class _Askers:
-    """One prior per withheld name (made when first needed) and the full one, asking through the
-    pipeline as a search would."""
+    """The full prior and the one without the name withheld last (names are asked one after the
+    other, so one at a time is kept), asking through the pipeline as a search would."""
 
     def __init__(self, knowledge: Knowledge) -> None:
         self.knowledge = knowledge
         self.full = PriorBackend(knowledge)
-        self._withheld: dict[str, PriorBackend] = {}
+        self._withheld: tuple[str, PriorBackend] | None = None
 
     def answer(self, query: Query, withheld: str | None) -> list[str]:
         backend = self.full
         if withheld is not None:
-            if withheld not in self._withheld:
-                self._withheld = {withheld: PriorBackend(withheld_knowledge(self.knowledge, withheld))}
-            backend = self._withheld[withheld]
+            if self._withheld is None or self._withheld[0] != withheld:
+                self._withheld = (withheld, PriorBackend(withheld_knowledge(self.knowledge, withheld)))
+            backend = self._withheld[1]
         return list(ask(query, backend).answer)
 
     def ways(self, name: str) -> Iterable[tuple[str, str, str | None]]:
