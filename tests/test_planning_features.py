@@ -10,7 +10,13 @@ import pytest
 from godhs_bt.catalogue import CarrierBox
 from godhs_bt.errors import CatalogueError, GodhsError
 from godhs_bt.planning.errors import FeatureMapError
-from godhs_bt.planning.features import FootprintGrid, box_cloud, predict_feature_map
+from godhs_bt.planning.features import (
+    STANDING_LIFT_M,
+    FootprintGrid,
+    box_cloud,
+    predict_feature_map,
+    standing_on,
+)
 
 TABLE = ((1.0, 2.0, 0.0), (2.2, 2.8, 0.75))  # a 1.2 x 0.8 x 0.75 m box
 
@@ -119,6 +125,41 @@ def test_inside_of_a_cabinet_is_its_volume_behind_the_open_door() -> None:
     assert np.abs(local[:, 1]).max() <= 0.3 - 0.02 + 1e-9
     assert np.abs(local[:, 0]).max() <= 0.4 - 0.02 + 1e-9
     assert local[:, 2].min() >= 0.02 and local[:, 2].max() <= 0.88 + 1e-9
+
+
+def _shelf_seen_from_below() -> tuple[CarrierBox, np.ndarray]:
+    """A 1.8 m shelf as captures from below fuse it: its sides, its boards' front edges, and of its
+    top board only the front strip; the lower boards seen through the open front."""
+    shelf = CarrierBox((0.0, 0.0), 0.0, (0.35, 0.8, 1.8), levels_m=(0.02, 0.6, 1.2, 1.8))
+    parts = [
+        box_cloud((-0.175, -0.4, 0.0), (0.175, -0.38, 1.8), 0.02),  # the sides
+        box_cloud((-0.175, 0.38, 0.0), (0.175, 0.4, 1.8), 0.02),
+        *(box_cloud((-0.175, -0.4, z - 0.02), (0.175, 0.4, z), 0.02, ("+z",)) for z in (0.02, 0.6, 1.2)),
+        box_cloud((0.13, -0.4, 1.78), (0.175, 0.4, 1.8), 0.02, ("+x",)),  # the top board's front edge
+    ]
+    return shelf, np.concatenate(parts)
+
+
+def test_a_shelfs_top_is_its_top_board_where_the_captures_saw_a_lower_one() -> None:
+    shelf, cloud = _shelf_seen_from_below()
+    grid = FootprintGrid.from_points(cloud, 0.05)
+    top = predict_feature_map("top", cloud, grid, shelf)
+    # Every cell of the footprint, at the top board: not the 1.2 m board seen through the front.
+    assert len(top) == grid.cells.sum()
+    np.testing.assert_allclose(top.points[:, 2], 1.8, atol=1e-9)
+    # Without the box, the highest point per cell is all there is to go by.
+    assert (predict_feature_map("top", cloud, grid).points[:, 2] < 1.3).any()
+
+
+def test_what_stands_on_a_top_is_its_points_lifted_into_free_space() -> None:
+    shelf, cloud = _shelf_seen_from_below()
+    grid = FootprintGrid.from_points(cloud, 0.05)
+    top = predict_feature_map("top", cloud, grid, shelf)
+    standing = standing_on(top)
+    assert standing.feature == "top" and not standing.on_surface
+    np.testing.assert_allclose(standing.points, top.points + np.array([0.0, 0.0, STANDING_LIFT_M]))
+    with pytest.raises(FeatureMapError, match="only a top has things standing on it"):
+        standing_on(predict_feature_map("inside", cloud, grid, shelf))
 
 
 def test_inside_of_a_shelf_is_between_its_boards_and_a_drawer_is_pulled_out() -> None:

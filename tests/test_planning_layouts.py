@@ -18,7 +18,9 @@ import numpy as np
 import pytest
 
 from godhs_bt.errors import GodhsError
-from godhs_bt.planning.errors import OutOfReachError, PlanningError, ViewpointError
+from godhs_bt.planning.errors import PlanningError, ViewpointError
+from godhs_bt.planning.features import STANDING_LIFT_M
+from godhs_bt.planning.inspection import InspectionPlan
 
 # A kitchen with a fridge in the corner of two walls, a counter beside it and a cabinet in the
 # far corner, facing along the other wall (an L-shaped kitchen).
@@ -103,7 +105,8 @@ MIN_COVERAGE = 0.9
 # Below it, with why: the floor under a bed (74 % seen) is seen from its sides only, under its
 # frame, and IK refuses most views low enough; the planner's replacements recover some.
 LOWER_COVERAGE = {("between", "bed_1", "bottom"): 0.7}
-# Tops above every camera pose DARKO's arm holds (the highest it reaches looking down is 1.3 m).
+# Tops above every camera pose DARKO's arm holds (the highest it reaches looking down is 1.3 m):
+# planned for what stands on them (godhs_bt.planning.features.standing_on).
 ABOVE_THE_CAMERA = {
     ("corner", "fridge_1", "top"),
     ("door", "shelf_1", "top"),
@@ -190,11 +193,13 @@ def test_each_feature_has_a_plan_or_says_why_not(planned, robot, layout, carrier
     result, scene = planned(layout, carrier, feature)
     case = (layout, carrier, feature)
     if case in ABOVE_THE_CAMERA:
+        # No camera sees the surface: the views are planned for what stands on it, from below.
         height = scene.carrier(carrier).size_m[2]
-        assert isinstance(result, OutOfReachError), f"{case}: {result!r}"
-        assert result.cause == "out_of_reach"
-        assert f"the feature is {height:.2f}..{height:.2f} m up" in str(result)
-        assert "above every camera pose the arm reaches" in str(result)
+        assert isinstance(result, InspectionPlan), f"{case}: {result!r}"
+        assert result.ee.points is not None
+        np.testing.assert_allclose(result.ee.points[:, 2], height + STANDING_LIFT_M, atol=0.01)
+        assert all(pose.z < height for pose in result.ee.poses)
+        assert result.coverage >= 0.3, f"{case}: {result.coverage:.0%} of what stands on the top"
         return
     if case in BLOCKED:
         assert isinstance(result, ViewpointError) and result.cause == "no_chassis_pose", f"{case}: {result!r}"

@@ -153,6 +153,9 @@ class ArmReach:
         min_reach_m: the smallest shoulder-to-wrist distance over the samples [m].
         max_reach_m: the largest [m] (a sampled maximum, below the kinematic bound).
         overhang: the folded arm past the base's rear (None: none, or not known).
+        base_box: the base's body, (lower, upper corner) of its collision shapes in the base
+            frame [m], which a camera held low beside it may look across
+            (:mod:`~godhs_bt.planning.own_base`); None: not known.
         shapes: the model's collision shapes and self-collision checkers, made once for every
             IK test with this reach (:class:`~godhs_bt.planning.collision.CollisionShapes`).
     """
@@ -162,6 +165,7 @@ class ArmReach:
     min_reach_m: float
     max_reach_m: float
     overhang: ArmOverhang | None = None
+    base_box: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None
     shapes: CollisionShapes = field(default_factory=CollisionShapes, compare=False, repr=False)
 
     @classmethod
@@ -203,6 +207,7 @@ class ArmReach:
             min(distances),
             max(distances),
             ArmOverhang.from_kinematics(kinematics),
+            _base_box(kinematics),
         )
 
     def shoulder_in_world(self, pose: CHPose) -> np.ndarray:
@@ -215,6 +220,25 @@ class ArmReach:
         """Where the wrist must be for the camera to be at ``pose`` [m]."""
         matrix = pose.matrix()
         return np.asarray(matrix[:3, :3] @ np.array(self.wrist_in_camera) + matrix[:3, 3])
+
+
+def _base_box(
+    kinematics: Kinematics,
+) -> tuple[tuple[float, float, float], tuple[float, float, float]] | None:
+    """The box of the URDF's ``base_link`` collision shapes in the base frame [m]; None when
+    pinocchio cannot load the shapes (:func:`~godhs_bt.planning.collision.collision_support`)."""
+    from godhs_bt.planning.collision import collision_support, shape_boxes
+
+    if collision_support():
+        return None
+    config = kinematics.config
+    q = kinematics.q(dict(zip(config.arm.joints, config.arm.home, strict=True)))
+    shapes = shape_boxes(kinematics, q, "base_link")
+    boxes = [box for name, box in shapes.items() if name.startswith("base_link")]
+    if not boxes:
+        return None
+    low, high = np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
+    return (float(low[0]), float(low[1]), float(low[2])), (float(high[0]), float(high[1]), float(high[2]))
 
 
 class FreeSpace:

@@ -30,6 +30,7 @@ from godhs_bt.planning.chassis_candidates import free_ch_candidates, reach_matri
 from godhs_bt.planning.errors import ChassisError
 from godhs_bt.planning.features import FootprintGrid
 from godhs_bt.planning.kinematics import Kinematics
+from godhs_bt.planning.own_base import BASE_HIDES_MAX, hidden_shares
 from godhs_bt.planning.viewpoints import EEPose
 
 if TYPE_CHECKING:
@@ -138,8 +139,12 @@ class CHPlanner:
             else None
         )
 
-    def add(self, ee_poses: Sequence[EEPose]) -> list[int]:
+    def add(self, ee_poses: Sequence[EEPose], sights: Sequence[np.ndarray] | None = None) -> list[int]:
         """Reach ``ee_poses`` (appended to those added before); the indices of those that stay unreached.
+
+        With ``sights``, the points each EE pose is to see (N x 3 [m] each): a CH pose whose base
+        would hide more than :data:`~godhs_bt.planning.own_base.BASE_HIDES_MAX` of them does not
+        take that pose where another hides less (:meth:`_base_in_view`).
 
         Raises:
             ChassisError: no EE pose was ever added, or no free candidate reaches any EE pose
@@ -162,6 +167,7 @@ class CHPlanner:
                     f"the arm reaches {self.options.reach_scale * self.reach.max_reach_m:.2f} m"
                 )
             )
+        reaches &= ~self._base_in_view(ee_poses, sights, reaches)
         self.ee_poses += list(ee_poses)
         self.reaches = np.hstack([self.reaches, reaches])
         self.distances = np.hstack([self.distances, distances])
@@ -185,6 +191,19 @@ class CHPlanner:
         )
         self.unreached.update(failures)
         return sorted(failures)
+
+    def _base_in_view(
+        self, ee_poses: Sequence[EEPose], sights: Sequence[np.ndarray] | None, reaches: np.ndarray
+    ) -> np.ndarray:
+        """CH x EE: the reaching pairs whose base would hide more of the EE pose's ``sights`` than
+        :data:`~godhs_bt.planning.own_base.BASE_HIDES_MAX`, where another reaching CH pose hides
+        less: where every one hides as much (the floor beside a bed in a narrow gap, seen from
+        over the base standing in it), the least are kept, the rest being the gap's cost."""
+        if sights is None or self.reach.base_box is None:
+            return np.zeros_like(reaches)
+        shares = hidden_shares(self.free_candidates, ee_poses, sights, self.reach.base_box, reaches)
+        least = np.where(reaches, shares, np.inf).min(axis=0, initial=np.inf)
+        return np.asarray(reaches & (shares > np.maximum(BASE_HIDES_MAX, least)[None, :]))
 
     def reachable(self, pose: EEPose) -> bool:
         """Whether IK places the camera at ``pose`` from one of the first ``ik_tries`` free

@@ -9,6 +9,10 @@ the camera has to see:
   ringed by the carrier's cloud that it does not reach, under a rim one can look over (the
   floor of a bathtub's or a sink's basin, which its walls hid from the views the cloud was fused
   from), get a point at ``bottom_z_m``: where an item in the basin may lie, at the deepest.
+  A shelf's top is its top board (the box's last level): a cell whose highest point is lower
+  (a lower board seen through the open front of a shelf whose top no capture reached) is put at
+  the board's height. Where no camera gets above a top, :func:`standing_on` lifts its points to
+  stand for what stands on it, which a camera below sees over the edge.
 * ``sides``: the floor beside the carrier, within ``sides_depth_m`` (0.3 m) of it, sampled on
   a grid at ``bottom_z_m``: with the carrier's box, the strips along its left and right (the
   model's +-y faces); without one, the ring of cells round the footprint. The paper's eq. 2
@@ -52,6 +56,9 @@ _NEIGHBOURS = ((1, 0), (-1, 0), (0, 1), (0, -1))
 # The highest rim of a basin whose unseen floor the top includes [m]: a kitchen sink's counter
 # (0.9) with room; above it a ring of unseen cells is a top no view reached, not a basin.
 BASIN_RIM_MAX_M = 1.1
+# How far below a shelf's top board the highest point of a cell may lie and still be the top [m]:
+# a board seen from below shows its front edge, a few centimetres of it.
+TOP_BOARD_TOLERANCE_M = 0.05
 
 
 @dataclass(frozen=True)
@@ -234,6 +241,12 @@ def predict_feature_map(
             footprint, carrier, floor, step_m or footprint.resolution_m, bottom_z_m, sides_depth_m
         )
     top_z = _highest_per_cell(cloud, footprint)
+    if carrier is not None and carrier.levels_m:
+        # A shelf's top is its top board: a cell whose highest point is lower is one where the
+        # captures saw a lower board through the open front and never the top board, which
+        # stands above every camera of a tall shelf.
+        board = float(carrier.levels_m[-1])
+        top_z = np.where(footprint.cells & ~(top_z >= board - TOP_BOARD_TOLERANCE_M), board, top_z)
     seen = np.isfinite(top_z) & footprint.cells
     ij = np.argwhere(seen)
     points = np.column_stack([footprint.center_of(ij), top_z[ij[:, 0], ij[:, 1]]])
@@ -334,6 +347,21 @@ def _inside(carrier: CarrierBox, step_m: float) -> FeatureMap:
     return FeatureMap("inside", points, np.tile([0.0, 0.0, 1.0], (len(points), 1)))
 
 
+# How far above a top its points stand in for what stands on it, when no camera gets above the
+# top [m]: the upper part of a thing at least this tall shows over the top's edge to a camera
+# below (a 0.2 m candlestick, a 0.3 m plant on a 1.8 m shelf); a flat thing (a key) does not,
+# and no view of DARKO's finds it there.
+STANDING_LIFT_M = 0.1
+
+
+def standing_on(top: FeatureMap, lift_m: float = STANDING_LIFT_M) -> FeatureMap:
+    """What stands on ``top`` where no camera pose gets above it: its points lifted by ``lift_m``,
+    in free space (seen from any side the carrier does not hide), in the same order."""
+    if top.feature != "top":
+        raise FeatureMapError(f"only a top has things standing on it, not the {top.feature}")
+    return FeatureMap("top", top.points + np.array([0.0, 0.0, lift_m]), top.normals, on_surface=False)
+
+
 def _samples(low: float, high: float, step_m: float) -> np.ndarray:
     """Points every ``step_m`` over [low, high], centred in it (at least the midpoint)."""
     count = max(1, math.floor((high - low) / step_m) + 1)
@@ -371,9 +399,11 @@ def box_cloud(
 __all__ = [
     "FEATURES",
     "INSIDE_CLEARANCE_M",
+    "STANDING_LIFT_M",
     "FeatureMap",
     "FootprintGrid",
     "box_cloud",
     "checked_cloud",
     "predict_feature_map",
+    "standing_on",
 ]

@@ -56,6 +56,7 @@ from godhs_bt.planning.features import (
     FootprintGrid,
     checked_cloud,
     predict_feature_map,
+    standing_on,
 )
 from godhs_bt.planning.kinematics import Kinematics
 from godhs_bt.planning.ordering import lexicographic_order, optimal_order, polar_order
@@ -242,17 +243,32 @@ def ee_stage(
     """
     occluder = feature_occluder(cloud, feature_map.feature, options.voxel_m, columns) if occlusion else None
     lap("occluder")
-    candidates = candidate_ee_poses(feature_map, options.viewpoints)
     free_poses, _ = ch_candidates or free_ch_candidates(
         cloud.footprint, free, kinematics.config, options.chassis, reach.overhang, cloud.occupied_points
     )
-    reaches = np.asarray(reach_matrix(candidates, free_poses, reach, options.chassis)[0])
-    kept = [pose for index, pose in enumerate(candidates) if reaches[:, index].any()]
-    in_reach = len(kept)
-    if kept and options.chassis.verify_ik and options.chassis.scene_collision and collision_support() == "":
-        reaching = [free_poses[c] for c in np.flatnonzero(reaches.any(axis=1))]
-        free_hand = wrist_free(cloud, kept, kinematics, options, free, reaching, reach)
-        kept = [pose for pose, free in zip(kept, free_hand, strict=True) if free]
+
+    def within_reach(candidates: list[EEPose]) -> tuple[list[EEPose], int]:
+        """The candidates a free CH candidate reaches, and of those the ones leaving the hand free."""
+        reaches = np.asarray(reach_matrix(candidates, free_poses, reach, options.chassis)[0])
+        kept = [pose for index, pose in enumerate(candidates) if reaches[:, index].any()]
+        in_reach = len(kept)
+        chassis = options.chassis
+        if kept and chassis.verify_ik and chassis.scene_collision and collision_support() == "":
+            reaching = [free_poses[c] for c in np.flatnonzero(reaches.any(axis=1))]
+            free_hand = wrist_free(cloud, kept, kinematics, options, free, reaching, reach)
+            kept = [pose for pose, free in zip(kept, free_hand, strict=True) if free]
+        return kept, in_reach
+
+    candidates = candidate_ee_poses(feature_map, options.viewpoints)
+    kept, in_reach = within_reach(candidates)
+    if feature_map.feature == "top" and kept and feature_map.points[:, 2].min() > max(p.z for p in kept):
+        # No camera gets above the top, so none sees its surface: what stands on it shows above
+        # its edge instead, to a camera below looking up (a plant or a candlestick on a 1.8 m
+        # shelf), and those views are planned. The points keep their order, so the plan's
+        # indices stay those of the top's map.
+        feature_map = standing_on(feature_map)
+        candidates = candidate_ee_poses(feature_map, options.viewpoints)
+        kept, in_reach = within_reach(candidates)
     if not kept:
         feature = f"feature '{feature_map.feature}' of {cloud.carrier}"
         if in_reach:
@@ -355,12 +371,12 @@ def ch_stage(
         cloud.footprint, free, kinematics, reach, options.chassis, cloud.occupied_points, cloud.points,
         ch_candidates, cloud.carrier, cloud.box,
     )  # fmt: skip
-    refused = planner.add(ee.poses)
+    refused = planner.add(ee.poses, ee.sights(range(len(ee.poses))))
     for _ in range(options.replace_rounds):
         if not refused:
             break
         added = ee.replace(refused)
-        refused = planner.add([ee.poses[i] for i in added]) if added else []
+        refused = planner.add([ee.poses[i] for i in added], ee.sights(added)) if added else []
     if refused:
         ee.replace(refused, cover=False)
     ch = planner.plan()

@@ -332,6 +332,7 @@ def determine_ee_poses(
         candidates=len(poses),
         stats=stats,
         pool=pool,
+        points=feature.points,
     )
     plan.reason = short_reason(plan, options.max_poses)
     return plan

@@ -315,6 +315,7 @@ class EEPlan:
         refused: indices of ``poses`` a later stage refused (no IK solution), replaced where
             the candidates allowed.
         pool: the cover's candidates, for :meth:`replace`; None when it cannot go on.
+        points: the feature's points, which ``seen`` indexes (N x 3 [m]); None: not kept.
     """
 
     feature: str
@@ -328,6 +329,7 @@ class EEPlan:
     stats: dict[str, int] = field(default_factory=dict)
     refused: set[int] = field(default_factory=set)
     pool: CoverPool | None = field(default=None, repr=False, compare=False)
+    points: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     @property
     def complete(self) -> bool:
@@ -344,6 +346,12 @@ class EEPlan:
             refused=set(self.refused),
             pool=self.pool.copy() if self.pool is not None else None,
         )
+
+    def sights(self, indices: Sequence[int]) -> list[np.ndarray] | None:
+        """The points each of the poses ``indices`` sees (N x 3 [m] each); None without :attr:`points`."""
+        if self.points is None:
+            return None
+        return [self.points[self.seen[int(i)]] for i in indices]
 
     def replace(self, refused: Sequence[int], cover: bool = True) -> list[int]:
         """Mark poses ``refused`` and, with ``cover``, cover what only they saw with the next
