@@ -5,8 +5,8 @@ from __future__ import annotations
 
 def test_bench_planner_plan_only_gives_every_feature_a_plan_or_a_reason() -> None:
     # The sweep over every carrier feature (bench planner --all-features) takes minutes; two
-    # features of the flat here: a chair's top, planned, and a 1.8 m shelf's top, above every
-    # camera pose the arm reaches.
+    # features of the flat here: a chair's top, and a 1.8 m shelf's top, above every camera pose
+    # the arm reaches, planned for what stands on it (seen from below, over its edge).
     from godhs_bt.bench.planner import every_feature
     from godhs_bt.bench.planner_all_features import plan_only, plan_only_table
 
@@ -15,13 +15,13 @@ def test_bench_planner_plan_only_gives_every_feature_a_plan_or_a_reason() -> Non
     sweep = plan_only(chosen)
     chair, shelf = (sweep["per_feature"]["/".join(f)] for f in chosen)
     assert chair["planned"] and chair["coverage"] >= 0.9 and chair["ee_poses"] >= 1
-    assert not shelf["planned"] and shelf["stage"] == "EE poses (no pose sees it)"
-    assert "above every camera pose" in shelf["reason"]
-    # Proved by sampling: no camera pose the robot reaches sees a point of the shelf's top.
-    assert shelf["observable_share"] == 0.0 and shelf["highest_camera_m"] < 1.8
     assert chair["observable_share"] == 1.0 and chair["coverage_of_observable"] == chair["coverage"]
-    assert (sweep["features"], sweep["planned"], sweep["without_plan"]) == (2, 1, 1)
-    assert "| flat/study_shelf_1/top | EE poses (no pose sees it) |" in plan_only_table(sweep)
+    assert shelf["planned"] and shelf["coverage"] >= 0.3 and shelf["highest_camera_m"] < 1.8
+    # Measured against the same map: what stands on the top, which sampled camera poses see too.
+    assert shelf["observable_share"] > 0.5 and 0 < shelf["coverage_of_observable"] <= 1.0
+    assert "below the 95% asked" in shelf["reason"]
+    assert (sweep["features"], sweep["planned"], sweep["without_plan"]) == (2, 2, 0)
+    assert "flat/study_shelf_1/top" not in plan_only_table(sweep)
 
 
 def test_bench_planner_shuts_a_door_it_opened_before_the_carriers_next_feature() -> None:

@@ -59,8 +59,9 @@ def test_keys_on_a_top_at_1_8_m_are_infeasible_and_the_reason_names_carrier_feat
     # keys, 1.5 cm thin, do not stand out of the top's surface.
     assert view.place.highest_camera_m is not None and view.place.highest_camera_m < view.height_m
     assert view.body is None
-    # Nor does the planner, planning the top on the true shelf, have a pose for it.
-    assert view.planned == 0 and "no EE pose sees any" in view.plan_error
+    # Nor does the planner, planning the top on the true shelf: its views, planned from below for
+    # what stands on the top, see none of them.
+    assert view.planned == 0 and view.plan_error == ""
     record = found.record()
     assert record["feasible"] is False and record["infeasible_reason"] == found.reason
 

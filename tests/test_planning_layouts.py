@@ -196,8 +196,8 @@ def test_each_feature_has_a_plan_or_says_why_not(planned, robot, layout, carrier
         # No camera sees the surface: the views are planned for what stands on it, from below.
         height = scene.carrier(carrier).size_m[2]
         assert isinstance(result, InspectionPlan), f"{case}: {result!r}"
-        assert result.ee.points is not None
-        np.testing.assert_allclose(result.ee.points[:, 2], height + STANDING_LIFT_M, atol=0.01)
+        assert result.ee.feature_map is not None
+        np.testing.assert_allclose(result.ee.feature_map.points[:, 2], height + STANDING_LIFT_M, atol=0.01)
         assert all(pose.z < height for pose in result.ee.poses)
         assert result.coverage >= 0.3, f"{case}: {result.coverage:.0%} of what stands on the top"
         return

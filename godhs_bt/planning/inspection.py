@@ -136,7 +136,8 @@ class InspectionPlan:
 
     Attributes:
         carrier: the carrier's name.
-        feature_map: M_F.
+        feature_map: M_F as the EE stage planned for it (for a top no camera gets above, what
+            stands on it: :func:`~godhs_bt.planning.features.standing_on`).
         ee: the EE plan (poses, what each sees, the share covered).
         ch: the CH plan (poses, their EE poses with IK solutions, what stayed unreached).
         ee_candidates: EE candidates generated, and kept after the reach test.
@@ -217,7 +218,8 @@ def plan_feature(
     ee, counts = ee_stage(cloud, feature_map, free, kinematics, reach, options, lap, ch_candidates=candidates)
     ee, ch = ch_stage(cloud, ee, free, kinematics, reach, options, ch_candidates=candidates)
     lap("ch_poses_ik")
-    return InspectionPlan(cloud.carrier, feature_map, ee, ch, counts, times)
+    # The map the EE stage planned for: a top's own, or what stands on it.
+    return InspectionPlan(cloud.carrier, ee.feature_map or feature_map, ee, ch, counts, times)
 
 
 def ee_stage(

@@ -332,7 +332,7 @@ def determine_ee_poses(
         candidates=len(poses),
         stats=stats,
         pool=pool,
-        points=feature.points,
+        feature_map=feature,
     )
     plan.reason = short_reason(plan, options.max_poses)
     return plan

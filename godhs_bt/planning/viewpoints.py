@@ -315,7 +315,9 @@ class EEPlan:
         refused: indices of ``poses`` a later stage refused (no IK solution), replaced where
             the candidates allowed.
         pool: the cover's candidates, for :meth:`replace`; None when it cannot go on.
-        points: the feature's points, which ``seen`` indexes (N x 3 [m]); None: not kept.
+        feature_map: the feature map the poses were chosen for, whose points ``seen`` indexes
+            (for a top no camera gets above, what stands on it:
+            :func:`~godhs_bt.planning.features.standing_on`); None: not kept.
     """
 
     feature: str
@@ -329,7 +331,7 @@ class EEPlan:
     stats: dict[str, int] = field(default_factory=dict)
     refused: set[int] = field(default_factory=set)
     pool: CoverPool | None = field(default=None, repr=False, compare=False)
-    points: np.ndarray | None = field(default=None, repr=False, compare=False)
+    feature_map: FeatureMap | None = field(default=None, repr=False, compare=False)
 
     @property
     def complete(self) -> bool:
@@ -348,10 +350,10 @@ class EEPlan:
         )
 
     def sights(self, indices: Sequence[int]) -> list[np.ndarray] | None:
-        """The points each of the poses ``indices`` sees (N x 3 [m] each); None without :attr:`points`."""
-        if self.points is None:
+        """The points each of the poses ``indices`` sees (N x 3 [m] each); None without a feature map."""
+        if self.feature_map is None:
             return None
-        return [self.points[self.seen[int(i)]] for i in indices]
+        return [self.feature_map.points[self.seen[int(i)]] for i in indices]
 
     def replace(self, refused: Sequence[int], cover: bool = True) -> list[int]:
         """Mark poses ``refused`` and, with ``cover``, cover what only they saw with the next

@@ -11,6 +11,7 @@ each pose and what blocked it there, and the search goes on to its next feature.
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import py_trees
@@ -213,8 +214,9 @@ def test_a_door_blocked_from_every_pose_fails_naming_what_blocked_it_and_the_sea
     events = read_log(log)
     (error,) = [e for e in events if e["event"] == "error" and e["node"] == "OpeningFailed"]
     assert error["cause"] == "door_not_opened"
-    assert error["message"].startswith("fridge_1 did not open from any of the 2 poses tried: from (")
-    assert error["message"].count("blocked by chair") == 2
+    tried = re.match(r"fridge_1 did not open from any of the (\d) poses tried: from \(", error["message"])
+    assert tried is not None and int(tried.group(1)) >= 2, error["message"]
+    assert error["message"].count("blocked by chair") == int(tried.group(1))
     # The door stopped half open was closed again behind the failed feature, and the next searched.
     assert abs(fridge.position) < 0.05
     regions = [

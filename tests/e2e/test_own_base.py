@@ -101,7 +101,7 @@ def test_no_view_of_a_shelfs_inside_looks_across_the_robots_own_base() -> None:
         plan = plan_feature(
             carrier_cloud(world, "shelf_2"), "inside", free, kinematics, reach, options, free.grid
         )
-        assert plan.ee.points is not None
+        assert plan.ee.feature_map is not None
         shares = []
         for ch, pairs in zip(plan.ch.poses, plan.ch.assignments, strict=True):
             for ee, q in pairs:
@@ -109,6 +109,8 @@ def test_no_view_of_a_shelfs_inside_looks_across_the_robots_own_base() -> None:
                 world.robot.reset_joints(config.base.joints, ch.as_tuple())
                 world.robot.reset_joints(arm.joint_names, q)
                 images = world.capture()
-                shares.append(_robot_share(images, world.robot.body, plan.ee.points[plan.ee.seen[ee]]))
+                shares.append(
+                    _robot_share(images, world.robot.body, plan.ee.feature_map.points[plan.ee.seen[ee]])
+                )
     assert shares, "the plan has no view"
     assert max(shares) <= ROBOT_MAX, f"the robot covers {max(shares):.0%} of what a view was chosen to see"
