@@ -361,7 +361,9 @@ def ch_stage(
     the cover's next best candidates (:meth:`~godhs_bt.planning.viewpoints.EEPlan.replace`),
     and those reached in turn, up to ``options.replace_rounds`` times: without it, a plan lost
     the views of every refused pose (the flat's bed sides 41 % covered where its EE poses saw
-    them all). Returns the EE plan with its replacements (``ee`` stays as it was) and the CH plan.
+    them all). Each EE pose is given the points it sees, so that a CH pose whose own base would
+    hide them does not take it where another would not (:mod:`~godhs_bt.planning.own_base`).
+    Returns the EE plan with its replacements (``ee`` stays as it was) and the CH plan.
 
     ``ch_candidates``: as for :func:`ee_stage`.
 
