@@ -16,7 +16,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
-from godhs_bt.capabilities import Articulation
+from godhs_bt.capabilities import Articulation, Camera
 from godhs_bt.errors import DoorError, GodhsError
 from godhs_bt.mapping.errors import NoCloudError
 from godhs_bt.params import Key, Param
@@ -33,10 +33,16 @@ if TYPE_CHECKING:
     from godhs_bt.mapping.instances import CarrierMap
     from godhs_bt.planning.inspection import CarrierCloud
 
-    # (carrier ID, model, its fused points, the grid, how far the world has it open, the carrier
-    # list, the contacts so far)
+    # (carrier ID, model, its fused points, the grid, how far the world has it open and the
+    # corners its door may hang on, the carrier list, the contacts so far)
     MappedInputs = tuple[
-        str, str, NDArray[np.float64], OccupancyGrid, float | None, CarrierMap, list[Sequence[float]]
+        str,
+        str,
+        NDArray[np.float64],
+        OccupancyGrid,
+        tuple[float | None, tuple[float, ...]],
+        CarrierMap,
+        list[Sequence[float]],
     ]
     Mapped = tuple[CarrierCloud, FloorMap, list[float]]
 
@@ -52,9 +58,10 @@ class GetMappedCarrier(PlanningStage["MappedInputs", "Mapped"]):
     door or drawer needs to open joins the footprint, so that CH poses leave it free. The world's
     name for opening it (``handle``) comes from the Articulation capability, asked where the
     carrier stands. With ``opened`` (after OpenCarrier) the closed front's points leave the
-    cloud and the door or drawer, as far open as the world's joint says, joins it (a single door
-    drawn on either front corner: its hinge cannot be told from the closed cloud; a double door's
-    leaves one on each). ``approach`` is a
+    cloud and the door or drawer, as far open as the world's joint says, joins it (a double door's
+    leaves one on each front corner; a single door on the corner a capture taken now shows it on,
+    :func:`~godhs_bt.mapping.carrier_box.door_hinge`, or on either when the capture cannot tell:
+    the hinge cannot be told from the closed cloud). ``approach`` is a
     pose before the front, facing the carrier, where the robot fits with its folded arm
     (:func:`~godhs_bt.navigation.poses.approach_pose`): a goal from which the CH routes are short.
     FAILURE with the reason when the carrier is not in the list, has no cloud (GetCarrierPCL
@@ -100,7 +107,9 @@ class GetMappedCarrier(PlanningStage["MappedInputs", "Mapped"]):
         if entry is None:
             why = (self.read("skipped", None) or {}).get(carrier, "GetCarrierPCL did not fuse it")
             raise NoCloudError(f"{carrier} has no cloud: {why}")
-        position = None
+        from godhs_bt.mapping.carrier_box import HINGES, door_hinge
+
+        position, hinges = None, HINGES
         if self.p.opened:
             # How far the robot opened it: the world's joint, found under the carrier's box as
             # the plan of it closed estimated it (remembered: the same points, map and model), not
@@ -110,8 +119,13 @@ class GetMappedCarrier(PlanningStage["MappedInputs", "Mapped"]):
             handle = articulated_under(articulation, box)
             if handle:
                 position = articulation.carrier_state(handle).position
+            if position is not None and box.leaves == 1 and isinstance(self.world, Camera):
+                # Where the robot opened it from, its camera sees the leaf where it hangs.
+                seen = self.world.capture().point_cloud().points
+                hinges = door_hinge(box, position, seen)
         contacts = list(self.read("contacts", None) or [])
-        return carrier, instance.label, entry["cloud"], self.read("grid"), position, carriers, contacts
+        grid = self.read("grid")
+        return carrier, instance.label, entry["cloud"], grid, (position, hinges), carriers, contacts
 
     def _box(
         self, points: NDArray[np.float64], model: str, grid: OccupancyGrid, carriers: CarrierMap
@@ -138,10 +152,11 @@ class GetMappedCarrier(PlanningStage["MappedInputs", "Mapped"]):
         from godhs_bt.planning.features import checked_cloud
 
         caches = self.services.caches
-        carrier, model, points, grid, position, carriers, contacts = inputs
+        carrier, model, points, grid, (position, hinges), carriers, contacts = inputs
         box = self._box(points, model, grid, carriers)
         points = checked_cloud(points)
-        cloud = mapped_cloud(carrier, model, points, box, self.p.swept, position if self.p.opened else None)
+        opened = position if self.p.opened else None
+        cloud = mapped_cloud(carrier, model, points, box, self.p.swept, opened, hinges)
         floor = mapped_floor(grid, carriers)
         if contacts:
             # What the base ran into since the map was made stays in the way of every plan.

@@ -378,14 +378,27 @@ def opening_sweep(box: CarrierBox, spacing_m: float = 0.05) -> np.ndarray | None
     return box.to_world(local)
 
 
-def opened_front(box: CarrierBox, position: float, spacing_m: float = 0.02) -> np.ndarray:
+# The front corners a single door may hang on, in the box's frame: its +y and its -y corner.
+HINGES = (1.0, -1.0)
+# A drawn leaf counts as seen with this many captured points within DOOR_NEAR_M of it [m]: a
+# door 0.4 m off a 320 x 240 camera shows thousands; stray points near a hinge a few.
+DOOR_SEEN_MIN = 200
+DOOR_NEAR_M = 0.03
+HINGE_STRIP_M = 0.1
+
+
+def opened_front(
+    box: CarrierBox, position: float, spacing_m: float = 0.02, hinges: tuple[float, ...] = HINGES
+) -> np.ndarray:
     """Where the carrier's door or drawer stands when opened to ``position`` (a door's angle
     [rad], a drawer's travel [m]), N x 3 world points [m] on it; empty when nothing opens it.
 
-    A single door is drawn hung on either front corner (which one cannot be told from the closed
-    cloud), each swung outward by the angle: the robot keeps off both. A double door's leaves,
-    each half the width, hang one on each corner, both drawn at the angle (the world's joint state
-    is the less open leaf's). A drawer is its face and its two sides.
+    A single door is drawn hung on the front corners of ``hinges`` (+1: the box's +y corner,
+    -1: its -y corner), by default on either (which one cannot be told from the closed cloud;
+    :func:`door_hinge` tells it from a capture of the opened door), each swung outward by the
+    angle: the robot keeps off both. A double door's leaves, each half the width, hang one on
+    each corner, both drawn at the angle (the world's joint state is the less open leaf's). A
+    drawer is its face and its two sides.
     """
     depth, width, height = box.size_m
     front = depth / 2
@@ -394,7 +407,7 @@ def opened_front(box: CarrierBox, position: float, spacing_m: float = 0.02) -> n
     if box.leaves:
         along = np.arange(0.0, width / box.leaves + 1e-9, step)
         panels = []
-        for side in (1.0, -1.0):
+        for side in hinges if box.leaves == 1 else HINGES:
             # Hinged at the corner on ``side``; closed, the leaf runs from it across the front.
             hinge = np.array([front, side * width / 2])
             closed = np.array([0.0, -side])
@@ -435,6 +448,7 @@ def _entry(model: str, models: Mapping[str, CarrierModel] | None) -> CarrierMode
 __all__ = [
     "CarrierBoxError",
     "board_levels",
+    "door_hinge",
     "estimate_box",
     "min_area_rectangle",
     "opened_front",
@@ -454,8 +468,41 @@ def in_front_panel(points: np.ndarray, box: CarrierBox, margin_m: float = 0.01) 
     )
 
 
-def opened_points(points: np.ndarray, box: CarrierBox, position: float) -> np.ndarray:
+def opened_points(
+    points: np.ndarray, box: CarrierBox, position: float, hinges: tuple[float, ...] = HINGES
+) -> np.ndarray:
     """A cloud captured with the carrier shut, as it stands opened to ``position``: the front
     panel's points (the door or the drawer's face, a handle on it) left out, the door or drawer
-    where it stands now (:func:`opened_front`) put in."""
-    return np.concatenate([points[~in_front_panel(points, box)], opened_front(box, position)])
+    where it stands now (:func:`opened_front`, a single door on ``hinges``) put in."""
+    front = opened_front(box, position, hinges=hinges)
+    return np.concatenate([points[~in_front_panel(points, box)], front])
+
+
+def door_hinge(
+    box: CarrierBox, position: float, seen: np.ndarray, near_m: float = DOOR_NEAR_M
+) -> tuple[float, ...]:
+    """Which front corner a single door opened to ``position`` hangs on, from ``seen`` (N x 3
+    world points of a capture taken with it open): the corner whose leaf, drawn there, has
+    :data:`DOOR_SEEN_MIN` of the points within ``near_m`` of it where the other has none of
+    that many; both corners (:data:`HINGES`) when the capture cannot tell (it missed both, or
+    sees something at both). A door drawn on the corner it does not hang on walls off half the
+    front: many_carriers' fridge, opened to 1.33 rad and planned with both leaves, had 7% of its
+    inside seen from the views in reach, 33% with its own leaf only."""
+    seen = np.asarray(seen, dtype=float).reshape(-1, 3)
+    # The floor under a leaf's lower edge is no sign of it.
+    seen = seen[seen[:, 2] > DOOR_NEAR_M * 2]
+    if box.leaves != 1 or not len(seen):
+        return HINGES
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(seen)
+    depth, width, _ = box.size_m
+    support = []
+    for side in HINGES:
+        leaf = opened_front(box, position, hinges=(side,))
+        # Not the leaf's strip by its hinge: the carcass's side panel stands there, door or not.
+        hinge = box.to_world(np.array([[depth / 2, side * width / 2, 0.0]]))[0]
+        leaf = leaf[np.hypot(*(leaf[:, :2] - hinge[:2]).T) > HINGE_STRIP_M]
+        support.append(int(np.count_nonzero(tree.query(leaf, distance_upper_bound=near_m)[0] <= near_m)))
+    found = [side for side, count in zip(HINGES, support, strict=True) if count >= DOOR_SEEN_MIN]
+    return tuple(found) if len(found) == 1 else HINGES

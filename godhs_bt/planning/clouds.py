@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from godhs_bt.mapping.carrier_box import opened_points, opening_sweep
+from godhs_bt.mapping.carrier_box import HINGES, opened_points, opening_sweep
 from godhs_bt.mapping.floor import MAP_RESOLUTION_M
 from godhs_bt.planning.features import FootprintGrid, checked_cloud
 from godhs_bt.planning.inspection import CarrierCloud
@@ -53,20 +53,29 @@ def mapped_cloud(
     box: CarrierBox,
     swept: bool,
     opened_position: float | None = None,
+    hinges: tuple[float, ...] = HINGES,
 ) -> CarrierCloud:
     """The CarrierCloud of a carrier the robot mapped: ``points`` its fused captures (checked), ``box``
     estimated from them. With ``opened_position`` (the door or drawer as far open as the world's
     joint says, after OpenCarrier), the closed front's points leave the cloud and the door or
-    drawer where it stands joins it (both leaves of a double door, each on its own corner)."""
+    drawer where it stands joins it (both leaves of a double door, each on its own corner; a
+    single door on the corners of ``hinges``,
+    :func:`~godhs_bt.mapping.carrier_box.door_hinge`)."""
     sweep = opening_sweep(box) if swept else None
     if opened_position is not None and box.opening:
         # The cloud was captured closed: its front (the door or the drawer's face, a handle on it)
         # no longer hides the inside, and the door or drawer stands before it now, where the IK,
         # the CH poses and the camera must reckon with it.
-        points = opened_points(points, box, opened_position)
+        points = opened_points(points, box, opened_position, hinges)
     occupied = points if sweep is None else np.concatenate([points, sweep])
     footprint = FootprintGrid.from_points(occupied, MAP_RESOLUTION_M)
     source = f"the {model}'s fused camera captures ({len(points)} points)"
+    if opened_position is not None and box.leaves == 1:
+        source += (
+            ", its door where a capture shows it hang"
+            if len(hinges) == 1
+            else ", its door drawn on both front corners (no capture told its hinge)"
+        )
     return CarrierCloud(carrier, points, footprint, box, source, sweep)
 
 
