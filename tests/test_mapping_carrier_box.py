@@ -9,7 +9,14 @@ import numpy as np
 import pytest
 
 from godhs_bt.catalogue import CarrierBox
-from godhs_bt.mapping.carrier_box import CarrierBoxError, estimate_box, opened_front, opening_sweep
+from godhs_bt.mapping.carrier_box import (
+    HINGES,
+    CarrierBoxError,
+    door_hinge,
+    estimate_box,
+    opened_front,
+    opening_sweep,
+)
 from godhs_bt.mapping.grid import OccupancyGrid
 from godhs_bt.planning.features import box_cloud
 
@@ -127,6 +134,28 @@ def test_an_opened_door_is_drawn_on_both_possible_hinges_swung_outward() -> None
     assert sides[:, 0].min() == pytest.approx(0.2) and sides[:, 0].max() <= 0.5 + 1e-9
     assert sides[:, 2].max() == pytest.approx(pulled[face, 2].max())
     assert len(opened_front(CarrierBox((0.0, 0.0), 0.0, (1, 1, 1)), 1.0)) == 0
+
+
+def test_a_capture_of_the_opened_door_tells_which_corner_it_hangs_on() -> None:
+    box = CarrierBox((2.0, 1.0), math.pi / 2, (0.7, 0.7, 1.8), opening="door")
+    angle = 1.3
+    for side in HINGES:
+        # What a camera before the front sees of the leaf (its lower half, 2 cm apart, a little
+        # noise), the floor under it and the carcass's side panel at the hinge.
+        leaf = opened_front(box, angle, hinges=(side,))
+        rng = np.random.default_rng(0)
+        seen = leaf[leaf[:, 2] < 0.9] + rng.normal(0.0, 0.005, (int((leaf[:, 2] < 0.9).sum()), 3))
+        floor = np.column_stack([rng.uniform(1.0, 3.0, (2000, 2)), np.zeros(2000)])
+        assert door_hinge(box, angle, np.concatenate([seen, floor])) == (side,)
+        drawn = opened_front(box, angle, hinges=door_hinge(box, angle, seen))
+        np.testing.assert_allclose(drawn, leaf)
+    # A capture that misses both leaves, or sees something where both would be, cannot tell.
+    assert door_hinge(box, angle, np.zeros((0, 3))) == HINGES
+    both = opened_front(box, angle)
+    assert door_hinge(box, angle, both) == HINGES
+    # A double door hangs on both corners whatever a capture shows.
+    double = CarrierBox((2.0, 1.0), math.pi / 2, (0.6, 1.2, 0.9), opening="double_door")
+    assert door_hinge(double, angle, opened_front(double, angle)) == HINGES
 
 
 def test_a_sweep_lies_before_the_front_within_a_door_s_width_of_a_corner() -> None:

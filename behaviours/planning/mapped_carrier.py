@@ -109,7 +109,8 @@ class GetMappedCarrier(PlanningStage["MappedInputs", "Mapped"]):
             raise NoCloudError(f"{carrier} has no cloud: {why}")
         from godhs_bt.mapping.carrier_box import HINGES, door_hinge
 
-        position, hinges = None, HINGES
+        position: float | None = None
+        hinges: tuple[float, ...] = HINGES
         if self.p.opened:
             # How far the robot opened it: the world's joint, found under the carrier's box as
             # the plan of it closed estimated it (remembered: the same points, map and model), not

@@ -29,6 +29,8 @@ def test_the_robot_finds_the_orange_in_the_fridge_it_mapped_itself() -> None:
     assert item_pixels(images, scene, "fridge", "inside", "orange") >= MIN_PIXELS
     # Planned on the robot's own cloud of its own carrier, not on the scene's model.
     assert cloud.carrier == "fridge_1" and "fused camera captures" in cloud.source
+    # Opened, its door is drawn where a capture showed it hang, not on both front corners.
+    assert "its door where a capture shows it hang" in cloud.source
     fridge = scene.scene.carrier("fridge")
     assert np.hypot(*(np.asarray(cloud.box.center_xy) - fridge.pose[:2])) < 0.05
 
