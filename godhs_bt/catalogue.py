@@ -127,6 +127,9 @@ def declared_model(
     return CarrierModel(name, features, size_m, opening, built_as)
 
 
+# The category of an item type that names no group (a scene's own, declared without one): nothing
+# to go by for a reasoner, which the queries then leave out.
+UNGROUPED = "other"
 # The groups item types belong to, so that a reader (and a test) can see what the catalogue covers.
 ITEM_CATEGORIES = (
     "food",
@@ -139,7 +142,7 @@ ITEM_CATEGORIES = (
     "toys",
     "stationery",
     "household",
-    "other",
+    UNGROUPED,
 )
 # The shapes an item's primitive can have, with how many sizes [m] each takes.
 ITEM_SHAPES = {"sphere": 1, "box": 3, "cylinder": 2}
@@ -154,7 +157,7 @@ class ItemType:
         shape: "sphere", "box" or "cylinder".
         size_m: sphere (diameter,), box (x, y, z), cylinder (diameter, height) [m].
         rgba: its colour.
-        category: its group (one of ITEM_CATEGORIES; "other" for a scene's own that names none).
+        category: its group (one of ITEM_CATEGORIES; UNGROUPED for a scene's own that names none).
         like: names of things it is kept like, as a scene declares them (``like: [stuffed_toy]``),
             for a reasoner that knows the name no better; empty for the catalogue's.
     """

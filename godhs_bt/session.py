@@ -169,10 +169,12 @@ class Session:
             initial.update({_absolute(k): v for k, v in (blackboard or {}).items()})
             self.target, classes = _ground_target(initial.get(TARGET_KEY), self.world)
             if self.target is not None:
+                from godhs_bt.catalogue import UNGROUPED
+
                 initial[TARGET_KEY] = self.target.name
                 self.services.likes = {c: k.like for c, k in classes.items() if k.like}
                 self.services.categories = {
-                    c: k.category for c, k in classes.items() if k.category != "other"
+                    c: k.category for c, k in classes.items() if k.category != UNGROUPED
                 }
             self.episode = Episode(
                 root, self.world, initial, self.services, self.events, rate_hz=rate_hz, llm_time=llm_time

@@ -65,6 +65,7 @@ from godhs_bt.catalogue import (
     ITEMS,
     MODELS,
     ROOM_TYPES,
+    UNGROUPED,
     CarrierModel,
     ItemType,
     declared_model,
@@ -511,7 +512,7 @@ def _declared_items(
                 f"got {len(size)}"
             )
             raise fail([*where, "size_m"], rule)
-        category = str(raw.get("category", "other"))
+        category = str(raw.get("category", UNGROUPED))
         if category not in ITEM_CATEGORIES:
             rule = f"item type '{name}' has an unknown category {category!r}"
             raise fail([*where, "category"], rule, ITEM_CATEGORIES)

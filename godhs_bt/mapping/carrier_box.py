@@ -380,10 +380,12 @@ def opening_sweep(box: CarrierBox, spacing_m: float = 0.05) -> np.ndarray | None
 
 # The front corners a single door may hang on, in the box's frame: its +y and its -y corner.
 HINGES = (1.0, -1.0)
-# A drawn leaf counts as seen with this many captured points within DOOR_NEAR_M of it [m]: a
-# door 0.4 m off a 320 x 240 camera shows thousands; stray points near a hinge a few.
+# A drawn leaf counts as seen with this many captured points within DOOR_NEAR_M of it [m]: the
+# capture many_carriers' robot took of its opened fridge door had some 24,000 points of the fridge,
+# most of them on the leaf.
 DOOR_SEEN_MIN = 200
 DOOR_NEAR_M = 0.03
+# The strip of a drawn leaf by its hinge that is no evidence of it [m] (the carcass stands there).
 HINGE_STRIP_M = 0.1
 
 
@@ -486,8 +488,10 @@ def door_hinge(
     :data:`DOOR_SEEN_MIN` of the points within ``near_m`` of it where the other has none of
     that many; both corners (:data:`HINGES`) when the capture cannot tell (it missed both, or
     sees something at both). A door drawn on the corner it does not hang on walls off half the
-    front: many_carriers' fridge, opened to 1.33 rad and planned with both leaves, had 7% of its
-    inside seen from the views in reach, 33% with its own leaf only."""
+    front: many_carriers' fridge, opened to 1.33 rad and planned with both leaves, had 6.6% of its
+    inside seen from the views in reach, 33% with its own leaf only (100% once the map's cells of
+    its closed front stopped hiding it too:
+    :func:`~godhs_bt.planning.occluders.sight_columns`)."""
     seen = np.asarray(seen, dtype=float).reshape(-1, 3)
     # The floor under a leaf's lower edge is no sign of it.
     seen = seen[seen[:, 2] > DOOR_NEAR_M * 2]
@@ -500,7 +504,6 @@ def door_hinge(
     support = []
     for side in HINGES:
         leaf = opened_front(box, position, hinges=(side,))
-        # Not the leaf's strip by its hinge: the carcass's side panel stands there, door or not.
         hinge = box.to_world(np.array([[depth / 2, side * width / 2, 0.0]]))[0]
         leaf = leaf[np.hypot(*(leaf[:, :2] - hinge[:2]).T) > HINGE_STRIP_M]
         support.append(int(np.count_nonzero(tree.query(leaf, distance_upper_bound=near_m)[0] <= near_m)))

@@ -48,6 +48,7 @@ from godhs_bt.planning.features import FootprintGrid
 from godhs_bt.planning.ik import IKOptions, IKSolver
 from godhs_bt.planning.kinematics import Kinematics
 from godhs_bt.planning.viewpoints import EEPose
+from godhs_bt.robots.config import RobotConfig
 
 
 @dataclass(frozen=True)
@@ -89,16 +90,18 @@ class ArmOverhang:
         None when no shape reaches past the base's rectangle, or pinocchio cannot load the
         collision shapes (:func:`~godhs_bt.planning.collision.collision_support`).
         """
-        from godhs_bt.planning.collision import collision_support, shape_boxes
+        boxes = _shape_boxes(kinematics, q)
+        return None if boxes is None else cls.from_boxes(boxes, kinematics.config)
 
-        if collision_support():
-            return None
-        config = kinematics.config
-        if q is None:
-            q = kinematics.q(dict(zip(config.arm.joints, config.arm.home, strict=True)))
+    @classmethod
+    def from_boxes(
+        cls, boxes: Mapping[str, tuple[np.ndarray, np.ndarray]], config: RobotConfig
+    ) -> ArmOverhang | None:
+        """The overhang of the collision shapes' boxes in the base frame
+        (:func:`~godhs_bt.planning.collision.shape_boxes`); None when none reaches past the base."""
         half_length, half_width = config.base.footprint_m[0] / 2, config.base.footprint_m[1] / 2
         parts = []
-        for name, (low, high) in shape_boxes(kinematics, q, "base_link").items():
+        for name, (low, high) in boxes.items():
             if name.startswith("base_link"):
                 continue
             # The part of each shape behind the rear edge; the rest stands over the base.
@@ -187,6 +190,8 @@ class ArmReach:
             rng_seed: their generator's seed.
         """
         frame = frame or kinematics.config.camera.frame
+        # The collision shapes at the home configuration, for the folded arm's overhang and the base.
+        boxes = _shape_boxes(kinematics)
         arm = kinematics.with_base_locked((0.0, 0.0, 0.0))
         solver = IKSolver(arm, frame=frame)
         shoulder = solver.shoulder_position()
@@ -206,8 +211,8 @@ class ArmReach:
             (float(wrist[0]), float(wrist[1]), float(wrist[2])),
             min(distances),
             max(distances),
-            ArmOverhang.from_kinematics(kinematics),
-            _base_box(kinematics),
+            None if boxes is None else ArmOverhang.from_boxes(boxes, kinematics.config),
+            None if boxes is None else _base_box(boxes),
         )
 
     def shoulder_in_world(self, pose: CHPose) -> np.ndarray:
@@ -222,18 +227,26 @@ class ArmReach:
         return np.asarray(matrix[:3, :3] @ np.array(self.wrist_in_camera) + matrix[:3, 3])
 
 
-def _base_box(
-    kinematics: Kinematics,
-) -> tuple[tuple[float, float, float], tuple[float, float, float]] | None:
-    """The box of the URDF's ``base_link`` collision shapes in the base frame [m]; None when
-    pinocchio cannot load the shapes (:func:`~godhs_bt.planning.collision.collision_support`)."""
+def _shape_boxes(
+    kinematics: Kinematics, q: np.ndarray | None = None
+) -> dict[str, tuple[np.ndarray, np.ndarray]] | None:
+    """The boxes of the URDF's collision shapes in the base frame at ``q`` (default: the arm's
+    home configuration); None when pinocchio cannot load the shapes
+    (:func:`~godhs_bt.planning.collision.collision_support`)."""
     from godhs_bt.planning.collision import collision_support, shape_boxes
 
     if collision_support():
         return None
-    config = kinematics.config
-    q = kinematics.q(dict(zip(config.arm.joints, config.arm.home, strict=True)))
-    shapes = shape_boxes(kinematics, q, "base_link")
+    if q is None:
+        config = kinematics.config
+        q = kinematics.q(dict(zip(config.arm.joints, config.arm.home, strict=True)))
+    return shape_boxes(kinematics, q, "base_link")
+
+
+def _base_box(
+    shapes: Mapping[str, tuple[np.ndarray, np.ndarray]],
+) -> tuple[tuple[float, float, float], tuple[float, float, float]] | None:
+    """The box of the ``base_link`` shapes among ``shapes`` (:func:`_shape_boxes`) [m]; None without one."""
     boxes = [box for name, box in shapes.items() if name.startswith("base_link")]
     if not boxes:
         return None

@@ -219,7 +219,8 @@ def plan_feature(
     ee, ch = ch_stage(cloud, ee, free, kinematics, reach, options, ch_candidates=candidates)
     lap("ch_poses_ik")
     # The map the EE stage planned for: a top's own, or what stands on it.
-    return InspectionPlan(cloud.carrier, ee.feature_map or feature_map, ee, ch, counts, times)
+    planned = ee.feature_map if ee.feature_map is not None else feature_map
+    return InspectionPlan(cloud.carrier, planned, ee, ch, counts, times)
 
 
 def ee_stage(

@@ -269,9 +269,10 @@ class Knowledge:
 
 def _catalogue_group(category: str | None, evidenced: frozenset[str]) -> tuple[str, ...]:
     """The catalogue's item types of ``category`` that have evidence (none for ``other``)."""
-    if not category or category == "other":
+    from godhs_bt.catalogue import ITEMS, UNGROUPED
+
+    if not category or category == UNGROUPED:
         return ()
-    from godhs_bt.catalogue import ITEMS
 
     return tuple(
         sorted(name for name, kind in ITEMS.items() if kind.category == category and name in evidenced)

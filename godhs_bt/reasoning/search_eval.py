@@ -49,6 +49,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from godhs_bt.catalogue import UNGROUPED
 from godhs_bt.errors import GodhsError
 from godhs_bt.metrics import osr
 from godhs_bt.reasoning.pipeline import ask
@@ -184,12 +185,12 @@ def search_order(
 
 
 def _category(scene: Scene, target: str) -> str | None:
-    """The group of the item type ``target`` in ``scene`` (None for ``other`` or a type it lacks)."""
+    """The group of the item type ``target`` in ``scene`` (None when ungrouped or a type it lacks)."""
     try:
         category = scene.item_type(target).category
     except GodhsError:
         return None
-    return None if category == "other" else category
+    return None if category == UNGROUPED else category
 
 
 def _in(scene: Scene, room_id: str) -> list[Carrier]:
