@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -33,6 +34,48 @@ from .route import free_grid
 from .scene import Scene, SceneError
 
 
+@dataclass(frozen=True)
+class CollisionShape:
+    """One collision shape of a link, where it is now.
+
+    Attributes:
+        geometry: pybullet's geometry type (``GEOM_BOX``, ``GEOM_CYLINDER``, ...).
+        dimensions: pybullet's dimensions of the shape [m]: a box's extents along its axes, a
+            sphere's radius (thrice), a cylinder's height and radius.
+        rotation: world from shape, 3 x 3.
+        center: the shape's centre in the world [m].
+    """
+
+    geometry: int
+    dimensions: np.ndarray
+    rotation: np.ndarray
+    center: np.ndarray
+
+
+def collision_shapes(physics: Physics, body: int, link: int) -> list[CollisionShape]:
+    """The collision shapes of ``body``'s ``link`` (-1 its base) in the world, as they are now."""
+    p, c = physics.p, physics.client
+    if link == -1:
+        position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=c)
+    else:
+        # The shapes' frames are given from the link's inertial frame, entries 0 and 1.
+        state = p.getLinkState(body, link, computeForwardKinematics=True, physicsClientId=c)
+        position, orientation = state[0], state[1]
+    shapes = []
+    for shape in p.getCollisionShapeData(body, link, physicsClientId=c):
+        geometry, dimensions, local_position, local_orientation = shape[2], shape[3], shape[5], shape[6]
+        where, turn = p.multiplyTransforms(position, orientation, local_position, local_orientation)
+        shapes.append(
+            CollisionShape(
+                geometry=int(geometry),
+                dimensions=np.asarray(dimensions, dtype=float),
+                rotation=np.asarray(p.getMatrixFromQuaternion(turn)).reshape(3, 3),
+                center=np.asarray(where, dtype=float),
+            )
+        )
+    return shapes
+
+
 def surface_points(
     physics: Physics, body: int, spacing_m: float, links: tuple[int, ...] | None = None
 ) -> np.ndarray:
@@ -43,20 +86,12 @@ def surface_points(
     p, c = physics.p, physics.client
     clouds = []
     for link in links if links is not None else range(-1, p.getNumJoints(body, physicsClientId=c)):
-        if link == -1:
-            position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=c)
-        else:
-            state = p.getLinkState(body, link, computeForwardKinematics=True, physicsClientId=c)
-            position, orientation = state[0], state[1]
-        for shape in p.getCollisionShapeData(body, link, physicsClientId=c):
-            geometry, dimensions, local_position, local_orientation = shape[2], shape[3], shape[5], shape[6]
-            if geometry != p.GEOM_BOX:
+        for shape in collision_shapes(physics, body, link):
+            if shape.geometry != p.GEOM_BOX:
                 continue
-            half = [float(v) / 2 for v in dimensions]
-            local = box_cloud([-v for v in half], half, spacing_m)
-            where, turn = p.multiplyTransforms(position, orientation, local_position, local_orientation)
-            rotation = np.asarray(p.getMatrixFromQuaternion(turn)).reshape(3, 3)
-            clouds.append(local @ rotation.T + np.asarray(where))
+            half = shape.dimensions / 2
+            local = box_cloud(-half, half, spacing_m)
+            clouds.append(local @ shape.rotation.T + shape.center)
     if not clouds:
         return np.zeros((0, 3))
     return np.concatenate(clouds)
@@ -153,4 +188,11 @@ def floor_masks(scene: Scene, resolution_m: float) -> FloorMap:
     return FloorMap(occupied=~free, free=free, offset_cells=offset, resolution_m=float(resolution_m))
 
 
-__all__ = ["carrier_surface", "floor_masks", "surface_points", "swept_points"]
+__all__ = [
+    "CollisionShape",
+    "carrier_surface",
+    "collision_shapes",
+    "floor_masks",
+    "surface_points",
+    "swept_points",
+]

@@ -9,9 +9,11 @@ which a real robot's drivers produce too). Everything is configured by
 robots/darko.yaml, so the simulated sensors have the beams, ranges, noise, image
 size and intrinsics of the real ones.
 
-The LiDAR is one batch of rays (``pybullet.rayTestBatch``) from the ``lidar_link``
-pose. Rays whose nearest hit is the robot itself take their nearest other hit
-instead, since a real LiDAR is mounted where it does not see the robot's parts
+The LiDAR's rays start at the ``lidar_link`` pose. The world casts them against its
+:class:`~godhs_bt.sim.lidar_model.LidarModel` (the home's fixed boxes in Embree, Bullet asked
+only about beams that may meet something that moves); :func:`bullet_cast` asks Bullet about
+every ray, in batches (``pybullet.rayTestBatch``). Rays whose nearest hit is the robot itself
+take their nearest other hit instead, since a real LiDAR is mounted where it does not see the robot's parts
 as obstacles (and a map with the robot in it would be wrong). The rays' mask
 leaves the robot out of the answers, but Bullet applies it only after testing a
 ray against each body whose own mask admits the rays' filter group: every ray
@@ -46,6 +48,7 @@ import contextlib
 import functools
 import math
 from collections.abc import Iterator
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -54,6 +57,9 @@ from godhs_bt.sensing import CameraImages, LidarScan
 
 from .physics import Physics
 from .robot import Robot
+
+if TYPE_CHECKING:
+    from .lidar_model import LidarModel
 
 # pybullet refuses batches of more than 16384 rays and answers only 16383 of a full one.
 RAY_BATCH_SIZE = 8192
@@ -105,7 +111,13 @@ def lidar_rays(config: LidarConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     return azimuths, elevations, directions
 
 
-def lidar_scan(physics: Physics, robot: Robot, rng: np.random.Generator, sim_time_s: float) -> LidarScan:
+def lidar_scan(
+    physics: Physics,
+    robot: Robot,
+    rng: np.random.Generator,
+    sim_time_s: float,
+    model: LidarModel | None = None,
+) -> LidarScan:
     """Scan with the LiDAR: ``beams`` x ``channels`` rays from ``lidar_link``, as in darko.yaml.
 
     Each range gets Gaussian noise of ``noise_std_m`` drawn from ``rng`` (one draw per ray,
@@ -117,13 +129,18 @@ def lidar_scan(physics: Physics, robot: Robot, rng: np.random.Generator, sim_tim
         robot: the robot carrying the LiDAR (its rays pass through the robot).
         rng: the world's random generator.
         sim_time_s: the world's time now, stamped on the scan [s].
+        model: the home's fixed boxes in a ray caster (:mod:`godhs_bt.sim.lidar_model`), which
+            gives the same ranges at a fraction of the time; None: every ray is Bullet's.
     """
     config = robot.config.lidar
     azimuths, elevations, directions = lidar_rays(config)
     world_from_lidar = robot.link_pose(config.frame)
     rotation, origin = world_from_lidar[:3, :3], world_from_lidar[:3, 3]
     ends = origin + directions.reshape(-1, 3) @ rotation.T * config.max_range_m
-    bodies, fractions = _cast(physics, robot, origin, ends)
+    if model is not None:
+        bodies, fractions = model.cast(origin, ends)
+    else:
+        bodies, fractions = bullet_cast(physics, robot, origin, ends)
     noise = rng.normal(0.0, config.noise_std_m, size=bodies.shape)
     measured = np.clip(fractions * config.max_range_m + noise, config.min_range_m, config.max_range_m)
     shape = directions.shape[:2]
@@ -139,7 +156,7 @@ def lidar_scan(physics: Physics, robot: Robot, rng: np.random.Generator, sim_tim
     )
 
 
-def _cast(
+def bullet_cast(
     physics: Physics, robot: Robot, origin: np.ndarray, ends: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """The body ID (-1 for none) and hit fraction of each ray from ``origin`` to one of ``ends``.

@@ -47,6 +47,7 @@ from .arm import Arm, ArmMotion
 from .base import Base, BaseMotion
 from .carriers import Carrier, CarrierMotion, Carriers
 from .kinematic import KinematicArm, KinematicBase, KinematicCarriers, KinematicPhysics
+from .lidar_model import LidarModel
 from .physics import Physics, Ranges
 from .robot import Robot
 from .scene import Scene, load_scene, resolve_scene_path
@@ -114,6 +115,7 @@ class DarkoWorld:
         self.physics = parts.physics(self.config.sim.physics_step_s, gui=gui)
         self._steps = 0
         self._outer_walls: list[int] = []
+        self._lidar_model: LidarModel | None = None
         try:
             if scene is not None:
                 floor_m = scene.bounds_m
@@ -261,7 +263,9 @@ class DarkoWorld:
     def lidar_scan(self) -> LidarScan:
         """A LiDAR scan now (see :func:`godhs_bt.sim.sensors.lidar_scan`)."""
         self.physics.check_open()
-        return sensors.lidar_scan(self.physics, self.robot, self.rng, self.sim_time_s)
+        if self._lidar_model is None:
+            self._lidar_model = LidarModel(self.physics, self.robot)
+        return sensors.lidar_scan(self.physics, self.robot, self.rng, self.sim_time_s, self._lidar_model)
 
     def capture(self) -> CameraImages:
         """The camera's RGB, depth and segmentation images now (see :func:`godhs_bt.sim.sensors.capture`)."""
