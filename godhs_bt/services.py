@@ -40,6 +40,8 @@ class Services:
         extra: services of a user's own behaviours, by name.
         pending_queries: the queries (futures) asked and not yet answered; the runner paces
             the world's time by them (``llm_time``).
+        pending_planning: those of ``pending_queries`` that are a planner's work rather than the
+            language model's: the runner counts the time waited for each apart (its profile).
         caches: what the planners remember and the threads they plan on
             (:class:`~godhs_bt.caches.Caches`; a new one by default).
         likes: per item class, the names of things it is kept like (a scene's ``like:``
@@ -55,6 +57,7 @@ class Services:
     clock: Clock | None = None
     extra: dict[str, Any] = field(default_factory=dict)
     pending_queries: set[Future[Any]] = field(default_factory=set)
+    pending_planning: set[Future[Any]] = field(default_factory=set)
     _llm_pool: futures.ThreadPoolExecutor | None = field(default=None, init=False, repr=False, compare=False)
     caches: Caches = field(default_factory=Caches)
     likes: dict[str, tuple[str, ...]] = field(default_factory=dict)
@@ -70,9 +73,14 @@ class Services:
             )
         return self._llm_pool
 
-    def waiting_for_llm(self) -> bool:
-        """Whether a query asked by a behaviour is still being answered."""
-        return any(not query.done() for query in list(self.pending_queries))
+    def waiting_for(self) -> str | None:
+        """What a pending query waits for: ``model`` while a language-model query is pending,
+        else ``planning`` while a planner's work is, else None."""
+        pending = [query for query in list(self.pending_queries) if not query.done()]
+        if not pending:
+            return None
+        planning = self.pending_planning
+        return "planning" if all(query in planning for query in pending) else "model"
 
     def wait_for_llm(self, timeout_s: float) -> None:
         """Wait until a pending query is answered or ``timeout_s`` has passed, whichever is first."""

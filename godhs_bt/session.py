@@ -81,6 +81,8 @@ class Session:
         append_log: append to an existing episode log instead of refusing it.
         rate_hz: the tick rate without a world (see :class:`~godhs_bt.bt.runner.Episode`).
         llm_time: what the world's time does while a query is pending: wall, paused or free.
+        skip: skip the ticks in which the tree only waits for the world (see
+            :class:`~godhs_bt.bt.runner.Episode`; the records are those of a ticked run).
         services: further services of a user's own behaviours, by name.
         caches: the planners' caches and threads (:class:`~godhs_bt.caches.Caches`): what this
             session remembers of its plans and routes. None: a new one, this session's own.
@@ -123,6 +125,7 @@ class Session:
         append_log: bool = False,
         rate_hz: float | None = None,
         llm_time: str = "wall",
+        skip: bool = True,
         services: Mapping[str, Any] | None = None,
         caches: Caches | None = None,
         events: Events | None = None,
@@ -177,7 +180,14 @@ class Session:
                     c: k.category for c, k in classes.items() if k.category != UNGROUPED
                 }
             self.episode = Episode(
-                root, self.world, initial, self.services, self.events, rate_hz=rate_hz, llm_time=llm_time
+                root,
+                self.world,
+                initial,
+                self.services,
+                self.events,
+                rate_hz=rate_hz,
+                llm_time=llm_time,
+                skip=skip,
             )
             if log is not None:
                 self.log = EpisodeLog(log, append=append_log)

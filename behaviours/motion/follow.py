@@ -12,6 +12,8 @@ that no longer runs).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from godhs_bt.bt.behaviour import Behaviour, Status
 from godhs_bt.capabilities import Motion, MotionState
 
@@ -49,6 +51,13 @@ class FollowMotion(Behaviour):
 
     def initialise(self) -> None:
         self.motion = self.start_motion()
+
+    def awaits(self) -> Callable[[], bool] | None:
+        """The motion's end: until then ``update`` only shows the world's progress text."""
+        motion = self.motion
+        if motion is None or motion.state is not MotionState.RUNNING:
+            return None
+        return lambda: motion.state is not MotionState.RUNNING
 
     def update(self) -> Status:
         assert self.motion is not None

@@ -10,6 +10,7 @@ an EE pose's IK solution.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 from godhs_bt.bt.behaviour import Behaviour, Status
@@ -98,6 +99,10 @@ class NavigateToCHPose(Behaviour):
             self.events.emit(Error(node=self.name, message=drive.reason, cause=drive.cause))
             return Status.FAILURE
         return Status.SUCCESS if state is DriveState.SUCCEEDED else Status.RUNNING
+
+    def awaits(self) -> Callable[[], bool] | None:
+        """The end of the drive's motion under way (:meth:`~godhs_bt.navigation.drive.CHDrive.awaits`)."""
+        return self.drive.awaits() if self.drive is not None else None
 
     def terminate(self, new_status: Status) -> None:
         if self.drive is not None:

@@ -102,6 +102,7 @@ class PlanningStage(Behaviour, Generic[Inputs, Result]):
             # The runner paces the world's time by pending work as by a pending query (llm_time):
             # by default a robot waits as long for its planner as the planner takes.
             self.services.pending_queries.add(self._future)
+            self.services.pending_planning.add(self._future)
 
     def update(self) -> Status:
         if self._refusal is not None:
@@ -113,6 +114,7 @@ class PlanningStage(Behaviour, Generic[Inputs, Result]):
         try:
             if future is not None:
                 self.services.pending_queries.discard(future)
+                self.services.pending_planning.discard(future)
                 self._future = None
                 result = future.result()
             else:
@@ -144,6 +146,7 @@ class PlanningStage(Behaviour, Generic[Inputs, Result]):
             # The thread cannot be interrupted; its result is dropped.
             self._future.cancel()
             self.services.pending_queries.discard(self._future)
+            self.services.pending_planning.discard(self._future)
             self._future = None
         self._release()
 

@@ -19,9 +19,11 @@ nightstand only the LiDAR passed over. Two behaviours turn that into a re-rankin
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 from godhs_bt.bt.behaviour import Behaviour, Status
+from godhs_bt.bt.skipping import UNTIL_WRITTEN
 from godhs_bt.capabilities import Camera
 from godhs_bt.events import NewCarrier
 from godhs_bt.mapping.records import room_id
@@ -186,6 +188,10 @@ class WatchRoomCarriers(Behaviour):
         # Kept from one watch to the next: the node is built once per room.
         if self._taken is None:
             self._taken = {}
+
+    def awaits(self) -> Callable[[], bool] | None:
+        """It reads only the blackboard, which no one writes while the tree is not ticked."""
+        return UNTIL_WRITTEN
 
     def update(self) -> Status:
         entry, room = named_room_carriers(self, self.p.room)

@@ -16,9 +16,12 @@ pose sees has the first cause ``infeasible``.
 
 Written: ``OUT/search.json`` (``episodes``: one record each; ``aggregate``: per tree R_r, R_c,
 R_i and OSR in percent with their 95% confidence intervals, the success rate with its interval
-over all and over the feasible searches, the episode count and the infeasible ones; ``paper``:
-Table I's rows; the targets), a Markdown table shaped like Table I with the paper's rows above
-ours, and ``OUT/search.png``, the rates as bars with their intervals.
+over all and over the feasible searches, the episode count and the infeasible ones; ``profile``:
+per tree, the worker-minutes of its episodes by stage, exploring, ticks (of which the world's),
+waiting for planning and for the model, the feasibility check and the rest
+(:mod:`godhs_bt.episodes.profile`); ``paper``: Table I's rows; the targets), a Markdown table
+shaped like Table I with the paper's rows above ours, and ``OUT/search.png``, the rates as bars
+with their intervals.
 With a model other than the prior the files are named after it (``search-faulty-0.2-prior.json``),
 and when the store also holds the fault-free episodes, the OSR difference is reported.
 
@@ -49,6 +52,7 @@ from typing import Any
 
 from godhs_bt.bench.report import Row, at_least, at_most, markdown_table, missed_targets, write_results
 from godhs_bt.episodes.figures import RATES, aggregate, rounded
+from godhs_bt.episodes.profile import profile
 from godhs_bt.errors import GodhsError
 
 TREES = ("godhs", "coverage", "random", "nearest")
@@ -223,6 +227,7 @@ def run(
         "explore_wall_s_total": round(sum(e.get("wall_time_s", 0.0) for e in explorations.values()), 1),
         "worker_peak_rss_mb_max": max(peaks) if peaks else math.nan,
         "aggregate": aggregates,
+        "profile": {tree: profile(rs) for tree, rs in by_tree.items()},
         "paper": PAPER_TABLE_I,
         "episodes": records,
     }
@@ -300,6 +305,12 @@ def rows(results: Mapping[str, Any], fault_free: Mapping[str, Any] | None, full_
             f"{len(results['explorations'])} homes explored once",
         )
     )
+    for tree, minutes in results.get("profile", {}).items():
+        stages = ", ".join(
+            f"{stage} {minutes[stage]:g}" + (f" (world {minutes['world']:g})" if stage == "ticks" else "")
+            for stage in ("exploring", "ticks", "planning", "model", "feasibility", "other")
+        )
+        out.append((f"{tree} worker-minutes", minutes["episodes"], stages))
     if fault_free is not None:
         for tree, figures in aggregates.items():
             base = fault_free.get(tree)

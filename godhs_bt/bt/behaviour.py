@@ -21,7 +21,7 @@ checks against the world, and reaches them with :meth:`Behaviour.capability`.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from types import SimpleNamespace
 from typing import Any, ClassVar, TypeVar
 
@@ -109,6 +109,13 @@ class Behaviour(py_trees.behaviour.Behaviour):
         except GodhsError as exc:
             self.fail(str(exc), exc.cause)
             yield self
+
+    def awaits(self) -> Callable[[], bool] | None:
+        """While RUNNING, what this behaviour waits for: a test of the world, true once its next
+        ``update`` may do more than return RUNNING (a motion ended), or None while it must be
+        ticked every tick (the default). The runner skips the ticks in between
+        (:mod:`godhs_bt.bt.skipping`)."""
+        return None
 
     # -- for subclasses ------------------------------------------------------------------------
 

@@ -13,6 +13,7 @@ node, which the guard ticks before every tick of its child.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import py_trees
@@ -48,6 +49,10 @@ class SimTimeout(py_trees.decorators.Timeout):
     def initialise(self) -> None:
         self.finish_time = self._now() + self.duration
         self.feedback_message = ""
+
+    def awaits(self) -> Callable[[], bool] | None:
+        """The time running out: until then, with its child waiting, it only counts down."""
+        return lambda: self._now() > self.finish_time
 
     def update(self) -> py_trees.common.Status:
         now = self._now()

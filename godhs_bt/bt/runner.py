@@ -29,6 +29,11 @@ in both, the tick after an answer comes as soon as the answer does (a planner do
 10 ms costs one tick period of sim time and 10 ms of wall time, not a period of each);
 * ``free``: it runs at simulation speed.
 
+Ticks in which the tree only waits for the world (a motion under way, and nothing pending) are
+skipped: :meth:`Episode.run` advances the world tick by tick without ticking the tree until a
+wait ends, counting the ticks and sampling the path as it does when ticking
+(:mod:`godhs_bt.bt.skipping`; ``skip=False`` ticks every tick).
+
 Behaviours must not block a tick: budgets and interrupts are checked between
 ticks and cannot interrupt one.
 """
@@ -45,6 +50,7 @@ from typing import Any
 import py_trees
 
 from godhs_bt.bt.path_record import PathRecorder
+from godhs_bt.bt.skipping import waits_of
 from godhs_bt.errors import GodhsError
 from godhs_bt.events import EpisodeEnd, EpisodeStart, Error, Events, Reordering
 from godhs_bt.services import Services
@@ -106,6 +112,13 @@ class EpisodeResult:
     # Time spent with a language-model query pending: wall-clock and the world's [s].
     llm_wall_s: float = 0.0
     llm_sim_s: float = 0.0
+    # The wall-clock time of llm_wall_s by what was pending: the model or only a planner
+    # (Services.waiting_for), and the wall-clock time the world took to advance [s].
+    model_wall_s: float = 0.0
+    planning_wall_s: float = 0.0
+    world_wall_s: float = 0.0
+    # Ticks in which the tree only waited for the world, advanced without ticking it (skipping).
+    skipped_ticks: int = 0
 
 
 def reset_blackboard(entries: Mapping[str, Any] | None = None) -> None:
@@ -140,6 +153,8 @@ class Episode:
         events: the event stream; a new one by default. Add listeners before :meth:`setup`.
         rate_hz: the tick rate of :meth:`run` without a world (None: as fast as it goes).
         llm_time: what the world's time does while a query is pending: wall, paused or free.
+        skip: let :meth:`run` skip the ticks in which the tree only waits for the world
+            (:mod:`godhs_bt.bt.skipping`); False ticks the tree at every tick period.
 
     Raises:
         GodhsError: a rate that is not a positive number, an unknown ``llm_time``.
@@ -154,6 +169,7 @@ class Episode:
         events: Events | None = None,
         rate_hz: float | None = None,
         llm_time: str = "wall",
+        skip: bool = True,
     ) -> None:
         if rate_hz is not None and not (isinstance(rate_hz, (int, float)) and 0 < rate_hz < float("inf")):
             raise GodhsError(
@@ -163,6 +179,10 @@ class Episode:
             raise GodhsError(f"unknown llm_time {llm_time!r}", choices=LLM_TIMES)
         self.rate_hz = rate_hz
         self.llm_time = llm_time
+        self.skip = skip
+        # The ticks run() skipped, and the nodes the last tick reached.
+        self.skipped_ticks = 0
+        self._ticked: set[py_trees.behaviour.Behaviour] = set()
         self._interrupted: str | None = None
         self.root = root
         self.world = world
@@ -175,6 +195,8 @@ class Episode:
         self._statuses: dict[py_trees.behaviour.Behaviour, tuple[Status, str | None, str, str]] = {}
         self._is_setup = False
         self._advance_due = False
+        # The wall-clock time spent advancing the world [s] (the run's profile).
+        self.world_wall_s = 0.0
         # From the events, not from the nodes: the children of a ranked expansion (and the
         # expansions nested in them) are dropped and rebuilt while the tree runs.
         self._reorders: list[dict[str, Any]] = []
@@ -205,6 +227,7 @@ class Episode:
         # grow the tree with every room, carrier, feature and view searched, that walk was most
         # of a long search's wall time. The nodes the tick yields are those it ticked.
         ticked = set(self.root.tick())
+        self._ticked = ticked
         self.tree.count += 1
         self._record_status_changes(ticked)
         self._path.sample(self.ticks)
@@ -271,7 +294,38 @@ class Episode:
     def _advance_world(self) -> None:
         if self._advance_due and self.world is not None:
             self._advance_due = False
+            started = time.perf_counter()
             self.world.advance()
+            self.world_wall_s += time.perf_counter() - started
+
+    def _skip(
+        self,
+        waits: list[Callable[[], bool]],
+        max_ticks: int,
+        deadline: float | None,
+        on_tick: Callable[[Episode], None] | None,
+    ) -> None:
+        """Advance the world tick by tick without ticking the tree until a wait ends (module
+        :mod:`godhs_bt.bt.skipping`), a budget is used up or the run is interrupted.
+
+        Each skipped tick is counted and its path sampled, as a ticked run does. The world has
+        advanced for the tick at which a wait ends: the next :meth:`step` ticks the tree there
+        without advancing it again.
+        """
+        while self.ticks < max_ticks and self._interrupted is None:
+            if deadline is not None and time.monotonic() > deadline:
+                return
+            self._advance_world()
+            if any(wait() for wait in waits):
+                return
+            self.ticks += 1
+            self.skipped_ticks += 1
+            self.events.tick = self.ticks
+            self.events.sim_time_s = self.world.sim_time_s if self.world is not None else 0.0
+            self._path.sample(self.ticks)
+            self._advance_due = True
+            if on_tick is not None:
+                on_tick(self)
 
     def _record_status_changes(self, ticked: set[py_trees.behaviour.Behaviour] | None = None) -> None:
         # This walks the nodes after every tick, depth first in child order: a node's path is
@@ -322,6 +376,7 @@ class Episode:
         """
         start = time.monotonic()
         first_reorder = len(self._reorders)
+        world_before, skipped_before = self.world_wall_s, self.skipped_ticks
         self.events.emit(
             EpisodeStart(
                 root=self.root.name,
@@ -366,6 +421,11 @@ class Episode:
                     outcome, reason = Outcome.BUDGET, f"wall-clock budget of {max_wall_s} s used up"
                     break
                 pacer.after_tick()
+                if self.skip and self.world is not None and pacer.idle():
+                    waits = waits_of(self._ticked)
+                    if waits is not None:
+                        deadline = start + max_wall_s if max_wall_s is not None else None
+                        self._skip(waits, max_ticks, deadline, on_tick)
         except Exception as exc:
             during = f"tick {self.ticks}" if self._is_setup else "setup"
             outcome, reason = Outcome.ERROR, f"{type(exc).__name__} during {during}"
@@ -395,6 +455,10 @@ class Episode:
             user_error=user_error,
             llm_wall_s=pacer.llm_wall_s,
             llm_sim_s=pacer.llm_sim_s,
+            model_wall_s=pacer.waited_s["model"],
+            planning_wall_s=pacer.waited_s["planning"],
+            world_wall_s=self.world_wall_s - world_before,
+            skipped_ticks=self.skipped_ticks - skipped_before,
         )
         self.events.emit(
             EpisodeEnd(
@@ -422,9 +486,11 @@ class _Pacer:
         self.episode = episode
         self.llm_wall_s = 0.0
         self.llm_sim_s = 0.0
+        # llm_wall_s by what was waited for (Services.waiting_for).
+        self.waited_s = {"model": 0.0, "planning": 0.0}
         # When the last tick started; the first tick starts at once, as in py_trees' tick_tock.
         self._last: float | None = None
-        self._waiting = False
+        self._waiting: str | None = None
 
     def wait(self) -> None:
         episode = self.episode
@@ -440,13 +506,18 @@ class _Pacer:
         now = time.monotonic()
         if self._waiting and self._last is not None:
             self.llm_wall_s += now - self._last
+            self.waited_s[self._waiting] += now - self._last
             if episode.world is not None and episode.advance_due:
                 self.llm_sim_s += episode.world.tick_period_s
         self._last = now
 
+    def idle(self) -> bool:
+        """Whether nothing is pending that the world's time is paced by (a query, a planner)."""
+        return self._waiting is None
+
     def after_tick(self) -> None:
         episode = self.episode
-        self._waiting = episode.services.waiting_for_llm()
+        self._waiting = episode.services.waiting_for()
         if self._waiting and episode.llm_time == "paused":
             episode.hold_world()
 

@@ -46,6 +46,11 @@ def add_parser(commands: Commands) -> None:
         default="wall",
         help="the world's time while the model answers: with the wall clock (default), paused, or free",
     )
+    run.add_argument(
+        "--no-skip",
+        action="store_true",
+        help="tick the tree at every tick period, also while it only waits for the world",
+    )
     run.add_argument("--seed", type=int, default=0, help="random seed of the world (0)")
     run.add_argument("--gui", action="store_true", help="open the simulator's window (world type darko)")
     run.add_argument(
@@ -159,6 +164,7 @@ def handle(args: argparse.Namespace) -> int:
         append_log=args.append_log,
         rate_hz=args.rate,
         llm_time=args.llm_time,
+        skip=not args.no_skip,
         **llm_options(args),
     )
     episode = session.episode

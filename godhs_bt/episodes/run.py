@@ -74,6 +74,8 @@ class EpisodeConfig:
         prompts: a folder of prompt files replacing the shipped ones (None: the shipped prompts).
         prompts_name: the folder as the sweep names it, which the key holds (None: its path), so
             that the episode's ID is the same on every machine the sweep runs on.
+        skip: skip the search's ticks in which its tree only waits for the world
+            (:mod:`godhs_bt.bt.skipping`); not in the key, since the record is the same.
     """
 
     tree: str
@@ -88,6 +90,7 @@ class EpisodeConfig:
     explored_dir: Path | None = None
     prompts: str | None = None
     prompts_name: str | None = None
+    skip: bool = True
 
     def key(self) -> dict[str, Any]:
         """What identifies the episode's result (budgets and folders do not)."""
@@ -163,16 +166,18 @@ def code_fingerprint() -> str:
     return digest.hexdigest()[:16]
 
 
-def explored_home(config: EpisodeConfig, spec: Any, scene: Any) -> ExploredHome:
-    """The home of ``config`` explored: from this process, from ``explored_dir``, or explored now."""
+def explored_home(config: EpisodeConfig, spec: Any, scene: Any) -> tuple[ExploredHome, bool]:
+    """The home of ``config`` explored: from this process, from ``explored_dir``, or explored now;
+    and whether it was explored now."""
     from godhs_bt.episodes import explored
 
     key = explore_key(config, scene, spec)
     ident = key_id(key)
     if ident in _EXPLORED:
-        return _EXPLORED[ident]
+        return _EXPLORED[ident], False
     path = config.explored_dir / f"{ident}.pkl" if config.explored_dir is not None else None
     home = explored.load(path, key) if path is not None else None
+    explored_now = home is None
     if home is None:
         home = explored.explore(
             spec,
@@ -188,7 +193,7 @@ def explored_home(config: EpisodeConfig, spec: Any, scene: Any) -> ExploredHome:
             explored.save(home, path)
     _EXPLORED.clear()
     _EXPLORED[ident] = home
-    return home
+    return home, explored_now
 
 
 def worker_caches() -> Caches:
@@ -237,6 +242,8 @@ def run_episode(config: EpisodeConfig) -> dict[str, Any]:
         )
     record["episode_wall_s"] = round(time.monotonic() - clock, 2)
     record.update(feasibility_of(config))
+    profile = record.setdefault("profile_s", {})
+    profile["feasibility"] = record.get("feasibility_wall_s", 0.0)
     infeasible = infeasible_first(record)
     if infeasible is not None:
         record.update(cause=infeasible.cause, cause_message=infeasible.message)
@@ -317,6 +324,7 @@ def _search(config: EpisodeConfig) -> dict[str, Any]:
     entries: dict[str, Any] = {}
     tree = "main"
     explore_figures = None
+    explored_now_s = 0.0
     if not config.explore_each:
         if "search" not in spec.trees:
             from godhs_bt.errors import GodhsError
@@ -327,7 +335,9 @@ def _search(config: EpisodeConfig) -> dict[str, Any]:
                 "trees)",
                 choices=spec.trees,
             )
-        home = explored_home(config, spec, scene)
+        before = time.monotonic()
+        home, explored_now = explored_home(config, spec, scene)
+        explored_now_s = round(time.monotonic() - before, 2) if explored_now else 0.0
         explore_figures = home.summary()
         if home.outcome != "succeeded":
             reason = f"the exploration did not finish: {home.reason}"
@@ -363,6 +373,7 @@ def _search(config: EpisodeConfig) -> dict[str, Any]:
         seed=config.seed,
         prompts=config.prompts,
         caches=worker_caches(),
+        skip=config.skip,
     )
     session.events.listen(keep)
     try:
@@ -382,9 +393,17 @@ def _search(config: EpisodeConfig) -> dict[str, Any]:
         "reason": result.reason,
         **summary,
         "ticks": result.ticks,
+        "skipped_ticks": result.skipped_ticks,
         "sim_time_s": round(result.sim_time_s, 2),
         "wall_time_s": round(result.wall_time_s, 2),
         "llm_wall_s": round(result.llm_wall_s, 2),
+        "profile_s": {
+            "exploring": explored_now_s,
+            "ticks": round(result.wall_time_s - result.llm_wall_s, 2),
+            "world": round(result.world_wall_s, 2),
+            "planning": round(result.planning_wall_s, 2),
+            "model": round(result.model_wall_s, 2),
+        },
         "reorders": len(result.reorders),
         "errors": len(errors),
         "error_messages": [f"{e.get('node')}: {e.get('message')}" for e in errors[:_ERRORS_KEPT]],

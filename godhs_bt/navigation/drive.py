@@ -42,7 +42,7 @@ from __future__ import annotations
 
 import enum
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
@@ -206,6 +206,16 @@ class CHDrive:
         while self.state is DriveState.RUNNING and self._advance():
             pass
         return self.state
+
+    def awaits(self) -> Callable[[], bool] | None:
+        """While a motion of the drive runs, the test of its end: until then :meth:`step` only
+        updates the feedback. None when the drive is done or about to decide."""
+        motion = self.motion
+        if self.state is not DriveState.RUNNING or not self._phases or motion is None:
+            return None
+        if motion.state is not MotionState.RUNNING:
+            return None
+        return lambda: motion.state is not MotionState.RUNNING
 
     def _advance(self) -> bool:
         """One decision on the motion under way: whether to look again (a motion ended and the

@@ -116,3 +116,9 @@ def test_the_first_tick_is_not_delayed_by_the_rate() -> None:
     with Session(loads_spec("trees: {main: {root: Success}}"), rate_hz=1) as session:
         result = session.run(max_ticks=10)
     assert result.ticks == 1 and result.wall_time_s < 0.5
+
+
+def test_the_wait_is_counted_as_the_models() -> None:
+    result = run("wall", FakeWorld(tick_period_s=0.1))
+    assert result.model_wall_s == pytest.approx(result.llm_wall_s) and result.planning_wall_s == 0.0
+    assert 0.0 <= result.world_wall_s < result.wall_time_s
