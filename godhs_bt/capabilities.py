@@ -29,7 +29,7 @@ counter-clockwise from +x):
 from __future__ import annotations
 
 import enum
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
@@ -76,6 +76,14 @@ class Motion(Protocol):
     def feedback(self) -> str:
         """A short progress text while it runs ("1.20 m to (3.00, 2.00)")."""
         ...
+
+
+def motion_end(motion: Motion | None) -> Callable[[], bool] | None:
+    """The test of ``motion``'s end, for a behaviour that follows it and does nothing else while it
+    runs (what it waits for: :mod:`godhs_bt.bt.skipping`); None when no motion is running."""
+    if motion is None or motion.state is not MotionState.RUNNING:
+        return None
+    return lambda: motion.state is not MotionState.RUNNING
 
 
 @runtime_checkable
@@ -340,4 +348,5 @@ __all__ = [
     "MotionState",
     "SceneGeometry",
     "capability_names",
+    "motion_end",
 ]

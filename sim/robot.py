@@ -72,13 +72,24 @@ class Robot:
     def joint_positions(self, names: Sequence[str]) -> list[float]:
         """The positions of the joints ``names``, in that order [rad or m]."""
         p, c = self.physics.p, self.physics.client
-        return [float(p.getJointState(self.body, self.joint_index(n), physicsClientId=c)[0]) for n in names]
+        if not names:
+            return []
+        states = p.getJointStates(self.body, [self.joint_index(n) for n in names], physicsClientId=c)
+        return [float(state[0]) for state in states]
 
     def reset_joints(self, names: Sequence[str], positions: Sequence[float]) -> None:
         """Put the joints ``names`` at ``positions`` at once, without simulating the way there."""
         p, c = self.physics.p, self.physics.client
-        for name, value in zip(names, positions, strict=True):
-            p.resetJointState(self.body, self.joint_index(name), value, physicsClientId=c)
+        indices = [self.joint_index(name) for name in names]
+        if len(indices) != len(positions):
+            raise ValueError(f"{len(indices)} joints and {len(positions)} positions")
+        if not indices:
+            return
+        # One call for all of them: the arm's kinematic checks put it somewhere new several times a
+        # tick, and a call per joint cost five times as much.
+        p.resetJointStatesMultiDof(
+            self.body, indices, [[float(value)] for value in positions], physicsClientId=c
+        )
 
     def link_pose(self, link: str) -> np.ndarray:
         """The pose of one of the robot's links (a URDF frame) in the world, 4x4 homogeneous."""

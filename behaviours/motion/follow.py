@@ -15,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from godhs_bt.bt.behaviour import Behaviour, Status
-from godhs_bt.capabilities import Motion, MotionState
+from godhs_bt.capabilities import Motion, MotionState, motion_end
 
 
 def follow(motion: Motion) -> tuple[Status, str]:
@@ -54,10 +54,7 @@ class FollowMotion(Behaviour):
 
     def awaits(self) -> Callable[[], bool] | None:
         """The motion's end: until then ``update`` only shows the world's progress text."""
-        motion = self.motion
-        if motion is None or motion.state is not MotionState.RUNNING:
-            return None
-        return lambda: motion.state is not MotionState.RUNNING
+        return motion_end(self.motion)
 
     def update(self) -> Status:
         assert self.motion is not None

@@ -20,9 +20,10 @@ recovery node moves on to its next recovery.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 from godhs_bt.bt.behaviour import Behaviour, Status
-from godhs_bt.capabilities import Arm, Base, Motion, MotionState
+from godhs_bt.capabilities import Arm, Base, Motion, MotionState, motion_end
 from godhs_bt.navigation.trail import ON_TRAIL_M, Trail
 from godhs_bt.params import Key, Param
 
@@ -74,6 +75,10 @@ class _BaseRecovery(Behaviour):
         self._poses = planned
         # The arm out of the way first, as every drive does: held out, it sweeps what the base passes.
         self._motion = self.capability(Arm).move_arm("home")
+
+    def awaits(self) -> Callable[[], bool] | None:
+        """The end of the motion under way: until then ``update`` returns RUNNING."""
+        return motion_end(self._motion)
 
     def update(self) -> Status:
         if self._motion is None:

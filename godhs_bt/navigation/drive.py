@@ -47,7 +47,7 @@ from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
 
-from godhs_bt.capabilities import MotionState
+from godhs_bt.capabilities import MotionState, motion_end
 from godhs_bt.errors import GodhsError
 from godhs_bt.mapping.paths import GoalBlockedError
 from godhs_bt.planning.clouds import opened_cloud
@@ -210,12 +210,9 @@ class CHDrive:
     def awaits(self) -> Callable[[], bool] | None:
         """While a motion of the drive runs, the test of its end: until then :meth:`step` only
         updates the feedback. None when the drive is done or about to decide."""
-        motion = self.motion
-        if self.state is not DriveState.RUNNING or not self._phases or motion is None:
+        if self.state is not DriveState.RUNNING or not self._phases:
             return None
-        if motion.state is not MotionState.RUNNING:
-            return None
-        return lambda: motion.state is not MotionState.RUNNING
+        return motion_end(self.motion)
 
     def _advance(self) -> bool:
         """One decision on the motion under way: whether to look again (a motion ended and the
