@@ -51,7 +51,9 @@ def test_two_records_of_one_episode_say_the_same_but_where_and_how_long_it_ran()
     record = {"id": "e1", "OSR": 12.5, "found": True, "ee_path_m": 10.23, "search_ee_path_m": 4.0,
               "worker": {"executor": "local", "pid": 7}, "attempt": 1, "wall_time_s": 3.1, "ticks": 900,
               "sim_time_s": 90.0, "explore": {"outcome": "succeeded", "wall_time_s": 9.0}}  # fmt: skip
+    record["source"] = "/home/a/godhs-bt/sim/targets.yaml:4"
     elsewhere = {**record, "worker": {"executor": "ray", "pid": 8, "ray_node": "n"}, "attempt": 2,
+                 "source": "/srv/checkout/sim/targets.yaml:4",
                  "wall_time_s": 5.0, "ticks": 930, "sim_time_s": 93.0, "explore": {"outcome": "succeeded"}}  # fmt: skip
     assert result_of(record) == result_of(elsewhere) and same_result(record, elsewhere)
     assert same_result(record, {**elsewhere, "ee_path_m": 10.24})  # a centimetre of the hand's path

@@ -24,12 +24,14 @@ _log = logging.getLogger(__name__)
 # Outcomes of episodes that did not finish: a rerun runs them again.
 UNFINISHED = ("worker_died",)
 # What a record says of where, when and how long it ran, not of what the search did: the worker
-# (host, process, executor, Ray node), the attempt, the start, the wall times and where they went
+# (host, process, executor, Ray node), the target file's line it was read from (a path of the
+# checkout it ran from), the attempt, the start, the wall times and where they went
 # (profile_s), the memory; and the ticks and sim time, because the world's time goes on while the
 # robot waits for its planner and its language model (godhs_bt.bt.runner: llm_time), as long as
 # they take on that machine.
 RUN_FIELDS = (
     "worker",
+    "source",
     "attempt",
     "started",
     "episode_wall_s",
