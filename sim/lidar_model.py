@@ -9,18 +9,20 @@ each, exact) into open3d's ``RaycastingScene`` (Intel Embree's bounding-volume h
 0.07 ms for the scan), the spheres and cylinders in closed form with numpy.
 
 Most of a home never moves; what may (a carrier's door or drawer, an item the robot pushes or a
-drawer carries) is kept apart, in a second set of shapes that is rebuilt when one of them moved
-since the last scan: the model reads the movable bodies' poses and joint positions at each scan
-(a few dozen pybullet calls) and compares. Bodies added after a scan are noticed by the body
+drawer carries) is gathered apart, body by body: the model reads the movable bodies' poses and
+joint positions at each scan (a few dozen pybullet calls), gathers again the shapes of those that
+moved, and then builds the caster again from the fixed shapes, gathered once, and the movable
+ones (a door while it opens; an item pushed). Bodies added after a scan are noticed by the body
 count. A shape of any other kind (a mesh, a capsule) is left to Bullet: each scan, the beams
 whose ray reaches its bounding box before the modelled shapes are cast by Bullet, the same
 query as without a model.
 
 The answers are exact where Bullet's are not: Bullet's ray test against a convex shape is a
-convex cast that stops within a tolerance, so its ranges run up to a few millimetres short on
-0.1% of the beams, it reports hits on boxes a ray passes a fraction of a millimetre away from
-(a pillow whose top lies 0.1 mm below the LiDAR's plane), and now and then misses a 2 cm board
-or a chair's back by tens of centimetres. The model's float32 vertices are a few micrometres
+convex cast that stops within a tolerance, so its ranges run up to a few millimetres short, it
+reports hits on boxes a ray passes a fraction of a millimetre away from (a pillow whose top lies
+0.1 mm below the LiDAR's plane), and now and then misses a 2 cm board or a chair's back by tens
+of centimetres: over a route in a bundled home, 0.2% to 3.6% of the beams differ by more than a
+millimetre. The model's float32 vertices are a few micrometres
 off at a home's scale. tests/test_sim_lidar_model.py checks every beam over a route in every
 bundled home against Bullet, and every beam where the two differ against the exact intersection.
 """
