@@ -36,6 +36,7 @@ import numpy as np
 
 from godhs_bt.deps import require
 
+from .geometry import CollisionShape, collision_shapes
 from .physics import Physics
 from .robot import Robot
 from .sensors import bullet_cast
@@ -98,7 +99,6 @@ class LidarModel:
         p, c = self.physics.p, self.physics.client
         if p.getNumBodies(physicsClientId=c) != self._bodies:
             self._sort()
-            self._fixed = _Parts.of(self.physics, self.fixed)
             self._gathered = {}
             sorted_now = True
         else:
@@ -117,11 +117,11 @@ class LidarModel:
         return bodies, fractions
 
     def _sort(self) -> None:
-        """Sort every link with a collision shape into fixed, movable or others (the class docstring)."""
-        from .geometry import collision_shapes
-
+        """Sort every link with a collision shape into fixed, movable or others (the class docstring),
+        keeping the fixed ones' shapes."""
         p, c = self.physics.p, self.physics.client
         self.fixed, self.movable, self.others, self._movers = [], [], [], []
+        self._fixed = _Parts([], [], [], [], [], [])
         for index in range(p.getNumBodies(physicsClientId=c)):
             body = p.getBodyUniqueId(index, physicsClientId=c)
             if body == self.robot.body:
@@ -138,6 +138,7 @@ class LidarModel:
                     self.others.append((body, link))
                 elif link == -1 and fixed_base:
                     self.fixed.append((body, link))
+                    self._fixed.add(p, body, shapes)
                 else:
                     self.movable.append((body, link))
                     movable.append(link)
@@ -209,27 +210,28 @@ class _Parts:
     @classmethod
     def of(cls, physics: Physics, links: list[Link]) -> _Parts:
         """The collision shapes of ``links``, where they are now."""
-        from .geometry import collision_shapes
-
-        p = physics.p
         parts = cls([], [], [], [], [], [])
         for body, link in links:
-            for shape in collision_shapes(physics, body, link):
-                if shape.geometry == p.GEOM_BOX:
-                    parts.corners.append(shape.center + (_CORNERS * shape.dimensions / 2) @ shape.rotation.T)
-                    parts.box_owners.append(body)
-                elif shape.geometry == p.GEOM_SPHERE:
-                    parts.spheres.append([*shape.center, shape.dimensions[0]])
-                    parts.sphere_owners.append(body)
-                else:
-                    # pybullet gives a cylinder's dimensions as (height, radius) along its z axis.
-                    height, radius = shape.dimensions[:2]
-                    frame = np.zeros((3, 4))
-                    frame[:, :3] = shape.rotation
-                    frame[:, 3] = shape.center
-                    parts.cylinders.append(np.concatenate([frame, [[radius, height / 2, 0.0, 0.0]]]))
-                    parts.cylinder_owners.append(body)
+            parts.add(physics.p, body, collision_shapes(physics, body, link))
         return parts
+
+    def add(self, p: Any, body: int, shapes: list[CollisionShape]) -> None:
+        """Add ``body``'s ``shapes`` (of :meth:`kinds`)."""
+        for shape in shapes:
+            if shape.geometry == p.GEOM_BOX:
+                self.corners.append(shape.center + (_CORNERS * shape.dimensions / 2) @ shape.rotation.T)
+                self.box_owners.append(body)
+            elif shape.geometry == p.GEOM_SPHERE:
+                self.spheres.append([*shape.center, shape.dimensions[0]])
+                self.sphere_owners.append(body)
+            else:
+                # pybullet gives a cylinder's dimensions as (height, radius) along its z axis.
+                height, radius = shape.dimensions[:2]
+                frame = np.zeros((3, 4))
+                frame[:, :3] = shape.rotation
+                frame[:, 3] = shape.center
+                self.cylinders.append(np.concatenate([frame, [[radius, height / 2, 0.0, 0.0]]]))
+                self.cylinder_owners.append(body)
 
 
 @dataclass(frozen=True)

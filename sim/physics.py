@@ -140,6 +140,9 @@ class Physics:
             mass = float(self.p.getDynamicsInfo(body, -1, physicsClientId=self.client)[0])
         self.resting[body] = mass
         self._set_mass(body, 0.0)
+        # A body made static keeps the velocity it had, and Bullet goes on moving it by it: a
+        # rested item crept 4e-5 m every half second, so nothing rested for long stayed put.
+        self.p.resetBaseVelocity(body, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), physicsClientId=self.client)
 
     def _set_mass(self, body: int, mass_kg: float) -> None:
         self.p.changeDynamics(body, -1, mass=mass_kg, physicsClientId=self.client)

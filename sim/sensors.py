@@ -10,11 +10,12 @@ robots/darko.yaml, so the simulated sensors have the beams, ranges, noise, image
 size and intrinsics of the real ones.
 
 The LiDAR's rays start at the ``lidar_link`` pose. The world casts them against its
-:class:`~godhs_bt.sim.lidar_model.LidarModel` (the home's fixed boxes in Embree, Bullet asked
-only about beams that may meet something that moves); :func:`bullet_cast` asks Bullet about
-every ray, in batches (``pybullet.rayTestBatch``). Rays whose nearest hit is the robot itself
-take their nearest other hit instead, since a real LiDAR is mounted where it does not see the robot's parts
-as obstacles (and a map with the robot in it would be wrong). The rays' mask
+:class:`~godhs_bt.sim.lidar_model.LidarModel` (the home's boxes, spheres and cylinders in a
+caster of its own; Bullet is asked only about beams that reach a shape of another kind);
+:func:`bullet_cast` asks Bullet about every ray, in batches (``pybullet.rayTestBatch``). Rays
+whose nearest hit is the robot itself take their nearest other hit instead, since a real LiDAR
+is mounted where it does not see the robot's parts as obstacles (and a map with the robot in it
+would be wrong). The rays' mask
 leaves the robot out of the answers, but Bullet applies it only after testing a
 ray against each body whose own mask admits the rays' filter group: every ray
 starts inside the robot, whose meshes then cost a 720-beam scan on the empty floor
@@ -129,8 +130,9 @@ def lidar_scan(
         robot: the robot carrying the LiDAR (its rays pass through the robot).
         rng: the world's random generator.
         sim_time_s: the world's time now, stamped on the scan [s].
-        model: the home's fixed boxes in a ray caster (:mod:`godhs_bt.sim.lidar_model`), which
-            gives the same ranges at a fraction of the time; None: every ray is Bullet's.
+        model: the home's shapes in a ray caster of their own (:mod:`godhs_bt.sim.lidar_model`):
+            exact ranges, where Bullet's are a convex cast's, at a fraction of the time; None:
+            every ray is Bullet's.
     """
     config = robot.config.lidar
     azimuths, elevations, directions = lidar_rays(config)

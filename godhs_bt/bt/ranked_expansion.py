@@ -108,6 +108,10 @@ class RankedExpansion(py_trees.composites.Selector):
         preview: a child shown before the first tick (by ``render``), dropped when it starts.
     """
 
+    # Ticked while its child runs, it re-reads its ranking from the blackboard, which no one
+    # writes while the tree is not ticked: the runner may skip such ticks (godhs_bt.bt.skipping).
+    inert_while_running = True
+
     def __init__(
         self,
         name: str,

@@ -80,6 +80,10 @@ class RecoveryNode(py_trees.composites.Selector):
             when it succeeds. None: every failure is recovered from.
     """
 
+    # While its action or a recovery runs, its tick only passes it on (its time bound is checked
+    # when the action fails): the runner may skip such ticks (godhs_bt.bt.skipping).
+    inert_while_running = True
+
     def __init__(
         self,
         name: str,

@@ -13,8 +13,9 @@ A behaviour says what it waits for with ``awaits()``: a test of the world that i
 next ``update`` may do more than return RUNNING unchanged (a motion ended; a timer ran out), or
 None while it must be ticked (it reads a sensor or the blackboard every tick, as the exploration
 does with its scans). A node with children qualifies when its type is one of :data:`INERT`
-(ticked while its running child stays RUNNING, it does nothing else) or it has ``awaits()`` of its
-own (a timeout on the world's clock). Anything else, a py_trees behaviour of a user's or a
+(ticked while its running child stays RUNNING, it does nothing else), its class says
+``inert_while_running = True``, or it has ``awaits()`` of its own (a timeout on the world's
+clock). Anything else, a py_trees behaviour of a user's or a
 wall-clock timeout, is ticked every tick.
 """
 
@@ -40,8 +41,9 @@ UNTIL_WRITTEN: Awaits = _never
 _decorators = py_trees.decorators
 # Ticked while their running children stay RUNNING, these do nothing but return RUNNING (a
 # decorator whose status differs from its child's is not RUNNING, which the test asks anyway).
-# Subclasses count: a ranked expansion (a Selector) re-reads its ranking from the blackboard when
-# ticked, which no one writes while the tree is not ticked.
+# The types themselves, not their subclasses: a subclass's own tick may do more each tick, so it
+# says so itself with a class attribute ``inert_while_running = True`` (the ranked expansion,
+# the recovery node).
 INERT: tuple[type, ...] = (
     py_trees.composites.Sequence,
     py_trees.composites.Selector,
@@ -76,7 +78,7 @@ def waits_of(ticked: Iterable[py_trees.behaviour.Behaviour]) -> list[Awaits] | N
         wait = awaits() if callable(awaits) else None
         if wait is not None:
             waits.append(wait)
-        elif not node.children or not isinstance(node, INERT):
+        elif not node.children or not (type(node) in INERT or getattr(node, "inert_while_running", False)):
             return None
     if all(wait is UNTIL_WRITTEN for wait in waits):
         return None
