@@ -69,7 +69,7 @@ class Behaviour(py_trees.behaviour.Behaviour):
         self._required = [(k, self._key_names[k.name]) for k in self.keys if k.required]
         self.world: Any = None
         self.events = Events()
-        self.services = Services()
+        self._services: Services | None = None
         if self._refs or self._key_names:
             self.bb = self.attach_blackboard_client(name=self.name)
             for ref in self._refs.values():
@@ -80,6 +80,20 @@ class Behaviour(py_trees.behaviour.Behaviour):
                     self.bb.register_key(absolute, access=py_trees.common.Access.READ)
                 if key.writes:
                     self.bb.register_key(absolute, access=py_trees.common.Access.WRITE)
+
+    @property
+    def services(self) -> Services:
+        """The episode's services, handed down by :meth:`setup`. A node used without them (a unit
+        test's) gets services of its own when it first asks: made then, not in the constructor,
+        because their caches cost more to make than the node, and a search builds thousands of
+        nodes that are handed the episode's."""
+        if self._services is None:
+            self._services = Services()
+        return self._services
+
+    @services.setter
+    def services(self, services: Services) -> None:
+        self._services = services
 
     # -- py_trees life cycle -------------------------------------------------------------------
 

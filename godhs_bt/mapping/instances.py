@@ -39,6 +39,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from godhs_bt.mapping.perception import Detection, PerceptionError
+from godhs_bt.mapping.voxels import first_per_voxel
 
 if TYPE_CHECKING:
     from godhs_bt.catalogue import CarrierModel
@@ -315,9 +316,7 @@ class CarrierMap:
     def _thin(self, points: np.ndarray) -> np.ndarray:
         # One point per voxel (the first): a cheap voxel filter, in the voxel grid of the world frame
         # so that thinning the same points twice changes nothing.
-        cells = np.floor(points / self.voxel_m).astype(np.int64)
-        _, first = np.unique(cells, axis=0, return_index=True)
-        return np.asarray(points[np.sort(first)])
+        return np.asarray(points[first_per_voxel(points, self.voxel_m)])
 
 
 @dataclass

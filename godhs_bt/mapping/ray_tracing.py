@@ -330,6 +330,12 @@ def _traverse(
     indices) of those that end on an obstacle."""
     a, b = grid.cell_coordinates(starts), grid.cell_coordinates(stops)
     counts = np.ceil(np.abs(b - a).max(axis=1, initial=0.0) * SAMPLES_PER_CELL).astype(np.int64) + 1
+    # Per axis and per ray what each sample needs, so that the samples gather 1-D arrays
+    # (the same floating-point operations as on the rows, in a fraction of the memory traffic).
+    ax, ay = a[:, 0], a[:, 1]
+    dx, dy = b[:, 0] - ax, b[:, 1] - ay
+    end_x, end_y = hit_cells[:, 0], hit_cells[:, 1]
+    nx, ny = grid.shape
     passed = np.zeros(grid.log_odds.size, dtype=bool)
     first = 0
     while first < len(counts):
@@ -340,10 +346,11 @@ def _traverse(
         ray = np.repeat(np.arange(first, last), n)
         step = np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)
         t = step / np.maximum(n - 1, 1)[ray - first]
-        cells = np.floor(a[ray] + t[:, None] * (b[ray] - a[ray])).astype(np.int64)
-        end_cells = hit_cells[ray]
-        keep = ~(ends_on_obstacle[ray] & (cells == end_cells).all(axis=1))
-        passed[_flat(grid, cells[keep])] = True
+        x = np.floor(ax[ray] + t * dx[ray]).astype(np.int64)
+        y = np.floor(ay[ray] + t * dy[ray]).astype(np.int64)
+        keep = (x >= 0) & (x < nx) & (y >= 0) & (y < ny)
+        keep &= ~(ends_on_obstacle[ray] & (x == end_x[ray]) & (y == end_y[ray]))
+        passed[x[keep] * ny + y[keep]] = True
         first = last
     return passed
 

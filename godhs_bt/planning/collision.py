@@ -44,6 +44,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from godhs_bt.deps import require
+from godhs_bt.mapping.voxels import voxel_centres
 from godhs_bt.planning.errors import IKError
 from godhs_bt.planning.kinematics import Kinematics
 from godhs_bt.robots.config import package_dirs
@@ -229,7 +230,7 @@ class SceneObstacles:
         if floor_xy is not None:
             centre = (float(floor_xy[0]), float(floor_xy[1]), -0.05)
             shapes.append(("floor", coal.Box(10.0, 10.0, 0.1), centre))
-        return cls(tuple(shapes), float(voxel_m), _voxel_centres(np.concatenate(solid), _COARSE_M))
+        return cls(tuple(shapes), float(voxel_m), voxel_centres(np.concatenate(solid), _COARSE_M))
 
 
 class SceneCollision:
@@ -360,18 +361,6 @@ class SceneCollision:
         """Whether any link touches any obstacle at ``q`` (stops at the first)."""
         model, data = self.kinematics.model, self.kinematics.data
         return bool(self.pin.computeCollisions(model, data, self.geometry, self.geometry_data, q, True))
-
-
-def _voxel_centres(points: np.ndarray, voxel_m: float) -> np.ndarray:
-    """The centres of the voxels (anchored at the origin) that hold ``points``, M x 3 [m]."""
-    if not len(points):
-        return np.zeros((0, 3))
-    cells = np.floor(points / voxel_m).astype(np.int64)
-    low = cells.min(axis=0)
-    span = cells.max(axis=0) - low + 1
-    # One integer per cell: a 1-D unique sorts far faster than np.unique(axis=0)'s rows.
-    keys = np.unique(np.ravel_multi_index((cells - low).T, span))
-    return (np.column_stack(np.unravel_index(keys, span)) + low + 0.5) * voxel_m
 
 
 def _box_corners(shape: Any, placement: np.ndarray) -> np.ndarray:
