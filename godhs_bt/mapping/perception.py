@@ -131,6 +131,13 @@ class SemSeg:
         cloud = images.point_cloud(max_depth_m=max_depth_m)
         order = np.argsort(cloud.labels, kind="stable")
         sorted_ids = cloud.labels[order]
+        # Each segment's points are a run of the sorted points: their boxes in one reduction
+        # each, not two small ones per segment (a capture holds some tens of segments).
+        points_by_id = cloud.points[order]
+        runs = np.flatnonzero(np.diff(sorted_ids, prepend=sorted_ids[:1] - 1)) if len(sorted_ids) else []
+        lows = np.minimum.reduceat(points_by_id, runs) if len(runs) else None
+        highs = np.maximum.reduceat(points_by_id, runs) if len(runs) else None
+        run_of = {int(sorted_ids[start]): index for index, start in enumerate(runs)}
         detections = []
         for segment, pixels in sorted(zip(ids.tolist(), counts.tolist(), strict=True), key=lambda s: -s[1]):
             label = self.class_of(int(segment))
@@ -146,17 +153,17 @@ class SemSeg:
                 others = [c for c in self.vocabulary if c != label]
                 label = others[int(self._rng.integers(len(others)))]
                 self.relabelled += 1
+            run = run_of.get(int(segment))
+            if run is None or lows is None or highs is None:
+                continue  # no pixel of it within the depth range
             low, high = np.searchsorted(sorted_ids, [segment, segment + 1])
-            points = cloud.points[order[low:high]]
-            if len(points) == 0:
-                continue
             detections.append(
                 Detection(
                     label=label,
                     pixels=int(pixels),
-                    points=points,
-                    box_min=points.min(axis=0),
-                    box_max=points.max(axis=0),
+                    points=points_by_id[low:high].copy(),
+                    box_min=lows[run],
+                    box_max=highs[run],
                     sim_time_s=images.sim_time_s,
                 )
             )
