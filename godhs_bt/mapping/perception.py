@@ -134,7 +134,7 @@ class SemSeg:
         # Each segment's points are a run of the sorted points: their boxes in one reduction
         # each, not two small ones per segment (a capture holds some tens of segments).
         points_by_id = cloud.points[order]
-        runs = np.flatnonzero(np.diff(sorted_ids, prepend=sorted_ids[:1] - 1)) if len(sorted_ids) else []
+        runs = np.flatnonzero(np.diff(sorted_ids, prepend=sorted_ids[:1] - 1))
         lows = np.minimum.reduceat(points_by_id, runs) if len(runs) else None
         highs = np.maximum.reduceat(points_by_id, runs) if len(runs) else None
         run_of = {int(sorted_ids[start]): index for index, start in enumerate(runs)}
