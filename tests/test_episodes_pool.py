@@ -118,6 +118,22 @@ def test_the_episodes_of_a_home_wait_for_the_first_of_them(tmp_path: Path) -> No
     assert by_target["milk"]["started"] >= by_target["orange"]["ended"]
 
 
+def test_a_worker_keeps_to_the_home_it_ran_last(tmp_path: Path) -> None:
+    flat = [_config(t, "flat") for t in ("orange", "milk", "plate")]
+    studio = [_config(t, "studio") for t in ("cup", "book", "pen")]
+    configs = flat + studio
+    home = {c.id: c.target.scene for c in configs}
+    records = run_episodes(
+        configs, EpisodeStore(tmp_path), workers=2, work=_quick, home_of=lambda c: home[c.id]
+    )
+    processes: dict[str, set[int]] = {}
+    for record in records:
+        processes.setdefault(record["key"]["scene"], set()).add(record["pid"])
+    # In list order a freed worker would take the flat's next episode: both would plan the flat.
+    assert all(len(pids) == 1 for pids in processes.values()), processes
+    assert processes["flat"] != processes["studio"]
+
+
 def test_an_episode_that_cannot_run_is_a_record_with_its_traceback_not_an_exception() -> None:
     record = run_episode(EpisodeConfig(tree="no_such_tree", target=_config("orange").target))
     assert record["outcome"] == "crashed" and not record["found"]

@@ -8,6 +8,10 @@ same episodes give the same records wherever they run:
 
 * Episodes of one home wait for the first of them, which explores it
   (:mod:`godhs_bt.episodes.explored`), so that no home is explored twice.
+* A worker that frees up takes the next episode of the home it ran last, when one can start,
+  before the first episode of the list: a worker keeps what it learnt of a home (its explored
+  maps, the plans of its features, :class:`~godhs_bt.caches.Caches`), which a worker new to the
+  home would make again. Which worker runs an episode never changes its record.
 * A worker that dies (``kill -9``, out of memory, a crash of the simulator, a Ray node lost) loses
   only the episode it was running, which is run again (``retries`` times; then it is recorded as
   ``worker_died``, which a rerun of the sweep runs again). A finished episode is stored once and
@@ -51,7 +55,12 @@ class WorkerLost(Exception):
 
 
 class Workers(Protocol):
-    """Where episodes run. ``name`` goes into each record; ``slots`` episodes run at once."""
+    """Where episodes run. ``name`` goes into each record; ``slots`` episodes run at once.
+
+    A pool that knows which worker its next :meth:`submit` runs on says so with a method
+    ``free_slot()`` (that worker, any hashable, or None), as :class:`LocalWorkers` does: the
+    scheduler then gives that worker the home it ran last. Without one, episodes go in order.
+    """
 
     name: str
     slots: int
@@ -94,8 +103,15 @@ class LocalWorkers:
             pool = self._pools[index] = ProcessPoolExecutor(max_workers=1, mp_context=context)
         return pool
 
+    def free_slot(self) -> int | None:
+        """The worker the next :meth:`submit` runs on: the first one idle (None when all are busy)."""
+        busy = set(self._busy.values())
+        return next((i for i in range(self.slots) if i not in busy), None)
+
     def submit(self, config: EpisodeConfig) -> Future[dict[str, Any]]:
-        index = next(i for i in range(self.slots) if i not in self._busy.values())
+        index = self.free_slot()
+        if index is None:
+            raise RuntimeError("every local worker is busy")
         try:
             future = self._pool(index).submit(self._work, config)
         except BrokenProcessPool:
@@ -180,9 +196,20 @@ def run_episodes(
     attempts: dict[str, int] = {}
     running: dict[Any, EpisodeConfig] = {}
 
+    # The home each worker ran last (see the module docstring).
+    slot_home: dict[Any, str] = {}
+
     def startable(config: EpisodeConfig) -> bool:
         home = home_of(config) if home_of is not None else None
         return home is None or home in ready or home not in claimed
+
+    def choose(slot: Any) -> EpisodeConfig | None:
+        last = slot_home.get(slot) if slot is not None else None
+        if last is not None and home_of is not None:
+            same = next((c for c in todo if home_of(c) == last and startable(c)), None)
+            if same is not None:
+                return same
+        return next((c for c in todo if startable(c)), None)
 
     def finish(record: dict[str, Any], config: EpisodeConfig) -> None:
         nonlocal done
@@ -197,13 +224,17 @@ def run_episodes(
     try:
         while todo or running:
             assert pool is not None
+            free_slot = getattr(pool, "free_slot", None)
             while len(running) < pool.slots:
-                chosen = next((c for c in todo if startable(c)), None)
+                slot = free_slot() if free_slot is not None else None
+                chosen = choose(slot)
                 if chosen is None:
                     break
                 todo.remove(chosen)
                 if home_of is not None:
                     claimed.add(home_of(chosen))
+                    if slot is not None:
+                        slot_home[slot] = home_of(chosen)
                 attempts[chosen.id] = attempts.get(chosen.id, 0) + 1
                 running[pool.submit(chosen)] = chosen
                 if on_start is not None:
