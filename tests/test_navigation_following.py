@@ -108,3 +108,39 @@ def test_a_goal_near_a_wall_is_approached_to_a_clear_point(world: DarkoWorld) ->
     short = clear_point(grid, path, 0.55)
     assert short is not None and short[0] < 2.0
     assert clear_point(grid, planner.plan((0.0, 0.0), (1.0, 0.0)), 0.55) is None
+
+
+@dataclass
+class StandingBase:
+    """A base that stands at ``pose``: all a route's clearance check asks of it."""
+
+    pose: tuple[float, float, float]
+
+    def base_pose(self) -> tuple[float, float, float]:
+        return self.pose
+
+
+@pytest.mark.parametrize("goal_yaw", [None, 0.7])
+def test_a_path_is_still_clear_on_its_window_of_the_map_as_on_the_whole_map(goal_yaw: float | None) -> None:
+    import numpy as np
+
+    from godhs_bt.mapping.paths import Path
+
+    rng = np.random.default_rng(3)
+    answers = []
+    for trial in range(60):
+        free = np.ones((160, 120), dtype=bool)
+        occupied = rng.random(free.shape) < rng.uniform(0.0005, 0.01)
+        free &= ~occupied
+        grid = OccupancyGrid.from_masks(occupied, free, offset_cells=(-40, -30))
+        heading = float(rng.uniform(-np.pi, np.pi))
+        route = Route(
+            StandingBase((0.0, 0.0, heading)), (1.0, 1.0, goal_yaw), max_replans=1, goal_tolerance_m=1.0
+        )
+        corners = rng.uniform((-1.5, -1.2), (5.5, 4.2), size=(int(rng.integers(2, 5)), 2))
+        path = Path(tuple(map(tuple, corners)), np.zeros((0, 2), dtype=int), 0.0, 0.0, tuple(corners[0]),
+                    tuple(corners[-1]), tuple(corners[-1]))  # fmt: skip
+        whole = base_planner(grid, route.base, goal_yaw, goal_tolerance_m=1.0).is_clear(path)
+        assert route._still_clear(grid, path) == whole, trial
+        answers.append(whole)
+    assert any(answers) and not all(answers)  # both answers were put to the test

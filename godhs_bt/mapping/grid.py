@@ -355,6 +355,21 @@ class OccupancyGrid:
             off_plane[i0 - low_i : i1 - low_i, j0 - low_j : j1 - low_j] = self.off_plane_log_odds
         return OccupancyGrid.from_log_odds(values, (low_i, low_j), self.resolution_m, self.model, off_plane)
 
+    def window(self, cell_bounds: tuple[int, int, int, int]) -> OccupancyGrid:
+        """A copy of the cells within ``cell_bounds`` (i_min, j_min, i_end, j_end, on the world's
+        lattice, ends exclusive), cut to the grid's own: the same cells at the same places."""
+        i0, j0, i1, j1 = self.cell_bounds
+        low_i, low_j = min(max(cell_bounds[0], i0), i1), min(max(cell_bounds[1], j0), j1)
+        high_i, high_j = max(min(cell_bounds[2], i1), low_i), max(min(cell_bounds[3], j1), low_j)
+        rows, columns = slice(low_i - i0, high_i - i0), slice(low_j - j0, high_j - j0)
+        return OccupancyGrid.from_log_odds(
+            self.log_odds[rows, columns],
+            (low_i, low_j),
+            self.resolution_m,
+            self.model,
+            self.off_plane_log_odds[rows, columns],
+        )
+
     def grow_to_include(self, xy: np.ndarray, margin_cells: int = GROW_MARGIN_CELLS) -> bool:
         """Grow the grid (in place) so that every point of ``xy`` (N x 2) [m] lies in it.
 

@@ -78,6 +78,19 @@ class NoPathError(PathError):
     """Start and goal are on the map, but nothing connects them."""
 
 
+def inflation_reach_m(config: RobotConfig | None = None, margin_m: float = MARGIN_M) -> float:
+    """How far from an obstacle a planner of the base (:class:`PathPlanner` with its defaults)
+    can find a cell untraversable, at most [m]: the half diagonal of the base's rectangle grown by
+    the margin, which also holds the disc of half its width. Whether a path is traversable
+    depends on no cell farther from it than this and one cell."""
+    if config is None:
+        from godhs_bt.robots.config import load_robot_config
+
+        config = load_robot_config()
+    length, width = (float(v) for v in config.base.footprint_m[:2])
+    return math.hypot(length / 2 + margin_m, width / 2 + margin_m)
+
+
 def footprint_radius_m(config: RobotConfig | None = None) -> float:
     """The radius the map is inflated by for the base: half the base's width (darko.yaml's by default) [m]."""
     if config is None:

@@ -177,7 +177,7 @@ class Route:
         if grid is not self.grid:
             rest = self._rest()
             self.grid = grid
-            if not self._planner(grid).is_clear(rest):
+            if not self._still_clear(grid, rest):
                 return self._replan(
                     grid, "the map changed and the path ahead is no longer clear", map_changed=True
                 )
@@ -195,6 +195,20 @@ class Route:
 
     def _planner(self, grid: OccupancyGrid) -> PathPlanner:
         return base_planner(grid, self.base, self.goal[2], goal_tolerance_m=self.goal_tolerance_m)
+
+    def _still_clear(self, grid: OccupancyGrid, path: Path) -> bool:
+        """Whether ``path`` is traversable on ``grid`` for this route's planner, decided on the window
+        of the map round the path that its inflation reaches: the same answer as on the whole map
+        (no cell farther decides it), without the whole map's distance transform at every scan."""
+        import numpy as np
+
+        from godhs_bt.mapping.paths import inflation_reach_m
+
+        pad = math.ceil(inflation_reach_m() / grid.resolution_m) + 2
+        cells = grid.lattice_cells(np.asarray(path.waypoints_m, dtype=float))
+        low, high = cells.min(axis=0) - pad, cells.max(axis=0) + pad + 1
+        window = grid.window((int(low[0]), int(low[1]), int(high[0]), int(high[1])))
+        return self._planner(window).is_clear(path)
 
     def _rest(self) -> Path:
         assert self.path is not None
