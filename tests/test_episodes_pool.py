@@ -118,20 +118,49 @@ def test_the_episodes_of_a_home_wait_for_the_first_of_them(tmp_path: Path) -> No
     assert by_target["milk"]["started"] >= by_target["orange"]["ended"]
 
 
+class InTurnWorkers:
+    """Two workers whose episodes all take as long: they finish in the order they started. The
+    scheduler's boundary, without processes, so that the order is the test's and not the machine's."""
+
+    name = "in-turn"
+    slots = 2
+
+    def __init__(self) -> None:
+        self.running: list[tuple[int, EpisodeConfig]] = []
+        self.ran: list[tuple[int, str]] = []
+
+    def free_slot(self) -> int | None:
+        busy = {slot for slot, _ in self.running}
+        return next((slot for slot in range(self.slots) if slot not in busy), None)
+
+    def submit(self, config: EpisodeConfig) -> Any:
+        slot = self.free_slot()
+        assert slot is not None
+        self.running.append((slot, config))
+        self.ran.append((slot, config.target.scene))
+        return self.running[-1]
+
+    def wait(self, handles: Any) -> list[Any]:
+        return [self.running[0]]
+
+    def result(self, handle: Any) -> dict[str, Any]:
+        self.running.remove(handle)
+        config = handle[1]
+        return {"id": config.id, "key": config.key(), "outcome": "succeeded", "found": True}
+
+    def close(self, interrupted: bool) -> None:
+        pass
+
+
 def test_a_worker_keeps_to_the_home_it_ran_last(tmp_path: Path) -> None:
     flat = [_config(t, "flat") for t in ("orange", "milk", "plate")]
     studio = [_config(t, "studio") for t in ("cup", "book", "pen")]
-    configs = flat + studio
-    home = {c.id: c.target.scene for c in configs}
-    records = run_episodes(
-        configs, EpisodeStore(tmp_path), workers=2, work=_quick, home_of=lambda c: home[c.id]
-    )
-    processes: dict[str, set[int]] = {}
-    for record in records:
-        processes.setdefault(record["key"]["scene"], set()).add(record["pid"])
-    # In list order a freed worker would take the flat's next episode: both would plan the flat.
-    assert all(len(pids) == 1 for pids in processes.values()), processes
-    assert processes["flat"] != processes["studio"]
+    home = {c.id: c.target.scene for c in flat + studio}
+    workers = InTurnWorkers()
+    run_episodes(flat + studio, EpisodeStore(tmp_path), workers=workers, home_of=lambda c: home[c.id])
+    # In list order the worker freed after the studio's first search would take the flat's third:
+    # both workers would then plan the flat.
+    assert workers.ran == [(0, "flat"), (1, "studio"), (0, "flat"), (1, "studio"), (0, "flat"), (1, "studio")]
 
 
 def test_an_episode_that_cannot_run_is_a_record_with_its_traceback_not_an_exception() -> None:

@@ -221,10 +221,10 @@ def run_episodes(
 
     previous = _interrupt_on_terminate()
     interrupted = True
+    free_slot = getattr(pool, "free_slot", None)
     try:
         while todo or running:
             assert pool is not None
-            free_slot = getattr(pool, "free_slot", None)
             while len(running) < pool.slots:
                 slot = free_slot() if free_slot is not None else None
                 chosen = choose(slot)

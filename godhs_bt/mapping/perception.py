@@ -134,10 +134,11 @@ class SemSeg:
         # Each segment's points are a run of the sorted points: their boxes in one reduction
         # each, not two small ones per segment (a capture holds some tens of segments).
         points_by_id = cloud.points[order]
-        runs = np.flatnonzero(np.diff(sorted_ids, prepend=sorted_ids[:1] - 1))
-        lows = np.minimum.reduceat(points_by_id, runs) if len(runs) else None
-        highs = np.maximum.reduceat(points_by_id, runs) if len(runs) else None
-        run_of = {int(sorted_ids[start]): index for index, start in enumerate(runs)}
+        starts = np.flatnonzero(np.diff(sorted_ids, prepend=sorted_ids[:1] - 1))
+        ends = np.append(starts[1:], len(sorted_ids))
+        lows = np.minimum.reduceat(points_by_id, starts) if len(starts) else np.zeros((0, 3))
+        highs = np.maximum.reduceat(points_by_id, starts) if len(starts) else np.zeros((0, 3))
+        run_of = {int(sorted_ids[start]): run for run, start in enumerate(starts)}
         detections = []
         for segment, pixels in sorted(zip(ids.tolist(), counts.tolist(), strict=True), key=lambda s: -s[1]):
             label = self.class_of(int(segment))
@@ -154,14 +155,13 @@ class SemSeg:
                 label = others[int(self._rng.integers(len(others)))]
                 self.relabelled += 1
             run = run_of.get(int(segment))
-            if run is None or lows is None or highs is None:
+            if run is None:
                 continue  # no pixel of it within the depth range
-            low, high = np.searchsorted(sorted_ids, [segment, segment + 1])
             detections.append(
                 Detection(
                     label=label,
                     pixels=int(pixels),
-                    points=points_by_id[low:high].copy(),
+                    points=points_by_id[starts[run] : ends[run]].copy(),
                     box_min=lows[run],
                     box_max=highs[run],
                     sim_time_s=images.sim_time_s,
